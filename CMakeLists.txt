@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.20)
+project(vibrobed VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+option(VIBROBED_NATIVE "Optimise for this machine's CPU (-march=native); off keeps the binary portable" OFF)
+option(VIBROBED_TESTS "Build the tests" ON)
+
+# Determinism: no fast-math, no fused multiply-add contraction (results must not depend on the compiler's choice).
+add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wno-unused-parameter)
+if(VIBROBED_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(src)
+if(VIBROBED_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,68 @@
+// The vibrobed command: subcommands wire scene, core and outputs together.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "app/runner.hpp"
+#include "core/error.hpp"
+#include "scene/load.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vibrobed: vibrated granular beds with intruders (2D DEM), phase-resolved statistics and figures"};
+  app.require_subcommand(1);
+
+  vb::app::RunOptions ro;
+  std::string scene_path;
+  auto* run = app.add_subcommand("run", "simulate a scene (default: the built-in paper bed with two intruders)");
+  run->add_option("scene", scene_path, "scene file (TOML)");
+  run->add_option("--out,-o", ro.out_dir, "output folder (default out/<scene name>)");
+  run->add_option("--cycles", ro.cycles, "total driven cycles measured after settling");
+  run->add_option("--seconds", ro.seconds, "measured simulated seconds (instead of --cycles)");
+  run->add_flag("--resume", ro.resume, "continue the run in --out from its checkpoint");
+  run->add_option("--set", ro.sets, "override a scene key, e.g. --set contact.restitution=0.7")->take_all();
+  run->add_flag("--quiet,-q", ro.quiet, "no progress or report");
+
+  std::string check_path;
+  std::vector<std::string> check_sets;
+  auto* check = app.add_subcommand("check", "print contact times, damping and dt per pair type; refuse unstable settings");
+  check->add_option("scene", check_path, "scene file (TOML); default: the built-in scene");
+  check->add_option("--set", check_sets, "override a scene key")->take_all();
+
+  auto* keys = app.add_subcommand("keys", "list every scene key with its unit, default and range");
+
+  vb::app::BenchOptions bo;
+  auto* bench = app.add_subcommand("bench", "benchmarks");
+  bench->require_subcommand(1);
+  auto* tp = bench->add_subcommand("throughput", "ns per particle-step of the paper's bed on one thread");
+  tp->add_flag("--json", bo.json, "print JSON");
+  tp->add_flag("--static", bo.static_bed, "the settled, undriven bed");
+  tp->add_option("--steps", bo.steps, "steps to time (default: about --seconds of wall time)");
+  tp->add_option("--seconds", bo.seconds, "wall seconds to measure");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run) {
+      if (!scene_path.empty()) ro.scene_path = scene_path;
+      return vb::app::run_scene(ro);
+    }
+    if (*check) {
+      auto s = vb::app::resolve_scene(check_path.empty() ? std::nullopt : std::optional<std::string>(check_path),
+                                      check_sets);
+      return vb::app::check_command(s);
+    }
+    if (*keys) {
+      for (const auto& k : vb::scene::key_docs())
+        std::printf("%-36s %-6s default %-12s range %-18s %s\n", k.key.c_str(), k.unit.c_str(), k.def.c_str(),
+                    k.range.c_str(), k.doc.c_str());
+      return 0;
+    }
+    if (*tp) return vb::app::bench_throughput(bo);
+  } catch (const vb::Error& e) {
+    std::fprintf(stderr, "vibrobed: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vibrobed: unexpected error: %s\n", e.what());
+    return 4;
+  }
+  return 0;
+}

@@ -1,0 +1,28 @@
+#pragma once
+// Running a scene: settle, drive, measure; checkpoints, resume, progress, summary.json.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/scene_def.hpp"
+
+namespace vb::app {
+
+struct RunOptions {
+  std::optional<std::string> scene_path;  // none: the built-in default (or DIR/scene.toml on --resume)
+  std::string out_dir;                    // empty: out/<scene name>
+  std::optional<std::int64_t> cycles;
+  std::optional<double> seconds;
+  bool resume = false;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+// Returns the process exit status (0 done, 130 interrupted with a checkpoint written).
+int run_scene(const RunOptions& opt);
+
+// Resolve the scene a command names (file or built-in default) with --set overrides.
+scene::SceneDef resolve_scene(const std::optional<std::string>& path, const std::vector<std::string>& sets);
+
+}  // namespace vb::app

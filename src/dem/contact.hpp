@@ -1,0 +1,73 @@
+#pragma once
+// Normal linear spring-dashpot contact law as small pure functions (PHYSICS.md §2).
+//
+// Derivation: for the relative coordinate of a pair, m_eff δ'' = −k δ − γ δ' while in contact (force unclipped).
+// With ω0² = k/m_eff and β = γ/(2 m_eff) the solution is a damped oscillation of frequency
+// ω_d = √(ω0² − β²); contact ends after half a period, t_c = π/ω_d, and the outgoing speed is the incoming one
+// times e = exp(−β t_c). Solving for γ given e:  γ = −2 ln(e) √(m_eff k) / √(π² + ln² e).
+// Because γ depends on m_eff, each pair type needs its own γ to have the same e.
+#include <cmath>
+#include <numbers>
+
+namespace vb::dem {
+
+struct PairCoeffs {
+  double stiffness = 0;  // N/m
+  double damping = 0;    // kg/s (γ)
+  double m_eff = 0;      // kg
+  double restitution = 0;  // e implied by (k, γ, m_eff); 0 if overdamped
+  double contact_time = 0;  // s, t_c; infinite if overdamped
+  double inv_dmin = 0;      // 1/m, 1 / (smaller diameter of the pair), for overlap ratios
+};
+
+// γ giving restitution e for a pair of effective mass m_eff (kg) and stiffness k (N/m).
+inline double damping_for_restitution(double e, double m_eff, double k) {
+  const double le = std::log(e);
+  return -2.0 * le * std::sqrt(m_eff * k) / std::sqrt(std::numbers::pi * std::numbers::pi + le * le);
+}
+
+// Critical damping 2√(k m_eff): at or above it a pair never separates by itself (overdamped).
+inline double critical_damping(double m_eff, double k) { return 2.0 * std::sqrt(k * m_eff); }
+
+inline bool overdamped(double gamma, double m_eff, double k) { return gamma >= critical_damping(m_eff, k); }
+
+// t_c = π / √(k/m_eff − (γ/2m_eff)²); +inf when overdamped.
+inline double contact_time(double gamma, double m_eff, double k) {
+  const double beta = gamma / (2.0 * m_eff);
+  const double wd2 = k / m_eff - beta * beta;
+  return wd2 > 0 ? std::numbers::pi / std::sqrt(wd2) : INFINITY;
+}
+
+inline double restitution_for_damping(double gamma, double m_eff, double k) {
+  const double tc = contact_time(gamma, m_eff, k);
+  return std::isfinite(tc) ? std::exp(-gamma * tc / (2.0 * m_eff)) : 0.0;
+}
+
+// Largest overlap of a head-on impact at relative speed v (m/s), from the damped oscillator solution:
+// δ(t) = (v/ω_d) e^{−βt} sin(ω_d t), maximal where tan(ω_d t) = ω_d/β.
+inline double impact_max_overlap(double v, double gamma, double m_eff, double k) {
+  const double beta = gamma / (2.0 * m_eff);
+  const double wd = std::sqrt(k / m_eff - beta * beta);
+  const double t = std::atan2(wd, beta) / wd;
+  return v / wd * std::exp(-beta * t) * std::sin(wd * t);
+}
+
+inline PairCoeffs make_pair(double k, double gamma, double m_eff, double d_min) {
+  PairCoeffs c;
+  c.stiffness = k;
+  c.damping = gamma;
+  c.m_eff = m_eff;
+  c.contact_time = contact_time(gamma, m_eff, k);
+  c.restitution = restitution_for_damping(gamma, m_eff, k);
+  c.inv_dmin = 1.0 / d_min;
+  return c;
+}
+
+// Normal force magnitude along n (positive = repulsive) for overlap δ (m) and normal approach
+// v_n = (v_i − v_j)·n (m/s, negative when approaching). Unclipped by default: the closed form above assumes it.
+inline double normal_force(double overlap, double vn, double k, double gamma, bool clip_tensile) {
+  const double f = k * overlap - gamma * vn;
+  return (clip_tensile && f < 0.0) ? 0.0 : f;
+}
+
+}  // namespace vb::dem

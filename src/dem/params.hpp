@@ -1,0 +1,52 @@
+#pragma once
+// Everything the World needs to step, in SI units, already validated and derived (γ per pair type, dt).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/contact.hpp"
+
+namespace vb::dem {
+
+struct Species {
+  std::string name;
+  double radius = 0;  // m
+  double mass = 0;    // kg
+};
+
+struct WorldParams {
+  std::vector<Species> species;    // 0 = host; larger species are searched separately (see NeighborList)
+  std::vector<PairCoeffs> pair;    // species.size()² entries, symmetric, index a * S + b
+  std::vector<PairCoeffs> floor;   // one per species (the floor has infinite mass: m_eff = m)
+  double width = 0;                // m, periodic in x
+  double gravity = 0;              // m/s², acts along −z; 0 switches it off
+  double amplitude = 0;            // m, floor z_b(t) = −A cos(ωt); 0 when the drive is off
+  double omega = 0;                // rad/s
+  std::int64_t steps_per_slice = 1;  // m: dt = T / (slices_per_cycle · m)
+  int slices_per_cycle = 20;
+  double dt = 0;                   // s
+  double skin = 0;                 // m, Verlet skin
+  double max_overlap_ratio = 0.1;  // guard: overlap / smaller diameter of the pair
+  bool clip_tensile = false;       // clip the normal force at zero (off: the closed form assumes unclipped)
+
+  int species_count() const { return static_cast<int>(species.size()); }
+  const PairCoeffs& pair_of(int a, int b) const { return pair[a * species_count() + b]; }
+  std::int64_t steps_per_cycle() const { return steps_per_slice * slices_per_cycle; }
+  double period() const { return dt * static_cast<double>(steps_per_cycle()); }
+};
+
+// Initial state of one particle.
+struct ParticleInit {
+  double x = 0, z = 0;    // m
+  double vx = 0, vz = 0;  // m/s
+  int species = 0;
+};
+
+// The time step: dt = T / (slices · m) for the smallest integer m with dt ≤ dt_max, so that every
+// phase-slice sample falls exactly on a step.
+std::int64_t steps_per_slice_for(double period, int slices, double dt_max);
+
+// Shortest contact time over the pair types that can occur (present species, and the floor).
+double shortest_contact_time(const WorldParams& p, const std::vector<bool>& present);
+
+}  // namespace vb::dem

@@ -1,0 +1,409 @@
+#include "dem/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "core/hash.hpp"
+
+namespace vb::dem {
+namespace {
+inline double min_image(double dx, double w) {
+  dx = dx > 0.5 * w ? dx - w : dx;
+  return dx < -0.5 * w ? dx + w : dx;
+}
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+}  // namespace
+
+World::World(const WorldParams& params, const std::vector<ParticleInit>& init) : params_(params) {
+  if (params_.species.empty()) throw Error("world: no species defined");
+  if (!(params_.dt > 0) || !(params_.width > 0)) throw Error("world: dt and width must be positive");
+  half_dt_ = 0.5 * params_.dt;
+  const std::size_t n = init.size();
+  p_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& q = init[i];
+    if (q.species < 0 || q.species >= params_.species_count())
+      throw Error("world: particle " + std::to_string(i) + " has unknown species " + std::to_string(q.species));
+    const Species& sp = params_.species[q.species];
+    double x = std::fmod(q.x, params_.width);
+    if (x < 0) x += params_.width;
+    if (x >= params_.width) x = 0;  // fmod of a value just below −0 can round up to W
+    p_.x[i] = x;
+    p_.z[i] = q.z;
+    p_.vx[i] = q.vx;
+    p_.vz[i] = q.vz;
+    p_.radius[i] = sp.radius;
+    p_.mass[i] = sp.mass;
+    p_.inv_mass[i] = 1.0 / sp.mass;
+    p_.species[i] = static_cast<std::uint8_t>(q.species);
+  }
+  check_finite();
+  nl_.configure(params_, p_);
+  impulse_x_.assign(nl_.large().size(), 0.0);
+  prime();
+}
+
+void World::prime() {
+  nl_.build(p_);
+  // Accelerations at the initial positions: floor and gravity first, then pairs, no motion.
+  double zb, vb;
+  floor_at(step_, zb, vb);
+  floor_z_ = zb;
+  floor_vz_ = vb;
+  for (Index i = 0; i < p_.size(); ++i) {
+    p_.ax[i] = 0;
+    p_.az[i] = -params_.gravity;
+    const double ov = p_.radius[i] - (p_.z[i] - zb);
+    if (ov > 0) {
+      const PairCoeffs& c = params_.floor[p_.species[i]];
+      p_.az[i] += normal_force(ov, p_.vz[i] - vb, c.stiffness, c.damping, params_.clip_tensile) * p_.inv_mass[i];
+    }
+  }
+  pair_forces<false, false>();
+  step_worst_ = 0;
+}
+
+void World::floor_at(std::int64_t step, double& z, double& vz) const {
+  if (!driving()) {
+    z = -params_.amplitude;
+    vz = 0;
+    return;
+  }
+  const std::int64_t spc = params_.steps_per_cycle();
+  const std::int64_t k = (step - drive_origin_) % spc;
+  const double phase = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(spc);
+  z = -params_.amplitude * std::cos(phase);
+  vz = params_.amplitude * params_.omega * std::sin(phase);
+}
+
+void World::start_drive() {
+  drive_origin_ = step_;
+  slice_ = 0;
+}
+
+void World::step() {
+  if (reset_impulse_) {
+    std::fill(impulse_x_.begin(), impulse_x_.end(), 0.0);
+    reset_impulse_ = false;
+  }
+  bool need;
+  if (effects_.ledger)
+    need = kick_drift_floor<true>();
+  else
+    need = kick_drift_floor<false>();
+  maybe_rebuild(need);
+  if (effects_.ledger) {
+    if (effects_.intruder_impulse)
+      pair_forces<true, true>();
+    else
+      pair_forces<true, false>();
+  } else {
+    if (effects_.intruder_impulse)
+      pair_forces<false, true>();
+    else
+      pair_forces<false, false>();
+  }
+  kick();
+  clock();
+}
+
+template <bool kLedger>
+bool World::kick_drift_floor() {
+  const double dt = params_.dt, h = half_dt_, w = params_.width, g = params_.gravity;
+  const bool clip = params_.clip_tensile;
+  double zb, vb;
+  floor_at(step_ + 1, zb, vb);
+  floor_z_ = zb;
+  floor_vz_ = vb;
+  const double lim2 = 0.25 * params_.skin * params_.skin;
+  double* __restrict x = p_.x.data();
+  double* __restrict z = p_.z.data();
+  double* __restrict vx = p_.vx.data();
+  double* __restrict vz = p_.vz.data();
+  double* __restrict ax = p_.ax.data();
+  double* __restrict az = p_.az.data();
+  const double* __restrict rad = p_.radius.data();
+  const double* __restrict x0 = nl_.x0().data();
+  const double* __restrict z0 = nl_.z0().data();
+  const Index n = p_.size();
+  bool need = false;
+  double impulse = 0, work = 0, diss = 0;
+  for (Index i = 0; i < n; ++i) {
+    const double vxi = vx[i] + h * ax[i];
+    const double vzi = vz[i] + h * az[i];
+    double xi = x[i] + dt * vxi;
+    const double zi = z[i] + dt * vzi;
+    xi = xi >= w ? xi - w : xi;
+    xi = xi < 0.0 ? xi + w : xi;
+    x[i] = xi;
+    z[i] = zi;
+    vx[i] = vxi;
+    vz[i] = vzi;
+    ax[i] = 0.0;
+    double azi = -g;
+    const double ov = rad[i] - (zi - zb);
+    if (ov > 0.0) {
+      const PairCoeffs& c = params_.floor[p_.species[i]];
+      const double f = normal_force(ov, vzi - vb, c.stiffness, c.damping, clip);
+      azi += f * p_.inv_mass[i];
+      const double ratio = ov * c.inv_dmin;
+      if (ratio > step_worst_) {
+        step_worst_ = ratio;
+        worst_i_ = i;
+        worst_j_ = -1;
+      }
+      if constexpr (kLedger) {
+        impulse += f;
+        work += f * vb;
+        diss += (c.stiffness * ov - f) * (vzi - vb);
+      }
+    }
+    az[i] = azi;
+    const double dx = min_image(xi - x0[i], w);
+    const double dz = zi - z0[i];
+    need |= !(dx * dx + dz * dz <= lim2);
+  }
+  if constexpr (kLedger) {
+    ledger_.floor_impulse_z += dt * impulse;
+    ledger_.floor_work += dt * work;
+    ledger_.dissipated += dt * diss;
+    ledger_.time += dt;
+  }
+  return need;
+}
+
+void World::maybe_rebuild(bool need) {
+  if (!need) return;
+  check_finite();
+  nl_.build(p_);
+}
+
+template <bool kLedger, bool kImpulse>
+void World::pair_forces() {
+  const double w = params_.width, dt = params_.dt;
+  const bool clip = params_.clip_tensile;
+  const double* __restrict x = p_.x.data();
+  const double* __restrict z = p_.z.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vz = p_.vz.data();
+  double* __restrict ax = p_.ax.data();
+  double* __restrict az = p_.az.data();
+  const double* __restrict rad = p_.radius.data();
+  const double* __restrict im = p_.inv_mass.data();
+  const PairCoeffs* coeffs = params_.pair.data();
+  double diss = 0;
+  auto contact = [&](const PairList& l, std::size_t q, auto log_impulse) {
+    const Index i = l.i[q], j = l.j[q];
+    const double dx = min_image(x[i] - x[j], w);
+    const double dz = z[i] - z[j];
+    const double r2 = dx * dx + dz * dz;
+    const double rs = rad[i] + rad[j];
+    if (r2 >= rs * rs) return;
+    const double r = std::sqrt(r2);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, nz = dz * inv_r;
+    const double ov = rs - r;
+    const double vn = (vx[i] - vx[j]) * nx + (vz[i] - vz[j]) * nz;
+    const PairCoeffs& c = coeffs[l.type[q]];
+    const double f = normal_force(ov, vn, c.stiffness, c.damping, clip);
+    const double fx = f * nx, fz = f * nz;
+    ax[i] += fx * im[i];
+    az[i] += fz * im[i];
+    ax[j] -= fx * im[j];
+    az[j] -= fz * im[j];
+    const double ratio = ov * c.inv_dmin;
+    if (ratio > step_worst_) {
+      step_worst_ = ratio;
+      worst_i_ = i;
+      worst_j_ = j;
+    }
+    if constexpr (kLedger) diss += (c.stiffness * ov - f) * vn;
+    log_impulse(q, fx);
+  };
+  const PairList& sp = nl_.small_pairs();
+  const std::size_t ns = sp.size();
+  for (std::size_t q = 0; q < ns; ++q) contact(sp, q, [](std::size_t, double) {});
+  const PairList& lp = nl_.large_pairs();
+  const std::size_t nlg = lp.size();
+  for (std::size_t q = 0; q < nlg; ++q) {
+    contact(lp, q, [&](std::size_t qq, double fx) {
+      if constexpr (kImpulse) {
+        // Force on the large particle j is −fx.
+        const std::int32_t s = lp.slot[qq];
+        if (s >= 0) impulse_x_[s] -= dt * fx;
+      }
+    });
+  }
+  if constexpr (kLedger) ledger_.dissipated += dt * diss;
+}
+
+void World::kick() {
+  const double h = half_dt_;
+  double* __restrict vx = p_.vx.data();
+  double* __restrict vz = p_.vz.data();
+  const double* __restrict ax = p_.ax.data();
+  const double* __restrict az = p_.az.data();
+  const Index n = p_.size();
+  for (Index i = 0; i < n; ++i) {
+    vx[i] += h * ax[i];
+    vz[i] += h * az[i];
+  }
+}
+
+void World::clock() {
+  ++step_;
+  slice_ = -1;
+  if (driving()) {
+    const std::int64_t ds = step_ - drive_origin_;
+    if (ds % params_.steps_per_slice == 0) {
+      slice_ = static_cast<int>((ds / params_.steps_per_slice) % params_.slices_per_cycle);
+      reset_impulse_ = true;
+    }
+  }
+  if (step_worst_ > worst_.ratio) worst_ = {step_worst_, worst_i_, worst_j_, step_};
+  if (step_worst_ > params_.max_overlap_ratio) overlap_guard_failed();
+  step_worst_ = 0;
+}
+
+void World::check_finite() const {
+  for (Index i = 0; i < p_.size(); ++i) {
+    if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.z[i]) || !std::isfinite(p_.vx[i]) ||
+        !std::isfinite(p_.vz[i]))
+      throw GuardError("guard: particle " + std::to_string(i) + " has a non-finite state at step " +
+                       std::to_string(step_) + " (x=" + fmt(p_.x[i]) + " m, z=" + fmt(p_.z[i]) +
+                       " m, vx=" + fmt(p_.vx[i]) + " m/s, vz=" + fmt(p_.vz[i]) +
+                       " m/s): the integration blew up; reduce run.dt or raise run.tc_over_dt");
+  }
+}
+
+void World::overlap_guard_failed() const {
+  const Index i = worst_i_;
+  std::string what;
+  if (worst_j_ < 0 && p_.z[i] < floor_z_)
+    what = "particle " + std::to_string(i) + " is below the floor (z=" + fmt(p_.z[i]) + " m, floor at " +
+           fmt(floor_z_) + " m)";
+  else if (worst_j_ < 0)
+    what = "particle " + std::to_string(i) + " overlaps the floor by " + fmt(step_worst_) + " of its diameter";
+  else
+    what = "particles " + std::to_string(i) + " and " + std::to_string(worst_j_) + " overlap by " +
+           fmt(step_worst_) + " of the smaller diameter";
+  throw GuardError("guard: at step " + std::to_string(step_) + " " + what + ", above the bound run.max_overlap = " +
+                   fmt(params_.max_overlap_ratio) +
+                   ". The time step is too coarse or the stiffness too low for these speeds: raise "
+                   "run.tc_over_dt or contact.stiffness");
+}
+
+Sample World::sample() const {
+  Sample s;
+  s.step = step_;
+  s.drive_step = drive_step();
+  s.time = driving() ? static_cast<double>(step_ - drive_origin_) * params_.dt : 0.0;
+  s.cycle = driving() ? (step_ - drive_origin_) / params_.steps_per_cycle() : 0;
+  s.slice = slice_;
+  s.floor_z = floor_z_;
+  s.floor_vz = floor_vz_;
+  s.width = params_.width;
+  s.x = p_.x;
+  s.z = p_.z;
+  s.vx = p_.vx;
+  s.vz = p_.vz;
+  s.radius = p_.radius;
+  s.mass = p_.mass;
+  s.species = p_.species;
+  s.large = nl_.large();
+  if (effects_.intruder_impulse) s.impulse_x = impulse_x_;
+  return s;
+}
+
+double World::energy() const {
+  double e = 0;
+  const double w = params_.width;
+  for (Index i = 0; i < p_.size(); ++i) {
+    e += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vz[i] * p_.vz[i]) + p_.mass[i] * params_.gravity * p_.z[i];
+    const double ov = p_.radius[i] - (p_.z[i] - floor_z_);
+    if (ov > 0) e += 0.5 * params_.floor[p_.species[i]].stiffness * ov * ov;
+  }
+  for (const PairList* l : {&nl_.small_pairs(), &nl_.large_pairs()}) {
+    for (std::size_t q = 0; q < l->size(); ++q) {
+      const Index i = l->i[q], j = l->j[q];
+      const double dx = min_image(p_.x[i] - p_.x[j], w), dz = p_.z[i] - p_.z[j];
+      const double ov = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dz * dz);
+      if (ov > 0) e += 0.5 * params_.pair[l->type[q]].stiffness * ov * ov;
+    }
+  }
+  return e;
+}
+
+Vec2 World::momentum() const {
+  Vec2 m(0, 0);
+  for (Index i = 0; i < p_.size(); ++i) m += p_.mass[i] * Vec2(p_.vx[i], p_.vz[i]);
+  return m;
+}
+
+double World::total_mass() const {
+  double m = 0;
+  for (double v : p_.mass) m += v;
+  return m;
+}
+
+std::uint64_t World::state_hash() const {
+  Hasher h;
+  for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) h.bytes(v->data(), v->size() * sizeof(double));
+  h.value(step_);
+  h.value(drive_origin_);
+  return h.digest();
+}
+
+void World::save_state(ByteWriter& w) const {
+  w.put<std::uint32_t>(1);  // state layout version
+  w.put_vec(p_.species);
+  for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) w.put_vec(*v);
+  w.put(step_);
+  w.put(drive_origin_);
+  w.put(slice_);
+  w.put(floor_z_);
+  w.put(floor_vz_);
+  w.put(ledger_);
+  w.put_vec(impulse_x_);
+  w.put<std::uint8_t>(reset_impulse_);
+  w.put(worst_);
+  nl_.save(w);
+}
+
+void World::load_state(ByteReader& r) {
+  if (r.get<std::uint32_t>() != 1) r.fail("unknown world state version");
+  if (r.get_vec<std::uint8_t>() != p_.species) r.fail("the particles do not match this scene (count or species)");
+  for (auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) {
+    *v = r.get_vec<double>();
+    if (v->size() != p_.species.size()) r.fail("particle array of the wrong length");
+  }
+  step_ = r.get<std::int64_t>();
+  drive_origin_ = r.get<std::int64_t>();
+  slice_ = r.get<int>();
+  floor_z_ = r.get<double>();
+  floor_vz_ = r.get<double>();
+  ledger_ = r.get<Ledger>();
+  impulse_x_ = r.get_vec<double>();
+  if (impulse_x_.size() != nl_.large().size()) r.fail("impulse log of the wrong length");
+  reset_impulse_ = r.get<std::uint8_t>() != 0;
+  worst_ = r.get<WorstOverlap>();
+  nl_.load(r);
+  const auto n = static_cast<Index>(p_.species.size());
+  for (const PairList* l : {&nl_.small_pairs(), &nl_.large_pairs()})
+    for (std::size_t q = 0; q < l->size(); ++q)
+      if (l->i[q] < 0 || l->i[q] >= n || l->j[q] < 0 || l->j[q] >= n ||
+          l->type[q] >= params_.pair.size() || l->slot[q] >= static_cast<std::int32_t>(impulse_x_.size()))
+        r.fail("pair list refers to particles that do not exist");
+  if (nl_.x0().size() != p_.species.size() || nl_.z0().size() != p_.species.size())
+    r.fail("neighbour reference positions of the wrong length");
+  check_finite();
+}
+
+}  // namespace vb::dem

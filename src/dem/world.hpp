@@ -1,0 +1,121 @@
+#pragma once
+// The DEM core: owns the particle state and steps it with velocity Verlet. It knows nothing of files,
+// statistics or rendering; it exports Samples.
+//
+// One step is a list of named stages:
+//   1. kick_drift_floor  half kick, drift, periodic wrap, gravity + floor force, displacement check (one sweep)
+//   2. maybe_rebuild     Verlet list rebuild when a particle moved more than skin/2; finite-state guard
+//   3. pair_forces       small–small list, then the pairs with a large particle (impulse log there)
+//   4. kick              second half kick
+//   5. clock             integer step count, slice bookkeeping, overlap guard
+// The damping force uses the half-step velocity, as is usual for velocity Verlet in DEM codes.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/bytes.hpp"
+#include "dem/neighbor.hpp"
+#include "dem/params.hpp"
+#include "dem/particles.hpp"
+#include "dem/sample.hpp"
+
+namespace vb::dem {
+
+// Optional work the step computes only when asked; a disabled effect costs nothing in the step loop.
+struct Effects {
+  bool ledger = false;            // floor impulse, work done by the floor, energy dissipated
+  bool intruder_impulse = false;  // horizontal impulse from host contacts on each large particle
+};
+
+// Cumulative conservation ledger (Effects::ledger), integrated over every step since it was reset.
+struct Ledger {
+  double floor_impulse_z = 0;  // N·s, Σ dt F_floor,z on the grains
+  double floor_work = 0;       // J, Σ dt F_floor,z v_floor: energy injected by the moving floor
+  double dissipated = 0;       // J, Σ dt γ v_n² over all contacts (pairs and floor)
+  double time = 0;             // s covered
+};
+
+// A guard violation: the run cannot go on. The message names the step, the particle and the values.
+class GuardError : public Error {
+ public:
+  using Error::Error;
+};
+
+struct WorstOverlap {
+  double ratio = 0;  // overlap / smaller diameter
+  Index i = -1, j = -1;  // j = −1: the floor
+  std::int64_t step = 0;
+};
+
+class World {
+ public:
+  World(const WorldParams& params, const std::vector<ParticleInit>& particles);
+
+  void set_effects(const Effects& e) { effects_ = e; }
+  const Effects& effects() const { return effects_; }
+
+  void step();
+  // Start the drive clock now: the floor, at rest at −A while settling, begins z_b = −A cos(ωt) from t = 0,
+  // where position and velocity are continuous.
+  void start_drive();
+  bool driving() const { return drive_origin_ >= 0; }
+
+  Sample sample() const;
+  bool on_slice() const { return slice_ >= 0; }
+  int slice() const { return slice_; }
+
+  const WorldParams& params() const { return params_; }
+  const Particles& particles() const { return p_; }
+  const NeighborList& neighbors() const { return nl_; }
+  std::int64_t step_count() const { return step_; }
+  std::int64_t drive_step() const { return driving() ? step_ - drive_origin_ : -1; }
+  double floor_z() const { return floor_z_; }
+  double floor_vz() const { return floor_vz_; }
+  const Ledger& ledger() const { return ledger_; }
+  void reset_ledger() { ledger_ = {}; }
+  const WorstOverlap& worst_overlap() const { return worst_; }
+
+  // Mechanical energy (J): kinetic + gravitational + elastic (pairs and floor).
+  double energy() const;
+  // Total momentum (kg m/s) and mass (kg).
+  Vec2 momentum() const;
+  double total_mass() const;
+
+  // Hash of the exact particle state (positions, velocities, accelerations, clock).
+  std::uint64_t state_hash() const;
+
+  // Exact state for checkpoints: after load_state the World continues bit for bit.
+  void save_state(ByteWriter& w) const;
+  void load_state(ByteReader& r);
+
+ private:
+  template <bool kLedger>
+  bool kick_drift_floor();
+  void maybe_rebuild(bool need);
+  template <bool kLedger, bool kImpulse>
+  void pair_forces();
+  void kick();
+  void clock();
+  void floor_at(std::int64_t step, double& z, double& vz) const;
+  void check_finite() const;
+  [[noreturn]] void overlap_guard_failed() const;
+  void prime();
+
+  WorldParams params_;
+  Effects effects_;
+  Particles p_;
+  NeighborList nl_;
+  std::int64_t step_ = 0;
+  std::int64_t drive_origin_ = -1;
+  int slice_ = -1;
+  double floor_z_ = 0, floor_vz_ = 0;
+  double half_dt_ = 0;
+  Ledger ledger_;
+  std::vector<double> impulse_x_;
+  bool reset_impulse_ = false;
+  double step_worst_ = 0;
+  Index worst_i_ = -1, worst_j_ = -1;
+  WorstOverlap worst_;
+};
+
+}  // namespace vb::dem

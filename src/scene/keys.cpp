@@ -1,0 +1,181 @@
+#include "scene/keys.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace vb::scene {
+namespace {
+
+std::string num_text(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+
+[[noreturn]] void bad(const std::string& where, const std::string& why) { throw Error(where + " " + why); }
+
+double read_number(const toml::node& n, const std::string& where) {
+  if (auto v = n.value_exact<double>()) return *v;
+  if (auto v = n.value_exact<std::int64_t>()) return static_cast<double>(*v);
+  bad(where, std::string("must be a number, got ") + (n.is_string() ? "a string" : n.is_boolean() ? "a boolean" : n.is_array() ? "an array" : n.is_table() ? "a table" : "another type"));
+}
+
+double read_ranged(const toml::node& n, const std::string& where, double lo, double hi, bool lo_open) {
+  const double v = read_number(n, where);
+  const bool ok = lo_open ? (v > lo && v <= hi) : (v >= lo && v <= hi);
+  if (!ok)
+    bad(where, "= " + num_text(v) + " is out of range: allowed " + (lo_open ? "> " : "") + num_text(lo) +
+                   " … " + num_text(hi));
+  return v;
+}
+
+std::int64_t read_integer(const toml::node& n, const std::string& where, std::int64_t lo, std::int64_t hi) {
+  std::int64_t v;
+  if (auto i = n.value_exact<std::int64_t>()) {
+    v = *i;
+  } else if (auto d = n.value_exact<double>(); d && std::floor(*d) == *d && std::fabs(*d) < 9e15) {
+    v = static_cast<std::int64_t>(*d);
+  } else {
+    bad(where, "must be an integer");
+  }
+  if (v < lo || v > hi) bad(where, "= " + std::to_string(v) + " is out of range: allowed " + std::to_string(lo) + " … " + std::to_string(hi));
+  return v;
+}
+
+KeySpec number(std::string sec, std::string key, double SceneDef::*m, double lo, double hi, bool lo_open,
+               std::string unit, std::string doc, bool physics = true) {
+  KeySpec k{sec, key, unit, (lo_open ? "> " : "") + num_text(lo) + " … " + num_text(hi), doc, {}, {}, physics};
+  k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) { s.*m = read_ranged(n, w, lo, hi, lo_open); };
+  k.write = [=](const SceneDef& s, toml::table& t) { t.insert(key, s.*m); };
+  return k;
+}
+
+KeySpec opt_number(std::string sec, std::string key, std::optional<double> SceneDef::*m, double lo, double hi,
+                   bool lo_open, std::string unit, std::string doc, bool physics = true) {
+  KeySpec k{sec, key, unit, (lo_open ? "> " : "") + num_text(lo) + " … " + num_text(hi), doc, {}, {}, physics};
+  k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) { s.*m = read_ranged(n, w, lo, hi, lo_open); };
+  k.write = [=](const SceneDef& s, toml::table& t) {
+    if (s.*m) t.insert(key, *(s.*m));
+  };
+  return k;
+}
+
+template <class I>
+KeySpec integer(std::string sec, std::string key, I SceneDef::*m, std::int64_t lo, std::int64_t hi,
+                std::string unit, std::string doc, bool physics = true) {
+  KeySpec k{sec, key, unit, std::to_string(lo) + " … " + std::to_string(hi), doc, {}, {}, physics};
+  k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) {
+    s.*m = static_cast<I>(read_integer(n, w, lo, hi));
+  };
+  k.write = [=](const SceneDef& s, toml::table& t) { t.insert(key, static_cast<std::int64_t>(s.*m)); };
+  return k;
+}
+
+KeySpec boolean(std::string sec, std::string key, bool SceneDef::*m, std::string doc) {
+  KeySpec k{sec, key, "", "true/false", doc, {}, {}, true};
+  k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) {
+    auto v = n.value_exact<bool>();
+    if (!v) bad(w, "must be true or false");
+    s.*m = *v;
+  };
+  k.write = [=](const SceneDef& s, toml::table& t) { t.insert(key, s.*m); };
+  return k;
+}
+
+std::vector<KeySpec> build_table() {
+  std::vector<KeySpec> t;
+  t.push_back(integer("bed", "hosts", &SceneDef::hosts, 0, 2000000, "", "number of host disks (generated bed)"));
+  t.push_back(number("bed", "host_diameter", &SceneDef::host_diameter, 0, 1, true, "m", "host disk diameter d"));
+  t.push_back(number("bed", "host_mass", &SceneDef::host_mass, 0, 1e3, true, "kg", "host disk mass m"));
+  t.push_back(number("bed", "width", &SceneDef::width, 0, 1e3, true, "m", "bed width W (periodic in x)"));
+
+  t.push_back(integer("intruders", "count", &SceneDef::intruders, 0, 100000, "", "number of intruder disks"));
+  t.push_back(number("intruders", "diameter", &SceneDef::intruder_diameter, 0, 10, true, "m", "intruder diameter D"));
+  t.push_back(opt_number("intruders", "mass", &SceneDef::intruder_mass, 0, 1e6, true, "kg",
+                         "intruder mass (default: equal areal density, m (D/d)²)"));
+  {
+    KeySpec k{"intruders", "positions", "m", "list of [x, z]", "initial intruder positions (others are placed)", {}, {}, true};
+    k.read = [](SceneDef& s, const toml::node& n, const std::string& w) {
+      const toml::array* a = n.as_array();
+      if (!a) bad(w, "must be an array of [x, z] pairs");
+      s.intruder_positions.clear();
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const toml::array* p = (*a)[i].as_array();
+        const std::string wi = w + "[" + std::to_string(i) + "]";
+        if (!p || p->size() != 2) bad(wi, "must be a pair [x, z] in m");
+        s.intruder_positions.emplace_back(read_ranged((*p)[0], wi, -1e3, 1e3, false),
+                                          read_ranged((*p)[1], wi, -1e3, 1e3, false));
+      }
+    };
+    k.write = [](const SceneDef& s, toml::table& tb) {
+      if (s.intruder_positions.empty()) return;
+      toml::array a;
+      for (const auto& p : s.intruder_positions) a.push_back(toml::array{p.x(), p.y()});
+      tb.insert("positions", a);
+    };
+    t.push_back(k);
+  }
+
+  t.push_back(number("contact", "stiffness", &SceneDef::stiffness, 0, 1e12, true, "N/m", "spring constant k of every contact"));
+  t.push_back(number("contact", "restitution", &SceneDef::restitution, 0, 1, true, "",
+                     "coefficient of restitution e of every pair type (γ derived per pair type)"));
+  for (int p = 0; p < 5; ++p) {
+    const std::string name = kPairNames[p];
+    KeySpec e{"contact", "restitution_" + name, "", "> 0 … 1", "restitution of " + name + " contacts (overrides contact.restitution)", {}, {}, true};
+    e.read = [p](SceneDef& s, const toml::node& n, const std::string& w) { s.pair_restitution[p] = read_ranged(n, w, 0, 1, true); };
+    e.write = [p, name](const SceneDef& s, toml::table& tb) {
+      tb.insert("restitution_" + name, s.restitution_of(static_cast<PairType>(p)));
+    };
+    t.push_back(e);
+    KeySpec g{"contact", "damping_" + name, "kg/s", "≥ 0", "dashpot γ of " + name + " contacts (overrides the e-derived value)", {}, {}, true};
+    g.read = [p](SceneDef& s, const toml::node& n, const std::string& w) { s.pair_damping[p] = read_ranged(n, w, 0, 1e12, false); };
+    g.write = [p, name](const SceneDef& s, toml::table& tb) {
+      if (s.pair_damping[p]) tb.insert("damping_" + name, *s.pair_damping[p]);
+    };
+    t.push_back(g);
+  }
+  t.push_back(boolean("contact", "clip_tensile", &SceneDef::clip_tensile,
+                      "clip the normal force at zero (changes e: the closed form assumes unclipped)"));
+
+  t.push_back(boolean("drive", "enabled", &SceneDef::drive, "vibrate the floor"));
+  t.push_back(number("drive", "frequency", &SceneDef::frequency, 0, 1e5, true, "Hz", "vibration frequency f (also the sampling clock)"));
+  t.push_back(number("drive", "gamma", &SceneDef::gamma, 0, 1000, false, "", "Γ = A ω² / g"));
+  t.push_back(opt_number("drive", "amplitude", &SceneDef::amplitude, 0, 1, false, "m", "floor amplitude A (overrides Γ)"));
+  t.push_back(number("drive", "gravity", &SceneDef::gravity, 0, 1e4, false, "m/s²", "gravitational acceleration (0 switches it off)"));
+
+  t.push_back(integer("run", "cycles", &SceneDef::cycles, 0, std::int64_t{1} << 40, "", "driven cycles measured after settling", false));
+  t.push_back(opt_number("run", "seconds", &SceneDef::seconds, 0, 1e9, false, "s", "measured simulated time (alternative to cycles)", false));
+  t.push_back(number("run", "settle_seconds", &SceneDef::settle_seconds, 0, 1e6, false, "s", "undriven settling under gravity before the drive starts"));
+  t.push_back(integer("run", "settle_cycles", &SceneDef::settle_cycles, 0, std::int64_t{1} << 40, "", "driven cycles run before any measurement"));
+  t.push_back(number("run", "tc_over_dt", &SceneDef::tc_over_dt, 0, 1e6, true, "", "N: dt ≤ t_c(shortest pair) / N"));
+  t.push_back(opt_number("run", "dt", &SceneDef::dt, 0, 1, true, "s", "time step upper bound (overrides tc_over_dt)"));
+  t.push_back(integer("run", "seed", &SceneDef::seed, 0, std::int64_t{1} << 62, "", "random seed of the generated bed"));
+  t.push_back(number("run", "skin", &SceneDef::skin, 0, 10, true, "d", "Verlet skin in host diameters"));
+  t.push_back(number("run", "max_overlap", &SceneDef::max_overlap, 0, 0.5, true, "", "guard: largest overlap / smaller diameter before the run stops"));
+  t.push_back(number("run", "checkpoint_minutes", &SceneDef::checkpoint_minutes, 0, 1e6, true, "min", "wall-clock minutes between checkpoints", false));
+  t.push_back(KeySpec{"scene", "name", "", "text", "name of the scene", 
+                      [](SceneDef& s, const toml::node& n, const std::string& w) {
+                        auto v = n.value_exact<std::string>();
+                        if (!v) bad(w, "must be a string");
+                        s.name = *v;
+                      },
+                      [](const SceneDef& s, toml::table& tb) { tb.insert("name", s.name); }, false});
+  return t;
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& key_table() {
+  static const std::vector<KeySpec> t = build_table();
+  return t;
+}
+
+const std::vector<std::string>& section_names() {
+  static const std::vector<std::string> s = {"scene", "bed", "intruders", "contact", "drive", "run", "particle"};
+  return s;
+}
+
+}  // namespace vb::scene

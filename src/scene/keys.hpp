@@ -1,0 +1,24 @@
+#pragma once
+// The table of scene keys: one entry per key with its reader, writer, unit, range and meaning. Unknown keys are
+// found against this table, docs are generated from it, and the resolved scene is written by it.
+#include <toml++/toml.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "scene/scene_def.hpp"
+
+namespace vb::scene {
+
+struct KeySpec {
+  std::string section, key, unit, range, doc;
+  std::function<void(SceneDef&, const toml::node&, const std::string& where)> read;
+  std::function<void(const SceneDef&, toml::table&)> write;  // inserts `key` into the section table (or not)
+  bool physics = true;  // part of the physics hash
+};
+
+const std::vector<KeySpec>& key_table();
+const std::vector<std::string>& section_names();
+
+}  // namespace vb::scene

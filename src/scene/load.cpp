@@ -1,0 +1,299 @@
+#include "scene/load.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/hash.hpp"
+#include "scene/keys.hpp"
+
+namespace vb::scene {
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string nearest(const std::string& word, const std::vector<std::string>& options) {
+  std::string best;
+  std::size_t bd = SIZE_MAX;
+  for (const auto& o : options) {
+    const std::size_t d = edit_distance(word, o);
+    if (d < bd) bd = d, best = o;
+  }
+  return bd <= std::max<std::size_t>(3, word.size() / 2) ? best : std::string();
+}
+
+std::string line_of(const toml::node& n) {
+  const auto& src = n.source();
+  return src.begin.line ? " (line " + std::to_string(src.begin.line) + ")" : "";
+}
+
+void read_particles(SceneDef& s, const toml::node& n, const std::string& source) {
+  const toml::array* a = n.as_array();
+  if (!a || !a->is_array_of_tables())
+    throw Error(source + ": particle must be written as [[particle]] tables");
+  static const std::vector<std::string> keys = {"species", "x", "z", "vx", "vz"};
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table& t = *(*a)[i].as_table();
+    const std::string where = source + ": particle[" + std::to_string(i) + "]" + line_of((*a)[i]);
+    ParticleSpec p;
+    bool has_x = false, has_z = false;
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      auto num = [&](double& out) {
+        auto d = v.value<double>();
+        if (!d || !v.is_number()) throw Error(where + "." + key + " must be a number");
+        if (!std::isfinite(*d) || std::fabs(*d) > 1e3)
+          throw Error(where + "." + key + " = " + std::to_string(*d) + " is out of range: allowed −1000 … 1000");
+        out = *d;
+      };
+      if (key == "species") {
+        auto sp = v.value_exact<std::string>();
+        if (!sp || (*sp != "host" && *sp != "intruder"))
+          throw Error(where + ".species must be \"host\" or \"intruder\"");
+        p.species = *sp;
+      } else if (key == "x") {
+        num(p.x), has_x = true;
+      } else if (key == "z") {
+        num(p.z), has_z = true;
+      } else if (key == "vx") {
+        num(p.vx);
+      } else if (key == "vz") {
+        num(p.vz);
+      } else {
+        const std::string near = nearest(key, keys);
+        throw Error(where + ": unknown key '" + key + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                    " Allowed: species, x, z, vx, vz");
+      }
+    }
+    if (!has_x || !has_z) throw Error(where + " needs both x and z (m)");
+    s.particles.push_back(p);
+  }
+}
+
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error("--set " + assignment + ": expected section.key=value, e.g. --set contact.restitution=0.7");
+  std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) throw Error("--set " + assignment + ": the key needs its section, e.g. run.cycles");
+  const std::string sec = key.substr(0, dot), name = key.substr(dot + 1);
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    holder = toml::table{{"v", value}};  // a bare word is a string
+  }
+  if (!root.contains(sec)) root.insert(sec, toml::table{});
+  toml::table* st = root[sec].as_table();
+  if (!st) throw Error("--set " + assignment + ": [" + sec + "] is not a table");
+  st->insert_or_assign(name, *holder["v"].node());
+}
+
+void validate(const SceneDef& s, const std::string& src, const toml::table& root) {
+  auto given = [&](const char* sec, const char* key) { return root[sec][key].node() != nullptr; };
+  if (s.explicit_particles()) {
+    if (given("bed", "hosts") || given("intruders", "count"))
+      throw Error(src + ": bed.hosts / intruders.count cannot be combined with a [[particle]] list "
+                        "(the list defines the particles); remove one of them");
+  } else {
+    if (static_cast<int>(s.intruder_positions.size()) > s.intruders)
+      throw Error(src + ": intruders.positions lists " + std::to_string(s.intruder_positions.size()) +
+                  " positions but intruders.count is " + std::to_string(s.intruders));
+  }
+  if (s.host_count() + s.intruder_count() == 0)
+    throw Error(src + ": the scene has no particles: set bed.hosts or give a [[particle]] list");
+  if (s.width < 3 * std::max(s.host_diameter, s.intruders ? s.intruder_diameter : 0.0) && !s.explicit_particles())
+    throw Error(src + ": bed.width must be at least three particle diameters");
+  if (given("drive", "gamma") && given("drive", "amplitude"))
+    throw Error(src + ": give drive.gamma or drive.amplitude, not both");
+  if (s.drive && s.gravity == 0 && !s.amplitude)
+    throw Error(src + ": with drive.gravity = 0, Γ does not define an amplitude: set drive.amplitude (m)");
+  if (given("run", "cycles") && given("run", "seconds"))
+    throw Error(src + ": give run.cycles or run.seconds, not both");
+  if (s.intruder_count() > 0 && s.intruder_diameter < s.host_diameter && !s.explicit_particles())
+    throw Error(src + ": intruders.diameter must not be smaller than bed.host_diameter");
+}
+
+SceneDef from_table(toml::table& root, const std::string& source, const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) apply_override(root, o);
+  SceneDef s;
+  const auto& table = key_table();
+  const auto& sections = section_names();
+  // Explicit particle lists default to no settling: a collision scene starts exactly as written.
+  if (root.contains("particle")) {
+    s.settle_seconds = 0;
+    s.settle_cycles = 0;
+  }
+  for (auto&& [sk, sv] : root) {
+    const std::string sec(sk.str());
+    if (std::find(sections.begin(), sections.end(), sec) == sections.end()) {
+      const std::string near = nearest(sec, sections);
+      throw Error(source + ": unknown section [" + sec + "]" + line_of(sv) +
+                  (near.empty() ? "" : "; did you mean [" + near + "]?"));
+    }
+    if (sec == "particle") {
+      read_particles(s, sv, source);
+      continue;
+    }
+    const toml::table* st = sv.as_table();
+    if (!st) throw Error(source + ": " + sec + " must be a section [" + sec + "]");
+    for (auto&& [kk, kv] : *st) {
+      const std::string key(kk.str());
+      const auto it = std::find_if(table.begin(), table.end(),
+                                   [&](const KeySpec& k) { return k.section == sec && k.key == key; });
+      if (it == table.end()) {
+        std::vector<std::string> names;
+        for (const auto& k : table)
+          if (k.section == sec) names.push_back(k.key);
+        const std::string near = nearest(key, names);
+        throw Error(source + ": unknown key " + sec + "." + key + line_of(kv) +
+                    (near.empty() ? "" : "; did you mean " + sec + "." + near + "?"));
+      }
+      it->read(s, kv, source + ": " + sec + "." + key + line_of(kv));
+    }
+  }
+  validate(s, source, root);
+  if (s.seconds) {
+    s.cycles = static_cast<std::int64_t>(std::llround(*s.seconds * s.frequency));
+    s.seconds.reset();
+  }
+  return s;
+}
+
+}  // namespace
+
+SceneDef load_scene_text(const std::string& text, const std::string& source,
+                         const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream o;
+    o << source << ": not valid TOML at line " << e.source().begin.line << ", column " << e.source().begin.column
+      << ": " << e.description();
+    throw Error(o.str());
+  }
+  return from_table(root, source, overrides);
+}
+
+SceneDef load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read scene file " + path + ": check the path");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  SceneDef s = load_scene_text(ss.str(), path, overrides);
+  if (s.name == "default") {
+    std::string stem = path.substr(path.find_last_of('/') + 1);
+    s.name = stem.substr(0, stem.rfind('.'));
+  }
+  return s;
+}
+
+SceneDef default_scene(const std::vector<std::string>& overrides) {
+  return load_scene_text("[scene]\nname = \"default\"\n", "<built-in default>", overrides);
+}
+
+namespace {
+toml::table build_toml(const SceneDef& s, bool physics_only) {
+  toml::table root;
+  for (const auto& k : key_table()) {
+    if (physics_only && !k.physics) continue;
+    if (!root.contains(k.section)) root.insert(k.section, toml::table{});
+    k.write(s, *root[k.section].as_table());
+  }
+  // Derived values are written out so the file states every number the run used.
+  if (!s.intruder_mass) root["intruders"].as_table()->insert("mass", s.intruder_mass_value());
+  if (!s.amplitude && s.drive) root["drive"].as_table()->insert("amplitude", s.amplitude_value());
+  if (s.explicit_particles()) {
+    root["bed"].as_table()->erase("hosts");
+    root["intruders"].as_table()->erase("count");
+    toml::array list;
+    for (const auto& p : s.particles)
+      list.push_back(toml::table{{"species", p.species}, {"x", p.x}, {"z", p.z}, {"vx", p.vx}, {"vz", p.vz}});
+    root.insert("particle", list);
+  }
+  return root;
+}
+}  // namespace
+
+std::string to_toml(const SceneDef& s) {
+  toml::table root = build_toml(s, false);
+  // Γ and A are one quantity: keep only A so that re-loading does not see both.
+  if (root["drive"]["amplitude"]) root["drive"].as_table()->erase("gamma");
+  std::ostringstream o;
+  o << "# resolved scene: every default written out\n" << root << "\n";
+  return o.str();
+}
+
+std::string physics_toml(const SceneDef& s) {
+  std::ostringstream o;
+  o << build_toml(s, true);
+  return o.str();
+}
+
+std::uint64_t physics_hash(const SceneDef& s) {
+  const std::string t = physics_toml(s);
+  return hash_bytes(t.data(), t.size());
+}
+
+std::string physics_difference(const std::string& a, const std::string& b) {
+  auto lines = [](const std::string& t) {
+    std::map<std::string, std::string> m;
+    std::istringstream in(t);
+    std::string line, section;
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      if (line.front() == '[') {
+        section = line;
+        continue;
+      }
+      const auto eq = line.find(" = ");
+      m[section + " " + line.substr(0, eq)] = eq == std::string::npos ? line : line.substr(eq + 3);
+    }
+    return m;
+  };
+  const auto ma = lines(a), mb = lines(b);
+  for (const auto& [k, v] : ma) {
+    auto it = mb.find(k);
+    if (it == mb.end()) return k + " is only in the first";
+    if (it->second != v) return k + ": " + v + " vs " + it->second;
+  }
+  for (const auto& [k, v] : mb)
+    if (!ma.count(k)) return k + " is only in the second";
+  return a == b ? "" : "particle lists differ";
+}
+
+std::vector<KeyDoc> key_docs() {
+  std::vector<KeyDoc> out;
+  const SceneDef def;
+  for (const auto& k : key_table()) {
+    toml::table t;
+    k.write(def, t);
+    std::ostringstream d;
+    if (auto n = t[k.key].node()) {
+      d << toml::table{{"v", *n}};
+    }
+    std::string dv = d.str();
+    const auto eq = dv.find("= ");
+    dv = eq == std::string::npos ? "(derived)" : dv.substr(eq + 2);
+    while (!dv.empty() && (dv.back() == '\n' || dv.back() == ' ')) dv.pop_back();
+    out.push_back({k.section + "." + k.key, k.unit, k.range, dv, k.doc});
+  }
+  return out;
+}
+
+}  // namespace vb::scene

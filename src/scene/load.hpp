@@ -1,0 +1,34 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "scene/scene_def.hpp"
+
+namespace vb::scene {
+
+// Parse and validate a scene. `source` names it in messages (a path, or "<built-in default>").
+// Unknown sections and keys, wrong types and out-of-range values throw vb::Error naming the key, the value and
+// what is allowed (with the nearest valid key for a misspelling).
+SceneDef load_scene_text(const std::string& text, const std::string& source,
+                         const std::vector<std::string>& overrides = {});
+SceneDef load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The built-in default scene: the paper's bed (1000 hosts, 10 layers, Γ = 3.6, f = 30 Hz) with two intruders.
+SceneDef default_scene(const std::vector<std::string>& overrides = {});
+
+// The resolved scene as TOML with every default written out; loading it gives the same SceneDef.
+std::string to_toml(const SceneDef& s);
+// Only what determines the simulated trajectory (everything but run length and checkpoint cadence), as
+// canonical TOML text, and its hash: runs with equal physics hashes continue and merge with each other.
+std::string physics_toml(const SceneDef& s);
+std::uint64_t physics_hash(const SceneDef& s);
+// The first differing key between two physics_toml texts, as "key: a vs b" (empty when equal).
+std::string physics_difference(const std::string& a, const std::string& b);
+
+struct KeyDoc {
+  std::string key, unit, range, def, doc;
+};
+// Every scene key with its unit, default and range (for docs/scenes.md and `vibrobed keys`).
+std::vector<KeyDoc> key_docs();
+
+}  // namespace vb::scene

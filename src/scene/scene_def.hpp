@@ -1,0 +1,76 @@
+#pragma once
+// SceneDef: plain, validated data in SI units with every default resolved. Loading it (scene/load.cpp) is the
+// only place that reads scene files.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace vb::scene {
+
+struct ParticleSpec {
+  std::string species = "host";  // "host" or "intruder"
+  double x = 0, z = 0;            // m
+  double vx = 0, vz = 0;          // m/s
+};
+
+// Pair types in the order used everywhere (check output, keys, hashes).
+enum class PairType { HostHost, HostIntruder, IntruderIntruder, HostFloor, IntruderFloor };
+inline constexpr const char* kPairNames[5] = {"host_host", "host_intruder", "intruder_intruder", "host_floor",
+                                               "intruder_floor"};
+
+struct SceneDef {
+  std::string name = "default";
+
+  // [bed]
+  int hosts = 1000;
+  double host_diameter = 0.002;  // m
+  double host_mass = 0.003;      // kg
+  double width = 0.2;            // m, periodic in x
+
+  // [intruders]
+  int intruders = 2;
+  double intruder_diameter = 0.006;      // m
+  std::optional<double> intruder_mass;   // kg; default: same areal density as the hosts
+  std::vector<Vec2> intruder_positions;  // m, optional initial (x, z)
+
+  // [contact]
+  double stiffness = 1e6;    // N/m, all pairs and the floor
+  double restitution = 0.9;  // default e for every pair type
+  std::optional<double> pair_restitution[5];  // per pair type, overrides `restitution`
+  std::optional<double> pair_damping[5];      // kg/s per pair type, overrides the e-derived γ
+  bool clip_tensile = false;
+
+  // [drive]
+  bool drive = true;
+  double frequency = 30;          // Hz
+  double gamma = 3.6;             // Γ = A ω² / g
+  std::optional<double> amplitude;  // m; overrides Γ when given
+  double gravity = 9.81;          // m/s²; 0 switches gravity off
+
+  // [run]
+  std::int64_t cycles = 100;           // driven cycles measured after settling
+  std::optional<double> seconds;       // alternative to cycles (s)
+  double settle_seconds = 0.5;         // s of undriven settling under gravity
+  std::int64_t settle_cycles = 50;     // driven cycles before any measurement
+  double tc_over_dt = 50;              // N: dt ≤ t_c(shortest pair) / N
+  std::optional<double> dt;            // s; overrides tc_over_dt (still rounded to T / (20 m))
+  std::uint64_t seed = 1;
+  double skin = 0.1;                   // Verlet skin in host diameters
+  double max_overlap = 0.1;            // guard: overlap / smaller diameter
+  double checkpoint_minutes = 5;       // wall-clock minutes between checkpoints
+
+  // [[particle]]: an explicit list replaces the generated bed
+  std::vector<ParticleSpec> particles;
+
+  bool explicit_particles() const { return !particles.empty(); }
+  int host_count() const;
+  int intruder_count() const;
+  double intruder_mass_value() const;
+  double amplitude_value() const;
+  double restitution_of(PairType t) const;
+};
+
+}  // namespace vb::scene

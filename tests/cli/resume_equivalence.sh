@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# N cycles in one process == N/2 cycles, then --resume --cycles N in a fresh process, bit for bit.
+set -euo pipefail
+bin=$1; work=$2
+scene=$(dirname "$0")/../data/small.toml
+rm -rf "$work"; mkdir -p "$work"
+"$bin" run "$scene" --out "$work/whole" --cycles 6 -q
+"$bin" run "$scene" --out "$work/split" --cycles 3 -q
+"$bin" run --out "$work/split" --resume --cycles 6 -q
+h1=$(grep '"state_hash"' "$work/whole/summary.json")
+h2=$(grep '"state_hash"' "$work/split/summary.json")
+echo "uninterrupted: $h1"; echo "resumed:       $h2"
+[ "$h1" = "$h2" ] || { echo "FAIL: resumed run differs"; exit 1; }
+# The floor-force series survived the resume too.
+c1=$(grep -A6 '"floor_force_balance"' "$work/whole/summary.json" | grep '"mean_floor_force_N"')
+c2=$(grep -A6 '"floor_force_balance"' "$work/split/summary.json" | grep '"mean_floor_force_N"')
+[ "$c1" = "$c2" ] || { echo "FAIL: floor force series differs: $c1 vs $c2"; exit 1; }
+# Same seed, same hash, in a fresh process.
+"$bin" run "$scene" --out "$work/again" --cycles 6 -q
+h3=$(grep '"state_hash"' "$work/again/summary.json")
+[ "$h1" = "$h3" ] || { echo "FAIL: same seed gave another state"; exit 1; }
+echo "ok"
