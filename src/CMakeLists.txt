@@ -13,8 +13,8 @@ target_link_libraries(vb_scene PUBLIC vb_core PRIVATE vb_dem tomlplusplus::tomlp
 # scene/physics.hpp returns dem definitions (header-only structs)
 target_include_directories(vb_scene INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp)
-target_link_libraries(vb_io PUBLIC vb_core)
+add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp)
+target_link_libraries(vb_io PUBLIC vb_core PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp)
 target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io nlohmann_json::nlohmann_json)

@@ -1,0 +1,120 @@
+#include "io/npy.hpp"
+
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+
+namespace vb::io {
+
+std::vector<unsigned char> encode_npy(const std::vector<double>& data, const std::vector<std::size_t>& shape) {
+  std::ostringstream h;
+  h << "{'descr': '<f8', 'fortran_order': False, 'shape': (";
+  for (std::size_t i = 0; i < shape.size(); ++i) h << shape[i] << (shape.size() == 1 || i + 1 < shape.size() ? "," : "") << (i + 1 < shape.size() ? " " : "");
+  h << "), }";
+  std::string header = h.str();
+  // Pad so that magic (6) + version (2) + length (2) + header is a multiple of 64, ending in '\n'.
+  const std::size_t total = 10 + header.size() + 1;
+  header.append((64 - total % 64) % 64, ' ');
+  header.push_back('\n');
+  std::vector<unsigned char> out = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0};
+  const auto len = static_cast<std::uint16_t>(header.size());
+  out.push_back(static_cast<unsigned char>(len & 0xff));
+  out.push_back(static_cast<unsigned char>(len >> 8));
+  out.insert(out.end(), header.begin(), header.end());
+  const auto* p = reinterpret_cast<const unsigned char*>(data.data());
+  out.insert(out.end(), p, p + data.size() * sizeof(double));
+  return out;
+}
+
+std::vector<double> decode_npy(const std::vector<unsigned char>& b, std::vector<std::size_t>& shape,
+                               const std::string& what) {
+  if (b.size() < 10 || b[0] != 0x93 || std::memcmp(b.data() + 1, "NUMPY", 5) != 0)
+    throw Error(what + " is not an NPY file");
+  if (b[6] != 1) throw Error(what + ": only NPY format 1.x is read");
+  const std::size_t hl = b[8] | (b[9] << 8);
+  if (b.size() < 10 + hl) throw Error(what + " is truncated");
+  const std::string header(b.begin() + 10, b.begin() + 10 + hl);
+  if (header.find("'<f8'") == std::string::npos || header.find("'fortran_order': False") == std::string::npos)
+    throw Error(what + ": expected little-endian float64 in C order");
+  const auto lp = header.find('(', header.find("'shape'")), rp = header.find(')', lp);
+  if (lp == std::string::npos || rp == std::string::npos) throw Error(what + ": no shape in the header");
+  shape.clear();
+  std::size_t n = 1;
+  std::stringstream ss(header.substr(lp + 1, rp - lp - 1));
+  std::string tok;
+  while (std::getline(ss, tok, ',')) {
+    if (tok.find_first_not_of(' ') == std::string::npos) continue;
+    shape.push_back(std::stoull(tok));
+    n *= shape.back();
+  }
+  if (b.size() != 10 + hl + n * sizeof(double)) throw Error(what + ": data size does not match its shape");
+  std::vector<double> v(n);
+  if (n) std::memcpy(v.data(), b.data() + 10 + hl, n * sizeof(double));
+  return v;
+}
+
+void write_fields(const std::string& dir, const std::vector<Field>& fields) {
+  const std::string fdir = dir + "/fields";
+  make_dirs(fdir);
+  nlohmann::json index = nlohmann::json::array();
+  for (const auto& f : fields) {
+    if (f.value.size() != f.size()) throw Error("field " + f.name + ": value size does not match its axes");
+    write_file_atomic(fdir + "/" + f.name + ".npy", encode_npy(f.value, f.shape()));
+    nlohmann::json e = {{"name", f.name}, {"label", f.label}, {"units", f.units}, {"file", f.name + ".npy"},
+                        {"shape", f.shape()}, {"samples", f.samples}, {"n_effective", f.n_effective}};
+    if (!f.error.empty()) {
+      if (f.error.size() != f.value.size()) throw Error("field " + f.name + ": error size differs from value size");
+      write_file_atomic(fdir + "/" + f.name + ".err.npy", encode_npy(f.error, f.shape()));
+      e["error_file"] = f.name + ".err.npy";
+    }
+    e["axes"] = nlohmann::json::array();
+    for (const auto& a : f.axes) e["axes"].push_back({{"name", a.name}, {"unit", a.unit}, {"coords", a.coords}});
+    e["attrs"] = f.attrs;
+    index.push_back(e);
+  }
+  write_file_atomic(fdir + "/index.json", index.dump(1) + "\n");
+}
+
+std::vector<Field> read_fields(const std::string& dir) {
+  const std::string fdir = dir + "/fields";
+  const std::string ipath = fdir + "/index.json";
+  if (!file_exists(ipath)) throw Error(ipath + " does not exist: run the scene first (vibrobed run)");
+  nlohmann::json index;
+  try {
+    const auto bytes = read_file(ipath);
+    index = nlohmann::json::parse(bytes.begin(), bytes.end());
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ipath + " is not valid JSON: " + e.what());
+  }
+  std::vector<Field> out;
+  try {
+    for (const auto& e : index) {
+      Field f;
+      f.name = e.at("name").get<std::string>();
+      f.label = e.value("label", f.name);
+      f.units = e.value("units", "");
+      f.samples = e.value("samples", 0.0);
+      f.n_effective = e.value("n_effective", 0.0);
+      for (const auto& a : e.at("axes")) f.axes.push_back({a.at("name"), a.value("unit", ""), a.at("coords")});
+      if (e.contains("attrs")) f.attrs = e["attrs"].get<std::map<std::string, double>>();
+      std::vector<std::size_t> shape;
+      const std::string vf = fdir + "/" + e.at("file").get<std::string>();
+      f.value = decode_npy(read_file(vf), shape, vf);
+      if (shape != f.shape()) throw Error(vf + ": shape differs from index.json");
+      if (e.contains("error_file")) {
+        const std::string ef = fdir + "/" + e["error_file"].get<std::string>();
+        f.error = decode_npy(read_file(ef), shape, ef);
+        if (shape != f.shape()) throw Error(ef + ": shape differs from index.json");
+      }
+      out.push_back(std::move(f));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ipath + " is inconsistent: " + e.what());
+  }
+  return out;
+}
+
+}  // namespace vb::io
