@@ -12,7 +12,9 @@ option(VIBROBED_NATIVE "Optimise for this machine's CPU (-march=native); off kee
 option(VIBROBED_TESTS "Build the tests" ON)
 
 # Determinism: no fast-math, no fused multiply-add contraction (results must not depend on the compiler's choice).
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wno-unused-parameter)
+# -fno-trapping-math changes no value (rounding and operation order stay IEEE-exact); it only lets the compiler
+# turn selects on floating-point compares into vector blends, which the per-particle sweep needs to vectorise.
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-trapping-math -Wall -Wextra -Wno-unused-parameter)
 if(VIBROBED_NATIVE)
   add_compile_options(-march=native)
 endif()

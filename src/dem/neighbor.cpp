@@ -15,6 +15,7 @@ inline double min_image(double dx, double w) {
 void NeighborList::configure(const WorldParams& p, const Particles& s) {
   width_ = p.width;
   skin_ = p.skin;
+  floor_top_ = std::fabs(p.amplitude);
   species_count_ = p.species_count();
   r_small_ = p.species[0].radius;
   cell_ = 2.0 * r_small_ + skin_;
@@ -63,7 +64,15 @@ void NeighborList::build(const Particles& s) {
   add_large_pairs(s);
   x0_ = s.x;
   z0_ = s.z;
+  find_floor_candidates(s);
   ++builds_;
+}
+
+void NeighborList::find_floor_candidates(const Particles& s) {
+  // Until the next build no particle moves more than skin/2, and the floor never rises above +A.
+  floor_idx_.clear();
+  for (Index i = 0; i < s.size(); ++i)
+    if (!(z0_[i] - s.radius[i] > floor_top_ + 0.5 * skin_)) floor_idx_.push_back(i);
 }
 
 void NeighborList::add_small_pairs(const Particles& s) {

@@ -35,6 +35,9 @@ class NeighborList {
   const PairList& small_pairs() const { return small_; }
   const PairList& large_pairs() const { return large_; }
   const std::vector<Index>& large() const { return large_idx_; }
+  // Particles that can touch the floor before the next build: bottom within skin/2 of the floor's highest
+  // position at the build. Ascending index order.
+  const std::vector<Index>& floor_candidates() const { return floor_idx_; }
   std::int64_t builds() const { return builds_; }
   // Reference positions of the last build (for the displacement criterion).
   const std::vector<double>& x0() const { return x0_; }
@@ -45,12 +48,16 @@ class NeighborList {
   void save(W& w) const;
   template <class R>
   void load(R& r);
+  // Recompute what follows from the saved reference positions (after load).
+  void find_floor_candidates(const Particles& s);
 
  private:
   void add_small_pairs(const Particles& s);
   void add_large_pairs(const Particles& s);
 
   double width_ = 0, skin_ = 0, cell_ = 0;
+  double floor_top_ = 0;  // m, highest floor position (+A)
+  std::vector<Index> floor_idx_;
   int species_count_ = 1;
   double r_small_ = 0;
   std::vector<Index> small_idx_, large_idx_;

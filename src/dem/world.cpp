@@ -47,6 +47,11 @@ World::World(const WorldParams& params, const std::vector<ParticleInit>& init) :
   check_finite();
   nl_.configure(params_, p_);
   impulse_x_.assign(nl_.large().size(), 0.0);
+  // The small–small list needs no per-pair coefficients when every small particle is a host (species 0).
+  rad_small_ = params_.species[0].radius;
+  uniform_small_ = true;
+  for (Index i = 0; i < p_.size(); ++i)
+    if (p_.radius[i] <= rad_small_ && p_.species[i] != 0) uniform_small_ = false;
   prime();
 }
 
@@ -93,12 +98,11 @@ void World::step() {
     std::fill(impulse_x_.begin(), impulse_x_.end(), 0.0);
     reset_impulse_ = false;
   }
-  bool need;
+  maybe_rebuild(kick_drift());
   if (effects_.ledger)
-    need = kick_drift_floor<true>();
+    floor_forces<true>();
   else
-    need = kick_drift_floor<false>();
-  maybe_rebuild(need);
+    floor_forces<false>();
   if (effects_.ledger) {
     if (effects_.intruder_impulse)
       pair_forces<true, true>();
@@ -114,27 +118,15 @@ void World::step() {
   clock();
 }
 
-template <bool kLedger>
-bool World::kick_drift_floor() {
-  const double dt = params_.dt, h = half_dt_, w = params_.width, g = params_.gravity;
-  const bool clip = params_.clip_tensile;
-  double zb, vb;
-  floor_at(step_ + 1, zb, vb);
-  floor_z_ = zb;
-  floor_vz_ = vb;
-  const double lim2 = 0.25 * params_.skin * params_.skin;
-  double* __restrict x = p_.x.data();
-  double* __restrict z = p_.z.data();
-  double* __restrict vx = p_.vx.data();
-  double* __restrict vz = p_.vz.data();
-  double* __restrict ax = p_.ax.data();
-  double* __restrict az = p_.az.data();
-  const double* __restrict rad = p_.radius.data();
-  const double* __restrict x0 = nl_.x0().data();
-  const double* __restrict z0 = nl_.z0().data();
-  const Index n = p_.size();
-  bool need = false;
-  double impulse = 0, work = 0, diss = 0;
+namespace {
+// Every particle: half kick, drift, periodic wrap, gravity, displacement since the last build. A free function
+// on restrict pointers, and a count kept in a double with selects rather than branches: the form GCC
+// vectorises (with -fno-trapping-math, see CMakeLists.txt). The count is exact: it only ever adds 0 or 1.
+bool kick_drift_sweep(double* __restrict x, double* __restrict z, double* __restrict vx, double* __restrict vz,
+                      double* __restrict ax, double* __restrict az, const double* __restrict x0,
+                      const double* __restrict z0, Index n, double dt, double w, double g, double lim2) {
+  const double h = 0.5 * dt, hw = 0.5 * w;
+  double moved = 0;
   for (Index i = 0; i < n; ++i) {
     const double vxi = vx[i] + h * ax[i];
     const double vzi = vz[i] + h * az[i];
@@ -147,36 +139,71 @@ bool World::kick_drift_floor() {
     vx[i] = vxi;
     vz[i] = vzi;
     ax[i] = 0.0;
-    double azi = -g;
-    const double ov = rad[i] - (zi - zb);
-    if (ov > 0.0) {
-      const PairCoeffs& c = params_.floor[p_.species[i]];
-      const double f = normal_force(ov, vzi - vb, c.stiffness, c.damping, clip);
-      azi += f * p_.inv_mass[i];
-      const double ratio = ov * c.inv_dmin;
-      if (ratio > step_worst_) {
-        step_worst_ = ratio;
-        worst_i_ = i;
-        worst_j_ = -1;
-      }
-      if constexpr (kLedger) {
-        impulse += f;
-        work += f * vb;
-        diss += (c.stiffness * ov - f) * (vzi - vb);
-      }
-    }
-    az[i] = azi;
-    const double dx = min_image(xi - x0[i], w);
+    az[i] = -g;
+    double dx = xi - x0[i];
+    dx = dx > hw ? dx - w : dx;
+    dx = dx < -hw ? dx + w : dx;
     const double dz = zi - z0[i];
-    need |= !(dx * dx + dz * dz <= lim2);
+    moved += !(dx * dx + dz * dz <= lim2) ? 1.0 : 0.0;  // NaN counts as moved: the rebuild's guard stops the run
   }
+  return moved != 0.0;
+}
+}  // namespace
+
+bool World::kick_drift() {
+  return kick_drift_sweep(p_.x.data(), p_.z.data(), p_.vx.data(), p_.vz.data(), p_.ax.data(), p_.az.data(),
+                          nl_.x0().data(), nl_.z0().data(), p_.size(), params_.dt, params_.width, params_.gravity,
+                          0.25 * params_.skin * params_.skin);
+}
+
+// The floor at the new time, only for the particles that can reach it before the next rebuild (listed at the
+// build, so this runs after maybe_rebuild).
+template <bool kLedger>
+void World::floor_forces() {
+  const double dt = params_.dt;
+  const bool clip = params_.clip_tensile;
+  double zb, vb;
+  floor_at(step_ + 1, zb, vb);
+  floor_z_ = zb;
+  floor_vz_ = vb;
+  const double* __restrict z = p_.z.data();
+  const double* __restrict vz = p_.vz.data();
+  double* __restrict az = p_.az.data();
+  const double* __restrict rad = p_.radius.data();
+  const double* __restrict im = p_.inv_mass.data();
+  const std::uint8_t* __restrict species = p_.species.data();
+  const PairCoeffs* __restrict floor = params_.floor.data();
+  double impulse = 0, work = 0, diss = 0;
+  double worst = step_worst_;
+  Index wi = worst_i_, wj = worst_j_;
+  for (const Index i : nl_.floor_candidates()) {
+    const double ov = rad[i] - (z[i] - zb);
+    if (ov <= 0.0) continue;
+    const PairCoeffs& c = floor[species[i]];
+    const double vrel = vz[i] - vb;
+    const double f = normal_force(ov, vrel, c.stiffness, c.damping, clip);
+    az[i] += f * im[i];
+    const double ratio = ov * c.inv_dmin;
+    if (ratio > worst) {
+      worst = ratio;
+      wi = i;
+      wj = -1;
+    }
+    if constexpr (kLedger) {
+      impulse += f;
+      work += f * vb;
+      diss += (c.stiffness * ov - f) * vrel;
+    }
+  }
+  step_worst_ = worst;
+  worst_i_ = wi;
+  worst_j_ = wj;
   if constexpr (kLedger) {
     ledger_.floor_impulse_z += dt * impulse;
     ledger_.floor_work += dt * work;
     ledger_.dissipated += dt * diss;
     ledger_.time += dt;
   }
-  return need;
 }
 
 void World::maybe_rebuild(bool need) {
@@ -185,9 +212,12 @@ void World::maybe_rebuild(bool need) {
   nl_.build(p_);
 }
 
-template <bool kLedger, bool kImpulse>
-void World::pair_forces() {
-  const double w = params_.width, dt = params_.dt;
+// The contact of one listed pair, if it touches: the law of dem/contact.hpp along the minimum-image normal.
+// About 95 % of listed pairs are inside the skin but not touching, so the distance test is the hot path.
+// kUniform: every pair of the list has coefficients c0 and radius sum rs0 (all hosts of one size).
+template <bool kUniform, bool kLedger, bool kImpulse>
+void World::pair_loop(const PairList& l, double& worst, Index& wi, Index& wj, double& diss) {
+  const double w = params_.width, hw = 0.5 * params_.width, dt = params_.dt;
   const bool clip = params_.clip_tensile;
   const double* __restrict x = p_.x.data();
   const double* __restrict z = p_.z.data();
@@ -197,21 +227,31 @@ void World::pair_forces() {
   double* __restrict az = p_.az.data();
   const double* __restrict rad = p_.radius.data();
   const double* __restrict im = p_.inv_mass.data();
-  const PairCoeffs* coeffs = params_.pair.data();
-  double diss = 0;
-  auto contact = [&](const PairList& l, std::size_t q, auto log_impulse) {
-    const Index i = l.i[q], j = l.j[q];
-    const double dx = min_image(x[i] - x[j], w);
+  const PairCoeffs* __restrict coeffs = params_.pair.data();
+  const Index* __restrict pi = l.i.data();
+  const Index* __restrict pj = l.j.data();
+  const std::uint8_t* __restrict pt = l.type.data();
+  const std::int32_t* __restrict slot = l.slot.data();
+  const PairCoeffs c0 = coeffs[0];
+  const double rs0 = 2.0 * rad_small_;
+  const std::size_t n = l.size();
+  double worst_l = worst, diss_l = 0;
+  Index wi_l = wi, wj_l = wj;
+  for (std::size_t q = 0; q < n; ++q) {
+    const Index i = pi[q], j = pj[q];
+    double dx = x[i] - x[j];
+    dx = dx > hw ? dx - w : dx;
+    dx = dx < -hw ? dx + w : dx;
     const double dz = z[i] - z[j];
     const double r2 = dx * dx + dz * dz;
-    const double rs = rad[i] + rad[j];
-    if (r2 >= rs * rs) return;
+    const double rs = kUniform ? rs0 : rad[i] + rad[j];
+    if (r2 >= rs * rs) continue;
     const double r = std::sqrt(r2);
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, nz = dz * inv_r;
     const double ov = rs - r;
     const double vn = (vx[i] - vx[j]) * nx + (vz[i] - vz[j]) * nz;
-    const PairCoeffs& c = coeffs[l.type[q]];
+    const PairCoeffs& c = kUniform ? c0 : coeffs[pt[q]];
     const double f = normal_force(ov, vn, c.stiffness, c.damping, clip);
     const double fx = f * nx, fz = f * nz;
     ax[i] += fx * im[i];
@@ -219,29 +259,36 @@ void World::pair_forces() {
     ax[j] -= fx * im[j];
     az[j] -= fz * im[j];
     const double ratio = ov * c.inv_dmin;
-    if (ratio > step_worst_) {
-      step_worst_ = ratio;
-      worst_i_ = i;
-      worst_j_ = j;
+    if (ratio > worst_l) {
+      worst_l = ratio;
+      wi_l = i;
+      wj_l = j;
     }
-    if constexpr (kLedger) diss += (c.stiffness * ov - f) * vn;
-    log_impulse(q, fx);
-  };
-  const PairList& sp = nl_.small_pairs();
-  const std::size_t ns = sp.size();
-  for (std::size_t q = 0; q < ns; ++q) contact(sp, q, [](std::size_t, double) {});
-  const PairList& lp = nl_.large_pairs();
-  const std::size_t nlg = lp.size();
-  for (std::size_t q = 0; q < nlg; ++q) {
-    contact(lp, q, [&](std::size_t qq, double fx) {
-      if constexpr (kImpulse) {
-        // Force on the large particle j is −fx.
-        const std::int32_t s = lp.slot[qq];
-        if (s >= 0) impulse_x_[s] -= dt * fx;
-      }
-    });
+    if constexpr (kLedger) diss_l += (c.stiffness * ov - f) * vn;
+    if constexpr (kImpulse) {
+      // The force on the large particle j is −fx; slot ≥ 0 only for host–intruder pairs.
+      if (slot[q] >= 0) impulse_x_[slot[q]] -= dt * fx;
+    }
   }
-  if constexpr (kLedger) ledger_.dissipated += dt * diss;
+  worst = worst_l;
+  wi = wi_l;
+  wj = wj_l;
+  diss += diss_l;
+}
+
+template <bool kLedger, bool kImpulse>
+void World::pair_forces() {
+  double worst = step_worst_, diss = 0;
+  Index wi = worst_i_, wj = worst_j_;
+  if (uniform_small_)
+    pair_loop<true, kLedger, false>(nl_.small_pairs(), worst, wi, wj, diss);
+  else
+    pair_loop<false, kLedger, false>(nl_.small_pairs(), worst, wi, wj, diss);
+  pair_loop<false, kLedger, kImpulse>(nl_.large_pairs(), worst, wi, wj, diss);
+  step_worst_ = worst;
+  worst_i_ = wi;
+  worst_j_ = wj;
+  if constexpr (kLedger) ledger_.dissipated += params_.dt * diss;
 }
 
 void World::kick() {
@@ -403,6 +450,7 @@ void World::load_state(ByteReader& r) {
         r.fail("pair list refers to particles that do not exist");
   if (nl_.x0().size() != p_.species.size() || nl_.z0().size() != p_.species.size())
     r.fail("neighbour reference positions of the wrong length");
+  nl_.find_floor_candidates(p_);
   check_finite();
 }
 

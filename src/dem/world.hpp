@@ -3,11 +3,12 @@
 // statistics or rendering; it exports Samples.
 //
 // One step is a list of named stages:
-//   1. kick_drift_floor  half kick, drift, periodic wrap, gravity + floor force, displacement check (one sweep)
+//   1. kick_drift        half kick, drift, periodic wrap, gravity, displacement check (one vectorised sweep)
 //   2. maybe_rebuild     Verlet list rebuild when a particle moved more than skin/2; finite-state guard
-//   3. pair_forces       small–small list, then the pairs with a large particle (impulse log there)
-//   4. kick              second half kick
-//   5. clock             integer step count, slice bookkeeping, overlap guard
+//   3. floor_forces      the floor at the new time, for the few particles listed as able to reach it
+//   4. pair_forces       small–small list, then the pairs with a large particle (impulse log there)
+//   5. kick              second half kick
+//   6. clock             integer step count, slice bookkeeping, overlap guard
 // The damping force uses the half-step velocity, as is usual for velocity Verlet in DEM codes.
 #include <cstdint>
 #include <string>
@@ -89,11 +90,14 @@ class World {
   void load_state(ByteReader& r);
 
  private:
-  template <bool kLedger>
-  bool kick_drift_floor();
+  bool kick_drift();
   void maybe_rebuild(bool need);
+  template <bool kLedger>
+  void floor_forces();
   template <bool kLedger, bool kImpulse>
   void pair_forces();
+  template <bool kUniform, bool kLedger, bool kImpulse>
+  void pair_loop(const PairList& l, double& worst, Index& wi, Index& wj, double& diss);
   void kick();
   void clock();
   void floor_at(std::int64_t step, double& z, double& vz) const;
@@ -113,6 +117,8 @@ class World {
   Ledger ledger_;
   std::vector<double> impulse_x_;
   bool reset_impulse_ = false;
+  bool uniform_small_ = false;
+  double rad_small_ = 0;  // m
   double step_worst_ = 0;
   Index worst_i_ = -1, worst_j_ = -1;
   WorstOverlap worst_;
