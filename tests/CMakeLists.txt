@@ -20,6 +20,7 @@ vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp p
         physics/test_balance.cpp)
 vb_test(test_regression regression regression/test_reference_forces.cpp)
 vb_test(test_determinism determinism regression/test_determinism.cpp)
+vb_test(test_stability stability stability/test_hard_cases.cpp stability/test_fuzz.cpp)
 
 add_test(NAME cli.resume_equivalence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_equivalence.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_resume)

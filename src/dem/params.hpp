@@ -8,6 +8,10 @@
 
 namespace vb::dem {
 
+// Time integrators. Velocity Verlet (second order, damping on the half-step velocity) is the default; symplectic
+// Euler (first order, one kick per step) is kept for the accuracy study (`vibrobed bench accuracy`).
+enum class Integrator : std::uint8_t { VelocityVerlet, SymplecticEuler };
+
 struct Species {
   std::string name;
   double radius = 0;  // m
@@ -28,6 +32,7 @@ struct WorldParams {
   double skin = 0;                 // m, Verlet skin
   double max_overlap_ratio = 0.1;  // guard: overlap / smaller diameter of the pair
   bool clip_tensile = false;       // clip the normal force at zero (off: the closed form assumes unclipped)
+  Integrator integrator = Integrator::VelocityVerlet;
 
   int species_count() const { return static_cast<int>(species.size()); }
   const PairCoeffs& pair_of(int a, int b) const { return pair[a * species_count() + b]; }

@@ -114,18 +114,19 @@ void World::step() {
     else
       pair_forces<false, false>();
   }
-  kick();
+  if (params_.integrator == Integrator::VelocityVerlet) kick();
   clock();
 }
 
 namespace {
-// Every particle: half kick, drift, periodic wrap, gravity, displacement since the last build. A free function
+// Every particle: kick by h (dt/2 for velocity Verlet, dt for symplectic Euler), drift, periodic wrap, gravity, displacement since the last build. A free function
 // on restrict pointers, and a count kept in a double with selects rather than branches: the form GCC
 // vectorises (with -fno-trapping-math, see CMakeLists.txt). The count is exact: it only ever adds 0 or 1.
 bool kick_drift_sweep(double* __restrict x, double* __restrict z, double* __restrict vx, double* __restrict vz,
                       double* __restrict ax, double* __restrict az, const double* __restrict x0,
-                      const double* __restrict z0, Index n, double dt, double w, double g, double lim2) {
-  const double h = 0.5 * dt, hw = 0.5 * w;
+                      const double* __restrict z0, Index n, double dt, double h, double w, double g,
+                      double lim2) {
+  const double hw = 0.5 * w;
   double moved = 0;
   for (Index i = 0; i < n; ++i) {
     const double vxi = vx[i] + h * ax[i];
@@ -152,8 +153,9 @@ bool kick_drift_sweep(double* __restrict x, double* __restrict z, double* __rest
 
 bool World::kick_drift() {
   return kick_drift_sweep(p_.x.data(), p_.z.data(), p_.vx.data(), p_.vz.data(), p_.ax.data(), p_.az.data(),
-                          nl_.x0().data(), nl_.z0().data(), p_.size(), params_.dt, params_.width, params_.gravity,
-                          0.25 * params_.skin * params_.skin);
+                          nl_.x0().data(), nl_.z0().data(), p_.size(), params_.dt,
+                          params_.integrator == Integrator::VelocityVerlet ? half_dt_ : params_.dt, params_.width,
+                          params_.gravity, 0.25 * params_.skin * params_.skin);
 }
 
 // The floor at the new time, only for the particles that can reach it before the next rebuild (listed at the

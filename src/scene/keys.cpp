@@ -74,8 +74,8 @@ KeySpec integer(std::string sec, std::string key, I SceneDef::*m, std::int64_t l
   return k;
 }
 
-KeySpec boolean(std::string sec, std::string key, bool SceneDef::*m, std::string doc) {
-  KeySpec k{sec, key, "", "true/false", doc, {}, {}, true};
+KeySpec boolean(std::string sec, std::string key, bool SceneDef::*m, std::string doc, bool physics = true) {
+  KeySpec k{sec, key, "", "true/false", doc, {}, {}, physics};
   k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) {
     auto v = n.value_exact<bool>();
     if (!v) bad(w, "must be true or false");
@@ -152,10 +152,45 @@ std::vector<KeySpec> build_table() {
   t.push_back(integer("run", "settle_cycles", &SceneDef::settle_cycles, 0, std::int64_t{1} << 40, "", "driven cycles run before any measurement"));
   t.push_back(number("run", "tc_over_dt", &SceneDef::tc_over_dt, 0, 1e6, true, "", "N: dt ≤ t_c(shortest pair) / N"));
   t.push_back(opt_number("run", "dt", &SceneDef::dt, 0, 1, true, "s", "time step upper bound (overrides tc_over_dt)"));
+  {
+    KeySpec k{"run", "integrator", "", "velocity_verlet | symplectic_euler",
+              "time integrator (velocity Verlet is second order; symplectic Euler is first order)", {}, {}, true};
+    k.read = [](SceneDef& s, const toml::node& n, const std::string& w) {
+      auto v = n.value_exact<std::string>();
+      if (!v || (*v != "velocity_verlet" && *v != "symplectic_euler"))
+        bad(w, "must be \"velocity_verlet\" or \"symplectic_euler\"");
+      s.integrator = *v;
+    };
+    k.write = [](const SceneDef& s, toml::table& t) { t.insert("integrator", s.integrator); };
+    t.push_back(k);
+  }
   t.push_back(integer("run", "seed", &SceneDef::seed, 0, std::int64_t{1} << 62, "", "random seed of the generated bed"));
   t.push_back(number("run", "skin", &SceneDef::skin, 0, 10, true, "d", "Verlet skin in host diameters"));
   t.push_back(number("run", "max_overlap", &SceneDef::max_overlap, 0, 0.5, true, "", "guard: largest overlap / smaller diameter before the run stops"));
   t.push_back(number("run", "checkpoint_minutes", &SceneDef::checkpoint_minutes, 0, 1e6, true, "min", "wall-clock minutes between checkpoints", false));
+  // [stats] changes what is measured, never the trajectory: none of it is physics (the intruder impulse log it
+  // may switch on provably leaves the state bit-identical, tests/regression/test_determinism.cpp).
+  t.push_back(boolean("stats", "enabled", &SceneDef::stats_enabled,
+                      "accumulate the phase-resolved statistics (fields, forces, tracks) while measuring", false));
+  t.push_back(KeySpec{"stats", "reference", "", "folder",
+                      "finished no-intruder run of the same bed supplying n̄₀, K̄₀ (\"\": none)",
+                      [](SceneDef& s, const toml::node& n, const std::string& w) {
+                        auto v = n.value_exact<std::string>();
+                        if (!v) bad(w, "must be a string: the folder of a finished reference run");
+                        s.stats_reference = *v;
+                      },
+                      [](const SceneDef& s, toml::table& tb) { tb.insert("reference", s.stats_reference); }, false});
+  t.push_back(integer("stats", "block_cycles", &SceneDef::stats_block_cycles, 1, std::int64_t{1} << 30, "",
+                      "cycles per block for the block-average standard errors (longer than the correlation time)",
+                      false));
+  t.push_back(number("stats", "pixel", &SceneDef::stats_pixel, 0, 1, true, "m", "pixel side of the lab-frame grid",
+                     false));
+  t.push_back(number("stats", "height", &SceneDef::stats_height, 0, 100, true, "m",
+                     "grid height above the floor's lowest position (hosts above are counted as overflow)", false));
+  t.push_back(number("stats", "max_separation", &SceneDef::stats_max_separation, 0, 1e3, false, "m",
+                     "two intruders: separation bins with maps reach this far (0: up to W/2)", false));
+  t.push_back(number("stats", "eos_clip", &SceneDef::stats_eos_clip, 0, 1, true, "",
+                     "the equation of state clips n at this fraction of close packing n_c", false));
   t.push_back(KeySpec{"scene", "name", "", "text", "name of the scene", 
                       [](SceneDef& s, const toml::node& n, const std::string& w) {
                         auto v = n.value_exact<std::string>();
@@ -174,7 +209,7 @@ const std::vector<KeySpec>& key_table() {
 }
 
 const std::vector<std::string>& section_names() {
-  static const std::vector<std::string> s = {"scene", "bed", "intruders", "contact", "drive", "run", "particle"};
+  static const std::vector<std::string> s = {"scene", "bed", "intruders", "contact", "drive", "run", "stats", "particle"};
   return s;
 }
 

@@ -61,6 +61,16 @@ struct SceneDef {
   double skin = 0.1;                   // Verlet skin in host diameters
   double max_overlap = 0.1;            // guard: overlap / smaller diameter
   double checkpoint_minutes = 5;       // wall-clock minutes between checkpoints
+  std::string integrator = "velocity_verlet";  // or "symplectic_euler" (accuracy study)
+
+  // [stats]: what is measured, never the trajectory (these keys are not physics; see stats/ and DESIGN.md §4)
+  bool stats_enabled = false;
+  std::string stats_reference;           // folder of a finished no-intruder run of the same bed ("" none)
+  std::int64_t stats_block_cycles = 50;  // cycles per block of the block-average standard errors
+  double stats_pixel = 0.002;            // m, pixel side of the lab-frame grid
+  double stats_height = 0.06;            // m, grid height above the floor's lowest position (−A)
+  double stats_max_separation = 0;       // m, separation bins with maps reach this far; 0: up to W/2
+  double stats_eos_clip = 0.95;          // the EOS clips n at this fraction of close packing n_c
 
   // [[particle]]: an explicit list replaces the generated bed
   std::vector<ParticleSpec> particles;
