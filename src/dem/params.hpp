@@ -8,9 +8,11 @@
 
 namespace vb::dem {
 
-// Time integrators. Velocity Verlet (second order, damping on the half-step velocity) is the default; symplectic
-// Euler (first order, one kick per step) is kept for the accuracy study (`vibrobed bench accuracy`).
-enum class Integrator : std::uint8_t { VelocityVerlet, SymplecticEuler };
+// Time integrators. Velocity Verlet (second order, damping on the half-step velocity) is the default. Gear's
+// fifth-order predictor–corrector, the classic of granular DEM, is kept for the accuracy study (`vibrobed bench
+// accuracy`). (Symplectic Euler is not offered: with damping on the half-step velocity it produces the same
+// positions as velocity Verlet, only reporting velocities half a step late.)
+enum class Integrator : std::uint8_t { VelocityVerlet, Gear5 };
 
 struct Species {
   std::string name;

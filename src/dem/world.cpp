@@ -73,6 +73,7 @@ void World::prime() {
   }
   pair_forces<false, false>();
   step_worst_ = 0;
+  if (params_.integrator == Integrator::Gear5) gear_start();
 }
 
 void World::floor_at(std::int64_t step, double& z, double& vz) const {
@@ -98,7 +99,19 @@ void World::step() {
     std::fill(impulse_x_.begin(), impulse_x_.end(), 0.0);
     reset_impulse_ = false;
   }
-  maybe_rebuild(kick_drift());
+  if (params_.integrator == Integrator::Gear5) {
+    maybe_rebuild(gear_predict());
+    compute_forces();
+    gear_correct();
+  } else {
+    maybe_rebuild(kick_drift());
+    compute_forces();
+    kick();
+  }
+  clock();
+}
+
+void World::compute_forces() {
   if (effects_.ledger)
     floor_forces<true>();
   else
@@ -114,12 +127,10 @@ void World::step() {
     else
       pair_forces<false, false>();
   }
-  if (params_.integrator == Integrator::VelocityVerlet) kick();
-  clock();
 }
 
 namespace {
-// Every particle: kick by h (dt/2 for velocity Verlet, dt for symplectic Euler), drift, periodic wrap, gravity, displacement since the last build. A free function
+// Every particle: half kick, drift, periodic wrap, gravity, displacement since the last build. A free function
 // on restrict pointers, and a count kept in a double with selects rather than branches: the form GCC
 // vectorises (with -fno-trapping-math, see CMakeLists.txt). The count is exact: it only ever adds 0 or 1.
 bool kick_drift_sweep(double* __restrict x, double* __restrict z, double* __restrict vx, double* __restrict vz,
@@ -154,8 +165,7 @@ bool kick_drift_sweep(double* __restrict x, double* __restrict z, double* __rest
 bool World::kick_drift() {
   return kick_drift_sweep(p_.x.data(), p_.z.data(), p_.vx.data(), p_.vz.data(), p_.ax.data(), p_.az.data(),
                           nl_.x0().data(), nl_.z0().data(), p_.size(), params_.dt,
-                          params_.integrator == Integrator::VelocityVerlet ? half_dt_ : params_.dt, params_.width,
-                          params_.gravity, 0.25 * params_.skin * params_.skin);
+                          half_dt_, params_.width, params_.gravity, 0.25 * params_.skin * params_.skin);
 }
 
 // The floor at the new time, only for the particles that can reach it before the next rebuild (listed at the
@@ -411,7 +421,7 @@ std::uint64_t World::state_hash() const {
 }
 
 void World::save_state(ByteWriter& w) const {
-  w.put<std::uint32_t>(1);  // state layout version
+  w.put<std::uint32_t>(2);  // state layout version
   w.put_vec(p_.species);
   for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) w.put_vec(*v);
   w.put(step_);
@@ -424,10 +434,11 @@ void World::save_state(ByteWriter& w) const {
   w.put<std::uint8_t>(reset_impulse_);
   w.put(worst_);
   nl_.save(w);
+  for (const auto& g : gear_) w.put_vec(g);
 }
 
 void World::load_state(ByteReader& r) {
-  if (r.get<std::uint32_t>() != 1) r.fail("unknown world state version");
+  if (r.get<std::uint32_t>() != 2) r.fail("unknown world state version (made by another vibrobed version)");
   if (r.get_vec<std::uint8_t>() != p_.species) r.fail("the particles do not match this scene (count or species)");
   for (auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) {
     *v = r.get_vec<double>();
@@ -453,6 +464,11 @@ void World::load_state(ByteReader& r) {
   if (nl_.x0().size() != p_.species.size() || nl_.z0().size() != p_.species.size())
     r.fail("neighbour reference positions of the wrong length");
   nl_.find_floor_candidates(p_);
+  for (auto& g : gear_) {
+    g = r.get_vec<double>();
+    if (g.size() != (params_.integrator == Integrator::Gear5 ? p_.species.size() : 0u))
+      r.fail("integrator state does not match run.integrator");
+  }
   check_finite();
 }
 

@@ -9,7 +9,8 @@
 //   4. pair_forces       small–small list, then the pairs with a large particle (impulse log there)
 //   5. kick              second half kick
 //   6. clock             integer step count, slice bookkeeping, overlap guard
-// The damping force uses the half-step velocity, as is usual for velocity Verlet in DEM codes.
+// The damping force uses the half-step velocity, as is usual for velocity Verlet in DEM codes. With
+// run.integrator = gear5, stages 1 and 5 are Gear's predictor and corrector instead (dem/gear.cpp).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -99,6 +100,11 @@ class World {
   template <bool kUniform, bool kLedger, bool kImpulse>
   void pair_loop(const PairList& l, double& worst, Index& wi, Index& wj, double& diss);
   void kick();
+  void compute_forces();
+  // Gear's predictor–corrector (dem/gear.cpp).
+  void gear_start();
+  bool gear_predict();
+  void gear_correct();
   void clock();
   void floor_at(std::int64_t step, double& z, double& vz) const;
   void check_finite() const;
@@ -117,6 +123,8 @@ class World {
   Ledger ledger_;
   std::vector<double> impulse_x_;
   bool reset_impulse_ = false;
+  // Gear5 only: scaled derivatives r_k = dt^k/k! d^k x/dt^k for k = 2..5, x then z (8 arrays).
+  std::vector<double> gear_[8];
   bool uniform_small_ = false;
   double rad_small_ = 0;  // m
   double step_worst_ = 0;

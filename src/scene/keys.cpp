@@ -153,12 +153,11 @@ std::vector<KeySpec> build_table() {
   t.push_back(number("run", "tc_over_dt", &SceneDef::tc_over_dt, 0, 1e6, true, "", "N: dt ≤ t_c(shortest pair) / N"));
   t.push_back(opt_number("run", "dt", &SceneDef::dt, 0, 1, true, "s", "time step upper bound (overrides tc_over_dt)"));
   {
-    KeySpec k{"run", "integrator", "", "velocity_verlet | symplectic_euler",
-              "time integrator (velocity Verlet is second order; symplectic Euler is first order)", {}, {}, true};
+    KeySpec k{"run", "integrator", "", "velocity_verlet | gear5",
+              "time integrator (velocity Verlet; gear5: Gear's fifth-order predictor–corrector)", {}, {}, true};
     k.read = [](SceneDef& s, const toml::node& n, const std::string& w) {
       auto v = n.value_exact<std::string>();
-      if (!v || (*v != "velocity_verlet" && *v != "symplectic_euler"))
-        bad(w, "must be \"velocity_verlet\" or \"symplectic_euler\"");
+      if (!v || (*v != "velocity_verlet" && *v != "gear5")) bad(w, "must be \"velocity_verlet\" or \"gear5\"");
       s.integrator = *v;
     };
     k.write = [](const SceneDef& s, toml::table& t) { t.insert("integrator", s.integrator); };
@@ -173,7 +172,8 @@ std::vector<KeySpec> build_table() {
   t.push_back(boolean("stats", "enabled", &SceneDef::stats_enabled,
                       "accumulate the phase-resolved statistics (fields, forces, tracks) while measuring", false));
   t.push_back(KeySpec{"stats", "reference", "", "folder",
-                      "finished no-intruder run of the same bed supplying n̄₀, K̄₀ (\"\": none)",
+                      "folder of a finished no-intruder run of the same bed supplying n̄₀, K̄₀ (relative to the working "
+                      "directory; \"\": none)",
                       [](SceneDef& s, const toml::node& n, const std::string& w) {
                         auto v = n.value_exact<std::string>();
                         if (!v) bad(w, "must be a string: the folder of a finished reference run");
@@ -189,7 +189,7 @@ std::vector<KeySpec> build_table() {
                      "grid height above the floor's lowest position (hosts above are counted as overflow)", false));
   t.push_back(number("stats", "max_separation", &SceneDef::stats_max_separation, 0, 1e3, false, "m",
                      "two intruders: separation bins with maps reach this far (0: up to W/2)", false));
-  t.push_back(number("stats", "eos_clip", &SceneDef::stats_eos_clip, 0, 1, true, "",
+  t.push_back(number("stats", "eos_clip", &SceneDef::stats_eos_clip, 0, 0.999, true, "",
                      "the equation of state clips n at this fraction of close packing n_c", false));
   t.push_back(KeySpec{"scene", "name", "", "text", "name of the scene", 
                       [](SceneDef& s, const toml::node& n, const std::string& w) {

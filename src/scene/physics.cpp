@@ -45,7 +45,7 @@ dem::WorldParams base_params(const SceneDef& s) {
   p.skin = s.skin * s.host_diameter;
   p.max_overlap_ratio = s.max_overlap;
   p.clip_tensile = s.clip_tensile;
-  p.integrator = s.integrator == "symplectic_euler" ? dem::Integrator::SymplecticEuler : dem::Integrator::VelocityVerlet;
+  p.integrator = s.integrator == "gear5" ? dem::Integrator::Gear5 : dem::Integrator::VelocityVerlet;
   return p;
 }
 

@@ -61,7 +61,7 @@ struct SceneDef {
   double skin = 0.1;                   // Verlet skin in host diameters
   double max_overlap = 0.1;            // guard: overlap / smaller diameter
   double checkpoint_minutes = 5;       // wall-clock minutes between checkpoints
-  std::string integrator = "velocity_verlet";  // or "symplectic_euler" (accuracy study)
+  std::string integrator = "velocity_verlet";  // or "gear5" (accuracy study)
 
   // [stats]: what is measured, never the trajectory (these keys are not physics; see stats/ and DESIGN.md §4)
   bool stats_enabled = false;

@@ -19,7 +19,8 @@ const char* kSpecies[2] = {"host", "intruder"};
 
 // One head-on collision at approach speed v (m/s) along a random direction; the starting gap is offset by a random
 // fraction of one step's travel, so that contact begins at a random phase of the step grid.
-Outcome collide(int pair_type, double e, double v, Rng& rng, double tc_over_dt = 50) {
+Outcome collide(int pair_type, double e, double v, Rng& rng, double tc_over_dt = 50,
+                const char* integrator = "velocity_verlet") {
   const bool floor = pair_type >= 3;
   const int sa = (pair_type == 2 || pair_type == 4) ? 1 : 0;
   const int sb = pair_type == 1 || pair_type == 2 ? 1 : 0;
@@ -29,7 +30,7 @@ Outcome collide(int pair_type, double e, double v, Rng& rng, double tc_over_dt =
     std::ostringstream t;
     t.precision(17);
     t << "[drive]\nenabled = false\ngravity = 0\n[contact]\nrestitution = " << e << "\n[run]\ntc_over_dt = "
-      << tc_over_dt << "\nmax_overlap = 0.5\n";
+      << tc_over_dt << "\nmax_overlap = 0.5\nintegrator = \"" << integrator << "\"\n";
     if (floor) {
       t << "[[particle]]\nspecies = \"" << kSpecies[sa] << "\"\nx = 0.1\nz = " << ra + gap << "\nvz = " << -v << "\n";
     } else {
@@ -125,4 +126,22 @@ TEST(BinaryCollision, LargestOverlapMatchesImpactFormula) {
   const Outcome o = collide(0, 0.9, 0.5, rng);
   const double g = dem::damping_for_restitution(0.9, 1.5e-3, 1e6);
   EXPECT_NEAR(o.max_overlap_ratio, dem::impact_max_overlap(0.5, g, 1.5e-3, 1e6) / 0.002, 0.01 * o.max_overlap_ratio);
+}
+
+// Gear's predictor–corrector (the accuracy study's alternative): at t_c/dt = 50 its mean restitution error is
+// larger than velocity Verlet's (contact onset is not smooth) but within 1 %, and its contact time within 0.5 %.
+TEST(BinaryCollision, Gear5PredictorCorrector) {
+  Rng rng(77);
+  const int n = 40;
+  for (int type : {0, 3}) {
+    double e_sum = 0, tc_sum = 0;
+    for (int k = 0; k < n; ++k) {
+      const Outcome o = collide(type, 0.9, 0.3, rng, 50, "gear5");
+      e_sum += o.restitution;
+      tc_sum += o.contact_time;
+    }
+    EXPECT_NEAR(e_sum / n, 0.9, 0.009) << "pair type " << type;
+    const double tc = closed_form_tc(type, 0.9);
+    EXPECT_NEAR(tc_sum / n, tc, 0.005 * tc) << "pair type " << type;
+  }
 }

@@ -40,15 +40,19 @@ TEST(Checkpoint, EveryTruncationAndBitFlipIsRefused) {
     }
 }
 
-TEST(Checkpoint, WorldContinuesBitForBit) {
-  auto a = test::make_world("[bed]\nhosts = 120\nwidth = 0.03\n[intruders]\ncount = 1\n");
+class WorldCheckpoint : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(WorldCheckpoint, ContinuesBitForBit) {
+  const std::string scene = std::string("[bed]\nhosts = 120\nwidth = 0.03\n[intruders]\ncount = 1\n[run]\nintegrator = \"") +
+                            GetParam() + "\"\n";
+  auto a = test::make_world(scene);
   a.set_effects({.ledger = true, .intruder_impulse = true});
   for (int i = 0; i < 3000; ++i) a.step();
   a.start_drive();
   for (int i = 0; i < 3000; ++i) a.step();
   ByteWriter w;
   a.save_state(w);
-  auto b = test::make_world("[bed]\nhosts = 120\nwidth = 0.03\n[intruders]\ncount = 1\n");
+  auto b = test::make_world(scene);
   b.set_effects(a.effects());
   ByteReader r(w.data().data(), w.data().size(), "mem");
   b.load_state(r);
@@ -65,3 +69,5 @@ TEST(Checkpoint, WorldContinuesBitForBit) {
   ByteReader r2(w.data().data(), w.data().size(), "mem");
   EXPECT_THROW(c.load_state(r2), Error);
 }
+
+INSTANTIATE_TEST_SUITE_P(Integrators, WorldCheckpoint, ::testing::Values("velocity_verlet", "gear5"));
