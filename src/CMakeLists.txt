@@ -13,11 +13,55 @@ target_link_libraries(vb_scene PUBLIC vb_core PRIVATE vb_dem tomlplusplus::tomlp
 # scene/physics.hpp returns dem definitions (header-only structs)
 target_include_directories(vb_scene INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp)
-target_link_libraries(vb_io PUBLIC vb_core PRIVATE nlohmann_json::nlohmann_json)
+# PNG files and the renderer (Debian: libpng-dev, libosmesa6-dev, libimgui-dev). GLOBAL: the tests link them too.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET GLOBAL libpng)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
 
-add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp)
-target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io nlohmann_json::nlohmann_json)
+add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp io/png.cpp)
+target_link_libraries(vb_io PUBLIC vb_core PRIVATE nlohmann_json::nlohmann_json PkgConfig::PNG)
+
+# Renderer (DESIGN.md §5): OSMesa + GLSL from shaders/ (embedded at build time) + Dear ImGui's OpenGL3 backend,
+# built from Debian's libimgui-dev source. Sees core, io and the Field contract only.
+set(VB_SHADER_FILES ${PROJECT_SOURCE_DIR}/shaders/disk.vert ${PROJECT_SOURCE_DIR}/shaders/disk.frag
+    ${PROJECT_SOURCE_DIR}/shaders/field.vert ${PROJECT_SOURCE_DIR}/shaders/field.frag)
+set(VB_SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/render/shader_sources.cpp)
+list(JOIN VB_SHADER_FILES "|" VB_SHADER_LIST)
+add_custom_command(OUTPUT ${VB_SHADER_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${VB_SHADER_CPP} -DSHADERS=${VB_SHADER_LIST}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/render/embed_shaders.cmake
+  DEPENDS ${VB_SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/render/embed_shaders.cmake
+  COMMENT "Embedding GLSL sources from shaders/" VERBATIM)
+set(VB_IMGUI_OPENGL3_BACKEND /usr/share/doc/libimgui-dev/examples/backends/imgui_impl_opengl3.cpp
+    CACHE FILEPATH "Dear ImGui's OpenGL3 backend source (Debian: libimgui-dev)")
+if(NOT EXISTS ${VB_IMGUI_OPENGL3_BACKEND})
+  message(FATAL_ERROR "ImGui OpenGL3 backend not found at ${VB_IMGUI_OPENGL3_BACKEND}: apt-get install libimgui-dev, "
+                      "or set -DVB_IMGUI_OPENGL3_BACKEND=<path to imgui_impl_opengl3.cpp>")
+endif()
+add_library(vb_render STATIC render/context.cpp render/shader.cpp render/colormap.cpp render/colormap_data.cpp
+            render/disks.cpp render/field_layer.cpp render/overlay.cpp render/imgui_backend.cpp render/canvas.cpp
+            render/plot.cpp render/markers.cpp render/field_set.cpp render/figure_map.cpp render/figure_force.cpp
+            render/synthetic.cpp render/movie_frame.cpp render/frame_sink.cpp render/compare.cpp
+            ${VB_SHADER_CPP})
+target_link_libraries(vb_render PUBLIC vb_core vb_io PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI Threads::Threads)
+target_include_directories(vb_render PRIVATE ${IMGUI_INCLUDEDIR}/backends)
+set_source_files_properties(render/imgui_backend.cpp PROPERTIES
+  COMPILE_DEFINITIONS "IMGUI_OPENGL3_BACKEND_SOURCE=\"${VB_IMGUI_OPENGL3_BACKEND}\"" COMPILE_OPTIONS "-w")
+
+# stats sees core and the dem Sample view only (DESIGN.md §2); its headers expose dem::Sample.
+add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observers.cpp stats/stats_set.cpp
+            stats/eos.cpp stats/analysis.cpp)
+target_link_libraries(vb_stats PUBLIC vb_core PRIVATE vb_dem)
+target_include_directories(vb_stats INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp app/bench_accuracy.cpp app/merge.cpp app/analyze.cpp)
+target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_stats nlohmann_json::nlohmann_json)
+# The renderer's subcommands: render, compare, movie, bench render (and the Sample → ParticleView adapter).
+target_sources(vb_app PRIVATE app/render.cpp app/compare.cpp app/bench_render.cpp app/render_movie.cpp
+               app/render_cli.cpp app/particle_view.cpp)
+target_link_libraries(vb_app PRIVATE vb_render CLI11::CLI11)
 
 add_executable(vibrobed app/main.cpp)
 target_link_libraries(vibrobed PRIVATE vb_app vb_scene vb_core CLI11::CLI11)

@@ -20,6 +20,9 @@ vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp p
         physics/test_balance.cpp)
 vb_test(test_regression regression regression/test_reference_forces.cpp)
 vb_test(test_determinism determinism regression/test_determinism.cpp)
+vb_test(test_stats unit stats/test_binning.cpp stats/test_accumulators.cpp)
+target_link_libraries(test_stats PRIVATE vb_stats)
+vb_test(test_stats_run physics stats/test_stats_run.cpp)
 vb_test(test_stability stability stability/test_hard_cases.cpp stability/test_fuzz.cpp)
 
 add_test(NAME cli.resume_equivalence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_equivalence.sh
@@ -28,3 +31,21 @@ set_tests_properties(cli.resume_equivalence PROPERTIES LABELS determinism)
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad)
 set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
+
+# Renderer (label unit: PNG, compare, colormaps, fields, embedded shaders; label image: OSMesa on llvmpipe,
+# golden images in tests/golden/, frame sink, render/compare commands). scripts/update-golden regenerates goldens.
+function(vb_render_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE vb_render vb_io vb_core GTest::gtest_main PkgConfig::PNG)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/render)
+  target_compile_definitions(${name} PRIVATE VB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VB_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+                             VB_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_out" VB_BINARY="$<TARGET_FILE:vibrobed>")
+  add_dependencies(${name} vibrobed)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT "GALLIUM_DRIVER=llvmpipe"
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+vb_render_test(test_render_unit unit render/test_png.cpp render/test_compare.cpp render/test_colormap.cpp
+               render/test_fields.cpp)
+vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_frames.cpp
+               render/test_cli.cpp)

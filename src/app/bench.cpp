@@ -1,11 +1,12 @@
 // `vibrobed bench throughput`: the paper's bed in its vibrated steady state (or settled and undriven with
 // --static) on one thread, and beside it, in the same run, a minimal fused kernel on a fixed pair list as the
 // baseline the ratio is quoted against (PERFORMANCE.md).
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "app/analyze.hpp"
 #include "app/commands.hpp"
 #include "dem/world.hpp"
 #include "scene/load.hpp"
@@ -14,9 +15,17 @@
 namespace vb::app {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// Time on this thread's CPU clock: the machines are shared, and CPU time is not inflated by waiting for a core.
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(double t0) { return Clock::now() - t0; }
 
 // The floor of what a step can cost: one fused sweep (kick, drift, gravity, floor) and a force loop over a pair
 // list fixed at the start, no rebuilds, no guards, no periodic wrap. Same arithmetic per contact as World.
@@ -86,18 +95,57 @@ std::int64_t contacts(const dem::World& w) {
   return c;
 }
 
+// Bare stepping against stepping with every observer of the Fig 1–5 scenes attached (lab frame, single-intruder
+// frame on slot 0, two-intruder frame with its MD force, so the ledger and the intruder impulse log are on), on
+// the same World, in alternating stretches so that drifts of the machine's speed hit both alike.
+struct ObserverCost {
+  double bare_ns = 0, observed_ns = 0;  // per particle-step
+  std::int64_t samples = 0;
+};
+
+ObserverCost observer_cost(dem::World& w, const scene::SceneDef& s, std::int64_t steps) {
+  stats::Config c = stats_config(s, w.params());
+  c.obs = {.lab = true, .single = true, .pair = true, .clusters = false};
+  c.derive(s.stats_height, s.stats_max_separation);
+  stats::StatsSet set(c);
+  const int rounds = 6;
+  const std::int64_t chunk = std::max<std::int64_t>(w.params().steps_per_cycle(), steps / rounds);
+  const auto n = static_cast<double>(w.particles().size());
+  double bare = 0, observed = 0;
+  std::int64_t cycle = 0;
+  for (int r = 0; r < rounds; ++r) {
+    w.set_effects({});
+    auto t0 = Clock::now();
+    for (std::int64_t i = 0; i < chunk; ++i) w.step();
+    bare += seconds_since(t0);
+    w.set_effects({.ledger = true, .intruder_impulse = true});
+    t0 = Clock::now();
+    for (std::int64_t i = 0; i < chunk; ++i) {
+      w.step();
+      if (w.on_slice()) {
+        set.observe(w.sample(), cycle);
+        if (w.slice() == 0) ++cycle;
+      }
+    }
+    observed += seconds_since(t0);
+  }
+  const double ps = static_cast<double>(chunk) * rounds * n;
+  return {bare / ps * 1e9, observed / ps * 1e9, set.samples()};
+}
+
 }  // namespace
 
 int bench_throughput(const BenchOptions& o) {
-  scene::SceneDef s = scene::default_scene();
+  scene::SceneDef s = scene::default_scene(o.sets);
   const dem::WorldParams prm = scene::make_world_params(s);
   dem::World w(prm, scene::initial_particles(s, prm));
   // Reach the state being measured: settle undriven; then, for the vibrated bed, drive to a steady state.
-  const std::int64_t settle = std::llround((o.static_bed ? 1.5 : 0.5) / prm.dt);
+  const double settle_s = o.settle_seconds >= 0 ? o.settle_seconds : (o.static_bed ? 1.5 : 0.5);
+  const std::int64_t settle = std::llround(settle_s / prm.dt);
   for (std::int64_t i = 0; i < settle; ++i) w.step();
   if (!o.static_bed) {
     w.start_drive();
-    for (std::int64_t i = 0; i < 30 * prm.steps_per_cycle(); ++i) w.step();
+    for (std::int64_t i = 0; i < o.warmup_cycles * prm.steps_per_cycle(); ++i) w.step();
   }
   const auto n = static_cast<double>(w.particles().size());
   std::int64_t steps = o.steps;
@@ -128,16 +176,31 @@ int bench_throughput(const BenchOptions& o) {
                       {"steps_per_rebuild", rebuild_every},
                       {"baseline_ns_per_particle_step", base},
                       {"ratio_to_baseline", ns / base}};
+  ObserverCost oc;
+  if (o.observers) {
+    oc = observer_cost(w, s, steps);
+    j["observers"] = {{"bare_ns_per_particle_step", oc.bare_ns},
+                      {"observed_ns_per_particle_step", oc.observed_ns},
+                      {"overhead", oc.observed_ns / oc.bare_ns - 1.0},
+                      {"samples", oc.samples},
+                      {"observers", "lab, single-intruder, two-intruder maps + MD force, tracks; ledger and "
+                                    "intruder impulse on"}};
+  }
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("bench throughput (%s bed, %g particles, dt = %.4g s = t_c/%.1f, one thread)\n",
+    std::printf("bench throughput (%s bed, %g particles, dt = %.4g s = t_c/%.1f, one thread, CPU time)\n",
                 o.static_bed ? "static" : "vibrated", n, prm.dt, prm.pair[0].contact_time / prm.dt);
     std::printf("  %.2f ns per particle-step, %.3f simulated s per wall s (%lld steps)\n", ns,
                 j["sim_seconds_per_wall_second"].get<double>(), static_cast<long long>(steps));
     std::printf("  %.3f contacts and %.2f list pairs per particle, one rebuild every %.0f steps\n", cpp, pairs,
                 rebuild_every);
     std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base, ns / base);
+    if (o.observers)
+      std::printf("  with every Fig 1–5 observer (%lld samples): %.2f ns vs %.2f ns bare, alternating → overhead "
+                  "%+.1f %%\n",
+                  static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
+                  100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
   }
   return 0;
 }

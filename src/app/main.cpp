@@ -3,6 +3,8 @@
 #include <cstdio>
 
 #include "app/commands.hpp"
+#include "app/merge.hpp"
+#include "app/render_commands.hpp"
 #include "app/runner.hpp"
 #include "core/error.hpp"
 #include "scene/load.hpp"
@@ -21,6 +23,18 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", ro.resume, "continue the run in --out from its checkpoint");
   run->add_option("--set", ro.sets, "override a scene key, e.g. --set contact.restitution=0.7")->take_all();
   run->add_flag("--quiet,-q", ro.quiet, "no progress or report");
+  run->add_option("--replicas", ro.replicas, "run N seeded replicas on N threads and merge their statistics");
+
+  std::string merge_out;
+  std::vector<std::string> merge_dirs;
+  std::string merge_ref, analyze_dir, analyze_ref;
+  auto* merge = app.add_subcommand("merge", "merge the statistics of runs of the same physics (different seeds)");
+  merge->add_option("out", merge_out, "output folder for the merged statistics")->required();
+  merge->add_option("dirs", merge_dirs, "run folders to merge")->required();
+  merge->add_option("--reference", merge_ref, "no-intruder run folder supplying n̄₀, K̄₀");
+  auto* analyze = app.add_subcommand("analyze", "recompute fields and numbers from a run's saved statistics");
+  analyze->add_option("dir", analyze_dir, "run (or merged) folder")->required();
+  analyze->add_option("--reference", analyze_ref, "no-intruder run folder (default: the scene's stats.reference)");
 
   std::string check_path;
   std::vector<std::string> check_sets;
@@ -28,7 +42,9 @@ int main(int argc, char** argv) {
   check->add_option("scene", check_path, "scene file (TOML); default: the built-in scene");
   check->add_option("--set", check_sets, "override a scene key")->take_all();
 
+  bool keys_markdown = false;
   auto* keys = app.add_subcommand("keys", "list every scene key with its unit, default and range");
+  keys->add_flag("--markdown", keys_markdown, "as the markdown reference (docs/scenes.md)");
 
   vb::app::BenchOptions bo;
   auto* bench = app.add_subcommand("bench", "benchmarks");
@@ -38,6 +54,16 @@ int main(int argc, char** argv) {
   tp->add_flag("--static", bo.static_bed, "the settled, undriven bed");
   tp->add_option("--steps", bo.steps, "steps to time (default: about --seconds of wall time)");
   tp->add_option("--seconds", bo.seconds, "wall seconds to measure");
+  tp->add_flag("--observers", bo.observers, "also step with every Fig 1–5 observer attached and compare");
+  tp->add_option("--settle-seconds", bo.settle_seconds, "undriven settling before timing (s)");
+  tp->add_option("--warmup-cycles", bo.warmup_cycles, "driven cycles before timing");
+  tp->add_option("--set", bo.sets, "override a key of the default scene, e.g. run.skin=0.2")->take_all();
+  vb::app::AccuracyOptions ao;
+  auto* acc = bench->add_subcommand("accuracy", "error against cost over time step and integrator");
+  acc->add_flag("--json", ao.json, "print JSON rows");
+  acc->add_flag("--quick", ao.quick, "shortened sweep");
+  acc->add_option("--markdown", ao.markdown, "also write the markdown table to this file");
+  vb::app::RenderCli render_cli(app, *bench);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -51,12 +77,21 @@ int main(int argc, char** argv) {
       return vb::app::check_command(s);
     }
     if (*keys) {
+      if (keys_markdown) {
+        std::printf("%s", vb::scene::keys_markdown().c_str());
+        return 0;
+      }
       for (const auto& k : vb::scene::key_docs())
         std::printf("%-36s %-6s default %-12s range %-18s %s\n", k.key.c_str(), k.unit.c_str(), k.def.c_str(),
                     k.range.c_str(), k.doc.c_str());
       return 0;
     }
     if (*tp) return vb::app::bench_throughput(bo);
+    if (*acc) return vb::app::bench_accuracy(ao);
+    if (auto rc = render_cli.dispatch()) return *rc;
+    auto opt_str = [](const std::string& v) { return v.empty() ? std::nullopt : std::optional<std::string>(v); };
+    if (*merge) return vb::app::merge_command(merge_out, merge_dirs, opt_str(merge_ref));
+    if (*analyze) return vb::app::analyze_command(analyze_dir, opt_str(analyze_ref));
   } catch (const vb::Error& e) {
     std::fprintf(stderr, "vibrobed: error: %s\n", e.what());
     return 2;

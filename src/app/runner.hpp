@@ -17,7 +17,12 @@ struct RunOptions {
   bool resume = false;
   std::vector<std::string> sets;
   bool quiet = false;
+  int replicas = 1;  // > 1: that many seeded replicas on as many threads, statistics merged into the folder
 };
+
+// Seed of replica r: replica 0 keeps run.seed; the others are splitmix64 draws from it (below 2^62, the range of
+// run.seed), so a replica set is reproducible from the scene alone.
+std::uint64_t replica_seed(std::uint64_t seed, int r);
 
 // Returns the process exit status (0 done, 130 interrupted with a checkpoint written).
 int run_scene(const RunOptions& opt);

@@ -1,6 +1,7 @@
 #include "scene/load.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -285,7 +286,14 @@ std::vector<KeyDoc> key_docs() {
     k.write(def, t);
     std::ostringstream d;
     if (auto n = t[k.key].node()) {
-      d << toml::table{{"v", *n}};
+      if (auto f = n->value_exact<double>()) {
+        // Shortest text that reads back as the same double (toml++ prints 17 digits).
+        char buf[32];
+        const auto r = std::to_chars(buf, buf + sizeof buf, *f);
+        d << "v = " << std::string(buf, r.ptr);
+      } else {
+        d << toml::table{{"v", *n}};
+      }
     }
     std::string dv = d.str();
     const auto eq = dv.find("= ");
@@ -294,6 +302,40 @@ std::vector<KeyDoc> key_docs() {
     out.push_back({k.section + "." + k.key, k.unit, k.range, dv, k.doc});
   }
   return out;
+}
+
+std::string keys_markdown() {
+  std::ostringstream o;
+  o << "# Scene files\n\n"
+       "A scene is a TOML file. Every key below is optional; the defaults are the paper's bed (1000 hosts of 2 mm "
+       "and 3 g, 200 mm wide, two 6 mm intruders, k = 1e6 N/m, e = 0.9, f = 30 Hz, Γ = 3.6). Unknown sections and "
+       "keys, wrong types and out-of-range values are refused with the key, the value and what is allowed (with the "
+       "nearest valid key for a misspelling). Any key can be overridden on the command line: `--set "
+       "section.key=value`. `vibrobed run` writes the resolved scene, every default written out, to "
+       "`DIR/scene.toml`.\n\n"
+       "Keys marked *physics* determine the trajectory: they form the physics hash that `--resume` and merging "
+       "check. The others (run length, checkpoint cadence, what is measured) can change between a run and its "
+       "continuation.\n\n"
+       "An explicit particle list replaces the generated bed:\n\n"
+       "```toml\n[[particle]]\nspecies = \"host\"   # or \"intruder\"\nx = 0.10           # m\nz = 0.01           # m\n"
+       "vx = 0.0           # m/s\nvz = -0.5          # m/s\n```\n\n"
+       "With a list, bed.hosts and intruders.count must not be given, and run.settle_seconds and "
+       "run.settle_cycles default to 0 (the scene starts exactly as written). Initial overlaps above 0.1 % of the "
+       "smaller diameter are refused, naming the pair.\n\n";
+  std::string section;
+  const auto docs = key_docs();
+  const auto& table = key_table();
+  for (std::size_t i = 0; i < docs.size(); ++i) {
+    const auto& d = docs[i];
+    const std::string sec = d.key.substr(0, d.key.find('.'));
+    if (sec != section) {
+      section = sec;
+      o << "\n## [" << sec << "]\n\n| key | unit | default | range | physics | meaning |\n|---|---|---|---|---|---|\n";
+    }
+    o << "| `" << d.key << "` | " << d.unit << " | " << d.def << " | " << d.range << " | "
+      << (table[i].physics ? "yes" : "") << " | " << d.doc << " |\n";
+  }
+  return o.str();
 }
 
 }  // namespace vb::scene

@@ -30,5 +30,7 @@ struct KeyDoc {
 };
 // Every scene key with its unit, default and range (for docs/scenes.md and `vibrobed keys`).
 std::vector<KeyDoc> key_docs();
+// docs/scenes.md: every section and key as markdown tables (generated: `vibrobed keys --markdown`).
+std::string keys_markdown();
 
 }  // namespace vb::scene

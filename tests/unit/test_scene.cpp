@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "core/error.hpp"
 #include "scene/load.hpp"
 #include "scene/physics.hpp"
@@ -124,4 +127,15 @@ TEST(Scene, KeyDocsCoverEveryKey) {
   const auto docs = scene::key_docs();
   EXPECT_GT(docs.size(), 30u);
   for (const auto& d : docs) EXPECT_FALSE(d.doc.empty()) << d.key;
+}
+
+// docs/scenes.md is generated (`vibrobed keys --markdown`); it must list every key the loader accepts.
+TEST(Scene, DocsListEveryKey) {
+  std::ifstream in(std::string(VB_TEST_DATA) + "/../../docs/scenes.md");
+  ASSERT_TRUE(in) << "docs/scenes.md is missing: vibrobed keys --markdown > docs/scenes.md";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  for (const auto& d : scene::key_docs())
+    EXPECT_NE(ss.str().find("`" + d.key + "`"), std::string::npos)
+        << d.key << " is not in docs/scenes.md: regenerate it with vibrobed keys --markdown > docs/scenes.md";
 }

@@ -1,0 +1,234 @@
+// `vibrobed analyze DIR [--reference REFDIR]` and the statistics plumbing shared with `run` and `merge`.
+#include "app/analyze.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "app/merge.hpp"
+#include "core/block_error.hpp"
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/npy.hpp"
+#include "scene/load.hpp"
+
+namespace vb::app {
+namespace {
+
+// Keeps the lines of a physics TOML text for which keep(section, key) holds.
+template <class Keep>
+std::string filter_physics(const std::string& toml, Keep keep) {
+  std::istringstream in(toml);
+  std::ostringstream out;
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.front() == '[') {
+      section = line;
+      out << line << "\n";
+      continue;
+    }
+    const std::string key = line.substr(0, line.find(" = "));
+    if (keep(section, key)) out << line << "\n";
+  }
+  return out.str();
+}
+
+nlohmann::json numbers(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
+  return a;
+}
+
+nlohmann::json series_json(const Field& f) {
+  nlohmann::json j = {{"label", f.label}, {"units", f.units}, {"samples", f.samples}, {"n_effective", f.n_effective}};
+  j["axes"] = nlohmann::json::array();
+  for (const auto& a : f.axes) j["axes"].push_back({{"name", a.name}, {"unit", a.unit}, {"coords", a.coords}});
+  auto shaped = [&](const std::vector<double>& v) {
+    if (f.axes.size() == 1 || v.empty()) return numbers(v);
+    nlohmann::json rows = nlohmann::json::array();
+    const std::size_t inner = f.axes[1].size();
+    for (std::size_t i = 0; i < f.axes[0].size(); ++i)
+      rows.push_back(numbers(std::vector<double>(v.begin() + i * inner, v.begin() + (i + 1) * inner)));
+    return rows;
+  };
+  j["value"] = shaped(f.value);
+  j["error"] = shaped(f.error);
+  for (const auto& [k, v] : f.attrs) j["attrs"][k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  return j;
+}
+
+}  // namespace
+
+stats::Config stats_config(const scene::SceneDef& s, const dem::WorldParams& p) {
+  stats::Config c;
+  c.width = s.width;
+  c.hosts = s.host_count();
+  c.intruders = s.intruder_count();
+  c.host_diameter = s.host_diameter;
+  c.host_mass = s.host_mass;
+  c.intruder_diameter = s.intruder_diameter;
+  c.intruder_mass = s.intruder_mass_value();
+  c.gravity = p.gravity;
+  c.period = p.period();
+  c.slices = p.slices_per_cycle;
+  c.pixel = s.stats_pixel;
+  c.z_lo = -p.amplitude;  // the floor's lowest position
+  c.block_cycles = s.stats_block_cycles;
+  c.eos_clip = s.stats_eos_clip;
+  c.obs.lab = c.intruders == 0;
+  c.obs.single = c.intruders == 1;
+  c.obs.pair = c.intruders == 2;
+  c.obs.clusters = c.intruders >= 3;
+  if (c.obs.pair && !(c.gravity > 0))
+    throw Error("stats with two intruders give forces in intruder weights m_I g: drive.gravity must be > 0");
+  c.derive(s.stats_height, s.stats_max_separation);
+  return c;
+}
+
+SavedStats load_stats(const std::string& dir) {
+  const std::string path = dir + "/checkpoint/state.ckpt";
+  if (!io::file_exists(path))
+    throw Error(dir + " holds no run (" + path + " does not exist): give the folder of a run made with "
+                      "stats.enabled = true");
+  const io::Checkpoint c = io::read_checkpoint(path);
+  const auto* sec = c.find("stats");
+  if (!sec)
+    throw Error(dir + " has no statistics: it was run with stats.enabled = false; run it again with "
+                      "--set stats.enabled=true (or enable [stats] in its scene)");
+  ByteReader r(sec->data(), sec->size(), "checkpoint " + path + " (stats)");
+  SavedStats s{dir, c.physics_toml, c.physics_hash, stats::StatsSet::load(r), {c.physics_hash}};
+  if (const auto* m = c.find("merged")) {
+    ByteReader rm(m->data(), m->size(), "checkpoint " + path + " (merged)");
+    s.run_hashes = rm.get_vec<std::uint64_t>();
+  }
+  return s;
+}
+
+std::string merge_physics(const std::string& t) {
+  return filter_physics(t, [](const std::string& sec, const std::string& key) {
+    return !(sec == "[run]" && key == "seed");
+  });
+}
+
+std::string bed_physics(const std::string& t) {
+  std::string out = filter_physics(t, [](const std::string& sec, const std::string& key) {
+    if (sec == "[intruders]") return false;
+    if (sec == "[run]" && key == "seed") return false;
+    return !(sec == "[contact]" && key.find("intruder") != std::string::npos);
+  });
+  return out;
+}
+
+SavedStats load_reference(const std::string& ref_dir, const std::string& physics_toml, const stats::Config& run) {
+  SavedStats ref = load_stats(ref_dir);
+  const stats::Config& rc = ref.set.config();
+  if (rc.intruders != 0 || !ref.set.lab())
+    throw Error("the reference " + ref_dir + " has " + std::to_string(rc.intruders) +
+                " intruder(s): a reference is a run of the same bed with intruders.count = 0");
+  if (const std::string d = scene::physics_difference(bed_physics(physics_toml), bed_physics(ref.physics_toml));
+      !d.empty())
+    throw Error("the reference " + ref_dir + " is not the same bed as this run (" + d +
+                "); run the reference with this scene's bed, contact and drive and intruders.count = 0");
+  if (const std::string d = run.reference_difference(rc); !d.empty())
+    throw Error("the reference " + ref_dir + " was measured on another grid (" + d +
+                "); use the same [stats] pixel and height");
+  return ref;
+}
+
+nlohmann::json write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference) {
+  const stats::Analysis a = stats::analyse(set, reference ? &reference->set : nullptr);
+  io::write_fields(dir, a.fields);
+  nlohmann::json j;
+  j["reference"] = reference ? nlohmann::json(reference->dir) : nlohmann::json();
+  j["fields_dir"] = dir + "/fields";
+  for (const auto& s : a.scalars)
+    j["scalars"][s.name] = {{"value", std::isfinite(s.value) ? nlohmann::json(s.value) : nlohmann::json()},
+                            {"error", std::isfinite(s.error) ? nlohmann::json(s.error) : nlohmann::json()},
+                            {"n_effective", s.n_effective},
+                            {"samples", s.samples},
+                            {"unit", s.unit}};
+  j["maps"] = nlohmann::json::array();
+  for (const auto& f : a.fields) {
+    if (f.axes.size() >= 3 || f.name == "n0_z" || f.name == "k0_z")
+      j["maps"].push_back(f.name);
+    else
+      j["series"][f.name] = series_json(f);
+  }
+  j["notes"] = a.notes;
+  j["block_cycles"] = set.config().block_cycles;
+  return j;
+}
+
+nlohmann::json balance_json(const stats::Balance& b) {
+  nlohmann::json j;
+  if (!b.cycle_floor_force.empty() && b.weight > 0) {
+    const MeanError f = block_mean_error(b.cycle_floor_force);
+    j["floor_force_balance"] = {{"mean_floor_force_N", f.mean},  {"error_N", f.error},
+                                {"weight_N", b.weight},          {"ratio", f.mean / b.weight},
+                                {"ratio_error", f.error / b.weight}, {"cycles", f.n},
+                                {"n_effective", f.n_effective}};
+  }
+  if (b.injected != 0)
+    j["energy_balance"] = {{"injected_J", b.injected},
+                           {"dissipated_J", b.dissipated},
+                           {"energy_change_J", b.energy_change},
+                           {"residual_over_injected", (b.injected - b.dissipated - b.energy_change) / b.injected},
+                           {"seconds", b.seconds}};
+  return j;
+}
+
+void print_stats_report(const nlohmann::json& st) {
+  auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+  const auto& sc = st["scalars"];
+  std::printf("  statistics: %.0f samples (%.0f cycles) in %.0f blocks from %.0f run(s); fields in %s\n",
+              num(sc["samples"]["value"]), num(sc["cycles"]["value"]), num(sc["blocks"]["value"]),
+              num(sc["runs"]["value"]), st["fields_dir"].get<std::string>().c_str());
+  if (sc.contains("halo_depth"))
+    std::printf("  halo depth (ring D/2+d … 1.5 D): %.4f ± %.4f (n_eff %.0f)\n", num(sc["halo_depth"]["value"]),
+                num(sc["halo_depth"]["error"]), num(sc["halo_depth"]["n_effective"]));
+  const auto& se = st.contains("series") ? st["series"] : nlohmann::json::object();
+  if (se.contains("force_md_mean") && se["force_md_mean"]["value"].size() > 3 &&
+      !se["force_md_mean"]["value"][3].is_number()) {
+    std::printf("  no samples with the intruders 3–4 D apart (time in that bin %.3f)\n",
+                num(se["separation_time"]["value"][3]));
+  } else if (se.contains("force_md_mean") && se["force_md_mean"]["value"].size() > 3) {
+    std::printf("  cycle-averaged force at 3–4 D (W_I, attraction > 0): MD %.4f ± %.4f", num(se["force_md_mean"]["value"][3]),
+                num(se["force_md_mean"]["error"][3]));
+    std::printf(", EOS %.4f ± %.4f; time in bin %.3f\n", num(se["force_eos_mean"]["value"][3]),
+                num(se["force_eos_mean"]["error"][3]), num(se["separation_time"]["value"][3]));
+  }
+  if (sc.contains("cluster_nn_distance"))
+    std::printf("  mean nearest-neighbour distance %.4g ± %.2g m, largest cluster %.3f ± %.3f of the intruders\n",
+                num(sc["cluster_nn_distance"]["value"]), num(sc["cluster_nn_distance"]["error"]),
+                num(sc["cluster_largest_fraction"]["value"]), num(sc["cluster_largest_fraction"]["error"]));
+  for (const auto& n : st["notes"]) std::printf("  note: %s\n", n.get<std::string>().c_str());
+}
+
+int analyze_command(const std::string& dir, const std::optional<std::string>& reference) {
+  SavedStats run = load_stats(dir);
+  std::optional<std::string> ref_dir = reference;
+  if (!ref_dir && io::file_exists(dir + "/scene.toml")) {
+    const scene::SceneDef s = scene::load_scene_file(dir + "/scene.toml");
+    if (!s.stats_reference.empty()) ref_dir = s.stats_reference;
+  }
+  std::optional<SavedStats> ref;
+  if (ref_dir) ref = load_reference(*ref_dir, run.physics_toml, run.set.config());
+  nlohmann::json summary;
+  const std::string spath = dir + "/summary.json";
+  if (io::file_exists(spath)) {
+    const auto bytes = io::read_file(spath);
+    try {
+      summary = nlohmann::json::parse(bytes.begin(), bytes.end());
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(spath + " is not valid JSON (" + e.what() + "); remove it and analyze again");
+    }
+  }
+  summary["stats"] = write_analysis(dir, run.set, ref ? &*ref : nullptr);
+  io::write_file_atomic(spath, summary.dump(2) + "\n");
+  std::printf("vibrobed analyze: %s%s\n", dir.c_str(), ref ? (" (reference " + ref->dir + ")").c_str() : "");
+  print_stats_report(summary["stats"]);
+  return 0;
+}
+
+}  // namespace vb::app

@@ -1,0 +1,277 @@
+// `vibrobed bench accuracy`: what a smaller time step or another integrator buys, and what it costs.
+// For each integrator and t_c/dt: (1) binary collisions of every pair type at e = 0.9 and 0.7 over random contact
+// phases — restitution and contact-time errors against the closed form, largest overlap; (2) a vibrated bed —
+// momentum- and energy-balance residuals and observables (centre-of-mass height, intruder height) against the
+// finest setting, each with its statistical error; (3) the cost: ns per particle-step and wall s per simulated s.
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "core/block_error.hpp"
+#include "core/rng.hpp"
+#include "dem/world.hpp"
+#include "scene/load.hpp"
+#include "scene/physics.hpp"
+
+namespace vb::app {
+namespace {
+
+double cpu_now() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+dem::World world_of(const std::string& text) {
+  const scene::SceneDef s = scene::load_scene_text(text, "<bench accuracy>");
+  const dem::WorldParams p = scene::make_world_params(s);
+  return dem::World(p, scene::initial_particles(s, p));
+}
+
+std::string header(const std::string& integrator, double n) {
+  std::ostringstream t;
+  t.precision(17);
+  t << "[run]\nintegrator = \"" << integrator << "\"\ntc_over_dt = " << n << "\nmax_overlap = 0.5\n";
+  return t.str();
+}
+
+struct CollisionStats {
+  double mean_e_error[2] = {0, 0};             // relative |mean e_meas / e − 1|, worst pair type; [0] e = 0.9, [1] 0.7
+  double worst_e_error = 0;                    // relative, any single collision
+  double mean_tc_error = 0;                    // relative, of the mean contact time
+  double max_overlap = 0;                      // of the smaller diameter
+};
+
+// Head-on collisions at 0.3 m/s along random directions, the start offset by a fraction of one step's travel so
+// that contact begins at every phase of the step grid.
+CollisionStats collisions(const std::string& integrator, double n, int per_case, Rng& rng) {
+  CollisionStats out;
+  int cases = 0;
+  const double v = 0.3;
+  for (int type = 0; type < 5; ++type) {
+    for (double e : {0.9, 0.7}) {
+      const bool floor = type >= 3;
+      const int sa = (type == 2 || type == 4) ? 1 : 0, sb = (type == 1 || type == 2) ? 1 : 0;
+      const double ra = sa ? 0.003 : 0.001, rb = sb ? 0.003 : 0.001;
+      double e_sum = 0, tc_sum = 0, tc_exact = 0;
+      for (int k = 0; k < per_case; ++k) {
+        const double th = rng.uniform(0, 2 * M_PI);
+        auto text = [&](double gap) {
+          std::ostringstream t;
+          t.precision(17);
+          t << header(integrator, n) << "[drive]\nenabled = false\ngravity = 0\n[contact]\nrestitution = " << e << "\n";
+          const char* sp[2] = {"host", "intruder"};
+          if (floor) {
+            t << "[[particle]]\nspecies = \"" << sp[sa] << "\"\nx = 0.1\nz = " << ra + gap << "\nvz = " << -v << "\n";
+          } else {
+            const double d = ra + rb + gap, nx = std::cos(th), nz = std::sin(th);
+            t << "[[particle]]\nspecies = \"" << sp[sa] << "\"\nx = " << 0.1 + 0.5 * d * nx << "\nz = " << 0.05 + 0.5 * d * nz
+              << "\nvx = " << -0.5 * v * nx << "\nvz = " << -0.5 * v * nz << "\n";
+            t << "[[particle]]\nspecies = \"" << sp[sb] << "\"\nx = " << 0.1 - 0.5 * d * nx << "\nz = " << 0.05 - 0.5 * d * nz
+              << "\nvx = " << 0.5 * v * nx << "\nvz = " << 0.5 * v * nz << "\n";
+          }
+          return t.str();
+        };
+        const double dt = scene::make_world_params(scene::load_scene_text(text(2e-4), "<probe>")).dt;
+        // Stratified contact phases (k + ½)/K of a step: the mean over K then converges like a quadrature.
+        dem::World w = world_of(text(2e-4 + (k + 0.5) / per_case * v * dt));
+        const auto& p = w.particles();
+        auto normal = [&](double& gap, double& vn) {
+          if (floor) {
+            gap = p.z[0] - p.radius[0];
+            vn = p.vz[0];
+            return;
+          }
+          const double dx = p.x[0] - p.x[1], dz = p.z[0] - p.z[1], r = std::hypot(dx, dz);
+          gap = r - p.radius[0] - p.radius[1];
+          vn = ((p.vx[0] - p.vx[1]) * dx + (p.vz[0] - p.vz[1]) * dz) / r;
+        };
+        double gap, vn;
+        normal(gap, vn);
+        const double v_in = vn;
+        int steps_in = 0;
+        bool touched = false;
+        for (int s = 0; s < 1000000; ++s) {
+          w.step();
+          normal(gap, vn);
+          if (gap < 0) {
+            ++steps_in;
+            touched = true;
+          } else if (touched) {
+            break;
+          }
+        }
+        const double e_meas = -vn / v_in;
+        e_sum += e_meas;
+        tc_sum += steps_in * w.params().dt;
+        out.worst_e_error = std::max(out.worst_e_error, std::fabs(e_meas / e - 1));
+        out.max_overlap = std::max(out.max_overlap, w.worst_overlap().ratio);
+        const dem::PairCoeffs& c = floor ? w.params().floor[sa] : w.params().pair_of(sa, sb);
+        tc_exact = c.contact_time;
+      }
+      double& m = out.mean_e_error[e < 0.8 ? 1 : 0];
+      m = std::max(m, std::fabs(e_sum / per_case / e - 1));
+      out.mean_tc_error = std::max(out.mean_tc_error, std::fabs(tc_sum / per_case / tc_exact - 1));
+      ++cases;
+    }
+  }
+  return out;
+}
+
+struct BedStats {
+  MeanError force_ratio, com_height, intruder_height;  // per-cycle series
+  double energy_residual = 0;
+  double ns_per_particle_step = 0, wall_per_sim_second = 0;
+};
+
+// A 10-layer bed 40 mm wide (200 hosts, one intruder) at Γ = 3.6, e = 0.9.
+BedStats bed(const std::string& integrator, double n, double seconds) {
+  dem::World w = world_of(header(integrator, n) + "[bed]\nhosts = 200\nwidth = 0.04\n[intruders]\ncount = 1\n");
+  const std::int64_t spc = w.params().steps_per_cycle();
+  for (std::int64_t s = 0; s < std::llround(0.3 / w.params().dt); ++s) w.step();
+  w.start_drive();
+  for (std::int64_t s = 0; s < 20 * spc; ++s) w.step();
+  w.set_effects({.ledger = true, .intruder_impulse = false});
+  w.reset_ledger();
+  const double e0 = w.energy(), weight = w.total_mass() * w.params().gravity;
+  const auto cycles = static_cast<std::int64_t>(std::llround(seconds / w.params().period()));
+  std::vector<double> force, com, intr;
+  double last = 0;
+  const auto& p = w.particles();
+  const Index big = w.neighbors().large().at(0);
+  const double t0 = cpu_now();
+  for (std::int64_t c = 0; c < cycles; ++c) {
+    double zc = 0, zi = 0;
+    for (std::int64_t s = 0; s < spc; ++s) {
+      w.step();
+      if (w.on_slice()) {
+        double m = 0;
+        for (Index i = 0; i < p.size(); ++i) m += p.mass[i] * p.z[i];
+        zc += m / w.total_mass() / 20;
+        zi += p.z[big] / 20;
+      }
+    }
+    force.push_back((w.ledger().floor_impulse_z - last) / w.params().period() / weight);
+    last = w.ledger().floor_impulse_z;
+    com.push_back(zc);
+    intr.push_back(zi);
+  }
+  const double el = cpu_now() - t0;
+  BedStats b;
+  b.force_ratio = block_mean_error(force);
+  b.com_height = block_mean_error(com);
+  b.intruder_height = block_mean_error(intr);
+  const auto& l = w.ledger();
+  b.energy_residual = (l.floor_work - l.dissipated - (w.energy() - e0)) / l.floor_work;
+  b.ns_per_particle_step = el / (static_cast<double>(cycles * spc) * p.size()) * 1e9;
+  b.wall_per_sim_second = el / (static_cast<double>(cycles) * w.params().period());
+  return b;
+}
+
+}  // namespace
+
+int bench_accuracy(const AccuracyOptions& o) {
+  const std::vector<double> ns = {10, 20, 35, 50, 100, 200};
+  const std::vector<std::string> integrators = {"velocity_verlet", "gear5"};
+  const double seconds = o.quick ? 4.0 : 20.0;  // simulated seconds of the bed per setting
+  const int per_case = o.quick ? 16 : 48;
+  const double paper_seconds = 2000;  // "a few thousand seconds" per condition
+  struct Row {
+    std::string integrator;
+    double n;
+    CollisionStats c;
+    BedStats b;
+  };
+  std::vector<Row> rows;
+  for (const auto& in : integrators) {
+    for (double n : ns) {
+      Rng rng(1000 + static_cast<std::uint64_t>(n));
+      Row r{in, n, collisions(in, n, per_case, rng), bed(in, n, seconds)};
+      if (!o.json)
+        std::fprintf(stderr, "  %s t_c/dt = %g: mean |Δe/e| %.2e, bed %.2f ns per particle-step\n", in.c_str(), n,
+                     r.c.mean_e_error[0], r.b.ns_per_particle_step);
+      rows.push_back(r);
+    }
+  }
+  // The finest setting is the reference for the bed observables.
+  const Row& fine = rows[ns.size() - 1];
+  nlohmann::json out = nlohmann::json::array();
+  std::ostringstream md;
+  md << "| integrator | t_c/dt | mean \\|Δe/e\\| e=0.9 | mean \\|Δe/e\\| e=0.7 | worst \\|Δe/e\\| | \\|Δt_c/t_c\\| | max overlap/d | floor force/weight − 1 | "
+        "energy residual | Δ centre-of-mass height vs finest (µm) | Δ intruder height vs finest (µm) | ns/particle-step | "
+        "wall s per sim s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // value ± error; a difference smaller than twice its error is marked as within the noise.
+  auto pm = [](double v, double e, double scale, const char* fmt) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, fmt, v * scale, e * scale);
+    return std::string(buf) + (std::fabs(v) < 2 * e ? " (noise)" : "");
+  };
+  const double paper_factor = std::sqrt(seconds / paper_seconds);
+  for (const auto& r : rows) {
+    const double dcom = r.b.com_height.mean - fine.b.com_height.mean;
+    const double dcom_err = std::hypot(r.b.com_height.error, fine.b.com_height.error);
+    const double dint = r.b.intruder_height.mean - fine.b.intruder_height.mean;
+    const double dint_err = std::hypot(r.b.intruder_height.error, fine.b.intruder_height.error);
+    out.push_back({{"integrator", r.integrator},
+                   {"tc_over_dt", r.n},
+                   {"restitution_mean_error_e09", r.c.mean_e_error[0]},
+                   {"restitution_mean_error_e07", r.c.mean_e_error[1]},
+                   {"restitution_worst_error", r.c.worst_e_error},
+                   {"contact_time_error", r.c.mean_tc_error},
+                   {"max_overlap_over_d", r.c.max_overlap},
+                   {"momentum_residual", r.b.force_ratio.mean - 1},
+                   {"momentum_residual_error", r.b.force_ratio.error},
+                   {"energy_residual", r.b.energy_residual},
+                   {"com_height_m", r.b.com_height.mean},
+                   {"com_height_error_m", r.b.com_height.error},
+                   {"com_height_vs_finest_m", dcom},
+                   {"com_height_vs_finest_error_m", dcom_err},
+                   {"com_height_paper_length_error_m", r.b.com_height.error * paper_factor},
+                   {"intruder_height_m", r.b.intruder_height.mean},
+                   {"intruder_height_vs_finest_m", dint},
+                   {"intruder_height_vs_finest_error_m", dint_err},
+                   {"intruder_height_paper_length_error_m", r.b.intruder_height.error * paper_factor},
+                   {"ns_per_particle_step", r.b.ns_per_particle_step},
+                   {"wall_seconds_per_sim_second", r.b.wall_per_sim_second},
+                   {"bed_seconds", seconds}});
+    char line[512];
+    std::snprintf(line, sizeof line, "| %s | %g | %.2e | %.2e | %.2e | %.2e | %.4f | %s | %.2e | %s | %s | %.2f | %.3f |\n",
+                  r.integrator.c_str(), r.n, r.c.mean_e_error[0], r.c.mean_e_error[1], r.c.worst_e_error,
+                  r.c.mean_tc_error, r.c.max_overlap,
+                  pm(r.b.force_ratio.mean - 1, r.b.force_ratio.error, 1, "%.1e ± %.1e").c_str(), r.b.energy_residual,
+                  pm(dcom, dcom_err, 1e6, "%.1f ± %.1f").c_str(), pm(dint, dint_err, 1e6, "%.0f ± %.0f").c_str(),
+                  r.b.ns_per_particle_step, r.b.wall_per_sim_second);
+    md << line;
+  }
+  // Recommendation: the cheapest velocity-Verlet setting whose systematic restitution error (mean over contact
+  // phases, worst pair type) is below 0.1 % at e = 0.9 and 0.5 % at e = 0.7 — an order of magnitude below the
+  // ±1 % to which e of real grains is known — and whose bed observables agree with the finest setting within 2σ.
+  const Row* pick = nullptr;
+  for (const auto& r : rows) {
+    if (r.integrator != "velocity_verlet") continue;
+    const bool com_ok = std::fabs(r.b.com_height.mean - fine.b.com_height.mean) <
+                        2 * std::hypot(r.b.com_height.error, fine.b.com_height.error);
+    const bool int_ok = std::fabs(r.b.intruder_height.mean - fine.b.intruder_height.mean) <
+                        2 * std::hypot(r.b.intruder_height.error, fine.b.intruder_height.error);
+    if (r.c.mean_e_error[0] < 1e-3 && r.c.mean_e_error[1] < 5e-3 && com_ok && int_ok) {
+      pick = &r;
+      break;
+    }
+  }
+  md << "\nRecommended: " << (pick ? "velocity_verlet, t_c/dt = " + std::to_string(static_cast<int>(pick->n)) : "none met the criteria")
+     << " (cheapest setting with mean restitution error < 0.1 % at e = 0.9 and < 0.5 % at e = 0.7 for every pair type, "
+        "and bed observables within 2σ of velocity Verlet at t_c/dt = 200). Bed: 200 hosts, 40 mm, one intruder, "
+     << seconds << " simulated s per setting; paper-length (2000 s) errors are √(" << seconds << "/2000) × these.\n";
+  if (!o.markdown.empty()) std::ofstream(o.markdown) << md.str();
+  if (o.json)
+    std::printf("%s\n", nlohmann::json{{"rows", out}, {"recommended_tc_over_dt", pick ? pick->n : 0.0}}.dump(2).c_str());
+  else
+    std::printf("%s", md.str().c_str());
+  return 0;
+}
+
+}  // namespace vb::app

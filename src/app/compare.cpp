@@ -1,0 +1,35 @@
+// `vibrobed compare A.png B.png`: are two images the same within a tolerance?
+#include "render/compare.hpp"
+
+#include <cstdio>
+
+#include "app/render_commands.hpp"
+#include "core/error.hpp"
+
+namespace vb::app {
+
+int compare_command(const CompareOptions& o) {
+  if (o.rms < 0 || o.max < 0 || o.max > 255) throw Error("--rms must be ≥ 0 and --max 0–255");
+  const io::Image a = io::read_png(o.a), b = io::read_png(o.b);
+  io::Image diff;
+  const render::CompareResult r = render::compare_images(a, b, o.diff.empty() ? nullptr : &diff);
+  if (!r.same_size) {
+    std::printf("%s is %d×%d but %s is %d×%d: different sizes\n", o.a.c_str(), r.width_a, r.height_a,
+                o.b.c_str(), r.width_b, r.height_b);
+    return 1;
+  }
+  const bool ok = render::within(r, {o.rms, o.max});
+  std::printf(
+      "%d×%d: RMS %.4f, max channel difference %d, %lld of %lld pixels differ (%.3f %%): %s "
+      "(tolerance RMS ≤ %g, max ≤ %d)\n",
+      r.width_a, r.height_a, r.rms, r.max_diff, static_cast<long long>(r.differing),
+      static_cast<long long>(r.pixels), 100.0 * r.differing / r.pixels, ok ? "within tolerance" : "DIFFERENT",
+      o.rms, o.max);
+  if (!o.diff.empty()) {
+    io::write_png(o.diff, diff);
+    std::printf("diff image: %s\n", o.diff.c_str());
+  }
+  return ok ? 0 : 1;
+}
+
+}  // namespace vb::app

@@ -1,0 +1,48 @@
+#pragma once
+// The paper's figures from saved Fields (no simulation): rows of phase-slice maps like Figs 1–4, and the
+// force against phase with its inset like Fig 5. Same Fields and options → the same pixels.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/png.hpp"
+#include "render/canvas.hpp"
+#include "render/field_set.hpp"
+
+namespace vb::render {
+
+enum class Toggle { automatic, on, off };
+
+struct MapFigureOptions {
+  std::string field = "dn1";
+  std::vector<int> slices = {0, 4, 8, 12, 16};
+  int width = 1500;                    // px; the height follows from the data's aspect (square data pixels)
+  int layers = 15;                     // height shown, in host diameters above the grid's lowest edge
+  double margin_d = 3.5;               // shown beyond the intruder(s) on each side, in intruder diameters
+  std::optional<ColormapId> colormap;  // default: coolwarm for Δ fields, viridis otherwise
+  std::optional<double> limit;         // |limit| of a diverging map or the top of a sequential one
+  bool smooth = false;                 // bilinear between pixel centres instead of the paper's pixels
+  Toggle arrows = Toggle::automatic;   // shock-front arrows; automatic: on for K fields when shock_z exists
+};
+
+io::Image render_map_figure(Canvas& c, const FieldSet& fields, const MapFigureOptions& opt);
+
+struct ForceFigureOptions {
+  int bin = -1;  // separation bin; −1: default_bin()
+  int width = 900, height = 600;
+};
+
+// force_md and force_eos [bin, slice] of `run` against phase; the inset shows force_md_mean [bin] of `run`
+// and, when given, of `other` (the e = 0.9 and e = 0.7 runs).
+io::Image render_force_figure(Canvas& c, const FieldSet& run, const FieldSet* other,
+                              const ForceFigureOptions& opt);
+
+// Of the bins of a [bin, slice] table that hold data, the one whose centre is nearest 3.5 intruder diameters
+// (the paper's 3–4 D); its bin axis holds bin numbers of width bin_width_m, or centres in metres.
+int default_bin(const FieldSet& fields, const Field& table);
+bool bin_has_data(const Field& table, int bin);
+// "e = 0.9" from the run's host–intruder restitution attribute (restitution_host_intruder), else the folder
+// name.
+std::string run_label(const FieldSet& fields);
+
+}  // namespace vb::render

@@ -1,0 +1,206 @@
+// The force on the left intruder against phase, with the cycle average against separation as an inset: the
+// layout of the paper's Fig 5.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "render/figure.hpp"
+#include "render/plot.hpp"
+
+namespace vb::render {
+namespace {
+
+const Rgba kMd = Rgba::hex(0xb2182b);
+const Rgba kEos = Rgba::hex(0x2166ac);
+const Rgba kInk = Rgba::hex(0x1a1a1a);
+
+// Separation-bin centres (m) of a [bin, …] field: its bin axis holds metres, or bin numbers of width
+// bin_width_m (one intruder diameter by default) starting at zero separation.
+std::vector<double> bin_centres(const FieldSet& fs, const Field& f) {
+  const Axis& a = f.axes[0];
+  if (a.unit == "m") return a.coords;
+  const double w = fs.attr("bin_width_m", fs.attr("intruder_diameter_m", 6e-3, &f), &f);
+  std::vector<double> c;
+  for (double k : a.coords) c.push_back((k + 0.5) * w);
+  return c;
+}
+
+// Phase curves closed over the cycle: slice 0 again at k = slices.
+Curve phase_curve(const Field& f, std::size_t bin, Rgba colour, bool dashed, std::string label) {
+  Curve c;
+  c.y = series(f, bin);
+  c.err = series_error(f, bin);
+  const std::size_t n = c.y.size();
+  for (std::size_t k = 0; k <= n; ++k) c.x.push_back(static_cast<double>(k));
+  c.y.push_back(c.y.front());
+  c.err.push_back(c.err.front());
+  if (std::all_of(c.err.begin(), c.err.end(), [](double e) { return std::isnan(e); })) c.err.clear();
+  c.colour = colour;
+  c.dashed = dashed;
+  c.label = std::move(label);
+  return c;
+}
+
+Curve mean_curve(const FieldSet& fs, const Field& mean, double d_int, bool dashed) {
+  if (mean.axes.size() != 1 || mean.axes[0].name != "bin")
+    throw Error("field '" + mean.name + "' in " + fs.source() + " is not a [bin] series");
+  Curve c;
+  for (double x : bin_centres(fs, mean)) c.x.push_back(x / d_int);
+  c.y = mean.value;
+  c.err = mean.error;
+  c.colour = kInk;
+  c.dashed = dashed;
+  c.width = 1.6f;
+  c.markers = true;
+  c.label = fs.label().empty() ? run_label(fs) : fs.label();
+  return c;
+}
+
+}  // namespace
+
+std::string run_label(const FieldSet& fs) {
+  for (const char* key : {"restitution_host_intruder", "e_host_intruder"})
+    if (fs.has_attr(key)) {
+      char b[32];
+      std::snprintf(b, sizeof b, "e = %g", fs.attr(key, 0));
+      return b;
+    }
+  std::filesystem::path p(fs.source());
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
+bool bin_has_data(const Field& table, int bin) {
+  const std::size_t n = table.axes[1].size();
+  for (std::size_t k = 0; k < n; ++k)
+    if (std::isfinite(table.value[bin * n + k])) return true;
+  return false;
+}
+
+int default_bin(const FieldSet& fs, const Field& table) {
+  if (table.axes.size() != 2 || table.axes[0].name != "bin")
+    throw Error("field '" + table.name + "' has no bin axis");
+  const double target = 3.5 * fs.attr("intruder_diameter_m", 6e-3, &table);
+  const auto c = bin_centres(fs, table);
+  int best = -1;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const int b = static_cast<int>(i);
+    if (bin_has_data(table, b) && (best < 0 || std::fabs(c[i] - target) < std::fabs(c[best] - target))) best = b;
+  }
+  return best < 0 ? 0 : best;
+}
+
+io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* other,
+                              const ForceFigureOptions& opt) {
+  const Field* md = run.find("force_md");
+  const Field* eos = run.find("force_eos");
+  if (!md && !eos) run.require("force_md", "the force figure (force_md or force_eos)");
+  const Field& table = md ? *md : *eos;
+  if (table.axes.size() != 2 || table.axes[0].name != "bin" || table.axes[1].name != "slice")
+    throw Error("field '" + table.name + "' in " + run.source() + " is not a [bin, slice] table");
+  const int nbins = static_cast<int>(table.axes[0].size());
+  const int bin = opt.bin >= 0 ? opt.bin : default_bin(run, table);
+  if (bin >= nbins)
+    throw Error("--bin " + std::to_string(bin) + " is outside " + run.source() + " (bins 0–" +
+                std::to_string(nbins - 1) + ")");
+  if (!bin_has_data(table, bin)) {
+    std::string have;
+    for (int b = 0; b < nbins; ++b)
+      if (bin_has_data(table, b)) have += (have.empty() ? "" : ", ") + std::to_string(b);
+    throw Error("separation bin " + std::to_string(bin) + " of " + run.source() +
+                " has no force values: the intruders were never at that separation while measuring; bins with data: " +
+                (have.empty() ? "none (a longer run is needed)" : have));
+  }
+  if (opt.width < 300 || opt.height < 200 || opt.width > 8000 || opt.height > 8000)
+    throw Error("force figure size must be 300–8000 × 200–8000 px");
+  const double d_int = run.attr("intruder_diameter_m", 6e-3, &table);
+  const double centre = bin_centres(run, table)[bin];
+
+  std::vector<Curve> curves;
+  if (md) curves.push_back(phase_curve(*md, bin, kMd, true, "MD: intruder–host contacts"));
+  if (eos) curves.push_back(phase_curve(*eos, bin, kEos, false, "EOS: (P_left − P_right) × D, Eq. (1)"));
+
+  const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
+  AxesSpec ax;
+  ax.px = {std::round(6.0f * font), std::round(2.6f * font), std::round(opt.width - 7.2f * font),
+           std::round(opt.height - 6.4f * font)};
+  const int slices = static_cast<int>(table.axes[1].size());
+  ax.x0 = 0;
+  ax.x1 = slices;
+  for (int k = 0; k <= slices; k += std::max(1, slices / 5)) ax.xticks.push_back(k);
+  auto [y0, y1] = curves_y_range(curves, 0.1, true);
+  ax.y0 = y0;
+  ax.y1 = y1;
+  ax.font = font;
+  ax.xlabel = "phase slice k   (ωt = 2πk/" + std::to_string(slices) + ")";
+  ax.ylabel = "force / intruder weight m_I g";
+  char title[160];
+  std::snprintf(title, sizeof title,
+                "Horizontal force on the left intruder (attraction > 0), separation %.1f–%.1f D",
+                centre / d_int - 0.5, centre / d_int + 0.5);
+  ax.title = title;
+
+  // The inset: cycle-averaged MD force against separation, for this run and the other one when given.
+  std::vector<Curve> inset_curves;
+  if (const Field* m = run.find("force_md_mean")) inset_curves.push_back(mean_curve(run, *m, d_int, false));
+  if (other)
+    inset_curves.push_back(mean_curve(*other, other->require("force_md_mean", "the inset"), d_int, true));
+
+  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
+  Overlay& o = cv.overlay();
+  const Vec2f leg = legend_size(o, curves, font);
+  const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
+  ax.legend_corner = emptiest_corner(ax, curves, leg, 0.5f * font, order);
+  draw_axes(o, ax, curves);
+
+  if (!inset_curves.empty()) {
+    const Vec2f size{std::round(0.40f * ax.px.w), std::round(0.42f * ax.px.h)};
+    std::vector<Corner> free;
+    for (Corner c : order)
+      if (c != ax.legend_corner) free.push_back(c);
+    const Corner ic = emptiest_corner(ax, curves, size, 0.5f * font, free);
+    const Rect box = corner_box(ax.px, ic, size, 0.5f * font);
+    o.rect_filled(box, Rgba::hex(0xffffff));
+    o.rect(box, Rgba::hex(0xb0b0b0), 1);
+    const float f2 = 0.8f * font;
+    AxesSpec in;
+    in.font = f2;
+    in.px = {std::round(box.x + 4.2f * f2), std::round(box.y + 1.8f * f2), std::round(box.w - 5.0f * f2),
+             std::round(box.h - 4.6f * f2)};
+    double xlo = INFINITY, xhi = -INFINITY;
+    for (const Curve& c : inset_curves)
+      for (double x : c.x) {
+        xlo = std::min(xlo, x);
+        xhi = std::max(xhi, x);
+      }
+    in.x0 = std::floor(xlo);
+    in.x1 = std::ceil(xhi);
+    if (!(in.x1 > in.x0)) in.x1 = in.x0 + 1;
+    auto [iy0, iy1] = curves_y_range(inset_curves, 0.12, true);
+    in.y0 = iy0;
+    in.y1 = iy1;
+    in.xlabel = "separation / D";
+    in.title = "cycle average";
+    in.background = true;
+    in.legend_corner = Corner::top_right;
+    // The separation bin of the main plot, shaded.
+    const float bx0 =
+        in.px.x + static_cast<float>((centre / d_int - 0.5 - in.x0) / (in.x1 - in.x0)) * in.px.w;
+    const float bx1 =
+        in.px.x + static_cast<float>((centre / d_int + 0.5 - in.x0) / (in.x1 - in.x0)) * in.px.w;
+    o.rect_filled(in.px, Rgba::hex(0xffffff));
+    in.background = false;
+    o.rect_filled(
+        {std::max(bx0, in.px.x), in.px.y, std::min(bx1, in.px.right()) - std::max(bx0, in.px.x), in.px.h},
+        Rgba::hex(0xe8e8e8));
+    const Vec2f ileg = legend_size(o, inset_curves, f2);
+    const Corner iorder[] = {Corner::top_right, Corner::bottom_right, Corner::top_left, Corner::bottom_left};
+    in.legend_corner = emptiest_corner(in, inset_curves, ileg, 0.4f * f2, iorder);
+    draw_axes(o, in, inset_curves);
+  }
+  return cv.finish();
+}
+
+}  // namespace vb::render

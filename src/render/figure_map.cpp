@@ -1,0 +1,191 @@
+// Rows of phase-slice maps, the layout of the paper's Figs 1–4.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "render/figure.hpp"
+#include "render/markers.hpp"
+
+namespace vb::render {
+namespace {
+
+const Rgba kInk = Rgba::hex(0x1a1a1a);
+const Rgba kIntruder = Rgba::hex(0x141414);
+
+std::string phase_text(int k, int slices) {
+  // ωt = 2πk/slices, written as a multiple of π.
+  const double m = 2.0 * k / slices;
+  if (k == 0) return "ωt = 0";
+  char b[32];
+  if (std::fabs(m - 1) < 1e-9) return "ωt = π";
+  std::snprintf(b, sizeof b, "ωt = %gπ", std::round(m * 1000) / 1000);
+  return b;
+}
+
+struct Window {
+  double x0, x1, z0, z1;
+};
+
+}  // namespace
+
+io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt) {
+  const Field& f = fs.require(opt.field, "the map figure");
+  require_map(f);
+  if (opt.slices.empty()) throw Error("--slices is empty: give slice numbers such as 0,4,8,12,16");
+  const int nslices = static_cast<int>(f.axes[0].size());
+  for (int k : opt.slices)
+    if (k < 0 || k >= nslices)
+      throw Error("slice " + std::to_string(k) + " is outside field '" + f.name + "' (slices 0–" +
+                  std::to_string(nslices - 1) + ")");
+  if (opt.width < 200 || opt.width > 8000) throw Error("figure width must be 200–8000 px");
+  const FieldKind kind = parse_field_name(f.name);
+  const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
+  const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
+
+  // The right intruder of a two-intruder bin sits at the bin's centre (its position is blurred by the
+  // binning).
+  double sep = 0;
+  if (kind.intruders == 2) {
+    const double lo = fs.attr("bin_lo_m", NAN, &f), hi = fs.attr("bin_hi_m", NAN, &f);
+    sep = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::max(kind.bin, 0) + 0.5) * d_int;
+  }
+  const Grid g0 = map_grid(f, opt.slices[0]);
+  const double margin = opt.margin_d * d_int;
+  Window w{std::max(g0.x0, -margin), std::min(g0.x1, sep + margin), g0.z0,
+           std::min(g0.z1, g0.z0 + opt.layers * d_host)};
+  if (!(w.x1 > w.x0) || !(w.z1 > w.z0))
+    throw Error("field '" + f.name + "' has no pixels in the figure's window");
+
+  // Intruder heights and shock fronts, where the run wrote them.
+  const std::string iz_name = kind.intruders == 2 ? "intruder_z_b" + std::to_string(kind.bin) : "intruder_z";
+  const Field* iz = kind.intruders > 0 ? fs.find(iz_name) : nullptr;
+  if (kind.intruders > 0 && !iz)
+    std::fprintf(stderr, "vibrobed: warning: no field %s in %s: the intruder is not drawn\n", iz_name.c_str(),
+                 fs.source().c_str());
+  const Field* shock = fs.find("shock_z");
+  const bool arrows =
+      opt.arrows == Toggle::on || (opt.arrows == Toggle::automatic && kind.quantity == 'k' && shock);
+  if (opt.arrows == Toggle::on && !shock)
+    throw Error("--arrows needs the field shock_z, which " + fs.source() + " lacks");
+  const std::vector<double> iz_v = iz ? series(*iz) : std::vector<double>();
+  const std::vector<double> shock_v = arrows ? series(*shock) : std::vector<double>();
+
+  // Colour limits: fixed for the whole figure, from every shown pixel of every shown slice.
+  std::vector<double> shown;
+  const auto& zc = f.axes[1].coords;
+  const auto& xc = f.axes[2].coords;
+  // Pixels where no host centre can be are left out: within (D + d)/2 of an intruder, plus a pixel for its
+  // motion about the mean height. Their large |Δn|, |ΔK| would otherwise set the scale and wash out the halo.
+  // The right intruder of a bin is blurred over the bin's width.
+  const double px = std::max(xc[1] - xc[0], zc[1] - zc[0]);
+  const double excl = 0.5 * (d_int + d_host) + px;
+  auto covered = [&](double x, double z, int k) {
+    if (iz_v.empty() || !std::isfinite(iz_v[k])) return false;
+    const double dz = z - iz_v[k];
+    if (std::hypot(x, dz) < excl) return true;
+    return kind.intruders == 2 && std::fabs(x - sep) < excl + 0.5 * d_int && std::fabs(dz) < excl;
+  };
+  for (int k : opt.slices)
+    for (std::size_t iz = 0; iz < zc.size(); ++iz)
+      for (std::size_t ix = 0; ix < xc.size(); ++ix)
+        if (zc[iz] >= w.z0 && zc[iz] <= w.z1 && xc[ix] >= w.x0 && xc[ix] <= w.x1 &&
+            !covered(xc[ix], zc[iz], k))
+          shown.push_back(f.value[f.offset({static_cast<std::size_t>(k), iz, ix})]);
+  const ColormapId cmap = opt.colormap.value_or(kind.delta ? ColormapId::coolwarm : ColormapId::viridis);
+  const bool diverging = colormap(cmap).diverging;
+  Limits lim = diverging ? symmetric_limits(shown) : sequential_limits(shown);
+  if (opt.limit)
+    lim = diverging ? Limits{-std::fabs(*opt.limit), std::fabs(*opt.limit)} : Limits{lim.lo, *opt.limit};
+  if (!(lim.hi > lim.lo)) throw Error("--limit must be above the field's minimum " + std::to_string(lim.lo));
+
+  // Layout (px). Everything scales with the font, which scales with the width.
+  const int n = static_cast<int>(opt.slices.size());
+  const float font = std::clamp(opt.width / 95.0f, 10.0f, 20.0f);
+  const float left = 5.6f * font, gap = 0.9f * font, right = 1.0f * font;
+  const float top = 2.0f * font;
+  const float pw = (opt.width - left - right - (n - 1) * gap) / n;
+  if (pw < 20) throw Error("figure too narrow for " + std::to_string(n) + " panels: raise --width");
+  const float ph = std::round(pw * static_cast<float>((w.z1 - w.z0) / (w.x1 - w.x0)));
+  const float axis_h = 3.1f * font, bar_h = 0.9f * font;
+  const int height = static_cast<int>(std::ceil(top + ph + axis_h + 0.5f * font + bar_h + 3.4f * font));
+
+  c.begin(opt.width, height, Rgba::hex(0xffffff));
+  Overlay& o = c.overlay();
+  FieldStyle style;
+  style.colormap = cmap;
+  style.limits = lim;
+  style.smooth = opt.smooth;
+  DiskStyle disk_style;
+  disk_style.edge_px = 1;
+  disk_style.edge = Rgba::hex(0xffffff, 0.9f);
+  int zdec = 0, xdec = 0;
+  const auto zt = nice_ticks(w.z0 * 1e3, w.z1 * 1e3, 4, &zdec);
+  const auto xt =
+      nice_ticks(w.x0 * 1e3, w.x1 * 1e3, std::max(3, static_cast<int>(pw / (3.2f * font))), &xdec);
+  const float tick = 0.35f * font, small = 0.85f * font;
+  for (int p = 0; p < n; ++p) {
+    const int k = opt.slices[p];
+    const View v{{std::round(left + p * (pw + gap)), top, std::round(pw), ph}, w.x0, w.x1, w.z0, w.z1};
+    c.draw_field(v, map_grid(f, k), style);
+    if (iz && std::isfinite(iz_v[k])) {
+      std::vector<Disk> disks = {
+          {0.f, static_cast<float>(iz_v[k]), static_cast<float>(0.5 * d_int), kIntruder}};
+      if (kind.intruders == 2)
+        disks.push_back({static_cast<float>(sep), static_cast<float>(iz_v[k]),
+                         static_cast<float>(0.5 * d_int), kIntruder.with_alpha(0.45f)});
+      c.draw_disks(v, disks, disk_style);
+      if (kind.intruders == 2)
+        intruder_outline(o, v, sep, iz_v[k], 0.5 * d_int, Rgba::hex(0x141414), 1.2f, true);
+    }
+    o.rect(v.px.inset(-1), kInk, 1);  // on the pixels just outside the data
+    if (arrows) shock_arrow(o, v, shock_v[k], Side::left, std::min(1.6f * font, 0.3f * ph), kInk);
+    // Panel letter and phase above; shortened when the panel is narrow.
+    char title[96];
+    std::snprintf(title, sizeof title, "(%c)  k = %d,  %s", 'a' + p, k, phase_text(k, nslices).c_str());
+    if (o.text_size(font, title).x > pw) std::snprintf(title, sizeof title, "(%c) k = %d", 'a' + p, k);
+    o.text({v.px.x, top - 0.45f * font}, font, title, kInk, Align::left, VAlign::bottom);
+    for (double t : xt) {
+      const float x = std::round(v.to_px_x(t * 1e-3)) + 0.5f;
+      o.line({x, v.px.bottom()}, {x, v.px.bottom() + tick}, kInk, 1);
+      // A label reaching into the gap's far half would run into the neighbour's: leave it out.
+      const std::string l = format_number(t, xdec);
+      const float half = 0.5f * o.text_size(small, l).x;
+      const float lo = p == 0 ? 0.0f : v.px.x - 0.4f * gap;
+      const float hi = p == n - 1 ? static_cast<float>(opt.width) : v.px.right() + 0.4f * gap;
+      if (x - half >= lo && x + half <= hi)
+        o.text({x, v.px.bottom() + tick + 0.1f * font}, small, l, kInk, Align::centre);
+    }
+    if (p == 0)
+      for (double t : zt) {
+        const float y = std::round(v.to_px_y(t * 1e-3)) + 0.5f;
+        o.line({v.px.x - tick, y}, {v.px.x, y}, kInk, 1);
+        o.text({v.px.x - tick - 0.25f * font, y}, small, format_number(t, zdec), kInk, Align::right,
+               VAlign::middle);
+      }
+  }
+  const float panels_w = n * pw + (n - 1) * gap;
+  const std::string xlabel = kind.intruders == 2   ? "x relative to the left intruder [mm]"
+                             : kind.intruders == 1 ? "x relative to the intruder [mm]"
+                                                   : "x [mm]";
+  o.text({left + 0.5f * panels_w, top + ph + 1.5f * font}, font, xlabel, kInk, Align::centre);
+  o.text_vertical({1.0f * font, top + 0.5f * ph}, font, "z [mm]", kInk);
+  if (kind.intruders == 2) {
+    char b[96];
+    std::snprintf(b, sizeof b, "separation %.1f–%.1f D", fs.attr("bin_lo_m", sep - 0.5 * d_int, &f) / d_int,
+                  fs.attr("bin_hi_m", sep + 0.5 * d_int, &f) / d_int);
+    o.text({left + panels_w, top + ph + 1.5f * font}, font, b, kInk, Align::right);
+  }
+  const float bar_w = std::min(0.5f * panels_w, 40.0f * font);
+  ColorbarSpec cb;
+  cb.px = {std::round(left + 0.5f * (panels_w - bar_w)), std::round(top + ph + axis_h + 0.5f * font),
+           std::round(bar_w), std::round(bar_h)};
+  cb.map = cmap;
+  cb.limits = lim;
+  cb.label = (f.label.empty() ? f.name : f.label) + (f.units.empty() ? "" : " [" + f.units + "]");
+  cb.font = small;
+  colorbar(c, cb);
+  return c.finish();
+}
+
+}  // namespace vb::render

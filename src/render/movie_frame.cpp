@@ -1,0 +1,161 @@
+#include "render/movie_frame.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "core/error.hpp"
+#include "render/field_set.hpp"
+#include "render/markers.hpp"
+
+namespace vb::render {
+namespace {
+
+const Rgba kInk = Rgba::hex(0x1a1a1a);
+const Rgba kBackground = Rgba::hex(0xffffff);
+const Rgba kHost = Rgba::hex(0x5b84b1);
+const Rgba kIntruder = Rgba::hex(0xd9622b);
+const Rgba kOther = Rgba::hex(0x7fb069);
+
+Rgba species_colour(std::uint8_t s) {
+  return s == 0 ? kHost : (s == 1 ? kIntruder : kOther);
+}
+
+void phase_dial(Overlay& o, Vec2f centre, float r, double phase, float font) {
+  o.circle_filled(centre, r, Rgba::hex(0xf0f0f0));
+  o.circle(centre, r, kInk, 1.5f);
+  for (int q = 0; q < 4; ++q) {
+    const float a = static_cast<float>(M_PI) * 0.5f * q;
+    o.line({centre.x + 0.8f * r * std::sin(a), centre.y - 0.8f * r * std::cos(a)},
+           {centre.x + r * std::sin(a), centre.y - r * std::cos(a)}, kInk, 1);
+  }
+  // Clockwise from the top: ωt = 0 is the floor's lowest point (z_b = −A cos ωt).
+  const float a = static_cast<float>(2 * M_PI * phase);
+  const Vec2f tip{centre.x + 0.85f * r * std::sin(a), centre.y - 0.85f * r * std::cos(a)};
+  o.line(centre, tip, Rgba::hex(0xb2182b), 2.5f);
+  o.circle_filled(centre, 2.5f, kInk);
+}
+
+void phase_bar(Overlay& o, const Rect& r, double phase) {
+  o.rect_filled(r, Rgba::hex(0xf0f0f0));
+  o.rect_filled({r.x, r.y, static_cast<float>(phase) * r.w, r.h}, Rgba::hex(0xb2182b, 0.6f));
+  o.rect(r, kInk, 1);
+  for (int q = 1; q < 4; ++q)
+    o.line({r.x + q * 0.25f * r.w, r.bottom()}, {r.x + q * 0.25f * r.w, r.bottom() - 0.4f * r.h}, kInk, 1);
+}
+
+}  // namespace
+
+void check_movie_size(int width, int height) {
+  if (width < 64 || height < 64 || width > 8192 || height > 8192 || width % 2 || height % 2)
+    throw Error("movie frame size " + std::to_string(width) + "×" + std::to_string(height) +
+                " is not allowed: both sides must be even (H.264 in yuv420p) and 64–8192 px, e.g. 1280x720");
+}
+
+io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle& s, const Underlay* u) {
+  check_movie_size(s.width, s.height);
+  if (!(p.width > 0)) throw Error("movie frame: the particle view has no box width");
+  const float font = std::max(11.0f, std::round(s.height / 40.0f));  // px; readable on small frames too
+  const float header = std::round(3.2f * font);
+  const float ppm = s.width / static_cast<float>(p.width);  // px per m
+  const View v{{0, header, static_cast<float>(s.width), s.height - header},
+               0,
+               p.width,
+               s.z_lo,
+               s.z_lo + (s.height - header) / ppm};
+  // The header keeps the clear colour: the GL layers are clipped to the bed below it, and the colorbar's ramp
+  // is drawn there through GL, so the header cannot be an overlay rectangle painted afterwards.
+  c.begin(s.width, s.height, kBackground);
+  Overlay& o = c.overlay();
+
+  if (u && u->field) {
+    const int ns = static_cast<int>(u->field->axes[0].size());
+    const int k = p.slice >= 0 ? p.slice % ns : static_cast<int>(std::lround(p.phase * ns)) % ns;
+    Grid g = map_grid(*u->field, k);
+    FieldStyle st = u->style;
+    if (u->follow_intruder)
+      for (std::size_t i = 0; i < p.species.size(); ++i)
+        if (p.species[i] == 1) {
+          g.x0 += p.x[i];
+          g.x1 += p.x[i];
+          break;
+        }
+    st.periodic_x = std::fabs((g.x1 - g.x0) - p.width) < 1e-6 * p.width;
+    st.over = kBackground;
+    c.draw_field(v, g, st);
+  }
+
+  // Disks, with copies across the periodic seam for those that straddle it.
+  std::vector<Disk> disks;
+  disks.reserve(p.x.size() + 64);
+  const Colormap& cm = colormap(s.scalar_map);
+  const bool by_scalar = s.colour_by_scalar && p.scalar.size() == p.x.size();
+  const double span = s.scalar_limits.hi - s.scalar_limits.lo;
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    const std::uint8_t sp = p.species.empty() ? 0 : p.species[i];
+    Rgba col = by_scalar && sp == 0 ? cm.at((p.scalar[i] - s.scalar_limits.lo) / span) : species_colour(sp);
+    const auto x = static_cast<float>(p.x[i]), z = static_cast<float>(p.z[i]),
+               r = static_cast<float>(p.radius[i]);
+    disks.push_back({x, z, r, col});
+    if (p.x[i] < p.radius[i]) disks.push_back({x + static_cast<float>(p.width), z, r, col});
+    if (p.x[i] > p.width - p.radius[i]) disks.push_back({x - static_cast<float>(p.width), z, r, col});
+  }
+  DiskStyle ds;
+  ds.edge_px = ppm * 2e-3f > 8 ? 1.0f : 0.0f;  // outlines only where disks are big enough to show them
+  c.draw_disks(v, disks, ds);
+
+  // The floor, then the header's contents.
+  const float fy = v.to_px_y(p.floor_z);
+  if (fy < s.height) o.rect_filled({0, fy, static_cast<float>(s.width), s.height - fy}, Rgba::hex(0x5a5a5a));
+  o.line({0, fy}, {static_cast<float>(s.width), fy}, kInk, 2);
+  o.line({0, header - 0.5f}, {static_cast<float>(s.width), header - 0.5f}, Rgba::hex(0xb0b0b0), 1);
+  const float mid = 0.5f * header;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "t = %.4f s", p.time);
+  float x = font;
+  if (!s.title.empty()) {
+    o.text({x, mid}, font, s.title, kInk, Align::left, VAlign::middle);
+    x += o.text_size(font, s.title).x + 1.5f * font;
+  }
+  o.text({x, mid}, font, buf, kInk, Align::left, VAlign::middle);
+  x += o.text_size(font, "t = 00.0000 s").x + 1.2f * font;
+  if (p.cycle >= 0) {
+    std::snprintf(buf, sizeof buf, "cycle %lld", static_cast<long long>(p.cycle));
+    o.text({x, mid}, font, buf, Rgba::hex(0x555555), Align::left, VAlign::middle);
+    x += o.text_size(font, "cycle 00000").x + 1.2f * font;
+  }
+  const float dial_r = 0.38f * header;
+  if (s.dial) {
+    phase_dial(o, {x + dial_r, mid}, dial_r, p.phase, font);
+    x += 2 * dial_r + 0.6f * font;
+  } else {
+    phase_bar(o, {x, mid - 0.35f * font, 8 * font, 0.7f * font}, p.phase);
+    x += 8.6f * font;
+  }
+  std::snprintf(buf, sizeof buf, "ωt/2π = %.2f", p.phase);
+  o.text({x, mid}, font, buf, kInk, Align::left, VAlign::middle);
+  x += o.text_size(font, buf).x + font;  // where the left-hand items end
+
+  // Right side: scale bar, then the colorbar of whatever is coloured by value.
+  float xr = s.width - font;
+  const float bar_px = static_cast<float>(s.scale_bar_m) * ppm;
+  std::snprintf(buf, sizeof buf, "%g mm", s.scale_bar_m * 1e3);
+  o.line({xr - bar_px, mid + 0.3f * font}, {xr, mid + 0.3f * font}, kInk, 3);
+  o.line({xr - bar_px, mid}, {xr - bar_px, mid + 0.6f * font}, kInk, 1.5f);
+  o.line({xr, mid}, {xr, mid + 0.6f * font}, kInk, 1.5f);
+  o.text({xr - 0.5f * bar_px, mid - 0.1f * font}, 0.85f * font, buf, kInk, Align::centre, VAlign::bottom);
+  xr -= bar_px + 2 * font;
+  std::vector<ColorbarSpec> bars;
+  if (by_scalar) bars.push_back({{}, s.scalar_map, s.scalar_limits, s.scalar_label, 0.7f * font});
+  if (u && u->field) bars.push_back({{}, u->style.colormap, u->style.limits, u->label, 0.7f * font});
+  for (ColorbarSpec& cb : bars) {
+    const float w = std::round(8 * font);
+    if (xr - w < x) break;  // no room on a narrow frame: the colour scale is left out rather than overlapped
+    cb.px = {std::round(xr - w), std::round(0.3f * font), w, std::round(0.6f * font)};
+    colorbar(c, cb);
+    xr -= w + 2 * font;
+  }
+  return c.finish();
+}
+
+}  // namespace vb::render

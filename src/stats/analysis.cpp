@@ -1,0 +1,488 @@
+#include "stats/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "stats/eos.hpp"
+
+namespace vb::stats {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMicro = 1e6;   // J → µJ
+constexpr int kShockDraws = 200;  // bootstrap draws of the shock height
+
+std::size_t plane(const Config& c) { return static_cast<std::size_t>(c.nz) * c.nx; }
+
+Axis slice_axis(const Config& c) {
+  Axis a{"slice", "", {}};
+  for (int k = 0; k < c.slices; ++k) a.coords.push_back(k);
+  return a;
+}
+Axis z_axis(const Config& c) {
+  Axis a{"z", "m", {}};
+  for (int r = 0; r < c.nz; ++r) a.coords.push_back(c.z_centre(r));
+  return a;
+}
+Axis x_axis(const Config& c, bool relative) {
+  Axis a{"x", "m", {}};
+  for (int i = 0; i < c.nx; ++i) a.coords.push_back(relative ? c.rel_x_centre(i) : c.lab_x_centre(i));
+  return a;
+}
+Axis bin_axis(int bins) {
+  Axis a{"bin", "", {}};
+  for (int k = 0; k < bins; ++k) a.coords.push_back(k);
+  return a;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void common_attrs(Field& f, const Config& c) {
+  f.attrs["intruder_diameter_m"] = c.intruder_diameter;
+  f.attrs["host_diameter_m"] = c.host_diameter;
+  f.attrs["pixel_m"] = c.pixel;
+  f.attrs["slices"] = c.slices;
+  f.attrs["period_s"] = c.period;
+}
+
+// Where a map's slice k lives: group g0 + k · stride of `b`.
+struct MapSource {
+  const BlockSums* b;
+  std::size_t g0, stride;
+  std::size_t group(int k) const { return g0 + static_cast<std::size_t>(k) * stride; }
+};
+
+Field map_field(const std::string& name, const std::string& label, const std::string& units, const Config& c,
+                bool relative, const MapSource& src, std::size_t comp, double scale) {
+  Field f{name, label, units, {slice_axis(c), z_axis(c), x_axis(c, relative)}, {}, {}, 0, 0, {}};
+  f.value.resize(f.size());
+  f.error.resize(f.size());
+  std::vector<double> neff;
+  double samples = 0;
+  const std::size_t p = plane(c);
+  for (int k = 0; k < c.slices; ++k) {
+    const std::size_t g = src.group(k);
+    samples += src.b->weight(g);
+    for (std::size_t e = 0; e < p; ++e) {
+      const Estimate m = src.b->estimate(g, e, comp);
+      f.value[k * p + e] = m.mean * scale;
+      f.error[k * p + e] = m.error * scale;
+      if (m.error > 0) neff.push_back(m.n_effective);
+    }
+  }
+  f.samples = samples / c.slices;
+  f.n_effective = median(neff);
+  common_attrs(f, c);
+  return f;
+}
+
+// The x-averaged reference profile [slice, z] of component comp.
+Field profile_field(const std::string& name, const std::string& label, const std::string& units, const Config& c,
+                    const BlockSums& b, std::size_t comp, double scale) {
+  Field f{name, label, units, {slice_axis(c), z_axis(c)}, {}, {}, 0, 0, {}};
+  f.value.resize(f.size());
+  f.error.resize(f.size());
+  std::vector<double> neff;
+  double samples = 0;
+  for (int k = 0; k < c.slices; ++k) {
+    samples += b.weight(k);
+    for (int r = 0; r < c.nz; ++r) {
+      const Estimate m = b.estimate(k, r, comp);
+      f.value[k * c.nz + r] = m.mean * scale;
+      f.error[k * c.nz + r] = m.error * scale;
+      if (m.error > 0) neff.push_back(m.n_effective);
+    }
+  }
+  f.samples = samples / c.slices;
+  f.n_effective = median(neff);
+  common_attrs(f, c);
+  f.attrs["x_averaged"] = 1;
+  return f;
+}
+
+// EOS pressure per pixel with its error from the errors of n and K and their covariance (same samples).
+Field pressure_field(const std::string& name, const std::string& label, const Config& c, bool relative,
+                     const MapSource& src) {
+  Field f{name, label, "N/m", {slice_axis(c), z_axis(c), x_axis(c, relative)}, {}, {}, 0, 0, {}};
+  f.value.resize(f.size());
+  f.error.resize(f.size());
+  const std::size_t p = plane(c);
+  const double nc = c.n_c_per_pixel(), area = c.pixel * c.pixel;
+  double clipped = 0, samples = 0;
+  std::vector<double> neff;
+  for (int k = 0; k < c.slices; ++k) {
+    const std::size_t g = src.group(k);
+    samples += src.b->weight(g);
+    for (std::size_t e = 0; e < p; ++e) {
+      const Estimate n = src.b->estimate(g, e, 0), kk = src.b->estimate(g, e, 1);
+      const Pressure pr = eos_pressure(n.mean, kk.mean, nc, c.eos_clip, area);
+      const double cov = src.b->covariance(g, e);
+      const double var = pr.dp_dn * pr.dp_dn * n.error * n.error + pr.dp_dk * pr.dp_dk * kk.error * kk.error +
+                         2.0 * pr.dp_dn * pr.dp_dk * cov;
+      f.value[k * p + e] = pr.p;
+      f.error[k * p + e] = std::isfinite(var) ? std::sqrt(std::max(0.0, var)) : kNaN;
+      clipped += pr.clipped;
+      if (kk.error > 0) neff.push_back(kk.n_effective);
+    }
+  }
+  f.samples = samples / c.slices;
+  f.n_effective = median(neff);
+  common_attrs(f, c);
+  f.attrs["n_c_per_pixel"] = nc;
+  f.attrs["eos_clip"] = c.eos_clip;
+  f.attrs["clipped_pixels"] = clipped;
+  return f;
+}
+
+// run map − reference profile broadcast along x.
+Field delta_field(const std::string& name, const std::string& label, const Field& map, const Field& profile,
+                  const Config& c) {
+  Field f = map;
+  f.name = name;
+  f.label = label;
+  const std::size_t p = plane(c);
+  for (int k = 0; k < c.slices; ++k)
+    for (int r = 0; r < c.nz; ++r)
+      for (int a = 0; a < c.nx; ++a) {
+        const std::size_t i = k * p + static_cast<std::size_t>(r) * c.nx + a, j = k * c.nz + r;
+        f.value[i] = map.value[i] - profile.value[j];
+        f.error[i] = std::hypot(map.error[i], profile.error[j]);
+      }
+  f.attrs["reference_samples"] = profile.samples;
+  f.attrs["reference_x_averaged"] = 1;
+  return f;
+}
+
+Field series_field(const std::string& name, const std::string& label, const std::string& units, Axis axis) {
+  Field f{name, label, units, {std::move(axis)}, {}, {}, 0, 0, {}};
+  f.value.assign(f.size(), kNaN);
+  f.error.assign(f.size(), kNaN);
+  return f;
+}
+
+// Per-slice means of a one-entry BlockSums, groups g0 + k · stride.
+Field slice_series(const std::string& name, const std::string& label, const std::string& units, const Config& c,
+                   const BlockSums& b, std::size_t g0, std::size_t stride) {
+  Field f = series_field(name, label, units, slice_axis(c));
+  std::vector<double> neff;
+  double samples = 0;
+  for (int k = 0; k < c.slices; ++k) {
+    const Estimate m = b.estimate(g0 + k * stride, 0);
+    f.value[k] = m.mean;
+    f.error[k] = m.error;
+    samples += m.samples;
+    if (m.error > 0) neff.push_back(m.n_effective);
+  }
+  f.samples = samples / c.slices;
+  f.n_effective = median(neff);
+  common_attrs(f, c);
+  return f;
+}
+
+void add_scalar(Analysis& a, std::string name, std::string unit, double v, double e, double neff, double n) {
+  a.scalars.push_back({std::move(name), std::move(unit), v, e, neff, n});
+}
+
+// Reference fields (n0, k0, p0, profiles, shock front) from a lab-frame observer.
+void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Field& n0z, Field& k0z) {
+  const MapSource src{&lab.map(), 0, 1};
+  a.fields.push_back(map_field("n0", "n̄₀", "hosts per pixel", c, false, src, 0, 1.0));
+  a.fields.push_back(map_field("k0", "K̄₀", "µJ per pixel", c, false, src, 1, kMicro));
+  a.fields.push_back(pressure_field("p0", "P₀ (EOS)", c, false, src));
+  n0z = profile_field("n0_z", "n̄₀(z), x-averaged", "hosts per pixel", c, lab.profile(), 0, 1.0);
+  k0z = profile_field("k0_z", "K̄₀(z), x-averaged", "µJ per pixel", c, lab.profile(), 1, kMicro);
+  a.fields.push_back(n0z);
+  a.fields.push_back(k0z);
+  Field shock = series_field("shock_z", "shock front height", "m", slice_axis(c));
+  for (int k = 0; k < c.slices; ++k) {
+    std::vector<double> prof(c.nz), err(c.nz);
+    for (int r = 0; r < c.nz; ++r) {
+      prof[r] = k0z.value[k * c.nz + r];
+      err[r] = k0z.error[k * c.nz + r];
+    }
+    const ShockEstimate s = shock_estimate(prof, err, c.z_lo, c.pixel, kShockDraws, 0x5eedULL + k);
+    shock.value[k] = s.z;
+    shock.error[k] = s.error;
+  }
+  shock.samples = k0z.samples;
+  shock.n_effective = k0z.n_effective;
+  common_attrs(shock, c);
+  shock.attrs["smoothing_binomial_rows"] = 3;
+  shock.attrs["bootstrap_draws"] = kShockDraws;
+  a.fields.push_back(std::move(shock));
+  const double hs = static_cast<double>(c.hosts) * lab.map().weight(0) * c.slices;
+  if (hs > 0) add_scalar(a, "overflow_fraction_reference", "", lab.overflow() / hs, 0, 0, hs);
+}
+
+// Halo depth around a single intruder: hosts in the ring D/2 + d … 1.5 D of pixels around its instantaneous
+// centre, against what the reference density would put into the same pixels: h = N̄ / E − 1, with
+// E = Σ_r (ring pixels in row r per sample) · n̄₀(r). σ² = (σ_N / E)² + (N̄ σ_E / E²)², where σ_E adds the
+// reference rows' errors in quadrature (rows taken as independent; the x-averaged reference is the minor term).
+void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) {
+  Field f = series_field("halo_depth", "halo depth Δn₁ / n̄₀ in the ring", "", slice_axis(c));
+  double e_all = 0, var_e_all = 0;
+  const double w_all = s.ring().weight(c.slices);
+  for (int k = 0; k < c.slices; ++k) {
+    const Estimate nr = s.ring().estimate(k, 0);
+    double e = 0, ve = 0, e_tot = 0;
+    for (int r = 0; r < c.nz; ++r) {
+      const double rows = s.ring_rows()[static_cast<std::size_t>(k) * c.nz + r];
+      const double n0 = n0z.value[k * c.nz + r], s0 = n0z.error[k * c.nz + r];
+      if (rows == 0) continue;
+      e += rows / nr.samples * n0;
+      ve += std::pow(rows / nr.samples * s0, 2);
+      e_tot += rows * n0;
+      var_e_all += std::pow(rows / w_all * s0, 2);
+    }
+    e_all += e_tot / w_all;
+    f.value[k] = nr.mean / e - 1.0;
+    f.error[k] = std::sqrt(std::pow(nr.error / e, 2) + std::pow(nr.mean * std::sqrt(ve) / (e * e), 2));
+  }
+  const Estimate all = s.ring().estimate(c.slices, 0);
+  const double h = all.mean / e_all - 1.0;
+  const double he = std::sqrt(std::pow(all.error / e_all, 2) + std::pow(all.mean * std::sqrt(var_e_all) / (e_all * e_all), 2));
+  f.samples = w_all / c.slices;
+  f.n_effective = all.n_effective / c.slices;
+  common_attrs(f, c);
+  f.attrs["ring_inner_m"] = s.ring_inner();
+  f.attrs["ring_outer_m"] = s.ring_outer();
+  f.attrs["mean"] = h;
+  f.attrs["mean_error"] = he;
+  a.fields.push_back(std::move(f));
+  add_scalar(a, "halo_depth", "", h, he, all.n_effective, all.samples);
+  add_scalar(a, "halo_ring_hosts", "hosts per sample", all.mean, all.error, all.n_effective, all.samples);
+}
+
+void single_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field* n0z, const Field* k0z) {
+  const MapSource src{&s.map(), 0, 1};
+  Field n1 = map_field("n1", "n̄₁", "hosts per pixel", c, true, src, 0, 1.0);
+  Field k1 = map_field("k1", "K̄₁", "µJ per pixel", c, true, src, 1, kMicro);
+  if (n0z) {
+    a.fields.push_back(delta_field("dn1", "Δn₁", n1, *n0z, c));
+    a.fields.push_back(delta_field("dk1", "ΔK₁", k1, *k0z, c));
+  }
+  a.fields.push_back(std::move(n1));
+  a.fields.push_back(std::move(k1));
+  a.fields.push_back(pressure_field("p1", "P₁ (EOS)", c, true, src));
+  a.fields.push_back(slice_series("intruder_z", "intruder height", "m", c, s.height(), 0, 1));
+  if (n0z)
+    halo(a, c, s, *n0z);
+  else
+    a.notes.push_back("halo depth and Δn₁, ΔK₁ need a reference run (stats.reference or --reference)");
+}
+
+// The EOS force on the left intruder at slice k of bin K: (P_left − P_right) · D / W_I, P in the pixels just
+// left and right of it (Config::eos_offset) in the row of its mean height at that slice. P_left pushes it
+// towards the other intruder: positive = attraction. The two pixels' errors add in quadrature (their
+// covariance is not kept; a positive one would make the true error smaller).
+void eos_force(const Config& c, const Field& p, const Field& zleft, int k, double& f, double& e) {
+  f = e = kNaN;
+  const double z = zleft.value[k];
+  if (!std::isfinite(z)) return;
+  const int r = grid_row(z, c);
+  if (r < 0 || r >= c.nz) return;
+  const int off = c.eos_offset();
+  const int al = ((c.half() - off) % c.nx + c.nx) % c.nx, ar = (c.half() + off) % c.nx;
+  const std::size_t base = k * plane(c) + static_cast<std::size_t>(r) * c.nx;
+  const double scale = c.intruder_diameter / c.intruder_weight();
+  f = (p.value[base + al] - p.value[base + ar]) * scale;
+  e = std::hypot(p.error[base + al], p.error[base + ar]) * scale;
+}
+
+void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field* n0z, const Field* k0z) {
+  const int bins = c.bins;
+  Field fmd{"force_md", "MD force on the left intruder towards the other", "intruder weights",
+            {bin_axis(bins), slice_axis(c)}, {}, {}, 0, 0, {}};
+  fmd.value.assign(fmd.size(), kNaN);
+  fmd.error.assign(fmd.size(), kNaN);
+  Field feos = fmd;
+  feos.name = "force_eos";
+  feos.label = "EOS force (P_left − P_right) D on the left intruder";
+  Field fmd_mean = series_field("force_md_mean", "cycle-averaged MD force", "intruder weights", bin_axis(bins));
+  Field feos_mean = series_field("force_eos_mean", "cycle-averaged EOS force", "intruder weights", bin_axis(bins));
+  std::vector<double> neff_md;
+  for (int K = 0; K < bins; ++K) {
+    for (int k = 0; k < c.slices; ++k) {
+      const Estimate m = pf.force().estimate(pf.group(k, K), 0);
+      fmd.value[fmd.offset({std::size_t(K), std::size_t(k)})] = m.mean;
+      fmd.error[fmd.offset({std::size_t(K), std::size_t(k)})] = m.error;
+      if (m.error > 0) neff_md.push_back(m.n_effective);
+    }
+    // The time average over every window spent in bin K (all slices pooled), with its own block error.
+    const Estimate mm = pf.force().estimate(static_cast<std::size_t>(c.slices) * bins + K, 0);
+    fmd_mean.value[K] = mm.mean;
+    fmd_mean.error[K] = mm.error;
+    double min_w = INFINITY;
+    for (int k = 0; k < c.slices; ++k) min_w = std::min(min_w, pf.maps().weight(pf.group(k, K)));
+    if (min_w < 1) {
+      a.notes.push_back("bin " + std::to_string(K) + " has a phase slice without samples: no maps or EOS force");
+      continue;
+    }
+    const MapSource src{&pf.maps(), static_cast<std::size_t>(K), static_cast<std::size_t>(bins)};
+    const std::string b = "_b" + std::to_string(K);
+    Field n2 = map_field("n2" + b, "n̄₂", "hosts per pixel", c, true, src, 0, 1.0);
+    Field k2 = map_field("k2" + b, "K̄₂", "µJ per pixel", c, true, src, 1, kMicro);
+    Field p2 = pressure_field("p2" + b, "P₂ (EOS)", c, true, src);
+    Field zl = slice_series("intruder_z" + b, "left intruder height", "m", c, pf.height(), K, bins);
+    double sum = 0, var = 0;
+    for (int k = 0; k < c.slices; ++k) {
+      double f, e;
+      eos_force(c, p2, zl, k, f, e);
+      feos.value[feos.offset({std::size_t(K), std::size_t(k)})] = f;
+      feos.error[feos.offset({std::size_t(K), std::size_t(k)})] = e;
+      sum += f;
+      var += e * e;
+    }
+    // Mean over the slices; the slices' errors add in quadrature.
+    feos_mean.value[K] = sum / c.slices;
+    feos_mean.error[K] = std::sqrt(var) / c.slices;
+    std::vector<Field> out;
+    if (n0z) {
+      out.push_back(delta_field("dn2" + b, "Δn₂", n2, *n0z, c));
+      out.push_back(delta_field("dk2" + b, "ΔK₂", k2, *k0z, c));
+    }
+    for (Field* f : {&n2, &k2, &p2, &zl}) out.push_back(std::move(*f));
+    for (Field& f : out) {
+      f.attrs["bin"] = K;
+      f.attrs["bin_lo_m"] = K * c.intruder_diameter;
+      f.attrs["bin_hi_m"] = (K + 1) * c.intruder_diameter;
+      a.fields.push_back(std::move(f));
+    }
+  }
+  if (!n0z) a.notes.push_back("Δn₂, ΔK₂ need a reference run (stats.reference or --reference)");
+  const double total = pf.occupancy().total_weight();
+  for (Field* f : {&fmd, &feos, &fmd_mean, &feos_mean}) {
+    common_attrs(*f, c);
+    f->attrs["intruder_weight_N"] = c.intruder_weight();
+    f->attrs["bin_width_m"] = c.intruder_diameter;
+    f->samples = total / c.slices;
+  }
+  feos.attrs["eos_offset_m"] = c.eos_offset() * c.pixel;
+  feos_mean.attrs["eos_offset_m"] = feos.attrs["eos_offset_m"];
+  fmd.n_effective = median(neff_md);
+  fmd.attrs["window_s"] = c.window();
+  // The window of slice k ends at ωt = 2πk/20: its mean phase lies half a slice earlier.
+  fmd.attrs["window_phase_offset_slices"] = -0.5;
+  for (Field* f : {&fmd, &feos, &fmd_mean, &feos_mean}) a.fields.push_back(std::move(*f));
+
+  Field occ = series_field("separation_time", "fraction of time in separation bin", "", bin_axis(c.total_bins));
+  for (int K = 0; K < c.total_bins; ++K) {
+    const Estimate m = pf.occupancy().estimate(0, K);
+    occ.value[K] = m.mean;
+    occ.error[K] = m.error;
+  }
+  occ.samples = total;
+  common_attrs(occ, c);
+  occ.attrs["bin_width_m"] = c.intruder_diameter;
+  a.fields.push_back(std::move(occ));
+  Axis sep{"separation", "m", {}};
+  for (int i = 0; i < c.fine_bins; ++i) sep.coords.push_back((i + 0.5) * c.pixel);
+  Field hist = series_field("separation_hist", "separation histogram (fraction per pixel-wide bin)", "", sep);
+  for (int i = 0; i < c.fine_bins; ++i) {
+    const Estimate m = pf.fine().estimate(0, i);
+    hist.value[i] = m.mean;
+    hist.error[i] = m.error;
+  }
+  hist.samples = total;
+  common_attrs(hist, c);
+  a.fields.push_back(std::move(hist));
+}
+
+void cluster_fields(Analysis& a, const Config& c, const Clusters& cl) {
+  const Estimate nn = cl.scalars().estimate(0, 0), big = cl.scalars().estimate(0, 1);
+  add_scalar(a, "cluster_nn_distance", "m", nn.mean, nn.error, nn.n_effective, nn.samples);
+  add_scalar(a, "cluster_largest_fraction", "", big.mean, big.error, big.n_effective, big.samples);
+  Field sizes = series_field("cluster_sizes", "fraction of intruders in clusters of each size", "",
+                             bin_axis(static_cast<int>(cl.sizes().entries())));
+  for (std::size_t s = 0; s < cl.sizes().entries(); ++s) {
+    sizes.axes[0].coords[s] = static_cast<double>(s + 1);
+    const Estimate m = cl.sizes().estimate(0, s);
+    sizes.value[s] = m.mean;
+    sizes.error[s] = m.error;
+  }
+  sizes.axes[0].name = "size";
+  sizes.samples = nn.samples;
+  common_attrs(sizes, c);
+  sizes.attrs["link_distance_m"] = c.intruder_diameter + c.host_diameter;
+  a.fields.push_back(std::move(sizes));
+  const std::size_t nb = cl.series().size();
+  Field series = series_field("cluster_nn_series", "mean nearest-neighbour distance per block", "m",
+                              Axis{"time", "s", {}});
+  for (std::size_t b = 0; b < nb; ++b) series.axes[0].coords.push_back((b + 1.0) * c.block_cycles * c.period);
+  series.value.resize(nb);
+  series.error.clear();  // one value per block: its spread is the scatter of the series itself
+  for (std::size_t b = 0; b < nb; ++b) series.value[b] = cl.series()[b] / std::max(1.0, cl.series_runs()[b]);
+  series.samples = static_cast<double>(c.block_cycles) * c.slices;
+  common_attrs(series, c);
+  a.fields.push_back(std::move(series));
+  a.fields.push_back(slice_series("intruder_z", "mean intruder height", "m", c, cl.height(), 0, 1));
+}
+
+}  // namespace
+
+const Field* Analysis::find(const std::string& name) const {
+  for (const auto& f : fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+const Scalar* Analysis::scalar(const std::string& name) const {
+  for (const auto& s : scalars)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+Analysis analyse(const StatsSet& run_in, const StatsSet* reference_in) {
+  StatsSet run = run_in;  // sealed copies: the open block counts as a block for every observer alike
+  run.close_block();
+  const Config& c = run.config();
+  Analysis a;
+  std::optional<StatsSet> ref;
+  if (reference_in) {
+    if (!reference_in->lab())
+      throw Error("the reference run has no lab-frame statistics: it must be a run of the same bed without "
+                  "intruders, with stats.enabled = true");
+    if (const std::string d = c.reference_difference(reference_in->config()); !d.empty())
+      throw Error("the reference run does not fit this run's bed or grid (" + d + ")");
+    ref = *reference_in;
+    ref->close_block();
+  }
+  add_scalar(a, "samples", "", static_cast<double>(run.samples()), 0, 0, static_cast<double>(run.samples()));
+  add_scalar(a, "cycles", "", static_cast<double>(run.samples()) / c.slices, 0, 0, static_cast<double>(run.samples()));
+  add_scalar(a, "blocks", "", static_cast<double>(run.blocks()), 0, 0, static_cast<double>(run.blocks()));
+  add_scalar(a, "runs", "", run.runs(), 0, 0, run.runs());
+  if (run.blocks() < 2)
+    a.notes.push_back("fewer than two blocks of stats.block_cycles cycles: the standard errors are undefined (NaN)");
+
+  Field n0z, k0z;
+  bool have_ref = false;
+  if (ref) {
+    reference_fields(a, c, *ref->lab(), n0z, k0z);
+    have_ref = true;
+  } else if (run.lab()) {
+    reference_fields(a, c, *run.lab(), n0z, k0z);
+    have_ref = true;
+  }
+  if (run.single()) single_fields(a, c, *run.single(), have_ref ? &n0z : nullptr, have_ref ? &k0z : nullptr);
+  if (run.pair()) pair_fields(a, c, *run.pair(), have_ref ? &n0z : nullptr, have_ref ? &k0z : nullptr);
+  if (run.clusters()) cluster_fields(a, c, *run.clusters());
+  const double host_samples = static_cast<double>(c.hosts) * static_cast<double>(run.samples());
+  double over = 0;
+  if (run.single()) over = run.single()->overflow();
+  if (run.pair()) over = std::max(over, run.pair()->overflow());
+  if (run.lab()) over = std::max(over, run.lab()->overflow());
+  if (host_samples > 0) {
+    add_scalar(a, "overflow_fraction", "", over / host_samples, 0, 0, host_samples);
+    if (over / host_samples > 0.01)
+      a.notes.push_back("more than 1 % of the hosts were above the grid: raise stats.height");
+  }
+  return a;
+}
+
+}  // namespace vb::stats

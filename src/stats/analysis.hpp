@@ -1,0 +1,45 @@
+#pragma once
+// Analysis: Fields and numbers from accumulators alone, no simulation (DESIGN.md §1, §4). Every value carries a
+// standard error and the number of samples behind it.
+//
+// Fields (names are the contract with the renderer, core/field.hpp; maps are [slice, z, x]):
+//   reference (lab frame, x = lab pixel centres): n0, k0, p0; x-averaged profiles n0_z, k0_z [slice, z];
+//     shock_z [slice]
+//   one intruder (x relative to it): n1, k1, p1, dn1, dk1; intruder_z [slice]; halo_depth [slice]
+//   two intruders, bin K (separation in [K·D, (K+1)·D), x relative to the left one): n2_b<K>, k2_b<K>,
+//     p2_b<K>, dn2_b<K>, dk2_b<K>, intruder_z_b<K> [slice]; force_md, force_eos [bin, slice];
+//     force_md_mean, force_eos_mean [bin]; separation_time [bin] (all bins to W/2), separation_hist [sep]
+//   many intruders: cluster_sizes [size], cluster_nn_series [block], intruder_z [slice]
+// Units: n in hosts per pixel, k in µJ per pixel, p in N/m, forces in intruder weights (attraction positive),
+// heights in m. The Δ maps subtract the x-averaged reference profile (the better estimator of a homogeneous
+// bed); their errors add the two runs' errors in quadrature (independent runs).
+#include <string>
+#include <vector>
+
+#include "core/field.hpp"
+#include "stats/stats_set.hpp"
+
+namespace vb::stats {
+
+struct Scalar {
+  std::string name;
+  std::string unit;
+  double value = 0;
+  double error = 0;
+  double n_effective = 0;
+  double samples = 0;
+};
+
+struct Analysis {
+  std::vector<Field> fields;
+  std::vector<Scalar> scalars;
+  std::vector<std::string> notes;  // what could not be computed, and why
+  const Field* find(const std::string& name) const;
+  const Scalar* scalar(const std::string& name) const;
+};
+
+// `reference`: a no-intruder run of the same bed (lab-frame statistics), or null. Throws vb::Error when the
+// reference cannot serve (no lab frame, another grid or bed).
+Analysis analyse(const StatsSet& run, const StatsSet* reference);
+
+}  // namespace vb::stats

@@ -1,0 +1,99 @@
+#pragma once
+// BlockSums: many means at once, each with a standard error from block averages over cycles, in a form that is
+// serialisable and mergeable.
+//
+// Entries are organised as groups × components × entries: a group is one weight (e.g. one phase slice, or one
+// slice and separation bin: every entry of a group sees the same samples), a component is one quantity (e.g.
+// host count and kinetic energy of the same pixel). Every sample adds weight 1 to one group and its values to
+// that group's entries. The mean of an entry is the ratio estimator R = V / W, V = Σ v, W = Σ w over all samples.
+//
+// Errors (cluster sampling; Cochran, Sampling Techniques, §6): the samples are cut into blocks of consecutive
+// cycles (DESIGN.md §4), b = 1 … B, with block sums V_b and W_b. Blocks longer than the correlation time are
+// independent draws, and
+//     var(R) = B / (B − 1) · Σ_b (V_b − R W_b)² / W²,
+// which holds for equal block weights (the plain block-average error) and for weights that vary from block to
+// block, as the time spent in a separation bin does (a block without a sample of the group contributes V_b =
+// W_b = 0 but still counts in B). Only Σ V_b², Σ V_b W_b and Σ W_b² are needed, so blocks are not stored; the
+// covariance of two components follows in the same way from Σ V_b V'_b. The effective number of independent
+// samples is s² / var(R), s² the variance of single samples (which needs Σ v²).
+//
+// Merging adds the sums: the blocks of both runs together, as one accumulator fed both with a block boundary
+// between them. Sums of doubles agree with that to rounding, not bit for bit (floating-point addition is not
+// associative); checkpoints store every sum exactly, so a resumed run continues bit for bit.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/bytes.hpp"
+
+namespace vb::stats {
+
+struct Estimate {
+  double mean = 0;
+  double error = 0;        // standard error of the mean (NaN unless samples fell into two blocks or more)
+  double n_effective = 0;  // independent samples the error corresponds to
+  double samples = 0;      // samples behind the mean (the group's weight)
+};
+
+class BlockSums {
+ public:
+  BlockSums() = default;
+  BlockSums(std::size_t groups, std::size_t entries, std::size_t components = 1);
+
+  std::size_t groups() const { return groups_; }
+  std::size_t entries() const { return entries_; }
+  std::size_t components() const { return components_; }
+
+  // One sample of group g with values[c · entries + e] for component c, entry e.
+  void add(std::size_t g, const double* values);
+  // One sample of a group with one entry and one component.
+  void add(std::size_t g, double value) { add(g, &value); }
+
+  // Ends the open block. `count`: the block counts in B even if this accumulator saw none of its samples
+  // (the owner counts blocks for all its accumulators alike).
+  void close_block(bool count);
+  bool open() const { return open_samples_ > 0; }
+  std::int64_t blocks() const { return blocks_; }
+
+  // Adds the closed blocks of `o` (which must have the same shape and no open block). Throws vb::Error on a
+  // shape mismatch.
+  void merge_closed(const BlockSums& o);
+
+  // Mean, error, effective samples of entry e of component c in group g. The open block, if any, counts as a
+  // block.
+  Estimate estimate(std::size_t g, std::size_t e, std::size_t c = 0) const;
+  // Covariance of the means of components 0 and 1 of entry e in group g (0 for one component).
+  double covariance(std::size_t g, std::size_t e) const;
+  double weight(std::size_t g) const { return tot_w_[g] + open_w_[g]; }
+  // Blocks (the open one included) in which group g had samples.
+  double blocks_with_samples(std::size_t g) const { return nonempty_[g] + (open_w_[g] > 0 ? 1 : 0); }
+  double total_weight() const;
+  // Σ v over all samples of entry e, component c, group g.
+  double sum(std::size_t g, std::size_t e, std::size_t c = 0) const {
+    const std::size_t i = index(g, e, c);
+    return tot_v_[i] + open_v_[i];
+  }
+
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
+
+ private:
+  std::size_t index(std::size_t g, std::size_t e, std::size_t c) const { return (g * components_ + c) * entries_ + e; }
+  std::int64_t blocks_with_open() const { return blocks_ + (open_samples_ > 0 ? 1 : 0); }
+
+  std::size_t groups_ = 0, entries_ = 0, components_ = 1;
+  std::int64_t blocks_ = 0;
+  std::int64_t open_samples_ = 0;
+  // per value (groups × components × entries)
+  std::vector<double> open_v_;  // V of the open block
+  std::vector<double> tot_v_;   // Σ_b V_b over closed blocks
+  std::vector<double> sq_v_;    // Σ v² over every sample (open block included)
+  std::vector<double> bvv_;     // Σ_b V_b²
+  std::vector<double> bvw_;     // Σ_b V_b W_b
+  // per group × entry, with two components: Σ_b V_b V'_b
+  std::vector<double> bcross_;
+  // per group; nonempty_: closed blocks with W_b > 0 (a group seen in one block only has no error estimate)
+  std::vector<double> open_w_, tot_w_, bww_, nonempty_;
+};
+
+}  // namespace vb::stats

@@ -1,0 +1,95 @@
+#include "stats/config.hpp"
+
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace vb::stats {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+void Config::derive(double height, double max_separation) {
+  if (!(pixel > 0)) throw Error("stats.pixel must be positive (m), e.g. 0.002");
+  const double cols = width / pixel;
+  nx = static_cast<int>(std::llround(cols));
+  // The periodic relative frames need the columns to tile the width exactly.
+  if (nx < 3 || std::fabs(cols - nx) > 1e-9 * cols)
+    throw Error("stats.pixel = " + num(pixel) + " m does not divide bed.width = " + num(width) +
+                " m into a whole number (≥ 3) of columns; choose a pixel side W/n, e.g. " + num(width / std::max(3.0, std::round(cols))) + " m");
+  nz = static_cast<int>(std::ceil(height / pixel - 1e-9));
+  if (nz < 1) throw Error("stats.height = " + num(height) + " m is less than one pixel; raise it");
+  const double half_width = 0.5 * width;
+  const double bin_width = intruder_diameter > 0 ? intruder_diameter : pixel;
+  total_bins = std::max(1, static_cast<int>(std::ceil(half_width / bin_width - 1e-9)));
+  fine_bins = std::max(1, static_cast<int>(std::ceil(half_width / pixel - 1e-9)));
+  const double reach = max_separation > 0 ? std::min(max_separation, half_width) : half_width;
+  bins = obs.pair ? std::max(1, std::min(total_bins, static_cast<int>(std::ceil(reach / bin_width - 1e-9)))) : 0;
+  if (block_cycles < 1) throw Error("stats.block_cycles must be at least 1");
+  if (!(eos_clip > 0 && eos_clip < 1)) throw Error("stats.eos_clip must lie in (0, 1), e.g. 0.95");
+}
+
+void Config::save(ByteWriter& w) const {
+  w.put<std::uint32_t>(1);  // layout version
+  for (double v : {width, host_diameter, host_mass, intruder_diameter, intruder_mass, gravity, period, pixel, z_lo,
+                   eos_clip})
+    w.put(v);
+  for (int v : {hosts, intruders, slices, nx, nz, bins, total_bins, fine_bins}) w.put(v);
+  w.put(block_cycles);
+  for (bool b : {obs.lab, obs.single, obs.pair, obs.clusters}) w.put<std::uint8_t>(b);
+}
+
+Config Config::load(ByteReader& r) {
+  if (r.get<std::uint32_t>() != 1) r.fail("unknown statistics configuration version");
+  Config c;
+  for (double* v : {&c.width, &c.host_diameter, &c.host_mass, &c.intruder_diameter, &c.intruder_mass, &c.gravity,
+                    &c.period, &c.pixel, &c.z_lo, &c.eos_clip})
+    *v = r.get<double>();
+  for (int* v : {&c.hosts, &c.intruders, &c.slices, &c.nx, &c.nz, &c.bins, &c.total_bins, &c.fine_bins})
+    *v = r.get<int>();
+  c.block_cycles = r.get<std::int64_t>();
+  for (bool* b : {&c.obs.lab, &c.obs.single, &c.obs.pair, &c.obs.clusters}) *b = r.get<std::uint8_t>() != 0;
+  if (c.slices < 1 || c.nx < 1 || c.nz < 1 || c.bins < 0 || c.total_bins < 1 || c.fine_bins < 1 ||
+      c.nx > 1 << 20 || c.nz > 1 << 20 || c.bins > 1 << 16 || c.slices > 1 << 12)
+    r.fail("implausible statistics grid");
+  return c;
+}
+
+std::string Config::reference_difference(const Config& o) const {
+  auto d = [](const char* what, double a, double b) {
+    return a == b ? std::string() : std::string(what) + ": " + num(a) + " vs " + num(b);
+  };
+  for (const std::string& s :
+       {d("bed.width (m)", width, o.width), d("bed.host_diameter (m)", host_diameter, o.host_diameter),
+        d("bed.host_mass (kg)", host_mass, o.host_mass), d("bed.hosts", hosts, o.hosts),
+        d("drive period (s)", period, o.period), d("phase slices", slices, o.slices),
+        d("stats.pixel (m)", pixel, o.pixel), d("grid bottom z_lo = −A (m)", z_lo, o.z_lo),
+        d("grid rows (stats.height / stats.pixel)", nz, o.nz), d("grid columns", nx, o.nx)})
+    if (!s.empty()) return s;
+  return "";
+}
+
+std::string Config::difference(const Config& o) const {
+  if (auto s = reference_difference(o); !s.empty()) return s;
+  auto d = [](const char* what, double a, double b) {
+    return a == b ? std::string() : std::string(what) + ": " + num(a) + " vs " + num(b);
+  };
+  for (const std::string& s :
+       {d("intruders.count", intruders, o.intruders), d("intruders.diameter (m)", intruder_diameter, o.intruder_diameter),
+        d("intruders.mass (kg)", intruder_mass, o.intruder_mass), d("drive.gravity (m/s²)", gravity, o.gravity),
+        d("separation bins (stats.max_separation)", bins, o.bins), d("stats.eos_clip", eos_clip, o.eos_clip),
+        d("lab-frame observer", obs.lab, o.obs.lab), d("single-intruder observer", obs.single, o.obs.single),
+        d("two-intruder observer", obs.pair, o.obs.pair), d("cluster observer", obs.clusters, o.obs.clusters)})
+    if (!s.empty()) return s;
+  // Blocks of different lengths still merge: each block is one sample of the block-average error.
+  return "";
+}
+
+}  // namespace vb::stats

@@ -1,0 +1,305 @@
+#include "stats/observers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.hpp"
+
+namespace vb::stats {
+namespace {
+
+std::size_t plane(const Config& c) { return static_cast<std::size_t>(c.nz) * c.nx; }
+
+void need_intruders(const dem::Sample& s, std::size_t n, const char* who) {
+  if (s.large.size() < n)
+    throw Error(std::string("the ") + who + " observer needs " + std::to_string(n) +
+                " intruder(s) but the sample has " + std::to_string(s.large.size()));
+}
+
+void put_vec(ByteWriter& w, const std::vector<double>& v) { w.put_vec(v); }
+std::vector<double> get_vec(ByteReader& r, std::size_t n, const char* what) {
+  auto v = r.get_vec<double>();
+  if (v.size() != n) r.fail(std::string(what) + " of the wrong length");
+  return v;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+LabFrame::LabFrame(const Config& c)
+    : c_(c), map_(c.slices, plane(c), 2), profile_(c.slices, c.nz, 2), row_(2 * static_cast<std::size_t>(c.nz)) {}
+
+void LabFrame::observe(const dem::Sample& s) {
+  overflow_ += fill_grid(s, c_, grid_, [&](double x) { return lab_column(x, c_); });
+  map_.add(s.slice, grid_.data());
+  const std::size_t p = plane(c_);
+  const double inv_nx = 1.0 / c_.nx;
+  for (int r = 0; r < c_.nz; ++r) {
+    double n = 0, k = 0;
+    for (int a = 0; a < c_.nx; ++a) {
+      n += grid_[static_cast<std::size_t>(r) * c_.nx + a];
+      k += grid_[p + static_cast<std::size_t>(r) * c_.nx + a];
+    }
+    row_[r] = n * inv_nx;
+    row_[c_.nz + r] = k * inv_nx;
+  }
+  profile_.add(s.slice, row_.data());
+}
+
+void LabFrame::close_block(bool count) {
+  map_.close_block(count);
+  profile_.close_block(count);
+}
+
+void LabFrame::merge_closed(const LabFrame& o) {
+  map_.merge_closed(o.map_);
+  profile_.merge_closed(o.profile_);
+  overflow_ += o.overflow_;
+}
+
+void LabFrame::save(ByteWriter& w) const {
+  map_.save(w);
+  profile_.save(w);
+  w.put(overflow_);
+}
+
+void LabFrame::load(ByteReader& r) {
+  map_.load(r);
+  profile_.load(r);
+  overflow_ = r.get<double>();
+  if (map_.entries() != plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
+      profile_.entries() != static_cast<std::size_t>(c_.nz))
+    r.fail("lab-frame accumulators do not match the grid");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+SingleFrame::SingleFrame(const Config& c)
+    : c_(c), map_(c.slices, plane(c), 2), height_(c.slices, 1), ring_(c.slices + 1, 1),
+      ring_rows_(static_cast<std::size_t>(c.slices) * c.nz, 0.0) {}
+
+void SingleFrame::observe(const dem::Sample& s) {
+  need_intruders(s, 1, "single-intruder");
+  const Index ii = s.large[0];
+  const double x0 = s.x[ii], z0 = s.z[ii];
+  overflow_ += fill_grid(s, c_, grid_, [&](double x) { return relative_column(x, x0, c_); });
+  map_.add(s.slice, grid_.data());
+  height_.add(s.slice, z0);
+  // The ring around the intruder's instantaneous centre: relative column a has its centre at (a − h)·px exactly.
+  const double rin = ring_inner(), rout = ring_outer();
+  const int reach = static_cast<int>(std::ceil(rout / c_.pixel)) + 1;
+  const int rc = grid_row(z0, c_);
+  double hosts = 0;
+  for (int r = std::max(0, rc - reach); r <= std::min(c_.nz - 1, rc + reach); ++r) {
+    const double dz = c_.z_centre(r) - z0;
+    // Each column once, also where the ring is wider than the bed.
+    for (int da = std::max(-reach, -c_.half()); da <= std::min(reach, c_.nx - 1 - c_.half()); ++da) {
+      const double dx = da * c_.pixel;
+      const double d2 = dx * dx + dz * dz;
+      if (d2 < rin * rin || d2 > rout * rout) continue;
+      const int a = ((c_.half() + da) % c_.nx + c_.nx) % c_.nx;
+      hosts += grid_[static_cast<std::size_t>(r) * c_.nx + a];
+      ring_rows_[static_cast<std::size_t>(s.slice) * c_.nz + r] += 1.0;
+    }
+  }
+  ring_.add(s.slice, hosts);
+  ring_.add(c_.slices, hosts);
+}
+
+void SingleFrame::close_block(bool count) {
+  map_.close_block(count);
+  height_.close_block(count);
+  ring_.close_block(count);
+}
+
+void SingleFrame::merge_closed(const SingleFrame& o) {
+  map_.merge_closed(o.map_);
+  height_.merge_closed(o.height_);
+  ring_.merge_closed(o.ring_);
+  for (std::size_t i = 0; i < ring_rows_.size(); ++i) ring_rows_[i] += o.ring_rows_[i];
+  overflow_ += o.overflow_;
+}
+
+void SingleFrame::save(ByteWriter& w) const {
+  map_.save(w);
+  height_.save(w);
+  ring_.save(w);
+  put_vec(w, ring_rows_);
+  w.put(overflow_);
+}
+
+void SingleFrame::load(ByteReader& r) {
+  map_.load(r);
+  height_.load(r);
+  ring_.load(r);
+  ring_rows_ = get_vec(r, static_cast<std::size_t>(c_.slices) * c_.nz, "ring rows");
+  overflow_ = r.get<double>();
+  if (map_.entries() != plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
+      ring_.groups() != static_cast<std::size_t>(c_.slices + 1))
+    r.fail("single-intruder accumulators do not match the grid");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+PairFrame::PairFrame(const Config& c)
+    : c_(c), maps_(static_cast<std::size_t>(c.slices) * c.bins, plane(c), 2),
+      height_(static_cast<std::size_t>(c.slices) * c.bins, 1),
+      force_(static_cast<std::size_t>(c.slices + 1) * c.bins, 1), occupancy_(1, c.total_bins),
+      fine_(1, c.fine_bins), occ_(c.total_bins), fine_row_(c.fine_bins) {}
+
+void PairFrame::observe(const dem::Sample& s) {
+  need_intruders(s, 2, "two-intruder");
+  if (s.impulse_x.size() < 2)
+    throw Error("the two-intruder observer needs the intruder impulse: switch on Effects::intruder_impulse");
+  const PairGeometry g = pair_geometry(s.x[s.large[0]], s.x[s.large[1]], c_.width);
+  const Index left = s.large[g.left];
+  const double bw = c_.intruder_diameter;
+  std::fill(occ_.begin(), occ_.end(), 0.0);
+  occ_[std::min(c_.total_bins - 1, static_cast<int>(g.separation / bw))] = 1.0;
+  occupancy_.add(0, occ_.data());
+  std::fill(fine_row_.begin(), fine_row_.end(), 0.0);
+  fine_row_[std::min(c_.fine_bins - 1, static_cast<int>(g.separation / c_.pixel))] = 1.0;
+  fine_.add(0, fine_row_.data());
+  const int bin = separation_bin(g.separation, bw, c_.bins);
+  if (bin < 0) return;  // beyond the mapped bins (stats.max_separation)
+  const double x0 = s.x[left];
+  overflow_ += fill_grid(s, c_, grid_, [&](double x) { return relative_column(x, x0, c_); });
+  const std::size_t gr = group(s.slice, bin);
+  maps_.add(gr, grid_.data());
+  height_.add(gr, s.z[left]);
+  // Towards the other intruder is +x from the left one.
+  const double force = s.impulse_x[g.left] / c_.window() / c_.intruder_weight();
+  force_.add(gr, force);
+  force_.add(static_cast<std::size_t>(c_.slices) * c_.bins + bin, force);
+}
+
+void PairFrame::close_block(bool count) {
+  for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->close_block(count);
+}
+
+void PairFrame::merge_closed(const PairFrame& o) {
+  maps_.merge_closed(o.maps_);
+  height_.merge_closed(o.height_);
+  force_.merge_closed(o.force_);
+  occupancy_.merge_closed(o.occupancy_);
+  fine_.merge_closed(o.fine_);
+  overflow_ += o.overflow_;
+}
+
+void PairFrame::save(ByteWriter& w) const {
+  for (const BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->save(w);
+  w.put(overflow_);
+}
+
+void PairFrame::load(ByteReader& r) {
+  for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->load(r);
+  overflow_ = r.get<double>();
+  const auto sb = static_cast<std::size_t>(c_.slices) * c_.bins;
+  if (maps_.groups() != sb || maps_.entries() != plane(c_) || force_.groups() != sb + c_.bins ||
+      occupancy_.entries() != static_cast<std::size_t>(c_.total_bins) ||
+      fine_.entries() != static_cast<std::size_t>(c_.fine_bins))
+    r.fail("two-intruder accumulators do not match the grid and bins");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+Clusters::Clusters(const Config& c)
+    : c_(c), scalars_(1, 2), sizes_(1, std::max(1, c.intruders)), height_(c.slices, 1),
+      row_(std::max(1, c.intruders)) {}
+
+void Clusters::observe(const dem::Sample& s) {
+  const std::size_t n = s.large.size();
+  if (n < 2) throw Error("the cluster observer needs at least two intruders");
+  if (n != sizes_.entries()) throw Error("the cluster observer was made for another number of intruders");
+  const double w = c_.width, link = c_.intruder_diameter + c_.host_diameter;
+  parent_.resize(n);
+  std::iota(parent_.begin(), parent_.end(), 0);
+  auto root = [&](int i) {
+    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+    return i;
+  };
+  double nn_sum = 0, z_sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Index pi = s.large[i];
+    z_sum += s.z[pi];
+    double best = INFINITY;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const Index pj = s.large[j];
+      double dx = std::fabs(s.x[pi] - s.x[pj]);
+      dx = std::min(dx, w - dx);
+      const double dz = s.z[pi] - s.z[pj];
+      const double d = std::sqrt(dx * dx + dz * dz);
+      best = std::min(best, d);
+      if (j > i && d < link) parent_[root(static_cast<int>(i))] = root(static_cast<int>(j));
+    }
+    nn_sum += best;
+  }
+  std::fill(row_.begin(), row_.end(), 0.0);
+  std::vector<int> size(n, 0);
+  for (std::size_t i = 0; i < n; ++i) ++size[root(static_cast<int>(i))];
+  int largest = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (size[i] > 0) {
+      row_[size[i] - 1] += static_cast<double>(size[i]) / n;
+      largest = std::max(largest, size[i]);
+    }
+  const double nn = nn_sum / n;
+  const double sc[2] = {nn, static_cast<double>(largest) / n};
+  scalars_.add(0, sc);
+  sizes_.add(0, row_.data());
+  height_.add(s.slice, z_sum / n);
+  open_nn_ += nn;
+  open_n_ += 1;
+}
+
+void Clusters::close_block(bool count) {
+  for (BlockSums* b : {&scalars_, &sizes_, &height_}) b->close_block(count);
+  if (open_n_ > 0) {
+    if (series_.size() <= blocks_seen_) {
+      series_.resize(blocks_seen_ + 1, 0.0);
+      series_runs_.resize(blocks_seen_ + 1, 0.0);
+    }
+    series_[blocks_seen_] += open_nn_ / open_n_;
+    series_runs_[blocks_seen_] += 1;
+    ++blocks_seen_;
+  }
+  open_nn_ = open_n_ = 0;
+}
+
+void Clusters::merge_closed(const Clusters& o) {
+  scalars_.merge_closed(o.scalars_);
+  sizes_.merge_closed(o.sizes_);
+  height_.merge_closed(o.height_);
+  // Runs start together, so block i of each is the same stretch of time: the series is the ensemble mean.
+  if (series_.size() < o.series_.size()) {
+    series_.resize(o.series_.size(), 0.0);
+    series_runs_.resize(o.series_.size(), 0.0);
+  }
+  for (std::size_t i = 0; i < o.series_.size(); ++i) {
+    series_[i] += o.series_[i];
+    series_runs_[i] += o.series_runs_[i];
+  }
+  blocks_seen_ = std::max(blocks_seen_, o.blocks_seen_);
+}
+
+void Clusters::save(ByteWriter& w) const {
+  for (const BlockSums* b : {&scalars_, &sizes_, &height_}) b->save(w);
+  w.put_vec(series_);
+  w.put_vec(series_runs_);
+  w.put(open_nn_);
+  w.put(open_n_);
+  w.put<std::uint64_t>(blocks_seen_);
+}
+
+void Clusters::load(ByteReader& r) {
+  for (BlockSums* b : {&scalars_, &sizes_, &height_}) b->load(r);
+  series_ = r.get_vec<double>();
+  series_runs_ = r.get_vec<double>();
+  open_nn_ = r.get<double>();
+  open_n_ = r.get<double>();
+  blocks_seen_ = r.get<std::uint64_t>();
+  if (series_runs_.size() != series_.size() || blocks_seen_ > series_.size() ||
+      sizes_.entries() != static_cast<std::size_t>(std::max(1, c_.intruders)))
+    r.fail("cluster accumulators are inconsistent");
+}
+
+}  // namespace vb::stats

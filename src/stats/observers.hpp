@@ -1,0 +1,150 @@
+#pragma once
+// Observers: fed one Sample per phase slice while the run measures; they read the Sample and never touch the
+// World. Each keeps its sums in BlockSums (block_sums.hpp) and closes blocks when its owner (StatsSet) says so.
+//
+// Per sample every host (species 0) is put into the pixel that holds its centre (config.hpp) with its count and
+// its horizontal kinetic energy ½ m v_x² (J). Hosts above the grid are counted as overflow.
+#include <cstdint>
+#include <vector>
+
+#include "core/bytes.hpp"
+#include "dem/sample.hpp"
+#include "stats/block_sums.hpp"
+#include "stats/config.hpp"
+
+namespace vb::stats {
+
+// Fills `grid` (2 × nz × nx: counts, then J) with the sample's hosts, columns from `column(x)`; returns the
+// number of hosts above the grid.
+template <class Column>
+double fill_grid(const dem::Sample& s, const Config& c, std::vector<double>& grid, Column column) {
+  const std::size_t plane = static_cast<std::size_t>(c.nz) * c.nx;
+  grid.assign(2 * plane, 0.0);
+  double over = 0;
+  const std::size_t n = s.x.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.species[i] != 0) continue;
+    int r = grid_row(s.z[i], c);
+    if (r >= c.nz) {
+      over += 1;
+      continue;
+    }
+    if (r < 0) r = 0;  // below the floor's lowest position only through an overlap the guards bound
+    const std::size_t p = static_cast<std::size_t>(r) * c.nx + column(s.x[i]);
+    grid[p] += 1.0;
+    grid[plane + p] += 0.5 * s.mass[i] * s.vx[i] * s.vx[i];
+  }
+  return over;
+}
+
+// Lab frame: the no-intruder reference. map: groups = slices, entries = nz × nx (row-major), components n, K;
+// profile: the same averaged over the columns (the reference bed is homogeneous in x, PHYSICS.md §3).
+class LabFrame {
+ public:
+  explicit LabFrame(const Config& c);
+  void observe(const dem::Sample& s);
+  void close_block(bool count);
+  void merge_closed(const LabFrame& o);
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
+
+  const BlockSums& map() const { return map_; }
+  const BlockSums& profile() const { return profile_; }
+  double overflow() const { return overflow_; }  // hosts above the grid, summed over samples
+
+ private:
+  Config c_;
+  BlockSums map_, profile_;
+  double overflow_ = 0;
+  std::vector<double> grid_, row_;
+};
+
+// Relative to the instantaneous x of intruder slot 0 (periodic), z in the lab (Figs 1, 2). Also its height per
+// slice, and the halo ring: per sample the hosts in the pixels whose centres lie between D/2 + d and 1.5 D from
+// the intruder centre, and how many such pixels each row contributed (for the reference expectation).
+class SingleFrame {
+ public:
+  explicit SingleFrame(const Config& c);
+  void observe(const dem::Sample& s);
+  void close_block(bool count);
+  void merge_closed(const SingleFrame& o);
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
+
+  const BlockSums& map() const { return map_; }        // groups = slices
+  const BlockSums& height() const { return height_; }  // groups = slices, intruder z (m)
+  const BlockSums& ring() const { return ring_; }      // groups = slices + 1 (the last: all samples), hosts
+  // Σ over samples of the ring pixels in row r at slice k, [k · nz + r].
+  const std::vector<double>& ring_rows() const { return ring_rows_; }
+  double overflow() const { return overflow_; }
+  double ring_inner() const { return 0.5 * c_.intruder_diameter + c_.host_diameter; }  // m
+  double ring_outer() const { return 1.5 * c_.intruder_diameter; }                      // m
+
+ private:
+  Config c_;
+  BlockSums map_, height_, ring_;
+  std::vector<double> ring_rows_;
+  double overflow_ = 0;
+  std::vector<double> grid_;
+};
+
+// Two intruders (slots 0, 1), binned by their minimum-image horizontal separation (bin width D), relative to
+// the left one (Figs 3–5). Group g = k · bins + K for slice k and bin K. The MD force is the horizontal impulse
+// of the host contacts on the left intruder over the slice window that ends at the sample, divided by the window
+// and projected towards the other intruder (+x from the left one): positive = attraction, in units of W_I.
+class PairFrame {
+ public:
+  explicit PairFrame(const Config& c);
+  void observe(const dem::Sample& s);
+  void close_block(bool count);
+  void merge_closed(const PairFrame& o);
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
+
+  std::size_t group(int slice, int bin) const { return static_cast<std::size_t>(slice) * c_.bins + bin; }
+  const BlockSums& maps() const { return maps_; }      // groups (slice, bin)
+  const BlockSums& height() const { return height_; }  // groups (slice, bin), left intruder z (m)
+  // groups (slice, bin), then `bins` more groups: every slice of bin K (the cycle-averaged force)
+  const BlockSums& force() const { return force_; }
+  const BlockSums& occupancy() const { return occupancy_; }  // 1 group, total_bins entries: fraction of samples
+  const BlockSums& fine() const { return fine_; }            // 1 group, fine_bins entries (pixel-wide bins)
+  double overflow() const { return overflow_; }
+
+ private:
+  Config c_;
+  BlockSums maps_, height_, force_, occupancy_, fine_;
+  double overflow_ = 0;
+  std::vector<double> grid_, occ_, fine_row_;
+};
+
+// Many intruders: mean nearest-neighbour distance (2D, minimum image in x) and the cluster-size distribution,
+// clusters joined by centre distance < D + d (no host fits between two members), and the block means of the
+// nearest-neighbour distance over time.
+class Clusters {
+ public:
+  explicit Clusters(const Config& c);
+  void observe(const dem::Sample& s);
+  void close_block(bool count);
+  void merge_closed(const Clusters& o);
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
+
+  const BlockSums& scalars() const { return scalars_; }  // entries: mean nn distance (m), largest cluster / N
+  const BlockSums& sizes() const { return sizes_; }      // entry s − 1: fraction of intruders in clusters of size s
+  const BlockSums& height() const { return height_; }    // groups = slices: mean intruder z (m)
+  // Block means of the nn distance in block order, summed over merged runs, and how many runs each holds.
+  const std::vector<double>& series() const { return series_; }
+  const std::vector<double>& series_runs() const { return series_runs_; }
+  std::size_t blocks_seen() const { return blocks_seen_; }
+
+ private:
+  Config c_;
+  BlockSums scalars_, sizes_, height_;
+  std::vector<double> series_, series_runs_;
+  double open_nn_ = 0, open_n_ = 0;
+  std::size_t blocks_seen_ = 0;
+  std::vector<double> row_;
+  std::vector<int> parent_;
+};
+
+}  // namespace vb::stats

@@ -1,0 +1,114 @@
+#include "stats/stats_set.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace vb::stats {
+
+void Balance::merge(const Balance& o) {
+  cycle_floor_force.insert(cycle_floor_force.end(), o.cycle_floor_force.begin(), o.cycle_floor_force.end());
+  if (weight == 0) weight = o.weight;
+  injected += o.injected;
+  dissipated += o.dissipated;
+  energy_change += o.energy_change;
+  seconds += o.seconds;
+}
+
+void Balance::save(ByteWriter& w) const {
+  w.put_vec(cycle_floor_force);
+  for (double v : {weight, injected, dissipated, energy_change, seconds}) w.put(v);
+}
+
+void Balance::load(ByteReader& r) {
+  cycle_floor_force = r.get_vec<double>();
+  for (double* v : {&weight, &injected, &dissipated, &energy_change, &seconds}) *v = r.get<double>();
+}
+
+StatsSet::StatsSet(const Config& c) : c_(c) {
+  if (c_.obs.lab) lab_.emplace(c_);
+  if (c_.obs.single) single_.emplace(c_);
+  if (c_.obs.pair) pair_.emplace(c_);
+  if (c_.obs.clusters) clusters_.emplace(c_);
+}
+
+void StatsSet::observe(const dem::Sample& s, std::int64_t cycle) {
+  if (s.slice < 0 || s.slice >= c_.slices)
+    throw Error("statistics: a sample off the phase slices (slice " + std::to_string(s.slice) + ")");
+  if (s.width != c_.width) throw Error("statistics: the sample's bed width differs from the configured one");
+  if (cycle < 0) throw Error("statistics: a sample before the measurement started");
+  const std::int64_t b = cycle / c_.block_cycles;
+  if (b != block_) {
+    if (open_samples_ > 0) close_block();
+    block_ = b;
+  }
+  if (lab_) lab_->observe(s);
+  if (single_) single_->observe(s);
+  if (pair_) pair_->observe(s);
+  if (clusters_) clusters_->observe(s);
+  ++open_samples_;
+  ++samples_;
+}
+
+void StatsSet::close_block() {
+  // A block counts for every observer alike, also where one of them (a separation bin never visited, a pair
+  // beyond the mapped bins) saw none of its samples.
+  const bool count = open_samples_ > 0;
+  if (lab_) lab_->close_block(count);
+  if (single_) single_->close_block(count);
+  if (pair_) pair_->close_block(count);
+  if (clusters_) clusters_->close_block(count);
+  if (count) ++blocks_;
+  open_samples_ = 0;
+}
+
+void StatsSet::merge(const StatsSet& other) {
+  if (const std::string d = c_.difference(other.c_); !d.empty())
+    throw Error("the statistics cannot be merged: " + d);
+  StatsSet o = other;
+  o.close_block();
+  close_block();
+  if (lab_) lab_->merge_closed(*o.lab_);
+  if (single_) single_->merge_closed(*o.single_);
+  if (pair_) pair_->merge_closed(*o.pair_);
+  if (clusters_) clusters_->merge_closed(*o.clusters_);
+  blocks_ += o.blocks_;
+  samples_ += o.samples_;
+  runs_ += o.runs_;
+  block_ = -1;
+  balance.merge(o.balance);
+}
+
+void StatsSet::save(ByteWriter& w) const {
+  w.put<std::uint32_t>(1);  // layout version
+  c_.save(w);
+  w.put(block_);
+  w.put(open_samples_);
+  w.put(samples_);
+  w.put(blocks_);
+  w.put(runs_);
+  if (lab_) lab_->save(w);
+  if (single_) single_->save(w);
+  if (pair_) pair_->save(w);
+  if (clusters_) clusters_->save(w);
+  balance.save(w);
+}
+
+StatsSet StatsSet::load(ByteReader& r) {
+  if (r.get<std::uint32_t>() != 1) r.fail("unknown statistics layout version");
+  StatsSet s(Config::load(r));
+  s.block_ = r.get<std::int64_t>();
+  s.open_samples_ = r.get<std::int64_t>();
+  s.samples_ = r.get<std::int64_t>();
+  s.blocks_ = r.get<std::int64_t>();
+  s.runs_ = r.get<int>();
+  if (s.lab_) s.lab_->load(r);
+  if (s.single_) s.single_->load(r);
+  if (s.pair_) s.pair_->load(r);
+  if (s.clusters_) s.clusters_->load(r);
+  s.balance.load(r);
+  if (!r.done()) r.fail("trailing bytes after the statistics");
+  return s;
+}
+
+}  // namespace vb::stats

@@ -1,0 +1,59 @@
+#pragma once
+// Golden-image checks: compare a rendered image with tests/golden/NAME.png through the project's compare
+// code. On a mismatch the actual, expected and diff images are written to VB_OUTPUT_DIR/golden/ in the build
+// tree. VB_UPDATE_GOLDEN=1 (scripts/update-golden) writes the actual image as the new golden instead.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "io/png.hpp"
+#include "render/canvas.hpp"
+#include "render/compare.hpp"
+#include "render_test_paths.hpp"
+
+namespace vb::test {
+
+// Images of the same inputs differ only where llvmpipe's arithmetic differs between CPUs (a level or two on
+// anti-aliased edges): a changed layer, shifted text or missing marker exceeds both numbers by far.
+inline constexpr render::Tolerance kGoldenTolerance{0.5, 48};
+
+// One canvas per test process (gtest_discover_tests runs each test in its own process).
+inline render::Canvas& canvas() {
+  static render::Canvas c;
+  return c;
+}
+
+inline void expect_golden(const std::string& name, const io::Image& actual) {
+  ASSERT_LE(std::max(actual.width, actual.height), 512) << "golden images are at most 512 px";
+  const std::string golden = std::string(VB_GOLDEN_DIR) + "/" + name + ".png";
+  const char* update = std::getenv("VB_UPDATE_GOLDEN");
+  if (update && std::string(update) == "1") {
+    io::write_png(golden, actual, {9, false});
+    std::printf("updated %s\n", golden.c_str());
+    return;
+  }
+  const std::string out = std::string(VB_OUTPUT_DIR) + "/golden";
+  std::filesystem::create_directories(out);
+  if (!std::filesystem::exists(golden)) {
+    io::write_png(out + "/" + name + ".actual.png", actual);
+    FAIL() << "no golden image " << golden << "; the actual one is " << out << "/" << name
+           << ".actual.png; run scripts/update-golden after checking it";
+  }
+  const io::Image expected = io::read_png(golden);
+  io::Image diff;
+  const render::CompareResult r = render::compare_images(actual, expected, &diff);
+  if (!render::within(r, kGoldenTolerance)) {
+    io::write_png(out + "/" + name + ".actual.png", actual);
+    io::write_png(out + "/" + name + ".expected.png", expected);
+    if (r.same_size) io::write_png(out + "/" + name + ".diff.png", diff);
+    ADD_FAILURE() << name << ": " << (r.same_size ? "" : "size differs; ") << "RMS " << r.rms << ", max "
+                  << r.max_diff << ", " << r.differing << " of " << r.pixels
+                  << " pixels differ (tolerance RMS " << kGoldenTolerance.rms << ", max "
+                  << kGoldenTolerance.max << "); images in " << out << "/" << name
+                  << ".{actual,expected,diff}.png";
+  }
+}
+
+}  // namespace vb::test

@@ -1,0 +1,115 @@
+// The commands: `vibrobed render` from saved fields (same pixels as in-process, so the golden image applies),
+// `vibrobed compare` exit codes, and one clear error for bad input.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "golden.hpp"
+#include "io/npy.hpp"
+#include "render/synthetic.hpp"
+
+namespace {
+
+struct CommandResult {
+  int status;
+  std::string output;
+};
+
+// `env` is a prefix of VAR=value settings, e.g. "GALLIUM_DRIVER=bogus ".
+CommandResult run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + std::string(VB_BINARY) + " " + args + " 2>&1";
+  CommandResult r{-1, ""};
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string work(const char* name) {
+  const std::string d = std::string(VB_OUTPUT_DIR) + "/cli/" + name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(Cli, RenderDrawsSavedFieldsLikeTheGoldenFigure) {
+  const std::string d = work("render");
+  vb::io::write_fields(d + "/a", vb::render::synthetic_fields(0.9));
+  vb::io::write_fields(d + "/b", vb::render::synthetic_fields(0.7));
+  CommandResult r = run("render " + d + "/a --field dn1 --width 512 --out " + d + "/dn1.png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("llvmpipe"), std::string::npos) << r.output;  // the renderer is logged
+  vb::test::expect_golden("figure_dn1", vb::io::read_png(d + "/dn1.png"));
+  r = run("render " + d + "/a --field force --with " + d + "/b --width 512 --height 340 --out " + d +
+          "/f.png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  vb::test::expect_golden("figure_force", vb::io::read_png(d + "/f.png"));
+  // Without --field: every standard figure into DIR/figures/.
+  r = run("render " + d + "/a --width 600");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"dn1", "dk1", "dn2_b3", "dk2_b3", "force"})
+    EXPECT_TRUE(std::filesystem::exists(d + "/a/figures/" + f + ".png")) << f << "\n" << r.output;
+}
+
+TEST(Cli, CompareExitsZeroWithinToleranceAndOneOutside) {
+  const std::string d = work("compare");
+  vb::io::Image a(20, 10, 3), b(20, 10, 3);
+  b.at(5, 5)[0] = 30;
+  vb::io::write_png(d + "/a.png", a);
+  vb::io::write_png(d + "/a9.png", a, {9, false});
+  vb::io::write_png(d + "/b.png", b);
+  CommandResult r = run("compare " + d + "/a.png " + d + "/a9.png");
+  EXPECT_EQ(r.status, 0) << r.output;  // decoded pixels, not bytes
+  r = run("compare " + d + "/a.png " + d + "/b.png --diff " + d + "/diff.png");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("max channel difference 30"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 of 200 pixels differ"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(d + "/diff.png"));
+  r = run("compare " + d + "/a.png " + d + "/b.png --rms 2 --max 30");
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST(Cli, BadInputGetsOneClearError) {
+  const std::string d = work("bad");
+  vb::io::write_fields(d + "/a", vb::render::synthetic_fields());
+  std::FILE* f = std::fopen((d + "/junk.png").c_str(), "w");
+  std::fputs("not a png", f);
+  std::fclose(f);
+  struct Case {
+    std::string args, expect, env = "";
+  };
+  const Case cases[] = {
+      {"render " + d + "/nowhere", "does not exist"},
+      {"render " + d, "index.json does not exist"},
+      {"render " + d + "/a --field dq1", "no field 'dq1'"},
+      {"render " + d + "/a --field dn1 --slices 0,40", "slice 40"},
+      {"render " + d + "/a --field dn1 --colormap jet", "unknown colormap"},
+      {"compare " + d + "/junk.png " + d + "/junk.png", "not a readable PNG"},
+      {"compare " + d + "/missing.png " + d + "/junk.png", "no such file"},
+      {"render " + d + "/a --field dn1 --out " + d + "/x.png", "GALLIUM_DRIVER=bogus",
+       "GALLIUM_DRIVER=bogus "},
+  };
+  for (const auto& c : cases) {
+    const CommandResult r = run(c.args, c.env);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+    std::size_t errors = 0;
+    for (std::size_t p = r.output.find("error"); p != std::string::npos; p = r.output.find("error", p + 1))
+      ++errors;
+    EXPECT_EQ(errors, 1u) << c.args << "\n" << r.output;
+  }
+}
+
+TEST(Cli, BenchRenderReportsFramesPerSecond) {
+  const CommandResult r = run("bench render --frames 4 --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* key : {"\"render_fps\"", "\"png_fps\"", "\"figure_ms\"", "\"settings\"", "\"renderer\"",
+                          "\"lp_num_threads\"", "\"frames_png\": 4"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+}

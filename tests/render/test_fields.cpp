@@ -1,0 +1,114 @@
+// The Field side of the renderer: names, maps, series, the embedded shaders and the synthetic inputs.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "render/field_set.hpp"
+#include "render/figure.hpp"
+#include "render/frame_sink.hpp"
+#include "render/shader.hpp"
+#include "render/synthetic.hpp"
+#include "render_test_paths.hpp"
+
+using namespace vb::render;
+
+TEST(Shaders, EmbeddedSourcesAreTheFilesInShaders) {
+  const auto names = shader_names();
+  for (const char* n : {"disk.vert", "disk.frag", "field.vert", "field.frag"}) {
+    ASSERT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+    std::ifstream in(std::string(VB_SOURCE_DIR) + "/shaders/" + n);
+    std::stringstream file;
+    file << in.rdbuf();
+    EXPECT_EQ(std::string(shader_source(n)), file.str()) << n << " differs from its embedded copy";
+    EXPECT_EQ(std::string(shader_source(n)).rfind("#version 330 core", 0), 0u) << n;
+  }
+  try {
+    shader_source("nope.frag");
+    FAIL();
+  } catch (const vb::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("disk.vert"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FieldNames, ParseKindIntrudersAndBin) {
+  auto k = parse_field_name("dk2_b3");
+  EXPECT_TRUE(k.known && k.delta);
+  EXPECT_EQ(k.quantity, 'k');
+  EXPECT_EQ(k.intruders, 2);
+  EXPECT_EQ(k.bin, 3);
+  k = parse_field_name("n0");
+  EXPECT_TRUE(k.known && !k.delta);
+  EXPECT_EQ(k.intruders, 0);
+  EXPECT_EQ(k.bin, -1);
+  EXPECT_FALSE(parse_field_name("shock_z").known);
+  EXPECT_FALSE(parse_field_name("dn3").known);
+}
+
+TEST(FieldSet, MissingFieldNamesWhatIsThere) {
+  const FieldSet fs(synthetic_fields(), "out/x");
+  EXPECT_NE(fs.find("dn1"), nullptr);
+  try {
+    fs.require("dq1", "the test");
+    FAIL();
+  } catch (const vb::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("out/x/fields"), std::string::npos) << m;
+    EXPECT_NE(m.find("dn1"), std::string::npos) << m;
+  }
+  EXPECT_DOUBLE_EQ(fs.attr("intruder_diameter_m", 0), 6e-3);
+  EXPECT_DOUBLE_EQ(fs.attr("no_such", 7), 7);
+}
+
+TEST(FieldSet, MapGridEdgesAndSeries) {
+  const FieldSet fs(synthetic_fields(), "synthetic");
+  const vb::Field& f = fs.require("dn1", "test");
+  const Grid g = map_grid(f, 4);
+  EXPECT_EQ(g.nx, 100);
+  EXPECT_EQ(g.nz, 30);
+  EXPECT_NEAR(g.x0, -0.1, 1e-12);  // half a pixel beyond the first centre
+  EXPECT_NEAR(g.z1, 0.059, 1e-12);
+  EXPECT_FLOAT_EQ(g.values[31], static_cast<float>(f.value[f.offset({4, 0, 31})]));
+  EXPECT_THROW(map_grid(f, 20), vb::Error);
+  EXPECT_THROW(require_map(fs.require("shock_z", "test")), vb::Error);
+  EXPECT_EQ(series(fs.require("shock_z", "test")).size(), 20u);
+  EXPECT_EQ(series(fs.require("force_md", "test"), 3).size(), 20u);
+  EXPECT_THROW(series(fs.require("force_md", "test"), 99), vb::Error);
+  EXPECT_THROW(series(fs.require("force_md", "test")), vb::Error);  // a table needs its bin
+}
+
+TEST(Synthetic, InputsAreDeterministic) {
+  const auto a = synthetic_fields(), b = synthetic_fields();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].value.size(), b[i].value.size());
+    // Bitwise, so that NaN (no shock front) compares equal to itself.
+    EXPECT_EQ(std::memcmp(a[i].value.data(), b[i].value.data(), a[i].value.size() * sizeof(double)), 0)
+        << a[i].name;
+  }
+  const auto s = synthetic_bed(), t = synthetic_bed();
+  EXPECT_EQ(s.x, t.x);
+  EXPECT_EQ(s.x.size(), 1002u);
+  EXPECT_NE(synthetic_fields(0.7)[synthetic_fields(0.7).size() - 3].value, a[a.size() - 3].value);
+}
+
+TEST(FrameSink, FindsProgramsOnPath) {
+  EXPECT_NE(find_on_path("sh"), "");
+  EXPECT_EQ(find_on_path("vibrobed-no-such-program"), "");
+}
+
+TEST(FieldSet, DefaultBinHoldsThreeAndAHalfDiametersInEitherBinConvention) {
+  FieldSet fs(synthetic_fields(), "synthetic");
+  const vb::Field& t = fs.require("force_md", "test");
+  EXPECT_EQ(t.axes[0].unit, "");  // bin numbers, as src/stats writes them
+  EXPECT_EQ(default_bin(fs, t), 3);
+  vb::Field metres = t;  // bin centres in metres
+  metres.axes[0].unit = "m";
+  for (std::size_t k = 0; k < metres.axes[0].size(); ++k) metres.axes[0].coords[k] = (k + 0.5) * 6e-3;
+  EXPECT_EQ(default_bin(fs, metres), 3);
+  EXPECT_EQ(run_label(fs), "e = 0.9");
+  fs.set_label("run A");
+  EXPECT_EQ(fs.label(), "run A");
+}

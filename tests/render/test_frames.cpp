@@ -1,0 +1,99 @@
+// The movie frame sink: numbering from 0, even sizes, atomic files, resume skips existing frames, the encoder
+// thread's output equals a direct render, and the ffmpeg fallback command.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "golden.hpp"
+#include "render/frame_sink.hpp"
+#include "render/synthetic.hpp"
+
+using namespace vb::render;
+using vb::test::canvas;
+
+namespace {
+std::string fresh_dir(const char* name) {
+  const std::string d = std::string(VB_OUTPUT_DIR) + "/frames/" + name;
+  std::filesystem::remove_all(d);
+  return d;
+}
+}  // namespace
+
+TEST(FrameSink, WritesNumberedFramesAndSkipsThemOnResume) {
+  const SyntheticBed bed = synthetic_bed();
+  FrameSinkOptions o;
+  o.dir = fresh_dir("resume");
+  o.style.width = 320;
+  o.style.height = 180;
+  o.make_movie = false;
+  o.queue_depth = 2;
+  {
+    FrameSink sink(canvas(), o);
+    for (int i = 0; i < 5; ++i) sink.push(bed.view(i / 600.0, i / 20.0));
+    EXPECT_EQ(sink.finish(), "");
+    EXPECT_EQ(sink.written(), 5);
+    EXPECT_EQ(sink.skipped(), 0);
+  }
+  for (int i = 0; i < 5; ++i)
+    EXPECT_TRUE(std::filesystem::exists(o.dir + "/frames/frame_0000" + std::to_string(i) + ".png"));
+  EXPECT_FALSE(std::filesystem::exists(o.dir + "/frames/frame_00005.png"));
+  const auto stamp = std::filesystem::last_write_time(o.dir + "/frames/frame_00002.png");
+  {
+    FrameSink sink(canvas(), o);
+    for (int i = 0; i < 7; ++i) sink.push(bed.view(i / 600.0, i / 20.0));
+    sink.finish();
+    EXPECT_EQ(sink.skipped(), 5);
+    EXPECT_EQ(sink.written(), 2);
+  }
+  EXPECT_EQ(std::filesystem::last_write_time(o.dir + "/frames/frame_00002.png"), stamp);
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(o.dir + "/frames")) {
+    ++files;
+    EXPECT_EQ(e.path().extension(), ".png") << "left behind: " << e.path();
+  }
+  EXPECT_EQ(files, 7);
+  // What the encoder thread wrote is exactly what the renderer drew.
+  const vb::io::Image direct = render_movie_frame(canvas(), bed.view(6 / 600.0, 6 / 20.0), o.style);
+  const vb::io::Image saved = vb::io::read_png(o.dir + "/frames/frame_00006.png");
+  EXPECT_EQ(saved.width, 320);
+  EXPECT_EQ(saved.pixels, direct.pixels);
+}
+
+TEST(FrameSink, RefusesOddSizesAndPrintsTheFfmpegCommand) {
+  FrameSinkOptions o;
+  o.dir = fresh_dir("odd");
+  o.style.width = 321;
+  EXPECT_THROW(FrameSink(canvas(), o), vb::Error);
+  o.style.width = 320;
+  o.style.height = 180;
+  o.fps = 24;
+  FrameSink sink(canvas(), o);
+  const std::string cmd = sink.ffmpeg_command();
+  EXPECT_NE(cmd.find("-framerate 24"), std::string::npos) << cmd;
+  EXPECT_NE(cmd.find("frame_%05d.png"), std::string::npos) << cmd;
+  EXPECT_NE(cmd.find("-c:v libx264 -pix_fmt yuv420p"), std::string::npos) << cmd;
+  EXPECT_NE(cmd.find(o.dir + "/movie.mp4"), std::string::npos) << cmd;
+}
+
+TEST(FrameSink, EncoderErrorsReachTheCaller) {
+  FrameSinkOptions o;
+  o.dir = fresh_dir("unwritable");
+  o.style.width = 160;
+  o.style.height = 90;
+  o.make_movie = false;
+  FrameSink sink(canvas(), o);
+  // Replace the frames folder by a file: every write fails (for root too), on the encoder thread.
+  std::filesystem::remove_all(o.dir + "/frames");
+  std::FILE* f = std::fopen((o.dir + "/frames").c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  const SyntheticBed bed = synthetic_bed();
+  try {
+    for (int i = 0; i < 20; ++i) sink.push(bed.view(0, 0));
+    sink.finish();
+    FAIL() << "frames into an unwritable folder did not fail";
+  } catch (const vb::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write"), std::string::npos) << e.what();
+  }
+}

@@ -1,0 +1,271 @@
+// Accumulators: standard errors against known variances, merging, saving; the EOS, the shock front and the
+// force sign conventions on hand-made fields.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "stats/analysis.hpp"
+#include "stats/block_sums.hpp"
+#include "stats/eos.hpp"
+#include "stats/stats_set.hpp"
+#include "synthetic.hpp"
+
+using namespace vb;
+
+namespace {
+
+double normal(Rng& rng) {
+  double e = -6;
+  for (int k = 0; k < 12; ++k) e += rng.uniform();
+  return e;
+}
+
+// A bed whose hosts move about at random, so that every field has noise.
+test::SyntheticBed random_bed(Rng& rng, int intruders) {
+  test::SyntheticBed bed;
+  for (int i = 0; i < intruders; ++i) bed.intruder(rng.uniform(0, 0.02), rng.uniform(0.006, 0.01), 1e-4 * normal(rng));
+  for (int i = 0; i < 30; ++i) bed.host(rng.uniform(0, 0.02), rng.uniform(0, 0.022), 0.1 * normal(rng));
+  return bed;
+}
+
+void feed(stats::StatsSet& set, std::uint64_t seed, std::int64_t first_cycle, int cycles, int intruders) {
+  Rng rng(seed);
+  for (std::int64_t c = first_cycle; c < first_cycle + cycles; ++c)
+    for (int k = 0; k < 20; ++k) set.observe(random_bed(rng, intruders).sample(k), c);
+}
+
+std::vector<unsigned char> bytes_of(const stats::StatsSet& s) {
+  ByteWriter w;
+  s.save(w);
+  return w.data();
+}
+
+// Every field of two analyses agrees to rounding (merging adds sums in another order).
+void expect_same_analysis(const stats::Analysis& a, const stats::Analysis& b) {
+  ASSERT_EQ(a.fields.size(), b.fields.size());
+  for (std::size_t i = 0; i < a.fields.size(); ++i) {
+    const Field &fa = a.fields[i], &fb = b.fields[i];
+    ASSERT_EQ(fa.name, fb.name);
+    ASSERT_EQ(fa.value.size(), fb.value.size());
+    EXPECT_EQ(fa.samples, fb.samples) << fa.name;
+    for (std::size_t j = 0; j < fa.value.size(); ++j) {
+      for (auto [x, y] : {std::pair{fa.value[j], fb.value[j]}, std::pair{fa.error[j], fb.error[j]}}) {
+        if (std::isnan(x)) {
+          EXPECT_TRUE(std::isnan(y)) << fa.name << "[" << j << "]";
+        } else {
+          EXPECT_NEAR(x, y, 1e-11 * (std::fabs(x) + 1e-300) + 1e-300) << fa.name << "[" << j << "]";
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// AR(1) series x_t = φ x_{t−1} + ε_t: the variance of the mean of N values is σ²_x (1 + φ)/((1 − φ) N),
+// σ²_x = σ²_ε / (1 − φ²), for blocks much longer than the correlation time (here 64 vs ~9 samples).
+TEST(StatsErrors, BlockErrorMatchesKnownVarianceOfCorrelatedSeries) {
+  const double phi = 0.8;
+  const int n = 1 << 14, block = 64;
+  const double expected = std::sqrt(1.0 / (1 - phi * phi) * (1 + phi) / (1 - phi) / n);
+  Rng rng(11);
+  double ratio = 0, neff = 0;
+  const int reps = 30;
+  for (int r = 0; r < reps; ++r) {
+    stats::BlockSums b(1, 1);
+    double v = 0;
+    for (int t = 0; t < n; ++t) {
+      v = phi * v + normal(rng);
+      b.add(0, v);
+      if ((t + 1) % block == 0) b.close_block(true);
+    }
+    const stats::Estimate e = b.estimate(0, 0);
+    ratio += e.error / expected;
+    neff += e.n_effective;
+  }
+  EXPECT_NEAR(ratio / reps, 1.0, 0.08);
+  // Effective samples: N (1 − φ)/(1 + φ) ≈ 1820 of 16384.
+  EXPECT_NEAR(neff / reps / (n * (1 - phi) / (1 + phi)), 1.0, 0.2);
+}
+
+// A bin visited a random part of the time (the separation bins): the ratio estimator's error over blocks with
+// varying weights matches the scatter of the estimate over independent repetitions.
+TEST(StatsErrors, VaryingBlockWeightsGiveTheTrueScatter) {
+  Rng rng(5);
+  const int reps = 300, blocks = 40, per_block = 50;
+  double s = 0, s2 = 0, err2 = 0;
+  for (int r = 0; r < reps; ++r) {
+    stats::BlockSums b(2, 1);
+    for (int k = 0; k < blocks; ++k) {
+      const double p_in = rng.uniform(0.05, 0.6);  // the time in the bin drifts from block to block
+      for (int t = 0; t < per_block; ++t) b.add(rng.uniform() < p_in ? 0 : 1, 3.0 + normal(rng));
+      b.close_block(true);
+    }
+    const stats::Estimate e = b.estimate(0, 0);
+    s += e.mean;
+    s2 += e.mean * e.mean;
+    err2 += e.error * e.error;
+  }
+  const double scatter = std::sqrt(s2 / reps - (s / reps) * (s / reps));
+  EXPECT_NEAR(std::sqrt(err2 / reps) / scatter, 1.0, 0.12);
+}
+
+TEST(StatsErrors, OneBlockHasNoError) {
+  stats::BlockSums b(2, 1);
+  for (int t = 0; t < 10; ++t) b.add(0, t);
+  b.close_block(true);
+  b.add(1, 1.0);  // group 1 only in the second block
+  b.close_block(true);
+  EXPECT_TRUE(std::isfinite(b.estimate(0, 0).mean));
+  EXPECT_TRUE(std::isnan(b.estimate(1, 0).error)) << "a group seen in one block only has no error estimate";
+}
+
+TEST(StatsMerge, TwoHalvesEqualOneAccumulatorFedBoth) {
+  for (int intruders : {0, 1, 2}) {
+    stats::Observers obs{.lab = intruders == 0, .single = intruders == 1, .pair = intruders == 2};
+    stats::Config c = test::small_config(obs, intruders);
+    c.block_cycles = 3;
+    c.derive(0.02, 0);
+    stats::StatsSet whole(c), a(c), b(c);
+    feed(whole, 1, 0, 9, intruders);
+    feed(whole, 2, 9, 9, intruders);  // cycle 9 starts a new block: the same blocks as the halves
+    feed(a, 1, 0, 9, intruders);
+    feed(b, 2, 9, 9, intruders);
+    stats::StatsSet m = a;
+    m.merge(b);
+    EXPECT_EQ(m.samples(), whole.samples());
+    EXPECT_EQ(m.blocks(), whole.blocks());
+    expect_same_analysis(stats::analyse(m, nullptr), stats::analyse(whole, nullptr));
+  }
+}
+
+TEST(StatsMerge, IsAssociative) {
+  const stats::Config c = test::small_config({.pair = true}, 2);
+  stats::StatsSet a(c), b(c), d(c);
+  feed(a, 7, 0, 4, 2);
+  feed(b, 8, 0, 5, 2);
+  feed(d, 9, 0, 3, 2);
+  stats::StatsSet left = a, bc = b;
+  left.merge(b);
+  left.merge(d);  // (a + b) + d
+  bc.merge(d);
+  stats::StatsSet right = a;
+  right.merge(bc);  // a + (b + d)
+  EXPECT_EQ(left.runs(), 3);
+  EXPECT_EQ(left.blocks(), right.blocks());
+  expect_same_analysis(stats::analyse(left, nullptr), stats::analyse(right, nullptr));
+}
+
+TEST(StatsMerge, RefusesDifferentConfigurationsNamingThem) {
+  const stats::Config c = test::small_config({.pair = true}, 2);
+  stats::Config other = c;
+  other.intruder_diameter = 0.004;
+  other.derive(0.02, 0);
+  stats::StatsSet a(c), b(other);
+  try {
+    a.merge(b);
+    FAIL() << "merged statistics of different intruders";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("intruders.diameter"), std::string::npos) << e.what();
+  }
+  stats::Config taller = c;
+  taller.derive(0.03, 0);
+  try {
+    a.merge(stats::StatsSet(taller));
+    FAIL() << "merged statistics of different grids";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("stats.height"), std::string::npos) << e.what();
+  }
+}
+
+// Save, load, continue: bit for bit the same as never stopping (the checkpoint's "stats" section).
+TEST(StatsMerge, SavedStatisticsContinueBitForBit) {
+  const stats::Config c = test::small_config({.single = true}, 1);
+  stats::StatsSet whole(c), part(c);
+  Rng r1(3), r2(3);
+  for (int cyc = 0; cyc < 6; ++cyc)
+    for (int k = 0; k < 20; ++k) {
+      whole.observe(random_bed(r1, 1).sample(k), cyc);
+      if (cyc == 3 && k == 7) {  // mid-block, mid-cycle
+        const auto b = bytes_of(part);
+        ByteReader r(b.data(), b.size(), "test");
+        part = stats::StatsSet::load(r);
+      }
+      part.observe(random_bed(r2, 1).sample(k), cyc);
+    }
+  EXPECT_EQ(bytes_of(whole), bytes_of(part));
+  auto b = bytes_of(whole);
+  b.resize(b.size() - 9);
+  ByteReader r(b.data(), b.size(), "truncated");
+  EXPECT_THROW(stats::StatsSet::load(r), Error);
+}
+
+TEST(StatsEos, PressureAndClipping) {
+  const double nc = 2.0 / std::sqrt(3.0), area = 4e-6;
+  EXPECT_NEAR(nc, 1.1547, 1e-4);
+  const stats::Pressure p = stats::eos_pressure(0.5, 1e-6, nc, 0.95, area);
+  EXPECT_NEAR(p.p, 2 * (1e-6 / area) * (nc + 0.5) / (nc - 0.5), 1e-12);
+  EXPECT_FALSE(p.clipped);
+  // The derivatives against finite differences.
+  const double h = 1e-6;
+  EXPECT_NEAR(p.dp_dn, (stats::eos_pressure(0.5 + h, 1e-6, nc, 0.95, area).p -
+                        stats::eos_pressure(0.5 - h, 1e-6, nc, 0.95, area).p) / (2 * h), 1e-5 * p.dp_dn);
+  EXPECT_NEAR(p.dp_dk, p.p / 1e-6, 1e-9 * p.dp_dk);
+  const stats::Pressure q = stats::eos_pressure(1.2, 1e-6, nc, 0.95, area);
+  EXPECT_TRUE(q.clipped);
+  EXPECT_NEAR(q.p, 2 * 0.25 * (1.95 / 0.05), 1e-9);
+  EXPECT_EQ(q.dp_dn, 0.0);
+}
+
+TEST(StatsEos, ShockFrontIsTheSteepestDescentOfK) {
+  // A kinetic-energy step falling off around z* (logistic): −dK/dz peaks at z*, also between pixel centres.
+  for (double zs : {0.0110, 0.0117, 0.0123}) {
+    std::vector<double> k(20);
+    for (int r = 0; r < 20; ++r) {
+      const double z = (r + 0.5) * 0.002;
+      k[r] = 5.0 / (1.0 + std::exp((z - zs) / 0.0025)) + 0.3;
+    }
+    EXPECT_NEAR(stats::shock_height(k, 0.0, 0.002), zs, 0.25 * 0.002) << zs;
+  }
+  // A profile with a second, weaker drop: the steeper one wins; noise-free profiles have no bootstrap error.
+  std::vector<double> k(20), err(20, 0.0);
+  for (int r = 0; r < 20; ++r) k[r] = (r < 8 ? 4.0 : 1.0) + (r < 15 ? 1.0 : 0.0);
+  const auto s = stats::shock_estimate(k, err, 0.0, 0.002, 50, 1);
+  EXPECT_NEAR(s.z, 0.016, 0.001);  // between rows 7 and 8
+  EXPECT_EQ(s.error, 0.0);
+}
+
+// Sign conventions on hand-made fields: hosts with kinetic energy in the pixel just left of the left intruder
+// push it towards the other: EOS force positive (attraction); an impulse towards the other: MD force positive.
+TEST(StatsEos, AttractionIsPositive) {
+  for (int side : {-1, +1}) {
+    stats::Config c = test::small_config({.pair = true}, 2);
+    c.width = 0.06;
+    c.derive(0.02, 0);
+    stats::StatsSet set(c);
+    for (int cyc = 0; cyc < 2; ++cyc)
+      for (int k = 0; k < 20; ++k) {
+        test::SyntheticBed bed;
+        bed.width = 0.06;
+        bed.intruder(0.010, 0.009, side * 1e-5);  // left, impulse towards (+1) or away from (−1) the other
+        bed.intruder(0.031, 0.009);               // 21 mm right: bin 3
+        const double vx = 0.1 + 0.01 * cyc;
+        bed.host(0.010 + side * 0.0045 * -1, 0.0091, vx);  // the pixel just left (side −1: just right)
+        set.observe(bed.sample(k), cyc);
+      }
+    const stats::Analysis a = stats::analyse(set, nullptr);
+    const Field* eos = a.find("force_eos");
+    const Field* md = a.find("force_md");
+    ASSERT_TRUE(eos && md);
+    const double fe = eos->value[eos->offset({3, 4})], fm = md->value[md->offset({3, 4})];
+    EXPECT_EQ(fe > 0, side > 0) << "EOS force " << fe << " with hosts on side " << -side;
+    EXPECT_EQ(fm > 0, side > 0) << "MD force " << fm;
+    // The EOS force is (P_left − P_right) D / W_I with P from the one host pixel.
+    const double k_host = 0.5 * 0.003 * (0.1 * 0.1 + 0.11 * 0.11) / 2;  // K̄ of the pixel over the two cycles
+    const double p = 2 * k_host / 4e-6 * (c.n_c_per_pixel() + 1) / (c.n_c_per_pixel() - 1);
+    EXPECT_NEAR(std::fabs(fe), p * 0.006 / (0.027 * 9.81), 1e-9 * p);
+    EXPECT_NEAR(fm, side * 1e-5 / c.window() / (0.027 * 9.81), 1e-9);
+  }
+}

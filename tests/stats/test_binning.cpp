@@ -1,0 +1,219 @@
+// Binning, frames and observers on hand-made Samples with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.hpp"
+#include "stats/observers.hpp"
+#include "stats/stats_set.hpp"
+#include "synthetic.hpp"
+
+using namespace vb;
+using stats::Config;
+
+namespace {
+Config lab_config() { return test::small_config({.lab = true}, 0); }
+}  // namespace
+
+TEST(StatsBinning, LabPixelEdgesBelongToTheUpperPixel) {
+  const Config c = lab_config();
+  EXPECT_EQ(c.nx, 10);
+  EXPECT_EQ(c.nz, 10);
+  EXPECT_EQ(stats::lab_column(0.0, c), 0);
+  EXPECT_EQ(stats::lab_column(0.004, c), 2);                      // 0.004 / 0.002 is exactly 2
+  EXPECT_EQ(stats::lab_column(std::nextafter(0.004, 0.0), c), 1);  // just below the edge
+  EXPECT_EQ(stats::lab_column(0.02 - 1e-12, c), 9);
+  EXPECT_EQ(stats::grid_row(0.0, c), 0);
+  EXPECT_EQ(stats::grid_row(0.006, c), 3);
+  EXPECT_EQ(stats::grid_row(std::nextafter(0.006, 0.0), c), 2);
+  EXPECT_EQ(stats::grid_row(-1e-9, c), -1);
+  EXPECT_EQ(stats::grid_row(0.02, c), c.nz);  // at the top: above the grid
+}
+
+TEST(StatsBinning, RelativeFrameIsCentredAndPeriodic) {
+  const Config c = lab_config();
+  const int h = c.half();
+  EXPECT_EQ(h, 5);
+  EXPECT_DOUBLE_EQ(c.rel_x_centre(h), 0.0);
+  // Edges at ±px/2 around the intruder (x0 = 0 keeps x − x0 exact): the lower edge belongs to the pixel.
+  EXPECT_EQ(stats::relative_column(0.0, 0.0, c), h);
+  EXPECT_EQ(stats::relative_column(0.001, 0.0, c), h + 1);
+  EXPECT_EQ(stats::relative_column(std::nextafter(0.001, 0.0), 0.0, c), h);
+  EXPECT_EQ(stats::relative_column(0.0, 0.001, c), h);  // x − x0 = −px/2: the lower edge of column h
+  EXPECT_EQ(stats::relative_column(0.0105 - 0.0041, 0.0105, c), h - 2);
+  // Across the seam: the same relative positions with the intruder near x = 0 or near x = W.
+  for (double rel : {-0.0093, -0.0041, -0.0017, 0.0, 0.0017, 0.0041, 0.0089}) {
+    const double away = 0.01, near0 = 0.0005, nearW = 0.0195;
+    auto wrap = [&](double x) { return x < 0 ? x + c.width : (x >= c.width ? x - c.width : x); };
+    const int col = stats::relative_column(wrap(away + rel), away, c);
+    EXPECT_EQ(stats::relative_column(wrap(near0 + rel), near0, c), col) << rel;
+    EXPECT_EQ(stats::relative_column(wrap(nearW + rel), nearW, c), col) << rel;
+  }
+}
+
+TEST(StatsBinning, LeftIntruderAndSeparationBins) {
+  const double w = 0.2;
+  auto g = stats::pair_geometry(0.01, 0.03, w);
+  EXPECT_EQ(g.left, 0);
+  EXPECT_NEAR(g.separation, 0.02, 1e-15);
+  g = stats::pair_geometry(0.03, 0.01, w);  // slot 1 is on the left
+  EXPECT_EQ(g.left, 1);
+  EXPECT_NEAR(g.separation, 0.02, 1e-15);
+  g = stats::pair_geometry(0.19, 0.01, w);  // slot 0 is left of slot 1 across the seam
+  EXPECT_EQ(g.left, 0);
+  EXPECT_NEAR(g.separation, 0.02, 1e-15);
+  g = stats::pair_geometry(0.05, 0.16, w);  // 0.11 to the right is 0.09 to the left
+  EXPECT_EQ(g.left, 1);
+  EXPECT_NEAR(g.separation, 0.09, 1e-15);
+  EXPECT_EQ(stats::pair_geometry(0.0, 0.1, w).left, 0);  // exactly W/2: slot 0
+  const double D = 0.006;
+  EXPECT_EQ(stats::separation_bin(3 * D, D, 10), 3);
+  EXPECT_EQ(stats::separation_bin(std::nextafter(3 * D, 0.0), D, 10), 2);
+  EXPECT_EQ(stats::separation_bin(10 * D, D, 10), -1);
+}
+
+TEST(StatsObservers, LabFrameCountsAndKineticEnergyPerSlice) {
+  const Config c = lab_config();
+  stats::StatsSet set(c);
+  test::SyntheticBed bed;
+  bed.host(0.0030, 0.0050, 0.2);  // column 1, row 2
+  bed.host(0.0039, 0.0041, -0.1);  // same pixel
+  bed.host(0.0195, 0.0001, 0.0);  // column 9, row 0
+  bed.host(0.0100, 0.0300, 1.0);  // above the grid
+  set.observe(bed.sample(3), 0);
+  set.observe(bed.sample(3), 1);
+  const auto& m = set.lab()->map();
+  EXPECT_EQ(m.weight(3), 2);
+  EXPECT_EQ(m.weight(4), 0);  // slice assignment: only slice 3 saw samples
+  const std::size_t p = 2 * c.nx + 1;
+  EXPECT_DOUBLE_EQ(m.estimate(3, p, 0).mean, 2.0);
+  EXPECT_DOUBLE_EQ(m.estimate(3, p, 1).mean, 0.5 * 0.003 * (0.04 + 0.01));
+  EXPECT_DOUBLE_EQ(m.estimate(3, 9, 0).mean, 1.0);
+  EXPECT_DOUBLE_EQ(m.estimate(3, 0, 0).mean, 0.0);
+  EXPECT_DOUBLE_EQ(set.lab()->overflow(), 2.0);
+  // The profile is the row averaged over the 10 columns.
+  EXPECT_DOUBLE_EQ(set.lab()->profile().estimate(3, 2, 0).mean, 0.2);
+}
+
+TEST(StatsObservers, SingleFrameFollowsTheIntruderAcrossTheSeam) {
+  const Config c = test::small_config({.single = true}, 1);
+  stats::StatsSet set(c);
+  // The same configuration twice: intruder at 10 mm, and shifted by 9.5 mm so that it sits at 19.5 mm.
+  for (double shift : {0.0, 0.0095}) {
+    test::SyntheticBed bed;
+    auto wrap = [&](double x) { return std::fmod(x + shift, c.width); };
+    bed.intruder(wrap(0.010), 0.009);
+    bed.host(wrap(0.0141), 0.0031);   // 4.1 mm right: column h + 2, row 1
+    bed.host(wrap(0.0035), 0.0031);   // 6.5 mm left: column h − 3 (pixel [−7, −5) mm)
+    set.observe(bed.sample(0), shift > 0 ? 1 : 0);
+  }
+  const auto& m = set.single()->map();
+  const int h = c.half();
+  EXPECT_DOUBLE_EQ(m.estimate(0, 1 * c.nx + h + 2, 0).mean, 1.0);
+  EXPECT_DOUBLE_EQ(m.estimate(0, 1 * c.nx + h - 3, 0).mean, 1.0);
+  EXPECT_DOUBLE_EQ(m.estimate(0, 1 * c.nx + h, 0).mean, 0.0);
+  EXPECT_DOUBLE_EQ(set.single()->height().estimate(0, 0).mean, 0.009);
+}
+
+TEST(StatsObservers, HaloRingCountsHostsBetweenItsRadii) {
+  const Config c = test::small_config({.single = true}, 1);
+  stats::StatsSet set(c);
+  test::SyntheticBed bed;
+  bed.intruder(0.010, 0.009);    // centre of column h and of row 4 (rows span 8–10 mm)
+  bed.host(0.0165, 0.0091);      // pixel centre (+6 mm, 0): 6 mm from the intruder, in the ring [5, 9] mm
+  bed.host(0.0125, 0.0091);      // pixel centre (+2 mm, 0): inside the inner radius
+  bed.host(0.0005, 0.0031);      // pixel (−10 mm, 3 mm): > 9 mm → outside
+  set.observe(bed.sample(2), 0);
+  const auto& s = *set.single();
+  EXPECT_DOUBLE_EQ(s.ring().estimate(2, 0).mean, 1.0);
+  EXPECT_DOUBLE_EQ(s.ring().estimate(c.slices, 0).mean, 1.0);  // the all-slices group
+  // Ring pixels per row, counted by brute force over every pixel centre of the grid.
+  double pixels = 0;
+  for (int r = 0; r < c.nz; ++r) {
+    for (int a = -5; a <= 4; ++a) {
+      const double dx = a * 0.002, dz = c.z_centre(r) - 0.009, d = std::hypot(dx, dz);
+      pixels += d >= 0.005 && d <= 0.009;
+    }
+  }
+  double counted = 0;
+  for (int r = 0; r < c.nz; ++r) counted += s.ring_rows()[2 * c.nz + r];
+  EXPECT_DOUBLE_EQ(counted, pixels);
+}
+
+TEST(StatsObservers, PairFrameUsesTheLeftIntruderAndItsImpulse) {
+  const Config c = test::small_config({.pair = true}, 2);
+  ASSERT_EQ(c.bins, 2);
+  stats::StatsSet set(c);
+  test::SyntheticBed bed;
+  // Slot 1 at 4 mm is left of slot 0 at 11 mm (separation 7 mm: bin 1 of 6 mm bins).
+  bed.intruder(0.011, 0.009, -2e-4);
+  bed.intruder(0.004, 0.007, 3e-4);
+  bed.host(0.0081, 0.0011, 0.1);  // 4.1 mm right of the left intruder: column h + 2
+  set.observe(bed.sample(5), 0);
+  const auto& pf = *set.pair();
+  const std::size_t g = pf.group(5, 1);
+  EXPECT_EQ(pf.maps().weight(g), 1);
+  EXPECT_EQ(pf.maps().weight(pf.group(5, 0)), 0);
+  EXPECT_DOUBLE_EQ(pf.maps().estimate(g, 0 * c.nx + c.half() + 2, 0).mean, 1.0);
+  EXPECT_DOUBLE_EQ(pf.height().estimate(g, 0).mean, 0.007);
+  // The left intruder's impulse, per window, in intruder weights; +x points at the other one.
+  const double expected = 3e-4 / c.window() / (0.027 * 9.81);
+  EXPECT_NEAR(pf.force().estimate(g, 0).mean, expected, 1e-12 * expected);
+  EXPECT_NEAR(pf.force().estimate(c.slices * c.bins + 1, 0).mean, expected, 1e-12 * expected);
+  EXPECT_DOUBLE_EQ(pf.occupancy().estimate(0, 1).mean, 1.0);
+  EXPECT_DOUBLE_EQ(pf.fine().estimate(0, 3).mean, 1.0);  // 7 mm in 2 mm bins
+  // Without the impulse log the force cannot be measured: refused, not silently zero.
+  bed.impulse.clear();
+  EXPECT_THROW(set.observe(bed.sample(5), 0), Error);
+}
+
+TEST(StatsObservers, ClustersJoinIntrudersCloserThanDPlusD) {
+  const Config c = test::small_config({.clusters = true}, 3);
+  stats::StatsSet set(c);
+  test::SyntheticBed bed;
+  bed.intruder(0.001, 0.009);
+  bed.intruder(0.0185, 0.009);   // 2.5 mm away across the seam (< D + d = 8 mm): same cluster
+  bed.intruder(0.010, 0.009);    // 8.5 mm and 9 mm away: alone
+  set.observe(bed.sample(0), 0);
+  const auto& cl = *set.clusters();
+  EXPECT_NEAR(cl.scalars().estimate(0, 0).mean, (0.0025 + 0.0025 + 0.0085) / 3, 1e-15);
+  EXPECT_DOUBLE_EQ(cl.scalars().estimate(0, 1).mean, 2.0 / 3);
+  EXPECT_DOUBLE_EQ(cl.sizes().estimate(0, 0).mean, 1.0 / 3);  // one intruder alone
+  EXPECT_DOUBLE_EQ(cl.sizes().estimate(0, 1).mean, 2.0 / 3);  // two in a pair
+}
+
+// Impulse windows: every step's host–intruder impulse falls into exactly one slice window, so the windows of a
+// whole collision add up to the intruder's momentum change (velocity Verlet: Δv = Σ dt a once the contact has
+// begun and ended inside the observed steps).
+TEST(StatsObservers, ImpulseWindowsAddUpToTheMomentumChange) {
+  dem::World w = test::make_world(
+      "[drive]\ngravity = 0\namplitude = 0\n"
+      "[[particle]]\nspecies = \"intruder\"\nx = 0.05\nz = 0.05\n"
+      "[[particle]]\nspecies = \"intruder\"\nx = 0.08\nz = 0.05\n"
+      "[[particle]]\nx = 0.04\nz = 0.0505\nvx = 0.5\n");
+  w.set_effects({.ledger = false, .intruder_impulse = true});
+  stats::Config c = test::small_config({.pair = true}, 2);
+  c.width = 0.2;
+  c.period = w.params().period();
+  c.derive(0.08, 0);
+  stats::StatsSet set(c);
+  w.start_drive();
+  const double v0 = w.particles().vx[0];
+  std::int64_t cycle = 0;
+  int windows_with_force = 0;
+  for (std::int64_t s = 0; s < 2 * w.params().steps_per_cycle(); ++s) {
+    w.step();
+    if (!w.on_slice()) continue;
+    const dem::Sample smp = w.sample();
+    windows_with_force += smp.impulse_x[0] != 0;
+    set.observe(smp, cycle);
+    if (w.slice() == 0) ++cycle;
+  }
+  ASSERT_GT(windows_with_force, 0);
+  ASSERT_EQ(w.particles().vx[0] == v0, false) << "the host never hit the left intruder";
+  const auto& f = set.pair()->force();
+  double total = 0;  // Σ over windows of F · window, in N·s
+  for (int K = 0; K < c.bins; ++K) total += f.sum(c.slices * c.bins + K, 0) * c.window() * c.intruder_weight();
+  const double dp = 0.027 * (w.particles().vx[0] - v0);
+  EXPECT_NEAR(total, dp, 1e-9 * std::fabs(dp));
+}
