@@ -14,6 +14,9 @@
 #include "core/block_error.hpp"
 #include "core/rng.hpp"
 #include "dem/world.hpp"
+#include "io/png.hpp"
+#include "render/canvas.hpp"
+#include "render/plot.hpp"
 #include "scene/load.hpp"
 #include "scene/physics.hpp"
 
@@ -172,6 +175,57 @@ BedStats bed(const std::string& integrator, double n, double seconds) {
   return b;
 }
 
+// Error against cost, one curve per integrator, the default marked: log10 of the mean restitution error at
+// e = 0.7 (the larger of the two) against log10 of wall seconds per simulated second of the bed.
+void plot_error_vs_cost(const std::string& path, const std::vector<std::string>& integrators,
+                        const std::vector<double>& cost, const std::vector<double>& error,
+                        const std::vector<double>& tc_over_dt, std::size_t per_integrator) {
+  render::Canvas c;
+  const int w = 900, h = 600;
+  c.begin(w, h, render::Rgba::hex(0xffffff));
+  std::vector<render::Curve> curves;
+  const unsigned colours[] = {0x1f77b4, 0xd62728, 0x2ca02c};
+  for (std::size_t k = 0; k < integrators.size(); ++k) {
+    render::Curve cv;
+    cv.colour = render::Rgba::hex(colours[k % 3]);
+    cv.markers = true;
+    cv.dashed = k > 0;
+    cv.label = integrators[k];
+    for (std::size_t i = 0; i < per_integrator; ++i) {
+      cv.x.push_back(std::log10(cost[k * per_integrator + i]));
+      cv.y.push_back(std::log10(std::max(error[k * per_integrator + i], 1e-9)));
+    }
+    curves.push_back(cv);
+  }
+  for (std::size_t i = 0; i < per_integrator; ++i) {
+    if (tc_over_dt[i] != 50) continue;
+    render::Curve d;
+    d.colour = render::Rgba::hex(0x000000);
+    d.markers = true;
+    d.width = 6;
+    d.label = "default: velocity_verlet, t_c/dt = 50";
+    d.x = {std::log10(cost[i])};
+    d.y = {std::log10(std::max(error[i], 1e-9))};
+    curves.push_back(d);
+  }
+  render::AxesSpec ax;
+  ax.px = {90, 50, w - 130.0f, h - 130.0f};
+  double x0 = 1e9, x1 = -1e9;
+  for (const auto& cv : curves)
+    for (double v : cv.x) x0 = std::min(x0, v), x1 = std::max(x1, v);
+  ax.x0 = x0 - 0.1;
+  ax.x1 = x1 + 0.1;
+  const auto [y0, y1] = render::curves_y_range(curves, 0.08, false);
+  ax.y0 = y0;
+  ax.y1 = y1;
+  ax.xlabel = "log10 cost [wall s per simulated s, 200-disk bed, one core]";
+  ax.ylabel = "log10 mean |Δe/e| at e = 0.7";
+  ax.title = "vibrobed bench accuracy: restitution error against cost";
+  ax.zero_line = false;
+  render::draw_axes(c.overlay(), ax, curves);
+  io::write_png(path, c.finish());
+}
+
 }  // namespace
 
 int bench_accuracy(const AccuracyOptions& o) {
@@ -247,26 +301,37 @@ int bench_accuracy(const AccuracyOptions& o) {
                   r.b.ns_per_particle_step, r.b.wall_per_sim_second);
     md << line;
   }
-  // Recommendation: the cheapest velocity-Verlet setting whose systematic restitution error (mean over contact
-  // phases, worst pair type) is below 0.1 % at e = 0.9 and 0.5 % at e = 0.7 — an order of magnitude below the
-  // ±1 % to which e of real grains is known — and whose bed observables agree with the finest setting within 2σ.
+  // Recommendation: the cheapest velocity-Verlet setting whose systematic errors are below what a paper-length
+  // run could resolve or what the inputs are known to: restitution (mean over contact phases, worst pair type)
+  // below 0.1 % at e = 0.9 and 0.5 % at e = 0.7 — an order below the ±1 % to which e of real grains is known —,
+  // energy bookkeeping closing to 0.5 %, and the bed's centre-of-mass height within 2σ of the finest setting.
+  // The intruder height is reported but not used: its correlation time (slow convection, seconds) exceeds these
+  // short runs, so its block error is only indicative.
   const Row* pick = nullptr;
   for (const auto& r : rows) {
     if (r.integrator != "velocity_verlet") continue;
     const bool com_ok = std::fabs(r.b.com_height.mean - fine.b.com_height.mean) <
                         2 * std::hypot(r.b.com_height.error, fine.b.com_height.error);
-    const bool int_ok = std::fabs(r.b.intruder_height.mean - fine.b.intruder_height.mean) <
-                        2 * std::hypot(r.b.intruder_height.error, fine.b.intruder_height.error);
-    if (r.c.mean_e_error[0] < 1e-3 && r.c.mean_e_error[1] < 5e-3 && com_ok && int_ok) {
+    if (r.c.mean_e_error[0] < 1e-3 && r.c.mean_e_error[1] < 5e-3 && std::fabs(r.b.energy_residual) < 5e-3 && com_ok) {
       pick = &r;
       break;
     }
   }
   md << "\nRecommended: " << (pick ? "velocity_verlet, t_c/dt = " + std::to_string(static_cast<int>(pick->n)) : "none met the criteria")
      << " (cheapest setting with mean restitution error < 0.1 % at e = 0.9 and < 0.5 % at e = 0.7 for every pair type, "
-        "and bed observables within 2σ of velocity Verlet at t_c/dt = 200). Bed: 200 hosts, 40 mm, one intruder, "
+        "energy balance closing to 0.5 %, and centre-of-mass height within 2σ of velocity Verlet at t_c/dt = 200; the "
+        "intruder height's correlation time exceeds these runs, so its error is indicative only). Bed: 200 hosts, "
+        "40 mm, one intruder, "
      << seconds << " simulated s per setting; paper-length (2000 s) errors are √(" << seconds << "/2000) × these.\n";
   if (!o.markdown.empty()) std::ofstream(o.markdown) << md.str();
+  if (!o.plot.empty()) {
+    std::vector<double> cost, err;
+    for (const auto& r : rows) {
+      cost.push_back(r.b.wall_per_sim_second);
+      err.push_back(r.c.mean_e_error[1]);
+    }
+    plot_error_vs_cost(o.plot, integrators, cost, err, ns, ns.size());
+  }
   if (o.json)
     std::printf("%s\n", nlohmann::json{{"rows", out}, {"recommended_tc_over_dt", pick ? pick->n : 0.0}}.dump(2).c_str());
   else

@@ -25,6 +25,7 @@ struct AccuracyOptions {
   bool json = false;
   bool quick = false;     // shortened sweep (minutes)
   std::string markdown;   // also write the markdown table to this file
+  std::string plot;       // also draw error against cost into this PNG
 };
 int bench_accuracy(const AccuracyOptions& o);
 

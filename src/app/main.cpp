@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   acc->add_flag("--json", ao.json, "print JSON rows");
   acc->add_flag("--quick", ao.quick, "shortened sweep");
   acc->add_option("--markdown", ao.markdown, "also write the markdown table to this file");
+  acc->add_option("--plot", ao.plot, "also draw error against cost into this PNG");
   vb::app::RenderCli render_cli(app, *bench);
 
   CLI11_PARSE(app, argc, argv);

@@ -47,7 +47,8 @@ int render_command(const RenderOptions& o) {
       if (run.find(n))
         names.push_back(n);
       else if (n.find("_b") != std::string::npos && run.find("force_md"))
-        std::printf("  (no %s: the run has no maps for separation bin %d; choose one with --bin)\n", n.c_str(), bin);
+        std::printf("  (no %s: the run has no maps for separation bin %d; choose one with --bin)\n",
+                    n.c_str(), bin);
     }
     if (run.find("force_md") || run.find("force_eos")) names.push_back("force");
     if (names.empty()) {

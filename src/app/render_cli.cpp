@@ -17,8 +17,9 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
       "--field", render_.field,
       "field to draw: a map (dn1, dk1, n0, p1, dn2_b3, …) or 'force' for Fig 5 (default: every figure)");
   r->add_option("--slices", render_.slices, "phase slices of the panels")->delimiter(',');
-  r->add_option("--bin", render_.bin,
-                "separation bin of two-intruder maps and the force figure (default: 3–4 D)");
+  r->add_option(
+      "--bin", render_.bin,
+      "separation bin of two-intruder maps and the force figure (default: the one with data nearest 3–4 D)");
   r->add_option("--out,-o", render_.out, "PNG to write (default DIR/figures/NAME.png)");
   r->add_option("--with", render_.with, "second run folder for the force inset (e.g. host–intruder e = 0.7)");
   r->add_option("--labels", render_.labels, "legend names of DIR and --with, e.g. 'e = 0.9','e = 0.7'")

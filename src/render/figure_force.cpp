@@ -87,7 +87,8 @@ int default_bin(const FieldSet& fs, const Field& table) {
   int best = -1;
   for (std::size_t i = 0; i < c.size(); ++i) {
     const int b = static_cast<int>(i);
-    if (bin_has_data(table, b) && (best < 0 || std::fabs(c[i] - target) < std::fabs(c[best] - target))) best = b;
+    if (bin_has_data(table, b) && (best < 0 || std::fabs(c[i] - target) < std::fabs(c[best] - target)))
+      best = b;
   }
   return best < 0 ? 0 : best;
 }
@@ -110,7 +111,8 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
     for (int b = 0; b < nbins; ++b)
       if (bin_has_data(table, b)) have += (have.empty() ? "" : ", ") + std::to_string(b);
     throw Error("separation bin " + std::to_string(bin) + " of " + run.source() +
-                " has no force values: the intruders were never at that separation while measuring; bins with data: " +
+                " has no force values: the intruders were never at that separation while measuring; bins "
+                "with data: " +
                 (have.empty() ? "none (a longer run is needed)" : have));
   }
   if (opt.width < 300 || opt.height < 200 || opt.width > 8000 || opt.height > 8000)

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -22,6 +24,12 @@ constexpr float kSizes[] = {11, 13, 15, 18, 22, 27, 34};
 constexpr const char* kFontPaths[] = {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
                                       "/usr/share/fonts/dejavu/DejaVuSans.ttf"};
 
+// What ImGui's built-in font (ASCII and Latin-1 only) shows instead of the labels' other characters.
+constexpr std::pair<const char*, const char*> kAsciiFallback[] = {
+    {"\u2212", "-"}, {"\u0394", "D"},  {"\u03c9", "w"},  {"\u03c0", "pi"}, {"\u0304", ""},
+    {"\u2080", "0"}, {"\u2081", "1"},  {"\u2082", "2"},  {"\u2013", "-"},  {"\u2014", "-"},
+    {"\u2191", "^"}, {"\u2264", "<="}, {"\u2265", ">="}, {"\u2248", "~"}};
+
 ImU32 col(Rgba c) {
   return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a));
 }
@@ -35,6 +43,17 @@ struct Overlay::Impl {
   ImGuiContext* ctx = nullptr;
   std::vector<ImFont*> fonts;  // one per kSizes entry (all the same font when falling back)
   bool in_frame = false;
+  bool ascii = false;  // the built-in font: transliterate what it lacks
+
+  // The text as the font can show it; `buf` holds a transliteration when one is needed.
+  std::string_view shown(std::string_view s, std::string& buf) const {
+    if (!ascii) return s;
+    buf.assign(s);
+    for (const auto& [from, to] : kAsciiFallback)
+      for (std::size_t p = buf.find(from); p != std::string::npos; p = buf.find(from, p + std::strlen(to)))
+        buf.replace(p, std::strlen(from), to);
+    return buf;
+  }
 
   ImDrawList* dl() const {
     if (!in_frame) throw Error("overlay drawing outside begin()/end()");
@@ -57,9 +76,16 @@ Overlay::Overlay() : impl_(std::make_unique<Impl>()) {
   io.DeltaTime = 1.0f / 60;
   io.DisplaySize = ImVec2(64, 64);
   io.DisplayFramebufferScale = ImVec2(1, 1);
+  // VIBROBED_FONT picks another TrueType file (and, when it is missing, shows what the fallback looks like).
+  const char* chosen = std::getenv("VIBROBED_FONT");
+  std::vector<std::string> candidates;
+  if (chosen && *chosen)
+    candidates.push_back(chosen);
+  else
+    candidates.assign(std::begin(kFontPaths), std::end(kFontPaths));
   std::string path;
-  for (const char* p : kFontPaths)
-    if (std::filesystem::exists(p)) {
+  for (const auto& p : candidates)
+    if (std::filesystem::is_regular_file(p)) {
       path = p;
       break;
     }
@@ -74,20 +100,22 @@ Overlay::Overlay() : impl_(std::make_unique<Impl>()) {
     }
   }
   if (impl_->fonts.size() != std::size(kSizes)) {
-    std::fprintf(
-        stderr,
-        "vibrobed: warning: DejaVu Sans not found (apt-get install fonts-dejavu-core); using ImGui's "
-        "built-in font, which lacks Greek letters and subscripts\n");
+    std::fprintf(stderr,
+                 "vibrobed: warning: font %s not found (apt-get install fonts-dejavu-core); using ImGui's "
+                 "built-in font, which lacks Greek letters and subscripts\n",
+                 candidates.front().c_str());
     io.Fonts->Clear();
     impl_->fonts.assign(std::size(kSizes), io.Fonts->AddFontDefault());
+    impl_->ascii = true;
     font_source_ = "ImGui built-in (ProggyClean)";
   } else {
     font_source_ = path;
   }
-  if (!io.Fonts->Build()) throw Error("ImGui could not build its font atlas from " + font_source_);
-  if (!imgui_backend_init()) {
+  const bool built = io.Fonts->Build();
+  if (!built || !imgui_backend_init()) {
     ImGui::DestroyContext(impl_->ctx);
-    throw Error("ImGui's OpenGL3 backend failed to start (needs a current GL 3.3 core context)");
+    throw Error(built ? "ImGui's OpenGL3 backend failed to start (needs a current GL 3.3 core context)"
+                      : "ImGui could not build its font atlas from " + font_source_);
   }
 }
 
@@ -114,13 +142,17 @@ void Overlay::end() {
   imgui_backend_render(ImGui::GetDrawData());
 }
 
-Vec2f Overlay::text_size(float size, std::string_view s) const {
+Vec2f Overlay::text_size(float size, std::string_view text) const {
+  std::string buf;
+  const std::string_view s = impl_->shown(text, buf);
   const ImVec2 v = impl_->font_for(size)->CalcTextSizeA(size, 1e9f, 0, s.data(), s.data() + s.size());
   return {v.x, v.y};
 }
 
-void Overlay::text(Vec2f at, float size, std::string_view s, Rgba c, Align h, VAlign v) {
-  const Vec2f sz = text_size(size, s);
+void Overlay::text(Vec2f at, float size, std::string_view text, Rgba c, Align h, VAlign v) {
+  std::string buf;
+  const std::string_view s = impl_->shown(text, buf);
+  const Vec2f sz = text_size(size, text);
   float x = at.x, y = at.y;
   if (h == Align::centre) x -= 0.5f * sz.x;
   if (h == Align::right) x -= sz.x;
@@ -131,9 +163,11 @@ void Overlay::text(Vec2f at, float size, std::string_view s, Rgba c, Align h, VA
                        s.data() + s.size());
 }
 
-void Overlay::text_vertical(Vec2f centre, float size, std::string_view s, Rgba c) {
+void Overlay::text_vertical(Vec2f centre, float size, std::string_view text, Rgba c) {
   ImDrawList* dl = impl_->dl();
-  const Vec2f sz = text_size(size, s);
+  std::string buf;
+  const std::string_view s = impl_->shown(text, buf);
+  const Vec2f sz = text_size(size, text);
   const int first = dl->VtxBuffer.Size;
   const ImVec2 origin(std::round(centre.x - 0.5f * sz.x), std::round(centre.y - 0.5f * sz.y));
   // ImGui culls glyphs against the clip rectangle before we rotate them: lay the text out unclipped, then

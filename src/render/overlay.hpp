@@ -1,7 +1,8 @@
 #pragma once
 // Text and vector overlays through Dear ImGui in headless mode: a fixed display size and time step, no ini
-// file, no input, DejaVu Sans from fonts-dejavu-core (or ImGui's built-in font, with a warning), drawn by
-// ImGui's OpenGL3 backend into the current framebuffer after the GL layers. Only this file's .cpp sees ImGui.
+// file, no input, DejaVu Sans from fonts-dejavu-core (another TrueType file with VIBROBED_FONT; ImGui's built-in
+// font, with a warning, when the file is missing), drawn by ImGui's OpenGL3 backend into the current framebuffer
+// after the GL layers. Only this file's .cpp sees ImGui.
 #include <memory>
 #include <span>
 #include <string>

@@ -113,3 +113,36 @@ TEST(Cli, BenchRenderReportsFramesPerSecond) {
                           "\"lp_num_threads\"", "\"frames_png\": 4"})
     EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
 }
+
+TEST(Cli, MovieOfASmallBedResumesBySkippingFrames) {
+  const std::string d = work("movie");
+  const std::string scene = std::string(VB_SOURCE_DIR) + "/tests/data/small.toml";
+  CommandResult r = run("movie " + scene + " --out " + d + " --seconds 0.0667 --size 320x180 --no-mp4");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("40 frames (40 rendered, 0 already there)"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(d + "/frames/frame_00039.png"));
+  EXPECT_FALSE(std::filesystem::exists(d + "/frames/frame_00040.png"));
+  std::filesystem::remove(d + "/frames/frame_00007.png");
+  r = run("movie " + scene + " --out " + d + " --seconds 0.0667 --size 320x180 --no-mp4");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("40 frames (1 rendered, 39 already there)"), std::string::npos) << r.output;
+  const vb::io::Image f = vb::io::read_png(d + "/frames/frame_00007.png");
+  EXPECT_EQ(f.width, 320);
+  EXPECT_EQ(f.height, 180);
+  r = run("movie " + scene + " --out " + d + " --size 321x180");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("even"), std::string::npos) << r.output;
+  r = run("movie " + scene + " --out " + d + " --rate 700");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--rate"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MissingFontFallsBackToImGuisOwnWithAWarning) {
+  const std::string d = work("font");
+  vb::io::write_fields(d + "/a", vb::render::synthetic_fields());
+  const CommandResult r = run("render " + d + "/a --field dn1 --width 400 --out " + d + "/x.png",
+                              "VIBROBED_FONT=" + d + "/none.ttf ");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: font " + d + "/none.ttf not found"), std::string::npos) << r.output;
+  EXPECT_EQ(vb::io::read_png(d + "/x.png").width, 400);
+}
