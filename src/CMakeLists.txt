@@ -8,7 +8,8 @@ target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 add_library(vb_dem STATIC dem/params.cpp dem/neighbor.cpp dem/world.cpp dem/bed.cpp dem/gear.cpp)
 target_link_libraries(vb_dem PUBLIC vb_core)
 
-add_library(vb_scene STATIC scene/scene_def.cpp scene/keys.cpp scene/load.cpp scene/physics.cpp)
+add_library(vb_scene STATIC scene/scene_def.cpp scene/keys.cpp scene/load.cpp scene/physics.cpp
+            scene/outputs.cpp)
 target_link_libraries(vb_scene PUBLIC vb_core PRIVATE vb_dem tomlplusplus::tomlplusplus)
 # scene/physics.hpp returns dem definitions (header-only structs)
 target_include_directories(vb_scene INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -56,7 +57,8 @@ add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observer
 target_link_libraries(vb_stats PUBLIC vb_core PRIVATE vb_dem)
 target_include_directories(vb_stats INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp app/bench_accuracy.cpp app/merge.cpp app/analyze.cpp)
+add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp app/bench_accuracy.cpp app/merge.cpp app/analyze.cpp
+            app/plan.cpp app/outputs.cpp app/snapshots.cpp)
 target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_stats nlohmann_json::nlohmann_json)
 # The renderer's subcommands: render, compare, movie, bench render (and the Sample → ParticleView adapter).
 target_sources(vb_app PRIVATE app/render.cpp app/compare.cpp app/bench_render.cpp app/render_movie.cpp

@@ -23,6 +23,8 @@ vb_test(test_determinism determinism regression/test_determinism.cpp)
 vb_test(test_stats unit stats/test_binning.cpp stats/test_accumulators.cpp)
 target_link_libraries(test_stats PRIVATE vb_stats)
 vb_test(test_stats_run physics stats/test_stats_run.cpp)
+vb_test(test_plan unit plan/test_plan.cpp)
+vb_test(test_plan_run regression plan/test_plan_run.cpp)
 vb_test(test_stability stability stability/test_hard_cases.cpp stability/test_fuzz.cpp)
 
 add_test(NAME cli.resume_equivalence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_equivalence.sh

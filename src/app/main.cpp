@@ -4,6 +4,7 @@
 
 #include "app/commands.hpp"
 #include "app/merge.hpp"
+#include "app/plan.hpp"
 #include "app/render_commands.hpp"
 #include "app/runner.hpp"
 #include "core/error.hpp"
@@ -24,6 +25,17 @@ int main(int argc, char** argv) {
   run->add_option("--set", ro.sets, "override a scene key, e.g. --set contact.restitution=0.7")->take_all();
   run->add_flag("--quiet,-q", ro.quiet, "no progress or report");
   run->add_option("--replicas", ro.replicas, "run N seeded replicas on N threads and merge their statistics");
+
+  std::string plan_scene, plan_out;
+  std::vector<std::string> plan_sets;
+  bool plan_json = false;
+  double plan_target = 0;
+  auto* plan = app.add_subcommand("plan", "what a scene's outputs take: runs, reference (cached?), renders, cost");
+  plan->add_option("scene", plan_scene, "scene file (TOML); default: the built-in scene");
+  plan->add_option("--set", plan_sets, "override a scene key")->take_all();
+  plan->add_option("--out,-o", plan_out, "output folder the run would use (default out/<scene name>)");
+  plan->add_flag("--json", plan_json, "print JSON");
+  plan->add_option("--target-error", plan_target, "halo-depth standard error wanted (fraction): run length needed");
 
   std::string merge_out;
   std::vector<std::string> merge_dirs;
@@ -72,6 +84,10 @@ int main(int argc, char** argv) {
       if (!scene_path.empty()) ro.scene_path = scene_path;
       return vb::app::run_scene(ro);
     }
+    if (*plan)
+      return vb::app::plan_command(plan_scene.empty() ? std::nullopt : std::optional<std::string>(plan_scene),
+                                   plan_sets, plan_json,
+                                   plan_target > 0 ? std::optional<double>(plan_target) : std::nullopt, plan_out);
     if (*check) {
       auto s = vb::app::resolve_scene(check_path.empty() ? std::nullopt : std::optional<std::string>(check_path),
                                       check_sets);
@@ -85,6 +101,12 @@ int main(int argc, char** argv) {
       for (const auto& k : vb::scene::key_docs())
         std::printf("%-36s %-6s default %-12s range %-18s %s\n", k.key.c_str(), k.unit.c_str(), k.def.c_str(),
                     k.range.c_str(), k.doc.c_str());
+      for (const auto& k : vb::scene::output_key_docs()) {
+        const auto dot = k.key.find('.');
+        const std::string name = "[[" + k.key.substr(0, dot) + "]]." + k.key.substr(dot + 1);
+        std::printf("%-36s %-6s default %-12s range %-18s %s\n", name.c_str(), k.unit.c_str(), k.def.c_str(),
+                    k.range.c_str(), k.doc.c_str());
+      }
       return 0;
     }
     if (*tp) return vb::app::bench_throughput(bo);

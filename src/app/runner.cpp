@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "app/analyze.hpp"
+#include "app/outputs.hpp"
 #include "core/block_error.hpp"
 #include "core/bytes.hpp"
 #include "core/error.hpp"
@@ -341,7 +342,7 @@ class Runner {
   std::string ckpt_path_;
   Clock::time_point start_wall_, last_ckpt_, last_progress_;
 
-  friend int vb::app::run_scene(const RunOptions&);
+  friend int vb::app::run_resolved(const RunOptions&, const scene::SceneDef&, const std::string&);
 };
 
 }  // namespace
@@ -490,7 +491,11 @@ int run_scene(const RunOptions& opt) {
     throw Error("--replicas " + std::to_string(opt.replicas) + " is out of range: allowed 1 … 4096");
   if (dir.empty()) dir = "out/" + s.name;
   if (opt.replicas > 1) return run_replicas(opt, s, dir);
+  if (!s.outputs.empty()) return run_outputs(opt, s, dir);
+  return run_resolved(opt, s, dir);
+}
 
+int run_resolved(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
   std::optional<io::Checkpoint> c = prepare_dir(opt, s, dir);
   const std::optional<SavedStats> ref = reference_for(s);
   io::make_dirs(dir + "/checkpoint");

@@ -27,6 +27,9 @@ std::uint64_t replica_seed(std::uint64_t seed, int r);
 // Returns the process exit status (0 done, 130 interrupted with a checkpoint written).
 int run_scene(const RunOptions& opt);
 
+// One run of a resolved scene into `dir` (fresh, or --resume); what run_scene does once the scene is known.
+int run_resolved(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir);
+
 // Resolve the scene a command names (file or built-in default) with --set overrides.
 scene::SceneDef resolve_scene(const std::optional<std::string>& path, const std::vector<std::string>& sets);
 

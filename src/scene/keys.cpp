@@ -209,7 +209,8 @@ const std::vector<KeySpec>& key_table() {
 }
 
 const std::vector<std::string>& section_names() {
-  static const std::vector<std::string> s = {"scene", "bed", "intruders", "contact", "drive", "run", "stats", "particle"};
+  static const std::vector<std::string> s = {"scene", "bed", "intruders", "contact", "drive", "run", "stats", "particle",
+                                              "figure", "movie", "export"};
   return s;
 }
 

@@ -10,10 +10,11 @@
 #include "core/error.hpp"
 #include "core/hash.hpp"
 #include "scene/keys.hpp"
+#include "scene/outputs_read.hpp"
 
 namespace vb::scene {
-namespace {
 
+namespace {
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -25,6 +26,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   }
   return prev[b.size()];
 }
+}  // namespace
 
 std::string nearest(const std::string& word, const std::vector<std::string>& options) {
   std::string best;
@@ -35,6 +37,8 @@ std::string nearest(const std::string& word, const std::vector<std::string>& opt
   }
   return bd <= std::max<std::size_t>(3, word.size() / 2) ? best : std::string();
 }
+
+namespace {
 
 std::string line_of(const toml::node& n) {
   const auto& src = n.source();
@@ -148,6 +152,10 @@ SceneDef from_table(toml::table& root, const std::string& source, const std::vec
     }
     if (sec == "particle") {
       read_particles(s, sv, source);
+      continue;
+    }
+    if (const auto& outs = output_sections(); std::find(outs.begin(), outs.end(), sec) != outs.end()) {
+      read_output_section(s.outputs, sec, sv, source);
       continue;
     }
     const toml::table* st = sv.as_table();
@@ -335,6 +343,7 @@ std::string keys_markdown() {
     o << "| `" << d.key << "` | " << d.unit << " | " << d.def << " | " << d.range << " | "
       << (table[i].physics ? "yes" : "") << " | " << d.doc << " |\n";
   }
+  o << output_keys_markdown();
   return o.str();
 }
 

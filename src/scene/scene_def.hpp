@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "scene/outputs.hpp"
 
 namespace vb::scene {
 
@@ -74,6 +75,9 @@ struct SceneDef {
 
   // [[particle]]: an explicit list replaces the generated bed
   std::vector<ParticleSpec> particles;
+
+  // [[figure]], [[movie]], [[export]]: what the run produces (not physics; app/plan.hpp derives the work)
+  Outputs outputs;
 
   bool explicit_particles() const { return !particles.empty(); }
   int host_count() const;

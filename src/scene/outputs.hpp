@@ -1,0 +1,64 @@
+#pragma once
+// What a scene asks to be produced: [[figure]], [[movie]] and [[export]] sections. None of these keys is
+// physics (they never enter the physics hash); the plan (app/plan.hpp) derives from them what to simulate.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vb::scene {
+
+// One figure drawn from the run's fields, with the options of `vibrobed render`.
+struct FigureSpec {
+  std::string field = "dn2";                    // map field (dn1, dk2, n0, …) or "force" (Fig 5)
+  std::vector<int> slices = {0, 4, 8, 12, 16};  // phase slices of the panels
+  int bin = -1;                 // separation bin of two-intruder maps; −1: the one nearest 3.5 D with data
+  std::string file;             // PNG name under DIR/figures/ (default: the field's name)
+  std::string colormap;         // "": by field kind
+  std::optional<double> limit;  // colour limit
+  bool smooth = false;
+  std::string arrows = "auto";      // shock-front arrows: auto, on, off
+  int layers = 15;                  // height shown, host diameters
+  double margin = 3.5;              // width shown beyond the intruders, intruder diameters
+  int width = 0, height = 0;        // px; 0: the figure's default
+  std::string with;                 // a second run folder for the force inset (e.g. e = 0.7)
+  std::vector<std::string> labels;  // legend names of this run and `with`
+};
+
+// A slow-motion movie of the intruder scene (simulated again from the same seed; frames/ and movie.mp4).
+struct MovieSpec {
+  double seconds = 1;             // s simulated, after settling
+  double rate = 600;              // samples per simulated second (600: one per phase slice at 30 Hz)
+  double fps = 30;                // playback frames per second
+  std::string size = "1280x720";  // px, even
+  bool speed = false;             // colour hosts by speed
+  bool bar = false;               // phase bar instead of the dial
+  std::string underlay;           // field drawn under the disks (from the run's fields)
+  bool mp4 = true;                // also movie.mp4 when ffmpeg is installed
+};
+
+// Fields written out for other tools (DIR/export/).
+struct ExportSpec {
+  std::string format = "npy";       // npy: the fields' .npy files; vtk, lammps: particle snapshots
+  std::vector<std::string> fields;  // npy: empty means every field the run wrote
+  double seconds = 1;               // vtk, lammps: s simulated after settling
+  double rate = 30;                 // vtk, lammps: snapshots per simulated second
+  bool snapshots() const { return format != "npy"; }
+};
+
+struct Outputs {
+  std::vector<FigureSpec> figures;
+  std::vector<MovieSpec> movies;
+  std::vector<ExportSpec> exports;
+  bool empty() const { return figures.empty() && movies.empty() && exports.empty(); }
+};
+
+// The output sections, in the order documented.
+const std::vector<std::string>& output_sections();
+struct OutputKeyDoc {
+  std::string key, unit, def, range, doc;  // key as "figure.field"
+};
+std::vector<OutputKeyDoc> output_key_docs();
+// The markdown of the output sections for docs/scenes.md.
+std::string output_keys_markdown();
+
+}  // namespace vb::scene

@@ -1,0 +1,167 @@
+// The output sections and the plan: parsing, nearest-key suggestions, docs, what a scene's outputs imply.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/plan.hpp"
+#include "core/error.hpp"
+#include "scene/load.hpp"
+
+using namespace vb;
+
+namespace {
+
+const std::string kSmallBed = "[bed]\nhosts = 60\nwidth = 0.04\n";
+
+std::string error_of(const std::string& text) {
+  try {
+    scene::load_scene_text(text, "s.toml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+app::Plan plan_of(const std::string& text) {
+  app::PlanOptions o;
+  o.root = testing::TempDir() + "/plan_root";
+  o.measure = false;  // the cost's throughput is not under test here; no calibration run
+  return app::make_plan(scene::load_scene_text(text, "s.toml"), o.root + "/run", o);
+}
+
+bool mentions(const std::vector<std::string>& v, const std::string& word) {
+  return std::any_of(v.begin(), v.end(),
+                     [&](const std::string& s) { return s.find(word) != std::string::npos; });
+}
+
+}  // namespace
+
+TEST(Outputs, SectionsParse) {
+  const auto s = scene::load_scene_text(
+      "[[figure]]\nfield = \"dn2\"\nslices = [1, 5]\nbin = 3\ncolormap = \"gray\"\n"
+      "[[figure]]\nfield = \"force\"\n[[movie]]\nseconds = 0.5\nsize = \"640x360\"\n[[export]]\nfields = "
+      "[\"n0\"]\n",
+      "s.toml");
+  ASSERT_EQ(s.outputs.figures.size(), 2u);
+  EXPECT_EQ(s.outputs.figures[0].slices, (std::vector<int>{1, 5}));
+  EXPECT_EQ(s.outputs.figures[0].bin, 3);
+  EXPECT_EQ(s.outputs.figures[0].colormap, "gray");
+  EXPECT_EQ(s.outputs.figures[1].field, "force");
+  ASSERT_EQ(s.outputs.movies.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.outputs.movies[0].seconds, 0.5);
+  EXPECT_EQ(s.outputs.movies[0].size, "640x360");
+  ASSERT_EQ(s.outputs.exports.size(), 1u);
+  EXPECT_EQ(s.outputs.exports[0].fields, (std::vector<std::string>{"n0"}));
+}
+
+TEST(Outputs, WrongKeysSuggestTheNearest) {
+  EXPECT_NE(error_of("[[figure]]\nfeild = \"dn2\"\n").find("did you mean figure.field?"), std::string::npos);
+  EXPECT_NE(error_of("[[movie]]\nfsp = 30\n").find("did you mean movie.fps?"), std::string::npos);
+  EXPECT_NE(error_of("[[export]]\nformt = \"npy\"\n").find("did you mean export.format?"), std::string::npos);
+  EXPECT_NE(error_of("[[figur]]\nfield = \"dn2\"\n").find("did you mean [figure]?"), std::string::npos);
+}
+
+TEST(Outputs, BadValuesNameTheKey) {
+  EXPECT_NE(error_of("[[figure]]\nslices = [0, 20]\n").find("figure[0].slices"), std::string::npos);
+  EXPECT_NE(error_of("[[figure]]\ncolormap = \"jet\"\n").find("choose one of"), std::string::npos);
+  EXPECT_NE(error_of("[[movie]]\nsize = \"big\"\n").find("1280x720"), std::string::npos);
+  EXPECT_NE(error_of("[[export]]\nformat = \"csv\"\n").find("npy"), std::string::npos);
+  EXPECT_NE(error_of("[figure]\nfield = \"dn2\"\n").find("[[figure]]"), std::string::npos);
+}
+
+TEST(Outputs, AreNotPhysics) {
+  const auto a = scene::load_scene_text(kSmallBed, "a.toml");
+  const auto b = scene::load_scene_text(
+      kSmallBed + "[[figure]]\nfield = \"dn2\"\ncolormap = \"gray\"\n[[movie]]\n", "b.toml");
+  EXPECT_EQ(scene::physics_hash(a), scene::physics_hash(b));
+}
+
+TEST(Outputs, DocsListEveryOutputKey) {
+  std::ifstream in(std::string(VB_TEST_DATA) + "/../../docs/scenes.md");
+  ASSERT_TRUE(in);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  for (const auto& d : scene::output_key_docs())
+    EXPECT_NE(ss.str().find("`" + d.key + "`"), std::string::npos)
+        << d.key << " is not in docs/scenes.md: regenerate it with vibrobed keys --markdown > docs/scenes.md";
+}
+
+TEST(Plan, DisksOnlyMovieHasNoAccumulatorsAndNoReference) {
+  const auto p = plan_of(kSmallBed + "[intruders]\ncount = 0\n[[movie]]\nseconds = 0.2\n");
+  EXPECT_FALSE(p.stats);
+  EXPECT_TRUE(p.observers.empty());
+  EXPECT_FALSE(p.reference);
+  EXPECT_EQ(p.memory_bytes, 0);
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].what, "movie");
+  EXPECT_EQ(p.frames, 120);
+}
+
+TEST(Plan, DeltaFigureNeedsTheReferenceAndForceTheImpulse) {
+  const auto p = plan_of("[[figure]]\nfield = \"dn2\"\n");
+  EXPECT_TRUE(p.stats);
+  ASSERT_TRUE(p.reference);
+  EXPECT_FALSE(p.reference->cached());
+  EXPECT_TRUE(mentions(p.unused, "intruder_impulse"));
+  const auto f = plan_of("[[figure]]\nfield = \"force\"\n");
+  EXPECT_FALSE(f.reference) << "the forces need no reference";
+  EXPECT_FALSE(mentions(f.unused, "intruder_impulse"));
+}
+
+TEST(Plan, UnneededEffectsAreReportedUnused) {
+  const auto p = plan_of(kSmallBed + "[stats]\nenabled = true\nreference = \"out/ref\"\n[[movie]]\n");
+  EXPECT_FALSE(p.stats);
+  EXPECT_TRUE(mentions(p.unused, "stats.enabled"));
+  EXPECT_TRUE(mentions(p.unused, "stats.reference"));
+}
+
+TEST(Plan, FieldOfTheWrongIntruderCountIsRefused) {
+  try {
+    plan_of("[intruders]\ncount = 2\n[[figure]]\nfield = \"dn1\"\n");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("intruders.count = 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Plan, ReferenceIsSharedAndIgnoresOutputsAndIntruders) {
+  const std::string bed = "[stats]\nblock_cycles = 300\n";
+  const auto one = plan_of(bed + "[intruders]\ncount = 1\n[[figure]]\nfield = \"dn1\"\n");
+  const auto two = plan_of(bed +
+                           "[intruders]\ncount = 2\n[contact]\nrestitution_host_intruder = 0.7\n"
+                           "[[figure]]\nfield = \"dk2\"\ncolormap = \"gray\"\n");
+  ASSERT_TRUE(one.reference && two.reference);
+  EXPECT_EQ(one.reference->hash, two.reference->hash);
+  const auto other_bed = plan_of(bed + "[drive]\ngamma = 6\n[[figure]]\nfield = \"dn2\"\n");
+  EXPECT_NE(other_bed.reference->hash, one.reference->hash);
+}
+
+TEST(Plan, CostAndErrorScaleWithTheRunLength) {
+  const auto a = plan_of("[run]\nseconds = 50\n[[figure]]\nfield = \"dn2\"\n");
+  const auto b = plan_of("[run]\nseconds = 200\n[[figure]]\nfield = \"dn2\"\n");
+  EXPECT_GT(b.runs[0].steps, 3 * a.runs[0].steps);
+  EXPECT_NEAR(a.halo_depth_error / b.halo_depth_error, 2.0, 1e-9);
+  EXPECT_GT(a.memory_bytes, 1e6);
+}
+
+// Every preset in assets/scenes parses and plans (field names fit the intruder count).
+TEST(Plan, EveryPresetPlans) {
+  const std::filesystem::path dir = std::string(VB_TEST_DATA) + "/../../assets/scenes";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    SCOPED_TRACE(e.path().string());
+    const auto s = scene::load_scene_file(e.path().string());
+    app::PlanOptions o;
+    o.root = testing::TempDir() + "/plan_root";
+    o.measure = false;
+    const auto p = app::make_plan(s, o.root + "/" + s.name, o);
+    EXPECT_FALSE(s.outputs.empty());
+    EXPECT_FALSE(p.runs.empty());
+    EXPECT_GT(p.wall_s, 0);
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+}
