@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "app/sampling.hpp"
 #include "app/particle_view.hpp"
 #include "app/render_commands.hpp"
 #include "app/runner.hpp"
@@ -45,14 +46,7 @@ int movie_command(const MovieOptions& o) {
   const dem::WorldParams prm = scene::make_world_params(s);
   // Sample times must fall on steps: the samples per cycle must divide the steps per cycle.
   const std::int64_t spc = prm.steps_per_cycle();
-  const double per_cycle = o.rate / s.frequency;
-  const auto pc = static_cast<std::int64_t>(std::llround(per_cycle));
-  if (pc < 1 || std::fabs(per_cycle - pc) > 1e-9 || spc % pc != 0)
-    throw Error("--rate " + std::to_string(o.rate) + " samples/s is " + std::to_string(per_cycle) +
-                " per cycle, which must be a whole number dividing the " + std::to_string(spc) +
-                " steps per cycle (e.g. --rate " + std::to_string(20 * s.frequency) +
-                ", one per phase slice)");
-  const std::int64_t stride = spc / pc;
+  const std::int64_t stride = sample_stride(o.rate, s.frequency, spc, "--rate");
 
   std::optional<render::FieldSet> fields;
   render::Underlay under;

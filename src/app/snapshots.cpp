@@ -1,3 +1,4 @@
+#include "app/sampling.hpp"
 #include "app/snapshots.hpp"
 
 #include <algorithm>
@@ -59,13 +60,7 @@ void write_lammps_frame(std::ostream& out, const dem::Sample& s) {
 std::int64_t export_snapshots(const scene::SceneDef& s, const scene::ExportSpec& e, const std::string& dir) {
   const dem::WorldParams prm = scene::make_world_params(s);
   const std::int64_t spc = prm.steps_per_cycle();
-  const double per_cycle = e.rate / s.frequency;
-  const auto pc = static_cast<std::int64_t>(std::llround(per_cycle));
-  if (pc < 1 || std::fabs(per_cycle - pc) > 1e-9 || spc % pc != 0)
-    throw Error("export.rate = " + std::to_string(e.rate) + " is " + std::to_string(per_cycle) +
-                " snapshots per cycle, which must be a whole number dividing the " + std::to_string(spc) +
-                " steps per cycle (e.g. " + std::to_string(s.frequency) + " per second: one per cycle)");
-  const std::int64_t stride = spc / pc;
+  const std::int64_t stride = sample_stride(e.rate, s.frequency, spc, "export.rate");
   const std::string out = dir + "/export/" + e.format;
   io::make_dirs(out);
 

@@ -1,0 +1,24 @@
+#pragma once
+// Sample times of movies and snapshot exports must fall on steps: the samples per cycle must be a whole number
+// dividing the steps per cycle. Returns the stride in steps, or throws naming `what` (the option or key).
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace vb::app {
+
+inline std::int64_t sample_stride(double rate, double frequency, std::int64_t steps_per_cycle,
+                                  const std::string& what) {
+  const double per_cycle = rate / frequency;
+  const auto pc = static_cast<std::int64_t>(std::llround(per_cycle));
+  if (pc < 1 || std::fabs(per_cycle - static_cast<double>(pc)) > 1e-9 || steps_per_cycle % pc != 0)
+    throw Error(what + " = " + std::to_string(rate) + " samples/s is " + std::to_string(per_cycle) +
+                " per cycle, which must be a whole number dividing the " + std::to_string(steps_per_cycle) +
+                " steps per cycle (e.g. " + std::to_string(20 * frequency) + " per second, one per phase slice, or " +
+                std::to_string(frequency) + ", one per cycle)");
+  return steps_per_cycle / pc;
+}
+
+}  // namespace vb::app
