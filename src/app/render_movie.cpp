@@ -66,12 +66,8 @@ int movie_command(const MovieOptions& o) {
   }
 
   dem::World w(prm, scene::initial_particles(s, prm));
-  const std::int64_t settle = std::llround(s.settle_seconds / prm.dt);
-  while (w.step_count() < settle) w.step();
-  w.start_drive();
-  const std::int64_t start = s.settle_cycles * spc;
+  const std::int64_t start = run_to_measurement(w, s);
   const std::int64_t end = start + std::llround(o.seconds * s.frequency) * spc;
-  while (w.drive_step() < start) w.step();
 
   render::Canvas canvas;
   render::FrameSink sink(canvas, so);

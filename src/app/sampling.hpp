@@ -6,6 +6,8 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "dem/world.hpp"
+#include "scene/scene_def.hpp"
 
 namespace vb::app {
 
@@ -19,6 +21,17 @@ inline std::int64_t sample_stride(double rate, double frequency, std::int64_t st
                 " steps per cycle (e.g. " + std::to_string(20 * frequency) + " per second, one per phase slice, or " +
                 std::to_string(frequency) + ", one per cycle)");
   return steps_per_cycle / pc;
+}
+
+// Re-simulations (movies, snapshot exports) follow the scene's own bring-up: undriven settling, then the settling
+// cycles of the drive. Leaves the world at the first measured step and returns its drive step.
+inline std::int64_t run_to_measurement(dem::World& w, const scene::SceneDef& s) {
+  const std::int64_t settle = std::llround(s.settle_seconds / w.params().dt);
+  while (w.step_count() < settle) w.step();
+  w.start_drive();
+  const std::int64_t start = s.settle_cycles * w.params().steps_per_cycle();
+  while (w.drive_step() < start) w.step();
+  return start;
 }
 
 }  // namespace vb::app

@@ -65,12 +65,8 @@ std::int64_t export_snapshots(const scene::SceneDef& s, const scene::ExportSpec&
   io::make_dirs(out);
 
   dem::World w(prm, scene::initial_particles(s, prm));
-  const std::int64_t settle = std::llround(s.settle_seconds / prm.dt);
-  while (w.step_count() < settle) w.step();
-  w.start_drive();
-  const std::int64_t start = s.settle_cycles * spc;
+  const std::int64_t start = run_to_measurement(w, s);
   const std::int64_t end = start + std::llround(e.seconds * s.frequency) * spc;
-  while (w.drive_step() < start) w.step();
   std::ostringstream lammps, pvd;
   pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   std::int64_t count = 0;

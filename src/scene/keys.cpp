@@ -4,16 +4,10 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace vb::scene {
 namespace {
-
-std::string num_text(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
-}
 
 [[noreturn]] void bad(const std::string& where, const std::string& why) { throw Error(where + " " + why); }
 
@@ -27,8 +21,8 @@ double read_ranged(const toml::node& n, const std::string& where, double lo, dou
   const double v = read_number(n, where);
   const bool ok = lo_open ? (v > lo && v <= hi) : (v >= lo && v <= hi);
   if (!ok)
-    bad(where, "= " + num_text(v) + " is out of range: allowed " + (lo_open ? "> " : "") + num_text(lo) +
-                   " … " + num_text(hi));
+    bad(where, "= " + format_number(v, 17) + " is out of range: allowed " + (lo_open ? "> " : "") + format_number(lo, 17) +
+                   " … " + format_number(hi, 17));
   return v;
 }
 
@@ -47,7 +41,7 @@ std::int64_t read_integer(const toml::node& n, const std::string& where, std::in
 
 KeySpec number(std::string sec, std::string key, double SceneDef::*m, double lo, double hi, bool lo_open,
                std::string unit, std::string doc, bool physics = true) {
-  KeySpec k{sec, key, unit, (lo_open ? "> " : "") + num_text(lo) + " … " + num_text(hi), doc, {}, {}, physics};
+  KeySpec k{sec, key, unit, (lo_open ? "> " : "") + format_number(lo, 17) + " … " + format_number(hi, 17), doc, {}, {}, physics};
   k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) { s.*m = read_ranged(n, w, lo, hi, lo_open); };
   k.write = [=](const SceneDef& s, toml::table& t) { t.insert(key, s.*m); };
   return k;
@@ -55,7 +49,7 @@ KeySpec number(std::string sec, std::string key, double SceneDef::*m, double lo,
 
 KeySpec opt_number(std::string sec, std::string key, std::optional<double> SceneDef::*m, double lo, double hi,
                    bool lo_open, std::string unit, std::string doc, bool physics = true) {
-  KeySpec k{sec, key, unit, (lo_open ? "> " : "") + num_text(lo) + " … " + num_text(hi), doc, {}, {}, physics};
+  KeySpec k{sec, key, unit, (lo_open ? "> " : "") + format_number(lo, 17) + " … " + format_number(hi, 17), doc, {}, {}, physics};
   k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) { s.*m = read_ranged(n, w, lo, hi, lo_open); };
   k.write = [=](const SceneDef& s, toml::table& t) {
     if (s.*m) t.insert(key, *(s.*m));

@@ -6,18 +6,12 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/rng.hpp"
 #include "dem/bed.hpp"
 
 namespace vb::scene {
 namespace {
-
-std::string g6(double v) {
-  std::ostringstream o;
-  o.precision(4);
-  o << v;
-  return o.str();
-}
 
 // Species table and per-pair coefficients without the time step.
 dem::WorldParams base_params(const SceneDef& s) {
@@ -69,8 +63,8 @@ CheckReport check_scene(const SceneDef& s) {
     pr.contact_time = c[t]->contact_time;
     if (present[t]) {
       if (dem::overdamped(pr.damping, pr.m_eff, c[t]->stiffness))
-        r.errors.push_back(pr.name + " contacts are overdamped: γ = " + g6(pr.damping) + " kg/s ≥ 2√(k m_eff) = " +
-                           g6(pr.critical) + " kg/s, so a pair never separates by itself; lower contact.damping_" +
+        r.errors.push_back(pr.name + " contacts are overdamped: γ = " + format_number(pr.damping, 4) + " kg/s ≥ 2√(k m_eff) = " +
+                           format_number(pr.critical, 4) + " kg/s, so a pair never separates by itself; lower contact.damping_" +
                            pr.name + " or set contact.restitution_" + pr.name + " instead");
       else
         tc_min = std::min(tc_min, pr.contact_time);
@@ -96,19 +90,19 @@ CheckReport check_scene(const SceneDef& s) {
     const double n = tc_min / r.dt;
     const std::string key = s.dt ? "run.dt" : "run.tc_over_dt";
     if (n < 3)
-      r.errors.push_back("dt = " + g6(r.dt) + " s is only t_c/" + g6(n) +
+      r.errors.push_back("dt = " + format_number(r.dt, 4) + " s is only t_c/" + format_number(n, 4) +
                          " of the shortest contact: velocity Verlet is not stable there (it needs t_c/dt ≥ 3); " +
                          (s.dt ? "lower run.dt" : "raise run.tc_over_dt") + " (50 is the default)");
     else if (n < 20)
-      r.warnings.push_back("dt = t_c/" + g6(n) + " of the shortest contact: restitution errors of several percent; " +
+      r.warnings.push_back("dt = t_c/" + format_number(n, 4) + " of the shortest contact: restitution errors of several percent; " +
                            key + " giving t_c/dt ≥ 20 is advised (50 is the default)");
   }
   const double layers = nh > 0 ? dem::rest_height(p, nh) / s.host_diameter : 0;
   r.static_overlap = s.host_mass * s.gravity * layers / s.stiffness / s.host_diameter;
   for (const auto& pr : r.pairs)
     if (pr.present && pr.impact_overlap > 0.5 * s.max_overlap)
-      r.warnings.push_back(pr.name + " impacts at " + g6(r.impact_speed) + " m/s overlap by " + g6(pr.impact_overlap) +
-                           " of the diameter, near the guard run.max_overlap = " + g6(s.max_overlap) +
+      r.warnings.push_back(pr.name + " impacts at " + format_number(r.impact_speed, 4) + " m/s overlap by " + format_number(pr.impact_overlap, 4) +
+                           " of the diameter, near the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
                            ": raise contact.stiffness");
   return r;
 }
@@ -141,10 +135,10 @@ std::vector<dem::ParticleInit> initial_particles(const SceneDef& s, const dem::W
   }
   if (auto w = dem::worst_overlap(p, ps, -p.amplitude); w && w->ratio > 1e-3) {
     if (w->j < 0)
-      throw Error("particle " + std::to_string(w->i) + " starts " + g6(w->overlap) +
-                  " m into the floor (the floor rests at z = " + g6(-p.amplitude) + " m): raise its z");
+      throw Error("particle " + std::to_string(w->i) + " starts " + format_number(w->overlap, 4) +
+                  " m into the floor (the floor rests at z = " + format_number(-p.amplitude, 4) + " m): raise its z");
     throw Error("particles " + std::to_string(w->i) + " and " + std::to_string(w->j) + " start overlapping by " +
-                g6(w->overlap) + " m (" + g6(w->ratio) +
+                format_number(w->overlap, 4) + " m (" + format_number(w->ratio, 4) +
                 " of the smaller diameter): move them apart; initial overlaps above 0.1 % are refused");
   }
   return ps;

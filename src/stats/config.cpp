@@ -3,18 +3,9 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace vb::stats {
-namespace {
-
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
-
-}  // namespace
 
 void Config::derive(double height, double max_separation) {
   if (!(pixel > 0)) throw Error("stats.pixel must be positive (m), e.g. 0.002");
@@ -22,10 +13,10 @@ void Config::derive(double height, double max_separation) {
   nx = static_cast<int>(std::llround(cols));
   // The periodic relative frames need the columns to tile the width exactly.
   if (nx < 3 || std::fabs(cols - nx) > 1e-9 * cols)
-    throw Error("stats.pixel = " + num(pixel) + " m does not divide bed.width = " + num(width) +
-                " m into a whole number (≥ 3) of columns; choose a pixel side W/n, e.g. " + num(width / std::max(3.0, std::round(cols))) + " m");
+    throw Error("stats.pixel = " + format_number(pixel, 10) + " m does not divide bed.width = " + format_number(width, 10) +
+                " m into a whole number (≥ 3) of columns; choose a pixel side W/n, e.g. " + format_number(width / std::max(3.0, std::round(cols)), 10) + " m");
   nz = static_cast<int>(std::ceil(height / pixel - 1e-9));
-  if (nz < 1) throw Error("stats.height = " + num(height) + " m is less than one pixel; raise it");
+  if (nz < 1) throw Error("stats.height = " + format_number(height, 10) + " m is less than one pixel; raise it");
   const double half_width = 0.5 * width;
   const double bin_width = intruder_diameter > 0 ? intruder_diameter : pixel;
   total_bins = std::max(1, static_cast<int>(std::ceil(half_width / bin_width - 1e-9)));
@@ -64,7 +55,7 @@ Config Config::load(ByteReader& r) {
 
 std::string Config::reference_difference(const Config& o) const {
   auto d = [](const char* what, double a, double b) {
-    return a == b ? std::string() : std::string(what) + ": " + num(a) + " vs " + num(b);
+    return a == b ? std::string() : std::string(what) + ": " + format_number(a, 10) + " vs " + format_number(b, 10);
   };
   for (const std::string& s :
        {d("bed.width (m)", width, o.width), d("bed.host_diameter (m)", host_diameter, o.host_diameter),
@@ -79,7 +70,7 @@ std::string Config::reference_difference(const Config& o) const {
 std::string Config::difference(const Config& o) const {
   if (auto s = reference_difference(o); !s.empty()) return s;
   auto d = [](const char* what, double a, double b) {
-    return a == b ? std::string() : std::string(what) + ": " + num(a) + " vs " + num(b);
+    return a == b ? std::string() : std::string(what) + ": " + format_number(a, 10) + " vs " + format_number(b, 10);
   };
   for (const std::string& s :
        {d("intruders.count", intruders, o.intruders), d("intruders.diameter (m)", intruder_diameter, o.intruder_diameter),
