@@ -31,9 +31,10 @@ set(VB_SHADER_FILES ${PROJECT_SOURCE_DIR}/shaders/disk.vert ${PROJECT_SOURCE_DIR
 set(VB_SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/render/shader_sources.cpp)
 list(JOIN VB_SHADER_FILES "|" VB_SHADER_LIST)
 add_custom_command(OUTPUT ${VB_SHADER_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${VB_SHADER_CPP} -DSHADERS=${VB_SHADER_LIST}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/render/embed_shaders.cmake
-  DEPENDS ${VB_SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/render/embed_shaders.cmake
+  COMMAND ${CMAKE_COMMAND} -DOUT=${VB_SHADER_CPP} -DFILES=${VB_SHADER_LIST} -DINCLUDE=render/shader.hpp
+          -DNAMESPACE=vb::render::detail -DTYPE=EmbeddedShader -DARRAY=kEmbeddedShaders -DCOUNT=kEmbeddedShaderCount
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/core/embed_files.cmake
+  DEPENDS ${VB_SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/core/embed_files.cmake
   COMMENT "Embedding GLSL sources from shaders/" VERBATIM)
 set(VB_IMGUI_OPENGL3_BACKEND /usr/share/doc/libimgui-dev/examples/backends/imgui_impl_opengl3.cpp
     CACHE FILEPATH "Dear ImGui's OpenGL3 backend source (Debian: libimgui-dev)")
@@ -57,6 +58,25 @@ add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observer
 target_link_libraries(vb_stats PUBLIC vb_core PRIVATE vb_dem)
 target_include_directories(vb_stats INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The interactive viewer (DESIGN.md §5): a view of saved or live Fields, an ImGui panel fed with input
+# forwarded from a browser, a render thread, and its HTTP backend (Debian: libcpp-httplib-dev). The page in
+# viewer/web/ is embedded at build time. Sees core, io and render.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+set(VB_WEB_FILES ${CMAKE_CURRENT_SOURCE_DIR}/viewer/web/index.html ${CMAKE_CURRENT_SOURCE_DIR}/viewer/web/viewer.js)
+set(VB_WEB_CPP ${CMAKE_CURRENT_BINARY_DIR}/viewer/web_assets.cpp)
+list(JOIN VB_WEB_FILES "|" VB_WEB_LIST)
+add_custom_command(OUTPUT ${VB_WEB_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${VB_WEB_CPP} -DFILES=${VB_WEB_LIST} -DINCLUDE=viewer/server.hpp
+          -DNAMESPACE=vb::viewer::detail -DTYPE=WebAsset -DARRAY=kWebAssets -DCOUNT=kWebAssetCount
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/core/embed_files.cmake
+  DEPENDS ${VB_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/core/embed_files.cmake
+  COMMENT "Embedding the viewer's page from src/viewer/web" VERBATIM)
+add_library(vb_viewer STATIC viewer/view_state.cpp viewer/view_frame.cpp viewer/input.cpp viewer/viewer.cpp
+            viewer/source.cpp viewer/session.cpp viewer/server.cpp ${VB_WEB_CPP})
+target_link_libraries(vb_viewer PUBLIC vb_render vb_core vb_io nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::IMGUI PkgConfig::HTTPLIB tomlplusplus::tomlplusplus Threads::Threads)
+target_include_directories(vb_viewer INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp app/bench_accuracy.cpp app/merge.cpp app/analyze.cpp
             app/plan.cpp app/outputs.cpp app/snapshots.cpp)
 target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_stats nlohmann_json::nlohmann_json)
@@ -64,6 +84,13 @@ target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_sta
 target_sources(vb_app PRIVATE app/render.cpp app/compare.cpp app/bench_render.cpp app/render_movie.cpp
                app/render_cli.cpp app/particle_view.cpp)
 target_link_libraries(vb_app PRIVATE vb_render CLI11::CLI11)
+target_sources(vb_app PRIVATE app/serve.cpp app/serve_live.cpp)
+target_link_libraries(vb_app PRIVATE vb_viewer PkgConfig::HTTPLIB)
+# The statistics axis of bench accuracy (error against simulated time) and the measured curve the plan reads;
+# VB_SOURCE_DIR: where a binary finds assets/accuracy/statistics.json when it is not inside the source tree.
+target_sources(vb_app PRIVATE app/bench_accuracy_stats.cpp app/statistics_curve.cpp)
+set_source_files_properties(app/statistics_curve.cpp PROPERTIES
+  COMPILE_DEFINITIONS "VB_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 add_executable(vibrobed app/main.cpp)
 target_link_libraries(vibrobed PRIVATE vb_app vb_scene vb_core CLI11::CLI11)

@@ -26,6 +26,9 @@ vb_test(test_stats_run physics stats/test_stats_run.cpp)
 vb_test(test_plan unit plan/test_plan.cpp)
 vb_test(test_plan_run regression plan/test_plan_run.cpp)
 vb_test(test_stability stability stability/test_hard_cases.cpp stability/test_fuzz.cpp)
+# bench accuracy's statistics axis: the σ(T) fit and the plan reading the curve (unit), a short real run (physics).
+vb_test(test_statistics_curve unit plan/test_statistics_curve.cpp)
+vb_test(test_statistics_curve_run physics stats/test_statistics_curve_run.cpp)
 
 add_test(NAME cli.resume_equivalence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_equivalence.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_resume)
@@ -52,3 +55,27 @@ vb_render_test(test_render_unit unit render/test_png.cpp render/test_compare.cpp
 vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_frames.cpp
                render/test_cli.cpp)
 vb_test(test_render_adapter unit render/test_particle_view.cpp)
+
+# The interactive viewer: view.toml, input, scripted ImGui input against a golden image, replay (label image);
+# the HTTP server's robustness (label unit; loopback only).
+vb_render_test(test_viewer image viewer/test_viewer.cpp)
+target_link_libraries(test_viewer PRIVATE vb_viewer)
+target_compile_definitions(test_viewer PRIVATE VB_TEST_DATA="${VB_TEST_DATA}")
+vb_render_test(test_viewer_server unit viewer/test_server.cpp)
+target_link_libraries(test_viewer_server PRIVATE vb_viewer PkgConfig::HTTPLIB)
+add_executable(viewer_fixture viewer/fixture.cpp)
+target_link_libraries(viewer_fixture PRIVATE vb_render vb_io vb_core)
+
+# End to end in Debian's headless Chromium through playwright-core (tests/browser; scripts/setup --with-browser
+# installs both). Exit 77 = skipped, with the reason printed, when either is missing.
+find_program(VB_NODE node)
+if(VB_NODE)
+  add_test(NAME browser.viewer COMMAND ${VB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.mjs
+           $<TARGET_FILE:vibrobed> $<TARGET_FILE:viewer_fixture> ${CMAKE_CURRENT_BINARY_DIR}/browser_run)
+else()
+  add_test(NAME browser.viewer COMMAND sh -c "echo 'SKIPPED: node (Node.js) is not installed'; exit 77")
+endif()
+set_tests_properties(browser.viewer PROPERTIES LABELS image SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
+add_test(NAME cli.serve_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/serve_live.sh $<TARGET_FILE:vibrobed>
+         ${CMAKE_CURRENT_BINARY_DIR}/cli_serve)
+set_tests_properties(cli.serve_live PROPERTIES LABELS image TIMEOUT 180)

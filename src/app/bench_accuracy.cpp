@@ -3,14 +3,19 @@
 // phases — restitution and contact-time errors against the closed form, largest overlap; (2) a vibrated bed —
 // momentum- and energy-balance residuals and observables (centre-of-mass height, intruder height) against the
 // finest setting, each with its statistical error; (3) the cost: ns per particle-step and wall s per simulated s.
+// The statistics axis (standard errors against simulated time) is bench_accuracy_stats.cpp; `--only` runs one part.
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/bench_accuracy_stats.hpp"
 #include "app/commands.hpp"
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
 #include "core/block_error.hpp"
 #include "core/rng.hpp"
 #include "dem/world.hpp"
@@ -226,9 +231,13 @@ void plot_error_vs_cost(const std::string& path, const std::vector<std::string>&
   io::write_png(path, c.finish());
 }
 
-}  // namespace
+struct SweepResult {
+  nlohmann::json rows;
+  double recommended = 0;  // t_c/dt, 0: none met the criteria
+  std::string markdown;
+};
 
-int bench_accuracy(const AccuracyOptions& o) {
+SweepResult sweep(const AccuracyOptions& o) {
   const std::vector<double> ns = {10, 20, 35, 50, 100, 200};
   const std::vector<std::string> integrators = {"velocity_verlet", "gear5"};
   const double seconds = o.quick ? 4.0 : 20.0;  // simulated seconds of the bed per setting
@@ -245,9 +254,8 @@ int bench_accuracy(const AccuracyOptions& o) {
     for (double n : ns) {
       Rng rng(1000 + static_cast<std::uint64_t>(n));
       Row r{in, n, collisions(in, n, per_case, rng), bed(in, n, seconds)};
-      if (!o.json)
-        std::fprintf(stderr, "  %s t_c/dt = %g: mean |Δe/e| %.2e, bed %.2f ns per particle-step\n", in.c_str(), n,
-                     r.c.mean_e_error[0], r.b.ns_per_particle_step);
+      std::fprintf(stderr, "  %s t_c/dt = %g: mean |Δe/e| %.2e, bed %.2f ns per particle-step\n", in.c_str(), n,
+                   r.c.mean_e_error[0], r.b.ns_per_particle_step);
       rows.push_back(r);
     }
   }
@@ -323,7 +331,6 @@ int bench_accuracy(const AccuracyOptions& o) {
         "intruder height's correlation time exceeds these runs, so its error is indicative only). Bed: 200 hosts, "
         "40 mm, one intruder, "
      << seconds << " simulated s per setting; paper-length (2000 s) errors are √(" << seconds << "/2000) × these.\n";
-  if (!o.markdown.empty()) std::ofstream(o.markdown) << md.str();
   if (!o.plot.empty()) {
     std::vector<double> cost, err;
     for (const auto& r : rows) {
@@ -332,10 +339,128 @@ int bench_accuracy(const AccuracyOptions& o) {
     }
     plot_error_vs_cost(o.plot, integrators, cost, err, ns, ns.size());
   }
+  return {out, pick ? pick->n : 0.0, md.str()};
+}
+
+// The plan's data file: the quantities measured now replace theirs; with one quantity measured (--only halo or
+// force) the other's fit and rows are kept from FILE when it holds them for the same bed and blocks.
+nlohmann::json merge_plan_data(const std::string& path, const nlohmann::json& now) {
+  if (now["fits"].size() > 1 || !io::file_exists(path)) return now;
+  const auto bytes = io::read_file(path);
+  const nlohmann::json old = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+  if (old.is_discarded() || !old.is_object() || !old.contains("fits") || !old["fits"].is_object()) return now;
+  auto bed = [](const nlohmann::json& j) {
+    nlohmann::json b = j.value("bed", nlohmann::json::object());
+    b.erase("overrides");
+    return b;
+  };
+  if (bed(old) != bed(now) || old.value("block_cycles_by_level", nlohmann::json()) != now["block_cycles_by_level"])
+    throw Error(path + " holds a curve measured on another bed or with other blocks: measure both quantities "
+                "(--only stats) or write to another file");
+  nlohmann::json d = now;
+  for (const char* q : {kHaloQuantity, kForceQuantity}) {
+    if (d["fits"].contains(q) || !old["fits"].contains(q)) continue;
+    d["fits"][q] = old["fits"][q];
+    if (old.contains("cost") && old["cost"].contains(q)) d["cost"][q] = old["cost"][q];
+    for (const auto& r : old.value("rows", nlohmann::json::array()))
+      if (r.value("quantity", "") == q) d["rows"].push_back(r);
+    for (const auto& t : old.value("targets", nlohmann::json::array()))
+      if (t.value("quantity", "") == q) d["targets"].push_back(t);
+    d["measured_" + std::string(q)] = old.value("measured_" + std::string(q), old.value("measured", std::string()));
+  }
+  return d;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw Error("cannot write " + path);
+}
+
+}  // namespace
+
+int bench_accuracy(const AccuracyOptions& o) {
+  // Every option is checked before minutes of simulation start.
+  if (!o.only.empty() && o.only != "sweep" && o.only != "stats" && o.only != "halo" && o.only != "force")
+    throw Error("--only '" + o.only + "': choose sweep (integrators × time steps), stats (error against "
+                "simulated time), or one of its quantities, halo or force");
+  const bool do_sweep = o.only.empty() || o.only == "sweep", do_stats = o.only != "sweep";
+  if (!do_stats)
+    for (const auto& [flag, v] : {std::pair{"--stats-markdown", o.stats_markdown}, {"--stats-plot", o.stats_plot},
+                                  {"--write-plan-data", o.plan_data}})
+      if (!v.empty()) throw Error(std::string(flag) + " needs the statistics part: drop --only sweep");
+  if (!do_stats && !o.sets.empty()) throw Error("--set applies to the statistics part: drop --only sweep");
+  if (!do_sweep && (!o.markdown.empty() || !o.plot.empty()))
+    throw Error("--markdown and --plot are the sweep's table and plot: with --only " + o.only +
+                " use --stats-markdown and --stats-plot");
+  if (o.stats_seconds < 0 || !std::isfinite(o.stats_seconds))
+    throw Error("--stats-seconds must be a positive number of simulated seconds, e.g. 200");
+  if (!o.from_data.empty()) {
+    if (!o.only.empty() || !o.markdown.empty() || !o.plot.empty() || !o.plan_data.empty() || !o.sets.empty())
+      throw Error("--from-data only redraws the statistics table and plot: give it with --stats-markdown and/or "
+                  "--stats-plot alone");
+    if (!io::file_exists(o.from_data)) throw Error("--from-data " + o.from_data + " does not exist");
+    const auto bytes = io::read_file(o.from_data);
+    const nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+    StatsCurve c;
+    try {
+      c = statistics_from_json(j.is_object() && j.contains("statistics") ? j["statistics"] : j);
+    } catch (const Error& e) {
+      throw Error("--from-data " + o.from_data + ": " + e.what());
+    }
+    const std::string smd = statistics_markdown(c);
+    if (!o.stats_markdown.empty()) write_text(o.stats_markdown, smd);
+    if (!o.stats_plot.empty()) plot_statistics_curve(o.stats_plot, c);
+    std::printf("%s", o.json ? (statistics_json(c).dump(2) + "\n").c_str() : smd.c_str());
+    return 0;
+  }
+  nlohmann::json out = nlohmann::json::object();
+  std::string md;
+  if (do_sweep) {
+    SweepResult s = sweep(o);
+    if (!o.markdown.empty()) write_text(o.markdown, s.markdown);
+    out["rows"] = s.rows;
+    out["recommended_tc_over_dt"] = s.recommended;
+    md += s.markdown;
+  }
+  if (do_stats) {
+    StatsCurveOptions so;
+    so.sets = o.sets;
+    // --quick: 20 s per quantity, shortest blocks 15 cycles (0.5 s), so that 5, 10 and 20 s have 8 blocks or
+    // more (~3.5 minutes for the three beds); otherwise 6400 cycles (213 s, ~40 minutes), shortest blocks the
+    // scene's 50 cycles. Blocks up to 16× longer check the block length against the correlation time.
+    so.seconds = o.stats_seconds > 0 ? o.stats_seconds : o.quick ? 20.0 : 6400.0 / 30.0;
+    so.block_cycles = o.quick ? 15 : 0;
+    so.progress = true;  // on stderr, beside the JSON or markdown on stdout
+    so.halo = o.only != "force";
+    so.force = o.only != "halo";
+    StatsCurve c = measure_statistics_curve(so);
+    const nlohmann::json sj = statistics_json(c);
+    if (!o.plan_data.empty()) {
+      char date[32];
+      const std::time_t now = std::time(nullptr);
+      std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+      nlohmann::json d = merge_plan_data(o.plan_data, sj);
+      d["what"] = "standard error against simulated time, sigma(T) = sigma1 / sqrt(T): the curve vibrobed plan "
+                  "uses (written by vibrobed bench accuracy --write-plan-data)";
+      d["measured"] = date;
+      for (const auto& [q, fit] : sj["fits"].items()) d["measured_" + q] = date;
+      const std::string parent = std::filesystem::path(o.plan_data).parent_path().string();
+      if (!parent.empty()) io::make_dirs(parent);
+      io::write_file_atomic(o.plan_data, d.dump(2) + "\n");
+      // The table and the plot show what the plan will use (a quantity kept from the file included).
+      if (d["fits"].size() > sj["fits"].size()) c = statistics_from_json(d);
+    }
+    const std::string smd = statistics_markdown(c);
+    if (!o.stats_markdown.empty()) write_text(o.stats_markdown, smd);
+    if (!o.stats_plot.empty()) plot_statistics_curve(o.stats_plot, c);
+    out["statistics"] = sj;
+    md += (md.empty() ? "" : "\n") + smd;
+  }
   if (o.json)
-    std::printf("%s\n", nlohmann::json{{"rows", out}, {"recommended_tc_over_dt", pick ? pick->n : 0.0}}.dump(2).c_str());
+    std::printf("%s\n", out.dump(2).c_str());
   else
-    std::printf("%s", md.str().c_str());
+    std::printf("%s", md.c_str());
   return 0;
 }
 

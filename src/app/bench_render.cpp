@@ -1,8 +1,10 @@
 // `vibrobed bench render`: frames per second of a 1280×720 movie frame of the 1002-disk bed with a field
 // underlay and the overlay, rendered alone and written as PNG through the frame sink; and the time to draw a
 // five-panel figure. Inputs are synthetic and fixed, so runs compare.
+#include <httplib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +18,9 @@
 #include "render/figure.hpp"
 #include "render/frame_sink.hpp"
 #include "render/synthetic.hpp"
+#include "viewer/server.hpp"
+#include "viewer/session.hpp"
+#include "viewer/viewer.hpp"
 
 namespace vb::app {
 namespace {
@@ -28,6 +33,94 @@ double since(Clock::time_point t0) {
 // Frame i of the benchmark: 600 samples per simulated second, as in a slow-motion movie.
 render::ParticleView frame_view(const render::SyntheticBed& bed, int i) {
   return bed.view(i / 600.0, (i % 20) / 20.0);
+}
+
+struct ViewerTimes {
+  double fps = 0, live_fps = 0, png_kib = 0, http_ms = 0;
+};
+
+// The interactive viewer's frames (input applied, view and panel rendered, PNG-encoded), alone and with a
+// live bed's particles, and the round trip of an input event through the HTTP server to the frame that shows
+// it.
+ViewerTimes bench_viewer(render::Canvas& canvas, const render::FieldSet& fields,
+                         const render::SyntheticBed& bed, const BenchRenderOptions& o) {
+  ViewerTimes t;
+  viewer::ViewState vs;
+  vs.quantity = "dk";
+  const std::string dir = (std::filesystem::temp_directory_path() / "vibrobed-bench-viewer").string();
+  auto fs = std::make_shared<const render::FieldSet>(fields);
+  std::size_t bytes = 0;
+  auto run = [&](const render::ParticleView* live) {
+    viewer::Viewer v(canvas, vs, dir, "bench");
+    v.set_fields(fs);
+    v.set_particles(live);
+    v.frame();
+    int n = 0;
+    const auto t0 = Clock::now();
+    while (o.frames > 0 ? n < o.frames : since(t0) < o.seconds) {
+      const float x = 400 + 300 * std::sin(0.1 * n);
+      v.apply({{viewer::EventType::move, x, 400}, {viewer::EventType::wheel, x, 400, 0, 0.05f}});
+      bytes += io::encode_png(v.frame(), io::PngOptions::movie()).size();
+      ++n;
+    }
+    return std::pair{n / since(t0), n};
+  };
+  const auto [fps, n1] = run(nullptr);
+  t.fps = fps;
+  t.png_kib = bytes / 1024.0 / n1;
+  const render::ParticleView pv = frame_view(bed, 0);
+  t.live_fps = run(&pv).first;
+
+  // HTTP round trip, on a session of its own (its own render thread and context).
+  render::FieldSet copy = fields;
+  struct Fixed : viewer::Source {
+    std::shared_ptr<const render::FieldSet> f;
+    std::string label() const override { return "bench"; }
+    std::string dir() const override { return dir_; }
+    std::shared_ptr<const render::FieldSet> fields(std::uint64_t* v) override {
+      *v = 1;
+      return f;
+    }
+    std::string dir_;
+  };
+  auto src = std::make_unique<Fixed>();
+  src->f = fs;
+  src->dir_ = dir;
+  viewer::Session session(std::move(src), vs);
+  session.start();
+  viewer::ServerOptions so;
+  so.port = 0;
+  viewer::Server server(session, so);
+  const int port = server.bind();
+  std::thread th([&] { server.run(); });
+  httplib::Client c("127.0.0.1", port);
+  std::vector<double> ms;
+  const auto t0 = Clock::now();
+  while (ms.size() < 200 && (ms.size() < 5 || since(t0) < o.seconds)) {
+    const auto a = Clock::now();
+    auto r = c.Post("/api/input",
+                    R"([{"type":"key_down","key":"ArrowRight"},{"type":"key_up","key":"ArrowRight"}])",
+                    "application/json");
+    if (!r || r->status != 200) break;
+    const std::uint64_t ticket = nlohmann::json::parse(r->body)["ticket"];
+    std::uint64_t seq = 0, got = 0;
+    while (got < ticket) {
+      auto f = c.Get(("/api/frame?after=" + std::to_string(seq) + "&wait=5000").c_str());
+      if (!f || f->status != 200) break;
+      seq = std::stoull(f->get_header_value("X-Frame-Seq"));
+      got = std::stoull(f->get_header_value("X-Input-Ticket"));
+    }
+    ms.push_back(since(a) * 1e3);
+  }
+  server.stop();
+  th.join();
+  session.stop();
+  std::filesystem::remove_all(dir);
+  if (!ms.empty()) {
+    std::sort(ms.begin(), ms.end());
+    t.http_ms = ms[ms.size() / 2];
+  }
+  return t;
 }
 
 }  // namespace
@@ -94,12 +187,18 @@ int bench_render(const BenchRenderOptions& o) {
   for (int i = 0; i < reps; ++i) io::encode_png(figure);
   const double figure_png_ms = since(t0) / reps * 1e3;
 
+  const ViewerTimes vt = bench_viewer(canvas, fields, bed, o);
+
   const char* lp = std::getenv("LP_NUM_THREADS");
   nlohmann::json j = {{"benchmark", "render"},
                       {"render_fps", render_fps},
                       {"png_fps", png_fps},
                       {"figure_ms", figure_ms},
                       {"figure_png_ms", figure_png_ms},
+                      {"viewer_fps", vt.fps},
+                      {"viewer_live_fps", vt.live_fps},
+                      {"viewer_png_kib", vt.png_kib},
+                      {"viewer_http_latency_ms", vt.http_ms},
                       {"target_render_fps", 60},
                       {"target_png_fps", 30},
                       {"frames_render", n_render},
@@ -115,6 +214,9 @@ int bench_render(const BenchRenderOptions& o) {
                         {"encoder_threads", o.encoders},
                         {"queue_depth", render::FrameSinkOptions{}.queue_depth},
                         {"figure", "dk1, five panels, 1500 px wide"},
+                        {"viewer",
+                         "1280×800 view of dk1 with the ImGui panel, PNG level 1; live: + 1002 disks; "
+                         "HTTP: ArrowRight posted to /api/input until the frame with its ticket arrives"},
                         {"renderer", canvas.gl().renderer()},
                         {"gl_version", canvas.gl().version()},
                         {"lp_num_threads", lp ? lp : "unset (llvmpipe uses one thread per core)"},
@@ -131,6 +233,10 @@ int bench_render(const BenchRenderOptions& o) {
       png_fps, n_png, j["png_kib_per_frame"].get<double>(), o.encoders);
   std::printf("  five-panel figure: %.1f ms to render (%d×%d), %.1f ms more to encode as PNG\n", figure_ms,
               figure.width, figure.height, figure_png_ms);
+  std::printf(
+      "  viewer (1280×800 + panel, PNG): %.1f frames/s, %.1f with a live bed; %.0f KiB a frame; input → "
+      "frame over HTTP %.1f ms (median)\n",
+      vt.fps, vt.live_fps, vt.png_kib, vt.http_ms);
   return 0;
 }
 

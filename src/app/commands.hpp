@@ -23,9 +23,16 @@ int bench_throughput(const BenchOptions& o);
 
 struct AccuracyOptions {
   bool json = false;
-  bool quick = false;     // shortened sweep (minutes)
-  std::string markdown;   // also write the markdown table to this file
+  bool quick = false;     // shortened sweep and statistics (under ten minutes together)
+  std::string markdown;   // also write the sweep's markdown table to this file
   std::string plot;       // also draw error against cost into this PNG
+  std::string only;       // "sweep" (integrators × time steps), "stats" (error against simulated time), "": both
+  double stats_seconds = 0;           // s, longest simulated time per statistics quantity (0: 16, or 213 in full)
+  std::vector<std::string> sets;      // scene overrides for the statistics part (default: the paper's bed)
+  std::string stats_markdown;         // the statistics table, fits and target costs
+  std::string stats_plot;             // error against simulated time, log–log, into this PNG
+  std::string plan_data;              // the curve the plan uses (assets/accuracy/statistics.json)
+  std::string from_data;              // no simulation: the statistics table and plot from this data file
 };
 int bench_accuracy(const AccuracyOptions& o);
 

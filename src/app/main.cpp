@@ -7,6 +7,7 @@
 #include "app/plan.hpp"
 #include "app/render_commands.hpp"
 #include "app/runner.hpp"
+#include "app/serve.hpp"
 #include "core/error.hpp"
 #include "scene/load.hpp"
 
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   plan->add_option("--set", plan_sets, "override a scene key")->take_all();
   plan->add_option("--out,-o", plan_out, "output folder the run would use (default out/<scene name>)");
   plan->add_flag("--json", plan_json, "print JSON");
-  plan->add_option("--target-error", plan_target, "halo-depth standard error wanted (fraction): run length needed");
+  auto* plan_target_opt = plan->add_option("--target-error", plan_target, "standard error wanted (halo depth as a fraction; with two intruders the 3–4 D force in W_I): run length needed");
 
   std::string merge_out;
   std::vector<std::string> merge_dirs;
@@ -76,7 +77,30 @@ int main(int argc, char** argv) {
   acc->add_flag("--quick", ao.quick, "shortened sweep");
   acc->add_option("--markdown", ao.markdown, "also write the markdown table to this file");
   acc->add_option("--plot", ao.plot, "also draw error against cost into this PNG");
+  acc->add_option("--only", ao.only, "run one part: sweep (integrators × time steps) or stats (error vs simulated time)");
+  acc->add_option("--stats-seconds", ao.stats_seconds, "longest simulated time per statistics quantity (s)");
+  acc->add_option("--stats-markdown", ao.stats_markdown, "write the statistics table, fits and costs to this file");
+  acc->add_option("--stats-plot", ao.stats_plot, "draw standard error against simulated time into this PNG");
+  acc->add_option("--write-plan-data", ao.plan_data, "write the measured curve for vibrobed plan (assets/accuracy/statistics.json)");
+  acc->add_option("--from-data", ao.from_data, "no simulation: --stats-markdown and --stats-plot from this data file");
+  acc->add_option("--set", ao.sets, "override a key of the statistics part's bed, e.g. bed.hosts=200")->take_all();
   vb::app::RenderCli render_cli(app, *bench);
+
+  vb::app::ServeOptions so;
+  double serve_seconds = 0;
+  auto* serve = app.add_subcommand("serve", "explore a run (DIR) or a live simulation (SCENE) in a web browser");
+  serve->add_option("target", so.target, "run folder with fields/, or a scene file (default: the built-in scene, live)");
+  serve->add_option("--port", so.port, "TCP port (0: any free one)");
+  serve->add_option("--host", so.host, "address to listen on (default 127.0.0.1: this machine only)");
+  serve->add_flag("--allow-remote", so.allow_remote, "allow a --host other machines can reach");
+  serve->add_option("--size", so.size, "frame size, e.g. 1280x800");
+  serve->add_option("--view", so.view, "start from a saved view.toml");
+  serve->add_option("--set", so.sets, "live: override a scene key")->take_all();
+  serve->add_option("--out,-o", so.out, "live: run folder (default out/<scene name>)");
+  serve->add_flag("--resume", so.resume, "live: continue the run in --out");
+  serve->add_option("--seconds", serve_seconds, "live: measured simulated seconds");
+  serve->add_flag("--paused", so.paused, "live: start with the simulation paused");
+  serve->add_option("--stats-interval", so.stats_seconds, "live: wall seconds between analyses (at least)");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -87,7 +111,8 @@ int main(int argc, char** argv) {
     if (*plan)
       return vb::app::plan_command(plan_scene.empty() ? std::nullopt : std::optional<std::string>(plan_scene),
                                    plan_sets, plan_json,
-                                   plan_target > 0 ? std::optional<double>(plan_target) : std::nullopt, plan_out);
+                                   plan_target_opt->count() ? std::optional<double>(plan_target) : std::nullopt,
+                                   plan_out);
     if (*check) {
       auto s = vb::app::resolve_scene(check_path.empty() ? std::nullopt : std::optional<std::string>(check_path),
                                       check_sets);
@@ -112,6 +137,10 @@ int main(int argc, char** argv) {
     if (*tp) return vb::app::bench_throughput(bo);
     if (*acc) return vb::app::bench_accuracy(ao);
     if (auto rc = render_cli.dispatch()) return *rc;
+    if (*serve) {
+      if (serve_seconds > 0) so.seconds = serve_seconds;
+      return vb::app::serve_command(so);
+    }
     auto opt_str = [](const std::string& v) { return v.empty() ? std::nullopt : std::optional<std::string>(v); };
     if (*merge) return vb::app::merge_command(merge_out, merge_dirs, opt_str(merge_ref));
     if (*analyze) return vb::app::analyze_command(analyze_dir, opt_str(analyze_ref));

@@ -15,6 +15,7 @@
 
 #include "app/analyze.hpp"
 #include "app/runner.hpp"
+#include "app/statistics_curve.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
 #include "dem/world.hpp"
@@ -26,7 +27,8 @@ namespace vb::app {
 namespace {
 
 // PHYSICS.md §6: the ~5 % halo reaches a signal-to-noise of about 6 at 200 simulated seconds; the error falls
-// as 1/√T (block averages over cycles longer than the correlation time).
+// as 1/√T (block averages over cycles longer than the correlation time). The fallback when no measured curve
+// (assets/accuracy/statistics.json, from `vibrobed bench accuracy`) is found.
 constexpr double kHaloDepth = 0.05, kHaloSnrAt200 = 6, kHaloSeconds = 200;
 // Bytes per map entry of an accumulator group (n and K sums, block sums of squares and cross terms), per
 // pixel and phase slice: 12 doubles; checked against the ~90 MB of the paper bed's two-intruder accumulators.
@@ -126,6 +128,74 @@ std::string human_seconds(double s) {
   return t;
 }
 
+// σ(T) = σ₁/√T for the halo depth and, when measured, the force at 3–4 D, with where they come from.
+struct ErrorModel {
+  double halo_sigma1 = kHaloDepth / kHaloSnrAt200 * std::sqrt(kHaloSeconds);  // √s
+  std::optional<double> force_sigma1;                                        // W_I √s
+  std::string source;
+  std::vector<std::string> notes;
+};
+
+ErrorModel error_model(const scene::SceneDef& s, const PlanOptions& o) {
+  ErrorModel m;
+  const std::optional<std::string> path =
+      o.statistics_data ? (o.statistics_data->empty() ? std::nullopt : o.statistics_data) : find_statistics_data();
+  const std::string constants = "PHYSICS.md §6 constants (a ~5 % halo at signal-to-noise 6 after 200 s)";
+  if (!path) {
+    m.source = constants + "; no measured curve found (assets/accuracy/statistics.json, written by `vibrobed bench "
+                           "accuracy --only stats --write-plan-data FILE`)";
+    return m;
+  }
+  const StatisticsData d = read_statistics_data(*path);
+  if (d.halo_sigma1)
+    m.halo_sigma1 = *d.halo_sigma1;
+  else
+    m.notes.push_back(*path + " has no halo-depth curve: the halo estimate uses the " + constants);
+  m.force_sigma1 = d.force_sigma1;
+  std::ostringstream src;
+  src << "measured curve " << *path << " (" << d.hosts << " hosts, " << d.width << " m, " << d.integrator
+      << " at t_c/dt = " << d.tc_over_dt;
+  if (d.halo_max_seconds > 0 || d.force_max_seconds > 0) {
+    if (d.halo_sigma1 && d.halo_max_seconds > 0) src << "; halo up to " << std::llround(d.halo_max_seconds) << " s";
+    if (d.force_sigma1 && d.force_max_seconds > 0)
+      src << "; force up to " << std::llround(d.force_max_seconds) << " s";
+  } else {
+    src << ", up to " << std::llround(d.max_seconds) << " s";
+  }
+  src << (d.measured.empty() ? "" : "; " + d.measured) << ")";
+  m.source = src.str();
+  std::string diff;
+  auto differ = [&](const char* key, double scene_v, double data_v) {
+    if (data_v != 0 && std::fabs(scene_v - data_v) > 1e-9 * std::fabs(data_v)) {
+      std::ostringstream t;
+      t << (diff.empty() ? "" : ", ") << key << " " << scene_v << " vs " << data_v;
+      diff += t.str();
+    }
+  };
+  differ("bed.hosts", s.host_count(), d.hosts);
+  differ("bed.width", s.width, d.width);
+  differ("intruders.diameter", s.intruder_diameter, d.intruder_diameter);
+  differ("drive.gamma", s.gamma, d.gamma);
+  differ("drive.frequency", s.frequency, d.frequency);
+  differ("contact.restitution (host–host)", s.restitution_of(scene::PairType::HostHost), d.restitution);
+  differ("contact.restitution (host–intruder)", s.restitution_of(scene::PairType::HostIntruder),
+         d.restitution_host_intruder);
+  differ("run.tc_over_dt", s.tc_over_dt, d.tc_over_dt);
+  if (!d.integrator.empty() && s.integrator != d.integrator) diff += (diff.empty() ? "" : ", ") + std::string("run.integrator");
+  if (!diff.empty())
+    m.notes.push_back("the curve was measured on another bed (" + diff +
+                      "): the estimate only carries its 1/√T scaling over to this scene");
+  if (s.intruder_count() == 2 && m.force_sigma1) {
+    char t[200];
+    std::snprintf(t, sizeof t,
+                  "the force curve's intruders (started 3.5 D apart) spent %.2f of the time at 3–4 D; a run whose "
+                  "intruders spend a share f there has errors × √(%.2f / f)",
+                  d.force_bin_share, d.force_bin_share);
+    m.notes.push_back(t);
+  }
+  return m;
+}
+
 }  // namespace
 
 scene::SceneDef fit_blocks_to_length(const scene::SceneDef& s, std::string* note) {
@@ -164,6 +234,8 @@ std::int64_t measured_cycles_in(const std::string& dir) {
 }
 
 Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o) {
+  if (o.target_error && (!(*o.target_error > 0) || !std::isfinite(*o.target_error)))
+    throw Error("--target-error must be a positive standard error, e.g. 0.005 (halo depth) or 0.01 (force, W_I)");
   Plan p;
   p.scene = s.name;
   p.dir = dir;
@@ -242,10 +314,22 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     p.runs.push_back(cost(p.stats ? "statistics" : "run", s, s.cycles, done));
     if (!done) parallel = p.runs.back().wall_s;
     p.measured_seconds = static_cast<double>(s.cycles) / s.frequency;
-    if (p.stats && k > 0 && p.measured_seconds > 0)
-      p.halo_depth_error = kHaloDepth / kHaloSnrAt200 * std::sqrt(kHaloSeconds / p.measured_seconds);
-    if (p.stats && o.target_error)
-      p.seconds_for_target = kHaloSeconds * std::pow(kHaloDepth / kHaloSnrAt200 / *o.target_error, 2);
+    if (p.stats && (k > 0 || o.target_error)) {
+      const ErrorModel m = error_model(s, o);
+      p.error_source = m.source;
+      p.error_notes = m.notes;
+      if (k > 0 && p.measured_seconds > 0) {
+        p.halo_depth_error = m.halo_sigma1 / std::sqrt(p.measured_seconds);
+        if (k == 2 && m.force_sigma1) p.force_error = *m.force_sigma1 / std::sqrt(p.measured_seconds);
+      }
+      // With two intruders the force is what the run is for; without its curve the halo's stands in (the
+      // time then divides by the separation bin's share).
+      const bool force = k == 2 && m.force_sigma1;
+      p.target_quantity = force ? kForceQuantity : kHaloQuantity;
+      if (o.target_error) {
+        p.seconds_for_target = std::pow((force ? *m.force_sigma1 : m.halo_sigma1) / *o.target_error, 2);
+      }
+    }
   }
   if (need_ref) {
     const scene::SceneDef r = reference_scene(s);
@@ -314,7 +398,11 @@ nlohmann::json plan_json(const Plan& p) {
                       {"frames", p.frames},
                       {"frame_disk_bytes", p.frame_disk_bytes},
                       {"measured_seconds", p.measured_seconds},
-                      {"halo_depth_error", p.halo_depth_error}};
+                      {"halo_depth_error", p.halo_depth_error},
+                      {"error_source", p.error_source},
+                      {"error_notes", p.error_notes}};
+  j["force_error"] = p.force_error ? nlohmann::json(*p.force_error) : nlohmann::json();
+  if (!p.target_quantity.empty()) j["target_quantity"] = p.target_quantity;
   j["reference"] = nullptr;
   if (p.reference)
     j["reference"] = {{"dir", p.reference->dir},
@@ -355,17 +443,23 @@ std::string plan_text(const Plan& p) {
     << p.ns_per_particle_step << " ns per particle-step (" << p.throughput_source << ")\n";
   if (p.stats) o << "  accumulators ~" << human_bytes(p.memory_bytes) << "\n";
   if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
-  if (p.halo_depth_error > 0) {
-    char line[200];
-    std::snprintf(
-        line, sizeof line,
-        "  halo depth standard error ~%.4f of the density for %.0f s (PHYSICS.md §6; a two-intruder bin: "
-        "divide the time by its share)\n",
-        p.halo_depth_error, p.measured_seconds);
+  char line[320];
+  if (p.force_error) {
+    std::snprintf(line, sizeof line, "  force at 3–4 D standard error ~%.4f W_I for %.0f s\n", *p.force_error,
+                  p.measured_seconds);
+    o << line;
+  } else if (p.halo_depth_error > 0) {
+    std::snprintf(line, sizeof line, "  halo depth standard error ~%.4f of the density for %.0f s%s\n",
+                  p.halo_depth_error, p.measured_seconds,
+                  p.observers.empty() || p.observers[0] != "pair" ? ""
+                                                                  : " (a two-intruder bin: divide the time by its share)");
     o << line;
   }
+  if (!p.error_source.empty()) o << "  error estimates from the " << p.error_source << "\n";
+  for (const auto& n : p.error_notes) o << "  note: " << n << "\n";
   if (p.seconds_for_target)
-    o << "  for the target error: ~" << std::llround(*p.seconds_for_target) << " simulated s\n";
+    o << "  for the target error (" << (p.target_quantity == kForceQuantity ? "force at 3–4 D, W_I" : "halo depth")
+      << "): ~" << std::llround(*p.seconds_for_target) << " simulated s\n";
   for (const auto& r : p.renders) o << "  writes " << r << "\n";
   for (const auto& u : p.unused) o << "  unused: " << u << "\n";
   return o.str();

@@ -48,13 +48,25 @@ struct Plan {
   double frame_disk_bytes = 0;
   double measured_seconds = 0;  // simulated seconds of statistics
   double halo_depth_error = 0;  // expected standard error of the single-intruder halo depth (fraction)
+  // Two intruders, with a measured curve: expected standard error of the cycle-averaged MD force at 3–4 D (W_I).
+  std::optional<double> force_error;
+  // Where the error estimates come from: the measured curve (its path, bed and length) or the PHYSICS.md §6
+  // constants, and how the scene differs from the bed the curve was measured on.
+  std::string error_source;
+  std::vector<std::string> error_notes;
+  std::string target_quantity;               // what --target-error means: "halo_depth" or "force_md_3_4D"
   std::optional<double> seconds_for_target;  // simulated seconds for --target-error
 };
 
 struct PlanOptions {
   std::string root = "out";            // folder holding .cache/
   bool measure = true;                 // calibrate the throughput when none is cached (≈ 2 s)
-  std::optional<double> target_error;  // halo-depth standard error wanted (fraction of the density)
+  // Standard error wanted: of the halo depth (fraction of the density), or with two intruders of the force at
+  // 3–4 D (W_I) when the measured curve has it.
+  std::optional<double> target_error;
+  // The measured statistics curve (app/statistics_curve.hpp): nullopt looks for assets/accuracy/statistics.json
+  // (find_statistics_data); "" uses none, i.e. the PHYSICS.md §6 constants.
+  std::optional<std::string> statistics_data;
 };
 
 // A run shortened below two blocks of stats.block_cycles would have no standard errors: its blocks are cut to a

@@ -6,6 +6,8 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "render/figure.hpp"
+#include "viewer/source.hpp"
+#include "viewer/view_frame.hpp"
 
 namespace vb::app {
 namespace {
@@ -17,9 +19,41 @@ std::string bin_suffix(const std::string& field, int bin) {
 
 }  // namespace
 
+namespace {
+
+// The view a viewer saved, drawn alone: the pixels the viewer showed outside its panel.
+int render_view_command(const RenderOptions& o) {
+  if (!o.field.empty() || !o.with.empty())
+    throw Error("--view draws the saved view; leave out --field and --with (the view names its field)");
+  viewer::ViewState v = viewer::read_view(o.view);
+  if (o.width) v.width = o.width;
+  if (o.height) v.height = o.height;
+  viewer::RunDirSource src(o.dir);
+  std::uint64_t version = 0;
+  const auto fs = src.fields(&version);
+  if (!fs->find(v.field_name()))
+    throw Error(o.view + " shows field " + v.field_name() + ", which " + o.dir + "/fields lacks");
+  render::Canvas canvas;
+  std::printf("vibrobed render: OpenGL %s on %s\n", canvas.gl().version().c_str(), canvas.gl().renderer().c_str());
+  const io::Image img = viewer::render_view(canvas, *fs, v);
+  std::string path = o.out;
+  if (path.empty()) {
+    io::make_dirs(o.dir + "/figures");
+    path = o.dir + "/figures/view.png";
+  } else if (const auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) {
+    io::make_dirs(parent.string());
+  }
+  io::write_png(path, img);
+  std::printf("  %s (%d×%d)\n", path.c_str(), img.width, img.height);
+  return 0;
+}
+
+}  // namespace
+
 int render_command(const RenderOptions& o) {
   if (!std::filesystem::is_directory(o.dir))
     throw Error("run folder " + o.dir + " does not exist: give the --out folder of a finished run");
+  if (!o.view.empty()) return render_view_command(o);
   render::FieldSet run = render::FieldSet::load(o.dir);
   std::optional<render::FieldSet> other;
   if (!o.with.empty()) other = render::FieldSet::load(o.with);

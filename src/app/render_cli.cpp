@@ -32,6 +32,7 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
   r->add_option("--arrows", render_.arrows, "shock-front arrows: auto, on or off");
   r->add_option("--layers", render_.layers, "height shown, in host diameters");
   r->add_option("--margin", render_.margin, "width shown beyond the intruders, in intruder diameters");
+  r->add_option("--view", render_.view, "replay a view.toml saved by the viewer (vibrobed serve) to the same image");
 
   compare_cmd_ = app.add_subcommand("compare", "compare two PNG images; exit 0 within tolerance, 1 if not");
   auto* c = compare_cmd_;

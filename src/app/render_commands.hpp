@@ -25,6 +25,7 @@ struct RenderOptions {
   std::string arrows = "auto";  // auto, on, off
   int layers = 15;
   double margin = 3.5;  // intruder diameters
+  std::string view;     // a view.toml (from the viewer's Save view): draw that view instead of the figures
 };
 int render_command(const RenderOptions& o);
 

@@ -136,8 +136,9 @@ class Runner {
         book_.impulse_at_cycle = imp;
       }
       if ((world_.step_count() & 1023) == 0) {
+        const bool stop = monitor_ && !monitor_->on_tick(world_, stats_ ? &*stats_ : nullptr, measuring_);
         const auto now = Clock::now();
-        if (g_interrupted) {
+        if (g_interrupted || stop) {
           write_checkpoint(now);
           write_summary(false, true, now);
           std::fprintf(stderr, "\ninterrupted: checkpoint written at step %lld; continue with --resume\n",
@@ -162,6 +163,7 @@ class Runner {
   }
 
   const std::optional<stats::StatsSet>& stats() const { return stats_; }
+  void set_monitor(RunMonitor* m) { monitor_ = m; }
 
   std::int64_t driven_cycles_done() const {
     return world_.driving() ? std::max<std::int64_t>(0, world_.drive_step() / params_.steps_per_cycle() -
@@ -337,6 +339,7 @@ class Runner {
   Bookkeeping book_;
   std::optional<stats::StatsSet> stats_;
   nlohmann::json last_summary_;
+  RunMonitor* monitor_ = nullptr;
   bool measuring_ = false;
   std::int64_t settle_steps_ = 0, measure_start_ = 0, steps_at_start_ = 0;
   std::string ckpt_path_;
@@ -507,8 +510,12 @@ int run_resolved(const RunOptions& opt, const scene::SceneDef& s, const std::str
                   " measured cycles, more than the " + std::to_string(s.cycles) + " requested");
   }
   io::write_file_atomic(dir + "/scene.toml", scene::to_toml(s));
-  std::signal(SIGINT, on_sigint);
-  std::signal(SIGTERM, on_sigint);
+  r.set_monitor(opt.monitor);
+  // A monitored run (the viewer) leaves Ctrl-C to its monitor, which stops the run through on_tick.
+  if (!opt.monitor) {
+    std::signal(SIGINT, on_sigint);
+    std::signal(SIGTERM, on_sigint);
+  }
   return run_with_guard(r, dir);
 }
 

@@ -7,7 +7,23 @@
 
 #include "scene/scene_def.hpp"
 
+namespace vb::dem {
+class World;
+}
+namespace vb::stats {
+class StatsSet;
+}
+
 namespace vb::app {
+
+// Watches a run from its simulation thread (vibrobed serve): called about every 1024 steps with the world and
+// the statistics as they are. It may block (a paused run) and returns false to stop the run, which then
+// writes its checkpoint and summary as on Ctrl-C.
+class RunMonitor {
+ public:
+  virtual ~RunMonitor() = default;
+  virtual bool on_tick(const dem::World& world, const stats::StatsSet* stats, bool measuring) = 0;
+};
 
 struct RunOptions {
   std::optional<std::string> scene_path;  // none: the built-in default (or DIR/scene.toml on --resume)
@@ -18,6 +34,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   bool quiet = false;
   int replicas = 1;  // > 1: that many seeded replicas on as many threads, statistics merged into the folder
+  RunMonitor* monitor = nullptr;  // single runs only
 };
 
 // Seed of replica r: replica 0 keeps run.seed; the others are splitmix64 draws from it (below 2^62, the range of

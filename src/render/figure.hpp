@@ -37,6 +37,17 @@ struct ForceFigureOptions {
 io::Image render_force_figure(Canvas& c, const FieldSet& run, const FieldSet* other,
                               const ForceFigureOptions& opt);
 
+// "ωt = 0.4π": the phase of slice k of `slices`.
+std::string phase_text(int k, int slices);
+// The intruder heights [slice] of a map's frame (intruder_z, or intruder_z_b<K> of a two-intruder bin), or null.
+const Field* intruder_heights(const FieldSet& fields, const Field& map);
+// Where a two-intruder map draws its right intruder (m from the left one): the bin's centre; 0 for other maps.
+double right_intruder_x(const FieldSet& fields, const Field& map);
+// The values of `slices` of a map inside [x0, x1] × [z0, z1] (m) that a colour scale should span: pixels where
+// no host centre can be (under an intruder) are left out.
+std::vector<double> shown_values(const FieldSet& fields, const Field& map, const std::vector<int>& slices,
+                                 double x0, double x1, double z0, double z1);
+
 // Of the bins of a [bin, slice] table that hold data, the one whose centre is nearest 3.5 intruder diameters
 // (the paper's 3–4 D); its bin axis holds bin numbers of width bin_width_m, or centres in metres.
 int default_bin(const FieldSet& fields, const Field& table);

@@ -13,6 +13,12 @@ namespace {
 const Rgba kInk = Rgba::hex(0x1a1a1a);
 const Rgba kIntruder = Rgba::hex(0x141414);
 
+struct Window {
+  double x0, x1, z0, z1;
+};
+
+}  // namespace
+
 std::string phase_text(int k, int slices) {
   // ωt = 2πk/slices, written as a multiple of π.
   const double m = 2.0 * k / slices;
@@ -23,11 +29,52 @@ std::string phase_text(int k, int slices) {
   return b;
 }
 
-struct Window {
-  double x0, x1, z0, z1;
-};
+// Intruder heights of a map's frame: intruder_z, or intruder_z_b<K> for a two-intruder bin.
+const Field* intruder_heights(const FieldSet& fs, const Field& map) {
+  const FieldKind kind = parse_field_name(map.name);
+  if (kind.intruders == 0) return nullptr;
+  return fs.find(kind.intruders == 2 ? "intruder_z_b" + std::to_string(kind.bin) : "intruder_z");
+}
 
-}  // namespace
+double right_intruder_x(const FieldSet& fs, const Field& map) {
+  const FieldKind kind = parse_field_name(map.name);
+  if (kind.intruders != 2) return 0;
+  // The right intruder of a two-intruder bin sits at the bin's centre (its position is blurred by the
+  // binning).
+  const double lo = fs.attr("bin_lo_m", NAN, &map), hi = fs.attr("bin_hi_m", NAN, &map);
+  return std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi)
+                                                : (std::max(kind.bin, 0) + 0.5) * fs.attr("intruder_diameter_m", 6e-3, &map);
+}
+
+std::vector<double> shown_values(const FieldSet& fs, const Field& f, const std::vector<int>& slices, double x0,
+                                 double x1, double z0, double z1) {
+  const FieldKind kind = parse_field_name(f.name);
+  const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
+  const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
+  const double sep = right_intruder_x(fs, f);
+  const Field* iz = intruder_heights(fs, f);
+  const std::vector<double> iz_v = iz ? series(*iz) : std::vector<double>();
+  const auto& zc = f.axes[1].coords;
+  const auto& xc = f.axes[2].coords;
+  // Pixels where no host centre can be are left out: within (D + d)/2 of an intruder, plus a pixel for its
+  // motion about the mean height. Their large |Δn|, |ΔK| would otherwise set the scale and wash out the halo.
+  // The right intruder of a bin is blurred over the bin's width.
+  const double px = std::max(xc[1] - xc[0], zc[1] - zc[0]);
+  const double excl = 0.5 * (d_int + d_host) + px;
+  auto covered = [&](double x, double z, int k) {
+    if (k >= static_cast<int>(iz_v.size()) || !std::isfinite(iz_v[k])) return false;
+    const double dz = z - iz_v[k];
+    if (std::hypot(x, dz) < excl) return true;
+    return kind.intruders == 2 && std::fabs(x - sep) < excl + 0.5 * d_int && std::fabs(dz) < excl;
+  };
+  std::vector<double> shown;
+  for (int k : slices)
+    for (std::size_t iz = 0; iz < zc.size(); ++iz)
+      for (std::size_t ix = 0; ix < xc.size(); ++ix)
+        if (zc[iz] >= z0 && zc[iz] <= z1 && xc[ix] >= x0 && xc[ix] <= x1 && !covered(xc[ix], zc[iz], k))
+          shown.push_back(f.value[f.offset({static_cast<std::size_t>(k), iz, ix})]);
+  return shown;
+}
 
 io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt) {
   const Field& f = fs.require(opt.field, "the map figure");
@@ -43,13 +90,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
   const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
 
-  // The right intruder of a two-intruder bin sits at the bin's centre (its position is blurred by the
-  // binning).
-  double sep = 0;
-  if (kind.intruders == 2) {
-    const double lo = fs.attr("bin_lo_m", NAN, &f), hi = fs.attr("bin_hi_m", NAN, &f);
-    sep = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::max(kind.bin, 0) + 0.5) * d_int;
-  }
+  const double sep = right_intruder_x(fs, f);
   const Grid g0 = map_grid(f, opt.slices[0]);
   const double margin = opt.margin_d * d_int;
   Window w{std::max(g0.x0, -margin), std::min(g0.x1, sep + margin), g0.z0,
@@ -58,11 +99,10 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
     throw Error("field '" + f.name + "' has no pixels in the figure's window");
 
   // Intruder heights and shock fronts, where the run wrote them.
-  const std::string iz_name = kind.intruders == 2 ? "intruder_z_b" + std::to_string(kind.bin) : "intruder_z";
-  const Field* iz = kind.intruders > 0 ? fs.find(iz_name) : nullptr;
+  const Field* iz = intruder_heights(fs, f);
   if (kind.intruders > 0 && !iz)
-    std::fprintf(stderr, "vibrobed: warning: no field %s in %s: the intruder is not drawn\n", iz_name.c_str(),
-                 fs.source().c_str());
+    std::fprintf(stderr, "vibrobed: warning: no intruder heights for %s in %s: the intruder is not drawn\n",
+                 f.name.c_str(), fs.source().c_str());
   const Field* shock = fs.find("shock_z");
   const bool arrows =
       opt.arrows == Toggle::on || (opt.arrows == Toggle::automatic && kind.quantity == 'k' && shock);
@@ -72,26 +112,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   const std::vector<double> shock_v = arrows ? series(*shock) : std::vector<double>();
 
   // Colour limits: fixed for the whole figure, from every shown pixel of every shown slice.
-  std::vector<double> shown;
-  const auto& zc = f.axes[1].coords;
-  const auto& xc = f.axes[2].coords;
-  // Pixels where no host centre can be are left out: within (D + d)/2 of an intruder, plus a pixel for its
-  // motion about the mean height. Their large |Δn|, |ΔK| would otherwise set the scale and wash out the halo.
-  // The right intruder of a bin is blurred over the bin's width.
-  const double px = std::max(xc[1] - xc[0], zc[1] - zc[0]);
-  const double excl = 0.5 * (d_int + d_host) + px;
-  auto covered = [&](double x, double z, int k) {
-    if (iz_v.empty() || !std::isfinite(iz_v[k])) return false;
-    const double dz = z - iz_v[k];
-    if (std::hypot(x, dz) < excl) return true;
-    return kind.intruders == 2 && std::fabs(x - sep) < excl + 0.5 * d_int && std::fabs(dz) < excl;
-  };
-  for (int k : opt.slices)
-    for (std::size_t iz = 0; iz < zc.size(); ++iz)
-      for (std::size_t ix = 0; ix < xc.size(); ++ix)
-        if (zc[iz] >= w.z0 && zc[iz] <= w.z1 && xc[ix] >= w.x0 && xc[ix] <= w.x1 &&
-            !covered(xc[ix], zc[iz], k))
-          shown.push_back(f.value[f.offset({static_cast<std::size_t>(k), iz, ix})]);
+  const std::vector<double> shown = shown_values(fs, f, opt.slices, w.x0, w.x1, w.z0, w.z1);
   const ColormapId cmap = opt.colormap.value_or(kind.delta ? ColormapId::coolwarm : ColormapId::viridis);
   const bool diverging = colormap(cmap).diverging;
   Limits lim = diverging ? symmetric_limits(shown) : sequential_limits(shown);

@@ -142,6 +142,16 @@ void Overlay::end() {
   imgui_backend_render(ImGui::GetDrawData());
 }
 
+void Overlay::make_current() {
+  ImGui::SetCurrentContext(impl_->ctx);
+}
+
+void Overlay::discard() {
+  if (!impl_->in_frame) return;
+  impl_->in_frame = false;
+  ImGui::EndFrame();
+}
+
 Vec2f Overlay::text_size(float size, std::string_view text) const {
   std::string buf;
   const std::string_view s = impl_->shown(text, buf);

@@ -2,7 +2,8 @@
 // Text and vector overlays through Dear ImGui in headless mode: a fixed display size and time step, no ini
 // file, no input, DejaVu Sans from fonts-dejavu-core (another TrueType file with VIBROBED_FONT; ImGui's built-in
 // font, with a warning, when the file is missing), drawn by ImGui's OpenGL3 backend into the current framebuffer
-// after the GL layers. Only this file's .cpp sees ImGui.
+// after the GL layers. Only this file's .cpp sees ImGui, and the interactive viewer's panel (src/viewer), which
+// submits ImGui widgets into the frame between begin() and end() and feeds ImGui's input itself.
 #include <memory>
 #include <span>
 #include <string>
@@ -26,6 +27,10 @@ class Overlay {
 
   void begin(int width, int height);  // starts an ImGui frame covering width × height px
   void end();                         // renders it into the current framebuffer
+  // Makes this overlay's ImGui context the current one (before feeding its input).
+  void make_current();
+  // Ends the frame without drawing it: a frame that only runs widget logic (input, one event at a time).
+  void discard();
 
   // The font file in use, or "ImGui built-in (ProggyClean)" when DejaVu was not found.
   const std::string& font_source() const { return font_source_; }

@@ -1,5 +1,5 @@
 #pragma once
-// GLSL programs from the sources in shaders/, which the build embeds into the binary (embed_shaders.cmake).
+// GLSL programs from the sources in shaders/, which the build embeds into the binary (core/embed_files.cmake).
 #include <cstddef>
 #include <string>
 #include <string_view>

@@ -30,6 +30,10 @@ expect_error "corrupt" run --out "$work/run" --resume --cycles 4
 [ "$before" = "$(sha256sum "$work/run/checkpoint/state.ckpt")" ] || fail "corrupt checkpoint was overwritten"
 head -c 50 "$work/run/checkpoint/state.ckpt" > "$work/trunc.ckpt" && cp "$work/trunc.ckpt" "$work/run/checkpoint/state.ckpt"
 expect_error "checkpoint" run --out "$work/run" --resume --cycles 4
+# bench accuracy checks its options before any simulation.
+expect_error "choose sweep" bench accuracy --only bogus
+expect_error "stats-seconds" bench accuracy --only stats --stats-seconds -3
+expect_error "drop --only sweep" bench accuracy --only sweep --stats-plot "$work/s.png"
 # check refuses unstable settings with exit 1 and names the key.
 out=$("$bin" check "$scene" --set run.tc_over_dt=2); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "run.tc_over_dt" || fail "check did not refuse tc_over_dt=2: $out"

@@ -1,0 +1,64 @@
+#pragma once
+// The viewer's HTTP backend (cpp-httplib): one page, its script, and a small JSON/PNG API over a Session.
+//   GET  /                  the page        GET /viewer.js   its script
+//   GET  /api/state         the view, the controls' rectangles, the live run's status (JSON)
+//   GET  /api/frame?after=N[&wait=MS]   the newest frame (PNG) once its seq > N; 204 after MS (≤ 5000)
+//   without POST /api/input         {"events": [...]} (viewer/input.hpp) → {"ticket": T} POST /api/save-view
+//   DIR/view.toml     POST /api/export   DIR/exports/view_NNN.png POST /api/export-frames
+//   DIR/exports/frames_NNN/slice_KK.png
+// Every answer is JSON or PNG with the right status: 400 bad input (with the reason), 404 unknown path, 405
+// wrong method, 413 too large. No route reads or writes a path a request names, so nothing outside the run
+// folder can be reached.
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "viewer/session.hpp"
+
+namespace httplib {
+class Server;
+}
+
+namespace vb::viewer {
+
+namespace detail {
+struct WebAsset {
+  const char* name;
+  const char* text;
+};
+extern const WebAsset kWebAssets[];
+extern const std::size_t kWebAssetCount;
+}  // namespace detail
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;                   // 0: any free port
+  bool allow_remote = false;         // needed for any host other than loopback
+  std::size_t max_body = 256 << 10;  // bytes of a request body
+  int threads = 16;                  // request threads (long polls hold one each)
+};
+
+class Server {
+ public:
+  // Throws vb::Error when the host is not loopback and allow_remote is off.
+  Server(Session& session, ServerOptions opt);
+  ~Server();
+  // Binds and returns the port; throws vb::Error naming the port when it is taken.
+  int bind();
+  // Serves until stop() (from any thread).
+  void run();
+  void stop();
+  std::string url() const;
+
+ private:
+  void routes();
+  Session& session_;
+  ServerOptions opt_;
+  std::unique_ptr<httplib::Server> http_;
+  int port_ = 0;
+};
+
+bool is_loopback(const std::string& host);
+
+}  // namespace vb::viewer

@@ -1,0 +1,228 @@
+#include "viewer/session.hpp"
+
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "io/png.hpp"
+#include "render/canvas.hpp"
+#include "viewer/viewer.hpp"
+
+namespace vb::viewer {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Redraws for a live run's new particles at most this often; input and playback redraw at once.
+constexpr auto kLiveFrameInterval = std::chrono::milliseconds(66);
+constexpr auto kIdlePoll = std::chrono::milliseconds(30);
+// A viewer counts as watched for this long after its last frame request.
+constexpr auto kWatchedFor = std::chrono::seconds(3);
+
+}  // namespace
+
+Session::Session(std::unique_ptr<Source> source, ViewState initial, bool panel)
+    : source_(std::move(source)),
+      initial_(std::move(initial)),
+      panel_(panel),
+      width_(initial_.width),
+      height_(initial_.height) {}
+
+Session::~Session() {
+  stop();
+}
+
+void Session::start() {
+  thread_ = std::thread([this] { loop(); });
+  std::unique_lock lk(mu_);
+  frames_.wait(lk, [&] { return started_ || !start_error_.empty(); });
+  if (!start_error_.empty()) {
+    lk.unlock();
+    thread_.join();
+    throw Error(start_error_);
+  }
+}
+
+void Session::stop() {
+  {
+    std::lock_guard lk(mu_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  frames_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+std::uint64_t Session::post(std::vector<InputEvent> events) {
+  std::lock_guard lk(mu_);
+  // A client that floods input gets its oldest moves dropped, never its clicks: the queue stays bounded.
+  if (queued_.size() + events.size() > 4 * kMaxEvents) {
+    std::vector<InputEvent> kept;
+    for (auto& e : queued_)
+      if (e.type != EventType::move) kept.push_back(std::move(e));
+    queued_ = std::move(kept);
+  }
+  for (auto& e : events) queued_.push_back(std::move(e));
+  queued_ticket_ = ++next_ticket_;
+  wake_.notify_all();
+  return queued_ticket_;
+}
+
+std::shared_ptr<const Frame> Session::frame_after(std::uint64_t after, std::chrono::milliseconds timeout) {
+  std::unique_lock lk(mu_);
+  last_poll_ = Clock::now();
+  frames_.wait_for(lk, timeout, [&] { return stopping_ || (latest_ && latest_->seq > after); });
+  if (latest_ && latest_->seq > after) return latest_;
+  return nullptr;
+}
+
+nlohmann::json Session::state() {
+  std::lock_guard lk(mu_);
+  return state_;
+}
+
+nlohmann::json Session::call(std::function<nlohmann::json(Viewer&)> fn) {
+  Call c{std::move(fn), {}, {}, false};
+  std::unique_lock lk(mu_);
+  if (stopping_) throw Error("the viewer is shutting down");
+  calls_.push_back(&c);
+  wake_.notify_all();
+  calls_done_.wait(lk, [&] { return c.done; });
+  if (!c.error.empty()) throw Error(c.error);
+  return c.result;
+}
+
+void Session::publish(std::shared_ptr<Frame> f, nlohmann::json state) {
+  {
+    std::lock_guard lk(mu_);
+    latest_ = std::move(f);
+    state_ = std::move(state);
+    started_ = true;
+  }
+  frames_.notify_all();
+}
+
+void Session::loop() {
+  std::unique_ptr<render::Canvas> canvas;
+  std::unique_ptr<Viewer> viewer;
+  std::string renderer;
+  try {
+    canvas = std::make_unique<render::Canvas>();
+    renderer = canvas->gl().renderer() + ", OpenGL " + canvas->gl().version();
+    viewer = std::make_unique<Viewer>(*canvas, initial_, source_->dir(), source_->label());
+    viewer->set_panel(panel_);
+  } catch (const std::exception& e) {
+    std::lock_guard lk(mu_);
+    start_error_ = std::string("the viewer could not start its renderer: ") + e.what();
+    frames_.notify_all();
+    return;
+  }
+  std::uint64_t fields_version = 0, snapshot_version = 0, seq = 0, ticket = 0;
+  std::shared_ptr<const Snapshot> snapshot;
+  render::ParticleView particles;
+  auto last_frame = Clock::time_point{};
+  auto last_tick = Clock::now();
+  bool dirty = true;
+  while (true) {
+    std::vector<InputEvent> events;
+    std::deque<Call*> calls;
+    {
+      std::unique_lock lk(mu_);
+      const bool playing = viewer->playing();
+      wake_.wait_for(lk, playing ? std::chrono::milliseconds(15) : kIdlePoll,
+                     [&] { return stopping_ || !queued_.empty() || !calls_.empty(); });
+      if (stopping_) break;
+      events.swap(queued_);
+      calls.swap(calls_);
+      if (!events.empty()) ticket = queued_ticket_;
+    }
+    std::string error;
+    try {
+      std::uint64_t v = 0;
+      auto fs = source_->fields(&v);
+      if (v != fields_version && fs) {
+        viewer->set_fields(fs);
+        fields_version = v;
+        dirty = true;
+      }
+      if (source_->live()) {
+        std::uint64_t sv = 0;
+        auto s = source_->snapshot(&sv);
+        // New particles are drawn only while someone is watching: an unwatched live run costs no rendering.
+        bool watched;
+        {
+          std::lock_guard lk(mu_);
+          watched = Clock::now() - last_poll_ < kWatchedFor;
+        }
+        if (watched && sv != snapshot_version && s && Clock::now() - last_frame >= kLiveFrameInterval) {
+          snapshot = s;
+          particles = snapshot->view();
+          viewer->set_particles(&particles);
+          snapshot_version = sv;
+          dirty = true;
+        }
+        const LiveStatus st = source_->status();
+        viewer->set_live({st.running, st.lines, [this](bool r) { source_->set_running(r); }});
+      }
+      if (!events.empty()) {
+        viewer->apply(events);
+        dirty = true;
+      }
+      for (Call* c : calls) {
+        try {
+          c->result = c->fn(*viewer);
+        } catch (const std::exception& e) {
+          c->error = e.what();
+        }
+        dirty = true;
+      }
+      const auto now = Clock::now();
+      if (viewer->tick(std::chrono::duration<double>(now - last_tick).count())) dirty = true;
+      last_tick = now;
+      if (dirty) {
+        auto f = std::make_shared<Frame>();
+        const io::Image img = viewer->frame();
+        f->seq = ++seq;
+        f->ticket = ticket;
+        f->width = img.width;
+        f->height = img.height;
+        f->png = io::encode_png(img, io::PngOptions::movie());
+        nlohmann::json st = viewer->state_json();
+        st["frame"] = f->seq;
+        st["ticket"] = f->ticket;
+        st["renderer"] = renderer;
+        st["live_source"] = source_->live();
+        publish(std::move(f), std::move(st));
+        last_frame = now;
+        dirty = false;
+      }
+    } catch (const std::exception& e) {
+      error = e.what();
+      std::fprintf(stderr, "vibrobed serve: %s\n", e.what());
+    }
+    if (!calls.empty()) {
+      {
+        std::lock_guard lk(mu_);
+        for (Call* c : calls) c->done = true;
+      }
+      calls_done_.notify_all();
+    }
+    if (!error.empty()) {
+      std::lock_guard lk(mu_);
+      if (!started_) {
+        start_error_ = error;
+        frames_.notify_all();
+        break;
+      }
+    }
+  }
+  // Wake anyone still waiting on a call.
+  std::lock_guard lk(mu_);
+  for (Call* c : calls_) {
+    c->error = "the viewer stopped";
+    c->done = true;
+  }
+  calls_.clear();
+  calls_done_.notify_all();
+}
+
+}  // namespace vb::viewer

@@ -1,0 +1,86 @@
+#pragma once
+// A viewer on its own render thread (which owns the off-screen GL context): requests from any thread post
+// input and wait for frames; nothing they do blocks the simulation or touches the GL context. Frames are
+// rendered on demand (input, new data, playback) and kept PNG-encoded, newest only, with a sequence number
+// that long-polling clients wait on. Every browser tab sees the same view.
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "viewer/input.hpp"
+#include "viewer/source.hpp"
+#include "viewer/view_state.hpp"
+
+namespace vb::viewer {
+
+class Viewer;
+
+struct Frame {
+  std::uint64_t seq = 0;     // 1, 2, … in the order rendered
+  std::uint64_t ticket = 0;  // the last input ticket whose events this frame shows
+  int width = 0, height = 0;
+  std::vector<unsigned char> png;
+};
+
+class Session {
+ public:
+  Session(std::unique_ptr<Source> source, ViewState initial, bool panel = true);
+  ~Session();  // stops the render thread
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // Starts the render thread and waits for its first frame. Throws what the thread threw on start (no GL).
+  void start();
+  void stop();
+
+  // Queues input for the next frame; returns its ticket (frames carry the last ticket they include).
+  std::uint64_t post(std::vector<InputEvent> events);
+  // The newest frame if its seq > after, else waits up to `timeout` for one; null when none came.
+  std::shared_ptr<const Frame> frame_after(std::uint64_t after, std::chrono::milliseconds timeout);
+  // The viewer's state after the newest frame, with the frame's seq and the GL renderer.
+  nlohmann::json state();
+  // Runs `fn` on the render thread (between frames) and returns its result; rethrows its vb::Error.
+  nlohmann::json call(std::function<nlohmann::json(Viewer&)> fn);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  Source& source() { return *source_; }
+
+ private:
+  void loop();
+  void publish(std::shared_ptr<Frame> f, nlohmann::json state);
+
+  std::unique_ptr<Source> source_;
+  ViewState initial_;
+  bool panel_;
+  int width_, height_;
+
+  std::mutex mu_;
+  std::condition_variable wake_;    // the render thread: input, calls, stop
+  std::condition_variable frames_;  // waiters for a new frame
+  std::vector<InputEvent> queued_;
+  std::uint64_t next_ticket_ = 0, queued_ticket_ = 0;
+  struct Call {
+    std::function<nlohmann::json(Viewer&)> fn;
+    nlohmann::json result;
+    std::string error;
+    bool done = false;
+  };
+  std::deque<Call*> calls_;
+  std::condition_variable calls_done_;
+  std::shared_ptr<const Frame> latest_;
+  nlohmann::json state_;
+  std::string start_error_;
+  bool started_ = false, stopping_ = false;
+  std::chrono::steady_clock::time_point last_poll_{};  // of the newest frame request
+  std::thread thread_;
+};
+
+}  // namespace vb::viewer

@@ -1,0 +1,204 @@
+#include "viewer/view_frame.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "render/figure.hpp"
+#include "render/markers.hpp"
+
+namespace vb::viewer {
+namespace {
+
+const render::Rgba kInk = render::Rgba::hex(0x1a1a1a);
+const render::Rgba kBackground = render::Rgba::hex(0xffffff);
+const render::Rgba kIntruder = render::Rgba::hex(0x141414);
+
+float font_px(int height) {
+  return std::clamp(std::round(height / 45.0f), 12.0f, 20.0f);
+}
+
+// The live bed in the field's frame: x relative to the (left) intruder, wrapped into one box width around it.
+std::vector<render::Disk> live_disks(const render::ParticleView& p, int intruders) {
+  std::vector<render::Disk> out;
+  double x0 = 0;
+  if (intruders > 0) {
+    std::vector<double> ix;
+    for (std::size_t i = 0; i < p.x.size(); ++i)
+      if (!p.species.empty() && p.species[i] == 1) ix.push_back(p.x[i]);
+    if (ix.empty()) return out;
+    x0 = ix[0];
+    // Of a pair, the left one: the other lies less than half a box to its right.
+    if (intruders == 2 && ix.size() > 1) {
+      double d = std::remainder(ix[1] - ix[0], p.width);
+      if (d < 0) x0 = ix[1];
+    }
+  }
+  out.reserve(p.x.size());
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    const bool intruder = !p.species.empty() && p.species[i] == 1;
+    const double x = intruders > 0 ? std::remainder(p.x[i] - x0, p.width) : p.x[i];
+    const render::Rgba fill = intruder ? kIntruder : render::Rgba::hex(0xffffff, 0.18f);
+    out.push_back({static_cast<float>(x), static_cast<float>(p.z[i]), static_cast<float>(p.radius[i]), fill});
+  }
+  return out;
+}
+
+}  // namespace
+
+render::Rect map_rect(int width, int height) {
+  const float font = font_px(height);
+  const float top = std::round(2.2f * font), bottom = std::round(4.2f * font);
+  return {0, top, static_cast<float>(width), static_cast<float>(height) - top - bottom};
+}
+
+render::View camera_window(const Field& f, const ViewState& v, const render::Rect& px) {
+  const render::Grid g = render::map_grid(f, 0);
+  double cx = v.camera_x, cz = v.camera_z, w = v.camera_width;
+  if (!(w > 0)) {
+    // Fit: the whole grid, centred, with square data pixels.
+    const double aspect = px.h / px.w;
+    w = std::max(g.x1 - g.x0, (g.z1 - g.z0) / aspect) * 1.04;
+    cx = 0.5 * (g.x0 + g.x1);
+    cz = 0.5 * (g.z0 + g.z1);
+  }
+  const double h = w * px.h / px.w;
+  return {px, cx - 0.5 * w, cx + 0.5 * w, cz - 0.5 * h, cz + 0.5 * h};
+}
+
+ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
+                       const render::ParticleView* live, const std::string& status) {
+  using render::Align;
+  using render::VAlign;
+  ViewGeometry geo;
+  const float font = font_px(v.height);
+  const render::Rect mr = map_rect(v.width, v.height);
+  render::Overlay& o = c.overlay();
+  const Field* f = fs.find(v.field_name());
+  if (!f) {
+    o.text(mr.centre(), font, "no field " + v.field_name() + " in " + fs.source(), kInk, Align::centre,
+           VAlign::middle);
+    return geo;
+  }
+  render::require_map(*f);
+  const int slices = static_cast<int>(f->axes[0].size());
+  if (v.slice < 0 || v.slice >= slices)
+    throw Error("slice " + std::to_string(v.slice) + " is outside field '" + f->name + "' (slices 0–" +
+                std::to_string(slices - 1) + ")");
+  const render::FieldKind kind = render::parse_field_name(f->name);
+  const render::View view = camera_window(*f, v, mr);
+  geo.map = view;
+  geo.field = f->name;
+  geo.slices = slices;
+
+  const render::ColormapId cmap =
+      v.colormap == "auto" ? (kind.delta ? render::ColormapId::coolwarm : render::ColormapId::viridis)
+                           : render::colormap_by_name(v.colormap);
+  const bool diverging = render::colormap(cmap).diverging;
+  render::Limits lim{v.limit_lo, v.limit_hi};
+  if (v.auto_limits) {
+    const std::vector<double> shown =
+        render::shown_values(fs, *f, {v.slice}, view.x0, view.x1, view.z0, view.z1);
+    lim = diverging ? render::symmetric_limits(shown) : render::sequential_limits(shown);
+    if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
+  }
+  geo.limits = lim;
+
+  if (v.show_field) {
+    render::FieldStyle st;
+    st.colormap = cmap;
+    st.limits = lim;
+    st.smooth = v.smooth;
+    c.draw_field(view, render::map_grid(*f, v.slice), st);
+  }
+  const double d_int = fs.attr("intruder_diameter_m", 6e-3, f);
+  if (v.show_disks) {
+    render::DiskStyle ds;
+    ds.edge_px = 1;
+    ds.edge = render::Rgba::hex(0x202020, 0.6f);
+    if (live) {
+      const std::vector<render::Disk> disks = live_disks(*live, kind.intruders);
+      c.draw_disks(view, disks, ds);
+    } else if (const Field* iz = render::intruder_heights(fs, *f)) {
+      const double z = render::series(*iz)[v.slice];
+      if (std::isfinite(z)) {
+        std::vector<render::Disk> disks = {
+            {0.f, static_cast<float>(z), static_cast<float>(0.5 * d_int), kIntruder}};
+        const double sep = render::right_intruder_x(fs, *f);
+        if (kind.intruders == 2)
+          disks.push_back({static_cast<float>(sep), static_cast<float>(z), static_cast<float>(0.5 * d_int),
+                           kIntruder.with_alpha(0.45f)});
+        ds.edge = render::Rgba::hex(0xffffff, 0.9f);
+        c.draw_disks(view, disks, ds);
+        if (kind.intruders == 2) {
+          o.push_clip(mr);
+          render::intruder_outline(o, view, sep, z, 0.5 * d_int, kIntruder, 1.2f, true);
+          o.pop_clip();
+        }
+      }
+    }
+  }
+  if (v.show_arrows)
+    if (const Field* shock = fs.find("shock_z"))
+      render::shock_arrow(o, view, render::series(*shock)[v.slice % shock->axes[0].size()],
+                          render::Side::right, std::min(2.0f * font, 0.3f * mr.h), kInk);
+
+  // Title line: the field and the phase on the left, samples or the caller's status on the right.
+  const float mid = 0.5f * mr.y;
+  char buf[192];
+  std::snprintf(buf, sizeof buf, "%s   k = %d of %d,  %s", (f->label.empty() ? f->name : f->label).c_str(),
+                v.slice, slices, render::phase_text(v.slice, slices).c_str());
+  std::string title = buf;
+  if (kind.intruders == 2) {
+    std::snprintf(buf, sizeof buf, "   separation %.1f–%.1f D",
+                  fs.attr("bin_lo_m", (kind.bin) * d_int, f) / d_int,
+                  fs.attr("bin_hi_m", (kind.bin + 1) * d_int, f) / d_int);
+    title += buf;
+  }
+  o.text({font, mid}, font, title, kInk, Align::left, VAlign::middle);
+  std::string right = status;
+  if (right.empty() && f->samples > 0) {
+    std::snprintf(buf, sizeof buf, "%.3g samples per slice", f->samples);
+    right = buf;
+  }
+  if (!right.empty())
+    o.text({static_cast<float>(v.width) - font, mid}, 0.85f * font, right, render::Rgba::hex(0x444444),
+           Align::right, VAlign::middle);
+  o.line({0, mr.y - 0.5f}, {static_cast<float>(v.width), mr.y - 0.5f}, render::Rgba::hex(0xb0b0b0), 1);
+  o.line({0, mr.bottom() + 0.5f}, {static_cast<float>(v.width), mr.bottom() + 0.5f},
+         render::Rgba::hex(0xb0b0b0), 1);
+
+  // Scale bar (bottom left) and colorbar (bottom centre).
+  const double span = view.x1 - view.x0;
+  const double bar_m = render::nice_ceil(span / 8);
+  const float bar_px = static_cast<float>(bar_m / span) * mr.w;
+  const float by = mr.bottom() + 1.4f * font;
+  o.line({font, by}, {font + bar_px, by}, kInk, 3);
+  std::snprintf(buf, sizeof buf, "%g mm", bar_m * 1e3);
+  o.text({font + 0.5f * bar_px, by + 0.4f * font}, 0.85f * font, buf, kInk, Align::centre);
+  if (v.show_field) {
+    render::ColorbarSpec cb;
+    const float bw = std::round(std::min(0.45f * v.width, 34.0f * font));
+    cb.px = {std::round(0.5f * (v.width - bw)), std::round(mr.bottom() + 0.6f * font), bw,
+             std::round(0.8f * font)};
+    cb.map = cmap;
+    cb.limits = lim;
+    cb.label = (f->label.empty() ? f->name : f->label) + (f->units.empty() ? "" : " [" + f->units + "]");
+    cb.font = 0.8f * font;
+    render::colorbar(c, cb);
+  }
+  return geo;
+}
+
+io::Image render_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
+                      const render::ParticleView* live, const std::string& status) {
+  if (v.width < 64 || v.height < 64 || v.width > kMaxViewSide || v.height > kMaxViewSide)
+    throw Error("view size " + std::to_string(v.width) + "×" + std::to_string(v.height) +
+                " is not allowed (64–" + std::to_string(kMaxViewSide) + " px a side)");
+  c.begin(v.width, v.height, kBackground);
+  draw_view(c, fs, v, live, status);
+  return c.finish();
+}
+
+}  // namespace vb::viewer

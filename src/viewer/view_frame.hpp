@@ -1,0 +1,40 @@
+#pragma once
+// One view as pixels: a phase slice of a map under the camera, the intruder(s) (at their mean height, or the
+// live bed's particles), the shock-front arrow, a title line and a colorbar. The interactive viewer draws its
+// ImGui panel over this same frame; `vibrobed render DIR --view` draws it alone, so the two agree pixel for
+// pixel outside the panel.
+#include <string>
+
+#include "render/canvas.hpp"
+#include "render/field_set.hpp"
+#include "render/particle_view.hpp"
+#include "viewer/view_state.hpp"
+
+namespace vb::viewer {
+
+// Where the map went, so that pointer drags and the wheel can move the camera.
+struct ViewGeometry {
+  render::View map;       // the map's pixel rectangle and the world window it shows
+  render::Limits limits;  // the colour scale used
+  std::string field;      // the field drawn ("" when there was none to draw)
+  int slices = 0;         // of that field
+};
+
+// Draws the view into a frame the caller has begun on `c` (c.begin(v.width, v.height, …)); the caller adds
+// its own overlay and finishes. `live` (may be null): particles in the lab frame, drawn in the field's frame.
+// Throws vb::Error when the field named by `v` is not in `fs`.
+ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
+                       const render::ParticleView* live, const std::string& status);
+
+// begin, draw_view, finish: the image `vibrobed render --view` writes.
+io::Image render_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
+                      const render::ParticleView* live = nullptr, const std::string& status = "");
+
+// The camera window the view shows for `v` over field `f` in a map rectangle of w × h px: the fit when
+// camera_width ≤ 0.
+render::View camera_window(const Field& f, const ViewState& v, const render::Rect& map_px);
+
+// The pixel rectangle of the map inside a view of width × height px.
+render::Rect map_rect(int width, int height);
+
+}  // namespace vb::viewer

@@ -1,0 +1,106 @@
+#pragma once
+// The interactive viewer without any transport: a view, an ImGui control panel drawn into the same frame,
+// input fed to ImGui one transition per UI frame (so a click that arrives as down+up in one request still
+// clicks), pointer drags and the wheel on the map moving the camera. The server (server.hpp) and the
+// scripted-input test drive the same object. Single-threaded: call it from the thread that owns the Canvas.
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "render/canvas.hpp"
+#include "render/field_set.hpp"
+#include "render/particle_view.hpp"
+#include "viewer/input.hpp"
+#include "viewer/view_frame.hpp"
+#include "viewer/view_state.hpp"
+
+namespace vb::viewer {
+
+// What a live simulation shows in the panel and lets the panel control.
+struct LiveControls {
+  bool running = false;
+  std::vector<std::string> lines;  // status: simulated time, cycles, samples, headline numbers ± errors
+  std::function<void(bool)> set_running;  // the panel's Run / Pause button
+};
+
+class Viewer {
+ public:
+  // `dir`: where Save view and Export write (DIR/view.toml, DIR/views/, DIR/exports/).
+  Viewer(render::Canvas& canvas, ViewState initial, std::string dir, std::string source_label);
+
+  // New fields (a live run's latest analysis); the view moves onto a field that exists.
+  void set_fields(std::shared_ptr<const render::FieldSet> fs);
+  // The live bed (null: none); must stay valid until the next call or frame.
+  void set_particles(const render::ParticleView* p) { particles_ = p; }
+  void set_live(LiveControls c) {
+    live_ = std::move(c);
+    live_on_ = true;
+  }
+  void set_panel(bool on) { panel_ = on; }
+
+  // Runs the events through the UI. Each button or key transition ends a UI frame.
+  void apply(const std::vector<InputEvent>& events);
+  // Advances playback by `seconds` of wall time; true when the slice changed.
+  bool tick(double seconds);
+
+  io::Image frame();       // the view with the panel
+  io::Image view_image();  // the view alone: what `vibrobed render DIR --view` gives for state()
+
+  // The actions of the panel's buttons, also callable directly. Each returns what it wrote.
+  std::string save_view();
+  std::string export_figure();
+  std::vector<std::string> export_frames();
+
+  const ViewState& state() const { return view_; }
+  ViewState& state() { return view_; }
+  bool playing() const { return playing_; }
+  void set_playing(bool p) { playing_ = p; }
+  const std::string& message() const { return message_; }
+  // The panel's rectangle in the last frame (px): outside it the frame equals view_image().
+  render::Rect panel_rect() const { return panel_rect_; }
+  std::uint64_t frames_drawn() const { return frames_; }
+  nlohmann::json state_json() const;
+
+ private:
+  void ui_frame();
+  void feed_input();
+  void note(const char* id);
+  void panel();
+  void pointer_on_map();
+  void request(int action) { pending_action_ = action; }
+  void run_pending_action();
+  std::string status_line() const;
+  std::string next_path(const std::string& folder, const std::string& stem, const std::string& ext) const;
+
+  render::Canvas& canvas_;
+  ViewState view_;
+  std::string dir_, source_;
+  std::shared_ptr<const render::FieldSet> fields_;
+  const render::ParticleView* particles_ = nullptr;
+  LiveControls live_;
+  bool live_on_ = false;
+  bool panel_ = true;
+  bool playing_ = false;
+  float play_rate_ = 10;  // slices per wall second
+  double play_clock_ = 0;
+  bool dragging_ = false;
+  int pending_action_ = 0;
+  bool style_set_ = false;
+  std::string message_;
+  ViewGeometry geo_;
+  render::Rect panel_rect_;
+  std::uint64_t frames_ = 0;
+  std::map<std::string, render::Rect> widgets_;  // where each control was in the last UI frame (px)
+  // The input state ImGui sees (legacy 1.86 API: positions, buttons and keys are levels, not events).
+  float mouse_x_ = -1, mouse_y_ = -1;
+  bool mouse_down_[3] = {false, false, false};
+  float wheel_ = 0;
+  std::vector<int> keys_down_;
+  std::string chars_;
+  bool ctrl_ = false, shift_ = false, alt_ = false;
+};
+
+}  // namespace vb::viewer

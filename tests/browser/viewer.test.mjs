@@ -1,0 +1,144 @@
+// End to end in a real browser: vibrobed serve on a run folder, Debian's headless Chromium driven by
+// playwright-core. Clicks ImGui controls in the streamed frame, checks that the next frame shows the change,
+// saves the view and checks that `vibrobed render --view` replays it to the exported image, then stops the
+// server with SIGINT.
+//   node viewer.test.mjs VIBROBED VIEWER_FIXTURE WORKDIR
+// Exit 77 (CTest: skipped) with the reason when Chromium or playwright-core is not installed.
+import { spawn, spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, rmSync, readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import path from 'node:path';
+
+const [vibrobed, fixture, work] = process.argv.slice(2);
+const chromium = process.env.VB_CHROMIUM || '/usr/bin/chromium';
+function skip(why) {
+  console.log(`SKIPPED: ${why}`);
+  process.exit(77);
+}
+if (!vibrobed || !fixture || !work) {
+  console.error('usage: node viewer.test.mjs VIBROBED VIEWER_FIXTURE WORKDIR');
+  process.exit(2);
+}
+if (!existsSync(chromium)) skip(`no Chromium at ${chromium} (scripts/setup installs Debian's chromium)`);
+let playwright;
+try {
+  playwright = createRequire(import.meta.url)('playwright-core');
+} catch {
+  skip('playwright-core is not installed (scripts/setup runs npm ci in tests/browser)');
+}
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures++;
+}
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+rmSync(work, { recursive: true, force: true });
+mkdirSync(work, { recursive: true });
+const run = path.join(work, 'run');
+if (spawnSync(fixture, [run], { stdio: 'inherit' }).status !== 0) throw new Error('viewer_fixture failed');
+
+// The server: port 0 picks a free one; the URL is on its first lines.
+const server = spawn(vibrobed, ['serve', run, '--port', '0', '--size', '960x640'],
+                     { env: { ...process.env, GALLIUM_DRIVER: 'llvmpipe' }, stdio: ['ignore', 'pipe', 'inherit'] });
+let out = '';
+server.stdout.on('data', (d) => { out += d; });
+const exited = new Promise((r) => server.on('exit', (code, signal) => r({ code, signal })));
+let url = null;
+for (let i = 0; i < 200 && !url; i++) {
+  const m = out.match(/open (http:\/\/127\.0\.0\.1:\d+\/)/);
+  if (m) url = m[1];
+  else await sleep(50);
+}
+if (!url) {
+  server.kill('SIGKILL');
+  throw new Error(`the server printed no URL:\n${out}`);
+}
+console.log(`server at ${url}`);
+const state = async () => (await fetch(url + 'api/state')).json();
+
+const browser = await playwright.chromium.launch({
+  executablePath: chromium,
+  headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+         '--disable-component-update', '--disable-sync'],
+});
+try {
+  const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+  page.on('console', (m) => { if (m.type() === 'error') console.log('page error:', m.text()); });
+  await page.goto(url);
+  const img = page.locator('#view');
+  await page.waitForFunction(() => Number(document.getElementById('view').dataset.seq || 0) >= 1, null, { timeout: 20000 });
+  check(true, 'the page shows the first frame');
+  const seqNow = async () => Number(await img.getAttribute('data-seq'));
+  // Frame pixels → page pixels (the page scales the frame to fit).
+  const box = await img.boundingBox();
+  const s0 = await state();
+  console.log(`GL renderer: ${s0.renderer}`);
+  const toPage = (r) => ({ x: box.x + (r[0] + r[2] / 2) * box.width / s0.view.width,
+                           y: box.y + (r[1] + r[3] / 2) * box.height / s0.view.height });
+
+  // 1. Click the ΔK radio button: the view's field changes and the next frame shows it.
+  const before = await img.screenshot();
+  const seq1 = await seqNow();
+  const dk = toPage(s0.widgets.quantity_dk);
+  await page.mouse.move(dk.x, dk.y);
+  await page.mouse.click(dk.x, dk.y);
+  let s1 = s0;
+  for (let i = 0; i < 100 && s1.view.quantity !== 'dk'; i++) { await sleep(50); s1 = await state(); }
+  check(s1.view.quantity === 'dk', `clicking ΔK selects it (quantity ${s1.view.quantity})`);
+  await page.waitForFunction((n) => Number(document.getElementById('view').dataset.seq) > n, s1.frame - 1, { timeout: 10000 });
+  await page.waitForFunction((n) => Number(document.getElementById('view').dataset.seq) >= n, s1.frame, { timeout: 10000 });
+  const after = await img.screenshot();
+  check(!before.equals(after) && (await seqNow()) > seq1, 'the next frame shows the change');
+
+  // 2. The arrow key steps the phase slice (keyboard forwarded to ImGui).
+  const mid = { x: box.x + box.width * 0.75, y: box.y + box.height * 0.5 };
+  await page.mouse.click(mid.x, mid.y);
+  await page.keyboard.press('ArrowRight');
+  let s2 = s1;
+  for (let i = 0; i < 100 && s2.view.slice === s1.view.slice; i++) { await sleep(50); s2 = await state(); }
+  check(s2.view.slice === (s1.view.slice + 1) % s1.available.slices, `→ steps the slice to ${s2.view.slice}`);
+
+  // A second tab sees the same view; closing it while its frame request waits leaves the first one working.
+  const tab2 = await browser.newPage({ viewport: { width: 800, height: 600 } });
+  await tab2.goto(url);
+  await tab2.waitForFunction(() => Number(document.getElementById('view').dataset.seq || 0) >= 1, null, { timeout: 20000 });
+  check(true, 'a second tab shows frames too');
+  await tab2.close();
+  const seqBefore = await seqNow();
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction((n) => Number(document.getElementById('view').dataset.seq) > n, seqBefore, { timeout: 10000 });
+  check((await state()).view.slice === s2.view.slice, 'the first tab still drives the view after the second closed');
+
+  // 3. Save view and Export figure through their buttons; the saved view replays in batch to the export.
+  for (const b of ['save_view', 'export_figure']) {
+    const p = toPage(s2.widgets[b]);
+    await page.mouse.click(p.x, p.y);
+    await sleep(300);
+  }
+  let s3 = await state();
+  for (let i = 0; i < 100 && !existsSync(path.join(run, 'exports', 'view_001.png')); i++) await sleep(50);
+  check(existsSync(path.join(run, 'view.toml')), 'Save view wrote view.toml');
+  check(existsSync(path.join(run, 'exports', 'view_001.png')), 'Export figure wrote exports/view_001.png');
+  const replay = path.join(work, 'replay.png');
+  const r = spawnSync(vibrobed, ['render', run, '--view', path.join(run, 'view.toml'), '-o', replay],
+                      { env: { ...process.env, GALLIUM_DRIVER: 'llvmpipe' }, encoding: 'utf8' });
+  check(r.status === 0, `vibrobed render --view ran (${(r.stderr || '').trim()})`);
+  const cmp = spawnSync(vibrobed, ['compare', replay, path.join(run, 'exports', 'view_001.png')], { encoding: 'utf8' });
+  check(cmp.status === 0, `the batch replay equals the exported view (${cmp.stdout.trim()})`);
+  check(readFileSync(path.join(run, 'view.toml'), 'utf8').includes('quantity = "dk"'), 'the saved view holds ΔK');
+  check(s3.message.startsWith('exported'), `the panel reports the export (${s3.message})`);
+} finally {
+  await browser.close();
+}
+
+// Ctrl-C: a clean stop.
+server.kill('SIGINT');
+const how = await Promise.race([exited, sleep(10000).then(() => null)]);
+if (!how) server.kill('SIGKILL');
+check(how && how.code === 0, `SIGINT stops the server cleanly (${JSON.stringify(how)})`);
+console.log(failures ? `${failures} check(s) failed` : 'all checks passed');
+process.exit(failures ? 1 : 0);

@@ -1,0 +1,230 @@
+// The viewer's HTTP server on loopback: status codes for good and bad requests, long-polled frames, several
+// clients at once, clients that vanish mid-request, and no way to reach files outside the run folder.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/error.hpp"
+#include "io/npy.hpp"
+#include "io/png.hpp"
+#include "render/synthetic.hpp"
+#include "viewer/server.hpp"
+#include "viewer/session.hpp"
+
+using namespace vb;
+using namespace vb::viewer;
+
+namespace {
+
+// One server for the whole binary (each test is its own process under ctest, so this is per test).
+struct Fixture {
+  std::string dir;
+  std::unique_ptr<Session> session;
+  std::unique_ptr<Server> server;
+  std::thread thread;
+  int port = 0;
+
+  Fixture() {
+    dir = std::string(VB_OUTPUT_DIR) + "/server_run_" + std::to_string(::getpid());
+    std::filesystem::remove_all(dir);
+    io::write_fields(dir, render::synthetic_fields(0.9));
+    ViewState v;
+    v.width = 480;
+    v.height = 360;
+    session = std::make_unique<Session>(std::make_unique<RunDirSource>(dir), v);
+    session->start();
+    ServerOptions o;
+    o.port = 0;
+    o.max_body = 64 << 10;
+    server = std::make_unique<Server>(*session, o);
+    port = server->bind();
+    thread = std::thread([this] { server->run(); });
+  }
+  ~Fixture() {
+    server->stop();
+    thread.join();
+    session->stop();
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(10);
+    return c;
+  }
+};
+
+Fixture& fx() {
+  static Fixture f;
+  return f;
+}
+
+// Sends raw bytes and returns the status line (or "" when the server closed without answering).
+std::string raw(const std::string& bytes, bool close_early = false) {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(fx().port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(s);
+    return "connect failed";
+  }
+  ::send(s, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+  std::string got;
+  if (!close_early) {
+    timeval tv{10, 0};
+    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    char buf[4096];
+    const ssize_t n = ::recv(s, buf, sizeof buf, 0);
+    if (n > 0) got.assign(buf, static_cast<std::size_t>(n));
+  }
+  ::close(s);
+  return got.substr(0, got.find("\r\n"));
+}
+
+}  // namespace
+
+TEST(Server, ServesThePageStateAndFrames) {
+  auto c = fx().client();
+  auto page = c.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("/viewer.js"), std::string::npos);
+  auto js = c.Get("/viewer.js");
+  ASSERT_TRUE(js);
+  EXPECT_EQ(js->status, 200);
+  EXPECT_NE(js->body.find("/api/input"), std::string::npos);
+  auto st = c.Get("/api/state");
+  ASSERT_TRUE(st);
+  const auto j = nlohmann::json::parse(st->body);
+  EXPECT_EQ(j["view"]["width"], 480);
+  EXPECT_GE(j["frame"].get<int>(), 1);
+  auto f = c.Get("/api/frame?after=0");
+  ASSERT_TRUE(f);
+  ASSERT_EQ(f->status, 200);
+  EXPECT_EQ(f->get_header_value("Content-Type"), "image/png");
+  const io::Image img = io::decode_png(std::vector<unsigned char>(f->body.begin(), f->body.end()), "frame");
+  EXPECT_EQ(img.width, 480);
+  EXPECT_EQ(img.height, 360);
+  // Nothing newer within the wait: 204, promptly.
+  const auto t0 = std::chrono::steady_clock::now();
+  auto none = c.Get(("/api/frame?after=" + f->get_header_value("X-Frame-Seq") + "&wait=200").c_str());
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->status, 204);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+}
+
+TEST(Server, InputChangesTheViewAndTheNextFrameShowsIt) {
+  auto c = fx().client();
+  const auto before = nlohmann::json::parse(c.Get("/api/state")->body);
+  const std::uint64_t seq = before["frame"];
+  auto r = c.Post(
+      "/api/input",
+      R"({"events": [{"type": "key_down", "key": "ArrowRight"}, {"type": "key_up", "key": "ArrowRight"}]})",
+      "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const std::uint64_t ticket = nlohmann::json::parse(r->body)["ticket"];
+  auto f = c.Get(("/api/frame?after=" + std::to_string(seq) + "&wait=5000").c_str());
+  ASSERT_TRUE(f);
+  ASSERT_EQ(f->status, 200);
+  // The frame may be one rendered just before the input arrived; the next one after it carries the ticket.
+  std::uint64_t got = std::stoull(f->get_header_value("X-Input-Ticket"));
+  for (int i = 0; i < 3 && got < ticket; ++i) {
+    f = c.Get(("/api/frame?after=" + f->get_header_value("X-Frame-Seq") + "&wait=5000").c_str());
+    ASSERT_TRUE(f);
+    got = std::stoull(f->get_header_value("X-Input-Ticket"));
+  }
+  EXPECT_GE(got, ticket);
+  const auto after = nlohmann::json::parse(c.Get("/api/state")->body);
+  EXPECT_EQ(after["view"]["slice"], (before["view"]["slice"].get<int>() + 1) % 20);
+}
+
+TEST(Server, AnswersBadRequestsWithTheRightStatusAndKeepsServing) {
+  auto c = fx().client();
+  EXPECT_EQ(c.Get("/nope")->status, 404);
+  EXPECT_EQ(c.Get("/api/frame?after=-3")->status, 400);
+  EXPECT_EQ(c.Get("/api/frame?after=abc")->status, 400);
+  EXPECT_EQ(c.Post("/api/state", "", "application/json")->status, 405);
+  EXPECT_EQ(c.Get("/api/input")->status, 405);
+  EXPECT_EQ(c.Delete("/api/save-view")->status, 405);
+  auto bad = c.Post("/api/input", "{\"events\": [{\"type\": \"teleport\"}]}", "application/json");
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_NE(bad->body.find("unknown type"), std::string::npos);
+  EXPECT_EQ(c.Post("/api/input", "{not json", "application/json")->status, 400);
+  EXPECT_EQ(c.Post("/api/input", std::string(200 << 10, '['), "application/json")->status, 413);
+  // Malformed HTTP on a raw socket.
+  EXPECT_NE(raw("GARBAGE\r\n\r\n").find(" 400"), std::string::npos);
+  EXPECT_EQ(raw("GET /api/frame?after=0 HTTP/1.1\r\nHost: x\r\n", true), "");  // vanishes mid-request
+  // Still serving.
+  EXPECT_EQ(c.Get("/api/state")->status, 200);
+}
+
+TEST(Server, NoRequestReachesFilesOutsideTheRunFolder) {
+  auto c = fx().client();
+  for (const char* p : {"/../../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/fields/index.json",
+                        "/api/../../etc/passwd", "//etc/passwd", "/viewer.js/../../scene.toml"}) {
+    auto r = c.Get(p);
+    ASSERT_TRUE(r) << p;
+    EXPECT_EQ(r->status, 404) << p;
+    EXPECT_EQ(r->body.find("root:"), std::string::npos) << p;
+  }
+  // Saving writes only the fixed names inside the run folder.
+  auto s = c.Post("/api/save-view", "", "application/json");
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->status, 200) << s->body;
+  const std::string path = nlohmann::json::parse(s->body)["path"];
+  EXPECT_EQ(path, fx().dir + "/view.toml");
+  EXPECT_TRUE(std::filesystem::exists(path));
+  auto e = c.Post("/api/export", "", "application/json");
+  ASSERT_EQ(e->status, 200) << e->body;
+  EXPECT_EQ(nlohmann::json::parse(e->body)["path"].get<std::string>().rfind(fx().dir + "/exports/", 0), 0u);
+}
+
+TEST(Server, SeveralClientsAtOnceAndClientsThatLeave) {
+  const std::uint64_t seq = nlohmann::json::parse(fx().client().Get("/api/state")->body)["frame"];
+  std::atomic<int> ok{0}, polled{0};
+  std::vector<std::thread> tabs;
+  for (int t = 0; t < 6; ++t)
+    tabs.emplace_back([&, t] {
+      auto c = fx().client();
+      for (int i = 0; i < 5; ++i) {
+        if (t % 2 == 0) {
+          auto r = c.Post(
+              "/api/input",
+              R"([{"type": "move", "x": 300, "y": 200}, {"type": "wheel", "x": 300, "y": 200, "dy": 0.1}])",
+              "application/json");
+          if (r && r->status == 200) ++ok;
+        } else {
+          auto r = c.Get(("/api/frame?after=" + std::to_string(seq) + "&wait=3000").c_str());
+          if (r && r->status == 200) ++polled;
+        }
+      }
+    });
+  // Tabs that close while their long poll waits.
+  for (int i = 0; i < 4; ++i) raw("GET /api/frame?after=999999&wait=3000 HTTP/1.1\r\nHost: x\r\n\r\n", true);
+  for (auto& t : tabs) t.join();
+  EXPECT_EQ(ok.load(), 15);
+  EXPECT_EQ(polled.load(), 15);
+  EXPECT_EQ(fx().client().Get("/api/state")->status, 200);
+}
+
+TEST(Server, RefusesToListenBeyondLoopbackWithoutTheFlag) {
+  ServerOptions o;
+  o.host = "0.0.0.0";
+  try {
+    Server s(*fx().session, o);
+    FAIL() << "accepted 0.0.0.0 without allow_remote";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--allow-remote"), std::string::npos);
+  }
+  EXPECT_TRUE(is_loopback("127.0.0.1"));
+  EXPECT_FALSE(is_loopback("192.168.1.2"));
+}

@@ -1,0 +1,228 @@
+// The viewer without a transport: view.toml round trip and errors, input parsing, scripted ImGui input
+// (a recorded event sequence) changing the view, the frame against a golden image, and the saved view
+// replaying to identical pixels.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "golden.hpp"
+#include "render/synthetic.hpp"
+#include "viewer/input.hpp"
+#include "viewer/view_state.hpp"
+#include "viewer/viewer.hpp"
+
+using namespace vb;
+using namespace vb::viewer;
+
+namespace {
+
+std::shared_ptr<const render::FieldSet> synthetic() {
+  static auto fs = std::make_shared<const render::FieldSet>(render::synthetic_fields(0.9), "synthetic");
+  return fs;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string out_dir(const std::string& name) {
+  const std::string d = std::string(VB_OUTPUT_DIR) + "/viewer/" + name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+ViewState small_view() {
+  ViewState v;
+  v.width = 512;
+  v.height = 400;
+  return v;
+}
+
+// The centre of a control of the panel, from the viewer's state.
+std::pair<float, float> centre_of(const Viewer& v, const std::string& widget) {
+  const auto w = v.state_json()["widgets"];
+  if (!w.contains(widget)) throw std::runtime_error("no widget " + widget + " in the panel");
+  const auto r = w[widget];
+  return {r[0].get<float>() + 0.5f * r[2].get<float>(), r[1].get<float>() + 0.5f * r[3].get<float>()};
+}
+
+nlohmann::json click(float x, float y) {
+  return nlohmann::json::array({{{"type", "move"}, {"x", x}, {"y", y}},
+                                {{"type", "down"}, {"x", x}, {"y", y}, {"button", 0}},
+                                {{"type", "up"}, {"x", x}, {"y", y}, {"button", 0}}});
+}
+
+}  // namespace
+
+TEST(ViewToml, RoundTripsEveryKey) {
+  ViewState v;
+  v.quantity = "dk";
+  v.intruders = 2;
+  v.bin = 4;
+  v.slice = 7;
+  v.colormap = "gray";
+  v.auto_limits = false;
+  v.limit_lo = -0.25;
+  v.limit_hi = 0.125;
+  v.smooth = true;
+  v.show_arrows = false;
+  v.camera_x = 0.0123456789012345;
+  v.camera_z = -0.001;
+  v.camera_width = 0.05;
+  v.width = 640;
+  v.height = 480;
+  EXPECT_EQ(view_from_toml(view_to_toml(v), "t"), v);
+}
+
+TEST(ViewToml, RefusesBadInputWithTheKeyNamed) {
+  auto msg = [](const std::string& text) {
+    try {
+      view_from_toml(text, "v.toml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(msg("[field]\nquantiy = \"dn\"\n").find("unknown key field.quantiy"), std::string::npos);
+  EXPECT_NE(msg("[camra]\nx = 1\n").find("unknown section [camra]"), std::string::npos);
+  EXPECT_NE(msg("[field]\nquantity = \"q\"\n").find("field.quantity"), std::string::npos);
+  EXPECT_NE(msg("[field]\nslice = \"4\"\n").find("field.slice must be an integer"), std::string::npos);
+  EXPECT_NE(msg("[color]\nauto_limits = false\nlo = 1\nhi = 0\n").find("color.hi"), std::string::npos);
+  EXPECT_NE(msg("[color]\nlo = nan\n").find("color.lo must be a finite number"), std::string::npos);
+  EXPECT_NE(msg("[image]\nwidth = 100000\n").find("image.width"), std::string::npos);
+  EXPECT_NE(msg("[color]\nmap = \"jet\"\n").find("jet"), std::string::npos);
+  EXPECT_NE(msg("[field\n").find("not valid TOML"), std::string::npos);
+}
+
+TEST(Input, ParsesAndRefusesWithTheEventNamed) {
+  const auto ev = parse_events_text(
+      R"({"events": [{"type": "move", "x": 10, "y": 5000}, {"type": "key_down", "key": "ArrowLeft", "ctrl": true}]})",
+      100, 80);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].y, 79);  // clamped to the frame
+  EXPECT_TRUE(ev[1].ctrl);
+  auto msg = [](const std::string& text) {
+    try {
+      parse_events_text(text, 100, 80);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(msg("[{\"type\": \"jump\"}]").find("event 0: unknown type"), std::string::npos);
+  EXPECT_NE(msg("[{\"type\": \"move\", \"x\": 1}]").find("lacks \"y\""), std::string::npos);
+  EXPECT_NE(msg("[{\"type\": \"down\", \"x\": 1, \"y\": 1, \"button\": 9}]").find("button"),
+            std::string::npos);
+  EXPECT_NE(msg("{\"events\": 3}").find("array of events"), std::string::npos);
+  EXPECT_NE(msg("[1, 2").find("not valid JSON"), std::string::npos);
+  std::string many = "[";
+  for (std::size_t i = 0; i <= kMaxEvents; ++i)
+    many += std::string(i ? "," : "") + "{\"type\":\"move\",\"x\":1,\"y\":1}";
+  EXPECT_NE(msg(many + "]").find("too many events"), std::string::npos);
+}
+
+// A recorded session (tests/data/viewer/script.json): choose ΔK, click the phase slider at slice 3, step to
+// slice 4 with the arrow key, drag the map, zoom with the wheel. VB_REGENERATE=1 records it anew from the
+// panel's layout (after a deliberate change of the panel).
+TEST(ViewerScript, RecordedInputSelectsSliceAndFieldAndMovesTheCamera) {
+  render::Canvas& c = vb::test::canvas();
+  const std::string dir = out_dir("script");
+  Viewer v(c, small_view(), dir, "synthetic run");
+  v.set_fields(synthetic());
+  v.frame();
+  const std::string script = std::string(VB_TEST_DATA) + "/viewer/script.json";
+  const char* regen = std::getenv("VB_REGENERATE");
+  if (regen && std::string(regen) == "1") {
+    nlohmann::json ev = nlohmann::json::array();
+    auto add = [&](const nlohmann::json& a) {
+      for (const auto& e : a) ev.push_back(e);
+    };
+    const auto [qx, qy] = centre_of(v, "quantity_dk");
+    add(click(qx, qy));
+    // Slice 3 of 20 on the slider: ImGui 1.86 maps the grab's travel (the frame less 2 px of padding a side
+    // and one grab of width/20) linearly onto 0…19.
+    const auto r = v.state_json()["widgets"]["slice_frame"];
+    const float travel = r[2].get<float>() - 4, grab = travel / 20;
+    const float x3 = r[0].get<float>() + 2 + 0.5f * grab + (travel - grab) * 3.0f / 19;
+    add(click(x3, r[1].get<float>() + 0.5f * r[3].get<float>()));
+    add({{{"type", "move"}, {"x", 400}, {"y", 200}}});
+    add({{{"type", "key_down"}, {"key", "ArrowRight"}}, {{"type", "key_up"}, {"key", "ArrowRight"}}});
+    add({{{"type", "down"}, {"x", 400}, {"y", 200}, {"button", 0}},
+         {{"type", "move"}, {"x", 380}, {"y", 210}},
+         {{"type", "move"}, {"x", 360}, {"y", 220}},
+         {{"type", "up"}, {"x", 360}, {"y", 220}, {"button", 0}}});
+    add({{{"type", "wheel"}, {"x", 360}, {"y", 220}, {"dy", 2}}});
+    std::ofstream(script) << ev.dump(1) << "\n";
+    GTEST_SKIP() << "recorded " << script;
+  }
+  const std::vector<InputEvent> events = parse_events_text(read_text(script), 512, 400);
+  const ViewState before = v.state();
+  v.apply(events);
+  const ViewState& after = v.state();
+  EXPECT_EQ(after.quantity, "dk") << "the ΔK radio button was not clicked: has the panel's layout changed? "
+                                     "VB_REGENERATE=1 records the script anew";
+  EXPECT_EQ(after.slice, 4) << "slider to 3, then → to 4";
+  ASSERT_GT(after.camera_width, 0) << "the drag resolves the fitted camera";
+  // Dragged 40 px left and 20 px down: the world moved with the pointer, then zoomed 0.85² about it.
+  EXPECT_LT(after.camera_width, 0.8 * 1.04 * 0.2);
+  EXPECT_NE(after.camera_x, before.camera_x);
+  vb::test::expect_golden("viewer_script", v.frame());
+}
+
+TEST(ViewerScript, SavedViewReplaysToTheSamePixelsOutsideThePanel) {
+  render::Canvas& c = vb::test::canvas();
+  const std::string dir = out_dir("replay");
+  Viewer v(c, small_view(), dir, "synthetic run");
+  v.set_fields(synthetic());
+  v.frame();
+  const auto [bx, by] = centre_of(v, "quantity_n");
+  auto e = click(bx, by);
+  const auto [sx, sy] = centre_of(v, "save_view");
+  for (const auto& x : click(sx, sy)) e.push_back(x);
+  v.apply(parse_events(e, 512, 400));
+  ASSERT_TRUE(std::filesystem::exists(dir + "/view.toml")) << v.message();
+  const ViewState saved = read_view(dir + "/view.toml");
+  EXPECT_EQ(saved.quantity, "n");
+  EXPECT_EQ(saved, v.state());
+
+  // A fresh viewer from the file draws what the first showed outside its panel, pixel for pixel.
+  const io::Image shown = v.frame();
+  const render::Rect panel = v.panel_rect();
+  Viewer replay(c, saved, dir, "synthetic run");
+  replay.set_fields(synthetic());
+  const io::Image batch = replay.view_image();
+  ASSERT_EQ(batch.width, shown.width);
+  ASSERT_EQ(batch.height, shown.height);
+  long differing = 0;
+  for (int y = 0; y < shown.height; ++y)
+    for (int x = 0; x < shown.width; ++x) {
+      if (x >= panel.x - 1 && x <= panel.right() + 1 && y >= panel.y - 1 && y <= panel.bottom() + 1) continue;
+      if (!std::equal(shown.at(x, y), shown.at(x, y) + 3, batch.at(x, y))) ++differing;
+    }
+  EXPECT_EQ(differing, 0);
+  // And the panel's Export figure writes exactly the batch image.
+  const std::string png = v.export_figure();
+  const io::Image exported = io::read_png(png);
+  EXPECT_EQ(exported.pixels, io::with_channels(batch, exported.channels).pixels);
+}
+
+TEST(ViewerScript, ExportFramesWritesEverySlice) {
+  render::Canvas& c = vb::test::canvas();
+  const std::string dir = out_dir("frames");
+  ViewState s = small_view();
+  s.width = 256;
+  s.height = 200;
+  Viewer v(c, s, dir, "synthetic run");
+  v.set_fields(synthetic());
+  const auto files = v.export_frames();
+  EXPECT_EQ(files.size(), 20u);
+  for (const auto& f : files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+}
