@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 #include "core/error.hpp"
 #include "viewer/viewer.hpp"
@@ -166,11 +167,18 @@ int Server::bind() {
 }
 
 void Server::run() {
-  http_->listen_after_bind();
+  // httplib's stop() only acts on a server that is already listening: stop() and run() meet through these
+  // flags so that a stop() that comes first (even from another thread, just before listening) still ends it.
+  run_called_ = true;
+  if (!stop_called_) http_->listen_after_bind();
+  run_returned_ = true;
 }
 
 void Server::stop() {
-  if (http_ && http_->is_running()) http_->stop();
+  stop_called_ = true;
+  if (!http_ || !run_called_) return;
+  while (!http_->is_running() && !run_returned_) std::this_thread::yield();
+  http_->stop();
 }
 
 std::string Server::url() const {

@@ -57,6 +57,7 @@ class Server {
   ServerOptions opt_;
   std::unique_ptr<httplib::Server> http_;
   int port_ = 0;
+  std::atomic<bool> run_called_{false}, stop_called_{false}, run_returned_{false};
 };
 
 bool is_loopback(const std::string& host);
