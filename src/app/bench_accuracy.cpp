@@ -371,6 +371,14 @@ nlohmann::json merge_plan_data(const std::string& path, const nlohmann::json& no
   return d;
 }
 
+void write_plan_data(const std::string& path, nlohmann::json d) {
+  d["what"] = "standard error against simulated time, sigma(T) = sigma1 / sqrt(T): the curve vibrobed plan uses "
+              "(written by vibrobed bench accuracy --write-plan-data)";
+  const std::string parent = std::filesystem::path(path).parent_path().string();
+  if (!parent.empty()) io::make_dirs(parent);
+  io::write_file_atomic(path, d.dump(2) + "\n");
+}
+
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream f(path);
   f << text;
@@ -396,9 +404,10 @@ int bench_accuracy(const AccuracyOptions& o) {
   if (o.stats_seconds < 0 || !std::isfinite(o.stats_seconds))
     throw Error("--stats-seconds must be a positive number of simulated seconds, e.g. 200");
   if (!o.from_data.empty()) {
-    if (!o.only.empty() || !o.markdown.empty() || !o.plot.empty() || !o.plan_data.empty() || !o.sets.empty())
-      throw Error("--from-data only redraws the statistics table and plot: give it with --stats-markdown and/or "
-                  "--stats-plot alone");
+    if (!o.only.empty() || !o.markdown.empty() || !o.plot.empty() || !o.sets.empty() || o.quick ||
+        o.stats_seconds > 0)
+      throw Error("--from-data simulates nothing: give it with --stats-markdown, --stats-plot and "
+                  "--write-plan-data only");
     if (!io::file_exists(o.from_data)) throw Error("--from-data " + o.from_data + " does not exist");
     const auto bytes = io::read_file(o.from_data);
     const nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
@@ -411,6 +420,13 @@ int bench_accuracy(const AccuracyOptions& o) {
     const std::string smd = statistics_markdown(c);
     if (!o.stats_markdown.empty()) write_text(o.stats_markdown, smd);
     if (!o.stats_plot.empty()) plot_statistics_curve(o.stats_plot, c);
+    if (!o.plan_data.empty()) {
+      // The same rows, refitted and written in this bench's format; the dates of the measurements kept.
+      nlohmann::json d = statistics_json(c);
+      for (const auto& [k, v] : j.items())
+        if (k.rfind("measured", 0) == 0) d[k] = v;
+      write_plan_data(o.plan_data, d);
+    }
     std::printf("%s", o.json ? (statistics_json(c).dump(2) + "\n").c_str() : smd.c_str());
     return 0;
   }
@@ -441,13 +457,9 @@ int bench_accuracy(const AccuracyOptions& o) {
       const std::time_t now = std::time(nullptr);
       std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
       nlohmann::json d = merge_plan_data(o.plan_data, sj);
-      d["what"] = "standard error against simulated time, sigma(T) = sigma1 / sqrt(T): the curve vibrobed plan "
-                  "uses (written by vibrobed bench accuracy --write-plan-data)";
       d["measured"] = date;
       for (const auto& [q, fit] : sj["fits"].items()) d["measured_" + q] = date;
-      const std::string parent = std::filesystem::path(o.plan_data).parent_path().string();
-      if (!parent.empty()) io::make_dirs(parent);
-      io::write_file_atomic(o.plan_data, d.dump(2) + "\n");
+      write_plan_data(o.plan_data, d);
       // The table and the plot show what the plan will use (a quantity kept from the file included).
       if (d["fits"].size() > sj["fits"].size()) c = statistics_from_json(d);
     }

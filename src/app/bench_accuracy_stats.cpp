@@ -165,6 +165,32 @@ nlohmann::json fit_json(const ErrorFit& f, const char* unit, double max_seconds)
           {"unit", std::string(unit) + " * s^0.5"}};
 }
 
+double longest(const StatsCurve& c, const char* q) {
+  double t = 0;
+  for (const auto& r : c.rows)
+    if (r.quantity == q) t = std::max(t, r.sim_seconds);
+  return t;
+}
+
+// The σ₁ the plan uses: the 1/√T fit, unless the longest run's σ·√T lies above it by more than the fit's own
+// error — then the error still falls more slowly than 1/√T at the longest T (blocks or run not yet long against
+// the correlation time), and a longer run is better predicted by that longest point than by a fit that the
+// shorter points pull down.
+struct PlanSigma {
+  double sigma1 = kNaN;
+  std::string rule;
+};
+PlanSigma plan_sigma1(const StatsCurve& c, const char* q, const ErrorFit& f) {
+  const StatsCurveRow* last = nullptr;
+  for (const auto& r : c.rows)
+    if (r.quantity == q && std::isfinite(r.standard_error) && (!last || r.sim_seconds > last->sim_seconds)) last = &r;
+  const double tail = last ? last->standard_error * std::sqrt(last->sim_seconds) : kNaN;
+  if (std::isfinite(tail) && !(tail <= f.sigma1 * (1 + f.sigma1_rel_error)))
+    return {tail, "sigma*sqrt(T) of the longest run (T = " + format("%.0f", last->sim_seconds) +
+                      " s), above the 1/sqrt(T) fit beyond its error: there the error still falls more slowly than 1/sqrt(T)"};
+  return {f.sigma1, "the 1/sqrt(T) fit"};
+}
+
 }  // namespace
 
 StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
@@ -337,21 +363,24 @@ nlohmann::json statistics_json(const StatsCurve& c) {
                           {"ns_per_particle_step", k.ns_per_particle_step}};
   };
   auto target = [&](const char* q, double eps, const ErrorFit& f, const StatsCurveCost& k) {
-    const double t = std::pow(f.sigma1 / eps, 2);
+    const PlanSigma ps = plan_sigma1(c, q, f);
+    j["fits"][q]["sigma1_plan"] = num(ps.sigma1);
+    j["fits"][q]["sigma1_plan_rule"] = ps.rule;
+    const double t = std::pow(ps.sigma1 / eps, 2);
     j["targets"].push_back({{"quantity", q},
                             {"standard_error", eps},
                             {"sim_seconds", num(t)},
                             {"cpu_hours", num(t * k.cpu_per_sim_second() / 3600)}});
   };
   if (c.halo.points > 0) {
-    j["fits"][kHaloQuantity] = fit_json(c.halo, "fraction of the density", c.max_seconds);
+    j["fits"][kHaloQuantity] = fit_json(c.halo, "fraction of the density", longest(c, kHaloQuantity));
     j["fits"][kHaloQuantity]["lower_bound"] = c.halo_lower_bound;
     j["cost"][kHaloQuantity] = cost(c.halo_cost);
     j["cost"][kHaloQuantity]["includes"] = "the no-intruder reference run of the same length";
     target(kHaloQuantity, kHaloTarget, c.halo, c.halo_cost);
   }
   if (c.force.points > 0) {
-    j["fits"][kForceQuantity] = fit_json(c.force, "W_I", c.max_seconds);
+    j["fits"][kForceQuantity] = fit_json(c.force, "W_I", longest(c, kForceQuantity));
     j["fits"][kForceQuantity]["lower_bound"] = c.force_lower_bound;
     // Per √(second spent in the bin): what carries over to a run whose intruders spend another share there.
     j["fits"][kForceQuantity]["bin_share"] = num(c.force_bin_share);
@@ -389,13 +418,19 @@ StatsCurve statistics_from_json(const nlohmann::json& j) {
     x.error_from_run = d(r, "error_from_run");
     c.rows.push_back(x);
   }
+  // The fits are derived from the rows: refitted here, so that a file written by an older bench reads the same
+  // as a fresh measurement.
   auto fit = [&](const char* q, ErrorFit& f, bool& lower, StatsCurveCost& k) {
     if (!j["fits"].contains(q)) return;
-    const auto& o = j["fits"][q];
-    f = {o.value("points", std::size_t{0}), d(o, "sigma1"), d(o, "sigma1_rel_error"), d(o, "chi2_per_dof"),
-         d(o, "exponent"), d(o, "exponent_error")};
-    lower = o.value("lower_bound", false);
-    c.max_seconds = std::max(c.max_seconds, d(o, "max_sim_seconds"));
+    std::vector<ErrorPoint> all, confirmed;
+    for (const auto& r : c.rows) {
+      if (r.quantity != q) continue;
+      all.push_back({r.sim_seconds, r.standard_error, r.blocks});
+      if (r.plateau) confirmed.push_back(all.back());
+      c.max_seconds = std::max(c.max_seconds, r.sim_seconds);
+    }
+    lower = confirmed.empty() && !all.empty();
+    f = fit_error_curve(confirmed.empty() ? all : confirmed);
     if (j.contains("cost") && j["cost"].contains(q)) {
       const auto& m = j["cost"][q];
       k = {d(m, "sim_seconds"), d(m, "cpu_seconds"), d(m, "ns_per_particle_step")};
@@ -441,16 +476,21 @@ std::string statistics_markdown(const StatsCurve& c) {
        << "; the intruders (started 3.5 D apart) spent " << format("%.3f", c.force_bin_share)
        << " of the time at 3–4 D, σ₁ per √(s in the bin) = "
        << format("%.4g", c.force.sigma1 * std::sqrt(c.force_bin_share)) << " W_I √s\n";
-  md << "\nWhat a target error costs (CPU time of one core, measured in these runs):\n";
+  const PlanSigma ph = plan_sigma1(c, kHaloQuantity, c.halo), pf = plan_sigma1(c, kForceQuantity, c.force);
+  md << "\nThe plan uses σ₁ = ";
+  if (c.halo.points > 0) md << format("%.4g", ph.sigma1) << " √s for the halo depth (" << ph.rule << ")";
+  if (c.halo.points > 0 && c.force.points > 0) md << " and ";
+  if (c.force.points > 0) md << format("%.4g", pf.sigma1) << " W_I √s for the force (" << pf.rule << ")";
+  md << ".\n\nWhat a target error costs with those (CPU time of one core, measured in these runs):\n";
   if (c.halo.points > 0) {
-    const double t = std::pow(c.halo.sigma1 / kHaloTarget, 2);
+    const double t = std::pow(ph.sigma1 / kHaloTarget, 2);
     md << "- halo depth ±" << kHaloTarget << ": " << format("%.0f", t) << " simulated s, "
        << format("%.2f", t * c.halo_cost.cpu_per_sim_second() / 3600) << " h (with its reference run; "
        << format("%.1f", c.halo_cost.cpu_per_sim_second()) << " s per simulated s for both, "
        << format("%.1f", c.halo_cost.ns_per_particle_step) << " ns per particle-step)\n";
   }
   if (c.force.points > 0) {
-    const double t = std::pow(c.force.sigma1 / kForceTarget, 2);
+    const double t = std::pow(pf.sigma1 / kForceTarget, 2);
     md << "- MD force at 3–4 D ±" << kForceTarget << " W_I: " << format("%.0f", t) << " simulated s, "
        << format("%.2f", t * c.force_cost.cpu_per_sim_second() / 3600) << " h ("
        << format("%.1f", c.force_cost.cpu_per_sim_second()) << " s per simulated s, "
@@ -505,6 +545,15 @@ void plot_statistics_curve(const std::string& path, const StatsCurve& c) {
     if (!m.x.empty()) curves.push_back(m);
     if (!lb.x.empty()) curves.push_back(lb);
     curves.push_back(fit);
+    const PlanSigma ps = plan_sigma1(c, q, f);
+    if (ps.sigma1 > 1.02 * f.sigma1) {
+      render::Curve plan = fit;
+      plan.colour = render::Rgba::hex(pale);
+      std::snprintf(label, sizeof label, "plan: σ₁ = %.3g s^½ (longest run)", ps.sigma1);
+      plan.label = label;
+      for (std::size_t i = 0; i < plan.x.size(); ++i) plan.y[i] = std::log10(ps.sigma1) - 0.5 * plan.x[i];
+      curves.push_back(plan);
+    }
   };
   add(kHaloQuantity, c.halo, 0x1f77b4, 0x9ecae1, "halo depth (fraction)");
   add(kForceQuantity, c.force, 0xd62728, 0xfc9e9e, "MD force at 3–4 D (W_I)");

@@ -98,11 +98,14 @@ StatisticsData read_statistics_data(const std::string& path) {
   auto sigma1 = [&](const char* q) -> std::optional<double> {
     if (!fits.is_object() || !fits.contains(q)) return std::nullopt;
     const auto& v = fits[q];
-    if (!v.is_object() || !v.contains("sigma1") || !v["sigma1"].is_number())
-      throw Error(what + ": fits." + q + ".sigma1 is missing or not a number" + again);
-    const double s = v["sigma1"].get<double>();
+    // sigma1_plan (the bench's choice between the fit and the longest run) when present, else the fit.
+    const char* key = v.is_object() && v.contains("sigma1_plan") ? "sigma1_plan" : "sigma1";
+    if (!v.is_object() || !v.contains(key) || !v[key].is_number())
+      throw Error(what + ": fits." + q + "." + key + " is missing or not a number" + again);
+    const double s = v[key].get<double>();
     if (!(s > 0) || !std::isfinite(s))
-      throw Error(what + ": fits." + q + ".sigma1 = " + std::to_string(s) + " is not a positive finite number" + again);
+      throw Error(what + ": fits." + q + "." + key + " = " + std::to_string(s) + " is not a positive finite number" +
+                  again);
     return s;
   };
   d.halo_sigma1 = sigma1(kHaloQuantity);

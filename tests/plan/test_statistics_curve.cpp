@@ -148,6 +148,14 @@ TEST(PlanStatisticsCurve, EstimateFollowsTheDataFile) {
   EXPECT_NE(app::plan_text(b).find("curve_b.json"), std::string::npos);
 }
 
+// The bench's choice for the plan (sigma1_plan: the fit or, above it, the longest run) wins over the fit.
+TEST(PlanStatisticsCurve, PlanSigmaWinsOverTheFit) {
+  const std::string path = testing::TempDir() + "/curve_plan_sigma.json";
+  std::ofstream(path) << R"({"fits": {"halo_depth": {"sigma1": 0.1, "sigma1_plan": 0.2}}})";
+  const auto p = plan_with(kOne, path);
+  EXPECT_NEAR(p.halo_depth_error, 0.02, 1e-12);
+}
+
 TEST(PlanStatisticsCurve, TwoIntrudersUseTheForceCurve) {
   const auto p = plan_with(kTwo, data_file("curve_c.json", 0.2, 0.3), 0.01);
   ASSERT_TRUE(p.force_error);
