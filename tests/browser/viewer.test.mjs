@@ -107,11 +107,18 @@ try {
   await tab2.waitForFunction(() => Number(document.getElementById('view').dataset.seq || 0) >= 1, null, { timeout: 20000 });
   check(true, 'a second tab shows frames too');
   await tab2.close();
-  const seqBefore = await seqNow();
+  // Each key's effect is awaited on its own: the two presses may reach the server in separate frames.
+  const slices = s2.available.slices;
+  const waitSlice = async (want) => {
+    let st = await state();
+    for (let i = 0; i < 100 && st.view.slice !== want; i++) { await sleep(50); st = await state(); }
+    return st.view.slice === want;
+  };
   await page.keyboard.press('ArrowLeft');
+  const left = await waitSlice((s2.view.slice + slices - 1) % slices);
   await page.keyboard.press('ArrowRight');
-  await page.waitForFunction((n) => Number(document.getElementById('view').dataset.seq) > n, seqBefore, { timeout: 10000 });
-  check((await state()).view.slice === s2.view.slice, 'the first tab still drives the view after the second closed');
+  const right = await waitSlice(s2.view.slice);
+  check(left && right, 'the first tab still drives the view after the second closed');
 
   // 3. Save view and Export figure through their buttons; the saved view replays in batch to the export.
   for (const b of ['save_view', 'export_figure']) {
@@ -119,8 +126,9 @@ try {
     await page.mouse.click(p.x, p.y);
     await sleep(300);
   }
-  let s3 = await state();
   for (let i = 0; i < 100 && !existsSync(path.join(run, 'exports', 'view_001.png')); i++) await sleep(50);
+  let s3 = await state();
+  for (let i = 0; i < 100 && !s3.message.startsWith('exported'); i++) { await sleep(50); s3 = await state(); }
   check(existsSync(path.join(run, 'view.toml')), 'Save view wrote view.toml');
   check(existsSync(path.join(run, 'exports', 'view_001.png')), 'Export figure wrote exports/view_001.png');
   const replay = path.join(work, 'replay.png');
