@@ -11,10 +11,12 @@ namespace vb::stats {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kMicro = 1e6;   // J → µJ
+constexpr double kMicro = 1e6;    // J → µJ
 constexpr int kShockDraws = 200;  // bootstrap draws of the shock height
 
-std::size_t plane(const Config& c) { return static_cast<std::size_t>(c.nz) * c.nx; }
+std::size_t plane(const Config& c) {
+  return static_cast<std::size_t>(c.nz) * c.nx;
+}
 
 Axis slice_axis(const Config& c) {
   Axis a{"slice", "", {}};
@@ -83,8 +85,8 @@ Field map_field(const std::string& name, const std::string& label, const std::st
 }
 
 // The x-averaged reference profile [slice, z] of component comp.
-Field profile_field(const std::string& name, const std::string& label, const std::string& units, const Config& c,
-                    const BlockSums& b, std::size_t comp, double scale) {
+Field profile_field(const std::string& name, const std::string& label, const std::string& units,
+                    const Config& c, const BlockSums& b, std::size_t comp, double scale) {
   Field f{name, label, units, {slice_axis(c), z_axis(c)}, {}, {}, 0, 0, {}};
   f.value.resize(f.size());
   f.error.resize(f.size());
@@ -167,8 +169,8 @@ Field series_field(const std::string& name, const std::string& label, const std:
 }
 
 // Per-slice means of a one-entry BlockSums, groups g0 + k · stride.
-Field slice_series(const std::string& name, const std::string& label, const std::string& units, const Config& c,
-                   const BlockSums& b, std::size_t g0, std::size_t stride) {
+Field slice_series(const std::string& name, const std::string& label, const std::string& units,
+                   const Config& c, const BlockSums& b, std::size_t g0, std::size_t stride) {
   Field f = series_field(name, label, units, slice_axis(c));
   std::vector<double> neff;
   double samples = 0;
@@ -223,7 +225,8 @@ void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Field& 
 // Halo depth around a single intruder: hosts in the ring D/2 + d … 1.5 D of pixels around its instantaneous
 // centre, against what the reference density would put into the same pixels: h = N̄ / E − 1, with
 // E = Σ_r (ring pixels in row r per sample) · n̄₀(r). σ² = (σ_N / E)² + (N̄ σ_E / E²)², where σ_E adds the
-// reference rows' errors in quadrature (rows taken as independent; the x-averaged reference is the minor term).
+// reference rows' errors in quadrature (rows taken as independent; the x-averaged reference is the minor
+// term).
 void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) {
   Field f = series_field("halo_depth", "halo depth Δn₁ / n̄₀ in the ring", "", slice_axis(c));
   double e_all = 0, var_e_all = 0;
@@ -246,7 +249,8 @@ void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) 
   }
   const Estimate all = s.ring().estimate(c.slices, 0);
   const double h = all.mean / e_all - 1.0;
-  const double he = std::sqrt(std::pow(all.error / e_all, 2) + std::pow(all.mean * std::sqrt(var_e_all) / (e_all * e_all), 2));
+  const double he = std::sqrt(std::pow(all.error / e_all, 2) +
+                              std::pow(all.mean * std::sqrt(var_e_all) / (e_all * e_all), 2));
   f.samples = w_all / c.slices;
   f.n_effective = all.n_effective / c.slices;
   common_attrs(f, c);
@@ -257,6 +261,84 @@ void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) 
   a.fields.push_back(std::move(f));
   add_scalar(a, "halo_depth", "", h, he, all.n_effective, all.samples);
   add_scalar(a, "halo_ring_hosts", "hosts per sample", all.mean, all.error, all.n_effective, all.samples);
+}
+
+// The band next to a single intruder (SingleFrame::band): n̄ per relative column in the rows within D/2 of its
+// height, per slice and cycle-averaged, and against the reference over exactly the same rows,
+// E = Σ_r w_r n̄₀(r) / Σ_r w_r with w_r the band weight of row r (rows of the reference taken as independent).
+void band_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field* n0z) {
+  Axis x = x_axis(c, true);
+  const int groups = c.slices + 1;  // the last: every slice
+  Field band{"band1",
+             "n̄₁ in the rows within D/2 of the intruder's height",
+             "hosts per pixel",
+             {slice_axis(c), x},
+             {},
+             {},
+             0,
+             0,
+             {}};
+  band.value.assign(band.size(), kNaN);
+  band.error.assign(band.size(), kNaN);
+  Field band_mean =
+      series_field("band1_mean", "n̄₁ in the intruder's rows, cycle-averaged", "hosts per pixel", x);
+  Field dband = band, dband_mean = band_mean, rel = band, rel_mean = band_mean;
+  dband.name = "dband1";
+  dband.label = "Δn₁ in the rows within D/2 of the intruder's height";
+  dband_mean.name = "dband1_mean";
+  dband_mean.label = "Δn₁ in the intruder's rows, cycle-averaged";
+  rel.name = "dband1_rel";
+  rel.label = "Δn₁ / n̄₀ in the rows within D/2 of the intruder's height";
+  rel.units = rel_mean.units = "";
+  rel_mean.name = "dband1_rel_mean";
+  rel_mean.label = "Δn₁ / n̄₀ in the intruder's rows, cycle-averaged";
+  std::vector<double> neff;
+  double e_all = 0, ve_all = 0;
+  const double w_all = s.band().weight(c.slices);
+  for (int g = 0; g < groups; ++g) {
+    const bool all = g == c.slices;
+    double e = 0, ve = 0;
+    if (!all && n0z) {
+      const double wk = s.band().weight(g);
+      for (int r = 0; r < c.nz && wk > 0; ++r) {
+        const double w = s.band_rows()[static_cast<std::size_t>(g) * c.nz + r];
+        if (w == 0) continue;
+        e += w / wk * n0z->value[g * c.nz + r];
+        ve += std::pow(w / wk * n0z->error[g * c.nz + r], 2);
+        e_all += w / w_all * n0z->value[g * c.nz + r];
+        ve_all += std::pow(w / w_all * n0z->error[g * c.nz + r], 2);
+      }
+    }
+    if (all) {
+      e = e_all;
+      ve = ve_all;
+    }
+    for (int i = 0; i < c.nx; ++i) {
+      const Estimate m = s.band().estimate(g, i);
+      if (m.samples == 0) continue;
+      const std::size_t o = all ? static_cast<std::size_t>(i) : static_cast<std::size_t>(g) * c.nx + i;
+      Field& fb = all ? band_mean : band;
+      fb.value[o] = m.mean;
+      fb.error[o] = m.error;
+      if (!all && m.error > 0) neff.push_back(m.n_effective);
+      if (!n0z || !(e > 0)) continue;
+      Field& fd = all ? dband_mean : dband;
+      Field& fr = all ? rel_mean : rel;
+      fd.value[o] = m.mean - e;
+      fd.error[o] = std::hypot(m.error, std::sqrt(ve));
+      fr.value[o] = m.mean / e - 1.0;
+      fr.error[o] = std::hypot(m.error / e, m.mean * std::sqrt(ve) / (e * e));
+    }
+  }
+  std::vector<Field*> out{&band, &band_mean};
+  if (n0z) out.insert(out.end(), {&dband, &dband_mean, &rel, &rel_mean});
+  for (Field* f : out) {
+    f->samples = w_all / c.slices;
+    f->n_effective = median(neff);
+    common_attrs(*f, c);
+    f->attrs["band_half_height_m"] = 0.5 * c.intruder_diameter;
+    a.fields.push_back(std::move(*f));
+  }
 }
 
 void single_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field* n0z, const Field* k0z) {
@@ -271,6 +353,7 @@ void single_fields(Analysis& a, const Config& c, const SingleFrame& s, const Fie
   a.fields.push_back(std::move(k1));
   a.fields.push_back(pressure_field("p1", "P₁ (EOS)", c, true, src));
   a.fields.push_back(slice_series("intruder_z", "intruder height", "m", c, s.height(), 0, 1));
+  band_fields(a, c, s, n0z);
   if (n0z)
     halo(a, c, s, *n0z);
   else
@@ -297,15 +380,24 @@ void eos_force(const Config& c, const Field& p, const Field& zleft, int k, doubl
 
 void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field* n0z, const Field* k0z) {
   const int bins = c.bins;
-  Field fmd{"force_md", "MD force on the left intruder towards the other", "intruder weights",
-            {bin_axis(bins), slice_axis(c)}, {}, {}, 0, 0, {}};
+  Field fmd{"force_md",
+            "MD force on the left intruder towards the other",
+            "intruder weights",
+            {bin_axis(bins), slice_axis(c)},
+            {},
+            {},
+            0,
+            0,
+            {}};
   fmd.value.assign(fmd.size(), kNaN);
   fmd.error.assign(fmd.size(), kNaN);
   Field feos = fmd;
   feos.name = "force_eos";
   feos.label = "EOS force (P_left − P_right) D on the left intruder";
-  Field fmd_mean = series_field("force_md_mean", "cycle-averaged MD force", "intruder weights", bin_axis(bins));
-  Field feos_mean = series_field("force_eos_mean", "cycle-averaged EOS force", "intruder weights", bin_axis(bins));
+  Field fmd_mean =
+      series_field("force_md_mean", "cycle-averaged MD force", "intruder weights", bin_axis(bins));
+  Field feos_mean =
+      series_field("force_eos_mean", "cycle-averaged EOS force", "intruder weights", bin_axis(bins));
   std::vector<double> neff_md;
   for (int K = 0; K < bins; ++K) {
     for (int k = 0; k < c.slices; ++k) {
@@ -321,7 +413,8 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
     double min_w = INFINITY;
     for (int k = 0; k < c.slices; ++k) min_w = std::min(min_w, pf.maps().weight(pf.group(k, K)));
     if (min_w < 1) {
-      a.notes.push_back("bin " + std::to_string(K) + " has a phase slice without samples: no maps or EOS force");
+      a.notes.push_back("bin " + std::to_string(K) +
+                        " has a phase slice without samples: no maps or EOS force");
       continue;
     }
     const MapSource src{&pf.maps(), static_cast<std::size_t>(K), static_cast<std::size_t>(bins)};
@@ -371,7 +464,39 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
   fmd.attrs["window_phase_offset_slices"] = -0.5;
   for (Field* f : {&fmd, &feos, &fmd_mean, &feos_mean}) a.fields.push_back(std::move(*f));
 
-  Field occ = series_field("separation_time", "fraction of time in separation bin", "", bin_axis(c.total_bins));
+  // The gap between the intruders and equal regions outside them (PairFrame::gap), per bin and slice.
+  static constexpr const char* kGap[3][2] = {
+      {"gap_between", "n̄ between the intruders (band of their mean height)"},
+      {"gap_outside", "n̄ just outside the intruders, same widths and band"},
+      {"gap_contrast", "n̄ between − n̄ outside the intruders"}};
+  for (int q = 0; q < 3; ++q) {
+    Field f{kGap[q][0], kGap[q][1], "hosts per pixel", {bin_axis(bins), slice_axis(c)}, {}, {}, 0, 0, {}};
+    f.value.assign(f.size(), kNaN);
+    f.error.assign(f.size(), kNaN);
+    Field fm = series_field(std::string(kGap[q][0]) + "_mean", std::string(kGap[q][1]) + ", cycle-averaged",
+                            "hosts per pixel", bin_axis(bins));
+    for (int K = 0; K < bins; ++K) {
+      for (int k = 0; k < c.slices; ++k) {
+        const Estimate m = pf.gap().estimate(pf.group(k, K), q);
+        if (m.samples == 0) continue;
+        f.value[f.offset({std::size_t(K), std::size_t(k)})] = m.mean;
+        f.error[f.offset({std::size_t(K), std::size_t(k)})] = m.error;
+      }
+      const Estimate mm = pf.gap().estimate(static_cast<std::size_t>(c.slices) * bins + K, q);
+      if (mm.samples == 0) continue;
+      fm.value[K] = mm.mean;
+      fm.error[K] = mm.error;
+    }
+    for (Field* g : {&f, &fm}) {
+      common_attrs(*g, c);
+      g->attrs["bin_width_m"] = c.intruder_diameter;
+      g->samples = total / c.slices;
+      a.fields.push_back(std::move(*g));
+    }
+  }
+
+  Field occ =
+      series_field("separation_time", "fraction of time in separation bin", "", bin_axis(c.total_bins));
   for (int K = 0; K < c.total_bins; ++K) {
     const Estimate m = pf.occupancy().estimate(0, K);
     occ.value[K] = m.mean;
@@ -398,6 +523,21 @@ void cluster_fields(Analysis& a, const Config& c, const Clusters& cl) {
   const Estimate nn = cl.scalars().estimate(0, 0), big = cl.scalars().estimate(0, 1);
   add_scalar(a, "cluster_nn_distance", "m", nn.mean, nn.error, nn.n_effective, nn.samples);
   add_scalar(a, "cluster_largest_fraction", "", big.mean, big.error, big.n_effective, big.samples);
+  // Against non-interacting intruders at the same heights (Clusters::null), each difference with its own
+  // error.
+  static constexpr std::pair<Clusters::Null, const char*> kNull[] = {
+      {Clusters::kClustered, "cluster_clustered_fraction"},
+      {Clusters::kClusteredNull, "cluster_clustered_fraction_null"},
+      {Clusters::kClusteredExcess, "cluster_clustered_fraction_excess"},
+      {Clusters::kLargestNull, "cluster_largest_fraction_null"},
+      {Clusters::kLargestExcess, "cluster_largest_fraction_excess"},
+      {Clusters::kNnNull, "cluster_nn_distance_null"},
+      {Clusters::kNnExcess, "cluster_nn_distance_excess"}};
+  for (const auto& [e, name] : kNull) {
+    const Estimate m = cl.null().estimate(0, e);
+    const bool metres = e == Clusters::kNnNull || e == Clusters::kNnExcess;
+    add_scalar(a, name, metres ? "m" : "", m.mean, m.error, m.n_effective, m.samples);
+  }
   Field sizes = series_field("cluster_sizes", "fraction of intruders in clusters of each size", "",
                              bin_axis(static_cast<int>(cl.sizes().entries())));
   for (std::size_t s = 0; s < cl.sizes().entries(); ++s) {
@@ -446,19 +586,22 @@ Analysis analyse(const StatsSet& run_in, const StatsSet* reference_in) {
   std::optional<StatsSet> ref;
   if (reference_in) {
     if (!reference_in->lab())
-      throw Error("the reference run has no lab-frame statistics: it must be a run of the same bed without "
-                  "intruders, with stats.enabled = true");
+      throw Error(
+          "the reference run has no lab-frame statistics: it must be a run of the same bed without "
+          "intruders, with stats.enabled = true");
     if (const std::string d = c.reference_difference(reference_in->config()); !d.empty())
       throw Error("the reference run does not fit this run's bed or grid (" + d + ")");
     ref = *reference_in;
     ref->close_block();
   }
   add_scalar(a, "samples", "", static_cast<double>(run.samples()), 0, 0, static_cast<double>(run.samples()));
-  add_scalar(a, "cycles", "", static_cast<double>(run.samples()) / c.slices, 0, 0, static_cast<double>(run.samples()));
+  add_scalar(a, "cycles", "", static_cast<double>(run.samples()) / c.slices, 0, 0,
+             static_cast<double>(run.samples()));
   add_scalar(a, "blocks", "", static_cast<double>(run.blocks()), 0, 0, static_cast<double>(run.blocks()));
   add_scalar(a, "runs", "", run.runs(), 0, 0, run.runs());
   if (run.blocks() < 2)
-    a.notes.push_back("fewer than two blocks of stats.block_cycles cycles: the standard errors are undefined (NaN)");
+    a.notes.push_back(
+        "fewer than two blocks of stats.block_cycles cycles: the standard errors are undefined (NaN)");
 
   Field n0z, k0z;
   bool have_ref = false;

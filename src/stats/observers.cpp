@@ -5,11 +5,15 @@
 #include <numeric>
 
 #include "core/error.hpp"
+#include "core/hash.hpp"
+#include "core/rng.hpp"
 
 namespace vb::stats {
 namespace {
 
-std::size_t plane(const Config& c) { return static_cast<std::size_t>(c.nz) * c.nx; }
+std::size_t plane(const Config& c) {
+  return static_cast<std::size_t>(c.nz) * c.nx;
+}
 
 void need_intruders(const dem::Sample& s, std::size_t n, const char* who) {
   if (s.large.size() < n)
@@ -17,7 +21,9 @@ void need_intruders(const dem::Sample& s, std::size_t n, const char* who) {
                 " intruder(s) but the sample has " + std::to_string(s.large.size()));
 }
 
-void put_vec(ByteWriter& w, const std::vector<double>& v) { w.put_vec(v); }
+void put_vec(ByteWriter& w, const std::vector<double>& v) {
+  w.put_vec(v);
+}
 std::vector<double> get_vec(ByteReader& r, std::size_t n, const char* what) {
   auto v = r.get_vec<double>();
   if (v.size() != n) r.fail(std::string(what) + " of the wrong length");
@@ -28,7 +34,10 @@ std::vector<double> get_vec(ByteReader& r, std::size_t n, const char* what) {
 
 // ---------------------------------------------------------------------------------------------------------------
 LabFrame::LabFrame(const Config& c)
-    : c_(c), map_(c.slices, plane(c), 2), profile_(c.slices, c.nz, 2), row_(2 * static_cast<std::size_t>(c.nz)) {}
+    : c_(c),
+      map_(c.slices, plane(c), 2),
+      profile_(c.slices, c.nz, 2),
+      row_(2 * static_cast<std::size_t>(c.nz)) {}
 
 void LabFrame::observe(const dem::Sample& s) {
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return lab_column(x, c_); });
@@ -75,8 +84,14 @@ void LabFrame::load(ByteReader& r) {
 
 // ---------------------------------------------------------------------------------------------------------------
 SingleFrame::SingleFrame(const Config& c)
-    : c_(c), map_(c.slices, plane(c), 2), height_(c.slices, 1), ring_(c.slices + 1, 1),
-      ring_rows_(static_cast<std::size_t>(c.slices) * c.nz, 0.0) {}
+    : c_(c),
+      map_(c.slices, plane(c), 2),
+      height_(c.slices, 1),
+      ring_(c.slices + 1, 1),
+      band_(c.slices + 1, static_cast<std::size_t>(c.nx)),
+      ring_rows_(static_cast<std::size_t>(c.slices) * c.nz, 0.0),
+      band_rows_(static_cast<std::size_t>(c.slices) * c.nz, 0.0),
+      band_row_(static_cast<std::size_t>(c.nx)) {}
 
 void SingleFrame::observe(const dem::Sample& s) {
   need_intruders(s, 1, "single-intruder");
@@ -85,7 +100,8 @@ void SingleFrame::observe(const dem::Sample& s) {
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return relative_column(x, x0, c_); });
   map_.add(s.slice, grid_.data());
   height_.add(s.slice, z0);
-  // The ring around the intruder's instantaneous centre: relative column a has its centre at (a − h)·px exactly.
+  // The ring around the intruder's instantaneous centre: relative column a has its centre at (a − h)·px
+  // exactly.
   const double rin = ring_inner(), rout = ring_outer();
   const int reach = static_cast<int>(std::ceil(rout / c_.pixel)) + 1;
   const int rc = grid_row(z0, c_);
@@ -104,19 +120,41 @@ void SingleFrame::observe(const dem::Sample& s) {
   }
   ring_.add(s.slice, hosts);
   ring_.add(c_.slices, hosts);
+  // The band: rows whose centres lie within D/2 of the intruder's height (none if it is off the grid).
+  const double half_d = 0.5 * c_.intruder_diameter;
+  int r_lo = c_.nz, r_hi = -1;
+  for (int r = std::max(0, grid_row(z0 - half_d, c_)); r <= std::min(c_.nz - 1, grid_row(z0 + half_d, c_));
+       ++r)
+    if (std::fabs(c_.z_centre(r) - z0) < half_d) {
+      r_lo = std::min(r_lo, r);
+      r_hi = std::max(r_hi, r);
+    }
+  if (r_hi < r_lo) return;
+  const double inv_m = 1.0 / (r_hi - r_lo + 1);
+  std::fill(band_row_.begin(), band_row_.end(), 0.0);
+  for (int r = r_lo; r <= r_hi; ++r) {
+    for (int a = 0; a < c_.nx; ++a) band_row_[a] += grid_[static_cast<std::size_t>(r) * c_.nx + a];
+    band_rows_[static_cast<std::size_t>(s.slice) * c_.nz + r] += inv_m;
+  }
+  for (double& v : band_row_) v *= inv_m;
+  band_.add(s.slice, band_row_.data());
+  band_.add(c_.slices, band_row_.data());
 }
 
 void SingleFrame::close_block(bool count) {
   map_.close_block(count);
   height_.close_block(count);
   ring_.close_block(count);
+  band_.close_block(count);
 }
 
 void SingleFrame::merge_closed(const SingleFrame& o) {
   map_.merge_closed(o.map_);
   height_.merge_closed(o.height_);
   ring_.merge_closed(o.ring_);
+  band_.merge_closed(o.band_);
   for (std::size_t i = 0; i < ring_rows_.size(); ++i) ring_rows_[i] += o.ring_rows_[i];
+  for (std::size_t i = 0; i < band_rows_.size(); ++i) band_rows_[i] += o.band_rows_[i];
   overflow_ += o.overflow_;
 }
 
@@ -126,6 +164,8 @@ void SingleFrame::save(ByteWriter& w) const {
   ring_.save(w);
   put_vec(w, ring_rows_);
   w.put(overflow_);
+  band_.save(w);
+  put_vec(w, band_rows_);
 }
 
 void SingleFrame::load(ByteReader& r) {
@@ -134,17 +174,56 @@ void SingleFrame::load(ByteReader& r) {
   ring_.load(r);
   ring_rows_ = get_vec(r, static_cast<std::size_t>(c_.slices) * c_.nz, "ring rows");
   overflow_ = r.get<double>();
+  band_.load(r);
+  band_rows_ = get_vec(r, static_cast<std::size_t>(c_.slices) * c_.nz, "band rows");
   if (map_.entries() != plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
-      ring_.groups() != static_cast<std::size_t>(c_.slices + 1))
+      ring_.groups() != static_cast<std::size_t>(c_.slices + 1) ||
+      band_.groups() != static_cast<std::size_t>(c_.slices + 1) ||
+      band_.entries() != static_cast<std::size_t>(c_.nx))
     r.fail("single-intruder accumulators do not match the grid");
 }
 
 // ---------------------------------------------------------------------------------------------------------------
 PairFrame::PairFrame(const Config& c)
-    : c_(c), maps_(static_cast<std::size_t>(c.slices) * c.bins, plane(c), 2),
+    : c_(c),
+      maps_(static_cast<std::size_t>(c.slices) * c.bins, plane(c), 2),
       height_(static_cast<std::size_t>(c.slices) * c.bins, 1),
-      force_(static_cast<std::size_t>(c.slices + 1) * c.bins, 1), occupancy_(1, c.total_bins),
-      fine_(1, c.fine_bins), occ_(c.total_bins), fine_row_(c.fine_bins) {}
+      force_(static_cast<std::size_t>(c.slices + 1) * c.bins, 1),
+      occupancy_(1, c.total_bins),
+      fine_(1, c.fine_bins),
+      gap_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
+      occ_(c.total_bins),
+      fine_row_(c.fine_bins) {}
+
+namespace {
+// Hosts per pixel area between two intruders and just outside them (PairFrame's gap). With u the position
+// measured rightwards from the left edge of the left outer region, wrapped to [0, W): outer left [0, g),
+// between [g + D, 2g + D), outer right [2g + 2D, 3g + 2D), g = separation − D the gap width.
+// false when the regions do not fit (g ≤ 0, or wider than the bed).
+bool gap_densities(const dem::Sample& s, const Config& c, Index left, Index right, double sep,
+                   double out[3]) {
+  const double dd = c.intruder_diameter, g = sep - dd, w = c.width;
+  if (!(g > 0) || 3 * g + 2 * dd > w) return false;
+  const double zc = 0.5 * (s.z[left] + s.z[right]), half_d = 0.5 * dd;
+  const double u0 = s.x[left] - half_d - g;
+  double between = 0, outside = 0;
+  const std::size_t n = s.x.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.species[i] != 0 || !(std::fabs(s.z[i] - zc) < half_d)) continue;
+    double u = s.x[i] - u0;
+    u -= w * std::floor(u / w);
+    if (u < g || (u >= 2 * g + 2 * dd && u < 3 * g + 2 * dd))
+      outside += 1;
+    else if (u >= g + dd && u < 2 * g + dd)
+      between += 1;
+  }
+  const double pixels = g * dd / (c.pixel * c.pixel);  // pixel areas in one region
+  out[0] = between / pixels;
+  out[1] = outside / (2 * pixels);
+  out[2] = out[0] - out[1];
+  return true;
+}
+}  // namespace
 
 void PairFrame::observe(const dem::Sample& s) {
   need_intruders(s, 2, "two-intruder");
@@ -170,10 +249,15 @@ void PairFrame::observe(const dem::Sample& s) {
   const double force = s.impulse_x[g.left] / c_.window() / c_.intruder_weight();
   force_.add(gr, force);
   force_.add(static_cast<std::size_t>(c_.slices) * c_.bins + bin, force);
+  double gap[3];
+  if (gap_densities(s, c_, left, s.large[g.right], g.separation, gap)) {
+    gap_.add(gr, gap);
+    gap_.add(static_cast<std::size_t>(c_.slices) * c_.bins + bin, gap);
+  }
 }
 
 void PairFrame::close_block(bool count) {
-  for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->close_block(count);
+  for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) b->close_block(count);
 }
 
 void PairFrame::merge_closed(const PairFrame& o) {
@@ -182,77 +266,125 @@ void PairFrame::merge_closed(const PairFrame& o) {
   force_.merge_closed(o.force_);
   occupancy_.merge_closed(o.occupancy_);
   fine_.merge_closed(o.fine_);
+  gap_.merge_closed(o.gap_);
   overflow_ += o.overflow_;
 }
 
 void PairFrame::save(ByteWriter& w) const {
   for (const BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->save(w);
   w.put(overflow_);
+  gap_.save(w);
 }
 
 void PairFrame::load(ByteReader& r) {
   for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->load(r);
   overflow_ = r.get<double>();
+  gap_.load(r);
   const auto sb = static_cast<std::size_t>(c_.slices) * c_.bins;
   if (maps_.groups() != sb || maps_.entries() != plane(c_) || force_.groups() != sb + c_.bins ||
       occupancy_.entries() != static_cast<std::size_t>(c_.total_bins) ||
-      fine_.entries() != static_cast<std::size_t>(c_.fine_bins))
+      fine_.entries() != static_cast<std::size_t>(c_.fine_bins) || gap_.groups() != sb + c_.bins ||
+      gap_.entries() != 3)
     r.fail("two-intruder accumulators do not match the grid and bins");
 }
 
 // ---------------------------------------------------------------------------------------------------------------
 Clusters::Clusters(const Config& c)
-    : c_(c), scalars_(1, 2), sizes_(1, std::max(1, c.intruders)), height_(c.slices, 1),
+    : c_(c),
+      scalars_(1, 2),
+      sizes_(1, std::max(1, c.intruders)),
+      height_(c.slices, 1),
+      null_(1, kNullEntries),
       row_(std::max(1, c.intruders)) {}
+
+namespace {
+struct ClusterStats {
+  double nn = 0;         // m, mean nearest-neighbour distance
+  double largest = 0;    // largest cluster / N
+  double clustered = 0;  // fraction of intruders in clusters of two or more
+};
+// Clusters of n intruders at (x, z) joined by centre distance < link (periodic in x): union–find into
+// `parent`, cluster size per root into `size`.
+ClusterStats cluster_stats(const double* x, const double* z, std::size_t n, double w, double link,
+                           std::vector<int>& parent, std::vector<int>& size) {
+  parent.resize(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  double nn_sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double best = INFINITY;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      double dx = std::fabs(x[i] - x[j]);
+      dx = std::min(dx, w - dx);
+      const double dz = z[i] - z[j];
+      const double d = std::sqrt(dx * dx + dz * dz);
+      best = std::min(best, d);
+      if (j > i && d < link) parent[root(static_cast<int>(i))] = root(static_cast<int>(j));
+    }
+    nn_sum += best;
+  }
+  size.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) ++size[root(static_cast<int>(i))];
+  ClusterStats st;
+  int largest = 0, in_clusters = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    largest = std::max(largest, size[i]);
+    if (size[i] >= 2) in_clusters += size[i];
+  }
+  st.nn = nn_sum / n;
+  st.largest = static_cast<double>(largest) / n;
+  st.clustered = static_cast<double>(in_clusters) / n;
+  return st;
+}
+}  // namespace
 
 void Clusters::observe(const dem::Sample& s) {
   const std::size_t n = s.large.size();
   if (n < 2) throw Error("the cluster observer needs at least two intruders");
   if (n != sizes_.entries()) throw Error("the cluster observer was made for another number of intruders");
   const double w = c_.width, link = c_.intruder_diameter + c_.host_diameter;
-  parent_.resize(n);
-  std::iota(parent_.begin(), parent_.end(), 0);
-  auto root = [&](int i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  };
-  double nn_sum = 0, z_sum = 0;
+  null_x_.resize(n);
+  null_z_.resize(n);
+  double z_sum = 0;
+  Hasher seed;
+  seed.value(s.step);
   for (std::size_t i = 0; i < n; ++i) {
-    const Index pi = s.large[i];
-    z_sum += s.z[pi];
-    double best = INFINITY;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const Index pj = s.large[j];
-      double dx = std::fabs(s.x[pi] - s.x[pj]);
-      dx = std::min(dx, w - dx);
-      const double dz = s.z[pi] - s.z[pj];
-      const double d = std::sqrt(dx * dx + dz * dz);
-      best = std::min(best, d);
-      if (j > i && d < link) parent_[root(static_cast<int>(i))] = root(static_cast<int>(j));
-    }
-    nn_sum += best;
+    null_x_[i] = s.x[s.large[i]];
+    null_z_[i] = s.z[s.large[i]];
+    z_sum += null_z_[i];
+    seed.value(null_x_[i]);
+    seed.value(null_z_[i]);
   }
+  const ClusterStats act = cluster_stats(null_x_.data(), null_z_.data(), n, w, link, parent_, size_);
   std::fill(row_.begin(), row_.end(), 0.0);
-  std::vector<int> size(n, 0);
-  for (std::size_t i = 0; i < n; ++i) ++size[root(static_cast<int>(i))];
-  int largest = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (size[i] > 0) {
-      row_[size[i] - 1] += static_cast<double>(size[i]) / n;
-      largest = std::max(largest, size[i]);
-    }
-  const double nn = nn_sum / n;
-  const double sc[2] = {nn, static_cast<double>(largest) / n};
+    if (size_[i] > 0) row_[size_[i] - 1] += static_cast<double>(size_[i]) / n;
+  Rng rng(seed.digest());
+  for (std::size_t i = 0; i < n; ++i) null_x_[i] = rng.uniform(0.0, w);
+  const ClusterStats nul = cluster_stats(null_x_.data(), null_z_.data(), n, w, link, parent_, size_);
+  const double sc[2] = {act.nn, act.largest};
   scalars_.add(0, sc);
   sizes_.add(0, row_.data());
   height_.add(s.slice, z_sum / n);
-  open_nn_ += nn;
+  double nv[kNullEntries];
+  nv[kClustered] = act.clustered;
+  nv[kClusteredNull] = nul.clustered;
+  nv[kClusteredExcess] = act.clustered - nul.clustered;
+  nv[kLargestNull] = nul.largest;
+  nv[kLargestExcess] = act.largest - nul.largest;
+  nv[kNnNull] = nul.nn;
+  nv[kNnExcess] = act.nn - nul.nn;
+  null_.add(0, nv);
+  open_nn_ += act.nn;
   open_n_ += 1;
 }
 
 void Clusters::close_block(bool count) {
-  for (BlockSums* b : {&scalars_, &sizes_, &height_}) b->close_block(count);
+  for (BlockSums* b : {&scalars_, &sizes_, &height_, &null_}) b->close_block(count);
   if (open_n_ > 0) {
     if (series_.size() <= blocks_seen_) {
       series_.resize(blocks_seen_ + 1, 0.0);
@@ -269,6 +401,7 @@ void Clusters::merge_closed(const Clusters& o) {
   scalars_.merge_closed(o.scalars_);
   sizes_.merge_closed(o.sizes_);
   height_.merge_closed(o.height_);
+  null_.merge_closed(o.null_);
   // Runs start together, so block i of each is the same stretch of time: the series is the ensemble mean.
   if (series_.size() < o.series_.size()) {
     series_.resize(o.series_.size(), 0.0);
@@ -288,6 +421,7 @@ void Clusters::save(ByteWriter& w) const {
   w.put(open_nn_);
   w.put(open_n_);
   w.put<std::uint64_t>(blocks_seen_);
+  null_.save(w);
 }
 
 void Clusters::load(ByteReader& r) {
@@ -297,7 +431,9 @@ void Clusters::load(ByteReader& r) {
   open_nn_ = r.get<double>();
   open_n_ = r.get<double>();
   blocks_seen_ = r.get<std::uint64_t>();
+  null_.load(r);
   if (series_runs_.size() != series_.size() || blocks_seen_ > series_.size() ||
+      null_.entries() != static_cast<std::size_t>(kNullEntries) ||
       sizes_.entries() != static_cast<std::size_t>(std::max(1, c_.intruders)))
     r.fail("cluster accumulators are inconsistent");
 }

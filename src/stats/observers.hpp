@@ -1,9 +1,10 @@
 #pragma once
 // Observers: fed one Sample per phase slice while the run measures; they read the Sample and never touch the
-// World. Each keeps its sums in BlockSums (block_sums.hpp) and closes blocks when its owner (StatsSet) says so.
+// World. Each keeps its sums in BlockSums (block_sums.hpp) and closes blocks when its owner (StatsSet) says
+// so.
 //
-// Per sample every host (species 0) is put into the pixel that holds its centre (config.hpp) with its count and
-// its horizontal kinetic energy ½ m v_x² (J). Hosts above the grid are counted as overflow.
+// Per sample every host (species 0) is put into the pixel that holds its centre (config.hpp) with its count
+// and its horizontal kinetic energy ½ m v_x² (J). Hosts above the grid are counted as overflow.
 #include <cstdint>
 #include <vector>
 
@@ -59,9 +60,13 @@ class LabFrame {
   std::vector<double> grid_, row_;
 };
 
-// Relative to the instantaneous x of intruder slot 0 (periodic), z in the lab (Figs 1, 2). Also its height per
-// slice, and the halo ring: per sample the hosts in the pixels whose centres lie between D/2 + d and 1.5 D from
-// the intruder centre, and how many such pixels each row contributed (for the reference expectation).
+// Relative to the instantaneous x of intruder slot 0 (periodic), z in the lab (Figs 1, 2). Also its height
+// per slice, and the halo ring: per sample the hosts in the pixels whose centres lie between D/2 + d and 1.5
+// D from the intruder centre, and how many such pixels each row contributed (for the reference expectation).
+// The band (the paper's "decrease in the density … next to the intruder", Fig 1): per sample and relative
+// column, the hosts per pixel in the rows whose centres lie within D/2 of the intruder's instantaneous height
+// (three rows for D = 3 px), and per row the weight 1/m it had in that mean (m rows in the band), so that the
+// analysis can form the reference's expectation over exactly the same rows.
 class SingleFrame {
  public:
   explicit SingleFrame(const Config& c);
@@ -78,20 +83,29 @@ class SingleFrame {
   const std::vector<double>& ring_rows() const { return ring_rows_; }
   double overflow() const { return overflow_; }
   double ring_inner() const { return 0.5 * c_.intruder_diameter + c_.host_diameter; }  // m
-  double ring_outer() const { return 1.5 * c_.intruder_diameter; }                      // m
+  double ring_outer() const { return 1.5 * c_.intruder_diameter; }                     // m
+  const BlockSums& band() const {
+    return band_;
+  }  // groups = slices + 1 (the last: all), entries = nx columns
+  // Σ over samples of 1/m for row r in the band at slice k, [k · nz + r].
+  const std::vector<double>& band_rows() const { return band_rows_; }
 
  private:
   Config c_;
-  BlockSums map_, height_, ring_;
-  std::vector<double> ring_rows_;
+  BlockSums map_, height_, ring_, band_;
+  std::vector<double> ring_rows_, band_rows_, band_row_;
   double overflow_ = 0;
   std::vector<double> grid_;
 };
 
 // Two intruders (slots 0, 1), binned by their minimum-image horizontal separation (bin width D), relative to
-// the left one (Figs 3–5). Group g = k · bins + K for slice k and bin K. The MD force is the horizontal impulse
-// of the host contacts on the left intruder over the slice window that ends at the sample, divided by the window
-// and projected towards the other intruder (+x from the left one): positive = attraction, in units of W_I.
+// the left one (Figs 3–5). Group g = k · bins + K for slice k and bin K. The MD force is the horizontal
+// impulse of the host contacts on the left intruder over the slice window that ends at the sample, divided by
+// the window and projected towards the other intruder (+x from the left one): positive = attraction, in units
+// of W_I. The gap (Fig 3: "the low density regions around each intruder merge"): per sample, hosts per pixel
+// area in the region between the intruders, x_L + D/2 … x_R − D/2, and in regions of the same width just
+// outside each of them, all in the band |z − (z_L + z_R)/2| < D/2, and between − outside; the contrast needs
+// no reference run and carries its own error (both from the same samples).
 class PairFrame {
  public:
   explicit PairFrame(const Config& c);
@@ -106,13 +120,18 @@ class PairFrame {
   const BlockSums& height() const { return height_; }  // groups (slice, bin), left intruder z (m)
   // groups (slice, bin), then `bins` more groups: every slice of bin K (the cycle-averaged force)
   const BlockSums& force() const { return force_; }
-  const BlockSums& occupancy() const { return occupancy_; }  // 1 group, total_bins entries: fraction of samples
-  const BlockSums& fine() const { return fine_; }            // 1 group, fine_bins entries (pixel-wide bins)
+  const BlockSums& occupancy() const {
+    return occupancy_;
+  }                                                // 1 group, total_bins entries: fraction of samples
+  const BlockSums& fine() const { return fine_; }  // 1 group, fine_bins entries (pixel-wide bins)
+  // groups as force(); entries: between, outside, between − outside (hosts per pixel area). Samples whose
+  // regions would not fit (intruders overlapping in x, or wider than the bed) are left out.
+  const BlockSums& gap() const { return gap_; }
   double overflow() const { return overflow_; }
 
  private:
   Config c_;
-  BlockSums maps_, height_, force_, occupancy_, fine_;
+  BlockSums maps_, height_, force_, occupancy_, fine_, gap_;
   double overflow_ = 0;
   std::vector<double> grid_, occ_, fine_row_;
 };
@@ -120,6 +139,10 @@ class PairFrame {
 // Many intruders: mean nearest-neighbour distance (2D, minimum image in x) and the cluster-size distribution,
 // clusters joined by centre distance < D + d (no host fits between two members), and the block means of the
 // nearest-neighbour distance over time.
+// The null: the same statistics, per sample, of non-interacting intruders at the same heights — each
+// intruder's x replaced by an independent uniform draw on [0, W), z kept — and actual − null with its own
+// error (same samples). The draws come from an engine seeded by the sample's step and intruder positions, so
+// they are fixed by the trajectory (resume and replicas need no generator state).
 class Clusters {
  public:
   explicit Clusters(const Config& c);
@@ -130,8 +153,23 @@ class Clusters {
   void load(ByteReader& r);
 
   const BlockSums& scalars() const { return scalars_; }  // entries: mean nn distance (m), largest cluster / N
-  const BlockSums& sizes() const { return sizes_; }      // entry s − 1: fraction of intruders in clusters of size s
-  const BlockSums& height() const { return height_; }    // groups = slices: mean intruder z (m)
+  const BlockSums& sizes() const {
+    return sizes_;
+  }  // entry s − 1: fraction of intruders in clusters of size s
+  const BlockSums& height() const { return height_; }  // groups = slices: mean intruder z (m)
+  // entries (Null): clustered fraction (intruders in clusters of ≥ 2) actual, null, actual − null; largest
+  // cluster / N null, actual − null; mean nn distance (m) null, actual − null.
+  enum Null {
+    kClustered,
+    kClusteredNull,
+    kClusteredExcess,
+    kLargestNull,
+    kLargestExcess,
+    kNnNull,
+    kNnExcess,
+    kNullEntries
+  };
+  const BlockSums& null() const { return null_; }
   // Block means of the nn distance in block order, summed over merged runs, and how many runs each holds.
   const std::vector<double>& series() const { return series_; }
   const std::vector<double>& series_runs() const { return series_runs_; }
@@ -139,12 +177,12 @@ class Clusters {
 
  private:
   Config c_;
-  BlockSums scalars_, sizes_, height_;
+  BlockSums scalars_, sizes_, height_, null_;
   std::vector<double> series_, series_runs_;
   double open_nn_ = 0, open_n_ = 0;
   std::size_t blocks_seen_ = 0;
-  std::vector<double> row_;
-  std::vector<int> parent_;
+  std::vector<double> row_, null_x_, null_z_;
+  std::vector<int> parent_, size_;
 };
 
 }  // namespace vb::stats

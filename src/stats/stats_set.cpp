@@ -5,6 +5,9 @@
 #include "core/error.hpp"
 
 namespace vb::stats {
+namespace {
+constexpr std::uint32_t kLayout = 2;  // statistics layout version in checkpoints
+}  // namespace
 
 void Balance::merge(const Balance& o) {
   cycle_floor_force.insert(cycle_floor_force.end(), o.cycle_floor_force.begin(), o.cycle_floor_force.end());
@@ -80,7 +83,7 @@ void StatsSet::merge(const StatsSet& other) {
 }
 
 void StatsSet::save(ByteWriter& w) const {
-  w.put<std::uint32_t>(1);  // layout version
+  w.put<std::uint32_t>(kLayout);
   c_.save(w);
   w.put(block_);
   w.put(open_samples_);
@@ -95,8 +98,16 @@ void StatsSet::save(ByteWriter& w) const {
 }
 
 StatsSet StatsSet::load(ByteReader& r) {
-  if (r.get<std::uint32_t>() != 1) r.fail("unknown statistics layout version");
+  const auto layout = r.get<std::uint32_t>();
+  if (layout != 1 && layout != kLayout)
+    r.fail("unknown statistics layout version (made by another vibrobed version)");
   StatsSet s(Config::load(r));
+  // Layout 2 added the band, gap and null accumulators to the intruder observers; the lab frame is unchanged,
+  // so a layout-1 reference still serves.
+  if (layout == 1 && (s.single_ || s.pair_ || s.clusters_))
+    r.fail(
+        "intruder statistics written by an earlier vibrobed (layout 1, before the band, gap and null "
+        "accumulators): analyse them with that version, or rerun");
   s.block_ = r.get<std::int64_t>();
   s.open_samples_ = r.get<std::int64_t>();
   s.samples_ = r.get<std::int64_t>();

@@ -25,7 +25,8 @@ double normal(Rng& rng) {
 // A bed whose hosts move about at random, so that every field has noise.
 test::SyntheticBed random_bed(Rng& rng, int intruders) {
   test::SyntheticBed bed;
-  for (int i = 0; i < intruders; ++i) bed.intruder(rng.uniform(0, 0.02), rng.uniform(0.006, 0.01), 1e-4 * normal(rng));
+  for (int i = 0; i < intruders; ++i)
+    bed.intruder(rng.uniform(0, 0.02), rng.uniform(0.006, 0.01), 1e-4 * normal(rng));
   for (int i = 0; i < 30; ++i) bed.host(rng.uniform(0, 0.02), rng.uniform(0, 0.022), 0.1 * normal(rng));
   return bed;
 }
@@ -210,8 +211,11 @@ TEST(StatsEos, PressureAndClipping) {
   EXPECT_FALSE(p.clipped);
   // The derivatives against finite differences.
   const double h = 1e-6;
-  EXPECT_NEAR(p.dp_dn, (stats::eos_pressure(0.5 + h, 1e-6, nc, 0.95, area).p -
-                        stats::eos_pressure(0.5 - h, 1e-6, nc, 0.95, area).p) / (2 * h), 1e-5 * p.dp_dn);
+  EXPECT_NEAR(p.dp_dn,
+              (stats::eos_pressure(0.5 + h, 1e-6, nc, 0.95, area).p -
+               stats::eos_pressure(0.5 - h, 1e-6, nc, 0.95, area).p) /
+                  (2 * h),
+              1e-5 * p.dp_dn);
   EXPECT_NEAR(p.dp_dk, p.p / 1e-6, 1e-9 * p.dp_dk);
   const stats::Pressure q = stats::eos_pressure(1.2, 1e-6, nc, 0.95, area);
   EXPECT_TRUE(q.clipped);
@@ -238,7 +242,8 @@ TEST(StatsEos, ShockFrontIsTheSteepestDescentOfK) {
 }
 
 // Sign conventions on hand-made fields: hosts with kinetic energy in the pixel just left of the left intruder
-// push it towards the other: EOS force positive (attraction); an impulse towards the other: MD force positive.
+// push it towards the other: EOS force positive (attraction); an impulse towards the other: MD force
+// positive.
 TEST(StatsEos, AttractionIsPositive) {
   for (int side : {-1, +1}) {
     stats::Config c = test::small_config({.pair = true}, 2);
@@ -268,4 +273,36 @@ TEST(StatsEos, AttractionIsPositive) {
     EXPECT_NEAR(std::fabs(fe), p * 0.006 / (0.027 * 9.81), 1e-9 * p);
     EXPECT_NEAR(fm, side * 1e-5 / c.window() / (0.027 * 9.81), 1e-9);
   }
+}
+
+// The band against the reference: where the reference puts one host in every pixel of the intruder's three
+// rows and the run lacks one host in one column, Δn₁ there is −1/3 per pixel and Δn₁/n̄₀ = −1/3.
+TEST(StatsAnalysis, BandDepletionAgainstTheReferenceOverTheSameRows) {
+  const stats::Config cr = test::small_config({.lab = true}, 0);
+  const stats::Config cs = test::small_config({.single = true}, 1);
+  stats::StatsSet ref(cr), run(cs);
+  const double x0 = 0.0105, z0 = 0.0099;  // rows 3, 4, 5 (centres 7, 9, 11 mm)
+  for (int cyc = 0; cyc < 2; ++cyc)
+    for (int k = 0; k < 20; ++k) {
+      test::SyntheticBed full, one;
+      one.intruder(x0, z0);
+      for (int r = 3; r <= 5; ++r)
+        for (int a = 0; a < cr.nx; ++a) {
+          const double x = (a + 0.5) * 0.002, z = (r + 0.5) * 0.002;
+          full.host(x, z);
+          const int col = stats::relative_column(x, x0, cs);
+          if (!(col == cs.half() + 2 && r == 4)) one.host(x, z);
+        }
+      ref.observe(full.sample(k), cyc);
+      run.observe(one.sample(k), cyc);
+    }
+  const stats::Analysis a = stats::analyse(run, &ref);
+  const Field* d = a.find("dband1");
+  const Field* rel = a.find("dband1_rel_mean");
+  ASSERT_TRUE(d && rel);
+  const int h = cs.half();
+  EXPECT_NEAR(d->value[d->offset({4, std::size_t(h + 2)})], -1.0 / 3, 1e-12);
+  EXPECT_NEAR(d->value[d->offset({4, std::size_t(h + 3)})], 0.0, 1e-12);
+  EXPECT_NEAR(rel->value[h + 2], -1.0 / 3, 1e-12);
+  EXPECT_NEAR(rel->value[h - 3], 0.0, 1e-12);
 }

@@ -12,7 +12,9 @@ using namespace vb;
 using stats::Config;
 
 namespace {
-Config lab_config() { return test::small_config({.lab = true}, 0); }
+Config lab_config() {
+  return test::small_config({.lab = true}, 0);
+}
 }  // namespace
 
 TEST(StatsBinning, LabPixelEdgesBelongToTheUpperPixel) {
@@ -20,7 +22,7 @@ TEST(StatsBinning, LabPixelEdgesBelongToTheUpperPixel) {
   EXPECT_EQ(c.nx, 10);
   EXPECT_EQ(c.nz, 10);
   EXPECT_EQ(stats::lab_column(0.0, c), 0);
-  EXPECT_EQ(stats::lab_column(0.004, c), 2);                      // 0.004 / 0.002 is exactly 2
+  EXPECT_EQ(stats::lab_column(0.004, c), 2);                       // 0.004 / 0.002 is exactly 2
   EXPECT_EQ(stats::lab_column(std::nextafter(0.004, 0.0), c), 1);  // just below the edge
   EXPECT_EQ(stats::lab_column(0.02 - 1e-12, c), 9);
   EXPECT_EQ(stats::grid_row(0.0, c), 0);
@@ -76,10 +78,10 @@ TEST(StatsObservers, LabFrameCountsAndKineticEnergyPerSlice) {
   const Config c = lab_config();
   stats::StatsSet set(c);
   test::SyntheticBed bed;
-  bed.host(0.0030, 0.0050, 0.2);  // column 1, row 2
+  bed.host(0.0030, 0.0050, 0.2);   // column 1, row 2
   bed.host(0.0039, 0.0041, -0.1);  // same pixel
-  bed.host(0.0195, 0.0001, 0.0);  // column 9, row 0
-  bed.host(0.0100, 0.0300, 1.0);  // above the grid
+  bed.host(0.0195, 0.0001, 0.0);   // column 9, row 0
+  bed.host(0.0100, 0.0300, 1.0);   // above the grid
   set.observe(bed.sample(3), 0);
   set.observe(bed.sample(3), 1);
   const auto& m = set.lab()->map();
@@ -103,8 +105,8 @@ TEST(StatsObservers, SingleFrameFollowsTheIntruderAcrossTheSeam) {
     test::SyntheticBed bed;
     auto wrap = [&](double x) { return std::fmod(x + shift, c.width); };
     bed.intruder(wrap(0.010), 0.009);
-    bed.host(wrap(0.0141), 0.0031);   // 4.1 mm right: column h + 2, row 1
-    bed.host(wrap(0.0035), 0.0031);   // 6.5 mm left: column h − 3 (pixel [−7, −5) mm)
+    bed.host(wrap(0.0141), 0.0031);  // 4.1 mm right: column h + 2, row 1
+    bed.host(wrap(0.0035), 0.0031);  // 6.5 mm left: column h − 3 (pixel [−7, −5) mm)
     set.observe(bed.sample(0), shift > 0 ? 1 : 0);
   }
   const auto& m = set.single()->map();
@@ -119,10 +121,10 @@ TEST(StatsObservers, HaloRingCountsHostsBetweenItsRadii) {
   const Config c = test::small_config({.single = true}, 1);
   stats::StatsSet set(c);
   test::SyntheticBed bed;
-  bed.intruder(0.010, 0.009);    // centre of column h and of row 4 (rows span 8–10 mm)
-  bed.host(0.0165, 0.0091);      // pixel centre (+6 mm, 0): 6 mm from the intruder, in the ring [5, 9] mm
-  bed.host(0.0125, 0.0091);      // pixel centre (+2 mm, 0): inside the inner radius
-  bed.host(0.0005, 0.0031);      // pixel (−10 mm, 3 mm): > 9 mm → outside
+  bed.intruder(0.010, 0.009);  // centre of column h and of row 4 (rows span 8–10 mm)
+  bed.host(0.0165, 0.0091);    // pixel centre (+6 mm, 0): 6 mm from the intruder, in the ring [5, 9] mm
+  bed.host(0.0125, 0.0091);    // pixel centre (+2 mm, 0): inside the inner radius
+  bed.host(0.0005, 0.0031);    // pixel (−10 mm, 3 mm): > 9 mm → outside
   set.observe(bed.sample(2), 0);
   const auto& s = *set.single();
   EXPECT_DOUBLE_EQ(s.ring().estimate(2, 0).mean, 1.0);
@@ -172,8 +174,8 @@ TEST(StatsObservers, ClustersJoinIntrudersCloserThanDPlusD) {
   stats::StatsSet set(c);
   test::SyntheticBed bed;
   bed.intruder(0.001, 0.009);
-  bed.intruder(0.0185, 0.009);   // 2.5 mm away across the seam (< D + d = 8 mm): same cluster
-  bed.intruder(0.010, 0.009);    // 8.5 mm and 9 mm away: alone
+  bed.intruder(0.0185, 0.009);  // 2.5 mm away across the seam (< D + d = 8 mm): same cluster
+  bed.intruder(0.010, 0.009);   // 8.5 mm and 9 mm away: alone
   set.observe(bed.sample(0), 0);
   const auto& cl = *set.clusters();
   EXPECT_NEAR(cl.scalars().estimate(0, 0).mean, (0.0025 + 0.0025 + 0.0085) / 3, 1e-15);
@@ -182,9 +184,108 @@ TEST(StatsObservers, ClustersJoinIntrudersCloserThanDPlusD) {
   EXPECT_DOUBLE_EQ(cl.sizes().estimate(0, 1).mean, 2.0 / 3);  // two in a pair
 }
 
-// Impulse windows: every step's host–intruder impulse falls into exactly one slice window, so the windows of a
-// whole collision add up to the intruder's momentum change (velocity Verlet: Δv = Σ dt a once the contact has
-// begun and ended inside the observed steps).
+// The band: hosts per pixel in the rows whose centres lie within D/2 of the intruder's height, per relative
+// column.
+TEST(StatsObservers, SingleFrameBandCountsTheIntrudersRows) {
+  const Config c = test::small_config({.single = true}, 1);
+  stats::StatsSet set(c);
+  test::SyntheticBed bed;
+  bed.intruder(0.0105,
+               0.0099);  // rows 3, 4, 5 have centres 7, 9, 11 mm: within 3 mm of 9.9 mm; row 6 (13 mm) not
+  bed.host(0.0145, 0.0071);  // row 3, 4 mm right of the intruder: column h + 2
+  bed.host(0.0146, 0.0119);  // row 5, same column
+  bed.host(0.0065, 0.0101);  // row 5, 4 mm left: column h − 2
+  bed.host(0.0145, 0.0131);  // row 6: outside the band
+  set.observe(bed.sample(3), 0);
+  const auto& sf = *set.single();
+  const int h = c.half();
+  for (std::size_t g : {std::size_t(3), std::size_t(c.slices)}) {
+    EXPECT_DOUBLE_EQ(sf.band().estimate(g, h + 2).mean, 2.0 / 3) << g;
+    EXPECT_DOUBLE_EQ(sf.band().estimate(g, h - 2).mean, 1.0 / 3) << g;
+    EXPECT_DOUBLE_EQ(sf.band().estimate(g, h).mean, 0.0) << g;
+  }
+  EXPECT_EQ(sf.band().weight(4), 0);
+  for (int r = 0; r < c.nz; ++r)
+    EXPECT_DOUBLE_EQ(sf.band_rows()[3 * c.nz + r], r >= 3 && r <= 5 ? 1.0 / 3 : 0.0) << r;
+}
+
+// The gap: hosts per pixel area between the intruders and in equal regions just outside them, in the band of
+// their mean height; between − outside with the same samples.
+TEST(StatsObservers, PairFrameGapComparesBetweenWithOutside) {
+  Config c = test::small_config({.pair = true}, 2);
+  c.width = 0.1;
+  c.derive(0.02, 0.03);
+  stats::StatsSet set(c);
+  test::SyntheticBed bed;
+  bed.width = 0.1;
+  // Separation 16 mm (bin 2): gap g = 10 mm. Left outer region x ∈ [0.091, 0.101) wraps over the seam.
+  bed.intruder(0.020, 0.0100);
+  bed.intruder(0.004, 0.0104);  // slot 1 is the left one; mean height 10.2 mm, band 7.2 … 13.2 mm
+  bed.host(0.010, 0.0102);      // between (x ∈ [0.007, 0.017))
+  bed.host(0.016, 0.0080);      // between
+  bed.host(0.0005, 0.0120);     // outside left (wrapped: x − u0 = 0.0095 < g)
+  bed.host(0.026, 0.0110);      // outside right ([0.023, 0.033))
+  bed.host(0.024, 0.0140);      // right region but above the band
+  bed.host(0.040, 0.0100);      // beyond the outer regions
+  set.observe(bed.sample(7), 0);
+  const auto& pf = *set.pair();
+  const double pixels = 0.010 * 0.006 / (0.002 * 0.002);  // one region: 15 pixel areas
+  for (std::size_t g : {pf.group(7, 2), std::size_t(c.slices * c.bins + 2)}) {
+    EXPECT_NEAR(pf.gap().estimate(g, 0).mean, 2 / pixels, 1e-12) << g;
+    EXPECT_NEAR(pf.gap().estimate(g, 1).mean, 2 / (2 * pixels), 1e-12) << g;
+    EXPECT_NEAR(pf.gap().estimate(g, 2).mean, 2 / pixels - 1 / pixels, 1e-12) << g;
+  }
+  // Intruders overlapping in x leave no gap: no sample.
+  stats::StatsSet set2(c);
+  test::SyntheticBed close = bed;
+  close.x[1] = 0.016;  // 4 mm from the other: separation < D
+  set2.observe(close.sample(7), 0);
+  EXPECT_EQ(set2.pair()->gap().weight(set2.pair()->group(7, 0)), 0);
+}
+
+// The null of the cluster observer: two non-interacting intruders with independent uniform x on a ring of
+// width W are linked (|Δx| < D + d at equal heights) with probability 2 (D + d) / W.
+TEST(StatsObservers, ClusterNullMatchesIndependentUniformIntruders) {
+  Config c = test::small_config({.clusters = true}, 2);
+  c.width = 0.1;
+  c.derive(0.02, 0);
+  stats::StatsSet set(c);
+  test::SyntheticBed bed;
+  bed.width = 0.1;
+  bed.intruder(0.010, 0.009);
+  bed.intruder(0.060, 0.009);  // 50 mm apart: never a cluster
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    dem::Sample smp = bed.sample(i % c.slices);
+    smp.step = i;
+    set.observe(smp, i / c.slices);
+  }
+  const auto& nl = set.clusters()->null();
+  const double p = 2 * (c.intruder_diameter + c.host_diameter) / c.width;  // 0.16
+  const double sigma = std::sqrt(p * (1 - p) / n);
+  EXPECT_DOUBLE_EQ(nl.estimate(0, stats::Clusters::kClustered).mean, 0.0);
+  EXPECT_NEAR(nl.estimate(0, stats::Clusters::kClusteredNull).mean, p, 4 * sigma);
+  EXPECT_NEAR(nl.estimate(0, stats::Clusters::kClusteredExcess).mean, -p, 4 * sigma);
+  // The same trajectory gives the same draws (seeded by step and positions): a second set agrees exactly.
+  stats::StatsSet again(c);
+  for (int i = 0; i < 100; ++i) {
+    dem::Sample smp = bed.sample(i % c.slices);
+    smp.step = i;
+    again.observe(smp, i / c.slices);
+  }
+  stats::StatsSet first(c);
+  for (int i = 0; i < 100; ++i) {
+    dem::Sample smp = bed.sample(i % c.slices);
+    smp.step = i;
+    first.observe(smp, i / c.slices);
+  }
+  EXPECT_EQ(first.clusters()->null().sum(0, stats::Clusters::kClusteredNull),
+            again.clusters()->null().sum(0, stats::Clusters::kClusteredNull));
+}
+
+// Impulse windows: every step's host–intruder impulse falls into exactly one slice window, so the windows of
+// a whole collision add up to the intruder's momentum change (velocity Verlet: Δv = Σ dt a once the contact
+// has begun and ended inside the observed steps).
 TEST(StatsObservers, ImpulseWindowsAddUpToTheMomentumChange) {
   dem::World w = test::make_world(
       "[drive]\ngravity = 0\namplitude = 0\n"
@@ -213,7 +314,8 @@ TEST(StatsObservers, ImpulseWindowsAddUpToTheMomentumChange) {
   ASSERT_EQ(w.particles().vx[0] == v0, false) << "the host never hit the left intruder";
   const auto& f = set.pair()->force();
   double total = 0;  // Σ over windows of F · window, in N·s
-  for (int K = 0; K < c.bins; ++K) total += f.sum(c.slices * c.bins + K, 0) * c.window() * c.intruder_weight();
+  for (int K = 0; K < c.bins; ++K)
+    total += f.sum(c.slices * c.bins + K, 0) * c.window() * c.intruder_weight();
   const double dp = 0.027 * (w.particles().vx[0] - v0);
   EXPECT_NEAR(total, dp, 1e-9 * std::fabs(dp));
 }
