@@ -77,9 +77,30 @@ target_link_libraries(vb_viewer PUBLIC vb_render vb_core vb_io nlohmann_json::nl
                       PRIVATE PkgConfig::IMGUI PkgConfig::HTTPLIB tomlplusplus::tomlplusplus Threads::Threads)
 target_include_directories(vb_viewer INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Ensembles over MPI (Debian: libopenmpi-dev, openmpi-bin): found at configure time and then built in; without
+# it the same interface acts as a job of one rank (mpi/comm_serial.cpp) and everything else builds as before.
+option(VIBROBED_MPI "Build MPI ensembles (mpirun -np N vibrobed run --replicas R) when MPI is found" ON)
+if(VIBROBED_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(VIBROBED_MPI AND MPI_CXX_FOUND)
+  add_library(vb_mpi STATIC mpi/comm_mpi.cpp mpi/launch.cpp)
+  target_link_libraries(vb_mpi PUBLIC vb_core PRIVATE MPI::MPI_CXX)
+  set(VB_HAVE_MPI ON CACHE INTERNAL "MPI ensembles built in")
+  message(STATUS "vibrobed: MPI ensembles built in (MPI ${MPI_CXX_VERSION})")
+else()
+  add_library(vb_mpi STATIC mpi/comm_serial.cpp mpi/launch.cpp)
+  target_link_libraries(vb_mpi PUBLIC vb_core)
+  set(VB_HAVE_MPI OFF CACHE INTERNAL "MPI ensembles built in")
+  message(STATUS "vibrobed: MPI not found (apt-get install libopenmpi-dev): ensembles run on threads only, "
+                 "the mpi tests are skipped")
+endif()
+target_include_directories(vb_mpi INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp app/bench_accuracy.cpp app/merge.cpp app/analyze.cpp
             app/plan.cpp app/outputs.cpp app/snapshots.cpp)
-target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_stats nlohmann_json::nlohmann_json)
+target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_stats vb_mpi nlohmann_json::nlohmann_json)
 # The renderer's subcommands: render, compare, movie, bench render (and the Sample → ParticleView adapter).
 target_sources(vb_app PRIVATE app/render.cpp app/compare.cpp app/bench_render.cpp app/render_movie.cpp
                app/render_cli.cpp app/particle_view.cpp)
@@ -93,4 +114,4 @@ set_source_files_properties(app/statistics_curve.cpp PROPERTIES
   COMPILE_DEFINITIONS "VB_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 add_executable(vibrobed app/main.cpp)
-target_link_libraries(vibrobed PRIVATE vb_app vb_scene vb_core CLI11::CLI11)
+target_link_libraries(vibrobed PRIVATE vb_app vb_scene vb_mpi vb_core CLI11::CLI11)

@@ -79,3 +79,9 @@ set_tests_properties(browser.viewer PROPERTIES LABELS image SKIP_RETURN_CODE 77 
 add_test(NAME cli.serve_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/serve_live.sh $<TARGET_FILE:vibrobed>
          ${CMAKE_CURRENT_BINARY_DIR}/cli_serve)
 set_tests_properties(cli.serve_live PROPERTIES LABELS image TIMEOUT 180)
+
+# MPI ensembles (label mpi): bit-identical to threads and to merged array members, kill −9 + --resume, a failing
+# rank ends the job. Skipped (exit 77, with the reason) without MPI built in or without mpirun.
+add_test(NAME cli.mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh $<TARGET_FILE:vibrobed>
+         ${CMAKE_CURRENT_BINARY_DIR}/cli_mpi)
+set_tests_properties(cli.mpi PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300)

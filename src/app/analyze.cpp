@@ -102,6 +102,10 @@ SavedStats load_stats(const std::string& dir) {
     ByteReader rm(m->data(), m->size(), "checkpoint " + path + " (merged)");
     s.run_hashes = rm.get_vec<std::uint64_t>();
   }
+  if (const auto* t = c.find("replica")) {
+    ByteReader rt(t->data(), t->size(), "checkpoint " + path + " (replica)");
+    s.replica = ReplicaTag::from(rt);
+  }
   return s;
 }
 

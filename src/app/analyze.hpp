@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/replica.hpp"
 #include "dem/params.hpp"
 #include "scene/scene_def.hpp"
 #include "stats/analysis.hpp"
@@ -24,6 +25,7 @@ struct SavedStats {
   stats::StatsSet set;
   // Physics hashes (seed included) of every run merged in: the same trajectory must not be counted twice.
   std::vector<std::uint64_t> run_hashes;
+  std::optional<ReplicaTag> replica;  // a member of a replica set (checkpoint section "replica")
 };
 // The accumulators in DIR/checkpoint/state.ckpt (section "stats"); throws vb::Error naming what is missing.
 SavedStats load_stats(const std::string& dir);
@@ -47,8 +49,9 @@ nlohmann::json balance_json(const stats::Balance& b);
 
 // Writes OUT/checkpoint/state.ckpt (sections "stats" and "merged"), OUT/summary.json and OUT/fields for merged
 // statistics; `scene_toml` (may be empty) becomes OUT/scene.toml. Returns the summary.
+// `complete` false: partial statistics of a replica set still running (summary.json "complete": false).
 nlohmann::json write_merged(const std::string& out, const SavedStats& merged, const std::vector<std::string>& inputs,
-                            const std::string& scene_toml, const SavedStats* reference);
+                            const std::string& scene_toml, const SavedStats* reference, bool complete = true);
 
 // Prints the headline numbers of a "stats" summary object (halo depth, forces at 3–4 D, samples).
 void print_stats_report(const nlohmann::json& stats);

@@ -1,6 +1,8 @@
 // The vibrobed command: subcommands wire scene, core and outputs together.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "app/commands.hpp"
 #include "app/merge.hpp"
@@ -9,7 +11,19 @@
 #include "app/runner.hpp"
 #include "app/serve.hpp"
 #include "core/error.hpp"
+#include "mpi/comm.hpp"
 #include "scene/load.hpp"
+
+namespace {
+// An MPI job's rank ends the whole job on an error (every rank, with the message), so that no rank waits for
+// one that is gone and no partial result is taken for a whole one.
+int fail(const std::string& msg, int code) {
+  vb::mpi::Comm& comm = vb::mpi::Comm::world();
+  if (comm.parallel()) comm.abort(code, msg);
+  std::fprintf(stderr, "vibrobed: %s\n", msg.c_str());
+  return code;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"vibrobed: vibrated granular beds with intruders (2D DEM), phase-resolved statistics and figures"};
@@ -25,7 +39,10 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", ro.resume, "continue the run in --out from its checkpoint");
   run->add_option("--set", ro.sets, "override a scene key, e.g. --set contact.restitution=0.7")->take_all();
   run->add_flag("--quiet,-q", ro.quiet, "no progress or report");
-  run->add_option("--replicas", ro.replicas, "run N seeded replicas on N threads and merge their statistics");
+  run->add_option("--replicas", ro.replicas,
+                  "run N seeded replicas (on threads; under mpirun spread over the ranks) and merge their statistics");
+  run->add_option("--replica", ro.replica, "run member K (0 … N−1) of a replica set of --of N (array jobs)");
+  run->add_option("--of", ro.replica_of, "the size N of the replica set --replica K belongs to");
 
   std::string plan_scene, plan_out;
   std::vector<std::string> plan_sets;
@@ -104,6 +121,17 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
+    if (vb::mpi::launched_by_mpi()) {
+      if (!vb::mpi::mpi_compiled()) {
+        const char* n = std::getenv("OMPI_COMM_WORLD_SIZE");
+        if (n && std::atoi(n) > 1)
+          throw vb::Error("this vibrobed was built without MPI (OpenMPI was not found at configure time), so its " +
+                          std::string(n) + " ranks would all run the whole job: rebuild after apt-get install "
+                          "libopenmpi-dev, or run without mpirun");
+      }
+      vb::mpi::Comm::world();  // join the job before any work
+    }
+    const int rc = [&]() -> int {
     if (*run) {
       if (!scene_path.empty()) ro.scene_path = scene_path;
       return vb::app::run_scene(ro);
@@ -144,12 +172,13 @@ int main(int argc, char** argv) {
     auto opt_str = [](const std::string& v) { return v.empty() ? std::nullopt : std::optional<std::string>(v); };
     if (*merge) return vb::app::merge_command(merge_out, merge_dirs, opt_str(merge_ref));
     if (*analyze) return vb::app::analyze_command(analyze_dir, opt_str(analyze_ref));
+    return 0;
+    }();
+    vb::mpi::Comm::finalize();
+    return rc;
   } catch (const vb::Error& e) {
-    std::fprintf(stderr, "vibrobed: error: %s\n", e.what());
-    return 2;
+    return fail(std::string("error: ") + e.what(), 2);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vibrobed: unexpected error: %s\n", e.what());
-    return 4;
+    return fail(std::string("unexpected error: ") + e.what(), 4);
   }
-  return 0;
 }

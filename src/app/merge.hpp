@@ -11,6 +11,11 @@ namespace vb::app {
 int merge_command(const std::string& out, const std::vector<std::string>& dirs,
                   const std::optional<std::string>& reference);
 
+// Members of a replica set (tagged by --replicas, MPI ranks or --replica K --of N) in replica order, refusing a
+// set with a member missing or given twice, or members of different sets; untagged runs stay in the given order.
+struct SavedStats;
+void order_replica_set(std::vector<SavedStats>& runs);
+
 // Recomputes DIR/fields and the "stats" part of DIR/summary.json from the saved accumulators, no simulation.
 // The reference defaults to the scene's stats.reference.
 int analyze_command(const std::string& dir, const std::optional<std::string>& reference);

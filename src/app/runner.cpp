@@ -10,7 +10,10 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -24,6 +27,7 @@
 #include "dem/world.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "mpi/comm.hpp"
 #include "scene/load.hpp"
 #include "scene/physics.hpp"
 
@@ -72,6 +76,11 @@ class Runner {
     if (scene_.stats_enabled) stats_.emplace(stats_config(scene_, params_));
   }
 
+  // A member of a replica set: its tag goes into the checkpoint and the summary.
+  void set_replica(const ReplicaTag& t) { replica_ = t; }
+  // Called on the simulation thread with the statistics after every checkpoint written (ensembles forward them).
+  void set_checkpoint_listener(std::function<void(const stats::StatsSet&)> f) { listener_ = std::move(f); }
+
   void resume_from(const io::Checkpoint& c) {
     const auto* ws = c.find("world");
     const auto* bk = c.find("run");
@@ -79,6 +88,22 @@ class Runner {
       throw Error(dir_ + " holds merged statistics (from vibrobed merge or --replicas), not a run: continue a "
                          "replica set with --replicas N --resume, or resume the runs that were merged");
     if (!ws || !bk) throw Error("checkpoint " + ckpt_path_ + " lacks its world or run section");
+    std::optional<ReplicaTag> saved_tag;
+    if (const auto* t = c.find("replica")) {
+      ByteReader rt(t->data(), t->size(), "checkpoint " + ckpt_path_ + " (replica)");
+      saved_tag = ReplicaTag::from(rt);
+    }
+    if (saved_tag != replica_) {
+      auto name = [](const std::optional<ReplicaTag>& t) {
+        return t ? "replica " + std::to_string(t->index) + " of a set of " + std::to_string(t->of) : std::string("a single run");
+      };
+      throw Error("--resume: the run in " + dir_ + " is " + name(saved_tag) + ", not " + name(replica_) +
+                  ": resume it as it was started (" +
+                  (saved_tag ? "--replica " + std::to_string(saved_tag->index) + " --of " + std::to_string(saved_tag->of) +
+                                   ", or --replicas " + std::to_string(saved_tag->of) + " on its set's folder"
+                             : std::string("without --replica/--replicas")) +
+                  ")");
+    }
     ByteReader r(ws->data(), ws->size(), "checkpoint " + ckpt_path_ + " (world)");
     world_.load_state(r);
     ByteReader rb(bk->data(), bk->size(), "checkpoint " + ckpt_path_ + " (run)");
@@ -208,8 +233,10 @@ class Runner {
       stats_->save(ws);
       c.sections.emplace_back("stats", std::move(ws.data()));
     }
+    if (replica_) c.sections.emplace_back("replica", replica_->bytes());
     io::write_checkpoint(ckpt_path_, c);
     last_ckpt_ = now;
+    if (listener_ && stats_) listener_(*stats_);
   }
 
   nlohmann::json summary(bool complete, Clock::time_point now) const {
@@ -223,6 +250,7 @@ class Runner {
     j["complete"] = complete;
     j["state_hash"] = hex64(world_.state_hash());
     j["physics_hash"] = hex64(scene::physics_hash(scene_));
+    if (replica_) j["replica"] = replica_->json();
     j["particles"] = p.size();
     j["hosts"] = scene_.host_count();
     j["intruders"] = scene_.intruder_count();
@@ -340,6 +368,8 @@ class Runner {
   std::optional<stats::StatsSet> stats_;
   nlohmann::json last_summary_;
   RunMonitor* monitor_ = nullptr;
+  std::optional<ReplicaTag> replica_;
+  std::function<void(const stats::StatsSet&)> listener_;
   bool measuring_ = false;
   std::int64_t settle_steps_ = 0, measure_start_ = 0, steps_at_start_ = 0;
   std::string ckpt_path_;
@@ -403,74 +433,227 @@ int run_with_guard(Runner& r, const std::string& dir) {
   }
 }
 
-// N seeded replicas on N threads (threads only across replicas: each World stays single-threaded and
-// deterministic), each a normal run folder DIR/replicas/r<k>; their statistics merged into DIR.
+// Message tags of an ensemble job (MPI): a replica's statistics after one of its checkpoints, and a rank's
+// last word (its replicas' final statistics, or that it was interrupted), and rank 0's verdict.
+constexpr int kTagSnapshot = 11, kTagFinal = 12, kTagVerdict = 13;
+
+// One replica's statistics on the wire: u32 replica index, u64 length, the saved StatsSet.
+void pack_stats(ByteWriter& w, int r, const std::vector<unsigned char>& saved) {
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(r));
+  w.put_vec(saved);
+}
+std::vector<unsigned char> saved_bytes(const stats::StatsSet& st) {
+  ByteWriter w;
+  st.save(w);
+  return w.data();
+}
+stats::StatsSet load_saved(const std::vector<unsigned char>& b, const std::string& what) {
+  ByteReader r(b.data(), b.size(), what);
+  return stats::StatsSet::load(r);
+}
+
+constexpr int kMaxReplicas = 4096;
+
+// N seeded replicas, each a normal run folder DIR/replicas/r<k> (replica k of N), their statistics merged into
+// DIR in replica order. Threads run the replicas of one process (each World stays single-threaded and
+// deterministic); in an MPI job (`mpirun -np P`) rank p runs the replicas k with k mod P = p on its threads,
+// and rank 0 merges: at every checkpoint interval from the replicas' latest checkpointed statistics (partial
+// fields, summary.json "complete": false) and at the end. Merging is always replica 0 first, then 1, 2, …:
+// the same sums whatever ran where, so the result is bit-identical to threads alone or to `vibrobed merge` of
+// the members. A failing replica ends the whole job with its message; an interrupted one (Ctrl-C, SIGTERM)
+// leaves every replica checkpointed for --resume.
 int run_replicas(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
+  mpi::Comm& comm = mpi::Comm::world();
   if (!s.stats_enabled)
     throw Error("--replicas merges the replicas' statistics: enable them with --set stats.enabled=true (or "
                 "[stats] enabled = true in the scene)");
+  const int n = opt.replicas;
+  if (comm.size() > n)
+    throw Error("this MPI job has " + std::to_string(comm.size()) + " ranks but --replicas " + std::to_string(n) +
+                ": give at least one replica per rank (--replicas ≥ mpirun -np)");
+  {
+    // Every rank must run the same job: the same physics, length, replica count, folder and resume.
+    Hasher h;
+    h.value(scene::physics_hash(s));
+    h.value(s.cycles);
+    h.value(n);
+    h.text(dir);
+    h.value(opt.resume);
+    const auto all = comm.all_gather(h.digest());
+    for (int k = 1; k < comm.size(); ++k)
+      if (all[k] != all[0])
+        throw Error("rank " + std::to_string(k) + " of this MPI job was given another scene, length, --replicas, "
+                    "--out or --resume than rank 0: every rank must run the same command");
+  }
   const std::string own = dir + "/checkpoint/state.ckpt";
   if (io::file_exists(own) && io::read_checkpoint(own).find("world"))
     throw Error(dir + " holds a single run (" + own + "); give --replicas another --out folder");
-  const int n = opt.replicas;
-  std::vector<scene::SceneDef> scenes(n, s);
-  std::vector<std::string> dirs(n);
-  std::vector<std::optional<io::Checkpoint>> ckpts(n);
-  for (int r = 0; r < n; ++r) {
-    scenes[r].seed = replica_seed(s.seed, r);
-    dirs[r] = dir + "/replicas/r" + std::to_string(r);
-    ckpts[r] = prepare_dir(opt, scenes[r], dirs[r]);
+  std::vector<int> mine;
+  for (int r = comm.rank(); r < n; r += comm.size()) mine.push_back(r);
+  const std::size_t m = mine.size();
+  std::vector<scene::SceneDef> scenes(m, s);
+  std::vector<std::string> dirs(m);
+  std::vector<std::optional<io::Checkpoint>> ckpts(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    scenes[i].seed = replica_seed(s.seed, mine[i]);
+    dirs[i] = dir + "/replicas/r" + std::to_string(mine[i]);
+    ckpts[i] = prepare_dir(opt, scenes[i], dirs[i]);
   }
   const std::optional<SavedStats> ref = reference_for(s);
+  const bool talk = !opt.quiet && comm.rank() == 0;
+  // The latest checkpointed statistics of each replica of this process, for the partial merges.
+  std::mutex snap_mutex;
+  std::map<int, std::vector<unsigned char>> fresh;  // replica → saved StatsSet, not yet forwarded
   std::vector<std::unique_ptr<Runner>> runners;
-  for (int r = 0; r < n; ++r) {
-    io::make_dirs(dirs[r] + "/checkpoint");
-    runners.push_back(std::make_unique<Runner>(scenes[r], dirs[r], r == 0 && !opt.quiet, false, ref ? &*ref : nullptr));
-    if (ckpts[r]) {
-      runners[r]->resume_from(*ckpts[r]);
-      if (runners[r]->driven_cycles_done() > s.cycles)
-        throw Error("--resume: the run in " + dirs[r] + " already has " +
-                    std::to_string(runners[r]->driven_cycles_done()) + " measured cycles, more than the " +
+  for (std::size_t i = 0; i < m; ++i) {
+    const int r = mine[i];
+    io::make_dirs(dirs[i] + "/checkpoint");
+    runners.push_back(std::make_unique<Runner>(scenes[i], dirs[i], talk && r == 0, false, ref ? &*ref : nullptr));
+    runners[i]->set_replica({r, n, s.seed});
+    runners[i]->set_checkpoint_listener([&, r](const stats::StatsSet& st) {
+      std::vector<unsigned char> b = saved_bytes(st);
+      std::lock_guard<std::mutex> lock(snap_mutex);
+      fresh[r] = std::move(b);
+    });
+    if (ckpts[i]) {
+      runners[i]->resume_from(*ckpts[i]);
+      if (runners[i]->driven_cycles_done() > s.cycles)
+        throw Error("--resume: the run in " + dirs[i] + " already has " +
+                    std::to_string(runners[i]->driven_cycles_done()) + " measured cycles, more than the " +
                     std::to_string(s.cycles) + " requested");
     }
-    io::write_file_atomic(dirs[r] + "/scene.toml", scene::to_toml(scenes[r]));
+    io::write_file_atomic(dirs[i] + "/scene.toml", scene::to_toml(scenes[i]));
   }
-  io::write_file_atomic(dir + "/scene.toml", scene::to_toml(s));
+  if (comm.rank() == 0) io::write_file_atomic(dir + "/scene.toml", scene::to_toml(s));
   std::signal(SIGINT, on_sigint);
   std::signal(SIGTERM, on_sigint);
-  std::vector<int> rc(n, 0);
-  std::vector<std::exception_ptr> err(n);
-  {
-    std::vector<std::thread> threads;
-    for (int r = 0; r < n; ++r)
-      threads.emplace_back([&, r] {
-        try {
-          rc[r] = run_with_guard(*runners[r], dirs[r]);
-        } catch (...) {
-          err[r] = std::current_exception();
-        }
-      });
-    for (auto& t : threads) t.join();
-  }
-  for (int r = 0; r < n; ++r)
-    if (err[r]) {
+  std::vector<int> rc(m, 0);
+  std::vector<std::exception_ptr> err(m);
+  std::atomic<std::size_t> finished{0};
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < m; ++i)
+    threads.emplace_back([&, i] {
       try {
-        std::rethrow_exception(err[r]);
-      } catch (const Error& e) {
-        throw Error("replica " + std::to_string(r) + " (" + dirs[r] + "): " + e.what());
+        rc[i] = run_with_guard(*runners[i], dirs[i]);
+      } catch (...) {
+        err[i] = std::current_exception();
+      }
+      ++finished;
+    });
+
+  // Rank 0: the latest statistics of every replica, and the partial merges made from them.
+  std::map<int, std::vector<unsigned char>> latest;
+  std::vector<std::string> all_dirs(n);
+  for (int r = 0; r < n; ++r) all_dirs[r] = dir + "/replicas/r" + std::to_string(r);
+  auto merge_latest = [&](bool complete) {
+    SavedStats merged{dir, scene::physics_toml(s), scene::physics_hash(s), load_saved(latest.at(0), "replica 0"),
+                      {}, std::nullopt};
+    scene::SceneDef sr = s;
+    for (int r = 0; r < n; ++r) {
+      sr.seed = replica_seed(s.seed, r);
+      merged.run_hashes.push_back(scene::physics_hash(sr));
+      if (r > 0) merged.set.merge(load_saved(latest.at(r), "replica " + std::to_string(r)));
+    }
+    return write_merged(dir, merged, all_dirs, scene::to_toml(s), ref ? &*ref : nullptr, complete);
+  };
+  auto take_fresh = [&] {
+    std::map<int, std::vector<unsigned char>> f;
+    std::lock_guard<std::mutex> lock(snap_mutex);
+    f.swap(fresh);
+    return f;
+  };
+  // Hands this process's fresh snapshots to rank 0 (rank 0 keeps its own, and receives the others'); true when
+  // rank 0 got something new.
+  auto forward = [&] {
+    bool got = false;
+    for (auto& [r, b] : take_fresh()) {
+      if (comm.rank() == 0) {
+        latest[r] = std::move(b);
+        got = true;
+      } else {
+        ByteWriter w;
+        pack_stats(w, r, b);
+        comm.send(0, kTagSnapshot, w.data());
       }
     }
-  if (std::find(rc.begin(), rc.end(), 130) != rc.end()) return 130;
-  SavedStats merged{dir, scene::physics_toml(scenes[0]), scene::physics_hash(scenes[0]), *runners[0]->stats(),
-                    {scene::physics_hash(scenes[0])}};
-  for (int r = 1; r < n; ++r) {
-    merged.set.merge(*runners[r]->stats());
-    merged.run_hashes.push_back(scene::physics_hash(scenes[r]));
+    if (comm.rank() != 0) return false;
+    while (auto msg = comm.poll(kTagSnapshot)) {
+      ByteReader rd(msg->bytes.data(), msg->bytes.size(), "a replica's statistics from rank " + std::to_string(msg->source));
+      const int r = static_cast<int>(rd.get<std::uint32_t>());
+      latest[r] = rd.get_vec<unsigned char>();
+      got = true;
+    }
+    return got;
+  };
+  const auto interval = std::chrono::duration<double>(60.0 * s.checkpoint_minutes);
+  auto last_merge = Clock::now();
+  bool news = false;
+  while (finished < m) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    news = forward() || news;
+    if (comm.rank() == 0 && news && static_cast<int>(latest.size()) == n && Clock::now() - last_merge > interval) {
+      merge_latest(false);
+      last_merge = Clock::now();
+      news = false;
+    }
   }
-  const nlohmann::json j = write_merged(dir, merged, dirs, scene::to_toml(s), ref ? &*ref : nullptr);
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < m; ++i)
+    if (err[i]) {
+      std::string what;
+      try {
+        std::rethrow_exception(err[i]);
+      } catch (const std::exception& e) {
+        what = e.what();
+      }
+      const std::string msg = "replica " + std::to_string(mine[i]) + " (" + dirs[i] + "): " + what;
+      if (comm.parallel()) comm.abort(2, msg);
+      throw Error(msg);
+    }
+  forward();  // the snapshots of the final checkpoints are superseded by the final statistics below
+  const bool interrupted = std::find(rc.begin(), rc.end(), 130) != rc.end();
+  // Every rank's last word to rank 0: interrupted or not, and its replicas' final statistics.
+  int verdict = 0;
+  if (comm.rank() != 0) {
+    ByteWriter w;
+    w.put<std::uint8_t>(interrupted);
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(m));
+    for (std::size_t i = 0; i < m; ++i) pack_stats(w, mine[i], saved_bytes(*runners[i]->stats()));
+    comm.send(0, kTagFinal, w.data());
+    const mpi::Message v = comm.receive(0, kTagVerdict);
+    ByteReader rv(v.bytes.data(), v.bytes.size(), "rank 0's verdict");
+    return rv.get<std::int32_t>();
+  }
+  bool any_interrupted = interrupted;
+  for (std::size_t i = 0; i < m; ++i) latest[mine[i]] = saved_bytes(*runners[i]->stats());
+  for (int left = comm.size() - 1; left > 0;) {
+    forward();  // late snapshots: drained, and replaced by the finals
+    if (auto msg = comm.poll(kTagFinal)) {
+      ByteReader rd(msg->bytes.data(), msg->bytes.size(), "final statistics from rank " + std::to_string(msg->source));
+      any_interrupted = any_interrupted || rd.get<std::uint8_t>() != 0;
+      const auto count = rd.get<std::uint32_t>();
+      for (std::uint32_t q = 0; q < count; ++q) {
+        const int r = static_cast<int>(rd.get<std::uint32_t>());
+        latest[r] = rd.get_vec<unsigned char>();
+      }
+      --left;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  verdict = any_interrupted ? 130 : 0;
+  // Partial fields also when interrupted (every replica has checkpointed): "complete": false.
+  const nlohmann::json j = merge_latest(!any_interrupted);
+  for (int k = 1; k < comm.size(); ++k) {
+    ByteWriter w;
+    w.put<std::int32_t>(verdict);
+    comm.send(k, kTagVerdict, w.data());
+  }
+  if (verdict != 0) return verdict;
   if (!opt.quiet) {
-    std::printf("\nvibrobed: %s, %d replicas → %s (replica folders in %s/replicas)\n", s.name.c_str(), n, dir.c_str(),
-                dir.c_str());
+    const std::string ranks = comm.parallel() ? " on " + std::to_string(comm.size()) + " MPI ranks" : "";
+    std::printf("\nvibrobed: %s, %d replicas%s → %s (replica folders in %s/replicas)\n", s.name.c_str(), n,
+                ranks.c_str(), dir.c_str(), dir.c_str());
     if (j.contains("floor_force_balance"))
       std::printf("  floor force / weight = %.4f ± %.4f over %zu cycles\n",
                   j["floor_force_balance"]["ratio"].get<double>(), j["floor_force_balance"]["ratio_error"].get<double>(),
@@ -490,10 +673,35 @@ int run_scene(const RunOptions& opt) {
   if (opt.cycles && opt.seconds) throw Error("give --cycles or --seconds, not both");
   if (opt.cycles) s.cycles = *opt.cycles;
   if (opt.seconds) s.cycles = std::llround(*opt.seconds * s.frequency);
-  if (opt.replicas < 1 || opt.replicas > 4096)
-    throw Error("--replicas " + std::to_string(opt.replicas) + " is out of range: allowed 1 … 4096");
+  if (opt.replicas < 1 || opt.replicas > kMaxReplicas)
+    throw Error("--replicas " + std::to_string(opt.replicas) + " is out of range: allowed 1 … " +
+                std::to_string(kMaxReplicas));
   if (dir.empty()) dir = "out/" + s.name;
+  const mpi::Comm& comm = mpi::Comm::world();
+  if (opt.replica_of) {
+    // One member of a replica set (an array job): seeded as --replicas seeds member K, tagged "K of R".
+    const int k = opt.replica.value_or(-1), of = *opt.replica_of;
+    if (opt.replicas > 1) throw Error("give --replicas N (a whole set here) or --replica K --of N (one member), not both");
+    if (of < 1 || of > kMaxReplicas)
+      throw Error("--of " + std::to_string(of) + " is out of range: allowed 1 … " + std::to_string(kMaxReplicas));
+    if (k < 0 || k >= of)
+      throw Error("--replica " + std::to_string(k) + " is out of range for --of " + std::to_string(of) +
+                  ": members are numbered 0 … " + std::to_string(of - 1));
+    if (comm.parallel())
+      throw Error("--replica K --of N runs one member in one process; under mpirun use --replicas N instead");
+    if (!s.stats_enabled)
+      throw Error("--replica K --of N makes a member of a set to merge: enable statistics with --set "
+                  "stats.enabled=true (or [stats] enabled = true in the scene)");
+    RunOptions o = opt;
+    o.replica_tag = ReplicaTag{k, of, s.seed};
+    s.seed = replica_seed(s.seed, k);
+    return run_resolved(o, s, dir);
+  }
+  if (opt.replica) throw Error("--replica K needs --of N, the size of the set");
   if (opt.replicas > 1) return run_replicas(opt, s, dir);
+  if (comm.parallel())
+    throw Error("this is an MPI job of " + std::to_string(comm.size()) + " ranks, but a single run has nothing to "
+                "spread over them: give --replicas N (N ≥ " + std::to_string(comm.size()) + ")");
   if (!s.outputs.empty()) return run_outputs(opt, s, dir);
   return run_resolved(opt, s, dir);
 }
@@ -503,6 +711,7 @@ int run_resolved(const RunOptions& opt, const scene::SceneDef& s, const std::str
   const std::optional<SavedStats> ref = reference_for(s);
   io::make_dirs(dir + "/checkpoint");
   Runner r(s, dir, !opt.quiet, !opt.quiet, ref ? &*ref : nullptr);
+  if (opt.replica_tag) r.set_replica(*opt.replica_tag);
   if (c) {
     r.resume_from(*c);
     if (r.driven_cycles_done() > s.cycles)

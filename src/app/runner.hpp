@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "app/replica.hpp"
 #include "scene/scene_def.hpp"
 
 namespace vb::dem {
@@ -33,7 +34,12 @@ struct RunOptions {
   bool resume = false;
   std::vector<std::string> sets;
   bool quiet = false;
-  int replicas = 1;  // > 1: that many seeded replicas on as many threads, statistics merged into the folder
+  // > 1: that many seeded replicas on as many threads (spread over the ranks of an MPI job), statistics merged
+  // into the folder.
+  int replicas = 1;
+  // --replica K --of N: member K of a set of N (array jobs), seeded and tagged as --replicas would.
+  std::optional<int> replica, replica_of;
+  std::optional<ReplicaTag> replica_tag;  // set by run_scene for such a member
   RunMonitor* monitor = nullptr;  // single runs only
 };
 
