@@ -19,6 +19,18 @@ if(VIBROBED_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# The commit the build is configured from (summary.json, index.json, vibrobed --version); "unknown" outside git.
+set(VB_GIT_COMMIT "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+                  OUTPUT_VARIABLE vb_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE vb_git_rc)
+  if(vb_git_rc EQUAL 0 AND NOT vb_commit STREQUAL "")
+    set(VB_GIT_COMMIT ${vb_commit})
+  endif()
+endif()
+configure_file(src/core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/core/version.hpp @ONLY)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -1,8 +1,8 @@
 # One library per module; links are PRIVATE except where a module's headers expose another module's types
 # (DESIGN.md §2: dem sees only core; scene sees core and dem definitions; only app wires modules together).
 
-add_library(vb_core STATIC core/rng.cpp core/hash.cpp)
-target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(vb_core STATIC core/rng.cpp core/hash.cpp core/files.cpp)
+target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 
 add_library(vb_dem STATIC dem/params.cpp dem/neighbor.cpp dem/world.cpp dem/bed.cpp dem/gear.cpp)
@@ -21,7 +21,7 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET GLOBAL libpng)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
 
-add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp io/png.cpp)
+add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp io/png.cpp io/run_lock.cpp)
 target_link_libraries(vb_io PUBLIC vb_core PRIVATE nlohmann_json::nlohmann_json PkgConfig::PNG)
 
 # Renderer (DESIGN.md §5): OSMesa + GLSL from shaders/ (embedded at build time) + Dear ImGui's OpenGL3 backend,
@@ -99,7 +99,7 @@ endif()
 target_include_directories(vb_mpi INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp app/bench_accuracy.cpp app/merge.cpp app/analyze.cpp
-            app/plan.cpp app/outputs.cpp app/snapshots.cpp)
+            app/plan.cpp app/outputs.cpp app/snapshots.cpp app/provenance.cpp)
 target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_stats vb_mpi nlohmann_json::nlohmann_json)
 # The renderer's subcommands: render, compare, movie, bench render (and the Sample → ParticleView adapter).
 target_sources(vb_app PRIVATE app/render.cpp app/compare.cpp app/bench_render.cpp app/render_movie.cpp

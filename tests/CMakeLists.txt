@@ -36,6 +36,10 @@ set_tests_properties(cli.resume_equivalence PROPERTIES LABELS determinism)
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad)
 set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
+# Hostile input (issue 14): memory, flags, names and paths, compare's inputs, messages, two runs in one folder.
+add_test(NAME cli.hostile_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_hostile)
+set_tests_properties(cli.hostile_input PROPERTIES LABELS unit TIMEOUT 300)
 
 # Renderer (label unit: PNG, compare, colormaps, fields, embedded shaders; label image: OSMesa on llvmpipe,
 # golden images in tests/golden/, frame sink, render/compare commands). scripts/update-golden regenerates goldens.

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/merge.hpp"
+#include "app/provenance.hpp"
 #include "core/block_error.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -142,10 +143,12 @@ SavedStats load_reference(const std::string& ref_dir, const std::string& physics
 
 nlohmann::json write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference) {
   const stats::Analysis a = stats::analyse(set, reference ? &reference->set : nullptr);
-  io::write_fields(dir, a.fields);
+  io::write_fields(dir, a.fields, fields_about(dir, set.config()));
   nlohmann::json j;
-  j["reference"] = reference ? nlohmann::json(reference->dir) : nlohmann::json();
-  j["fields_dir"] = dir + "/fields";
+  // Paths relative to the run folder: outputs hold no absolute paths and survive moving the folder.
+  j["reference"] = reference ? nlohmann::json(relative_to_run(reference->dir, dir)) : nlohmann::json();
+  j["fields_dir"] = "fields";
+  j["conventions"] = conventions(set.config());
   for (const auto& s : a.scalars)
     j["scalars"][s.name] = {{"value", std::isfinite(s.value) ? nlohmann::json(s.value) : nlohmann::json()},
                             {"error", std::isfinite(s.error) ? nlohmann::json(s.error) : nlohmann::json()},
@@ -185,9 +188,9 @@ nlohmann::json balance_json(const stats::Balance& b) {
 void print_stats_report(const nlohmann::json& st) {
   auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
   const auto& sc = st["scalars"];
-  std::printf("  statistics: %.0f samples (%.0f cycles) in %.0f blocks from %.0f run(s); fields in %s\n",
+  std::printf("  statistics: %.0f samples (%.0f cycles) in %.0f blocks from %.0f run(s); fields in fields/\n",
               num(sc["samples"]["value"]), num(sc["cycles"]["value"]), num(sc["blocks"]["value"]),
-              num(sc["runs"]["value"]), st["fields_dir"].get<std::string>().c_str());
+              num(sc["runs"]["value"]));
   if (sc.contains("halo_depth"))
     std::printf("  halo depth (ring D/2+d … 1.5 D): %.4f ± %.4f (n_eff %.0f)\n", num(sc["halo_depth"]["value"]),
                 num(sc["halo_depth"]["error"]), num(sc["halo_depth"]["n_effective"]));

@@ -5,11 +5,17 @@
 
 #include "app/render_commands.hpp"
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 
 namespace vb::app {
 
 int compare_command(const CompareOptions& o) {
   if (o.rms < 0 || o.max < 0 || o.max > 255) throw Error("--rms must be ≥ 0 and --max 0–255");
+  if (!o.diff.empty())
+    for (const std::string& in : {o.a, o.b})
+      if (io::same_file(o.diff, in))
+        throw Error("--diff " + o.diff + " is the input " + in + ": writing the diff would overwrite it; give "
+                    "another file name");
   const io::Image a = io::read_png(o.a), b = io::read_png(o.b);
   io::Image diff;
   const render::CompareResult r = render::compare_images(a, b, o.diff.empty() ? nullptr : &diff);

@@ -12,6 +12,7 @@
 #include "app/serve.hpp"
 #include "core/error.hpp"
 #include "mpi/comm.hpp"
+#include "core/version.hpp"
 #include "scene/load.hpp"
 
 namespace {
@@ -26,7 +27,10 @@ int fail(const std::string& msg, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Line-buffered even into a file or pipe, so that a log of progress (stderr) and reports (stdout) reads in order.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   CLI::App app{"vibrobed: vibrated granular beds with intruders (2D DEM), phase-resolved statistics and figures"};
+  app.set_version_flag("--version", std::string("vibrobed ") + vb::kVersion + " (commit " + vb::kCommit + ")");
   app.require_subcommand(1);
 
   vb::app::RunOptions ro;
@@ -34,8 +38,9 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "simulate a scene (default: the built-in paper bed with two intruders)");
   run->add_option("scene", scene_path, "scene file (TOML)");
   run->add_option("--out,-o", ro.out_dir, "output folder (default out/<scene name>)");
-  run->add_option("--cycles", ro.cycles, "total driven cycles measured after settling");
-  run->add_option("--seconds", ro.seconds, "measured simulated seconds (instead of --cycles)");
+  std::string run_cycles, run_seconds;
+  run->add_option("--cycles", run_cycles, "total driven cycles measured after settling");
+  run->add_option("--seconds", run_seconds, "measured simulated seconds (instead of --cycles)");
   run->add_flag("--resume", ro.resume, "continue the run in --out from its checkpoint");
   run->add_option("--set", ro.sets, "override a scene key, e.g. --set contact.restitution=0.7")->take_all();
   run->add_flag("--quiet,-q", ro.quiet, "no progress or report");
@@ -104,7 +109,7 @@ int main(int argc, char** argv) {
   vb::app::RenderCli render_cli(app, *bench);
 
   vb::app::ServeOptions so;
-  double serve_seconds = 0;
+  std::string serve_seconds;
   auto* serve = app.add_subcommand("serve", "explore a run (DIR) or a live simulation (SCENE) in a web browser");
   serve->add_option("target", so.target, "run folder with fields/, or a scene file (default: the built-in scene, live)");
   serve->add_option("--port", so.port, "TCP port (0: any free one)");
@@ -134,6 +139,8 @@ int main(int argc, char** argv) {
     const int rc = [&]() -> int {
     if (*run) {
       if (!scene_path.empty()) ro.scene_path = scene_path;
+      if (run->count("--cycles")) ro.cycles = run_cycles;
+      if (run->count("--seconds")) ro.seconds = run_seconds;
       return vb::app::run_scene(ro);
     }
     if (*plan)
@@ -166,7 +173,7 @@ int main(int argc, char** argv) {
     if (*acc) return vb::app::bench_accuracy(ao);
     if (auto rc = render_cli.dispatch()) return *rc;
     if (*serve) {
-      if (serve_seconds > 0) so.seconds = serve_seconds;
+      if (serve->count("--seconds")) so.seconds = serve_seconds;
       return vb::app::serve_command(so);
     }
     auto opt_str = [](const std::string& v) { return v.empty() ? std::nullopt : std::optional<std::string>(v); };

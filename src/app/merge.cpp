@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "app/analyze.hpp"
+#include "app/provenance.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
 #include "io/atomic_file.hpp"
@@ -31,7 +32,9 @@ nlohmann::json write_merged(const std::string& out, const SavedStats& merged, co
   io::write_checkpoint(out + "/checkpoint/state.ckpt", c);
   if (!scene_toml.empty()) io::write_file_atomic(out + "/scene.toml", scene_toml);
   nlohmann::json j;
-  j["merged_from"] = inputs;
+  j["producer"] = producer_of_dir(out);
+  j["merged_from"] = nlohmann::json::array();
+  for (const auto& d : inputs) j["merged_from"].push_back(relative_to_run(d, out));
   j["runs"] = merged.set.runs();
   j["physics_hash"] = hex64(merged.physics_hash);
   j["complete"] = complete;

@@ -14,6 +14,7 @@
 #include "app/snapshots.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
+#include "io/npy.hpp"
 #include "scene/load.hpp"
 
 namespace vb::app {
@@ -54,23 +55,11 @@ RenderOptions render_options(const scene::FigureSpec& f, const std::string& dir)
 }
 
 void export_fields(const scene::ExportSpec& e, const std::string& dir) {
-  namespace fs = std::filesystem;
-  const fs::path from = fs::path(dir) / "fields", to = fs::path(dir) / "export" / e.format;
-  if (!fs::is_directory(from))
-    throw Error("[[export]]: " + from.string() + " does not exist (no fields were written)");
-  fs::create_directories(to);
-  std::vector<std::string> names = e.fields;
-  if (names.empty())
-    for (const auto& f : fs::directory_iterator(from))
-      if (f.path().extension() == ".npy") names.push_back(f.path().stem().string());
-  for (const auto& n : names) {
-    const fs::path src = from / (n + ".npy");
-    if (!fs::exists(src))
-      throw Error("export.fields: '" + n + "' is not among the fields in " + from.string());
-    fs::copy_file(src, to / src.filename(), fs::copy_options::overwrite_existing);
-  }
-  fs::copy_file(from / "index.json", to / "index.json", fs::copy_options::overwrite_existing);
-  std::printf("  %s (%zu fields)\n", to.string().c_str(), names.size());
+  const std::string from = dir + "/fields", to = dir + "/export/" + e.format;
+  if (!std::filesystem::is_directory(from))
+    throw Error("[[export]]: " + from + " does not exist (no fields were written)");
+  const std::vector<std::string> files = io::copy_fields(dir, to, e.fields);
+  std::printf("  %s (%zu files: values, errors, index.json)\n", to.c_str(), files.size());
 }
 
 // The separation bin of a two-intruder map figure: of the bins whose maps the run wrote (a bin needs samples at
@@ -187,6 +176,7 @@ int run_outputs(const RunOptions& opt, const scene::SceneDef& scene_in, const st
     if (!m.underlay.empty()) mo.fields = dir;
     mo.seconds = m.seconds;
     mo.rate = m.rate;
+    mo.rate_name = "[[movie]] rate";
     mo.fps = m.fps;
     mo.size = m.size;
     mo.speed = m.speed;

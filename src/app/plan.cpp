@@ -30,9 +30,6 @@ namespace {
 // as 1/√T (block averages over cycles longer than the correlation time). The fallback when no measured curve
 // (assets/accuracy/statistics.json, from `vibrobed bench accuracy`) is found.
 constexpr double kHaloDepth = 0.05, kHaloSnrAt200 = 6, kHaloSeconds = 200;
-// Bytes per map entry of an accumulator group (n and K sums, block sums of squares and cross terms), per
-// pixel and phase slice: 12 doubles; checked against the ~90 MB of the paper bed's two-intruder accumulators.
-constexpr double kBytesPerMapEntry = 96;
 // A movie frame as PNG: disks on a flat background compress to about 0.25 bytes per pixel (the demo's
 // 960×540 frames: 119 MB for 900).
 constexpr double kPngBytesPerPixel = 0.25;
@@ -295,8 +292,7 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
           "intruder_impulse: the pair observer logs it for force_md, but no output draws a force");
     if (need_ref) p.observers.push_back("lab (reference run)");
     stats::Config c = stats_config(s, prm);
-    const double groups = k == 2 ? 1 + c.bins : 1;
-    p.memory_bytes = groups * c.nx * c.nz * c.slices * kBytesPerMapEntry;
+    p.memory_bytes = c.peak_bytes();
   }
   const auto [ns, src] = throughput(o.root, o.measure);
   p.ns_per_particle_step = ns;
@@ -441,7 +437,7 @@ std::string plan_text(const Plan& p) {
   }
   o << "  wall time ~" << human_seconds(p.wall_s) << " (reference and statistics in parallel) at "
     << p.ns_per_particle_step << " ns per particle-step (" << p.throughput_source << ")\n";
-  if (p.stats) o << "  accumulators ~" << human_bytes(p.memory_bytes) << "\n";
+  if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
   if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
   char line[320];
   if (p.force_error) {

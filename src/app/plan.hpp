@@ -43,7 +43,7 @@ struct Plan {
   double ns_per_particle_step = 0;
   std::string throughput_source;  // "measured <date>" (cached) or "measured now"
   double wall_s = 0;              // the estimate: reference ∥ statistics (2 cores), then the movie
-  double memory_bytes = 0;        // the statistics accumulators
+  double memory_bytes = 0;        // B, the statistics at their peak (stats::Config::peak_bytes)
   std::int64_t frames = 0;
   double frame_disk_bytes = 0;
   double measured_seconds = 0;  // simulated seconds of statistics

@@ -51,6 +51,7 @@ struct MovieOptions {
   std::string out_dir;  // default out/<scene>
   double seconds = 1;   // driven seconds recorded
   double rate = 600;    // samples per simulated second (600 = one per phase slice)
+  std::string rate_name = "--rate";  // what errors about the rate name (a scene's movie: [[movie]] rate)
   double fps = 30;
   std::string size = "1280x720";
   bool speed = false;    // colour hosts by speed

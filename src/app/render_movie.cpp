@@ -46,7 +46,7 @@ int movie_command(const MovieOptions& o) {
   const dem::WorldParams prm = scene::make_world_params(s);
   // Sample times must fall on steps: the samples per cycle must divide the steps per cycle.
   const std::int64_t spc = prm.steps_per_cycle();
-  const std::int64_t stride = sample_stride(o.rate, s.frequency, spc, "--rate");
+  const std::int64_t stride = sample_stride(o.rate, s.frequency, spc, o.rate_name);
 
   std::optional<render::FieldSet> fields;
   render::Underlay under;

@@ -20,6 +20,7 @@
 
 #include "app/analyze.hpp"
 #include "app/outputs.hpp"
+#include "app/provenance.hpp"
 #include "core/block_error.hpp"
 #include "core/bytes.hpp"
 #include "core/error.hpp"
@@ -28,6 +29,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "mpi/comm.hpp"
+#include "io/run_lock.hpp"
 #include "scene/load.hpp"
 #include "scene/physics.hpp"
 
@@ -247,6 +249,7 @@ class Runner {
     const double sim = static_cast<double>(world_.step_count()) * params_.dt;
     json j;
     j["scene"] = scene_.name;
+    j["producer"] = producer(scene_);
     j["complete"] = complete;
     j["state_hash"] = hex64(world_.state_hash());
     j["physics_hash"] = hex64(scene::physics_hash(scene_));
@@ -395,11 +398,20 @@ std::uint64_t replica_seed(std::uint64_t seed, int r) {
 
 namespace {
 
-// The checkpoint to resume from (with --resume), after the checks that keep a run folder from being
-// overwritten or continued with other physics.
-std::optional<io::Checkpoint> prepare_dir(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
+// A run folder taken for this run: its lock (held while the run writes) and the checkpoint to resume from.
+struct PreparedDir {
+  io::RunLock lock;
+  std::optional<io::Checkpoint> checkpoint;
+};
+
+// Locks the folder (refusing one that another run is using), then the checks that keep a run folder from
+// being overwritten or continued with other physics.
+PreparedDir prepare_dir(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
   const std::string ckpt = dir + "/checkpoint/state.ckpt";
-  std::optional<io::Checkpoint> c;
+  if (opt.resume && !io::file_exists(ckpt))  // before the lock, which would create the folder
+    throw Error("--resume: " + ckpt + " does not exist; run without --resume to start this run");
+  PreparedDir p{io::RunLock(dir), std::nullopt};
+  std::optional<io::Checkpoint>& c = p.checkpoint;
   if (opt.resume) {
     if (!io::file_exists(ckpt))
       throw Error("--resume: " + ckpt + " does not exist; run without --resume to start this run");
@@ -411,7 +423,7 @@ std::optional<io::Checkpoint> prepare_dir(const RunOptions& opt, const scene::Sc
   } else if (io::file_exists(ckpt)) {
     throw Error(dir + " already holds a run (" + ckpt + "); continue it with --resume, or choose another --out");
   }
-  return c;
+  return p;
 }
 
 // The reference run whose lab-frame statistics serve an intruder run (stats.reference), checked before any
@@ -493,13 +505,13 @@ int run_replicas(const RunOptions& opt, const scene::SceneDef& s, const std::str
   const std::size_t m = mine.size();
   std::vector<scene::SceneDef> scenes(m, s);
   std::vector<std::string> dirs(m);
-  std::vector<std::optional<io::Checkpoint>> ckpts(m);
+  const std::optional<SavedStats> ref = reference_for(s);
+  std::vector<PreparedDir> prepared;
   for (std::size_t i = 0; i < m; ++i) {
     scenes[i].seed = replica_seed(s.seed, mine[i]);
     dirs[i] = dir + "/replicas/r" + std::to_string(mine[i]);
-    ckpts[i] = prepare_dir(opt, scenes[i], dirs[i]);
+    prepared.push_back(prepare_dir(opt, scenes[i], dirs[i]));
   }
-  const std::optional<SavedStats> ref = reference_for(s);
   const bool talk = !opt.quiet && comm.rank() == 0;
   // The latest checkpointed statistics of each replica of this process, for the partial merges.
   std::mutex snap_mutex;
@@ -515,8 +527,8 @@ int run_replicas(const RunOptions& opt, const scene::SceneDef& s, const std::str
       std::lock_guard<std::mutex> lock(snap_mutex);
       fresh[r] = std::move(b);
     });
-    if (ckpts[i]) {
-      runners[i]->resume_from(*ckpts[i]);
+    if (prepared[i].checkpoint) {
+      runners[i]->resume_from(*prepared[i].checkpoint);
       if (runners[i]->driven_cycles_done() > s.cycles)
         throw Error("--resume: the run in " + dirs[i] + " already has " +
                     std::to_string(runners[i]->driven_cycles_done()) + " measured cycles, more than the " +
@@ -671,8 +683,8 @@ int run_scene(const RunOptions& opt) {
   if (opt.resume && !path && !dir.empty() && io::file_exists(dir + "/scene.toml")) path = dir + "/scene.toml";
   scene::SceneDef s = resolve_scene(path, opt.sets);
   if (opt.cycles && opt.seconds) throw Error("give --cycles or --seconds, not both");
-  if (opt.cycles) s.cycles = *opt.cycles;
-  if (opt.seconds) s.cycles = std::llround(*opt.seconds * s.frequency);
+  if (opt.cycles) scene::apply_flag(s, "--cycles", "run.cycles", *opt.cycles);
+  if (opt.seconds) scene::apply_flag(s, "--seconds", "run.seconds", *opt.seconds);
   if (opt.replicas < 1 || opt.replicas > kMaxReplicas)
     throw Error("--replicas " + std::to_string(opt.replicas) + " is out of range: allowed 1 … " +
                 std::to_string(kMaxReplicas));
@@ -707,8 +719,9 @@ int run_scene(const RunOptions& opt) {
 }
 
 int run_resolved(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
-  std::optional<io::Checkpoint> c = prepare_dir(opt, s, dir);
   const std::optional<SavedStats> ref = reference_for(s);
+  const PreparedDir prepared = prepare_dir(opt, s, dir);
+  const std::optional<io::Checkpoint>& c = prepared.checkpoint;
   io::make_dirs(dir + "/checkpoint");
   Runner r(s, dir, !opt.quiet, !opt.quiet, ref ? &*ref : nullptr);
   if (opt.replica_tag) r.set_replica(*opt.replica_tag);

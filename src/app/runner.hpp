@@ -29,8 +29,9 @@ class RunMonitor {
 struct RunOptions {
   std::optional<std::string> scene_path;  // none: the built-in default (or DIR/scene.toml on --resume)
   std::string out_dir;                    // empty: out/<scene name>
-  std::optional<std::int64_t> cycles;
-  std::optional<double> seconds;
+  // --cycles and --seconds as typed: checked as run.cycles / run.seconds are, errors naming the flag.
+  std::optional<std::string> cycles;
+  std::optional<std::string> seconds;
   bool resume = false;
   std::vector<std::string> sets;
   bool quiet = false;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "dem/world.hpp"
 #include "scene/scene_def.hpp"
 
@@ -16,10 +17,10 @@ inline std::int64_t sample_stride(double rate, double frequency, std::int64_t st
   const double per_cycle = rate / frequency;
   const auto pc = static_cast<std::int64_t>(std::llround(per_cycle));
   if (pc < 1 || std::fabs(per_cycle - static_cast<double>(pc)) > 1e-9 || steps_per_cycle % pc != 0)
-    throw Error(what + " = " + std::to_string(rate) + " samples/s is " + std::to_string(per_cycle) +
+    throw Error(what + " = " + format_number(rate, 6) + " samples/s is " + format_number(per_cycle, 6) +
                 " per cycle, which must be a whole number dividing the " + std::to_string(steps_per_cycle) +
-                " steps per cycle (e.g. " + std::to_string(20 * frequency) + " per second, one per phase slice, or " +
-                std::to_string(frequency) + ", one per cycle)");
+                " steps per cycle (e.g. " + format_number(20 * frequency, 6) + " per second, one per phase slice, or " +
+                format_number(frequency, 6) + ", one per cycle)");
   return steps_per_cycle / pc;
 }
 

@@ -12,6 +12,7 @@
 #include "app/runner.hpp"
 #include "app/serve_live.hpp"
 #include "core/error.hpp"
+#include "scene/load.hpp"
 #include "viewer/server.hpp"
 #include "viewer/session.hpp"
 
@@ -56,7 +57,7 @@ int serve_command(const ServeOptions& o) {
       throw Error(o.target + " does not exist: give a run folder (with fields/) or a scene file");
     scene::SceneDef s =
         resolve_scene(o.target.empty() ? std::nullopt : std::optional<std::string>(o.target), o.sets);
-    if (o.seconds) s.cycles = std::llround(*o.seconds * s.frequency);
+    if (o.seconds) scene::apply_flag(s, "--seconds", "run.seconds", *o.seconds);
     if (!s.stats_enabled) {
       std::printf("vibrobed serve: statistics switched on for the live view (stats.enabled = true)\n");
       s.stats_enabled = true;

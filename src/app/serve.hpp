@@ -17,7 +17,7 @@ struct ServeOptions {
   std::vector<std::string> sets;  // live: scene overrides
   std::string out;                // live: the run folder (default out/<scene name>)
   bool resume = false;            // live: continue the run in --out
-  std::optional<double> seconds;  // live: measured simulated seconds
+  std::optional<std::string> seconds;  // live: measured simulated seconds, as typed (checked as run.seconds)
   bool paused = false;            // live: start with the simulation paused
   double stats_seconds = 1;       // live: wall seconds between analyses shown (at least)
 };

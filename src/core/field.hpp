@@ -13,6 +13,7 @@ struct Axis {
   std::string name;            // "slice", "z", "x", "bin", ...
   std::string unit;            // "m", "", ...
   std::vector<double> coords;  // coordinate of each index (bin centres for pixel axes)
+  std::string origin;          // what the coordinate is measured from (index.json "origin"; "" unknown)
   std::size_t size() const { return coords.size(); }
 };
 

@@ -1,14 +1,15 @@
 #include "io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 
 namespace vb::io {
 
@@ -45,13 +46,33 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   }
 }
 
-std::vector<unsigned char> read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read " + path);
-  return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), {});
+std::vector<unsigned char> read_file(const std::string& path, std::uint64_t max_bytes, const std::string& what) {
+  const std::string bytes = read_regular_file(path, max_bytes, what);
+  return std::vector<unsigned char>(bytes.begin(), bytes.end());
+}
+
+void remove_stale_temporaries(const std::string& folder) {
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator(folder, ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos || at + 5 >= name.size()) continue;
+    const std::string pid_text = name.substr(at + 5);
+    if (pid_text.size() > 9 || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    // Only a writer that no longer exists: a live process (even an unrelated one that reused the pid) keeps it.
+    if (pid == ::getpid() || pid <= 0 || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    if (it->is_regular_file(ec)) std::filesystem::remove(it->path(), ec);
+  }
 }
 
 bool file_exists(const std::string& path) { return std::filesystem::exists(path); }
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec) && !ec;
+}
 
 void make_dirs(const std::string& path) {
   std::error_code ec;

@@ -1,5 +1,6 @@
 #include "io/npy.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -56,7 +57,29 @@ std::vector<double> decode_npy(const std::vector<unsigned char>& b, std::vector<
   return v;
 }
 
-void write_fields(const std::string& dir, const std::vector<Field>& fields) {
+namespace {
+
+// index.json: what produced the fields and what their numbers mean ("about"), then the fields.
+void write_index(const std::string& fdir, const nlohmann::json& fields, const nlohmann::json& about) {
+  const nlohmann::json doc = {{"format", "vibrobed fields"}, {"version", 2}, {"about", about}, {"fields", fields}};
+  write_file_atomic(fdir + "/index.json",
+                    doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+nlohmann::json read_index(const std::string& fdir) {
+  const std::string ipath = fdir + "/index.json";
+  if (!file_exists(ipath)) throw Error(ipath + " does not exist: run the scene first (vibrobed run)");
+  try {
+    const auto bytes = read_file(ipath, std::uint64_t{1} << 30, "fields index");
+    return nlohmann::json::parse(bytes.begin(), bytes.end());
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ipath + " is not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace
+
+void write_fields(const std::string& dir, const std::vector<Field>& fields, const std::string& about_json) {
   const std::string fdir = dir + "/fields";
   make_dirs(fdir);
   nlohmann::json index = nlohmann::json::array();
@@ -71,26 +94,53 @@ void write_fields(const std::string& dir, const std::vector<Field>& fields) {
       e["error_file"] = f.name + ".err.npy";
     }
     e["axes"] = nlohmann::json::array();
-    for (const auto& a : f.axes) e["axes"].push_back({{"name", a.name}, {"unit", a.unit}, {"coords", a.coords}});
+    for (const auto& a : f.axes) {
+      nlohmann::json ja = {{"name", a.name}, {"unit", a.unit}, {"coords", a.coords}};
+      if (!a.origin.empty()) ja["origin"] = a.origin;
+      e["axes"].push_back(ja);
+    }
     e["attrs"] = f.attrs;
     index.push_back(e);
   }
-  write_file_atomic(fdir + "/index.json", index.dump(1) + "\n");
+  write_index(fdir, index, about_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(about_json));
+}
+
+std::vector<std::string> copy_fields(const std::string& from_dir, const std::string& to,
+                                     const std::vector<std::string>& names) {
+  const std::string fdir = from_dir + "/fields";
+  const nlohmann::json doc = read_index(fdir);
+  const nlohmann::json& all = doc.is_array() ? doc : doc.at("fields");
+  for (const auto& n : names) {
+    const bool known = std::any_of(all.begin(), all.end(), [&](const nlohmann::json& e) { return e.at("name") == n; });
+    if (!known) throw Error("export.fields: '" + n + "' is not among the fields in " + fdir);
+  }
+  make_dirs(to);
+  nlohmann::json kept = nlohmann::json::array();
+  std::vector<std::string> copied;
+  for (const auto& e : all) {
+    const std::string name = e.at("name").get<std::string>();
+    if (!names.empty() && std::find(names.begin(), names.end(), name) == names.end()) continue;
+    for (const char* k : {"file", "error_file"})
+      if (e.contains(k)) {
+        const std::string file = e[k].get<std::string>();
+        write_file_atomic(to + "/" + file, read_file(fdir + "/" + file));
+        copied.push_back(file);
+      }
+    kept.push_back(e);
+  }
+  write_index(to, kept, doc.is_object() ? doc.value("about", nlohmann::json::object()) : nlohmann::json::object());
+  copied.push_back("index.json");
+  return copied;
 }
 
 std::vector<Field> read_fields(const std::string& dir) {
   const std::string fdir = dir + "/fields";
   const std::string ipath = fdir + "/index.json";
-  if (!file_exists(ipath)) throw Error(ipath + " does not exist: run the scene first (vibrobed run)");
-  nlohmann::json index;
-  try {
-    const auto bytes = read_file(ipath);
-    index = nlohmann::json::parse(bytes.begin(), bytes.end());
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ipath + " is not valid JSON: " + e.what());
-  }
+  const nlohmann::json doc = read_index(fdir);
   std::vector<Field> out;
   try {
+    // Version 1 was the bare array of fields; version 2 is {"about": …, "fields": […]}.
+    const nlohmann::json& index = doc.is_array() ? doc : doc.at("fields");
     for (const auto& e : index) {
       Field f;
       f.name = e.at("name").get<std::string>();
@@ -98,7 +148,8 @@ std::vector<Field> read_fields(const std::string& dir) {
       f.units = e.value("units", "");
       f.samples = e.value("samples", 0.0);
       f.n_effective = e.value("n_effective", 0.0);
-      for (const auto& a : e.at("axes")) f.axes.push_back({a.at("name"), a.value("unit", ""), a.at("coords")});
+      for (const auto& a : e.at("axes"))
+        f.axes.push_back({a.at("name"), a.value("unit", ""), a.at("coords"), a.value("origin", "")});
       if (e.contains("attrs")) f.attrs = e["attrs"].get<std::map<std::string, double>>();
       std::vector<std::size_t> shape;
       const std::string vf = fdir + "/" + e.at("file").get<std::string>();

@@ -89,6 +89,16 @@ Image decode_png(const std::vector<unsigned char>& bytes, const std::string& wha
   pi.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_memory(&pi, bytes.data(), bytes.size()))
     throw Error(what + " is not a readable PNG (" + pi.message + ")");
+  // The header's size is checked before any pixel memory is taken: a small file may claim 65535² pixels, or
+  // inflate (a decompression bomb) to gigabytes.
+  if (pi.width > kMaxPngSide || pi.height > kMaxPngSide ||
+      std::uint64_t{pi.width} * pi.height > kMaxPngPixels) {
+    const std::string dims = std::to_string(pi.width) + "×" + std::to_string(pi.height);
+    png_image_free(&pi);
+    throw Error(what + " claims " + dims + " pixels, more than vibrobed reads (at most " +
+                std::to_string(kMaxPngSide) + " per side and " + std::to_string(kMaxPngPixels >> 20) +
+                " Mpixel)");
+  }
   const bool alpha = (pi.format & PNG_FORMAT_FLAG_ALPHA) != 0;
   pi.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
   Image img(static_cast<int>(pi.width), static_cast<int>(pi.height), alpha ? 4 : 3);
@@ -105,8 +115,7 @@ void write_png(const std::string& path, const Image& img, const PngOptions& opt)
 }
 
 Image read_png(const std::string& path) {
-  if (!file_exists(path)) throw Error("cannot read " + path + ": no such file");
-  return decode_png(read_file(path), path);
+  return decode_png(read_file(path, kMaxPngFileBytes, "PNG image"), path);
 }
 
 Image with_channels(const Image& img, int channels) {

@@ -30,6 +30,11 @@ struct PngOptions {
   static PngOptions movie() { return {1, true}; }
 };
 
+// The largest PNG read (decode_png refuses larger headers before allocating; read_png larger files).
+constexpr std::uint32_t kMaxPngSide = 16384;
+constexpr std::uint64_t kMaxPngPixels = std::uint64_t{64} << 20;  // 64 Mpixel: 256 MB as RGBA
+constexpr std::uint64_t kMaxPngFileBytes = std::uint64_t{256} << 20;
+
 std::vector<unsigned char> encode_png(const Image& img, const PngOptions& opt = {});
 // `what` names the source in error messages. RGBA when the file has alpha (or a transparent colour), else
 // RGB.

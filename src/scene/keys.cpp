@@ -1,5 +1,6 @@
 #include "scene/keys.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -21,7 +22,7 @@ double read_ranged(const toml::node& n, const std::string& where, double lo, dou
   const double v = read_number(n, where);
   const bool ok = lo_open ? (v > lo && v <= hi) : (v >= lo && v <= hi);
   if (!ok)
-    bad(where, "= " + format_number(v, 17) + " is out of range: allowed " + (lo_open ? "> " : "") + format_number(lo, 17) +
+    bad(where, "= " + format_shortest(v) + " is out of range: allowed " + (lo_open ? "> " : "") + format_number(lo, 17) +
                    " … " + format_number(hi, 17));
   return v;
 }
@@ -140,10 +141,10 @@ std::vector<KeySpec> build_table() {
   t.push_back(opt_number("drive", "amplitude", &SceneDef::amplitude, 0, 1, false, "m", "floor amplitude A (overrides Γ)"));
   t.push_back(number("drive", "gravity", &SceneDef::gravity, 0, 1e4, false, "m/s²", "gravitational acceleration (0 switches it off)"));
 
-  t.push_back(integer("run", "cycles", &SceneDef::cycles, 0, std::int64_t{1} << 40, "", "driven cycles measured after settling", false));
+  t.push_back(integer("run", "cycles", &SceneDef::cycles, 0, kMaxCycles, "", "driven cycles measured after settling", false));
   t.push_back(opt_number("run", "seconds", &SceneDef::seconds, 0, 1e9, false, "s", "measured simulated time (alternative to cycles)", false));
   t.push_back(number("run", "settle_seconds", &SceneDef::settle_seconds, 0, 1e6, false, "s", "undriven settling under gravity before the drive starts"));
-  t.push_back(integer("run", "settle_cycles", &SceneDef::settle_cycles, 0, std::int64_t{1} << 40, "", "driven cycles run before any measurement"));
+  t.push_back(integer("run", "settle_cycles", &SceneDef::settle_cycles, 0, kMaxCycles, "", "driven cycles run before any measurement"));
   t.push_back(number("run", "tc_over_dt", &SceneDef::tc_over_dt, 0, 1e6, true, "", "N: dt ≤ t_c(shortest pair) / N"));
   t.push_back(opt_number("run", "dt", &SceneDef::dt, 0, 1, true, "s", "time step upper bound (overrides tc_over_dt)"));
   {
@@ -189,6 +190,7 @@ std::vector<KeySpec> build_table() {
                       [](SceneDef& s, const toml::node& n, const std::string& w) {
                         auto v = n.value_exact<std::string>();
                         if (!v) bad(w, "must be a string");
+                        check_scene_name(*v, w);
                         s.name = *v;
                       },
                       [](const SceneDef& s, toml::table& tb) { tb.insert("name", s.name); }, false});
@@ -196,6 +198,18 @@ std::vector<KeySpec> build_table() {
 }
 
 }  // namespace
+
+// A scene name becomes a folder (out/NAME): one path component, no way up or out.
+void check_scene_name(const std::string& name, const std::string& where) {
+  const bool ok = !name.empty() && name.size() <= 128 && name.front() != '.' && name.front() != '-' &&
+                  std::all_of(name.begin(), name.end(), [](char c) {
+                    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                           c == '-' || c == '.';
+                  });
+  if (!ok)
+    throw Error(where + " = \"" + name + "\" cannot name a run folder (out/NAME): use letters, digits, '_', '-' "
+                "and '.' (not first), at most 128 characters, e.g. \"paper_fig3\"");
+}
 
 const std::vector<KeySpec>& key_table() {
   static const std::vector<KeySpec> t = build_table();

@@ -3,6 +3,7 @@
 // found against this table, docs are generated from it, and the resolved scene is written by it.
 #include <toml++/toml.h>
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -19,6 +20,12 @@ struct KeySpec {
 };
 
 const std::vector<KeySpec>& key_table();
+
+// The most cycles run.cycles and run.settle_cycles allow (and run.seconds may amount to).
+constexpr std::int64_t kMaxCycles = std::int64_t{1} << 40;
+// Throws vb::Error (prefixed by `where`) unless `name` can name a run folder out/NAME: one path component of
+// letters, digits, '_', '-', '.' (not first).
+void check_scene_name(const std::string& name, const std::string& where);
 const std::vector<std::string>& section_names();
 
 }  // namespace vb::scene

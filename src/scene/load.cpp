@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/format.hpp"
 #include "core/hash.hpp"
 #include "scene/keys.hpp"
 #include "scene/outputs_read.hpp"
@@ -61,7 +62,7 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
         auto d = v.value<double>();
         if (!d || !v.is_number()) throw Error(where + "." + key + " must be a number");
         if (!std::isfinite(*d) || std::fabs(*d) > 1e3)
-          throw Error(where + "." + key + " = " + std::to_string(*d) + " is out of range: allowed −1000 … 1000");
+          throw Error(where + "." + key + " = " + format_shortest(*d) + " is out of range: allowed −1000 … 1000");
         out = *d;
       };
       if (key == "species") {
@@ -88,24 +89,55 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
   }
 }
 
-void apply_override(toml::table& root, const std::string& assignment) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw Error("--set " + assignment + ": expected section.key=value, e.g. --set contact.restitution=0.7");
-  std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  const auto dot = key.find('.');
-  if (dot == std::string::npos) throw Error("--set " + assignment + ": the key needs its section, e.g. run.cycles");
-  const std::string sec = key.substr(0, dot), name = key.substr(dot + 1);
+// A TOML value written on the command line ("0.7", "true", "[[0.1, 0.02]]"; a bare word is a string).
+// Returned as its holder table {v = VALUE}.
+toml::table parse_value(const std::string& value, const std::string& label) {
+  // One value only: a line break would let the rest of the text add keys or sections nobody checks.
+  if (value.find_first_of("\n\r") != std::string::npos) {
+    std::string shown;
+    for (char c : label) shown += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
+    throw Error(shown + ": the value spans several lines; give one value (a key's value, no line breaks)");
+  }
   toml::table holder;
   try {
     holder = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
+    const bool numeric = !value.empty() && value.find_first_not_of("+-0123456789._eE") == std::string::npos;
+    if (numeric)
+      throw Error(label + ": '" + value + "' is not a number TOML can hold (integers are 64-bit); give a "
+                  "smaller value");
     holder = toml::table{{"v", value}};  // a bare word is a string
   }
+  if (holder.size() != 1) throw Error(label + ": give one value");
+  return holder;
+}
+
+// Applies `--set section.key=value` to the parsed scene; returns "section.key".
+std::string apply_override(toml::table& root, const std::string& assignment) {
+  const std::string label = "--set " + assignment;
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error(label + ": expected section.key=value, e.g. --set contact.restitution=0.7");
+  std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) throw Error(label + ": the key needs its section, e.g. run.cycles");
+  const std::string sec = key.substr(0, dot), name = key.substr(dot + 1);
+  const toml::table holder = parse_value(value, label);
   if (!root.contains(sec)) root.insert(sec, toml::table{});
   toml::table* st = root[sec].as_table();
-  if (!st) throw Error("--set " + assignment + ": [" + sec + "] is not a table");
-  st->insert_or_assign(name, *holder["v"].node());
+  if (!st) throw Error(label + ": [" + sec + "] is not a table");
+  st->insert_or_assign(name, *holder.get("v"));
+  return key;
+}
+
+// Measured cycles of `seconds` of drive, within run.cycles' range.
+std::int64_t cycles_of_seconds(double seconds, double frequency, const std::string& where) {
+  const double cycles = std::round(seconds * frequency);
+  if (!(cycles >= 0 && cycles <= static_cast<double>(kMaxCycles)))
+    throw Error(where + " = " + format_number(seconds, 6) + " s is " + format_number(cycles, 6) +
+                " cycles at drive.frequency = " + format_number(frequency, 6) + " Hz, more than run.cycles allows (" +
+                std::to_string(kMaxCycles) + "); give fewer seconds");
+  return static_cast<std::int64_t>(cycles);
 }
 
 void validate(const SceneDef& s, const std::string& src, const toml::table& root) {
@@ -118,6 +150,17 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
     if (static_cast<int>(s.intruder_positions.size()) > s.intruders)
       throw Error(src + ": intruders.positions lists " + std::to_string(s.intruder_positions.size()) +
                   " positions but intruders.count is " + std::to_string(s.intruders));
+    // Inside the periodic bed and above the floor's lowest position −A by at least the intruder's radius.
+    const double floor_z = -s.amplitude_value();
+    for (std::size_t i = 0; i < s.intruder_positions.size(); ++i) {
+      const double x = s.intruder_positions[i].x(), z = s.intruder_positions[i].y();
+      const double z_min = floor_z + 0.5 * s.intruder_diameter;
+      if (!(x >= 0 && x < s.width) || !(z >= z_min))
+        throw Error(src + ": intruders.positions[" + std::to_string(i) + "] = [" + format_number(x, 6) + ", " +
+                    format_number(z, 6) + "] m lies outside the bed: x must be in [0, bed.width = " +
+                    format_number(s.width, 6) + ") and z at least " + format_number(z_min, 6) +
+                    " (the floor's lowest position plus the intruder's radius)");
+    }
   }
   if (s.host_count() + s.intruder_count() == 0)
     throw Error(src + ": the scene has no particles: set bed.hosts or give a [[particle]] list");
@@ -134,7 +177,9 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
 }
 
 SceneDef from_table(toml::table& root, const std::string& source, const std::vector<std::string>& overrides) {
-  for (const auto& o : overrides) apply_override(root, o);
+  // Errors about an overridden key name the --set that gave it, not the file.
+  std::map<std::string, std::string> label;
+  for (const auto& o : overrides) label[apply_override(root, o)] = "--set " + o;
   SceneDef s;
   const auto& table = key_table();
   const auto& sections = section_names();
@@ -172,12 +217,16 @@ SceneDef from_table(toml::table& root, const std::string& source, const std::vec
         throw Error(source + ": unknown key " + sec + "." + key + line_of(kv) +
                     (near.empty() ? "" : "; did you mean " + sec + "." + near + "?"));
       }
-      it->read(s, kv, source + ": " + sec + "." + key + line_of(kv));
+      const auto given = label.find(sec + "." + key);
+      it->read(s, kv,
+               given != label.end() ? given->second + ": " + sec + "." + key : source + ": " + sec + "." + key + line_of(kv));
     }
   }
   validate(s, source, root);
   if (s.seconds) {
-    s.cycles = static_cast<std::int64_t>(std::llround(*s.seconds * s.frequency));
+    const auto given = label.find("run.seconds");
+    s.cycles = cycles_of_seconds(*s.seconds, s.frequency,
+                                 given != label.end() ? given->second + ": run.seconds" : source + ": run.seconds");
     s.seconds.reset();
   }
   return s;
@@ -200,16 +249,30 @@ SceneDef load_scene_text(const std::string& text, const std::string& source,
 }
 
 SceneDef load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read scene file " + path + ": check the path");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  SceneDef s = load_scene_text(ss.str(), path, overrides);
+  // A folder, a device (/dev/zero) or a huge file is refused before reading: a scene is a small text file.
+  SceneDef s = load_scene_text(read_regular_file(path, kMaxSceneBytes, "scene file"), path, overrides);
   if (s.name == "default") {
     std::string stem = path.substr(path.find_last_of('/') + 1);
     s.name = stem.substr(0, stem.rfind('.'));
+    check_scene_name(s.name, path + ": the scene's name (from its file name; set [scene] name)");
   }
   return s;
+}
+
+void apply_flag(SceneDef& s, const std::string& flag, const std::string& key, const std::string& value) {
+  const auto dot = key.find('.');
+  const auto& table = key_table();
+  const auto it = std::find_if(table.begin(), table.end(), [&](const KeySpec& k) {
+    return k.section == key.substr(0, dot) && k.key == key.substr(dot + 1);
+  });
+  if (it == table.end()) throw Error("apply_flag: no scene key " + key);
+  const std::string where = flag + " " + value + " (" + key + ")";
+  const toml::table holder = parse_value(value, where);
+  it->read(s, *holder.get("v"), where);
+  if (s.seconds) {
+    s.cycles = cycles_of_seconds(*s.seconds, s.frequency, where);
+    s.seconds.reset();
+  }
 }
 
 SceneDef default_scene(const std::vector<std::string>& overrides) {

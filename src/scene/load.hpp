@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,13 @@ namespace vb::scene {
 SceneDef load_scene_text(const std::string& text, const std::string& source,
                          const std::vector<std::string>& overrides = {});
 SceneDef load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// A command-line flag that stands for a scene key (`run --cycles N` is run.cycles = N): the value text is read
+// and checked by the key's own reader, and errors name the flag. run.seconds becomes run.cycles.
+void apply_flag(SceneDef& s, const std::string& flag, const std::string& key, const std::string& value);
+
+// The largest scene file read (a scene is a small text file; a folder or device is refused too).
+constexpr std::uint64_t kMaxSceneBytes = std::uint64_t{16} << 20;
 
 // The built-in default scene: the paper's bed (1000 hosts, 10 layers, Γ = 3.6, f = 30 Hz) with two intruders.
 SceneDef default_scene(const std::vector<std::string>& overrides = {});

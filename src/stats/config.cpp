@@ -1,5 +1,6 @@
 #include "stats/config.hpp"
 
+#include <cstdio>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -7,24 +8,80 @@
 
 namespace vb::stats {
 
+namespace {
+
+// Bytes of one BlockSums (block_sums.hpp): five sums per value, the cross term with two components, four per
+// group.
+double sums_bytes(double groups, double entries, double components) {
+  return 8.0 * (groups * entries * (5.0 * components + (components == 2 ? 1.0 : 0.0)) + 4.0 * groups);
+}
+
+std::string gigabytes(double b) {
+  char t[32];
+  std::snprintf(t, sizeof t, b >= 1e12 ? "%.1f TB" : "%.1f GB", b >= 1e12 ? b / 1e12 : b / 1e9);
+  return t;
+}
+
+}  // namespace
+
+double Config::accumulator_bytes() const {
+  const double px = static_cast<double>(nx) * nz, sl = slices, scratch = 8.0 * 2 * px;
+  double b = 0;
+  if (obs.lab) b += sums_bytes(sl, px, 2) + sums_bytes(sl, nz, 2) + scratch;
+  if (obs.single) b += sums_bytes(sl, px, 2) + sums_bytes(sl, 1, 1) + sums_bytes(sl + 1, 1, 1) + 8.0 * sl * nz + scratch;
+  if (obs.pair)
+    b += sums_bytes(sl * bins, px, 2) + sums_bytes(sl * bins, 1, 1) + sums_bytes((sl + 1) * bins, 1, 1) +
+         sums_bytes(1, total_bins, 1) + sums_bytes(1, fine_bins, 1) + 8.0 * (total_bins + fine_bins) + scratch;
+  if (obs.clusters) b += sums_bytes(1, 2, 1) + sums_bytes(1, intruders, 1) + sums_bytes(sl, 1, 1) + 16.0 * intruders;
+  return b;
+}
+
+double Config::peak_bytes() const {
+  // Map groups: the lab or single frame's slices, or every slice of every mapped separation bin.
+  const double groups = obs.pair ? static_cast<double>(slices) * bins : (obs.lab || obs.single ? slices : 0);
+  // The analysis writes up to four maps per group (n, K and their Δ against the reference), value and error.
+  const double fields = groups * nx * nz * 4 * 2 * 8.0;
+  return 2 * accumulator_bytes() + fields;  // the accumulators, their copy in a checkpoint being written
+}
+
 void Config::derive(double height, double max_separation) {
   if (!(pixel > 0)) throw Error("stats.pixel must be positive (m), e.g. 0.002");
-  const double cols = width / pixel;
+  // Counts are checked as doubles before they become ints: a tiny pixel must give an error, not an overflow.
+  const double cols = width / pixel, rows = std::ceil(height / pixel - 1e-9);
+  if (!(cols <= kMaxGridSide) || !(rows <= kMaxGridSide))
+    throw Error("stats.pixel = " + format_number(pixel, 6) + " m makes a grid of " + format_number(cols, 6) + " × " +
+                format_number(rows, 6) + " pixels over bed.width × stats.height (at most " +
+                format_number(kMaxGridSide, 6) + " per side): raise stats.pixel (the paper's is 0.002 m)");
   nx = static_cast<int>(std::llround(cols));
   // The periodic relative frames need the columns to tile the width exactly.
   if (nx < 3 || std::fabs(cols - nx) > 1e-9 * cols)
     throw Error("stats.pixel = " + format_number(pixel, 10) + " m does not divide bed.width = " + format_number(width, 10) +
                 " m into a whole number (≥ 3) of columns; choose a pixel side W/n, e.g. " + format_number(width / std::max(3.0, std::round(cols)), 10) + " m");
-  nz = static_cast<int>(std::ceil(height / pixel - 1e-9));
+  nz = static_cast<int>(rows);
   if (nz < 1) throw Error("stats.height = " + format_number(height, 10) + " m is less than one pixel; raise it");
   const double half_width = 0.5 * width;
   const double bin_width = intruder_diameter > 0 ? intruder_diameter : pixel;
-  total_bins = std::max(1, static_cast<int>(std::ceil(half_width / bin_width - 1e-9)));
-  fine_bins = std::max(1, static_cast<int>(std::ceil(half_width / pixel - 1e-9)));
+  const double all_bins = std::ceil(half_width / bin_width - 1e-9), fine = std::ceil(half_width / pixel - 1e-9);
+  if (!(all_bins <= kMaxGridSide))
+    throw Error("intruders.diameter = " + format_number(intruder_diameter, 6) + " m makes " + format_number(all_bins, 6) +
+                " separation bins across bed.width / 2 (at most " + format_number(kMaxGridSide, 6) +
+                "): the statistics bin separations by the intruder diameter");
+  total_bins = std::max(1, static_cast<int>(all_bins));
+  fine_bins = std::max(1, static_cast<int>(fine));
   const double reach = max_separation > 0 ? std::min(max_separation, half_width) : half_width;
   bins = obs.pair ? std::max(1, std::min(total_bins, static_cast<int>(std::ceil(reach / bin_width - 1e-9)))) : 0;
   if (block_cycles < 1) throw Error("stats.block_cycles must be at least 1");
   if (!(eos_clip > 0 && eos_clip < 1)) throw Error("stats.eos_clip must lie in (0, 1), e.g. 0.95");
+  // Refused before any run starts: the plan and the run both derive the grid here.
+  if (const double b = peak_bytes(); b > kMaxStatsBytes) {
+    std::string grid = format_number(nx, 6) + " × " + format_number(nz, 6) + " pixels × " + std::to_string(slices) +
+                       " slices";
+    if (obs.pair) grid += " × " + std::to_string(bins) + " separation bins (stats.max_separation)";
+    throw Error("the statistics would need about " + gigabytes(b) + " of memory (" + grid + " from stats.pixel = " +
+                format_number(pixel, 6) + " m and stats.height = " + format_number(height, 6) + " m), more than the " +
+                gigabytes(kMaxStatsBytes) + " vibrobed allows: raise stats.pixel, lower stats.height" +
+                (obs.pair ? std::string(" or stats.max_separation") : std::string()));
+  }
 }
 
 void Config::save(ByteWriter& w) const {

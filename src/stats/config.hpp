@@ -26,6 +26,10 @@ struct Observers {
   bool clusters = false;  // many intruders: nearest-neighbour distance, cluster sizes
 };
 
+// Limits of what a scene may ask the statistics to allocate (checked by Config::derive before any run).
+constexpr double kMaxGridSide = 1e5;     // pixels per side, separation bins
+constexpr double kMaxStatsBytes = 8e9;   // B, peak memory of the statistics
+
 struct Config {
   // The bed (copied from the scene so that analysis needs nothing else).
   double width = 0;              // m, periodic in x
@@ -62,8 +66,14 @@ struct Config {
   double rel_x_centre(int a) const { return (a - half()) * pixel; }
 
   // Derives the grid from width, pixel, the requested height and the reach of the mapped separation bins
-  // (0: all of 0 … W/2). Throws vb::Error naming the key when they do not make a grid.
+  // (0: all of 0 … W/2). Throws vb::Error naming the key when they do not make a grid, or when the statistics
+  // would need more than kMaxStatsBytes (peak_bytes), naming the keys and the memory.
   void derive(double height, double max_separation);
+  // Bytes the observers' accumulators hold (block_sums.hpp: five sums per value).
+  double accumulator_bytes() const;
+  // The most the statistics take at once: the accumulators, their serialised copy while a checkpoint is
+  // written, and the analysed fields (values and errors).
+  double peak_bytes() const;
 
   void save(ByteWriter& w) const;
   static Config load(ByteReader& r);

@@ -101,7 +101,8 @@ std::vector<InputEvent> parse_events_text(const std::string& text, int width, in
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error (syntax, invalid UTF-8) and out_of_range (a number such as 1e999 that no double holds).
     throw Error(std::string("input is not valid JSON: ") + e.what());
   }
   return parse_events(j, width, height);

@@ -1,6 +1,8 @@
 #include "viewer/server.hpp"
 
+#include <arpa/inet.h>
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -13,9 +15,11 @@
 namespace vb::viewer {
 namespace {
 
+// Replies never throw: text from the request (a path, a parser's message quoting the body) may hold bytes
+// that are not UTF-8; they are replaced rather than allowed to end the process.
 void json_reply(httplib::Response& res, int status, const nlohmann::json& j) {
   res.status = status;
-  res.set_content(j.dump(), "application/json");
+  res.set_content(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "application/json");
 }
 void error_reply(httplib::Response& res, int status, const std::string& msg) {
   json_reply(res, status, {{"error", msg}, {"status", status}});
@@ -41,7 +45,33 @@ std::optional<std::uint64_t> uint_param(const httplib::Request& req, const char*
 }  // namespace
 
 bool is_loopback(const std::string& host) {
-  return host == "127.0.0.1" || host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+  if (host == "localhost") return true;
+  in_addr a4{};
+  if (::inet_pton(AF_INET, host.c_str(), &a4) == 1) return (ntohl(a4.s_addr) >> 24) == 127;  // 127.0.0.0/8
+  in6_addr a6{};
+  return ::inet_pton(AF_INET6, host.c_str(), &a6) == 1 && IN6_IS_ADDR_LOOPBACK(&a6);
+}
+
+std::string request_refusal(const std::string& host_header, const std::string& origin, bool has_transfer_encoding,
+                            bool allow_remote) {
+  if (has_transfer_encoding)
+    return "chunked (Transfer-Encoding) bodies are not accepted: send the body with a Content-Length";
+  if (host_header.empty()) return "the request has no Host header";
+  // The name before the port: "[::1]:8080" → "::1", "localhost:8080" → "localhost".
+  std::string name = host_header;
+  if (!name.empty() && name.front() == '[') {
+    name = name.substr(1, name.find(']') == std::string::npos ? std::string::npos : name.find(']') - 1);
+  } else if (const auto colon = name.find(':'); colon != std::string::npos && name.find(':', colon + 1) == std::string::npos) {
+    name = name.substr(0, colon);
+  }
+  // A page elsewhere that resolves its own name to 127.0.0.1 (DNS rebinding) still sends its name as Host.
+  if (!allow_remote && !is_loopback(name))
+    return "Host '" + host_header + "' is not this machine: the viewer answers only requests addressed to "
+           "127.0.0.1, localhost or [::1] (serve with --allow-remote to accept other names)";
+  // Browsers send Origin with cross-site requests: only the viewer's own page may use the API.
+  if (!origin.empty() && origin != "http://" + host_header)
+    return "Origin '" + origin + "' is not the viewer's own page (http://" + host_header + ")";
+  return "";
 }
 
 Server::Server(Session& session, ServerOptions opt) : session_(session), opt_(std::move(opt)) {
@@ -58,6 +88,22 @@ Server::Server(Session& session, ServerOptions opt) : session_(session), opt_(st
   http_->set_read_timeout(5);
   http_->set_write_timeout(5);
   http_->set_default_headers({{"Cache-Control", "no-store"}, {"X-Content-Type-Options", "nosniff"}});
+  // SO_REUSEADDR only (restart while old connections linger), never SO_REUSEPORT: a second viewer on the same
+  // port must fail to bind instead of silently sharing the requests.
+  http_->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  // Before any body is read: refuse chunked bodies (httplib does not apply the payload limit to them),
+  // foreign Host names and foreign Origins.
+  http_->set_pre_routing_handler([allow = opt_.allow_remote](const httplib::Request& req, httplib::Response& res) {
+    const std::string why = request_refusal(req.get_header_value("Host"), req.get_header_value("Origin"),
+                                            req.has_header("Transfer-Encoding"), allow);
+    if (why.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    res.set_header("Connection", "close");
+    error_reply(res, req.has_header("Transfer-Encoding") ? 411 : (req.get_header_value("Host").empty() ? 400 : 403), why);
+    return httplib::Server::HandlerResponse::Handled;
+  });
   routes();
 }
 
@@ -105,7 +151,7 @@ void Server::routes() {
       try {
         json_reply(res, 200, session_.call(fn));
       } catch (const Error& e) {
-        error_reply(res, 500, e.what());
+        error_reply(res, 409, e.what());  // refused in this state (no fields yet, the export cap reached)
       }
     };
   };

@@ -7,7 +7,8 @@
 //   DIR/view.toml     POST /api/export   DIR/exports/view_NNN.png POST /api/export-frames
 //   DIR/exports/frames_NNN/slice_KK.png
 // Every answer is JSON or PNG with the right status: 400 bad input (with the reason), 404 unknown path, 405
-// wrong method, 413 too large. No route reads or writes a path a request names, so nothing outside the run
+// wrong method, 409 refused in this state (no fields, export cap), 411 chunked body, 413 too large, 403 a
+// Host or Origin that is not the viewer's own. No route reads or writes a path a request names, so nothing outside the run
 // folder can be reached.
 #include <atomic>
 #include <cstddef>
@@ -60,6 +61,11 @@ class Server {
   std::atomic<bool> run_called_{false}, stop_called_{false}, run_returned_{false};
 };
 
+// 127.0.0.0/8, ::1 or "localhost" (an address that merely starts with "127." is not enough).
 bool is_loopback(const std::string& host);
+// Why a request is refused before routing ("" when it is not): a chunked body, a missing Host, a Host that is not
+// loopback (unless allow_remote), an Origin other than the page's own (http://HOST).
+std::string request_refusal(const std::string& host_header, const std::string& origin, bool has_transfer_encoding,
+                            bool allow_remote);
 
 }  // namespace vb::viewer

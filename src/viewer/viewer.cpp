@@ -402,13 +402,26 @@ std::string Viewer::status_line() const {
 std::string Viewer::next_path(const std::string& folder, const std::string& stem,
                               const std::string& ext) const {
   io::make_dirs(folder);
-  for (int i = 1; i < 100000; ++i) {
+  // What the viewer may write is capped, so that no client (a script, a stuck button) fills the disk.
+  std::size_t entries = 0;
+  std::uintmax_t bytes = 0;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(folder, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (it.depth() == 0) ++entries;
+    if (it->is_regular_file(ec)) bytes += it->file_size(ec);
+  }
+  if (entries >= kMaxSaved || bytes >= kMaxSavedBytes)
+    throw Error(folder + " holds " + std::to_string(entries) + " entries (" + std::to_string(bytes >> 20) +
+                " MB), the viewer's cap (" + std::to_string(kMaxSaved) + " entries, " +
+                std::to_string(kMaxSavedBytes >> 20) + " MB): move some away to save more");
+  for (std::size_t i = 1; i <= kMaxSaved; ++i) {
     char b[32];
-    std::snprintf(b, sizeof b, "%03d", i);
+    std::snprintf(b, sizeof b, "%03zu", i);
     const std::string p = folder + "/" + stem + b + ext;
     if (!std::filesystem::exists(p)) return p;
   }
-  throw Error(folder + " is full (99999 files): move some away");
+  throw Error(folder + " has no free name below " + stem + std::to_string(kMaxSaved) + ext + ": move some away");
 }
 
 std::string Viewer::save_view() {

@@ -3,6 +3,7 @@
 // input fed to ImGui one transition per UI frame (so a click that arrives as down+up in one request still
 // clicks), pointer drags and the wheel on the map moving the camera. The server (server.hpp) and the
 // scripted-input test drive the same object. Single-threaded: call it from the thread that owns the Canvas.
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -18,6 +19,10 @@
 #include "viewer/view_state.hpp"
 
 namespace vb::viewer {
+
+// The most the viewer writes into each of DIR/views and DIR/exports (a frame set counts as one entry).
+constexpr std::size_t kMaxSaved = 200;
+constexpr std::uintmax_t kMaxSavedBytes = std::uintmax_t{512} << 20;
 
 // What a live simulation shows in the panel and lets the panel control.
 struct LiveControls {
@@ -73,6 +78,8 @@ class Viewer {
   void request(int action) { pending_action_ = action; }
   void run_pending_action();
   std::string status_line() const;
+  // The next free numbered name in `folder`; throws vb::Error once the folder holds kMaxSaved entries or
+  // kMaxSavedBytes (views/ and exports/ each).
   std::string next_path(const std::string& folder, const std::string& stem, const std::string& ext) const;
 
   render::Canvas& canvas_;

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -18,6 +19,7 @@
 #include "render/synthetic.hpp"
 #include "viewer/server.hpp"
 #include "viewer/session.hpp"
+#include "viewer/viewer.hpp"
 
 using namespace vb;
 using namespace vb::viewer;
@@ -227,4 +229,82 @@ TEST(Server, RefusesToListenBeyondLoopbackWithoutTheFlag) {
   }
   EXPECT_TRUE(is_loopback("127.0.0.1"));
   EXPECT_FALSE(is_loopback("192.168.1.2"));
+}
+
+// Issue 14, defect 1: a path or a body that is not UTF-8, or a number no double holds, is a 400/404 answer,
+// never an abort (the reply used to build JSON from the raw bytes and throw past every handler).
+TEST(Server, BytesThatAreNotUtf8NeverKillTheServer) {
+  EXPECT_NE(raw("GET /%ff HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").find(" 404"), std::string::npos);
+  EXPECT_NE(raw("GET /\xff\xfe HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").find(" 40"), std::string::npos);
+  auto c = fx().client();
+  auto big = c.Post("/api/input", R"([{"type": "move", "x": 1e999, "y": 0}])", "application/json");
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->status, 400) << big->body;
+  EXPECT_NO_THROW((void)nlohmann::json::parse(big->body));
+  auto bad = c.Post("/api/input", "[{\"type\": \"text\", \"text\": \"\xff\xfe\"}]", "application/json");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400) << bad->body;
+  EXPECT_NE(nlohmann::json::parse(bad->body)["error"].get<std::string>().find("not valid JSON"), std::string::npos);
+  EXPECT_EQ(c.Get("/api/state")->status, 200);
+}
+
+// Defect 5: chunked bodies bypassed the body limit (httplib reads them whole); they are refused before reading.
+TEST(Server, ChunkedBodiesAreRefusedBeforeTheyAreRead) {
+  const std::string r = raw(
+      "POST /api/input HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+      "Transfer-Encoding: chunked\r\n\r\n2\r\n[]\r\n0\r\n\r\n");
+  EXPECT_NE(r.find(" 411"), std::string::npos) << r;
+  EXPECT_EQ(fx().client().Get("/api/state")->status, 200);
+}
+
+// Defect 8: a page elsewhere (another Origin, or a rebound DNS name as Host) cannot use the API.
+TEST(Server, RefusesForeignHostAndOrigin) {
+  EXPECT_NE(raw("GET /api/state HTTP/1.1\r\nHost: evil.example\r\n\r\n").find(" 403"), std::string::npos);
+  EXPECT_NE(raw("GET /api/state HTTP/1.1\r\nHost: 127.evil.example:80\r\n\r\n").find(" 403"), std::string::npos);
+  EXPECT_NE(raw("GET /api/state HTTP/1.1\r\n\r\n").find(" 400"), std::string::npos);
+  auto c = fx().client();
+  auto foreign = c.Post("/api/save-view", httplib::Headers{{"Origin", "http://evil.example"}}, "", "application/json");
+  ASSERT_TRUE(foreign);
+  EXPECT_EQ(foreign->status, 403);
+  EXPECT_NE(foreign->body.find("Origin"), std::string::npos);
+  const std::string own = "http://127.0.0.1:" + std::to_string(fx().port);
+  auto mine = c.Get("/api/state", httplib::Headers{{"Origin", own}});
+  ASSERT_TRUE(mine);
+  EXPECT_EQ(mine->status, 200);
+  EXPECT_TRUE(is_loopback("127.0.0.2"));
+  EXPECT_TRUE(is_loopback("::1"));
+  EXPECT_TRUE(is_loopback("localhost"));
+  EXPECT_FALSE(is_loopback("127.evil.example"));
+  EXPECT_FALSE(is_loopback("127.0.0.1.example"));
+  EXPECT_FALSE(is_loopback("1270.0.0.1"));
+  EXPECT_EQ(request_refusal("viewer.lan:8080", "", false, true), "");
+}
+
+// Defect 8: a second viewer on a taken port is refused (no SO_REUSEPORT sharing of requests).
+TEST(Server, APortIsBoundOnce) {
+  ServerOptions o;
+  o.port = fx().port;
+  Server second(*fx().session, o);
+  try {
+    second.bind();
+    FAIL() << "a second server bound port " << o.port;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("in use"), std::string::npos) << e.what();
+  }
+}
+
+// Defect 8: what the API writes is capped (views/ and exports/ each).
+TEST(Server, WritesAreCapped) {
+  const std::string views = fx().dir + "/views";
+  std::filesystem::create_directories(views);
+  for (std::size_t i = 0; i < kMaxSaved; ++i) std::ofstream(views + "/filler_" + std::to_string(i)) << "x";
+  auto c = fx().client();
+  auto s = c.Post("/api/save-view", "", "application/json");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->status, 409) << s->body;
+  EXPECT_NE(s->body.find("cap"), std::string::npos) << s->body;
+  std::filesystem::remove_all(views);
+  auto again = c.Post("/api/save-view", "", "application/json");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 200) << again->body;
 }
