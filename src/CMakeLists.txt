@@ -1,5 +1,5 @@
 # One library per module; links are PRIVATE except where a module's headers expose another module's types
-# (DESIGN.md §2: dem sees only core; scene sees core and dem definitions; only app wires modules together).
+# (docs/ARCHITECTURE.md: dem sees only core; scene sees core and dem definitions; only app wires modules together).
 
 add_library(vb_core STATIC core/rng.cpp core/hash.cpp core/files.cpp)
 target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
@@ -24,7 +24,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
 add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp io/png.cpp io/run_lock.cpp)
 target_link_libraries(vb_io PUBLIC vb_core PRIVATE nlohmann_json::nlohmann_json PkgConfig::PNG)
 
-# Renderer (DESIGN.md §5): OSMesa + GLSL from shaders/ (embedded at build time) + Dear ImGui's OpenGL3 backend,
+# Renderer (docs/ARCHITECTURE.md, Rendering): OSMesa + GLSL from shaders/ (embedded at build time) + Dear ImGui's OpenGL3 backend,
 # built from Debian's libimgui-dev source. Sees core, io and the Field contract only.
 set(VB_SHADER_FILES ${PROJECT_SOURCE_DIR}/shaders/disk.vert ${PROJECT_SOURCE_DIR}/shaders/disk.frag
     ${PROJECT_SOURCE_DIR}/shaders/field.vert ${PROJECT_SOURCE_DIR}/shaders/field.frag)
@@ -52,13 +52,13 @@ target_include_directories(vb_render PRIVATE ${IMGUI_INCLUDEDIR}/backends)
 set_source_files_properties(render/imgui_backend.cpp PROPERTIES
   COMPILE_DEFINITIONS "IMGUI_OPENGL3_BACKEND_SOURCE=\"${VB_IMGUI_OPENGL3_BACKEND}\"" COMPILE_OPTIONS "-w")
 
-# stats sees core and the dem Sample view only (DESIGN.md §2); its headers expose dem::Sample.
+# stats sees core and the dem Sample view only (docs/ARCHITECTURE.md); its headers expose dem::Sample.
 add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observers.cpp stats/stats_set.cpp
             stats/eos.cpp stats/analysis.cpp)
 target_link_libraries(vb_stats PUBLIC vb_core PRIVATE vb_dem)
 target_include_directories(vb_stats INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-# The interactive viewer (DESIGN.md §5): a view of saved or live Fields, an ImGui panel fed with input
+# The interactive viewer (docs/ARCHITECTURE.md): a view of saved or live Fields, an ImGui panel fed with input
 # forwarded from a browser, a render thread, and its HTTP backend (Debian: libcpp-httplib-dev). The page in
 # viewer/web/ is embedded at build time. Sees core, io and render.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
@@ -72,7 +72,7 @@ add_custom_command(OUTPUT ${VB_WEB_CPP}
   DEPENDS ${VB_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/core/embed_files.cmake
   COMMENT "Embedding the viewer's page from src/viewer/web" VERBATIM)
 add_library(vb_viewer STATIC viewer/view_state.cpp viewer/view_frame.cpp viewer/input.cpp viewer/viewer.cpp
-            viewer/source.cpp viewer/session.cpp viewer/server.cpp ${VB_WEB_CPP})
+            viewer/source.cpp viewer/session.cpp viewer/server.cpp viewer/request_check.cpp ${VB_WEB_CPP})
 target_link_libraries(vb_viewer PUBLIC vb_render vb_core vb_io nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::IMGUI PkgConfig::HTTPLIB tomlplusplus::tomlplusplus Threads::Threads)
 target_include_directories(vb_viewer INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

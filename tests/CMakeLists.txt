@@ -89,3 +89,18 @@ set_tests_properties(cli.serve_live PROPERTIES LABELS image TIMEOUT 180)
 add_test(NAME cli.mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh $<TARGET_FILE:vibrobed>
          ${CMAKE_CURRENT_BINARY_DIR}/cli_mpi)
 set_tests_properties(cli.mpi PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Fuzz targets in their sanitizer build (clang++, libFuzzer, ASan + UBSan; scripts/fuzz): built once, then each
+# runs VB_FUZZ_SECONDS (30) over its corpus in tests/fuzz/corpus. Skipped (77) without clang's libFuzzer.
+add_test(NAME fuzz.build COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --build ${CMAKE_BINARY_DIR}/fuzz)
+set_tests_properties(fuzz.build PROPERTIES LABELS fuzz FIXTURES_SETUP fuzz_targets SKIP_RETURN_CODE 77 TIMEOUT 1200)
+foreach(target scene http png)
+  add_test(NAME fuzz.${target} COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --run ${target} ${CMAKE_BINARY_DIR}/fuzz)
+  set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz FIXTURES_REQUIRED fuzz_targets SKIP_RETURN_CODE 77
+                       TIMEOUT 300)
+endforeach()
+
+# The Python loader (python/vibrobed) against a real run: Debian's /usr/bin/python3 with python3-numpy (xarray
+# optional: its test is skipped without it). Skipped (77) when numpy is missing.
+add_test(NAME python.loader COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\" \"$2\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_loader.py $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/python_loader)
+set_tests_properties(python.loader PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -13,7 +13,9 @@ namespace vb {
 std::string read_regular_file(const std::string& path, std::uint64_t max_bytes, const std::string& what) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
-    throw Error("cannot read " + what + " " + path + ": " + std::strerror(errno) + "; check the path");
+    throw Error("cannot read " + what + " " + path + ": " +
+                (errno == ENOENT ? std::string("no such file") : std::string(std::strerror(errno))) +
+                "; check the path");
   if (S_ISDIR(st.st_mode)) throw Error("cannot read " + what + " " + path + ": it is a folder; give a file");
   if (!S_ISREG(st.st_mode))
     throw Error("cannot read " + what + " " + path + ": not a regular file (a device, pipe or socket); give a file");

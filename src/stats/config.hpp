@@ -2,7 +2,7 @@
 // What the statistics of one run measure and on which grid: everything the analysis needs besides the sums, so
 // that accumulators saved with a checkpoint can be analysed, merged and compared without the scene.
 //
-// The grid (PHYSICS.md §3, DESIGN.md §4): square pixels of side `pixel` (2 mm), 20 phase slices per cycle.
+// The grid (docs/PHYSICS.md §3, docs/ARCHITECTURE.md "Statistics"): square pixels of side `pixel` (2 mm), 20 phase slices per cycle.
 //   rows     z: row r covers [z_lo + r·px, z_lo + (r+1)·px), z_lo = −A (the floor's lowest position), so the bottom
 //              layer at rest (z = −A + d/2) sits on the centre of row 0 when px = d;
 //   lab      x: column a covers [a·px, (a+1)·px) of [0, W);
@@ -18,7 +18,7 @@
 
 namespace vb::stats {
 
-// Which observers a run carries (DESIGN.md §4; a scene measures only what it calls for).
+// Which observers a run carries (docs/ARCHITECTURE.md; a scene measures only what it calls for).
 struct Observers {
   bool lab = false;       // lab frame, for the no-intruder reference (Figs 1–4 reference, shock front)
   bool single = false;    // relative to intruder slot 0 (Figs 1, 2; halo depth)

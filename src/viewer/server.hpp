@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 
+#include "viewer/request_check.hpp"
 #include "viewer/session.hpp"
 
 namespace httplib {
@@ -60,12 +61,5 @@ class Server {
   int port_ = 0;
   std::atomic<bool> run_called_{false}, stop_called_{false}, run_returned_{false};
 };
-
-// 127.0.0.0/8, ::1 or "localhost" (an address that merely starts with "127." is not enough).
-bool is_loopback(const std::string& host);
-// Why a request is refused before routing ("" when it is not): a chunked body, a missing Host, a Host that is not
-// loopback (unless allow_remote), an Origin other than the page's own (http://HOST).
-std::string request_refusal(const std::string& host_header, const std::string& origin, bool has_transfer_encoding,
-                            bool allow_remote);
 
 }  // namespace vb::viewer

@@ -43,7 +43,7 @@ int run(const std::string& dir, std::int64_t cycles, std::vector<std::string> se
   app::RunOptions o;
   o.scene_path = kScene;
   o.out_dir = dir;
-  o.cycles = cycles;
+  o.cycles = std::to_string(cycles);
   o.quiet = true;
   o.resume = resume;
   o.replicas = replicas;
@@ -113,7 +113,9 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
     ASSERT_TRUE(s.is_object()) << n;
   }
   // index.json names a file for every value and error array, with the shape of its axes.
-  const nlohmann::json index = read_json(dir + "/fields/index.json");
+  const nlohmann::json doc = read_json(dir + "/fields/index.json");
+  ASSERT_TRUE(doc.contains("about") && doc["about"].contains("producer") && doc["about"].contains("conventions"));
+  const nlohmann::json& index = doc["fields"];
   ASSERT_EQ(index.size(), fields.size());
   for (const auto& e : index) {
     std::size_t n = 1;
@@ -152,7 +154,7 @@ TEST(StatsRun, ResumeContinuesTheStatisticsBitForBit) {
   app::RunOptions o;
   o.out_dir = split;
   o.resume = true;
-  o.cycles = 8;
+  o.cycles = "8";
   o.quiet = true;
   app::run_scene(o);
   const auto a = stats_section(whole), b = stats_section(split);

@@ -99,7 +99,7 @@ TEST(Scene, OverlappingInitialParticlesAreRefusedWithThePair) {
     scene::initial_particles(s, p);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("particles 0 and 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[[particle]] 0 and [[particle]] 1"), std::string::npos) << e.what();
   }
 }
 

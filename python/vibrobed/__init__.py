@@ -1,0 +1,16 @@
+"""Read vibrobed's outputs in Python.
+
+    import vibrobed
+    run = vibrobed.load_run("out/fig3")          # fields with errors, axes, attributes
+    dn = run["dn2_b3"]                           # a Field: .value, .error, .axes, .attrs, .units
+    ds = vibrobed.load_dataset("out/fig3")       # the same as an xarray.Dataset (needs xarray)
+    snaps = vibrobed.read_pvd("out/demo/export/vtk/particles.pvd")   # VTK snapshots
+    frames = vibrobed.read_lammps_dump("out/demo/export/lammps/dump.lammpstrj")
+
+numpy is required; xarray only for load_dataset.
+"""
+
+from .fields import Field, Run, load_run, load_dataset
+from .snapshots import Snapshot, read_vtp, read_pvd, read_lammps_dump
+
+__all__ = ["Field", "Run", "load_run", "load_dataset", "Snapshot", "read_vtp", "read_pvd", "read_lammps_dump"]
