@@ -112,13 +112,21 @@ def load_dataset(folder, names=None):
                           "load_run gives the same fields as numpy arrays") from e
     run = load_run(folder)
     chosen = [run[n] for n in names] if names else list(run)
+    # An axis name keeps its plain dim for the coordinates most fields share (the maps' x, z, slice); fields
+    # whose axis of that name has other coordinates get a dim of their own, NAME_AXIS.
+    counts = {}
+    for f in chosen:
+        for name, _unit, c, _origin in f.axes:
+            key = (name, c.tobytes())
+            counts[key] = counts.get(key, 0) + 1
+    plain = {}
+    for (name, cb), n in sorted(counts.items(), key=lambda kv: -kv[1]):
+        plain.setdefault(name, cb)
     coords, variables = {}, {}
     for f in chosen:
         dims = []
         for name, unit, c, origin in f.axes:
-            dim = name
-            if dim in coords and not np.array_equal(coords[dim][1], c):
-                dim = f"{f.name}_{name}"
+            dim = name if plain[name] == c.tobytes() else f"{f.name}_{name}"
             coords[dim] = ((dim,), c, {"units": unit, "origin": origin})
             dims.append(dim)
         attrs = {"label": f.label, "units": f.units, "samples": f.samples, "n_effective": f.n_effective, **f.attrs}

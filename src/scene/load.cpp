@@ -56,8 +56,10 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
     const std::string where = source + ": particle[" + std::to_string(i) + "]" + line_of((*a)[i]);
     ParticleSpec p;
     bool has_x = false, has_z = false;
-    for (auto&& [k, v] : t) {
-      const std::string key(k.str());
+    for (auto&& entry : t) {
+      // Not a structured binding: the lambda below captures the value (clang before 16 cannot capture bindings).
+      const std::string key(entry.first.str());
+      const toml::node& v = entry.second;
       auto num = [&](double& out) {
         auto d = v.value<double>();
         if (!d || !v.is_number()) throw Error(where + "." + key + " must be a number");

@@ -5,6 +5,7 @@ files and index.json; the NPY export of a subset holds exactly that subset with 
     /usr/bin/python3 tests/python/test_loader.py VIBROBED WORKDIR
 """
 
+import importlib.util
 import json
 import os
 import shutil
@@ -107,7 +108,7 @@ class Loader(unittest.TestCase):
                 text = f.read()
             self.assertNotIn(os.path.abspath(WORK), text, name)
 
-    @unittest.skipUnless(__import__("importlib").util.find_spec("xarray"), "xarray is not installed")
+    @unittest.skipUnless(importlib.util.find_spec("xarray"), "xarray is not installed")
     def test_xarray_dataset_has_the_same_numbers(self):
         ds = vibrobed.load_dataset(self.dir)
         run = vibrobed.load_run(self.dir)
