@@ -12,6 +12,7 @@
 #include "app/render_commands.hpp"
 #include "app/runner.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "dem/world.hpp"
 #include "render/field_set.hpp"
 #include "render/frame_sink.hpp"
@@ -33,7 +34,9 @@ int movie_command(const MovieOptions& o) {
   scene::SceneDef s = resolve_scene(o.scene_path, o.sets);
   render::FrameSinkOptions so;
   parse_size(o.size, so.style.width, so.style.height);
-  if (!(o.seconds > 0)) throw Error("--seconds must be positive");
+  // The bound of [[movie]] seconds: simulated time recorded (a larger value would overflow the step count).
+  if (!(o.seconds > 0 && o.seconds <= 1e5))
+    throw Error("--seconds " + format_number(o.seconds, 6) + " is out of range: allowed > 0 … 100000 (s)");
   if (!(o.fps > 0)) throw Error("--fps must be positive");
   so.dir = o.out_dir.empty() ? "out/" + s.name : o.out_dir;
   so.fps = o.fps;

@@ -33,6 +33,7 @@ expect_error "--cycles 99999999999999999999" run --out flags --cycles 9999999999
 expect_error "--cycles 1.5" run --out flags --cycles 1.5
 [ ! -e flags ] || fail "a refused flag created its folder"
 expect_error "--seconds nan" serve --seconds nan --port 0
+expect_error "--seconds 1e+300 is out of range" movie --seconds 1e300 --out mv
 
 # Defect 10: names and paths. A name cannot leave out/; a folder or a device is not a scene.
 printf '[scene]\nname = "../../escape"\n[run]\ncycles = 1\n' > escape.toml
