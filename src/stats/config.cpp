@@ -28,11 +28,17 @@ double Config::accumulator_bytes() const {
   const double px = static_cast<double>(nx) * nz, sl = slices, scratch = 8.0 * 2 * px;
   double b = 0;
   if (obs.lab) b += sums_bytes(sl, px, 2) + sums_bytes(sl, nz, 2) + scratch;
-  if (obs.single) b += sums_bytes(sl, px, 2) + sums_bytes(sl, 1, 1) + sums_bytes(sl + 1, 1, 1) + 8.0 * sl * nz + scratch;
+  // The shapes of observers.cpp's constructors (maps, heights, rings, bands, forces, gaps, histograms, nulls).
+  if (obs.single)
+    b += sums_bytes(sl, px, 2) + sums_bytes(sl, 1, 1) + sums_bytes(sl + 1, 1, 1) + sums_bytes(sl + 1, nx, 1) +
+         8.0 * (2 * sl * nz + nx) + scratch;
   if (obs.pair)
     b += sums_bytes(sl * bins, px, 2) + sums_bytes(sl * bins, 1, 1) + sums_bytes((sl + 1) * bins, 1, 1) +
-         sums_bytes(1, total_bins, 1) + sums_bytes(1, fine_bins, 1) + 8.0 * (total_bins + fine_bins) + scratch;
-  if (obs.clusters) b += sums_bytes(1, 2, 1) + sums_bytes(1, intruders, 1) + sums_bytes(sl, 1, 1) + 16.0 * intruders;
+         sums_bytes((sl + 1) * bins, 3, 1) + sums_bytes(1, total_bins, 1) + sums_bytes(1, fine_bins, 1) +
+         8.0 * (total_bins + fine_bins) + scratch;
+  if (obs.clusters)
+    b += sums_bytes(1, 2, 1) + sums_bytes(1, intruders, 1) + sums_bytes(sl, 1, 1) + sums_bytes(1, 16, 1) +
+         16.0 * intruders;
   return b;
 }
 

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "app/runner.hpp"
@@ -66,6 +67,14 @@ TEST_F(PlanRun, UnrelatedOutputDoesNotChangeTheFields) {
   for (const auto& e : fs::directory_iterator(root() / "plain/fields")) {
     const fs::path other = root() / "export/fields" / e.path().filename();
     ASSERT_TRUE(fs::exists(other)) << other;
+    if (e.path().filename() == "index.json") {
+      // The index also records the resolved scene (its name differs); the fields and the physics must not.
+      const auto a = nlohmann::json::parse(slurp(e.path())), b = nlohmann::json::parse(slurp(other));
+      EXPECT_EQ(a["fields"], b["fields"]);
+      EXPECT_EQ(a["about"]["producer"]["physics_hash"], b["about"]["producer"]["physics_hash"]);
+      EXPECT_EQ(a["about"]["conventions"], b["about"]["conventions"]);
+      continue;
+    }
     EXPECT_EQ(slurp(e.path()), slurp(other)) << e.path().filename() << " differs";
     if (e.path().extension() == ".npy") {
       ++fields;

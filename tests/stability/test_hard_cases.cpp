@@ -197,7 +197,7 @@ TEST(HardCases, FastSeamCrossings) {
 
 TEST(HardCases, OverlappingInitialParticlesRefused) {
   const std::string e = err_of("[[particle]]\nx = 0.05\nz = 0.01\n[[particle]]\nx = 0.051\nz = 0.01\n");
-  EXPECT_NE(e.find("particles 0 and 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("[[particle]] 0 and [[particle]] 1"), std::string::npos) << e;
 }
 
 TEST(HardCases, TimeStepWarnedAndRefused) {

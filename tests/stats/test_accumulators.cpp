@@ -306,3 +306,39 @@ TEST(StatsAnalysis, BandDepletionAgainstTheReferenceOverTheSameRows) {
   EXPECT_NEAR(rel->value[h + 2], -1.0 / 3, 1e-12);
   EXPECT_NEAR(rel->value[h - 3], 0.0, 1e-12);
 }
+
+// Issue 14, defect 2: the memory the plan reports and Config::derive bounds is what the observers allocate. The
+// saved accumulators (every sum, no scratch) are an independent measure of it: the estimate must follow them.
+TEST(MemoryBound, TheEstimateFollowsWhatTheObserversHold) {
+  struct Case {
+    stats::Observers obs;
+    int intruders;
+  };
+  for (const Case& k : {Case{{true, false, false, false}, 0}, Case{{false, true, false, false}, 1},
+                        Case{{false, false, true, false}, 2}, Case{{false, false, false, true}, 5}}) {
+    const stats::Config c = test::small_config(k.obs, k.intruders);
+    const stats::StatsSet set(c);
+    ByteWriter w;
+    set.save(w);
+    const double saved = static_cast<double>(w.data().size()), est = c.accumulator_bytes();
+    // The estimate adds the scratch grids (2 × nz × nx doubles) and leaves out the save's small headers.
+    EXPECT_GT(est + 1024, 0.9 * saved) << k.intruders << " intruders: saved " << saved << " B, estimated " << est;
+    EXPECT_LT(est, 1.1 * saved + 16.0 * c.nx * c.nz + 4096) << k.intruders << " intruders";
+    EXPECT_GE(c.peak_bytes(), 2 * est);
+  }
+}
+
+TEST(MemoryBound, AGridBeyondTheLimitIsRefusedNamingTheKeys) {
+  stats::Config c = test::small_config({false, false, true, false}, 2);
+  c.pixel = 2e-5;  // 1000 × 1000 pixels, 20 slices, 2 bins: ~18 GB
+  try {
+    c.derive(0.02, 0);
+    FAIL() << "a grid needing " << c.peak_bytes() << " B was accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("stats.pixel"), std::string::npos) << m;
+    EXPECT_NE(m.find("GB"), std::string::npos) << m;
+  }
+  c.pixel = 1e-300;  // a pixel count no int holds: an error, not an overflow
+  EXPECT_THROW(c.derive(0.02, 0), Error);
+}
