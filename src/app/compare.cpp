@@ -14,7 +14,8 @@ int compare_command(const CompareOptions& o) {
   if (!o.diff.empty())
     for (const std::string& in : {o.a, o.b})
       if (io::same_file(o.diff, in))
-        throw Error("--diff " + o.diff + " is the input " + in + ": writing the diff would overwrite it; give "
+        throw Error("--diff " + o.diff + " is the input " + in +
+                    ": writing the diff would overwrite it; give "
                     "another file name");
   const io::Image a = io::read_png(o.a), b = io::read_png(o.b);
   io::Image diff;

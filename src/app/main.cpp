@@ -11,8 +11,8 @@
 #include "app/runner.hpp"
 #include "app/serve.hpp"
 #include "core/error.hpp"
-#include "mpi/comm.hpp"
 #include "core/version.hpp"
+#include "mpi/comm.hpp"
 #include "scene/load.hpp"
 
 namespace {
@@ -27,10 +27,12 @@ int fail(const std::string& msg, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Line-buffered even into a file or pipe, so that a log of progress (stderr) and reports (stdout) reads in order.
+  // Line-buffered even into a file or pipe, so that a log of progress (stderr) and reports (stdout) reads in
+  // order.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   CLI::App app{"vibrobed: vibrated granular beds with intruders (2D DEM), phase-resolved statistics and figures"};
-  app.set_version_flag("--version", std::string("vibrobed ") + vb::kVersion + " (commit " + vb::kCommit + ")");
+  app.set_version_flag("--version",
+                       std::string("vibrobed ") + vb::kVersion + " (commit " + vb::kCommit + ")");
   app.require_subcommand(1);
 
   vb::app::RunOptions ro;

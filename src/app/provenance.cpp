@@ -28,7 +28,10 @@ nlohmann::json producer_of_dir(const std::string& dir) {
       // A scene.toml that no longer loads (edited by hand): say so rather than guess.
     }
   }
-  return {{"program", "vibrobed"}, {"version", kVersion}, {"commit", kCommit}, {"physics_hash", nullptr},
+  return {{"program", "vibrobed"},
+          {"version", kVersion},
+          {"commit", kCommit},
+          {"physics_hash", nullptr},
           {"scene_toml", nullptr}};
 }
 
@@ -36,12 +39,14 @@ nlohmann::json conventions(const stats::Config& c) {
   return {
       {"error",
        "one-sigma standard error of the mean, from block averages: the samples are cut into blocks of "
-       "block_cycles consecutive drive cycles and the ratio estimator's variance is taken over blocks (cluster "
+       "block_cycles consecutive drive cycles and the ratio estimator's variance is taken over blocks "
+       "(cluster "
        "sampling); NaN where a value's samples fell into fewer than two blocks"},
       {"block_cycles", c.block_cycles},
       {"block_seconds", static_cast<double>(c.block_cycles) * c.period},
       {"samples",
-       "phase-slice samples averaged into a value (where it varies across a field, e.g. over separation bins: "
+       "phase-slice samples averaged into a value (where it varies across a field, e.g. over separation "
+       "bins: "
        "their mean)"},
       {"n_effective",
        "independent samples the error corresponds to: the variance of single samples over the squared error "
@@ -53,10 +58,13 @@ nlohmann::json conventions(const stats::Config& c) {
       {"axes",
        {{"slice", "phase slice k: ωt = 2πk/" + std::to_string(c.slices) +
                       " from the drive's start; the floor is at z = −A cos ωt (k = 0: its lowest position)"},
-        {"z", "m, lab height of a pixel centre; z = 0 is the floor's mean position, rows start at z = −A (z_lo_m)"},
-        {"x", "m, lab maps (n0, k0): from the left edge of the periodic bed; one intruder (…1): from the "
-              "intruder's centre; two (…2_bK): from the left intruder's centre (the other within W/2 to its "
-              "right); periodic"},
+        {"z",
+         "m, lab height of a pixel centre; z = 0 is the floor's mean position, rows start at z = −A "
+         "(z_lo_m)"},
+        {"x",
+         "m, lab maps (n0, k0): from the left edge of the periodic bed; one intruder (…1): from the "
+         "intruder's centre; two (…2_bK): from the left intruder's centre (the other within W/2 to its "
+         "right); periodic"},
         {"bin", "separation bin K: the intruders' centres K·D … (K+1)·D apart (D the intruder diameter)"}}}};
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// Data that describes itself: what produced a run's outputs (program, version, commit, the scene's physics hash
-// and its resolved text) and what the numbers in them mean (the error, samples, n_effective, the axes), for
-// summary.json ("producer") and fields/index.json ("about"). One place, so that every writer says the same.
+// Data that describes itself: what produced a run's outputs (program, version, commit, the scene's physics
+// hash and its resolved text) and what the numbers in them mean (the error, samples, n_effective, the axes),
+// for summary.json ("producer") and fields/index.json ("about"). One place, so that every writer says the
+// same.
 #include <nlohmann/json.hpp>
 #include <string>
 

@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <optional>
 
-#include "app/sampling.hpp"
 #include "app/particle_view.hpp"
 #include "app/render_commands.hpp"
 #include "app/runner.hpp"
+#include "app/sampling.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "dem/world.hpp"

@@ -28,8 +28,8 @@
 #include "dem/world.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
-#include "mpi/comm.hpp"
 #include "io/run_lock.hpp"
+#include "mpi/comm.hpp"
 #include "scene/load.hpp"
 #include "scene/physics.hpp"
 

@@ -19,8 +19,8 @@ inline std::int64_t sample_stride(double rate, double frequency, std::int64_t st
   if (pc < 1 || std::fabs(per_cycle - static_cast<double>(pc)) > 1e-9 || steps_per_cycle % pc != 0)
     throw Error(what + " = " + format_number(rate, 6) + " samples/s is " + format_number(per_cycle, 6) +
                 " per cycle, which must be a whole number dividing the " + std::to_string(steps_per_cycle) +
-                " steps per cycle (e.g. " + format_number(20 * frequency, 6) + " per second, one per phase slice, or " +
-                format_number(frequency, 6) + ", one per cycle)");
+                " steps per cycle (e.g. " + format_number(20 * frequency, 6) +
+                " per second, one per phase slice, or " + format_number(frequency, 6) + ", one per cycle)");
   return steps_per_cycle / pc;
 }
 

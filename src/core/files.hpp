@@ -1,6 +1,6 @@
 #pragma once
-// Reading a whole file that a user named: only regular files (a folder, a device such as /dev/zero or a pipe is
-// refused before anything is read), and at most `max_bytes` of them, with a message naming the path.
+// Reading a whole file that a user named: only regular files (a folder, a device such as /dev/zero or a pipe
+// is refused before anything is read), and at most `max_bytes` of them, with a message naming the path.
 #include <cstdint>
 #include <string>
 

@@ -56,7 +56,8 @@ std::vector<ParticleInit> generate_bed(const WorldParams& p, const BedSpec& spec
   for (int row = 0; placed < spec.hosts; ++row) {
     if (row > 100000)
       throw Error("bed.hosts = " + std::to_string(spec.hosts) + " do not fit in 100000 rows of " +
-                  std::to_string(per_row) + " (bed.width holds " + std::to_string(per_row) + " hosts per row" +
+                  std::to_string(per_row) + " (bed.width holds " + std::to_string(per_row) +
+                  " hosts per row" +
                   (intruders.empty() ? std::string() : ", fewer in the rows the intruders take") +
                   "): widen bed.width or lower bed.hosts");
     const double z = floor_z + r + jitter + row * s + 1e-6;

@@ -46,22 +46,24 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   }
 }
 
-std::vector<unsigned char> read_file(const std::string& path, std::uint64_t max_bytes, const std::string& what) {
+std::vector<unsigned char> read_file(const std::string& path, std::uint64_t max_bytes,
+                                     const std::string& what) {
   const std::string bytes = read_regular_file(path, max_bytes, what);
   return std::vector<unsigned char>(bytes.begin(), bytes.end());
 }
 
 void remove_stale_temporaries(const std::string& folder) {
   std::error_code ec;
-  for (auto it = std::filesystem::directory_iterator(folder, ec); !ec && it != std::filesystem::directory_iterator();
-       it.increment(ec)) {
+  for (auto it = std::filesystem::directory_iterator(folder, ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
     const std::string name = it->path().filename().string();
     const auto at = name.rfind(".tmp.");
     if (at == std::string::npos || at + 5 >= name.size()) continue;
     const std::string pid_text = name.substr(at + 5);
     if (pid_text.size() > 9 || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
     const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
-    // Only a writer that no longer exists: a live process (even an unrelated one that reused the pid) keeps it.
+    // Only a writer that no longer exists: a live process (even an unrelated one that reused the pid) keeps
+    // it.
     if (pid == ::getpid() || pid <= 0 || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
     if (it->is_regular_file(ec)) std::filesystem::remove(it->path(), ec);
   }

@@ -12,10 +12,11 @@ inline void write_file_atomic(const std::string& path, const std::vector<unsigne
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 // A whole regular file (not a folder or device), at most max_bytes; `what` names it in messages.
-std::vector<unsigned char> read_file(const std::string& path, std::uint64_t max_bytes = std::uint64_t{1} << 36,
+std::vector<unsigned char> read_file(const std::string& path,
+                                     std::uint64_t max_bytes = std::uint64_t{1} << 36,
                                      const std::string& what = "file");
-// Removes the temporaries (NAME.tmp.PID) in `folder` that a writer killed mid-write left behind: only those whose
-// process no longer exists. Call it while holding the folder's RunLock.
+// Removes the temporaries (NAME.tmp.PID) in `folder` that a writer killed mid-write left behind: only those
+// whose process no longer exists. Call it while holding the folder's RunLock.
 void remove_stale_temporaries(const std::string& folder);
 bool file_exists(const std::string& path);
 // Whether two paths name the same existing file (links and different spellings included).

@@ -61,7 +61,8 @@ namespace {
 
 // index.json: what produced the fields and what their numbers mean ("about"), then the fields.
 void write_index(const std::string& fdir, const nlohmann::json& fields, const nlohmann::json& about) {
-  const nlohmann::json doc = {{"format", "vibrobed fields"}, {"version", 2}, {"about", about}, {"fields", fields}};
+  const nlohmann::json doc = {
+      {"format", "vibrobed fields"}, {"version", 2}, {"about", about}, {"fields", fields}};
   write_file_atomic(fdir + "/index.json",
                     doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
@@ -111,7 +112,8 @@ std::vector<std::string> copy_fields(const std::string& from_dir, const std::str
   const nlohmann::json doc = read_index(fdir);
   const nlohmann::json& all = doc.is_array() ? doc : doc.at("fields");
   for (const auto& n : names) {
-    const bool known = std::any_of(all.begin(), all.end(), [&](const nlohmann::json& e) { return e.at("name") == n; });
+    const bool known =
+        std::any_of(all.begin(), all.end(), [&](const nlohmann::json& e) { return e.at("name") == n; });
     if (!known) throw Error("export.fields: '" + n + "' is not among the fields in " + fdir);
   }
   make_dirs(to);
@@ -128,7 +130,8 @@ std::vector<std::string> copy_fields(const std::string& from_dir, const std::str
       }
     kept.push_back(e);
   }
-  write_index(to, kept, doc.is_object() ? doc.value("about", nlohmann::json::object()) : nlohmann::json::object());
+  write_index(to, kept,
+              doc.is_object() ? doc.value("about", nlohmann::json::object()) : nlohmann::json::object());
   copied.push_back("index.json");
   return copied;
 }

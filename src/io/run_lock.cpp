@@ -19,7 +19,8 @@ std::string read_all(int fd) {
   std::string s;
   char buf[512];
   ::lseek(fd, 0, SEEK_SET);
-  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0 && s.size() < 4096;) s.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0 && s.size() < 4096;)
+    s.append(buf, static_cast<std::size_t>(n));
   while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
   return s;
 }
@@ -53,17 +54,21 @@ RunLock::RunLock(const std::string& dir) : path_(dir + "/run.lock") {
   // A released lock is left empty; text in it means its holder died without releasing it (kill −9, a crash).
   const std::string stale = read_all(fd_);
   if (!stale.empty()) {
-    std::fprintf(stderr, "vibrobed: note: %s was left by a run that is no longer running (%s); taking it over\n",
+    std::fprintf(stderr,
+                 "vibrobed: note: %s was left by a run that is no longer running (%s); taking it over\n",
                  path_.c_str(), stale.c_str());
     remove_stale_temporaries(dir);
     remove_stale_temporaries(dir + "/checkpoint");
   }
   const std::string line = holder_line();
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, line.data(), line.size(), 0) != static_cast<ssize_t>(line.size()))
+  if (::ftruncate(fd_, 0) != 0 ||
+      ::pwrite(fd_, line.data(), line.size(), 0) != static_cast<ssize_t>(line.size()))
     std::fprintf(stderr, "vibrobed: note: could not record this run in %s\n", path_.c_str());
 }
 
-RunLock::RunLock(RunLock&& o) noexcept : path_(std::move(o.path_)), fd_(o.fd_) { o.fd_ = -1; }
+RunLock::RunLock(RunLock&& o) noexcept : path_(std::move(o.path_)), fd_(o.fd_) {
+  o.fd_ = -1;
+}
 
 RunLock::~RunLock() {
   if (fd_ < 0) return;

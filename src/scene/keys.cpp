@@ -22,8 +22,8 @@ double read_ranged(const toml::node& n, const std::string& where, double lo, dou
   const double v = read_number(n, where);
   const bool ok = lo_open ? (v > lo && v <= hi) : (v >= lo && v <= hi);
   if (!ok)
-    bad(where, "= " + format_shortest(v) + " is out of range: allowed " + (lo_open ? "> " : "") + format_number(lo, 17) +
-                   " … " + format_number(hi, 17));
+    bad(where, "= " + format_shortest(v) + " is out of range: allowed " + (lo_open ? "> " : "") +
+                   format_number(lo, 17) + " … " + format_number(hi, 17));
   return v;
 }
 
@@ -141,10 +141,12 @@ std::vector<KeySpec> build_table() {
   t.push_back(opt_number("drive", "amplitude", &SceneDef::amplitude, 0, 1, false, "m", "floor amplitude A (overrides Γ)"));
   t.push_back(number("drive", "gravity", &SceneDef::gravity, 0, 1e4, false, "m/s²", "gravitational acceleration (0 switches it off)"));
 
-  t.push_back(integer("run", "cycles", &SceneDef::cycles, 0, kMaxCycles, "", "driven cycles measured after settling", false));
+  t.push_back(integer("run", "cycles", &SceneDef::cycles, 0, kMaxCycles, "",
+                      "driven cycles measured after settling", false));
   t.push_back(opt_number("run", "seconds", &SceneDef::seconds, 0, 1e9, false, "s", "measured simulated time (alternative to cycles)", false));
   t.push_back(number("run", "settle_seconds", &SceneDef::settle_seconds, 0, 1e6, false, "s", "undriven settling under gravity before the drive starts"));
-  t.push_back(integer("run", "settle_cycles", &SceneDef::settle_cycles, 0, kMaxCycles, "", "driven cycles run before any measurement"));
+  t.push_back(integer("run", "settle_cycles", &SceneDef::settle_cycles, 0, kMaxCycles, "",
+                      "driven cycles run before any measurement"));
   t.push_back(number("run", "tc_over_dt", &SceneDef::tc_over_dt, 0, 1e6, true, "", "N: dt ≤ t_c(shortest pair) / N"));
   t.push_back(opt_number("run", "dt", &SceneDef::dt, 0, 1, true, "s", "time step upper bound (overrides tc_over_dt)"));
   {
@@ -203,11 +205,12 @@ std::vector<KeySpec> build_table() {
 void check_scene_name(const std::string& name, const std::string& where) {
   const bool ok = !name.empty() && name.size() <= 128 && name.front() != '.' && name.front() != '-' &&
                   std::all_of(name.begin(), name.end(), [](char c) {
-                    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                           c == '-' || c == '.';
+                    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                           c == '_' || c == '-' || c == '.';
                   });
   if (!ok)
-    throw Error(where + " = \"" + name + "\" cannot name a run folder (out/NAME): use letters, digits, '_', '-' "
+    throw Error(where + " = \"" + name +
+                "\" cannot name a run folder (out/NAME): use letters, digits, '_', '-' "
                 "and '.' (not first), at most 128 characters, e.g. \"paper_fig3\"");
 }
 

@@ -57,14 +57,16 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
     ParticleSpec p;
     bool has_x = false, has_z = false;
     for (auto&& entry : t) {
-      // Not a structured binding: the lambda below captures the value (clang before 16 cannot capture bindings).
+      // Not a structured binding: the lambda below captures the value (clang before 16 cannot capture
+      // bindings).
       const std::string key(entry.first.str());
       const toml::node& v = entry.second;
       auto num = [&](double& out) {
         auto d = v.value<double>();
         if (!d || !v.is_number()) throw Error(where + "." + key + " must be a number");
         if (!std::isfinite(*d) || std::fabs(*d) > 1e3)
-          throw Error(where + "." + key + " = " + format_shortest(*d) + " is out of range: allowed −1000 … 1000");
+          throw Error(where + "." + key + " = " + format_shortest(*d) +
+                      " is out of range: allowed −1000 … 1000");
         out = *d;
       };
       if (key == "species") {
@@ -97,7 +99,8 @@ toml::table parse_value(const std::string& value, const std::string& label) {
   // One value only: a line break would let the rest of the text add keys or sections nobody checks.
   if (value.find_first_of("\n\r") != std::string::npos) {
     std::string shown;
-    for (char c : label) shown += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
+    for (char c : label)
+      shown += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
     throw Error(shown + ": the value spans several lines; give one value (a key's value, no line breaks)");
   }
   toml::table holder;
@@ -106,7 +109,8 @@ toml::table parse_value(const std::string& value, const std::string& label) {
   } catch (const toml::parse_error&) {
     const bool numeric = !value.empty() && value.find_first_not_of("+-0123456789._eE") == std::string::npos;
     if (numeric)
-      throw Error(label + ": '" + value + "' is not a number TOML can hold (integers are 64-bit); give a "
+      throw Error(label + ": '" + value +
+                  "' is not a number TOML can hold (integers are 64-bit); give a "
                   "smaller value");
     holder = toml::table{{"v", value}};  // a bare word is a string
   }
@@ -137,8 +141,8 @@ std::int64_t cycles_of_seconds(double seconds, double frequency, const std::stri
   const double cycles = std::round(seconds * frequency);
   if (!(cycles >= 0 && cycles <= static_cast<double>(kMaxCycles)))
     throw Error(where + " = " + format_number(seconds, 6) + " s is " + format_number(cycles, 6) +
-                " cycles at drive.frequency = " + format_number(frequency, 6) + " Hz, more than run.cycles allows (" +
-                std::to_string(kMaxCycles) + "); give fewer seconds");
+                " cycles at drive.frequency = " + format_number(frequency, 6) +
+                " Hz, more than run.cycles allows (" + std::to_string(kMaxCycles) + "); give fewer seconds");
   return static_cast<std::int64_t>(cycles);
 }
 
@@ -158,8 +162,8 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
       const double x = s.intruder_positions[i].x(), z = s.intruder_positions[i].y();
       const double z_min = floor_z + 0.5 * s.intruder_diameter;
       if (!(x >= 0 && x < s.width) || !(z >= z_min))
-        throw Error(src + ": intruders.positions[" + std::to_string(i) + "] = [" + format_number(x, 6) + ", " +
-                    format_number(z, 6) + "] m lies outside the bed: x must be in [0, bed.width = " +
+        throw Error(src + ": intruders.positions[" + std::to_string(i) + "] = [" + format_number(x, 6) +
+                    ", " + format_number(z, 6) + "] m lies outside the bed: x must be in [0, bed.width = " +
                     format_number(s.width, 6) + ") and z at least " + format_number(z_min, 6) +
                     " (the floor's lowest position plus the intruder's radius)");
     }
@@ -221,14 +225,16 @@ SceneDef from_table(toml::table& root, const std::string& source, const std::vec
       }
       const auto given = label.find(sec + "." + key);
       it->read(s, kv,
-               given != label.end() ? given->second + ": " + sec + "." + key : source + ": " + sec + "." + key + line_of(kv));
+               given != label.end() ? given->second + ": " + sec + "." + key
+                                    : source + ": " + sec + "." + key + line_of(kv));
     }
   }
   validate(s, source, root);
   if (s.seconds) {
     const auto given = label.find("run.seconds");
-    s.cycles = cycles_of_seconds(*s.seconds, s.frequency,
-                                 given != label.end() ? given->second + ": run.seconds" : source + ": run.seconds");
+    s.cycles =
+        cycles_of_seconds(*s.seconds, s.frequency,
+                          given != label.end() ? given->second + ": run.seconds" : source + ": run.seconds");
     s.seconds.reset();
   }
   return s;

@@ -14,8 +14,8 @@ SceneDef load_scene_text(const std::string& text, const std::string& source,
                          const std::vector<std::string>& overrides = {});
 SceneDef load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 
-// A command-line flag that stands for a scene key (`run --cycles N` is run.cycles = N): the value text is read
-// and checked by the key's own reader, and errors name the flag. run.seconds becomes run.cycles.
+// A command-line flag that stands for a scene key (`run --cycles N` is run.cycles = N): the value text is
+// read and checked by the key's own reader, and errors name the flag. run.seconds becomes run.cycles.
 void apply_flag(SceneDef& s, const std::string& flag, const std::string& key, const std::string& value);
 
 // The largest scene file read (a scene is a small text file; a folder or device is refused too).

@@ -133,7 +133,8 @@ std::vector<dem::ParticleInit> initial_particles(const SceneDef& s, const dem::W
     spec.intruder_positions = s.intruder_positions;
     ps = dem::generate_bed(p, spec, rng);
   }
-  // Names a particle as the scene gave it: a [[particle]] entry, an intruders.positions entry, or a generated one.
+  // Names a particle as the scene gave it: a [[particle]] entry, an intruders.positions entry, or a generated
+  // one.
   auto who = [&](std::int64_t i) {
     if (s.explicit_particles()) return "[[particle]] " + std::to_string(i);
     const std::int64_t k = i - s.hosts;
@@ -144,9 +145,10 @@ std::vector<dem::ParticleInit> initial_particles(const SceneDef& s, const dem::W
   if (auto w = dem::worst_overlap(p, ps, -p.amplitude); w && w->ratio > 1e-3) {
     if (w->j < 0)
       throw Error(who(w->i) + " starts " + format_number(w->overlap, 4) +
-                  " m into the floor (the floor rests at z = " + format_number(-p.amplitude, 4) + " m): raise its z");
-    throw Error(who(w->i) + " and " + who(w->j) + " start overlapping by " +
-                format_number(w->overlap, 4) + " m (" + format_number(w->ratio, 4) +
+                  " m into the floor (the floor rests at z = " + format_number(-p.amplitude, 4) +
+                  " m): raise its z");
+    throw Error(who(w->i) + " and " + who(w->j) + " start overlapping by " + format_number(w->overlap, 4) +
+                " m (" + format_number(w->ratio, 4) +
                 " of the smaller diameter): move them apart; initial overlaps above 0.1 % are refused");
   }
   return ps;

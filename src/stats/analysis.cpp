@@ -20,25 +20,33 @@ std::size_t plane(const Config& c) {
 
 // Each axis says what it is measured from (written to index.json as "origin").
 Axis slice_axis(const Config& c) {
-  Axis a{"slice", "", {},
+  Axis a{"slice",
+         "",
+         {},
          "phase slice k of " + std::to_string(c.slices) + " per drive cycle, sampled at ωt = 2πk/" +
-             std::to_string(c.slices) + " from the drive's start (floor at z = −A cos ωt: k = 0 at its lowest)"};
+             std::to_string(c.slices) +
+             " from the drive's start (floor at z = −A cos ωt: k = 0 at its lowest)"};
   for (int k = 0; k < c.slices; ++k) a.coords.push_back(k);
   return a;
 }
 Axis z_axis(const Config& c) {
-  Axis a{"z", "m", {},
+  Axis a{"z",
+         "m",
+         {},
          "lab height of the pixel centre, z = 0 the floor's mean position; rows start at the floor's lowest "
          "position z = −A"};
   for (int r = 0; r < c.nz; ++r) a.coords.push_back(c.z_centre(r));
   return a;
 }
 Axis x_axis(const Config& c, bool relative) {
-  Axis a{"x", "m", {},
-         !relative  ? "pixel centre from the left edge x = 0 of the periodic bed"
-         : c.obs.pair ? "horizontal distance from the left intruder's centre (the one with the other within W/2 "
-                        "to its right), periodic"
-                      : "horizontal distance from the intruder's centre, periodic"};
+  Axis a{"x",
+         "m",
+         {},
+         !relative ? "pixel centre from the left edge x = 0 of the periodic bed"
+         : c.obs.pair
+             ? "horizontal distance from the left intruder's centre (the one with the other within W/2 "
+               "to its right), periodic"
+             : "horizontal distance from the intruder's centre, periodic"};
   for (int i = 0; i < c.nx; ++i) a.coords.push_back(relative ? c.rel_x_centre(i) : c.lab_x_centre(i));
   return a;
 }
@@ -515,7 +523,10 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
   common_attrs(occ, c);
   occ.attrs["bin_width_m"] = c.intruder_diameter;
   a.fields.push_back(std::move(occ));
-  Axis sep{"separation", "m", {}, "horizontal distance between the intruders' centres, pixel-wide bins (minimum image)"};
+  Axis sep{"separation",
+           "m",
+           {},
+           "horizontal distance between the intruders' centres, pixel-wide bins (minimum image)"};
   for (int i = 0; i < c.fine_bins; ++i) sep.coords.push_back((i + 0.5) * c.pixel);
   Field hist = series_field("separation_hist", "separation histogram (fraction per pixel-wide bin)", "", sep);
   for (int i = 0; i < c.fine_bins; ++i) {
@@ -562,8 +573,12 @@ void cluster_fields(Analysis& a, const Config& c, const Clusters& cl) {
   sizes.attrs["link_distance_m"] = c.intruder_diameter + c.host_diameter;
   a.fields.push_back(std::move(sizes));
   const std::size_t nb = cl.series().size();
-  Field series = series_field("cluster_nn_series", "mean nearest-neighbour distance per block", "m",
-                              Axis{"time", "s", {}, "end of each block of stats.block_cycles cycles, from the start of the measurement"});
+  Field series =
+      series_field("cluster_nn_series", "mean nearest-neighbour distance per block", "m",
+                   Axis{"time",
+                        "s",
+                        {},
+                        "end of each block of stats.block_cycles cycles, from the start of the measurement"});
   for (std::size_t b = 0; b < nb; ++b) series.axes[0].coords.push_back((b + 1.0) * c.block_cycles * c.period);
   series.value.resize(nb);
   series.error.clear();  // one value per block: its spread is the scatter of the series itself

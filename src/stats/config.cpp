@@ -28,7 +28,8 @@ double Config::accumulator_bytes() const {
   const double px = static_cast<double>(nx) * nz, sl = slices, scratch = 8.0 * 2 * px;
   double b = 0;
   if (obs.lab) b += sums_bytes(sl, px, 2) + sums_bytes(sl, nz, 2) + scratch;
-  // The shapes of observers.cpp's constructors (maps, heights, rings, bands, forces, gaps, histograms, nulls).
+  // The shapes of observers.cpp's constructors (maps, heights, rings, bands, forces, gaps, histograms,
+  // nulls).
   if (obs.single)
     b += sums_bytes(sl, px, 2) + sums_bytes(sl, 1, 1) + sums_bytes(sl + 1, 1, 1) + sums_bytes(sl + 1, nx, 1) +
          8.0 * (2 * sl * nz + nx) + scratch;
@@ -55,8 +56,8 @@ void Config::derive(double height, double max_separation) {
   // Counts are checked as doubles before they become ints: a tiny pixel must give an error, not an overflow.
   const double cols = width / pixel, rows = std::ceil(height / pixel - 1e-9);
   if (!(cols <= kMaxGridSide) || !(rows <= kMaxGridSide))
-    throw Error("stats.pixel = " + format_number(pixel, 6) + " m makes a grid of " + format_number(cols, 6) + " × " +
-                format_number(rows, 6) + " pixels over bed.width × stats.height (at most " +
+    throw Error("stats.pixel = " + format_number(pixel, 6) + " m makes a grid of " + format_number(cols, 6) +
+                " × " + format_number(rows, 6) + " pixels over bed.width × stats.height (at most " +
                 format_number(kMaxGridSide, 6) + " per side): raise stats.pixel (the paper's is 0.002 m)");
   nx = static_cast<int>(std::llround(cols));
   // The periodic relative frames need the columns to tile the width exactly.
@@ -67,10 +68,12 @@ void Config::derive(double height, double max_separation) {
   if (nz < 1) throw Error("stats.height = " + format_number(height, 10) + " m is less than one pixel; raise it");
   const double half_width = 0.5 * width;
   const double bin_width = intruder_diameter > 0 ? intruder_diameter : pixel;
-  const double all_bins = std::ceil(half_width / bin_width - 1e-9), fine = std::ceil(half_width / pixel - 1e-9);
+  const double all_bins = std::ceil(half_width / bin_width - 1e-9),
+               fine = std::ceil(half_width / pixel - 1e-9);
   if (!(all_bins <= kMaxGridSide))
-    throw Error("intruders.diameter = " + format_number(intruder_diameter, 6) + " m makes " + format_number(all_bins, 6) +
-                " separation bins across bed.width / 2 (at most " + format_number(kMaxGridSide, 6) +
+    throw Error("intruders.diameter = " + format_number(intruder_diameter, 6) + " m makes " +
+                format_number(all_bins, 6) + " separation bins across bed.width / 2 (at most " +
+                format_number(kMaxGridSide, 6) +
                 "): the statistics bin separations by the intruder diameter");
   total_bins = std::max(1, static_cast<int>(all_bins));
   fine_bins = std::max(1, static_cast<int>(fine));
@@ -80,11 +83,12 @@ void Config::derive(double height, double max_separation) {
   if (!(eos_clip > 0 && eos_clip < 1)) throw Error("stats.eos_clip must lie in (0, 1), e.g. 0.95");
   // Refused before any run starts: the plan and the run both derive the grid here.
   if (const double b = peak_bytes(); b > kMaxStatsBytes) {
-    std::string grid = format_number(nx, 6) + " × " + format_number(nz, 6) + " pixels × " + std::to_string(slices) +
-                       " slices";
+    std::string grid = format_number(nx, 6) + " × " + format_number(nz, 6) + " pixels × " +
+                       std::to_string(slices) + " slices";
     if (obs.pair) grid += " × " + std::to_string(bins) + " separation bins (stats.max_separation)";
-    throw Error("the statistics would need about " + gigabytes(b) + " of memory (" + grid + " from stats.pixel = " +
-                format_number(pixel, 6) + " m and stats.height = " + format_number(height, 6) + " m), more than the " +
+    throw Error("the statistics would need about " + gigabytes(b) + " of memory (" + grid +
+                " from stats.pixel = " + format_number(pixel, 6) +
+                " m and stats.height = " + format_number(height, 6) + " m), more than the " +
                 gigabytes(kMaxStatsBytes) + " vibrobed allows: raise stats.pixel, lower stats.height" +
                 (obs.pair ? std::string(" or stats.max_separation") : std::string()));
   }

@@ -1,9 +1,11 @@
 #pragma once
-// What the statistics of one run measure and on which grid: everything the analysis needs besides the sums, so
-// that accumulators saved with a checkpoint can be analysed, merged and compared without the scene.
+// What the statistics of one run measure and on which grid: everything the analysis needs besides the sums,
+// so that accumulators saved with a checkpoint can be analysed, merged and compared without the scene.
 //
-// The grid (docs/PHYSICS.md §3, docs/ARCHITECTURE.md "Statistics"): square pixels of side `pixel` (2 mm), 20 phase slices per cycle.
-//   rows     z: row r covers [z_lo + r·px, z_lo + (r+1)·px), z_lo = −A (the floor's lowest position), so the bottom
+// The grid (docs/PHYSICS.md §3, docs/ARCHITECTURE.md "Statistics"): square pixels of side `pixel` (2 mm), 20
+// phase slices per cycle.
+//   rows     z: row r covers [z_lo + r·px, z_lo + (r+1)·px), z_lo = −A (the floor's lowest position), so the
+//   bottom
 //              layer at rest (z = −A + d/2) sits on the centre of row 0 when px = d;
 //   lab      x: column a covers [a·px, (a+1)·px) of [0, W);
 //   relative x: column a covers [(a − h − ½)·px, (a − h + ½)·px) of x − x_I (periodic), h = nx/2 (integer
@@ -27,8 +29,8 @@ struct Observers {
 };
 
 // Limits of what a scene may ask the statistics to allocate (checked by Config::derive before any run).
-constexpr double kMaxGridSide = 1e5;     // pixels per side, separation bins
-constexpr double kMaxStatsBytes = 8e9;   // B, peak memory of the statistics
+constexpr double kMaxGridSide = 1e5;    // pixels per side, separation bins
+constexpr double kMaxStatsBytes = 8e9;  // B, peak memory of the statistics
 
 struct Config {
   // The bed (copied from the scene so that analysis needs nothing else).

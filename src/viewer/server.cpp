@@ -66,12 +66,15 @@ Server::Server(Session& session, ServerOptions opt) : session_(session), opt_(st
   });
   // Before any body is read: refuse chunked bodies (httplib does not apply the payload limit to them),
   // foreign Host names and foreign Origins.
-  http_->set_pre_routing_handler([allow = opt_.allow_remote](const httplib::Request& req, httplib::Response& res) {
+  http_->set_pre_routing_handler([allow = opt_.allow_remote](const httplib::Request& req,
+                                                             httplib::Response& res) {
     const std::string why = request_refusal(req.get_header_value("Host"), req.get_header_value("Origin"),
                                             req.has_header("Transfer-Encoding"), allow);
     if (why.empty()) return httplib::Server::HandlerResponse::Unhandled;
     res.set_header("Connection", "close");
-    error_reply(res, req.has_header("Transfer-Encoding") ? 411 : (req.get_header_value("Host").empty() ? 400 : 403), why);
+    error_reply(
+        res, req.has_header("Transfer-Encoding") ? 411 : (req.get_header_value("Host").empty() ? 400 : 403),
+        why);
     return httplib::Server::HandlerResponse::Handled;
   });
   routes();

@@ -8,8 +8,8 @@
 //   DIR/exports/frames_NNN/slice_KK.png
 // Every answer is JSON or PNG with the right status: 400 bad input (with the reason), 404 unknown path, 405
 // wrong method, 409 refused in this state (no fields, export cap), 411 chunked body, 413 too large, 403 a
-// Host or Origin that is not the viewer's own. No route reads or writes a path a request names, so nothing outside the run
-// folder can be reached.
+// Host or Origin that is not the viewer's own. No route reads or writes a path a request names, so nothing
+// outside the run folder can be reached.
 #include <atomic>
 #include <cstddef>
 #include <memory>

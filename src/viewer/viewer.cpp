@@ -421,7 +421,8 @@ std::string Viewer::next_path(const std::string& folder, const std::string& stem
     const std::string p = folder + "/" + stem + b + ext;
     if (!std::filesystem::exists(p)) return p;
   }
-  throw Error(folder + " has no free name below " + stem + std::to_string(kMaxSaved) + ext + ": move some away");
+  throw Error(folder + " has no free name below " + stem + std::to_string(kMaxSaved) + ext +
+              ": move some away");
 }
 
 std::string Viewer::save_view() {

@@ -307,8 +307,9 @@ TEST(StatsAnalysis, BandDepletionAgainstTheReferenceOverTheSameRows) {
   EXPECT_NEAR(rel->value[h - 3], 0.0, 1e-12);
 }
 
-// Issue 14, defect 2: the memory the plan reports and Config::derive bounds is what the observers allocate. The
-// saved accumulators (every sum, no scratch) are an independent measure of it: the estimate must follow them.
+// Issue 14, defect 2: the memory the plan reports and Config::derive bounds is what the observers allocate.
+// The saved accumulators (every sum, no scratch) are an independent measure of it: the estimate must follow
+// them.
 TEST(MemoryBound, TheEstimateFollowsWhatTheObserversHold) {
   struct Case {
     stats::Observers obs;
@@ -322,7 +323,8 @@ TEST(MemoryBound, TheEstimateFollowsWhatTheObserversHold) {
     set.save(w);
     const double saved = static_cast<double>(w.data().size()), est = c.accumulator_bytes();
     // The estimate adds the scratch grids (2 × nz × nx doubles) and leaves out the save's small headers.
-    EXPECT_GT(est + 1024, 0.9 * saved) << k.intruders << " intruders: saved " << saved << " B, estimated " << est;
+    EXPECT_GT(est + 1024, 0.9 * saved)
+        << k.intruders << " intruders: saved " << saved << " B, estimated " << est;
     EXPECT_LT(est, 1.1 * saved + 16.0 * c.nx * c.nz + 4096) << k.intruders << " intruders";
     EXPECT_GE(c.peak_bytes(), 2 * est);
   }

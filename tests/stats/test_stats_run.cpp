@@ -114,7 +114,8 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
   }
   // index.json names a file for every value and error array, with the shape of its axes.
   const nlohmann::json doc = read_json(dir + "/fields/index.json");
-  ASSERT_TRUE(doc.contains("about") && doc["about"].contains("producer") && doc["about"].contains("conventions"));
+  ASSERT_TRUE(doc.contains("about") && doc["about"].contains("producer") &&
+              doc["about"].contains("conventions"));
   const nlohmann::json& index = doc["fields"];
   ASSERT_EQ(index.size(), fields.size());
   for (const auto& e : index) {

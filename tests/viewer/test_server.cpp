@@ -244,15 +244,17 @@ TEST(Server, BytesThatAreNotUtf8NeverKillTheServer) {
   auto bad = c.Post("/api/input", "[{\"type\": \"text\", \"text\": \"\xff\xfe\"}]", "application/json");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400) << bad->body;
-  EXPECT_NE(nlohmann::json::parse(bad->body)["error"].get<std::string>().find("not valid JSON"), std::string::npos);
+  EXPECT_NE(nlohmann::json::parse(bad->body)["error"].get<std::string>().find("not valid JSON"),
+            std::string::npos);
   EXPECT_EQ(c.Get("/api/state")->status, 200);
 }
 
-// Defect 5: chunked bodies bypassed the body limit (httplib reads them whole); they are refused before reading.
+// Defect 5: chunked bodies bypassed the body limit (httplib reads them whole); they are refused before
+// reading.
 TEST(Server, ChunkedBodiesAreRefusedBeforeTheyAreRead) {
-  const std::string r = raw(
-      "POST /api/input HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
-      "Transfer-Encoding: chunked\r\n\r\n2\r\n[]\r\n0\r\n\r\n");
+  const std::string r =
+      raw("POST /api/input HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+          "Transfer-Encoding: chunked\r\n\r\n2\r\n[]\r\n0\r\n\r\n");
   EXPECT_NE(r.find(" 411"), std::string::npos) << r;
   EXPECT_EQ(fx().client().Get("/api/state")->status, 200);
 }
@@ -260,10 +262,12 @@ TEST(Server, ChunkedBodiesAreRefusedBeforeTheyAreRead) {
 // Defect 8: a page elsewhere (another Origin, or a rebound DNS name as Host) cannot use the API.
 TEST(Server, RefusesForeignHostAndOrigin) {
   EXPECT_NE(raw("GET /api/state HTTP/1.1\r\nHost: evil.example\r\n\r\n").find(" 403"), std::string::npos);
-  EXPECT_NE(raw("GET /api/state HTTP/1.1\r\nHost: 127.evil.example:80\r\n\r\n").find(" 403"), std::string::npos);
+  EXPECT_NE(raw("GET /api/state HTTP/1.1\r\nHost: 127.evil.example:80\r\n\r\n").find(" 403"),
+            std::string::npos);
   EXPECT_NE(raw("GET /api/state HTTP/1.1\r\n\r\n").find(" 400"), std::string::npos);
   auto c = fx().client();
-  auto foreign = c.Post("/api/save-view", httplib::Headers{{"Origin", "http://evil.example"}}, "", "application/json");
+  auto foreign =
+      c.Post("/api/save-view", httplib::Headers{{"Origin", "http://evil.example"}}, "", "application/json");
   ASSERT_TRUE(foreign);
   EXPECT_EQ(foreign->status, 403);
   EXPECT_NE(foreign->body.find("Origin"), std::string::npos);
