@@ -146,7 +146,9 @@ std::int64_t cycles_of_seconds(double seconds, double frequency, const std::stri
   return static_cast<std::int64_t>(cycles);
 }
 
-void validate(const SceneDef& s, const std::string& src, const toml::table& root) {
+// `label`: the --set that gave a key (errors about it name that, not the file).
+void validate(const SceneDef& s, const std::string& src, const toml::table& root,
+              const std::map<std::string, std::string>& label) {
   auto given = [&](const char* sec, const char* key) { return root[sec][key].node() != nullptr; };
   if (s.explicit_particles()) {
     if (given("bed", "hosts") || given("intruders", "count"))
@@ -162,7 +164,8 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
       const double x = s.intruder_positions[i].x(), z = s.intruder_positions[i].y();
       const double z_min = floor_z + 0.5 * s.intruder_diameter;
       if (!(x >= 0 && x < s.width) || !(z >= z_min))
-        throw Error(src + ": intruders.positions[" + std::to_string(i) + "] = [" + format_number(x, 6) +
+        throw Error((label.count("intruders.positions") ? label.at("intruders.positions") : src) +
+                    ": intruders.positions[" + std::to_string(i) + "] = [" + format_number(x, 6) +
                     ", " + format_number(z, 6) + "] m lies outside the bed: x must be in [0, bed.width = " +
                     format_number(s.width, 6) + ") and z at least " + format_number(z_min, 6) +
                     " (the floor's lowest position plus the intruder's radius)");
@@ -229,7 +232,7 @@ SceneDef from_table(toml::table& root, const std::string& source, const std::vec
                                     : source + ": " + sec + "." + key + line_of(kv));
     }
   }
-  validate(s, source, root);
+  validate(s, source, root, label);
   if (s.seconds) {
     const auto given = label.find("run.seconds");
     s.cycles =

@@ -61,7 +61,7 @@ echo "$out" | grep -q "small.toml" && fail "a --set error blames the scene file:
 expect_error "spans several lines" run "$scene" --out m2 --set $'bed.hosts=40\n[foo]'
 expect_error "bed.hosts = 400000 do not fit" run --out m3 --set intruders.count=0 --set bed.hosts=400000 --set bed.width=0.006
 echo "$out" | grep -q "intruders" && fail "a bed without intruders blames intruders: $out"
-expect_error "intruders.positions[0]" run --out m4 --set 'intruders.positions=[[100,-100]]'
+expect_error "--set intruders.positions=[[100,-100]]: intruders.positions[0]" run --out m4 --set 'intruders.positions=[[100,-100]]'
 printf '[[particle]]\nspecies = "host"\nx = 0.01\nz = 0.01\nvz = 1e300\n' > fast.toml
 expect_error "vz = 1e+300 is out of range" run fast.toml --out m5
 [ "$(echo "$out" | wc -c)" -lt 300 ] || fail "the particle error prints a 300-digit number: $out"
