@@ -56,6 +56,12 @@ for _ in $(seq 1 300); do
 done
 sleep 1.5
 kill -9 -- -$pid 2>/dev/null; wait $pid 2>/dev/null
+# Open MPI may start the ranks outside mpirun's process group; a scheduler kills the whole job, so kill every rank
+# of it (those running in this folder) and wait until none holds the run folder's lock.
+ranks() { for p in $(pgrep -f -- "--out killed --replicas 2"); do
+  [ "$(readlink /proc/$p/cwd 2>/dev/null)" = "$PWD" ] && echo "$p"; done; }
+for _ in $(seq 1 100); do r=$(ranks); [ -z "$r" ] && break; kill -9 $r 2>/dev/null; sleep 0.1; done
+[ -z "$(ranks)" ] || fail "the killed job's ranks did not exit"
 [ -f killed/summary.json ] && grep -q '"complete": true' killed/summary.json && fail "the job finished before it was killed: lengthen it"
 "${mpi[@]}" "$bin" run "${K[@]}" --out killed --replicas 2 --resume > resumed.log 2>&1 || { cat resumed.log; fail "--resume after kill -9"; }
 [ "$(fields killed)" = "$(fields whole)" ] || fail "resumed after kill -9: fields differ from the uninterrupted run"
