@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "dem/cells.hpp"
 
 namespace vb::dem {
 
@@ -78,26 +79,59 @@ std::vector<ParticleInit> generate_bed(const WorldParams& p, const BedSpec& spec
 }
 
 std::optional<OverlapReport> worst_overlap(const WorldParams& p, const std::vector<ParticleInit>& ps,
-                                           double floor_z) {
+                                           double floor_z, std::int64_t* pairs_tested) {
   std::optional<OverlapReport> best;
+  std::int64_t tested = 0;
+  const auto n = static_cast<Index>(ps.size());
+  const double w = p.width, r_small = p.species[0].radius;
+  std::vector<double> x(n), z(n), rad(n);
+  std::vector<Index> small, large;
+  for (Index i = 0; i < n; ++i) {
+    x[i] = std::fmod(ps[i].x, w);
+    if (x[i] < 0) x[i] += w;
+    if (x[i] >= w) x[i] = 0;
+    z[i] = ps[i].z;
+    rad[i] = p.species.at(ps[i].species).radius;
+    (rad[i] <= r_small ? small : large).push_back(i);
+  }
   auto consider = [&](Index i, Index j, double ov, double dmin) {
     if (ov <= 0) return;
     const double ratio = ov / dmin;
     if (!best || ratio > best->ratio) best = OverlapReport{i, j, ov, ratio};
   };
-  const auto n = static_cast<Index>(ps.size());
-  // O(N²) once at start-up: explicit lists are small, generated beds are overlap-free by construction.
-  for (Index i = 0; i < n; ++i) {
-    const double ri = p.species[ps[i].species].radius;
-    consider(i, -1, ri - (ps[i].z - floor_z), 2 * ri);
-    for (Index j = i + 1; j < n; ++j) {
-      const double rj = p.species[ps[j].species].radius;
-      double dx = std::fmod(std::fabs(ps[i].x - ps[j].x), p.width);
-      dx = std::min(dx, p.width - dx);
-      const double dz = ps[i].z - ps[j].z;
-      consider(i, j, ri + rj - std::sqrt(dx * dx + dz * dz), 2 * std::min(ri, rj));
-    }
+  auto pair = [&](Index a, Index b) {
+    ++tested;
+    double dx = std::fabs(x[a] - x[b]);
+    dx = std::min(dx, w - dx);
+    const double dz = z[a] - z[b];
+    consider(std::min(a, b), std::max(a, b), rad[a] + rad[b] - std::sqrt(dx * dx + dz * dz),
+             2 * std::min(rad[a], rad[b]));
+  };
+  auto all_pairs = [&](const std::vector<Index>& v) {
+    for (std::size_t u = 0; u < v.size(); ++u)
+      for (std::size_t k = u + 1; k < v.size(); ++k) pair(v[u], v[k]);
+  };
+  for (Index i = 0; i < n; ++i) consider(i, -1, rad[i] - (z[i] - floor_z), 2 * rad[i]);
+  // Cells as the neighbour list has them (linear in the particle count); all pairs only where the box is
+  // narrower than three cells.
+  CellGrid cells;
+  cells.bin(x.data(), z.data(), small, w, 2 * r_small);
+  if (cells.columns() < 3)
+    all_pairs(small);
+  else
+    cells.for_each_pair(pair);
+  double r_large = r_small;
+  for (const Index b : large) {
+    r_large = std::max(r_large, rad[b]);
+    cells.for_each_near(x[b], z[b], rad[b] + r_small, [&](Index a) { pair(a, b); });
   }
+  CellGrid large_cells;
+  large_cells.bin(x.data(), z.data(), large, w, 2 * r_large);
+  if (large_cells.columns() < 3)
+    all_pairs(large);
+  else
+    large_cells.for_each_pair(pair);
+  if (pairs_tested) *pairs_tested = tested;
   return best;
 }
 

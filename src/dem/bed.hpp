@@ -1,5 +1,6 @@
 #pragma once
 // Initial conditions: a generated bed (seeded, deterministic) and overlap checks for explicit particle lists.
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -31,8 +32,10 @@ struct OverlapReport {
   double ratio = 0;      // overlap / smaller diameter
 };
 
-// The largest overlap among the given particles (periodic x) and with the floor at height floor_z.
+// The largest overlap among the given particles (periodic x) and with the floor at height floor_z. Linear in
+// the particle count (cells; all pairs only in a box narrower than three host diameters); pairs_tested, when
+// given, receives the number of pair distances evaluated.
 std::optional<OverlapReport> worst_overlap(const WorldParams& p, const std::vector<ParticleInit>& ps,
-                                           double floor_z);
+                                           double floor_z, std::int64_t* pairs_tested = nullptr);
 
 }  // namespace vb::dem

@@ -5,6 +5,10 @@
 
 namespace vb::dem {
 namespace {
+// Up to this many large particles the large–large pairs are found by testing all of them (the order the
+// trajectories of the presets were made with); above it through their own cells.
+constexpr std::size_t kFewLarge = 64;
+
 inline double min_image(double dx, double w) {
   if (dx > 0.5 * w) return dx - w;
   if (dx < -0.5 * w) return dx + w;
@@ -30,42 +34,31 @@ void NeighborList::configure(const WorldParams& p, const Particles& s) {
       large_idx_.push_back(i);
     }
   }
-  ncx_ = std::max(1, static_cast<int>(std::floor(width_ / cell_)));
+  double r_large = r_small_;
+  for (const Index i : large_idx_) r_large = std::max(r_large, s.radius[i]);
+  large_cell_ = 2.0 * r_large + skin_;
 }
 
 void NeighborList::build(const Particles& s) {
   small_.clear();
   large_.clear();
-  // Cell grid over the current height range; a particle far above the bed only adds empty rows.
-  zmin_ = INFINITY;
-  double zmax = -INFINITY;
-  for (Index i : small_idx_) {
-    zmin_ = std::min(zmin_, s.z[i]);
-    zmax = std::max(zmax, s.z[i]);
-  }
-  if (small_idx_.empty()) zmin_ = zmax = 0;
-  ncz_ = static_cast<int>(std::floor((zmax - zmin_) / cell_)) + 1;
-  const double cw = width_ / ncx_;  // ≥ cell_
-  const std::size_t ncells = static_cast<std::size_t>(ncx_) * ncz_;
-  cell_start_.assign(ncells + 1, 0);
-  cell_items_.resize(small_idx_.size());
-  auto cell_of = [&](Index i) {
-    int cx = std::min(ncx_ - 1, std::max(0, static_cast<int>(s.x[i] / cw)));
-    int cz = std::min(ncz_ - 1, static_cast<int>((s.z[i] - zmin_) / cell_));
-    return static_cast<std::size_t>(cz) * ncx_ + cx;
-  };
-  for (Index i : small_idx_) ++cell_start_[cell_of(i) + 1];
-  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
-  {
-    std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (Index i : small_idx_) cell_items_[fill[cell_of(i)]++] = i;
-  }
+  cells_.bin(s.x.data(), s.z.data(), small_idx_, width_, cell_);
   add_small_pairs(s);
   add_large_pairs(s);
   x0_ = s.x;
   z0_ = s.z;
   find_floor_candidates(s);
   ++builds_;
+}
+
+std::size_t NeighborList::bytes() const {
+  std::size_t b = cells_.bytes() + large_cells_.bytes();
+  for (const PairList* l : {&small_, &large_})
+    b += (l->i.capacity() + l->j.capacity()) * sizeof(Index) + l->type.capacity() +
+         l->slot.capacity() * sizeof(std::int32_t);
+  return b + (x0_.capacity() + z0_.capacity()) * sizeof(double) +
+         (floor_idx_.capacity() + small_idx_.capacity() + large_idx_.capacity()) * sizeof(Index) +
+         slot_of_.capacity() * sizeof(std::int32_t);
 }
 
 void NeighborList::find_floor_candidates(const Particles& s) {
@@ -88,30 +81,13 @@ void NeighborList::add_small_pairs(const Particles& s) {
       small_.slot.push_back(-1);
     }
   };
-  if (ncx_ < 3) {
+  if (cells_.columns() < 3) {
     // Too narrow for a periodic stencil without double counting: all pairs (only tiny test boxes get here).
     for (std::size_t u = 0; u < small_idx_.size(); ++u)
       for (std::size_t v = u + 1; v < small_idx_.size(); ++v) try_pair(small_idx_[u], small_idx_[v]);
     return;
   }
-  // Half stencil: same cell (later items), then the four forward neighbours.
-  static constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
-  for (int cz = 0; cz < ncz_; ++cz) {
-    for (int cx = 0; cx < ncx_; ++cx) {
-      const std::size_t c = static_cast<std::size_t>(cz) * ncx_ + cx;
-      for (Index u = cell_start_[c]; u < cell_start_[c + 1]; ++u) {
-        const Index a = cell_items_[u];
-        for (Index v = u + 1; v < cell_start_[c + 1]; ++v) try_pair(a, cell_items_[v]);
-        for (const auto& st : kStencil) {
-          const int nz = cz + st[1];
-          if (nz >= ncz_) continue;
-          const int nx = (cx + st[0] + ncx_) % ncx_;
-          const std::size_t n = static_cast<std::size_t>(nz) * ncx_ + nx;
-          for (Index v = cell_start_[n]; v < cell_start_[n + 1]; ++v) try_pair(a, cell_items_[v]);
-        }
-      }
-    }
-  }
+  cells_.for_each_pair(try_pair);
 }
 
 void NeighborList::add_large_pairs(const Particles& s) {
@@ -122,37 +98,35 @@ void NeighborList::add_large_pairs(const Particles& s) {
     large_.type.push_back(static_cast<std::uint8_t>(s.species[a] * S + s.species[big]));
     large_.slot.push_back(s.species[a] == 0 && slot_of_[a] < 0 ? slot_of_[big] : -1);
   };
-  const double cw = width_ / ncx_;
-  for (Index big : large_idx_) {
+  for (const Index big : large_idx_) {
     const double reach = s.radius[big] + r_small_ + skin_;
-    const int span_x = std::min(ncx_, static_cast<int>(std::ceil(reach / cw)) * 2 + 1);
-    const int cx0 = static_cast<int>(std::floor((s.x[big] - reach) / cw));
-    const int cz_lo = std::max(0, static_cast<int>(std::floor((s.z[big] - reach - zmin_) / cell_)));
-    const int cz_hi = std::min(ncz_ - 1, static_cast<int>(std::floor((s.z[big] + reach - zmin_) / cell_)));
-    for (int cz = cz_lo; cz <= cz_hi; ++cz) {
-      for (int k = 0; k < span_x; ++k) {
-        const int cx = ((cx0 + k) % ncx_ + ncx_) % ncx_;
-        const std::size_t c = static_cast<std::size_t>(cz) * ncx_ + cx;
-        for (Index u = cell_start_[c]; u < cell_start_[c + 1]; ++u) {
-          const Index a = cell_items_[u];
-          const double dx = min_image(s.x[a] - s.x[big], width_);
-          const double dz = s.z[a] - s.z[big];
-          const double cut = s.radius[a] + s.radius[big] + skin_;
-          if (dx * dx + dz * dz < cut * cut) push(a, big);
-        }
-      }
-    }
+    cells_.for_each_near(s.x[big], s.z[big], reach, [&](Index a) {
+      const double dx = min_image(s.x[a] - s.x[big], width_);
+      const double dz = s.z[a] - s.z[big];
+      const double cut = s.radius[a] + s.radius[big] + skin_;
+      if (dx * dx + dz * dz < cut * cut) push(a, big);
+    });
   }
-  // Large–large: few, so all pairs.
-  for (std::size_t u = 0; u < large_idx_.size(); ++u) {
-    for (std::size_t v = u + 1; v < large_idx_.size(); ++v) {
-      const Index a = large_idx_[u], b = large_idx_[v];
-      const double dx = min_image(s.x[a] - s.x[b], width_);
-      const double dz = s.z[a] - s.z[b];
-      const double cut = s.radius[a] + s.radius[b] + skin_;
-      if (dx * dx + dz * dz < cut * cut) push(a, b);
-    }
+  auto try_large = [&](Index a, Index b) {
+    const double dx = min_image(s.x[a] - s.x[b], width_);
+    const double dz = s.z[a] - s.z[b];
+    const double cut = s.radius[a] + s.radius[b] + skin_;
+    if (dx * dx + dz * dz < cut * cut) push(a, b);
+  };
+  // Large–large: all pairs while they are few; many large particles get their own cells (large enough for the
+  // largest), so that a bed of many intruders stays linear.
+  if (large_idx_.size() <= kFewLarge) {
+    for (std::size_t u = 0; u < large_idx_.size(); ++u)
+      for (std::size_t v = u + 1; v < large_idx_.size(); ++v) try_large(large_idx_[u], large_idx_[v]);
+    return;
   }
+  large_cells_.bin(s.x.data(), s.z.data(), large_idx_, width_, large_cell_);
+  if (large_cells_.columns() < 3) {
+    for (std::size_t u = 0; u < large_idx_.size(); ++u)
+      for (std::size_t v = u + 1; v < large_idx_.size(); ++v) try_large(large_idx_[u], large_idx_[v]);
+    return;
+  }
+  large_cells_.for_each_pair(try_large);
 }
 
 }  // namespace vb::dem

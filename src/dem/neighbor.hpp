@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "dem/cells.hpp"
 #include "dem/params.hpp"
 #include "dem/particles.hpp"
 
@@ -39,6 +40,8 @@ class NeighborList {
   // position at the build. Ascending index order.
   const std::vector<Index>& floor_candidates() const { return floor_idx_; }
   std::int64_t builds() const { return builds_; }
+  // Bytes held by the list and its cell grids (capacities): bounded by the particle count.
+  std::size_t bytes() const;
   // Reference positions of the last build (for the displacement criterion).
   const std::vector<double>& x0() const { return x0_; }
   const std::vector<double>& z0() const { return z0_; }
@@ -55,7 +58,7 @@ class NeighborList {
   void add_small_pairs(const Particles& s);
   void add_large_pairs(const Particles& s);
 
-  double width_ = 0, skin_ = 0, cell_ = 0;
+  double width_ = 0, skin_ = 0, cell_ = 0, large_cell_ = 0;
   double floor_top_ = 0;  // m, highest floor position (+A)
   std::vector<Index> floor_idx_;
   int species_count_ = 1;
@@ -65,10 +68,8 @@ class NeighborList {
   PairList small_, large_;
   std::vector<double> x0_, z0_;
   std::int64_t builds_ = 0;
-  // cell scratch (counting sort)
-  int ncx_ = 0, ncz_ = 0;
-  double zmin_ = 0;
-  std::vector<Index> cell_start_, cell_items_;
+  CellGrid cells_;        // the small particles
+  CellGrid large_cells_;  // the large ones, when there are many
 };
 
 template <class W>
