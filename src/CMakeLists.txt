@@ -5,8 +5,11 @@ add_library(vb_core STATIC core/rng.cpp core/hash.cpp)
 target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 
-add_library(vb_dem STATIC dem/params.cpp dem/cells.cpp dem/neighbor.cpp dem/world.cpp dem/bed.cpp dem/gear.cpp)
+add_library(vb_dem STATIC dem/params.cpp dem/cells.cpp dem/neighbor.cpp dem/world.cpp dem/pairs.cpp dem/kernels.cpp
+            dem/bed.cpp dem/gear.cpp)
 target_link_libraries(vb_dem PUBLIC vb_core)
+# sqrt without the errno branch (changes no value): lets the contact pass vectorise.
+target_compile_options(vb_dem PRIVATE -fno-math-errno)
 
 add_library(vb_scene STATIC scene/scene_def.cpp scene/keys.cpp scene/load.cpp scene/physics.cpp
             scene/outputs.cpp)

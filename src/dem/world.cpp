@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/hash.hpp"
+#include "dem/kernels.hpp"
 
 namespace vb::dem {
 namespace {
@@ -71,7 +72,7 @@ void World::prime() {
       p_.az[i] += normal_force(ov, p_.vz[i] - vb, c.stiffness, c.damping, params_.clip_tensile) * p_.inv_mass[i];
     }
   }
-  pair_forces<false, false>();
+  pair_forces();
   step_worst_ = 0;
   if (params_.integrator == Integrator::Gear5) gear_start();
 }
@@ -101,6 +102,7 @@ void World::step() {
   }
   if (params_.integrator == Integrator::Gear5) {
     maybe_rebuild(gear_predict());
+    near_left_ = 0;  // the predictor has no speed check: the near lists are made afresh every step
     compute_forces();
     gear_correct();
   } else {
@@ -116,56 +118,21 @@ void World::compute_forces() {
     floor_forces<true>();
   else
     floor_forces<false>();
-  if (effects_.ledger) {
-    if (effects_.intruder_impulse)
-      pair_forces<true, true>();
-    else
-      pair_forces<true, false>();
-  } else {
-    if (effects_.intruder_impulse)
-      pair_forces<false, true>();
-    else
-      pair_forces<false, false>();
-  }
+  pair_forces();
 }
-
-namespace {
-// Every particle: half kick, drift, periodic wrap, gravity, displacement since the last build. A free function
-// on restrict pointers, and a count kept in a double with selects rather than branches: the form GCC
-// vectorises (with -fno-trapping-math, see CMakeLists.txt). The count is exact: it only ever adds 0 or 1.
-bool kick_drift_sweep(double* __restrict x, double* __restrict z, double* __restrict vx, double* __restrict vz,
-                      double* __restrict ax, double* __restrict az, const double* __restrict x0,
-                      const double* __restrict z0, Index n, double dt, double h, double w, double g,
-                      double lim2) {
-  const double hw = 0.5 * w;
-  double moved = 0;
-  for (Index i = 0; i < n; ++i) {
-    const double vxi = vx[i] + h * ax[i];
-    const double vzi = vz[i] + h * az[i];
-    double xi = x[i] + dt * vxi;
-    const double zi = z[i] + dt * vzi;
-    xi = xi >= w ? xi - w : xi;
-    xi = xi < 0.0 ? xi + w : xi;
-    x[i] = xi;
-    z[i] = zi;
-    vx[i] = vxi;
-    vz[i] = vzi;
-    ax[i] = 0.0;
-    az[i] = -g;
-    double dx = xi - x0[i];
-    dx = dx > hw ? dx - w : dx;
-    dx = dx < -hw ? dx + w : dx;
-    const double dz = zi - z0[i];
-    moved += !(dx * dx + dz * dz <= lim2) ? 1.0 : 0.0;  // NaN counts as moved: the rebuild's guard stops the run
-  }
-  return moved != 0.0;
-}
-}  // namespace
 
 bool World::kick_drift() {
-  return kick_drift_sweep(p_.x.data(), p_.z.data(), p_.vx.data(), p_.vz.data(), p_.ax.data(), p_.az.data(),
-                          nl_.x0().data(), nl_.z0().data(), p_.size(), params_.dt,
-                          half_dt_, params_.width, params_.gravity, 0.25 * params_.skin * params_.skin);
+  const kernels::SweepOut out = kernels::sweep(
+      {.x = p_.x.data(), .z = p_.z.data(), .vx = p_.vx.data(), .vz = p_.vz.data(), .ax = p_.ax.data(),
+       .az = p_.az.data(), .x0 = nl_.x0().data(), .z0 = nl_.z0().data(), .n = p_.size(), .dt = params_.dt,
+       .half_dt = half_dt_, .width = params_.width, .gravity = params_.gravity,
+       .moved2 = 0.25 * params_.skin * params_.skin, .fast2 = near_speed_ * near_speed_});
+  if (out.fast) near_left_ = 0;  // the near lists' bound no longer holds
+  return out.moved;
+}
+
+void World::kick() {
+  kernels::kick(p_.vx.data(), p_.vz.data(), p_.ax.data(), p_.az.data(), p_.size(), half_dt_);
 }
 
 // The floor at the new time, only for the particles that can reach it before the next rebuild (listed at the
@@ -222,98 +189,7 @@ void World::maybe_rebuild(bool need) {
   if (!need) return;
   check_finite();
   nl_.build(p_);
-}
-
-// The contact of one listed pair, if it touches: the law of dem/contact.hpp along the minimum-image normal.
-// About 95 % of listed pairs are inside the skin but not touching, so the distance test is the hot path.
-// kUniform: every pair of the list has coefficients c0 and radius sum rs0 (all hosts of one size).
-template <bool kUniform, bool kLedger, bool kImpulse>
-void World::pair_loop(const PairList& l, double& worst, Index& wi, Index& wj, double& diss) {
-  const double w = params_.width, hw = 0.5 * params_.width, dt = params_.dt;
-  const bool clip = params_.clip_tensile;
-  const double* __restrict x = p_.x.data();
-  const double* __restrict z = p_.z.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vz = p_.vz.data();
-  double* __restrict ax = p_.ax.data();
-  double* __restrict az = p_.az.data();
-  const double* __restrict rad = p_.radius.data();
-  const double* __restrict im = p_.inv_mass.data();
-  const PairCoeffs* __restrict coeffs = params_.pair.data();
-  const Index* __restrict pi = l.i.data();
-  const Index* __restrict pj = l.j.data();
-  const std::uint8_t* __restrict pt = l.type.data();
-  const std::int32_t* __restrict slot = l.slot.data();
-  const PairCoeffs c0 = coeffs[0];
-  const double rs0 = 2.0 * rad_small_;
-  const std::size_t n = l.size();
-  double worst_l = worst, diss_l = 0;
-  Index wi_l = wi, wj_l = wj;
-  for (std::size_t q = 0; q < n; ++q) {
-    const Index i = pi[q], j = pj[q];
-    double dx = x[i] - x[j];
-    dx = dx > hw ? dx - w : dx;
-    dx = dx < -hw ? dx + w : dx;
-    const double dz = z[i] - z[j];
-    const double r2 = dx * dx + dz * dz;
-    const double rs = kUniform ? rs0 : rad[i] + rad[j];
-    if (r2 >= rs * rs) continue;
-    const double r = std::sqrt(r2);
-    const double inv_r = 1.0 / r;
-    const double nx = dx * inv_r, nz = dz * inv_r;
-    const double ov = rs - r;
-    const double vn = (vx[i] - vx[j]) * nx + (vz[i] - vz[j]) * nz;
-    const PairCoeffs& c = kUniform ? c0 : coeffs[pt[q]];
-    const double f = normal_force(ov, vn, c.stiffness, c.damping, clip);
-    const double fx = f * nx, fz = f * nz;
-    ax[i] += fx * im[i];
-    az[i] += fz * im[i];
-    ax[j] -= fx * im[j];
-    az[j] -= fz * im[j];
-    const double ratio = ov * c.inv_dmin;
-    if (ratio > worst_l) {
-      worst_l = ratio;
-      wi_l = i;
-      wj_l = j;
-    }
-    if constexpr (kLedger) diss_l += (c.stiffness * ov - f) * vn;
-    if constexpr (kImpulse) {
-      // The force on the large particle j is −fx; slot ≥ 0 only for host–intruder pairs.
-      if (slot[q] >= 0) impulse_x_[slot[q]] -= dt * fx;
-    }
-  }
-  worst = worst_l;
-  wi = wi_l;
-  wj = wj_l;
-  diss += diss_l;
-}
-
-template <bool kLedger, bool kImpulse>
-void World::pair_forces() {
-  double worst = step_worst_, diss = 0;
-  Index wi = worst_i_, wj = worst_j_;
-  if (uniform_small_)
-    pair_loop<true, kLedger, false>(nl_.small_pairs(), worst, wi, wj, diss);
-  else
-    pair_loop<false, kLedger, false>(nl_.small_pairs(), worst, wi, wj, diss);
-  pair_loop<false, kLedger, kImpulse>(nl_.large_pairs(), worst, wi, wj, diss);
-  step_worst_ = worst;
-  worst_i_ = wi;
-  worst_j_ = wj;
-  if constexpr (kLedger) ledger_.dissipated += params_.dt * diss;
-}
-
-void World::kick() {
-  const double h = half_dt_;
-  double* __restrict vx = p_.vx.data();
-  double* __restrict vz = p_.vz.data();
-  const double* __restrict ax = p_.ax.data();
-  const double* __restrict az = p_.az.data();
-  const Index n = p_.size();
-  for (Index i = 0; i < n; ++i) {
-    vx[i] += h * ax[i];
-    vz[i] += h * az[i];
-  }
+  near_left_ = 0;
 }
 
 void World::clock() {
@@ -439,6 +315,7 @@ void World::save_state(ByteWriter& w) const {
 
 void World::load_state(ByteReader& r) {
   if (r.get<std::uint32_t>() != 2) r.fail("unknown world state version (made by another vibrobed version)");
+  near_left_ = 0;
   if (r.get_vec<std::uint8_t>() != p_.species) r.fail("the particles do not match this scene (count or species)");
   for (auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) {
     *v = r.get_vec<double>();

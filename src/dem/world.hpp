@@ -3,10 +3,12 @@
 // statistics or rendering; it exports Samples.
 //
 // One step is a list of named stages:
-//   1. kick_drift        half kick, drift, periodic wrap, gravity, displacement check (one vectorised sweep)
+//   1. kick_drift        half kick, drift, periodic wrap, gravity, displacement and speed checks (one
+//                        vectorised sweep)
 //   2. maybe_rebuild     Verlet list rebuild when a particle moved more than skin/2; finite-state guard
 //   3. floor_forces      the floor at the new time, for the few particles listed as able to reach it
-//   4. pair_forces       small–small list, then the pairs with a large particle (impulse log there)
+//   4. pair_forces       near list (refreshed when its bound runs out), the pairs touching now (branch-free
+//                        pass), their forces: small–small list, then the pairs with a large particle
 //   5. kick              second half kick
 //   6. clock             integer step count, slice bookkeeping, overlap guard
 // The damping force uses the half-step velocity, as is usual for velocity Verlet in DEM codes. With
@@ -69,6 +71,9 @@ class World {
   const WorldParams& params() const { return params_; }
   const Particles& particles() const { return p_; }
   const NeighborList& neighbors() const { return nl_; }
+  // Times the near lists were refreshed from the Verlet list (diagnostics for bench throughput).
+  std::int64_t near_refreshes() const { return near_refreshes_; }
+  std::size_t near_pairs() const { return near_[0].size + near_[1].size; }
   std::int64_t step_count() const { return step_; }
   std::int64_t drive_step() const { return driving() ? step_ - drive_origin_ : -1; }
   double floor_z() const { return floor_z_; }
@@ -91,14 +96,27 @@ class World {
   void load_state(ByteReader& r);
 
  private:
+  // The pairs of one Verlet list that can touch before the near list's bound runs out, and of those the ones
+  // touching at this step (positions in the near list). Derived data: not part of the checkpoint.
+  struct NearList {
+    std::vector<Index> i, j;
+    std::vector<std::uint32_t> q;      // position in the Verlet list (pair type, impulse slot)
+    std::vector<std::uint32_t> touch;  // positions in this list
+    std::size_t size = 0, touching = 0;
+  };
+
   bool kick_drift();
   void maybe_rebuild(bool need);
   template <bool kLedger>
   void floor_forces();
+  void pair_forces();
   template <bool kLedger, bool kImpulse>
   void pair_forces();
-  template <bool kUniform, bool kLedger, bool kImpulse>
-  void pair_loop(const PairList& l, double& worst, Index& wi, Index& wj, double& diss);
+  void find_pairs();
+  template <bool kLedger, bool kImpulse>
+  void pair_loop(const PairList& l, const NearList& near, double& worst, Index& wi, Index& wj, double& diss);
+  template <bool kLedger>
+  void host_pair_loop(double& worst, Index& wi, Index& wj, double& diss);
   void kick();
   void compute_forces();
   // Gear's predictor–corrector (dem/gear.cpp).
@@ -125,6 +143,11 @@ class World {
   bool reset_impulse_ = false;
   // Gear5 only: scaled derivatives r_k = dt^k/k! d^k x/dt^k for k = 2..5, x then z (8 arrays).
   std::vector<double> gear_[8];
+  NearList near_[2];         // small–small, then pairs with a large particle
+  std::vector<double> contact_dv_[4];  // host contacts of this step: Δv x, Δv z, overlap ratio, dissipation
+  double near_speed_ = 0;    // m/s, speed bound of the near lists (the fastest particle at the refresh, +25 %)
+  std::int64_t near_left_ = 0;  // steps the near lists stay valid while no particle exceeds near_speed_
+  std::int64_t near_refreshes_ = 0;
   bool uniform_small_ = false;
   double rad_small_ = 0;  // m
   double step_worst_ = 0;

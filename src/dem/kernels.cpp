@@ -1,0 +1,206 @@
+#include "dem/kernels.hpp"
+
+#include <cmath>
+
+#include "dem/contact.hpp"
+
+// Runtime dispatch between instruction sets. Every clone computes the same element-wise IEEE operations, so the
+// results are identical bit for bit (tests/unit/test_kernels.cpp runs each path); only the speed differs.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(VB_NO_CLONES)
+#define VB_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define VB_CLONES
+#endif
+#define VB_INLINE inline __attribute__((always_inline))
+
+namespace vb::dem::kernels {
+namespace {
+
+// Selects rather than branches throughout: with -fno-trapping-math GCC if-converts them and vectorises the loops.
+// The 'any' flags are kept as doubles set by a select (a reduction GCC vectorises even for SSE2; a count would
+// be a serial floating-point sum). The arrays are restrict parameters: GCC honours restrict there (also once
+// inlined), not on locals copied from a struct.
+VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double* __restrict vx,
+                              double* __restrict vz, double* __restrict ax, double* __restrict az,
+                              const double* __restrict x0, const double* __restrict z0, const Index n,
+                              const double dt, const double h, const double w, const double g,
+                              const double moved2, const double fast2) {
+  const double hw = 0.5 * w;
+  double moved = 0, fast = 0;
+  for (Index i = 0; i < n; ++i) {
+    const double vxi = vx[i] + h * ax[i];
+    const double vzi = vz[i] + h * az[i];
+    double xi = x[i] + dt * vxi;
+    const double zi = z[i] + dt * vzi;
+    xi = xi >= w ? xi - w : xi;
+    xi = xi < 0.0 ? xi + w : xi;
+    x[i] = xi;
+    z[i] = zi;
+    vx[i] = vxi;
+    vz[i] = vzi;
+    ax[i] = 0.0;
+    az[i] = -g;
+    double dx = xi - x0[i];
+    dx = dx > hw ? dx - w : dx;
+    dx = dx < -hw ? dx + w : dx;
+    const double dz = zi - z0[i];
+    moved = !(dx * dx + dz * dz <= moved2) ? 1.0 : moved;  // NaN counts: the rebuild's guard stops the run
+    fast = !(vxi * vxi + vzi * vzi <= fast2) ? 1.0 : fast;
+  }
+  return {moved != 0.0, fast != 0.0};
+}
+
+// Minimum-image squared distance of pair k and its radius sum. |dx| of the minimum image is min(|dx|, W − |dx|):
+// the force loop's dx − W and dx + W have exactly that magnitude (W − |dx| rounds alike), and the min picks
+// W − |dx| exactly when |dx| > W/2, so dx² has the force loop's bits with half the work.
+template <bool kUniform>
+VB_INLINE double gap2(const Index* __restrict pi, const Index* __restrict pj, const double* __restrict x,
+                      const double* __restrict z, const double* __restrict radius, double rs, double w,
+                      std::size_t k, double& sum) {
+  const Index a = pi[k], b = pj[k];
+  const double adx = std::fabs(x[a] - x[b]);
+  const double wdx = w - adx;
+  const double dx = wdx < adx ? wdx : adx;
+  const double dz = z[a] - z[b];
+  sum = kUniform ? rs : radius[a] + radius[b];
+  return dx * dx + dz * dz;
+}
+
+template <bool kUniform>
+VB_INLINE std::size_t touching_impl(const Index* __restrict pi, const Index* __restrict pj, const std::size_t n,
+                                    const double* __restrict x, const double* __restrict z,
+                                    const double* __restrict radius, const double rs, const double w,
+                                    std::uint32_t* __restrict touch) {
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    double sum;
+    const double r2 = gap2<kUniform>(pi, pj, x, z, radius, rs, w, k, sum);
+    touch[m] = static_cast<std::uint32_t>(k);
+    m += r2 < sum * sum;
+  }
+  return m;
+}
+
+template <bool kUniform>
+VB_INLINE std::size_t near_impl(const Index* __restrict pi, const Index* __restrict pj, const std::size_t n,
+                                const double* __restrict x, const double* __restrict z,
+                                const double* __restrict radius, const double rs, const double w,
+                                const double margin, Index* __restrict near_i, Index* __restrict near_j,
+                                std::uint32_t* __restrict near_q, std::uint32_t* __restrict touch,
+                                std::size_t* touching) {
+  std::size_t m = 0, t = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    double sum;
+    const double r2 = gap2<kUniform>(pi, pj, x, z, radius, rs, w, k, sum);
+    const double cut = sum + margin;
+    near_i[m] = pi[k];
+    near_j[m] = pj[k];
+    near_q[m] = static_cast<std::uint32_t>(k);
+    touch[t] = static_cast<std::uint32_t>(m);
+    t += r2 < sum * sum;
+    m += r2 < cut * cut;
+  }
+  *touching = t;
+  return m;
+}
+
+template <bool kDiss>
+VB_INLINE void host_contacts_impl(const std::uint32_t* __restrict touch, const std::size_t n,
+                                  const Index* __restrict ni, const Index* __restrict nj,
+                                  const double* __restrict x, const double* __restrict z,
+                                  const double* __restrict vx, const double* __restrict vz, const double rs,
+                                  const double w, const double k, const double gamma, const double im,
+                                  const double inv_dmin, const bool clip, double* __restrict dvx,
+                                  double* __restrict dvz, double* __restrict ratio, double* __restrict diss) {
+  const double hw = 0.5 * w;
+  for (std::size_t t = 0; t < n; ++t) {
+    const std::uint32_t q = touch[t];
+    const Index i = ni[q], j = nj[q];
+    double dx = x[i] - x[j];
+    dx = dx > hw ? dx - w : dx;
+    dx = dx < -hw ? dx + w : dx;
+    const double dz = z[i] - z[j];
+    const double r = std::sqrt(dx * dx + dz * dz);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, nz = dz * inv_r;
+    const double ov = rs - r;
+    const double vn = (vx[i] - vx[j]) * nx + (vz[i] - vz[j]) * nz;
+    const double f = normal_force(ov, vn, k, gamma, clip);
+    dvx[t] = f * nx * im;
+    dvz[t] = f * nz * im;
+    ratio[t] = ov * inv_dmin;
+    if constexpr (kDiss) diss[t] = (k * ov - f) * vn;
+  }
+}
+
+}  // namespace
+
+VB_CLONES void host_contacts(const HostContactsIn& in, double* dvx, double* dvz, double* ratio, double* diss) {
+  if (diss)
+    host_contacts_impl<true>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width, in.stiffness,
+                             in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio, diss);
+  else
+    host_contacts_impl<false>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width,
+                              in.stiffness, in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio, diss);
+}
+
+namespace {
+template <bool kDiss>
+VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t n, const Index* __restrict ni,
+                        const Index* __restrict nj, const double* __restrict dvx, const double* __restrict dvz,
+                        const double* __restrict ratio, const double* __restrict diss, double* __restrict ax,
+                        double* __restrict az, Worst& worst, double* diss_sum) {
+  Worst w = worst;
+  double d = 0;
+  for (std::size_t t = 0; t < n; ++t) {
+    const std::uint32_t k = touch[t];
+    const Index i = ni[k], j = nj[k];
+    ax[i] += dvx[t];
+    az[i] += dvz[t];
+    ax[j] -= dvx[t];
+    az[j] -= dvz[t];
+    if (ratio[t] > w.ratio) w = {ratio[t], i, j};
+    if constexpr (kDiss) d += diss[t];
+  }
+  worst = w;
+  if constexpr (kDiss) *diss_sum += d;
+}
+}  // namespace
+
+void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* ni, const Index* nj,
+                       const double* dvx, const double* dvz, const double* ratio, const double* diss, double* ax,
+                       double* az, Worst& worst, double* diss_sum) {
+  if (diss)
+    add_impl<true>(touch, n, ni, nj, dvx, dvz, ratio, diss, ax, az, worst, diss_sum);
+  else
+    add_impl<false>(touch, n, ni, nj, dvx, dvz, ratio, diss, ax, az, worst, diss_sum);
+}
+
+VB_CLONES SweepOut sweep(const SweepIn& in) {
+  return sweep_impl(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt, in.half_dt, in.width,
+                    in.gravity, in.moved2, in.fast2);
+}
+
+VB_CLONES void kick(double* __restrict vx, double* __restrict vz, const double* __restrict ax,
+                    const double* __restrict az, Index n, double half_dt) {
+  for (Index i = 0; i < n; ++i) {
+    vx[i] = vx[i] + half_dt * ax[i];
+    vz[i] = vz[i] + half_dt * az[i];
+  }
+}
+
+VB_CLONES std::size_t find_touching(const PairsIn& in, std::uint32_t* __restrict touch) {
+  return in.radius ? touching_impl<false>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, touch)
+                   : touching_impl<true>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, touch);
+}
+
+VB_CLONES std::size_t find_near(const PairsIn& in, double margin, Index* __restrict near_i,
+                                Index* __restrict near_j, std::uint32_t* __restrict near_q,
+                                std::uint32_t* __restrict touch, std::size_t* touching) {
+  return in.radius ? near_impl<false>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, margin, near_i,
+                                      near_j, near_q, touch, touching)
+                   : near_impl<true>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, margin, near_i,
+                                     near_j, near_q, touch, touching);
+}
+
+}  // namespace vb::dem::kernels

@@ -1,0 +1,197 @@
+// Stage 4 of the step, pair_forces: which listed pairs touch, then their forces.
+//
+// Of the Verlet list (every pair within r_i + r_j + skin at the last build) only ~5 % touch in the vibrated bed,
+// so testing the whole list every step is most of a step's work. A near list keeps the pairs within
+// r_i + r_j + margin (margin = skin/8) of the Verlet list, made by one pass over it; while no particle is faster
+// than the bound v_b set at that refresh (the sweep checks every particle's speed), k steps move two particles
+// at most 2 k v_b dt closer, so the near list holds every touching pair for k ≤ margin / (2 v_b dt) steps.
+// Each step one branch-free pass over the near list compacts the touching pairs, and the force loop runs over
+// those only. The near list is a subsequence of the Verlet list and the touching pairs a subsequence of it, so
+// forces are summed in the same order as a test of the whole list would: the trajectory is bit-identical.
+#include <Eigen/Core>
+#include <cmath>
+
+#include "dem/kernels.hpp"
+#include "dem/world.hpp"
+
+namespace vb::dem {
+namespace {
+constexpr double kNearMargin = 1.0 / 8;  // of the skin (fewest instructions per step of 1/16 … 1)
+constexpr double kNearSpeedFactor = 1.25;
+constexpr std::int64_t kNearMaxSteps = 1 << 20;
+
+void ensure(std::vector<std::uint32_t>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+}
+void ensure(std::vector<Index>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+}
+}  // namespace
+
+void World::pair_forces() {
+  find_pairs();
+  if (effects_.ledger) {
+    if (effects_.intruder_impulse)
+      pair_forces<true, true>();
+    else
+      pair_forces<true, false>();
+  } else {
+    if (effects_.intruder_impulse)
+      pair_forces<false, true>();
+    else
+      pair_forces<false, false>();
+  }
+}
+
+// The touching pairs of this step, into near_[·].touch: from the near lists while their bound holds, else from
+// the Verlet lists (which also makes new near lists and a new bound).
+void World::find_pairs() {
+  const PairList* lists[2] = {&nl_.small_pairs(), &nl_.large_pairs()};
+  const double rs_small = 2.0 * rad_small_;
+  if (near_left_ > 0) {
+    --near_left_;
+    for (int l = 0; l < 2; ++l) {
+      NearList& nr = near_[l];
+      const bool uniform = l == 0 && uniform_small_;
+      nr.touching = kernels::find_touching({.i = nr.i.data(), .j = nr.j.data(), .n = nr.size, .x = p_.x.data(),
+                                            .z = p_.z.data(), .radius = uniform ? nullptr : p_.radius.data(),
+                                            .rs = rs_small, .width = params_.width},
+                                           nr.touch.data());
+    }
+    return;
+  }
+  ++near_refreshes_;
+  const double margin = kNearMargin * params_.skin;
+  for (int l = 0; l < 2; ++l) {
+    const PairList& pl = *lists[l];
+    NearList& nr = near_[l];
+    const bool uniform = l == 0 && uniform_small_;
+    ensure(nr.i, pl.size());
+    ensure(nr.j, pl.size());
+    ensure(nr.q, pl.size());
+    ensure(nr.touch, pl.size());
+    nr.size = kernels::find_near({.i = pl.i.data(), .j = pl.j.data(), .n = pl.size(), .x = p_.x.data(),
+                                  .z = p_.z.data(), .radius = uniform ? nullptr : p_.radius.data(),
+                                  .rs = rs_small, .width = params_.width},
+                                 margin, nr.i.data(), nr.j.data(), nr.q.data(), nr.touch.data(), &nr.touching);
+  }
+  // The bound: the fastest particle now (half-step velocities, as the sweep checks them), with room to speed up.
+  const Index n = p_.size();
+  const double v2 = n == 0 ? 0.0
+                           : (Eigen::Map<const Eigen::ArrayXd>(p_.vx.data(), n).square() +
+                              Eigen::Map<const Eigen::ArrayXd>(p_.vz.data(), n).square())
+                                 .maxCoeff();
+  near_speed_ = kNearSpeedFactor * std::sqrt(v2);
+  // Steps the lists stay valid (0.999: room for the rounding of the positions); an unbounded or non-finite speed
+  // gives 0, a refresh at every step.
+  const double steps = 0.999 * margin / (2.0 * near_speed_ * params_.dt);
+  near_left_ = steps >= 1 ? static_cast<std::int64_t>(std::min(steps, static_cast<double>(kNearMaxSteps))) : 0;
+  if (!(near_speed_ < INFINITY)) near_left_ = 0;
+}
+
+// The contact of each touching pair: the law of dem/contact.hpp along the minimum-image normal, with the
+// coefficients of the pair's type.
+template <bool kLedger, bool kImpulse>
+void World::pair_loop(const PairList& l, const NearList& near, double& worst, Index& wi, Index& wj,
+                      double& diss) {
+  const double w = params_.width, hw = 0.5 * params_.width, dt = params_.dt;
+  const bool clip = params_.clip_tensile;
+  const double* __restrict x = p_.x.data();
+  const double* __restrict z = p_.z.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vz = p_.vz.data();
+  double* __restrict ax = p_.ax.data();
+  double* __restrict az = p_.az.data();
+  const double* __restrict rad = p_.radius.data();
+  const double* __restrict im = p_.inv_mass.data();
+  const PairCoeffs* __restrict coeffs = params_.pair.data();
+  const Index* __restrict ni = near.i.data();
+  const Index* __restrict nj = near.j.data();
+  const std::uint32_t* __restrict nq = near.q.data();
+  const std::uint32_t* __restrict touch = near.touch.data();
+  const std::uint8_t* __restrict pt = l.type.data();
+  const std::int32_t* __restrict slot = l.slot.data();
+  double worst_l = worst, diss_l = 0;
+  Index wi_l = wi, wj_l = wj;
+  for (std::size_t t = 0; t < near.touching; ++t) {
+    const std::uint32_t k = touch[t];
+    const Index i = ni[k], j = nj[k];
+    double dx = x[i] - x[j];
+    dx = dx > hw ? dx - w : dx;
+    dx = dx < -hw ? dx + w : dx;
+    const double dz = z[i] - z[j];
+    const double r2 = dx * dx + dz * dz;
+    const double rs = rad[i] + rad[j];
+    const double r = std::sqrt(r2);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, nz = dz * inv_r;
+    const double ov = rs - r;
+    const double vn = (vx[i] - vx[j]) * nx + (vz[i] - vz[j]) * nz;
+    const PairCoeffs& c = coeffs[pt[nq[k]]];
+    const double f = normal_force(ov, vn, c.stiffness, c.damping, clip);
+    const double fx = f * nx, fz = f * nz;
+    ax[i] += fx * im[i];
+    az[i] += fz * im[i];
+    ax[j] -= fx * im[j];
+    az[j] -= fz * im[j];
+    const double ratio = ov * c.inv_dmin;
+    if (ratio > worst_l) {
+      worst_l = ratio;
+      wi_l = i;
+      wj_l = j;
+    }
+    if constexpr (kLedger) diss_l += (c.stiffness * ov - f) * vn;
+    if constexpr (kImpulse) {
+      // The force on the large particle j is −fx; slot ≥ 0 only for host–intruder pairs.
+      const std::int32_t s = slot[nq[k]];
+      if (s >= 0) impulse_x_[s] -= dt * fx;
+    }
+  }
+  worst = worst_l;
+  wi = wi_l;
+  wj = wj_l;
+  diss += diss_l;
+}
+
+// Host–host contacts of one species in two passes: their forces computed element-wise over the touching pairs
+// (a loop that vectorises, kernels::host_contacts), then added to the accelerations in list order — the
+// additions of the scalar loop in the same order, so the same bits.
+template <bool kLedger>
+void World::host_pair_loop(double& worst, Index& wi, Index& wj, double& diss) {
+  const NearList& near = near_[0];
+  const std::size_t n = near.touching;
+  if (contact_dv_[0].size() < n)
+    for (auto& v : contact_dv_) v.resize(n + n / 2);
+  const PairCoeffs& c = params_.pair[0];
+  kernels::host_contacts({.touch = near.touch.data(), .n = n, .ni = near.i.data(), .nj = near.j.data(),
+                          .x = p_.x.data(), .z = p_.z.data(), .vx = p_.vx.data(), .vz = p_.vz.data(),
+                          .rs = 2.0 * rad_small_, .width = params_.width, .stiffness = c.stiffness,
+                          .damping = c.damping, .inv_mass = 1.0 / params_.species[0].mass,
+                          .inv_dmin = c.inv_dmin, .clip = params_.clip_tensile},
+                         contact_dv_[0].data(), contact_dv_[1].data(), contact_dv_[2].data(),
+                         kLedger ? contact_dv_[3].data() : nullptr);
+  kernels::Worst w{worst, wi, wj};
+  kernels::add_host_contacts(near.touch.data(), n, near.i.data(), near.j.data(), contact_dv_[0].data(),
+                             contact_dv_[1].data(), contact_dv_[2].data(), kLedger ? contact_dv_[3].data() : nullptr,
+                             p_.ax.data(), p_.az.data(), w, &diss);
+  worst = w.ratio;
+  wi = w.i;
+  wj = w.j;
+}
+
+template <bool kLedger, bool kImpulse>
+void World::pair_forces() {
+  double worst = step_worst_, diss = 0;
+  Index wi = worst_i_, wj = worst_j_;
+  if (uniform_small_)
+    host_pair_loop<kLedger>(worst, wi, wj, diss);
+  else
+    pair_loop<kLedger, false>(nl_.small_pairs(), near_[0], worst, wi, wj, diss);
+  pair_loop<kLedger, kImpulse>(nl_.large_pairs(), near_[1], worst, wi, wj, diss);
+  step_worst_ = worst;
+  worst_i_ = wi;
+  worst_j_ = wj;
+  if constexpr (kLedger) ledger_.dissipated += params_.dt * diss;
+}
+
+}  // namespace vb::dem
