@@ -2,16 +2,15 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "dem/contact.hpp"
 
-// Runtime dispatch between instruction sets. Every clone computes the same element-wise IEEE operations, so the
-// results are identical bit for bit (tests/unit/test_kernels.cpp runs each path); only the speed differs.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(VB_NO_CLONES)
-#define VB_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define VB_CLONES
-#endif
 #define VB_INLINE inline __attribute__((always_inline))
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(VB_NO_DISPATCH)
+#define VB_X86_DISPATCH 1
+#else
+#define VB_X86_DISPATCH 0
+#endif
 
 namespace vb::dem::kernels {
 namespace {
@@ -135,15 +134,6 @@ VB_INLINE void host_contacts_impl(const std::uint32_t* __restrict touch, const s
 
 }  // namespace
 
-VB_CLONES void host_contacts(const HostContactsIn& in, double* dvx, double* dvz, double* ratio, double* diss) {
-  if (diss)
-    host_contacts_impl<true>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width, in.stiffness,
-                             in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio, diss);
-  else
-    host_contacts_impl<false>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width,
-                              in.stiffness, in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio, diss);
-}
-
 namespace {
 template <bool kDiss>
 VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t n, const Index* __restrict ni,
@@ -176,31 +166,138 @@ void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* n
     add_impl<false>(touch, n, ni, nj, dvx, dvz, ratio, diss, ax, az, worst, diss_sum);
 }
 
-VB_CLONES SweepOut sweep(const SweepIn& in) {
+namespace {
+// The entry points' bodies, compiled once per instruction set below.
+VB_INLINE SweepOut sweep_entry(const SweepIn& in) {
   return sweep_impl(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt, in.half_dt, in.width,
                     in.gravity, in.moved2, in.fast2);
 }
 
-VB_CLONES void kick(double* __restrict vx, double* __restrict vz, const double* __restrict ax,
-                    const double* __restrict az, Index n, double half_dt) {
+VB_INLINE void kick_entry(double* __restrict vx, double* __restrict vz, const double* __restrict ax,
+                          const double* __restrict az, const Index n, const double half_dt) {
   for (Index i = 0; i < n; ++i) {
     vx[i] = vx[i] + half_dt * ax[i];
     vz[i] = vz[i] + half_dt * az[i];
   }
 }
 
-VB_CLONES std::size_t find_touching(const PairsIn& in, std::uint32_t* __restrict touch) {
+VB_INLINE std::size_t touching_entry(const PairsIn& in, std::uint32_t* touch) {
   return in.radius ? touching_impl<false>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, touch)
                    : touching_impl<true>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, touch);
 }
 
-VB_CLONES std::size_t find_near(const PairsIn& in, double margin, Index* __restrict near_i,
-                                Index* __restrict near_j, std::uint32_t* __restrict near_q,
-                                std::uint32_t* __restrict touch, std::size_t* touching) {
+VB_INLINE std::size_t near_entry(const PairsIn& in, double margin, Index* near_i, Index* near_j,
+                                 std::uint32_t* near_q, std::uint32_t* touch, std::size_t* touching) {
   return in.radius ? near_impl<false>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, margin, near_i,
                                       near_j, near_q, touch, touching)
                    : near_impl<true>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, margin, near_i,
                                      near_j, near_q, touch, touching);
+}
+
+VB_INLINE void contacts_entry(const HostContactsIn& in, double* dvx, double* dvz, double* ratio, double* diss) {
+  if (diss)
+    host_contacts_impl<true>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width, in.stiffness,
+                             in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio, diss);
+  else
+    host_contacts_impl<false>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width,
+                              in.stiffness, in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio, diss);
+}
+
+// One set of entry points per instruction set: the same inline bodies, compiled for each target.
+#define VB_KERNEL_SET(NS, TARGET)                                                                            \
+  namespace NS {                                                                                             \
+  TARGET SweepOut sweep(const SweepIn& in) { return sweep_entry(in); }                                      \
+  TARGET void kick(double* vx, double* vz, const double* ax, const double* az, Index n, double h) {         \
+    kick_entry(vx, vz, ax, az, n, h);                                                                        \
+  }                                                                                                          \
+  TARGET std::size_t touching(const PairsIn& in, std::uint32_t* t) { return touching_entry(in, t); }        \
+  TARGET std::size_t near(const PairsIn& in, double m, Index* ni, Index* nj, std::uint32_t* nq,              \
+                          std::uint32_t* t, std::size_t* nt) {                                              \
+    return near_entry(in, m, ni, nj, nq, t, nt);                                                             \
+  }                                                                                                          \
+  TARGET void contacts(const HostContactsIn& in, double* a, double* b, double* c, double* d) {              \
+    contacts_entry(in, a, b, c, d);                                                                          \
+  }                                                                                                          \
+  }
+
+VB_KERNEL_SET(base, )
+#if VB_X86_DISPATCH
+VB_KERNEL_SET(avx2, __attribute__((target("avx2"))))
+VB_KERNEL_SET(avx512, __attribute__((target("avx512f"))))
+#endif
+#undef VB_KERNEL_SET
+
+struct Table {
+  decltype(&base::sweep) sweep;
+  decltype(&base::kick) kick;
+  decltype(&base::touching) touching;
+  decltype(&base::near) near;
+  decltype(&base::contacts) contacts;
+};
+
+Table table_for(Isa isa) {
+#if VB_X86_DISPATCH
+  if (isa == Isa::Avx512) return {avx512::sweep, avx512::kick, avx512::touching, avx512::near, avx512::contacts};
+  if (isa == Isa::Avx2) return {avx2::sweep, avx2::kick, avx2::touching, avx2::near, avx2::contacts};
+#endif
+  return {base::sweep, base::kick, base::touching, base::near, base::contacts};
+}
+
+struct Dispatch {
+  Isa isa = best_isa();
+  Table table = table_for(isa);
+};
+Dispatch& dispatch() {
+  static Dispatch d;
+  return d;
+}
+
+}  // namespace
+
+Isa best_isa() {
+#if VB_X86_DISPATCH
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return Isa::Avx512;
+  if (__builtin_cpu_supports("avx2")) return Isa::Avx2;
+#endif
+  return Isa::Baseline;
+}
+
+bool isa_supported(Isa isa) { return static_cast<int>(isa) <= static_cast<int>(best_isa()); }
+
+void use_isa(Isa isa) {
+  if (!isa_supported(isa)) throw Error(std::string("kernels: this CPU cannot run the ") + isa_name(isa) + " path");
+  dispatch() = {isa, table_for(isa)};
+}
+
+Isa current_isa() { return dispatch().isa; }
+
+const char* isa_name(Isa isa) {
+  switch (isa) {
+    case Isa::Avx512:
+      return "avx512";
+    case Isa::Avx2:
+      return "avx2";
+    default:
+      return "baseline";
+  }
+}
+
+SweepOut sweep(const SweepIn& in) { return dispatch().table.sweep(in); }
+
+void kick(double* vx, double* vz, const double* ax, const double* az, Index n, double half_dt) {
+  dispatch().table.kick(vx, vz, ax, az, n, half_dt);
+}
+
+std::size_t find_touching(const PairsIn& in, std::uint32_t* touch) { return dispatch().table.touching(in, touch); }
+
+std::size_t find_near(const PairsIn& in, double margin, Index* near_i, Index* near_j, std::uint32_t* near_q,
+                      std::uint32_t* touch, std::size_t* touching) {
+  return dispatch().table.near(in, margin, near_i, near_j, near_q, touch, touching);
+}
+
+void host_contacts(const HostContactsIn& in, double* dvx, double* dvz, double* ratio, double* diss) {
+  dispatch().table.contacts(in, dvx, dvz, ratio, diss);
 }
 
 }  // namespace vb::dem::kernels

@@ -1,14 +1,24 @@
 #pragma once
-// The data-parallel passes of a step, as free functions on restrict pointers: the per-particle sweep and the
-// distance passes over pair lists. On x86-64 each is compiled for AVX-512, AVX2 and the baseline and picked at
-// run time (GCC target_clones). They use element-wise IEEE operations only (no reductions of floating-point
-// sums, no contraction: -ffp-contract=off), so every code path gives the same bits.
+// The data-parallel passes of a step as free functions: the per-particle sweep and kick, the distance passes
+// over pair lists, the host contact forces. On x86-64 each is compiled for AVX-512, AVX2 and the baseline
+// (SSE2) and the best the CPU has is picked at run time, so a portable build still uses the wide registers.
+// They use element-wise IEEE operations only (no reassociated floating-point sums, no contraction:
+// -ffp-contract=off), so every path gives the same bits (tests/unit/test_kernels.cpp runs each).
 #include <cstddef>
 #include <cstdint>
 
 #include "core/types.hpp"
 
 namespace vb::dem::kernels {
+
+enum class Isa { Baseline, Avx2, Avx512 };
+Isa best_isa();  // the widest path this CPU runs
+bool isa_supported(Isa isa);
+// Selects the path for every following call (tests and bench throughput compare them). Not thread-safe: call
+// before any World steps.
+void use_isa(Isa isa);
+Isa current_isa();
+const char* isa_name(Isa isa);
 
 struct SweepIn {
   double* x;

@@ -48,7 +48,7 @@ void World::pair_forces() {
 void World::find_pairs() {
   const PairList* lists[2] = {&nl_.small_pairs(), &nl_.large_pairs()};
   const double rs_small = 2.0 * rad_small_;
-  if (near_left_ > 0) {
+  if (near_left_ > 0 && near_on_) {
     --near_left_;
     for (int l = 0; l < 2; ++l) {
       NearList& nr = near_[l];

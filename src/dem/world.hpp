@@ -71,6 +71,11 @@ class World {
   const WorldParams& params() const { return params_; }
   const Particles& particles() const { return p_; }
   const NeighborList& neighbors() const { return nl_; }
+  // Near lists off: every step tests the whole Verlet list (same trajectory, bit for bit; tests and bench).
+  void set_near_lists(bool on) {
+    near_on_ = on;
+    near_left_ = 0;
+  }
   // Times the near lists were refreshed from the Verlet list (diagnostics for bench throughput).
   std::int64_t near_refreshes() const { return near_refreshes_; }
   std::size_t near_pairs() const { return near_[0].size + near_[1].size; }
@@ -148,6 +153,7 @@ class World {
   double near_speed_ = 0;    // m/s, speed bound of the near lists (the fastest particle at the refresh, +25 %)
   std::int64_t near_left_ = 0;  // steps the near lists stay valid while no particle exceeds near_speed_
   std::int64_t near_refreshes_ = 0;
+  bool near_on_ = true;
   bool uniform_small_ = false;
   double rad_small_ = 0;  // m
   double step_worst_ = 0;

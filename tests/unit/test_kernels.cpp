@@ -1,0 +1,138 @@
+// The step's data-parallel kernels: every instruction-set path gives the same bits, and the near lists (which
+// only decide which Verlet pairs are tested each step) leave the trajectory bit-identical.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "dem/kernels.hpp"
+#include "helpers.hpp"
+
+using namespace vb;
+namespace k = vb::dem::kernels;
+
+namespace {
+std::vector<k::Isa> supported_paths() {
+  std::vector<k::Isa> out;
+  for (k::Isa isa : {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512})
+    if (k::isa_supported(isa)) out.push_back(isa);
+  return out;
+}
+
+// Restores the default path when a test ends.
+struct PathGuard {
+  ~PathGuard() { k::use_isa(k::best_isa()); }
+};
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// A violent bed (Γ = 6: fast particles, the near lists refreshed by the speed check) with both effects on.
+struct Trajectory {
+  std::uint64_t hash = 0;
+  dem::Ledger ledger;
+  std::vector<double> impulse;  // the intruder impulse log at every slice
+  std::int64_t steps = 0, near_refreshes = 0;
+};
+
+Trajectory run(bool near_lists) {
+  dem::World w = test::make_world(
+      "[bed]\nhosts = 300\nwidth = 0.04\n[intruders]\ncount = 2\ndiameter = 0.005\n[drive]\ngamma = 6\n");
+  w.set_near_lists(near_lists);
+  w.set_effects({.ledger = true, .intruder_impulse = true});
+  Trajectory t;
+  for (int s = 0; s < 20000; ++s) w.step();
+  w.start_drive();
+  const std::int64_t r0 = w.near_refreshes();
+  for (int s = 0; s < 40000; ++s) {
+    w.step();
+    if (w.on_slice()) {
+      const dem::Sample smp = w.sample();
+      t.impulse.insert(t.impulse.end(), smp.impulse_x.begin(), smp.impulse_x.end());
+    }
+  }
+  t.hash = w.state_hash();
+  t.ledger = w.ledger();
+  t.steps = 40000;
+  t.near_refreshes = w.near_refreshes() - r0;
+  return t;
+}
+
+void expect_same(const Trajectory& a, const Trajectory& b, const std::string& what) {
+  EXPECT_EQ(a.hash, b.hash) << what;
+  EXPECT_TRUE(same_bits(a.ledger.floor_impulse_z, b.ledger.floor_impulse_z)) << what;
+  EXPECT_TRUE(same_bits(a.ledger.floor_work, b.ledger.floor_work)) << what;
+  EXPECT_TRUE(same_bits(a.ledger.dissipated, b.ledger.dissipated)) << what;
+  ASSERT_EQ(a.impulse.size(), b.impulse.size()) << what;
+  for (std::size_t q = 0; q < a.impulse.size(); ++q)
+    ASSERT_TRUE(same_bits(a.impulse[q], b.impulse[q])) << what << ", impulse sample " << q;
+}
+}  // namespace
+
+TEST(Kernels, EveryInstructionSetGivesTheSameTrajectory) {
+  PathGuard guard;
+  const auto paths = supported_paths();
+  k::use_isa(k::Isa::Baseline);
+  const Trajectory ref = run(true);
+  for (k::Isa isa : paths) {
+    if (isa == k::Isa::Baseline) continue;
+    k::use_isa(isa);
+    expect_same(ref, run(true), std::string("path ") + k::isa_name(isa));
+  }
+  std::printf("compared paths:");
+  for (k::Isa isa : paths) std::printf(" %s", k::isa_name(isa));
+  std::printf("\n");
+}
+
+TEST(Kernels, NearListsLeaveTheTrajectoryBitIdentical) {
+  const Trajectory with = run(true), without = run(false);
+  expect_same(with, without, "near lists on vs off");
+  EXPECT_EQ(without.near_refreshes, without.steps) << "off: the whole Verlet list every step";
+  EXPECT_LT(with.near_refreshes, with.steps / 2) << "the near lists must have been used";
+  EXPECT_GT(with.near_refreshes, 100) << "the speed bound must have been exercised";
+}
+
+// The touching test at the seam and exactly at half the width agrees with the force loop's minimum image on
+// every path.
+TEST(Kernels, TouchingPassAgreesWithTheMinimumImage) {
+  PathGuard guard;
+  const double w = 0.02, rs = 0.002;
+  Rng rng(9);
+  std::vector<double> x, z;
+  std::vector<Index> pi, pj;
+  for (int q = 0; q < 4000; ++q) {
+    const double a = rng.uniform(0, w), gap = rng.uniform(-0.0025, 0.0025);
+    x.push_back(a);
+    x.push_back(std::fmod(a + gap + w, w));
+    z.push_back(0.01);
+    z.push_back(0.01 + rng.uniform(-0.0005, 0.0005) * (q % 3));
+    pi.push_back(2 * q);
+    pj.push_back(2 * q + 1);
+  }
+  x.push_back(0.0);
+  x.push_back(0.5 * w);  // |dx| = W/2 exactly: no wrap either way
+  z.push_back(0.0);
+  z.push_back(0.0);
+  pi.push_back(static_cast<Index>(x.size()) - 2);
+  pj.push_back(static_cast<Index>(x.size()) - 1);
+  std::vector<std::uint32_t> expected;
+  for (std::size_t q = 0; q < pi.size(); ++q) {
+    double dx = x[pi[q]] - x[pj[q]];
+    dx = dx > 0.5 * w ? dx - w : dx;
+    dx = dx < -0.5 * w ? dx + w : dx;
+    const double dz = z[pi[q]] - z[pj[q]];
+    if (dx * dx + dz * dz < rs * rs) expected.push_back(static_cast<std::uint32_t>(q));
+  }
+  ASSERT_GT(expected.size(), 500u);
+  for (k::Isa isa : supported_paths()) {
+    k::use_isa(isa);
+    std::vector<std::uint32_t> touch(pi.size());
+    const std::size_t n = k::find_touching(
+        {.i = pi.data(), .j = pj.data(), .n = pi.size(), .x = x.data(), .z = z.data(), .radius = nullptr, .rs = rs,
+         .width = w},
+        touch.data());
+    touch.resize(n);
+    EXPECT_EQ(touch, expected) << k::isa_name(isa);
+  }
+}
