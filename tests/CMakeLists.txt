@@ -37,6 +37,9 @@ set_tests_properties(cli.resume_equivalence PROPERTIES LABELS determinism)
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad)
 set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
+add_test(NAME cli.signal_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_stop.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_signal)
+set_tests_properties(cli.signal_stop PROPERTIES LABELS unit TIMEOUT 120)
 
 # Renderer (label unit: PNG, compare, colormaps, fields, embedded shaders; label image: OSMesa on llvmpipe,
 # golden images in tests/golden/, frame sink, render/compare commands). scripts/update-golden regenerates goldens.

@@ -1,13 +1,19 @@
 // `vibrobed bench throughput`: the paper's bed in its vibrated steady state (or settled and undriven with
 // --static) on one thread, and beside it, in the same run, a minimal fused kernel on a fixed pair list as the
 // baseline the ratio is quoted against (PERFORMANCE.md).
-#include <ctime>
+#include <sys/resource.h>
+
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <nlohmann/json.hpp>
 
 #include "app/analyze.hpp"
 #include "app/commands.hpp"
+#include "core/error.hpp"
+#include "dem/kernels.hpp"
 #include "dem/world.hpp"
 #include "scene/load.hpp"
 #include "scene/physics.hpp"
@@ -133,9 +139,58 @@ ObserverCost observer_cost(dem::World& w, const scene::SceneDef& s, std::int64_t
   return {bare / ps * 1e9, observed / ps * 1e9, set.samples()};
 }
 
+// Each kernel path (dem/kernels.hpp) and the near lists off, on the same World in alternating stretches.
+struct PathCost {
+  std::string name;
+  double ns = 0;  // per particle-step
+};
+
+std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
+  namespace k = dem::kernels;
+  std::vector<PathCost> out;
+  std::vector<std::pair<k::Isa, bool>> variants;  // (path, near lists)
+  for (k::Isa isa : {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512})
+    if (k::isa_supported(isa)) variants.emplace_back(isa, true);
+  variants.emplace_back(k::best_isa(), false);
+  for (const auto& [isa, near] : variants)
+    out.push_back({std::string(k::isa_name(isa)) + (near ? "" : ", near lists off"), 0});
+  const k::Isa before = k::current_isa();
+  const int rounds = 6;
+  const std::int64_t chunk = std::max<std::int64_t>(2000, steps / rounds);
+  const auto n = static_cast<double>(w.particles().size());
+  for (int r = 0; r < rounds; ++r)
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      k::use_isa(variants[v].first);
+      w.set_near_lists(variants[v].second);
+      const auto t0 = Clock::now();
+      for (std::int64_t i = 0; i < chunk; ++i) w.step();
+      out[v].ns += seconds_since(t0) / (static_cast<double>(chunk) * rounds * n) * 1e9;
+    }
+  k::use_isa(before);
+  w.set_near_lists(true);
+  return out;
+}
+
+// Peak resident memory of this process (bytes).
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) * 1024.0;
+}
+
 }  // namespace
 
 int bench_throughput(const BenchOptions& o) {
+  namespace k = dem::kernels;
+  if (!o.isa.empty()) {
+    const k::Isa isas[] = {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512};
+    const auto it = std::find_if(std::begin(isas), std::end(isas), [&](k::Isa i) { return o.isa == k::isa_name(i); });
+    if (it == std::end(isas))
+      throw Error("--isa " + o.isa + " is not a kernel path: use baseline, avx2 or avx512");
+    if (!k::isa_supported(*it))
+      throw Error("--isa " + o.isa + ": this CPU cannot run it (it runs up to " + k::isa_name(k::best_isa()) + ")");
+    k::use_isa(*it);
+  }
   scene::SceneDef s = scene::default_scene(o.sets);
   const dem::WorldParams prm = scene::make_world_params(s);
   dem::World w(prm, scene::initial_particles(s, prm));
@@ -155,15 +210,17 @@ int bench_throughput(const BenchOptions& o) {
     for (int i = 0; i < 2000; ++i) w.step();
     steps = std::max<std::int64_t>(2000, static_cast<std::int64_t>(o.seconds / (seconds_since(t0) / 2000)));
   }
-  const std::int64_t builds0 = w.neighbors().builds();
+  const std::int64_t builds0 = w.neighbors().builds(), near0 = w.near_refreshes();
   const auto t0 = Clock::now();
   for (std::int64_t i = 0; i < steps; ++i) w.step();
   const double el = seconds_since(t0);
+  const double near_every = static_cast<double>(steps) / std::max<std::int64_t>(1, w.near_refreshes() - near0);
   const double ns = el / (static_cast<double>(steps) * n) * 1e9;
   const double rebuild_every = static_cast<double>(steps) / std::max<std::int64_t>(1, w.neighbors().builds() - builds0);
   const double base = baseline_ns(w, std::min<std::int64_t>(steps, 20000));
   const double cpp = static_cast<double>(contacts(w)) / n;
   const double pairs = static_cast<double>(w.neighbors().small_pairs().size() + w.neighbors().large_pairs().size()) / n;
+  const double near_pairs = static_cast<double>(w.near_pairs()) / n;
   nlohmann::json j = {{"benchmark", o.static_bed ? "throughput_static" : "throughput_vibrated"},
                       {"ns_per_particle_step", ns},
                       {"sim_seconds_per_wall_second", static_cast<double>(steps) * prm.dt / el},
@@ -174,6 +231,11 @@ int bench_throughput(const BenchOptions& o) {
                       {"contacts_per_particle", cpp},
                       {"list_pairs_per_particle", pairs},
                       {"steps_per_rebuild", rebuild_every},
+                      {"near_pairs_per_particle", near_pairs},
+                      {"steps_per_near_refresh", near_every},
+                      {"kernel_path", k::isa_name(k::current_isa())},
+                      {"world_bytes_per_particle", static_cast<double>(w.bytes()) / n},
+                      {"peak_rss_bytes_per_particle", peak_rss_bytes() / n},
                       {"baseline_ns_per_particle_step", base},
                       {"ratio_to_baseline", ns / base}};
   ObserverCost oc;
@@ -186,6 +248,11 @@ int bench_throughput(const BenchOptions& o) {
                       {"observers", "lab, single-intruder, two-intruder maps + MD force, tracks; ledger and "
                                     "intruder impulse on"}};
   }
+  std::vector<PathCost> pc;
+  if (o.paths) {
+    pc = path_costs(w, steps);
+    for (const auto& c : pc) j["paths"][c.name] = c.ns;
+  }
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
@@ -193,14 +260,22 @@ int bench_throughput(const BenchOptions& o) {
                 o.static_bed ? "static" : "vibrated", n, prm.dt, prm.pair[0].contact_time / prm.dt);
     std::printf("  %.2f ns per particle-step, %.3f simulated s per wall s (%lld steps)\n", ns,
                 j["sim_seconds_per_wall_second"].get<double>(), static_cast<long long>(steps));
-    std::printf("  %.3f contacts and %.2f list pairs per particle, one rebuild every %.0f steps\n", cpp, pairs,
-                rebuild_every);
+    std::printf("  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; one rebuild every %.0f steps, "
+                "one near refresh every %.1f\n",
+                cpp, pairs, near_pairs, rebuild_every, near_every);
+    std::printf("  kernel path %s; memory %.0f bytes per particle in the World, peak RSS %.0f\n",
+                k::isa_name(k::current_isa()), static_cast<double>(w.bytes()) / n, peak_rss_bytes() / n);
     std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base, ns / base);
     if (o.observers)
       std::printf("  with every Fig 1–5 observer (%lld samples): %.2f ns vs %.2f ns bare, alternating → overhead "
                   "%+.1f %%\n",
                   static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
                   100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
+    if (o.paths) {
+      std::printf("  paths, alternating on the same bed:");
+      for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);
+      std::printf("\n");
+    }
   }
   return 0;
 }

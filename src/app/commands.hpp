@@ -18,6 +18,8 @@ struct BenchOptions {
   double settle_seconds = -1;  // s of undriven settling first (−1: 0.5, or 1.5 for --static)
   std::int64_t warmup_cycles = 30;  // driven cycles before timing (vibrated bed)
   std::vector<std::string> sets;    // scene overrides, e.g. run.skin=0.2
+  std::string isa;                  // kernel path: baseline, avx2, avx512 ("": the best this CPU runs)
+  bool paths = false;               // also time every kernel path and the near lists off, alternating
 };
 int bench_throughput(const BenchOptions& o);
 

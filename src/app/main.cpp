@@ -71,6 +71,8 @@ int main(int argc, char** argv) {
   tp->add_option("--settle-seconds", bo.settle_seconds, "undriven settling before timing (s)");
   tp->add_option("--warmup-cycles", bo.warmup_cycles, "driven cycles before timing");
   tp->add_option("--set", bo.sets, "override a key of the default scene, e.g. run.skin=0.2")->take_all();
+  tp->add_option("--isa", bo.isa, "kernel path: baseline, avx2 or avx512 (default: the best this CPU runs)");
+  tp->add_flag("--paths", bo.paths, "also time every kernel path and the near lists off, alternating");
   vb::app::AccuracyOptions ao;
   auto* acc = bench->add_subcommand("accuracy", "error against cost over time step and integrator");
   acc->add_flag("--json", ao.json, "print JSON rows");

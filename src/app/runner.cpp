@@ -135,7 +135,8 @@ class Runner {
         book_.cycle_floor_force.push_back((imp - book_.impulse_at_cycle) / params_.period());
         book_.impulse_at_cycle = imp;
       }
-      if ((world_.step_count() & 1023) == 0) {
+      // Every 1024 steps, and at once after SIGINT/SIGTERM (a step of a large bed can take milliseconds).
+      if ((world_.step_count() & 1023) == 0 || g_interrupted) {
         const bool stop = monitor_ && !monitor_->on_tick(world_, stats_ ? &*stats_ : nullptr, measuring_);
         const auto now = Clock::now();
         if (g_interrupted || stop) {

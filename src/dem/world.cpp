@@ -276,6 +276,17 @@ double World::energy() const {
   return e;
 }
 
+std::size_t World::bytes() const {
+  std::size_t b = nl_.bytes() + p_.species.capacity() + impulse_x_.capacity() * sizeof(double);
+  for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az, &p_.radius, &p_.inv_mass, &p_.mass})
+    b += v->capacity() * sizeof(double);
+  for (const NearList& l : near_)
+    b += (l.i.capacity() + l.j.capacity()) * sizeof(Index) + (l.q.capacity() + l.touch.capacity()) * 4;
+  for (const auto& v : contact_dv_) b += v.capacity() * sizeof(double);
+  for (const auto& v : gear_) b += v.capacity() * sizeof(double);
+  return b;
+}
+
 Vec2 World::momentum() const {
   Vec2 m(0, 0);
   for (Index i = 0; i < p_.size(); ++i) m += p_.mass[i] * Vec2(p_.vx[i], p_.vz[i]);

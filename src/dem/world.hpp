@@ -79,6 +79,8 @@ class World {
   // Times the near lists were refreshed from the Verlet list (diagnostics for bench throughput).
   std::int64_t near_refreshes() const { return near_refreshes_; }
   std::size_t near_pairs() const { return near_[0].size + near_[1].size; }
+  // Bytes the World holds (array capacities: particles, neighbour and near lists, cells, scratch).
+  std::size_t bytes() const;
   std::int64_t step_count() const { return step_; }
   std::int64_t drive_step() const { return driving() ? step_ - drive_origin_ : -1; }
   double floor_z() const { return floor_z_; }
