@@ -101,6 +101,16 @@ std::int64_t contacts(const dem::World& w) {
   return c;
 }
 
+// Steps as `vibrobed run` takes them: batches of at most 256 (World::steps fuses the second half kick of each
+// step but the last into the next sweep).
+void run_batches(dem::World& w, std::int64_t steps) {
+  for (std::int64_t done = 0; done < steps;) {
+    const std::int64_t k = std::min<std::int64_t>(256, steps - done);
+    w.steps(k);
+    done += k;
+  }
+}
+
 // Bare stepping against stepping with every observer of the Fig 1–5 scenes attached (lab frame, single-intruder
 // frame on slot 0, two-intruder frame with its MD force, so the ledger and the intruder impulse log are on), on
 // the same World, in alternating stretches so that drifts of the machine's speed hit both alike.
@@ -122,12 +132,16 @@ ObserverCost observer_cost(dem::World& w, const scene::SceneDef& s, std::int64_t
   for (int r = 0; r < rounds; ++r) {
     w.set_effects({});
     auto t0 = Clock::now();
-    for (std::int64_t i = 0; i < chunk; ++i) w.step();
+    run_batches(w, chunk);
     bare += seconds_since(t0);
     w.set_effects({.ledger = true, .intruder_impulse = true});
     t0 = Clock::now();
-    for (std::int64_t i = 0; i < chunk; ++i) {
-      w.step();
+    const std::int64_t m = w.params().steps_per_slice;
+    for (std::int64_t i = 0; i < chunk;) {
+      // Batches that end on phase slices, as the runner takes them.
+      const std::int64_t k = std::min({chunk - i, m - w.drive_step() % m, std::int64_t{256}});
+      w.steps(k);
+      i += k;
       if (w.on_slice()) {
         set.observe(w.sample(), cycle);
         if (w.slice() == 0) ++cycle;
@@ -139,7 +153,8 @@ ObserverCost observer_cost(dem::World& w, const scene::SceneDef& s, std::int64_t
   return {bare / ps * 1e9, observed / ps * 1e9, set.samples()};
 }
 
-// Each kernel path (dem/kernels.hpp) and the near lists off, on the same World in alternating stretches.
+// Each kernel path (dem/kernels.hpp), the near lists off, and one step per call (no fused kick), on the same
+// World in alternating stretches.
 struct PathCost {
   std::string name;
   double ns = 0;  // per particle-step
@@ -148,22 +163,32 @@ struct PathCost {
 std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
   namespace k = dem::kernels;
   std::vector<PathCost> out;
-  std::vector<std::pair<k::Isa, bool>> variants;  // (path, near lists)
+  struct Variant {
+    k::Isa isa;
+    bool near = true, fused = true;
+  };
+  std::vector<Variant> variants;
   for (k::Isa isa : {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512})
-    if (k::isa_supported(isa)) variants.emplace_back(isa, true);
-  variants.emplace_back(k::best_isa(), false);
-  for (const auto& [isa, near] : variants)
-    out.push_back({std::string(k::isa_name(isa)) + (near ? "" : ", near lists off"), 0});
+    if (k::isa_supported(isa)) variants.push_back({isa});
+  variants.push_back({k::best_isa(), false, true});
+  variants.push_back({k::best_isa(), true, false});
+  for (const Variant& v : variants)
+    out.push_back({std::string(k::isa_name(v.isa)) + (v.near ? "" : ", near lists off") +
+                       (v.fused ? "" : ", one step per call"),
+                   0});
   const k::Isa before = k::current_isa();
   const int rounds = 6;
   const std::int64_t chunk = std::max<std::int64_t>(2000, steps / rounds);
   const auto n = static_cast<double>(w.particles().size());
   for (int r = 0; r < rounds; ++r)
     for (std::size_t v = 0; v < variants.size(); ++v) {
-      k::use_isa(variants[v].first);
-      w.set_near_lists(variants[v].second);
+      k::use_isa(variants[v].isa);
+      w.set_near_lists(variants[v].near);
       const auto t0 = Clock::now();
-      for (std::int64_t i = 0; i < chunk; ++i) w.step();
+      if (variants[v].fused)
+        run_batches(w, chunk);
+      else
+        for (std::int64_t i = 0; i < chunk; ++i) w.step();
       out[v].ns += seconds_since(t0) / (static_cast<double>(chunk) * rounds * n) * 1e9;
     }
   k::use_isa(before);
@@ -197,22 +222,22 @@ int bench_throughput(const BenchOptions& o) {
   // Reach the state being measured: settle undriven; then, for the vibrated bed, drive to a steady state.
   const double settle_s = o.settle_seconds >= 0 ? o.settle_seconds : (o.static_bed ? 1.5 : 0.5);
   const std::int64_t settle = std::llround(settle_s / prm.dt);
-  for (std::int64_t i = 0; i < settle; ++i) w.step();
+  w.steps(settle);
   if (!o.static_bed) {
     w.start_drive();
-    for (std::int64_t i = 0; i < o.warmup_cycles * prm.steps_per_cycle(); ++i) w.step();
+    w.steps(o.warmup_cycles * prm.steps_per_cycle());
   }
   const auto n = static_cast<double>(w.particles().size());
   std::int64_t steps = o.steps;
   if (steps <= 0) {
     // Calibrate: time a short stretch, then size the measurement to the budget.
     const auto t0 = Clock::now();
-    for (int i = 0; i < 2000; ++i) w.step();
+    run_batches(w, 2000);
     steps = std::max<std::int64_t>(2000, static_cast<std::int64_t>(o.seconds / (seconds_since(t0) / 2000)));
   }
   const std::int64_t builds0 = w.neighbors().builds(), near0 = w.near_refreshes();
   const auto t0 = Clock::now();
-  for (std::int64_t i = 0; i < steps; ++i) w.step();
+  run_batches(w, steps);
   const double el = seconds_since(t0);
   const double near_every = static_cast<double>(steps) / std::max<std::int64_t>(1, w.near_refreshes() - near0);
   const double ns = el / (static_cast<double>(steps) * n) * 1e9;

@@ -126,7 +126,7 @@ class Runner {
         if (ds == measure_start_ && !measuring_started()) begin_measurement();
         if (ds >= target) break;
       }
-      world_.step();
+      world_.steps(steps_to_next_event(target));
       if (stats_ && measuring_ && world_.on_slice() && world_.drive_step() > measure_start_)
         stats_->observe(world_.sample(), (world_.drive_step() - measure_start_ - 1) / spc);
       if (world_.driving() && world_.slice() == 0 && measuring_started() &&
@@ -135,7 +135,7 @@ class Runner {
         book_.cycle_floor_force.push_back((imp - book_.impulse_at_cycle) / params_.period());
         book_.impulse_at_cycle = imp;
       }
-      // Every 1024 steps, and at once after SIGINT/SIGTERM (a step of a large bed can take milliseconds).
+      // Every 1024 steps, and after SIGINT/SIGTERM at the end of the batch (at most 256 steps).
       if ((world_.step_count() & 1023) == 0 || g_interrupted) {
         const bool stop = monitor_ && !monitor_->on_tick(world_, stats_ ? &*stats_ : nullptr, measuring_);
         const auto now = Clock::now();
@@ -173,6 +173,20 @@ class Runner {
   }
 
  private:
+  // Steps to the next point where the loop has work: a phase slice (samples, cycle bookkeeping, the start of
+  // the drive and of the measurement), a multiple of 1024 steps (monitor, checkpoint, progress), the end. The
+  // World runs them as one batch (World::steps, one pass over the particles less per step); at most 256, so
+  // that SIGINT/SIGTERM is seen within a fraction of a second even in a large bed.
+  std::int64_t steps_to_next_event(std::int64_t target) const {
+    std::int64_t k = 1024 - (world_.step_count() & 1023);
+    if (!world_.driving()) {
+      k = std::min(k, settle_steps_ - world_.step_count());
+    } else {
+      const std::int64_t ds = world_.drive_step(), m = params_.steps_per_slice;
+      k = std::min({k, m - ds % m, target - ds});
+    }
+    return std::clamp<std::int64_t>(k, 1, 256);
+  }
   bool measuring_started() const { return measuring_; }
   // The ledger is cheap and on for every measured run; the intruder impulse only when an observer needs it.
   dem::Effects measuring_effects() const {

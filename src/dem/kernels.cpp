@@ -19,6 +19,7 @@ namespace {
 // The 'any' flags are kept as doubles set by a select (a reduction GCC vectorises even for SSE2; a count would
 // be a serial floating-point sum). The arrays are restrict parameters: GCC honours restrict there (also once
 // inlined), not on locals copied from a struct.
+template <bool kPending>
 VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double* __restrict vx,
                               double* __restrict vz, double* __restrict ax, double* __restrict az,
                               const double* __restrict x0, const double* __restrict z0, const Index n,
@@ -27,8 +28,14 @@ VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double
   const double hw = 0.5 * w;
   double moved = 0, fast = 0;
   for (Index i = 0; i < n; ++i) {
-    const double vxi = vx[i] + h * ax[i];
-    const double vzi = vz[i] + h * az[i];
+    const double axi = ax[i], azi = az[i];
+    double vxi = vx[i], vzi = vz[i];
+    if constexpr (kPending) {
+      vxi = vxi + h * axi;
+      vzi = vzi + h * azi;
+    }
+    vxi = vxi + h * axi;
+    vzi = vzi + h * azi;
     double xi = x[i] + dt * vxi;
     const double zi = z[i] + dt * vzi;
     xi = xi >= w ? xi - w : xi;
@@ -169,8 +176,10 @@ void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* n
 namespace {
 // The entry points' bodies, compiled once per instruction set below.
 VB_INLINE SweepOut sweep_entry(const SweepIn& in) {
-  return sweep_impl(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt, in.half_dt, in.width,
-                    in.gravity, in.moved2, in.fast2);
+  return in.pending_kick ? sweep_impl<true>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt,
+                                           in.half_dt, in.width, in.gravity, in.moved2, in.fast2)
+                         : sweep_impl<false>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt,
+                                            in.half_dt, in.width, in.gravity, in.moved2, in.fast2);
 }
 
 VB_INLINE void kick_entry(double* __restrict vx, double* __restrict vz, const double* __restrict ax,

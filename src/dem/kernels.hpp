@@ -33,6 +33,7 @@ struct SweepIn {
   double dt, half_dt, width, gravity;
   double moved2;  // m², (skin/2)²: a particle farther than this from its build position needs a rebuild
   double fast2;   // m²/s², a particle faster than this ends the near list's bound
+  bool pending_kick = false;  // first the previous step's second half kick, v += ½ dt a
 };
 
 struct SweepOut {
@@ -40,7 +41,8 @@ struct SweepOut {
   bool fast = false;   // some particle's half-step speed exceeds √fast2 (or is not finite)
 };
 
-// Every particle: half kick, drift, periodic wrap, forces reset to gravity, and the two checks.
+// Every particle: [the previous step's second half kick,] half kick, drift, periodic wrap, forces reset to
+// gravity, and the two checks.
 SweepOut sweep(const SweepIn& in);
 
 // v += ½ dt a: the second half kick.

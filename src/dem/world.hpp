@@ -9,7 +9,7 @@
 //   3. floor_forces      the floor at the new time, for the few particles listed as able to reach it
 //   4. pair_forces       near list (refreshed when its bound runs out), the pairs touching now (branch-free
 //                        pass), their forces: small–small list, then the pairs with a large particle
-//   5. kick              second half kick
+//   5. kick              second half kick (within steps(n), done by the next step's sweep)
 //   6. clock             integer step count, slice bookkeeping, overlap guard
 // The damping force uses the half-step velocity, as is usual for velocity Verlet in DEM codes. With
 // run.integrator = gear5, stages 1 and 5 are Gear's predictor and corrector instead (dem/gear.cpp).
@@ -59,6 +59,9 @@ class World {
   const Effects& effects() const { return effects_; }
 
   void step();
+  // n steps: the same state as n calls of step(), bit for bit, with one pass over the particles less per step
+  // (the second half kick fused into the next sweep). The state is complete when it returns.
+  void steps(std::int64_t n);
   // Start the drive clock now: the floor, at rest at −A while settling, begins z_b = −A cos(ωt) from t = 0,
   // where position and velocity are continuous.
   void start_drive();
@@ -112,7 +115,7 @@ class World {
     std::size_t size = 0, touching = 0;
   };
 
-  bool kick_drift();
+  bool kick_drift(bool pending_kick);
   void maybe_rebuild(bool need);
   template <bool kLedger>
   void floor_forces();
