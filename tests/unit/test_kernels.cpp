@@ -136,3 +136,33 @@ TEST(Kernels, TouchingPassAgreesWithTheMinimumImage) {
     EXPECT_EQ(touch, expected) << k::isa_name(isa);
   }
 }
+
+// World::steps(n) fuses the second half kick into the next sweep: the state after it is that of n step() calls,
+// bit for bit, and also when a guard stops the run in the middle of a batch.
+TEST(Kernels, BatchedStepsEqualSingleSteps) {
+  const char* bed = "[bed]\nhosts = 200\nwidth = 0.03\n[intruders]\ncount = 1\n[drive]\ngamma = 4\n";
+  dem::World a = test::make_world(bed), b = test::make_world(bed);
+  a.start_drive();
+  b.start_drive();
+  for (int s = 0; s < 7919; ++s) a.step();
+  for (const int k : {1, 2, 255, 256, 1000, 6405}) b.steps(k);
+  ASSERT_EQ(b.step_count(), 7919);
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  // A guard that trips while bodies are in contact (the overlap bound set below the bed's own overlaps).
+  const std::vector<std::string> tight = {"run.max_overlap=0.002"};
+  dem::World c = test::make_world(bed, tight), d = test::make_world(bed, tight);
+  std::int64_t at_c = -1, at_d = -1;
+  try {
+    for (int s = 0; s < 200000; ++s) c.step();
+  } catch (const dem::GuardError&) {
+    at_c = c.step_count();
+  }
+  try {
+    d.steps(200000);
+  } catch (const dem::GuardError&) {
+    at_d = d.step_count();
+  }
+  ASSERT_GT(at_c, 0) << "the guard must trip";
+  EXPECT_EQ(at_c, at_d);
+  EXPECT_EQ(c.state_hash(), d.state_hash()) << "the batch must leave a complete state when a guard stops it";
+}
