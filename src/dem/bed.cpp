@@ -107,30 +107,23 @@ std::optional<OverlapReport> worst_overlap(const WorldParams& p, const std::vect
     consider(std::min(a, b), std::max(a, b), rad[a] + rad[b] - std::sqrt(dx * dx + dz * dz),
              2 * std::min(rad[a], rad[b]));
   };
-  auto all_pairs = [&](const std::vector<Index>& v) {
+  // Cells as the neighbour list has them (linear in the particle count); all pairs only where the box is
+  // narrower than three cells.
+  auto pairs_in_cells = [&](const std::vector<Index>& v, double cell, CellGrid& cells) {
+    cells.bin(x.data(), z.data(), v, w, cell);
+    if (cells.columns() >= 3) return cells.for_each_pair(pair);
     for (std::size_t u = 0; u < v.size(); ++u)
       for (std::size_t k = u + 1; k < v.size(); ++k) pair(v[u], v[k]);
   };
   for (Index i = 0; i < n; ++i) consider(i, -1, rad[i] - (z[i] - floor_z), 2 * rad[i]);
-  // Cells as the neighbour list has them (linear in the particle count); all pairs only where the box is
-  // narrower than three cells.
-  CellGrid cells;
-  cells.bin(x.data(), z.data(), small, w, 2 * r_small);
-  if (cells.columns() < 3)
-    all_pairs(small);
-  else
-    cells.for_each_pair(pair);
+  CellGrid cells, large_cells;
+  pairs_in_cells(small, 2 * r_small, cells);
   double r_large = r_small;
   for (const Index b : large) {
     r_large = std::max(r_large, rad[b]);
     cells.for_each_near(x[b], z[b], rad[b] + r_small, [&](Index a) { pair(a, b); });
   }
-  CellGrid large_cells;
-  large_cells.bin(x.data(), z.data(), large, w, 2 * r_large);
-  if (large_cells.columns() < 3)
-    all_pairs(large);
-  else
-    large_cells.for_each_pair(pair);
+  pairs_in_cells(large, 2 * r_large, large_cells);
   if (pairs_tested) *pairs_tested = tested;
   return best;
 }

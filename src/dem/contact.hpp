@@ -63,6 +63,25 @@ inline PairCoeffs make_pair(double k, double gamma, double m_eff, double d_min) 
   return c;
 }
 
+// Separation dx along the periodic x (width w) made minimum-image, for |dx| < w: selects, exact and
+// branch-free.
+inline double min_image(double dx, double w) {
+  const double hw = 0.5 * w;
+  dx = dx > hw ? dx - w : dx;
+  return dx < -hw ? dx + w : dx;
+}
+
+// Contact geometry of a pair touching at centre separation (dx, dz), radius sum rs: distance r, unit normal
+// n = (dx, dz)/r (from j to i; 1/r once, as the force loops have always computed it) and overlap rs − r.
+struct ContactGeometry {
+  double r, nx, nz, overlap;
+};
+inline ContactGeometry contact_geometry(double dx, double dz, double rs) {
+  const double r = std::sqrt(dx * dx + dz * dz);
+  const double inv_r = 1.0 / r;
+  return {r, dx * inv_r, dz * inv_r, rs - r};
+}
+
 // Normal force magnitude along n (positive = repulsive) for overlap δ (m) and normal approach
 // v_n = (v_i − v_j)·n (m/s, negative when approaching). Unclipped by default: the closed form above assumes it.
 inline double normal_force(double overlap, double vn, double k, double gamma, bool clip_tensile) {

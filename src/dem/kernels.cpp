@@ -25,7 +25,6 @@ VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double
                               const double* __restrict x0, const double* __restrict z0, const Index n,
                               const double dt, const double h, const double w, const double g,
                               const double moved2, const double fast2) {
-  const double hw = 0.5 * w;
   double moved = 0, fast = 0;
   for (Index i = 0; i < n; ++i) {
     const double axi = ax[i], azi = az[i];
@@ -46,9 +45,7 @@ VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double
     vz[i] = vzi;
     ax[i] = 0.0;
     az[i] = -g;
-    double dx = xi - x0[i];
-    dx = dx > hw ? dx - w : dx;
-    dx = dx < -hw ? dx + w : dx;
+    const double dx = min_image(xi - x0[i], w);
     const double dz = zi - z0[i];
     moved = !(dx * dx + dz * dz <= moved2) ? 1.0 : moved;  // NaN counts: the rebuild's guard stops the run
     fast = !(vxi * vxi + vzi * vzi <= fast2) ? 1.0 : fast;
@@ -118,24 +115,16 @@ VB_INLINE void host_contacts_impl(const std::uint32_t* __restrict touch, const s
                                   const double w, const double k, const double gamma, const double im,
                                   const double inv_dmin, const bool clip, double* __restrict dvx,
                                   double* __restrict dvz, double* __restrict ratio, double* __restrict diss) {
-  const double hw = 0.5 * w;
   for (std::size_t t = 0; t < n; ++t) {
     const std::uint32_t q = touch[t];
     const Index i = ni[q], j = nj[q];
-    double dx = x[i] - x[j];
-    dx = dx > hw ? dx - w : dx;
-    dx = dx < -hw ? dx + w : dx;
-    const double dz = z[i] - z[j];
-    const double r = std::sqrt(dx * dx + dz * dz);
-    const double inv_r = 1.0 / r;
-    const double nx = dx * inv_r, nz = dz * inv_r;
-    const double ov = rs - r;
-    const double vn = (vx[i] - vx[j]) * nx + (vz[i] - vz[j]) * nz;
-    const double f = normal_force(ov, vn, k, gamma, clip);
-    dvx[t] = f * nx * im;
-    dvz[t] = f * nz * im;
-    ratio[t] = ov * inv_dmin;
-    if constexpr (kDiss) diss[t] = (k * ov - f) * vn;
+    const ContactGeometry g = contact_geometry(min_image(x[i] - x[j], w), z[i] - z[j], rs);
+    const double vn = (vx[i] - vx[j]) * g.nx + (vz[i] - vz[j]) * g.nz;
+    const double f = normal_force(g.overlap, vn, k, gamma, clip);
+    dvx[t] = f * g.nx * im;
+    dvz[t] = f * g.nz * im;
+    ratio[t] = g.overlap * inv_dmin;
+    if constexpr (kDiss) diss[t] = (k * g.overlap - f) * vn;
   }
 }
 

@@ -9,11 +9,6 @@ namespace {
 // trajectories of the presets were made with); above it through their own cells.
 constexpr std::size_t kFewLarge = 64;
 
-inline double min_image(double dx, double w) {
-  if (dx > 0.5 * w) return dx - w;
-  if (dx < -0.5 * w) return dx + w;
-  return dx;
-}
 }  // namespace
 
 void NeighborList::configure(const WorldParams& p, const Particles& s) {

@@ -94,7 +94,7 @@ void World::find_pairs() {
 template <bool kLedger, bool kImpulse>
 void World::pair_loop(const PairList& l, const NearList& near, double& worst, Index& wi, Index& wj,
                       double& diss) {
-  const double w = params_.width, hw = 0.5 * params_.width, dt = params_.dt;
+  const double w = params_.width, dt = params_.dt;
   const bool clip = params_.clip_tensile;
   const double* __restrict x = p_.x.data();
   const double* __restrict z = p_.z.data();
@@ -116,16 +116,8 @@ void World::pair_loop(const PairList& l, const NearList& near, double& worst, In
   for (std::size_t t = 0; t < near.touching; ++t) {
     const std::uint32_t k = touch[t];
     const Index i = ni[k], j = nj[k];
-    double dx = x[i] - x[j];
-    dx = dx > hw ? dx - w : dx;
-    dx = dx < -hw ? dx + w : dx;
-    const double dz = z[i] - z[j];
-    const double r2 = dx * dx + dz * dz;
-    const double rs = rad[i] + rad[j];
-    const double r = std::sqrt(r2);
-    const double inv_r = 1.0 / r;
-    const double nx = dx * inv_r, nz = dz * inv_r;
-    const double ov = rs - r;
+    const ContactGeometry g = contact_geometry(min_image(x[i] - x[j], w), z[i] - z[j], rad[i] + rad[j]);
+    const double nx = g.nx, nz = g.nz, ov = g.overlap;
     const double vn = (vx[i] - vx[j]) * nx + (vz[i] - vz[j]) * nz;
     const PairCoeffs& c = coeffs[pt[nq[k]]];
     const double f = normal_force(ov, vn, c.stiffness, c.damping, clip);

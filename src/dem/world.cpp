@@ -10,10 +10,6 @@
 
 namespace vb::dem {
 namespace {
-inline double min_image(double dx, double w) {
-  dx = dx > 0.5 * w ? dx - w : dx;
-  return dx < -0.5 * w ? dx + w : dx;
-}
 std::string fmt(double v) {
   std::ostringstream o;
   o.precision(6);
