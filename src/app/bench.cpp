@@ -4,7 +4,6 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -209,11 +208,13 @@ int bench_throughput(const BenchOptions& o) {
   namespace k = dem::kernels;
   if (!o.isa.empty()) {
     const k::Isa isas[] = {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512};
-    const auto it = std::find_if(std::begin(isas), std::end(isas), [&](k::Isa i) { return o.isa == k::isa_name(i); });
+    const auto it =
+        std::find_if(std::begin(isas), std::end(isas), [&](k::Isa i) { return o.isa == k::isa_name(i); });
     if (it == std::end(isas))
       throw Error("--isa " + o.isa + " is not a kernel path: use baseline, avx2 or avx512");
     if (!k::isa_supported(*it))
-      throw Error("--isa " + o.isa + ": this CPU cannot run it (it runs up to " + k::isa_name(k::best_isa()) + ")");
+      throw Error("--isa " + o.isa + ": this CPU cannot run it (it runs up to " + k::isa_name(k::best_isa()) +
+                  ")");
     k::use_isa(*it);
   }
   scene::SceneDef s = scene::default_scene(o.sets);
@@ -239,7 +240,8 @@ int bench_throughput(const BenchOptions& o) {
   const auto t0 = Clock::now();
   run_batches(w, steps);
   const double el = seconds_since(t0);
-  const double near_every = static_cast<double>(steps) / std::max<std::int64_t>(1, w.near_refreshes() - near0);
+  const double near_every =
+      static_cast<double>(steps) / std::max<std::int64_t>(1, w.near_refreshes() - near0);
   const double ns = el / (static_cast<double>(steps) * n) * 1e9;
   const double rebuild_every = static_cast<double>(steps) / std::max<std::int64_t>(1, w.neighbors().builds() - builds0);
   const double base = baseline_ns(w, std::min<std::int64_t>(steps, 20000));
@@ -285,9 +287,10 @@ int bench_throughput(const BenchOptions& o) {
                 o.static_bed ? "static" : "vibrated", n, prm.dt, prm.pair[0].contact_time / prm.dt);
     std::printf("  %.2f ns per particle-step, %.3f simulated s per wall s (%lld steps)\n", ns,
                 j["sim_seconds_per_wall_second"].get<double>(), static_cast<long long>(steps));
-    std::printf("  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; one rebuild every %.0f steps, "
-                "one near refresh every %.1f\n",
-                cpp, pairs, near_pairs, rebuild_every, near_every);
+    std::printf(
+        "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; one rebuild every %.0f steps, "
+        "one near refresh every %.1f\n",
+        cpp, pairs, near_pairs, rebuild_every, near_every);
     std::printf("  kernel path %s; memory %.0f bytes per particle in the World, peak RSS %.0f\n",
                 k::isa_name(k::current_isa()), static_cast<double>(w.bytes()) / n, peak_rss_bytes() / n);
     std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base, ns / base);

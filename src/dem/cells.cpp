@@ -20,7 +20,8 @@ I clamp_index(double t, I hi) {
 }
 }  // namespace
 
-void CellGrid::bin(const double* x, const double* z, const std::vector<Index>& items, double width, double cell) {
+void CellGrid::bin(const double* x, const double* z, const std::vector<Index>& items, double width,
+                   double cell) {
   width_ = width;
   cell_ = cell;
   ncx_ = std::max(1, clamp_index<int>(std::floor(width / cell), kMaxColumns));
@@ -36,7 +37,8 @@ void CellGrid::bin(const double* x, const double* z, const std::vector<Index>& i
   const double cells = static_cast<double>(ncx_) * static_cast<double>(ncz_);
   sparse_ = cells > kDenseCellsPerItem * static_cast<double>(items.size()) + kDenseCellsExtra;
   auto key_of = [&](Index i) {
-    return key(clamp_index<int>(x[i] / cw_, ncx_ - 1), clamp_index<std::int64_t>((z[i] - zmin_) / cell_, ncz_ - 1));
+    return key(clamp_index<int>(x[i] / cw_, ncx_ - 1),
+               clamp_index<std::int64_t>((z[i] - zmin_) / cell_, ncz_ - 1));
   };
   items_.resize(items.size());
   if (!sparse_) {

@@ -1,13 +1,13 @@
 #pragma once
-// A cell list over a periodic-in-x strip whose memory is bounded by the number of particles binned, never by the
-// bed's width or height: a particle flying far above, or a sparse bed kilometres wide, adds no cells.
+// A cell list over a periodic-in-x strip whose memory is bounded by the number of particles binned, never by
+// the bed's width or height: a particle flying far above, or a sparse bed kilometres wide, adds no cells.
 //
 // Cells are `cell` tall and width/ncx ≥ `cell` wide, rows counted from the lowest binned particle. While the
-// occupied rectangle has at most a few cells per particle (every bed at rest or vibrated) the cells are a dense
-// array filled by a counting sort; otherwise only the occupied cells are kept, sorted by key (row, column), and
-// neighbours are found by binary search. Both give the same traversal: cells in (row, column) order, a cell's
-// items in the order they were given, so the pair order — which fixes the force summation order — does not
-// depend on which representation a build used.
+// occupied rectangle has at most a few cells per particle (every bed at rest or vibrated) the cells are a
+// dense array filled by a counting sort; otherwise only the occupied cells are kept, sorted by key (row,
+// column), and neighbours are found by binary search. Both give the same traversal: cells in (row, column)
+// order, a cell's items in the order they were given, so the pair order — which fixes the force summation
+// order — does not depend on which representation a build used.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>

@@ -15,10 +15,10 @@
 namespace vb::dem::kernels {
 namespace {
 
-// Selects rather than branches throughout: with -fno-trapping-math GCC if-converts them and vectorises the loops.
-// The 'any' flags are kept as doubles set by a select (a reduction GCC vectorises even for SSE2; a count would
-// be a serial floating-point sum). The arrays are restrict parameters: GCC honours restrict there (also once
-// inlined), not on locals copied from a struct.
+// Selects rather than branches throughout: with -fno-trapping-math GCC if-converts them and vectorises the
+// loops. The 'any' flags are kept as doubles set by a select (a reduction GCC vectorises even for SSE2; a
+// count would be a serial floating-point sum). The arrays are restrict parameters: GCC honours restrict there
+// (also once inlined), not on locals copied from a struct.
 template <bool kPending>
 VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double* __restrict vx,
                               double* __restrict vz, double* __restrict ax, double* __restrict az,
@@ -53,9 +53,9 @@ VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double
   return {moved != 0.0, fast != 0.0};
 }
 
-// Minimum-image squared distance of pair k and its radius sum. |dx| of the minimum image is min(|dx|, W − |dx|):
-// the force loop's dx − W and dx + W have exactly that magnitude (W − |dx| rounds alike), and the min picks
-// W − |dx| exactly when |dx| > W/2, so dx² has the force loop's bits with half the work.
+// Minimum-image squared distance of pair k and its radius sum. |dx| of the minimum image is min(|dx|, W −
+// |dx|): the force loop's dx − W and dx + W have exactly that magnitude (W − |dx| rounds alike), and the min
+// picks W − |dx| exactly when |dx| > W/2, so dx² has the force loop's bits with half the work.
 template <bool kUniform>
 VB_INLINE double gap2(const Index* __restrict pi, const Index* __restrict pj, const double* __restrict x,
                       const double* __restrict z, const double* __restrict radius, double rs, double w,
@@ -70,10 +70,10 @@ VB_INLINE double gap2(const Index* __restrict pi, const Index* __restrict pj, co
 }
 
 template <bool kUniform>
-VB_INLINE std::size_t touching_impl(const Index* __restrict pi, const Index* __restrict pj, const std::size_t n,
-                                    const double* __restrict x, const double* __restrict z,
-                                    const double* __restrict radius, const double rs, const double w,
-                                    std::uint32_t* __restrict touch) {
+VB_INLINE std::size_t touching_impl(const Index* __restrict pi, const Index* __restrict pj,
+                                    const std::size_t n, const double* __restrict x,
+                                    const double* __restrict z, const double* __restrict radius,
+                                    const double rs, const double w, std::uint32_t* __restrict touch) {
   std::size_t m = 0;
   for (std::size_t k = 0; k < n; ++k) {
     double sum;
@@ -132,10 +132,11 @@ VB_INLINE void host_contacts_impl(const std::uint32_t* __restrict touch, const s
 
 namespace {
 template <bool kDiss>
-VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t n, const Index* __restrict ni,
-                        const Index* __restrict nj, const double* __restrict dvx, const double* __restrict dvz,
-                        const double* __restrict ratio, const double* __restrict diss, double* __restrict ax,
-                        double* __restrict az, Worst& worst, double* diss_sum) {
+VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t n,
+                        const Index* __restrict ni, const Index* __restrict nj, const double* __restrict dvx,
+                        const double* __restrict dvz, const double* __restrict ratio,
+                        const double* __restrict diss, double* __restrict ax, double* __restrict az,
+                        Worst& worst, double* diss_sum) {
   Worst w = worst;
   double d = 0;
   for (std::size_t t = 0; t < n; ++t) {
@@ -154,8 +155,8 @@ VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t
 }  // namespace
 
 void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* ni, const Index* nj,
-                       const double* dvx, const double* dvz, const double* ratio, const double* diss, double* ax,
-                       double* az, Worst& worst, double* diss_sum) {
+                       const double* dvx, const double* dvz, const double* ratio, const double* diss,
+                       double* ax, double* az, Worst& worst, double* diss_sum) {
   if (diss)
     add_impl<true>(touch, n, ni, nj, dvx, dvz, ratio, diss, ax, az, worst, diss_sum);
   else
@@ -166,9 +167,9 @@ namespace {
 // The entry points' bodies, compiled once per instruction set below.
 VB_INLINE SweepOut sweep_entry(const SweepIn& in) {
   return in.pending_kick ? sweep_impl<true>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt,
-                                           in.half_dt, in.width, in.gravity, in.moved2, in.fast2)
-                         : sweep_impl<false>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt,
-                                            in.half_dt, in.width, in.gravity, in.moved2, in.fast2);
+                                            in.half_dt, in.width, in.gravity, in.moved2, in.fast2)
+                         : sweep_impl<false>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n,
+                                             in.dt, in.half_dt, in.width, in.gravity, in.moved2, in.fast2);
 }
 
 VB_INLINE void kick_entry(double* __restrict vx, double* __restrict vz, const double* __restrict ax,
@@ -186,36 +187,43 @@ VB_INLINE std::size_t touching_entry(const PairsIn& in, std::uint32_t* touch) {
 
 VB_INLINE std::size_t near_entry(const PairsIn& in, double margin, Index* near_i, Index* near_j,
                                  std::uint32_t* near_q, std::uint32_t* touch, std::size_t* touching) {
-  return in.radius ? near_impl<false>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, margin, near_i,
-                                      near_j, near_q, touch, touching)
+  return in.radius ? near_impl<false>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, margin,
+                                      near_i, near_j, near_q, touch, touching)
                    : near_impl<true>(in.i, in.j, in.n, in.x, in.z, in.radius, in.rs, in.width, margin, near_i,
                                      near_j, near_q, touch, touching);
 }
 
-VB_INLINE void contacts_entry(const HostContactsIn& in, double* dvx, double* dvz, double* ratio, double* diss) {
+VB_INLINE void contacts_entry(const HostContactsIn& in, double* dvx, double* dvz, double* ratio,
+                              double* diss) {
   if (diss)
-    host_contacts_impl<true>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width, in.stiffness,
-                             in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio, diss);
+    host_contacts_impl<true>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width,
+                             in.stiffness, in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio,
+                             diss);
   else
     host_contacts_impl<false>(in.touch, in.n, in.ni, in.nj, in.x, in.z, in.vx, in.vz, in.rs, in.width,
-                              in.stiffness, in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio, diss);
+                              in.stiffness, in.damping, in.inv_mass, in.inv_dmin, in.clip, dvx, dvz, ratio,
+                              diss);
 }
 
 // One set of entry points per instruction set: the same inline bodies, compiled for each target.
-#define VB_KERNEL_SET(NS, TARGET)                                                                            \
-  namespace NS {                                                                                             \
-  TARGET SweepOut sweep(const SweepIn& in) { return sweep_entry(in); }                                      \
-  TARGET void kick(double* vx, double* vz, const double* ax, const double* az, Index n, double h) {         \
-    kick_entry(vx, vz, ax, az, n, h);                                                                        \
-  }                                                                                                          \
-  TARGET std::size_t touching(const PairsIn& in, std::uint32_t* t) { return touching_entry(in, t); }        \
-  TARGET std::size_t near(const PairsIn& in, double m, Index* ni, Index* nj, std::uint32_t* nq,              \
-                          std::uint32_t* t, std::size_t* nt) {                                              \
-    return near_entry(in, m, ni, nj, nq, t, nt);                                                             \
-  }                                                                                                          \
-  TARGET void contacts(const HostContactsIn& in, double* a, double* b, double* c, double* d) {              \
-    contacts_entry(in, a, b, c, d);                                                                          \
-  }                                                                                                          \
+#define VB_KERNEL_SET(NS, TARGET)                                                                   \
+  namespace NS {                                                                                    \
+  TARGET SweepOut sweep(const SweepIn& in) {                                                        \
+    return sweep_entry(in);                                                                         \
+  }                                                                                                 \
+  TARGET void kick(double* vx, double* vz, const double* ax, const double* az, Index n, double h) { \
+    kick_entry(vx, vz, ax, az, n, h);                                                               \
+  }                                                                                                 \
+  TARGET std::size_t touching(const PairsIn& in, std::uint32_t* t) {                                \
+    return touching_entry(in, t);                                                                   \
+  }                                                                                                 \
+  TARGET std::size_t near(const PairsIn& in, double m, Index* ni, Index* nj, std::uint32_t* nq,     \
+                          std::uint32_t* t, std::size_t* nt) {                                      \
+    return near_entry(in, m, ni, nj, nq, t, nt);                                                    \
+  }                                                                                                 \
+  TARGET void contacts(const HostContactsIn& in, double* a, double* b, double* c, double* d) {      \
+    contacts_entry(in, a, b, c, d);                                                                 \
+  }                                                                                                 \
   }
 
 VB_KERNEL_SET(base, )
@@ -235,7 +243,8 @@ struct Table {
 
 Table table_for(Isa isa) {
 #if VB_X86_DISPATCH
-  if (isa == Isa::Avx512) return {avx512::sweep, avx512::kick, avx512::touching, avx512::near, avx512::contacts};
+  if (isa == Isa::Avx512)
+    return {avx512::sweep, avx512::kick, avx512::touching, avx512::near, avx512::contacts};
   if (isa == Isa::Avx2) return {avx2::sweep, avx2::kick, avx2::touching, avx2::near, avx2::contacts};
 #endif
   return {base::sweep, base::kick, base::touching, base::near, base::contacts};
@@ -261,14 +270,19 @@ Isa best_isa() {
   return Isa::Baseline;
 }
 
-bool isa_supported(Isa isa) { return static_cast<int>(isa) <= static_cast<int>(best_isa()); }
+bool isa_supported(Isa isa) {
+  return static_cast<int>(isa) <= static_cast<int>(best_isa());
+}
 
 void use_isa(Isa isa) {
-  if (!isa_supported(isa)) throw Error(std::string("kernels: this CPU cannot run the ") + isa_name(isa) + " path");
+  if (!isa_supported(isa))
+    throw Error(std::string("kernels: this CPU cannot run the ") + isa_name(isa) + " path");
   dispatch() = {isa, table_for(isa)};
 }
 
-Isa current_isa() { return dispatch().isa; }
+Isa current_isa() {
+  return dispatch().isa;
+}
 
 const char* isa_name(Isa isa) {
   switch (isa) {
@@ -281,13 +295,17 @@ const char* isa_name(Isa isa) {
   }
 }
 
-SweepOut sweep(const SweepIn& in) { return dispatch().table.sweep(in); }
+SweepOut sweep(const SweepIn& in) {
+  return dispatch().table.sweep(in);
+}
 
 void kick(double* vx, double* vz, const double* ax, const double* az, Index n, double half_dt) {
   dispatch().table.kick(vx, vz, ax, az, n, half_dt);
 }
 
-std::size_t find_touching(const PairsIn& in, std::uint32_t* touch) { return dispatch().table.touching(in, touch); }
+std::size_t find_touching(const PairsIn& in, std::uint32_t* touch) {
+  return dispatch().table.touching(in, touch);
+}
 
 std::size_t find_near(const PairsIn& in, double margin, Index* near_i, Index* near_j, std::uint32_t* near_q,
                       std::uint32_t* touch, std::size_t* touching) {

@@ -55,7 +55,7 @@ struct PairsIn {
   const double* x;
   const double* z;
   const double* radius;  // null: every pair has the radius sum rs
-  double rs;                        // m, radius sum when radius is null
+  double rs;             // m, radius sum when radius is null
   double width;
 };
 
@@ -66,17 +66,17 @@ std::size_t find_touching(const PairsIn& in, std::uint32_t* touch);
 // The pairs within r_i + r_j + margin (the near list: i, j and their position q in the input list), and among
 // them those touching now (positions in the near list). Branch-free: each output needs room for n entries.
 // Returns the near count; *touching receives the touching count.
-std::size_t find_near(const PairsIn& in, double margin, Index* near_i, Index* near_j,
-                      std::uint32_t* near_q, std::uint32_t* touch, std::size_t* touching);
+std::size_t find_near(const PairsIn& in, double margin, Index* near_i, Index* near_j, std::uint32_t* near_q,
+                      std::uint32_t* touch, std::size_t* touching);
 
 }  // namespace vb::dem::kernels
 
 namespace vb::dem::kernels {
 
-// The contacts of touching pairs of hosts (one species: radius sum rs, coefficients k and γ, inverse mass im),
-// pass one of two: per touching pair t (positions touch[t] in the near list ni, nj) the velocity changes
-// dv = f n im (applied +dv to i, −dv to j by the caller, in order), the overlap ratio ov / d and, when diss is
-// given, the dissipation rate (k ov − f) v_n. The same expressions as World's scalar loop, element-wise.
+// The contacts of touching pairs of hosts (one species: radius sum rs, coefficients k and γ, inverse mass
+// im), pass one of two: per touching pair t (positions touch[t] in the near list ni, nj) the velocity changes
+// dv = f n im (applied +dv to i, −dv to j by the caller, in order), the overlap ratio ov / d and, when diss
+// is given, the dissipation rate (k ov − f) v_n. The same expressions as World's scalar loop, element-wise.
 struct HostContactsIn {
   const std::uint32_t* touch;
   std::size_t n;
@@ -89,13 +89,14 @@ struct HostContactsIn {
 void host_contacts(const HostContactsIn& in, double* dvx, double* dvz, double* ratio, double* diss);
 
 // Pass two: ax[i] += dvx, az[i] += dvz, ax[j] −= dvx, az[j] −= dvz in list order; the largest ratio above
-// `worst` (the first one on ties) with its pair; when diss is given, its terms summed in order onto *diss_sum.
+// `worst` (the first one on ties) with its pair; when diss is given, its terms summed in order onto
+// *diss_sum.
 struct Worst {
   double ratio;
   Index i, j;
 };
 void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* ni, const Index* nj,
-                       const double* dvx, const double* dvz, const double* ratio, const double* diss, double* ax,
-                       double* az, Worst& worst, double* diss_sum);
+                       const double* dvx, const double* dvz, const double* ratio, const double* diss,
+                       double* ax, double* az, Worst& worst, double* diss_sum);
 
 }  // namespace vb::dem::kernels

@@ -1,13 +1,14 @@
 // Stage 4 of the step, pair_forces: which listed pairs touch, then their forces.
 //
-// Of the Verlet list (every pair within r_i + r_j + skin at the last build) only ~5 % touch in the vibrated bed,
-// so testing the whole list every step is most of a step's work. A near list keeps the pairs within
-// r_i + r_j + margin (margin = skin/8) of the Verlet list, made by one pass over it; while no particle is faster
-// than the bound v_b set at that refresh (the sweep checks every particle's speed), k steps move two particles
-// at most 2 k v_b dt closer, so the near list holds every touching pair for k ≤ margin / (2 v_b dt) steps.
-// Each step one branch-free pass over the near list compacts the touching pairs, and the force loop runs over
-// those only. The near list is a subsequence of the Verlet list and the touching pairs a subsequence of it, so
-// forces are summed in the same order as a test of the whole list would: the trajectory is bit-identical.
+// Of the Verlet list (every pair within r_i + r_j + skin at the last build) only ~5 % touch in the vibrated
+// bed, so testing the whole list every step is most of a step's work. A near list keeps the pairs within r_i
+// + r_j + margin (margin = skin/8) of the Verlet list, made by one pass over it; while no particle is faster
+// than the bound v_b set at that refresh (the sweep checks every particle's speed), k steps move two
+// particles at most 2 k v_b dt closer, so the near list holds every touching pair for k ≤ margin / (2 v_b dt)
+// steps. Each step one branch-free pass over the near list compacts the touching pairs, and the force loop
+// runs over those only. The near list is a subsequence of the Verlet list and the touching pairs a
+// subsequence of it, so forces are summed in the same order as a test of the whole list would: the trajectory
+// is bit-identical.
 #include <Eigen/Core>
 #include <cmath>
 
@@ -43,8 +44,8 @@ void World::pair_forces() {
   }
 }
 
-// The touching pairs of this step, into near_[·].touch: from the near lists while their bound holds, else from
-// the Verlet lists (which also makes new near lists and a new bound).
+// The touching pairs of this step, into near_[·].touch: from the near lists while their bound holds, else
+// from the Verlet lists (which also makes new near lists and a new bound).
 void World::find_pairs() {
   const PairList* lists[2] = {&nl_.small_pairs(), &nl_.large_pairs()};
   const double rs_small = 2.0 * rad_small_;
@@ -53,9 +54,14 @@ void World::find_pairs() {
     for (int l = 0; l < 2; ++l) {
       NearList& nr = near_[l];
       const bool uniform = l == 0 && uniform_small_;
-      nr.touching = kernels::find_touching({.i = nr.i.data(), .j = nr.j.data(), .n = nr.size, .x = p_.x.data(),
-                                            .z = p_.z.data(), .radius = uniform ? nullptr : p_.radius.data(),
-                                            .rs = rs_small, .width = params_.width},
+      nr.touching = kernels::find_touching({.i = nr.i.data(),
+                                            .j = nr.j.data(),
+                                            .n = nr.size,
+                                            .x = p_.x.data(),
+                                            .z = p_.z.data(),
+                                            .radius = uniform ? nullptr : p_.radius.data(),
+                                            .rs = rs_small,
+                                            .width = params_.width},
                                            nr.touch.data());
     }
     return;
@@ -70,22 +76,30 @@ void World::find_pairs() {
     ensure(nr.j, pl.size());
     ensure(nr.q, pl.size());
     ensure(nr.touch, pl.size());
-    nr.size = kernels::find_near({.i = pl.i.data(), .j = pl.j.data(), .n = pl.size(), .x = p_.x.data(),
-                                  .z = p_.z.data(), .radius = uniform ? nullptr : p_.radius.data(),
-                                  .rs = rs_small, .width = params_.width},
-                                 margin, nr.i.data(), nr.j.data(), nr.q.data(), nr.touch.data(), &nr.touching);
+    nr.size =
+        kernels::find_near({.i = pl.i.data(),
+                            .j = pl.j.data(),
+                            .n = pl.size(),
+                            .x = p_.x.data(),
+                            .z = p_.z.data(),
+                            .radius = uniform ? nullptr : p_.radius.data(),
+                            .rs = rs_small,
+                            .width = params_.width},
+                           margin, nr.i.data(), nr.j.data(), nr.q.data(), nr.touch.data(), &nr.touching);
   }
-  // The bound: the fastest particle now (half-step velocities, as the sweep checks them), with room to speed up.
+  // The bound: the fastest particle now (half-step velocities, as the sweep checks them), with room to speed
+  // up.
   const Index n = p_.size();
   const double v2 = n == 0 ? 0.0
                            : (Eigen::Map<const Eigen::ArrayXd>(p_.vx.data(), n).square() +
                               Eigen::Map<const Eigen::ArrayXd>(p_.vz.data(), n).square())
                                  .maxCoeff();
   near_speed_ = kNearSpeedFactor * std::sqrt(v2);
-  // Steps the lists stay valid (0.999: room for the rounding of the positions); an unbounded or non-finite speed
-  // gives 0, a refresh at every step.
+  // Steps the lists stay valid (0.999: room for the rounding of the positions); an unbounded or non-finite
+  // speed gives 0, a refresh at every step.
   const double steps = 0.999 * margin / (2.0 * near_speed_ * params_.dt);
-  near_left_ = steps >= 1 ? static_cast<std::int64_t>(std::min(steps, static_cast<double>(kNearMaxSteps))) : 0;
+  near_left_ =
+      steps >= 1 ? static_cast<std::int64_t>(std::min(steps, static_cast<double>(kNearMaxSteps))) : 0;
   if (!(near_speed_ < INFINITY)) near_left_ = 0;
 }
 
@@ -155,17 +169,27 @@ void World::host_pair_loop(double& worst, Index& wi, Index& wj, double& diss) {
   if (contact_dv_[0].size() < n)
     for (auto& v : contact_dv_) v.resize(n + n / 2);
   const PairCoeffs& c = params_.pair[0];
-  kernels::host_contacts({.touch = near.touch.data(), .n = n, .ni = near.i.data(), .nj = near.j.data(),
-                          .x = p_.x.data(), .z = p_.z.data(), .vx = p_.vx.data(), .vz = p_.vz.data(),
-                          .rs = 2.0 * rad_small_, .width = params_.width, .stiffness = c.stiffness,
-                          .damping = c.damping, .inv_mass = 1.0 / params_.species[0].mass,
-                          .inv_dmin = c.inv_dmin, .clip = params_.clip_tensile},
+  kernels::host_contacts({.touch = near.touch.data(),
+                          .n = n,
+                          .ni = near.i.data(),
+                          .nj = near.j.data(),
+                          .x = p_.x.data(),
+                          .z = p_.z.data(),
+                          .vx = p_.vx.data(),
+                          .vz = p_.vz.data(),
+                          .rs = 2.0 * rad_small_,
+                          .width = params_.width,
+                          .stiffness = c.stiffness,
+                          .damping = c.damping,
+                          .inv_mass = 1.0 / params_.species[0].mass,
+                          .inv_dmin = c.inv_dmin,
+                          .clip = params_.clip_tensile},
                          contact_dv_[0].data(), contact_dv_[1].data(), contact_dv_[2].data(),
                          kLedger ? contact_dv_[3].data() : nullptr);
   kernels::Worst w{worst, wi, wj};
   kernels::add_host_contacts(near.touch.data(), n, near.i.data(), near.j.data(), contact_dv_[0].data(),
-                             contact_dv_[1].data(), contact_dv_[2].data(), kLedger ? contact_dv_[3].data() : nullptr,
-                             p_.ax.data(), p_.az.data(), w, &diss);
+                             contact_dv_[1].data(), contact_dv_[2].data(),
+                             kLedger ? contact_dv_[3].data() : nullptr, p_.ax.data(), p_.az.data(), w, &diss);
   worst = w.ratio;
   wi = w.i;
   wj = w.j;

@@ -91,12 +91,14 @@ void World::start_drive() {
   slice_ = 0;
 }
 
-void World::step() { steps(1); }
+void World::step() {
+  steps(1);
+}
 
-// Between two steps of one call the second half kick (stage 5) is not a pass of its own: the next sweep does it,
-// v ← (v + ½dt a) + ½dt a, the same two additions in the same order, so the state after steps(n) is that after
-// n calls of step(), bit for bit. The last step's kick is done before returning (and before a guard's error
-// leaves), so the state is always complete between calls.
+// Between two steps of one call the second half kick (stage 5) is not a pass of its own: the next sweep does
+// it, v ← (v + ½dt a) + ½dt a, the same two additions in the same order, so the state after steps(n) is that
+// after n calls of step(), bit for bit. The last step's kick is done before returning (and before a guard's
+// error leaves), so the state is always complete between calls.
 void World::steps(std::int64_t n) {
   bool pending = false;  // the velocities owe the previous step's second half kick
   try {
@@ -137,12 +139,22 @@ void World::compute_forces() {
 }
 
 bool World::kick_drift(bool pending_kick) {
-  const kernels::SweepOut out = kernels::sweep(
-      {.x = p_.x.data(), .z = p_.z.data(), .vx = p_.vx.data(), .vz = p_.vz.data(), .ax = p_.ax.data(),
-       .az = p_.az.data(), .x0 = nl_.x0().data(), .z0 = nl_.z0().data(), .n = p_.size(), .dt = params_.dt,
-       .half_dt = half_dt_, .width = params_.width, .gravity = params_.gravity,
-       .moved2 = 0.25 * params_.skin * params_.skin, .fast2 = near_speed_ * near_speed_,
-       .pending_kick = pending_kick});
+  const kernels::SweepOut out = kernels::sweep({.x = p_.x.data(),
+                                                .z = p_.z.data(),
+                                                .vx = p_.vx.data(),
+                                                .vz = p_.vz.data(),
+                                                .ax = p_.ax.data(),
+                                                .az = p_.az.data(),
+                                                .x0 = nl_.x0().data(),
+                                                .z0 = nl_.z0().data(),
+                                                .n = p_.size(),
+                                                .dt = params_.dt,
+                                                .half_dt = half_dt_,
+                                                .width = params_.width,
+                                                .gravity = params_.gravity,
+                                                .moved2 = 0.25 * params_.skin * params_.skin,
+                                                .fast2 = near_speed_ * near_speed_,
+                                                .pending_kick = pending_kick});
   if (out.fast) near_left_ = 0;  // the near lists' bound no longer holds
   return out.moved;
 }

@@ -153,9 +153,9 @@ class World {
   bool reset_impulse_ = false;
   // Gear5 only: scaled derivatives r_k = dt^k/k! d^k x/dt^k for k = 2..5, x then z (8 arrays).
   std::vector<double> gear_[8];
-  NearList near_[2];         // small–small, then pairs with a large particle
+  NearList near_[2];                   // small–small, then pairs with a large particle
   std::vector<double> contact_dv_[4];  // host contacts of this step: Δv x, Δv z, overlap ratio, dissipation
-  double near_speed_ = 0;    // m/s, speed bound of the near lists (the fastest particle at the refresh, +25 %)
+  double near_speed_ = 0;  // m/s, speed bound of the near lists (the fastest particle at the refresh, +25 %)
   std::int64_t near_left_ = 0;  // steps the near lists stay valid while no particle exceeds near_speed_
   std::int64_t near_refreshes_ = 0;
   bool near_on_ = true;

@@ -1,11 +1,11 @@
 // Cell grids whose memory follows the particle count (issue #14.6), and the linear initial overlap check
 // (issue #14.7).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <unistd.h>
 
 #include "core/rng.hpp"
 #include "dem/bed.hpp"
@@ -30,8 +30,8 @@ double resident_bytes() {
 }
 }  // namespace
 
-// The sparse layout (taken when a particle flies far above) visits the same pairs in the same order as the dense
-// one: the order fixes the force summation, so a build must not depend on which layout it used.
+// The sparse layout (taken when a particle flies far above) visits the same pairs in the same order as the
+// dense one: the order fixes the force summation, so a build must not depend on which layout it used.
 TEST(CellGrid, SparseLayoutKeepsTheDenseOrder) {
   Rng rng(5);
   const double w = 0.05, cell = 0.0022;
@@ -64,8 +64,8 @@ TEST(CellGrid, SparseLayoutKeepsTheDenseOrder) {
   }
 }
 
-// #14.6: a fast particle in a 1000 m wide bed made every rebuild allocate a grid over the full width and height
-// (a few MB per step, growing as it rose). It must run in memory bounded by the particle count.
+// #14.6: a fast particle in a 1000 m wide bed made every rebuild allocate a grid over the full width and
+// height (a few MB per step, growing as it rose). It must run in memory bounded by the particle count.
 TEST(CellGrid, FastParticleInAWideBedKeepsMemoryBounded) {
   std::string scene = "[bed]\nwidth = 1000\n";
   for (int i = 0; i < 400; ++i)
@@ -111,17 +111,20 @@ TEST(InitialOverlap, MatchesAllPairs) {
   }
 }
 
-// #14.7: the check was all pairs (120 000 hosts took 31 s, the key's maximum of 2 M would take hours). It must
-// test a bounded number of pairs per particle, and still find an overlap between the first and last particle.
+// #14.7: the check was all pairs (120 000 hosts took 31 s, the key's maximum of 2 M would take hours). It
+// must test a bounded number of pairs per particle, and still find an overlap between the first and last
+// particle.
 TEST(InitialOverlap, LinearInTheBedSize) {
-  const dem::WorldParams p = test::make_params("[bed]\nhosts = 200000\nwidth = 20\n[intruders]\ncount = 40\n");
+  const dem::WorldParams p =
+      test::make_params("[bed]\nhosts = 200000\nwidth = 20\n[intruders]\ncount = 40\n");
   Rng rng(3);
   dem::BedSpec spec;
   spec.hosts = 200000;
   spec.intruders = 40;
   std::vector<dem::ParticleInit> ps = dem::generate_bed(p, spec, rng);
   std::int64_t tested = 0;
-  EXPECT_FALSE(dem::worst_overlap(p, ps, -p.amplitude, &tested).has_value()) << "a generated bed is overlap-free";
+  EXPECT_FALSE(dem::worst_overlap(p, ps, -p.amplitude, &tested).has_value())
+      << "a generated bed is overlap-free";
   const auto n = static_cast<double>(ps.size());
   EXPECT_LT(static_cast<double>(tested), 10 * n) << "pairs tested per particle must stay bounded";
   EXPECT_GT(static_cast<double>(tested), n) << "the neighbours must be tested";

@@ -26,7 +26,9 @@ struct PathGuard {
   ~PathGuard() { k::use_isa(k::best_isa()); }
 };
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 // A violent bed (Γ = 6: fast particles, the near lists refreshed by the speed check) with both effects on.
 struct Trajectory {
@@ -128,17 +130,22 @@ TEST(Kernels, TouchingPassAgreesWithTheMinimumImage) {
   for (k::Isa isa : supported_paths()) {
     k::use_isa(isa);
     std::vector<std::uint32_t> touch(pi.size());
-    const std::size_t n = k::find_touching(
-        {.i = pi.data(), .j = pj.data(), .n = pi.size(), .x = x.data(), .z = z.data(), .radius = nullptr, .rs = rs,
-         .width = w},
-        touch.data());
+    const std::size_t n = k::find_touching({.i = pi.data(),
+                                            .j = pj.data(),
+                                            .n = pi.size(),
+                                            .x = x.data(),
+                                            .z = z.data(),
+                                            .radius = nullptr,
+                                            .rs = rs,
+                                            .width = w},
+                                           touch.data());
     touch.resize(n);
     EXPECT_EQ(touch, expected) << k::isa_name(isa);
   }
 }
 
-// World::steps(n) fuses the second half kick into the next sweep: the state after it is that of n step() calls,
-// bit for bit, and also when a guard stops the run in the middle of a batch.
+// World::steps(n) fuses the second half kick into the next sweep: the state after it is that of n step()
+// calls, bit for bit, and also when a guard stops the run in the middle of a batch.
 TEST(Kernels, BatchedStepsEqualSingleSteps) {
   const char* bed = "[bed]\nhosts = 200\nwidth = 0.03\n[intruders]\ncount = 1\n[drive]\ngamma = 4\n";
   dem::World a = test::make_world(bed), b = test::make_world(bed);
