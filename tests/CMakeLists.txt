@@ -15,6 +15,7 @@ function(vb_test name label)
 endfunction()
 
 vb_test(test_unit unit unit/test_contact.cpp unit/test_scene.cpp unit/test_checkpoint.cpp unit/test_neighbor.cpp
+        unit/test_cells.cpp unit/test_kernels.cpp
         unit/test_block_error.cpp unit/test_npy.cpp)
 vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp physics/test_static.cpp
         physics/test_balance.cpp)
@@ -40,6 +41,9 @@ set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
 add_test(NAME cli.hostile_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_hostile)
 set_tests_properties(cli.hostile_input PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME cli.signal_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_stop.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_signal)
+set_tests_properties(cli.signal_stop PROPERTIES LABELS unit TIMEOUT 120)
 
 # Renderer (label unit: PNG, compare, colormaps, fields, embedded shaders; label image: OSMesa on llvmpipe,
 # golden images in tests/golden/, frame sink, render/compare commands). scripts/update-golden regenerates goldens.
