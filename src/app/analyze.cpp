@@ -141,8 +141,28 @@ SavedStats load_reference(const std::string& ref_dir, const std::string& physics
   return ref;
 }
 
-nlohmann::json write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference) {
-  const stats::Analysis a = stats::analyse(set, reference ? &reference->set : nullptr);
+std::map<std::string, double> physics_attributes(const scene::SceneDef& s) {
+  std::map<std::string, double> m;
+  for (int p = 0; p < 5; ++p)
+    m[std::string("restitution_") + scene::kPairNames[p]] = s.restitution_of(static_cast<scene::PairType>(p));
+  m["gamma"] = s.gamma;
+  m["frequency_hz"] = s.frequency;
+  m["hosts"] = s.host_count();
+  m["width_m"] = s.width;
+  m["layers"] = s.host_count() * s.host_diameter / s.width;
+  m["intruders"] = s.intruder_count();
+  return m;
+}
+
+nlohmann::json write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference,
+                              const std::string& physics_toml) {
+  stats::Analysis a = stats::analyse(set, reference ? &reference->set : nullptr);
+  // The physics text writes Γ and the amplitude it gives; a scene takes one of them.
+  const std::string drive_by_gamma = filter_physics(physics_toml, [](const std::string& sec, const std::string& key) {
+    return !(sec == "[drive]" && key == "amplitude");
+  });
+  const auto physics = physics_attributes(scene::load_scene_text(drive_by_gamma, "the run's physics"));
+  for (auto& f : a.fields) f.attrs.insert(physics.begin(), physics.end());
   io::write_fields(dir, a.fields, fields_about(dir, set.config()));
   nlohmann::json j;
   // Paths relative to the run folder: outputs hold no absolute paths and survive moving the folder.
@@ -164,6 +184,7 @@ nlohmann::json write_analysis(const std::string& dir, const stats::StatsSet& set
   }
   j["notes"] = a.notes;
   j["block_cycles"] = set.config().block_cycles;
+  j["physics"] = physics;
   return j;
 }
 
@@ -231,7 +252,7 @@ int analyze_command(const std::string& dir, const std::optional<std::string>& re
       throw Error(spath + " is not valid JSON (" + e.what() + "); remove it and analyze again");
     }
   }
-  summary["stats"] = write_analysis(dir, run.set, ref ? &*ref : nullptr);
+  summary["stats"] = write_analysis(dir, run.set, ref ? &*ref : nullptr, run.physics_toml);
   io::write_file_atomic(spath, summary.dump(2) + "\n");
   std::printf("vibrobed analyze: %s%s\n", dir.c_str(), ref ? (" (reference " + ref->dir + ")").c_str() : "");
   print_stats_report(summary["stats"]);

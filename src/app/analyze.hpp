@@ -1,6 +1,7 @@
 #pragma once
 // Statistics plumbing of the app: the stats configuration of a scene, loading saved accumulators, checking a
 // reference run, writing fields and the "stats" part of summary.json, writing merged results.
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -41,8 +42,15 @@ std::string bed_physics(const std::string& physics_toml);
 SavedStats load_reference(const std::string& ref_dir, const std::string& physics_toml, const stats::Config& run);
 
 // Analyses `set` (with the reference, if any), writes DIR/fields/*.npy + index.json and returns the "stats"
-// object of summary.json.
-nlohmann::json write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference);
+// object of summary.json. `physics_toml` (the run's physics, scene::physics_toml) gives the attributes every
+// field carries (physics_attributes), which figures label from and `vibrobed claims` classifies runs by.
+nlohmann::json write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference,
+                              const std::string& physics_toml);
+
+// The run's physics a figure or a claim may name, as field attributes: the five restitutions
+// (restitution_host_host, …_host_intruder, …_intruder_intruder, …_host_floor, …_intruder_floor), gamma,
+// frequency_hz, hosts, width_m, layers (hosts · d / W), intruders.
+std::map<std::string, double> physics_attributes(const scene::SceneDef& s);
 
 // The floor-force and energy balance of summary.json from a Balance.
 nlohmann::json balance_json(const stats::Balance& b);

@@ -39,7 +39,7 @@ nlohmann::json write_merged(const std::string& out, const SavedStats& merged, co
   j["physics_hash"] = hex64(merged.physics_hash);
   j["complete"] = complete;
   j.update(balance_json(merged.set.balance));
-  j["stats"] = write_analysis(out, merged.set, reference);
+  j["stats"] = write_analysis(out, merged.set, reference, merged.physics_toml);
   io::write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
   return j;
 }

@@ -315,7 +315,7 @@ class Runner {
     nlohmann::json j = summary(complete, now);
     if (analyse && stats_ && measuring_) {
       fill_balance();
-      j["stats"] = write_analysis(dir_, *stats_, reference_);
+      j["stats"] = write_analysis(dir_, *stats_, reference_, scene::physics_toml(scene_));
     }
     io::write_file_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
     last_summary_ = std::move(j);

@@ -233,12 +233,66 @@ TEST(StatsEos, ShockFrontIsTheSteepestDescentOfK) {
     }
     EXPECT_NEAR(stats::shock_height(k, 0.0, 0.002), zs, 0.25 * 0.002) << zs;
   }
-  // A profile with a second, weaker drop: the steeper one wins; noise-free profiles have no bootstrap error.
-  std::vector<double> k(20), err(20, 0.0);
-  for (int r = 0; r < 20; ++r) k[r] = (r < 8 ? 4.0 : 1.0) + (r < 15 ? 1.0 : 0.0);
-  const auto s = stats::shock_estimate(k, err, 0.0, 0.002, 50, 1);
-  EXPECT_NEAR(s.z, 0.016, 0.001);  // between rows 7 and 8
-  EXPECT_EQ(s.error, 0.0);
+}
+
+// The shock front rule (eos.hpp): a peak of −dK/dz inside the bed is found, with its prominence; the free
+// surface's drop is not a front; a peak within the noise is not significant.
+namespace {
+struct Profile {
+  std::vector<double> k, err, n;
+};
+// 20 rows of 2 mm, ten layers of hosts (n = 1 per pixel) with a density tail above row 9; K ∝ n, plus a
+// front: a K step of height `step` falling off around zs.
+Profile bed_profile(double step, double zs, double noise) {
+  Profile p;
+  for (int r = 0; r < 20; ++r) {
+    const double z = (r + 0.5) * 0.002;
+    p.n.push_back(r < 9 ? 1.0 : std::exp(-(r - 8.0)));
+    p.k.push_back(p.n.back() * (2.0 + step / (1.0 + std::exp((z - zs) / 0.002))));
+    p.err.push_back(noise);
+  }
+  return p;
+}
+}  // namespace
+
+TEST(StatsEos, ShockFrontInsideTheBed) {
+  const Profile p = bed_profile(5.0, 0.009, 0.01);
+  const stats::ShockFront f = stats::shock_front(p.k, p.err, p.n, 1.0, 0.0, 0.002, 50, 1);
+  // One layer (1 host per pixel column) lies above the surface: rows 9… hold Σ e^-(r-8) ≈ 0.58, so the
+  // surface lies inside row 8, 0.42 of a pixel below its top.
+  EXPECT_NEAR(f.surface, 0.002 * (9 - 0.418), 1e-4);
+  EXPECT_NEAR(f.z, 0.009, 0.001);
+  EXPECT_TRUE(f.significant) << f.significance;
+  EXPECT_GT(f.prominence, 0);
+  // Noise-free rows: the prominence error is linear in them, so 100× the error is 100× less significant.
+  const Profile q = bed_profile(5.0, 0.009, 1.0);
+  const stats::ShockFront g = stats::shock_front(q.k, q.err, q.n, 1.0, 0.0, 0.002, 50, 1);
+  EXPECT_NEAR(g.prominence, f.prominence, 1e-9 * f.prominence);
+  EXPECT_NEAR(g.significance * 100, f.significance, 1e-6 * f.significance);
+}
+
+TEST(StatsEos, NoShockFrontWhereOnlyTheSurfaceDrops) {
+  // K ∝ n with a uniform temperature: −dK/dz is largest where the density falls, at the surface.
+  const Profile p = bed_profile(0.0, 0.0, 0.01);
+  const stats::ShockFront f = stats::shock_front(p.k, p.err, p.n, 1.0, 0.0, 0.002, 50, 1);
+  EXPECT_FALSE(std::isfinite(f.z));
+  EXPECT_FALSE(f.significant);
+  EXPECT_EQ(f.prominence, 0.0);
+  // A front at the surface row is the surface's drop, not a front inside the bed.
+  const Profile s = bed_profile(5.0, 0.019, 0.01);
+  EXPECT_FALSE(stats::shock_front(s.k, s.err, s.n, 1.0, 0.0, 0.002, 50, 1).significant);
+}
+
+TEST(StatsEos, AShockPeakWithinTheNoiseIsNotSignificant) {
+  // A step of 2 against row errors of 0.2: the peak is found (and would be significant with errors of 0.01)
+  // but its prominence is below 3σ.
+  const Profile p = bed_profile(2.0, 0.009, 0.2);
+  const stats::ShockFront f = stats::shock_front(p.k, p.err, p.n, 1.0, 0.0, 0.002, 50, 1);
+  EXPECT_TRUE(std::isfinite(f.z));
+  EXPECT_LT(f.significance, stats::kShockSignificance);
+  EXPECT_FALSE(f.significant);
+  const Profile q = bed_profile(2.0, 0.009, 0.01);
+  EXPECT_TRUE(stats::shock_front(q.k, q.err, q.n, 1.0, 0.0, 0.002, 50, 1).significant);
 }
 
 // Sign conventions on hand-made fields: hosts with kinetic energy in the pixel just left of the left intruder
