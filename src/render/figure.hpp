@@ -39,21 +39,42 @@ io::Image render_force_figure(Canvas& c, const FieldSet& run, const FieldSet* ot
 
 // "ωt = 0.4π": the phase of slice k of `slices`.
 std::string phase_text(int k, int slices);
-// The intruder heights [slice] of a map's frame (intruder_z, or intruder_z_b<K> of a two-intruder bin), or null.
+// The intruder heights [slice] of a map's frame (intruder_z, or intruder_z_b<K> of a two-intruder bin), or
+// null.
 const Field* intruder_heights(const FieldSet& fields, const Field& map);
-// Where a two-intruder map draws its right intruder (m from the left one): the bin's centre; 0 for other maps.
+// Where a two-intruder map draws its right intruder (m from the left one): the bin's centre; 0 for other
+// maps.
 double right_intruder_x(const FieldSet& fields, const Field& map);
-// The values of `slices` of a map inside [x0, x1] × [z0, z1] (m) that a colour scale should span: pixels where
-// no host centre can be (under an intruder) are left out.
+// The pixels [z][x] of slice k of a map that the intruder(s) occupy (1): within the intruders' reach (the
+// pixel nearer than (D + d)/2 to the left one's centre column, or to anywhere in the right one's bin), where
+// the run's density in the same frame (n1, n2_b<K>) is more than 10 % below the reference n̄₀(z): the intruder
+// covers the pixel more than a tenth of the time (twice the depth of the paper's halo, which is never
+// masked), joined side by side to the pixels at its mean height in its own columns. Without n1/n2_b<K> and
+// n0_z: the pixels within (D + d)/2 + a pixel of the drawn intruders. Figures mask them; colour scales leave
+// them out.
+std::vector<char> occupied_pixels(const FieldSet& fields, const Field& map, int slice);
+// The values of `slices` of a map inside [x0, x1] × [z0, z1] (m) that a colour scale should span: the pixels
+// the intruders occupy are left out (their large |Δn|, |ΔK| would set the scale and wash out the halo).
 std::vector<double> shown_values(const FieldSet& fields, const Field& map, const std::vector<int>& slices,
                                  double x0, double x1, double z0, double z1);
+// The shock front to mark at slice k: true with its height and error where shock_significance reaches its
+// significance_threshold attribute (stats/eos.hpp, the rule); false where it does not or the fields are
+// missing.
+bool shock_shown(const FieldSet& fields, int slice, double* z, double* error);
 
 // Of the bins of a [bin, slice] table that hold data, the one whose centre is nearest 3.5 intruder diameters
 // (the paper's 3–4 D); its bin axis holds bin numbers of width bin_width_m, or centres in metres.
 int default_bin(const FieldSet& fields, const Field& table);
 bool bin_has_data(const Field& table, int bin);
-// "e = 0.9" from the run's host–intruder restitution attribute (restitution_host_intruder), else the folder
-// name.
-std::string run_label(const FieldSet& fields);
+// How legends name a run, from its physics attributes (the statistics write them on every field): "e = 0.9"
+// when all five restitutions agree, else the ones that differ from host–host ("e_HI = e_II = 0.7"); with
+// `other`, also Γ and the bed where the two runs differ. The folder name when the attributes are missing.
+std::string run_label(const FieldSet& fields, const FieldSet* other = nullptr);
+// One line of the run's physics for a figure caption ("e = 0.9, Γ = 3.6, f = 30 Hz, 1000 hosts, W = 200 mm,
+// 1 intruder"); empty without the attributes.
+std::string physics_label(const FieldSet& fields);
+// Whether a run is the paper's e = 0.7 system (host–intruder restitution below host–host): drawn dashed in
+// the inset, as in the paper.
+bool reduced_restitution(const FieldSet& fields);
 
 }  // namespace vb::render

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "render/figure.hpp"
@@ -14,6 +15,7 @@ namespace {
 
 const Rgba kMd = Rgba::hex(0xb2182b);
 const Rgba kEos = Rgba::hex(0x2166ac);
+const Rgba kEosRows = Rgba::hex(0x74add1);
 const Rgba kInk = Rgba::hex(0x1a1a1a);
 
 // Separation-bin centres (m) of a [bin, …] field: its bin axis holds metres, or bin numbers of width
@@ -27,23 +29,40 @@ std::vector<double> bin_centres(const FieldSet& fs, const Field& f) {
   return c;
 }
 
-// Phase curves closed over the cycle: slice 0 again at k = slices.
+// Phase curves closed over the cycle. A snapshot table (offset 0) puts slice k at k and slice 0 again at
+// k = slices; a window table (attribute window_phase_offset_slices = −½: the mean over (k−1, k]) puts slice k
+// at k − ½, slice 0's window (the last of the previous cycle) at slices − ½, and the ends at 0 and slices
+// halfway between those two windows' values.
 Curve phase_curve(const Field& f, std::size_t bin, Rgba colour, bool dashed, std::string label) {
   Curve c;
-  c.y = series(f, bin);
-  c.err = series_error(f, bin);
-  const std::size_t n = c.y.size();
-  for (std::size_t k = 0; k <= n; ++k) c.x.push_back(static_cast<double>(k));
-  c.y.push_back(c.y.front());
-  c.err.push_back(c.err.front());
-  if (std::all_of(c.err.begin(), c.err.end(), [](double e) { return std::isnan(e); })) c.err.clear();
+  const std::vector<double> y = series(f, bin), e = series_error(f, bin);
+  const std::size_t n = y.size();
+  auto it = f.attrs.find("window_phase_offset_slices");
+  const double offset = it == f.attrs.end() ? 0.0 : it->second;
+  auto push = [&](double x, double v, double err) {
+    c.x.push_back(x);
+    c.y.push_back(v);
+    c.err.push_back(err);
+  };
+  const double e0 = e.empty() ? NAN : e.front();
+  if (offset == 0 || n < 2) {
+    for (std::size_t k = 0; k < n; ++k) push(static_cast<double>(k), y[k], e.empty() ? NAN : e[k]);
+    push(static_cast<double>(n), y.front(), e0);
+  } else {
+    const double y_end = 0.5 * (y[0] + y[1]), e_end = e.empty() ? NAN : 0.5 * std::hypot(e[0], e[1]);
+    push(0, y_end, e_end);
+    for (std::size_t k = 1; k < n; ++k) push(k + offset, y[k], e.empty() ? NAN : e[k]);
+    push(n + offset, y[0], e0);
+    push(static_cast<double>(n), y_end, e_end);
+  }
+  if (std::all_of(c.err.begin(), c.err.end(), [](double v) { return std::isnan(v); })) c.err.clear();
   c.colour = colour;
   c.dashed = dashed;
   c.label = std::move(label);
   return c;
 }
 
-Curve mean_curve(const FieldSet& fs, const Field& mean, double d_int, bool dashed) {
+Curve mean_curve(const FieldSet& fs, const Field& mean, double d_int, bool dashed, const FieldSet* other) {
   if (mean.axes.size() != 1 || mean.axes[0].name != "bin")
     throw Error("field '" + mean.name + "' in " + fs.source() + " is not a [bin] series");
   Curve c;
@@ -54,22 +73,83 @@ Curve mean_curve(const FieldSet& fs, const Field& mean, double d_int, bool dashe
   c.dashed = dashed;
   c.width = 1.6f;
   c.markers = true;
-  c.label = fs.label().empty() ? run_label(fs) : fs.label();
+  c.label = fs.label().empty() ? run_label(fs, other) : fs.label();
   return c;
 }
 
 }  // namespace
 
-std::string run_label(const FieldSet& fs) {
-  for (const char* key : {"restitution_host_intruder", "e_host_intruder"})
-    if (fs.has_attr(key)) {
-      char b[32];
-      std::snprintf(b, sizeof b, "e = %g", fs.attr(key, 0));
-      return b;
-    }
-  std::filesystem::path p(fs.source());
-  if (p.filename().empty()) p = p.parent_path();
-  return p.filename().string();
+namespace {
+
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// The restitution part of a run's label: "e = 0.9" when all five agree, else the pair types that differ from
+// host–host, equal ones joined ("e_HI = e_II = 0.7").
+std::string restitution_label(const FieldSet& fs) {
+  static const char* kKeys[5] = {"host_host", "host_intruder", "intruder_intruder", "host_floor",
+                                 "intruder_floor"};
+  static const char* kShort[5] = {"HH", "HI", "II", "HF", "IF"};
+  double e[5];
+  for (int p = 0; p < 5; ++p) e[p] = fs.attr(std::string("restitution_") + kKeys[p], NAN);
+  bool all = true;
+  for (int p = 1; p < 5; ++p) all = all && e[p] == e[0];
+  if (all) return "e = " + number(e[0]);
+  std::string out;
+  std::vector<bool> done(5, false);
+  for (int p = 1; p < 5; ++p) {
+    if (done[p] || e[p] == e[0]) continue;
+    std::string part;
+    for (int q = p; q < 5; ++q)
+      if (!done[q] && e[q] == e[p]) {
+        part += (part.empty() ? "e_" : " = e_") + std::string(kShort[q]);
+        done[q] = true;
+      }
+    out += (out.empty() ? "" : ", ") + part + " = " + number(e[p]);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string run_label(const FieldSet& fs, const FieldSet* other) {
+  if (!fs.has_attr("restitution_host_host")) {
+    // Fields written before the statistics recorded the physics (or hand-made ones): the host–intruder
+    // restitution where some field carries it, else the folder name.
+    if (fs.has_attr("restitution_host_intruder"))
+      return "e = " + number(fs.attr("restitution_host_intruder", 0));
+    std::filesystem::path p(fs.source());
+    if (p.filename().empty()) p = p.parent_path();
+    return p.filename().string();
+  }
+  std::string l = restitution_label(fs);
+  if (other && other->has_attr("restitution_host_host")) {
+    for (const auto& [key, name, unit] :
+         {std::tuple{"gamma", "Γ", ""}, std::tuple{"frequency_hz", "f", " Hz"},
+          std::tuple{"hosts", "hosts", ""}, std::tuple{"width_m", "W", " m"}})
+      if (fs.attr(key, NAN) != other->attr(key, NAN))
+        l += std::string(", ") + name + " = " + number(fs.attr(key, NAN)) + unit;
+    if (l == restitution_label(*other))
+      l += " (" + std::filesystem::path(fs.source()).filename().string() + ")";
+  }
+  return l;
+}
+
+std::string physics_label(const FieldSet& fs) {
+  if (!fs.has_attr("restitution_host_host")) return "";
+  const int intruders = static_cast<int>(fs.attr("intruders", 0));
+  char b[160];
+  std::snprintf(b, sizeof b, "%s, Γ = %g, f = %g Hz, %g hosts, W = %g mm, %d intruder%s",
+                restitution_label(fs).c_str(), fs.attr("gamma", NAN), fs.attr("frequency_hz", NAN),
+                fs.attr("hosts", NAN), 1e3 * fs.attr("width_m", NAN), intruders, intruders == 1 ? "" : "s");
+  return b;
+}
+
+bool reduced_restitution(const FieldSet& fs) {
+  return fs.attr("restitution_host_intruder", 0.9) < fs.attr("restitution_host_host", 0.9) - 1e-9;
 }
 
 bool bin_has_data(const Field& table, int bin) {
@@ -120,14 +200,45 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
   const double d_int = run.attr("intruder_diameter_m", 6e-3, &table);
   const double centre = bin_centres(run, table)[bin];
 
+  // Like with like (Fig 5): the MD force is the mean over each window (k−1, k]; the EOS force drawn beside it
+  // is the average of its snapshots at k−1 and k over the same window (force_eos_window), where the run wrote
+  // it, else the snapshot at k. The variant over the rows of the intruder's height ± D/2, thinner.
+  const Field* eos_w = run.find("force_eos_window");
+  const Field* rows_w = run.find("force_eos_rows_window");
   std::vector<Curve> curves;
-  if (md) curves.push_back(phase_curve(*md, bin, kMd, true, "MD: intruder–host contacts"));
-  if (eos) curves.push_back(phase_curve(*eos, bin, kEos, false, "EOS: (P_left − P_right) × D, Eq. (1)"));
-
+  if (md)
+    curves.push_back(phase_curve(*md, bin, kMd, true, "MD: host contacts, mean over (k−1, k], at k − ½"));
+  if (eos_w)
+    curves.push_back(phase_curve(*eos_w, bin, kEos, false, "EOS, Eq. (1), pixel beside: mean of k−1 and k"));
+  else if (eos)
+    curves.push_back(phase_curve(*eos, bin, kEos, false, "EOS: (P_left − P_right) × D, Eq. (1), at k"));
+  if (rows_w && bin_has_data(*rows_w, bin)) {
+    Curve r = phase_curve(*rows_w, bin, kEosRows, false, "EOS, P over the rows of the intruder ± D/2");
+    r.width = 1.2f;
+    r.err.clear();
+    curves.push_back(std::move(r));
+  }
+  // How often the EOS clip (not in the paper) fired at the pixels of this bin's force.
+  std::string clip_note;
+  if (const Field* clip = run.find("eos_clip_fired");
+      clip && clip->axes.size() == 1 && bin < static_cast<int>(clip->value.size())) {
+    const double fired = clip->value[bin], total = run.attr("force_pixel_values_per_bin", NAN, clip);
+    const double frac = run.attr("eos_clip", 0.95, clip);
+    char b[160];
+    if (fired == 0)
+      std::snprintf(b, sizeof b,
+                    "EOS clip n̄ ≤ %g n_c (not in the paper): never fired at this bin's force pixels", frac);
+    else
+      std::snprintf(b, sizeof b,
+                    "EOS clip n̄ ≤ %g n_c (not in the paper): fired at %g of %g force-pixel values", frac,
+                    fired, total);
+    clip_note = b;
+  }
   const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
   AxesSpec ax;
+  const float note_h = clip_note.empty() ? 0.0f : 1.1f * font;
   ax.px = {std::round(6.0f * font), std::round(2.6f * font), std::round(opt.width - 7.2f * font),
-           std::round(opt.height - 6.4f * font)};
+           std::round(opt.height - 6.4f * font - note_h)};
   const int slices = static_cast<int>(table.axes[1].size());
   ax.x0 = 0;
   ax.x1 = slices;
@@ -138,17 +249,23 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
   ax.font = font;
   ax.xlabel = "phase slice k   (ωt = 2πk/" + std::to_string(slices) + ")";
   ax.ylabel = "force / intruder weight m_I g";
-  char title[160];
+  char title[256];
   std::snprintf(title, sizeof title,
-                "Horizontal force on the left intruder (attraction > 0), separation %.1f–%.1f D",
-                centre / d_int - 0.5, centre / d_int + 0.5);
+                "Force on the left intruder (attraction > 0), separation %.1f–%.1f D,  %s",
+                centre / d_int - 0.5, centre / d_int + 0.5,
+                (run.label().empty() ? run_label(run, other) : run.label()).c_str());
   ax.title = title;
 
   // The inset: cycle-averaged MD force against separation, for this run and the other one when given.
+  // Styles as the paper's (0.9 solid, 0.7 dashed) whichever run is this one; runs of the same restitutions:
+  // this one solid, the other dashed.
   std::vector<Curve> inset_curves;
-  if (const Field* m = run.find("force_md_mean")) inset_curves.push_back(mean_curve(run, *m, d_int, false));
+  const bool run_dashed = other && reduced_restitution(run) && !reduced_restitution(*other);
+  if (const Field* m = run.find("force_md_mean"))
+    inset_curves.push_back(mean_curve(run, *m, d_int, run_dashed, other));
   if (other)
-    inset_curves.push_back(mean_curve(*other, other->require("force_md_mean", "the inset"), d_int, true));
+    inset_curves.push_back(
+        mean_curve(*other, other->require("force_md_mean", "the inset"), d_int, !run_dashed, &run));
 
   cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
   Overlay& o = cv.overlay();
@@ -156,6 +273,9 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
   ax.legend_corner = emptiest_corner(ax, curves, leg, 0.5f * font, order);
   draw_axes(o, ax, curves);
+  if (!clip_note.empty())
+    o.text({ax.px.x, ax.px.bottom() + 3.0f * font}, 0.8f * font, clip_note, Rgba::hex(0x555555), Align::left,
+           VAlign::top);
 
   if (!inset_curves.empty()) {
     const Vec2f size{std::round(0.40f * ax.px.w), std::round(0.42f * ax.px.h)};

@@ -12,6 +12,10 @@ namespace {
 
 const Rgba kInk = Rgba::hex(0x1a1a1a);
 const Rgba kIntruder = Rgba::hex(0x141414);
+const Rgba kOccupied = Rgba::hex(0x6e6e6e);  // masked pixels: where the intruder sits
+// A pixel within the intruder's reach counts as occupied when the intruder covers it more than this fraction
+// of the time: twice the depth of the paper's halo (~5 %), so that the halo itself is never masked.
+constexpr double kOccupiedFraction = 0.1;
 
 struct Window {
   double x0, x1, z0, z1;
@@ -42,38 +46,108 @@ double right_intruder_x(const FieldSet& fs, const Field& map) {
   // The right intruder of a two-intruder bin sits at the bin's centre (its position is blurred by the
   // binning).
   const double lo = fs.attr("bin_lo_m", NAN, &map), hi = fs.attr("bin_hi_m", NAN, &map);
-  return std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi)
-                                                : (std::max(kind.bin, 0) + 0.5) * fs.attr("intruder_diameter_m", 6e-3, &map);
+  return std::isfinite(lo) && std::isfinite(hi)
+             ? 0.5 * (lo + hi)
+             : (std::max(kind.bin, 0) + 0.5) * fs.attr("intruder_diameter_m", 6e-3, &map);
 }
 
-std::vector<double> shown_values(const FieldSet& fs, const Field& f, const std::vector<int>& slices, double x0,
-                                 double x1, double z0, double z1) {
+std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
   const FieldKind kind = parse_field_name(f.name);
+  const auto& zc = f.axes[1].coords;
+  const auto& xc = f.axes[2].coords;
+  std::vector<char> mask(zc.size() * xc.size(), 0);
+  if (kind.intruders == 0) return mask;
   const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
   const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
   const double sep = right_intruder_x(fs, f);
+  const double px = std::max(xc[1] - xc[0], zc[1] - zc[0]);
+  const double contact = 0.5 * (d_int + d_host);
+  const double lo = fs.attr("bin_lo_m", sep - 0.5 * d_int, &f),
+               hi = fs.attr("bin_hi_m", sep + 0.5 * d_int, &f);
+  // Columns a host centre cannot always reach: the pixel's near edge inside the contact distance of the left
+  // intruder's centre, or of anywhere in the right one's bin.
+  auto reach = [&](double x) {
+    if (std::fabs(x) - 0.5 * px < contact) return true;
+    return kind.intruders == 2 && x + 0.5 * px > lo - contact && x - 0.5 * px < hi + contact;
+  };
+  const Field* n = fs.find(kind.intruders == 2 ? "n2_b" + std::to_string(kind.bin) : "n1");
+  const Field* n0z = fs.find("n0_z");
+  const bool data = n && n0z && n->axes.size() == 3 && n->value.size() == f.value.size() &&
+                    n0z->axes.size() == 2 && n0z->axes[1].size() == zc.size();
   const Field* iz = intruder_heights(fs, f);
   const std::vector<double> iz_v = iz ? series(*iz) : std::vector<double>();
+  const double excl = contact + px;
+  for (std::size_t r = 0; r < zc.size(); ++r)
+    for (std::size_t a = 0; a < xc.size(); ++a) {
+      if (!reach(xc[a])) continue;
+      bool m;
+      if (data) {
+        // The intruder covers a pixel centre a fraction 1 − n̄/n̄₀ of the time (no host centre fits under it).
+        const double nr = n->value[n->offset({static_cast<std::size_t>(k), r, a})];
+        const double n0 = n0z->value[static_cast<std::size_t>(k) * zc.size() + r];
+        m = n0 > 0 && 1.0 - nr / n0 > kOccupiedFraction;
+      } else {
+        // Without the density fields: the geometric exclusion around the drawn intruder(s) (mean height).
+        if (k >= static_cast<int>(iz_v.size()) || !std::isfinite(iz_v[k])) continue;
+        const double dz = zc[r] - iz_v[k];
+        m = std::hypot(xc[a], dz) < excl ||
+            (kind.intruders == 2 && std::fabs(xc[a] - sep) < excl + 0.5 * d_int && std::fabs(dz) < excl);
+      }
+      mask[r * xc.size() + a] = m;
+    }
+  if (!data || k >= static_cast<int>(iz_v.size()) || !std::isfinite(iz_v[k])) return mask;
+  // Only what is joined to the intruder(s): the occupied pixels connected (side by side) to the pixels at the
+  // mean height in the intruders' own columns; elsewhere in the columns a 10 % dip is noise, not the
+  // intruder.
+  std::vector<char> joined(mask.size(), 0);
+  std::vector<std::size_t> todo;
+  std::size_t row = 0;
+  for (std::size_t r = 0; r < zc.size(); ++r)
+    if (std::fabs(zc[r] - iz_v[k]) < std::fabs(zc[row] - iz_v[k])) row = r;
+  for (std::size_t a = 0; a < xc.size(); ++a) {
+    const bool own = std::fabs(xc[a]) < 0.5 * px || (kind.intruders == 2 && xc[a] >= lo && xc[a] < hi);
+    if (own && mask[row * xc.size() + a]) todo.push_back(row * xc.size() + a);
+  }
+  while (!todo.empty()) {
+    const std::size_t i = todo.back();
+    todo.pop_back();
+    if (joined[i]) continue;
+    joined[i] = 1;
+    const std::size_t r = i / xc.size(), a = i % xc.size();
+    if (r > 0 && mask[i - xc.size()]) todo.push_back(i - xc.size());
+    if (r + 1 < zc.size() && mask[i + xc.size()]) todo.push_back(i + xc.size());
+    if (a > 0 && mask[i - 1]) todo.push_back(i - 1);
+    if (a + 1 < xc.size() && mask[i + 1]) todo.push_back(i + 1);
+  }
+  return joined;
+}
+
+std::vector<double> shown_values(const FieldSet& fs, const Field& f, const std::vector<int>& slices,
+                                 double x0, double x1, double z0, double z1) {
   const auto& zc = f.axes[1].coords;
   const auto& xc = f.axes[2].coords;
-  // Pixels where no host centre can be are left out: within (D + d)/2 of an intruder, plus a pixel for its
-  // motion about the mean height. Their large |Δn|, |ΔK| would otherwise set the scale and wash out the halo.
-  // The right intruder of a bin is blurred over the bin's width.
-  const double px = std::max(xc[1] - xc[0], zc[1] - zc[0]);
-  const double excl = 0.5 * (d_int + d_host) + px;
-  auto covered = [&](double x, double z, int k) {
-    if (k >= static_cast<int>(iz_v.size()) || !std::isfinite(iz_v[k])) return false;
-    const double dz = z - iz_v[k];
-    if (std::hypot(x, dz) < excl) return true;
-    return kind.intruders == 2 && std::fabs(x - sep) < excl + 0.5 * d_int && std::fabs(dz) < excl;
-  };
   std::vector<double> shown;
-  for (int k : slices)
+  for (int k : slices) {
+    const std::vector<char> mask = occupied_pixels(fs, f, k);
     for (std::size_t iz = 0; iz < zc.size(); ++iz)
       for (std::size_t ix = 0; ix < xc.size(); ++ix)
-        if (zc[iz] >= z0 && zc[iz] <= z1 && xc[ix] >= x0 && xc[ix] <= x1 && !covered(xc[ix], zc[iz], k))
+        if (zc[iz] >= z0 && zc[iz] <= z1 && xc[ix] >= x0 && xc[ix] <= x1 && !mask[iz * xc.size() + ix])
           shown.push_back(f.value[f.offset({static_cast<std::size_t>(k), iz, ix})]);
+  }
   return shown;
+}
+
+bool shock_shown(const FieldSet& fs, int k, double* z, double* error) {
+  const Field* shock = fs.find("shock_z");
+  const Field* sig = fs.find("shock_significance");
+  if (!shock || !sig || shock->axes.size() != 1 || sig->value.size() != shock->value.size()) return false;
+  const int n = static_cast<int>(shock->value.size());
+  if (k < 0 || k >= n) return false;
+  const double threshold = fs.attr("significance_threshold", 3.0, sig);
+  if (!(sig->value[k] >= threshold) || !std::isfinite(shock->value[k])) return false;
+  *z = shock->value[k];
+  *error = shock->error.empty() ? 0.0 : shock->error[k];
+  return true;
 }
 
 io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt) {
@@ -103,13 +177,13 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   if (kind.intruders > 0 && !iz)
     std::fprintf(stderr, "vibrobed: warning: no intruder heights for %s in %s: the intruder is not drawn\n",
                  f.name.c_str(), fs.source().c_str());
-  const Field* shock = fs.find("shock_z");
+  const bool shock = fs.find("shock_z") && fs.find("shock_significance");
   const bool arrows =
       opt.arrows == Toggle::on || (opt.arrows == Toggle::automatic && kind.quantity == 'k' && shock);
   if (opt.arrows == Toggle::on && !shock)
-    throw Error("--arrows needs the field shock_z, which " + fs.source() + " lacks");
+    throw Error("--arrows needs the fields shock_z and shock_significance, which " + fs.source() +
+                " lacks (vibrobed analyze DIR writes them)");
   const std::vector<double> iz_v = iz ? series(*iz) : std::vector<double>();
-  const std::vector<double> shock_v = arrows ? series(*shock) : std::vector<double>();
 
   // Colour limits: fixed for the whole figure, from every shown pixel of every shown slice.
   const std::vector<double> shown = shown_values(fs, f, opt.slices, w.x0, w.x1, w.z0, w.z1);
@@ -137,6 +211,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   style.colormap = cmap;
   style.limits = lim;
   style.smooth = opt.smooth;
+  style.nan_colour = kOccupied;
   DiskStyle disk_style;
   disk_style.edge_px = 1;
   disk_style.edge = Rgba::hex(0xffffff, 0.9f);
@@ -145,10 +220,18 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   const auto xt =
       nice_ticks(w.x0 * 1e3, w.x1 * 1e3, std::max(3, static_cast<int>(pw / (3.2f * font))), &xdec);
   const float tick = 0.35f * font, small = 0.85f * font;
+  bool masked = false;
   for (int p = 0; p < n; ++p) {
     const int k = opt.slices[p];
     const View v{{std::round(left + p * (pw + gap)), top, std::round(pw), ph}, w.x0, w.x1, w.z0, w.z1};
-    c.draw_field(v, map_grid(f, k), style);
+    Grid grid = map_grid(f, k);
+    const std::vector<char> mask = occupied_pixels(fs, f, k);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      if (mask[i]) {
+        grid.values[i] = NAN;
+        masked = true;
+      }
+    c.draw_field(v, grid, style);
     if (iz && std::isfinite(iz_v[k])) {
       std::vector<Disk> disks = {
           {0.f, static_cast<float>(iz_v[k]), static_cast<float>(0.5 * d_int), kIntruder}};
@@ -160,7 +243,9 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
         intruder_outline(o, v, sep, iz_v[k], 0.5 * d_int, Rgba::hex(0x141414), 1.2f, true);
     }
     o.rect(v.px.inset(-1), kInk, 1);  // on the pixels just outside the data
-    if (arrows) shock_arrow(o, v, shock_v[k], Side::left, std::min(1.6f * font, 0.3f * ph), kInk);
+    double sz, se;
+    if (arrows && shock_shown(fs, k, &sz, &se))
+      shock_arrow(o, v, sz, Side::left, std::min(1.6f * font, 0.3f * ph), kInk, se);
     // Panel letter and phase above; shortened when the panel is narrow.
     char title[96];
     std::snprintf(title, sizeof title, "(%c)  k = %d,  %s", 'a' + p, k, phase_text(k, nslices).c_str());
@@ -204,8 +289,14 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   cb.map = cmap;
   cb.limits = lim;
   cb.label = (f.label.empty() ? f.name : f.label) + (f.units.empty() ? "" : " [" + f.units + "]");
+  if (masked) cb.label += "   (grey: occupied by the intruder, left out of the colour scale)";
   cb.font = small;
   colorbar(c, cb);
+  // The run's physics, from the fields' attributes, left of the axis label where it fits.
+  const std::string physics = physics_label(fs);
+  const float xlabel_left = left + 0.5f * panels_w - 0.5f * o.text_size(font, xlabel).x;
+  if (!physics.empty() && left + o.text_size(small, physics).x < xlabel_left - font)
+    o.text({left, top + ph + 1.5f * font}, small, physics, Rgba::hex(0x555555));
   return c.finish();
 }
 

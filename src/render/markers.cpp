@@ -5,7 +5,7 @@
 
 namespace vb::render {
 
-void shock_arrow(Overlay& o, const View& v, double z, Side side, float length_px, Rgba c) {
+void shock_arrow(Overlay& o, const View& v, double z, Side side, float length_px, Rgba c, double error) {
   if (!std::isfinite(z) || z < std::min(v.z0, v.z1) || z > std::max(v.z0, v.z1)) return;
   const float y = v.to_px_y(z);
   const float dir = side == Side::left ? 1.f : -1.f;  // +1: pointing right, from the left edge
@@ -18,6 +18,15 @@ void shock_arrow(Overlay& o, const View& v, double z, Side side, float length_px
                     {tip - dir * (head + 1), y + half + 1.5f}, halo);
   o.line({base, y}, {tip - dir * head + dir, y}, c, shaft);
   o.triangle_filled({tip, y}, {tip - dir * head, y - half}, {tip - dir * head, y + half}, c);
+  if (error > 0 && std::isfinite(error)) {
+    // The error bar: ±σ along the edge, at least the shaft's width so that it shows.
+    const float e = std::max(0.5f * shaft, std::fabs(v.to_px_y(z + error) - y));
+    const float xb = base + dir * 0.5f * shaft, cap = 0.6f * half;
+    o.line({xb, y - e}, {xb, y + e}, halo, 3.5f);
+    o.line({xb, y - e}, {xb, y + e}, c, 1.5f);
+    o.line({xb - cap, y - e}, {xb + cap, y - e}, c, 1.5f);
+    o.line({xb - cap, y + e}, {xb + cap, y + e}, c, 1.5f);
+  }
 }
 
 void intruder_outline(Overlay& o, const View& v, double x, double z, double r, Rgba c, float width,

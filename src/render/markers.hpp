@@ -10,8 +10,9 @@ namespace vb::render {
 enum class Side { left, right };
 
 // An arrow just inside the panel's `side` edge pointing into the panel at height z (m), outlined in white so
-// it shows on any colour. Nothing when z is not finite or outside the view.
-void shock_arrow(Overlay& o, const View& v, double z, Side side, float length_px, Rgba c);
+// it shows on any colour, with a bar of ± `error` (m) along the edge when it is positive. Nothing when z is
+// not finite or outside the view.
+void shock_arrow(Overlay& o, const View& v, double z, Side side, float length_px, Rgba c, double error = 0);
 
 // The outline of a disk of radius r (m) at (x, z), dashed when the position is uncertain (binned).
 void intruder_outline(Overlay& o, const View& v, double x, double z, double r, Rgba c, float width,

@@ -187,11 +187,11 @@ void pair_measures(Analysis& a, const Config& c) {
   a.scalars.push_back({"eos_clip_fired_rows", "force-pixel values", fired_rows, 0, 0, total_rows});
 }
 
-// Mean of the symmetric pair of columns of one group of a [group, x] field.
+// Mean over columns of row g of a [slice, x] field (g = 0 of an [x] field).
 MeanErr band_mean(const Config& c, const Field& f, std::size_t g, const std::vector<int>& cols) {
   MeanErr m;
   double s = 0, v = 0;
-  const std::size_t nx = f.axes[1].size();
+  const std::size_t nx = f.axes.back().size();
   for (int a : cols) {
     const std::size_t i = g * nx + static_cast<std::size_t>(wrap(a, c.nx));
     s += f.value[i];
@@ -214,9 +214,9 @@ std::vector<int> both_sides(const Config& c, double lo, double hi) {
 
 void single_measures(Analysis& a, const Config& c) {
   const Field* rel = a.find("dband1_rel");
-  if (!rel || rel->axes.size() != 2) return;
-  const std::size_t groups = rel->axes[0].size();
-  if (groups < static_cast<std::size_t>(c.slices) + 1) return;
+  const Field* rel_mean = a.find("dband1_rel_mean");
+  if (!rel || !rel_mean || rel->axes.size() != 2 || rel->axes[0].size() != static_cast<std::size_t>(c.slices))
+    return;
   const double D = c.intruder_diameter, contact = 0.5 * (D + c.host_diameter);
   const std::vector<int> next = both_sides(c, contact, contact + D);
   const std::vector<int> far = both_sides(c, 3 * D, 6 * D);
@@ -245,7 +245,7 @@ void single_measures(Analysis& a, const Config& c) {
     exc.value[k] = e.mean;
     exc.error[k] = e.error;
   }
-  const MeanErr d_all = band_mean(c, *rel, c.slices, next), e_all = band_mean(c, *rel, c.slices, far);
+  const MeanErr d_all = band_mean(c, *rel_mean, 0, next), e_all = band_mean(c, *rel_mean, 0, far);
   dep.attrs["inner_m"] = contact;
   dep.attrs["outer_m"] = contact + D;
   exc.attrs["inner_m"] = 3 * D;
@@ -259,14 +259,14 @@ void single_measures(Analysis& a, const Config& c) {
 
   // The range: the symmetrised cycle-averaged profile v(j) at column offsets j ≥ the first column entirely
   // beyond the contact distance; the first sign change from negative to non-negative, interpolated linearly.
-  const std::size_t g = static_cast<std::size_t>(c.slices), nx = rel->axes[1].size();
+  const std::size_t g = 0, nx = rel_mean->axes[0].size();
   const int j0 = static_cast<int>(std::ceil((contact + 0.5 * c.pixel) / c.pixel - 1e-9));
   double range = kNaN, range_err = kNaN;
   double prev_x = kNaN, prev_v = kNaN, prev_e = kNaN;
   for (int j = j0; j < c.nx / 2; ++j) {
     const std::size_t r = g * nx + wrap(c.half() + j, c.nx), l = g * nx + wrap(c.half() - j, c.nx);
-    const double v = 0.5 * (rel->value[r] + rel->value[l]);
-    const double e = rel->error.empty() ? 0.0 : 0.5 * std::hypot(rel->error[r], rel->error[l]);
+    const double v = 0.5 * (rel_mean->value[r] + rel_mean->value[l]);
+    const double e = rel_mean->error.empty() ? 0.0 : 0.5 * std::hypot(rel_mean->error[r], rel_mean->error[l]);
     const double x = j * c.pixel;
     if (j == j0 && !(v < 0)) break;  // no depletion next to the intruder: no range
     if (std::isfinite(prev_v) && prev_v < 0 && v >= 0) {

@@ -22,7 +22,7 @@
 //                                    widths outside them, in the rows of the left intruder's mean height ±
 //                                    D/2; dk2_contrast = between − outside (from K̄₂ alone: the reference
 //                                    cancels)
-//   one intruder, from the band fields (dband1_rel [group, x], group = slice, the last: all slices):
+//   one intruder, from the band fields (dband1_rel [slice, x], dband1_rel_mean [x]):
 //     halo_band_depletion [slice] and scalar   Δn₁/n̄₀ next to the intruder: the mean over the columns whose
 //                                    pixels lie entirely between the contact distance (D + d)/2 and one D
 //                                    further, both sides (the ring's radii, but in the rows the intruder

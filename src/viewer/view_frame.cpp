@@ -139,10 +139,10 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
       }
     }
   }
-  if (v.show_arrows)
-    if (const Field* shock = fs.find("shock_z"))
-      render::shock_arrow(o, view, render::series(*shock)[v.slice % shock->axes[0].size()],
-                          render::Side::right, std::min(2.0f * font, 0.3f * mr.h), kInk);
+  double shock_z, shock_err;
+  if (v.show_arrows && render::shock_shown(fs, v.slice, &shock_z, &shock_err))
+    render::shock_arrow(o, view, shock_z, render::Side::right, std::min(2.0f * font, 0.3f * mr.h), kInk,
+                        shock_err);
 
   // Title line: the field and the phase on the left, samples or the caller's status on the right.
   const float mid = 0.5f * mr.y;
