@@ -54,7 +54,8 @@ set_source_files_properties(render/imgui_backend.cpp PROPERTIES
 
 # stats sees core and the dem Sample view only (docs/ARCHITECTURE.md); its headers expose dem::Sample.
 add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observers.cpp stats/stats_set.cpp
-            stats/eos.cpp stats/analysis.cpp stats/measures.cpp)
+            stats/eos.cpp stats/analysis.cpp stats/measures.cpp stats/claims.cpp
+            stats/claims_paper.cpp)
 target_link_libraries(vb_stats PUBLIC vb_core PRIVATE vb_dem)
 target_include_directories(vb_stats INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -99,7 +100,7 @@ endif()
 target_include_directories(vb_mpi INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp app/bench_accuracy.cpp app/merge.cpp app/analyze.cpp
-            app/plan.cpp app/outputs.cpp app/snapshots.cpp app/provenance.cpp)
+            app/plan.cpp app/outputs.cpp app/snapshots.cpp app/provenance.cpp app/claims_cli.cpp)
 target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_stats vb_mpi nlohmann_json::nlohmann_json)
 # The renderer's subcommands: render, compare, movie, bench render (and the Sample → ParticleView adapter).
 target_sources(vb_app PRIVATE app/render.cpp app/compare.cpp app/bench_render.cpp app/render_movie.cpp

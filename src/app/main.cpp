@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "app/claims_cli.hpp"
 #include "app/commands.hpp"
 #include "app/merge.hpp"
 #include "app/plan.hpp"
@@ -72,6 +73,14 @@ int main(int argc, char** argv) {
   auto* analyze = app.add_subcommand("analyze", "recompute fields and numbers from a run's saved statistics");
   analyze->add_option("dir", analyze_dir, "run (or merged) folder")->required();
   analyze->add_option("--reference", analyze_ref, "no-intruder run folder (default: the scene's stats.reference)");
+
+  std::vector<std::string> claims_dirs;
+  std::string claims_markdown;
+  bool claims_json = false;
+  auto* claims = app.add_subcommand("claims", "which of the paper's claims these run folders reproduce");
+  claims->add_option("runs", claims_dirs, "run folders (any mix of presets), or a folder holding them (e.g. out)");
+  claims->add_flag("--json", claims_json, "print JSON");
+  claims->add_option("--markdown", claims_markdown, "also write the table and the rules as markdown to this file");
 
   std::string check_path;
   std::vector<std::string> check_sets;
@@ -181,6 +190,7 @@ int main(int argc, char** argv) {
     auto opt_str = [](const std::string& v) { return v.empty() ? std::nullopt : std::optional<std::string>(v); };
     if (*merge) return vb::app::merge_command(merge_out, merge_dirs, opt_str(merge_ref));
     if (*analyze) return vb::app::analyze_command(analyze_dir, opt_str(analyze_ref));
+    if (*claims) return vb::app::claims_command(claims_dirs, claims_json, claims_markdown);
     return 0;
     }();
     vb::mpi::Comm::finalize();

@@ -250,10 +250,14 @@ void single_measures(Analysis& a, const Config& c) {
   dep.attrs["outer_m"] = contact + D;
   exc.attrs["inner_m"] = 3 * D;
   exc.attrs["outer_m"] = 6 * D;
-  dep.attrs["mean"] = d_all.mean;
-  dep.attrs["mean_error"] = d_all.error;
-  exc.attrs["mean"] = e_all.mean;
-  exc.attrs["mean_error"] = e_all.error;
+  // index.json writes NaN as null, which is no number to read back: only finite attributes.
+  auto set = [](Field& f, const char* key, double v) {
+    if (std::isfinite(v)) f.attrs[key] = v;
+  };
+  set(dep, "mean", d_all.mean);
+  set(dep, "mean_error", d_all.error);
+  set(exc, "mean", e_all.mean);
+  set(exc, "mean_error", e_all.error);
   a.scalars.push_back({"halo_band_depletion", "", d_all.mean, d_all.error, rel->n_effective, rel->samples});
   a.scalars.push_back({"halo_band_excess", "", e_all.mean, e_all.error, rel->n_effective, rel->samples});
 
@@ -282,8 +286,8 @@ void single_measures(Analysis& a, const Config& c) {
     prev_e = e;
   }
   a.scalars.push_back({"halo_band_range", "m", range, range_err, rel->n_effective, rel->samples});
-  dep.attrs["range_m"] = range;
-  dep.attrs["range_error_m"] = range_err;
+  set(dep, "range_m", range);
+  set(dep, "range_error_m", range_err);
   a.fields.push_back(std::move(dep));
   a.fields.push_back(std::move(exc));
 }

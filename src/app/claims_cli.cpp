@@ -1,0 +1,226 @@
+// `vibrobed claims`: load run folders, evaluate the paper's claims (stats/claims.hpp), print the table.
+#include "app/claims_cli.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/npy.hpp"
+#include "stats/claims.hpp"
+
+namespace vb::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_run(const fs::path& d) {
+  return fs::exists(d / "fields" / "index.json");
+}
+
+// The run folders named: a run itself, or the runs directly inside a folder (hidden ones left out).
+std::vector<std::string> run_folders(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const auto& a : args) {
+    const fs::path p(a);
+    if (is_run(p)) {
+      out.push_back(a);
+      continue;
+    }
+    if (!fs::is_directory(p))
+      throw Error("claims: " + a +
+                  " is not a folder: give run folders (the --out of vibrobed run) or a folder "
+                  "holding them, e.g. out");
+    std::vector<std::string> inside;
+    for (const auto& e : fs::directory_iterator(p))
+      if (e.is_directory() && e.path().filename().string().front() != '.' && is_run(e.path()))
+        inside.push_back(e.path().string());
+    if (inside.empty())
+      throw Error(
+          "claims: " + a + " holds no analysed run (no " + a +
+          "/fields/index.json, nor in a subfolder): "
+          "run a preset first (vibrobed run assets/scenes/paper-one.toml) or analyze it (vibrobed analyze)");
+    std::sort(inside.begin(), inside.end());
+    out.insert(out.end(), inside.begin(), inside.end());
+  }
+  return out;
+}
+
+double num(const nlohmann::json& v) {
+  return v.is_number() ? v.get<double>() : NAN;
+}
+
+stats::ClaimRun load_run(const std::string& dir) {
+  stats::ClaimRun r;
+  r.dir = dir;
+  r.fields = io::read_fields(dir);
+  const std::string spath = dir + "/summary.json";
+  if (io::file_exists(spath)) {
+    const auto bytes = io::read_file(spath);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(bytes.begin(), bytes.end());
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(spath + " is not valid JSON (" + e.what() + "): vibrobed analyze " + dir + " rewrites it");
+    }
+    if (j.contains("stats") && j["stats"].contains("scalars"))
+      for (const auto& [name, s] : j["stats"]["scalars"].items())
+        r.scalars[name] = {name,
+                           s.value("unit", ""),
+                           num(s["value"]),
+                           num(s["error"]),
+                           num(s["n_effective"]),
+                           num(s["samples"])};
+  }
+  return r;
+}
+
+std::string pm(double v, double e, const std::string& unit) {
+  char b[96];
+  if (!std::isfinite(v)) return "—";
+  if (std::isfinite(e) && e > 0)
+    std::snprintf(b, sizeof b, "%.3g ± %.2g", v, e);
+  else
+    std::snprintf(b, sizeof b, "%.3g", v);
+  return std::string(b) + (unit.empty() ? "" : " " + unit);
+}
+
+std::string decide_text(const stats::ClaimResult& r) {
+  if (r.verdict != stats::Verdict::undecided) return "";
+  if (std::isnan(r.decide_factor)) return "not estimable yet (a value or its error is missing)";
+  if (!std::isfinite(r.decide_factor)) return "not at these values (a quantity sits on its threshold)";
+  char b[96];
+  std::snprintf(b, sizeof b, "at ≈ %.0f s simulated (every run used × %.2g)", r.decide_seconds,
+                r.decide_factor);
+  return b;
+}
+
+std::string headline(const stats::ClaimResult& r) {
+  if (r.numbers.empty()) return "—";
+  const auto& n = r.numbers.front();
+  return n.name + " = " + pm(n.value, n.error, n.unit);
+}
+
+std::string significance_text(const stats::ClaimResult& r) {
+  if (r.verdict == stats::Verdict::not_run || !std::isfinite(r.significance)) return "—";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1fσ", r.significance);
+  return b;
+}
+
+nlohmann::json to_json(const stats::ClaimResult& r) {
+  auto jn = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json j = {
+      {"id", r.id},
+      {"figure", r.figure},
+      {"paper", r.paper},
+      {"rule", r.rule},
+      {"presets", r.presets},
+      {"runs", r.runs},
+      {"verdict", stats::verdict_name(r.verdict)},
+      {"significance", jn(r.significance)},
+      {"decide_factor", std::isinf(r.decide_factor) ? nlohmann::json("never") : jn(r.decide_factor)},
+      {"decide_seconds", jn(r.decide_seconds)},
+      {"note", r.note}};
+  j["numbers"] = nlohmann::json::array();
+  for (const auto& n : r.numbers)
+    j["numbers"].push_back(
+        {{"name", n.name}, {"value", jn(n.value)}, {"error", jn(n.error)}, {"unit", n.unit}});
+  j["conditions"] = nlohmann::json::array();
+  for (const auto& c : r.conditions)
+    j["conditions"].push_back({{"text", c.text},
+                               {"value", jn(c.value)},
+                               {"error", jn(c.error)},
+                               {"z", jn(c.z)},
+                               {"verdict", stats::verdict_name(c.verdict)}});
+  return j;
+}
+
+std::string markdown(const std::vector<stats::ClaimResult>& results,
+                     const std::vector<stats::ClaimRun>& runs) {
+  std::ostringstream o;
+  o << "| claim | paper | verdict | measured | significance | decided | runs "
+       "|\n|---|---|---|---|---|---|---|\n";
+  for (const auto& r : results) {
+    std::string used;
+    for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + ("`" + d + "`");
+    if (r.verdict == stats::Verdict::not_run) used = r.note;
+    o << "| `" << r.id << "` | " << r.figure << " | " << stats::verdict_name(r.verdict) << " | "
+      << headline(r) << " | " << significance_text(r) << " | " << decide_text(r) << " | " << used << " |\n";
+  }
+  o << "\nRuns: ";
+  if (runs.empty()) o << "none.";
+  for (const auto& r : runs) {
+    char b[64];
+    std::snprintf(b, sizeof b, " (%.0f s)", r.seconds());
+    o << "`" << r.dir << "`" << b << ";";
+  }
+  o << "\n\n### The claims and their rules\n\n";
+  for (const auto& r : results)
+    o << "- **`" << r.id << "`** (" << r.figure << "; preset " << r.presets.front() << "). Paper: “"
+      << r.paper << "”. Rule: " << r.rule << ".\n";
+  return o.str();
+}
+
+}  // namespace
+
+int claims_command(const std::vector<std::string>& dirs, bool json, const std::string& md_path) {
+  std::vector<stats::ClaimRun> runs;
+  for (const auto& d : run_folders(dirs)) runs.push_back(load_run(d));
+  const std::vector<stats::ClaimResult> results = stats::evaluate_claims(runs);
+  if (!md_path.empty()) {
+    if (const auto parent = fs::path(md_path).parent_path(); !parent.empty()) io::make_dirs(parent.string());
+    io::write_file_atomic(md_path, markdown(results, runs));
+  }
+  if (json) {
+    nlohmann::json j;
+    j["runs"] = nlohmann::json::array();
+    for (const auto& r : runs) {
+      const stats::RunPhysics p = stats::run_physics(r);
+      j["runs"].push_back(
+          {{"dir", r.dir},
+           {"seconds", std::isfinite(r.seconds()) ? nlohmann::json(r.seconds()) : nlohmann::json()},
+           {"intruders", p.intruders},
+           {"physics_known", p.known}});
+    }
+    j["claims"] = nlohmann::json::array();
+    for (const auto& r : results) j["claims"].push_back(to_json(r));
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("vibrobed claims: %zu run folder(s)\n", runs.size());
+  for (const auto& r : runs) {
+    const stats::RunPhysics p = stats::run_physics(r);
+    if (p.known)
+      std::printf("  %s: %.0f s, %d intruder(s), e_HH %.2g e_HI %.2g e_II %.2g, Γ %g, %.3g layers\n",
+                  r.dir.c_str(), r.seconds(), p.intruders, p.e_hh, p.e_hi, p.e_ii, p.gamma, p.layers);
+    else
+      std::printf(
+          "  %s: no physics attributes (written by vibrobed analyze since claims exist): not classified\n",
+          r.dir.c_str());
+  }
+  for (const auto& r : results) {
+    std::printf("\n%-20s %-22s %s", r.id.c_str(), r.figure.c_str(), stats::verdict_name(r.verdict));
+    if (r.verdict != stats::Verdict::not_run) std::printf(" (%s)", significance_text(r).c_str());
+    std::printf("\n  paper: \"%s\"\n", r.paper.c_str());
+    for (const auto& n : r.numbers)
+      std::printf("  %s = %s\n", n.name.c_str(), pm(n.value, n.error, n.unit).c_str());
+    for (const auto& c : r.conditions)
+      std::printf("    [%s] %s%s\n", stats::verdict_name(c.verdict), c.text.c_str(),
+                  std::isfinite(c.z) ? (" (" + std::to_string(c.z).substr(0, 5) + "σ)").c_str() : "");
+    if (const std::string d = decide_text(r); !d.empty()) std::printf("  decided %s\n", d.c_str());
+    if (!r.runs.empty()) {
+      std::string used;
+      for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + d;
+      std::printf("  runs: %s\n", used.c_str());
+    }
+    if (!r.note.empty()) std::printf("  %s\n", r.note.c_str());
+  }
+  if (!md_path.empty()) std::printf("\nwrote %s\n", md_path.c_str());
+  return 0;
+}
+
+}  // namespace vb::app

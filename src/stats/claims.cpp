@@ -1,0 +1,365 @@
+// The claims framework: runs, systems, conditions and verdicts (the claims themselves: claims_paper.cpp).
+#include "stats/claims.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace vb::stats {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool near(double a, double b, double rel = 1e-6) {
+  return std::fabs(a - b) <= rel * std::max(std::fabs(b), 1e-12);
+}
+
+// The factor on the runs' length that takes |z| to `target` with σ ∝ T^p.
+double factor_to(double z, double target, const ClaimOptions& o) {
+  if (!(std::fabs(z) > 0)) return kInf;
+  return std::pow(target / std::fabs(z), 1.0 / -o.error_exponent);
+}
+
+// A condition from its signed z (towards holding).
+Condition from_z(const std::string& text, double q, double sigma, double z, double z_hold, double z_fail,
+                 const ClaimOptions& o) {
+  Condition c{text, q, sigma, z, Verdict::undecided, kNaN};
+  if (!std::isfinite(q)) return c;  // nothing measured: undecided, no time
+  if (!(sigma > 0) || !std::isfinite(sigma)) {
+    // No error: NaN (fewer than two blocks) leaves it undecided; 0 is an exact value (a count, a peak that is
+    // not there), decided by its side.
+    if (sigma == 0 && z != 0 && !std::isnan(z))
+      c.verdict = z > 0 ? Verdict::reproduced : Verdict::contradicted;
+    return c;
+  }
+  if (z >= z_hold)
+    c.verdict = Verdict::reproduced;
+  else if (z <= -z_fail)
+    c.verdict = Verdict::contradicted;
+  else
+    c.decide_factor = factor_to(z, z > 0 ? z_hold : z_fail, o);
+  return c;
+}
+
+}  // namespace
+
+const Field* ClaimRun::find(const std::string& name) const {
+  for (const auto& f : fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+const Scalar* ClaimRun::scalar(const std::string& name) const {
+  auto it = scalars.find(name);
+  return it == scalars.end() ? nullptr : &it->second;
+}
+
+double ClaimRun::attr(const std::string& key) const {
+  for (const auto& f : fields)
+    if (auto it = f.attrs.find(key); it != f.attrs.end()) return it->second;
+  return kNaN;
+}
+
+double ClaimRun::seconds() const {
+  const Scalar* c = scalar("cycles");
+  return c ? c->value * attr("period_s") : kNaN;
+}
+
+RunPhysics run_physics(const ClaimRun& r) {
+  RunPhysics p;
+  p.known = std::isfinite(r.attr("restitution_host_host"));
+  p.intruders = static_cast<int>(r.attr("intruders"));
+  p.e_hh = r.attr("restitution_host_host");
+  p.e_hi = r.attr("restitution_host_intruder");
+  p.e_ii = r.attr("restitution_intruder_intruder");
+  p.e_hf = r.attr("restitution_host_floor");
+  p.e_if = r.attr("restitution_intruder_floor");
+  p.gamma = r.attr("gamma");
+  p.frequency = r.attr("frequency_hz");
+  p.layers = r.attr("layers");
+  p.hosts = r.attr("hosts");
+  p.width = r.attr("width_m");
+  p.host_diameter = r.attr("host_diameter_m");
+  p.intruder_diameter = r.attr("intruder_diameter_m");
+  if (!p.known) p.intruders = -1;
+  return p;
+}
+
+std::string System::describe() const {
+  std::string s = bed_only         ? "the bed (any intruders)"
+                  : intruders == 0 ? "no intruder"
+                  : intruders == 1 ? "one intruder"
+                  : intruders == 2 ? "two intruders"
+                                   : "many intruders";
+  if (!bed_only) s += e < 0.8 ? ", e_HI = e_II = 0.7 (host–host 0.9)" : ", all e = 0.9";
+  char b[64];
+  std::snprintf(b, sizeof b, ", Γ = %g, %s", gamma, deep ? "deep bed (≥ 20 layers)" : "ten layers");
+  return s + b;
+}
+
+bool in_system(const RunPhysics& p, const System& s, std::string* why) {
+  auto no = [&](const std::string& w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (!p.known) return no("no physics attributes (vibrobed analyze DIR writes them)");
+  if (!near(p.host_diameter, 0.002) || !near(p.intruder_diameter, 0.006))
+    return no("not the paper's d = 2 mm, D = 6 mm");
+  if (!near(p.frequency, 30)) return no("f is not 30 Hz");
+  if (!near(p.e_hh, 0.9) || !near(p.e_hf, 0.9)) return no("host–host or host–floor e is not 0.9");
+  if (!near(p.gamma, s.gamma)) return no("Γ differs");
+  if (s.deep ? !(p.layers >= 20) : !(std::fabs(p.layers - 10) <= 0.5)) return no("another bed depth");
+  if (s.bed_only) return true;
+  if (s.intruders >= 3 ? p.intruders < 3 : p.intruders != s.intruders) return no("another intruder count");
+  if (!near(p.e_hi, s.e) || !near(p.e_ii, s.e)) return no("host–intruder or intruder–intruder e differs");
+  return true;
+}
+
+const char* verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::reproduced:
+      return "reproduced";
+    case Verdict::contradicted:
+      return "contradicted";
+    case Verdict::undecided:
+      return "undecided at this statistics";
+    case Verdict::not_run:
+      return "not run";
+  }
+  return "?";
+}
+
+Condition cond_greater(const std::string& text, double q, double sigma, double threshold,
+                       const ClaimOptions& o, double z_fail) {
+  const double z = sigma > 0 ? (q - threshold) / sigma : (q > threshold ? kInf : (q < threshold ? -kInf : 0));
+  return from_z(text, q, sigma, z, o.z_hold, z_fail > 0 ? z_fail : o.z_fail, o);
+}
+
+Condition cond_less(const std::string& text, double q, double sigma, double threshold, const ClaimOptions& o,
+                    double z_fail) {
+  const double z = sigma > 0 ? (threshold - q) / sigma : (q < threshold ? kInf : (q > threshold ? -kInf : 0));
+  return from_z(text, q, sigma, z, o.z_hold, z_fail > 0 ? z_fail : o.z_fail, o);
+}
+
+Condition cond_between(const std::string& text, double q, double sigma, double lo, double hi,
+                       const ClaimOptions& o) {
+  const Condition a = cond_greater(text, q, sigma, lo, o), b = cond_less(text, q, sigma, hi, o);
+  Condition c = a.z <= b.z ? a : b;  // the nearer edge gives z
+  if (a.verdict == Verdict::contradicted || b.verdict == Verdict::contradicted) {
+    c.verdict = Verdict::contradicted;
+    c.decide_factor = kNaN;
+  } else if (a.verdict == Verdict::reproduced && b.verdict == Verdict::reproduced) {
+    c.verdict = Verdict::reproduced;
+    c.decide_factor = kNaN;
+  } else if (c.z > 0) {
+    // Inside: both edges must be cleared.
+    c.verdict = Verdict::undecided;
+    c.decide_factor = std::max(a.verdict == Verdict::undecided ? a.decide_factor : 0.0,
+                               b.verdict == Verdict::undecided ? b.decide_factor : 0.0);
+  }  // outside, not yet by z_fail: the nearer edge's condition as it is
+  return c;
+}
+
+Condition cond_all(const std::string& text, const std::vector<Condition>& parts) {
+  Condition c{text, kNaN, kNaN, kInf, Verdict::reproduced, kNaN};
+  bool any_undecided = false;
+  double factor = 0;
+  for (const auto& p : parts) {
+    c.z = std::min(c.z, p.z);
+    if (p.verdict == Verdict::contradicted) c.verdict = Verdict::contradicted;
+    if (p.verdict == Verdict::undecided) {
+      any_undecided = true;
+      factor = std::isnan(p.decide_factor) || std::isnan(factor) ? kNaN : std::max(factor, p.decide_factor);
+    }
+  }
+  if (c.verdict != Verdict::contradicted && any_undecided) {
+    c.verdict = Verdict::undecided;
+    c.decide_factor = factor;
+  }
+  if (parts.empty()) c.verdict = Verdict::undecided;
+  return c;
+}
+
+ClaimResult evaluate_claim(const Claim& claim, const std::vector<const ClaimRun*>& runs,
+                           const ClaimOptions& o) {
+  ClaimResult r{claim.id, claim.figure,     claim.paper, claim.rule, claim.presets, {}, {},
+                {},       Verdict::not_run, 0,           kNaN,       kNaN,          ""};
+  for (const ClaimRun* run : runs) r.runs.push_back(run->dir);
+  claim.evaluate(ClaimInput{runs, &o}, r);
+  if (r.conditions.empty()) {
+    r.verdict = Verdict::undecided;
+    return r;
+  }
+  const Condition all = cond_all("", r.conditions);
+  r.verdict = all.verdict;
+  if (r.verdict == Verdict::reproduced) {
+    r.significance = all.z;
+  } else if (r.verdict == Verdict::contradicted) {
+    r.significance = 0;
+    for (const auto& c : r.conditions)
+      if (c.verdict == Verdict::contradicted) r.significance = std::max(r.significance, std::fabs(c.z));
+  } else {
+    r.significance = kInf;
+    for (const auto& c : r.conditions)
+      if (c.verdict == Verdict::undecided) r.significance = std::min(r.significance, std::fabs(c.z));
+    r.decide_factor = all.decide_factor;
+    double longest = 0;
+    for (const ClaimRun* run : runs) longest = std::max(longest, run->seconds());
+    r.decide_seconds = r.decide_factor * longest;
+  }
+  return r;
+}
+
+std::vector<ClaimResult> evaluate_claims(const std::vector<ClaimRun>& runs, const ClaimOptions& o) {
+  std::vector<RunPhysics> physics;
+  for (const auto& r : runs) physics.push_back(run_physics(r));
+  std::vector<ClaimResult> out;
+  for (const Claim& claim : paper_claims()) {
+    std::vector<const ClaimRun*> chosen;
+    std::string missing;
+    for (std::size_t s = 0; s < claim.systems.size(); ++s) {
+      const ClaimRun* best = nullptr;
+      std::string lacking;
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        if (!in_system(physics[i], claim.systems[s])) continue;
+        bool has_all = true;
+        for (const auto& name : claim.needs[s])
+          if (has_all && !runs[i].has(name)) {
+            has_all = false;
+            lacking = " (" + runs[i].dir + " has no " + name +
+                      ": Δ fields need the reference, vibrobed analyze " + runs[i].dir +
+                      " --reference REFDIR)";
+          }
+        if (has_all && (!best || runs[i].seconds() > best->seconds())) best = &runs[i];
+      }
+      if (!best) {
+        missing += (missing.empty() ? "" : "; ") + claim.systems[s].describe() + ": run assets/scenes/" +
+                   claim.presets[s] + ".toml" + lacking;
+        continue;
+      }
+      chosen.push_back(best);
+    }
+    if (!missing.empty()) {
+      ClaimResult r{
+          claim.id, claim.figure, claim.paper, claim.rule,        claim.presets, {}, {}, {}, Verdict::not_run,
+          0,        kNaN,         kNaN,        "needs " + missing};
+      out.push_back(std::move(r));
+      continue;
+    }
+    out.push_back(evaluate_claim(claim, chosen, o));
+  }
+  return out;
+}
+
+Number slice_mean(const Field& t, int bin, int k0, int k1) {
+  Number n{"", kNaN, kNaN, t.units};
+  if (t.axes.size() != 2 || bin < 0 || bin >= static_cast<int>(t.axes[0].size())) return n;
+  const int slices = static_cast<int>(t.axes[1].size());
+  double s = 0, v = 0;
+  int count = 0;
+  for (int k = k0; k <= k1; ++k) {
+    const std::size_t i = t.offset({std::size_t(bin), std::size_t(((k % slices) + slices) % slices)});
+    s += t.value[i];
+    v += t.error.empty() ? kNaN : t.error[i] * t.error[i];
+    ++count;
+  }
+  if (count) {
+    n.value = s / count;
+    n.error = std::sqrt(v) / count;
+  }
+  return n;
+}
+
+Harmonic first_harmonic(const Field& t, int bin, double offset) {
+  Harmonic h;
+  for (Number* n : {&h.mean, &h.amplitude, &h.phase, &h.peak}) *n = {"", kNaN, kNaN, t.units};
+  h.phase.unit = "rad";
+  if (t.axes.size() != 2 || bin < 0 || bin >= static_cast<int>(t.axes[0].size())) return h;
+  const int n = static_cast<int>(t.axes[1].size());
+  double c = 0, a = 0, b = 0, vc = 0, va = 0, vb = 0, cab = 0, cca = 0, ccb = 0;
+  for (int k = 0; k < n; ++k) {
+    const std::size_t i = t.offset({std::size_t(bin), std::size_t(k)});
+    const double f = t.value[i], e2 = t.error.empty() ? kNaN : t.error[i] * t.error[i];
+    const double phi = 2 * std::numbers::pi * (k + offset) / n, co = std::cos(phi), si = std::sin(phi);
+    c += f / n;
+    a += 2.0 / n * f * co;
+    b += 2.0 / n * f * si;
+    vc += e2 / (n * n);
+    va += 4.0 / (n * n) * e2 * co * co;
+    vb += 4.0 / (n * n) * e2 * si * si;
+    cab += 4.0 / (n * n) * e2 * co * si;
+    cca += 2.0 / (n * n) * e2 * co;
+    ccb += 2.0 / (n * n) * e2 * si;
+  }
+  const double A = std::hypot(a, b);
+  h.mean = {"", c, std::sqrt(vc), t.units};
+  h.amplitude = {"", A, std::sqrt(std::max(0.0, (a * a * va + b * b * vb + 2 * a * b * cab))) / A, t.units};
+  h.phase = {"", std::atan2(b, a),
+             std::sqrt(std::max(0.0, b * b * va + a * a * vb - 2 * a * b * cab)) / (A * A), "rad"};
+  const double cov_cA = (a * cca + b * ccb) / A;
+  h.peak = {"", c + A, std::sqrt(std::max(0.0, vc + h.amplitude.error * h.amplitude.error + 2 * cov_cA)),
+            t.units};
+  return h;
+}
+
+Agreement eos_md_agreement(const Field& md, const Field& eos, int bin) {
+  Agreement g;
+  g.slope = {"", kNaN, kNaN, ""};
+  g.correlation = {"", kNaN, kNaN, ""};
+  g.chi2_per_slice = {"", kNaN, kNaN, ""};
+  if (md.axes.size() != 2 || eos.axes.size() != 2 || md.value.size() != eos.value.size() || bin < 0 ||
+      bin >= static_cast<int>(md.axes[0].size()))
+    return g;
+  std::vector<double> m, e, sm, se;
+  for (std::size_t k = 0; k < md.axes[1].size(); ++k) {
+    const std::size_t i = md.offset({std::size_t(bin), k});
+    if (!std::isfinite(md.value[i]) || !std::isfinite(eos.value[i])) continue;
+    m.push_back(md.value[i]);
+    e.push_back(eos.value[i]);
+    sm.push_back(md.error.empty() ? kNaN : md.error[i]);
+    se.push_back(eos.error.empty() ? kNaN : eos.error[i]);
+  }
+  const std::size_t n = m.size();
+  if (n < 3) return g;
+  // Slope through the origin with errors in both: weights w = 1/(σ_E² + a² σ_M²), iterated, and the noise in
+  // MD taken out of the denominator (Σ w (M² − σ_M²), regression calibration): without it a noisy MD force
+  // biases the slope towards zero. A denominator ≤ 0 (MD consistent with zero) leaves the slope undefined.
+  double sxy = 0, sxx = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    sxy += m[k] * e[k];
+    sxx += m[k] * m[k] - sm[k] * sm[k];
+  }
+  double a = sxx > 0 ? sxy / sxx : kNaN, wxx = 0, den = 0;
+  for (int it = 0; it < 20 && std::isfinite(a); ++it) {
+    double wy = 0;
+    wxx = den = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double w = 1.0 / (se[k] * se[k] + a * a * sm[k] * sm[k]);
+      wy += w * m[k] * e[k];
+      wxx += w * m[k] * m[k];
+      den += w * (m[k] * m[k] - sm[k] * sm[k]);
+    }
+    a = den > 0 ? wy / den : kNaN;
+  }
+  g.slope = {"", a, std::isfinite(a) ? std::sqrt(wxx) / den : kNaN, ""};
+  double mm = 0, me = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    mm += m[k] / n;
+    me += e[k] / n;
+  }
+  double cxy = 0, cxx = 0, cyy = 0, chi2 = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    cxy += (m[k] - mm) * (e[k] - me);
+    cxx += (m[k] - mm) * (m[k] - mm);
+    cyy += (e[k] - me) * (e[k] - me);
+    chi2 += std::pow(m[k] - e[k], 2) / (sm[k] * sm[k] + se[k] * se[k]);
+  }
+  const double r = cxy / std::sqrt(cxx * cyy);
+  g.correlation = {"", r, n > 3 ? (1 - r * r) / std::sqrt(static_cast<double>(n) - 3) : kNaN, ""};
+  g.chi2_per_slice = {"", chi2 / n, std::sqrt(2.0 / n), ""};
+  return g;
+}
+
+}  // namespace vb::stats

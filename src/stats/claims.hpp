@@ -1,0 +1,158 @@
+#pragma once
+// The paper's claims as small pure functions of analysed Fields and Scalars (`vibrobed claims`,
+// docs/RESULTS.md).
+//
+// Each claim quotes the paper, states its rule (written from the paper's sentence, never from a run's
+// output), names the system it needs (intruder count, restitutions, Γ, depth: read from the physics
+// attributes the statistics write on every field) and the preset that makes such a run, and reduces the runs
+// to conditions of the form "quantity q ± σ compared with a threshold". A condition holds when q is beyond
+// the threshold by at least z_hold σ on the claimed side, fails when it is beyond it by z_fail σ on the other
+// side, and is undecided in between. A claim is reproduced when every condition holds, contradicted when one
+// fails, undecided otherwise, and not run when a run it needs is missing.
+//
+// The simulated time that would decide an undecided condition follows from σ ∝ T^p (p = −½ unless the
+// caller's error curve says otherwise): every run it uses made f times longer, f = (z / |z_now|)^(1/−p), with
+// z the threshold it is heading for; a claim is decided when its slowest condition is.
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/field.hpp"
+#include "stats/analysis.hpp"
+
+namespace vb::stats {
+
+// One analysed run: its fields (with their attributes) and scalars, from DIR/fields and DIR/summary.json.
+struct ClaimRun {
+  std::string dir;
+  std::vector<Field> fields;
+  std::map<std::string, Scalar> scalars;
+  const Field* find(const std::string& name) const;
+  const Scalar* scalar(const std::string& name) const;
+  bool has(const std::string& name) const { return find(name) || scalar(name); }
+  // An attribute from any field (NaN when none has it).
+  double attr(const std::string& key) const;
+  // Measured simulated seconds: the scalar `cycles` times the period_s attribute (NaN when unknown).
+  double seconds() const;
+};
+
+// The physics a claim's system is defined by, from the attributes (known = false when they are missing).
+struct RunPhysics {
+  bool known = false;
+  int intruders = 0;
+  double e_hh = 0, e_hi = 0, e_ii = 0, e_hf = 0, e_if = 0;  // the five restitutions
+  double gamma = 0, frequency = 0, layers = 0, hosts = 0, width = 0;
+  double host_diameter = 0, intruder_diameter = 0;
+};
+RunPhysics run_physics(const ClaimRun& r);
+
+// The systems the paper reports. The paper's bed: d = 2 mm, D = 6 mm, f = 30 Hz, host–host and host–floor
+// e = 0.9; restitution "0.9" (every pair 0.9) or "0.7" (host–intruder and intruder–intruder 0.7); Γ = 3.6 or
+// 6; ten layers (hosts · d / W within 5 %), or deep (at least twice as many). The intruder–floor restitution
+// is not part of the definition (the paper does not give it).
+struct System {
+  int intruders = 0;  // 0, 1, 2, or 3 for "many" (any count ≥ 3)
+  double e = 0.9;     // 0.9 or 0.7
+  double gamma = 3.6;
+  bool deep = false;
+  // Only the bed (host–host and host–floor restitution, Γ, f, depth): any intruder count and intruder e.
+  bool bed_only = false;
+  std::string describe() const;
+};
+// Whether `r` belongs to `s`, and, when it does not, why (for the report).
+bool in_system(const RunPhysics& p, const System& s, std::string* why = nullptr);
+
+enum class Verdict { reproduced, contradicted, undecided, not_run };
+const char* verdict_name(Verdict v);
+
+struct ClaimOptions {
+  double z_hold = 2.0;           // σ beyond the threshold on the claimed side to hold
+  double z_fail = 2.0;           // σ beyond it on the other side to fail
+  double error_exponent = -0.5;  // σ ∝ T^p
+};
+
+struct Condition {
+  std::string text;  // e.g. "Δn₁/n̄₀ next to the intruder in (−10 %, −2.5 %)"
+  double value = 0, error = 0;
+  double z = 0;  // signed: > 0 towards holding
+  Verdict verdict = Verdict::undecided;
+  double decide_factor = 0;  // undecided: the factor on every run's length that decides it (inf: never)
+};
+
+// Conditions on q ± σ; z_hold/z_fail from the options unless given (a condition over many slices fails at a
+// stricter z). `text` describes the claim's side.
+Condition cond_greater(const std::string& text, double q, double sigma, double threshold,
+                       const ClaimOptions& o, double z_fail = 0);
+Condition cond_less(const std::string& text, double q, double sigma, double threshold, const ClaimOptions& o,
+                    double z_fail = 0);
+Condition cond_between(const std::string& text, double q, double sigma, double lo, double hi,
+                       const ClaimOptions& o);
+// All of the conditions, as one (every slice negative, …): holds when all hold, fails when one fails.
+Condition cond_all(const std::string& text, const std::vector<Condition>& parts);
+
+struct Number {
+  std::string name;
+  double value = 0, error = 0;
+  std::string unit;
+};
+
+struct ClaimResult {
+  std::string id, figure, paper, rule;
+  std::vector<std::string> presets;  // the presets that make the runs it needs
+  std::vector<std::string> runs;     // the folders it used
+  std::vector<Number> numbers;       // the measured numbers, the first is the headline
+  std::vector<Condition> conditions;
+  Verdict verdict = Verdict::not_run;
+  double significance = 0;    // |z| of the weakest condition (reproduced), of the failing one (contradicted)
+  double decide_factor = 0;   // undecided: every run's length × this decides it (inf: never at these values)
+  double decide_seconds = 0;  // the longest run used × decide_factor
+  std::string note;           // what is missing, or how the runs were chosen
+};
+
+// What a claim evaluates: the runs of each system it asked for, in order (none missing).
+struct ClaimInput {
+  std::vector<const ClaimRun*> runs;
+  const ClaimOptions* options = nullptr;
+};
+
+struct Claim {
+  std::string id, figure, paper, rule;
+  std::vector<System> systems;                  // the runs it needs, one of each
+  std::vector<std::string> presets;             // one per system
+  std::vector<std::vector<std::string>> needs;  // per system: the fields or scalars it reads
+  // Fills numbers and conditions (and may add a note); verdicts are combined by evaluate_claims.
+  std::function<void(const ClaimInput&, ClaimResult&)> evaluate;
+};
+
+// The paper's claims, in the paper's order (claims_paper.cpp).
+const std::vector<Claim>& paper_claims();
+
+// Every claim against these runs: for each system the claim needs, the run of that system with the longest
+// measured time (ties: the first given) that holds the fields the claim reads. A system without such a run
+// makes the claim not run, naming the preset (and the run of that system that lacks a field, if any).
+std::vector<ClaimResult> evaluate_claims(const std::vector<ClaimRun>& runs, const ClaimOptions& o = {});
+// One claim against given runs (one per system), for tests.
+ClaimResult evaluate_claim(const Claim& c, const std::vector<const ClaimRun*>& runs,
+                           const ClaimOptions& o = {});
+
+// Measures shared by the claims (pure; exposed for tests).
+// The mean of slices [k0, k1] of row `bin` of a [bin, slice] table, errors in quadrature (slices
+// independent).
+Number slice_mean(const Field& table, int bin, int k0, int k1);
+// The first harmonic of a phase series at phases 2π(k + offset)/n: F ≈ c + A cos(φ − θ). Returns c, A, θ
+// (rad, the phase of the maximum) and c + A with errors propagated from the slices' (independent) errors.
+struct Harmonic {
+  Number mean, amplitude, phase, peak;
+};
+Harmonic first_harmonic(const Field& table, int bin, double offset_slices);
+// EOS against MD over the cycle (same windows): the slope a of EOS = a · MD (errors in both: iterated weights
+// 1/(σ_E² + a² σ_M²), MD's noise taken out of the denominator; NaN when MD is consistent with zero),
+// Pearson's r over the slices (its error (1 − r²)/√(n − 3)), and χ² per slice of their difference with both
+// errors.
+struct Agreement {
+  Number slope, correlation, chi2_per_slice;
+};
+Agreement eos_md_agreement(const Field& md, const Field& eos, int bin);
+
+}  // namespace vb::stats

@@ -1,0 +1,414 @@
+// The claims (stats/claims.hpp): the conditions' verdicts and decision times, the systems runs are classified
+// into, the choice of runs, and every claim of the paper on synthetic fields built to give each verdict.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+
+#include "stats/claims.hpp"
+
+using namespace vb;
+using stats::Verdict;
+
+namespace {
+
+constexpr double kD = 0.006;
+constexpr double kPeriod = 1.0 / 30;
+
+std::map<std::string, double> physics(int intruders, double e, double gamma, double layers) {
+  return {{"restitution_host_host", 0.9},
+          {"restitution_host_intruder", e},
+          {"restitution_intruder_intruder", e},
+          {"restitution_host_floor", 0.9},
+          {"restitution_intruder_floor", 0.9},
+          {"gamma", gamma},
+          {"frequency_hz", 30},
+          {"layers", layers},
+          {"hosts", layers * 100},
+          {"width_m", 0.2},
+          {"intruders", static_cast<double>(intruders)},
+          {"host_diameter_m", 0.002},
+          {"intruder_diameter_m", kD},
+          {"period_s", kPeriod},
+          {"slices", 20}};
+}
+
+struct Synth {
+  stats::ClaimRun run;
+  Synth(const std::string& dir, int intruders, double e, double gamma = 3.6, double layers = 10,
+        double seconds = 100) {
+    run.dir = dir;
+    Field meta{"meta", "", "", {Axis{"i", "", {0}}}, {0}, {0}, 0, 0, physics(intruders, e, gamma, layers)};
+    run.fields.push_back(meta);
+    run.scalars["cycles"] = {"cycles", "", seconds / kPeriod, 0, 0, 0};
+  }
+  Synth& scalar(const std::string& name, double v, double e) {
+    run.scalars[name] = {name, "", v, e, 0, 0};
+    return *this;
+  }
+  // A [n] series from f(i) = (value, error).
+  Synth& series(const std::string& name, int n, const std::function<std::pair<double, double>(int)>& f) {
+    Field s{name, name, "", {Axis{"i", "", {}}}, {}, {}, 0, 0, {}};
+    for (int i = 0; i < n; ++i) {
+      s.axes[0].coords.push_back(i);
+      const auto [v, e] = f(i);
+      s.value.push_back(v);
+      s.error.push_back(e);
+    }
+    run.fields.push_back(s);
+    return *this;
+  }
+  // A [bin, slice] table (8 bins × 20 slices) from f(bin, k).
+  Synth& table(const std::string& name, const std::function<std::pair<double, double>(int, int)>& f,
+               double offset = 0) {
+    Field t{name, name, "intruder weights", {Axis{"bin", "", {}}, Axis{"slice", "", {}}}, {}, {}, 0, 0, {}};
+    for (int b = 0; b < 8; ++b) t.axes[0].coords.push_back(b);
+    for (int k = 0; k < 20; ++k) t.axes[1].coords.push_back(k);
+    for (int b = 0; b < 8; ++b)
+      for (int k = 0; k < 20; ++k) {
+        const auto [v, e] = f(b, k);
+        t.value.push_back(v);
+        t.error.push_back(e);
+      }
+    if (offset != 0) t.attrs["window_phase_offset_slices"] = offset;
+    run.fields.push_back(t);
+    return *this;
+  }
+};
+
+auto constant(double v, double e) {
+  return [=](int) { return std::pair{v, e}; };
+}
+auto at_bin3(double v, double e) {
+  return [=](int b) { return std::pair{b == 3 ? v : 0.0, e}; };
+}
+// The MD force of a phase: c + A cos(φ − θ) at the windows' mean phases (k − ½).
+auto harmonic(double c, double a, double theta, double e) {
+  return [=](int, int k) {
+    const double phi = 2 * std::numbers::pi * (k - 0.5) / 20;
+    return std::pair{c + a * std::cos(phi - theta), e};
+  };
+}
+// Attraction around k = 4, repulsion around k = 8 (sign −1 reverses it).
+auto sign_change(double amp, double e, double sign = 1) {
+  return [=](int, int k) {
+    const double v = k >= 3 && k <= 6 ? amp : (k >= 7 && k <= 10 ? -amp : 0.0);
+    return std::pair{sign * v, e};
+  };
+}
+
+using Runs = std::vector<Synth>;
+// For each claim and verdict, the runs (one per system the claim needs, in its order).
+std::map<std::string, std::function<Runs(Verdict)>> scenarios() {
+  std::map<std::string, std::function<Runs(Verdict)>> s;
+  s["fig1_depletion"] = [](Verdict v) {
+    Synth r("one", 1, 0.9);
+    const double err = v == Verdict::undecided ? 0.03 : 0.005;
+    r.scalar("halo_band_depletion", -0.05, err);
+    r.series("halo_band_depletion", 20, [&](int k) {
+      // Contradicted: one slice positive by 5σ.
+      return std::pair{v == Verdict::contradicted && k == 7 ? 0.05 : -0.05, 0.01};
+    });
+    return Runs{r};
+  };
+  s["fig1_range"] = [](Verdict v) {
+    Synth r("one", 1, 0.9);
+    if (v == Verdict::reproduced) r.scalar("halo_band_range", 3 * kD, 0.001);
+    if (v == Verdict::contradicted) r.scalar("halo_band_range", 10 * kD, 0.001);
+    if (v == Verdict::undecided) r.scalar("halo_band_range", 3 * kD, 0.01);
+    return Runs{r};
+  };
+  s["fig1_excess"] = [](Verdict v) {
+    Synth r("one", 1, 0.9);
+    r.scalar("halo_band_excess",
+             v == Verdict::reproduced     ? 0.01
+             : v == Verdict::contradicted ? -0.01
+                                          : 0.001,
+             0.002);
+    return Runs{r};
+  };
+  s["shock_front"] = [](Verdict v) {
+    // Any run of the bed (here two intruders at e = 0.7: the reference is the same bed).
+    Synth r("ref", 2, 0.7);
+    r.series("shock_z", 20, [&](int k) {
+      const bool gone = k > 10 || (v == Verdict::contradicted && k == 8);
+      return std::pair{gone ? NAN : 0.002 + 0.002 * k, 1e-4};
+    });
+    r.series("shock_prominence", 20, [&](int k) {
+      if (k > 10 || (v == Verdict::contradicted && k == 8)) return std::pair{0.0, 0.0};
+      if (v == Verdict::undecided && k == 4) return std::pair{10.0, 5.0};  // 2σ: not the 3σ a front needs
+      return std::pair{100.0, 5.0};
+    });
+    r.series("shock_significance", 20, [](int) { return std::pair{0.0, 0.0}; });
+    r.run.fields.back().attrs["significance_threshold"] = 3;
+    return Runs{r};
+  };
+  s["fig3_merge"] = [](Verdict v) {
+    Synth r("two", 2, 0.9);
+    r.series("gap_contrast_mean", 8,
+             at_bin3(v == Verdict::reproduced     ? -0.02
+                     : v == Verdict::contradicted ? 0.02
+                                                  : -0.005,
+                     0.005));
+    return Runs{r};
+  };
+  s["fig4_dk2"] = [](Verdict v) {
+    Synth r("two", 2, 0.9);
+    const double e = v == Verdict::undecided ? 2.0 : 0.5, flip = v == Verdict::contradicted ? -1 : 1;
+    auto f = [=](int, int k) { return std::pair{k == 4 ? -2.0 * flip : (k == 8 ? 2.0 : 0.0), e}; };
+    r.table("dk2_between", f).table("dk2_contrast", f);
+    return Runs{r};
+  };
+  s["fig5_sign"] = [](Verdict v) {
+    Synth r("two", 2, 0.9);
+    r.table("force_md",
+            sign_change(0.1, v == Verdict::undecided ? 0.2 : 0.01, v == Verdict::contradicted ? -1 : 1),
+            -0.5);
+    return Runs{r};
+  };
+  s["fig5_agree"] = [](Verdict v) {
+    Synth r("two", 2, 0.9);
+    const double slope = v == Verdict::contradicted ? 5.0 : 1.2,
+                 e_eos = v == Verdict::undecided ? 0.13 : 0.005;
+    r.table("force_md", harmonic(0, 0.1, 1.0, 0.001), -0.5);
+    r.table(
+        "force_eos_window",
+        [&](int b, int k) {
+          return std::pair{slope * harmonic(0, 0.1, 1.0, 0)(b, k).first, e_eos};
+        },
+        -0.5);
+    return Runs{r};
+  };
+  s["inset_attractive"] = [](Verdict v) {
+    Synth r("two", 2, 0.9);
+    r.series("force_md_mean", 8,
+             at_bin3(v == Verdict::reproduced     ? 0.02
+                     : v == Verdict::contradicted ? -0.02
+                                                  : 0.005,
+                     0.005));
+    return Runs{r};
+  };
+  s["inset_repulsive"] = [](Verdict v) {
+    Synth r("two07", 2, 0.7);
+    r.series("force_md_mean", 8,
+             at_bin3(v == Verdict::reproduced     ? -0.02
+                     : v == Verdict::contradicted ? 0.02
+                                                  : -0.005,
+                     0.005));
+    return Runs{r};
+  };
+  s["e07_no_halo"] = [](Verdict v) {
+    Synth r("one07", 1, 0.7);
+    r.scalar("halo_band_depletion",
+             v == Verdict::reproduced     ? -0.005
+             : v == Verdict::contradicted ? -0.06
+                                          : -0.02,
+             0.005);
+    return Runs{r};
+  };
+  s["e07_force_shift"] = [](Verdict v) {
+    Synth r7("two07", 2, 0.7), r9("two", 2, 0.9);
+    const double e = v == Verdict::undecided ? 0.2 : 0.005, shift = v == Verdict::contradicted ? 0.05 : -0.05;
+    r9.table("force_md", sign_change(0.1, e));
+    r7.table("force_md", [&](int b, int k) { return std::pair{sign_change(0.1, e)(b, k).first + shift, e}; });
+    return Runs{r7, r9};
+  };
+  s["clustering_09"] = [](Verdict v) {
+    Synth r("many", 12, 0.9);
+    const double x = v == Verdict::reproduced ? 0.2 : v == Verdict::contradicted ? -0.2 : 0.02;
+    r.scalar("cluster_clustered_fraction_excess", x, 0.02).scalar("cluster_largest_fraction_excess", x, 0.02);
+    return Runs{r};
+  };
+  s["clustering_07"] = [](Verdict v) {
+    Synth r7("many07", 12, 0.7), r9("many", 12, 0.9);
+    r9.scalar("cluster_clustered_fraction_excess", 0.3, 0.02);
+    r7.scalar("cluster_clustered_fraction_excess",
+              v == Verdict::reproduced     ? 0.01
+              : v == Verdict::contradicted ? 0.3
+                                           : 0.14,
+              0.01);
+    return Runs{r7, r9};
+  };
+  auto gamma6 = [](Verdict v, double a6, double lag, double e) {
+    Synth r6("g6", 2, 0.9, 6), r3("two", 2, 0.9);
+    r3.table("force_md", harmonic(0.02, 0.1, 1.0, 0.005), -0.5);
+    r6.table("force_md", harmonic(0.02, a6, 1.0 + lag, v == Verdict::undecided ? e : 0.005), -0.5);
+    return Runs{r6, r3};
+  };
+  s["gamma6_weaker"] = [=](Verdict v) {
+    return gamma6(v, v == Verdict::reproduced ? 0.05 : v == Verdict::contradicted ? 0.2 : 0.095, 0.3, 0.05);
+  };
+  s["gamma6_later"] = [=](Verdict v) {
+    return gamma6(v, 0.08, v == Verdict::reproduced ? 0.3 : v == Verdict::contradicted ? -0.3 : 0.02, 0.05);
+  };
+  s["gamma6_attraction"] = [=](Verdict v) {
+    return gamma6(v, v == Verdict::reproduced ? 0.05 : v == Verdict::contradicted ? 0.2 : 0.095, 0.3, 0.05);
+  };
+  s["gamma6_e07"] = [](Verdict v) {
+    Synth r9("g6", 2, 0.9, 6), r7("g607", 2, 0.7, 6);
+    const double e = v == Verdict::undecided ? 0.02 : 0.005;
+    r9.series("force_md_mean", 8, at_bin3(0.02, e));
+    r7.series("force_md_mean", 8, at_bin3(v == Verdict::contradicted ? 0.02 : -0.02, e));
+    return Runs{r9, r7};
+  };
+  s["deep_no_interaction"] = [](Verdict v) {
+    Synth rd("deep", 2, 0.9, 3.6, 30), r10("two", 2, 0.9);
+    r10.series("force_md_mean", 8, at_bin3(v == Verdict::undecided ? 0.004 : 0.03, 0.003));
+    rd.series("force_md_mean", 8, at_bin3(v == Verdict::contradicted ? 0.03 : 0.001, 0.002));
+    return Runs{rd, r10};
+  };
+  return s;
+}
+
+const stats::Claim& claim(const std::string& id) {
+  for (const auto& c : stats::paper_claims())
+    if (c.id == id) return c;
+  throw std::runtime_error("no claim " + id);
+}
+
+}  // namespace
+
+TEST(Claims, ConditionsHoldFailOrWaitWithTheTimeThatDecidesThem) {
+  const stats::ClaimOptions o;
+  EXPECT_EQ(stats::cond_greater("", 3, 1, 0, o).verdict, Verdict::reproduced);
+  EXPECT_EQ(stats::cond_greater("", -3, 1, 0, o).verdict, Verdict::contradicted);
+  const auto u = stats::cond_greater("", 1, 1, 0, o);
+  EXPECT_EQ(u.verdict, Verdict::undecided);
+  // σ ∝ 1/√T: z = 1 reaches 2 with 4× the time; z = −0.5 reaches −2 with 16×.
+  EXPECT_NEAR(u.decide_factor, 4.0, 1e-12);
+  EXPECT_NEAR(stats::cond_less("", 0.5, 1, 0, o).decide_factor, 16.0, 1e-12);
+  // Another error exponent: σ ∝ T^−¼ needs (2/1)^4.
+  stats::ClaimOptions slow;
+  slow.error_exponent = -0.25;
+  EXPECT_NEAR(stats::cond_greater("", 1, 1, 0, slow).decide_factor, 16.0, 1e-12);
+  // A stricter failing bar (many looks).
+  EXPECT_EQ(stats::cond_less("", 2.5, 1, 0, o, 3.0).verdict, Verdict::undecided);
+  EXPECT_EQ(stats::cond_less("", 3.5, 1, 0, o, 3.0).verdict, Verdict::contradicted);
+  // Intervals: inside by 2σ on both sides, outside by 2σ, or not yet; inside, both edges must clear.
+  EXPECT_EQ(stats::cond_between("", 3, 0.5, 1.5, 6, o).verdict, Verdict::reproduced);
+  EXPECT_EQ(stats::cond_between("", 10, 1, 1.5, 6, o).verdict, Verdict::contradicted);
+  const auto b = stats::cond_between("", 3, 1, 1.5, 6, o);
+  EXPECT_EQ(b.verdict, Verdict::undecided);
+  EXPECT_NEAR(b.decide_factor, std::pow(2 / 1.5, 2), 1e-12);
+  // No error: undecided without a time; an exact zero error decides by the side.
+  EXPECT_EQ(stats::cond_greater("", 1, NAN, 0, o).verdict, Verdict::undecided);
+  EXPECT_TRUE(std::isnan(stats::cond_greater("", 1, NAN, 0, o).decide_factor));
+  EXPECT_EQ(stats::cond_less("", 0, 0, 1, o).verdict, Verdict::reproduced);
+  // All of them: one failure decides, else the slowest undecided one.
+  const auto all =
+      stats::cond_all("", {stats::cond_greater("", 3, 1, 0, o), u, stats::cond_less("", 0.5, 1, 0, o)});
+  EXPECT_EQ(all.verdict, Verdict::undecided);
+  EXPECT_NEAR(all.decide_factor, 16.0, 1e-12);
+  EXPECT_EQ(stats::cond_all("", {u, stats::cond_greater("", -3, 1, 0, o)}).verdict, Verdict::contradicted);
+}
+
+TEST(Claims, RunsAreClassifiedByTheirPhysics) {
+  stats::System base;
+  base.intruders = 2;
+  stats::System e07 = base;
+  e07.e = 0.7;
+  EXPECT_TRUE(stats::in_system(stats::run_physics(Synth("a", 2, 0.9).run), base));
+  EXPECT_FALSE(stats::in_system(stats::run_physics(Synth("a", 2, 0.9).run), e07));
+  EXPECT_TRUE(stats::in_system(stats::run_physics(Synth("a", 2, 0.7).run), e07));
+  // Only host–intruder at 0.7 is not the paper's 0.7 system.
+  Synth half("h", 2, 0.7);
+  half.run.fields[0].attrs["restitution_intruder_intruder"] = 0.9;
+  std::string why;
+  EXPECT_FALSE(stats::in_system(stats::run_physics(half.run), e07, &why));
+  EXPECT_NE(why.find("intruder"), std::string::npos) << why;
+  // Γ, depth, count; the bed alone takes any intruders and intruder restitution.
+  EXPECT_FALSE(stats::in_system(stats::run_physics(Synth("g", 2, 0.9, 6).run), base));
+  EXPECT_FALSE(stats::in_system(stats::run_physics(Synth("d", 2, 0.9, 3.6, 30).run), base));
+  stats::System deep = base;
+  deep.deep = true;
+  EXPECT_TRUE(stats::in_system(stats::run_physics(Synth("d", 2, 0.9, 3.6, 30).run), deep));
+  EXPECT_FALSE(stats::in_system(stats::run_physics(Synth("o", 1, 0.9).run), base));
+  stats::System many = base;
+  many.intruders = 3;
+  EXPECT_TRUE(stats::in_system(stats::run_physics(Synth("m", 12, 0.9).run), many));
+  stats::System bed;
+  bed.bed_only = true;
+  EXPECT_TRUE(stats::in_system(stats::run_physics(Synth("r", 0, 0.7).run), bed));
+  // Without attributes: not classified, and says why.
+  stats::ClaimRun bare;
+  EXPECT_FALSE(stats::in_system(stats::run_physics(bare), bed, &why));
+  EXPECT_NE(why.find("analyze"), std::string::npos);
+}
+
+TEST(Claims, EveryClaimGivesEachVerdictOnFieldsBuiltForIt) {
+  const auto sc = scenarios();
+  for (const auto& c : stats::paper_claims()) {
+    ASSERT_TRUE(sc.count(c.id)) << "no synthetic scenario for claim " << c.id;
+    for (Verdict v : {Verdict::reproduced, Verdict::contradicted, Verdict::undecided}) {
+      const Runs runs = sc.at(c.id)(v);
+      std::vector<stats::ClaimRun> plain;
+      for (const auto& r : runs) plain.push_back(r.run);
+      // Through the whole path: classification, choice of runs, the claim's function.
+      const auto results = stats::evaluate_claims(plain);
+      const auto it =
+          std::find_if(results.begin(), results.end(), [&](const auto& r) { return r.id == c.id; });
+      ASSERT_NE(it, results.end());
+      EXPECT_EQ(it->verdict, v) << c.id << ": expected " << stats::verdict_name(v) << ", got "
+                                << stats::verdict_name(it->verdict) << " (" << it->note << ")";
+      EXPECT_EQ(it->runs.size(), c.systems.size()) << c.id;
+      if (v == Verdict::undecided) EXPECT_GT(it->decide_seconds, 100) << c.id << ": the runs are 100 s long";
+    }
+  }
+}
+
+TEST(Claims, AClaimWithoutItsRunIsNotRunAndNamesThePreset) {
+  const auto results = stats::evaluate_claims({Synth("one", 1, 0.9).run});
+  for (const auto& r : results) {
+    if (r.id != "inset_repulsive") continue;
+    EXPECT_EQ(r.verdict, Verdict::not_run);
+    EXPECT_NE(r.note.find("paper-two-e07"), std::string::npos) << r.note;
+  }
+  // A run of the system that lacks a field the claim reads is named.
+  const auto r2 = stats::evaluate_claims({Synth("two", 2, 0.9).run});
+  for (const auto& r : r2)
+    if (r.id == "fig3_merge") {
+      EXPECT_EQ(r.verdict, Verdict::not_run);
+      EXPECT_NE(r.note.find("two has no gap_contrast_mean"), std::string::npos) << r.note;
+    }
+}
+
+TEST(Claims, TheLongestRunOfASystemIsUsed) {
+  Synth short_run("short", 2, 0.9, 3.6, 10, 50), long_run("long", 2, 0.9, 3.6, 10, 500);
+  short_run.series("force_md_mean", 8, at_bin3(-0.02, 0.005));
+  long_run.series("force_md_mean", 8, at_bin3(0.02, 0.005));
+  const auto results = stats::evaluate_claims({short_run.run, long_run.run});
+  for (const auto& r : results)
+    if (r.id == "inset_attractive") {
+      ASSERT_EQ(r.runs.size(), 1u);
+      EXPECT_EQ(r.runs[0], "long");
+      EXPECT_EQ(r.verdict, Verdict::reproduced);
+    }
+}
+
+TEST(Claims, FirstHarmonicAndAgreementRecoverKnownValues) {
+  Synth r("two", 2, 0.9);
+  r.table("force_md", harmonic(0.02, 0.1, 1.0, 0.01), -0.5);
+  const Field& md = r.run.fields.back();
+  const stats::Harmonic h = stats::first_harmonic(md, 3, -0.5);
+  EXPECT_NEAR(h.mean.value, 0.02, 1e-12);
+  EXPECT_NEAR(h.amplitude.value, 0.1, 1e-12);
+  EXPECT_NEAR(h.phase.value, 1.0, 1e-12);
+  EXPECT_NEAR(h.peak.value, 0.12, 1e-12);
+  // Errors: 20 independent slices of σ = 0.01 give σ_c = 0.01/√20 and σ_A = σ √(2/20).
+  EXPECT_NEAR(h.mean.error, 0.01 / std::sqrt(20.0), 1e-12);
+  EXPECT_NEAR(h.amplitude.error, 0.01 * std::sqrt(0.1), 1e-9);
+  EXPECT_NEAR(h.phase.error, 0.01 * std::sqrt(0.1) / 0.1, 1e-9);
+  Synth e("two", 2, 0.9);
+  e.table("force_eos_window", [](int b, int k) {
+    return std::pair{1.5 * harmonic(0.02, 0.1, 1.0, 0)(b, k).first, 0.01};
+  });
+  const stats::Agreement g = stats::eos_md_agreement(md, e.run.fields.back(), 3);
+  EXPECT_NEAR(g.correlation.value, 1.0, 1e-12);
+  // Noise-free values with equal errors: the calibrated slope is 1.5 Σ M² / Σ (M² − σ_M²), exactly.
+  double m2 = 0;
+  for (int k = 0; k < 20; ++k) m2 += std::pow(md.value[md.offset({3, std::size_t(k)})], 2);
+  EXPECT_NEAR(g.slope.value, 1.5 * m2 / (m2 - 20 * 1e-4), 1e-9);
+  EXPECT_GT(g.chi2_per_slice.value, 0);
+}
