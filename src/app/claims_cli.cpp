@@ -139,29 +139,33 @@ nlohmann::json to_json(const stats::ClaimResult& r) {
   return j;
 }
 
-std::string markdown(const std::vector<stats::ClaimResult>& results,
-                     const std::vector<stats::ClaimRun>& runs) {
+std::string markdown(const std::vector<stats::ClaimResult>& results, const std::vector<stats::ClaimRun>& runs) {
   std::ostringstream o;
-  o << "| claim | paper | verdict | measured | significance | decided | runs "
-       "|\n|---|---|---|---|---|---|---|\n";
+  o << "## The paper's claims against the runs\n\nWritten by `vibrobed claims";
+  for (const auto& r : runs) o << " " << r.dir;
+  o << " --markdown FILE`. Runs: ";
+  if (runs.empty()) o << "none (every claim is *not run*; the presets named make the runs).";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    char b[64];
+    std::snprintf(b, sizeof b, " (%.0f s simulated)", runs[i].seconds());
+    o << (i ? ", " : "") << "`" << runs[i].dir << "`" << b;
+  }
+  o << "\n\n| claim | paper | verdict | measured | significance | decided | runs |\n"
+       "|---|---|---|---|---|---|---|\n";
   for (const auto& r : results) {
     std::string used;
     for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + ("`" + d + "`");
     if (r.verdict == stats::Verdict::not_run) used = r.note;
-    o << "| `" << r.id << "` | " << r.figure << " | " << stats::verdict_name(r.verdict) << " | "
-      << headline(r) << " | " << significance_text(r) << " | " << decide_text(r) << " | " << used << " |\n";
+    o << "| `" << r.id << "` | " << r.figure << " | " << stats::verdict_name(r.verdict) << " | " << headline(r)
+      << " | " << significance_text(r) << " | " << decide_text(r) << " | " << used << " |\n";
   }
-  o << "\nRuns: ";
-  if (runs.empty()) o << "none.";
-  for (const auto& r : runs) {
-    char b[64];
-    std::snprintf(b, sizeof b, " (%.0f s)", r.seconds());
-    o << "`" << r.dir << "`" << b << ";";
+  o << "\n" << stats::claims_method_markdown() << "\n### The claims and their rules\n\n";
+  for (const auto& r : results) {
+    std::string presets;
+    for (const auto& p : r.presets) presets += (presets.empty() ? "" : ", ") + ("`" + p + "`");
+    o << "- **`" << r.id << "`** (" << r.figure << "; " << presets << "). Paper: “" << r.paper
+      << "” Rule: " << r.rule << ".\n";
   }
-  o << "\n\n### The claims and their rules\n\n";
-  for (const auto& r : results)
-    o << "- **`" << r.id << "`** (" << r.figure << "; preset " << r.presets.front() << "). Paper: “"
-      << r.paper << "”. Rule: " << r.rule << ".\n";
   return o.str();
 }
 

@@ -140,12 +140,16 @@ std::string run_label(const FieldSet& fs, const FieldSet* other) {
 
 std::string physics_label(const FieldSet& fs) {
   if (!fs.has_attr("restitution_host_host")) return "";
-  const int intruders = static_cast<int>(fs.attr("intruders", 0));
   char b[160];
-  std::snprintf(b, sizeof b, "%s, Γ = %g, f = %g Hz, %g hosts, W = %g mm, %d intruder%s",
-                restitution_label(fs).c_str(), fs.attr("gamma", NAN), fs.attr("frequency_hz", NAN),
-                fs.attr("hosts", NAN), 1e3 * fs.attr("width_m", NAN), intruders, intruders == 1 ? "" : "s");
-  return b;
+  std::snprintf(b, sizeof b, "%s, Γ = %g, f = %g Hz, %g hosts, W = %g mm", restitution_label(fs).c_str(),
+                fs.attr("gamma", NAN), fs.attr("frequency_hz", NAN), fs.attr("hosts", NAN),
+                1e3 * fs.attr("width_m", NAN));
+  std::string l = b;
+  if (fs.has_attr("intruders")) {
+    const int n = static_cast<int>(fs.attr("intruders", 0));
+    l += ", " + std::to_string(n) + (n == 1 ? " intruder" : " intruders");
+  }
+  return l;
 }
 
 bool reduced_restitution(const FieldSet& fs) {

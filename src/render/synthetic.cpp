@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "core/rng.hpp"
@@ -175,8 +176,33 @@ std::vector<Field> synthetic_fields(double restitution) {
     out.push_back(std::move(f));
   }
   out.push_back(slice_series("shock_z", "shock front", shock_height));
+  // Significant where the front exists (the statistics' rule needs a peak inside the bed; here: k ≤ 10).
+  Field sig = slice_series("shock_significance", "shock significance",
+                           [](int k) { return std::isfinite(shock_height(k)) ? 10.0 : 0.0; });
+  sig.units.clear();
+  sig.error.clear();
+  sig.attrs["significance_threshold"] = 3;
+  out.push_back(sig);
   out.push_back(slice_series("intruder_z", "intruder height", intruder_height));
   out.push_back(slice_series("intruder_z" + b, "left intruder height", intruder_height));
+  // The reference profile and the two-intruder density: the figures mask the pixels the intruders occupy.
+  Field n0z;
+  n0z.name = "n0_z";
+  n0z.label = "n̄₀(z)";
+  n0z.units = "hosts per pixel";
+  n0z.axes = {axis("slice", "", kSlices, 0, 1), axis("z", "m", kNz, 0.0, kPx)};
+  for (int k = 0; k < kSlices; ++k)
+    for (int iz = 0; iz < kNz; ++iz) n0z.value.push_back(bed_n0(n0z.axes[1].coords[iz], k));
+  n0z.error.assign(n0z.value.size(), 0.004);
+  out.push_back(n0z);
+  auto n2 = [&](double x, double z, int k) {
+    const double zi = intruder_height(k);
+    // The right intruder is blurred over its bin: covered a third of the time across it.
+    const bool left = std::hypot(x, z - zi) < 0.5 * kD;
+    const bool right = x > kBin * kD && x < (kBin + 1) * kD && std::fabs(z - zi) < 0.5 * kD;
+    return bed_n0(z, k) * (left ? 0.15 : (right ? 0.65 : 1 + (halo(x, z, zi) + halo(x - sep, z, zi)) / 0.92));
+  };
+  out.push_back(map("n2" + b, "n̄₂", "hosts per pixel", n2, 0.005));
 
   // Forces in intruder weights: attraction early in the cycle, repulsion later, weaker with separation;
   // the host–intruder restitution shifts the balance (net repulsion at 0.7).
@@ -196,8 +222,33 @@ std::vector<Field> synthetic_fields(double restitution) {
     for (int bn = 0; bn < kBins; ++bn)
       for (int k = 0; k < kSlices; ++k) f.value.push_back(force(bn, k, lag) * (lag > 0 ? 0.85 : 1.0));
     f.error.assign(f.value.size(), 0.008);
-    f.attrs = {{"intruder_diameter_m", kD}, {"bin_width_m", kD}, {"restitution_host_intruder", restitution}};
+    f.attrs = {{"intruder_diameter_m", kD}, {"bin_width_m", kD}};
+    // MD: the mean over the window (k−1, k]; the EOS snapshot at k.
+    if (lag == 0) f.attrs["window_phase_offset_slices"] = -0.5;
     out.push_back(f);
+    if (lag > 0) {
+      // The EOS force averaged over the MD window (the trapezoid), and the rows variant (less noisy).
+      Field w = f, rows = f;
+      w.name = "force_eos_window";
+      rows.name = "force_eos_rows_window";
+      for (int bn = 0; bn < kBins; ++bn)
+        for (int k = 0; k < kSlices; ++k) {
+          const int i = bn * kSlices + k, j = bn * kSlices + (k + kSlices - 1) % kSlices;
+          w.value[i] = 0.5 * (f.value[i] + f.value[j]);
+          rows.value[i] = 0.9 * w.value[i];
+        }
+      w.error.assign(w.value.size(), 0.006);
+      rows.error.assign(rows.value.size(), 0.004);
+      w.attrs["window_phase_offset_slices"] = rows.attrs["window_phase_offset_slices"] = -0.5;
+      out.push_back(w);
+      out.push_back(rows);
+      Field clip;
+      clip.name = "eos_clip_fired";
+      clip.axes = {bins};
+      clip.value.assign(kBins, 0.0);
+      clip.attrs = {{"force_pixel_values_per_bin", 2.0 * kSlices}, {"eos_clip", 0.95}};
+      out.push_back(clip);
+    }
     Field m;
     m.name = std::string(name) + "_mean";
     m.label = "cycle-averaged " + f.label;
@@ -212,6 +263,13 @@ std::vector<Field> synthetic_fields(double restitution) {
     m.attrs = f.attrs;
     out.push_back(m);
   }
+  // The run's physics on every field, as the statistics write it (app/analyze.hpp, physics_attributes).
+  const std::map<std::string, double> physics = {
+      {"restitution_host_host", 0.9}, {"restitution_host_intruder", restitution},
+      {"restitution_intruder_intruder", restitution}, {"restitution_host_floor", 0.9},
+      {"restitution_intruder_floor", 0.9}, {"gamma", 3.6}, {"frequency_hz", 30}, {"hosts", 1000},
+      {"width_m", 0.2}, {"layers", 10}};
+  for (Field& f : out) f.attrs.insert(physics.begin(), physics.end());
   return out;
 }
 

@@ -127,6 +127,8 @@ struct Claim {
 
 // The paper's claims, in the paper's order (claims_paper.cpp).
 const std::vector<Claim>& paper_claims();
+// How a claim is judged, as markdown (for docs/RESULTS.md, written by `vibrobed claims --markdown`).
+std::string claims_method_markdown(const ClaimOptions& o = {});
 
 // Every claim against these runs: for each system the claim needs, the run of that system with the longest
 // measured time (ties: the first given) that holds the fields the claim reads. A system without such a run

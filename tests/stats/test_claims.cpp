@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -411,4 +412,21 @@ TEST(Claims, FirstHarmonicAndAgreementRecoverKnownValues) {
   for (int k = 0; k < 20; ++k) m2 += std::pow(md.value[md.offset({3, std::size_t(k)})], 2);
   EXPECT_NEAR(g.slope.value, 1.5 * m2 / (m2 - 20 * 1e-4), 1e-9);
   EXPECT_GT(g.chi2_per_slice.value, 0);
+}
+
+TEST(Claims, ResultsDocExplainsEveryRule) {
+  // docs/RESULTS.md carries the rules as `vibrobed claims --markdown` writes them (scripts/reproduce-paper
+  // regenerates it with the table of the runs).
+  const std::string path = std::string(VB_TEST_DATA) + "/../../docs/RESULTS.md";
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_TRUE(f) << path;
+  std::string doc;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) doc.append(buf, n);
+  std::fclose(f);
+  EXPECT_NE(doc.find(stats::claims_method_markdown()), std::string::npos)
+      << "docs/RESULTS.md lacks the current \"How a claim is judged\": regenerate it (vibrobed claims --markdown)";
+  for (const auto& c : stats::paper_claims())
+    EXPECT_NE(doc.find(c.rule), std::string::npos)
+        << "docs/RESULTS.md lacks the rule of " << c.id << ": regenerate it (vibrobed claims --markdown)";
 }
