@@ -273,7 +273,9 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
       need_ref |= n.reference && k > 0;
     }
   }
-  if (field_export && k > 0) need_ref = true;  // field exports carry the Δ fields
+  // Field exports carry the Δ fields, which one or two intruders have (many intruders have cluster
+  // statistics only: no reference run).
+  if (field_export && (k == 1 || k == 2)) need_ref = true;
   // A scene without output sections runs as written (statistics when [stats] says so).
   p.stats = s.outputs.empty() ? s.stats_enabled : need_stats;
   const bool simulate = s.outputs.empty() || need_stats;

@@ -15,6 +15,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/npy.hpp"
+#include "scene/load.hpp"
 
 using namespace vb;
 namespace fs = std::filesystem;
@@ -83,9 +84,20 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
   const std::vector<Field> fields = io::read_fields(dir);
   std::set<std::string> names;
   for (const Field& f : fields) names.insert(f.name);
-  for (const char* n : {"n0", "k0", "p0", "shock_z", "force_md", "force_eos", "force_md_mean", "force_eos_mean",
+  for (const char* n : {"n0", "k0", "p0", "shock_z", "shock_prominence", "shock_significance", "bed_surface_z",
+                        "force_md", "force_eos", "force_md_mean", "force_eos_mean", "force_eos_window",
+                        "force_eos_rows", "force_eos_rows_window", "eos_clip_fired", "dk2_between", "gap_contrast",
                         "separation_time", "separation_hist"})
     EXPECT_TRUE(names.count(n)) << n;
+  // Every field carries the run's physics (app::physics_attributes): what figures label and claims classify by.
+  const scene::SceneDef scene = scene::load_scene_file(kScene);
+  for (const Field& f : fields) {
+    EXPECT_EQ(f.attrs.at("intruders"), 2) << f.name;
+    EXPECT_EQ(f.attrs.at("restitution_host_intruder"), scene.restitution_of(scene::PairType::HostIntruder));
+    EXPECT_EQ(f.attrs.at("gamma"), scene.gamma) << f.name;
+    EXPECT_EQ(f.attrs.at("hosts"), scene.host_count()) << f.name;
+    EXPECT_NEAR(f.attrs.at("layers"), scene.host_count() * scene.host_diameter / scene.width, 1e-12) << f.name;
+  }
   // The bin the intruders spent most time in has the full set of maps.
   const nlohmann::json summary = read_json(dir + "/summary.json");
   const auto& occ = summary["stats"]["series"]["separation_time"]["value"];
@@ -130,12 +142,28 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
     }
     EXPECT_GT(e["samples"].get<double>(), 0) << e["name"];
   }
-  // The shock front lies in the bed (above the floor, below the grid top).
-  const Field* shock = nullptr;
-  for (const Field& f : fields)
+  // The shock front, where there is one, lies in the bed: above the floor's lowest position, below the free
+  // surface of its slice; a slice without a front has no height and no significance.
+  const Field *shock = nullptr, *surface = nullptr, *sig = nullptr;
+  for (const Field& f : fields) {
     if (f.name == "shock_z") shock = &f;
-  ASSERT_TRUE(shock);
-  for (double z : shock->value) EXPECT_TRUE(z > -0.001 && z < 0.06) << z;
+    if (f.name == "bed_surface_z") surface = &f;
+    if (f.name == "shock_significance") sig = &f;
+  }
+  ASSERT_TRUE(shock && surface && sig);
+  int fronts = 0;
+  for (std::size_t k = 0; k < shock->value.size(); ++k) {
+    const double z = shock->value[k];
+    if (!std::isfinite(z)) {
+      EXPECT_EQ(sig->value[k], 0.0) << k;
+      continue;
+    }
+    ++fronts;
+    EXPECT_GT(z, -0.001) << k;
+    EXPECT_LT(z, surface->value[k]) << k;
+  }
+  // The landing's front rises through the bed for part of every cycle.
+  EXPECT_GT(fronts, 0);
 }
 
 TEST(StatsRun, MomentumBalanceHoldsWithinItsError) {
