@@ -22,7 +22,7 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
       "separation bin of two-intruder maps and the force figure (default: the one with data nearest 3–4 D)");
   r->add_option("--out,-o", render_.out, "PNG to write (default DIR/figures/NAME.png)");
   r->add_option("--with", render_.with, "second run folder for the force inset (e.g. host–intruder e = 0.7)");
-  r->add_option("--labels", render_.labels, "legend names of DIR and --with, e.g. 'e = 0.9','e = 0.7'")
+  r->add_option("--labels", render_.labels, "legend names of DIR and --with (default: from their physics attributes)")
       ->delimiter(',');
   r->add_option("--width", render_.width, "figure width in px");
   r->add_option("--height", render_.height, "figure height in px (force figure)");

@@ -114,7 +114,8 @@ const std::vector<OutKey<FigureSpec>>& figure_keys() {
        "second run folder for the force inset, e.g. the e = 0.7 run (relative to the working directory)",
        [](F& f, const toml::node& n, const std::string& w) { f.with = text(n, w); }},
       {"labels", "", "[]", "one or two names",
-       "legend names of this run and of `with`, e.g. [\"e = 0.9\", \"e = 0.7\"]",
+       "legend names of this run and of `with` (default: from the runs' physics attributes, e.g. e = 0.9 and "
+       "e_HI = e_II = 0.7)",
        [](F& f, const toml::node& n, const std::string& w) {
          const auto* a = n.as_array();
          if (!a || a->size() > 2) throw Error(w + " must be a list of one or two names");
