@@ -34,6 +34,10 @@ expect_error "checkpoint" run --out "$work/run" --resume --cycles 4
 expect_error "choose sweep" bench accuracy --only bogus
 expect_error "stats-seconds" bench accuracy --only stats --stats-seconds -3
 expect_error "drop --only sweep" bench accuracy --only sweep --stats-plot "$work/s.png"
+# claims names a folder that is no run before reading any; a folder without runs says how to make one.
+expect_error "is not a folder" claims "$work/nowhere"
+mkdir -p "$work/empty"
+expect_error "holds no analysed run" claims "$work/empty"
 # check refuses unstable settings with exit 1 and names the key.
 out=$("$bin" check "$scene" --set run.tc_over_dt=2); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "run.tc_over_dt" || fail "check did not refuse tc_over_dt=2: $out"
