@@ -215,7 +215,7 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
     for (const auto& c : r.conditions)
       std::printf("    [%s] %s%s\n", stats::verdict_name(c.verdict), c.text.c_str(),
                   std::isfinite(c.z) ? (" (" + std::to_string(c.z).substr(0, 5) + "σ)").c_str() : "");
-    if (const std::string d = decide_text(r); !d.empty()) std::printf("  decided %s\n", d.c_str());
+    if (const std::string d = decide_text(r); !d.empty()) std::printf("  decided: %s\n", d.c_str());
     if (!r.runs.empty()) {
       std::string used;
       for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + d;

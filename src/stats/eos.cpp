@@ -63,6 +63,7 @@ std::vector<double> slopes(const std::vector<double>& k, double pixel) {
 struct Peak {
   int row = -1, col = -1;  // the peak and its key col (−1: none)
   double z = 0;
+  bool refined = false;  // the parabola placed it between rows
 };
 
 // Rules 2 and 3 on one profile; rows [lo, hi] are the bed.
@@ -88,7 +89,10 @@ Peak find_peak(const std::vector<double>& g, int lo, int hi, double z_lo, double
   double shift = 0;
   const double ga = g[best - 1], gb = g[best], gc = g[best + 1];
   const double curv = ga - 2.0 * gb + gc;
-  if (curv < 0 && std::isfinite(curv)) shift = std::clamp(0.5 * (ga - gc) / curv, -0.5, 0.5);
+  if (curv < 0 && std::isfinite(curv)) {
+    shift = std::clamp(0.5 * (ga - gc) / curv, -0.5, 0.5);
+    p.refined = true;
+  }
   p.z = z_lo + (best + 0.5 + shift) * pixel;
   return p;
 }
@@ -156,6 +160,9 @@ ShockFront shock_front(const std::vector<double>& k, const std::vector<double>& 
   }
   const double m = found ? s / found : 0.0;
   f.z_error = found > 1 ? std::sqrt(std::max(0.0, (s2 - found * m * m) / (found - 1))) : (found ? 0.0 : kNaN);
+  // A peak the parabola cannot place (next to the lowest row, where g has no lower neighbour) is known to its
+  // row only: at least the spread of a uniform position within it.
+  if (!p.refined) f.z_error = std::max(f.z_error, pixel / std::sqrt(12.0));
   return f;
 }
 
