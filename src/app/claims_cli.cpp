@@ -1,6 +1,7 @@
 // `vibrobed claims`: load run folders, evaluate the paper's claims (stats/claims.hpp), print the table.
 #include "app/claims_cli.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -139,7 +140,8 @@ nlohmann::json to_json(const stats::ClaimResult& r) {
   return j;
 }
 
-std::string markdown(const std::vector<stats::ClaimResult>& results, const std::vector<stats::ClaimRun>& runs) {
+std::string markdown(const std::vector<stats::ClaimResult>& results,
+                     const std::vector<stats::ClaimRun>& runs) {
   std::ostringstream o;
   o << "## The paper's claims against the runs\n\nWritten by `vibrobed claims";
   for (const auto& r : runs) o << " " << r.dir;
@@ -156,8 +158,8 @@ std::string markdown(const std::vector<stats::ClaimResult>& results, const std::
     std::string used;
     for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + ("`" + d + "`");
     if (r.verdict == stats::Verdict::not_run) used = r.note;
-    o << "| `" << r.id << "` | " << r.figure << " | " << stats::verdict_name(r.verdict) << " | " << headline(r)
-      << " | " << significance_text(r) << " | " << decide_text(r) << " | " << used << " |\n";
+    o << "| `" << r.id << "` | " << r.figure << " | " << stats::verdict_name(r.verdict) << " | "
+      << headline(r) << " | " << significance_text(r) << " | " << decide_text(r) << " | " << used << " |\n";
   }
   o << "\n" << stats::claims_method_markdown() << "\n### The claims and their rules\n\n";
   for (const auto& r : results) {

@@ -12,8 +12,7 @@ namespace vb::stats {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kMicro = 1e6;    // J → µJ
-constexpr int kShockDraws = 200;  // bootstrap draws of the shock height
+constexpr double kMicro = 1e6;  // J → µJ
 
 std::size_t plane(const Config& c) {
   return static_cast<std::size_t>(c.nz) * c.nx;
@@ -209,43 +208,6 @@ void add_scalar(Analysis& a, std::string name, std::string unit, double v, doubl
   a.scalars.push_back({std::move(name), std::move(unit), v, e, neff, n});
 }
 
-// The shock front per slice (eos.hpp, shock_front: the rule): its height where −dK̄₀/dz has a peak inside the
-// bed, the peak's prominence and significance, and the free surface the rule uses. Figures draw an arrow only
-// where shock_significance ≥ its significance_threshold attribute.
-void shock_fields(Analysis& a, const Config& c, const Field& n0z, const Field& k0z) {
-  Field z = series_field("shock_z", "shock front height (peak of −dK̄₀/dz inside the bed)", "m", slice_axis(c));
-  Field prom = series_field("shock_prominence", "prominence of the −dK̄₀/dz peak", "µJ per pixel per m", slice_axis(c));
-  Field sig = series_field("shock_significance", "shock peak prominence / its standard error", "", slice_axis(c));
-  Field surf = series_field("bed_surface_z", "free surface (one layer of hosts above it)", "m", slice_axis(c));
-  sig.error.clear();
-  surf.error.clear();
-  for (int k = 0; k < c.slices; ++k) {
-    std::vector<double> prof(c.nz), err(c.nz), dens(c.nz);
-    for (int r = 0; r < c.nz; ++r) {
-      prof[r] = k0z.value[k * c.nz + r];
-      err[r] = k0z.error[k * c.nz + r];
-      dens[r] = n0z.value[k * c.nz + r];
-    }
-    const ShockFront s =
-        shock_front(prof, err, dens, c.pixel / c.host_diameter, c.z_lo, c.pixel, kShockDraws, 0x5eedULL + k);
-    z.value[k] = s.z;
-    z.error[k] = s.z_error;
-    prom.value[k] = s.prominence;
-    prom.error[k] = s.prominence_error;
-    sig.value[k] = s.significance;
-    surf.value[k] = s.surface;
-  }
-  for (Field* f : {&z, &prom, &sig, &surf}) {
-    f->samples = k0z.samples;
-    f->n_effective = k0z.n_effective;
-    common_attrs(*f, c);
-    f->attrs["smoothing_binomial_rows"] = 3;
-    f->attrs["significance_threshold"] = kShockSignificance;
-  }
-  z.attrs["bootstrap_draws"] = kShockDraws;
-  for (Field* f : {&z, &prom, &sig, &surf}) a.fields.push_back(std::move(*f));
-}
-
 // Reference fields (n0, k0, p0, profiles, shock front) from a lab-frame observer.
 void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Field& n0z, Field& k0z) {
   const MapSource src{&lab.map(), 0, 1};
@@ -256,7 +218,6 @@ void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Field& 
   k0z = profile_field("k0_z", "K̄₀(z), x-averaged", "µJ per pixel", c, lab.profile(), 1, kMicro);
   a.fields.push_back(n0z);
   a.fields.push_back(k0z);
-  shock_fields(a, c, n0z, k0z);
   const double hs = static_cast<double>(c.hosts) * lab.map().weight(0) * c.slices;
   if (hs > 0) add_scalar(a, "overflow_fraction_reference", "", lab.overflow() / hs, 0, 0, hs);
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -258,27 +259,35 @@ std::string claims_method_markdown(const ClaimOptions& o) {
   std::snprintf(
       b, sizeof b,
       "### How a claim is judged\n\n"
-      "Each claim is a small pure function of a run's Fields and scalars (`src/stats/claims_paper.cpp`) with a "
-      "rule written from the paper's sentence, never from a run's output. The runs are classified by the physics "
+      "Each claim is a small pure function of a run's Fields and scalars (`src/stats/claims_paper.cpp`) with "
+      "a "
+      "rule written from the paper's sentence, never from a run's output. The runs are classified by the "
+      "physics "
       "attributes the statistics write on every field (intruder count; the five restitutions; Γ; f; depth = "
-      "hosts · d / W): the paper's bed is d = 2 mm, D = 6 mm, f = 30 Hz, host–host and host–floor e = 0.9, ten "
-      "layers (or a deep bed of at least 20); its systems are *all e = 0.9* and *the 0.7 system* (host–intruder "
+      "hosts · d / W): the paper's bed is d = 2 mm, D = 6 mm, f = 30 Hz, host–host and host–floor e = 0.9, "
+      "ten "
+      "layers (or a deep bed of at least 20); its systems are *all e = 0.9* and *the 0.7 system* "
+      "(host–intruder "
       "and intruder–intruder 0.7), at Γ = 3.6 or 6. For each system a claim needs, the longest run of that "
       "system holding the fields it reads is used, so any mix of folders works.\n\n"
       "A claim is a set of conditions \"q ± σ beyond a threshold\": a condition holds when q is beyond it by "
       "%gσ on the claimed side, fails when it is beyond it by %gσ on the other side (3σ where one condition "
       "looks at every phase slice), and is undecided in between. The claim is *reproduced* when every "
       "condition holds, *contradicted* when one fails, *undecided at this statistics* otherwise (with the "
-      "simulated time that would decide it: σ ∝ T^%g, so every run it uses made (z / |z_now|)^%g times longer "
-      "reaches the bar it is heading for; the slowest condition sets the time), and *not run* when a system it "
+      "simulated time that would decide it: σ ∝ T^%g, so every run it uses made (z / |z_now|)^%g times "
+      "longer "
+      "reaches the bar it is heading for; the slowest condition sets the time), and *not run* when a system "
+      "it "
       "needs has no run (the table names the preset). The significance is |z| of the weakest condition "
-      "(reproduced) or of the failing one (contradicted). The paper's words become numbers one way throughout: "
+      "(reproduced) or of the failing one (contradicted). The paper's words become numbers one way "
+      "throughout: "
       "\"about / around X\" is a factor of two either way of X; \"no (significant) X\" is X below half of "
       "what the paper reports for it, or, where it gives no number, below half of what the all-0.9 system "
       "shows; \"early\" and \"later\" in the cycle are the phases of Fig 4's panels (b) k = 4 and (c) k = 8, "
       "± 2 slices; two-intruder numbers are those of the paper's separation 3–4 D.\n\n"
       "The standard errors are block errors (`stats.block_cycles`); a short run cut into blocks shorter than "
-      "the bed's correlation time (docs/ACCURACY.md: about 100 cycles) has optimistic errors, so a verdict of "
+      "the bed's correlation time (docs/ACCURACY.md: about 100 cycles) has optimistic errors, so a verdict "
+      "of "
       "a run of a few tens of seconds is a first look, not a result.\n",
       o.z_hold, o.z_fail, o.error_exponent, 1.0 / -o.error_exponent);
   return b;

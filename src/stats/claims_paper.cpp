@@ -5,6 +5,7 @@
 // phases of Fig 4's panels (b) k = 4 and (c) k = 8, ± 2 slices; the two-intruder numbers are those of the
 // paper's separation, 3–4 D (bin 3).
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "stats/claims.hpp"

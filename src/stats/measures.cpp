@@ -10,6 +10,7 @@ namespace vb::stats {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kShockDraws = 200;  // bootstrap draws of the shock height
 
 // A [bin, slice] table shaped like `like`, NaN everywhere.
 Field table_like(const Field& like, const std::string& name, const std::string& label,
@@ -292,6 +293,57 @@ void single_measures(Analysis& a, const Config& c) {
   a.fields.push_back(std::move(exc));
 }
 
+// The shock front per slice (eos.hpp, shock_front: the rule) from the reference profiles n0_z, k0_z: its
+// height where −dK̄₀/dz has a peak inside the bed, the peak's prominence and significance, and the free
+// surface the rule uses. Figures draw an arrow only where shock_significance ≥ its significance_threshold
+// attribute.
+void shock_measures(Analysis& a, const Config& c) {
+  const Field* n0z = a.find("n0_z");
+  const Field* k0z = a.find("k0_z");
+  if (!n0z || !k0z) return;
+  Axis slices{"slice", "", {}};
+  for (int k = 0; k < c.slices; ++k) slices.coords.push_back(k);
+  auto series = [&](const std::string& name, const std::string& label, const std::string& units) {
+    Field f{name,
+            label,
+            units,
+            {slices},
+            std::vector<double>(c.slices, kNaN),
+            std::vector<double>(c.slices, kNaN),
+            k0z->samples,
+            k0z->n_effective,
+            k0z->attrs};
+    f.attrs.erase("x_averaged");
+    f.attrs["smoothing_binomial_rows"] = 3;
+    f.attrs["significance_threshold"] = kShockSignificance;
+    return f;
+  };
+  Field z = series("shock_z", "shock front height (peak of −dK̄₀/dz inside the bed)", "m");
+  Field prom = series("shock_prominence", "prominence of the −dK̄₀/dz peak", "µJ per pixel per m");
+  Field sig = series("shock_significance", "shock peak prominence / its standard error", "");
+  Field surf = series("bed_surface_z", "free surface (one layer of hosts above it)", "m");
+  sig.error.clear();
+  surf.error.clear();
+  for (int k = 0; k < c.slices; ++k) {
+    std::vector<double> prof(c.nz), err(c.nz), dens(c.nz);
+    for (int r = 0; r < c.nz; ++r) {
+      prof[r] = k0z->value[k * c.nz + r];
+      err[r] = k0z->error[k * c.nz + r];
+      dens[r] = n0z->value[k * c.nz + r];
+    }
+    const ShockFront s =
+        shock_front(prof, err, dens, c.pixel / c.host_diameter, c.z_lo, c.pixel, kShockDraws, 0x5eedULL + k);
+    z.value[k] = s.z;
+    z.error[k] = s.z_error;
+    prom.value[k] = s.prominence;
+    prom.error[k] = s.prominence_error;
+    sig.value[k] = s.significance;
+    surf.value[k] = s.surface;
+  }
+  z.attrs["bootstrap_draws"] = kShockDraws;
+  for (Field* f : {&z, &prom, &sig, &surf}) a.fields.push_back(std::move(*f));
+}
+
 }  // namespace
 
 std::vector<int> columns_within(const Config& c, double lo, double hi) {
@@ -304,6 +356,7 @@ std::vector<int> columns_within(const Config& c, double lo, double hi) {
 }
 
 void add_paper_measures(Analysis& a, const Config& c) {
+  shock_measures(a, c);
   if (c.obs.pair) pair_measures(a, c);
   if (c.obs.single) single_measures(a, c);
 }

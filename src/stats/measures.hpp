@@ -3,6 +3,8 @@
 // series and tables analyse() made and add Fields and Scalars beside them. analyse() calls add_paper_measures
 // last.
 //
+//   the reference (n0_z, k0_z): shock_z, shock_prominence, shock_significance, bed_surface_z [slice], the
+//                                    shock front by the rule of eos.hpp (shock_front)
 //   two intruders (per bin with maps):
 //     force_eos_window [bin, slice]  the EOS force averaged over the MD force's window (k−1, k]: the
 //     trapezoid
