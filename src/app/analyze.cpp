@@ -215,6 +215,19 @@ void print_stats_report(const nlohmann::json& st) {
   if (sc.contains("halo_depth"))
     std::printf("  halo depth (ring D/2+d … 1.5 D): %.4f ± %.4f (n_eff %.0f)\n", num(sc["halo_depth"]["value"]),
                 num(sc["halo_depth"]["error"]), num(sc["halo_depth"]["n_effective"]));
+  if (sc.contains("halo_band_depletion"))
+    std::printf("  halo next to the intruder (its rows, (D+d)/2 … (D+d)/2 + D): %.4f ± %.4f; range %.3g ± %.2g mm; "
+                "excess at 3–6 D %.4f ± %.4f\n",
+                num(sc["halo_band_depletion"]["value"]), num(sc["halo_band_depletion"]["error"]),
+                1e3 * num(sc["halo_band_range"]["value"]), 1e3 * num(sc["halo_band_range"]["error"]),
+                num(sc["halo_band_excess"]["value"]), num(sc["halo_band_excess"]["error"]));
+  if (sc.contains("eos_clip_fired"))
+    std::printf("  EOS clip (n̄ > eos_clip · n_c) at the force pixels: %s\n",
+                num(sc["eos_clip_fired"]["value"]) == 0
+                    ? "never"
+                    : (std::to_string(static_cast<long>(num(sc["eos_clip_fired"]["value"]))) + " of " +
+                       std::to_string(static_cast<long>(num(sc["eos_clip_fired"]["samples"]))) + " values")
+                          .c_str());
   const auto& se = st.contains("series") ? st["series"] : nlohmann::json::object();
   if (se.contains("force_md_mean") && se["force_md_mean"]["value"].size() > 3 &&
       !se["force_md_mean"]["value"][3].is_number()) {
