@@ -92,7 +92,7 @@ std::string pm(double v, double e, const std::string& unit) {
 std::string decide_text(const stats::ClaimResult& r) {
   if (r.verdict != stats::Verdict::undecided) return "";
   if (std::isnan(r.decide_factor)) return "not estimable yet (a value or its error is missing)";
-  if (!std::isfinite(r.decide_factor)) return "not at these values (a quantity sits on its threshold)";
+  if (!std::isfinite(r.decide_factor)) return "never at these values";
   char b[96];
   std::snprintf(b, sizeof b, "at ≈ %.0f s simulated (every run used × %.2g)", r.decide_seconds,
                 r.decide_factor);

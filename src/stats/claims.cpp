@@ -163,6 +163,12 @@ Condition cond_between(const std::string& text, double q, double sigma, double l
   return c;
 }
 
+Condition prerequisite(Condition c) {
+  c.prerequisite = true;
+  c.text = "prerequisite: " + c.text;
+  return c;
+}
+
 Condition cond_all(const std::string& text, const std::vector<Condition>& parts) {
   Condition c{text, kNaN, kNaN, kInf, Verdict::reproduced, kNaN};
   bool any_undecided = false;
@@ -193,6 +199,14 @@ ClaimResult evaluate_claim(const Claim& claim, const std::vector<const ClaimRun*
     r.verdict = Verdict::undecided;
     return r;
   }
+  for (const auto& c : r.conditions)
+    if (c.prerequisite && c.verdict == Verdict::contradicted) {
+      r.verdict = Verdict::undecided;
+      r.significance = std::fabs(c.z);
+      r.decide_factor = r.decide_seconds = kInf;
+      r.note += (r.note.empty() ? "" : "; ") + ("not judged at these values: " + c.text + " fails");
+      return r;
+    }
   const Condition all = cond_all("", r.conditions);
   r.verdict = all.verdict;
   if (r.verdict == Verdict::reproduced) {
@@ -255,7 +269,7 @@ std::vector<ClaimResult> evaluate_claims(const std::vector<ClaimRun>& runs, cons
 }
 
 std::string claims_method_markdown(const ClaimOptions& o) {
-  char b[2400];
+  char b[2800];
   std::snprintf(
       b, sizeof b,
       "### How a claim is judged\n\n"
@@ -278,7 +292,9 @@ std::string claims_method_markdown(const ClaimOptions& o) {
       "longer "
       "reaches the bar it is heading for; the slowest condition sets the time), and *not run* when a system "
       "it "
-      "needs has no run (the table names the preset). The significance is |z| of the weakest condition "
+      "needs has no run (the table names the preset). A comparison whose scale is not there (a prerequisite "
+      "fails: e.g. the all-0.9 system does not cluster) is not judged: undecided, never decided at these "
+      "values. The significance is |z| of the weakest condition "
       "(reproduced) or of the failing one (contradicted). The paper's words become numbers one way "
       "throughout: "
       "\"about / around X\" is a factor of two either way of X; \"no (significant) X\" is X below half of "

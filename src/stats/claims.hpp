@@ -78,7 +78,13 @@ struct Condition {
   double z = 0;  // signed: > 0 towards holding
   Verdict verdict = Verdict::undecided;
   double decide_factor = 0;  // undecided: the factor on every run's length that decides it (inf: never)
+  // A prerequisite sets the scale a comparison needs (the all-0.9 system clusters, the depletion a range is
+  // of): when it fails the claim cannot be judged at these values (undecided, never decided), not
+  // contradicted.
+  bool prerequisite = false;
 };
+// Marks a condition as a prerequisite.
+Condition prerequisite(Condition c);
 
 // Conditions on q ± σ; z_hold/z_fail from the options unless given (a condition over many slices fails at a
 // stricter z). `text` describes the claim's side.

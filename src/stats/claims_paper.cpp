@@ -75,6 +75,11 @@ void fig1_range(const ClaimInput& in, ClaimResult& r) {
   Number range = scalar(run, "halo_band_range", "horizontal range of the depletion");
   range = {range.name, range.value / D, range.error / D, "D"};
   r.numbers.push_back(range);
+  // A range is of a depletion: the one next to the intruder must be there first.
+  const Number dep = scalar(run, "halo_band_depletion", "Δn₁/n̄₀ next to the intruder, cycle-averaged");
+  r.numbers.push_back(dep);
+  r.conditions.push_back(
+      prerequisite(cond_less("a depletion next to the intruder", dep.value, dep.error, 0, opts(in))));
   if (!std::isfinite(range.value))
     r.note = "no range: no depletion next to the intruder, or no zero crossing within W/2";
   r.conditions.push_back(
@@ -210,6 +215,8 @@ void clustering_07(const ClaimInput& in, ClaimResult& r) {
   r.numbers.push_back(c7);
   r.numbers.push_back(c9);
   r.numbers.push_back(d);
+  r.conditions.push_back(
+      prerequisite(cond_greater("the all-0.9 system clusters", c9.value, c9.error, 0, opts(in))));
   r.conditions.push_back(cond_less("below half the 0.9 system's", d.value, d.error, 0, opts(in)));
 }
 
@@ -264,7 +271,8 @@ void deep(const ClaimInput& in, ClaimResult& r) {
   r.numbers.push_back(fd);
   r.numbers.push_back(f10);
   // The scale of an interaction: the ten-layer bed's attraction must itself be established.
-  r.conditions.push_back(cond_greater("ten-layer attraction established", f10.value, f10.error, 0, opts(in)));
+  r.conditions.push_back(
+      prerequisite(cond_greater("the ten-layer bed attracts", f10.value, f10.error, 0, opts(in))));
   const Number hi = difference(fd, f10, 0.5, ""), lo{"", fd.value + 0.5 * f10.value, hi.error, ""};
   r.conditions.push_back(cond_less("below half the ten-layer force", hi.value, hi.error, 0, opts(in)));
   r.conditions.push_back(cond_greater("above minus half of it", lo.value, lo.error, 0, opts(in)));
@@ -308,10 +316,13 @@ const std::vector<Claim>& paper_claims() {
        "Fig 1",
        "The horizontal range of the decrease is about three intruder diameters.",
        "halo_band_range, where the cycle-averaged Δn₁/n̄₀ in the intruder's rows (both sides averaged) first "
-       "crosses zero going out from the contact distance, within a factor of two of 3 D (1.5 … 6 D)",
+       "crosses zero going out from the contact distance, within a factor of two of 3 D (1.5 … 6 D); a "
+       "prerequisite: "
+       "the depletion next to the intruder is there (halo_band_depletion < 0 by 2σ), else the range is not "
+       "judged",
        {sys(1, 0.9)},
        {"paper-one"},
-       {{"halo_band_range"}},
+       {{"halo_band_range", "halo_band_depletion"}},
        fig1_range},
       {"fig1_excess",
        "Fig 1",
@@ -444,7 +455,9 @@ const std::vector<Claim>& paper_claims() {
        "restitution "
        "is 0.7",
        "the excess over the null of the fraction in clusters of ≥ 2 in the 0.7 system below half that of the "
-       "all-0.9 system (errors of both)",
+       "all-0.9 system (errors of both); a prerequisite: the all-0.9 system clusters (excess > 0 by 2σ), "
+       "else there "
+       "is no scale and the claim is not judged",
        {sys(3, 0.7), sys(3, 0.9)},
        {"clustering-e07", "clustering"},
        {{"cluster_clustered_fraction_excess"}, {"cluster_clustered_fraction_excess"}},
@@ -494,7 +507,9 @@ const std::vector<Claim>& paper_claims() {
        "moving freely around the bed. … In both cases the intruders do not interact.",
        "the cycle-averaged MD force at 3–4 D in a bed of at least 20 layers within ± half the ten-layer "
        "bed's "
-       "(all e = 0.9, Γ = 3.6), which must itself be attractive",
+       "(all e = 0.9, Γ = 3.6); a prerequisite: the ten-layer force is attractive (by 2σ), else there is no "
+       "scale "
+       "and the claim is not judged",
        {sys(2, 0.9, 3.6, true), sys(2, 0.9)},
        {"leidenfrost", "paper-two"},
        {mean, mean},

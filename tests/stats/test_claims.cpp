@@ -116,6 +116,7 @@ std::map<std::string, std::function<Runs(Verdict)>> scenarios() {
   };
   s["fig1_range"] = [](Verdict v) {
     Synth r("one", 1, 0.9);
+    r.scalar("halo_band_depletion", -0.05, 0.005);
     if (v == Verdict::reproduced) r.scalar("halo_band_range", 3 * kD, 0.001);
     if (v == Verdict::contradicted) r.scalar("halo_band_range", 10 * kD, 0.001);
     if (v == Verdict::undecided) r.scalar("halo_band_range", 3 * kD, 0.01);
@@ -375,6 +376,30 @@ TEST(Claims, AClaimWithoutItsRunIsNotRunAndNamesThePreset) {
     }
 }
 
+TEST(Claims, AComparisonWithoutItsScaleIsNotJudged) {
+  // The all-0.9 system does not cluster (its excess over the null is negative by 5σ): "no clustering at 0.7"
+  // has no scale, whatever the 0.7 system does; likewise a deep bed against a ten-layer bed that does not
+  // attract, and a range of a halo that is not there.
+  Synth r7("many07", 12, 0.7), r9("many", 12, 0.9);
+  r9.scalar("cluster_clustered_fraction_excess", -0.1, 0.02);
+  r7.scalar("cluster_clustered_fraction_excess", -0.3, 0.01);
+  Synth rd("deep", 2, 0.9, 3.6, 30), r10("two", 2, 0.9);
+  r10.series("force_md_mean", 8, at_bin3(-0.03, 0.003));
+  rd.series("force_md_mean", 8, at_bin3(0.0, 0.002));
+  Synth one("one", 1, 0.9);
+  one.scalar("halo_band_depletion", 0.02, 0.005).scalar("halo_band_range", 0.018, 0.001);
+  const auto results = stats::evaluate_claims({r7.run, r9.run, rd.run, r10.run, one.run});
+  int seen = 0;
+  for (const auto& r : results)
+    if (r.id == "clustering_07" || r.id == "deep_no_interaction" || r.id == "fig1_range") {
+      ++seen;
+      EXPECT_EQ(r.verdict, Verdict::undecided) << r.id;
+      EXPECT_TRUE(std::isinf(r.decide_factor)) << r.id;
+      EXPECT_NE(r.note.find("not judged"), std::string::npos) << r.id << ": " << r.note;
+    }
+  EXPECT_EQ(seen, 3);
+}
+
 TEST(Claims, TheLongestRunOfASystemIsUsed) {
   Synth short_run("short", 2, 0.9, 3.6, 10, 50), long_run("long", 2, 0.9, 3.6, 10, 500);
   short_run.series("force_md_mean", 8, at_bin3(-0.02, 0.005));
@@ -425,7 +450,8 @@ TEST(Claims, ResultsDocExplainsEveryRule) {
   for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) doc.append(buf, n);
   std::fclose(f);
   EXPECT_NE(doc.find(stats::claims_method_markdown()), std::string::npos)
-      << "docs/RESULTS.md lacks the current \"How a claim is judged\": regenerate it (vibrobed claims --markdown)";
+      << "docs/RESULTS.md lacks the current \"How a claim is judged\": regenerate it (vibrobed claims "
+         "--markdown)";
   for (const auto& c : stats::paper_claims())
     EXPECT_NE(doc.find(c.rule), std::string::npos)
         << "docs/RESULTS.md lacks the rule of " << c.id << ": regenerate it (vibrobed claims --markdown)";
