@@ -17,7 +17,7 @@ constexpr int kSlices = 20, kNz = 30, kNx = 100, kBins = 16, kBin = 3;
 constexpr double kTwoPi = 2 * M_PI;
 
 Axis axis(const std::string& name, const std::string& unit, int n, double first, double step) {
-  Axis a{name, unit, {}};
+  Axis a{name, unit, {}, ""};
   for (int i = 0; i < n; ++i) a.coords.push_back(first + i * step);
   return a;
 }

@@ -221,8 +221,7 @@ void single_measures(Analysis& a, const Config& c) {
   const double D = c.intruder_diameter, contact = 0.5 * (D + c.host_diameter);
   const std::vector<int> next = both_sides(c, contact, contact + D);
   const std::vector<int> far = both_sides(c, 3 * D, 6 * D);
-  Axis slices{"slice", "", {}};
-  for (int k = 0; k < c.slices; ++k) slices.coords.push_back(k);
+  const Axis& slices = rel->axes[0];
   Field dep{"halo_band_depletion",
             "Δn₁/n̄₀ next to the intruder, in the rows it occupies",
             "",
@@ -301,8 +300,7 @@ void shock_measures(Analysis& a, const Config& c) {
   const Field* n0z = a.find("n0_z");
   const Field* k0z = a.find("k0_z");
   if (!n0z || !k0z) return;
-  Axis slices{"slice", "", {}};
-  for (int k = 0; k < c.slices; ++k) slices.coords.push_back(k);
+  const Axis& slices = k0z->axes[0];
   auto series = [&](const std::string& name, const std::string& label, const std::string& units) {
     Field f{name,
             label,

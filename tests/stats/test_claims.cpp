@@ -41,7 +41,8 @@ struct Synth {
   Synth(const std::string& dir, int intruders, double e, double gamma = 3.6, double layers = 10,
         double seconds = 100) {
     run.dir = dir;
-    Field meta{"meta", "", "", {Axis{"i", "", {0}}}, {0}, {0}, 0, 0, physics(intruders, e, gamma, layers)};
+    Field meta{
+        "meta", "", "", {Axis{"i", "", {0}, ""}}, {0}, {0}, 0, 0, physics(intruders, e, gamma, layers)};
     run.fields.push_back(meta);
     run.scalars["cycles"] = {"cycles", "", seconds / kPeriod, 0, 0, 0};
   }
@@ -51,7 +52,7 @@ struct Synth {
   }
   // A [n] series from f(i) = (value, error).
   Synth& series(const std::string& name, int n, const std::function<std::pair<double, double>(int)>& f) {
-    Field s{name, name, "", {Axis{"i", "", {}}}, {}, {}, 0, 0, {}};
+    Field s{name, name, "", {Axis{"i", "", {}, ""}}, {}, {}, 0, 0, {}};
     for (int i = 0; i < n; ++i) {
       s.axes[0].coords.push_back(i);
       const auto [v, e] = f(i);
@@ -64,7 +65,8 @@ struct Synth {
   // A [bin, slice] table (8 bins × 20 slices) from f(bin, k).
   Synth& table(const std::string& name, const std::function<std::pair<double, double>(int, int)>& f,
                double offset = 0) {
-    Field t{name, name, "intruder weights", {Axis{"bin", "", {}}, Axis{"slice", "", {}}}, {}, {}, 0, 0, {}};
+    Field t{name, name, "intruder weights", {Axis{"bin", "", {}, ""}, Axis{"slice", "", {}, ""}}, {}, {}, 0,
+            0,    {}};
     for (int b = 0; b < 8; ++b) t.axes[0].coords.push_back(b);
     for (int k = 0; k < 20; ++k) t.axes[1].coords.push_back(k);
     for (int b = 0; b < 8; ++b)
@@ -79,9 +81,6 @@ struct Synth {
   }
 };
 
-auto constant(double v, double e) {
-  return [=](int) { return std::pair{v, e}; };
-}
 auto at_bin3(double v, double e) {
   return [=](int b) { return std::pair{b == 3 ? v : 0.0, e}; };
 }
@@ -264,12 +263,6 @@ std::map<std::string, std::function<Runs(Verdict)>> scenarios() {
   return s;
 }
 
-const stats::Claim& claim(const std::string& id) {
-  for (const auto& c : stats::paper_claims())
-    if (c.id == id) return c;
-  throw std::runtime_error("no claim " + id);
-}
-
 }  // namespace
 
 TEST(Claims, ConditionsHoldFailOrWaitWithTheTimeThatDecidesThem) {
@@ -355,7 +348,9 @@ TEST(Claims, EveryClaimGivesEachVerdictOnFieldsBuiltForIt) {
       EXPECT_EQ(it->verdict, v) << c.id << ": expected " << stats::verdict_name(v) << ", got "
                                 << stats::verdict_name(it->verdict) << " (" << it->note << ")";
       EXPECT_EQ(it->runs.size(), c.systems.size()) << c.id;
-      if (v == Verdict::undecided) EXPECT_GT(it->decide_seconds, 100) << c.id << ": the runs are 100 s long";
+      if (v == Verdict::undecided) {
+        EXPECT_GT(it->decide_seconds, 100) << c.id << ": the runs are 100 s long";
+      }
     }
   }
 }

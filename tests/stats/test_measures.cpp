@@ -20,12 +20,12 @@ stats::Config wide_config(stats::Observers obs, int intruders) {
 }
 
 Axis x_axis(const stats::Config& c) {
-  Axis a{"x", "m", {}};
+  Axis a{"x", "m", {}, ""};
   for (int i = 0; i < c.nx; ++i) a.coords.push_back(c.rel_x_centre(i));
   return a;
 }
 Axis slice_axis(const stats::Config& c) {
-  Axis a{"slice", "", {}};
+  Axis a{"slice", "", {}, ""};
   for (int k = 0; k < c.slices; ++k) a.coords.push_back(k);
   return a;
 }
@@ -78,8 +78,9 @@ TEST(Measures, EosForceOverTheWindowOverTheRowsAndTheClip) {
   const stats::Config c = wide_config({.pair = true}, 2);
   stats::Analysis a;
   const int bins = 4;
-  Field feos{"force_eos", "", "intruder weights", {Axis{"bin", "", {0, 1, 2, 3}}, slice_axis(c)}, {}, {}, 0,
-             0,           {}};
+  Field feos{
+      "force_eos", "", "intruder weights", {Axis{"bin", "", {0, 1, 2, 3}, ""}, slice_axis(c)}, {}, {}, 0,
+      0,           {}};
   for (int b = 0; b < bins; ++b)
     for (int k = 0; k < c.slices; ++k) {
       feos.value.push_back(b == 3 ? k : NAN);
@@ -88,7 +89,7 @@ TEST(Measures, EosForceOverTheWindowOverTheRowsAndTheClip) {
   a.fields.push_back(feos);
   // Bin 3's maps: P = 10 N/m left of the intruder and 4 N/m right of it in the rows of its height (z = 9 mm:
   // rows 3, 4, 5 have centres within 3 mm); n̄ above the clip in one of those pixels at slice 2.
-  Axis z{"z", "m", {}};
+  Axis z{"z", "m", {}, ""};
   for (int r = 0; r < c.nz; ++r) z.coords.push_back(c.z_centre(r));
   Field p2{"p2_b3", "", "N/m", {slice_axis(c), z, x_axis(c)}, {}, {}, 0, 0, {}};
   Field n2 = p2;
