@@ -6,13 +6,13 @@
 
 #include "core/error.hpp"
 #include "stats/eos.hpp"
+#include "stats/measures.hpp"
 
 namespace vb::stats {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kMicro = 1e6;    // J → µJ
-constexpr int kShockDraws = 200;  // bootstrap draws of the shock height
+constexpr double kMicro = 1e6;  // J → µJ
 
 std::size_t plane(const Config& c) {
   return static_cast<std::size_t>(c.nz) * c.nx;
@@ -218,23 +218,6 @@ void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Field& 
   k0z = profile_field("k0_z", "K̄₀(z), x-averaged", "µJ per pixel", c, lab.profile(), 1, kMicro);
   a.fields.push_back(n0z);
   a.fields.push_back(k0z);
-  Field shock = series_field("shock_z", "shock front height", "m", slice_axis(c));
-  for (int k = 0; k < c.slices; ++k) {
-    std::vector<double> prof(c.nz), err(c.nz);
-    for (int r = 0; r < c.nz; ++r) {
-      prof[r] = k0z.value[k * c.nz + r];
-      err[r] = k0z.error[k * c.nz + r];
-    }
-    const ShockEstimate s = shock_estimate(prof, err, c.z_lo, c.pixel, kShockDraws, 0x5eedULL + k);
-    shock.value[k] = s.z;
-    shock.error[k] = s.error;
-  }
-  shock.samples = k0z.samples;
-  shock.n_effective = k0z.n_effective;
-  common_attrs(shock, c);
-  shock.attrs["smoothing_binomial_rows"] = 3;
-  shock.attrs["bootstrap_draws"] = kShockDraws;
-  a.fields.push_back(std::move(shock));
   const double hs = static_cast<double>(c.hosts) * lab.map().weight(0) * c.slices;
   if (hs > 0) add_scalar(a, "overflow_fraction_reference", "", lab.overflow() / hs, 0, 0, hs);
 }
@@ -650,6 +633,7 @@ Analysis analyse(const StatsSet& run_in, const StatsSet* reference_in) {
     if (over / host_samples > 0.01)
       a.notes.push_back("more than 1 % of the hosts were above the grid: raise stats.height");
   }
+  add_paper_measures(a, c);
   return a;
 }
 
