@@ -1,7 +1,7 @@
 # One library per module; links are PRIVATE except where a module's headers expose another module's types
 # (docs/ARCHITECTURE.md: dem sees only core; scene sees core and dem definitions; only app wires modules together).
 
-add_library(vb_core STATIC core/rng.cpp core/hash.cpp core/files.cpp)
+add_library(vb_core STATIC core/rng.cpp core/hash.cpp core/files.cpp core/field_names.cpp)
 target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 
@@ -21,7 +21,8 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET GLOBAL libpng)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
 
-add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp io/png.cpp io/run_lock.cpp)
+add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp io/png.cpp io/run_lock.cpp
+            io/snapshots.cpp)
 target_link_libraries(vb_io PUBLIC vb_core PRIVATE nlohmann_json::nlohmann_json PkgConfig::PNG)
 
 # Renderer (docs/ARCHITECTURE.md, Rendering): OSMesa + GLSL from shaders/ (embedded at build time) + Dear ImGui's OpenGL3 backend,
@@ -45,7 +46,7 @@ endif()
 add_library(vb_render STATIC render/context.cpp render/shader.cpp render/colormap.cpp render/colormap_data.cpp
             render/disks.cpp render/field_layer.cpp render/overlay.cpp render/imgui_backend.cpp render/canvas.cpp
             render/plot.cpp render/markers.cpp render/field_set.cpp render/figure_map.cpp render/figure_force.cpp
-            render/synthetic.cpp render/movie_frame.cpp render/frame_sink.cpp render/compare.cpp
+            render/movie_frame.cpp render/frame_sink.cpp render/compare.cpp
             ${VB_SHADER_CPP})
 target_link_libraries(vb_render PUBLIC vb_core vb_io PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI Threads::Threads)
 target_include_directories(vb_render PRIVATE ${IMGUI_INCLUDEDIR}/backends)
@@ -98,20 +99,34 @@ else()
 endif()
 target_include_directories(vb_mpi INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-add_library(vb_app STATIC app/runner.cpp app/check.cpp app/bench.cpp app/bench_accuracy.cpp app/merge.cpp app/analyze.cpp
-            app/plan.cpp app/outputs.cpp app/snapshots.cpp app/provenance.cpp)
-target_link_libraries(vb_app PUBLIC vb_core PRIVATE vb_dem vb_scene vb_io vb_stats vb_mpi nlohmann_json::nlohmann_json)
-# The renderer's subcommands: render, compare, movie, bench render (and the Sample → ParticleView adapter).
-target_sources(vb_app PRIVATE app/render.cpp app/compare.cpp app/bench_render.cpp app/render_movie.cpp
-               app/render_cli.cpp app/particle_view.cpp)
-target_link_libraries(vb_app PRIVATE vb_render CLI11::CLI11)
-target_sources(vb_app PRIVATE app/serve.cpp app/serve_live.cpp)
-target_link_libraries(vb_app PRIVATE vb_viewer PkgConfig::HTTPLIB)
-# The statistics axis of bench accuracy (error against simulated time) and the measured curve the plan reads;
+# The synthetic bed and Fields of the golden-image tests and `bench render` (not part of the shipped renderer).
+add_library(vb_synthetic STATIC synthetic/synthetic.cpp)
+target_link_libraries(vb_synthetic PUBLIC vb_render vb_core)
+
+# The pipeline: the resolved scene, the one run loop (Schedule with triggered sinks), trajectories and replica
+# sets, the plan and its execution in memory, statistics on disk, movie and snapshot sinks, figures.
 # VB_SOURCE_DIR: where a binary finds assets/accuracy/statistics.json when it is not inside the source tree.
-target_sources(vb_app PRIVATE app/bench_accuracy_stats.cpp app/statistics_curve.cpp)
-set_source_files_properties(app/statistics_curve.cpp PROPERTIES
+add_library(vb_pipeline STATIC pipeline/schedule.cpp pipeline/resolved.cpp pipeline/trajectory.cpp pipeline/run.cpp
+            pipeline/stats_io.cpp pipeline/plan.cpp pipeline/execute.cpp pipeline/output_sinks.cpp
+            pipeline/figures.cpp pipeline/particle_view.cpp pipeline/statistics_curve.cpp pipeline/provenance.cpp)
+target_link_libraries(vb_pipeline PUBLIC vb_core vb_dem vb_scene vb_stats vb_render vb_mpi
+                      nlohmann_json::nlohmann_json PRIVATE vb_io Threads::Threads)
+target_include_directories(vb_pipeline INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+set_source_files_properties(pipeline/statistics_curve.cpp PROPERTIES
   COMPILE_DEFINITIONS "VB_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
-add_executable(vibrobed app/main.cpp)
-target_link_libraries(vibrobed PRIVATE vb_app vb_scene vb_mpi vb_core CLI11::CLI11)
+# The benches (`vibrobed bench`): linked by the program, not by the tests.
+add_library(vb_bench STATIC bench/bench.cpp bench/bench_accuracy.cpp bench/bench_accuracy_stats.cpp
+            bench/bench_render.cpp)
+target_link_libraries(vb_bench PUBLIC vb_pipeline PRIVATE vb_synthetic vb_viewer vb_io PkgConfig::HTTPLIB
+                      Threads::Threads)
+
+# `vibrobed serve`: the viewer over a run folder or a live run.
+add_library(vb_serve STATIC serve/serve.cpp serve/serve_live.cpp)
+target_link_libraries(vb_serve PUBLIC vb_pipeline vb_viewer PRIVATE vb_io Threads::Threads)
+
+# The command line: registration and the commands' entry points.
+add_executable(vibrobed app/main.cpp app/render_cli.cpp app/plan_commands.cpp app/stats_commands.cpp app/render.cpp
+               app/render_movie.cpp app/compare.cpp)
+target_link_libraries(vibrobed PRIVATE vb_pipeline vb_bench vb_serve vb_viewer vb_render vb_io vb_scene vb_mpi
+                      vb_core CLI11::CLI11)

@@ -6,7 +6,7 @@ set(VB_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 # One binary per tier; each test carries its tier as a CTest label.
 function(vb_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE vb_app vb_scene vb_dem vb_io vb_core GTest::gtest_main
+  target_link_libraries(${name} PRIVATE vb_pipeline vb_scene vb_dem vb_io vb_core GTest::gtest_main
                         tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE VB_TEST_DATA="${VB_TEST_DATA}"
@@ -29,6 +29,8 @@ vb_test(test_stability stability stability/test_hard_cases.cpp stability/test_fu
 # bench accuracy's statistics axis: the σ(T) fit and the plan reading the curve (unit), a short real run (physics).
 vb_test(test_statistics_curve unit plan/test_statistics_curve.cpp)
 vb_test(test_statistics_curve_run physics stats/test_statistics_curve_run.cpp)
+# The one test of a bench's own measurement: it links the bench library, which the other tests do not.
+target_link_libraries(test_statistics_curve_run PRIVATE vb_bench)
 
 add_test(NAME cli.resume_equivalence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_equivalence.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_resume)
@@ -45,7 +47,7 @@ set_tests_properties(cli.hostile_input PROPERTIES LABELS unit TIMEOUT 300)
 # golden images in tests/golden/, frame sink, render/compare commands). scripts/update-golden regenerates goldens.
 function(vb_render_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE vb_render vb_io vb_core GTest::gtest_main PkgConfig::PNG)
+  target_link_libraries(${name} PRIVATE vb_synthetic vb_render vb_io vb_core GTest::gtest_main PkgConfig::PNG)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/render)
   target_compile_definitions(${name} PRIVATE VB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VB_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
@@ -68,7 +70,7 @@ target_compile_definitions(test_viewer PRIVATE VB_TEST_DATA="${VB_TEST_DATA}")
 vb_render_test(test_viewer_server unit viewer/test_server.cpp)
 target_link_libraries(test_viewer_server PRIVATE vb_viewer PkgConfig::HTTPLIB)
 add_executable(viewer_fixture viewer/fixture.cpp)
-target_link_libraries(viewer_fixture PRIVATE vb_render vb_io vb_core)
+target_link_libraries(viewer_fixture PRIVATE vb_synthetic vb_render vb_io vb_core)
 
 # End to end in Debian's headless Chromium through playwright-core (tests/browser; scripts/setup --with-browser
 # installs both). Exit 77 = skipped, with the reason printed, when either is missing.

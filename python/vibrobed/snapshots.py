@@ -1,6 +1,8 @@
-"""Particle snapshots as `vibrobed run` exports them ([[export]] format = "vtk" or "lammps", src/app/snapshots.cpp):
-VTK PolyData (.vtp, ASCII data arrays) listed in a .pvd collection, and LAMMPS text dumps. The bed is 2D: x is
-horizontal (periodic), the height is the VTK/LAMMPS y coordinate, the third coordinate is 0."""
+"""Particle snapshots as `vibrobed run` exports them ([[export]] format = "vtk" or "lammps", src/io/snapshots.cpp):
+VTK PolyData (.vtp: raw appended binary data arrays by default, ASCII with export.encoding = "ascii") listed in a
+.pvd collection, and LAMMPS text dumps. The bed is 2D: x is horizontal (periodic), the height is the VTK/LAMMPS
+y coordinate, the third coordinate is 0. Both formats count time from the drive's start (TIME, s) and steps as
+drive steps (TIMESTEP)."""
 
 import os
 import xml.etree.ElementTree as ET
@@ -29,29 +31,58 @@ class Snapshot:
         return f"Snapshot({len(self)} particles, time={self.time}, step={self.step})"
 
 
-def _array(node, components):
-    if node.get("format", "ascii") != "ascii":
-        raise ValueError(f"DataArray {node.get('Name')!r} is {node.get('format')!r}; this reader reads ASCII arrays")
-    values = np.array(node.text.split(), dtype=float)
+_VTK_TYPES = {"Float64": "<f8", "Float32": "<f4", "Int64": "<i8", "Int32": "<i4", "UInt64": "<u8", "UInt32": "<u4",
+              "UInt8": "u1", "Int8": "i1"}
+
+
+def _array(node, components, blob=b"", header="UInt32"):
+    fmt = node.get("format", "ascii")
+    if fmt == "ascii":
+        values = np.array(node.text.split(), dtype=float)
+    elif fmt == "appended":
+        # Raw appended data: at `offset` past the "_", a byte count (header_type), then the values.
+        head = np.dtype(_VTK_TYPES[header])
+        offset = int(node.get("offset"))
+        count = int(np.frombuffer(blob, head, 1, offset)[0])
+        kind = np.dtype(_VTK_TYPES[node.get("type")])
+        values = np.frombuffer(blob, kind, count // kind.itemsize, offset + head.itemsize).astype(float)
+    else:
+        raise ValueError(f"DataArray {node.get('Name')!r} is {fmt!r}; this reader reads ascii and raw appended arrays")
     return values.reshape(-1, components) if components > 1 else values
 
 
 def read_vtp(path, time=None):
-    """One .vtp file: points, velocity, radius and species."""
-    root = ET.parse(path).getroot()
+    """One .vtp file: points, velocity, radius, species and ids; its step and floor height (field data) where it
+    has them."""
+    with open(path, "rb") as f:
+        raw = f.read()
+    blob = b""
+    marker = b'<AppendedData encoding="raw">'
+    at = raw.find(marker)
+    if at >= 0:
+        blob = raw[raw.index(b"_", at + len(marker)) + 1:]
+        raw = raw[:at] + b"</VTKFile>"
+    root = ET.fromstring(raw)
+    header = root.get("header_type", "UInt32")
     piece = root.find("./PolyData/Piece")
     if piece is None:
         raise ValueError(f"{path} is not VTK PolyData")
     n = int(piece.get("NumberOfPoints"))
-    points = _array(piece.find("./Points/DataArray"), 3)
+    points = _array(piece.find("./Points/DataArray"), 3, blob, header)
     data = {a.get("Name"): a for a in piece.findall("./PointData/DataArray")}
-    velocity = _array(data["velocity"], 3)
-    radius = _array(data["radius"], 1)
-    species = _array(data["species"], 1).astype(int)
-    ids = _array(data["id"], 1).astype(int) if "id" in data else None
+    velocity = _array(data["velocity"], 3, blob, header)
+    radius = _array(data["radius"], 1, blob, header)
+    species = _array(data["species"], 1, blob, header).astype(int)
+    ids = _array(data["id"], 1, blob, header).astype(int) if "id" in data else None
+    field = {a.get("Name"): float(a.text) for a in root.findall("./PolyData/FieldData/DataArray")}
+    if time is None and "TIME" in field:
+        time = field["TIME"]
     if not (len(points) == len(velocity) == len(radius) == len(species) == n):
         raise ValueError(f"{path}: arrays of different lengths (NumberOfPoints = {n})")
-    return Snapshot(points[:, 0], points[:, 1], velocity[:, 0], velocity[:, 1], radius, species, ids, time)
+    step = int(field["step"]) if "step" in field else None
+    snap = Snapshot(points[:, 0], points[:, 1], velocity[:, 0], velocity[:, 1], radius, species, ids, time, step)
+    snap.floor_z = field.get("floor_z")
+    return snap
 
 
 def read_pvd(path):

@@ -1,5 +1,8 @@
 #pragma once
-#include <cstdint>
+// The entry points of the `vibrobed` subcommands that are not the renderer's (app/render_commands.hpp), the
+// benches' (bench/bench.hpp) or the viewer's (serve/serve.hpp). They are called from main.cpp only: the
+// pipeline calls the stages themselves, never a command.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,31 +12,17 @@ namespace vb::app {
 
 int check_command(const scene::SceneDef& s);
 
-struct BenchOptions {
-  bool json = false;
-  bool static_bed = false;
-  std::int64_t steps = 0;  // 0: choose from a time budget
-  double seconds = 3.0;    // wall seconds of measurement when steps = 0
-  bool observers = false;  // also time the step with every Fig 1–5 observer attached
-  double settle_seconds = -1;  // s of undriven settling first (−1: 0.5, or 1.5 for --static)
-  std::int64_t warmup_cycles = 30;  // driven cycles before timing (vibrated bed)
-  std::vector<std::string> sets;    // scene overrides, e.g. run.skin=0.2
-};
-int bench_throughput(const BenchOptions& o);
+// `vibrobed plan SCENE [--json] [--target-error E]`.
+int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets, bool json,
+                 std::optional<double> target_error, const std::string& out_dir);
 
-struct AccuracyOptions {
-  bool json = false;
-  bool quick = false;     // shortened sweep and statistics (under ten minutes together)
-  std::string markdown;   // also write the sweep's markdown table to this file
-  std::string plot;       // also draw error against cost into this PNG
-  std::string only;       // "sweep" (integrators × time steps), "stats" (error against simulated time), "": both
-  double stats_seconds = 0;           // s, longest simulated time per statistics quantity (0: 16, or 213 in full)
-  std::vector<std::string> sets;      // scene overrides for the statistics part (default: the paper's bed)
-  std::string stats_markdown;         // the statistics table, fits and target costs
-  std::string stats_plot;             // error against simulated time, log–log, into this PNG
-  std::string plan_data;              // the curve the plan uses (assets/accuracy/statistics.json)
-  std::string from_data;              // no simulation: the statistics table and plot from this data file
-};
-int bench_accuracy(const AccuracyOptions& o);
+// Merges the statistics of runs of the same physics (seeds may differ) into OUT, refusing runs whose physics or
+// statistics grid differ (naming the difference). Returns the exit status.
+int merge_command(const std::string& out, const std::vector<std::string>& dirs,
+                  const std::optional<std::string>& reference);
+
+// Recomputes DIR/fields and the "stats" part of DIR/summary.json from the saved accumulators, no simulation.
+// The reference defaults to the scene's stats.reference.
+int analyze_command(const std::string& dir, const std::optional<std::string>& reference);
 
 }  // namespace vb::app

@@ -5,15 +5,15 @@
 #include <string>
 
 #include "app/commands.hpp"
-#include "app/merge.hpp"
-#include "app/plan.hpp"
 #include "app/render_commands.hpp"
-#include "app/runner.hpp"
-#include "app/serve.hpp"
+#include "bench/bench.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "mpi/comm.hpp"
+#include "pipeline/resolved.hpp"
+#include "pipeline/run.hpp"
 #include "scene/load.hpp"
+#include "serve/serve.hpp"
 
 namespace {
 // An MPI job's rank ends the whole job on an error (every rank, with the message), so that no rank waits for
@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
                        std::string("vibrobed ") + vb::kVersion + " (commit " + vb::kCommit + ")");
   app.require_subcommand(1);
 
-  vb::app::RunOptions ro;
+  vb::pipeline::RunOptions ro;
   std::string scene_path;
   auto* run = app.add_subcommand("run", "simulate a scene (default: the built-in paper bed with two intruders)");
   run->add_option("scene", scene_path, "scene file (TOML)");
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   auto* keys = app.add_subcommand("keys", "list every scene key with its unit, default and range");
   keys->add_flag("--markdown", keys_markdown, "as the markdown reference (docs/scenes.md)");
 
-  vb::app::BenchOptions bo;
+  vb::bench::ThroughputOptions bo;
   auto* bench = app.add_subcommand("bench", "benchmarks");
   bench->require_subcommand(1);
   auto* tp = bench->add_subcommand("throughput", "ns per particle-step of the paper's bed on one thread");
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   tp->add_option("--settle-seconds", bo.settle_seconds, "undriven settling before timing (s)");
   tp->add_option("--warmup-cycles", bo.warmup_cycles, "driven cycles before timing");
   tp->add_option("--set", bo.sets, "override a key of the default scene, e.g. run.skin=0.2")->take_all();
-  vb::app::AccuracyOptions ao;
+  vb::bench::AccuracyOptions ao;
   auto* acc = bench->add_subcommand("accuracy", "error against cost over time step and integrator");
   acc->add_flag("--json", ao.json, "print JSON rows");
   acc->add_flag("--quick", ao.quick, "shortened sweep");
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   acc->add_option("--set", ao.sets, "override a key of the statistics part's bed, e.g. bed.hosts=200")->take_all();
   vb::app::RenderCli render_cli(app, *bench);
 
-  vb::app::ServeOptions so;
+  vb::serve::ServeOptions so;
   std::string serve_seconds;
   auto* serve = app.add_subcommand("serve", "explore a run (DIR) or a live simulation (SCENE) in a web browser");
   serve->add_option("target", so.target, "run folder with fields/, or a scene file (default: the built-in scene, live)");
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
       if (!scene_path.empty()) ro.scene_path = scene_path;
       if (run->count("--cycles")) ro.cycles = run_cycles;
       if (run->count("--seconds")) ro.seconds = run_seconds;
-      return vb::app::run_scene(ro);
+      return vb::pipeline::run(ro);
     }
     if (*plan)
       return vb::app::plan_command(plan_scene.empty() ? std::nullopt : std::optional<std::string>(plan_scene),
@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
                                    plan_target_opt->count() ? std::optional<double>(plan_target) : std::nullopt,
                                    plan_out);
     if (*check) {
-      auto s = vb::app::resolve_scene(check_path.empty() ? std::nullopt : std::optional<std::string>(check_path),
+      auto s = vb::pipeline::load_scene(check_path.empty() ? std::nullopt : std::optional<std::string>(check_path),
                                       check_sets);
       return vb::app::check_command(s);
     }
@@ -171,12 +171,12 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    if (*tp) return vb::app::bench_throughput(bo);
-    if (*acc) return vb::app::bench_accuracy(ao);
+    if (*tp) return vb::bench::bench_throughput(bo);
+    if (*acc) return vb::bench::bench_accuracy(ao);
     if (auto rc = render_cli.dispatch()) return *rc;
     if (*serve) {
       if (serve->count("--seconds")) so.seconds = serve_seconds;
-      return vb::app::serve_command(so);
+      return vb::serve::serve_command(so);
     }
     auto opt_str = [](const std::string& v) { return v.empty() ? std::nullopt : std::optional<std::string>(v); };
     if (*merge) return vb::app::merge_command(merge_out, merge_dirs, opt_str(merge_ref));

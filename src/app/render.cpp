@@ -4,7 +4,9 @@
 
 #include "app/render_commands.hpp"
 #include "core/error.hpp"
+#include "core/field_names.hpp"
 #include "io/atomic_file.hpp"
+#include "pipeline/figures.hpp"
 #include "render/figure.hpp"
 #include "viewer/source.hpp"
 #include "viewer/view_frame.hpp"
@@ -13,7 +15,7 @@ namespace vb::app {
 namespace {
 
 std::string bin_suffix(const std::string& field, int bin) {
-  const render::FieldKind k = render::parse_field_name(field);
+  const fields::MapName k = fields::parse_map(field);
   return k.known && k.intruders == 2 && k.bin < 0 ? field + "_b" + std::to_string(bin) : field;
 }
 
@@ -22,7 +24,7 @@ std::string bin_suffix(const std::string& field, int bin) {
 namespace {
 
 // The view a viewer saved, drawn alone: the pixels the viewer showed outside its panel.
-int render_view_command(const RenderOptions& o) {
+int render_saved_view(const RenderOptions& o) {
   if (!o.field.empty() || !o.with.empty())
     throw Error("--view draws the saved view; leave out --field and --with (the view names its field)");
   viewer::ViewState v = viewer::read_view(o.view);
@@ -53,7 +55,7 @@ int render_view_command(const RenderOptions& o) {
 int render_command(const RenderOptions& o) {
   if (!std::filesystem::is_directory(o.dir))
     throw Error("run folder " + o.dir + " does not exist: give the --out folder of a finished run");
-  if (!o.view.empty()) return render_view_command(o);
+  if (!o.view.empty()) return render_saved_view(o);
   render::FieldSet run = render::FieldSet::load(o.dir);
   std::optional<render::FieldSet> other;
   if (!o.with.empty()) other = render::FieldSet::load(o.with);
@@ -99,28 +101,19 @@ int render_command(const RenderOptions& o) {
   std::printf("vibrobed render: OpenGL %s on %s\n", canvas.gl().version().c_str(),
               canvas.gl().renderer().c_str());
   for (const auto& name : names) {
-    io::Image img;
-    if (name == "force") {
-      render::ForceFigureOptions fo;
-      fo.bin = o.bin;
-      if (o.width) fo.width = o.width;
-      if (o.height) fo.height = o.height;
-      img = render::render_force_figure(canvas, run, other ? &*other : nullptr, fo);
-    } else {
-      render::MapFigureOptions mo;
-      mo.field = name;
-      mo.slices = o.slices;
-      if (o.width) mo.width = o.width;
-      if (!o.colormap.empty()) mo.colormap = render::colormap_by_name(o.colormap);
-      mo.limit = o.limit;
-      mo.smooth = o.smooth;
-      mo.arrows = o.arrows == "on"    ? render::Toggle::on
-                  : o.arrows == "off" ? render::Toggle::off
-                                      : render::Toggle::automatic;
-      mo.layers = o.layers;
-      mo.margin_d = o.margin;
-      img = render::render_map_figure(canvas, run, mo);
-    }
+    scene::FigureSpec f;
+    f.field = name;
+    f.slices = o.slices;
+    f.bin = o.bin;
+    f.width = o.width;
+    f.height = o.height;
+    f.colormap = o.colormap;
+    f.limit = o.limit;
+    f.smooth = o.smooth;
+    f.arrows = o.arrows;
+    f.layers = o.layers;
+    f.margin = o.margin;
+    const io::Image img = pipeline::draw_figure(canvas, run, f, other ? &*other : nullptr);
     std::string path = o.out;
     if (path.empty()) {
       io::make_dirs(o.dir + "/figures");

@@ -53,18 +53,24 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
   movie_cmd_ =
       app.add_subcommand("movie", "simulate a scene and write movie frames (and movie.mp4 with ffmpeg)");
   auto* m = movie_cmd_;
+  scene::MovieSpec& mv = movie_.movie;
   m->add_option("scene", movie_scene_, "scene file (TOML); default: the built-in scene");
   m->add_option("--set", movie_.sets, "override a scene key")->take_all();
   m->add_option("--out,-o", movie_.out_dir, "output folder (default out/<scene name>)");
-  m->add_option("--seconds", movie_.seconds, "simulated seconds to record after settling");
-  m->add_option("--rate", movie_.rate, "samples per simulated second (600: one per phase slice)");
-  m->add_option("--fps", movie_.fps, "playback frames per second of movie.mp4");
-  m->add_option("--size", movie_.size, "frame size, even, e.g. 1280x720");
-  m->add_flag("--speed", movie_.speed, "colour hosts by speed");
-  m->add_flag("--bar", movie_.bar, "phase bar instead of the dial");
-  m->add_option("--underlay", movie_.underlay, "map drawn under the disks (e.g. n0), from --fields");
-  m->add_option("--fields", movie_.fields, "run folder holding the underlay's fields/ (default --out)");
-  m->add_flag("--no-mp4", movie_no_mp4_, "frames only");
+  // Any of these replaces the scene's [[movie]] sections by one movie made from the flags.
+  movie_flags_ = {
+      m->add_option("--start", mv.start, "simulated seconds after measurement begins"),
+      m->add_option("--seconds", mv.seconds, "simulated seconds to record"),
+      m->add_option("--rate", mv.rate, "samples per simulated second (600: one per phase slice)"),
+      m->add_option("--fps", mv.fps, "playback frames per second of movie.mp4"),
+      m->add_option("--size", mv.size, "frame size, even, e.g. 1280x720"),
+      m->add_flag("--speed", mv.speed, "colour hosts by speed"),
+      m->add_flag("--bar", mv.bar, "phase bar instead of the dial"),
+      m->add_option("--underlay", mv.underlay, "map under the disks (dk2, dn1, n0, …): this run's statistics, or --fields"),
+      m->add_option("--underlay-statistics", mv.underlay_statistics, "final (a second pass) or running (as they accumulate)"),
+      m->add_option("--layers", mv.layers, "height shown in host diameters (0: the whole width)"),
+      m->add_flag("--no-mp4", movie_no_mp4_, "frames only")};
+  m->add_option("--fields", movie_.fields, "run folder whose fields/ the underlay is drawn from");
   m->add_flag("--quiet,-q", movie_.quiet, "no progress");
 }
 
@@ -74,10 +80,11 @@ std::optional<int> RenderCli::dispatch() {
     return render_command(render_);
   }
   if (*compare_cmd_) return compare_command(compare_);
-  if (*bench_cmd_) return bench_render(bench_);
+  if (*bench_cmd_) return bench::bench_render(bench_);
   if (*movie_cmd_) {
     if (!movie_scene_.empty()) movie_.scene_path = movie_scene_;
-    movie_.mp4 = !movie_no_mp4_;
+    movie_.movie.mp4 = !movie_no_mp4_;
+    for (const CLI::Option* f : movie_flags_) movie_.flags |= f->count() > 0;
     return movie_command(movie_);
   }
   return std::nullopt;

@@ -1,11 +1,16 @@
 #pragma once
-// The renderer's subcommands: render (figures from saved Fields), compare (images), bench render, movie.
+// The renderer's subcommands: render (figures from saved Fields), compare (images), movie; and the registration
+// of those and of `bench render` on the command line.
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "bench/bench.hpp"
+#include "scene/outputs.hpp"
+
 namespace CLI {
 class App;
+class Option;
 }
 
 namespace vb::app {
@@ -36,29 +41,16 @@ struct CompareOptions {
 };
 int compare_command(const CompareOptions& o);
 
-struct BenchRenderOptions {
-  bool json = false;
-  int frames = 0;      // 0: as many as fit in `seconds`
-  double seconds = 3;  // per measurement
-  std::string dir;     // where the PNG run writes (default: a temporary folder, removed after)
-  int encoders = 2;    // PNG encoder threads of the frame sink
-};
-int bench_render(const BenchRenderOptions& o);
-
+// `vibrobed movie SCENE`: the scene's [[movie]] sections (or one movie from the flags, which replace them),
+// planned and executed like `vibrobed run` (an underlay of this scene's statistics runs them; --fields draws it
+// from another run's).
 struct MovieOptions {
   std::optional<std::string> scene_path;
   std::vector<std::string> sets;
   std::string out_dir;  // default out/<scene>
-  double seconds = 1;   // driven seconds recorded
-  double rate = 600;    // samples per simulated second (600 = one per phase slice)
-  std::string rate_name = "--rate";  // what errors about the rate name (a scene's movie: [[movie]] rate)
-  double fps = 30;
-  std::string size = "1280x720";
-  bool speed = false;    // colour hosts by speed
-  bool bar = false;      // phase bar instead of the dial
-  std::string underlay;  // field name under the disks, from --fields
-  std::string fields;    // folder holding fields/ (default: --out)
-  bool mp4 = true;
+  scene::MovieSpec movie;  // from the flags
+  bool flags = false;      // some movie flag was given: one movie from them instead of the scene's
+  std::string fields;      // folder holding the underlay's fields/ (default: this run's statistics)
   bool quiet = false;
 };
 int movie_command(const MovieOptions& o);
@@ -74,10 +66,11 @@ class RenderCli {
   RenderOptions render_;
   double render_limit_ = 0;
   CompareOptions compare_;
-  BenchRenderOptions bench_;
+  bench::RenderOptions bench_;
   MovieOptions movie_;
   std::string movie_scene_;
   bool movie_no_mp4_ = false;
+  std::vector<CLI::Option*> movie_flags_;
   CLI::App *render_cmd_ = nullptr, *compare_cmd_ = nullptr, *bench_cmd_ = nullptr, *movie_cmd_ = nullptr;
 };
 

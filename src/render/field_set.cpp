@@ -1,7 +1,6 @@
 #include "render/field_set.hpp"
 
 #include <cmath>
-#include <regex>
 
 #include "core/error.hpp"
 #include "io/npy.hpp"
@@ -51,19 +50,6 @@ bool FieldSet::has_attr(const std::string& key) const {
   for (const auto& f : fields_)
     if (f.attrs.count(key)) return true;
   return false;
-}
-
-FieldKind parse_field_name(const std::string& name) {
-  static const std::regex re("^(d?)([nkp])([012])(?:_b([0-9]+))?$");
-  std::smatch m;
-  FieldKind k;
-  if (!std::regex_match(name, m, re)) return k;
-  k.known = true;
-  k.delta = m[1].length() > 0;
-  k.quantity = m[2].str()[0];
-  k.intruders = m[3].str()[0] - '0';
-  if (m[4].matched) k.bin = std::stoi(m[4].str());
-  return k;
 }
 
 void require_map(const Field& f) {

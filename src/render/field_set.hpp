@@ -34,16 +34,6 @@ class FieldSet {
   std::string source_, label_;
 };
 
-// What a field's name says: [d]{n,k,p}{0,1,2}[_b<K>], e.g. dn1, k0, dk2_b3.
-struct FieldKind {
-  bool known = false;
-  bool delta = false;
-  char quantity = '?';  // 'n', 'k' or 'p'
-  int intruders = 0;
-  int bin = -1;
-};
-FieldKind parse_field_name(const std::string& name);
-
 // Checks that f is a map [slice, z, x] with evenly spaced coordinates; throws naming what is wrong.
 void require_map(const Field& f);
 // One slice of a map as a grid whose edges lie half a pixel beyond the first and last centres.

@@ -26,6 +26,9 @@ struct MapFigureOptions {
 };
 
 io::Image render_map_figure(Canvas& c, const FieldSet& fields, const MapFigureOptions& opt);
+// What render_map_figure refuses before it looks at any field: the width (200–8000 px), no slices, panels too
+// narrow for their number. Throws vb::Error saying which and what to change.
+void check_map_figure(const MapFigureOptions& opt);
 
 struct ForceFigureOptions {
   int bin = -1;  // separation bin; −1: default_bin()
@@ -36,6 +39,8 @@ struct ForceFigureOptions {
 // and, when given, of `other` (the e = 0.9 and e = 0.7 runs).
 io::Image render_force_figure(Canvas& c, const FieldSet& run, const FieldSet* other,
                               const ForceFigureOptions& opt);
+// The force figure's size limits (300–8000 × 200–8000 px), before any field is read.
+void check_force_figure(const ForceFigureOptions& opt);
 
 // "ωt = 0.4π": the phase of slice k of `slices`.
 std::string phase_text(int k, int slices);

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
 #include "render/figure.hpp"
 #include "render/plot.hpp"
 
@@ -82,7 +83,7 @@ bool bin_has_data(const Field& table, int bin) {
 int default_bin(const FieldSet& fs, const Field& table) {
   if (table.axes.size() != 2 || table.axes[0].name != "bin")
     throw Error("field '" + table.name + "' has no bin axis");
-  const double target = 3.5 * fs.attr("intruder_diameter_m", 6e-3, &table);
+  const double target = (fields::kDefaultBin + 0.5) * fs.attr("intruder_diameter_m", 6e-3, &table);
   const auto c = bin_centres(fs, table);
   int best = -1;
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -91,6 +92,11 @@ int default_bin(const FieldSet& fs, const Field& table) {
       best = b;
   }
   return best < 0 ? 0 : best;
+}
+
+void check_force_figure(const ForceFigureOptions& opt) {
+  if (opt.width < 300 || opt.height < 200 || opt.width > 8000 || opt.height > 8000)
+    throw Error("force figure size must be 300–8000 × 200–8000 px");
 }
 
 io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* other,
@@ -115,8 +121,7 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
                 "with data: " +
                 (have.empty() ? "none (a longer run is needed)" : have));
   }
-  if (opt.width < 300 || opt.height < 200 || opt.width > 8000 || opt.height > 8000)
-    throw Error("force figure size must be 300–8000 × 200–8000 px");
+  check_force_figure(opt);
   const double d_int = run.attr("intruder_diameter_m", 6e-3, &table);
   const double centre = bin_centres(run, table)[bin];
 

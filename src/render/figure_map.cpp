@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
 #include "render/figure.hpp"
 #include "render/markers.hpp"
 
@@ -31,13 +32,13 @@ std::string phase_text(int k, int slices) {
 
 // Intruder heights of a map's frame: intruder_z, or intruder_z_b<K> for a two-intruder bin.
 const Field* intruder_heights(const FieldSet& fs, const Field& map) {
-  const FieldKind kind = parse_field_name(map.name);
+  const fields::MapName kind = fields::parse_map(map.name);
   if (kind.intruders == 0) return nullptr;
   return fs.find(kind.intruders == 2 ? "intruder_z_b" + std::to_string(kind.bin) : "intruder_z");
 }
 
 double right_intruder_x(const FieldSet& fs, const Field& map) {
-  const FieldKind kind = parse_field_name(map.name);
+  const fields::MapName kind = fields::parse_map(map.name);
   if (kind.intruders != 2) return 0;
   // The right intruder of a two-intruder bin sits at the bin's centre (its position is blurred by the
   // binning).
@@ -48,7 +49,7 @@ double right_intruder_x(const FieldSet& fs, const Field& map) {
 
 std::vector<double> shown_values(const FieldSet& fs, const Field& f, const std::vector<int>& slices, double x0,
                                  double x1, double z0, double z1) {
-  const FieldKind kind = parse_field_name(f.name);
+  const fields::MapName kind = fields::parse_map(f.name);
   const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
   const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
   const double sep = right_intruder_x(fs, f);
@@ -76,17 +77,43 @@ std::vector<double> shown_values(const FieldSet& fs, const Field& f, const std::
   return shown;
 }
 
+namespace {
+// Layout (px): everything scales with the font, which scales with the width.
+struct MapLayout {
+  float font, left, gap, right, top, pw;
+};
+MapLayout map_layout(const MapFigureOptions& opt) {
+  const int n = static_cast<int>(opt.slices.size());
+  MapLayout l;
+  l.font = std::clamp(opt.width / 95.0f, 10.0f, 20.0f);
+  l.left = 5.6f * l.font;
+  l.gap = 0.9f * l.font;
+  l.right = 1.0f * l.font;
+  l.top = 2.0f * l.font;
+  l.pw = (opt.width - l.left - l.right - (n - 1) * l.gap) / n;
+  return l;
+}
+}  // namespace
+
+void check_map_figure(const MapFigureOptions& opt) {
+  if (opt.width < 200 || opt.width > 8000)
+    throw Error("figure width " + std::to_string(opt.width) + " px is out of range: 200–8000 px");
+  if (opt.slices.empty()) throw Error("--slices is empty: give slice numbers such as 0,4,8,12,16");
+  if (map_layout(opt).pw < 20)
+    throw Error("figure too narrow for " + std::to_string(opt.slices.size()) +
+                " panels (each needs 20 px): raise the width or show fewer slices");
+}
+
 io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt) {
   const Field& f = fs.require(opt.field, "the map figure");
   require_map(f);
-  if (opt.slices.empty()) throw Error("--slices is empty: give slice numbers such as 0,4,8,12,16");
+  check_map_figure(opt);
   const int nslices = static_cast<int>(f.axes[0].size());
   for (int k : opt.slices)
     if (k < 0 || k >= nslices)
       throw Error("slice " + std::to_string(k) + " is outside field '" + f.name + "' (slices 0–" +
                   std::to_string(nslices - 1) + ")");
-  if (opt.width < 200 || opt.width > 8000) throw Error("figure width must be 200–8000 px");
-  const FieldKind kind = parse_field_name(f.name);
+  const fields::MapName kind = fields::parse_map(f.name);
   const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
   const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
 
@@ -122,11 +149,8 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
 
   // Layout (px). Everything scales with the font, which scales with the width.
   const int n = static_cast<int>(opt.slices.size());
-  const float font = std::clamp(opt.width / 95.0f, 10.0f, 20.0f);
-  const float left = 5.6f * font, gap = 0.9f * font, right = 1.0f * font;
-  const float top = 2.0f * font;
-  const float pw = (opt.width - left - right - (n - 1) * gap) / n;
-  if (pw < 20) throw Error("figure too narrow for " + std::to_string(n) + " panels: raise --width");
+  const MapLayout lay = map_layout(opt);
+  const float font = lay.font, left = lay.left, gap = lay.gap, top = lay.top, pw = lay.pw;
   const float ph = std::round(pw * static_cast<float>((w.z1 - w.z0) / (w.x1 - w.x0)));
   const float axis_h = 3.1f * font, bar_h = 0.9f * font;
   const int height = static_cast<int>(std::ceil(top + ph + axis_h + 0.5f * font + bar_h + 3.4f * font));

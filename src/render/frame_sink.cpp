@@ -61,19 +61,33 @@ void FrameSink::rethrow() {
   if (error_) std::rethrow_exception(error_);
 }
 
-void FrameSink::push(const ParticleView& p, const Underlay* u) {
+bool FrameSink::exists(std::int64_t i) const {
+  return io::file_exists(frame_path(i));
+}
+
+void FrameSink::push(const ParticleView& p, const Underlay* u, double camera_x, std::int64_t index) {
   rethrow();
+  if (index >= 0) next_ = index;
   const std::int64_t i = next_++;
-  if (io::file_exists(frame_path(i))) {
+  if (exists(i)) {
     ++skipped_;
     return;
   }
-  io::Image img = render_movie_frame(canvas_, p, opt_.style, u);
+  io::Image img = render_movie_frame(canvas_, p, opt_.style, u, camera_x);
   std::unique_lock<std::mutex> lock(mu_);
   cv_.wait(lock, [&] { return queue_.size() < static_cast<std::size_t>(opt_.queue_depth) || error_; });
   if (error_) std::rethrow_exception(error_);
   queue_.push_back({i, std::move(img)});
+  ++in_flight_;
   cv_.notify_all();
+}
+
+void FrameSink::drain() {
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [&] { return in_flight_ == 0 || error_; });
+  }
+  rethrow();
 }
 
 void FrameSink::encoder_loop() {
@@ -91,6 +105,8 @@ void FrameSink::encoder_loop() {
       io::write_png(frame_path(job.index), job.image, io::PngOptions::movie());
       std::lock_guard<std::mutex> lock(mu_);
       ++written_;
+      --in_flight_;
+      cv_.notify_all();
     } catch (...) {
       std::lock_guard<std::mutex> lock(mu_);
       error_ = std::current_exception();
@@ -112,7 +128,7 @@ void FrameSink::stop() {
   encoders_.clear();
 }
 
-std::string FrameSink::ffmpeg_command() const {
+std::string FrameSink::ffmpeg_line() const {
   char fps[32];
   std::snprintf(fps, sizeof fps, "%g", opt_.fps);
   return std::string("ffmpeg -y -framerate ") + fps + " -i '" + opt_.dir +
@@ -127,7 +143,7 @@ std::string FrameSink::finish() {
   const std::string ffmpeg = find_on_path("ffmpeg");
   if (ffmpeg.empty()) {
     std::printf("ffmpeg is not installed: %lld frames are in %s/frames; make the movie with\n  %s\n",
-                static_cast<long long>(next_), opt_.dir.c_str(), ffmpeg_command().c_str());
+                static_cast<long long>(next_), opt_.dir.c_str(), ffmpeg_line().c_str());
     return "";
   }
   // Into a temporary name first, so an interrupted encode never leaves a truncated movie.mp4.
@@ -144,12 +160,12 @@ std::string FrameSink::finish() {
   argv.push_back(nullptr);
   pid_t pid = 0;
   if (posix_spawn(&pid, ffmpeg.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    throw Error("cannot start " + ffmpeg + "; make the movie by hand: " + ffmpeg_command());
+    throw Error("cannot start " + ffmpeg + "; make the movie by hand: " + ffmpeg_line());
   int status = 0;
   if (::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::filesystem::remove(tmp);
     throw Error("ffmpeg failed to encode " + out +
-                " (is libx264 available?); the frames are kept; try: " + ffmpeg_command());
+                " (is libx264 available?); the frames are kept; try: " + ffmpeg_line());
   }
   std::filesystem::rename(tmp, out);
   return out;

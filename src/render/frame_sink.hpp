@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <deque>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -35,8 +36,20 @@ class FrameSink {
   FrameSink(const FrameSink&) = delete;
   FrameSink& operator=(const FrameSink&) = delete;
 
-  // The next frame. Rethrows an error of the encoder thread (e.g. a full disk).
-  void push(const ParticleView& p, const Underlay* u = nullptr);
+  // The next frame, or frame `index` (the numbering goes on from there: a run resumed after its first
+  // frames). camera_x: the framed view's centre (render_movie_frame). Rethrows an error of the encoder thread
+  // (e.g. a full disk).
+  void push(const ParticleView& p, const Underlay* u = nullptr,
+            double camera_x = std::numeric_limits<double>::quiet_NaN(), std::int64_t index = -1);
+  // Frame i is on disk already: the caller need not build it (push skips it too), and counts it with skip().
+  bool exists(std::int64_t i) const;
+  void skip(std::int64_t i) {
+    next_ = i + 1;
+    ++skipped_;
+  }
+  const MovieStyle& style() const { return opt_.style; }
+  // Waits until every frame pushed so far is on disk.
+  void drain();
   // Waits for every frame, then makes the movie (or prints how). Returns the movie's path, or "" if none.
   std::string finish();
 
@@ -45,7 +58,7 @@ class FrameSink {
   std::int64_t written() const;
   std::string frame_path(std::int64_t i) const;
   // The ffmpeg command that turns the frames into movie.mp4 (H.264, yuv420p).
-  std::string ffmpeg_command() const;
+  std::string ffmpeg_line() const;
 
  private:
   struct Job {
@@ -58,7 +71,7 @@ class FrameSink {
 
   Canvas& canvas_;
   FrameSinkOptions opt_;
-  std::int64_t next_ = 0, skipped_ = 0, written_ = 0;
+  std::int64_t next_ = 0, skipped_ = 0, written_ = 0, in_flight_ = 0;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Job> queue_;

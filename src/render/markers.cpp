@@ -48,8 +48,28 @@ void colorbar(Canvas& cv, const ColorbarSpec& s) {
     o.line({x, s.px.bottom()}, {x, s.px.bottom() + 0.35f * s.font}, ink, 1);
     o.text({x, s.px.bottom() + 0.45f * s.font}, s.font, format_number(t, decimals), ink, Align::centre);
   }
+  // Saturated ends: a triangle in the end colour pointing outwards, outlined like the ramp.
+  const Colormap& cm = colormap(s.map);
+  const float tw = 0.9f * s.px.h, cy = s.px.centre().y;
+  for (int side = 0; side < 2; ++side) {
+    if (!(side ? s.saturated_hi : s.saturated_lo)) continue;
+    const float base = side ? s.px.right() + 2 : s.px.x - 2, dir = side ? 1.f : -1.f;
+    const Vec2f a{base + dir * tw, cy}, b{base, s.px.y - 1}, c{base, s.px.bottom() + 1};
+    o.triangle_filled(a, b, c, cm.at(side ? 1.0 : 0.0));
+    const std::vector<Vec2f> edge = {a, b, c};
+    o.polyline(edge, ink, 1, true);
+  }
   if (!s.label.empty())
     o.text({s.px.centre().x, s.px.bottom() + 1.75f * s.font}, 1.1f * s.font, s.label, ink, Align::centre);
+}
+
+void shock_line(Overlay& o, const View& v, double z, float arrow_px, Rgba c) {
+  if (!std::isfinite(z) || z < std::min(v.z0, v.z1) || z > std::max(v.z0, v.z1)) return;
+  const float y = std::round(v.to_px_y(z)) + 0.5f;
+  const std::vector<Vec2f> pts = {{v.px.x + arrow_px, y}, {v.px.right(), y}};
+  o.dashed_polyline(pts, Rgba::hex(0xffffff, 0.85f), 3.5f, 9, 5);
+  o.dashed_polyline(pts, c, 1.5f, 9, 5);
+  shock_arrow(o, v, z, Side::left, arrow_px, c);
 }
 
 }  // namespace vb::render

@@ -23,7 +23,13 @@ struct ColorbarSpec {
   Limits limits;
   std::string label;  // with units, e.g. "Δn₁ [hosts per pixel]"
   float font = 15;
+  // Values beyond the limits were clipped to the end colours: a triangle in that colour marks each such end.
+  bool saturated_lo = false, saturated_hi = false;
 };
 void colorbar(Canvas& c, const ColorbarSpec& s);
+
+// A horizontal marker across the view at height z (m): a dashed line with a white halo and an arrow at the left
+// edge (the shock front of a movie frame). Nothing when z is not finite or outside the view.
+void shock_line(Overlay& o, const View& v, double z, float arrow_px, Rgba c);
 
 }  // namespace vb::render

@@ -52,15 +52,21 @@ void check_movie_size(int width, int height) {
                 " is not allowed: both sides must be even (H.264 in yuv420p) and 64–8192 px, e.g. 1280x720");
 }
 
-io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle& s, const Underlay* u) {
+io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle& s, const Underlay* u,
+                             double camera_x) {
   check_movie_size(s.width, s.height);
   if (!(p.width > 0)) throw Error("movie frame: the particle view has no box width");
   const float font = std::max(11.0f, std::round(s.height / 40.0f));  // px; readable on small frames too
   const float header = std::round(3.2f * font);
-  const float ppm = s.width / static_cast<float>(p.width);  // px per m
+  // px per m: the framed height down the frame, or (a box narrower than that view) the whole box width across.
+  const float framed_ppm = (s.height - header) / static_cast<float>(s.z_hi - s.z_lo);
+  const bool framed = std::isfinite(s.z_hi) && s.z_hi > s.z_lo && s.width / framed_ppm < p.width;
+  const float ppm = framed ? framed_ppm : s.width / static_cast<float>(p.width);
+  const double shown_w = s.width / ppm;
+  const double x0 = framed ? (std::isfinite(camera_x) ? camera_x : 0.5 * p.width) - 0.5 * shown_w : 0.0;
   const View v{{0, header, static_cast<float>(s.width), s.height - header},
-               0,
-               p.width,
+               x0,
+               framed ? x0 + shown_w : p.width,
                s.z_lo,
                s.z_lo + (s.height - header) / ppm};
   // The header keeps the clear colour: the GL layers are clipped to the bed below it, and the colorbar's ramp
@@ -70,39 +76,58 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
 
   if (u && u->field) {
     const int ns = static_cast<int>(u->field->axes[0].size());
-    const int k = p.slice >= 0 ? p.slice % ns : static_cast<int>(std::lround(p.phase * ns)) % ns;
+    const int k = u->slice >= 0 ? u->slice % ns
+                  : p.slice >= 0 ? p.slice % ns
+                                 : static_cast<int>(std::lround(p.phase * ns)) % ns;
     Grid g = map_grid(*u->field, k);
     FieldStyle st = u->style;
-    if (u->follow_intruder)
-      for (std::size_t i = 0; i < p.species.size(); ++i)
-        if (p.species[i] == 1) {
-          g.x0 += p.x[i];
-          g.x1 += p.x[i];
-          break;
-        }
+    if (u->follow_intruder) {
+      double origin = u->x_origin;
+      for (std::size_t i = 0; i < p.species.size() && !std::isfinite(origin); ++i)
+        if (p.species[i] == 1) origin = p.x[i];
+      if (std::isfinite(origin)) {
+        g.x0 += origin;
+        g.x1 += origin;
+      }
+    }
     st.periodic_x = std::fabs((g.x1 - g.x0) - p.width) < 1e-6 * p.width;
     st.over = kBackground;
     c.draw_field(v, g, st);
   }
 
-  // Disks, with copies across the periodic seam for those that straddle it.
+  // Disks, with copies across the periodic seam for those that straddle it (framed: each disk's image nearest
+  // the view, and its neighbours where they reach into it).
   std::vector<Disk> disks;
   disks.reserve(p.x.size() + 64);
   const Colormap& cm = colormap(s.scalar_map);
   const bool by_scalar = s.colour_by_scalar && p.scalar.size() == p.x.size();
   const double span = s.scalar_limits.hi - s.scalar_limits.lo;
+  const bool see_through = s.host_alpha < 1;
   for (std::size_t i = 0; i < p.x.size(); ++i) {
     const std::uint8_t sp = p.species.empty() ? 0 : p.species[i];
     Rgba col = by_scalar && sp == 0 ? cm.at((p.scalar[i] - s.scalar_limits.lo) / span) : species_colour(sp);
-    const auto x = static_cast<float>(p.x[i]), z = static_cast<float>(p.z[i]),
-               r = static_cast<float>(p.radius[i]);
+    if (see_through && sp == 0) col = col.with_alpha(s.host_alpha);
+    const auto z = static_cast<float>(p.z[i]), r = static_cast<float>(p.radius[i]);
+    if (framed) {
+      const double xr = x0 + (p.x[i] - x0) - p.width * std::floor((p.x[i] - x0) / p.width);
+      for (double xi : {xr - p.width, xr, xr + p.width})
+        if (xi + p.radius[i] >= v.x0 && xi - p.radius[i] <= v.x1) disks.push_back({static_cast<float>(xi), z, r, col});
+      continue;
+    }
+    const auto x = static_cast<float>(p.x[i]);
     disks.push_back({x, z, r, col});
     if (p.x[i] < p.radius[i]) disks.push_back({x + static_cast<float>(p.width), z, r, col});
     if (p.x[i] > p.width - p.radius[i]) disks.push_back({x - static_cast<float>(p.width), z, r, col});
   }
   DiskStyle ds;
   ds.edge_px = ppm * 2e-3f > 8 ? 1.0f : 0.0f;  // outlines only where disks are big enough to show them
+  if (see_through) {
+    ds.edge_px = std::max(1.0f, std::min(2.0f, ppm * 1.5e-4f));
+    ds.edge = Rgba::hex(0x1a1a1a, 0.7f);
+  }
   c.draw_disks(v, disks, ds);
+  if (u && u->field && std::isfinite(u->shock_z))
+    shock_line(o, v, u->shock_z, std::min(1.8f * font, 0.25f * v.px.h), kInk);
 
   // The floor, then the header's contents.
   const float fy = v.to_px_y(p.floor_z);
@@ -147,13 +172,21 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
   xr -= bar_px + 2 * font;
   std::vector<ColorbarSpec> bars;
   if (by_scalar) bars.push_back({{}, s.scalar_map, s.scalar_limits, s.scalar_label, 0.7f * font});
-  if (u && u->field) bars.push_back({{}, u->style.colormap, u->style.limits, u->label, 0.7f * font});
+  if (u && u->field)
+    bars.push_back({{}, u->style.colormap, u->style.limits, u->label, 0.7f * font, u->saturated_lo, u->saturated_hi});
   for (ColorbarSpec& cb : bars) {
     const float w = std::round(8 * font);
     if (xr - w < x) break;  // no room on a narrow frame: the colour scale is left out rather than overlapped
     cb.px = {std::round(xr - w), std::round(0.3f * font), w, std::round(0.6f * font)};
     colorbar(c, cb);
     xr -= w + 2 * font;
+  }
+  if (u && u->field && !u->note.empty()) {
+    const float nf = 0.8f * font;
+    const Vec2f ts = o.text_size(nf, u->note);
+    o.rect_filled({s.width - ts.x - 1.0f * font, header + 0.25f * font, ts.x + 0.6f * font, ts.y + 0.3f * font},
+                  Rgba::hex(0xffffff, 0.75f));
+    o.text({s.width - 0.7f * font, header + 0.4f * font}, nf, u->note, kInk, Align::right, VAlign::top);
   }
   return c.finish();
 }

@@ -1,6 +1,9 @@
 #pragma once
-// One movie frame of the bed: disks (by species or by a per-particle quantity) over an optional field
-// underlay, the floor, and a header with the time, a phase dial or bar, a scale bar and a colorbar.
+// One movie frame of the bed: disks (by species or by a per-particle quantity) over an optional map underlay
+// (the frame's own phase slice of a phase-resolved map, following the intruder for intruder-relative maps,
+// with the shock front of that slice), the floor, and a header with the time, a phase dial or bar, a scale
+// bar and colour bars.
+#include <limits>
 #include <string>
 
 #include "core/field.hpp"
@@ -12,7 +15,12 @@ namespace vb::render {
 
 struct MovieStyle {
   int width = 1280, height = 720;  // px, even (H.264 in yuv420p needs even sizes)
-  double z_lo = -4e-3;             // m at the bottom of the view; the top follows from the aspect
+  double z_lo = -4e-3;             // m at the bottom of the view
+  // m at the top: the bed framed, its width shown following from the aspect around the frame's camera_x; NaN:
+  // the whole box width shown, the top following from the aspect.
+  double z_hi = std::numeric_limits<double>::quiet_NaN();
+  // < 1: hosts drawn translucent with an outline, so that an underlay reads through them.
+  float host_alpha = 1;
   bool colour_by_scalar = false;   // colour disks by ParticleView::scalar instead of species
   std::string scalar_label = "speed [m/s]";
   Limits scalar_limits{0, 0.5};  // fixed for the whole movie
@@ -26,14 +34,20 @@ struct MovieStyle {
 struct Underlay {
   const Field* field = nullptr;
   FieldStyle style;
-  bool follow_intruder = false;  // the map's x is relative to the first intruder (species 1)
+  bool follow_intruder = false;  // the map's x is relative to an intruder: at x_origin (m), else the first one
+  double x_origin = std::numeric_limits<double>::quiet_NaN();
+  int slice = -1;                // slice shown; −1: the frame's own
   std::string label;             // colorbar label with units
+  double shock_z = std::numeric_limits<double>::quiet_NaN();  // m, the shock front of the slice (NaN: none)
+  bool saturated_lo = false, saturated_hi = false;            // shown values beyond the limits
+  std::string note;  // e.g. the statistics behind the map, shown under the header
 };
 
 // Throws vb::Error for odd or tiny sizes.
 void check_movie_size(int width, int height);
 
-io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle& s,
-                             const Underlay* u = nullptr);
+// camera_x: the centre (m) of the framed view (MovieStyle::z_hi set); NaN: the box's centre.
+io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle& s, const Underlay* u = nullptr,
+                             double camera_x = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace vb::render

@@ -1,6 +1,6 @@
 #pragma once
 // What the renderer needs of a particle snapshot, independent of the DEM core: the app adapts dem::Sample to
-// it (src/app/particle_view.cpp); tests and benchmarks fill it with synthetic beds.
+// it (src/pipeline/particle_view.cpp); tests and benchmarks fill it with synthetic beds.
 #include <cstdint>
 #include <span>
 

@@ -56,6 +56,13 @@ std::string text(const toml::node& n, const std::string& where,
   return *v;
 }
 
+// A figure side in px: 0 (the default) or what the renderer draws (render/figure.hpp: 200 … 8000).
+int figure_side(const toml::node& n, const std::string& where) {
+  const int v = integer(n, where, 0, 8000);
+  if (v != 0 && v < 200) throw Error(where + " = " + std::to_string(v) + " is out of range: allowed 0 (default) or 200 … 8000");
+  return v;
+}
+
 template <class Spec>
 struct OutKey {
   std::string key, unit, def, range, doc;
@@ -106,10 +113,10 @@ const std::vector<OutKey<FigureSpec>>& figure_keys() {
        [](F& f, const toml::node& n, const std::string& w) { f.layers = integer(n, w, 1, 1000); }},
       {"margin", "D", "3.5", "0 … 1000", "width shown beyond the intruders, in intruder diameters",
        [](F& f, const toml::node& n, const std::string& w) { f.margin = number(n, w, 0, 1000); }},
-      {"width", "px", "0", "0 … 8192", "figure width (0: the figure's default)",
-       [](F& f, const toml::node& n, const std::string& w) { f.width = integer(n, w, 0, 8192); }},
-      {"height", "px", "0", "0 … 8192", "figure height of the force figure (0: its default)",
-       [](F& f, const toml::node& n, const std::string& w) { f.height = integer(n, w, 0, 8192); }},
+      {"width", "px", "0", "0, or 200 … 8000", "figure width (0: the figure's default)",
+       [](F& f, const toml::node& n, const std::string& w) { f.width = figure_side(n, w); }},
+      {"height", "px", "0", "0, or 200 … 8000", "figure height of the force figure (0: its default)",
+       [](F& f, const toml::node& n, const std::string& w) { f.height = figure_side(n, w); }},
       {"with", "", "''", "folder",
        "second run folder for the force inset, e.g. the e = 0.7 run (relative to the working directory)",
        [](F& f, const toml::node& n, const std::string& w) { f.with = text(n, w); }},
@@ -128,7 +135,10 @@ const std::vector<OutKey<FigureSpec>>& figure_keys() {
 const std::vector<OutKey<MovieSpec>>& movie_keys() {
   using M = MovieSpec;
   static const std::vector<OutKey<M>> k = {
-      {"seconds", "s", "1", "> 0 … 100000", "simulated time recorded after settling",
+      {"start", "s", "0", "0 … 100000",
+       "where the movie begins, in simulated seconds after measurement begins (whole cycles)",
+       [](M& m, const toml::node& n, const std::string& w) { m.start = number(n, w, 0, 1e5); }},
+      {"seconds", "s", "1", "> 0 … 100000", "simulated time recorded",
        [](M& m, const toml::node& n, const std::string& w) {
          m.seconds = number(n, w, 0, 1e5);
          if (!(m.seconds > 0)) throw Error(w + " must be positive");
@@ -157,9 +167,26 @@ const std::vector<OutKey<MovieSpec>>& movie_keys() {
        [](M& m, const toml::node& n, const std::string& w) { m.speed = boolean(n, w); }},
       {"bar", "", "false", "true/false", "phase bar instead of the dial",
        [](M& m, const toml::node& n, const std::string& w) { m.bar = boolean(n, w); }},
-      {"underlay", "", "''", "field name",
-       "map drawn under the disks (e.g. n0, dn2_b3), from the run's fields",
+      {"underlay", "", "''", "map name",
+       "map drawn under the disks at the frame's phase slice (dk2, dn1, n0, …; a two-intruder map without _b<K> "
+       "shows the bin of the frame's separation), with the shock front of that slice",
        [](M& m, const toml::node& n, const std::string& w) { m.underlay = text(n, w); }},
+      {"underlay_statistics", "", "'final'", "final | running",
+       "final: the finished statistics, drawn in a second pass after the analysis; running: the statistics as "
+       "they accumulate (one pass; the movie must lie inside the measured window)",
+       [](M& m, const toml::node& n, const std::string& w) {
+         m.underlay_statistics = text(n, w, {"final", "running"});
+       }},
+      {"underlay_cycles", "", "30", "1 … 100000", "running: measured cycles between updates of the map",
+       [](M& m, const toml::node& n, const std::string& w) { m.underlay_cycles = integer(n, w, 1, 100000); }},
+      {"limit", "", "(derived)", "> 0",
+       "colour limit of the underlay: ±L for Δ maps, the top for the others (default: the figures' rule, fixed "
+       "for the whole movie; values beyond it saturate, marked on the colour bar)",
+       [](M& m, const toml::node& n, const std::string& w) { m.limit = number(n, w, 1e-300, 1e300); }},
+      {"layers", "d", "15", "0 … 1000",
+       "height shown, in host diameters above the floor's lowest position; the camera then follows the "
+       "intruders (0: the whole width, the height following from the frame's aspect)",
+       [](M& m, const toml::node& n, const std::string& w) { m.layers = integer(n, w, 0, 1000); }},
       {"mp4", "", "true", "true/false",
        "also encode movie.mp4 (when ffmpeg is installed; else the command is printed)",
        [](M& m, const toml::node& n, const std::string& w) { m.mp4 = boolean(n, w); }},
@@ -176,7 +203,13 @@ const std::vector<OutKey<ExportSpec>>& export_keys() {
        [](E& e, const toml::node& n, const std::string& w) {
          e.format = text(n, w, {"npy", "vtk", "lammps"});
        }},
-      {"seconds", "s", "1", "> 0 … 100000", "vtk, lammps: simulated time of snapshots after settling",
+      {"start", "s", "0", "0 … 100000",
+       "vtk, lammps: first snapshot, in simulated seconds after measurement begins (whole cycles)",
+       [](E& e, const toml::node& n, const std::string& w) { e.start = number(n, w, 0, 1e5); }},
+      {"encoding", "", "'binary'", "binary | ascii",
+       "vtk: binary (appended raw data, compact and exact) or ascii (readable text, 17 digits)",
+       [](E& e, const toml::node& n, const std::string& w) { e.encoding = text(n, w, {"binary", "ascii"}); }},
+      {"seconds", "s", "1", "> 0 … 100000", "vtk, lammps: simulated time of snapshots",
        [](E& e, const toml::node& n, const std::string& w) {
          e.seconds = number(n, w, 0, 1e5);
          if (!(e.seconds > 0)) throw Error(w + " must be positive");

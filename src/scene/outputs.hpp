@@ -24,15 +24,21 @@ struct FigureSpec {
   std::vector<std::string> labels;  // legend names of this run and `with`
 };
 
-// A slow-motion movie of the intruder scene (simulated again from the same seed; frames/ and movie.mp4).
+// A slow-motion movie of the scene (frames/ and movie.mp4): it rides on the run's own trajectory when its window
+// lies inside it; an underlay of the finished statistics takes a second pass after the analysis.
 struct MovieSpec {
-  double seconds = 1;             // s simulated, after settling
+  double start = 0;               // s after measurement begins (whole cycles)
+  double seconds = 1;             // s simulated
   double rate = 600;              // samples per simulated second (600: one per phase slice at 30 Hz)
   double fps = 30;                // playback frames per second
   std::string size = "1280x720";  // px, even
   bool speed = false;             // colour hosts by speed
   bool bar = false;               // phase bar instead of the dial
-  std::string underlay;           // field drawn under the disks (from the run's fields)
+  std::string underlay;           // map drawn under the disks (dk2, dn1, n0, …: the frame's own phase slice)
+  std::string underlay_statistics = "final";  // final: a second pass; running: as they accumulate (one pass)
+  int underlay_cycles = 30;       // running: measured cycles between updates of the map
+  std::optional<double> limit;    // colour limit of the underlay (default: the figures' rule, fixed per movie)
+  int layers = 15;                // height shown, host diameters above the floor's lowest position (0: all)
   bool mp4 = true;                // also movie.mp4 when ffmpeg is installed
 };
 
@@ -42,6 +48,8 @@ struct ExportSpec {
   std::vector<std::string> fields;  // npy: empty means every field the run wrote
   double seconds = 1;               // vtk, lammps: s simulated after settling
   double rate = 30;                 // vtk, lammps: snapshots per simulated second
+  double start = 0;                 // vtk, lammps: s after measurement begins (whole cycles)
+  std::string encoding = "binary";  // vtk: binary (appended raw data) or ascii
   bool snapshots() const { return format != "npy"; }
 };
 

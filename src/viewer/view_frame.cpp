@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
 #include "render/figure.hpp"
 #include "render/markers.hpp"
 
@@ -86,7 +87,7 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   if (v.slice < 0 || v.slice >= slices)
     throw Error("slice " + std::to_string(v.slice) + " is outside field '" + f->name + "' (slices 0–" +
                 std::to_string(slices - 1) + ")");
-  const render::FieldKind kind = render::parse_field_name(f->name);
+  const fields::MapName kind = fields::parse_map(f->name);
   const render::View view = camera_window(*f, v, mr);
   geo.map = view;
   geo.field = f->name;

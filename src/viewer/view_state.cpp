@@ -10,30 +10,25 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
 #include "render/colormap.hpp"
 #include "render/field_set.hpp"
 
 namespace vb::viewer {
 namespace {
 
-const std::vector<std::string> kQuantities = {"n", "k", "p", "dn", "dk"};
-
-std::string name_of(const std::string& q, int intruders, int bin) {
-  std::string n = q + std::to_string(intruders);
-  if (intruders == 2) n += "_b" + std::to_string(bin);
-  return n;
-}
+const std::vector<std::string>& kQuantities = fields::quantities();
 
 // A map the viewer can show: a known [d]{n,k,p}{0,1,2}[_bK] name with three axes.
 bool is_map(const Field& f) {
-  const render::FieldKind k = render::parse_field_name(f.name);
+  const fields::MapName k = fields::parse_map(f.name);
   return k.known && f.axes.size() == 3 && (k.intruders < 2 || k.bin >= 0);
 }
 
 }  // namespace
 
 std::string ViewState::field_name() const {
-  return name_of(quantity, intruders, bin);
+  return fields::map_name(quantity, intruders, intruders == 2 ? bin : -1);
 }
 
 Available available(const render::FieldSet& fs, const ViewState& v) {
@@ -43,7 +38,7 @@ Available available(const render::FieldSet& fs, const ViewState& v) {
   for (const auto& name : fs.names()) {
     const Field* f = fs.find(name);
     if (!f || !is_map(*f)) continue;
-    const render::FieldKind k = render::parse_field_name(name);
+    const fields::MapName k = fields::parse_map(name);
     frames.insert(k.intruders);
     if (k.intruders != v.intruders) continue;
     if (k.intruders == 2) bins.insert(k.bin);

@@ -66,7 +66,7 @@ printf '[[particle]]\nspecies = "host"\nx = 0.01\nz = 0.01\nvz = 1e300\n' > fast
 expect_error "vz = 1e+300 is out of range" run fast.toml --out m5
 [ "$(echo "$out" | wc -c)" -lt 300 ] || fail "the particle error prints a 300-digit number: $out"
 printf '[scene]\nname = "rate"\n[[movie]]\nseconds = 0.05\nrate = 7\nsize = "320x240"\n' > rate.toml
-expect_error "[[movie]] rate = 7" run rate.toml --out m6
+expect_error "movie[0].rate = 7" run rate.toml --out m6
 echo "$out" | grep -q -- "--rate" && fail "the movie.rate error names --rate: $out"
 
 # Defect 4: a second run into a folder in use is refused, naming the holder; a killed run's lock is stale.

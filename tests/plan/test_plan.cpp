@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/plan.hpp"
+#include "pipeline/plan.hpp"
 #include "core/error.hpp"
 #include "scene/load.hpp"
 
@@ -24,11 +24,10 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-app::Plan plan_of(const std::string& text) {
-  app::PlanOptions o;
+pipeline::Plan plan_of(const std::string& text) {
+  pipeline::PlanOptions o;
   o.root = testing::TempDir() + "/plan_root";
-  o.measure = false;  // the cost's throughput is not under test here; no calibration run
-  return app::make_plan(scene::load_scene_text(text, "s.toml"), o.root + "/run", o);
+  return pipeline::make_plan(scene::load_scene_text(text, "s.toml"), o.root + "/run", o);
 }
 
 bool mentions(const std::vector<std::string>& v, const std::string& word) {
@@ -94,8 +93,8 @@ TEST(Plan, DisksOnlyMovieHasNoAccumulatorsAndNoReference) {
   EXPECT_TRUE(p.observers.empty());
   EXPECT_FALSE(p.reference);
   EXPECT_EQ(p.memory_bytes, 0);
-  ASSERT_EQ(p.runs.size(), 1u);
-  EXPECT_EQ(p.runs[0].what, "movie");
+  ASSERT_EQ(p.trajectories.size(), 1u);
+  EXPECT_EQ(p.trajectories[0].what, "movie");
   EXPECT_EQ(p.frames, 120);
 }
 
@@ -141,7 +140,7 @@ TEST(Plan, ReferenceIsSharedAndIgnoresOutputsAndIntruders) {
 TEST(Plan, CostAndErrorScaleWithTheRunLength) {
   const auto a = plan_of("[run]\nseconds = 50\n[[figure]]\nfield = \"dn2\"\n");
   const auto b = plan_of("[run]\nseconds = 200\n[[figure]]\nfield = \"dn2\"\n");
-  EXPECT_GT(b.runs[0].steps, 3 * a.runs[0].steps);
+  EXPECT_GT(b.trajectories[0].steps, 3 * a.trajectories[0].steps);
   EXPECT_NEAR(a.halo_depth_error / b.halo_depth_error, 2.0, 1e-9);
   EXPECT_GT(a.memory_bytes, 1e6);
 }
@@ -153,13 +152,27 @@ TEST(Plan, EveryPresetPlans) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".toml") continue;
     SCOPED_TRACE(e.path().string());
-    const auto s = scene::load_scene_file(e.path().string());
-    app::PlanOptions o;
+    auto s = scene::load_scene_file(e.path().string());
+    pipeline::PlanOptions o;
     o.root = testing::TempDir() + "/plan_root";
-    o.measure = false;
-    const auto p = app::make_plan(s, o.root + "/" + s.name, o);
+    for (auto& f : s.outputs.figures) {
+      if (f.with.empty()) continue;
+      // A second run for the inset is checked before anything is simulated; here it stands in for out/fig5.
+      const std::string with = o.root + "/with_run";
+      std::filesystem::create_directories(with + "/fields");
+      std::filesystem::remove(with + "/fields/index.json");
+      f.with = with;
+      try {
+        pipeline::make_plan(s, o.root + "/" + s.name, o);
+        FAIL() << "a missing `with` run was accepted";
+      } catch (const Error& err) {
+        EXPECT_NE(std::string(err.what()).find(".with = '" + with + "'"), std::string::npos) << err.what();
+      }
+      std::ofstream(with + "/fields/index.json") << "[]\n";
+    }
+    const auto p = pipeline::make_plan(s, o.root + "/" + s.name, o);
     EXPECT_FALSE(s.outputs.empty());
-    EXPECT_FALSE(p.runs.empty());
+    EXPECT_FALSE(p.trajectories.empty());
     EXPECT_GT(p.wall_s, 0);
     ++n;
   }

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/runner.hpp"
+#include "pipeline/run.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,11 +36,11 @@ std::string slurp(const fs::path& p) {
 int run_text(const std::string& name, const std::string& text) {
   const fs::path scene = root() / (name + ".toml");
   std::ofstream(scene) << text;
-  vb::app::RunOptions o;
+  vb::pipeline::RunOptions o;
   o.scene_path = scene.string();
   o.out_dir = (root() / name).string();
   o.quiet = true;
-  return vb::app::run_scene(o);
+  return vb::pipeline::run(o);
 }
 
 class PlanRun : public testing::Test {

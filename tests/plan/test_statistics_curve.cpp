@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "app/plan.hpp"
-#include "app/statistics_curve.hpp"
+#include "pipeline/plan.hpp"
+#include "pipeline/statistics_curve.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "scene/load.hpp"
@@ -45,13 +45,12 @@ std::string data_file(const std::string& name, double halo, double force) {
   return path;
 }
 
-app::Plan plan_with(const std::string& text, std::optional<std::string> data, std::optional<double> target = {}) {
-  app::PlanOptions o;
+pipeline::Plan plan_with(const std::string& text, std::optional<std::string> data, std::optional<double> target = {}) {
+  pipeline::PlanOptions o;
   o.root = testing::TempDir() + "/curve_plan_root";
-  o.measure = false;
   o.statistics_data = std::move(data);
   o.target_error = target;
-  return app::make_plan(scene::load_scene_text(text, "s.toml"), o.root + "/run", o);
+  return pipeline::make_plan(scene::load_scene_text(text, "s.toml"), o.root + "/run", o);
 }
 
 const std::string kOne = "[intruders]\ncount = 1\n[run]\nseconds = 100\n[[figure]]\nfield = \"dn1\"\n";
@@ -61,9 +60,9 @@ const std::string kTwo = "[run]\nseconds = 100\n[[figure]]\nfield = \"force\"\n"
 
 TEST(ErrorCurveFit, ExactPowerLawsGiveTheirExponent) {
   for (double p : {-0.5, -0.3, -0.7}) {
-    std::vector<app::ErrorPoint> pts;
+    std::vector<pipeline::ErrorPoint> pts;
     for (double t = 4; t <= 256; t *= 2) pts.push_back({t, 0.08 * std::pow(t, p), t});
-    const app::ErrorFit f = app::fit_error_curve(pts);
+    const pipeline::ErrorFit f = pipeline::fit_error_curve(pts);
     EXPECT_EQ(f.points, pts.size());
     EXPECT_NEAR(f.exponent, p, 1e-12);
     if (p == -0.5) {
@@ -86,14 +85,14 @@ TEST(ErrorCurveFit, NestedBlockErrorsFollowOneOverRootT) {
   for (int r = 0; r < runs; ++r) {
     std::vector<double> blocks(512);
     for (auto& b : blocks) b = sb * gauss(rng);
-    std::vector<app::ErrorPoint> pts;
+    std::vector<pipeline::ErrorPoint> pts;
     for (std::size_t n = 8; n <= blocks.size(); n *= 2) {
       double m = 0, v = 0;
       for (std::size_t i = 0; i < n; ++i) m += blocks[i] / n;
       for (std::size_t i = 0; i < n; ++i) v += std::pow(blocks[i] - m, 2) / (n - 1);
       pts.push_back({n * block_s, std::sqrt(v / n), static_cast<double>(n)});
     }
-    const app::ErrorFit f = app::fit_error_curve(pts);
+    const pipeline::ErrorFit f = pipeline::fit_error_curve(pts);
     EXPECT_LT(std::fabs(f.exponent + 0.5), 4 * f.exponent_error + 0.02) << "run " << r;
     EXPECT_LT(std::fabs(f.sigma1 / (sb * std::sqrt(block_s)) - 1), 4 * f.sigma1_rel_error + 0.02) << "run " << r;
     mean_p += f.exponent / runs;
@@ -104,31 +103,31 @@ TEST(ErrorCurveFit, NestedBlockErrorsFollowOneOverRootT) {
 }
 
 TEST(ErrorCurveFit, SkipsPointsWithoutAnError) {
-  const std::vector<app::ErrorPoint> pts = {{10, NAN, 5}, {20, 0.01, 1}, {40, 0.02, 8}, {0, 0.01, 8}};
-  const app::ErrorFit f = app::fit_error_curve(pts);
+  const std::vector<pipeline::ErrorPoint> pts = {{10, NAN, 5}, {20, 0.01, 1}, {40, 0.02, 8}, {0, 0.01, 8}};
+  const pipeline::ErrorFit f = pipeline::fit_error_curve(pts);
   EXPECT_EQ(f.points, 1u);
   EXPECT_NEAR(f.sigma1, 0.02 * std::sqrt(40.0), 1e-12);
   EXPECT_TRUE(std::isnan(f.exponent));
-  EXPECT_EQ(app::fit_error_curve({}).points, 0u);
+  EXPECT_EQ(pipeline::fit_error_curve({}).points, 0u);
 }
 
 // The block length: the first doubling that no longer raises the error beyond twice its noise.
 TEST(BlockPlateau, PicksTheFirstLevelThatStopsRising) {
-  const std::vector<app::BlockLevel> rising_then_flat = {{0.01, 24}, {0.02, 12}, {0.021, 6}, {0.0205, 3}};
-  const app::PlateauChoice a = app::block_plateau(rising_then_flat, 4);
+  const std::vector<pipeline::BlockLevel> rising_then_flat = {{0.01, 24}, {0.02, 12}, {0.021, 6}, {0.0205, 3}};
+  const pipeline::PlateauChoice a = pipeline::block_plateau(rising_then_flat, 4);
   EXPECT_EQ(a.level, 2);  // 0.02 → 0.021 is within noise; the larger of the two; the 3-block level is not used
   EXPECT_DOUBLE_EQ(a.error, 0.021);
   EXPECT_TRUE(a.plateau);
-  const std::vector<app::BlockLevel> rising = {{0.01, 64}, {0.02, 32}, {0.04, 16}};
-  const app::PlateauChoice b = app::block_plateau(rising, 4);
+  const std::vector<pipeline::BlockLevel> rising = {{0.01, 64}, {0.02, 32}, {0.04, 16}};
+  const pipeline::PlateauChoice b = pipeline::block_plateau(rising, 4);
   EXPECT_EQ(b.level, 2);
   EXPECT_FALSE(b.plateau);  // a lower bound
-  const std::vector<app::BlockLevel> one = {{0.01, 64}};
-  EXPECT_FALSE(app::block_plateau(one, 4).plateau);
-  EXPECT_EQ(app::block_plateau(one, 4).level, 0);
-  const std::vector<app::BlockLevel> none = {{NAN, 64}, {0.01, 32}};
-  EXPECT_EQ(app::block_plateau(none, 4).level, -1);
-  EXPECT_TRUE(std::isnan(app::block_plateau(none, 4).error));
+  const std::vector<pipeline::BlockLevel> one = {{0.01, 64}};
+  EXPECT_FALSE(pipeline::block_plateau(one, 4).plateau);
+  EXPECT_EQ(pipeline::block_plateau(one, 4).level, 0);
+  const std::vector<pipeline::BlockLevel> none = {{NAN, 64}, {0.01, 32}};
+  EXPECT_EQ(pipeline::block_plateau(none, 4).level, -1);
+  EXPECT_TRUE(std::isnan(pipeline::block_plateau(none, 4).error));
 }
 
 TEST(PlanStatisticsCurve, EstimateFollowsTheDataFile) {
@@ -143,9 +142,9 @@ TEST(PlanStatisticsCurve, EstimateFollowsTheDataFile) {
   EXPECT_NEAR(*b.seconds_for_target, std::pow(0.1 / 0.005, 2), 1e-9);
   EXPECT_EQ(b.target_quantity, "halo_depth");
   EXPECT_FALSE(b.force_error);  // one intruder: no force
-  const nlohmann::json j = app::plan_json(b);
+  const nlohmann::json j = pipeline::plan_json(b);
   EXPECT_NE(j["error_source"].get<std::string>().find("curve_b.json"), std::string::npos);
-  EXPECT_NE(app::plan_text(b).find("curve_b.json"), std::string::npos);
+  EXPECT_NE(pipeline::plan_text(b).find("curve_b.json"), std::string::npos);
 }
 
 // The bench's choice for the plan (sigma1_plan: the fit or, above it, the longest run) wins over the fit.
@@ -162,8 +161,8 @@ TEST(PlanStatisticsCurve, TwoIntrudersUseTheForceCurve) {
   EXPECT_NEAR(*p.force_error, 0.03, 1e-12);
   EXPECT_EQ(p.target_quantity, "force_md_3_4D");
   EXPECT_NEAR(*p.seconds_for_target, 900, 1e-9);
-  EXPECT_NE(app::plan_text(p).find("force at 3–4 D standard error ~0.0300 W_I"), std::string::npos)
-      << app::plan_text(p);
+  EXPECT_NE(pipeline::plan_text(p).find("force at 3–4 D standard error ~0.0300 W_I"), std::string::npos)
+      << pipeline::plan_text(p);
   // The share of time at 3–4 D carries over only as a note.
   bool share = false;
   for (const auto& n : p.error_notes) share |= n.find("0.40 of the time at 3–4 D") != std::string::npos;
@@ -176,7 +175,7 @@ TEST(PlanStatisticsCurve, FallsBackToThePhysicsConstants) {
   EXPECT_NEAR(p.halo_depth_error, 0.05 / 6 * std::sqrt(200.0 / 100.0), 1e-12);
   EXPECT_NEAR(*p.seconds_for_target, 200 * std::pow(0.05 / 6 / 0.005, 2), 1e-9);
   EXPECT_NE(p.error_source.find("PHYSICS.md"), std::string::npos) << p.error_source;
-  EXPECT_NE(app::plan_text(p).find("PHYSICS.md"), std::string::npos);
+  EXPECT_NE(pipeline::plan_text(p).find("PHYSICS.md"), std::string::npos);
   // Two intruders without a force curve: the halo's stands in, as before the curve existed.
   const auto q = plan_with(kTwo, std::string(), 0.005);
   EXPECT_FALSE(q.force_error);
@@ -209,10 +208,10 @@ TEST(PlanStatisticsCurve, BadFilesAreRefusedByName) {
 TEST(PlanStatisticsCurve, CommittedCurveIsFoundAndValid) {
   const std::string committed = std::string(VB_TEST_DATA) + "/../../assets/accuracy/statistics.json";
   if (!std::filesystem::exists(committed)) GTEST_SKIP() << "no committed curve in this tree";
-  const auto found = app::find_statistics_data();
+  const auto found = pipeline::find_statistics_data();
   ASSERT_TRUE(found);
   EXPECT_EQ(std::filesystem::canonical(*found), std::filesystem::canonical(committed));
-  const app::StatisticsData d = app::read_statistics_data(*found);
+  const pipeline::StatisticsData d = pipeline::read_statistics_data(*found);
   EXPECT_TRUE(d.halo_sigma1 && d.force_sigma1);
   const auto p = plan_with(kOne, std::nullopt);
   EXPECT_NE(p.error_source.find("measured curve"), std::string::npos) << p.error_source;

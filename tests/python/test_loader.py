@@ -127,6 +127,11 @@ class Loader(unittest.TestCase):
         times = [s.time for s in vtk]
         self.assertTrue(all(b > a for a, b in zip(times, times[1:])))
         for a, b in zip(vtk, lmp):
+            # One time origin (the drive's start) and the same drive step in both formats; ids 1 … n.
+            self.assertEqual(a.time, b.time)
+            self.assertEqual(a.step, b.step)
+            np.testing.assert_array_equal(a.ids, b.ids)
+            self.assertAlmostEqual(a.floor_z, b.box[1][0], places=15)
             self.assertEqual(len(a), self.summary["particles"])
             self.assertEqual(int(np.sum(a.species == 1)), 1)
             np.testing.assert_array_equal(a.species, b.species)

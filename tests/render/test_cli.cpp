@@ -7,7 +7,7 @@
 
 #include "golden.hpp"
 #include "io/npy.hpp"
-#include "render/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 namespace {
 
@@ -40,8 +40,8 @@ std::string work(const char* name) {
 
 TEST(Cli, RenderDrawsSavedFieldsLikeTheGoldenFigure) {
   const std::string d = work("render");
-  vb::io::write_fields(d + "/a", vb::render::synthetic_fields(0.9));
-  vb::io::write_fields(d + "/b", vb::render::synthetic_fields(0.7));
+  vb::io::write_fields(d + "/a", vb::synthetic::synthetic_fields(0.9));
+  vb::io::write_fields(d + "/b", vb::synthetic::synthetic_fields(0.7));
   CommandResult r = run("render " + d + "/a --field dn1 --width 512 --out " + d + "/dn1.png");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("llvmpipe"), std::string::npos) << r.output;  // the renderer is logged
@@ -77,7 +77,7 @@ TEST(Cli, CompareExitsZeroWithinToleranceAndOneOutside) {
 
 TEST(Cli, BadInputGetsOneClearError) {
   const std::string d = work("bad");
-  vb::io::write_fields(d + "/a", vb::render::synthetic_fields());
+  vb::io::write_fields(d + "/a", vb::synthetic::synthetic_fields());
   std::FILE* f = std::fopen((d + "/junk.png").c_str(), "w");
   std::fputs("not a png", f);
   std::fclose(f);
@@ -139,7 +139,7 @@ TEST(Cli, MovieOfASmallBedResumesBySkippingFrames) {
 
 TEST(Cli, MissingFontFallsBackToImGuisOwnWithAWarning) {
   const std::string d = work("font");
-  vb::io::write_fields(d + "/a", vb::render::synthetic_fields());
+  vb::io::write_fields(d + "/a", vb::synthetic::synthetic_fields());
   const CommandResult r = run("render " + d + "/a --field dn1 --width 400 --out " + d + "/x.png",
                               "VIBROBED_FONT=" + d + "/none.ttf ");
   ASSERT_EQ(r.status, 0) << r.output;

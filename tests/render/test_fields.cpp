@@ -1,6 +1,8 @@
 // The Field side of the renderer: names, maps, series, the embedded shaders and the synthetic inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -10,10 +12,12 @@
 #include "render/figure.hpp"
 #include "render/frame_sink.hpp"
 #include "render/shader.hpp"
-#include "render/synthetic.hpp"
+#include "core/field_names.hpp"
+#include "synthetic/synthetic.hpp"
 #include "render_test_paths.hpp"
 
 using namespace vb::render;
+using namespace vb::synthetic;
 
 TEST(Shaders, EmbeddedSourcesAreTheFilesInShaders) {
   const auto names = shader_names();
@@ -34,17 +38,35 @@ TEST(Shaders, EmbeddedSourcesAreTheFilesInShaders) {
 }
 
 TEST(FieldNames, ParseKindIntrudersAndBin) {
-  auto k = parse_field_name("dk2_b3");
+  using vb::fields::parse_map;
+  auto k = parse_map("dk2_b3");
   EXPECT_TRUE(k.known && k.delta);
   EXPECT_EQ(k.quantity, 'k');
   EXPECT_EQ(k.intruders, 2);
   EXPECT_EQ(k.bin, 3);
-  k = parse_field_name("n0");
+  k = parse_map("n0");
   EXPECT_TRUE(k.known && !k.delta);
   EXPECT_EQ(k.intruders, 0);
   EXPECT_EQ(k.bin, -1);
-  EXPECT_FALSE(parse_field_name("shock_z").known);
-  EXPECT_FALSE(parse_field_name("dn3").known);
+  for (const char* bad : {"shock_z", "dn3", "d", "dn", "n0_b", "n2_b3x", "n2_", "xk1", ""})
+    EXPECT_FALSE(parse_map(bad).known) << bad;
+  EXPECT_EQ(vb::fields::map_name("dk", 2, 3), "dk2_b3");
+  EXPECT_EQ(vb::fields::map_name("n", 0), "n0");
+}
+
+// What an output naming a field needs, and the default bin.
+TEST(FieldNames, NeedsAndTheDefaultBin) {
+  using namespace vb::fields;
+  EXPECT_EQ(need("dn1").intruders, 1);
+  EXPECT_TRUE(need("dn1").reference && need("dn1").map);
+  EXPECT_FALSE(need("k1").reference);
+  EXPECT_TRUE(need("n0").reference) << "n0 of an intruder scene is the reference itself";
+  EXPECT_TRUE(need("force").impulse && !need("force").map);
+  EXPECT_FALSE(need("force_eos_mean").impulse);
+  EXPECT_LT(need("halo").intruders, 0);
+  EXPECT_EQ(nearest_default_bin({0, 1, 5, 6}), 1);
+  EXPECT_EQ(nearest_default_bin({2, 4}), 2) << "the lower one on a tie";
+  EXPECT_EQ(nearest_default_bin({}), -1);
 }
 
 TEST(FieldSet, MissingFieldNamesWhatIsThere) {

@@ -7,9 +7,10 @@
 #include "core/error.hpp"
 #include "golden.hpp"
 #include "render/frame_sink.hpp"
-#include "render/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 using namespace vb::render;
+using namespace vb::synthetic;
 using vb::test::canvas;
 
 namespace {
@@ -69,7 +70,7 @@ TEST(FrameSink, RefusesOddSizesAndPrintsTheFfmpegCommand) {
   o.style.height = 180;
   o.fps = 24;
   FrameSink sink(canvas(), o);
-  const std::string cmd = sink.ffmpeg_command();
+  const std::string cmd = sink.ffmpeg_line();
   EXPECT_NE(cmd.find("-framerate 24"), std::string::npos) << cmd;
   EXPECT_NE(cmd.find("frame_%05d.png"), std::string::npos) << cmd;
   EXPECT_NE(cmd.find("-c:v libx264 -pix_fmt yuv420p"), std::string::npos) << cmd;

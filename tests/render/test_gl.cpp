@@ -8,9 +8,10 @@
 #include "golden.hpp"
 #include "render/figure.hpp"
 #include "render/gl.hpp"
-#include "render/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 using namespace vb::render;
+using namespace vb::synthetic;
 using vb::test::canvas;
 
 TEST(GlContext, ReportsAnLlvmpipeCoreContext) {

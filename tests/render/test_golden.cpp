@@ -8,9 +8,10 @@
 #include "render/markers.hpp"
 #include "render/movie_frame.hpp"
 #include "render/plot.hpp"
-#include "render/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 using namespace vb::render;
+using namespace vb::synthetic;
 using vb::test::canvas;
 using vb::test::expect_golden;
 

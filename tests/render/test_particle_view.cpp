@@ -1,9 +1,9 @@
-// app::to_particle_view: a dem::Sample seen by the renderer.
+// pipeline::to_particle_view: a dem::Sample seen by the renderer.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "app/particle_view.hpp"
+#include "pipeline/particle_view.hpp"
 #include "helpers.hpp"
 
 TEST(ParticleView, AdaptsASampleOfADrivenBed) {
@@ -15,7 +15,7 @@ TEST(ParticleView, AdaptsASampleOfADrivenBed) {
   for (std::int64_t i = 0; i < spc + spc / 4; ++i) w.step();  // 1¼ cycles
   const vb::dem::Sample s = w.sample();
   std::vector<double> speed;
-  const vb::render::ParticleView v = vb::app::to_particle_view(s, 30, &speed);
+  const vb::render::ParticleView v = vb::pipeline::to_particle_view(s, 30, &speed);
   EXPECT_EQ(v.x.size(), 41u);
   EXPECT_EQ(v.x.data(), s.x.data());  // a view, not a copy
   EXPECT_EQ(v.species.size(), 41u);
@@ -26,5 +26,5 @@ TEST(ParticleView, AdaptsASampleOfADrivenBed) {
   EXPECT_DOUBLE_EQ(v.floor_z, s.floor_z);
   ASSERT_EQ(v.scalar.size(), 41u);
   EXPECT_DOUBLE_EQ(v.scalar[3], std::hypot(s.vx[3], s.vz[3]));
-  EXPECT_TRUE(vb::app::to_particle_view(s, 30).scalar.empty());
+  EXPECT_TRUE(vb::pipeline::to_particle_view(s, 30).scalar.empty());
 }

@@ -14,20 +14,20 @@
 
 #include <cmath>
 
-#include "app/bench_accuracy_stats.hpp"
+#include "bench/bench_accuracy_stats.hpp"
 #include "core/error.hpp"
 
 using namespace vb;
 
 TEST(StatisticsCurveRun, HaloErrorHalvesAtFourTimesTheTime) {
-  app::StatsCurveOptions o;
+  bench::StatsCurveOptions o;
   o.sets = {"bed.hosts=120", "bed.width=0.06"};
   o.seconds = 16;
   o.block_cycles = 5;
   o.min_blocks = 24;  // the shortest point: 120 cycles = 4 s
   o.levels = 1;       // the plain block error at one block length: the ratio below is about that estimator
   o.force = false;
-  const app::StatsCurve c = app::measure_statistics_curve(o);
+  const bench::StatsCurve c = bench::measure_statistics_curve(o);
   ASSERT_EQ(c.rows.size(), 3u);
   EXPECT_NEAR(c.rows[0].sim_seconds, 4.0, 1e-9);
   EXPECT_NEAR(c.rows[2].sim_seconds, 16.0, 1e-9);
@@ -48,20 +48,20 @@ TEST(StatisticsCurveRun, HaloErrorHalvesAtFourTimesTheTime) {
   EXPECT_EQ(c.force.points, 0u);
   EXPECT_GT(c.halo_cost.cpu_seconds, 0);
   // The JSON rows and fit the bench prints and the plan reads.
-  const nlohmann::json j = app::statistics_json(c);
+  const nlohmann::json j = bench::statistics_json(c);
   EXPECT_EQ(j["rows"].size(), 3u);
   EXPECT_NEAR(j["fits"]["halo_depth"]["sigma1"].get<double>(), c.halo.sigma1, 1e-12);
   EXPECT_FALSE(j["fits"].contains("force_md_3_4D"));
 }
 
 TEST(StatisticsCurveRun, TooShortForItsBlocksIsRefused) {
-  app::StatsCurveOptions o;
+  bench::StatsCurveOptions o;
   o.sets = {"bed.hosts=200", "bed.width=0.04"};
   o.seconds = 0.5;
   o.block_cycles = 5;
   o.min_blocks = 4;
   try {
-    app::measure_statistics_curve(o);
+    bench::measure_statistics_curve(o);
     FAIL() << "0.5 s in blocks of 5 cycles was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("fewer than 4 blocks"), std::string::npos) << e.what();

@@ -3,14 +3,15 @@
 // replicas equal to merging their folders, refusal to merge other physics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <unistd.h>
 
-#include "app/merge.hpp"
-#include "app/runner.hpp"
+#include "pipeline/run.hpp"
+#include "pipeline/stats_io.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -40,7 +41,7 @@ std::string work_dir(const std::string& name) {
 
 int run(const std::string& dir, std::int64_t cycles, std::vector<std::string> sets, bool resume = false,
         int replicas = 1) {
-  app::RunOptions o;
+  pipeline::RunOptions o;
   o.scene_path = kScene;
   o.out_dir = dir;
   o.cycles = std::to_string(cycles);
@@ -49,7 +50,7 @@ int run(const std::string& dir, std::int64_t cycles, std::vector<std::string> se
   o.replicas = replicas;
   sets.push_back("stats.enabled=true");
   o.sets = sets;
-  return app::run_scene(o);
+  return pipeline::run(o);
 }
 
 nlohmann::json read_json(const std::string& path) {
@@ -138,6 +139,19 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
   for (double z : shock->value) EXPECT_TRUE(z > -0.001 && z < 0.06) << z;
 }
 
+// The plan checks [[export]] fields against the names the analysis writes before anything is simulated: every
+// field a real run wrote must be among them (the reference's and the two-intruder run's).
+TEST(StatsRun, TheFieldsWrittenAreThoseThePlanExpects) {
+  for (const std::string& dir : {runs().ref, runs().two}) {
+    SCOPED_TRACE(dir);
+    const pipeline::SavedStats st = pipeline::load_stats(dir);
+    const std::vector<std::string> expect =
+        pipeline::analysis_field_names(st.set.config(), st.set.config().intruders > 0);
+    for (const Field& f : io::read_fields(dir))
+      EXPECT_NE(std::find(expect.begin(), expect.end(), f.name), expect.end()) << f.name;
+  }
+}
+
 TEST(StatsRun, MomentumBalanceHoldsWithinItsError) {
   const nlohmann::json s = read_json(runs().two + "/summary.json");
   const auto& f = s["floor_force_balance"];
@@ -152,12 +166,12 @@ TEST(StatsRun, ResumeContinuesTheStatisticsBitForBit) {
   const std::string whole = work_dir("whole"), split = work_dir("split");
   run(whole, 8, {"stats.block_cycles=3"});
   run(split, 4, {"stats.block_cycles=3"});
-  app::RunOptions o;
+  pipeline::RunOptions o;
   o.out_dir = split;
   o.resume = true;
   o.cycles = "8";
   o.quiet = true;
-  app::run_scene(o);
+  pipeline::run(o);
   const auto a = stats_section(whole), b = stats_section(split);
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a, b);
@@ -166,7 +180,7 @@ TEST(StatsRun, ResumeContinuesTheStatisticsBitForBit) {
 TEST(StatsRun, ReplicasEqualMergingTheirFolders) {
   const std::string rep = work_dir("replicas"), merged = work_dir("merged");
   ASSERT_EQ(run(rep, 6, {"stats.block_cycles=2"}, false, 2), 0);
-  ASSERT_EQ(app::merge_command(merged, {rep + "/replicas/r0", rep + "/replicas/r1"}, std::nullopt), 0);
+  pipeline::merge_runs(merged, {rep + "/replicas/r0", rep + "/replicas/r1"}, std::nullopt);
   const auto a = io::read_fields(rep), b = io::read_fields(merged);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -189,20 +203,20 @@ TEST(StatsRun, MergeRefusesOtherPhysicsAndTheSameRunTwice) {
   run(a, 2, {"run.seed=21"});
   run(b, 2, {"run.seed=22", "contact.restitution_host_intruder=0.7"});
   try {
-    app::merge_command(out, {a, b}, std::nullopt);
+    pipeline::merge_runs(out, {a, b}, std::nullopt);
     FAIL() << "merged runs of different physics";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("restitution_host_intruder"), std::string::npos) << e.what();
   }
   try {
-    app::merge_command(out, {a, a}, std::nullopt);
+    pipeline::merge_runs(out, {a, a}, std::nullopt);
     FAIL() << "merged a run with itself";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("same physics and seed"), std::string::npos) << e.what();
   }
   // A run with intruders is no reference.
   try {
-    app::analyze_command(a, b);
+    pipeline::analyze_run(a, b);
     FAIL() << "accepted a reference with intruders";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("intruders.count = 0"), std::string::npos) << e.what();
@@ -223,13 +237,13 @@ TEST(StatsRun, BadStatisticsSettingsAreRefusedBeforeAnyFolderIsMade) {
   EXPECT_NE(error_of(dir, {"stats.reference=\"" + work_dir("nothing") + "\""}).find("holds no run"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(dir));
-  app::RunOptions o;
+  pipeline::RunOptions o;
   o.scene_path = kScene;
   o.out_dir = dir;
   o.replicas = 2;
   o.quiet = true;
   try {
-    app::run_scene(o);
+    pipeline::run(o);
     FAIL() << "replicas without statistics";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("stats.enabled"), std::string::npos) << e.what();

@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "io/npy.hpp"
-#include "render/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    vb::io::write_fields(argv[1], vb::render::synthetic_fields(0.9));
+    vb::io::write_fields(argv[1], vb::synthetic::synthetic_fields(0.9));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "viewer_fixture: %s\n", e.what());
     return 1;

@@ -16,7 +16,7 @@
 #include "core/error.hpp"
 #include "io/npy.hpp"
 #include "io/png.hpp"
-#include "render/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 #include "viewer/server.hpp"
 #include "viewer/session.hpp"
 #include "viewer/viewer.hpp"
@@ -37,7 +37,7 @@ struct Fixture {
   Fixture() {
     dir = std::string(VB_OUTPUT_DIR) + "/server_run_" + std::to_string(::getpid());
     std::filesystem::remove_all(dir);
-    io::write_fields(dir, render::synthetic_fields(0.9));
+    io::write_fields(dir, synthetic::synthetic_fields(0.9));
     ViewState v;
     v.width = 480;
     v.height = 360;

@@ -10,7 +10,7 @@
 
 #include "core/error.hpp"
 #include "golden.hpp"
-#include "render/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 #include "viewer/input.hpp"
 #include "viewer/view_state.hpp"
 #include "viewer/viewer.hpp"
@@ -20,8 +20,8 @@ using namespace vb::viewer;
 
 namespace {
 
-std::shared_ptr<const render::FieldSet> synthetic() {
-  static auto fs = std::make_shared<const render::FieldSet>(render::synthetic_fields(0.9), "synthetic");
+std::shared_ptr<const render::FieldSet> synthetic_set() {
+  static auto fs = std::make_shared<const render::FieldSet>(synthetic::synthetic_fields(0.9), "synthetic");
   return fs;
 }
 
@@ -136,7 +136,7 @@ TEST(ViewerScript, RecordedInputSelectsSliceAndFieldAndMovesTheCamera) {
   render::Canvas& c = vb::test::canvas();
   const std::string dir = out_dir("script");
   Viewer v(c, small_view(), dir, "synthetic run");
-  v.set_fields(synthetic());
+  v.set_fields(synthetic_set());
   v.frame();
   const std::string script = std::string(VB_TEST_DATA) + "/viewer/script.json";
   const char* regen = std::getenv("VB_REGENERATE");
@@ -181,7 +181,7 @@ TEST(ViewerScript, SavedViewReplaysToTheSamePixelsOutsideThePanel) {
   render::Canvas& c = vb::test::canvas();
   const std::string dir = out_dir("replay");
   Viewer v(c, small_view(), dir, "synthetic run");
-  v.set_fields(synthetic());
+  v.set_fields(synthetic_set());
   v.frame();
   const auto [bx, by] = centre_of(v, "quantity_n");
   auto e = click(bx, by);
@@ -197,7 +197,7 @@ TEST(ViewerScript, SavedViewReplaysToTheSamePixelsOutsideThePanel) {
   const io::Image shown = v.frame();
   const render::Rect panel = v.panel_rect();
   Viewer replay(c, saved, dir, "synthetic run");
-  replay.set_fields(synthetic());
+  replay.set_fields(synthetic_set());
   const io::Image batch = replay.view_image();
   ASSERT_EQ(batch.width, shown.width);
   ASSERT_EQ(batch.height, shown.height);
@@ -221,7 +221,7 @@ TEST(ViewerScript, ExportFramesWritesEverySlice) {
   s.width = 256;
   s.height = 200;
   Viewer v(c, s, dir, "synthetic run");
-  v.set_fields(synthetic());
+  v.set_fields(synthetic_set());
   const auto files = v.export_frames();
   EXPECT_EQ(files.size(), 20u);
   for (const auto& f : files) EXPECT_TRUE(std::filesystem::exists(f)) << f;

@@ -1,0 +1,213 @@
+// `vibrobed bench throughput`: the paper's bed in its vibrated steady state (or settled and undriven with
+// --static) on one thread, and beside it, in the same run, a minimal fused kernel on a fixed pair list as the
+// baseline the ratio is quoted against (PERFORMANCE.md).
+#include <ctime>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "bench/bench.hpp"
+#include "dem/world.hpp"
+#include "pipeline/resolved.hpp"
+#include "pipeline/schedule.hpp"
+#include "pipeline/trajectory.hpp"
+#include "scene/load.hpp"
+
+namespace vb::bench {
+namespace {
+
+// Time on this thread's CPU clock: the machines are shared, and CPU time is not inflated by waiting for a core.
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
+
+double seconds_since(double t0) { return Clock::now() - t0; }
+
+// The floor of what a step can cost: one fused sweep (kick, drift, gravity, floor) and a force loop over a pair
+// list fixed at the start, no rebuilds, no guards, no periodic wrap. Same arithmetic per contact as World.
+double baseline_ns(const dem::World& w, std::int64_t steps) {
+  const auto& p = w.particles();
+  const auto& prm = w.params();
+  std::vector<double> x = p.x, z = p.z, vx = p.vx, vz = p.vz, ax = p.ax, az = p.az;
+  const std::vector<double>& rad = p.radius;
+  const std::vector<double>& im = p.inv_mass;
+  std::vector<Index> pi, pj;
+  for (const auto* l : {&w.neighbors().small_pairs(), &w.neighbors().large_pairs()}) {
+    pi.insert(pi.end(), l->i.begin(), l->i.end());
+    pj.insert(pj.end(), l->j.begin(), l->j.end());
+  }
+  const double k = prm.pair[0].stiffness, g = prm.pair[0].damping, kf = prm.floor[0].stiffness,
+               gf = prm.floor[0].damping, dt = prm.dt, h = 0.5 * dt, grav = prm.gravity, wdt = prm.width;
+  const auto n = static_cast<std::size_t>(p.size());
+  const auto t0 = Clock::now();
+  for (std::int64_t s = 0; s < steps; ++s) {
+    const double zb = w.floor_z();
+    for (std::size_t i = 0; i < n; ++i) {
+      vx[i] += h * ax[i];
+      vz[i] += h * az[i];
+      x[i] += dt * vx[i];
+      z[i] += dt * vz[i];
+      const double ov = rad[i] - (z[i] - zb);
+      ax[i] = 0;
+      az[i] = -grav + (ov > 0 ? (kf * ov - gf * vz[i]) * im[i] : 0.0);
+    }
+    for (std::size_t q = 0; q < pi.size(); ++q) {
+      const Index i = pi[q], j = pj[q];
+      double dx = x[i] - x[j];
+      dx = dx > 0.5 * wdt ? dx - wdt : (dx < -0.5 * wdt ? dx + wdt : dx);
+      const double dz = z[i] - z[j];
+      const double r2 = dx * dx + dz * dz, rs = rad[i] + rad[j];
+      if (r2 >= rs * rs) continue;
+      const double r = std::sqrt(r2), nx = dx / r, nz = dz / r;
+      const double f = k * (rs - r) - g * ((vx[i] - vx[j]) * nx + (vz[i] - vz[j]) * nz);
+      ax[i] += f * nx * im[i];
+      az[i] += f * nz * im[i];
+      ax[j] -= f * nx * im[j];
+      az[j] -= f * nz * im[j];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      vx[i] += h * ax[i];
+      vz[i] += h * az[i];
+    }
+  }
+  const double el = seconds_since(t0);
+  volatile double sink = x[0] + z[n - 1];
+  (void)sink;
+  return el / (static_cast<double>(steps) * n) * 1e9;
+}
+
+std::int64_t contacts(const dem::World& w) {
+  const auto& p = w.particles();
+  std::int64_t c = 0;
+  for (const auto* l : {&w.neighbors().small_pairs(), &w.neighbors().large_pairs()})
+    for (std::size_t q = 0; q < l->size(); ++q) {
+      const Index i = l->i[q], j = l->j[q];
+      double dx = std::fabs(p.x[i] - p.x[j]);
+      dx = std::min(dx, w.params().width - dx);
+      const double dz = p.z[i] - p.z[j], rs = p.radius[i] + p.radius[j];
+      c += dx * dx + dz * dz < rs * rs;
+    }
+  for (Index i = 0; i < p.size(); ++i) c += p.z[i] - p.radius[i] < w.floor_z();
+  return c;
+}
+
+// Bare stepping against stepping with every observer of the Fig 1–5 scenes attached (lab frame, single-intruder
+// frame on slot 0, two-intruder frame with its MD force, so the ledger and the intruder impulse log are on), on
+// the same World, in alternating stretches so that drifts of the machine's speed hit both alike.
+struct ObserverCost {
+  double bare_ns = 0, observed_ns = 0;  // per particle-step
+  std::int64_t samples = 0;
+};
+
+ObserverCost observer_cost(dem::World& w, const scene::SceneDef& s, std::int64_t steps) {
+  stats::Config c = pipeline::stats_config(s, w.params());
+  c.obs = {.lab = true, .single = true, .pair = true, .clusters = false};
+  c.derive(s.stats_height, s.stats_max_separation);
+  // The observed stretches go through the schedule (the statistics' own sink and triggers, measuring from now
+  // on); the bare ones step the same World directly.
+  pipeline::StatsSink set(c);
+  pipeline::Timeline t;
+  t.measure_start = w.drive_step();
+  t.measure_end = t.end = std::int64_t{1} << 60;
+  pipeline::RunBook book;
+  pipeline::BalanceSink ledger(book);
+  pipeline::Schedule observed(w, t);
+  observed.add(pipeline::Trigger::measured_slices(), set);
+  observed.add(pipeline::Trigger::measured_cycles(), ledger);
+  const int rounds = 6;
+  const std::int64_t chunk = std::max<std::int64_t>(w.params().steps_per_cycle(), steps / rounds);
+  const auto n = static_cast<double>(w.particles().size());
+  double bare = 0, obs = 0;
+  for (int r = 0; r < rounds; ++r) {
+    w.set_effects({});
+    auto t0 = Clock::now();
+    for (std::int64_t i = 0; i < chunk; ++i) w.step();
+    bare += seconds_since(t0);
+    observed.resumed();
+    t0 = Clock::now();
+    observed.run(w.drive_step() + chunk);
+    obs += seconds_since(t0);
+  }
+  const double ps = static_cast<double>(chunk) * rounds * n;
+  return {bare / ps * 1e9, obs / ps * 1e9, set.set().samples()};
+}
+
+}  // namespace
+
+int bench_throughput(const ThroughputOptions& o) {
+  scene::SceneDef s = scene::default_scene(o.sets);
+  const pipeline::Resolved r = pipeline::resolve(s);
+  const dem::WorldParams& prm = r.params;
+  dem::World w(prm, r.initial_particles());
+  // Reach the state being measured through the schedule: settle undriven; then, for the vibrated bed, drive to
+  // a steady state. The timing below is a bare step loop.
+  const double settle_s = o.settle_seconds >= 0 ? o.settle_seconds : (o.static_bed ? 1.5 : 0.5);
+  pipeline::Timeline t;
+  t.settle_steps = std::llround(settle_s / prm.dt);
+  t.drive = !o.static_bed;
+  t.measure_start = t.measure_end = t.end = o.warmup_cycles * prm.steps_per_cycle();
+  pipeline::Schedule(w, t).run();
+  const auto n = static_cast<double>(w.particles().size());
+  std::int64_t steps = o.steps;
+  if (steps <= 0) {
+    // Calibrate: time a short stretch, then size the measurement to the budget.
+    const auto t0 = Clock::now();
+    for (int i = 0; i < 2000; ++i) w.step();
+    steps = std::max<std::int64_t>(2000, static_cast<std::int64_t>(o.seconds / (seconds_since(t0) / 2000)));
+  }
+  const std::int64_t builds0 = w.neighbors().builds();
+  const auto t0 = Clock::now();
+  for (std::int64_t i = 0; i < steps; ++i) w.step();
+  const double el = seconds_since(t0);
+  const double ns = el / (static_cast<double>(steps) * n) * 1e9;
+  const double rebuild_every = static_cast<double>(steps) / std::max<std::int64_t>(1, w.neighbors().builds() - builds0);
+  const double base = baseline_ns(w, std::min<std::int64_t>(steps, 20000));
+  const double cpp = static_cast<double>(contacts(w)) / n;
+  const double pairs = static_cast<double>(w.neighbors().small_pairs().size() + w.neighbors().large_pairs().size()) / n;
+  nlohmann::json j = {{"benchmark", o.static_bed ? "throughput_static" : "throughput_vibrated"},
+                      {"ns_per_particle_step", ns},
+                      {"sim_seconds_per_wall_second", static_cast<double>(steps) * prm.dt / el},
+                      {"particles", w.particles().size()},
+                      {"steps", steps},
+                      {"dt", prm.dt},
+                      {"tc_over_dt", prm.pair[0].contact_time / prm.dt},
+                      {"contacts_per_particle", cpp},
+                      {"list_pairs_per_particle", pairs},
+                      {"steps_per_rebuild", rebuild_every},
+                      {"baseline_ns_per_particle_step", base},
+                      {"ratio_to_baseline", ns / base}};
+  ObserverCost oc;
+  if (o.observers) {
+    oc = observer_cost(w, s, steps);
+    j["observers"] = {{"bare_ns_per_particle_step", oc.bare_ns},
+                      {"observed_ns_per_particle_step", oc.observed_ns},
+                      {"overhead", oc.observed_ns / oc.bare_ns - 1.0},
+                      {"samples", oc.samples},
+                      {"observers", "lab, single-intruder, two-intruder maps + MD force, tracks; ledger and "
+                                    "intruder impulse on"}};
+  }
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("bench throughput (%s bed, %g particles, dt = %.4g s = t_c/%.1f, one thread, CPU time)\n",
+                o.static_bed ? "static" : "vibrated", n, prm.dt, prm.pair[0].contact_time / prm.dt);
+    std::printf("  %.2f ns per particle-step, %.3f simulated s per wall s (%lld steps)\n", ns,
+                j["sim_seconds_per_wall_second"].get<double>(), static_cast<long long>(steps));
+    std::printf("  %.3f contacts and %.2f list pairs per particle, one rebuild every %.0f steps\n", cpp, pairs,
+                rebuild_every);
+    std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base, ns / base);
+    if (o.observers)
+      std::printf("  with every Fig 1–5 observer (%lld samples): %.2f ns vs %.2f ns bare, alternating → overhead "
+                  "%+.1f %%\n",
+                  static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
+                  100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
+  }
+  return 0;
+}
+
+}  // namespace vb::bench

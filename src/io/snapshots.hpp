@@ -1,0 +1,34 @@
+#pragma once
+// Particle snapshots for other tools: VTK PolyData (.vtp per snapshot, binary appended data by default; a .pvd
+// time index) for ParaView, and LAMMPS dump text for OVITO and LAMMPS's read_dump. The bed's plane is written
+// as x–y (z → y). One time origin for both: the drive's start (drive step 0, t = 0).
+#include <cstdint>
+#include <ostream>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vb::io {
+
+struct ParticleSnapshot {
+  std::int64_t step = 0;  // drive steps since the drive started
+  double time = 0;        // s since the drive started
+  double width = 0;       // m, periodic box
+  double floor_z = 0;     // m, the floor's height now
+  std::span<const double> x, z, vx, vz, radius;
+  std::span<const std::uint8_t> species;
+};
+
+// PolyData with point arrays id (1-based, as in the dump), radius, velocity, species and field data TIME, step
+// and floor_z. binary: the arrays as raw appended little-endian data (exact, compact); else ascii with 17
+// significant digits.
+void write_vtp(std::ostream& out, const ParticleSnapshot& s, bool binary);
+// One dump frame: ITEM: TIME (the drive's time), ITEM: TIMESTEP (the drive step), the box (x periodic from 0
+// to W; y from the floor up to the highest particle's top; z a thin slab of one host radius each side, the
+// disks' plane), atoms id type x y z vx vy vz radius (z and vz zero).
+void write_lammps_frame(std::ostream& out, const ParticleSnapshot& s);
+// The .pvd collection: (time, file) per snapshot, times with 17 significant digits.
+std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries);
+
+}  // namespace vb::io

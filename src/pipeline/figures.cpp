@@ -1,0 +1,49 @@
+#include "pipeline/figures.hpp"
+
+#include "core/error.hpp"
+#include "core/field_names.hpp"
+#include "render/figure.hpp"
+
+namespace vb::pipeline {
+
+std::string figure_field(const render::FieldSet& run, const scene::FigureSpec& f) {
+  const fields::MapName m = fields::parse_map(f.field);
+  if (f.field == "force" || m.intruders != 2 || m.bin >= 0) return f.field;
+  if (f.bin >= 0) return fields::map_name((m.delta ? "d" : "") + std::string(1, m.quantity), 2, f.bin);
+  std::vector<int> have;
+  for (const auto& n : run.names()) {
+    const fields::MapName x = fields::parse_map(n);
+    if (x.known && x.bin >= 0 && x.delta == m.delta && x.quantity == m.quantity && x.intruders == 2)
+      have.push_back(x.bin);
+  }
+  const int bin = fields::nearest_default_bin(have);
+  if (bin < 0)
+    throw Error("figure field = '" + f.field + "': the run has no separation bin with maps (every phase slice "
+                "needs samples): run longer (--seconds) or raise stats.max_separation");
+  return fields::map_name((m.delta ? "d" : "") + std::string(1, m.quantity), 2, bin);
+}
+
+io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::FigureSpec& f, render::FieldSet* other) {
+  if (!f.labels.empty()) run.set_label(f.labels[0]);
+  if (other && f.labels.size() > 1) other->set_label(f.labels[1]);
+  if (f.field == "force") {
+    render::ForceFigureOptions fo;
+    fo.bin = f.bin;
+    if (f.width) fo.width = f.width;
+    if (f.height) fo.height = f.height;
+    return render::render_force_figure(c, run, other, fo);
+  }
+  render::MapFigureOptions mo;
+  mo.field = figure_field(run, f);
+  mo.slices = f.slices;
+  if (f.width) mo.width = f.width;
+  if (!f.colormap.empty()) mo.colormap = render::colormap_by_name(f.colormap);
+  mo.limit = f.limit;
+  mo.smooth = f.smooth;
+  mo.arrows = f.arrows == "on" ? render::Toggle::on : f.arrows == "off" ? render::Toggle::off : render::Toggle::automatic;
+  mo.layers = f.layers;
+  mo.margin_d = f.margin;
+  return render::render_map_figure(c, run, mo);
+}
+
+}  // namespace vb::pipeline

@@ -1,0 +1,262 @@
+#include "pipeline/output_sinks.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/field_names.hpp"
+#include "io/atomic_file.hpp"
+#include "io/snapshots.hpp"
+#include "pipeline/particle_view.hpp"
+#include "pipeline/trajectory.hpp"
+#include "render/figure.hpp"
+#include "stats/analysis.hpp"
+#include "stats/config.hpp"
+
+namespace vb::pipeline {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The intruders of a sample, by slot: the frame of a one-intruder map is slot 0, that of a pair map the left
+// one of slots 0 and 1.
+struct Intruders {
+  int count = 0;
+  double origin = kNaN;  // x of the intruder the maps are relative to
+  double centre = kNaN;  // where the camera looks: the intruder, or the middle of the pair
+  double separation = kNaN;
+};
+
+Intruders intruders_of(const dem::Sample& s) {
+  Intruders r;
+  r.count = static_cast<int>(s.large.size());
+  if (r.count == 1) r.origin = r.centre = s.x[s.large[0]];
+  if (r.count == 2) {
+    const double xa = s.x[s.large[0]], xb = s.x[s.large[1]];
+    const stats::PairGeometry g = stats::pair_geometry(xa, xb, s.width);
+    r.origin = g.left == 0 ? xa : xb;
+    r.separation = g.separation;
+    r.centre = r.origin + 0.5 * g.separation;
+  }
+  return r;
+}
+
+std::string number_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0f", v);
+  return b;
+}
+
+}  // namespace
+
+const render::FieldSet* RunningFeed::fields(const Schedule& s) {
+  const std::int64_t cycles = s.measured_cycles();
+  if (cycles < 1) return current_ ? &*current_ : nullptr;
+  if (!current_ || cycles >= at_ + every_) {
+    const SavedStats* ref = reference_();
+    stats::Analysis a = stats::analyse(stats_.set(), ref ? &ref->set : nullptr);
+    current_.emplace(std::move(a.fields), "statistics so far");
+    at_ = cycles;
+  }
+  return &*current_;
+}
+
+std::string RunningFeed::note() const {
+  return at_ < 0 ? std::string() : "statistics of " + number_text(static_cast<double>(at_)) + " cycles, accumulating";
+}
+
+MovieSink::MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieScene& scene, UnderlayFeed* feed,
+                     bool quiet)
+    : job_(job), scene_(scene), feed_(feed), quiet_(quiet), sink_(canvas, [&] {
+        render::FrameSinkOptions so;
+        so.dir = job.dir;
+        so.fps = job.spec.fps;
+        so.make_movie = job.spec.mp4;
+        so.style.width = job.width;
+        so.style.height = job.height;
+        so.style.title = scene.name;
+        so.style.dial = !job.spec.bar;
+        so.style.colour_by_scalar = job.spec.speed;
+        so.style.z_lo = -scene.amplitude - 2e-3;
+        if (job.spec.layers > 0) so.style.z_hi = -scene.amplitude + job.spec.layers * scene.host_diameter;
+        // With a map under them, hosts are outlines over a light fill so that the map reads through the bed.
+        if (feed) so.style.host_alpha = 0.3f;
+        return so;
+      }()) {
+  if (!job_.spec.underlay.empty()) {
+    const fields::MapName m = fields::parse_map(job_.spec.underlay);
+    under_.style.colormap = m.delta ? render::ColormapId::coolwarm : render::ColormapId::viridis;
+    if (!m.delta) under_.style.fade_below = 0.05f;
+    under_.follow_intruder = m.intruders > 0;
+  }
+}
+
+const Field* MovieSink::choose_map(const render::FieldSet& fs, const dem::Sample& smp, double& origin,
+                                   double& camera) const {
+  const Intruders in = intruders_of(smp);
+  camera = in.centre;
+  origin = in.origin;
+  const fields::MapName m = fields::parse_map(job_.spec.underlay);
+  if (m.intruders != 2 || m.bin >= 0) return fs.find(job_.spec.underlay);
+  // The bin of the frame's separation, or the nearest bin with a map.
+  const std::string q = (m.delta ? "d" : "") + std::string(1, m.quantity);
+  const int want = std::isfinite(in.separation)
+                       ? stats::separation_bin(in.separation, scene_.intruder_diameter, std::max(1, scene_.bins))
+                       : fields::kDefaultBin;
+  int best = -1;
+  for (int b = 0; b < std::max(1, scene_.bins); ++b)
+    if (fs.find(fields::map_name(q, 2, b)) &&
+        (best < 0 || std::abs(b - (want < 0 ? scene_.bins - 1 : want)) <
+                         std::abs(best - (want < 0 ? scene_.bins - 1 : want))))
+      best = b;
+  return best < 0 ? nullptr : fs.find(fields::map_name(q, 2, best));
+}
+
+void MovieSink::fix_limits(const render::FieldSet& fs) {
+  const fields::MapName m = fields::parse_map(job_.spec.underlay);
+  std::vector<const Field*> maps;
+  if (m.intruders == 2 && m.bin < 0) {
+    const std::string q = (m.delta ? "d" : "") + std::string(1, m.quantity);
+    for (int b = 0; b < scene_.bins; ++b)
+      if (const Field* f = fs.find(fields::map_name(q, 2, b))) maps.push_back(f);
+  } else if (const Field* f = fs.find(job_.spec.underlay)) {
+    maps.push_back(f);
+  }
+  if (maps.empty()) return;
+  // Every slice of every map the movie can show, inside the framed window (its x relative to the map's
+  // intruder, centred where the camera looks), pixels under the intruders left out: the figures' rule.
+  const render::MovieStyle& st = sink_.style();
+  const bool framed = std::isfinite(st.z_hi);
+  std::vector<double> shown;
+  for (const Field* f : maps) {
+    const render::Grid g = render::map_grid(*f, 0);
+    double x0 = g.x0, x1 = g.x1, z0 = g.z0, z1 = g.z1;
+    if (framed) {
+      const double half = 0.5 * (st.z_hi - st.z_lo) * st.width / st.height;
+      const double c = 0.5 * render::right_intruder_x(fs, *f);
+      x0 = m.intruders > 0 ? c - half : x0;
+      x1 = m.intruders > 0 ? c + half : x1;
+      z0 = st.z_lo;
+      z1 = st.z_hi;
+    }
+    std::vector<int> slices(f->axes[0].size());
+    for (std::size_t k = 0; k < slices.size(); ++k) slices[k] = static_cast<int>(k);
+    const std::vector<double> v = render::shown_values(fs, *f, slices, x0, x1, z0, z1);
+    shown.insert(shown.end(), v.begin(), v.end());
+  }
+  const bool diverging = render::colormap(under_.style.colormap).diverging;
+  render::Limits lim = diverging ? render::symmetric_limits(shown) : render::sequential_limits(shown);
+  if (job_.spec.limit)
+    lim = diverging ? render::Limits{-std::fabs(*job_.spec.limit), std::fabs(*job_.spec.limit)}
+                    : render::Limits{lim.lo, *job_.spec.limit};
+  if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
+  under_.style.limits = lim;
+  limits_fixed_ = true;
+}
+
+void MovieSink::fire(const Schedule& s) {
+  const std::int64_t i = (s.clock().drive_step - job_.from) / job_.stride;
+  if (sink_.exists(i)) {
+    sink_.skip(i);
+    ++skipped_;
+    return;
+  }
+  const dem::Sample smp = s.world().sample();
+  const render::ParticleView pv = to_particle_view(smp, scene_.frequency, job_.spec.speed ? &speed_ : nullptr);
+  const Intruders in = intruders_of(smp);
+  double camera = in.centre;
+  const render::Underlay* u = nullptr;
+  if (feed_) {
+    if (const render::FieldSet* fs = feed_->fields(s)) {
+      double origin = kNaN;
+      if (const Field* map = choose_map(*fs, smp, origin, camera)) {
+        if (!limits_fixed_) fix_limits(*fs);
+        const int ns = static_cast<int>(map->axes[0].size());
+        const int k = smp.slice >= 0 ? smp.slice % ns : static_cast<int>(std::lround(pv.phase * ns)) % ns;
+        under_.field = map;
+        under_.slice = k;
+        under_.x_origin = origin;
+        under_.label = (map->label.empty() ? map->name : map->label) + (map->units.empty() ? "" : " [" + map->units + "]");
+        const Field* shock = fs->find("shock_z");
+        under_.shock_z = shock ? render::series(*shock)[k % shock->axes[0].size()] : kNaN;
+        under_.saturated_lo = under_.saturated_hi = false;
+        const std::size_t plane = map->axes[1].size() * map->axes[2].size();
+        for (std::size_t q = 0; q < plane; ++q) {
+          const double v = map->value[k * plane + q];
+          under_.saturated_lo |= v < under_.style.limits.lo;
+          under_.saturated_hi |= v > under_.style.limits.hi;
+        }
+        under_.note = feed_->note();
+        u = &under_;
+      }
+    }
+  }
+  sink_.push(pv, u, camera, i);
+  ++rendered_;
+}
+
+void MovieSink::finish(const Schedule&, Outcome o) {
+  if (o == Outcome::interrupted) {
+    sink_.drain();
+    return;
+  }
+  const std::string movie = sink_.finish();
+  if (!quiet_)
+    std::printf("  %s/frames: %lld frames (%lld rendered, %lld already there)%s%s\n", job_.dir.c_str(),
+                static_cast<long long>(job_.frames), static_cast<long long>(rendered_),
+                static_cast<long long>(job_.frames - rendered_), movie.empty() ? "" : "; ", movie.c_str());
+}
+
+SnapshotSink::SnapshotSink(const SnapshotJob& job, double dt, bool quiet) : job_(job), dt_(dt), quiet_(quiet) {
+  io::make_dirs(job_.dir);
+  if (job_.spec.format == "lammps") io::make_dirs(job_.dir + "/.frames");
+}
+
+std::string SnapshotSink::part(std::int64_t i) const {
+  char name[48];
+  if (job_.spec.format == "vtk")
+    std::snprintf(name, sizeof name, "/particles_%05lld.vtp", static_cast<long long>(i));
+  else
+    std::snprintf(name, sizeof name, "/.frames/frame_%05lld.txt", static_cast<long long>(i));
+  return job_.dir + name;
+}
+
+void SnapshotSink::fire(const Schedule& s) {
+  const std::int64_t i = (s.clock().drive_step - job_.from) / job_.stride;
+  const std::string path = part(i);
+  if (io::file_exists(path)) return;
+  const dem::Sample smp = s.world().sample();
+  io::ParticleSnapshot snap{smp.drive_step, smp.time, smp.width, smp.floor_z, smp.x, smp.z, smp.vx, smp.vz,
+                            smp.radius, smp.species};
+  std::ostringstream text;
+  if (job_.spec.format == "vtk")
+    io::write_vtp(text, snap, job_.spec.encoding == "binary");
+  else
+    io::write_lammps_frame(text, snap);
+  io::write_file_atomic(path, text.str());
+}
+
+void SnapshotSink::finish(const Schedule&, Outcome o) {
+  if (o == Outcome::interrupted) return;
+  if (job_.spec.format == "vtk") {
+    std::vector<std::pair<double, std::string>> entries;
+    for (std::int64_t i = 0; i < job_.count; ++i)
+      entries.emplace_back(static_cast<double>(job_.from + i * job_.stride) * dt_,
+                           std::filesystem::path(part(i)).filename().string());
+    io::write_file_atomic(job_.dir + "/particles.pvd", io::pvd_text(entries));
+  } else {
+    std::string dump;
+    for (std::int64_t i = 0; i < job_.count; ++i) {
+      const auto bytes = io::read_file(part(i));
+      dump.append(bytes.begin(), bytes.end());
+    }
+    io::write_file_atomic(job_.dir + "/dump.lammpstrj", dump);
+    std::filesystem::remove_all(job_.dir + "/.frames");
+  }
+  if (!quiet_) std::printf("  %s: %lld snapshots\n", job_.dir.c_str(), static_cast<long long>(job_.count));
+}
+
+}  // namespace vb::pipeline

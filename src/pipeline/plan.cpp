@@ -1,0 +1,786 @@
+// The plan: outputs → checks → jobs (trajectories and what rides on them, the reference, the analysis, the
+// figures, the exports) → cost.
+#include "pipeline/plan.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "core/error.hpp"
+#include "core/field_names.hpp"
+#include "core/format.hpp"
+#include "core/hash.hpp"
+#include "dem/world.hpp"
+#include "io/atomic_file.hpp"
+#include "pipeline/schedule.hpp"
+#include "pipeline/statistics_curve.hpp"
+#include "pipeline/stats_io.hpp"
+#include "render/figure.hpp"
+#include "render/movie_frame.hpp"
+#include "scene/load.hpp"
+#include "scene/physics.hpp"
+
+namespace vb::pipeline {
+namespace {
+
+// PHYSICS.md §6: the ~5 % halo reaches a signal-to-noise of about 6 at 200 simulated seconds; the error falls
+// as 1/√T (block averages over cycles longer than the correlation time). The fallback when no measured curve
+// (assets/accuracy/statistics.json, from `vibrobed bench accuracy`) is found.
+constexpr double kHaloDepth = 0.05, kHaloSnrAt200 = 6, kHaloSeconds = 200;
+// A movie frame as PNG: disks on a flat background compress to about 0.25 bytes per pixel (the demo's
+// 960×540 frames: 119 MB for 900).
+constexpr double kPngBytesPerPixel = 0.25;
+
+std::string hex16(std::uint64_t h) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+std::string human_bytes(double b) {
+  char t[32];
+  if (b >= 1e9)
+    std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
+  else if (b >= 1e6)
+    std::snprintf(t, sizeof t, "%.1f MB", b / 1e6);
+  else
+    std::snprintf(t, sizeof t, "%.0f kB", b / 1e3);
+  return t;
+}
+
+std::string human_seconds(double s) {
+  char t[32];
+  if (s >= 86400)
+    std::snprintf(t, sizeof t, "%.1f d", s / 86400);
+  else if (s >= 3600)
+    std::snprintf(t, sizeof t, "%.1f h", s / 3600);
+  else if (s >= 60)
+    std::snprintf(t, sizeof t, "%.1f min", s / 60);
+  else
+    std::snprintf(t, sizeof t, "%.0f s", s);
+  return t;
+}
+
+std::string human_steps(double n) {
+  char t[32];
+  if (n >= 1e9)
+    std::snprintf(t, sizeof t, "%.2f G", n / 1e9);
+  else if (n >= 1e6)
+    std::snprintf(t, sizeof t, "%.2f M", n / 1e6);
+  else
+    std::snprintf(t, sizeof t, "%.0f", n);
+  return t;
+}
+
+// σ(T) = σ₁/√T for the halo depth and, when measured, the force at 3–4 D, with where they come from.
+struct ErrorModel {
+  double halo_sigma1 = kHaloDepth / kHaloSnrAt200 * std::sqrt(kHaloSeconds);  // √s
+  std::optional<double> force_sigma1;                                        // W_I √s
+  std::string source;
+  std::vector<std::string> notes;
+};
+
+ErrorModel error_model(const scene::SceneDef& s, const PlanOptions& o) {
+  ErrorModel m;
+  const std::optional<std::string> path =
+      o.statistics_data ? (o.statistics_data->empty() ? std::nullopt : o.statistics_data) : find_statistics_data();
+  const std::string constants = "PHYSICS.md §6 constants (a ~5 % halo at signal-to-noise 6 after 200 s)";
+  if (!path) {
+    m.source = constants + "; no measured curve found (assets/accuracy/statistics.json, written by `vibrobed bench "
+                           "accuracy --only stats --write-plan-data FILE`)";
+    return m;
+  }
+  const StatisticsData d = read_statistics_data(*path);
+  if (d.halo_sigma1)
+    m.halo_sigma1 = *d.halo_sigma1;
+  else
+    m.notes.push_back(*path + " has no halo-depth curve: the halo estimate uses the " + constants);
+  m.force_sigma1 = d.force_sigma1;
+  std::ostringstream src;
+  src << "measured curve " << *path << " (" << d.hosts << " hosts, " << d.width << " m, " << d.integrator
+      << " at t_c/dt = " << d.tc_over_dt;
+  if (d.halo_max_seconds > 0 || d.force_max_seconds > 0) {
+    if (d.halo_sigma1 && d.halo_max_seconds > 0) src << "; halo up to " << std::llround(d.halo_max_seconds) << " s";
+    if (d.force_sigma1 && d.force_max_seconds > 0)
+      src << "; force up to " << std::llround(d.force_max_seconds) << " s";
+  } else {
+    src << ", up to " << std::llround(d.max_seconds) << " s";
+  }
+  src << (d.measured.empty() ? "" : "; " + d.measured) << ")";
+  m.source = src.str();
+  std::string diff;
+  auto differ = [&](const char* key, double scene_v, double data_v) {
+    if (data_v != 0 && std::fabs(scene_v - data_v) > 1e-9 * std::fabs(data_v)) {
+      std::ostringstream t;
+      t << (diff.empty() ? "" : ", ") << key << " " << scene_v << " vs " << data_v;
+      diff += t.str();
+    }
+  };
+  differ("bed.hosts", s.host_count(), d.hosts);
+  differ("bed.width", s.width, d.width);
+  differ("intruders.diameter", s.intruder_diameter, d.intruder_diameter);
+  differ("drive.gamma", s.gamma, d.gamma);
+  differ("drive.frequency", s.frequency, d.frequency);
+  differ("contact.restitution (host–host)", s.restitution_of(scene::PairType::HostHost), d.restitution);
+  differ("contact.restitution (host–intruder)", s.restitution_of(scene::PairType::HostIntruder),
+         d.restitution_host_intruder);
+  differ("run.tc_over_dt", s.tc_over_dt, d.tc_over_dt);
+  if (!d.integrator.empty() && s.integrator != d.integrator) diff += (diff.empty() ? "" : ", ") + std::string("run.integrator");
+  if (!diff.empty())
+    m.notes.push_back("the curve was measured on another bed (" + diff +
+                      "): the estimate only carries its 1/√T scaling over to this scene");
+  if (s.intruder_count() == 2 && m.force_sigma1) {
+    char t[200];
+    std::snprintf(t, sizeof t,
+                  "the force curve's intruders (started 3.5 D apart) spent %.2f of the time at 3–4 D; a run whose "
+                  "intruders spend a share f there has errors × √(%.2f / f)",
+                  d.force_bin_share, d.force_bin_share);
+    m.notes.push_back(t);
+  }
+  return m;
+}
+
+
+nlohmann::json read_json(const std::string& path) {
+  if (!io::file_exists(path)) return nlohmann::json();
+  std::ifstream in(path);
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+// A run folder's trajectory is done when its summary has the cycles (and, where needed, the statistics).
+struct FolderState {
+  std::int64_t cycles = 0, steps = 0;
+  bool complete = false, stats = false, checkpoint = false;
+  std::string physics_hash;  // hex, "" when unknown
+};
+FolderState folder_state(const std::string& dir) {
+  FolderState f;
+  const nlohmann::json j = read_json(dir + "/summary.json");
+  if (j.is_object()) {
+    f.cycles = j.value("measured_cycles", std::int64_t{0});
+    f.steps = j.value("steps", std::int64_t{0});
+    f.complete = j.value("complete", false);
+    f.stats = j.contains("stats");
+    f.physics_hash = j.value("physics_hash", std::string());
+  }
+  f.checkpoint = io::file_exists(dir + "/checkpoint/state.ckpt");
+  return f;
+}
+
+std::int64_t frames_on_disk(const std::string& dir, std::int64_t frames) {
+  std::int64_t n = 0;
+  char name[32];
+  for (std::int64_t i = 0; i < frames; ++i) {
+    std::snprintf(name, sizeof name, "/frames/frame_%05lld.png", static_cast<long long>(i));
+    n += io::file_exists(dir + name);
+  }
+  return n;
+}
+
+std::string list_of(const std::vector<std::string>& v, std::size_t max = 12) {
+  std::string t;
+  for (std::size_t i = 0; i < v.size() && i < max; ++i) t += (t.empty() ? "" : ", ") + v[i];
+  if (v.size() > max) t += ", …";
+  return t.empty() ? std::string("none") : t;
+}
+
+// The checks of one [[figure]] against what the run will produce. Returns what it needs.
+fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, const stats::Config* c,
+                          const dem::WorldParams& p) {
+  const std::string at = "figure[" + std::to_string(i) + "]";
+  const fields::Need n = fields::need(f.field);
+  const std::string where = at + ".field = '" + f.field + "'";
+  if (n.intruders < 0)
+    throw Error(where + " is not a field: choose dn1, dk1, dn2, dk2, n0, k0, p0, n1, k1, p1, n2, k2 or force");
+  if (n.intruders != 0 && n.intruders != k)
+    throw Error(where + " is measured around " + std::to_string(n.intruders) + " intruder" +
+                (n.intruders == 1 ? "" : "s") + ", but the scene has " + std::to_string(k) +
+                ": set intruders.count = " + std::to_string(n.intruders) + " or choose a field of " +
+                std::to_string(k) + " intruders");
+  const fields::MapName m = fields::parse_map(f.field);
+  const int bin = m.bin >= 0 ? m.bin : f.bin;
+  if (bin >= 0) {
+    if (n.intruders != 2)
+      throw Error(at + ".bin = " + std::to_string(bin) + ": only two-intruder fields have separation bins");
+    if (c && bin >= c->bins)
+      throw Error(at + ".bin = " + std::to_string(bin) + " is outside the mapped separation bins 0 … " +
+                  std::to_string(c->bins - 1) + " (stats.max_separation): raise stats.max_separation or choose a "
+                  "lower bin");
+  }
+  for (int s : f.slices)
+    if (s < 0 || s >= p.slices_per_cycle)
+      throw Error(at + ".slices: slice " + std::to_string(s) + " is outside 0 … " +
+                  std::to_string(p.slices_per_cycle - 1) + " (the phase slices of a cycle)");
+  if (n.map) {
+    render::MapFigureOptions mo;
+    mo.slices = f.slices;
+    if (f.width) mo.width = f.width;
+    try {
+      render::check_map_figure(mo);
+    } catch (const Error& e) {
+      throw Error(at + ": " + e.what());
+    }
+  }
+  if (!f.with.empty()) {
+    if (f.field != "force")
+      throw Error(at + ".with = '" + f.with + "' is a second run for the force inset: use it with field = 'force'");
+    if (!io::file_exists(f.with + "/fields/index.json"))
+      throw Error(at + ".with = '" + f.with + "': " + f.with +
+                  "/fields/index.json does not exist: run that scene first (its folder must hold fields), or "
+                  "remove `with`");
+  }
+  if (f.labels.size() > (f.with.empty() ? 1u : 2u))
+    throw Error(at + ".labels names this run" + std::string(f.with.empty() ? "" : " and `with`") +
+                ": give at most " + (f.with.empty() ? "one" : "two"));
+  return n;
+}
+
+}  // namespace
+
+std::int64_t sample_stride(double rate, double frequency, std::int64_t steps_per_cycle, const std::string& what) {
+  const double per_cycle = rate / frequency;
+  const auto pc = static_cast<std::int64_t>(std::llround(per_cycle));
+  if (pc < 1 || std::fabs(per_cycle - static_cast<double>(pc)) > 1e-9 || steps_per_cycle % pc != 0)
+    throw Error(what + " = " + format_number(rate, 6) + " samples/s is " + format_number(per_cycle, 6) +
+                " per cycle, which must be a whole number dividing the " + std::to_string(steps_per_cycle) +
+                " steps per cycle (e.g. " + format_number(20 * frequency, 6) +
+                " per second, one per phase slice, or " + format_number(frequency, 6) + ", one per cycle)");
+  return steps_per_cycle / pc;
+}
+
+scene::SceneDef fit_blocks_to_length(const scene::SceneDef& s, std::string* note) {
+  scene::SceneDef r = s;
+  if (s.stats_block_cycles * 2 > s.cycles && s.cycles >= 2) {
+    r.stats_block_cycles = std::max<std::int64_t>(1, s.cycles / 10);
+    if (note)
+      *note = "stats.block_cycles " + std::to_string(s.stats_block_cycles) + " → " +
+              std::to_string(r.stats_block_cycles) + ": the run (" + std::to_string(s.cycles) +
+              " cycles) is shorter than two blocks\n";
+  }
+  return r;
+}
+
+std::int64_t measured_cycles_in(const std::string& dir) {
+  return folder_state(dir).cycles;
+}
+
+scene::SceneDef reference_scene(const scene::SceneDef& s) {
+  scene::SceneDef r = s;
+  r.name = "reference";
+  r.intruders = 0;
+  r.intruder_positions.clear();
+  r.stats_enabled = true;
+  r.stats_reference.clear();
+  r.outputs = {};
+  return r;
+}
+
+ReferencePlan reference_plan(const scene::SceneDef& s, const std::string& root) {
+  const scene::SceneDef r = reference_scene(s);
+  const stats::Config rc = stats_config(r, scene::make_world_params(r));
+  // Exactly what determines the reference's fields: the host bed's physics, the seed and the grid (not the
+  // intruders, so the scenes of Figs 1, 2 and 5 share one).
+  std::ostringstream key;
+  key << bed_physics(scene::physics_toml(r)) << "seed=" << r.seed << " pixel=" << rc.pixel << " nz=" << rc.nz
+      << " block=" << rc.block_cycles;
+  const std::string text = key.str();
+  ReferencePlan rp;
+  rp.hash = hex16(hash_bytes(text.data(), text.size()));
+  rp.dir = root + "/.cache/reference/" + rp.hash;
+  rp.cycles = s.cycles;
+  rp.cached_cycles = measured_cycles_in(rp.dir);
+  return rp;
+}
+
+std::optional<Throughput> read_throughput(const std::string& root) {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const nlohmann::json j = read_json(root + "/.cache/throughput.json");
+  if (j.is_object() && j.value("host", "") == host && j.contains("ns_per_particle_step"))
+    return Throughput{j["ns_per_particle_step"].get<double>(), "measured " + j.value("date", std::string("earlier"))};
+  return std::nullopt;
+}
+
+Throughput calibrate_throughput(const std::string& root) {
+  const Resolved r = resolve(scene::default_scene());
+  dem::World w(r.params, r.initial_particles());
+  // Past the fall of the generated bed (rebuild after rebuild) into the driven state the runs spend their time
+  // in, then steps on this thread's CPU clock (the machine's load is priced separately).
+  const std::int64_t spc = r.params.steps_per_cycle();
+  Timeline t;
+  t.settle_steps = std::llround(0.3 / r.params.dt);
+  t.measure_start = t.measure_end = 10 * spc;
+  t.end = std::int64_t{1} << 60;
+  Schedule sch(w, t);
+  sch.run(t.measure_start);
+  auto cpu = [] {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const double t0 = cpu();
+  const std::int64_t s0 = w.step_count();
+  while (cpu() - t0 < 1.5) sch.run(w.drive_step() + 1000);
+  const std::int64_t n = w.step_count() - s0;
+  const double ns = 1e9 * (cpu() - t0) / (static_cast<double>(n) * static_cast<double>(w.particles().size()));
+  char host[256] = {0}, date[32];
+  gethostname(host, sizeof host - 1);
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  io::make_dirs(root + "/.cache");
+  io::write_file_atomic(root + "/.cache/throughput.json", nlohmann::json{{"host", host},
+                                                                          {"ns_per_particle_step", ns},
+                                                                          {"date", date},
+                                                                          {"steps", n},
+                                                                          {"clock", "thread CPU time"},
+                                                                          {"bed", "default scene, driven"}}
+                                                                              .dump(2) +
+                                                                          "\n");
+  return {ns, std::string("measured now (") + date + ")"};
+}
+
+
+std::pair<double, int> machine_load() {
+  double load = 0;
+  if (std::ifstream in("/proc/loadavg"); in) in >> load;
+  return {load, static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
+}
+
+Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o) {
+  if (o.target_error && (!(*o.target_error > 0) || !std::isfinite(*o.target_error)))
+    throw Error("--target-error must be a positive standard error, e.g. 0.005 (halo depth) or 0.01 (force, W_I)");
+  Plan p;
+  p.scene = s.name;
+  p.dir = dir;
+  const int k = s.intruder_count();
+  const char* observer = k == 0 ? "lab" : k == 1 ? "single" : k == 2 ? "pair" : "clusters";
+  const dem::WorldParams prm = scene::make_world_params(s);
+  const std::int64_t spc = prm.steps_per_cycle();
+  const std::int64_t ms = s.settle_cycles * spc;
+
+  // What the outputs need.
+  const auto& out = s.outputs;
+  bool need_ref = false, need_impulse = false;
+  const bool field_export =
+      std::any_of(out.exports.begin(), out.exports.end(), [](const auto& e) { return !e.snapshots(); });
+  const bool folder_underlay = !o.underlay_fields.empty();
+  const bool need_stats = !out.figures.empty() || field_export ||
+                          (!folder_underlay && std::any_of(out.movies.begin(), out.movies.end(),
+                                                           [](const auto& m) { return !m.underlay.empty(); }));
+  // A scene without output sections runs as written (statistics when [stats] says so).
+  p.stats = out.empty() ? s.stats_enabled : need_stats;
+  scene::SceneDef run = s;
+  run.stats_enabled = p.stats;
+  if (!out.empty()) run.stats_reference.clear();  // the plan's reference serves the analysis
+  std::optional<stats::Config> cfg;
+  if (p.stats) cfg = stats_config(run, prm);
+  const stats::Config* c = cfg ? &*cfg : nullptr;
+
+  for (std::size_t i = 0; i < out.figures.size(); ++i) {
+    const scene::FigureSpec& f = out.figures[i];
+    const fields::Need n = check_figure(f, i, k, c, prm);
+    need_ref |= (n.reference || f.arrows == "on") && k > 0;
+    need_impulse |= n.impulse;
+    const fields::MapName m = fields::parse_map(f.field);
+    const std::string name =
+        !f.file.empty() ? f.file
+                        : f.field + (m.intruders == 2 && m.bin < 0 && f.bin >= 0 ? "_b" + std::to_string(f.bin) : "") +
+                              ".png";
+    p.figures.push_back({static_cast<int>(i), f, dir + "/figures/" + name});
+    p.renders.push_back(p.figures.back().path);
+  }
+  for (std::size_t i = 0; i < out.movies.size(); ++i) {
+    const scene::MovieSpec& m = out.movies[i];
+    const std::string at = "movie[" + std::to_string(i) + "]";
+    MovieJob j;
+    j.index = static_cast<int>(i);
+    j.spec = m;
+    char x = 0;
+    if (std::sscanf(m.size.c_str(), "%d%c%d", &j.width, &x, &j.height) != 3)
+      throw Error(at + ".size = '" + m.size + "' must look like 1280x720");
+    try {
+      render::check_movie_size(j.width, j.height);
+    } catch (const Error& e) {
+      throw Error(at + ".size: " + e.what());
+    }
+    j.stride = sample_stride(m.rate, s.frequency, spc, at + ".rate");
+    j.from = ms + std::llround(m.start * s.frequency) * spc;
+    j.frames = std::llround(m.seconds * s.frequency) * spc / j.stride;
+    if (j.frames < 1) throw Error(at + ".seconds = " + std::to_string(m.seconds) + " records no frame: raise it");
+    j.to = j.from + (j.frames - 1) * j.stride;
+    // The first movie's frames go to DIR/frames, the others' to DIR/movie<i>/frames.
+    j.dir = i == 0 ? dir : dir + "/movie" + std::to_string(i);
+    j.frames_on_disk = frames_on_disk(j.dir, j.frames);
+    if (!m.underlay.empty()) {
+      const fields::Need n = fields::need(m.underlay);
+      if (!n.map)
+        throw Error(at + ".underlay = '" + m.underlay + "' is not a map: choose one of n0, k0, p0, " +
+                    (k == 1 ? "n1, k1, p1, dn1, dk1" : k == 2 ? "n2, k2, p2, dn2, dk2 (or with _b<K>)" : "…"));
+      if (n.intruders != 0 && n.intruders != k)
+        throw Error(at + ".underlay = '" + m.underlay + "' is measured around " + std::to_string(n.intruders) +
+                    " intruder(s), but the scene has " + std::to_string(k) + ": choose a map of " +
+                    std::to_string(k) + " intruders (or n0, k0)");
+      const fields::MapName mn = fields::parse_map(m.underlay);
+      if (mn.bin >= 0 && c && mn.bin >= c->bins)
+        throw Error(at + ".underlay = '" + m.underlay + "': bin " + std::to_string(mn.bin) +
+                    " is outside the mapped separation bins 0 … " + std::to_string(c->bins - 1) +
+                    " (stats.max_separation)");
+      if (folder_underlay) {
+        if (!io::file_exists(o.underlay_fields + "/fields/index.json"))
+          throw Error("--fields " + o.underlay_fields + ": " + o.underlay_fields +
+                      "/fields/index.json does not exist: give the folder of a finished run with statistics");
+        j.underlay = UnderlaySource::folder;
+        j.fields_dir = o.underlay_fields;
+      } else {
+        need_ref |= n.reference && k > 0;
+        j.underlay = m.underlay_statistics == "running" ? UnderlaySource::running_stats : UnderlaySource::final_stats;
+      }
+      if (j.underlay == UnderlaySource::running_stats && j.to > ms + s.cycles * spc)
+        throw Error(at + ": a running underlay shows the statistics as they accumulate, so the movie must lie "
+                    "inside the measured window (it ends at " +
+                    std::to_string(m.start + m.seconds) + " s, the run measures " +
+                    std::to_string(static_cast<double>(s.cycles) / s.frequency) +
+                    " s): shorten it, move movie.start, or use underlay_statistics = 'final'");
+    }
+    p.frames += j.frames;
+    p.frame_disk_bytes += static_cast<double>(j.frames) * j.width * j.height * kPngBytesPerPixel;
+    p.renders.push_back(j.dir + "/frames/frame_00000.png … frame_" + [&] {
+      char b[16];
+      std::snprintf(b, sizeof b, "%05lld", static_cast<long long>(j.frames - 1));
+      return std::string(b);
+    }() + ".png" + (m.mp4 ? ", " + j.dir + "/movie.mp4" : ""));
+    p.movies.push_back(j);
+  }
+  for (std::size_t i = 0; i < out.exports.size(); ++i) {
+    const scene::ExportSpec& e = out.exports[i];
+    const std::string at = "export[" + std::to_string(i) + "]";
+    if (!e.snapshots()) {
+      if (k > 0) need_ref = true;  // field exports carry the Δ fields
+      const std::vector<std::string> names = analysis_field_names(*c, k == 0 || need_ref);
+      for (const auto& f : e.fields)
+        if (std::find(names.begin(), names.end(), f) == names.end())
+          throw Error(at + ".fields: '" + f + "' is not a field this run writes; it writes " + list_of(names, 40));
+      p.field_exports.push_back({static_cast<int>(i), e, dir + "/export/npy"});
+      p.renders.push_back(dir + "/export/npy/");
+      continue;
+    }
+    SnapshotJob j;
+    j.index = static_cast<int>(i);
+    j.spec = e;
+    j.stride = sample_stride(e.rate, s.frequency, spc, at + ".rate");
+    j.from = ms + std::llround(e.start * s.frequency) * spc;
+    j.to = j.from + std::llround(e.seconds * s.frequency) * spc;
+    j.count = (j.to - j.from) / j.stride + 1;
+    j.dir = dir + "/export/" + e.format;
+    j.done = io::file_exists(j.dir + (e.format == "vtk" ? "/particles.pvd" : "/dump.lammpstrj"));
+    p.renders.push_back(j.dir + "/" + (e.format == "vtk" ? "particles_NNNNN.vtp (" + std::to_string(j.count) +
+                                                               "), particles.pvd"
+                                                         : "dump.lammpstrj (" + std::to_string(j.count) + " frames)"));
+    p.snapshots.push_back(j);
+  }
+  if (!out.empty() && !need_stats && s.stats_enabled)
+    p.unused.push_back("stats.enabled = true: no output needs statistics (they are not accumulated)");
+  if (!need_ref && !s.stats_reference.empty())
+    p.unused.push_back("stats.reference = '" + s.stats_reference + "': no output needs a Δ field");
+
+  if (p.stats) {
+    p.observers.push_back(observer);
+    p.effects.push_back("ledger");
+    if (k == 2) p.effects.push_back("intruder_impulse");
+    if (k == 2 && !need_impulse)
+      p.unused.push_back("intruder_impulse: the pair observer logs it for force_md, but no output draws a force");
+    if (need_ref) p.observers.push_back("lab (reference run)");
+    p.memory_bytes = c->peak_bytes();
+    p.analysis = !out.empty();
+  }
+
+  // The primary trajectory: the statistics' window, run on to the last output riding on it. Without statistics
+  // it measures (ledger, summary.json) exactly the outputs' window.
+  std::int64_t rides_to = 0;
+  for (const auto& m : p.movies)
+    if (m.underlay != UnderlaySource::final_stats) rides_to = std::max(rides_to, m.to);
+  for (const auto& e : p.snapshots) rides_to = std::max(rides_to, e.to);
+  if (!p.stats && !out.empty()) {
+    std::int64_t to = rides_to;
+    for (const auto& m : p.movies) to = std::max(to, m.to);
+    run.cycles = std::max<std::int64_t>(0, (to - ms + spc - 1) / spc);
+  }
+  TrajectoryJob primary;
+  primary.kind = TrajectoryJob::Kind::primary;
+  primary.dir = dir;
+  primary.scene = resolve(run);
+  primary.end = std::max(primary.scene.timeline().measure_end, rides_to);
+  const FolderState fs = folder_state(dir);
+  if (!fs.physics_hash.empty() && fs.physics_hash != hex64(primary.scene.physics_hash)) {
+    std::string d;
+    if (io::file_exists(dir + "/scene.toml"))
+      d = scene::physics_difference(scene::physics_toml(scene::load_scene_file(dir + "/scene.toml")),
+                                    primary.scene.physics_toml);
+    throw Error(dir + " holds a run of other physics" + (d.empty() ? "" : " (" + d + ")") +
+                ": choose another --out for this scene");
+  }
+  primary.skip = fs.complete && fs.cycles >= run.cycles && (!p.stats || fs.stats);
+  primary.resume = !primary.skip && fs.checkpoint;
+  if (fs.complete && fs.cycles >= run.cycles && p.stats && !fs.stats)
+    throw Error(dir + " holds a finished run without statistics, and this scene's outputs need them: choose "
+                      "another --out");
+  std::vector<std::string> rider_kinds;
+  TrajectoryJob pass;  // outputs that cannot ride on a trajectory that runs now
+  pass.kind = TrajectoryJob::Kind::pass;
+  for (std::size_t i = 0; i < p.movies.size(); ++i) {
+    const MovieJob& m = p.movies[i];
+    if (m.complete()) continue;
+    if (m.underlay == UnderlaySource::final_stats) {
+      pass.movies.push_back(static_cast<int>(i));
+      pass.needs_analysis = true;
+    } else if (!primary.skip) {
+      primary.movies.push_back(static_cast<int>(i));
+      if (m.underlay == UnderlaySource::running_stats) primary.needs_reference |= need_ref;
+    } else {
+      pass.movies.push_back(static_cast<int>(i));
+      if (m.underlay == UnderlaySource::running_stats) pass.needs_reference |= need_ref;
+    }
+  }
+  for (std::size_t i = 0; i < p.snapshots.size(); ++i) {
+    if (p.snapshots[i].done) continue;
+    (primary.skip ? pass.snapshots : primary.snapshots).push_back(static_cast<int>(i));
+  }
+  if (!primary.movies.empty()) rider_kinds.push_back("movie");
+  if (!primary.snapshots.empty()) rider_kinds.push_back("snapshots");
+  primary.what = p.stats ? "statistics" : out.empty() ? "run" : list_of(rider_kinds);
+  if (primary.what == "none") primary.what = "run";
+  p.trajectories.push_back(primary);
+
+  if (need_ref) {
+    ReferencePlan rp = reference_plan(run, o.root);
+    TrajectoryJob r;
+    r.kind = TrajectoryJob::Kind::reference;
+    r.what = "reference";
+    r.dir = rp.dir;
+    scene::SceneDef rs = reference_scene(run);
+    rs.cycles = rp.cycles;
+    r.scene = resolve(rs);
+    r.end = r.scene.timeline().measure_end;
+    r.skip = rp.cached();
+    r.resume = !r.skip && io::file_exists(rp.dir + "/checkpoint/state.ckpt");
+    p.reference = rp;
+    p.trajectories.push_back(r);
+  }
+  if (!pass.movies.empty() || !pass.snapshots.empty()) {
+    bool running = false;
+    for (int i : pass.movies) running |= p.movies[i].underlay == UnderlaySource::running_stats;
+    std::int64_t to = 0;
+    for (int i : pass.movies) to = std::max(to, p.movies[i].to);
+    for (int i : pass.snapshots) to = std::max(to, p.snapshots[i].to);
+    scene::SceneDef ps = run;
+    // A running underlay is reproduced only by the same accumulation: the pass then measures as the run did.
+    ps.stats_enabled = running;
+    if (!running) ps.cycles = 0;
+    pass.scene = resolve(ps);
+    pass.end = std::max(to, pass.scene.timeline().measure_end);
+    pass.what = std::string(pass.needs_analysis ? "movie pass (final statistics)" : "re-simulation") + ": " +
+                (pass.movies.empty() ? "" : "movie") +
+                (!pass.movies.empty() && !pass.snapshots.empty() ? ", " : "") +
+                (pass.snapshots.empty() ? "" : "snapshots") +
+                (pass.needs_analysis ? "" : " (the run in " + dir + " is done; what rides on it is missing)");
+    p.trajectories.push_back(pass);
+  }
+
+  // Cost: steps left of each trajectory, priced at the throughput and the machine's load.
+  p.throughput = o.throughput.value_or(Throughput{});
+  p.load = o.load;
+  p.cores = o.cores > 0 ? o.cores : machine_load().second;
+  const double ns = p.throughput.ns_per_particle_step;
+  const bool ref_runs = p.reference && !p.trajectories[1].skip;
+  p.parallel = ref_runs && !p.trajectories[0].skip;
+  auto slowdown = [&](int threads) { return std::max(1.0, (p.load + threads) / p.cores); };
+  p.slowdown = slowdown(p.parallel ? 2 : 1);
+  double primary_wall = 0, ref_wall = 0, pass_wall = 0;
+  for (TrajectoryJob& t : p.trajectories) {
+    t.particles = t.scene.scene.host_count() + t.scene.scene.intruder_count();
+    const std::int64_t total = t.scene.timeline(t.end).settle_steps + t.end;
+    if (t.resume) t.steps_done = folder_state(t.dir).steps;
+    t.steps = t.skip ? 0 : std::max<std::int64_t>(0, total - t.steps_done);
+    t.particle_steps = static_cast<double>(t.steps) * t.particles;
+    const bool beside = p.parallel && t.kind != TrajectoryJob::Kind::pass;
+    t.wall_s = t.particle_steps * ns * 1e-9 * slowdown(beside ? 2 : 1);
+    p.steps += t.steps;
+    (t.kind == TrajectoryJob::Kind::primary ? primary_wall
+     : t.kind == TrajectoryJob::Kind::reference ? ref_wall
+                                                : pass_wall) += t.wall_s;
+  }
+  // A running Δ underlay waits for the reference at its first frame.
+  const TrajectoryJob& pt = p.trajectories[0];
+  double first = primary_wall;
+  if (pt.needs_reference && ref_runs && pt.end > 0) {
+    std::int64_t from = pt.end;
+    for (int i : pt.movies) from = std::min(from, p.movies[i].from);
+    first = primary_wall + std::max(0.0, ref_wall - primary_wall * static_cast<double>(from) / pt.end);
+  }
+  p.wall_s = std::max(first, ref_wall) + pass_wall;
+
+  p.measured_seconds = p.stats ? static_cast<double>(s.cycles) / s.frequency : 0;
+  if (p.stats && (k > 0 || o.target_error)) {
+    const ErrorModel m = error_model(s, o);
+    p.error_source = m.source;
+    p.error_notes = m.notes;
+    if (k > 0 && p.measured_seconds > 0) {
+      p.halo_depth_error = m.halo_sigma1 / std::sqrt(p.measured_seconds);
+      if (k == 2 && m.force_sigma1) p.force_error = *m.force_sigma1 / std::sqrt(p.measured_seconds);
+    }
+    // With two intruders the force is what the run is for; without its curve the halo's stands in (the time
+    // then divides by the separation bin's share).
+    const bool force = k == 2 && m.force_sigma1;
+    p.target_quantity = force ? kForceQuantity : kHaloQuantity;
+    if (o.target_error) p.seconds_for_target = std::pow((force ? *m.force_sigma1 : m.halo_sigma1) / *o.target_error, 2);
+  }
+  return p;
+}
+
+nlohmann::json plan_json(const Plan& p) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& t : p.trajectories) {
+    nlohmann::json rides = nlohmann::json::array();
+    for (int i : t.movies) rides.push_back("movie " + std::to_string(p.movies[i].index));
+    for (int i : t.snapshots) rides.push_back("export " + std::to_string(p.snapshots[i].index));
+    runs.push_back({{"what", t.what},
+                    {"kind", t.kind == TrajectoryJob::Kind::primary     ? "primary"
+                             : t.kind == TrajectoryJob::Kind::reference ? "reference"
+                                                                        : "pass"},
+                    {"dir", t.dir},
+                    {"particles", t.particles},
+                    {"steps", t.steps},
+                    {"steps_done", t.steps_done},
+                    {"end_drive_step", t.end},
+                    {"statistics", t.scene.stats.has_value()},
+                    {"rides", rides},
+                    {"after_analysis", t.needs_analysis},
+                    {"particle_steps", t.particle_steps},
+                    {"wall_s_estimate", t.wall_s},
+                    {"skipped", t.skip}});
+  }
+  nlohmann::json figures = nlohmann::json::array();
+  for (const auto& f : p.figures) figures.push_back({{"field", f.spec.field}, {"file", f.path}});
+  nlohmann::json j = {{"scene", p.scene},
+                      {"dir", p.dir},
+                      {"stats", p.stats},
+                      {"observers", p.observers},
+                      {"effects", p.effects},
+                      {"unused", p.unused},
+                      {"renders", p.renders},
+                      {"runs", runs},
+                      {"steps", p.steps},
+                      {"analysis", p.analysis},
+                      {"figures", figures},
+                      {"ns_per_particle_step", p.throughput.ns_per_particle_step},
+                      {"throughput", p.throughput.source},
+                      {"load", p.load},
+                      {"cores", p.cores},
+                      {"slowdown", p.slowdown},
+                      {"wall_s_estimate", p.wall_s},
+                      {"memory_bytes", p.memory_bytes},
+                      {"frames", p.frames},
+                      {"frame_disk_bytes", p.frame_disk_bytes},
+                      {"measured_seconds", p.measured_seconds},
+                      {"halo_depth_error", p.halo_depth_error},
+                      {"error_source", p.error_source},
+                      {"error_notes", p.error_notes}};
+  j["force_error"] = p.force_error ? nlohmann::json(*p.force_error) : nlohmann::json();
+  if (!p.target_quantity.empty()) j["target_quantity"] = p.target_quantity;
+  j["reference"] = nullptr;
+  if (p.reference)
+    j["reference"] = {{"dir", p.reference->dir},
+                      {"hash", p.reference->hash},
+                      {"cycles", p.reference->cycles},
+                      {"cached_cycles", p.reference->cached_cycles},
+                      {"cached", p.reference->cached()}};
+  if (p.seconds_for_target) j["seconds_for_target_error"] = *p.seconds_for_target;
+  return j;
+}
+
+std::string plan_text(const Plan& p) {
+  std::ostringstream o;
+  auto list = [](const std::vector<std::string>& v) { return list_of(v, 100); };
+  o << "plan for " << p.scene << " → " << p.dir << "\n";
+  o << "  statistics: " << (p.stats ? "yes" : "no") << "; observers: " << list(p.observers)
+    << "; effects: " << list(p.effects) << "\n";
+  if (p.reference)
+    o << "  reference: " << p.reference->dir << " (" << p.reference->cycles << " cycles; "
+      << (p.reference->cached()        ? "cached"
+          : p.reference->cached_cycles ? "partly cached, extended"
+                                       : "to run")
+      << ")\n";
+  else
+    o << "  reference: none\n";
+  int running = 0;
+  for (const auto& t : p.trajectories) running += !t.skip;
+  o << "  trajectories: " << running << " to simulate, " << human_steps(static_cast<double>(p.steps))
+    << " steps in all\n";
+  for (const auto& t : p.trajectories) {
+    char line[320];
+    std::snprintf(line, sizeof line, "  %-12s %7d particles, %11lld steps, %.3g particle-steps, ~%s%s\n",
+                  t.kind == TrajectoryJob::Kind::pass ? "pass" : t.what.c_str(), t.particles,
+                  static_cast<long long>(t.steps), t.particle_steps, human_seconds(t.wall_s).c_str(),
+                  t.skip ? " (already done: skipped)"
+                  : t.resume ? (" (resumed after " + std::to_string(t.steps_done) + " steps)").c_str()
+                             : "");
+    o << line;
+    if (t.kind == TrajectoryJob::Kind::pass) o << "               " << t.what << "\n";
+    for (int i : t.movies) {
+      const MovieJob& m = p.movies[i];
+      o << "               + movie " << m.index << ": " << m.frames - m.frames_on_disk << " frames to render"
+        << (m.frames_on_disk ? " (" + std::to_string(m.frames_on_disk) + " already there)" : "")
+        << (m.spec.underlay.empty() ? ""
+            : m.underlay == UnderlaySource::running_stats
+                ? ", " + m.spec.underlay + " underlay as the statistics accumulate"
+            : m.underlay == UnderlaySource::folder ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
+                                                   : ", " + m.spec.underlay + " underlay of the finished statistics")
+        << "\n";
+    }
+    for (int i : t.snapshots)
+      o << "               + export " << p.snapshots[i].index << ": " << p.snapshots[i].count << " "
+        << p.snapshots[i].spec.format << " snapshots\n";
+  }
+  if (p.analysis) o << "  then: one analysis" << (p.reference ? " against the reference" : "") << ", in memory\n";
+  std::ostringstream speed;
+  speed << p.throughput.ns_per_particle_step << " ns per particle-step (" << p.throughput.source << ")";
+  if (p.slowdown > 1) {
+    char b[160];
+    std::snprintf(b, sizeof b, "; load %.1f on %d cores: ×%.1f", p.load, p.cores, p.slowdown);
+    speed << b;
+  }
+  o << "  wall time ~" << human_seconds(p.wall_s)
+    << (p.parallel ? " (reference and statistics in parallel, two threads)" : "") << " at " << speed.str() << "\n";
+  if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
+  if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
+  char line[320];
+  if (p.force_error) {
+    std::snprintf(line, sizeof line, "  force at 3–4 D standard error ~%.4f W_I for %.0f s\n", *p.force_error,
+                  p.measured_seconds);
+    o << line;
+  } else if (p.halo_depth_error > 0) {
+    std::snprintf(line, sizeof line, "  halo depth standard error ~%.4f of the density for %.0f s%s\n",
+                  p.halo_depth_error, p.measured_seconds,
+                  p.observers.empty() || p.observers[0] != "pair" ? ""
+                                                                  : " (a two-intruder bin: divide the time by its share)");
+    o << line;
+  }
+  if (!p.error_source.empty()) o << "  error estimates from the " << p.error_source << "\n";
+  for (const auto& n : p.error_notes) o << "  note: " << n << "\n";
+  if (p.seconds_for_target)
+    o << "  for the target error (" << (p.target_quantity == kForceQuantity ? "force at 3–4 D, W_I" : "halo depth")
+      << "): ~" << std::llround(*p.seconds_for_target) << " simulated s\n";
+  for (const auto& r : p.renders) o << "  writes " << r << "\n";
+  for (const auto& u : p.unused) o << "  unused: " << u << "\n";
+  return o.str();
+}
+
+}  // namespace vb::pipeline

@@ -1,0 +1,183 @@
+#pragma once
+// The plan of a scene with output sections (DESIGN.md §6): from the outputs alone, the typed jobs — the
+// trajectories to simulate and what rides on each (statistics, movie frames, snapshots), the reference run,
+// the analysis, the figures and field exports — checked against what the run will produce before anything is
+// simulated, and priced (steps, particle-steps, wall time from a measured throughput and the machine's load,
+// memory, disk). `vibrobed plan` prints it; `vibrobed run` executes it in memory (pipeline/execute.hpp).
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/resolved.hpp"
+#include "scene/scene_def.hpp"
+
+namespace vb::pipeline {
+
+// A no-intruder run of the same bed serving the Δ outputs, cached under ROOT/.cache/reference/<hash>/ by a
+// hash of exactly the physics and grid that determine it (not the intruders, not the outputs).
+struct ReferencePlan {
+  std::string dir;
+  std::string hash;                // 16 hex digits
+  std::int64_t cycles = 0;         // measured cycles needed
+  std::int64_t cached_cycles = 0;  // measured cycles already in dir (0: none)
+  bool cached() const { return cached_cycles >= cycles; }
+};
+
+// Where a movie's underlay map comes from.
+enum class UnderlaySource {
+  none,
+  final_stats,    // this run's finished statistics: a second pass after the analysis
+  running_stats,  // this run's statistics as they accumulate, updated every underlay_cycles (one pass)
+  folder,         // the fields of another run folder (`vibrobed movie --fields DIR`)
+};
+
+// One [[movie]]: frames every `stride` drive steps over [from, to].
+struct MovieJob {
+  int index = 0;
+  scene::MovieSpec spec;
+  std::string dir;  // frames go to DIR/frames, the movie to DIR/movie.mp4
+  std::int64_t from = 0, to = 0, stride = 1;
+  std::int64_t frames = 0, frames_on_disk = 0;
+  int width = 0, height = 0;
+  UnderlaySource underlay = UnderlaySource::none;
+  std::string fields_dir;  // UnderlaySource::folder
+  bool complete() const { return frames_on_disk >= frames; }
+};
+
+// One particle-snapshot [[export]] (vtk, lammps): a snapshot every `stride` drive steps over [from, to].
+struct SnapshotJob {
+  int index = 0;
+  scene::ExportSpec spec;
+  std::string dir;  // DIR/export/<format>
+  std::int64_t from = 0, to = 0, stride = 1;
+  std::int64_t count = 0;
+  bool done = false;  // its index file (particles.pvd, dump.lammpstrj) is there
+};
+
+struct FigureJob {
+  int index = 0;
+  scene::FigureSpec spec;
+  std::string path;  // DIR/figures/<file>
+};
+
+struct FieldExportJob {
+  int index = 0;
+  scene::ExportSpec spec;
+  std::string dir;  // DIR/export/npy
+};
+
+// One simulated trajectory and what rides on it.
+struct TrajectoryJob {
+  enum class Kind { primary, reference, pass };
+  Kind kind = Kind::primary;
+  std::string what;     // "statistics", "reference", "movie", "movie pass (final statistics)", …
+  std::string dir;      // its run folder; "" for a pass
+  Resolved scene;       // the physics it simulates, statistics on or off
+  std::int64_t end = 0; // last drive step (past the measured window when an output reaches further)
+  std::vector<int> movies, snapshots;  // indices into Plan::movies, Plan::snapshots
+  bool needs_analysis = false;         // runs after the analysis (a final-statistics underlay)
+  bool needs_reference = false;        // its sinks wait for the reference (a running Δ underlay)
+  bool skip = false;                   // already done (cached, finished), or nothing of it is missing
+  bool resume = false;                 // go on from its folder's checkpoint
+  std::int64_t steps = 0;              // to simulate now (0 when skipped)
+  std::int64_t steps_done = 0;         // already simulated (a resumed run)
+  int particles = 0;
+  double particle_steps = 0;
+  double wall_s = 0;  // estimate
+};
+
+// A throughput and where it came from.
+struct Throughput {
+  double ns_per_particle_step = 8;  // one core, CPU time
+  std::string source = "assumed (PERFORMANCE.md: 7–10 ns; nothing measured yet)";
+};
+
+struct Plan {
+  std::string scene;
+  std::string dir;                     // the run folder
+  bool stats = false;                  // accumulators on (some output needs fields)
+  std::vector<std::string> observers;  // lab, single, pair, clusters
+  std::vector<std::string> effects;    // what the world computes beyond the step: ledger, intruder_impulse
+  std::vector<std::string> unused;     // effects or settings that no output needs, with why
+  std::optional<ReferencePlan> reference;
+  std::vector<TrajectoryJob> trajectories;
+  std::vector<MovieJob> movies;
+  std::vector<SnapshotJob> snapshots;
+  std::vector<FigureJob> figures;
+  std::vector<FieldExportJob> field_exports;
+  bool analysis = false;           // analyse once, after the statistics (against the reference)
+  std::vector<std::string> renders;  // files the outputs write
+  std::int64_t steps = 0;          // steps to simulate, every trajectory together
+  Throughput throughput;
+  double load = 0;                // the machine's load when planned (other processes), cores
+  int cores = 1;
+  double slowdown = 1;            // wall / CPU time per thread expected from the load
+  double wall_s = 0;              // the estimate: reference ∥ primary (two threads), then the passes
+  bool parallel = false;          // the reference runs beside the primary
+  double memory_bytes = 0;        // B, the statistics at their peak (stats::Config::peak_bytes)
+  std::int64_t frames = 0;
+  double frame_disk_bytes = 0;
+  double measured_seconds = 0;  // simulated seconds of statistics
+  double halo_depth_error = 0;  // expected standard error of the single-intruder halo depth (fraction)
+  // Two intruders, with a measured curve: expected standard error of the cycle-averaged MD force at 3–4 D (W_I).
+  std::optional<double> force_error;
+  // Where the error estimates come from: the measured curve (its path, bed and length) or the PHYSICS.md §6
+  // constants, and how the scene differs from the bed the curve was measured on.
+  std::string error_source;
+  std::vector<std::string> error_notes;
+  std::string target_quantity;               // what --target-error means: "halo_depth" or "force_md_3_4D"
+  std::optional<double> seconds_for_target;  // simulated seconds for --target-error
+};
+
+struct PlanOptions {
+  std::string root = "out";  // folder holding .cache/
+  // The throughput the cost is priced at: the cached measurement (read_throughput), or the assumed default.
+  std::optional<Throughput> throughput;
+  // Load of the machine from other processes (the 1-minute load average) and its cores: the wall time of
+  // each thread is its CPU time × max(1, (load + threads) / cores).
+  double load = 0;
+  int cores = 0;  // 0: this machine's
+  // Standard error wanted: of the halo depth (fraction of the density), or with two intruders of the force at
+  // 3–4 D (W_I) when the measured curve has it.
+  std::optional<double> target_error;
+  // The measured statistics curve (pipeline/statistics_curve.hpp): nullopt looks for
+  // assets/accuracy/statistics.json (find_statistics_data); "" uses none, i.e. the PHYSICS.md §6 constants.
+  std::optional<std::string> statistics_data;
+  // Movie underlays from this run folder's saved fields (`vibrobed movie --fields DIR`) instead of this run's
+  // statistics.
+  std::string underlay_fields;
+};
+
+// A run shortened below two blocks of stats.block_cycles would have no standard errors: its blocks are cut to a
+// tenth of the run (and said so in `note`); otherwise the scene as it is.
+scene::SceneDef fit_blocks_to_length(const scene::SceneDef& s, std::string* note);
+
+// Throws vb::Error naming the output key, the value and the fix when an output cannot be made from this scene —
+// before anything is simulated.
+Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o);
+nlohmann::json plan_json(const Plan& p);
+std::string plan_text(const Plan& p);
+
+// The no-intruder bed a Δ output is measured against: the scene without intruders, statistics on.
+scene::SceneDef reference_scene(const scene::SceneDef& s);
+// Where a scene's reference is cached under ROOT (and how many measured cycles are there).
+ReferencePlan reference_plan(const scene::SceneDef& s, const std::string& root);
+
+// ns per particle-step of this host cached in ROOT/.cache/throughput.json (nullopt: none for this host).
+std::optional<Throughput> read_throughput(const std::string& root);
+// Measures it on the default scene's driven bed (≈ 2 s: the bring-up through the schedule, then 1.5 s of
+// steps on this thread's CPU clock) and caches it.
+Throughput calibrate_throughput(const std::string& root);
+// The 1-minute load average and the cores of this machine.
+std::pair<double, int> machine_load();
+
+// Sample times of movies and snapshot exports fall on steps: the samples per cycle must be a whole number
+// dividing the steps per cycle. Returns the stride in steps, or throws naming `what` (the key or flag).
+std::int64_t sample_stride(double rate, double frequency, std::int64_t steps_per_cycle, const std::string& what);
+
+// Measured cycles of a finished or interrupted run folder (0 when it holds none).
+std::int64_t measured_cycles_in(const std::string& dir);
+
+}  // namespace vb::pipeline

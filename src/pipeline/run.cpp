@@ -1,0 +1,369 @@
+#include "pipeline/run.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "pipeline/execute.hpp"
+#include "pipeline/trajectory.hpp"
+#include "core/hash.hpp"
+#include "mpi/comm.hpp"
+#include "scene/load.hpp"
+
+namespace vb::pipeline {
+namespace {
+
+// The reference run whose lab-frame statistics serve an intruder run (stats.reference), checked before any
+// simulation starts.
+std::optional<SavedStats> reference_for(const Resolved& r) {
+  const scene::SceneDef& s = r.scene;
+  if (!r.stats || s.stats_reference.empty() || s.intruder_count() == 0) return std::nullopt;
+  return load_reference(s.stats_reference, r.physics_toml, *r.stats);
+}
+
+SavedStats saved(Trajectory& t) {
+  return {t.dir(), t.scene().physics_toml, t.scene().physics_hash, *t.stats(), {t.scene().physics_hash}};
+}
+
+}  // namespace
+
+RunTarget run_target(const RunOptions& opt) {
+  std::optional<std::string> path = opt.scene_path;
+  std::string dir = opt.out_dir;
+  if (opt.resume && !path && !dir.empty() && io::file_exists(dir + "/scene.toml")) path = dir + "/scene.toml";
+  scene::SceneDef s = load_scene(path, opt.sets);
+  if (opt.cycles && opt.seconds) throw Error("give --cycles or --seconds, not both");
+  if (opt.cycles) scene::apply_flag(s, "--cycles", "run.cycles", *opt.cycles);
+  if (opt.seconds) scene::apply_flag(s, "--seconds", "run.seconds", *opt.seconds);
+  if (dir.empty()) dir = "out/" + s.name;
+  return {std::move(s), std::move(dir)};
+}
+
+int run(const RunOptions& opt) {
+  RunTarget t = run_target(opt);
+  scene::SceneDef& s = t.scene;
+  if (opt.replicas < 1 || opt.replicas > kMaxReplicas)
+    throw Error("--replicas " + std::to_string(opt.replicas) + " is out of range: allowed 1 … " +
+                std::to_string(kMaxReplicas));
+  const mpi::Comm& comm = mpi::Comm::world();
+  if (opt.replica_of) {
+    // One member of a replica set (an array job): seeded as --replicas seeds member K, tagged "K of R".
+    const int k = opt.replica.value_or(-1), of = *opt.replica_of;
+    if (opt.replicas > 1) throw Error("give --replicas N (a whole set here) or --replica K --of N (one member), not both");
+    if (of < 1 || of > kMaxReplicas)
+      throw Error("--of " + std::to_string(of) + " is out of range: allowed 1 … " + std::to_string(kMaxReplicas));
+    if (k < 0 || k >= of)
+      throw Error("--replica " + std::to_string(k) + " is out of range for --of " + std::to_string(of) +
+                  ": members are numbered 0 … " + std::to_string(of - 1));
+    if (comm.parallel())
+      throw Error("--replica K --of N runs one member in one process; under mpirun use --replicas N instead");
+    if (!s.stats_enabled)
+      throw Error("--replica K --of N makes a member of a set to merge: enable statistics with --set "
+                  "stats.enabled=true (or [stats] enabled = true in the scene)");
+    RunOptions o = opt;
+    o.replica_tag = ReplicaTag{k, of, s.seed};
+    s.seed = replica_seed(s.seed, k);
+    return run_single(o, resolve(s), t.dir);
+  }
+  if (opt.replica) throw Error("--replica K needs --of N, the size of the set");
+  if (opt.replicas > 1) return run_ensemble(opt, s, t.dir);
+  if (comm.parallel())
+    throw Error("this is an MPI job of " + std::to_string(comm.size()) + " ranks, but a single run has nothing to "
+                "spread over them: give --replicas N (N ≥ " + std::to_string(comm.size()) + ")");
+  if (!s.outputs.empty()) return execute_outputs(opt, s, t.dir);
+  return run_single(opt, resolve(s), t.dir);
+}
+
+int run_single(const RunOptions& opt, const Resolved& r, const std::string& dir) {
+  const std::optional<SavedStats> ref = reference_for(r);
+  TrajectoryOptions to;
+  to.dir = dir;
+  to.resume = opt.resume;
+  to.progress = to.report = !opt.quiet;
+  to.analyse = [&](const stats::StatsSet& set, Outcome) {
+    return write_analysis(dir, set, ref ? &*ref : nullptr).json;
+  };
+  // A monitored run (the viewer) leaves Ctrl-C to its monitor, which stops the run through the schedule.
+  to.stop = opt.attach ? nullptr : interrupt_flag();
+  to.replica = opt.replica_tag;
+  Trajectory t(r, to);
+  if (opt.attach) opt.attach(t);
+  return t.run() == Outcome::interrupted ? 130 : 0;
+}
+
+Resolved ReplicaSet::replica(int k) const {
+  scene::SceneDef s = scene.scene;
+  s.seed = replica_seed(scene.scene.seed, k);
+  return resolve(std::move(s));
+}
+
+ReplicaResults run_replicas(const ReplicaSet& set, std::span<const int> ids, const ReplicaOptions& o) {
+  std::vector<Resolved> scenes;
+  for (int k : ids) {
+    if (k < 0 || k >= set.count)
+      throw Error("replica " + std::to_string(k) + " is not in a set of " + std::to_string(set.count));
+    scenes.push_back(set.replica(k));
+    Trajectory::check_folder(scenes.back(), set.replica_dir(k), o.resume);
+  }
+  const std::optional<SavedStats> ref = reference_for(set.scene);
+  std::vector<std::unique_ptr<Trajectory>> runs;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const int k = ids[i];
+    TrajectoryOptions to;
+    to.dir = set.replica_dir(k);
+    to.resume = o.resume;
+    to.progress = i == 0 && o.progress;
+    to.stop = o.stop;
+    to.replica = ReplicaTag{k, set.count, set.scene.scene.seed};
+    to.analyse = [dir = to.dir, &ref](const stats::StatsSet& st, Outcome) {
+      return write_analysis(dir, st, ref ? &*ref : nullptr).json;
+    };
+    if (o.on_checkpoint) to.on_checkpoint = [&o, k](const stats::StatsSet& st) { o.on_checkpoint(k, st); };
+    runs.push_back(std::make_unique<Trajectory>(scenes[i], to));
+  }
+  if (o.started) o.started();
+  const std::size_t threads =
+      std::min<std::size_t>(ids.size(), o.threads > 0 ? static_cast<std::size_t>(o.threads) : ids.size());
+  std::vector<Outcome> outcome(ids.size(), Outcome::complete);
+  std::vector<std::exception_ptr> err(ids.size());
+  std::mutex mu;
+  std::size_t next = 0;
+  std::atomic<std::size_t> finished{0};
+  {
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        while (true) {
+          std::size_t i;
+          {
+            std::lock_guard lk(mu);
+            if (next == ids.size()) return;
+            i = next++;
+          }
+          try {
+            outcome[i] = runs[i]->run();
+          } catch (...) {
+            err[i] = std::current_exception();
+          }
+          ++finished;
+        }
+      });
+    while (o.idle && finished < ids.size()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      o.idle();
+    }
+    for (auto& t : pool) t.join();
+  }
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    if (err[i]) {
+      std::string what;
+      try {
+        std::rethrow_exception(err[i]);
+      } catch (const std::exception& e) {
+        what = e.what();
+      }
+      throw Error("replica " + std::to_string(ids[i]) + " (" + set.replica_dir(ids[i]) + "): " + what);
+    }
+  ReplicaResults r;
+  r.interrupted = std::find(outcome.begin(), outcome.end(), Outcome::interrupted) != outcome.end();
+  for (auto& t : runs) r.runs.push_back(saved(*t));
+  return r;
+}
+
+namespace {
+
+// Message tags of an ensemble job (MPI): a replica's statistics after one of its checkpoints, a rank's last
+// word (its replicas' final statistics, or that it was interrupted), and rank 0's verdict.
+constexpr int kTagSnapshot = 11, kTagFinal = 12, kTagVerdict = 13;
+
+// One replica's statistics on the wire: u32 replica index, u64 length, the saved StatsSet.
+void pack_stats(ByteWriter& w, int r, const std::vector<unsigned char>& saved) {
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(r));
+  w.put_vec(saved);
+}
+std::vector<unsigned char> saved_bytes(const stats::StatsSet& st) {
+  ByteWriter w;
+  st.save(w);
+  return w.data();
+}
+stats::StatsSet load_saved(const std::vector<unsigned char>& b, const std::string& what) {
+  ByteReader r(b.data(), b.size(), what);
+  return stats::StatsSet::load(r);
+}
+
+}  // namespace
+
+int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
+  mpi::Comm& comm = mpi::Comm::world();
+  if (!s.stats_enabled)
+    throw Error("--replicas merges the replicas' statistics: enable them with --set stats.enabled=true (or "
+                "[stats] enabled = true in the scene)");
+  const int n = opt.replicas;
+  if (comm.size() > n)
+    throw Error("this MPI job has " + std::to_string(comm.size()) + " ranks but --replicas " + std::to_string(n) +
+                ": give at least one replica per rank (--replicas ≥ mpirun -np)");
+  {
+    // Every rank must run the same job: the same physics, length, replica count, folder and resume.
+    Hasher h;
+    h.value(scene::physics_hash(s));
+    h.value(s.cycles);
+    h.value(n);
+    h.text(dir);
+    h.value(opt.resume);
+    const auto all = comm.all_gather(h.digest());
+    for (int k = 1; k < comm.size(); ++k)
+      if (all[k] != all[0])
+        throw Error("rank " + std::to_string(k) + " of this MPI job was given another scene, length, --replicas, "
+                    "--out or --resume than rank 0: every rank must run the same command");
+  }
+  const std::string own = dir + "/checkpoint/state.ckpt";
+  if (io::file_exists(own) && io::read_checkpoint(own).find("world"))
+    throw Error(dir + " holds a single run (" + own + "); give --replicas another --out folder");
+  std::vector<int> mine;
+  for (int r = comm.rank(); r < n; r += comm.size()) mine.push_back(r);
+  const ReplicaSet set{resolve(s), dir, n};
+  const std::optional<SavedStats> ref = reference_for(set.scene);
+
+  // The latest checkpointed statistics of each replica of this process, for the partial merges.
+  std::mutex snap_mutex;
+  std::map<int, std::vector<unsigned char>> fresh;  // replica → saved StatsSet, not yet forwarded
+  // Rank 0: the latest statistics of every replica, and the partial merges made from them (replica 0 first,
+  // then 1, 2, …: the same sums whatever ran where).
+  std::map<int, std::vector<unsigned char>> latest;
+  std::vector<std::string> all_dirs(n);
+  for (int r = 0; r < n; ++r) all_dirs[r] = set.replica_dir(r);
+  auto merge_latest = [&](bool complete) {
+    SavedStats merged{dir, set.scene.physics_toml, set.scene.physics_hash, load_saved(latest.at(0), "replica 0"), {},
+                      std::nullopt};
+    scene::SceneDef sr = s;
+    for (int r = 0; r < n; ++r) {
+      sr.seed = replica_seed(s.seed, r);
+      merged.run_hashes.push_back(scene::physics_hash(sr));
+      if (r > 0) merged.set.merge(load_saved(latest.at(r), "replica " + std::to_string(r)));
+    }
+    return write_merged(dir, merged, all_dirs, scene::to_toml(s), ref ? &*ref : nullptr, complete);
+  };
+  auto take_fresh = [&] {
+    std::map<int, std::vector<unsigned char>> f;
+    std::lock_guard<std::mutex> lock(snap_mutex);
+    f.swap(fresh);
+    return f;
+  };
+  // Hands this process's fresh snapshots to rank 0 (rank 0 keeps its own, and receives the others'); true when
+  // rank 0 got something new.
+  auto forward = [&] {
+    bool got = false;
+    for (auto& [r, b] : take_fresh()) {
+      if (comm.rank() == 0) {
+        latest[r] = std::move(b);
+        got = true;
+      } else {
+        ByteWriter w;
+        pack_stats(w, r, b);
+        comm.send(0, kTagSnapshot, w.data());
+      }
+    }
+    if (comm.rank() != 0) return false;
+    while (auto msg = comm.poll(kTagSnapshot)) {
+      ByteReader rd(msg->bytes.data(), msg->bytes.size(), "a replica's statistics from rank " + std::to_string(msg->source));
+      const int r = static_cast<int>(rd.get<std::uint32_t>());
+      latest[r] = rd.get_vec<unsigned char>();
+      got = true;
+    }
+    return got;
+  };
+  const auto interval = std::chrono::duration<double>(60.0 * s.checkpoint_minutes);
+  auto last_merge = std::chrono::steady_clock::now();
+  bool news = false;
+
+  ReplicaOptions ro;
+  ro.resume = opt.resume;
+  ro.progress = !opt.quiet && comm.rank() == 0;
+  ro.stop = interrupt_flag();
+  ro.started = [&] {
+    io::make_dirs(dir);
+    if (comm.rank() == 0) io::write_file_atomic(dir + "/scene.toml", scene::to_toml(s));
+  };
+  ro.on_checkpoint = [&](int r, const stats::StatsSet& st) {
+    std::vector<unsigned char> b = saved_bytes(st);
+    std::lock_guard<std::mutex> lock(snap_mutex);
+    fresh[r] = std::move(b);
+  };
+  ro.idle = [&] {
+    news = forward() || news;
+    if (comm.rank() == 0 && news && static_cast<int>(latest.size()) == n &&
+        std::chrono::steady_clock::now() - last_merge > interval) {
+      merge_latest(false);
+      last_merge = std::chrono::steady_clock::now();
+      news = false;
+    }
+  };
+  ReplicaResults res;
+  try {
+    res = run_replicas(set, mine, ro);
+  } catch (const Error& e) {
+    if (comm.parallel()) comm.abort(2, e.what());
+    throw;
+  }
+  forward();  // the snapshots of the final checkpoints are superseded by the final statistics below
+  // Every rank's last word to rank 0: interrupted or not, and its replicas' final statistics.
+  if (comm.rank() != 0) {
+    ByteWriter w;
+    w.put<std::uint8_t>(res.interrupted);
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(mine.size()));
+    for (std::size_t i = 0; i < mine.size(); ++i) pack_stats(w, mine[i], saved_bytes(res.runs[i].set));
+    comm.send(0, kTagFinal, w.data());
+    const mpi::Message v = comm.receive(0, kTagVerdict);
+    ByteReader rv(v.bytes.data(), v.bytes.size(), "rank 0's verdict");
+    return rv.get<std::int32_t>();
+  }
+  bool any_interrupted = res.interrupted;
+  for (std::size_t i = 0; i < mine.size(); ++i) latest[mine[i]] = saved_bytes(res.runs[i].set);
+  for (int left = comm.size() - 1; left > 0;) {
+    forward();  // late snapshots: drained, and replaced by the finals
+    if (auto msg = comm.poll(kTagFinal)) {
+      ByteReader rd(msg->bytes.data(), msg->bytes.size(), "final statistics from rank " + std::to_string(msg->source));
+      any_interrupted = any_interrupted || rd.get<std::uint8_t>() != 0;
+      const auto count = rd.get<std::uint32_t>();
+      for (std::uint32_t q = 0; q < count; ++q) {
+        const int r = static_cast<int>(rd.get<std::uint32_t>());
+        latest[r] = rd.get_vec<unsigned char>();
+      }
+      --left;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  const int verdict = any_interrupted ? 130 : 0;
+  // Partial fields also when interrupted (every replica has checkpointed): "complete": false.
+  const nlohmann::json j = merge_latest(!any_interrupted);
+  for (int k = 1; k < comm.size(); ++k) {
+    ByteWriter w;
+    w.put<std::int32_t>(verdict);
+    comm.send(k, kTagVerdict, w.data());
+  }
+  if (verdict != 0) return verdict;
+  if (!opt.quiet) {
+    const std::string ranks = comm.parallel() ? " on " + std::to_string(comm.size()) + " MPI ranks" : "";
+    std::printf("\nvibrobed: %s, %d replicas%s → %s (replica folders in %s/replicas)\n", s.name.c_str(), n,
+                ranks.c_str(), dir.c_str(), dir.c_str());
+    if (j.contains("floor_force_balance"))
+      std::printf("  floor force / weight = %.4f ± %.4f over %zu cycles\n",
+                  j["floor_force_balance"]["ratio"].get<double>(), j["floor_force_balance"]["ratio_error"].get<double>(),
+                  j["floor_force_balance"]["cycles"].get<std::size_t>());
+    print_stats_report(j["stats"]);
+  }
+  return 0;
+}
+
+}  // namespace vb::pipeline

@@ -1,0 +1,85 @@
+#pragma once
+// Statistics on disk: loading saved accumulators, checking a reference run, analysing into DIR/fields and the
+// "stats" part of summary.json, merging runs (replicas, `vibrobed merge`) exactly in the order given.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/replica.hpp"
+#include "stats/analysis.hpp"
+#include "stats/stats_set.hpp"
+
+namespace vb::pipeline {
+
+struct SavedStats {
+  std::string dir;
+  std::string physics_toml;  // of the run (or the first run merged)
+  std::uint64_t physics_hash = 0;
+  stats::StatsSet set;
+  // Physics hashes (seed included) of every run merged in: the same trajectory must not be counted twice.
+  std::vector<std::uint64_t> run_hashes;
+  std::optional<ReplicaTag> replica;  // a member of a replica set (checkpoint section "replica")
+};
+// The accumulators in DIR/checkpoint/state.ckpt (section "stats"); throws vb::Error naming what is missing.
+SavedStats load_stats(const std::string& dir);
+
+// The physics text without what replicas may differ in (run.seed): runs merge when these are equal.
+std::string merge_physics(const std::string& physics_toml);
+// The physics of the host bed alone (no [intruders], no pair types with an intruder, no seed): a reference
+// run must agree with the run it serves in this.
+std::string bed_physics(const std::string& physics_toml);
+
+// Loads REFDIR's statistics and checks that it is a no-intruder run of the same bed as the run with
+// `physics_toml`; throws vb::Error naming the difference.
+SavedStats load_reference(const std::string& ref_dir, const std::string& physics_toml, const stats::Config& run);
+// The same checks for a reference held in memory.
+void check_reference(const SavedStats& ref, const std::string& physics_toml, const stats::Config& run);
+
+// The analysis of `set` (with the reference, if any), written to DIR/fields/*.npy + index.json, and the "stats"
+// object of summary.json.
+struct WrittenAnalysis {
+  stats::Analysis analysis;
+  nlohmann::json json;
+};
+WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference);
+
+// The fields the analysis writes for a run of configuration `c` (with or without a reference): those of an
+// analysis of no samples, and the maps of every mapped separation bin (written once a bin has samples at every
+// phase slice). The analysis itself is the one list.
+std::vector<std::string> analysis_field_names(const stats::Config& c, bool reference);
+
+// The floor-force and energy balance of summary.json from a Balance.
+nlohmann::json balance_json(const stats::Balance& b);
+
+// Adds `more` to `into` (same physics but the seed, no trajectory twice); throws vb::Error naming `what` and
+// the difference. Merging in a fixed order gives the same sums whatever ran where.
+void merge_into(SavedStats& into, const SavedStats& more, const std::string& what);
+
+// Merges statistics in the order given (replica order), refusing other physics and the same trajectory twice.
+SavedStats merge_in_order(std::vector<SavedStats> runs);
+// Members of a replica set (tagged) put in replica order; refuses a set with a member missing, given twice, or
+// from another set, and untagged runs among tagged ones. Untagged runs keep the order given.
+void order_replica_set(std::vector<SavedStats>& runs);
+
+// Writes OUT/checkpoint/state.ckpt (sections "stats" and "merged"), OUT/summary.json and OUT/fields for merged
+// statistics; `scene_toml` (may be empty) becomes OUT/scene.toml. Returns the summary.
+// `complete` false: partial statistics of a replica set still running (summary.json "complete": false).
+nlohmann::json write_merged(const std::string& out, const SavedStats& merged, const std::vector<std::string>& inputs,
+                            const std::string& scene_toml, const SavedStats* reference, bool complete = true);
+
+// `vibrobed merge OUT DIR...`: the statistics of DIRS merged in order into OUT (refusing an OUT that holds a
+// simulation or is an input, other physics, the same trajectory twice), analysed against `reference` or the
+// first run's stats.reference. Returns OUT's summary.
+nlohmann::json merge_runs(const std::string& out, const std::vector<std::string>& dirs,
+                          const std::optional<std::string>& reference);
+// `vibrobed analyze DIR`: DIR/fields and the "stats" part of DIR/summary.json again from the saved
+// accumulators, against `reference` (default: the scene's stats.reference). Returns the summary; *used_reference
+// gets the reference folder ("" none).
+nlohmann::json analyze_run(const std::string& dir, const std::optional<std::string>& reference,
+                           std::string* used_reference = nullptr);
+
+// Prints the headline numbers of a "stats" summary object (halo depth, forces at 3–4 D, samples).
+void print_stats_report(const nlohmann::json& stats);
+
+}  // namespace vb::pipeline

@@ -1,0 +1,138 @@
+// `vibrobed serve`: a run folder or a live simulation in the browser (src/viewer does the work).
+#include "serve/serve.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "pipeline/plan.hpp"
+#include "pipeline/resolved.hpp"
+#include "pipeline/run.hpp"
+#include "serve/serve_live.hpp"
+#include "core/error.hpp"
+#include "scene/load.hpp"
+#include "viewer/server.hpp"
+#include "viewer/session.hpp"
+
+namespace vb::serve {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) {
+  g_stop = true;
+}
+
+void parse_size(const std::string& s, int& w, int& h) {
+  const auto x = s.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument(s);
+    w = std::stoi(s.substr(0, x));
+    h = std::stoi(s.substr(x + 1));
+  } catch (const std::exception&) {
+    throw Error("--size " + s + " is not WIDTHxHEIGHT, e.g. 1280x800");
+  }
+  if (w < 320 || h < 240 || w > viewer::kMaxViewSide || h > viewer::kMaxViewSide)
+    throw Error("--size " + s + " is out of range: 320x240 to 4096x4096");
+}
+
+}  // namespace
+
+int serve_command(const ServeOptions& o) {
+  viewer::ViewState initial;
+  if (!o.view.empty()) initial = viewer::read_view(o.view);
+  if (o.view.empty() || o.size != "1280x800") parse_size(o.size, initial.width, initial.height);
+
+  const bool is_dir = !o.target.empty() && std::filesystem::is_directory(o.target);
+  std::unique_ptr<viewer::Source> source;
+  LiveSource* live = nullptr;
+  if (is_dir) {
+    if (!o.sets.empty() || o.resume || o.seconds || !o.out.empty())
+      throw Error("--set, --out, --resume and --seconds are for a live scene; " + o.target +
+                  " is a run folder, shown as it is");
+    source = std::make_unique<viewer::RunDirSource>(o.target);
+  } else {
+    if (!o.target.empty() && !std::filesystem::exists(o.target))
+      throw Error(o.target + " does not exist: give a run folder (with fields/) or a scene file");
+    scene::SceneDef s =
+        pipeline::load_scene(o.target.empty() ? std::nullopt : std::optional<std::string>(o.target), o.sets);
+    if (o.seconds) scene::apply_flag(s, "--seconds", "run.seconds", *o.seconds);
+    if (!s.stats_enabled) {
+      std::printf("vibrobed serve: statistics switched on for the live view (stats.enabled = true)\n");
+      s.stats_enabled = true;
+    }
+    const std::string dir = o.out.empty() ? "out/" + s.name : o.out;
+    // The Δ maps need a no-intruder reference: the one `vibrobed run` caches for this bed, when there is one.
+    if (s.stats_reference.empty() && s.intruder_count() > 0) {
+      std::string root = std::filesystem::path(dir).parent_path().string();
+      if (root.empty()) root = ".";
+      const pipeline::ReferencePlan rp = pipeline::reference_plan(pipeline::fit_blocks_to_length(s, nullptr), root);
+      if (rp.cached_cycles > 0) {
+        s.stats_reference = rp.dir;
+        std::printf("vibrobed serve: Δ maps against the cached reference %s (%lld cycles)\n", rp.dir.c_str(),
+                    static_cast<long long>(rp.cached_cycles));
+      }
+    }
+    s.outputs = {};  // the viewer is the output; [[figure]]/[[movie]] sections are for vibrobed run
+    pipeline::RunOptions ro;
+    ro.resume = o.resume;
+    if (!o.resume && std::filesystem::exists(dir + "/checkpoint/state.ckpt"))
+      throw Error(dir +
+                  " already holds a run: continue it live with --resume, show its saved fields with "
+                  "vibrobed serve " +
+                  dir + ", or choose another --out");
+    auto l = std::make_unique<LiveSource>(s, dir, ro, o.stats_seconds, o.paused);
+    live = l.get();
+    source = std::move(l);
+  }
+
+  viewer::Session session(std::move(source), initial);
+  session.start();
+  viewer::ServerOptions so;
+  so.host = o.host;
+  so.port = o.port;
+  so.allow_remote = o.allow_remote;
+  viewer::Server server(session, so);
+  server.bind();
+  if (!viewer::is_loopback(o.host))
+    std::fprintf(
+        stderr,
+        "vibrobed serve: WARNING: listening on %s, reachable from other machines; anyone who can reach "
+        "it can steer the view and write views and exports into %s\n",
+        o.host.c_str(), session.source().dir().c_str());
+  std::printf("vibrobed serve: %s\n  open %s in a browser (Ctrl-C stops%s)\n  renderer: %s\n",
+              session.source().label().c_str(), server.url().c_str(),
+              live ? "; the run writes its checkpoint" : "", session.state().value("renderer", "").c_str());
+  std::fflush(stdout);
+  if (live) live->start();
+
+  g_stop = false;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  std::thread watcher([&] {
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    server.stop();
+  });
+  server.run();
+  g_stop = true;
+  watcher.join();
+  int rc = 0;
+  if (live) {
+    live->stop();
+    rc = live->exit_status();
+    if (rc == 130 || !live->finished())
+      std::printf(
+          "vibrobed serve: stopped; checkpoint in %s/checkpoint; continue with vibrobed serve %s --out %s "
+          "--resume\n",
+          session.source().dir().c_str(), o.target.empty() ? "" : o.target.c_str(),
+          session.source().dir().c_str());
+    rc = rc == 130 ? 0 : rc;
+  }
+  session.stop();
+  std::printf("vibrobed serve: stopped\n");
+  return rc;
+}
+
+}  // namespace vb::serve

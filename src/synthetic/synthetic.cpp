@@ -1,0 +1,218 @@
+#include "synthetic/synthetic.hpp"
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "core/rng.hpp"
+
+namespace vb::synthetic {
+namespace {
+
+constexpr double kD = 6e-3;   // m, intruder diameter
+constexpr double kd = 2e-3;   // m, host diameter
+constexpr double kPx = 2e-3;  // m, pixel
+constexpr int kSlices = 20, kNz = 30, kNx = 100, kBins = 16, kBin = 3;
+constexpr double kTwoPi = 2 * M_PI;
+
+Axis axis(const std::string& name, const std::string& unit, int n, double first, double step) {
+  Axis a{name, unit, {}};
+  for (int i = 0; i < n; ++i) a.coords.push_back(first + i * step);
+  return a;
+}
+
+double phase(int k) {
+  return kTwoPi * k / kSlices;
+}
+double bed_n0(double z, int k) {  // hosts per pixel in the reference bed
+  const double top = 0.017 + 0.005 * std::sin(phase(k) - 1.0);
+  return z < -1e-3 ? 0.0 : 0.92 * 0.5 * (1 - std::tanh((z - top) / 0.003));
+}
+double shock_height(int k) {
+  return k <= 10 ? 0.002 + 0.0032 * k : NAN;
+}
+double intruder_height(int k) {
+  return 0.010 + 0.003 * std::sin(phase(k) + 0.5);
+}
+double k0_value(double z, int k) {  // µJ per pixel
+  const double s = shock_height(k);
+  const double band = std::isfinite(s) ? 14.0 * std::exp(-std::pow((z - s) / 0.004, 2)) : 0.0;
+  return bed_n0(z, k) * (6.0 + band + 4.0 * std::cos(phase(k)));
+}
+// Halo: a ~5 % deficit within a few D of an intruder at (0, zi), a slight excess further out.
+double halo(double x, double z, double zi) {
+  const double r = std::hypot(x, z - zi);
+  return -0.05 * std::exp(-r * r / (2 * std::pow(1.3 * kD, 2))) +
+         0.012 * std::exp(-std::pow((r - 3.2 * kD) / (0.8 * kD), 2));
+}
+double dk_band(double x, double z, int k) {
+  const double s = shock_height(k);
+  const double amp = std::isfinite(s) ? -2.5 : -0.6;
+  const double zc = std::isfinite(s) ? s + 0.002 : 0.02;
+  return amp * std::exp(-std::pow((z - zc) / 0.004, 2)) * std::exp(-x * x / (2 * std::pow(2.0 * kD, 2))) +
+         1.2 * std::exp(-std::pow((z - zc + 0.008) / 0.003, 2)) *
+             std::exp(-x * x / (2 * std::pow(1.5 * kD, 2)));
+}
+
+Field map(const std::string& name, const std::string& label, const std::string& units,
+          const std::function<double(double x, double z, int k)>& v, double err) {
+  Field f;
+  f.name = name;
+  f.label = label;
+  f.units = units;
+  f.axes = {axis("slice", "", kSlices, 0, 1), axis("z", "m", kNz, 0.0, kPx),
+            axis("x", "m", kNx, -0.099, kPx)};
+  for (int k = 0; k < kSlices; ++k)
+    for (int iz = 0; iz < kNz; ++iz)
+      for (int ix = 0; ix < kNx; ++ix) f.value.push_back(v(f.axes[2].coords[ix], f.axes[1].coords[iz], k));
+  f.error.assign(f.value.size(), err);
+  f.samples = 4000;
+  f.n_effective = 400;
+  f.attrs = {{"intruder_diameter_m", kD}, {"host_diameter_m", kd}};
+  return f;
+}
+
+Field slice_series(const std::string& name, const std::string& label, const std::function<double(int)>& v) {
+  static const std::string metre = "m";
+  Field f;
+  f.name = name;
+  f.label = label;
+  f.units = metre;
+  f.axes = {axis("slice", "", kSlices, 0, 1)};
+  for (int k = 0; k < kSlices; ++k) f.value.push_back(v(k));
+  f.error.assign(kSlices, 2e-4);
+  return f;
+}
+
+}  // namespace
+
+render::ParticleView SyntheticBed::view(double time, double ph) const {
+  render::ParticleView v;
+  v.x = x;
+  v.z = z;
+  v.radius = radius;
+  v.species = species;
+  v.scalar = speed;
+  v.width = width;
+  v.time = time;
+  v.phase = ph;
+  v.floor_z = -0.994e-3 * std::cos(kTwoPi * ph);
+  v.cycle = static_cast<std::int64_t>(std::floor(time * 30));
+  return v;
+}
+
+SyntheticBed synthetic_bed(int hosts, int intruders, std::uint64_t seed) {
+  SyntheticBed b;
+  Rng rng(seed);
+  const int per_row = static_cast<int>(b.width / kd);
+  // Intruders first, side by side 4 D apart in the middle of the bed.
+  for (int i = 0; i < intruders; ++i) {
+    b.x.push_back(0.06 + 4 * kD * i);
+    b.z.push_back(0.013);
+    b.radius.push_back(0.5 * kD);
+    b.species.push_back(1);
+    b.speed.push_back(0.05);
+  }
+  // Hosts in rows that spread out with height, as in a fluidised bed, skipping places an intruder occupies.
+  int placed = 0;
+  for (int row = 0; placed < hosts; ++row) {
+    const double zr = 0.001 + row * kd * (0.87 + 0.06 * row);
+    for (int c = 0; c < per_row && placed < hosts; ++c) {
+      const double x =
+          std::fmod((c + 0.5 * (row & 1)) * kd + rng.uniform(-0.3e-3, 0.3e-3) + b.width, b.width);
+      const double z = zr + rng.uniform(-0.2e-3, 0.2e-3) * (1 + row);
+      bool free = true;
+      for (int i = 0; i < intruders; ++i) free = free && std::hypot(x - b.x[i], z - b.z[i]) > 0.5 * (kD + kd);
+      if (!free) continue;
+      b.x.push_back(x);
+      b.z.push_back(z);
+      b.radius.push_back(0.5 * kd);
+      b.species.push_back(0);
+      b.speed.push_back(std::fabs(rng.uniform(0, 0.25) + rng.uniform(0, 0.25)));
+      ++placed;
+    }
+  }
+  return b;
+}
+
+std::vector<Field> synthetic_fields(double restitution) {
+  const double nc = 2 / std::sqrt(3.0);  // hexagonal close packing, hosts per pixel
+  const double sep = (kBin + 0.5) * kD;
+  // Inside the intruder hardly any host centre lands: the map is near zero there, as in real runs.
+  auto n1 = [](double x, double z, int k) {
+    const double zi = intruder_height(k);
+    return bed_n0(z, k) * (std::hypot(x, z - zi) < 0.5 * kD ? 0.15 : 1 + halo(x, z, zi) / 0.92);
+  };
+  auto dn1 = [&](double x, double z, int k) { return n1(x, z, k) - bed_n0(z, k); };
+  auto dk1 = [](double x, double z, int k) { return bed_n0(z, k) * dk_band(x, z, k); };
+  auto dn2 = [&](double x, double z, int k) {
+    const double zi = intruder_height(k);
+    return bed_n0(z, k) * (halo(x, z, zi) + halo(x - sep, z, zi)) * 1.15;
+  };
+  auto dk2 = [&](double x, double z, int k) {
+    const double between = x > 0 && x < sep ? 1.4 : 1.0;  // stronger between the intruders
+    return bed_n0(z, k) * (dk_band(x, z, k) + dk_band(x - sep, z, k)) * 0.6 * between *
+           std::cos(phase(k) - 0.6);
+  };
+  auto pressure = [nc](double n, double kk) { return n < 0.99 * nc ? 2 * kk * (nc + n) / (nc - n) : NAN; };
+  std::vector<Field> out;
+  out.push_back(map(
+      "n0", "n̄₀", "hosts per pixel", [](double, double z, int k) { return bed_n0(z, k); }, 0.004));
+  out.push_back(map(
+      "k0", "K̄₀", "µJ per pixel", [](double, double z, int k) { return k0_value(z, k); }, 0.05));
+  out.push_back(map("n1", "n̄₁", "hosts per pixel", n1, 0.005));
+  out.push_back(map("dn1", "Δn₁", "hosts per pixel", dn1, 0.006));
+  out.push_back(map("dk1", "ΔK₁", "µJ per pixel", dk1, 0.08));
+  out.push_back(map(
+      "p0", "P₀", "µJ per pixel",
+      [&](double, double z, int k) { return pressure(bed_n0(z, k), k0_value(z, k)); }, 0.1));
+  const std::string b = "_b" + std::to_string(kBin);
+  for (const char* q : {"dn2", "dk2"}) {
+    Field f = std::string(q) == "dn2" ? map(q + b, "Δn₂", "hosts per pixel", dn2, 0.008)
+                                      : map(q + b, "ΔK₂", "µJ per pixel", dk2, 0.1);
+    f.attrs["bin_lo_m"] = kBin * kD;
+    f.attrs["bin_hi_m"] = (kBin + 1) * kD;
+    out.push_back(std::move(f));
+  }
+  out.push_back(slice_series("shock_z", "shock front", shock_height));
+  out.push_back(slice_series("intruder_z", "intruder height", intruder_height));
+  out.push_back(slice_series("intruder_z" + b, "left intruder height", intruder_height));
+
+  // Forces in intruder weights: attraction early in the cycle, repulsion later, weaker with separation;
+  // the host–intruder restitution shifts the balance (net repulsion at 0.7).
+  const double shift = restitution < 0.8 ? -0.012 : 0.0;
+  auto force = [&](int bin, int k, double lag) {
+    return std::exp(-bin / 4.0) * (0.06 * std::sin(phase(k) + 0.4 + lag) + 0.01) +
+           shift * std::exp(-bin / 5.0);
+  };
+  Axis bins = axis("bin", "", kBins, 0, 1);  // bin numbers of width bin_width_m, as the statistics write them
+  for (const char* name : {"force_md", "force_eos"}) {
+    Field f;
+    f.name = name;
+    f.label = std::string(name) == "force_md" ? "F_MD" : "F_EOS";
+    f.units = "intruder weights";
+    f.axes = {bins, axis("slice", "", kSlices, 0, 1)};
+    const double lag = std::string(name) == "force_md" ? 0.0 : 0.25;
+    for (int bn = 0; bn < kBins; ++bn)
+      for (int k = 0; k < kSlices; ++k) f.value.push_back(force(bn, k, lag) * (lag > 0 ? 0.85 : 1.0));
+    f.error.assign(f.value.size(), 0.008);
+    f.attrs = {{"intruder_diameter_m", kD}, {"bin_width_m", kD}, {"restitution_host_intruder", restitution}};
+    out.push_back(f);
+    Field m;
+    m.name = std::string(name) + "_mean";
+    m.label = "cycle-averaged " + f.label;
+    m.units = f.units;
+    m.axes = {bins};
+    for (int bn = 0; bn < kBins; ++bn) {
+      double s = 0;
+      for (int k = 0; k < kSlices; ++k) s += f.value[bn * kSlices + k];
+      m.value.push_back(s / kSlices);
+    }
+    m.error.assign(kBins, 0.002);
+    m.attrs = f.attrs;
+    out.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace vb::synthetic

@@ -1,0 +1,26 @@
+#pragma once
+// Deterministic synthetic inputs for the golden-image tests and the render benchmark: a loosely packed bed of
+// 1000 hosts and two intruders, and Fields with the names, axes, units and attributes the statistics write
+// (maps [slice, z, x], series [slice], force tables [bin, slice]). Shapes imitate the paper's features (a
+// density halo, a shock band rising through the bed, force changing sign with phase); values are made up.
+#include <cstdint>
+#include <vector>
+
+#include "core/field.hpp"
+#include "render/particle_view.hpp"
+
+namespace vb::synthetic {
+
+struct SyntheticBed {
+  std::vector<double> x, z, radius, speed;  // m, m/s
+  std::vector<std::uint8_t> species;
+  double width = 0.2;  // m
+  render::ParticleView view(double time, double phase) const;
+};
+
+SyntheticBed synthetic_bed(int hosts = 1000, int intruders = 2, std::uint64_t seed = 1);
+
+// restitution: the host–intruder e recorded in the attributes; 0.7 flips the cycle-averaged force's sign.
+std::vector<Field> synthetic_fields(double restitution = 0.9);
+
+}  // namespace vb::synthetic
