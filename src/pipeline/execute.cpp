@@ -150,8 +150,8 @@ int execute(const Plan& p, const ExecuteOptions& o) {
                       sc.amplitude_value(),
                       sc.host_diameter,
                       sc.intruder_diameter,
-                      sc.intruder_count(),
-                      primary.scene.stats ? primary.scene.stats->bins : 0};
+                      sc.width,
+                      sc.intruder_count()};
   std::vector<std::unique_ptr<UnderlayFeed>> feeds;
   std::vector<std::unique_ptr<render::FieldSet>> folders;
   std::vector<std::unique_ptr<Sink>> riders;
@@ -165,7 +165,6 @@ int execute(const Plan& p, const ExecuteOptions& o) {
             *fields, "statistics of " + std::to_string(sc.cycles) + " cycles (" + p.dir + ")"));
       } else if (m.underlay == UnderlaySource::folder) {
         folders.push_back(std::make_unique<render::FieldSet>(render::FieldSet::load(m.fields_dir)));
-        folders.back()->require(m.spec.underlay, "the movie underlay");
         feeds.push_back(std::make_unique<FixedFeed>(*folders.back(), "statistics of " + m.fields_dir));
       } else if (m.underlay == UnderlaySource::running_stats) {
         feeds.push_back(std::make_unique<RunningFeed>(*t.stats_sink(), reference, m.spec.underlay_cycles));

@@ -1,5 +1,6 @@
 #include "pipeline/output_sinks.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -44,6 +45,17 @@ Intruders intruders_of(const dem::Sample& s) {
   return r;
 }
 
+// The separation bins whose map of quantity q ("dk", "n", …) the fields hold.
+std::vector<int> bins_of(const render::FieldSet& fs, const std::string& q) {
+  std::vector<int> b;
+  for (const auto& n : fs.names()) {
+    const fields::MapName m = fields::parse_map(n);
+    if (m.known && m.intruders == 2 && m.bin >= 0 && (m.delta ? "d" : "") + std::string(1, m.quantity) == q)
+      b.push_back(m.bin);
+  }
+  return b;
+}
+
 std::string number_text(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.0f", v);
@@ -83,7 +95,14 @@ MovieSink::MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieSce
         so.style.z_lo = -scene.amplitude - 2e-3;
         if (job.spec.layers > 0) so.style.z_hi = -scene.amplitude + job.spec.layers * scene.host_diameter;
         // With a map under them, hosts are outlines over a light fill so that the map reads through the bed.
-        if (feed) so.style.host_alpha = 0.3f;
+        if (feed) so.style.host_alpha = 0.15f;
+        // A scale bar of 1, 2 or 5 × 10^k m no longer than an eighth of the frame.
+        const double view_h = std::isfinite(so.style.z_hi) ? so.style.z_hi - so.style.z_lo : 0;
+        const double ppm = view_h > 0 ? job.height * 0.92 / view_h : job.width / scene.width;
+        double bar = 1e-3;
+        for (double m : {1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 1e-1})
+          if (m * ppm <= job.width / 8.0) bar = m;
+        so.style.scale_bar_m = bar;
         return so;
       }()) {
   if (!job_.spec.underlay.empty()) {
@@ -104,14 +123,11 @@ const Field* MovieSink::choose_map(const render::FieldSet& fs, const dem::Sample
   // The bin of the frame's separation, or the nearest bin with a map.
   const std::string q = (m.delta ? "d" : "") + std::string(1, m.quantity);
   const int want = std::isfinite(in.separation)
-                       ? stats::separation_bin(in.separation, scene_.intruder_diameter, std::max(1, scene_.bins))
+                       ? static_cast<int>(std::floor(in.separation / scene_.intruder_diameter))
                        : fields::kDefaultBin;
   int best = -1;
-  for (int b = 0; b < std::max(1, scene_.bins); ++b)
-    if (fs.find(fields::map_name(q, 2, b)) &&
-        (best < 0 || std::abs(b - (want < 0 ? scene_.bins - 1 : want)) <
-                         std::abs(best - (want < 0 ? scene_.bins - 1 : want))))
-      best = b;
+  for (int b : bins_of(fs, q))
+    if (best < 0 || std::abs(b - want) < std::abs(best - want)) best = b;
   return best < 0 ? nullptr : fs.find(fields::map_name(q, 2, best));
 }
 
@@ -119,9 +135,13 @@ void MovieSink::fix_limits(const render::FieldSet& fs) {
   const fields::MapName m = fields::parse_map(job_.spec.underlay);
   std::vector<const Field*> maps;
   if (m.intruders == 2 && m.bin < 0) {
+    // The bins the intruders spend their time in: a rarely visited bin's map is mostly noise, and its extremes
+    // would set a scale that washes out the others.
     const std::string q = (m.delta ? "d" : "") + std::string(1, m.quantity);
-    for (int b = 0; b < scene_.bins; ++b)
-      if (const Field* f = fs.find(fields::map_name(q, 2, b))) maps.push_back(f);
+    double most = 0;
+    for (int b : bins_of(fs, q)) most = std::max(most, fs.find(fields::map_name(q, 2, b))->samples);
+    for (int b : bins_of(fs, q))
+      if (const Field* f = fs.find(fields::map_name(q, 2, b)); f->samples >= 0.25 * most) maps.push_back(f);
   } else if (const Field* f = fs.find(job_.spec.underlay)) {
     maps.push_back(f);
   }

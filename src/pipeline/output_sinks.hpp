@@ -64,8 +64,8 @@ struct MovieScene {
   double frequency = 30;       // Hz
   double amplitude = 0;        // m
   double host_diameter = 2e-3, intruder_diameter = 6e-3;  // m
+  double width = 0.2;                                      // m, the box
   int intruders = 0;
-  int bins = 0;                // mapped separation bins (two intruders)
 };
 
 class MovieSink : public Sink {

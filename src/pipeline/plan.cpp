@@ -434,9 +434,23 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
                     " is outside the mapped separation bins 0 … " + std::to_string(c->bins - 1) +
                     " (stats.max_separation)");
       if (folder_underlay) {
-        if (!io::file_exists(o.underlay_fields + "/fields/index.json"))
+        const nlohmann::json index = read_json(o.underlay_fields + "/fields/index.json");
+        if (!index.is_array())
           throw Error("--fields " + o.underlay_fields + ": " + o.underlay_fields +
                       "/fields/index.json does not exist: give the folder of a finished run with statistics");
+        // The map, or (a two-intruder map without a bin) some bin of it.
+        std::vector<std::string> have;
+        bool found = false;
+        for (const auto& e : index) {
+          const std::string name = e.value("name", std::string());
+          have.push_back(name);
+          const fields::MapName x = fields::parse_map(name);
+          found |= name == m.underlay || (mn.intruders == 2 && mn.bin < 0 && x.known && x.intruders == 2 &&
+                                          x.delta == mn.delta && x.quantity == mn.quantity);
+        }
+        if (!found)
+          throw Error(at + ".underlay = '" + m.underlay + "' is not among the maps of " + o.underlay_fields +
+                      "/fields: " + list_of(have, 40));
         j.underlay = UnderlaySource::folder;
         j.fields_dir = o.underlay_fields;
       } else {

@@ -58,13 +58,15 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
   if (!(p.width > 0)) throw Error("movie frame: the particle view has no box width");
   const float font = std::max(11.0f, std::round(s.height / 40.0f));  // px; readable on small frames too
   const float header = std::round(3.2f * font);
-  // px per m: the framed height down the frame, or (a box narrower than that view) the whole box width across.
-  const float framed_ppm = (s.height - header) / static_cast<float>(s.z_hi - s.z_lo);
-  const bool framed = std::isfinite(s.z_hi) && s.z_hi > s.z_lo && s.width / framed_ppm < p.width;
-  const float ppm = framed ? framed_ppm : s.width / static_cast<float>(p.width);
-  const double shown_w = s.width / ppm;
+  // px per m: the framed height down the frame (its width following around camera_x; a box narrower than that
+  // is shown once, centred, with blank margins), or the whole box width across it.
+  const bool framed = std::isfinite(s.z_hi) && s.z_hi > s.z_lo;
+  const float ppm = framed ? (s.height - header) / static_cast<float>(s.z_hi - s.z_lo)
+                           : s.width / static_cast<float>(p.width);
+  const double shown_w = std::min(static_cast<double>(s.width / ppm), framed ? p.width : 1e300);
+  const float px_w = framed ? static_cast<float>(shown_w) * ppm : static_cast<float>(s.width);
   const double x0 = framed ? (std::isfinite(camera_x) ? camera_x : 0.5 * p.width) - 0.5 * shown_w : 0.0;
-  const View v{{0, header, static_cast<float>(s.width), s.height - header},
+  const View v{{std::round(0.5f * (s.width - px_w)), header, px_w, s.height - header},
                x0,
                framed ? x0 + shown_w : p.width,
                s.z_lo,

@@ -116,4 +116,72 @@ TEST_F(PlanRun, SnapshotExportsNeedNoStatistics) {
        at = dump.find("ITEM: TIMESTEP", at + 1))
     ++frames;
   EXPECT_EQ(frames, 7u);
+  // One time origin (the drive's start) for both formats, the drive step and time in the dump.
+  // The first snapshot is at the start of measurement, 2 settling cycles (1/15 s) after the drive started.
+  EXPECT_EQ(dump.rfind("ITEM: TIME\n0.066666666666666666\nITEM: TIMESTEP\n27400\n", 0), 0u) << dump.substr(0, 200);
+  EXPECT_NE(pvd.find("timestep=\"0.066666666666666666\" file=\"particles_00000.vtp\""), std::string::npos) << pvd;
+  EXPECT_NE(vtp0.find("Name=\"id\""), std::string::npos);
+  EXPECT_NE(vtp0.find("Name=\"floor_z\""), std::string::npos);
+  EXPECT_NE(vtp0.find("<AppendedData encoding=\"raw\">"), std::string::npos) << "binary by default";
+  // Every run writes its plan and summary, an export-only scene too.
+  EXPECT_TRUE(fs::exists(root() / "snap/plan.json"));
+  EXPECT_TRUE(fs::exists(root() / "snap/summary.json"));
+}
+
+// A scene with statistics, a movie inside the measured window and an export simulates one trajectory (plus the
+// reference): the movie and the snapshots ride on the statistics run. Frames made on it are the frames a
+// separate pass of the same scene makes (the statistics' effects leave the trajectory bit-identical).
+TEST_F(PlanRun, OutputsRideOnTheStatisticsRunAndEqualASeparatePass) {
+  setenv("GALLIUM_DRIVER", "llvmpipe", 0);
+  const std::string text =
+      "[bed]\nhosts = 60\nwidth = 0.04\n[intruders]\ncount = 1\n"
+      "[run]\ncycles = 6\nsettle_seconds = 0.05\nsettle_cycles = 2\n[stats]\n" + kGrid +
+      "[[figure]]\nfield = \"dn1\"\nwidth = 400\n"
+      "[[movie]]\nstart = 0.1\nseconds = 0.0334\nsize = \"160x90\"\nunderlay = \"dk1\"\n"
+      "underlay_statistics = \"running\"\nunderlay_cycles = 1\nmp4 = false\n"
+      "[[export]]\nformat = \"vtk\"\nseconds = 0.1\n";
+  ASSERT_EQ(run_text("ride", text), 0);
+  const nlohmann::json plan = nlohmann::json::parse(slurp(root() / "ride/plan.json"));
+  std::int64_t steps = 0;
+  int simulated = 0;
+  for (const auto& r : plan["runs"]) {
+    if (r["skipped"].get<bool>()) continue;
+    ++simulated;
+    steps += r["steps"].get<std::int64_t>();
+    EXPECT_NE(r["kind"], "pass") << r.dump();
+    if (r["kind"] == "primary") {
+      EXPECT_EQ(r["rides"], nlohmann::json({"movie 0", "export 0"})) << r.dump();
+    }
+  }
+  EXPECT_EQ(simulated, 2) << "the statistics run and its reference, nothing else";
+  EXPECT_EQ(plan["steps"].get<std::int64_t>(), steps);
+  const nlohmann::json summary = nlohmann::json::parse(slurp(root() / "ride/summary.json"));
+  EXPECT_EQ(summary["steps"].get<std::int64_t>(), plan["runs"][0]["steps"].get<std::int64_t>());
+  EXPECT_TRUE(fs::exists(root() / "ride/figures/dn1.png"));
+  const fs::path frames = root() / "ride/frames";
+  std::vector<std::string> rode;
+  for (int i = 0; i < 20; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    ASSERT_TRUE(fs::exists(frames / name)) << name;
+    rode.push_back(slurp(frames / name));
+  }
+  EXPECT_FALSE(fs::exists(frames / "frame_00020.png"));
+  // Some frames lost: the finished run is not redone; a pass re-simulates the scene and its statistics for
+  // them (the running underlay), and they come back bit for bit.
+  for (int i : {0, 13, 19}) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    fs::remove(frames / name);
+  }
+  const auto stamp = fs::last_write_time(root() / "ride/summary.json");
+  ASSERT_EQ(run_text("ride", text), 0);
+  EXPECT_EQ(fs::last_write_time(root() / "ride/summary.json"), stamp) << "the finished run was redone";
+  const nlohmann::json again = nlohmann::json::parse(slurp(root() / "ride/plan.json"));
+  EXPECT_EQ(again["runs"].back()["kind"], "pass");
+  for (int i = 0; i < 20; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    EXPECT_EQ(slurp(frames / name), rode[i]) << name << " differs from the frame made on the statistics run";
+  }
 }

@@ -221,6 +221,35 @@ TEST(GoldenMovie, FrameWithUnderlayAndSpeedColours) {
   expect_golden("movie_frame", render_movie_frame(canvas(), bed.view(1.2345, 0.35), s, &u));
 }
 
+// The frame a movie with an underlay makes: the bed framed (15 host diameters high, the camera on the pair),
+// hosts translucent and outlined over the frame's own phase slice of ΔK₂ (relative to the left intruder), the
+// shock front of that slice, a colour bar with units whose high end saturates, and the statistics' note.
+TEST(GoldenMovie, FrameWithThePhaseMapAndTheShockFront) {
+  const SyntheticBed bed = synthetic_bed();
+  const int k = 7;
+  Underlay u;
+  u.field = &fields().require("dk2_b3", "test");
+  u.style.colormap = ColormapId::coolwarm;
+  u.style.limits = {-0.3, 0.3};
+  u.saturated_hi = true;
+  u.follow_intruder = true;
+  u.x_origin = bed.x[0];
+  u.slice = k;
+  u.shock_z = series(fields().require("shock_z", "test"))[k];
+  u.label = "ΔK₂ [µJ per pixel]";
+  u.note = "statistics of 750 cycles";
+  MovieStyle s;
+  s.width = 512;
+  s.height = 288;
+  s.z_lo = -3e-3;
+  s.z_hi = 0.029;
+  s.host_alpha = 0.15f;
+  s.scale_bar_m = 5e-3;
+  s.title = "golden";
+  const double camera = bed.x[0] + 0.5 * (bed.x[1] - bed.x[0]);
+  expect_golden("movie_frame_map", render_movie_frame(canvas(), bed.view(k / 600.0, k / 20.0), s, &u, camera));
+}
+
 TEST(GoldenMovie, FrameWithPhaseBarBySpecies) {
   const SyntheticBed bed = synthetic_bed();
   MovieStyle s;
