@@ -44,7 +44,7 @@ add_test(NAME cli.hostile_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_
 set_tests_properties(cli.hostile_input PROPERTIES LABELS unit TIMEOUT 300)
 
 # Renderer (label unit: PNG, compare, colormaps, fields, embedded shaders; label image: OSMesa on llvmpipe,
-# golden images in tests/golden/, frame sink, render/compare commands). scripts/update-golden regenerates goldens.
+# golden images in tests/golden/, frame sink, render/compare commands). scripts/regenerate rewrites the goldens (VB_REGENERATE=1).
 function(vb_render_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE vb_synthetic vb_render vb_io vb_core GTest::gtest_main PkgConfig::PNG)

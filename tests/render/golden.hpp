@@ -1,7 +1,7 @@
 #pragma once
 // Golden-image checks: compare a rendered image with tests/golden/NAME.png through the project's compare
 // code. On a mismatch the actual, expected and diff images are written to VB_OUTPUT_DIR/golden/ in the build
-// tree. VB_UPDATE_GOLDEN=1 (scripts/update-golden) writes the actual image as the new golden instead.
+// tree. VB_REGENERATE=1 (scripts/regenerate) writes the actual image as the new golden instead.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -10,6 +10,7 @@
 
 #include "io/png.hpp"
 #include "render/canvas.hpp"
+#include "regenerate.hpp"
 #include "render/compare.hpp"
 #include "render_test_paths.hpp"
 
@@ -28,8 +29,7 @@ inline render::Canvas& canvas() {
 inline void expect_golden(const std::string& name, const io::Image& actual) {
   ASSERT_LE(std::max(actual.width, actual.height), 512) << "golden images are at most 512 px";
   const std::string golden = std::string(VB_GOLDEN_DIR) + "/" + name + ".png";
-  const char* update = std::getenv("VB_UPDATE_GOLDEN");
-  if (update && std::string(update) == "1") {
+  if (regenerate()) {
     io::write_png(golden, actual, {9, false});
     std::printf("updated %s\n", golden.c_str());
     return;
@@ -39,7 +39,7 @@ inline void expect_golden(const std::string& name, const io::Image& actual) {
   if (!std::filesystem::exists(golden)) {
     io::write_png(out + "/" + name + ".actual.png", actual);
     FAIL() << "no golden image " << golden << "; the actual one is " << out << "/" << name
-           << ".actual.png; run scripts/update-golden after checking it";
+           << ".actual.png; run scripts/regenerate after checking it";
   }
   const io::Image expected = io::read_png(golden);
   io::Image diff;

@@ -3,6 +3,7 @@
 // replaying to identical pixels.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -139,8 +140,7 @@ TEST(ViewerScript, RecordedInputSelectsSliceAndFieldAndMovesTheCamera) {
   v.set_fields(synthetic_set());
   v.frame();
   const std::string script = std::string(VB_TEST_DATA) + "/viewer/script.json";
-  const char* regen = std::getenv("VB_REGENERATE");
-  if (regen && std::string(regen) == "1") {
+  if (vb::test::regenerate()) {
     nlohmann::json ev = nlohmann::json::array();
     auto add = [&](const nlohmann::json& a) {
       for (const auto& e : a) ev.push_back(e);
@@ -161,7 +161,7 @@ TEST(ViewerScript, RecordedInputSelectsSliceAndFieldAndMovesTheCamera) {
          {{"type", "up"}, {"x", 360}, {"y", 220}, {"button", 0}}});
     add({{{"type", "wheel"}, {"x", 360}, {"y", 220}, {"dy", 2}}});
     std::ofstream(script) << ev.dump(1) << "\n";
-    GTEST_SKIP() << "recorded " << script;
+    std::printf("recorded %s\n", script.c_str());  // and goes on: its golden image is rewritten below
   }
   const std::vector<InputEvent> events = parse_events_text(read_text(script), 512, 400);
   const ViewState before = v.state();
