@@ -8,9 +8,13 @@ target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 add_library(vb_dem STATIC dem/params.cpp dem/neighbor.cpp dem/world.cpp dem/bed.cpp dem/gear.cpp)
 target_link_libraries(vb_dem PUBLIC vb_core)
 
+# The one TOML key mechanism (header-only; the modules that read TOML link it).
+add_library(vb_keys INTERFACE)
+target_link_libraries(vb_keys INTERFACE vb_core tomlplusplus::tomlplusplus)
+
 add_library(vb_scene STATIC scene/scene_def.cpp scene/keys.cpp scene/load.cpp scene/physics.cpp
             scene/outputs.cpp)
-target_link_libraries(vb_scene PUBLIC vb_core PRIVATE vb_dem tomlplusplus::tomlplusplus)
+target_link_libraries(vb_scene PUBLIC vb_core vb_keys PRIVATE vb_dem tomlplusplus::tomlplusplus)
 # scene/physics.hpp returns dem definitions (header-only structs)
 target_include_directories(vb_scene INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -75,7 +79,7 @@ add_custom_command(OUTPUT ${VB_WEB_CPP}
 add_library(vb_viewer STATIC viewer/view_state.cpp viewer/view_frame.cpp viewer/input.cpp viewer/viewer.cpp
             viewer/source.cpp viewer/session.cpp viewer/server.cpp viewer/request_check.cpp ${VB_WEB_CPP})
 target_link_libraries(vb_viewer PUBLIC vb_render vb_core vb_io nlohmann_json::nlohmann_json
-                      PRIVATE PkgConfig::IMGUI PkgConfig::HTTPLIB tomlplusplus::tomlplusplus Threads::Threads)
+                      PRIVATE vb_keys PkgConfig::IMGUI PkgConfig::HTTPLIB tomlplusplus::tomlplusplus Threads::Threads)
 target_include_directories(vb_viewer INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Ensembles over MPI (Debian: libopenmpi-dev, openmpi-bin): found at configure time and then built in; without

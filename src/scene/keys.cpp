@@ -10,74 +10,26 @@
 namespace vb::scene {
 namespace {
 
-[[noreturn]] void bad(const std::string& where, const std::string& why) { throw Error(where + " " + why); }
-
-double read_number(const toml::node& n, const std::string& where) {
-  if (auto v = n.value_exact<double>()) return *v;
-  if (auto v = n.value_exact<std::int64_t>()) return static_cast<double>(*v);
-  bad(where, std::string("must be a number, got ") + (n.is_string() ? "a string" : n.is_boolean() ? "a boolean" : n.is_array() ? "an array" : n.is_table() ? "a table" : "another type"));
-}
-
-double read_ranged(const toml::node& n, const std::string& where, double lo, double hi, bool lo_open) {
-  const double v = read_number(n, where);
-  const bool ok = lo_open ? (v > lo && v <= hi) : (v >= lo && v <= hi);
-  if (!ok)
-    bad(where, "= " + format_shortest(v) + " is out of range: allowed " + (lo_open ? "> " : "") +
-                   format_number(lo, 17) + " … " + format_number(hi, 17));
-  return v;
-}
-
-std::int64_t read_integer(const toml::node& n, const std::string& where, std::int64_t lo, std::int64_t hi) {
-  std::int64_t v;
-  if (auto i = n.value_exact<std::int64_t>()) {
-    v = *i;
-  } else if (auto d = n.value_exact<double>(); d && std::floor(*d) == *d && std::fabs(*d) < 9e15) {
-    v = static_cast<std::int64_t>(*d);
-  } else {
-    bad(where, "must be an integer");
-  }
-  if (v < lo || v > hi) bad(where, "= " + std::to_string(v) + " is out of range: allowed " + std::to_string(lo) + " … " + std::to_string(hi));
-  return v;
-}
+using keys::bad;
+using keys::read_integer;
+using keys::read_number;
+using keys::read_ranged;
 
 KeySpec number(std::string sec, std::string key, double SceneDef::*m, double lo, double hi, bool lo_open,
                std::string unit, std::string doc, bool physics = true) {
-  KeySpec k{sec, key, unit, (lo_open ? "> " : "") + format_number(lo, 17) + " … " + format_number(hi, 17), doc, {}, {}, physics};
-  k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) { s.*m = read_ranged(n, w, lo, hi, lo_open); };
-  k.write = [=](const SceneDef& s, toml::table& t) { t.insert(key, s.*m); };
-  return k;
+  return keys::number(sec, key, m, lo, hi, lo_open, unit, doc, physics);
 }
-
 KeySpec opt_number(std::string sec, std::string key, std::optional<double> SceneDef::*m, double lo, double hi,
                    bool lo_open, std::string unit, std::string doc, bool physics = true) {
-  KeySpec k{sec, key, unit, (lo_open ? "> " : "") + format_number(lo, 17) + " … " + format_number(hi, 17), doc, {}, {}, physics};
-  k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) { s.*m = read_ranged(n, w, lo, hi, lo_open); };
-  k.write = [=](const SceneDef& s, toml::table& t) {
-    if (s.*m) t.insert(key, *(s.*m));
-  };
-  return k;
+  return keys::opt_number(sec, key, m, lo, hi, lo_open, unit, doc, physics);
 }
-
 template <class I>
-KeySpec integer(std::string sec, std::string key, I SceneDef::*m, std::int64_t lo, std::int64_t hi,
-                std::string unit, std::string doc, bool physics = true) {
-  KeySpec k{sec, key, unit, std::to_string(lo) + " … " + std::to_string(hi), doc, {}, {}, physics};
-  k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) {
-    s.*m = static_cast<I>(read_integer(n, w, lo, hi));
-  };
-  k.write = [=](const SceneDef& s, toml::table& t) { t.insert(key, static_cast<std::int64_t>(s.*m)); };
-  return k;
+KeySpec integer(std::string sec, std::string key, I SceneDef::*m, std::int64_t lo, std::int64_t hi, std::string unit,
+                std::string doc, bool physics = true) {
+  return keys::integer(sec, key, m, lo, hi, unit, doc, physics);
 }
-
 KeySpec boolean(std::string sec, std::string key, bool SceneDef::*m, std::string doc, bool physics = true) {
-  KeySpec k{sec, key, "", "true/false", doc, {}, {}, physics};
-  k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) {
-    auto v = n.value_exact<bool>();
-    if (!v) bad(w, "must be true or false");
-    s.*m = *v;
-  };
-  k.write = [=](const SceneDef& s, toml::table& t) { t.insert(key, s.*m); };
-  return k;
+  return keys::boolean(sec, key, m, doc, physics);
 }
 
 std::vector<KeySpec> build_table() {

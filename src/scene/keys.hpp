@@ -8,16 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "keys/keys.hpp"
 #include "scene/scene_def.hpp"
 
 namespace vb::scene {
 
-struct KeySpec {
-  std::string section, key, unit, range, doc;
-  std::function<void(SceneDef&, const toml::node&, const std::string& where)> read;
-  std::function<void(const SceneDef&, toml::table&)> write;  // inserts `key` into the section table (or not)
-  bool physics = true;  // part of the physics hash
-};
+// The scene's keys in the one key mechanism (keys/keys.hpp); `physics`: part of the physics hash.
+using KeySpec = keys::Key<SceneDef>;
 
 const std::vector<KeySpec>& key_table();
 

@@ -16,30 +16,6 @@
 namespace vb::scene {
 
 namespace {
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-}  // namespace
-
-std::string nearest(const std::string& word, const std::vector<std::string>& options) {
-  std::string best;
-  std::size_t bd = SIZE_MAX;
-  for (const auto& o : options) {
-    const std::size_t d = edit_distance(word, o);
-    if (d < bd) bd = d, best = o;
-  }
-  return bd <= std::max<std::size_t>(3, word.size() / 2) ? best : std::string();
-}
-
-namespace {
 
 std::string line_of(const toml::node& n) {
   const auto& src = n.source();
@@ -50,7 +26,7 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
   const toml::array* a = n.as_array();
   if (!a || !a->is_array_of_tables())
     throw Error(source + ": particle must be written as [[particle]] tables");
-  static const std::vector<std::string> keys = {"species", "x", "z", "vx", "vz"};
+  static const std::vector<std::string> particle_keys = {"species", "x", "z", "vx", "vz"};
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table& t = *(*a)[i].as_table();
     const std::string where = source + ": particle[" + std::to_string(i) + "]" + line_of((*a)[i]);
@@ -83,7 +59,7 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
       } else if (key == "vz") {
         num(p.vz);
       } else {
-        const std::string near = nearest(key, keys);
+        const std::string near = keys::nearest(key, particle_keys);
         throw Error(where + ": unknown key '" + key + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
                     " Allowed: species, x, z, vx, vz");
       }
@@ -200,7 +176,7 @@ SceneDef from_table(toml::table& root, const std::string& source, const std::vec
   for (auto&& [sk, sv] : root) {
     const std::string sec(sk.str());
     if (std::find(sections.begin(), sections.end(), sec) == sections.end()) {
-      const std::string near = nearest(sec, sections);
+      const std::string near = keys::nearest(sec, sections);
       throw Error(source + ": unknown section [" + sec + "]" + line_of(sv) +
                   (near.empty() ? "" : "; did you mean [" + near + "]?"));
     }
@@ -214,23 +190,17 @@ SceneDef from_table(toml::table& root, const std::string& source, const std::vec
     }
     const toml::table* st = sv.as_table();
     if (!st) throw Error(source + ": " + sec + " must be a section [" + sec + "]");
-    for (auto&& [kk, kv] : *st) {
-      const std::string key(kk.str());
-      const auto it = std::find_if(table.begin(), table.end(),
-                                   [&](const KeySpec& k) { return k.section == sec && k.key == key; });
-      if (it == table.end()) {
-        std::vector<std::string> names;
-        for (const auto& k : table)
-          if (k.section == sec) names.push_back(k.key);
-        const std::string near = nearest(key, names);
-        throw Error(source + ": unknown key " + sec + "." + key + line_of(kv) +
-                    (near.empty() ? "" : "; did you mean " + sec + "." + near + "?"));
-      }
-      const auto given = label.find(sec + "." + key);
-      it->read(s, kv,
-               given != label.end() ? given->second + ": " + sec + "." + key
-                                    : source + ": " + sec + "." + key + line_of(kv));
-    }
+    keys::read_table(
+        s, *st, table, sec,
+        [&](const std::string& key, const toml::node& kv) {
+          const auto given = label.find(sec + "." + key);
+          return given != label.end() ? given->second + ": " + sec + "." + key
+                                      : source + ": " + sec + "." + key + line_of(kv);
+        },
+        [&](const std::string& key, const toml::node& kv, const std::string& near) {
+          return source + ": unknown key " + sec + "." + key + line_of(kv) +
+                 (near.empty() ? "" : "; did you mean " + sec + "." + near + "?");
+        });
   }
   validate(s, source, root, label);
   if (s.seconds) {

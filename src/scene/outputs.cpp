@@ -1,267 +1,236 @@
-// The output sections [[figure]], [[movie]], [[export]]: one small key table per section (reader, unit,
-// default, range, meaning), so that unknown keys get the nearest valid one and docs/scenes.md is generated.
+// The output sections [[figure]], [[movie]], [[export]] in the one key mechanism (keys/keys.hpp): a key table per
+// section (reader, writer, unit, range, meaning; defaults written from a default-made spec), so that unknown keys
+// get the nearest valid one and docs/scenes.md is generated.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
+#include <limits>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "keys/keys.hpp"
 #include "scene/outputs_read.hpp"
 
 namespace vb::scene {
 namespace {
+
+using keys::bad;
+using keys::read_bool;
+using keys::read_integer;
+using keys::read_ranged;
+using keys::read_text;
+
+// No upper bound but the finite numbers.
+constexpr double kUnbounded = std::numeric_limits<double>::max();
 
 std::string line_of(const toml::node& n) {
   const auto& src = n.source();
   return src.begin.line ? " (line " + std::to_string(src.begin.line) + ")" : "";
 }
 
-double number(const toml::node& n, const std::string& where, double lo, double hi) {
-  double v;
-  if (auto d = n.value_exact<double>())
-    v = *d;
-  else if (auto i = n.value_exact<std::int64_t>())
-    v = static_cast<double>(*i);
-  else
-    throw Error(where + " must be a number");
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream o;
-    o << where << " = " << v << " is out of range: allowed " << lo << " … " << hi;
-    throw Error(o.str());
-  }
-  return v;
+// A key read by `read` into a spec, written (for the docs' defaults) by `write`.
+template <class Spec>
+keys::Key<Spec> key(std::string sec, std::string key, std::string unit, std::string range, std::string doc,
+                    std::function<void(Spec&, const toml::node&, const std::string&)> read,
+                    std::function<void(const Spec&, toml::table&)> write) {
+  return {std::move(sec), std::move(key), std::move(unit), std::move(range), std::move(doc), std::move(read),
+          std::move(write), false};
 }
 
-int integer(const toml::node& n, const std::string& where, int lo, int hi) {
-  const double v = number(n, where, lo, hi);
-  if (std::floor(v) != v) throw Error(where + " must be an integer");
-  return static_cast<int>(v);
-}
-
-bool boolean(const toml::node& n, const std::string& where) {
-  if (auto b = n.value_exact<bool>()) return *b;
-  throw Error(where + " must be true or false");
-}
-
-std::string text(const toml::node& n, const std::string& where,
-                 const std::vector<std::string>& allowed = {}) {
-  auto v = n.value_exact<std::string>();
-  if (!v) throw Error(where + " must be a string");
-  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *v) == allowed.end()) {
-    std::string a;
-    for (const auto& x : allowed) a += (a.empty() ? "" : ", ") + (x.empty() ? "\"\"" : x);
-    throw Error(where + " = '" + *v + "' is not allowed: choose one of " + a);
-  }
-  return *v;
+// A positive number up to `hi` (a duration, a rate).
+template <class Spec>
+keys::Key<Spec> positive(std::string sec, std::string k, double Spec::*m, double hi, std::string unit, std::string doc) {
+  return keys::number<Spec>(std::move(sec), std::move(k), m, 0, hi, true, std::move(unit), std::move(doc), false);
 }
 
 // A figure side in px: 0 (the default) or what the renderer draws (render/figure.hpp: 200 … 8000).
 int figure_side(const toml::node& n, const std::string& where) {
-  const int v = integer(n, where, 0, 8000);
-  if (v != 0 && v < 200) throw Error(where + " = " + std::to_string(v) + " is out of range: allowed 0 (default) or 200 … 8000");
+  const int v = static_cast<int>(read_integer(n, where, 0, 8000));
+  if (v != 0 && v < 200) bad(where, "= " + std::to_string(v) + " is out of range: allowed 0 (default) or 200 … 8000");
   return v;
 }
 
-template <class Spec>
-struct OutKey {
-  std::string key, unit, def, range, doc;
-  std::function<void(Spec&, const toml::node&, const std::string&)> read;
-};
+// A list of names (strings).
+std::vector<std::string> names(const toml::node& n, const std::string& where, std::size_t max, const std::string& fix) {
+  const auto* a = n.as_array();
+  if (!a || a->size() > max) bad(where, fix);
+  std::vector<std::string> v;
+  for (const auto& x : *a) v.push_back(read_text(x, where));
+  return v;
+}
 
-const std::vector<OutKey<FigureSpec>>& figure_keys() {
+toml::array array_of(const std::vector<std::string>& v) {
+  toml::array a;
+  for (const auto& x : v) a.push_back(x);
+  return a;
+}
+
+const std::vector<keys::Key<FigureSpec>>& figure_keys() {
   using F = FigureSpec;
-  static const std::vector<OutKey<F>> k = {
-      {"field", "", "'dn2'", "field name",
-       "field drawn: a map (dn1, dk1, dn2, dk2, n0, k0, p1, …; two-intruder maps take the bin) or 'force' "
-       "(Fig 5)",
-       [](F& f, const toml::node& n, const std::string& w) {
-         f.field = text(n, w);
-         if (f.field.empty()) throw Error(w + " is empty: name a field, e.g. dn2 or force");
-       }},
-      {"slices", "", "[0, 4, 8, 12, 16]", "0 … 19 each", "phase slices k of the panels (ωt = 2πk/20)",
-       [](F& f, const toml::node& n, const std::string& w) {
-         const auto* a = n.as_array();
-         if (!a || a->empty()) throw Error(w + " must be a non-empty list of slices, e.g. [0, 4, 8, 12, 16]");
-         f.slices.clear();
-         for (const auto& e : *a) f.slices.push_back(integer(e, w, 0, 19));
-       }},
-      {"bin", "", "-1", "-1 … 100000",
-       "separation bin of two-intruder maps (-1: the bin nearest 3.5 D that has data)",
-       [](F& f, const toml::node& n, const std::string& w) { f.bin = integer(n, w, -1, 100000); }},
-      {"file", "", "''", "file name", "PNG name under DIR/figures/ (default: the field's name)",
-       [](F& f, const toml::node& n, const std::string& w) {
-         f.file = text(n, w);
-         if (f.file.find('/') != std::string::npos)
-           throw Error(w + " = '" + f.file + "' must be a bare file name");
-       }},
-      {"colormap", "", "''", "viridis | coolwarm | gray",
-       "colormap ('': coolwarm for Δ maps, viridis otherwise)",
-       [](F& f, const toml::node& n, const std::string& w) {
-         f.colormap = text(n, w, {"", "viridis", "coolwarm", "gray"});
-       }},
-      {"limit", "", "(derived)", "> 0",
-       "colour limit: ±L for Δ maps, the top for the others (default: 99.5 % quantile)",
-       [](F& f, const toml::node& n, const std::string& w) { f.limit = number(n, w, 1e-300, 1e300); }},
-      {"smooth", "", "false", "true/false", "interpolate between pixel centres instead of drawing pixels",
-       [](F& f, const toml::node& n, const std::string& w) { f.smooth = boolean(n, w); }},
-      {"arrows", "", "'auto'", "auto | on | off", "shock-front arrows on K maps",
-       [](F& f, const toml::node& n, const std::string& w) {
-         f.arrows = text(n, w, {"auto", "on", "off"});
-       }},
-      {"layers", "d", "15", "1 … 1000", "height shown, in host diameters",
-       [](F& f, const toml::node& n, const std::string& w) { f.layers = integer(n, w, 1, 1000); }},
-      {"margin", "D", "3.5", "0 … 1000", "width shown beyond the intruders, in intruder diameters",
-       [](F& f, const toml::node& n, const std::string& w) { f.margin = number(n, w, 0, 1000); }},
-      {"width", "px", "0", "0, or 200 … 8000", "figure width (0: the figure's default)",
-       [](F& f, const toml::node& n, const std::string& w) { f.width = figure_side(n, w); }},
-      {"height", "px", "0", "0, or 200 … 8000", "figure height of the force figure (0: its default)",
-       [](F& f, const toml::node& n, const std::string& w) { f.height = figure_side(n, w); }},
-      {"with", "", "''", "folder",
-       "second run folder for the force inset, e.g. the e = 0.7 run (relative to the working directory)",
-       [](F& f, const toml::node& n, const std::string& w) { f.with = text(n, w); }},
-      {"labels", "", "[]", "one or two names",
-       "legend names of this run and of `with`, e.g. [\"e = 0.9\", \"e = 0.7\"]",
-       [](F& f, const toml::node& n, const std::string& w) {
-         const auto* a = n.as_array();
-         if (!a || a->size() > 2) throw Error(w + " must be a list of one or two names");
-         f.labels.clear();
-         for (const auto& x : *a) f.labels.push_back(text(x, w));
-       }},
+  static const std::vector<keys::Key<F>> k = {
+      key<F>(
+          "figure", "field", "", "field name",
+          "field drawn: a map (dn1, dk1, dn2, dk2, n0, k0, p1, …; two-intruder maps take the bin) or 'force' (Fig 5)",
+          [](F& f, const toml::node& n, const std::string& w) {
+            f.field = read_text(n, w);
+            if (f.field.empty()) bad(w, "is empty: name a field, e.g. dn2 or force");
+          },
+          [](const F& f, toml::table& t) { t.insert("field", f.field); }),
+      key<F>(
+          "figure", "slices", "", "slices of a cycle", "phase slices k of the panels (ωt = 2πk/slices per cycle)",
+          [](F& f, const toml::node& n, const std::string& w) {
+            const auto* a = n.as_array();
+            if (!a || a->empty()) bad(w, "must be a non-empty list of slices, e.g. [0, 4, 8, 12, 16]");
+            f.slices.clear();
+            for (const auto& e : *a) f.slices.push_back(static_cast<int>(read_integer(e, w, 0, 1000000)));
+          },
+          [](const F& f, toml::table& t) {
+            toml::array a;
+            for (int s : f.slices) a.push_back(s);
+            t.insert("slices", a);
+          }),
+      keys::integer<F>("figure", "bin", &F::bin, -1, 100000, "",
+                       "separation bin of two-intruder maps (-1: the bin nearest 3.5 D that has data)", false),
+      key<F>(
+          "figure", "file", "", "file name", "PNG name under DIR/figures/ (default: the field's name)",
+          [](F& f, const toml::node& n, const std::string& w) {
+            f.file = read_text(n, w);
+            if (f.file.find('/') != std::string::npos) bad(w, "= '" + f.file + "' must be a bare file name");
+          },
+          [](const F& f, toml::table& t) { t.insert("file", f.file); }),
+      keys::text<F>("figure", "colormap", &F::colormap, {"", "viridis", "coolwarm", "gray"},
+                    "viridis | coolwarm | gray", "colormap ('': coolwarm for Δ maps, viridis otherwise)", false),
+      keys::opt_number<F>("figure", "limit", &F::limit, 0, kUnbounded, true, "",
+                          "colour limit: ±L for Δ maps, the top for the others (default: 99.5 % quantile)", false),
+      keys::boolean<F>("figure", "smooth", &F::smooth, "interpolate between pixel centres instead of drawing pixels",
+                       false),
+      keys::text<F>("figure", "arrows", &F::arrows, {"auto", "on", "off"}, "", "shock-front arrows on K maps", false),
+      keys::integer<F>("figure", "layers", &F::layers, 1, 1000, "d", "height shown, in host diameters", false),
+      keys::number<F>("figure", "margin", &F::margin, 0, 1000, false, "D",
+                      "width shown beyond the intruders, in intruder diameters", false),
+      key<F>(
+          "figure", "width", "px", "0, or 200 … 8000", "figure width (0: the figure's default)",
+          [](F& f, const toml::node& n, const std::string& w) { f.width = figure_side(n, w); },
+          [](const F& f, toml::table& t) { t.insert("width", f.width); }),
+      key<F>(
+          "figure", "height", "px", "0, or 200 … 8000", "figure height of the force figure (0: its default)",
+          [](F& f, const toml::node& n, const std::string& w) { f.height = figure_side(n, w); },
+          [](const F& f, toml::table& t) { t.insert("height", f.height); }),
+      keys::text<F>("figure", "with", &F::with, {}, "folder",
+                    "second run folder for the force inset, e.g. the e = 0.7 run (relative to the working directory)",
+                    false),
+      key<F>(
+          "figure", "labels", "", "one or two names",
+          "legend names of this run and of `with`, e.g. [\"e = 0.9\", \"e = 0.7\"]",
+          [](F& f, const toml::node& n, const std::string& w) {
+            f.labels = names(n, w, 2, "must be a list of one or two names");
+          },
+          [](const F& f, toml::table& t) { t.insert("labels", array_of(f.labels)); }),
   };
   return k;
 }
 
-const std::vector<OutKey<MovieSpec>>& movie_keys() {
+const std::vector<keys::Key<MovieSpec>>& movie_keys() {
   using M = MovieSpec;
-  static const std::vector<OutKey<M>> k = {
-      {"start", "s", "0", "0 … 100000",
-       "where the movie begins, in simulated seconds after measurement begins (whole cycles)",
-       [](M& m, const toml::node& n, const std::string& w) { m.start = number(n, w, 0, 1e5); }},
-      {"seconds", "s", "1", "> 0 … 100000", "simulated time recorded",
-       [](M& m, const toml::node& n, const std::string& w) {
-         m.seconds = number(n, w, 0, 1e5);
-         if (!(m.seconds > 0)) throw Error(w + " must be positive");
-       }},
-      {"rate", "1/s", "600", "> 0 … 1000000",
-       "samples per simulated second (a whole number per cycle dividing the steps per cycle)",
-       [](M& m, const toml::node& n, const std::string& w) {
-         m.rate = number(n, w, 0, 1e6);
-         if (!(m.rate > 0)) throw Error(w + " must be positive");
-       }},
-      {"fps", "1/s", "30", "> 0 … 1000", "playback frames per second of movie.mp4",
-       [](M& m, const toml::node& n, const std::string& w) {
-         m.fps = number(n, w, 0, 1000);
-         if (!(m.fps > 0)) throw Error(w + " must be positive");
-       }},
-      {"size", "px", "'1280x720'", "WxH, even", "frame size",
-       [](M& m, const toml::node& n, const std::string& w) {
-         m.size = text(n, w);
-         int a = 0, b = 0;
-         char x = 0;
-         if (std::sscanf(m.size.c_str(), "%d%c%d", &a, &x, &b) != 3 || (x != 'x' && x != 'X') || a <= 0 ||
-             b <= 0)
-           throw Error(w + " = '" + m.size + "' must look like 1280x720");
-       }},
-      {"speed", "", "false", "true/false", "colour hosts by speed",
-       [](M& m, const toml::node& n, const std::string& w) { m.speed = boolean(n, w); }},
-      {"bar", "", "false", "true/false", "phase bar instead of the dial",
-       [](M& m, const toml::node& n, const std::string& w) { m.bar = boolean(n, w); }},
-      {"underlay", "", "''", "map name",
-       "map drawn under the disks at the frame's phase slice (dk2, dn1, n0, …; a two-intruder map without _b<K> "
-       "shows the bin of the frame's separation), with the shock front of that slice",
-       [](M& m, const toml::node& n, const std::string& w) { m.underlay = text(n, w); }},
-      {"underlay_statistics", "", "'final'", "final | running",
-       "final: the finished statistics, drawn in a second pass after the analysis; running: the statistics as "
-       "they accumulate (one pass; the movie must lie inside the measured window)",
-       [](M& m, const toml::node& n, const std::string& w) {
-         m.underlay_statistics = text(n, w, {"final", "running"});
-       }},
-      {"underlay_cycles", "", "30", "1 … 100000", "running: measured cycles between updates of the map",
-       [](M& m, const toml::node& n, const std::string& w) { m.underlay_cycles = integer(n, w, 1, 100000); }},
-      {"limit", "", "(derived)", "> 0",
-       "colour limit of the underlay: ±L for Δ maps, the top for the others (default: the figures' rule, fixed "
-       "for the whole movie; values beyond it saturate, marked on the colour bar)",
-       [](M& m, const toml::node& n, const std::string& w) { m.limit = number(n, w, 1e-300, 1e300); }},
-      {"layers", "d", "15", "0 … 1000",
-       "height shown, in host diameters above the floor's lowest position; the camera then follows the "
-       "intruders (0: the whole width, the height following from the frame's aspect)",
-       [](M& m, const toml::node& n, const std::string& w) { m.layers = integer(n, w, 0, 1000); }},
-      {"mp4", "", "true", "true/false",
-       "also encode movie.mp4 (when ffmpeg is installed; else the command is printed)",
-       [](M& m, const toml::node& n, const std::string& w) { m.mp4 = boolean(n, w); }},
+  static const std::vector<keys::Key<M>> k = {
+      keys::number<M>("movie", "start", &M::start, 0, 1e5, false, "s",
+                      "where the movie begins, in simulated seconds after measurement begins (whole cycles)", false),
+      positive<M>("movie", "seconds", &M::seconds, 1e5, "s", "simulated time recorded"),
+      positive<M>("movie", "rate", &M::rate, 1e6, "1/s",
+                  "samples per simulated second (a whole number per cycle dividing the steps per cycle)"),
+      positive<M>("movie", "fps", &M::fps, 1000, "1/s", "playback frames per second of movie.mp4"),
+      key<M>(
+          "movie", "size", "px", "WxH, even", "frame size",
+          [](M& m, const toml::node& n, const std::string& w) {
+            m.size = read_text(n, w);
+            int a = 0, b = 0;
+            char x = 0;
+            if (std::sscanf(m.size.c_str(), "%d%c%d", &a, &x, &b) != 3 || (x != 'x' && x != 'X') || a <= 0 || b <= 0)
+              bad(w, "= '" + m.size + "' must look like 1280x720");
+          },
+          [](const M& m, toml::table& t) { t.insert("size", m.size); }),
+      keys::boolean<M>("movie", "speed", &M::speed, "colour hosts by speed", false),
+      keys::boolean<M>("movie", "bar", &M::bar, "phase bar instead of the dial", false),
+      keys::text<M>("movie", "underlay", &M::underlay, {}, "map name",
+                    "map drawn under the disks at the frame's phase slice (dk2, dn1, n0, …; a two-intruder map "
+                    "without _b<K> shows the bin of the frame's separation), with the shock front of that slice",
+                    false),
+      keys::text<M>("movie", "underlay_statistics", &M::underlay_statistics, {"final", "running"}, "",
+                    "final: the finished statistics, drawn in a second pass after the analysis; running: the "
+                    "statistics as they accumulate (one pass; the movie must lie inside the measured window)",
+                    false),
+      keys::integer<M>("movie", "underlay_cycles", &M::underlay_cycles, 1, 100000, "",
+                       "running: measured cycles between updates of the map", false),
+      keys::opt_number<M>("movie", "limit", &M::limit, 0, kUnbounded, true, "",
+                          "colour limit of the underlay: ±L for Δ maps, the top for the others (default: the "
+                          "figures' rule, fixed for the whole movie; values beyond it saturate, marked on the colour "
+                          "bar)",
+                          false),
+      keys::integer<M>("movie", "layers", &M::layers, 0, 1000, "d",
+                       "height shown, in host diameters above the floor's lowest position; the camera then follows "
+                       "the intruders (0: the whole width, the height following from the frame's aspect)",
+                       false),
+      keys::boolean<M>("movie", "mp4", &M::mp4,
+                       "also encode movie.mp4 (when ffmpeg is installed; else the command is printed)", false),
   };
   return k;
 }
 
-const std::vector<OutKey<ExportSpec>>& export_keys() {
+const std::vector<keys::Key<ExportSpec>>& export_keys() {
   using E = ExportSpec;
-  static const std::vector<OutKey<E>> k = {
-      {"format", "", "'npy'", "npy | vtk | lammps",
-       "npy: the fields as NumPy arrays with index.json; vtk: particle snapshots (.vtp each, particles.pvd, "
-       "arrays radius, velocity, species) for ParaView; lammps: dump text for OVITO; in DIR/export/<format>/",
-       [](E& e, const toml::node& n, const std::string& w) {
-         e.format = text(n, w, {"npy", "vtk", "lammps"});
-       }},
-      {"start", "s", "0", "0 … 100000",
-       "vtk, lammps: first snapshot, in simulated seconds after measurement begins (whole cycles)",
-       [](E& e, const toml::node& n, const std::string& w) { e.start = number(n, w, 0, 1e5); }},
-      {"encoding", "", "'binary'", "binary | ascii",
-       "vtk: binary (appended raw data, compact and exact) or ascii (readable text, 17 digits)",
-       [](E& e, const toml::node& n, const std::string& w) { e.encoding = text(n, w, {"binary", "ascii"}); }},
-      {"seconds", "s", "1", "> 0 … 100000", "vtk, lammps: simulated time of snapshots",
-       [](E& e, const toml::node& n, const std::string& w) {
-         e.seconds = number(n, w, 0, 1e5);
-         if (!(e.seconds > 0)) throw Error(w + " must be positive");
-       }},
-      {"rate", "1/s", "30", "> 0 … 1000000",
-       "vtk, lammps: snapshots per simulated second (a whole number per cycle dividing the steps per cycle)",
-       [](E& e, const toml::node& n, const std::string& w) {
-         e.rate = number(n, w, 0, 1e6);
-         if (!(e.rate > 0)) throw Error(w + " must be positive");
-       }},
-      {"fields", "", "[]", "field names", "fields to export (empty: every field the run wrote)",
-       [](E& e, const toml::node& n, const std::string& w) {
-         const auto* a = n.as_array();
-         if (!a) throw Error(w + " must be a list of field names, e.g. [\"dn1\", \"force_md\"]");
-         e.fields.clear();
-         for (const auto& x : *a) e.fields.push_back(text(x, w));
-       }},
+  static const std::vector<keys::Key<E>> k = {
+      keys::text<E>("export", "format", &E::format, {"npy", "vtk", "lammps"}, "",
+                    "npy: the fields as NumPy arrays with index.json; vtk: particle snapshots (.vtp each, "
+                    "particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z) for "
+                    "ParaView; lammps: dump text for OVITO and LAMMPS; in DIR/export/<format>/",
+                    false),
+      keys::number<E>("export", "start", &E::start, 0, 1e5, false, "s",
+                      "vtk, lammps: first snapshot, in simulated seconds after measurement begins (whole cycles)",
+                      false),
+      keys::text<E>("export", "encoding", &E::encoding, {"binary", "ascii"}, "",
+                    "vtk: binary (appended raw data, compact and exact) or ascii (readable text, 17 digits)", false),
+      positive<E>("export", "seconds", &E::seconds, 1e5, "s", "vtk, lammps: simulated time of snapshots"),
+      positive<E>("export", "rate", &E::rate, 1e6, "1/s",
+                  "vtk, lammps: snapshots per simulated second (a whole number per cycle dividing the steps per "
+                  "cycle)"),
+      key<E>(
+          "export", "fields", "", "field names", "fields to export (empty: every field the run wrote)",
+          [](E& e, const toml::node& n, const std::string& w) {
+            e.fields = names(n, w, SIZE_MAX, "must be a list of field names, e.g. [\"dn1\", \"force_md\"]");
+          },
+          [](const E& e, toml::table& t) { t.insert("fields", array_of(e.fields)); }),
   };
   return k;
 }
 
 template <class Spec>
-std::vector<Spec> read_list(const std::string& sec, const std::vector<OutKey<Spec>>& keys,
-                            const toml::node& n, const std::string& source) {
+std::vector<Spec> read_list(const std::string& sec, const std::vector<keys::Key<Spec>>& table, const toml::node& n,
+                            const std::string& source) {
   const toml::array* a = n.as_array();
   if (!a || !a->is_array_of_tables())
     throw Error(source + ": " + sec + " must be written as [[" + sec + "]] tables (one per " + sec + ")");
   std::vector<Spec> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
-    const toml::table& t = *(*a)[i].as_table();
     Spec spec;
-    for (auto&& [kk, kv] : t) {
-      const std::string key(kk.str());
-      const std::string where = source + ": " + sec + "[" + std::to_string(i) + "]." + key + line_of(kv);
-      const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return k.key == key; });
-      if (it == keys.end()) {
-        std::vector<std::string> names;
-        for (const auto& k : keys) names.push_back(k.key);
-        const std::string near = nearest(key, names);
-        throw Error(source + ": unknown key " + sec + "." + key + " in [[" + sec + "]] " + std::to_string(i) +
-                    line_of(kv) + (near.empty() ? "" : "; did you mean " + sec + "." + near + "?"));
-      }
-      it->read(spec, kv, where);
-    }
+    keys::read_table(
+        spec, *(*a)[i].as_table(), table, sec,
+        [&](const std::string& key, const toml::node& kv) {
+          return source + ": " + sec + "[" + std::to_string(i) + "]." + key + line_of(kv);
+        },
+        [&](const std::string& key, const toml::node& kv, const std::string& near) {
+          return source + ": unknown key " + sec + "." + key + " in [[" + sec + "]] " + std::to_string(i) +
+                 line_of(kv) + (near.empty() ? "" : "; did you mean " + sec + "." + near + "?");
+        });
     out.push_back(spec);
   }
   return out;
 }
 
+// The docs of a section's keys, defaults as a default-made spec writes them.
 template <class Spec>
-void add_docs(std::vector<OutputKeyDoc>& out, const std::string& sec, const std::vector<OutKey<Spec>>& keys) {
-  for (const auto& k : keys) out.push_back({sec + "." + k.key, k.unit, k.def, k.range, k.doc});
+void add_docs(std::vector<OutputKeyDoc>& out, const std::string& sec, const std::vector<keys::Key<Spec>>& table) {
+  const Spec def;
+  for (const auto& k : table) out.push_back({sec + "." + k.key, k.unit, keys::value_text(k, def), k.range, k.doc});
 }
 
 }  // namespace

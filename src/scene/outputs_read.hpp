@@ -8,8 +8,6 @@ namespace vb::scene {
 
 // Reads one [[figure]] / [[movie]] / [[export]] array into `o`; throws vb::Error naming the key and value
 // (with the nearest valid key for a misspelling).
-// The nearest of `options` to a misspelt `word` ("" when none is close); shared with the key table's reader.
-std::string nearest(const std::string& word, const std::vector<std::string>& options);
 
 void read_output_section(Outputs& o, const std::string& section, const toml::node& n,
                          const std::string& source);

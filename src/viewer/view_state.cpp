@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/field_names.hpp"
+#include "keys/keys.hpp"
 #include "render/colormap.hpp"
 #include "render/field_set.hpp"
 
@@ -77,80 +78,68 @@ bool settle_on_field(const render::FieldSet& fs, ViewState& v) {
   return a.slices > 0;
 }
 
-std::string view_to_toml(const ViewState& v) {
-  std::ostringstream o;
-  o.precision(17);
-  auto b = [](bool x) { return x ? "true" : "false"; };
-  o << "# vibrobed view: replay with `vibrobed render DIR --view THIS_FILE`\n"
-    << "[field]\nquantity = \"" << v.quantity << "\"  # n, k, p, dn, dk\nintruders = " << v.intruders
-    << "  # frame: 0 (lab), 1, 2\nbin = " << v.bin
-    << "  # separation bin of two-intruder maps\nslice = " << v.slice << "\n\n[color]\nmap = \"" << v.colormap
-    << "\"  # auto, viridis, coolwarm, gray\nauto_limits = " << b(v.auto_limits) << "\nlo = " << v.limit_lo
-    << "\nhi = " << v.limit_hi << "\nsmooth = " << b(v.smooth) << "\n\n[layers]\nfield = " << b(v.show_field)
-    << "\ndisks = " << b(v.show_disks) << "\narrows = " << b(v.show_arrows)
-    << "\n\n[camera]  # m; width 0 fits the field\nx = " << v.camera_x << "\nz = " << v.camera_z
-    << "\nwidth = " << v.camera_width << "\n\n[image]  # px\nwidth = " << v.width << "\nheight = " << v.height
-    << "\n";
-  return o.str();
-}
-
 namespace {
 
-class Reader {
- public:
-  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {
-    static const std::map<std::string, std::set<std::string>> kKeys = {
-        {"field", {"quantity", "intruders", "bin", "slice"}},
-        {"color", {"map", "auto_limits", "lo", "hi", "smooth"}},
-        {"layers", {"field", "disks", "arrows"}},
-        {"camera", {"x", "z", "width"}},
-        {"image", {"width", "height"}}};
-    for (const auto& [sec, node] : root) {
-      const std::string s(sec.str());
-      const auto it = kKeys.find(s);
-      if (it == kKeys.end() || !node.is_table())
-        throw Error(source_ + ": unknown section [" + s +
-                    "]; a view has [field], [color], [layers], [camera], " + "[image]");
-      for (const auto& [key, _] : *node.as_table())
-        if (!it->second.count(std::string(key.str()))) {
-          std::string allowed;
-          for (const auto& k : it->second) allowed += (allowed.empty() ? "" : ", ") + k;
-          throw Error(source_ + ": unknown key " + s + "." + std::string(key.str()) +
-                      " (allowed: " + allowed + ")");
-        }
-    }
-  }
-  template <class T>
-  void get(const char* sec, const char* key, T& out) const {
-    const toml::node* n = root_.at_path(std::string(sec) + "." + key).node();
-    if (!n) return;  // absent: the default
-    if constexpr (std::is_same_v<T, bool>) {
-      if (!n->is_boolean()) fail(sec, key, "true or false");
-      out = n->as_boolean()->get();
-    } else if constexpr (std::is_same_v<T, int>) {
-      if (!n->is_integer()) fail(sec, key, "an integer");
-      const std::int64_t v = n->as_integer()->get();
-      if (v < -1000000 || v > 1000000) fail(sec, key, "an integer of reasonable size");
-      out = static_cast<int>(v);
-    } else if constexpr (std::is_same_v<T, double>) {
-      if (!n->is_number()) fail(sec, key, "a number");
-      out = n->is_integer() ? static_cast<double>(n->as_integer()->get()) : n->as_floating_point()->get();
-      if (!std::isfinite(out)) fail(sec, key, "a finite number");
-    } else {
-      if (!n->is_string()) fail(sec, key, "a string");
-      out = n->as_string()->get();
-    }
-  }
-  [[noreturn]] void fail(const char* sec, const char* key, const std::string& what) const {
-    throw Error(source_ + ": " + sec + "." + key + " must be " + what);
-  }
+// A finite number (a camera position, a colour limit).
+keys::Key<ViewState> finite(std::string sec, std::string key, double ViewState::*m, std::string unit, std::string doc) {
+  keys::Key<ViewState> k{sec, key, unit, "finite", doc, {}, {}, false};
+  k.read = [m](ViewState& v, const toml::node& n, const std::string& w) {
+    const double x = keys::read_number(n, w);
+    if (!std::isfinite(x)) keys::bad(w, "must be a finite number");
+    v.*m = x;
+  };
+  k.write = [m, key](const ViewState& v, toml::table& t) { t.insert(key, v.*m); };
+  return k;
+}
 
- private:
-  const toml::table& root_;
-  std::string source_;
-};
+// view.toml's keys, in the order it is written.
+const std::vector<keys::Key<ViewState>>& view_keys() {
+  using V = ViewState;
+  static const std::vector<keys::Key<V>> k = {
+      keys::text<V>("field", "quantity", &V::quantity, kQuantities, "", "n, k, p, dn, dk", false),
+      keys::integer<V>("field", "intruders", &V::intruders, 0, 2, "", "frame: 0 (lab), 1, 2", false),
+      keys::integer<V>("field", "bin", &V::bin, 0, 1000000, "", "separation bin of two-intruder maps", false),
+      keys::integer<V>("field", "slice", &V::slice, 0, 1000000, "", "phase slice k", false),
+      keys::text<V>("color", "map", &V::colormap, {}, "", "auto, viridis, coolwarm, gray", false),
+      keys::boolean<V>("color", "auto_limits", &V::auto_limits, "limits from the shown slice", false),
+      finite("color", "lo", &V::limit_lo, "", "lower colour limit"),
+      finite("color", "hi", &V::limit_hi, "", "upper colour limit"),
+      keys::boolean<V>("color", "smooth", &V::smooth, "bilinear between pixel centres", false),
+      keys::boolean<V>("layers", "field", &V::show_field, "the map", false),
+      keys::boolean<V>("layers", "disks", &V::show_disks, "the intruders (or a live bed's particles)", false),
+      keys::boolean<V>("layers", "arrows", &V::show_arrows, "the shock-front arrow", false),
+      finite("camera", "x", &V::camera_x, "m", "centre of the view"),
+      finite("camera", "z", &V::camera_z, "m", "centre of the view"),
+      finite("camera", "width", &V::camera_width, "m", "width shown; 0 fits the field"),
+      keys::integer<V>("image", "width", &V::width, 64, kMaxViewSide, "px", "image width", false),
+      keys::integer<V>("image", "height", &V::height, 64, kMaxViewSide, "px", "image height", false),
+  };
+  return k;
+}
+
+const std::vector<std::string>& view_sections() {
+  static const std::vector<std::string> s = {"field", "color", "layers", "camera", "image"};
+  return s;
+}
 
 }  // namespace
+
+std::string view_to_toml(const ViewState& v) {
+  std::ostringstream o;
+  o << "# vibrobed view: replay with `vibrobed render DIR --view THIS_FILE`\n";
+  std::string section;
+  for (const auto& k : view_keys()) {
+    if (k.section != section) {
+      o << (section.empty() ? "" : "\n") << "[" << k.section << "]\n";
+      section = k.section;
+    }
+    toml::table t;
+    k.write(v, t);
+    o << k.key << " = " << keys::toml_text(*t.get(k.key)) << "  # " << k.doc << (k.unit.empty() ? "" : " (" + k.unit + ")")
+      << "\n";
+  }
+  return o.str();
+}
 
 ViewState view_from_toml(const std::string& text, const std::string& source) {
   toml::table root;
@@ -161,35 +150,26 @@ ViewState view_from_toml(const std::string& text, const std::string& source) {
     o << source << ":" << e.source().begin.line << ": not valid TOML: " << e.description();
     throw Error(o.str());
   }
-  const Reader r(root, source);
   ViewState v;
-  r.get("field", "quantity", v.quantity);
-  r.get("field", "intruders", v.intruders);
-  r.get("field", "bin", v.bin);
-  r.get("field", "slice", v.slice);
-  r.get("color", "map", v.colormap);
-  r.get("color", "auto_limits", v.auto_limits);
-  r.get("color", "lo", v.limit_lo);
-  r.get("color", "hi", v.limit_hi);
-  r.get("color", "smooth", v.smooth);
-  r.get("layers", "field", v.show_field);
-  r.get("layers", "disks", v.show_disks);
-  r.get("layers", "arrows", v.show_arrows);
-  r.get("camera", "x", v.camera_x);
-  r.get("camera", "z", v.camera_z);
-  r.get("camera", "width", v.camera_width);
-  r.get("image", "width", v.width);
-  r.get("image", "height", v.height);
-  if (std::find(kQuantities.begin(), kQuantities.end(), v.quantity) == kQuantities.end())
-    throw Error(source + ": field.quantity = \"" + v.quantity + "\" is not one of n, k, p, dn, dk");
-  if (v.intruders < 0 || v.intruders > 2) r.fail("field", "intruders", "0, 1 or 2");
-  if (v.bin < 0) r.fail("field", "bin", "≥ 0");
-  if (v.slice < 0) r.fail("field", "slice", "≥ 0");
+  for (const auto& [sec, node] : root) {
+    const std::string s(sec.str());
+    const auto& secs = view_sections();
+    if (std::find(secs.begin(), secs.end(), s) == secs.end() || !node.is_table())
+      throw Error(source + ": unknown section [" + s + "]; a view has [field], [color], [layers], [camera], [image]");
+    keys::read_table(
+        v, *node.as_table(), view_keys(), s,
+        [&](const std::string& key, const toml::node&) { return source + ": " + s + "." + key; },
+        [&](const std::string& key, const toml::node&, const std::string& near) {
+          std::string allowed;
+          for (const auto& k : view_keys())
+            if (k.section == s) allowed += (allowed.empty() ? "" : ", ") + k.key;
+          return source + ": unknown key " + s + "." + key + (near.empty() ? "" : "; did you mean " + s + "." + near + "?") +
+                 " (allowed: " + allowed + ")";
+        });
+  }
   if (v.colormap != "auto") render::colormap_by_name(v.colormap);  // throws listing the names
-  if (!v.auto_limits && !(v.limit_hi > v.limit_lo)) r.fail("color", "hi", "above color.lo");
-  if (v.camera_width < 0) r.fail("camera", "width", "≥ 0 (0 fits the field)");
-  if (v.width < 64 || v.width > kMaxViewSide) r.fail("image", "width", "64–4096 px");
-  if (v.height < 64 || v.height > kMaxViewSide) r.fail("image", "height", "64–4096 px");
+  if (!v.auto_limits && !(v.limit_hi > v.limit_lo)) throw Error(source + ": color.hi must be above color.lo");
+  if (v.camera_width < 0) throw Error(source + ": camera.width must be ≥ 0 (0 fits the field)");
   return v;
 }
 

@@ -63,7 +63,7 @@ TEST(Outputs, WrongKeysSuggestTheNearest) {
 }
 
 TEST(Outputs, BadValuesNameTheKey) {
-  EXPECT_NE(error_of("[[figure]]\nslices = [0, 20]\n").find("figure[0].slices"), std::string::npos);
+  EXPECT_NE(error_of("[[figure]]\nslices = [0, -1]\n").find("figure[0].slices"), std::string::npos);
   EXPECT_NE(error_of("[[figure]]\ncolormap = \"jet\"\n").find("choose one of"), std::string::npos);
   EXPECT_NE(error_of("[[movie]]\nsize = \"big\"\n").find("1280x720"), std::string::npos);
   EXPECT_NE(error_of("[[export]]\nformat = \"csv\"\n").find("npy"), std::string::npos);
@@ -114,6 +114,17 @@ TEST(Plan, UnneededEffectsAreReportedUnused) {
   EXPECT_FALSE(p.stats);
   EXPECT_TRUE(mentions(p.unused, "stats.enabled"));
   EXPECT_TRUE(mentions(p.unused, "stats.reference"));
+}
+
+// The phase slices of a cycle come from the world's parameters: the plan refuses a slice beyond them.
+TEST(Plan, SliceBeyondTheCycleIsRefused) {
+  try {
+    plan_of("[[figure]]\nfield = \"dn2\"\nslices = [0, 20]\n");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("figure[0].slices: slice 20 is outside 0 … 19"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Plan, FieldOfTheWrongIntruderCountIsRefused) {
