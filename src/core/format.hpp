@@ -1,6 +1,8 @@
 #pragma once
-// Numbers in messages: `precision` significant digits, stream ("%g"-like) style.
+// The program's number formatting, in one place: messages (significant digits), axes and colour bars (fixed
+// decimals, a true minus sign), files (the shortest text that reads back the same).
 #include <charconv>
+#include <cstdio>
 #include <sstream>
 #include <string>
 
@@ -11,6 +13,16 @@ inline std::string format_number(double v, int precision) {
   o.precision(precision);
   o << v;
   return o.str();
+}
+
+// Axis and colour-bar labels: `decimals` after the point, "−1.5" with a true minus sign, never "−0".
+inline std::string format_decimals(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals < 0 ? 0 : decimals, v);
+  std::string s = buf;
+  const bool zero = s.find_first_not_of("-0.") == std::string::npos;
+  if (s[0] == '-') s = zero ? s.substr(1) : "\u2212" + s.substr(1);
+  return s;
 }
 
 // The shortest text that reads back as the same double (1e+300, not 17 digits of rounding noise).

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/field_names.hpp"
+#include "core/format.hpp"
 #include "render/figure.hpp"
 #include "render/markers.hpp"
 
@@ -194,7 +195,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
       const float x = std::round(v.to_px_x(t * 1e-3)) + 0.5f;
       o.line({x, v.px.bottom()}, {x, v.px.bottom() + tick}, kInk, 1);
       // A label reaching into the gap's far half would run into the neighbour's: leave it out.
-      const std::string l = format_number(t, xdec);
+      const std::string l = format_decimals(t, xdec);
       const float half = 0.5f * o.text_size(small, l).x;
       const float lo = p == 0 ? 0.0f : v.px.x - 0.4f * gap;
       const float hi = p == n - 1 ? static_cast<float>(opt.width) : v.px.right() + 0.4f * gap;
@@ -205,7 +206,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
       for (double t : zt) {
         const float y = std::round(v.to_px_y(t * 1e-3)) + 0.5f;
         o.line({v.px.x - tick, y}, {v.px.x, y}, kInk, 1);
-        o.text({v.px.x - tick - 0.25f * font, y}, small, format_number(t, zdec), kInk, Align::right,
+        o.text({v.px.x - tick - 0.25f * font, y}, small, format_decimals(t, zdec), kInk, Align::right,
                VAlign::middle);
       }
   }

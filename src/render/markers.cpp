@@ -1,3 +1,4 @@
+#include "core/format.hpp"
 #include "render/markers.hpp"
 
 #include <cmath>
@@ -46,7 +47,7 @@ void colorbar(Canvas& cv, const ColorbarSpec& s) {
         std::round(s.px.x + static_cast<float>((t - s.limits.lo) / (s.limits.hi - s.limits.lo)) * s.px.w) +
         0.5f;
     o.line({x, s.px.bottom()}, {x, s.px.bottom() + 0.35f * s.font}, ink, 1);
-    o.text({x, s.px.bottom() + 0.45f * s.font}, s.font, format_number(t, decimals), ink, Align::centre);
+    o.text({x, s.px.bottom() + 0.45f * s.font}, s.font, format_decimals(t, decimals), ink, Align::centre);
   }
   // Saturated ends: a triangle in the end colour pointing outwards, outlined like the ramp.
   const Colormap& cm = colormap(s.map);

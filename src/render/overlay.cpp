@@ -268,14 +268,6 @@ void Overlay::pop_clip() {
   impl_->dl()->PopClipRect();
 }
 
-std::string format_number(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals < 0 ? 0 : decimals, v);
-  std::string s = buf;
-  const bool zero = s.find_first_not_of("-0.") == std::string::npos;
-  if (s[0] == '-') s = zero ? s.substr(1) : "\u2212" + s.substr(1);
-  return s;
-}
 
 std::vector<double> nice_ticks(double lo, double hi, int target, int* decimals) {
   std::vector<double> t;

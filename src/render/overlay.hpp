@@ -64,8 +64,6 @@ class Overlay {
   std::string font_source_;
 };
 
-// "−1.5" with a true minus sign, and no "-0".
-std::string format_number(double v, int decimals);
 // Ticks at 1, 2 or 5 × 10^k inside [lo, hi], about `target` of them; `decimals` gets the digits they need.
 std::vector<double> nice_ticks(double lo, double hi, int target, int* decimals = nullptr);
 

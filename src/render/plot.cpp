@@ -1,3 +1,4 @@
+#include "core/format.hpp"
 #include "render/plot.hpp"
 
 #include <algorithm>
@@ -158,12 +159,12 @@ void draw_axes(Overlay& o, const AxesSpec& s, std::span<const Curve> curves) {
   for (double t : xt) {
     const float x = std::round(map_x(s, t)) + 0.5f;
     o.line({x, s.px.bottom()}, {x, s.px.bottom() - tick}, kInk, 1);
-    o.text({x, s.px.bottom() + 0.3f * s.font}, s.font, format_number(t, xd), kInk, Align::centre);
+    o.text({x, s.px.bottom() + 0.3f * s.font}, s.font, format_decimals(t, xd), kInk, Align::centre);
   }
   for (double t : yt) {
     const float y = std::round(map_y(s, t)) + 0.5f;
     o.line({s.px.x, y}, {s.px.x + tick, y}, kInk, 1);
-    const std::string l = format_number(t, yd);
+    const std::string l = format_decimals(t, yd);
     label_w = std::max(label_w, o.text_size(s.font, l).x);
     o.text({s.px.x - 0.4f * s.font, y}, s.font, l, kInk, Align::right, VAlign::middle);
   }

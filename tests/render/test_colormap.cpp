@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "render/colormap.hpp"
 #include "render/overlay.hpp"
 
@@ -108,7 +109,7 @@ TEST(Ticks, NiceSteps) {
 }
 
 TEST(Ticks, NumbersUseATrueMinusAndNoNegativeZero) {
-  EXPECT_EQ(format_number(-1.5, 1), "\u22121.5");
-  EXPECT_EQ(format_number(-0.0001, 2), "0.00");
-  EXPECT_EQ(format_number(2, 0), "2");
+  EXPECT_EQ(vb::format_decimals(-1.5, 1), "\u22121.5");
+  EXPECT_EQ(vb::format_decimals(-0.0001, 2), "0.00");
+  EXPECT_EQ(vb::format_decimals(2, 0), "2");
 }
