@@ -7,6 +7,7 @@
 #include "core/field_names.hpp"
 #include "core/format.hpp"
 #include "render/figure.hpp"
+#include "render/map_panel.hpp"
 #include "render/markers.hpp"
 
 namespace vb::render {
@@ -136,7 +137,6 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
       opt.arrows == Toggle::on || (opt.arrows == Toggle::automatic && kind.quantity == 'k' && shock);
   if (opt.arrows == Toggle::on && !shock)
     throw Error("--arrows needs the field shock_z, which " + fs.source() + " lacks");
-  const std::vector<double> iz_v = iz ? series(*iz) : std::vector<double>();
   const std::vector<double> shock_v = arrows ? series(*shock) : std::vector<double>();
 
   // Colour limits: fixed for the whole figure, from every shown pixel of every shown slice.
@@ -162,9 +162,6 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   style.colormap = cmap;
   style.limits = lim;
   style.smooth = opt.smooth;
-  DiskStyle disk_style;
-  disk_style.edge_px = 1;
-  disk_style.edge = Rgba::hex(0xffffff, 0.9f);
   int zdec = 0, xdec = 0;
   const auto zt = nice_ticks(w.z0 * 1e3, w.z1 * 1e3, 4, &zdec);
   const auto xt =
@@ -173,17 +170,9 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   for (int p = 0; p < n; ++p) {
     const int k = opt.slices[p];
     const View v{{std::round(left + p * (pw + gap)), top, std::round(pw), ph}, w.x0, w.x1, w.z0, w.z1};
-    c.draw_field(v, map_grid(f, k), style);
-    if (iz && std::isfinite(iz_v[k])) {
-      std::vector<Disk> disks = {
-          {0.f, static_cast<float>(iz_v[k]), static_cast<float>(0.5 * d_int), kIntruder}};
-      if (kind.intruders == 2)
-        disks.push_back({static_cast<float>(sep), static_cast<float>(iz_v[k]),
-                         static_cast<float>(0.5 * d_int), kIntruder.with_alpha(0.45f)});
-      c.draw_disks(v, disks, disk_style);
-      if (kind.intruders == 2)
-        intruder_outline(o, v, sep, iz_v[k], 0.5 * d_int, Rgba::hex(0x141414), 1.2f, true);
-    }
+    PanelStyle ps;
+    ps.field = style;
+    draw_map_panel(c, v, fs, f, k, ps);
     o.rect(v.px.inset(-1), kInk, 1);  // on the pixels just outside the data
     if (arrows) shock_arrow(o, v, shock_v[k], Side::left, std::min(1.6f * font, 0.3f * ph), kInk);
     // Panel letter and phase above; shortened when the panel is narrow.

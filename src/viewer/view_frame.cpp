@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/field_names.hpp"
 #include "render/figure.hpp"
+#include "render/map_panel.hpp"
 #include "render/markers.hpp"
 
 namespace vb::viewer {
@@ -106,39 +107,21 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   }
   geo.limits = lim;
 
-  if (v.show_field) {
-    render::FieldStyle st;
-    st.colormap = cmap;
-    st.limits = lim;
-    st.smooth = v.smooth;
-    c.draw_field(view, render::map_grid(*f, v.slice), st);
-  }
-  const double d_int = fs.attr("intruder_diameter_m", 6e-3, f);
-  if (v.show_disks) {
+  render::PanelStyle ps;
+  ps.field.colormap = cmap;
+  ps.field.limits = lim;
+  ps.field.smooth = v.smooth;
+  ps.draw_field = v.show_field;
+  // A live bed's particles stand in for the intruders at their mean height.
+  ps.draw_intruders = v.show_disks && !live;
+  ps.clip_outline = true;
+  draw_map_panel(c, view, fs, *f, v.slice, ps);
+  if (v.show_disks && live) {
     render::DiskStyle ds;
     ds.edge_px = 1;
     ds.edge = render::Rgba::hex(0x202020, 0.6f);
-    if (live) {
-      const std::vector<render::Disk> disks = live_disks(*live, kind.intruders);
-      c.draw_disks(view, disks, ds);
-    } else if (const Field* iz = render::intruder_heights(fs, *f)) {
-      const double z = render::series(*iz)[v.slice];
-      if (std::isfinite(z)) {
-        std::vector<render::Disk> disks = {
-            {0.f, static_cast<float>(z), static_cast<float>(0.5 * d_int), kIntruder}};
-        const double sep = render::right_intruder_x(fs, *f);
-        if (kind.intruders == 2)
-          disks.push_back({static_cast<float>(sep), static_cast<float>(z), static_cast<float>(0.5 * d_int),
-                           kIntruder.with_alpha(0.45f)});
-        ds.edge = render::Rgba::hex(0xffffff, 0.9f);
-        c.draw_disks(view, disks, ds);
-        if (kind.intruders == 2) {
-          o.push_clip(mr);
-          render::intruder_outline(o, view, sep, z, 0.5 * d_int, kIntruder, 1.2f, true);
-          o.pop_clip();
-        }
-      }
-    }
+    const std::vector<render::Disk> disks = live_disks(*live, kind.intruders);
+    c.draw_disks(view, disks, ds);
   }
   if (v.show_arrows)
     if (const Field* shock = fs.find("shock_z"))

@@ -1,0 +1,41 @@
+#include "render/map_panel.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "core/field_names.hpp"
+#include "render/figure.hpp"
+#include "render/markers.hpp"
+
+namespace vb::render {
+namespace {
+const Rgba kIntruder = Rgba::hex(0x141414);
+}  // namespace
+
+bool draw_map_panel(Canvas& c, const View& v, const FieldSet& fs, const Field& map, int slice, const PanelStyle& s) {
+  if (s.draw_field) c.draw_field(v, map_grid(map, slice), s.field);
+  const fields::MapName kind = fields::parse_map(map.name);
+  if (!s.draw_intruders || kind.intruders == 0) return true;
+  const Field* iz = intruder_heights(fs, map);
+  if (!iz) return false;
+  const double z = series(*iz)[slice];
+  if (!std::isfinite(z)) return true;
+  const double d = fs.attr("intruder_diameter_m", 6e-3, &map);
+  const double sep = right_intruder_x(fs, map);
+  std::vector<Disk> disks = {{0.f, static_cast<float>(z), static_cast<float>(0.5 * d), kIntruder}};
+  if (kind.intruders == 2)
+    disks.push_back({static_cast<float>(sep), static_cast<float>(z), static_cast<float>(0.5 * d), kIntruder.with_alpha(0.45f)});
+  DiskStyle ds;
+  ds.edge_px = 1;
+  ds.edge = Rgba::hex(0xffffff, 0.9f);
+  c.draw_disks(v, disks, ds);
+  if (kind.intruders == 2) {
+    Overlay& o = c.overlay();
+    if (s.clip_outline) o.push_clip(v.px);
+    intruder_outline(o, v, sep, z, 0.5 * d, kIntruder, 1.2f, true);
+    if (s.clip_outline) o.pop_clip();
+  }
+  return true;
+}
+
+}  // namespace vb::render
