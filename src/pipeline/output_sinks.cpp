@@ -56,6 +56,19 @@ std::vector<int> bins_of(const render::FieldSet& fs, const std::string& q) {
   return b;
 }
 
+// The shock front of slice k where it is significant: where the fields carry shock_significance, only at or
+// above its significance_threshold (the figures' rule); else wherever shock_z is finite.
+double shock_height(const render::FieldSet& fs, int k) {
+  const Field* z = fs.find("shock_z");
+  if (!z || z->axes.empty() || z->axes[0].size() == 0) return kNaN;
+  const std::size_t i = static_cast<std::size_t>(k) % z->axes[0].size();
+  if (const Field* sig = fs.find("shock_significance"); sig && i < sig->value.size()) {
+    const double threshold = fs.attr("significance_threshold", 3.0, sig);
+    if (!(sig->value[i] >= threshold)) return kNaN;
+  }
+  return z->value[i];
+}
+
 std::string number_text(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.0f", v);
@@ -200,8 +213,7 @@ void MovieSink::fire(const Schedule& s) {
         under_.slice = k;
         under_.x_origin = origin;
         under_.label = (map->label.empty() ? map->name : map->label) + (map->units.empty() ? "" : " [" + map->units + "]");
-        const Field* shock = fs->find("shock_z");
-        under_.shock_z = shock ? render::series(*shock)[k % shock->axes[0].size()] : kNaN;
+        under_.shock_z = shock_height(*fs, k);
         under_.saturated_lo = under_.saturated_hi = false;
         const std::size_t plane = map->axes[1].size() * map->axes[2].size();
         for (std::size_t q = 0; q < plane; ++q) {
