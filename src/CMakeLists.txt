@@ -5,8 +5,11 @@ add_library(vb_core STATIC core/rng.cpp core/hash.cpp core/files.cpp core/field_
 target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 
-add_library(vb_dem STATIC dem/params.cpp dem/neighbor.cpp dem/world.cpp dem/bed.cpp dem/gear.cpp)
+add_library(vb_dem STATIC dem/params.cpp dem/cells.cpp dem/neighbor.cpp dem/world.cpp dem/pairs.cpp dem/kernels.cpp
+            dem/bed.cpp dem/gear.cpp)
 target_link_libraries(vb_dem PUBLIC vb_core)
+# sqrt without the errno branch (changes no value): lets the contact pass vectorise.
+target_compile_options(vb_dem PRIVATE -fno-math-errno)
 
 # The one TOML key mechanism (header-only; the modules that read TOML link it).
 add_library(vb_keys INTERFACE)
@@ -59,7 +62,8 @@ set_source_files_properties(render/imgui_backend.cpp PROPERTIES
 
 # stats sees core and the dem Sample view only (docs/ARCHITECTURE.md); its headers expose dem::Sample.
 add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observers.cpp stats/stats_set.cpp
-            stats/eos.cpp stats/analysis.cpp)
+            stats/eos.cpp stats/analysis.cpp stats/measures.cpp stats/claims.cpp
+            stats/claims_paper.cpp)
 target_link_libraries(vb_stats PUBLIC vb_core PRIVATE vb_dem)
 target_include_directories(vb_stats INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -130,7 +134,7 @@ add_library(vb_serve STATIC serve/serve.cpp serve/serve_live.cpp)
 target_link_libraries(vb_serve PUBLIC vb_pipeline vb_viewer PRIVATE vb_io Threads::Threads)
 
 # The command line: registration and the commands' entry points.
-add_executable(vibrobed app/main.cpp app/render_cli.cpp app/plan_commands.cpp app/stats_commands.cpp app/render.cpp
-               app/render_movie.cpp app/compare.cpp)
+add_executable(vibrobed app/main.cpp app/render_cli.cpp app/plan_commands.cpp app/stats_commands.cpp app/claims_cli.cpp
+               app/render.cpp app/render_movie.cpp app/compare.cpp)
 target_link_libraries(vibrobed PRIVATE vb_pipeline vb_bench vb_serve vb_viewer vb_render vb_io vb_scene vb_mpi
                       vb_core CLI11::CLI11)

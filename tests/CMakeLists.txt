@@ -15,12 +15,14 @@ function(vb_test name label)
 endfunction()
 
 vb_test(test_unit unit unit/test_contact.cpp unit/test_scene.cpp unit/test_checkpoint.cpp unit/test_neighbor.cpp
+        unit/test_cells.cpp unit/test_kernels.cpp
         unit/test_block_error.cpp unit/test_npy.cpp)
 vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp physics/test_static.cpp
         physics/test_balance.cpp)
 vb_test(test_regression regression regression/test_reference_forces.cpp)
 vb_test(test_determinism determinism regression/test_determinism.cpp)
-vb_test(test_stats unit stats/test_binning.cpp stats/test_accumulators.cpp)
+vb_test(test_stats unit stats/test_binning.cpp stats/test_accumulators.cpp stats/test_claims.cpp
+        stats/test_measures.cpp)
 target_link_libraries(test_stats PRIVATE vb_stats)
 vb_test(test_stats_run physics stats/test_stats_run.cpp)
 vb_test(test_plan unit plan/test_plan.cpp)
@@ -42,6 +44,9 @@ set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
 add_test(NAME cli.hostile_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_hostile)
 set_tests_properties(cli.hostile_input PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME cli.signal_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_stop.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_signal)
+set_tests_properties(cli.signal_stop PROPERTIES LABELS unit TIMEOUT 120)
 
 # Renderer (label unit: PNG, compare, colormaps, fields, embedded shaders; label image: OSMesa on llvmpipe,
 # golden images in tests/golden/, frame sink, render/compare commands). scripts/regenerate rewrites the goldens (VB_REGENERATE=1).

@@ -116,8 +116,8 @@ int execute(const Plan& p, const ExecuteOptions& o) {
     to.dir = refjob->dir;
     to.resume = refjob->resume;
     to.stop = o.stop;
-    to.analyse = [dir = refjob->dir](const stats::StatsSet& set, Outcome) {
-      return write_analysis(dir, set, nullptr).json;
+    to.analyse = [dir = refjob->dir, physics = refjob->scene.physics_toml](const stats::StatsSet& set, Outcome) {
+      return write_analysis(dir, set, nullptr, physics).json;
     };
     ref_t = std::make_unique<Trajectory>(refjob->scene, to);
   } else if (refjob) {
@@ -138,7 +138,8 @@ int execute(const Plan& p, const ExecuteOptions& o) {
     if (p.analysis)
       to.analyse = [&](const stats::StatsSet& set, Outcome out) {
         // Interrupted: the statistics so far, without waiting for the reference.
-        analysis = write_analysis(p.dir, set, out == Outcome::complete ? reference() : nullptr);
+        analysis = write_analysis(p.dir, set, out == Outcome::complete ? reference() : nullptr,
+                                  primary.scene.physics_toml);
         return analysis->json;
       };
     prim_t = std::make_unique<Trajectory>(primary.scene, to);
@@ -229,7 +230,7 @@ int execute(const Plan& p, const ExecuteOptions& o) {
       fields.emplace(std::move(analysis->analysis.fields), p.dir);
     } else if (ref_t) {
       SavedStats run = load_stats(p.dir);
-      WrittenAnalysis a = write_analysis(p.dir, run.set, ref_ok ? &*ref : nullptr);
+      WrittenAnalysis a = write_analysis(p.dir, run.set, ref_ok ? &*ref : nullptr, run.physics_toml);
       update_summary_stats(p.dir, a.json);
       if (!o.quiet) print_stats_report(a.json);
       fields.emplace(std::move(a.analysis.fields), p.dir);

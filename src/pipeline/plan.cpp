@@ -477,7 +477,9 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     const scene::ExportSpec& e = out.exports[i];
     const std::string at = "export[" + std::to_string(i) + "]";
     if (!e.snapshots()) {
-      if (k > 0) need_ref = true;  // field exports carry the Δ fields
+      // Field exports carry the Δ fields, which one or two intruders have (many intruders have cluster
+      // statistics only: no reference run).
+      if (k == 1 || k == 2) need_ref = true;
       const std::vector<std::string> names = analysis_field_names(*c, k == 0 || need_ref);
       for (const auto& f : e.fields)
         if (std::find(names.begin(), names.end(), f) == names.end())

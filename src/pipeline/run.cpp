@@ -91,7 +91,7 @@ int run_single(const RunOptions& opt, const Resolved& r, const std::string& dir)
   to.resume = opt.resume;
   to.progress = to.report = !opt.quiet;
   to.analyse = [&](const stats::StatsSet& set, Outcome) {
-    return write_analysis(dir, set, ref ? &*ref : nullptr).json;
+    return write_analysis(dir, set, ref ? &*ref : nullptr, r.physics_toml).json;
   };
   // A monitored run (the viewer) leaves Ctrl-C to its monitor, which stops the run through the schedule.
   to.stop = opt.attach ? nullptr : interrupt_flag();
@@ -125,8 +125,8 @@ ReplicaResults run_replicas(const ReplicaSet& set, std::span<const int> ids, con
     to.progress = i == 0 && o.progress;
     to.stop = o.stop;
     to.replica = ReplicaTag{k, set.count, set.scene.scene.seed};
-    to.analyse = [dir = to.dir, &ref](const stats::StatsSet& st, Outcome) {
-      return write_analysis(dir, st, ref ? &*ref : nullptr).json;
+    to.analyse = [dir = to.dir, &ref, physics = scenes[i].physics_toml](const stats::StatsSet& st, Outcome) {
+      return write_analysis(dir, st, ref ? &*ref : nullptr, physics).json;
     };
     if (o.on_checkpoint) to.on_checkpoint = [&o, k](const stats::StatsSet& st) { o.on_checkpoint(k, st); };
     runs.push_back(std::make_unique<Trajectory>(scenes[i], to));

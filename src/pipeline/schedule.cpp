@@ -57,6 +57,26 @@ bool Trigger::operator()(const Clock& c) const {
   return false;
 }
 
+std::int64_t Trigger::steps_to_next(std::int64_t step, std::int64_t ds, std::int64_t steps_per_slice,
+                                    std::int64_t steps_per_cycle) const {
+  // Undriven (ds = −1), only the step-count triggers can fire.
+  switch (kind_) {
+    case Kind::slices:
+      return ds < 0 ? kNever : steps_per_slice - ds % steps_per_slice;
+    case Kind::cycles:
+      return ds < 0 ? kNever : steps_per_cycle - ds % steps_per_cycle;
+    case Kind::range:
+      if (ds < 0 || ds >= to_) return kNever;
+      if (ds < from_) return from_ - ds;
+      return stride_ - (ds - from_) % stride_;
+    case Kind::every:
+      return stride_ - (step & (stride_ - 1));
+    case Kind::always:
+      return 1;
+  }
+  return 1;
+}
+
 Schedule::Schedule(dem::World& world, Timeline timeline) : world_(world), timeline_(timeline) {
   if (timeline_.measure_end < timeline_.measure_start || timeline_.end < timeline_.measure_end)
     throw Error("a timeline needs measure_start ≤ measure_end ≤ end");
@@ -127,6 +147,21 @@ Outcome Schedule::stop_here() {
   return Outcome::interrupted;
 }
 
+std::int64_t Schedule::batch(std::int64_t target) const {
+  const std::int64_t step = world_.step_count(), ds = world_.drive_step();
+  std::int64_t k = kMaxBatch;
+  if (ds < 0) {
+    k = std::min(k, timeline_.settle_steps - step);
+  } else {
+    for (const std::int64_t landmark : {timeline_.measure_start, timeline_.measure_end, target})
+      if (landmark > ds) k = std::min(k, landmark - ds);
+  }
+  const std::int64_t spc = clock_.steps_per_cycle, sps = world_.params().steps_per_slice;
+  for (const Entry& x : entries_)
+    if (x.fires) k = std::min(k, x.trigger.steps_to_next(step, ds, sps, spc));
+  return std::max<std::int64_t>(k, 1);
+}
+
 Outcome Schedule::run(std::int64_t to) {
   if (finished_) return Outcome::complete;
   const std::int64_t target = to < 0 ? timeline_.end : std::min(to, timeline_.end);
@@ -144,11 +179,10 @@ Outcome Schedule::run(std::int64_t to) {
       if (ds == timeline_.measure_end && measuring_ && !measurement_ended_) end_measurement(Outcome::complete);
       if (ds >= target) break;
     }
-    world_.step();
+    world_.steps(batch(target));
     dispatch(true);
-    // A sink's request stops at once; an outside flag is looked at every 1024 steps.
-    if (stop_.load(std::memory_order_relaxed) ||
-        ((world_.step_count() & 1023) == 0 && external_stop_ && *external_stop_))
+    // A request (a sink's, another thread's, SIGINT/SIGTERM's flag) stops at the end of the batch.
+    if (stop_.load(std::memory_order_relaxed) || (external_stop_ && external_stop_->load(std::memory_order_relaxed)))
       return stop_here();
   }
   if (!timeline_.drive || world_.drive_step() >= timeline_.end) {

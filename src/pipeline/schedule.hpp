@@ -9,7 +9,9 @@
 //                settle_steps      start_drive  begin_measurement    end_measurement     finish
 //
 // A sink sees the World after a step (and once at drive step 0, right after the drive starts, so that a window
-// starting there has its first state). The statistics' samples are the phase slices with
+// starting there has its first state). The World runs the steps between two points where something happens —
+// a trigger may fire, a landmark of the timeline, at most kMaxBatch steps — as one batch (World::steps: the
+// same state bit for bit, one pass over the particles less per step). The statistics' samples are the phase slices with
 // measure_start < drive step ≤ measure_end; measured cycle c holds the slices (c·spc, (c+1)·spc] after
 // measure_start. Effects the sinks ask for are switched on at begin_measurement (never before: they leave the
 // trajectory bit-identical, but they cost).
@@ -63,6 +65,12 @@ class Trigger {
   bool operator()(const Clock& c) const;
   // The last drive step it can fire at (−1: no bound); a trajectory must run that far for it.
   std::int64_t last() const { return to_; }
+  // Steps from the World's present state (step count `step`, drive step `drive_step`, −1 undriven) to the
+  // first step after which it may fire (≥ 1; kNever when it cannot fire again while the drive is on or off
+  // as it is now). The schedule runs that many steps as one batch.
+  static constexpr std::int64_t kNever = std::int64_t{1} << 62;
+  std::int64_t steps_to_next(std::int64_t step, std::int64_t drive_step, std::int64_t steps_per_slice,
+                             std::int64_t steps_per_cycle) const;
 
  private:
   enum class Kind { slices, cycles, range, every, always } kind_ = Kind::always;
@@ -115,11 +123,13 @@ class Schedule {
   // Simulates until drive step `to` (or the end of the timeline, −1), or until stopped. Calling it again goes on
   // from where it stopped; a World loaded from a checkpoint goes on from its own clock.
   Outcome run(std::int64_t to = -1);
-  // Asks the run to stop after the current step: sinks are synced, end_measurement (when inside the window) and
-  // finish are told `interrupted`. May be called from a sink or another thread.
+  // Asks the run to stop at the end of the current batch: sinks are synced, end_measurement (when inside the
+  // window) and finish are told `interrupted`. May be called from a sink or another thread.
   void request_stop() const { stop_ = true; }
-  // A flag that, when set (e.g. by SIGINT), stops the run the same way at the next check (every 1024 steps).
+  // A flag that, when set (e.g. by SIGINT/SIGTERM), stops the run the same way at the end of the batch.
   void stop_on(const std::atomic<bool>* flag) { external_stop_ = flag; }
+  // The longest batch: a stop is seen within a fraction of a second even in a large bed.
+  static constexpr std::int64_t kMaxBatch = 256;
 
   const dem::World& world() const { return world_; }
   const Timeline& timeline() const { return timeline_; }
@@ -144,6 +154,8 @@ class Schedule {
   void dispatch(bool after_step);
   Outcome stop_here();
   dem::Effects effects() const;
+  // Steps to the next point where the loop has work, up to drive step `target` (1 … kMaxBatch).
+  std::int64_t batch(std::int64_t target) const;
 
   dem::World& world_;
   Timeline timeline_;

@@ -122,9 +122,29 @@ SavedStats load_reference(const std::string& ref_dir, const std::string& physics
   return ref;
 }
 
-WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference) {
+std::map<std::string, double> physics_attributes(const scene::SceneDef& s) {
+  std::map<std::string, double> m;
+  for (int p = 0; p < 5; ++p)
+    m[std::string("restitution_") + scene::kPairNames[p]] = s.restitution_of(static_cast<scene::PairType>(p));
+  m["gamma"] = s.gamma;
+  m["frequency_hz"] = s.frequency;
+  m["hosts"] = s.host_count();
+  m["width_m"] = s.width;
+  m["layers"] = s.host_count() * s.host_diameter / s.width;
+  m["intruders"] = s.intruder_count();
+  return m;
+}
+
+WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference,
+                               const std::string& physics_toml) {
   WrittenAnalysis out{stats::analyse(set, reference ? &reference->set : nullptr), {}};
-  const stats::Analysis& a = out.analysis;
+  stats::Analysis& a = out.analysis;
+  // The physics text writes Γ and the amplitude it gives; a scene takes one of them.
+  const std::string drive_by_gamma = filter_physics(physics_toml, [](const std::string& sec, const std::string& key) {
+    return !(sec == "[drive]" && key == "amplitude");
+  });
+  const auto physics = physics_attributes(scene::load_scene_text(drive_by_gamma, "the run's physics"));
+  for (auto& f : a.fields) f.attrs.insert(physics.begin(), physics.end());
   io::write_fields(dir, a.fields, fields_about(dir, set.config()));
   nlohmann::json& j = out.json;
   // Paths relative to the run folder: outputs hold no absolute paths and survive moving the folder.
@@ -146,6 +166,7 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
   }
   j["notes"] = a.notes;
   j["block_cycles"] = set.config().block_cycles;
+  j["physics"] = physics;
   return out;
 }
 
@@ -233,7 +254,7 @@ nlohmann::json write_merged(const std::string& out, const SavedStats& merged, co
   j["physics_hash"] = hex64(merged.physics_hash);
   j["complete"] = complete;
   j.update(balance_json(merged.set.balance));
-  j["stats"] = write_analysis(out, merged.set, reference).json;
+  j["stats"] = write_analysis(out, merged.set, reference, merged.physics_toml).json;
   io::write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
   return j;
 }
@@ -329,7 +350,7 @@ nlohmann::json analyze_run(const std::string& dir, const std::optional<std::stri
       throw Error(spath + " is not valid JSON (" + e.what() + "); remove it and analyze again");
     }
   }
-  summary["stats"] = write_analysis(dir, run.set, ref ? &*ref : nullptr).json;
+  summary["stats"] = write_analysis(dir, run.set, ref ? &*ref : nullptr, run.physics_toml).json;
   io::write_file_atomic(spath, summary.dump(2) + "\n");
   if (used_reference) *used_reference = ref ? ref->dir : "";
   return summary;
@@ -344,6 +365,19 @@ void print_stats_report(const nlohmann::json& st) {
   if (sc.contains("halo_depth"))
     std::printf("  halo depth (ring D/2+d … 1.5 D): %.4f ± %.4f (n_eff %.0f)\n", num(sc["halo_depth"]["value"]),
                 num(sc["halo_depth"]["error"]), num(sc["halo_depth"]["n_effective"]));
+  if (sc.contains("halo_band_depletion"))
+    std::printf("  halo next to the intruder (its rows, (D+d)/2 … (D+d)/2 + D): %.4f ± %.4f; range %.3g ± %.2g mm; "
+                "excess at 3–6 D %.4f ± %.4f\n",
+                num(sc["halo_band_depletion"]["value"]), num(sc["halo_band_depletion"]["error"]),
+                1e3 * num(sc["halo_band_range"]["value"]), 1e3 * num(sc["halo_band_range"]["error"]),
+                num(sc["halo_band_excess"]["value"]), num(sc["halo_band_excess"]["error"]));
+  if (sc.contains("eos_clip_fired"))
+    std::printf("  EOS clip (n̄ > eos_clip · n_c) at the force pixels: %s\n",
+                num(sc["eos_clip_fired"]["value"]) == 0
+                    ? "never"
+                    : (std::to_string(static_cast<long>(num(sc["eos_clip_fired"]["value"]))) + " of " +
+                       std::to_string(static_cast<long>(num(sc["eos_clip_fired"]["samples"]))) + " values")
+                          .c_str());
   const auto& se = st.contains("series") ? st["series"] : nlohmann::json::object();
   if (se.contains("force_md_mean") && se["force_md_mean"]["value"].size() > 3 &&
       !se["force_md_mean"]["value"][3].is_number()) {

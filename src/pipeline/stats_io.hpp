@@ -1,12 +1,14 @@
 #pragma once
 // Statistics on disk: loading saved accumulators, checking a reference run, analysing into DIR/fields and the
 // "stats" part of summary.json, merging runs (replicas, `vibrobed merge`) exactly in the order given.
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "pipeline/replica.hpp"
+#include "scene/scene_def.hpp"
 #include "stats/analysis.hpp"
 #include "stats/stats_set.hpp"
 
@@ -37,12 +39,19 @@ SavedStats load_reference(const std::string& ref_dir, const std::string& physics
 void check_reference(const SavedStats& ref, const std::string& physics_toml, const stats::Config& run);
 
 // The analysis of `set` (with the reference, if any), written to DIR/fields/*.npy + index.json, and the "stats"
-// object of summary.json.
+// object of summary.json. `physics_toml` (the run's physics, scene::physics_toml) gives the attributes every
+// field carries (physics_attributes), which figures label from and `vibrobed claims` classifies runs by.
 struct WrittenAnalysis {
   stats::Analysis analysis;
   nlohmann::json json;
 };
-WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference);
+WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference,
+                               const std::string& physics_toml);
+
+// The run's physics a figure or a claim may name, as field attributes: the five restitutions
+// (restitution_host_host, …_host_intruder, …_intruder_intruder, …_host_floor, …_intruder_floor), gamma,
+// frequency_hz, hosts, width_m, layers (hosts · d / W), intruders.
+std::map<std::string, double> physics_attributes(const scene::SceneDef& s);
 
 // The fields the analysis writes for a run of configuration `c` (with or without a reference): those of an
 // analysis of no samples, and the maps of every mapped separation bin (written once a bin has samples at every

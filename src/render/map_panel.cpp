@@ -12,14 +12,30 @@ namespace {
 const Rgba kIntruder = Rgba::hex(0x141414);
 }  // namespace
 
-bool draw_map_panel(Canvas& c, const View& v, const FieldSet& fs, const Field& map, int slice, const PanelStyle& s) {
-  if (s.draw_field) c.draw_field(v, map_grid(map, slice), s.field);
+PanelDrawn draw_map_panel(Canvas& c, const View& v, const FieldSet& fs, const Field& map, int slice,
+                          const PanelStyle& s) {
+  PanelDrawn out;
+  if (s.draw_field) {
+    Grid grid = map_grid(map, slice);
+    if (s.mask_occupied) {
+      const std::vector<char> mask = occupied_pixels(fs, map, slice);
+      for (std::size_t i = 0; i < mask.size(); ++i)
+        if (mask[i]) {
+          grid.values[i] = NAN;
+          out.masked = true;
+        }
+    }
+    c.draw_field(v, grid, s.field);
+  }
   const fields::MapName kind = fields::parse_map(map.name);
-  if (!s.draw_intruders || kind.intruders == 0) return true;
+  if (!s.draw_intruders || kind.intruders == 0) return out;
   const Field* iz = intruder_heights(fs, map);
-  if (!iz) return false;
+  if (!iz) {
+    out.intruders = false;
+    return out;
+  }
   const double z = series(*iz)[slice];
-  if (!std::isfinite(z)) return true;
+  if (!std::isfinite(z)) return out;
   const double d = fs.attr("intruder_diameter_m", 6e-3, &map);
   const double sep = right_intruder_x(fs, map);
   std::vector<Disk> disks = {{0.f, static_cast<float>(z), static_cast<float>(0.5 * d), kIntruder}};
@@ -35,7 +51,7 @@ bool draw_map_panel(Canvas& c, const View& v, const FieldSet& fs, const Field& m
     intruder_outline(o, v, sep, z, 0.5 * d, kIntruder, 1.2f, true);
     if (s.clip_outline) o.pop_clip();
   }
-  return true;
+  return out;
 }
 
 }  // namespace vb::render

@@ -121,7 +121,8 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
                     false),
       key<F>(
           "figure", "labels", "", "one or two names",
-          "legend names of this run and of `with`, e.g. [\"e = 0.9\", \"e = 0.7\"]",
+          "legend names of this run and of `with` (default: from the runs' physics attributes, e.g. e = 0.9 and "
+          "e_HI = e_II = 0.7)",
           [](F& f, const toml::node& n, const std::string& w) {
             f.labels = names(n, w, 2, "must be a list of one or two names");
           },

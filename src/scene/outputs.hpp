@@ -1,6 +1,6 @@
 #pragma once
 // What a scene asks to be produced: [[figure]], [[movie]] and [[export]] sections. None of these keys is
-// physics (they never enter the physics hash); the plan (app/plan.hpp) derives from them what to simulate.
+// physics (they never enter the physics hash); the plan (pipeline/plan.hpp) derives from them what to simulate.
 #include <optional>
 #include <string>
 #include <vector>

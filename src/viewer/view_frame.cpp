@@ -123,10 +123,10 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
     const std::vector<render::Disk> disks = live_disks(*live, kind.intruders);
     c.draw_disks(view, disks, ds);
   }
-  if (v.show_arrows)
-    if (const Field* shock = fs.find("shock_z"))
-      render::shock_arrow(o, view, render::series(*shock)[v.slice % shock->axes[0].size()],
-                          render::Side::right, std::min(2.0f * font, 0.3f * mr.h), kInk);
+  double shock_z, shock_err;
+  if (v.show_arrows && render::shock_shown(fs, v.slice, &shock_z, &shock_err))
+    render::shock_arrow(o, view, shock_z, render::Side::right, std::min(2.0f * font, 0.3f * mr.h), kInk,
+                        shock_err);
 
   // Title line: the field and the phase on the left, samples or the caller's status on the right.
   const float mid = 0.5f * mr.y;
@@ -135,6 +135,7 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
                 v.slice, slices, render::phase_text(v.slice, slices).c_str());
   std::string title = buf;
   if (kind.intruders == 2) {
+    const double d_int = fs.attr("intruder_diameter_m", 6e-3, f);
     std::snprintf(buf, sizeof buf, "   separation %.1f–%.1f D",
                   fs.attr("bin_lo_m", (kind.bin) * d_int, f) / d_int,
                   fs.attr("bin_hi_m", (kind.bin + 1) * d_int, f) / d_int);

@@ -1,4 +1,4 @@
-// viewer_fixture DIR: writes the synthetic Fields (render/synthetic.hpp) as a run folder's DIR/fields, so the
+// viewer_fixture DIR: writes the synthetic Fields (synthetic/synthetic.hpp) as a run folder's DIR/fields, so the
 // server and browser tests have a run to show without simulating one.
 #include <cstdio>
 #include <exception>
