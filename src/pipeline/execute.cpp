@@ -26,10 +26,6 @@ namespace {
 using WallClock = std::chrono::steady_clock;
 double since(WallClock::time_point t0) { return std::chrono::duration<double>(WallClock::now() - t0).count(); }
 
-SavedStats saved(Trajectory& t) {
-  return {t.dir(), t.scene().physics_toml, t.scene().physics_hash, *t.stats(), {t.scene().physics_hash}};
-}
-
 // DIR/summary.json with a new "stats" object (the run itself was done before).
 void update_summary_stats(const std::string& dir, const nlohmann::json& stats) {
   const std::string path = dir + "/summary.json";
@@ -193,7 +189,7 @@ int execute(const Plan& p, const ExecuteOptions& o) {
       try {
         ref_out = ref_t->run();
         if (ref_out == Outcome::complete) {
-          ref.emplace(saved(*ref_t));
+          ref.emplace(ref_t->saved());
           check_reference(*ref, primary.scene.physics_toml, *primary.scene.stats);
           ref_ok = true;
         }
@@ -244,9 +240,11 @@ int execute(const Plan& p, const ExecuteOptions& o) {
     std::optional<render::FieldSet> other;
     if (!f.spec.with.empty()) other.emplace(render::FieldSet::load(f.spec.with));
     const io::Image img = draw_figure(gl(), *fields, f.spec, other ? &*other : nullptr);
-    io::make_dirs(std::filesystem::path(f.path).parent_path().string());
-    io::write_png(f.path, img);
-    if (!o.quiet) std::printf("  %s (%d×%d)\n", f.path.c_str(), img.width, img.height);
+    const std::string path =
+        f.named_by_bin ? p.dir + "/figures/" + figure_field(*fields, f.spec) + ".png" : f.path;
+    io::make_dirs(std::filesystem::path(path).parent_path().string());
+    io::write_png(path, img);
+    if (!o.quiet) std::printf("  %s (%d×%d)\n", path.c_str(), img.width, img.height);
   }
   if (!p.figures.empty()) measured["figures_wall_s"] = since(t_fig);
   for (const FieldExportJob& e : p.field_exports) export_fields(e, p.dir, o.quiet);

@@ -390,11 +390,13 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     need_ref |= (n.reference || f.arrows == "on") && k > 0;
     need_impulse |= n.impulse;
     const fields::MapName m = fields::parse_map(f.field);
+    const bool binned = f.field != "force" && m.intruders == 2 && m.bin < 0;
+    const bool by_bin = binned && f.bin < 0 && f.file.empty();
     const std::string name =
         !f.file.empty() ? f.file
-                        : f.field + (m.intruders == 2 && m.bin < 0 && f.bin >= 0 ? "_b" + std::to_string(f.bin) : "") +
+                        : f.field + (binned ? "_b" + (f.bin >= 0 ? std::to_string(f.bin) : std::string("<3–4 D>")) : "") +
                               ".png";
-    p.figures.push_back({static_cast<int>(i), f, dir + "/figures/" + name});
+    p.figures.push_back({static_cast<int>(i), f, dir + "/figures/" + name, by_bin});
     p.renders.push_back(p.figures.back().path);
   }
   for (std::size_t i = 0; i < out.movies.size(); ++i) {

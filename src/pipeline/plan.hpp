@@ -59,7 +59,10 @@ struct SnapshotJob {
 struct FigureJob {
   int index = 0;
   scene::FigureSpec spec;
-  std::string path;  // DIR/figures/<file>
+  // DIR/figures/<file>. A two-intruder map with neither bin nor file is named after the bin it draws, known
+  // once the run has fields (figure_path): the plan shows DIR/figures/<field>_b<3–4 D>.png.
+  std::string path;
+  bool named_by_bin = false;
 };
 
 struct FieldExportJob {

@@ -31,10 +31,6 @@ std::optional<SavedStats> reference_for(const Resolved& r) {
   return load_reference(s.stats_reference, r.physics_toml, *r.stats);
 }
 
-SavedStats saved(Trajectory& t) {
-  return {t.dir(), t.scene().physics_toml, t.scene().physics_hash, *t.stats(), {t.scene().physics_hash}};
-}
-
 }  // namespace
 
 RunTarget run_target(const RunOptions& opt) {
@@ -176,7 +172,7 @@ ReplicaResults run_replicas(const ReplicaSet& set, std::span<const int> ids, con
     }
   ReplicaResults r;
   r.interrupted = std::find(outcome.begin(), outcome.end(), Outcome::interrupted) != outcome.end();
-  for (auto& t : runs) r.runs.push_back(saved(*t));
+  for (auto& t : runs) r.runs.push_back(t->saved());
   return r;
 }
 

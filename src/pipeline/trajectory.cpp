@@ -402,6 +402,12 @@ const stats::StatsSet* Trajectory::stats() {
   return &stats_->set();
 }
 
+SavedStats Trajectory::saved() {
+  const stats::StatsSet* st = stats();
+  if (!st) throw Error("Trajectory::saved: the run in " + opt_.dir + " collects no statistics");
+  return {opt_.dir, scene_.physics_toml, scene_.physics_hash, *st, {scene_.physics_hash}, std::nullopt};
+}
+
 Outcome Trajectory::run() {
   if (!own_sinks_added_) {
     own_sinks_added_ = true;

@@ -16,6 +16,7 @@
 #include "pipeline/replica.hpp"
 #include "pipeline/resolved.hpp"
 #include "pipeline/schedule.hpp"
+#include "pipeline/stats_io.hpp"
 #include "stats/stats_set.hpp"
 
 namespace vb::pipeline {
@@ -100,6 +101,9 @@ class Trajectory {
   std::int64_t measured_cycles() const { return schedule_->measured_cycles(); }
   // The statistics (null when the scene does not measure), their ledger filled in.
   const stats::StatsSet* stats();
+  // The statistics as a finished run's folder holds them (its physics, its one trajectory), for merging and as
+  // a reference held in memory. Needs statistics.
+  SavedStats saved();
   // The statistics' sink, for sinks that read the accumulators as they grow (null when none).
   const StatsSink* stats_sink() const { return stats_ ? &*stats_ : nullptr; }
   // The last summary.json written (null before one).
