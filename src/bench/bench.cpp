@@ -1,6 +1,8 @@
 // `vibrobed bench throughput`: the paper's bed in its vibrated steady state (or settled and undriven with
 // --static) on one thread, and beside it, in the same run, a minimal fused kernel on a fixed pair list as the
 // baseline the ratio is quoted against (PERFORMANCE.md).
+#include "bench/bench.hpp"
+
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <ctime>
 #include <nlohmann/json.hpp>
 
-#include "bench/bench.hpp"
 #include "core/error.hpp"
 #include "dem/kernels.hpp"
 #include "dem/world.hpp"

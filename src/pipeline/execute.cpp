@@ -112,7 +112,8 @@ int execute(const Plan& p, const ExecuteOptions& o) {
     to.dir = refjob->dir;
     to.resume = refjob->resume;
     to.stop = o.stop;
-    to.analyse = [dir = refjob->dir, physics = refjob->scene.physics_toml](const stats::StatsSet& set, Outcome) {
+    to.analyse = [dir = refjob->dir, physics = refjob->scene.physics_toml](const stats::StatsSet& set,
+                                                                           Outcome) {
       return write_analysis(dir, set, nullptr, physics).json;
     };
     ref_t = std::make_unique<Trajectory>(refjob->scene, to);

@@ -393,9 +393,10 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     const bool binned = f.field != "force" && m.intruders == 2 && m.bin < 0;
     const bool by_bin = binned && f.bin < 0 && f.file.empty();
     const std::string name =
-        !f.file.empty() ? f.file
-                        : f.field + (binned ? "_b" + (f.bin >= 0 ? std::to_string(f.bin) : std::string("<3–4 D>")) : "") +
-                              ".png";
+        !f.file.empty()
+            ? f.file
+            : f.field + (binned ? "_b" + (f.bin >= 0 ? std::to_string(f.bin) : std::string("<3–4 D>")) : "") +
+                  ".png";
     p.figures.push_back({static_cast<int>(i), f, dir + "/figures/" + name, by_bin});
     p.renders.push_back(p.figures.back().path);
   }

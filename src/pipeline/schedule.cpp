@@ -182,7 +182,8 @@ Outcome Schedule::run(std::int64_t to) {
     world_.steps(batch(target));
     dispatch(true);
     // A request (a sink's, another thread's, SIGINT/SIGTERM's flag) stops at the end of the batch.
-    if (stop_.load(std::memory_order_relaxed) || (external_stop_ && external_stop_->load(std::memory_order_relaxed)))
+    if (stop_.load(std::memory_order_relaxed) ||
+        (external_stop_ && external_stop_->load(std::memory_order_relaxed)))
       return stop_here();
   }
   if (!timeline_.drive || world_.drive_step() >= timeline_.end) {

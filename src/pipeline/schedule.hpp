@@ -2,19 +2,19 @@
 // The one run loop (HOOMD-blue's model: operations on triggers, analysers after the step). A Schedule owns a
 // World's life — undriven settling, the drive's settling cycles, the measured window, and a tail for outputs
 // whose window reaches past it — and the cycle/slice clock; after every step it runs the sinks whose trigger
-// fires: statistics observers, the ledger's bookkeeping, movie frames, snapshot writers, checkpoints, progress,
-// the live viewer's monitor. Every simulation of the program is a Schedule with sinks.
+// fires: statistics observers, the ledger's bookkeeping, movie frames, snapshot writers, checkpoints,
+// progress, the live viewer's monitor. Every simulation of the program is a Schedule with sinks.
 //
 //   drive step:  −1 … (undriven)   0 ──────── measure_start ════════ measure_end ─────── end
 //                settle_steps      start_drive  begin_measurement    end_measurement     finish
 //
-// A sink sees the World after a step (and once at drive step 0, right after the drive starts, so that a window
-// starting there has its first state). The World runs the steps between two points where something happens —
-// a trigger may fire, a landmark of the timeline, at most kMaxBatch steps — as one batch (World::steps: the
-// same state bit for bit, one pass over the particles less per step). The statistics' samples are the phase slices with
-// measure_start < drive step ≤ measure_end; measured cycle c holds the slices (c·spc, (c+1)·spc] after
-// measure_start. Effects the sinks ask for are switched on at begin_measurement (never before: they leave the
-// trajectory bit-identical, but they cost).
+// A sink sees the World after a step (and once at drive step 0, right after the drive starts, so that a
+// window starting there has its first state). The World runs the steps between two points where something
+// happens — a trigger may fire, a landmark of the timeline, at most kMaxBatch steps — as one batch
+// (World::steps: the same state bit for bit, one pass over the particles less per step). The statistics'
+// samples are the phase slices with measure_start < drive step ≤ measure_end; measured cycle c holds the
+// slices (c·spc, (c+1)·spc] after measure_start. Effects the sinks ask for are switched on at
+// begin_measurement (never before: they leave the trajectory bit-identical, but they cost).
 #include <atomic>
 #include <cstdint>
 #include <functional>

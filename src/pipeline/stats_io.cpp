@@ -135,14 +135,15 @@ std::map<std::string, double> physics_attributes(const scene::SceneDef& s) {
   return m;
 }
 
-WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference,
-                               const std::string& physics_toml) {
+WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set,
+                               const SavedStats* reference, const std::string& physics_toml) {
   WrittenAnalysis out{stats::analyse(set, reference ? &reference->set : nullptr), {}};
   stats::Analysis& a = out.analysis;
   // The physics text writes Γ and the amplitude it gives; a scene takes one of them.
-  const std::string drive_by_gamma = filter_physics(physics_toml, [](const std::string& sec, const std::string& key) {
-    return !(sec == "[drive]" && key == "amplitude");
-  });
+  const std::string drive_by_gamma =
+      filter_physics(physics_toml, [](const std::string& sec, const std::string& key) {
+        return !(sec == "[drive]" && key == "amplitude");
+      });
   const auto physics = physics_attributes(scene::load_scene_text(drive_by_gamma, "the run's physics"));
   for (auto& f : a.fields) f.attrs.insert(physics.begin(), physics.end());
   io::write_fields(dir, a.fields, fields_about(dir, set.config()));

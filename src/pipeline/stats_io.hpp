@@ -38,15 +38,16 @@ SavedStats load_reference(const std::string& ref_dir, const std::string& physics
 // The same checks for a reference held in memory.
 void check_reference(const SavedStats& ref, const std::string& physics_toml, const stats::Config& run);
 
-// The analysis of `set` (with the reference, if any), written to DIR/fields/*.npy + index.json, and the "stats"
-// object of summary.json. `physics_toml` (the run's physics, scene::physics_toml) gives the attributes every
-// field carries (physics_attributes), which figures label from and `vibrobed claims` classifies runs by.
+// The analysis of `set` (with the reference, if any), written to DIR/fields/*.npy + index.json, and the
+// "stats" object of summary.json. `physics_toml` (the run's physics, scene::physics_toml) gives the
+// attributes every field carries (physics_attributes), which figures label from and `vibrobed claims`
+// classifies runs by.
 struct WrittenAnalysis {
   stats::Analysis analysis;
   nlohmann::json json;
 };
-WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set, const SavedStats* reference,
-                               const std::string& physics_toml);
+WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set,
+                               const SavedStats* reference, const std::string& physics_toml);
 
 // The run's physics a figure or a claim may name, as field attributes: the five restitutions
 // (restitution_host_host, …_host_intruder, …_intruder_intruder, …_host_floor, …_intruder_floor), gamma,

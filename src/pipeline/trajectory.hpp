@@ -101,8 +101,8 @@ class Trajectory {
   std::int64_t measured_cycles() const { return schedule_->measured_cycles(); }
   // The statistics (null when the scene does not measure), their ledger filled in.
   const stats::StatsSet* stats();
-  // The statistics as a finished run's folder holds them (its physics, its one trajectory), for merging and as
-  // a reference held in memory. Needs statistics.
+  // The statistics as a finished run's folder holds them (its physics, its one trajectory), for merging and
+  // as a reference held in memory. Needs statistics.
   SavedStats saved();
   // The statistics' sink, for sinks that read the accumulators as they grow (null when none).
   const StatsSink* stats_sink() const { return stats_ ? &*stats_ : nullptr; }

@@ -106,7 +106,8 @@ std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
   for (std::size_t r = 0; r < zc.size(); ++r)
     if (std::fabs(zc[r] - iz_v[k]) < std::fabs(zc[row] - iz_v[k])) row = r;
   for (std::size_t a = 0; a < xc.size(); ++a) {
-    const bool own = std::fabs(xc[a]) <= 0.5 * px * (1 + 1e-9) || (kind.intruders == 2 && xc[a] >= lo && xc[a] < hi);
+    const bool own =
+        std::fabs(xc[a]) <= 0.5 * px * (1 + 1e-9) || (kind.intruders == 2 && xc[a] >= lo && xc[a] < hi);
     if (own && mask[row * xc.size() + a]) todo.push_back(row * xc.size() + a);
   }
   while (!todo.empty()) {

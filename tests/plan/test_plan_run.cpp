@@ -192,12 +192,13 @@ TEST_F(PlanRun, AnAutoBinnedFigureIsNamedAfterTheBinItDraws) {
   setenv("GALLIUM_DRIVER", "llvmpipe", 0);
   const std::string text =
       "[bed]\nhosts = 60\nwidth = 0.04\n[intruders]\ncount = 2\npositions = [[0.01, 0.01], [0.024, 0.01]]\n"
-      "[run]\ncycles = 6\nsettle_seconds = 0.05\nsettle_cycles = 2\n[stats]\n" + kGrid +
-      "max_separation = 0.018\n[[figure]]\nfield = \"dn2\"\nwidth = 400\n";
+      "[run]\ncycles = 6\nsettle_seconds = 0.05\nsettle_cycles = 2\n[stats]\n" +
+      kGrid + "max_separation = 0.018\n[[figure]]\nfield = \"dn2\"\nwidth = 400\n";
   ASSERT_EQ(run_text("binned", text), 0);
   const nlohmann::json plan = nlohmann::json::parse(slurp(root() / "binned/plan.json"));
   ASSERT_EQ(plan["figures"].size(), 1u) << plan.dump();
-  EXPECT_NE(plan["figures"][0]["file"].get<std::string>().find("figures/dn2_b<3–4 D>.png"), std::string::npos);
+  EXPECT_NE(plan["figures"][0]["file"].get<std::string>().find("figures/dn2_b<3–4 D>.png"),
+            std::string::npos);
   EXPECT_FALSE(fs::exists(root() / "binned/figures/dn2.png"));
   int drawn = 0;
   for (const auto& e : fs::directory_iterator(root() / "binned/figures")) {
