@@ -4,14 +4,16 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
+#include "core/format.hpp"
 #include "render/figure.hpp"
+#include "render/map_panel.hpp"
 #include "render/markers.hpp"
 
 namespace vb::render {
 namespace {
 
 const Rgba kInk = Rgba::hex(0x1a1a1a);
-const Rgba kIntruder = Rgba::hex(0x141414);
 const Rgba kOccupied = Rgba::hex(0x6e6e6e);  // masked pixels: where the intruder sits
 // A pixel within the intruder's reach counts as occupied when the intruder covers it more than this fraction
 // of the time: twice the depth of the paper's halo (~5 %), so that the halo itself is never masked.
@@ -35,24 +37,23 @@ std::string phase_text(int k, int slices) {
 
 // Intruder heights of a map's frame: intruder_z, or intruder_z_b<K> for a two-intruder bin.
 const Field* intruder_heights(const FieldSet& fs, const Field& map) {
-  const FieldKind kind = parse_field_name(map.name);
+  const fields::MapName kind = fields::parse_map(map.name);
   if (kind.intruders == 0) return nullptr;
   return fs.find(kind.intruders == 2 ? "intruder_z_b" + std::to_string(kind.bin) : "intruder_z");
 }
 
 double right_intruder_x(const FieldSet& fs, const Field& map) {
-  const FieldKind kind = parse_field_name(map.name);
+  const fields::MapName kind = fields::parse_map(map.name);
   if (kind.intruders != 2) return 0;
   // The right intruder of a two-intruder bin sits at the bin's centre (its position is blurred by the
   // binning).
   const double lo = fs.attr("bin_lo_m", NAN, &map), hi = fs.attr("bin_hi_m", NAN, &map);
-  return std::isfinite(lo) && std::isfinite(hi)
-             ? 0.5 * (lo + hi)
-             : (std::max(kind.bin, 0) + 0.5) * fs.attr("intruder_diameter_m", 6e-3, &map);
+  return std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi)
+                                                : (std::max(kind.bin, 0) + 0.5) * fs.attr("intruder_diameter_m", 6e-3, &map);
 }
 
 std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
-  const FieldKind kind = parse_field_name(f.name);
+  const fields::MapName kind = fields::parse_map(f.name);
   const auto& zc = f.axes[1].coords;
   const auto& xc = f.axes[2].coords;
   std::vector<char> mask(zc.size() * xc.size(), 0);
@@ -105,7 +106,8 @@ std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
   for (std::size_t r = 0; r < zc.size(); ++r)
     if (std::fabs(zc[r] - iz_v[k]) < std::fabs(zc[row] - iz_v[k])) row = r;
   for (std::size_t a = 0; a < xc.size(); ++a) {
-    const bool own = std::fabs(xc[a]) <= 0.5 * px * (1 + 1e-9) || (kind.intruders == 2 && xc[a] >= lo && xc[a] < hi);
+    const bool own =
+        std::fabs(xc[a]) <= 0.5 * px * (1 + 1e-9) || (kind.intruders == 2 && xc[a] >= lo && xc[a] < hi);
     if (own && mask[row * xc.size() + a]) todo.push_back(row * xc.size() + a);
   }
   while (!todo.empty()) {
@@ -137,6 +139,33 @@ std::vector<double> shown_values(const FieldSet& fs, const Field& f, const std::
   return shown;
 }
 
+namespace {
+// Layout (px): everything scales with the font, which scales with the width.
+struct MapLayout {
+  float font, left, gap, right, top, pw;
+};
+MapLayout map_layout(const MapFigureOptions& opt) {
+  const int n = static_cast<int>(opt.slices.size());
+  MapLayout l;
+  l.font = std::clamp(opt.width / 95.0f, 10.0f, 20.0f);
+  l.left = 5.6f * l.font;
+  l.gap = 0.9f * l.font;
+  l.right = 1.0f * l.font;
+  l.top = 2.0f * l.font;
+  l.pw = (opt.width - l.left - l.right - (n - 1) * l.gap) / n;
+  return l;
+}
+}  // namespace
+
+void check_map_figure(const MapFigureOptions& opt) {
+  if (opt.width < 200 || opt.width > 8000)
+    throw Error("figure width " + std::to_string(opt.width) + " px is out of range: 200–8000 px");
+  if (opt.slices.empty()) throw Error("--slices is empty: give slice numbers such as 0,4,8,12,16");
+  if (map_layout(opt).pw < 20)
+    throw Error("figure too narrow for " + std::to_string(opt.slices.size()) +
+                " panels (each needs 20 px): raise the width or show fewer slices");
+}
+
 bool shock_shown(const FieldSet& fs, int k, double* z, double* error) {
   const Field* shock = fs.find("shock_z");
   const Field* sig = fs.find("shock_significance");
@@ -153,14 +182,13 @@ bool shock_shown(const FieldSet& fs, int k, double* z, double* error) {
 io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt) {
   const Field& f = fs.require(opt.field, "the map figure");
   require_map(f);
-  if (opt.slices.empty()) throw Error("--slices is empty: give slice numbers such as 0,4,8,12,16");
+  check_map_figure(opt);
   const int nslices = static_cast<int>(f.axes[0].size());
   for (int k : opt.slices)
     if (k < 0 || k >= nslices)
       throw Error("slice " + std::to_string(k) + " is outside field '" + f.name + "' (slices 0–" +
                   std::to_string(nslices - 1) + ")");
-  if (opt.width < 200 || opt.width > 8000) throw Error("figure width must be 200–8000 px");
-  const FieldKind kind = parse_field_name(f.name);
+  const fields::MapName kind = fields::parse_map(f.name);
   const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
   const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
 
@@ -183,7 +211,6 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   if (opt.arrows == Toggle::on && !shock)
     throw Error("--arrows needs the fields shock_z and shock_significance, which " + fs.source() +
                 " lacks (vibrobed analyze DIR writes them)");
-  const std::vector<double> iz_v = iz ? series(*iz) : std::vector<double>();
 
   // Colour limits: fixed for the whole figure, from every shown pixel of every shown slice.
   const std::vector<double> shown = shown_values(fs, f, opt.slices, w.x0, w.x1, w.z0, w.z1);
@@ -196,11 +223,8 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
 
   // Layout (px). Everything scales with the font, which scales with the width.
   const int n = static_cast<int>(opt.slices.size());
-  const float font = std::clamp(opt.width / 95.0f, 10.0f, 20.0f);
-  const float left = 5.6f * font, gap = 0.9f * font, right = 1.0f * font;
-  const float top = 2.0f * font;
-  const float pw = (opt.width - left - right - (n - 1) * gap) / n;
-  if (pw < 20) throw Error("figure too narrow for " + std::to_string(n) + " panels: raise --width");
+  const MapLayout lay = map_layout(opt);
+  const float font = lay.font, left = lay.left, gap = lay.gap, top = lay.top, pw = lay.pw;
   const float ph = std::round(pw * static_cast<float>((w.z1 - w.z0) / (w.x1 - w.x0)));
   const float axis_h = 3.1f * font, bar_h = 0.9f * font;
   const int height = static_cast<int>(std::ceil(top + ph + axis_h + 0.5f * font + bar_h + 3.4f * font));
@@ -212,9 +236,6 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   style.limits = lim;
   style.smooth = opt.smooth;
   style.nan_colour = kOccupied;
-  DiskStyle disk_style;
-  disk_style.edge_px = 1;
-  disk_style.edge = Rgba::hex(0xffffff, 0.9f);
   int zdec = 0, xdec = 0;
   const auto zt = nice_ticks(w.z0 * 1e3, w.z1 * 1e3, 4, &zdec);
   const auto xt =
@@ -224,24 +245,10 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   for (int p = 0; p < n; ++p) {
     const int k = opt.slices[p];
     const View v{{std::round(left + p * (pw + gap)), top, std::round(pw), ph}, w.x0, w.x1, w.z0, w.z1};
-    Grid grid = map_grid(f, k);
-    const std::vector<char> mask = occupied_pixels(fs, f, k);
-    for (std::size_t i = 0; i < mask.size(); ++i)
-      if (mask[i]) {
-        grid.values[i] = NAN;
-        masked = true;
-      }
-    c.draw_field(v, grid, style);
-    if (iz && std::isfinite(iz_v[k])) {
-      std::vector<Disk> disks = {
-          {0.f, static_cast<float>(iz_v[k]), static_cast<float>(0.5 * d_int), kIntruder}};
-      if (kind.intruders == 2)
-        disks.push_back({static_cast<float>(sep), static_cast<float>(iz_v[k]),
-                         static_cast<float>(0.5 * d_int), kIntruder.with_alpha(0.45f)});
-      c.draw_disks(v, disks, disk_style);
-      if (kind.intruders == 2)
-        intruder_outline(o, v, sep, iz_v[k], 0.5 * d_int, Rgba::hex(0x141414), 1.2f, true);
-    }
+    PanelStyle ps;
+    ps.field = style;
+    ps.mask_occupied = true;
+    masked |= draw_map_panel(c, v, fs, f, k, ps).masked;
     o.rect(v.px.inset(-1), kInk, 1);  // on the pixels just outside the data
     double sz, se;
     if (arrows && shock_shown(fs, k, &sz, &se))
@@ -255,7 +262,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
       const float x = std::round(v.to_px_x(t * 1e-3)) + 0.5f;
       o.line({x, v.px.bottom()}, {x, v.px.bottom() + tick}, kInk, 1);
       // A label reaching into the gap's far half would run into the neighbour's: leave it out.
-      const std::string l = format_number(t, xdec);
+      const std::string l = format_decimals(t, xdec);
       const float half = 0.5f * o.text_size(small, l).x;
       const float lo = p == 0 ? 0.0f : v.px.x - 0.4f * gap;
       const float hi = p == n - 1 ? static_cast<float>(opt.width) : v.px.right() + 0.4f * gap;
@@ -266,7 +273,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
       for (double t : zt) {
         const float y = std::round(v.to_px_y(t * 1e-3)) + 0.5f;
         o.line({v.px.x - tick, y}, {v.px.x, y}, kInk, 1);
-        o.text({v.px.x - tick - 0.25f * font, y}, small, format_number(t, zdec), kInk, Align::right,
+        o.text({v.px.x - tick - 0.25f * font, y}, small, format_decimals(t, zdec), kInk, Align::right,
                VAlign::middle);
       }
   }

@@ -76,7 +76,7 @@ struct SceneDef {
   // [[particle]]: an explicit list replaces the generated bed
   std::vector<ParticleSpec> particles;
 
-  // [[figure]], [[movie]], [[export]]: what the run produces (not physics; app/plan.hpp derives the work)
+  // [[figure]], [[movie]], [[export]]: what the run produces (not physics; pipeline/plan.hpp derives the work)
   Outputs outputs;
 
   bool explicit_particles() const { return !particles.empty(); }
