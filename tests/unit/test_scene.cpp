@@ -139,3 +139,24 @@ TEST(Scene, DocsListEveryKey) {
     EXPECT_NE(ss.str().find("`" + d.key + "`"), std::string::npos)
         << d.key << " is not in docs/scenes.md: regenerate it with vibrobed keys --markdown > docs/scenes.md";
 }
+
+// The campaign behind docs/RESULTS.md ran assets/campaign/*.toml; each must be the physics of the paper preset
+// assets/campaign/campaign.txt names for it (with the campaign's 50 s statistics blocks), so that its results
+// are those of the preset a user runs.
+TEST(Scene, CampaignScenesAreThePresetsPhysics) {
+  const std::string assets = std::string(VB_TEST_DATA) + "/../../assets";
+  std::ifstream table(assets + "/campaign/campaign.txt");
+  ASSERT_TRUE(table) << assets << "/campaign/campaign.txt";
+  int checked = 0;
+  for (std::string line; std::getline(table, line);) {
+    std::istringstream in(line);
+    std::string system, preset;
+    if (!(in >> system >> preset) || system.front() == '#' || preset == "-") continue;
+    const auto campaign = scene::load_scene_file(assets + "/campaign/" + system + ".toml");
+    const auto paper = scene::load_scene_file(assets + "/scenes/" + preset + ".toml", {"stats.block_cycles=1500"});
+    EXPECT_EQ(scene::physics_difference(scene::physics_toml(campaign), scene::physics_toml(paper)), "")
+        << system << " vs " << preset;
+    ++checked;
+  }
+  EXPECT_GE(checked, 9);
+}
