@@ -293,7 +293,7 @@ int bench_throughput(const ThroughputOptions& o) {
         "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; one rebuild every %.0f steps, "
         "one near refresh every %.1f\n",
         cpp, pairs, near_pairs, rebuild_every, near_every);
-    std::printf("  kernel path %s; memory %.0f bytes per particle in the World, peak RSS %.0f\n",
+    std::printf("  kernel path %s; memory %.0f bytes per particle in the World, process peak RSS %.0f bytes per particle\n",
                 k::isa_name(k::current_isa()), static_cast<double>(w.bytes()) / n, peak_rss_bytes() / n);
     std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base, ns / base);
     if (o.observers)

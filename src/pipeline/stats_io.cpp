@@ -74,7 +74,7 @@ SavedStats load_stats(const std::string& dir) {
     throw Error(dir + " has no statistics: it was run with stats.enabled = false; run it again with "
                       "--set stats.enabled=true (or enable [stats] in its scene)");
   ByteReader r(sec->data(), sec->size(), "checkpoint " + path + " (stats)");
-  SavedStats s{dir, c.physics_toml, c.physics_hash, stats::StatsSet::load(r), {c.physics_hash}};
+  SavedStats s{dir, c.physics_toml, c.physics_hash, stats::StatsSet::load(r), {c.physics_hash}, std::nullopt};
   if (const auto* m = c.find("merged")) {
     ByteReader rm(m->data(), m->size(), "checkpoint " + path + " (merged)");
     s.run_hashes = rm.get_vec<std::uint64_t>();
