@@ -281,18 +281,29 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
   const Vec2f leg = legend_size(o, curves, font);
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
   ax.legend_corner = emptiest_corner(ax, curves, leg, 0.5f * font, order);
+  const Vec2f inset_size{std::round(0.40f * ax.px.w), std::round(0.42f * ax.px.h)};
+  Corner ic = Corner::bottom_right;
+  if (!inset_curves.empty()) {
+    std::vector<Corner> free;
+    for (Corner c : order)
+      if (c != ax.legend_corner) free.push_back(c);
+    ic = emptiest_corner(ax, curves, inset_size, 0.5f * font, free);
+  }
+  // Neither the legend nor the inset may hide data (the early attraction peak sat under the inset): widen the
+  // y range until both boxes are clear; a widening for one box can only move data away from the other's edge
+  // or toward it once, so a few passes settle.
+  for (int pass = 0; pass < 4; ++pass) {
+    bool changed = make_room(ax, curves, ax.legend_corner, leg, 0.5f * font);
+    if (!inset_curves.empty()) changed = make_room(ax, curves, ic, inset_size, 0.5f * font) || changed;
+    if (!changed) break;
+  }
   draw_axes(o, ax, curves);
   if (!clip_note.empty())
     o.text({ax.px.x, ax.px.bottom() + 3.0f * font}, 0.8f * font, clip_note, Rgba::hex(0x555555), Align::left,
            VAlign::top);
 
   if (!inset_curves.empty()) {
-    const Vec2f size{std::round(0.40f * ax.px.w), std::round(0.42f * ax.px.h)};
-    std::vector<Corner> free;
-    for (Corner c : order)
-      if (c != ax.legend_corner) free.push_back(c);
-    const Corner ic = emptiest_corner(ax, curves, size, 0.5f * font, free);
-    const Rect box = corner_box(ax.px, ic, size, 0.5f * font);
+    const Rect box = corner_box(ax.px, ic, inset_size, 0.5f * font);
     o.rect_filled(box, Rgba::hex(0xffffff));
     o.rect(box, Rgba::hex(0xb0b0b0), 1);
     const float f2 = 0.8f * font;

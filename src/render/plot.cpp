@@ -118,6 +118,35 @@ Corner emptiest_corner(const AxesSpec& s, std::span<const Curve> curves, Vec2f s
   return best;
 }
 
+bool make_room(AxesSpec& s, std::span<const Curve> curves, Corner c, Vec2f size, float margin) {
+  const Rect b = corner_box(s.px, c, size, margin);
+  const bool bottom = c == Corner::bottom_left || c == Corner::bottom_right;
+  // The box's x extent in data units; the data's reach into it (highest top for a top box, lowest bottom else).
+  const double xa = s.x0 + (b.x - s.px.x) / s.px.w * (s.x1 - s.x0);
+  const double xb = s.x0 + (b.right() - s.px.x) / s.px.w * (s.x1 - s.x0);
+  double reach = bottom ? INFINITY : -INFINITY;
+  for (const Curve& cv : curves)
+    for (std::size_t i = 0; i < cv.x.size(); ++i) {
+      if (!(cv.x[i] >= xa && cv.x[i] <= xb) || !std::isfinite(cv.y[i])) continue;
+      const double e = cv.err.size() == cv.y.size() && std::isfinite(cv.err[i]) ? cv.err[i] : 0;
+      reach = bottom ? std::min(reach, cv.y[i] - e) : std::max(reach, cv.y[i] + e);
+    }
+  if (!std::isfinite(reach)) return false;
+  // f: the share of the plot's height the box and its margin take from its edge. The data must end that far
+  // from the edge, with a further 2 % of the span between them.
+  const double f = std::min(0.8, (b.h + 2.0 * margin) / s.px.h + 0.02);
+  if (!bottom) {
+    const double need = (reach - f * s.y0) / (1.0 - f);
+    if (need <= s.y1) return false;
+    s.y1 = need;
+  } else {
+    const double need = (reach - f * s.y1) / (1.0 - f);
+    if (need >= s.y0) return false;
+    s.y0 = need;
+  }
+  return true;
+}
+
 std::pair<double, double> curves_y_range(std::span<const Curve> curves, double pad, bool include_zero) {
   double lo = INFINITY, hi = -INFINITY;
   for (const Curve& c : curves)
