@@ -13,11 +13,11 @@ namespace vb::app {
 int check_command(const scene::SceneDef& s);
 
 // `vibrobed plan SCENE [--json] [--target-error E]`.
-int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets, bool json,
-                 std::optional<double> target_error, const std::string& out_dir);
+int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets,
+                 bool json, std::optional<double> target_error, const std::string& out_dir);
 
-// Merges the statistics of runs of the same physics (seeds may differ) into OUT, refusing runs whose physics or
-// statistics grid differ (naming the difference). Returns the exit status.
+// Merges the statistics of runs of the same physics (seeds may differ) into OUT, refusing runs whose physics
+// or statistics grid differ (naming the difference). Returns the exit status.
 int merge_command(const std::string& out, const std::vector<std::string>& dirs,
                   const std::optional<std::string>& reference);
 

@@ -31,14 +31,16 @@ int main(int argc, char** argv) {
   // Line-buffered even into a file or pipe, so that a log of progress (stderr) and reports (stdout) reads in
   // order.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  CLI::App app{"vibrobed: vibrated granular beds with intruders (2D DEM), phase-resolved statistics and figures"};
+  CLI::App app{
+      "vibrobed: vibrated granular beds with intruders (2D DEM), phase-resolved statistics and figures"};
   app.set_version_flag("--version",
                        std::string("vibrobed ") + vb::kVersion + " (commit " + vb::kCommit + ")");
   app.require_subcommand(1);
 
   vb::pipeline::RunOptions ro;
   std::string scene_path;
-  auto* run = app.add_subcommand("run", "simulate a scene (default: the built-in paper bed with two intruders)");
+  auto* run =
+      app.add_subcommand("run", "simulate a scene (default: the built-in paper bed with two intruders)");
   run->add_option("scene", scene_path, "scene file (TOML)");
   run->add_option("--out,-o", ro.out_dir, "output folder (default out/<scene name>)");
   std::string run_cycles, run_seconds;
@@ -47,8 +49,9 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", ro.resume, "continue the run in --out from its checkpoint");
   run->add_option("--set", ro.sets, "override a scene key, e.g. --set contact.restitution=0.7")->take_all();
   run->add_flag("--quiet,-q", ro.quiet, "no progress or report");
-  run->add_option("--replicas", ro.replicas,
-                  "run N seeded replicas (on threads; under mpirun spread over the ranks) and merge their statistics");
+  run->add_option(
+      "--replicas", ro.replicas,
+      "run N seeded replicas (on threads; under mpirun spread over the ranks) and merge their statistics");
   run->add_option("--replica", ro.replica, "run member K (0 … N−1) of a replica set of --of N (array jobs)");
   run->add_option("--of", ro.replica_of, "the size N of the replica set --replica K belongs to");
 
@@ -56,35 +59,43 @@ int main(int argc, char** argv) {
   std::vector<std::string> plan_sets;
   bool plan_json = false;
   double plan_target = 0;
-  auto* plan = app.add_subcommand("plan", "what a scene's outputs take: runs, reference (cached?), renders, cost");
+  auto* plan =
+      app.add_subcommand("plan", "what a scene's outputs take: runs, reference (cached?), renders, cost");
   plan->add_option("scene", plan_scene, "scene file (TOML); default: the built-in scene");
   plan->add_option("--set", plan_sets, "override a scene key")->take_all();
   plan->add_option("--out,-o", plan_out, "output folder the run would use (default out/<scene name>)");
   plan->add_flag("--json", plan_json, "print JSON");
-  auto* plan_target_opt = plan->add_option("--target-error", plan_target, "standard error wanted (halo depth as a fraction; with two intruders the 3–4 D force in W_I): run length needed");
+  auto* plan_target_opt = plan->add_option("--target-error", plan_target,
+                                           "standard error wanted (halo depth as a fraction; with two "
+                                           "intruders the 3–4 D force in W_I): run length needed");
 
   std::string merge_out;
   std::vector<std::string> merge_dirs;
   std::string merge_ref, analyze_dir, analyze_ref;
-  auto* merge = app.add_subcommand("merge", "merge the statistics of runs of the same physics (different seeds)");
+  auto* merge =
+      app.add_subcommand("merge", "merge the statistics of runs of the same physics (different seeds)");
   merge->add_option("out", merge_out, "output folder for the merged statistics")->required();
   merge->add_option("dirs", merge_dirs, "run folders to merge")->required();
   merge->add_option("--reference", merge_ref, "no-intruder run folder supplying n̄₀, K̄₀");
   auto* analyze = app.add_subcommand("analyze", "recompute fields and numbers from a run's saved statistics");
   analyze->add_option("dir", analyze_dir, "run (or merged) folder")->required();
-  analyze->add_option("--reference", analyze_ref, "no-intruder run folder (default: the scene's stats.reference)");
+  analyze->add_option("--reference", analyze_ref,
+                      "no-intruder run folder (default: the scene's stats.reference)");
 
   std::vector<std::string> claims_dirs;
   std::string claims_markdown;
   bool claims_json = false;
   auto* claims = app.add_subcommand("claims", "which of the paper's claims these run folders reproduce");
-  claims->add_option("runs", claims_dirs, "run folders (any mix of presets), or a folder holding them (e.g. out)");
+  claims->add_option("runs", claims_dirs,
+                     "run folders (any mix of presets), or a folder holding them (e.g. out)");
   claims->add_flag("--json", claims_json, "print JSON");
-  claims->add_option("--markdown", claims_markdown, "also write the table and the rules as markdown to this file");
+  claims->add_option("--markdown", claims_markdown,
+                     "also write the table and the rules as markdown to this file");
 
   std::string check_path;
   std::vector<std::string> check_sets;
-  auto* check = app.add_subcommand("check", "print contact times, damping and dt per pair type; refuse unstable settings");
+  auto* check = app.add_subcommand(
+      "check", "print contact times, damping and dt per pair type; refuse unstable settings");
   check->add_option("scene", check_path, "scene file (TOML); default: the built-in scene");
   check->add_option("--set", check_sets, "override a scene key")->take_all();
 
@@ -112,19 +123,26 @@ int main(int argc, char** argv) {
   acc->add_flag("--quick", ao.quick, "shortened sweep");
   acc->add_option("--markdown", ao.markdown, "also write the markdown table to this file");
   acc->add_option("--plot", ao.plot, "also draw error against cost into this PNG");
-  acc->add_option("--only", ao.only, "run one part: sweep (integrators × time steps) or stats (error vs simulated time)");
+  acc->add_option("--only", ao.only,
+                  "run one part: sweep (integrators × time steps) or stats (error vs simulated time)");
   acc->add_option("--stats-seconds", ao.stats_seconds, "longest simulated time per statistics quantity (s)");
-  acc->add_option("--stats-markdown", ao.stats_markdown, "write the statistics table, fits and costs to this file");
+  acc->add_option("--stats-markdown", ao.stats_markdown,
+                  "write the statistics table, fits and costs to this file");
   acc->add_option("--stats-plot", ao.stats_plot, "draw standard error against simulated time into this PNG");
-  acc->add_option("--write-plan-data", ao.plan_data, "write the measured curve for vibrobed plan (assets/accuracy/statistics.json)");
-  acc->add_option("--from-data", ao.from_data, "no simulation: --stats-markdown and --stats-plot from this data file");
-  acc->add_option("--set", ao.sets, "override a key of the statistics part's bed, e.g. bed.hosts=200")->take_all();
+  acc->add_option("--write-plan-data", ao.plan_data,
+                  "write the measured curve for vibrobed plan (assets/accuracy/statistics.json)");
+  acc->add_option("--from-data", ao.from_data,
+                  "no simulation: --stats-markdown and --stats-plot from this data file");
+  acc->add_option("--set", ao.sets, "override a key of the statistics part's bed, e.g. bed.hosts=200")
+      ->take_all();
   vb::app::RenderCli render_cli(app, *bench);
 
   vb::serve::ServeOptions so;
   std::string serve_seconds;
-  auto* serve = app.add_subcommand("serve", "explore a run (DIR) or a live simulation (SCENE) in a web browser");
-  serve->add_option("target", so.target, "run folder with fields/, or a scene file (default: the built-in scene, live)");
+  auto* serve =
+      app.add_subcommand("serve", "explore a run (DIR) or a live simulation (SCENE) in a web browser");
+  serve->add_option("target", so.target,
+                    "run folder with fields/, or a scene file (default: the built-in scene, live)");
   serve->add_option("--port", so.port, "TCP port (0: any free one)");
   serve->add_option("--host", so.host, "address to listen on (default 127.0.0.1: this machine only)");
   serve->add_flag("--allow-remote", so.allow_remote, "allow a --host other machines can reach");
@@ -143,57 +161,60 @@ int main(int argc, char** argv) {
       if (!vb::mpi::mpi_compiled()) {
         const char* n = std::getenv("OMPI_COMM_WORLD_SIZE");
         if (n && std::atoi(n) > 1)
-          throw vb::Error("this vibrobed was built without MPI (OpenMPI was not found at configure time), so its " +
-                          std::string(n) + " ranks would all run the whole job: rebuild after apt-get install "
-                          "libopenmpi-dev, or run without mpirun");
+          throw vb::Error(
+              "this vibrobed was built without MPI (OpenMPI was not found at configure time), so its " +
+              std::string(n) +
+              " ranks would all run the whole job: rebuild after apt-get install "
+              "libopenmpi-dev, or run without mpirun");
       }
       vb::mpi::Comm::world();  // join the job before any work
     }
     const int rc = [&]() -> int {
-    if (*run) {
-      if (!scene_path.empty()) ro.scene_path = scene_path;
-      if (run->count("--cycles")) ro.cycles = run_cycles;
-      if (run->count("--seconds")) ro.seconds = run_seconds;
-      return vb::pipeline::run(ro);
-    }
-    if (*plan)
-      return vb::app::plan_command(plan_scene.empty() ? std::nullopt : std::optional<std::string>(plan_scene),
-                                   plan_sets, plan_json,
-                                   plan_target_opt->count() ? std::optional<double>(plan_target) : std::nullopt,
-                                   plan_out);
-    if (*check) {
-      auto s = vb::pipeline::load_scene(check_path.empty() ? std::nullopt : std::optional<std::string>(check_path),
-                                      check_sets);
-      return vb::app::check_command(s);
-    }
-    if (*keys) {
-      if (keys_markdown) {
-        std::printf("%s", vb::scene::keys_markdown().c_str());
+      if (*run) {
+        if (!scene_path.empty()) ro.scene_path = scene_path;
+        if (run->count("--cycles")) ro.cycles = run_cycles;
+        if (run->count("--seconds")) ro.seconds = run_seconds;
+        return vb::pipeline::run(ro);
+      }
+      if (*plan)
+        return vb::app::plan_command(
+            plan_scene.empty() ? std::nullopt : std::optional<std::string>(plan_scene), plan_sets, plan_json,
+            plan_target_opt->count() ? std::optional<double>(plan_target) : std::nullopt, plan_out);
+      if (*check) {
+        auto s = vb::pipeline::load_scene(
+            check_path.empty() ? std::nullopt : std::optional<std::string>(check_path), check_sets);
+        return vb::app::check_command(s);
+      }
+      if (*keys) {
+        if (keys_markdown) {
+          std::printf("%s", vb::scene::keys_markdown().c_str());
+          return 0;
+        }
+        for (const auto& k : vb::scene::key_docs())
+          std::printf("%-36s %-6s default %-12s range %-18s %s\n", k.key.c_str(), k.unit.c_str(),
+                      k.def.c_str(), k.range.c_str(), k.doc.c_str());
+        for (const auto& k : vb::scene::output_key_docs()) {
+          const auto dot = k.key.find('.');
+          const std::string name = "[[" + k.key.substr(0, dot) + "]]." + k.key.substr(dot + 1);
+          std::printf("%-36s %-6s default %-12s range %-18s %s\n", name.c_str(), k.unit.c_str(),
+                      k.def.c_str(), k.range.c_str(), k.doc.c_str());
+        }
         return 0;
       }
-      for (const auto& k : vb::scene::key_docs())
-        std::printf("%-36s %-6s default %-12s range %-18s %s\n", k.key.c_str(), k.unit.c_str(), k.def.c_str(),
-                    k.range.c_str(), k.doc.c_str());
-      for (const auto& k : vb::scene::output_key_docs()) {
-        const auto dot = k.key.find('.');
-        const std::string name = "[[" + k.key.substr(0, dot) + "]]." + k.key.substr(dot + 1);
-        std::printf("%-36s %-6s default %-12s range %-18s %s\n", name.c_str(), k.unit.c_str(), k.def.c_str(),
-                    k.range.c_str(), k.doc.c_str());
+      if (*tp) return vb::bench::bench_throughput(bo);
+      if (*acc) return vb::bench::bench_accuracy(ao);
+      if (auto rc = render_cli.dispatch()) return *rc;
+      if (*serve) {
+        if (serve->count("--seconds")) so.seconds = serve_seconds;
+        return vb::serve::serve_command(so);
       }
+      auto opt_str = [](const std::string& v) {
+        return v.empty() ? std::nullopt : std::optional<std::string>(v);
+      };
+      if (*merge) return vb::app::merge_command(merge_out, merge_dirs, opt_str(merge_ref));
+      if (*analyze) return vb::app::analyze_command(analyze_dir, opt_str(analyze_ref));
+      if (*claims) return vb::app::claims_command(claims_dirs, claims_json, claims_markdown);
       return 0;
-    }
-    if (*tp) return vb::bench::bench_throughput(bo);
-    if (*acc) return vb::bench::bench_accuracy(ao);
-    if (auto rc = render_cli.dispatch()) return *rc;
-    if (*serve) {
-      if (serve->count("--seconds")) so.seconds = serve_seconds;
-      return vb::serve::serve_command(so);
-    }
-    auto opt_str = [](const std::string& v) { return v.empty() ? std::nullopt : std::optional<std::string>(v); };
-    if (*merge) return vb::app::merge_command(merge_out, merge_dirs, opt_str(merge_ref));
-    if (*analyze) return vb::app::analyze_command(analyze_dir, opt_str(analyze_ref));
-    if (*claims) return vb::app::claims_command(claims_dirs, claims_json, claims_markdown);
-    return 0;
     }();
     vb::mpi::Comm::finalize();
     return rc;

@@ -16,25 +16,26 @@ int check_command(const scene::SceneDef& s) {
               "t_c/us", "t_c/dt", "impact ov/d");
   for (const auto& p : r.pairs) {
     if (!p.present) {
-      std::printf("%-18s %8.4g %10.4g %10.4g %8.4f %10.4g %8s %12s   (absent)\n", p.name.c_str(), p.m_eff * 1e3,
-                  p.damping, p.critical, p.restitution, p.contact_time * 1e6, "-", "-");
+      std::printf("%-18s %8.4g %10.4g %10.4g %8.4f %10.4g %8s %12s   (absent)\n", p.name.c_str(),
+                  p.m_eff * 1e3, p.damping, p.critical, p.restitution, p.contact_time * 1e6, "-", "-");
       continue;
     }
-    std::printf("%-18s %8.4g %10.4g %10.4g %8.4f %10.4g %8.2f %12.3g\n", p.name.c_str(), p.m_eff * 1e3, p.damping,
-                p.critical, p.restitution, p.contact_time * 1e6, p.tc_over_dt, p.impact_overlap);
+    std::printf("%-18s %8.4g %10.4g %10.4g %8.4f %10.4g %8.2f %12.3g\n", p.name.c_str(), p.m_eff * 1e3,
+                p.damping, p.critical, p.restitution, p.contact_time * 1e6, p.tc_over_dt, p.impact_overlap);
   }
-  std::printf("dt = %.6g s = T/%lld (20 slices × %lld steps); impact overlaps at %.3g m/s relative speed\n", r.dt,
-              static_cast<long long>(20 * r.steps_per_slice), static_cast<long long>(r.steps_per_slice),
+  std::printf("dt = %.6g s = T/%lld (20 slices × %lld steps); impact overlaps at %.3g m/s relative speed\n",
+              r.dt, static_cast<long long>(20 * r.steps_per_slice), static_cast<long long>(r.steps_per_slice),
               r.impact_speed);
-  std::printf("expected static overlap at the bottom of the bed: %.3g d (m g × layers / k)\n", r.static_overlap);
+  std::printf("expected static overlap at the bottom of the bed: %.3g d (m g × layers / k)\n",
+              r.static_overlap);
   for (const auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
   for (const auto& e : r.errors) std::printf("refused: %s\n", e.c_str());
   std::printf("%s\n", r.ok() ? "ok: the settings are stable" : "the scene cannot be stable");
   return r.ok() ? 0 : 1;
 }
 
-int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets, bool json,
-                 std::optional<double> target_error, const std::string& out_dir) {
+int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets,
+                 bool json, std::optional<double> target_error, const std::string& out_dir) {
   std::string note;
   const scene::SceneDef s = pipeline::fit_blocks_to_length(pipeline::load_scene(scene_path, sets), &note);
   if (!json) std::printf("%s", note.c_str());

@@ -36,7 +36,8 @@ int render_saved_view(const RenderOptions& o) {
   if (!fs->find(v.field_name()))
     throw Error(o.view + " shows field " + v.field_name() + ", which " + o.dir + "/fields lacks");
   render::Canvas canvas;
-  std::printf("vibrobed render: OpenGL %s on %s\n", canvas.gl().version().c_str(), canvas.gl().renderer().c_str());
+  std::printf("vibrobed render: OpenGL %s on %s\n", canvas.gl().version().c_str(),
+              canvas.gl().renderer().c_str());
   const io::Image img = viewer::render_view(canvas, *fs, v);
   std::string path = o.out;
   if (path.empty()) {

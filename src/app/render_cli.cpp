@@ -22,7 +22,8 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
       "separation bin of two-intruder maps and the force figure (default: the one with data nearest 3–4 D)");
   r->add_option("--out,-o", render_.out, "PNG to write (default DIR/figures/NAME.png)");
   r->add_option("--with", render_.with, "second run folder for the force inset (e.g. host–intruder e = 0.7)");
-  r->add_option("--labels", render_.labels, "legend names of DIR and --with (default: from their physics attributes)")
+  r->add_option("--labels", render_.labels,
+                "legend names of DIR and --with (default: from their physics attributes)")
       ->delimiter(',');
   r->add_option("--width", render_.width, "figure width in px");
   r->add_option("--height", render_.height, "figure height in px (force figure)");
@@ -32,7 +33,8 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
   r->add_option("--arrows", render_.arrows, "shock-front arrows: auto, on or off");
   r->add_option("--layers", render_.layers, "height shown, in host diameters");
   r->add_option("--margin", render_.margin, "width shown beyond the intruders, in intruder diameters");
-  r->add_option("--view", render_.view, "replay a view.toml saved by the viewer (vibrobed serve) to the same image");
+  r->add_option("--view", render_.view,
+                "replay a view.toml saved by the viewer (vibrobed serve) to the same image");
 
   compare_cmd_ = app.add_subcommand("compare", "compare two PNG images; exit 0 within tolerance, 1 if not");
   auto* c = compare_cmd_;
@@ -58,18 +60,19 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
   m->add_option("--set", movie_.sets, "override a scene key")->take_all();
   m->add_option("--out,-o", movie_.out_dir, "output folder (default out/<scene name>)");
   // Any of these replaces the scene's [[movie]] sections by one movie made from the flags.
-  movie_flags_ = {
-      m->add_option("--start", mv.start, "simulated seconds after measurement begins"),
-      m->add_option("--seconds", mv.seconds, "simulated seconds to record"),
-      m->add_option("--rate", mv.rate, "samples per simulated second (600: one per phase slice)"),
-      m->add_option("--fps", mv.fps, "playback frames per second of movie.mp4"),
-      m->add_option("--size", mv.size, "frame size, even, e.g. 1280x720"),
-      m->add_flag("--speed", mv.speed, "colour hosts by speed"),
-      m->add_flag("--bar", mv.bar, "phase bar instead of the dial"),
-      m->add_option("--underlay", mv.underlay, "map under the disks (dk2, dn1, n0, …): this run's statistics, or --fields"),
-      m->add_option("--underlay-statistics", mv.underlay_statistics, "final (a second pass) or running (as they accumulate)"),
-      m->add_option("--layers", mv.layers, "height shown in host diameters (0: the whole width)"),
-      m->add_flag("--no-mp4", movie_no_mp4_, "frames only")};
+  movie_flags_ = {m->add_option("--start", mv.start, "simulated seconds after measurement begins"),
+                  m->add_option("--seconds", mv.seconds, "simulated seconds to record"),
+                  m->add_option("--rate", mv.rate, "samples per simulated second (600: one per phase slice)"),
+                  m->add_option("--fps", mv.fps, "playback frames per second of movie.mp4"),
+                  m->add_option("--size", mv.size, "frame size, even, e.g. 1280x720"),
+                  m->add_flag("--speed", mv.speed, "colour hosts by speed"),
+                  m->add_flag("--bar", mv.bar, "phase bar instead of the dial"),
+                  m->add_option("--underlay", mv.underlay,
+                                "map under the disks (dk2, dn1, n0, …): this run's statistics, or --fields"),
+                  m->add_option("--underlay-statistics", mv.underlay_statistics,
+                                "final (a second pass) or running (as they accumulate)"),
+                  m->add_option("--layers", mv.layers, "height shown in host diameters (0: the whole width)"),
+                  m->add_flag("--no-mp4", movie_no_mp4_, "frames only")};
   m->add_option("--fields", movie_.fields, "run folder whose fields/ the underlay is drawn from");
   m->add_flag("--quiet,-q", movie_.quiet, "no progress");
 }

@@ -1,6 +1,6 @@
 #pragma once
-// The renderer's subcommands: render (figures from saved Fields), compare (images), movie; and the registration
-// of those and of `bench render` on the command line.
+// The renderer's subcommands: render (figures from saved Fields), compare (images), movie; and the
+// registration of those and of `bench render` on the command line.
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,7 +11,7 @@
 namespace CLI {
 class App;
 class Option;
-}
+}  // namespace CLI
 
 namespace vb::app {
 
@@ -42,12 +42,12 @@ struct CompareOptions {
 int compare_command(const CompareOptions& o);
 
 // `vibrobed movie SCENE`: the scene's [[movie]] sections (or one movie from the flags, which replace them),
-// planned and executed like `vibrobed run` (an underlay of this scene's statistics runs them; --fields draws it
-// from another run's).
+// planned and executed like `vibrobed run` (an underlay of this scene's statistics runs them; --fields draws
+// it from another run's).
 struct MovieOptions {
   std::optional<std::string> scene_path;
   std::vector<std::string> sets;
-  std::string out_dir;  // default out/<scene>
+  std::string out_dir;     // default out/<scene>
   scene::MovieSpec movie;  // from the flags
   bool flags = false;      // some movie flag was given: one movie from them instead of the scene's
   std::string fields;      // folder holding the underlay's fields/ (default: this run's statistics)

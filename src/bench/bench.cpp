@@ -22,7 +22,8 @@
 namespace vb::bench {
 namespace {
 
-// Time on this thread's CPU clock: the machines are shared, and CPU time is not inflated by waiting for a core.
+// Time on this thread's CPU clock: the machines are shared, and CPU time is not inflated by waiting for a
+// core.
 struct Clock {
   using time_point = double;
   static double now() {
@@ -32,10 +33,13 @@ struct Clock {
   }
 };
 
-double seconds_since(double t0) { return Clock::now() - t0; }
+double seconds_since(double t0) {
+  return Clock::now() - t0;
+}
 
-// The floor of what a step can cost: one fused sweep (kick, drift, gravity, floor) and a force loop over a pair
-// list fixed at the start, no rebuilds, no guards, no periodic wrap. Same arithmetic per contact as World.
+// The floor of what a step can cost: one fused sweep (kick, drift, gravity, floor) and a force loop over a
+// pair list fixed at the start, no rebuilds, no guards, no periodic wrap. Same arithmetic per contact as
+// World.
 double baseline_ns(const dem::World& w, std::int64_t steps) {
   const auto& p = w.particles();
   const auto& prm = w.params();
@@ -112,9 +116,10 @@ void run_batches(dem::World& w, std::int64_t steps) {
   }
 }
 
-// Bare stepping against stepping with every observer of the Fig 1–5 scenes attached (lab frame, single-intruder
-// frame on slot 0, two-intruder frame with its MD force, so the ledger and the intruder impulse log are on), on
-// the same World, in alternating stretches so that drifts of the machine's speed hit both alike.
+// Bare stepping against stepping with every observer of the Fig 1–5 scenes attached (lab frame,
+// single-intruder frame on slot 0, two-intruder frame with its MD force, so the ledger and the intruder
+// impulse log are on), on the same World, in alternating stretches so that drifts of the machine's speed hit
+// both alike.
 struct ObserverCost {
   double bare_ns = 0, observed_ns = 0;  // per particle-step
   std::int64_t samples = 0;
@@ -222,8 +227,8 @@ int bench_throughput(const ThroughputOptions& o) {
   const pipeline::Resolved r = pipeline::resolve(s);
   const dem::WorldParams& prm = r.params;
   dem::World w(prm, r.initial_particles());
-  // Reach the state being measured through the schedule: settle undriven; then, for the vibrated bed, drive to
-  // a steady state. The timing below is a bare step loop.
+  // Reach the state being measured through the schedule: settle undriven; then, for the vibrated bed, drive
+  // to a steady state. The timing below is a bare step loop.
   const double settle_s = o.settle_seconds >= 0 ? o.settle_seconds : (o.static_bed ? 1.5 : 0.5);
   pipeline::Timeline t;
   t.settle_steps = std::llround(settle_s / prm.dt);
@@ -245,10 +250,12 @@ int bench_throughput(const ThroughputOptions& o) {
   const double near_every =
       static_cast<double>(steps) / std::max<std::int64_t>(1, w.near_refreshes() - near0);
   const double ns = el / (static_cast<double>(steps) * n) * 1e9;
-  const double rebuild_every = static_cast<double>(steps) / std::max<std::int64_t>(1, w.neighbors().builds() - builds0);
+  const double rebuild_every =
+      static_cast<double>(steps) / std::max<std::int64_t>(1, w.neighbors().builds() - builds0);
   const double base = baseline_ns(w, std::min<std::int64_t>(steps, 20000));
   const double cpp = static_cast<double>(contacts(w)) / n;
-  const double pairs = static_cast<double>(w.neighbors().small_pairs().size() + w.neighbors().large_pairs().size()) / n;
+  const double pairs =
+      static_cast<double>(w.neighbors().small_pairs().size() + w.neighbors().large_pairs().size()) / n;
   const double near_pairs = static_cast<double>(w.near_pairs()) / n;
   nlohmann::json j = {{"benchmark", o.static_bed ? "throughput_static" : "throughput_vibrated"},
                       {"ns_per_particle_step", ns},
@@ -274,8 +281,9 @@ int bench_throughput(const ThroughputOptions& o) {
                       {"observed_ns_per_particle_step", oc.observed_ns},
                       {"overhead", oc.observed_ns / oc.bare_ns - 1.0},
                       {"samples", oc.samples},
-                      {"observers", "lab, single-intruder, two-intruder maps + MD force, tracks; ledger and "
-                                    "intruder impulse on"}};
+                      {"observers",
+                       "lab, single-intruder, two-intruder maps + MD force, tracks; ledger and "
+                       "intruder impulse on"}};
   }
   std::vector<PathCost> pc;
   if (o.paths) {
@@ -293,14 +301,18 @@ int bench_throughput(const ThroughputOptions& o) {
         "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; one rebuild every %.0f steps, "
         "one near refresh every %.1f\n",
         cpp, pairs, near_pairs, rebuild_every, near_every);
-    std::printf("  kernel path %s; memory %.0f bytes per particle in the World, process peak RSS %.0f bytes per particle\n",
-                k::isa_name(k::current_isa()), static_cast<double>(w.bytes()) / n, peak_rss_bytes() / n);
-    std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base, ns / base);
+    std::printf(
+        "  kernel path %s; memory %.0f bytes per particle in the World, process peak RSS %.0f bytes per "
+        "particle\n",
+        k::isa_name(k::current_isa()), static_cast<double>(w.bytes()) / n, peak_rss_bytes() / n);
+    std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base,
+                ns / base);
     if (o.observers)
-      std::printf("  with every Fig 1–5 observer (%lld samples): %.2f ns vs %.2f ns bare, alternating → overhead "
-                  "%+.1f %%\n",
-                  static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
-                  100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
+      std::printf(
+          "  with every Fig 1–5 observer (%lld samples): %.2f ns vs %.2f ns bare, alternating → overhead "
+          "%+.1f %%\n",
+          static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
+          100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
     if (o.paths) {
       std::printf("  paths, alternating on the same bed:");
       for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);

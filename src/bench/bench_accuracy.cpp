@@ -1,9 +1,10 @@
 // `vibrobed bench accuracy`: what a smaller time step or another integrator buys, and what it costs.
-// For each integrator and t_c/dt: (1) binary collisions of every pair type at e = 0.9 and 0.7 over random contact
-// phases — restitution and contact-time errors against the closed form, largest overlap; (2) a vibrated bed —
-// momentum- and energy-balance residuals and observables (centre-of-mass height, intruder height) against the
-// finest setting, each with its statistical error; (3) the cost: ns per particle-step and wall s per simulated s.
-// The statistics axis (standard errors against simulated time) is bench_accuracy_stats.cpp; `--only` runs one part.
+// For each integrator and t_c/dt: (1) binary collisions of every pair type at e = 0.9 and 0.7 over random
+// contact phases — restitution and contact-time errors against the closed form, largest overlap; (2) a
+// vibrated bed — momentum- and energy-balance residuals and observables (centre-of-mass height, intruder
+// height) against the finest setting, each with its statistical error; (3) the cost: ns per particle-step and
+// wall s per simulated s. The statistics axis (standard errors against simulated time) is
+// bench_accuracy_stats.cpp; `--only` runs one part.
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -14,11 +15,11 @@
 
 #include "bench/bench.hpp"
 #include "bench/bench_accuracy_stats.hpp"
-#include "core/error.hpp"
-#include "io/atomic_file.hpp"
 #include "core/block_error.hpp"
+#include "core/error.hpp"
 #include "core/rng.hpp"
 #include "dem/world.hpp"
+#include "io/atomic_file.hpp"
 #include "io/png.hpp"
 #include "pipeline/resolved.hpp"
 #include "pipeline/schedule.hpp"
@@ -49,14 +50,14 @@ std::string header(const std::string& integrator, double n) {
 }
 
 struct CollisionStats {
-  double mean_e_error[2] = {0, 0};             // relative |mean e_meas / e − 1|, worst pair type; [0] e = 0.9, [1] 0.7
-  double worst_e_error = 0;                    // relative, any single collision
-  double mean_tc_error = 0;                    // relative, of the mean contact time
-  double max_overlap = 0;                      // of the smaller diameter
+  double mean_e_error[2] = {0, 0};  // relative |mean e_meas / e − 1|, worst pair type; [0] e = 0.9, [1] 0.7
+  double worst_e_error = 0;         // relative, any single collision
+  double mean_tc_error = 0;         // relative, of the mean contact time
+  double max_overlap = 0;           // of the smaller diameter
 };
 
-// Head-on collisions at 0.3 m/s along random directions, the start offset by a fraction of one step's travel so
-// that contact begins at every phase of the step grid.
+// Head-on collisions at 0.3 m/s along random directions, the start offset by a fraction of one step's travel
+// so that contact begins at every phase of the step grid.
 CollisionStats collisions(const std::string& integrator, double n, int per_case, Rng& rng) {
   CollisionStats out;
   int cases = 0;
@@ -72,16 +73,20 @@ CollisionStats collisions(const std::string& integrator, double n, int per_case,
         auto text = [&](double gap) {
           std::ostringstream t;
           t.precision(17);
-          t << header(integrator, n) << "[drive]\nenabled = false\ngravity = 0\n[contact]\nrestitution = " << e << "\n";
+          t << header(integrator, n)
+            << "[drive]\nenabled = false\ngravity = 0\n[contact]\nrestitution = " << e << "\n";
           const char* sp[2] = {"host", "intruder"};
           if (floor) {
-            t << "[[particle]]\nspecies = \"" << sp[sa] << "\"\nx = 0.1\nz = " << ra + gap << "\nvz = " << -v << "\n";
+            t << "[[particle]]\nspecies = \"" << sp[sa] << "\"\nx = 0.1\nz = " << ra + gap << "\nvz = " << -v
+              << "\n";
           } else {
             const double d = ra + rb + gap, nx = std::cos(th), nz = std::sin(th);
-            t << "[[particle]]\nspecies = \"" << sp[sa] << "\"\nx = " << 0.1 + 0.5 * d * nx << "\nz = " << 0.05 + 0.5 * d * nz
-              << "\nvx = " << -0.5 * v * nx << "\nvz = " << -0.5 * v * nz << "\n";
-            t << "[[particle]]\nspecies = \"" << sp[sb] << "\"\nx = " << 0.1 - 0.5 * d * nx << "\nz = " << 0.05 - 0.5 * d * nz
-              << "\nvx = " << 0.5 * v * nx << "\nvz = " << 0.5 * v * nz << "\n";
+            t << "[[particle]]\nspecies = \"" << sp[sa] << "\"\nx = " << 0.1 + 0.5 * d * nx
+              << "\nz = " << 0.05 + 0.5 * d * nz << "\nvx = " << -0.5 * v * nx << "\nvz = " << -0.5 * v * nz
+              << "\n";
+            t << "[[particle]]\nspecies = \"" << sp[sb] << "\"\nx = " << 0.1 - 0.5 * d * nx
+              << "\nz = " << 0.05 - 0.5 * d * nz << "\nvx = " << 0.5 * v * nx << "\nvz = " << 0.5 * v * nz
+              << "\n";
           }
           return t.str();
         };
@@ -145,7 +150,8 @@ struct BedStats {
 
 // A 10-layer bed 40 mm wide (200 hosts, one intruder) at Γ = 3.6, e = 0.9.
 BedStats bed(const std::string& integrator, double n, double seconds) {
-  dem::World w = world_of(header(integrator, n) + "[bed]\nhosts = 200\nwidth = 0.04\n[intruders]\ncount = 1\n");
+  dem::World w =
+      world_of(header(integrator, n) + "[bed]\nhosts = 200\nwidth = 0.04\n[intruders]\ncount = 1\n");
   const std::int64_t spc = w.params().steps_per_cycle();
   const auto cycles = static_cast<std::int64_t>(std::llround(seconds / w.params().period()));
   pipeline::Timeline tl;
@@ -164,7 +170,8 @@ BedStats bed(const std::string& integrator, double n, double seconds) {
         zc += m / w.total_mass() / 20;
         zi += p.z[big] / 20;
         if (sc.clock().slice != 0) return;
-        force.push_back((w.ledger().floor_impulse_z - last) / w.params().period() / (w.total_mass() * w.params().gravity));
+        force.push_back((w.ledger().floor_impulse_z - last) / w.params().period() /
+                        (w.total_mass() * w.params().gravity));
         last = w.ledger().floor_impulse_z;
         com.push_back(zc);
         intr.push_back(zi);
@@ -262,8 +269,8 @@ SweepResult sweep(const AccuracyOptions& o) {
     for (double n : ns) {
       Rng rng(1000 + static_cast<std::uint64_t>(n));
       Row r{in, n, collisions(in, n, per_case, rng), bed(in, n, seconds)};
-      std::fprintf(stderr, "  %s t_c/dt = %g: mean |Δe/e| %.2e, bed %.2f ns per particle-step\n", in.c_str(), n,
-                   r.c.mean_e_error[0], r.b.ns_per_particle_step);
+      std::fprintf(stderr, "  %s t_c/dt = %g: mean |Δe/e| %.2e, bed %.2f ns per particle-step\n", in.c_str(),
+                   n, r.c.mean_e_error[0], r.b.ns_per_particle_step);
       rows.push_back(r);
     }
   }
@@ -271,8 +278,10 @@ SweepResult sweep(const AccuracyOptions& o) {
   const Row& fine = rows[ns.size() - 1];
   nlohmann::json out = nlohmann::json::array();
   std::ostringstream md;
-  md << "| integrator | t_c/dt | mean \\|Δe/e\\| e=0.9 | mean \\|Δe/e\\| e=0.7 | worst \\|Δe/e\\| | \\|Δt_c/t_c\\| | max overlap/d | floor force/weight − 1 | "
-        "energy residual | Δ centre-of-mass height vs finest (µm) | Δ intruder height vs finest (µm) | ns/particle-step | "
+  md << "| integrator | t_c/dt | mean \\|Δe/e\\| e=0.9 | mean \\|Δe/e\\| e=0.7 | worst \\|Δe/e\\| | "
+        "\\|Δt_c/t_c\\| | max overlap/d | floor force/weight − 1 | "
+        "energy residual | Δ centre-of-mass height vs finest (µm) | Δ intruder height vs finest (µm) | "
+        "ns/particle-step | "
         "wall s per sim s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   // value ± error; a difference smaller than twice its error is marked as within the noise.
   auto pm = [](double v, double e, double scale, const char* fmt) {
@@ -309,36 +318,45 @@ SweepResult sweep(const AccuracyOptions& o) {
                    {"wall_seconds_per_sim_second", r.b.wall_per_sim_second},
                    {"bed_seconds", seconds}});
     char line[512];
-    std::snprintf(line, sizeof line, "| %s | %g | %.2e | %.2e | %.2e | %.2e | %.4f | %s | %.2e | %s | %s | %.2f | %.3f |\n",
+    std::snprintf(line, sizeof line,
+                  "| %s | %g | %.2e | %.2e | %.2e | %.2e | %.4f | %s | %.2e | %s | %s | %.2f | %.3f |\n",
                   r.integrator.c_str(), r.n, r.c.mean_e_error[0], r.c.mean_e_error[1], r.c.worst_e_error,
                   r.c.mean_tc_error, r.c.max_overlap,
-                  pm(r.b.force_ratio.mean - 1, r.b.force_ratio.error, 1, "%.1e ± %.1e").c_str(), r.b.energy_residual,
-                  pm(dcom, dcom_err, 1e6, "%.1f ± %.1f").c_str(), pm(dint, dint_err, 1e6, "%.0f ± %.0f").c_str(),
-                  r.b.ns_per_particle_step, r.b.wall_per_sim_second);
+                  pm(r.b.force_ratio.mean - 1, r.b.force_ratio.error, 1, "%.1e ± %.1e").c_str(),
+                  r.b.energy_residual, pm(dcom, dcom_err, 1e6, "%.1f ± %.1f").c_str(),
+                  pm(dint, dint_err, 1e6, "%.0f ± %.0f").c_str(), r.b.ns_per_particle_step,
+                  r.b.wall_per_sim_second);
     md << line;
   }
-  // Recommendation: the cheapest velocity-Verlet setting whose systematic errors are below what a paper-length
-  // run could resolve or what the inputs are known to: restitution (mean over contact phases, worst pair type)
-  // below 0.1 % at e = 0.9 and 0.5 % at e = 0.7 — an order below the ±1 % to which e of real grains is known —,
-  // energy bookkeeping closing to 0.5 %, and the bed's centre-of-mass height within 2σ of the finest setting.
-  // The intruder height is reported but not used: its correlation time (slow convection, seconds) exceeds these
-  // short runs, so its block error is only indicative.
+  // Recommendation: the cheapest velocity-Verlet setting whose systematic errors are below what a
+  // paper-length run could resolve or what the inputs are known to: restitution (mean over contact phases,
+  // worst pair type) below 0.1 % at e = 0.9 and 0.5 % at e = 0.7 — an order below the ±1 % to which e of real
+  // grains is known —, energy bookkeeping closing to 0.5 %, and the bed's centre-of-mass height within 2σ of
+  // the finest setting. The intruder height is reported but not used: its correlation time (slow convection,
+  // seconds) exceeds these short runs, so its block error is only indicative.
   const Row* pick = nullptr;
   for (const auto& r : rows) {
     if (r.integrator != "velocity_verlet") continue;
     const bool com_ok = std::fabs(r.b.com_height.mean - fine.b.com_height.mean) <
                         2 * std::hypot(r.b.com_height.error, fine.b.com_height.error);
-    if (r.c.mean_e_error[0] < 1e-3 && r.c.mean_e_error[1] < 5e-3 && std::fabs(r.b.energy_residual) < 5e-3 && com_ok) {
+    if (r.c.mean_e_error[0] < 1e-3 && r.c.mean_e_error[1] < 5e-3 && std::fabs(r.b.energy_residual) < 5e-3 &&
+        com_ok) {
       pick = &r;
       break;
     }
   }
-  md << "\nRecommended: " << (pick ? "velocity_verlet, t_c/dt = " + std::to_string(static_cast<int>(pick->n)) : "none met the criteria")
-     << " (cheapest setting with mean restitution error < 0.1 % at e = 0.9 and < 0.5 % at e = 0.7 for every pair type, "
-        "energy balance closing to 0.5 %, and centre-of-mass height within 2σ of velocity Verlet at t_c/dt = 200; the "
-        "intruder height's correlation time exceeds these runs, so its error is indicative only). Bed: 200 hosts, "
+  md << "\nRecommended: "
+     << (pick ? "velocity_verlet, t_c/dt = " + std::to_string(static_cast<int>(pick->n))
+              : "none met the criteria")
+     << " (cheapest setting with mean restitution error < 0.1 % at e = 0.9 and < 0.5 % at e = 0.7 for every "
+        "pair type, "
+        "energy balance closing to 0.5 %, and centre-of-mass height within 2σ of velocity Verlet at t_c/dt = "
+        "200; the "
+        "intruder height's correlation time exceeds these runs, so its error is indicative only). Bed: 200 "
+        "hosts, "
         "40 mm, one intruder, "
-     << seconds << " simulated s per setting; paper-length (2000 s) errors are √(" << seconds << "/2000) × these.\n";
+     << seconds << " simulated s per setting; paper-length (2000 s) errors are √(" << seconds
+     << "/2000) × these.\n";
   if (!o.plot.empty()) {
     std::vector<double> cost, err;
     for (const auto& r : rows) {
@@ -350,8 +368,8 @@ SweepResult sweep(const AccuracyOptions& o) {
   return {out, pick ? pick->n : 0.0, md.str()};
 }
 
-// The plan's data file: the quantities measured now replace theirs; with one quantity measured (--only halo or
-// force) the other's fit and rows are kept from FILE when it holds them for the same bed and blocks.
+// The plan's data file: the quantities measured now replace theirs; with one quantity measured (--only halo
+// or force) the other's fit and rows are kept from FILE when it holds them for the same bed and blocks.
 nlohmann::json merge_plan_data(const std::string& path, const nlohmann::json& now) {
   if (now["fits"].size() > 1 || !io::file_exists(path)) return now;
   const auto bytes = io::read_file(path);
@@ -362,8 +380,10 @@ nlohmann::json merge_plan_data(const std::string& path, const nlohmann::json& no
     b.erase("overrides");
     return b;
   };
-  if (bed(old) != bed(now) || old.value("block_cycles_by_level", nlohmann::json()) != now["block_cycles_by_level"])
-    throw Error(path + " holds a curve measured on another bed or with other blocks: measure both quantities "
+  if (bed(old) != bed(now) ||
+      old.value("block_cycles_by_level", nlohmann::json()) != now["block_cycles_by_level"])
+    throw Error(path +
+                " holds a curve measured on another bed or with other blocks: measure both quantities "
                 "(--only stats) or write to another file");
   nlohmann::json d = now;
   for (const char* q : {kHaloQuantity, kForceQuantity}) {
@@ -374,14 +394,16 @@ nlohmann::json merge_plan_data(const std::string& path, const nlohmann::json& no
       if (r.value("quantity", "") == q) d["rows"].push_back(r);
     for (const auto& t : old.value("targets", nlohmann::json::array()))
       if (t.value("quantity", "") == q) d["targets"].push_back(t);
-    d["measured_" + std::string(q)] = old.value("measured_" + std::string(q), old.value("measured", std::string()));
+    d["measured_" + std::string(q)] =
+        old.value("measured_" + std::string(q), old.value("measured", std::string()));
   }
   return d;
 }
 
 void write_plan_data(const std::string& path, nlohmann::json d) {
-  d["what"] = "standard error against simulated time, sigma(T) = sigma1 / sqrt(T): the curve vibrobed plan uses "
-              "(written by vibrobed bench accuracy --write-plan-data)";
+  d["what"] =
+      "standard error against simulated time, sigma(T) = sigma1 / sqrt(T): the curve vibrobed plan uses "
+      "(written by vibrobed bench accuracy --write-plan-data)";
   const std::string parent = std::filesystem::path(path).parent_path().string();
   if (!parent.empty()) io::make_dirs(parent);
   io::write_file_atomic(path, d.dump(2) + "\n");
@@ -398,11 +420,13 @@ void write_text(const std::string& path, const std::string& text) {
 int bench_accuracy(const AccuracyOptions& o) {
   // Every option is checked before minutes of simulation start.
   if (!o.only.empty() && o.only != "sweep" && o.only != "stats" && o.only != "halo" && o.only != "force")
-    throw Error("--only '" + o.only + "': choose sweep (integrators × time steps), stats (error against "
+    throw Error("--only '" + o.only +
+                "': choose sweep (integrators × time steps), stats (error against "
                 "simulated time), or one of its quantities, halo or force");
   const bool do_sweep = o.only.empty() || o.only == "sweep", do_stats = o.only != "sweep";
   if (!do_stats)
-    for (const auto& [flag, v] : {std::pair{"--stats-markdown", o.stats_markdown}, {"--stats-plot", o.stats_plot},
+    for (const auto& [flag, v] : {std::pair{"--stats-markdown", o.stats_markdown},
+                                  {"--stats-plot", o.stats_plot},
                                   {"--write-plan-data", o.plan_data}})
       if (!v.empty()) throw Error(std::string(flag) + " needs the statistics part: drop --only sweep");
   if (!do_stats && !o.sets.empty()) throw Error("--set applies to the statistics part: drop --only sweep");
@@ -414,8 +438,9 @@ int bench_accuracy(const AccuracyOptions& o) {
   if (!o.from_data.empty()) {
     if (!o.only.empty() || !o.markdown.empty() || !o.plot.empty() || !o.sets.empty() || o.quick ||
         o.stats_seconds > 0)
-      throw Error("--from-data simulates nothing: give it with --stats-markdown, --stats-plot and "
-                  "--write-plan-data only");
+      throw Error(
+          "--from-data simulates nothing: give it with --stats-markdown, --stats-plot and "
+          "--write-plan-data only");
     if (!io::file_exists(o.from_data)) throw Error("--from-data " + o.from_data + " does not exist");
     const auto bytes = io::read_file(o.from_data);
     const nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);

@@ -1,5 +1,5 @@
-// `vibrobed bench accuracy`, third axis: the standard error of the halo depth and of the cycle-averaged MD force
-// at 3–4 D against simulated time (bench_accuracy_stats.hpp).
+// `vibrobed bench accuracy`, third axis: the standard error of the halo depth and of the cycle-averaged MD
+// force at 3–4 D against simulated time (bench_accuracy_stats.hpp).
 #include "bench/bench_accuracy_stats.hpp"
 
 #include <algorithm>
@@ -7,17 +7,16 @@
 #include <cstdio>
 #include <ctime>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 
-#include <memory>
-
-#include "pipeline/resolved.hpp"
-#include "pipeline/schedule.hpp"
-#include "pipeline/trajectory.hpp"
 #include "core/error.hpp"
 #include "dem/world.hpp"
 #include "io/png.hpp"
+#include "pipeline/resolved.hpp"
+#include "pipeline/schedule.hpp"
+#include "pipeline/trajectory.hpp"
 #include "render/canvas.hpp"
 #include "render/plot.hpp"
 #include "scene/load.hpp"
@@ -28,9 +27,9 @@ namespace vb::bench {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kForceBin = 3;            // separation bin [3 D, 4 D)
-// Target errors whose cost the bench states (docs/ACCURACY.md): the ~−3 % halo to ±0.005 (a 6σ detection), the
-// force at 3–4 D (a few 0.01 W_I in the paper's Fig 5 inset) to ±0.01 W_I.
+constexpr int kForceBin = 3;  // separation bin [3 D, 4 D)
+// Target errors whose cost the bench states (docs/ACCURACY.md): the ~−3 % halo to ±0.005 (a 6σ detection),
+// the force at 3–4 D (a few 0.01 W_I in the paper's Fig 5 inset) to ±0.01 W_I.
 constexpr double kHaloTarget = 0.005, kForceTarget = 0.01;
 
 double cpu_now() {
@@ -39,10 +38,12 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
-// One bed measured as the runner measures it: settle undriven, settle_cycles driven, then every phase slice of
-// every measured cycle observed. Several accumulators see the same samples, with blocks of 1, 2, 4, … ×
+// One bed measured as the runner measures it: settle undriven, settle_cycles driven, then every phase slice
+// of every measured cycle observed. Several accumulators see the same samples, with blocks of 1, 2, 4, … ×
 // stats.block_cycles, so that the block length can be checked against the correlation time (block_plateau).
 class MeasuredBed {
  public:
@@ -124,7 +125,8 @@ StatsCurveRow make_row(const char* quantity, std::int64_t cycles, double period,
   return r;
 }
 
-scene::SceneDef bed_scene(std::vector<std::string> first, const std::vector<std::string>& user, int intruders) {
+scene::SceneDef bed_scene(std::vector<std::string> first, const std::vector<std::string>& user,
+                          int intruders) {
   for (const auto& s : user) first.push_back(s);
   first.push_back("intruders.count=" + std::to_string(intruders));
   scene::SceneDef s = scene::default_scene(first);
@@ -152,7 +154,9 @@ std::string fit_line(const char* name, const char* unit, const ErrorFit& f) {
   return o.str();
 }
 
-std::string cell(const char* fmt, double v) { return std::isfinite(v) ? format(fmt, v) : "–"; }
+std::string cell(const char* fmt, double v) {
+  return std::isfinite(v) ? format(fmt, v) : "–";
+}
 
 nlohmann::json fit_json(const ErrorFit& f, const char* unit, double max_seconds) {
   return {{"sigma1", num(f.sigma1)},
@@ -174,9 +178,9 @@ double longest(const StatsCurve& c, const char* q) {
 }
 
 // The σ₁ the plan uses: the 1/√T fit, unless the longest run's σ·√T lies above it by more than the fit's own
-// error — then the error still falls more slowly than 1/√T at the longest T (blocks or run not yet long against
-// the correlation time), and a longer run is better predicted by that longest point than by a fit that the
-// shorter points pull down.
+// error — then the error still falls more slowly than 1/√T at the longest T (blocks or run not yet long
+// against the correlation time), and a longer run is better predicted by that longest point than by a fit
+// that the shorter points pull down.
 struct PlanSigma {
   double sigma1 = kNaN;
   std::string rule;
@@ -184,11 +188,13 @@ struct PlanSigma {
 PlanSigma plan_sigma1(const StatsCurve& c, const char* q, const ErrorFit& f) {
   const StatsCurveRow* last = nullptr;
   for (const auto& r : c.rows)
-    if (r.quantity == q && std::isfinite(r.standard_error) && (!last || r.sim_seconds > last->sim_seconds)) last = &r;
+    if (r.quantity == q && std::isfinite(r.standard_error) && (!last || r.sim_seconds > last->sim_seconds))
+      last = &r;
   const double tail = last ? last->standard_error * std::sqrt(last->sim_seconds) : kNaN;
   if (std::isfinite(tail) && !(tail <= f.sigma1 * (1 + f.sigma1_rel_error)))
     return {tail, "sigma*sqrt(T) of the longest run (T = " + format("%.0f", last->sim_seconds) +
-                      " s), above the 1/sqrt(T) fit beyond its error: there the error still falls more slowly than 1/sqrt(T)"};
+                      " s), above the 1/sqrt(T) fit beyond its error: there the error still falls more "
+                      "slowly than 1/sqrt(T)"};
   return {f.sigma1, "the 1/sqrt(T) fit"};
 }
 
@@ -209,8 +215,9 @@ StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
   const std::int64_t min_cycles = o.min_blocks * c.block_cycles[0];
   if (max_cycles < min_cycles)
     throw Error("--stats-seconds " + format("%g", o.seconds) + " gives " + std::to_string(max_cycles) +
-                " cycles, fewer than " + std::to_string(o.min_blocks) + " blocks of stats.block_cycles = " +
-                std::to_string(c.block_cycles[0]) + ": raise --stats-seconds or lower stats.block_cycles (--set)");
+                " cycles, fewer than " + std::to_string(o.min_blocks) +
+                " blocks of stats.block_cycles = " + std::to_string(c.block_cycles[0]) +
+                ": raise --stats-seconds or lower stats.block_cycles (--set)");
   // Doubling T down from the longest while the shortest still holds min_blocks blocks (at most 10 points).
   std::vector<std::int64_t> cycles;
   for (int k = 0; k < 10; ++k) {
@@ -236,7 +243,8 @@ StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
 
   auto progress = [&](const StatsCurveRow& r) {
     if (!o.progress) return;
-    std::fprintf(stderr, "  %s T = %.1f s: %.4f ± %.4f (%s blocks of %lld cycles; by level:", r.quantity.c_str(),
+    std::fprintf(stderr,
+                 "  %s T = %.1f s: %.4f ± %.4f (%s blocks of %lld cycles; by level:", r.quantity.c_str(),
                  r.sim_seconds, r.value, r.standard_error, r.plateau ? "plateau at" : "no plateau,",
                  static_cast<long long>(r.block_cycles));
     for (double e : r.errors) std::fprintf(stderr, " %.4f", e);
@@ -278,8 +286,8 @@ StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
     // force needs none of them, the memory stays small).
     std::ostringstream pos;
     pos.precision(10);
-    pos << "intruders.positions=[[" << 0.5 * W - 1.75 * D << "," << 2 * D << "],[" << 0.5 * W + 1.75 * D << ","
-        << 2 * D << "]]";
+    pos << "intruders.positions=[[" << 0.5 * W - 1.75 * D << "," << 2 * D << "],[" << 0.5 * W + 1.75 * D
+        << "," << 2 * D << "]]";
     std::vector<std::string> two = first;
     two.push_back(pos.str());
     two.push_back("stats.max_separation=" + format("%.10g", (kForceBin + 1) * D));
@@ -302,7 +310,8 @@ StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
         errors.push_back(f->error[kForceBin]);
         if (l == 0) value = f->value[kForceBin], share = occ->value[kForceBin];
       }
-      StatsCurveRow r = make_row(kForceQuantity, n, bed.period(), value, errors, c.block_cycles, o.min_blocks);
+      StatsCurveRow r =
+          make_row(kForceQuantity, n, bed.period(), value, errors, c.block_cycles, o.min_blocks);
       const stats::Estimate e = bed.set(0).pair()->force().estimate(g, 0);
       r.samples = e.samples;
       r.n_effective = e.n_effective;
@@ -419,8 +428,8 @@ StatsCurve statistics_from_json(const nlohmann::json& j) {
     x.error_from_run = d(r, "error_from_run");
     c.rows.push_back(x);
   }
-  // The fits are derived from the rows: refitted here, so that a file written by an older bench reads the same
-  // as a fresh measurement.
+  // The fits are derived from the rows: refitted here, so that a file written by an older bench reads the
+  // same as a fresh measurement.
   auto fit = [&](const char* q, ErrorFit& f, bool& lower, StatsCurveCost& k) {
     if (!j["fits"].contains(q)) return;
     std::vector<ErrorPoint> all, confirmed;
@@ -446,7 +455,8 @@ StatsCurve statistics_from_json(const nlohmann::json& j) {
 std::string statistics_markdown(const StatsCurve& c) {
   const double f_hz = c.bed.value("frequency_hz", 30.0);
   std::ostringstream md;
-  md << "| quantity | T (s) | value | standard error | of which the run alone | σ·√T (√s) | block (s) | blocks | "
+  md << "| quantity | T (s) | value | standard error | of which the run alone | σ·√T (√s) | block (s) | "
+        "blocks | "
         "error by block length (";
   for (std::size_t l = 0; l < c.block_cycles.size(); ++l)
     md << (l ? ", " : "") << format("%.2g", c.block_cycles[l] / f_hz) << " s";
@@ -466,12 +476,14 @@ std::string statistics_markdown(const StatsCurve& c) {
                   cell("%.3f", r.bin_share).c_str());
     md << line;
   }
-  md << "\nFits to the points whose block length reached a plateau (log–log, weights 2(B − 1) for B blocks; one "
+  md << "\nFits to the points whose block length reached a plateau (log–log, weights 2(B − 1) for B blocks; "
+        "one "
         "run per quantity, so the points are nested and the errors formal):\n";
   auto caveat = [](bool lower) {
     return lower ? " — no point reached a plateau: a lower bound, fitted to all points" : "";
   };
-  if (c.halo.points > 0) md << "- " << fit_line("halo depth", "", c.halo) << caveat(c.halo_lower_bound) << "\n";
+  if (c.halo.points > 0)
+    md << "- " << fit_line("halo depth", "", c.halo) << caveat(c.halo_lower_bound) << "\n";
   if (c.force.points > 0)
     md << "- " << fit_line("MD force at 3–4 D", "W_I", c.force) << caveat(c.force_lower_bound)
        << "; the intruders (started 3.5 D apart) spent " << format("%.3f", c.force_bin_share)
@@ -497,11 +509,13 @@ std::string statistics_markdown(const StatsCurve& c) {
        << format("%.1f", c.force_cost.cpu_per_sim_second()) << " s per simulated s, "
        << format("%.1f", c.force_cost.ns_per_particle_step) << " ns per particle-step)\n";
   }
-  md << "\nBed: " << c.bed.value("hosts", 0) << " hosts, " << c.bed.value("width_m", 0.0) << " m, Γ = "
-     << c.bed.value("gamma", 0.0) << ", e = " << c.bed.value("restitution", 0.0) << ", "
+  md << "\nBed: " << c.bed.value("hosts", 0) << " hosts, " << c.bed.value("width_m", 0.0)
+     << " m, Γ = " << c.bed.value("gamma", 0.0) << ", e = " << c.bed.value("restitution", 0.0) << ", "
      << c.bed.value("integrator", std::string()) << " at t_c/dt = " << c.bed.value("tc_over_dt", 0.0)
-     << ". The standard error is the block-average error at the block length where doubling it no longer raises "
-        "the error beyond twice its noise (the rule of core/block_error.hpp), from accumulators with blocks of ";
+     << ". The standard error is the block-average error at the block length where doubling it no longer "
+        "raises "
+        "the error beyond twice its noise (the rule of core/block_error.hpp), from accumulators with blocks "
+        "of ";
   for (std::size_t l = 0; l < c.block_cycles.size(); ++l) md << (l ? ", " : "") << c.block_cycles[l];
   md << " cycles fed the same samples.\n";
   return md.str();
@@ -565,8 +579,8 @@ void plot_statistics_curve(const std::string& path, const StatsCurve& c) {
   const auto [y0, y1] = render::curves_y_range(curves, 0.1, false);
   ax.y0 = y0;
   ax.y1 = y1 + 0.25 * (y1 - y0);  // room for the legend above the points
-  ax.xlabel = "log10 simulated time T [s] (paper bed, " + c.bed.value("integrator", std::string()) + ", t_c/dt = " +
-              format("%g", c.bed.value("tc_over_dt", 0.0)) + ")";
+  ax.xlabel = "log10 simulated time T [s] (paper bed, " + c.bed.value("integrator", std::string()) +
+              ", t_c/dt = " + format("%g", c.bed.value("tc_over_dt", 0.0)) + ")";
   ax.ylabel = "log10 standard error";
   ax.title = "vibrobed bench accuracy: statistical error against simulated time";
   ax.zero_line = false;

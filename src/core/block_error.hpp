@@ -1,9 +1,9 @@
 #pragma once
 // Standard error of the mean of a correlated series by block averaging (Flyvbjerg & Petersen 1989): average
-// neighbouring values pairwise, level after level; the naive error of the blocked series grows until blocks are
-// longer than the correlation time and then plateaus. We report the estimate where the next level no longer rises
-// by more than twice its own noise (among levels with at least `min_blocks` blocks; the last level if none), and
-// the effective number of independent samples it implies.
+// neighbouring values pairwise, level after level; the naive error of the blocked series grows until blocks
+// are longer than the correlation time and then plateaus. We report the estimate where the next level no
+// longer rises by more than twice its own noise (among levels with at least `min_blocks` blocks; the last
+// level if none), and the effective number of independent samples it implies.
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -12,8 +12,8 @@ namespace vb {
 
 struct MeanError {
   double mean = 0;
-  double error = 0;          // standard error of the mean
-  double n_effective = 0;    // N · var / (N · error²): independent samples the error corresponds to
+  double error = 0;        // standard error of the mean
+  double n_effective = 0;  // N · var / (N · error²): independent samples the error corresponds to
   std::size_t n = 0;
 };
 

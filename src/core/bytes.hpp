@@ -37,7 +37,8 @@ class ByteWriter {
 
 class ByteReader {
  public:
-  ByteReader(const unsigned char* data, std::size_t n, std::string what) : p_(data), n_(n), what_(std::move(what)) {}
+  ByteReader(const unsigned char* data, std::size_t n, std::string what)
+      : p_(data), n_(n), what_(std::move(what)) {}
   template <class T>
   T get() {
     static_assert(std::is_trivially_copyable_v<T>);

@@ -1,7 +1,8 @@
 #pragma once
-// Field: an analysed result as an n-dimensional array with physical axes, units and a standard error per entry.
-// The contract between `stats` (which makes Fields), `io` (which writes and reads them as NPY + index.json) and
-// `render` (which draws them). Maps are [slice][z][x]; phase series are [slice] or [bin][slice].
+// Field: an analysed result as an n-dimensional array with physical axes, units and a standard error per
+// entry. The contract between `stats` (which makes Fields), `io` (which writes and reads them as NPY +
+// index.json) and `render` (which draws them). Maps are [slice][z][x]; phase series are [slice] or
+// [bin][slice].
 #include <cstddef>
 #include <map>
 #include <string>
@@ -18,9 +19,9 @@ struct Axis {
 };
 
 struct Field {
-  std::string name;   // file stem, e.g. "dn1"
-  std::string label;  // for plots, e.g. "Δn₁"
-  std::string units;  // e.g. "hosts per pixel"
+  std::string name;                  // file stem, e.g. "dn1"
+  std::string label;                 // for plots, e.g. "Δn₁"
+  std::string units;                 // e.g. "hosts per pixel"
   std::vector<Axis> axes;            // outermost first
   std::vector<double> value, error;  // row-major; error empty or the same size as value
   double samples = 0;                // samples averaged into each entry (per slice where it varies: the mean)

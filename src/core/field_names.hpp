@@ -1,7 +1,8 @@
 #pragma once
-// The field vocabulary: what a field's name says (quantity, Δ, intruder frame, separation bin), what an output
-// naming it needs from a run, which names the analysis writes, and the default separation bin. The plan, the
-// analysis's consumers (figures, movies, exports) and the viewer all read names through this one place.
+// The field vocabulary: what a field's name says (quantity, Δ, intruder frame, separation bin), what an
+// output naming it needs from a run, which names the analysis writes, and the default separation bin. The
+// plan, the analysis's consumers (figures, movies, exports) and the viewer all read names through this one
+// place.
 //
 // Maps [slice, z, x]: [d]{n,k,p}{0,1,2}[_b<K>] — n̄ (hosts per pixel), K̄ (µJ per pixel), P (EOS), Δ: against
 // the no-intruder reference's x-averaged profile; 0: lab frame (the reference itself), 1: relative to the

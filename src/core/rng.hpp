@@ -1,8 +1,8 @@
 #pragma once
 // A specified engine (xoshiro256**, seeded through splitmix64) with our own distributions, so that the same
 // seed gives the same numbers with every standard library.
-#include <cstdint>
 #include <array>
+#include <cstdint>
 
 namespace vb {
 

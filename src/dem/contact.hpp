@@ -1,9 +1,9 @@
 #pragma once
 // Normal linear spring-dashpot contact law as small pure functions (PHYSICS.md §2).
 //
-// Derivation: for the relative coordinate of a pair, m_eff δ'' = −k δ − γ δ' while in contact (force unclipped).
-// With ω0² = k/m_eff and β = γ/(2 m_eff) the solution is a damped oscillation of frequency
-// ω_d = √(ω0² − β²); contact ends after half a period, t_c = π/ω_d, and the outgoing speed is the incoming one
+// Derivation: for the relative coordinate of a pair, m_eff δ'' = −k δ − γ δ' while in contact (force
+// unclipped). With ω0² = k/m_eff and β = γ/(2 m_eff) the solution is a damped oscillation of frequency ω_d =
+// √(ω0² − β²); contact ends after half a period, t_c = π/ω_d, and the outgoing speed is the incoming one
 // times e = exp(−β t_c). Solving for γ given e:  γ = −2 ln(e) √(m_eff k) / √(π² + ln² e).
 // Because γ depends on m_eff, each pair type needs its own γ to have the same e.
 #include <cmath>
@@ -12,10 +12,10 @@
 namespace vb::dem {
 
 struct PairCoeffs {
-  double stiffness = 0;  // N/m
-  double damping = 0;    // kg/s (γ)
-  double m_eff = 0;      // kg
-  double restitution = 0;  // e implied by (k, γ, m_eff); 0 if overdamped
+  double stiffness = 0;     // N/m
+  double damping = 0;       // kg/s (γ)
+  double m_eff = 0;         // kg
+  double restitution = 0;   // e implied by (k, γ, m_eff); 0 if overdamped
   double contact_time = 0;  // s, t_c; infinite if overdamped
   double inv_dmin = 0;      // 1/m, 1 / (smaller diameter of the pair), for overlap ratios
 };
@@ -27,9 +27,13 @@ inline double damping_for_restitution(double e, double m_eff, double k) {
 }
 
 // Critical damping 2√(k m_eff): at or above it a pair never separates by itself (overdamped).
-inline double critical_damping(double m_eff, double k) { return 2.0 * std::sqrt(k * m_eff); }
+inline double critical_damping(double m_eff, double k) {
+  return 2.0 * std::sqrt(k * m_eff);
+}
 
-inline bool overdamped(double gamma, double m_eff, double k) { return gamma >= critical_damping(m_eff, k); }
+inline bool overdamped(double gamma, double m_eff, double k) {
+  return gamma >= critical_damping(m_eff, k);
+}
 
 // t_c = π / √(k/m_eff − (γ/2m_eff)²); +inf when overdamped.
 inline double contact_time(double gamma, double m_eff, double k) {
@@ -83,7 +87,8 @@ inline ContactGeometry contact_geometry(double dx, double dz, double rs) {
 }
 
 // Normal force magnitude along n (positive = repulsive) for overlap δ (m) and normal approach
-// v_n = (v_i − v_j)·n (m/s, negative when approaching). Unclipped by default: the closed form above assumes it.
+// v_n = (v_i − v_j)·n (m/s, negative when approaching). Unclipped by default: the closed form above assumes
+// it.
 inline double normal_force(double overlap, double vn, double k, double gamma, bool clip_tensile) {
   const double f = k * overlap - gamma * vn;
   return (clip_tensile && f < 0.0) ? 0.0 : f;

@@ -1,6 +1,7 @@
-// Gear's sixth-value (fifth-order) predictor–corrector for x'' = a(x, x'), the classic integrator of granular DEM
-// (Allen & Tildesley, Computer Simulation of Liquids, app. E; Pöschel & Schwager, Computational Granular
-// Dynamics, ch. 2). State per coordinate: scaled derivatives r_k = dt^k/k! x^(k), k = 0..5 (r0 = x, r1 = v dt).
+// Gear's sixth-value (fifth-order) predictor–corrector for x'' = a(x, x'), the classic integrator of granular
+// DEM (Allen & Tildesley, Computer Simulation of Liquids, app. E; Pöschel & Schwager, Computational Granular
+// Dynamics, ch. 2). State per coordinate: scaled derivatives r_k = dt^k/k! x^(k), k = 0..5 (r0 = x, r1 = v
+// dt).
 //   predict:  r_k ← Σ_{j≥k} C(j, k) r_j             (Taylor step, Pascal's triangle)
 //   evaluate: a at the predicted x and v;  Δ = a dt²/2 − r2
 //   correct:  r_k ← r_k + c_k Δ,  c = (3/20, 251/360, 1, 11/18, 1/6, 1/60)

@@ -1,8 +1,8 @@
 #pragma once
 // Verlet list with a skin, built from a cell list of host-sized cells. Particles no larger than species 0
-// ("small") live in the cells; the few large ones (intruders) search the cells around themselves and each other
-// directly, so they never inflate the cell size. The list stays valid while no particle has moved more than
-// skin/2 since the build.
+// ("small") live in the cells; the few large ones (intruders) search the cells around themselves and each
+// other directly, so they never inflate the cell size. The list stays valid while no particle has moved more
+// than skin/2 since the build.
 #include <cstdint>
 #include <vector>
 

@@ -9,9 +9,9 @@
 namespace vb::dem {
 
 // Time integrators. Velocity Verlet (second order, damping on the half-step velocity) is the default. Gear's
-// fifth-order predictor–corrector, the classic of granular DEM, is kept for the accuracy study (`vibrobed bench
-// accuracy`). (Symplectic Euler is not offered: with damping on the half-step velocity it produces the same
-// positions as velocity Verlet, only reporting velocities half a step late.)
+// fifth-order predictor–corrector, the classic of granular DEM, is kept for the accuracy study (`vibrobed
+// bench accuracy`). (Symplectic Euler is not offered: with damping on the half-step velocity it produces the
+// same positions as velocity Verlet, only reporting velocities half a step late.)
 enum class Integrator : std::uint8_t { VelocityVerlet, Gear5 };
 
 struct Species {
@@ -21,13 +21,13 @@ struct Species {
 };
 
 struct WorldParams {
-  std::vector<Species> species;    // 0 = host; larger species are searched separately (see NeighborList)
-  std::vector<PairCoeffs> pair;    // species.size()² entries, symmetric, index a * S + b
-  std::vector<PairCoeffs> floor;   // one per species (the floor has infinite mass: m_eff = m)
-  double width = 0;                // m, periodic in x
-  double gravity = 0;              // m/s², acts along −z; 0 switches it off
-  double amplitude = 0;            // m, floor z_b(t) = −A cos(ωt); 0 when the drive is off
-  double omega = 0;                // rad/s
+  std::vector<Species> species;      // 0 = host; larger species are searched separately (see NeighborList)
+  std::vector<PairCoeffs> pair;      // species.size()² entries, symmetric, index a * S + b
+  std::vector<PairCoeffs> floor;     // one per species (the floor has infinite mass: m_eff = m)
+  double width = 0;                  // m, periodic in x
+  double gravity = 0;                // m/s², acts along −z; 0 switches it off
+  double amplitude = 0;              // m, floor z_b(t) = −A cos(ωt); 0 when the drive is off
+  double omega = 0;                  // rad/s
   std::int64_t steps_per_slice = 1;  // m: dt = T / (slices_per_cycle · m)
   int slices_per_cycle = 20;
   double dt = 0;                   // s

@@ -9,10 +9,10 @@
 namespace vb::dem {
 
 struct Particles {
-  std::vector<double> x, z;    // m; x in [0, W)
-  std::vector<double> vx, vz;  // m/s
-  std::vector<double> ax, az;  // m/s², acceleration at the current positions
-  std::vector<double> radius;  // m
+  std::vector<double> x, z;      // m; x in [0, W)
+  std::vector<double> vx, vz;    // m/s
+  std::vector<double> ax, az;    // m/s², acceleration at the current positions
+  std::vector<double> radius;    // m
   std::vector<double> inv_mass;  // 1/kg
   std::vector<double> mass;      // kg
   std::vector<std::uint8_t> species;

@@ -27,7 +27,8 @@ World::World(const WorldParams& params, const std::vector<ParticleInit>& init) :
   for (std::size_t i = 0; i < n; ++i) {
     const auto& q = init[i];
     if (q.species < 0 || q.species >= params_.species_count())
-      throw Error("world: particle " + std::to_string(i) + " has unknown species " + std::to_string(q.species));
+      throw Error("world: particle " + std::to_string(i) + " has unknown species " +
+                  std::to_string(q.species));
     const Species& sp = params_.species[q.species];
     double x = std::fmod(q.x, params_.width);
     if (x < 0) x += params_.width;
@@ -65,7 +66,8 @@ void World::prime() {
     const double ov = p_.radius[i] - (p_.z[i] - zb);
     if (ov > 0) {
       const PairCoeffs& c = params_.floor[p_.species[i]];
-      p_.az[i] += normal_force(ov, p_.vz[i] - vb, c.stiffness, c.damping, params_.clip_tensile) * p_.inv_mass[i];
+      p_.az[i] +=
+          normal_force(ov, p_.vz[i] - vb, c.stiffness, c.damping, params_.clip_tensile) * p_.inv_mass[i];
     }
   }
   pair_forces();
@@ -253,12 +255,13 @@ void World::overlap_guard_failed() const {
     what = "particle " + std::to_string(i) + " is below the floor (z=" + fmt(p_.z[i]) + " m, floor at " +
            fmt(floor_z_) + " m)";
   else if (worst_j_ < 0)
-    what = "particle " + std::to_string(i) + " overlaps the floor by " + fmt(step_worst_) + " of its diameter";
+    what =
+        "particle " + std::to_string(i) + " overlaps the floor by " + fmt(step_worst_) + " of its diameter";
   else
     what = "particles " + std::to_string(i) + " and " + std::to_string(worst_j_) + " overlap by " +
            fmt(step_worst_) + " of the smaller diameter";
-  throw GuardError("guard: at step " + std::to_string(step_) + " " + what + ", above the bound run.max_overlap = " +
-                   fmt(params_.max_overlap_ratio) +
+  throw GuardError("guard: at step " + std::to_string(step_) + " " + what +
+                   ", above the bound run.max_overlap = " + fmt(params_.max_overlap_ratio) +
                    ". The time step is too coarse or the stiffness too low for these speeds: raise "
                    "run.tc_over_dt or contact.stiffness");
 }
@@ -289,7 +292,8 @@ double World::energy() const {
   double e = 0;
   const double w = params_.width;
   for (Index i = 0; i < p_.size(); ++i) {
-    e += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vz[i] * p_.vz[i]) + p_.mass[i] * params_.gravity * p_.z[i];
+    e += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vz[i] * p_.vz[i]) +
+         p_.mass[i] * params_.gravity * p_.z[i];
     const double ov = p_.radius[i] - (p_.z[i] - floor_z_);
     if (ov > 0) e += 0.5 * params_.floor[p_.species[i]].stiffness * ov * ov;
   }
@@ -329,7 +333,8 @@ double World::total_mass() const {
 
 std::uint64_t World::state_hash() const {
   Hasher h;
-  for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) h.bytes(v->data(), v->size() * sizeof(double));
+  for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az})
+    h.bytes(v->data(), v->size() * sizeof(double));
   h.value(step_);
   h.value(drive_origin_);
   return h.digest();
@@ -355,7 +360,8 @@ void World::save_state(ByteWriter& w) const {
 void World::load_state(ByteReader& r) {
   if (r.get<std::uint32_t>() != 2) r.fail("unknown world state version (made by another vibrobed version)");
   near_left_ = 0;
-  if (r.get_vec<std::uint8_t>() != p_.species) r.fail("the particles do not match this scene (count or species)");
+  if (r.get_vec<std::uint8_t>() != p_.species)
+    r.fail("the particles do not match this scene (count or species)");
   for (auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) {
     *v = r.get_vec<double>();
     if (v->size() != p_.species.size()) r.fail("particle array of the wrong length");
@@ -374,8 +380,8 @@ void World::load_state(ByteReader& r) {
   const auto n = static_cast<Index>(p_.species.size());
   for (const PairList* l : {&nl_.small_pairs(), &nl_.large_pairs()})
     for (std::size_t q = 0; q < l->size(); ++q)
-      if (l->i[q] < 0 || l->i[q] >= n || l->j[q] < 0 || l->j[q] >= n ||
-          l->type[q] >= params_.pair.size() || l->slot[q] >= static_cast<std::int32_t>(impulse_x_.size()))
+      if (l->i[q] < 0 || l->i[q] >= n || l->j[q] < 0 || l->j[q] >= n || l->type[q] >= params_.pair.size() ||
+          l->slot[q] >= static_cast<std::int32_t>(impulse_x_.size()))
         r.fail("pair list refers to particles that do not exist");
   if (nl_.x0().size() != p_.species.size() || nl_.z0().size() != p_.species.size())
     r.fail("neighbour reference positions of the wrong length");

@@ -46,7 +46,7 @@ class GuardError : public Error {
 };
 
 struct WorstOverlap {
-  double ratio = 0;  // overlap / smaller diameter
+  double ratio = 0;      // overlap / smaller diameter
   Index i = -1, j = -1;  // j = −1: the floor
   std::int64_t step = 0;
 };

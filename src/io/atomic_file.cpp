@@ -25,7 +25,8 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
       const std::string why = std::strerror(errno);
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw Error("cannot write " + tmp + ": " + why + " (disk full?); the previous " + path + " is untouched");
+      throw Error("cannot write " + tmp + ": " + why + " (disk full?); the previous " + path +
+                  " is untouched");
     }
     off += static_cast<std::size_t>(w);
   }
@@ -69,7 +70,9 @@ void remove_stale_temporaries(const std::string& folder) {
   }
 }
 
-bool file_exists(const std::string& path) { return std::filesystem::exists(path); }
+bool file_exists(const std::string& path) {
+  return std::filesystem::exists(path);
+}
 
 bool same_file(const std::string& a, const std::string& b) {
   std::error_code ec;

@@ -44,8 +44,9 @@ Checkpoint decode_checkpoint(const std::vector<unsigned char>& bytes, const std:
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
   if (hash_bytes(bytes.data(), bytes.size() - 8) != stored)
-    throw Error(where + " is corrupt (checksum mismatch): it was truncated or damaged; it is left as it is. "
-                        "Start a new run in another --out folder, or restore the file from a copy");
+    throw Error(where +
+                " is corrupt (checksum mismatch): it was truncated or damaged; it is left as it is. "
+                "Start a new run in another --out folder, or restore the file from a copy");
   ByteReader r(bytes.data(), bytes.size() - 8, where);
   for (int i = 0; i < 8; ++i) r.get<char>();
   const auto format = r.get<std::uint32_t>();
@@ -66,8 +67,12 @@ Checkpoint decode_checkpoint(const std::vector<unsigned char>& bytes, const std:
   return c;
 }
 
-void write_checkpoint(const std::string& path, const Checkpoint& c) { write_file_atomic(path, encode_checkpoint(c)); }
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  write_file_atomic(path, encode_checkpoint(c));
+}
 
-Checkpoint read_checkpoint(const std::string& path) { return decode_checkpoint(read_file(path), path); }
+Checkpoint read_checkpoint(const std::string& path) {
+  return decode_checkpoint(read_file(path), path);
+}
 
 }  // namespace vb::io

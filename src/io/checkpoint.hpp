@@ -1,9 +1,9 @@
 #pragma once
-// Versioned, checksummed checkpoint container: named sections of bytes (world state, run bookkeeping, and later
-// accumulators), tagged with the physics hash of the scene that made it.
+// Versioned, checksummed checkpoint container: named sections of bytes (world state, run bookkeeping, and
+// later accumulators), tagged with the physics hash of the scene that made it.
 //
-// Layout (little endian): "VIBROBED" | u32 format | u64 physics hash | u64 payload bytes | payload | u64 FNV-1a
-// of everything before it. Payload: u32 section count, then per section: name, u64 length, bytes.
+// Layout (little endian): "VIBROBED" | u32 format | u64 physics hash | u64 payload bytes | payload | u64
+// FNV-1a of everything before it. Payload: u32 section count, then per section: name, u64 length, bytes.
 #include <cstdint>
 #include <string>
 #include <utility>

@@ -10,10 +10,13 @@
 
 namespace vb::io {
 
-std::vector<unsigned char> encode_npy(const std::vector<double>& data, const std::vector<std::size_t>& shape) {
+std::vector<unsigned char> encode_npy(const std::vector<double>& data,
+                                      const std::vector<std::size_t>& shape) {
   std::ostringstream h;
   h << "{'descr': '<f8', 'fortran_order': False, 'shape': (";
-  for (std::size_t i = 0; i < shape.size(); ++i) h << shape[i] << (shape.size() == 1 || i + 1 < shape.size() ? "," : "") << (i + 1 < shape.size() ? " " : "");
+  for (std::size_t i = 0; i < shape.size(); ++i)
+    h << shape[i] << (shape.size() == 1 || i + 1 < shape.size() ? "," : "")
+      << (i + 1 < shape.size() ? " " : "");
   h << "), }";
   std::string header = h.str();
   // Pad so that magic (6) + version (2) + length (2) + header is a multiple of 64, ending in '\n'.
@@ -87,10 +90,16 @@ void write_fields(const std::string& dir, const std::vector<Field>& fields, cons
   for (const auto& f : fields) {
     if (f.value.size() != f.size()) throw Error("field " + f.name + ": value size does not match its axes");
     write_file_atomic(fdir + "/" + f.name + ".npy", encode_npy(f.value, f.shape()));
-    nlohmann::json e = {{"name", f.name}, {"label", f.label}, {"units", f.units}, {"file", f.name + ".npy"},
-                        {"shape", f.shape()}, {"samples", f.samples}, {"n_effective", f.n_effective}};
+    nlohmann::json e = {{"name", f.name},
+                        {"label", f.label},
+                        {"units", f.units},
+                        {"file", f.name + ".npy"},
+                        {"shape", f.shape()},
+                        {"samples", f.samples},
+                        {"n_effective", f.n_effective}};
     if (!f.error.empty()) {
-      if (f.error.size() != f.value.size()) throw Error("field " + f.name + ": error size differs from value size");
+      if (f.error.size() != f.value.size())
+        throw Error("field " + f.name + ": error size differs from value size");
       write_file_atomic(fdir + "/" + f.name + ".err.npy", encode_npy(f.error, f.shape()));
       e["error_file"] = f.name + ".err.npy";
     }

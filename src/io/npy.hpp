@@ -23,7 +23,8 @@ void write_fields(const std::string& dir, const std::vector<Field>& fields,
 // an unknown field before copying anything.
 std::vector<std::string> copy_fields(const std::string& from_dir, const std::string& to,
                                      const std::vector<std::string>& names);
-// Reads DIR/fields/index.json and the arrays it names; throws vb::Error naming a missing or inconsistent file.
+// Reads DIR/fields/index.json and the arrays it names; throws vb::Error naming a missing or inconsistent
+// file.
 std::vector<Field> read_fields(const std::string& dir);
 
 }  // namespace vb::io

@@ -101,10 +101,12 @@ void write_lammps_frame(std::ostream& out, const ParticleSnapshot& s) {
     r_min = i == 0 ? s.radius[i] : std::min(r_min, s.radius[i]);
   }
   const double slab = r_min > 0 ? r_min : 0.5e-3;
-  // x periodic; the bed's height is y (fixed boundaries from the floor up to the highest particle's top); z is a
-  // thin slab around the disks' plane.
-  out << "ITEM: TIME\n" << num(s.time) << "\nITEM: TIMESTEP\n" << s.step << "\nITEM: NUMBER OF ATOMS\n" << n
-      << "\nITEM: BOX BOUNDS pp ff pp\n0 " << num(s.width) << '\n'
+  // x periodic; the bed's height is y (fixed boundaries from the floor up to the highest particle's top); z
+  // is a thin slab around the disks' plane.
+  out << "ITEM: TIME\n"
+      << num(s.time) << "\nITEM: TIMESTEP\n"
+      << s.step << "\nITEM: NUMBER OF ATOMS\n"
+      << n << "\nITEM: BOX BOUNDS pp ff pp\n0 " << num(s.width) << '\n'
       << num(s.floor_z) << ' ' << num(top_m) << '\n'
       << num(-slab) << ' ' << num(slab) << "\nITEM: ATOMS id type x y z vx vy vz radius\n";
   for (std::size_t i = 0; i < n; ++i)

@@ -1,7 +1,7 @@
 #pragma once
-// Particle snapshots for other tools: VTK PolyData (.vtp per snapshot, binary appended data by default; a .pvd
-// time index) for ParaView, and LAMMPS dump text for OVITO and LAMMPS's read_dump. The bed's plane is written
-// as x–y (z → y). One time origin for both: the drive's start (drive step 0, t = 0).
+// Particle snapshots for other tools: VTK PolyData (.vtp per snapshot, binary appended data by default; a
+// .pvd time index) for ParaView, and LAMMPS dump text for OVITO and LAMMPS's read_dump. The bed's plane is
+// written as x–y (z → y). One time origin for both: the drive's start (drive step 0, t = 0).
 #include <cstdint>
 #include <ostream>
 #include <span>
@@ -20,9 +20,9 @@ struct ParticleSnapshot {
   std::span<const std::uint8_t> species;
 };
 
-// PolyData with point arrays id (1-based, as in the dump), radius, velocity, species and field data TIME, step
-// and floor_z. binary: the arrays as raw appended little-endian data (exact, compact); else ascii with 17
-// significant digits.
+// PolyData with point arrays id (1-based, as in the dump), radius, velocity, species and field data TIME,
+// step and floor_z. binary: the arrays as raw appended little-endian data (exact, compact); else ascii with
+// 17 significant digits.
 void write_vtp(std::ostream& out, const ParticleSnapshot& s, bool binary);
 // One dump frame: ITEM: TIME (the drive's time), ITEM: TIMESTEP (the drive step), the box (x periodic from 0
 // to W; y from the floor up to the highest particle's top; z a thin slab of one host radius each side, the

@@ -26,10 +26,12 @@ struct Key {
   std::string section, key, unit, range, doc;
   std::function<void(T&, const toml::node&, const std::string& where)> read;
   std::function<void(const T&, toml::table&)> write;  // inserts `key` into the section's table (or not)
-  bool physics = true;  // scene keys: part of the physics hash
+  bool physics = true;                                // scene keys: part of the physics hash
 };
 
-[[noreturn]] inline void bad(const std::string& where, const std::string& why) { throw Error(where + " " + why); }
+[[noreturn]] inline void bad(const std::string& where, const std::string& why) {
+  throw Error(where + " " + why);
+}
 
 inline std::string type_of(const toml::node& n) {
   return n.is_string()    ? "a string"
@@ -53,11 +55,13 @@ inline std::string range_text(double lo, double hi, bool lo_open) {
 inline double read_ranged(const toml::node& n, const std::string& where, double lo, double hi, bool lo_open) {
   const double v = read_number(n, where);
   const bool ok = lo_open ? (v > lo && v <= hi) : (v >= lo && v <= hi);
-  if (!ok) bad(where, "= " + format_number(v, 17) + " is out of range: allowed " + range_text(lo, hi, lo_open));
+  if (!ok)
+    bad(where, "= " + format_number(v, 17) + " is out of range: allowed " + range_text(lo, hi, lo_open));
   return v;
 }
 
-inline std::int64_t read_integer(const toml::node& n, const std::string& where, std::int64_t lo, std::int64_t hi) {
+inline std::int64_t read_integer(const toml::node& n, const std::string& where, std::int64_t lo,
+                                 std::int64_t hi) {
   std::int64_t v;
   if (auto i = n.value_exact<std::int64_t>()) {
     v = *i;
@@ -114,19 +118,23 @@ inline std::string nearest(const std::string& word, const std::vector<std::strin
 
 // Keys of common kinds over a member of T.
 template <class T>
-Key<T> number(std::string sec, std::string key, double T::*m, double lo, double hi, bool lo_open, std::string unit,
-              std::string doc, bool physics = true) {
+Key<T> number(std::string sec, std::string key, double T::*m, double lo, double hi, bool lo_open,
+              std::string unit, std::string doc, bool physics = true) {
   Key<T> k{sec, key, unit, range_text(lo, hi, lo_open), doc, {}, {}, physics};
-  k.read = [=](T& s, const toml::node& n, const std::string& w) { s.*m = read_ranged(n, w, lo, hi, lo_open); };
+  k.read = [=](T& s, const toml::node& n, const std::string& w) {
+    s.*m = read_ranged(n, w, lo, hi, lo_open);
+  };
   k.write = [=](const T& s, toml::table& t) { t.insert(key, s.*m); };
   return k;
 }
 
 template <class T>
-Key<T> opt_number(std::string sec, std::string key, std::optional<double> T::*m, double lo, double hi, bool lo_open,
-                  std::string unit, std::string doc, bool physics = true) {
+Key<T> opt_number(std::string sec, std::string key, std::optional<double> T::*m, double lo, double hi,
+                  bool lo_open, std::string unit, std::string doc, bool physics = true) {
   Key<T> k{sec, key, unit, range_text(lo, hi, lo_open), doc, {}, {}, physics};
-  k.read = [=](T& s, const toml::node& n, const std::string& w) { s.*m = read_ranged(n, w, lo, hi, lo_open); };
+  k.read = [=](T& s, const toml::node& n, const std::string& w) {
+    s.*m = read_ranged(n, w, lo, hi, lo_open);
+  };
   k.write = [=](const T& s, toml::table& t) {
     if (s.*m) t.insert(key, *(s.*m));
   };
@@ -137,7 +145,9 @@ template <class T, class I>
 Key<T> integer(std::string sec, std::string key, I T::*m, std::int64_t lo, std::int64_t hi, std::string unit,
                std::string doc, bool physics = true) {
   Key<T> k{sec, key, unit, std::to_string(lo) + " … " + std::to_string(hi), doc, {}, {}, physics};
-  k.read = [=](T& s, const toml::node& n, const std::string& w) { s.*m = static_cast<I>(read_integer(n, w, lo, hi)); };
+  k.read = [=](T& s, const toml::node& n, const std::string& w) {
+    s.*m = static_cast<I>(read_integer(n, w, lo, hi));
+  };
   k.write = [=](const T& s, toml::table& t) { t.insert(key, static_cast<std::int64_t>(s.*m)); };
   return k;
 }
@@ -152,8 +162,8 @@ Key<T> boolean(std::string sec, std::string key, bool T::*m, std::string doc, bo
 
 // A string member; `allowed` (when given) is also the range shown.
 template <class T>
-Key<T> text(std::string sec, std::string key, std::string T::*m, std::vector<std::string> allowed, std::string range,
-            std::string doc, bool physics = true) {
+Key<T> text(std::string sec, std::string key, std::string T::*m, std::vector<std::string> allowed,
+            std::string range, std::string doc, bool physics = true) {
   if (range.empty()) {
     for (const auto& a : allowed) range += (range.empty() ? "" : " | ") + (a.empty() ? "''" : a);
   }
@@ -200,10 +210,11 @@ std::string value_text(const Key<T>& k, const T& t) {
 }
 
 // Reads table `tb` of section `sec` into `t` through `keys`. where(key, node) names a key in messages;
-// unknown(key, node, nearest) is the message refusing a key the section lacks (nearest: "" when none is close).
+// unknown(key, node, nearest) is the message refusing a key the section lacks (nearest: "" when none is
+// close).
 template <class T, class Where, class Unknown>
-void read_table(T& t, const toml::table& tb, const std::vector<Key<T>>& keys, const std::string& sec, Where where,
-                Unknown unknown) {
+void read_table(T& t, const toml::table& tb, const std::vector<Key<T>>& keys, const std::string& sec,
+                Where where, Unknown unknown) {
   for (auto&& [kk, kv] : tb) {
     const std::string key(kk.str());
     const auto it = std::find_if(keys.begin(), keys.end(),

@@ -24,7 +24,9 @@ namespace vb::pipeline {
 namespace {
 
 using WallClock = std::chrono::steady_clock;
-double since(WallClock::time_point t0) { return std::chrono::duration<double>(WallClock::now() - t0).count(); }
+double since(WallClock::time_point t0) {
+  return std::chrono::duration<double>(WallClock::now() - t0).count();
+}
 
 // DIR/summary.json with a new "stats" object (the run itself was done before).
 void update_summary_stats(const std::string& dir, const nlohmann::json& stats) {
@@ -39,8 +41,8 @@ void update_summary_stats(const std::string& dir, const nlohmann::json& stats) {
   io::write_file_atomic(path, j.dump(2) + "\n");
 }
 
-// The fields of a [[export]] format = "npy": exactly those named (all when none are), values and errors, with an
-// index of what was copied.
+// The fields of a [[export]] format = "npy": exactly those named (all when none are), values and errors, with
+// an index of what was copied.
 void export_fields(const FieldExportJob& e, const std::string& dir, bool quiet) {
   const std::vector<std::string> files = io::copy_fields(dir, e.dir, e.spec.fields);
   if (!quiet) std::printf("  %s (%zu files: values, errors, index.json)\n", e.dir.c_str(), files.size());
@@ -89,7 +91,8 @@ int execute(const Plan& p, const ExecuteOptions& o) {
     if (!canvas) {
       canvas.emplace();
       if (!o.quiet)
-        std::printf("vibrobed: OpenGL %s on %s\n", canvas->gl().version().c_str(), canvas->gl().renderer().c_str());
+        std::printf("vibrobed: OpenGL %s on %s\n", canvas->gl().version().c_str(),
+                    canvas->gl().renderer().c_str());
     }
     return *canvas;
   };
@@ -143,13 +146,9 @@ int execute(const Plan& p, const ExecuteOptions& o) {
   }
 
   // What rides on a trajectory.
-  const MovieScene ms{sc.name,
-                      sc.frequency,
-                      sc.amplitude_value(),
-                      sc.host_diameter,
-                      sc.intruder_diameter,
-                      sc.width,
-                      sc.intruder_count()};
+  const MovieScene ms{
+      sc.name,  sc.frequency,       sc.amplitude_value(), sc.host_diameter, sc.intruder_diameter,
+      sc.width, sc.intruder_count()};
   std::vector<std::unique_ptr<UnderlayFeed>> feeds;
   std::vector<std::unique_ptr<render::FieldSet>> folders;
   std::vector<std::unique_ptr<Sink>> riders;

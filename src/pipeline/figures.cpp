@@ -18,12 +18,14 @@ std::string figure_field(const render::FieldSet& run, const scene::FigureSpec& f
   }
   const int bin = fields::nearest_default_bin(have);
   if (bin < 0)
-    throw Error("figure field = '" + f.field + "': the run has no separation bin with maps (every phase slice "
+    throw Error("figure field = '" + f.field +
+                "': the run has no separation bin with maps (every phase slice "
                 "needs samples): run longer (--seconds) or raise stats.max_separation");
   return fields::map_name((m.delta ? "d" : "") + std::string(1, m.quantity), 2, bin);
 }
 
-io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::FigureSpec& f, render::FieldSet* other) {
+io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::FigureSpec& f,
+                      render::FieldSet* other) {
   if (!f.labels.empty()) run.set_label(f.labels[0]);
   if (other && f.labels.size() > 1) other->set_label(f.labels[1]);
   if (f.field == "force") {
@@ -40,7 +42,9 @@ io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::Fig
   if (!f.colormap.empty()) mo.colormap = render::colormap_by_name(f.colormap);
   mo.limit = f.limit;
   mo.smooth = f.smooth;
-  mo.arrows = f.arrows == "on" ? render::Toggle::on : f.arrows == "off" ? render::Toggle::off : render::Toggle::automatic;
+  mo.arrows = f.arrows == "on"    ? render::Toggle::on
+              : f.arrows == "off" ? render::Toggle::off
+                                  : render::Toggle::automatic;
   mo.layers = f.layers;
   mo.margin_d = f.margin;
   return render::render_map_figure(c, run, mo);

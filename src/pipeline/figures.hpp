@@ -1,6 +1,6 @@
 #pragma once
-// A [[figure]] from Fields in memory (or loaded from a run folder): the one path from a figure's options to its
-// pixels, shared by `vibrobed run` (the plan's figures) and `vibrobed render` (saved fields).
+// A [[figure]] from Fields in memory (or loaded from a run folder): the one path from a figure's options to
+// its pixels, shared by `vibrobed run` (the plan's figures) and `vibrobed render` (saved fields).
 #include <string>
 
 #include "io/png.hpp"
@@ -15,6 +15,7 @@ namespace vb::pipeline {
 std::string figure_field(const render::FieldSet& run, const scene::FigureSpec& f);
 
 // `other`: the `with` run of the force inset (null: none). Labels from f.labels.
-io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::FigureSpec& f, render::FieldSet* other);
+io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::FigureSpec& f,
+                      render::FieldSet* other);
 
 }  // namespace vb::pipeline

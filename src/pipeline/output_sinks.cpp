@@ -77,7 +77,8 @@ const render::FieldSet* RunningFeed::fields(const Schedule& s) {
 }
 
 std::string RunningFeed::note() const {
-  return at_ < 0 ? std::string() : "statistics of " + number_text(static_cast<double>(at_)) + " cycles, accumulating";
+  return at_ < 0 ? std::string()
+                 : "statistics of " + number_text(static_cast<double>(at_)) + " cycles, accumulating";
 }
 
 MovieSink::MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieScene& scene, UnderlayFeed* feed,
@@ -135,8 +136,8 @@ void MovieSink::fix_limits(const render::FieldSet& fs) {
   const fields::MapName m = fields::parse_map(job_.spec.underlay);
   std::vector<const Field*> maps;
   if (m.intruders == 2 && m.bin < 0) {
-    // The bins the intruders spend their time in: a rarely visited bin's map is mostly noise, and its extremes
-    // would set a scale that washes out the others.
+    // The bins the intruders spend their time in: a rarely visited bin's map is mostly noise, and its
+    // extremes would set a scale that washes out the others.
     const std::string q = (m.delta ? "d" : "") + std::string(1, m.quantity);
     double most = 0;
     for (int b : bins_of(fs, q)) most = std::max(most, fs.find(fields::map_name(q, 2, b))->samples);
@@ -185,7 +186,8 @@ void MovieSink::fire(const Schedule& s) {
     return;
   }
   const dem::Sample smp = s.world().sample();
-  const render::ParticleView pv = to_particle_view(smp, scene_.frequency, job_.spec.speed ? &speed_ : nullptr);
+  const render::ParticleView pv =
+      to_particle_view(smp, scene_.frequency, job_.spec.speed ? &speed_ : nullptr);
   const Intruders in = intruders_of(smp);
   double camera = in.centre;
   const render::Underlay* u = nullptr;
@@ -199,7 +201,8 @@ void MovieSink::fire(const Schedule& s) {
         under_.field = map;
         under_.slice = k;
         under_.x_origin = origin;
-        under_.label = (map->label.empty() ? map->name : map->label) + (map->units.empty() ? "" : " [" + map->units + "]");
+        under_.label = (map->label.empty() ? map->name : map->label) +
+                       (map->units.empty() ? "" : " [" + map->units + "]");
         // The shock front where it is significant (the figures' rule); none where it is not.
         double shock_z, shock_err;
         under_.shock_z = render::shock_shown(*fs, k, &shock_z, &shock_err) ? shock_z : kNaN;
@@ -231,7 +234,8 @@ void MovieSink::finish(const Schedule&, Outcome o) {
                 static_cast<long long>(job_.frames - rendered_), movie.empty() ? "" : "; ", movie.c_str());
 }
 
-SnapshotSink::SnapshotSink(const SnapshotJob& job, double dt, bool quiet) : job_(job), dt_(dt), quiet_(quiet) {
+SnapshotSink::SnapshotSink(const SnapshotJob& job, double dt, bool quiet)
+    : job_(job), dt_(dt), quiet_(quiet) {
   io::make_dirs(job_.dir);
   if (job_.spec.format == "lammps") io::make_dirs(job_.dir + "/.frames");
 }
@@ -250,8 +254,8 @@ void SnapshotSink::fire(const Schedule& s) {
   const std::string path = part(i);
   if (io::file_exists(path)) return;
   const dem::Sample smp = s.world().sample();
-  io::ParticleSnapshot snap{smp.drive_step, smp.time, smp.width, smp.floor_z, smp.x, smp.z, smp.vx, smp.vz,
-                            smp.radius, smp.species};
+  io::ParticleSnapshot snap{smp.drive_step, smp.time, smp.width, smp.floor_z, smp.x,
+                            smp.z,          smp.vx,   smp.vz,    smp.radius,  smp.species};
   std::ostringstream text;
   if (job_.spec.format == "vtk")
     io::write_vtp(text, snap, job_.spec.encoding == "binary");

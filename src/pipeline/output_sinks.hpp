@@ -61,16 +61,17 @@ class RunningFeed : public UnderlayFeed {
 // The scene's facts a movie frame needs.
 struct MovieScene {
   std::string name;
-  double frequency = 30;       // Hz
-  double amplitude = 0;        // m
+  double frequency = 30;                                  // Hz
+  double amplitude = 0;                                   // m
   double host_diameter = 2e-3, intruder_diameter = 6e-3;  // m
-  double width = 0.2;                                      // m, the box
+  double width = 0.2;                                     // m, the box
   int intruders = 0;
 };
 
 class MovieSink : public Sink {
  public:
-  MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieScene& scene, UnderlayFeed* feed, bool quiet);
+  MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieScene& scene, UnderlayFeed* feed,
+            bool quiet);
   Trigger trigger() const { return Trigger::drive_steps(job_.from, job_.to, job_.stride); }
   void fire(const Schedule& s) override;
   void sync() override { sink_.drain(); }
@@ -78,9 +79,10 @@ class MovieSink : public Sink {
   std::int64_t rendered() const { return rendered_; }
 
  private:
-  // The map of the frame (a two-intruder map without a bin: the bin of the frame's separation, else the nearest
-  // with data), its origin (the intruder it is relative to) and the camera's centre.
-  const Field* choose_map(const render::FieldSet& fs, const dem::Sample& s, double& origin, double& camera) const;
+  // The map of the frame (a two-intruder map without a bin: the bin of the frame's separation, else the
+  // nearest with data), its origin (the intruder it is relative to) and the camera's centre.
+  const Field* choose_map(const render::FieldSet& fs, const dem::Sample& s, double& origin,
+                          double& camera) const;
   // The colour limits of the whole movie, from the first fields it draws (the figures' rule).
   void fix_limits(const render::FieldSet& fs);
 

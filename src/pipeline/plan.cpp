@@ -83,7 +83,7 @@ std::string human_steps(double n) {
 // σ(T) = σ₁/√T for the halo depth and, when measured, the force at 3–4 D, with where they come from.
 struct ErrorModel {
   double halo_sigma1 = kHaloDepth / kHaloSnrAt200 * std::sqrt(kHaloSeconds);  // √s
-  std::optional<double> force_sigma1;                                        // W_I √s
+  std::optional<double> force_sigma1;                                         // W_I √s
   std::string source;
   std::vector<std::string> notes;
 };
@@ -91,11 +91,13 @@ struct ErrorModel {
 ErrorModel error_model(const scene::SceneDef& s, const PlanOptions& o) {
   ErrorModel m;
   const std::optional<std::string> path =
-      o.statistics_data ? (o.statistics_data->empty() ? std::nullopt : o.statistics_data) : find_statistics_data();
+      o.statistics_data ? (o.statistics_data->empty() ? std::nullopt : o.statistics_data)
+                        : find_statistics_data();
   const std::string constants = "PHYSICS.md §6 constants (a ~5 % halo at signal-to-noise 6 after 200 s)";
   if (!path) {
-    m.source = constants + "; no measured curve found (assets/accuracy/statistics.json, written by `vibrobed bench "
-                           "accuracy --only stats --write-plan-data FILE`)";
+    m.source = constants +
+               "; no measured curve found (assets/accuracy/statistics.json, written by `vibrobed bench "
+               "accuracy --only stats --write-plan-data FILE`)";
     return m;
   }
   const StatisticsData d = read_statistics_data(*path);
@@ -108,7 +110,8 @@ ErrorModel error_model(const scene::SceneDef& s, const PlanOptions& o) {
   src << "measured curve " << *path << " (" << d.hosts << " hosts, " << d.width << " m, " << d.integrator
       << " at t_c/dt = " << d.tc_over_dt;
   if (d.halo_max_seconds > 0 || d.force_max_seconds > 0) {
-    if (d.halo_sigma1 && d.halo_max_seconds > 0) src << "; halo up to " << std::llround(d.halo_max_seconds) << " s";
+    if (d.halo_sigma1 && d.halo_max_seconds > 0)
+      src << "; halo up to " << std::llround(d.halo_max_seconds) << " s";
     if (d.force_sigma1 && d.force_max_seconds > 0)
       src << "; force up to " << std::llround(d.force_max_seconds) << " s";
   } else {
@@ -133,21 +136,22 @@ ErrorModel error_model(const scene::SceneDef& s, const PlanOptions& o) {
   differ("contact.restitution (host–intruder)", s.restitution_of(scene::PairType::HostIntruder),
          d.restitution_host_intruder);
   differ("run.tc_over_dt", s.tc_over_dt, d.tc_over_dt);
-  if (!d.integrator.empty() && s.integrator != d.integrator) diff += (diff.empty() ? "" : ", ") + std::string("run.integrator");
+  if (!d.integrator.empty() && s.integrator != d.integrator)
+    diff += (diff.empty() ? "" : ", ") + std::string("run.integrator");
   if (!diff.empty())
     m.notes.push_back("the curve was measured on another bed (" + diff +
                       "): the estimate only carries its 1/√T scaling over to this scene");
   if (s.intruder_count() == 2 && m.force_sigma1) {
     char t[200];
-    std::snprintf(t, sizeof t,
-                  "the force curve's intruders (started 3.5 D apart) spent %.2f of the time at 3–4 D; a run whose "
-                  "intruders spend a share f there has errors × √(%.2f / f)",
-                  d.force_bin_share, d.force_bin_share);
+    std::snprintf(
+        t, sizeof t,
+        "the force curve's intruders (started 3.5 D apart) spent %.2f of the time at 3–4 D; a run whose "
+        "intruders spend a share f there has errors × √(%.2f / f)",
+        d.force_bin_share, d.force_bin_share);
     m.notes.push_back(t);
   }
   return m;
 }
-
 
 nlohmann::json read_json(const std::string& path) {
   if (!io::file_exists(path)) return nlohmann::json();
@@ -199,7 +203,8 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
   const fields::Need n = fields::need(f.field);
   const std::string where = at + ".field = '" + f.field + "'";
   if (n.intruders < 0)
-    throw Error(where + " is not a field: choose dn1, dk1, dn2, dk2, n0, k0, p0, n1, k1, p1, n2, k2 or force");
+    throw Error(where +
+                " is not a field: choose dn1, dk1, dn2, dk2, n0, k0, p0, n1, k1, p1, n2, k2 or force");
   if (n.intruders != 0 && n.intruders != k)
     throw Error(where + " is measured around " + std::to_string(n.intruders) + " intruder" +
                 (n.intruders == 1 ? "" : "s") + ", but the scene has " + std::to_string(k) +
@@ -212,7 +217,8 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
       throw Error(at + ".bin = " + std::to_string(bin) + ": only two-intruder fields have separation bins");
     if (c && bin >= c->bins)
       throw Error(at + ".bin = " + std::to_string(bin) + " is outside the mapped separation bins 0 … " +
-                  std::to_string(c->bins - 1) + " (stats.max_separation): raise stats.max_separation or choose a "
+                  std::to_string(c->bins - 1) +
+                  " (stats.max_separation): raise stats.max_separation or choose a "
                   "lower bin");
   }
   for (int s : f.slices)
@@ -231,7 +237,8 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
   }
   if (!f.with.empty()) {
     if (f.field != "force")
-      throw Error(at + ".with = '" + f.with + "' is a second run for the force inset: use it with field = 'force'");
+      throw Error(at + ".with = '" + f.with +
+                  "' is a second run for the force inset: use it with field = 'force'");
     if (!io::file_exists(f.with + "/fields/index.json"))
       throw Error(at + ".with = '" + f.with + "': " + f.with +
                   "/fields/index.json does not exist: run that scene first (its folder must hold fields), or "
@@ -245,7 +252,8 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
 
 }  // namespace
 
-std::int64_t sample_stride(double rate, double frequency, std::int64_t steps_per_cycle, const std::string& what) {
+std::int64_t sample_stride(double rate, double frequency, std::int64_t steps_per_cycle,
+                           const std::string& what) {
   const double per_cycle = rate / frequency;
   const auto pc = static_cast<std::int64_t>(std::llround(per_cycle));
   if (pc < 1 || std::fabs(per_cycle - static_cast<double>(pc)) > 1e-9 || steps_per_cycle % pc != 0)
@@ -305,15 +313,16 @@ std::optional<Throughput> read_throughput(const std::string& root) {
   gethostname(host, sizeof host - 1);
   const nlohmann::json j = read_json(root + "/.cache/throughput.json");
   if (j.is_object() && j.value("host", "") == host && j.contains("ns_per_particle_step"))
-    return Throughput{j["ns_per_particle_step"].get<double>(), "measured " + j.value("date", std::string("earlier"))};
+    return Throughput{j["ns_per_particle_step"].get<double>(),
+                      "measured " + j.value("date", std::string("earlier"))};
   return std::nullopt;
 }
 
 Throughput calibrate_throughput(const std::string& root) {
   const Resolved r = resolve(scene::default_scene());
   dem::World w(r.params, r.initial_particles());
-  // Past the fall of the generated bed (rebuild after rebuild) into the driven state the runs spend their time
-  // in, then steps on this thread's CPU clock (the machine's load is priced separately).
+  // Past the fall of the generated bed (rebuild after rebuild) into the driven state the runs spend their
+  // time in, then steps on this thread's CPU clock (the machine's load is priced separately).
   const std::int64_t spc = r.params.steps_per_cycle();
   Timeline t;
   t.settle_steps = std::llround(0.3 / r.params.dt);
@@ -337,16 +346,15 @@ Throughput calibrate_throughput(const std::string& root) {
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
   io::make_dirs(root + "/.cache");
   io::write_file_atomic(root + "/.cache/throughput.json", nlohmann::json{{"host", host},
-                                                                          {"ns_per_particle_step", ns},
-                                                                          {"date", date},
-                                                                          {"steps", n},
-                                                                          {"clock", "thread CPU time"},
-                                                                          {"bed", "default scene, driven"}}
-                                                                              .dump(2) +
-                                                                          "\n");
+                                                                         {"ns_per_particle_step", ns},
+                                                                         {"date", date},
+                                                                         {"steps", n},
+                                                                         {"clock", "thread CPU time"},
+                                                                         {"bed", "default scene, driven"}}
+                                                                  .dump(2) +
+                                                              "\n");
   return {ns, std::string("measured now (") + date + ")"};
 }
-
 
 std::pair<double, int> machine_load() {
   double load = 0;
@@ -356,7 +364,8 @@ std::pair<double, int> machine_load() {
 
 Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o) {
   if (o.target_error && (!(*o.target_error > 0) || !std::isfinite(*o.target_error)))
-    throw Error("--target-error must be a positive standard error, e.g. 0.005 (halo depth) or 0.01 (force, W_I)");
+    throw Error(
+        "--target-error must be a positive standard error, e.g. 0.005 (halo depth) or 0.01 (force, W_I)");
   Plan p;
   p.scene = s.name;
   p.dir = dir;
@@ -372,9 +381,10 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
   const bool field_export =
       std::any_of(out.exports.begin(), out.exports.end(), [](const auto& e) { return !e.snapshots(); });
   const bool folder_underlay = !o.underlay_fields.empty();
-  const bool need_stats = !out.figures.empty() || field_export ||
-                          (!folder_underlay && std::any_of(out.movies.begin(), out.movies.end(),
-                                                           [](const auto& m) { return !m.underlay.empty(); }));
+  const bool need_stats =
+      !out.figures.empty() || field_export ||
+      (!folder_underlay &&
+       std::any_of(out.movies.begin(), out.movies.end(), [](const auto& m) { return !m.underlay.empty(); }));
   // A scene without output sections runs as written (statistics when [stats] says so).
   p.stats = out.empty() ? s.stats_enabled : need_stats;
   scene::SceneDef run = s;
@@ -417,7 +427,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     j.stride = sample_stride(m.rate, s.frequency, spc, at + ".rate");
     j.from = ms + std::llround(m.start * s.frequency) * spc;
     j.frames = std::llround(m.seconds * s.frequency) * spc / j.stride;
-    if (j.frames < 1) throw Error(at + ".seconds = " + std::to_string(m.seconds) + " records no frame: raise it");
+    if (j.frames < 1)
+      throw Error(at + ".seconds = " + std::to_string(m.seconds) + " records no frame: raise it");
     j.to = j.from + (j.frames - 1) * j.stride;
     // The first movie's frames go to DIR/frames, the others' to DIR/movie<i>/frames.
     j.dir = i == 0 ? dir : dir + "/movie" + std::to_string(i);
@@ -426,11 +437,13 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
       const fields::Need n = fields::need(m.underlay);
       if (!n.map)
         throw Error(at + ".underlay = '" + m.underlay + "' is not a map: choose one of n0, k0, p0, " +
-                    (k == 1 ? "n1, k1, p1, dn1, dk1" : k == 2 ? "n2, k2, p2, dn2, dk2 (or with _b<K>)" : "…"));
+                    (k == 1   ? "n1, k1, p1, dn1, dk1"
+                     : k == 2 ? "n2, k2, p2, dn2, dk2 (or with _b<K>)"
+                              : "…"));
       if (n.intruders != 0 && n.intruders != k)
-        throw Error(at + ".underlay = '" + m.underlay + "' is measured around " + std::to_string(n.intruders) +
-                    " intruder(s), but the scene has " + std::to_string(k) + ": choose a map of " +
-                    std::to_string(k) + " intruders (or n0, k0)");
+        throw Error(at + ".underlay = '" + m.underlay + "' is measured around " +
+                    std::to_string(n.intruders) + " intruder(s), but the scene has " + std::to_string(k) +
+                    ": choose a map of " + std::to_string(k) + " intruders (or n0, k0)");
       const fields::MapName mn = fields::parse_map(m.underlay);
       if (mn.bin >= 0 && c && mn.bin >= c->bins)
         throw Error(at + ".underlay = '" + m.underlay + "': bin " + std::to_string(mn.bin) +
@@ -458,10 +471,12 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
         j.fields_dir = o.underlay_fields;
       } else {
         need_ref |= n.reference && k > 0;
-        j.underlay = m.underlay_statistics == "running" ? UnderlaySource::running_stats : UnderlaySource::final_stats;
+        j.underlay =
+            m.underlay_statistics == "running" ? UnderlaySource::running_stats : UnderlaySource::final_stats;
       }
       if (j.underlay == UnderlaySource::running_stats && j.to > ms + s.cycles * spc)
-        throw Error(at + ": a running underlay shows the statistics as they accumulate, so the movie must lie "
+        throw Error(at +
+                    ": a running underlay shows the statistics as they accumulate, so the movie must lie "
                     "inside the measured window (it ends at " +
                     std::to_string(m.start + m.seconds) + " s, the run measures " +
                     std::to_string(static_cast<double>(s.cycles) / s.frequency) +
@@ -486,7 +501,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
       const std::vector<std::string> names = analysis_field_names(*c, k == 0 || need_ref);
       for (const auto& f : e.fields)
         if (std::find(names.begin(), names.end(), f) == names.end())
-          throw Error(at + ".fields: '" + f + "' is not a field this run writes; it writes " + list_of(names, 40));
+          throw Error(at + ".fields: '" + f + "' is not a field this run writes; it writes " +
+                      list_of(names, 40));
       p.field_exports.push_back({static_cast<int>(i), e, dir + "/export/npy"});
       p.renders.push_back(dir + "/export/npy/");
       continue;
@@ -500,9 +516,10 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     j.count = (j.to - j.from) / j.stride + 1;
     j.dir = dir + "/export/" + e.format;
     j.done = io::file_exists(j.dir + (e.format == "vtk" ? "/particles.pvd" : "/dump.lammpstrj"));
-    p.renders.push_back(j.dir + "/" + (e.format == "vtk" ? "particles_NNNNN.vtp (" + std::to_string(j.count) +
-                                                               "), particles.pvd"
-                                                         : "dump.lammpstrj (" + std::to_string(j.count) + " frames)"));
+    p.renders.push_back(j.dir + "/" +
+                        (e.format == "vtk"
+                             ? "particles_NNNNN.vtp (" + std::to_string(j.count) + "), particles.pvd"
+                             : "dump.lammpstrj (" + std::to_string(j.count) + " frames)"));
     p.snapshots.push_back(j);
   }
   if (!out.empty() && !need_stats && s.stats_enabled)
@@ -515,14 +532,15 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     p.effects.push_back("ledger");
     if (k == 2) p.effects.push_back("intruder_impulse");
     if (k == 2 && !need_impulse)
-      p.unused.push_back("intruder_impulse: the pair observer logs it for force_md, but no output draws a force");
+      p.unused.push_back(
+          "intruder_impulse: the pair observer logs it for force_md, but no output draws a force");
     if (need_ref) p.observers.push_back("lab (reference run)");
     p.memory_bytes = c->peak_bytes();
     p.analysis = !out.empty();
   }
 
-  // The primary trajectory: the statistics' window, run on to the last output riding on it. Without statistics
-  // it measures (ledger, summary.json) exactly the outputs' window.
+  // The primary trajectory: the statistics' window, run on to the last output riding on it. Without
+  // statistics it measures (ledger, summary.json) exactly the outputs' window.
   std::int64_t rides_to = 0;
   for (const auto& m : p.movies)
     if (m.underlay != UnderlaySource::final_stats) rides_to = std::max(rides_to, m.to);
@@ -549,8 +567,9 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
   primary.skip = fs.complete && fs.cycles >= run.cycles && (!p.stats || fs.stats);
   primary.resume = !primary.skip && fs.checkpoint;
   if (fs.complete && fs.cycles >= run.cycles && p.stats && !fs.stats)
-    throw Error(dir + " holds a finished run without statistics, and this scene's outputs need them: choose "
-                      "another --out");
+    throw Error(dir +
+                " holds a finished run without statistics, and this scene's outputs need them: choose "
+                "another --out");
   std::vector<std::string> rider_kinds;
   TrajectoryJob pass;  // outputs that cannot ride on a trajectory that runs now
   pass.kind = TrajectoryJob::Kind::pass;
@@ -632,7 +651,7 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     const bool beside = p.parallel && t.kind != TrajectoryJob::Kind::pass;
     t.wall_s = t.particle_steps * ns * 1e-9 * slowdown(beside ? 2 : 1);
     p.steps += t.steps;
-    (t.kind == TrajectoryJob::Kind::primary ? primary_wall
+    (t.kind == TrajectoryJob::Kind::primary     ? primary_wall
      : t.kind == TrajectoryJob::Kind::reference ? ref_wall
                                                 : pass_wall) += t.wall_s;
   }
@@ -659,7 +678,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     // then divides by the separation bin's share).
     const bool force = k == 2 && m.force_sigma1;
     p.target_quantity = force ? kForceQuantity : kHaloQuantity;
-    if (o.target_error) p.seconds_for_target = std::pow((force ? *m.force_sigma1 : m.halo_sigma1) / *o.target_error, 2);
+    if (o.target_error)
+      p.seconds_for_target = std::pow((force ? *m.force_sigma1 : m.halo_sigma1) / *o.target_error, 2);
   }
   return p;
 }
@@ -748,7 +768,7 @@ std::string plan_text(const Plan& p) {
     std::snprintf(line, sizeof line, "  %-12s %7d particles, %11lld steps, %.3g particle-steps, ~%s%s\n",
                   t.kind == TrajectoryJob::Kind::pass ? "pass" : t.what.c_str(), t.particles,
                   static_cast<long long>(t.steps), t.particle_steps, human_seconds(t.wall_s).c_str(),
-                  t.skip ? " (already done: skipped)"
+                  t.skip     ? " (already done: skipped)"
                   : t.resume ? (" (resumed after " + std::to_string(t.steps_done) + " steps)").c_str()
                              : "");
     o << line;
@@ -760,15 +780,17 @@ std::string plan_text(const Plan& p) {
         << (m.spec.underlay.empty() ? ""
             : m.underlay == UnderlaySource::running_stats
                 ? ", " + m.spec.underlay + " underlay as the statistics accumulate"
-            : m.underlay == UnderlaySource::folder ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
-                                                   : ", " + m.spec.underlay + " underlay of the finished statistics")
+            : m.underlay == UnderlaySource::folder
+                ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
+                : ", " + m.spec.underlay + " underlay of the finished statistics")
         << "\n";
     }
     for (int i : t.snapshots)
       o << "               + export " << p.snapshots[i].index << ": " << p.snapshots[i].count << " "
         << p.snapshots[i].spec.format << " snapshots\n";
   }
-  if (p.analysis) o << "  then: one analysis" << (p.reference ? " against the reference" : "") << ", in memory\n";
+  if (p.analysis)
+    o << "  then: one analysis" << (p.reference ? " against the reference" : "") << ", in memory\n";
   std::ostringstream speed;
   speed << p.throughput.ns_per_particle_step << " ns per particle-step (" << p.throughput.source << ")";
   if (p.slowdown > 1) {
@@ -777,7 +799,8 @@ std::string plan_text(const Plan& p) {
     speed << b;
   }
   o << "  wall time ~" << human_seconds(p.wall_s)
-    << (p.parallel ? " (reference and statistics in parallel, two threads)" : "") << " at " << speed.str() << "\n";
+    << (p.parallel ? " (reference and statistics in parallel, two threads)" : "") << " at " << speed.str()
+    << "\n";
   if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
   if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
   char line[320];
@@ -788,15 +811,17 @@ std::string plan_text(const Plan& p) {
   } else if (p.halo_depth_error > 0) {
     std::snprintf(line, sizeof line, "  halo depth standard error ~%.4f of the density for %.0f s%s\n",
                   p.halo_depth_error, p.measured_seconds,
-                  p.observers.empty() || p.observers[0] != "pair" ? ""
-                                                                  : " (a two-intruder bin: divide the time by its share)");
+                  p.observers.empty() || p.observers[0] != "pair"
+                      ? ""
+                      : " (a two-intruder bin: divide the time by its share)");
     o << line;
   }
   if (!p.error_source.empty()) o << "  error estimates from the " << p.error_source << "\n";
   for (const auto& n : p.error_notes) o << "  note: " << n << "\n";
   if (p.seconds_for_target)
-    o << "  for the target error (" << (p.target_quantity == kForceQuantity ? "force at 3–4 D, W_I" : "halo depth")
-      << "): ~" << std::llround(*p.seconds_for_target) << " simulated s\n";
+    o << "  for the target error ("
+      << (p.target_quantity == kForceQuantity ? "force at 3–4 D, W_I" : "halo depth") << "): ~"
+      << std::llround(*p.seconds_for_target) << " simulated s\n";
   for (const auto& r : p.renders) o << "  writes " << r << "\n";
   for (const auto& u : p.unused) o << "  unused: " << u << "\n";
   return o.str();

@@ -75,10 +75,10 @@ struct FieldExportJob {
 struct TrajectoryJob {
   enum class Kind { primary, reference, pass };
   Kind kind = Kind::primary;
-  std::string what;     // "statistics", "reference", "movie", "movie pass (final statistics)", …
-  std::string dir;      // its run folder; "" for a pass
-  Resolved scene;       // the physics it simulates, statistics on or off
-  std::int64_t end = 0; // last drive step (past the measured window when an output reaches further)
+  std::string what;      // "statistics", "reference", "movie", "movie pass (final statistics)", …
+  std::string dir;       // its run folder; "" for a pass
+  Resolved scene;        // the physics it simulates, statistics on or off
+  std::int64_t end = 0;  // last drive step (past the measured window when an output reaches further)
   std::vector<int> movies, snapshots;  // indices into Plan::movies, Plan::snapshots
   bool needs_analysis = false;         // runs after the analysis (a final-statistics underlay)
   bool needs_reference = false;        // its sinks wait for the reference (a running Δ underlay)
@@ -110,21 +110,22 @@ struct Plan {
   std::vector<SnapshotJob> snapshots;
   std::vector<FigureJob> figures;
   std::vector<FieldExportJob> field_exports;
-  bool analysis = false;           // analyse once, after the statistics (against the reference)
+  bool analysis = false;             // analyse once, after the statistics (against the reference)
   std::vector<std::string> renders;  // files the outputs write
-  std::int64_t steps = 0;          // steps to simulate, every trajectory together
+  std::int64_t steps = 0;            // steps to simulate, every trajectory together
   Throughput throughput;
-  double load = 0;                // the machine's load when planned (other processes), cores
+  double load = 0;  // the machine's load when planned (other processes), cores
   int cores = 1;
-  double slowdown = 1;            // wall / CPU time per thread expected from the load
-  double wall_s = 0;              // the estimate: reference ∥ primary (two threads), then the passes
-  bool parallel = false;          // the reference runs beside the primary
-  double memory_bytes = 0;        // B, the statistics at their peak (stats::Config::peak_bytes)
+  double slowdown = 1;      // wall / CPU time per thread expected from the load
+  double wall_s = 0;        // the estimate: reference ∥ primary (two threads), then the passes
+  bool parallel = false;    // the reference runs beside the primary
+  double memory_bytes = 0;  // B, the statistics at their peak (stats::Config::peak_bytes)
   std::int64_t frames = 0;
   double frame_disk_bytes = 0;
   double measured_seconds = 0;  // simulated seconds of statistics
   double halo_depth_error = 0;  // expected standard error of the single-intruder halo depth (fraction)
-  // Two intruders, with a measured curve: expected standard error of the cycle-averaged MD force at 3–4 D (W_I).
+  // Two intruders, with a measured curve: expected standard error of the cycle-averaged MD force at 3–4 D
+  // (W_I).
   std::optional<double> force_error;
   // Where the error estimates come from: the measured curve (its path, bed and length) or the PHYSICS.md §6
   // constants, and how the scene differs from the bed the curve was measured on.
@@ -153,12 +154,12 @@ struct PlanOptions {
   std::string underlay_fields;
 };
 
-// A run shortened below two blocks of stats.block_cycles would have no standard errors: its blocks are cut to a
-// tenth of the run (and said so in `note`); otherwise the scene as it is.
+// A run shortened below two blocks of stats.block_cycles would have no standard errors: its blocks are cut to
+// a tenth of the run (and said so in `note`); otherwise the scene as it is.
 scene::SceneDef fit_blocks_to_length(const scene::SceneDef& s, std::string* note);
 
-// Throws vb::Error naming the output key, the value and the fix when an output cannot be made from this scene —
-// before anything is simulated.
+// Throws vb::Error naming the output key, the value and the fix when an output cannot be made from this scene
+// — before anything is simulated.
 Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o);
 nlohmann::json plan_json(const Plan& p);
 std::string plan_text(const Plan& p);
@@ -178,7 +179,8 @@ std::pair<double, int> machine_load();
 
 // Sample times of movies and snapshot exports fall on steps: the samples per cycle must be a whole number
 // dividing the steps per cycle. Returns the stride in steps, or throws naming `what` (the key or flag).
-std::int64_t sample_stride(double rate, double frequency, std::int64_t steps_per_cycle, const std::string& what);
+std::int64_t sample_stride(double rate, double frequency, std::int64_t steps_per_cycle,
+                           const std::string& what);
 
 // Measured cycles of a finished or interrupted run folder (0 when it holds none).
 std::int64_t measured_cycles_in(const std::string& dir);

@@ -1,6 +1,7 @@
 #pragma once
-// A member of a replica set: replica `index` of `of`, seeded replica_seed(base_seed, index) (pipeline/resolved.hpp).
-// Runs made by `--replicas N`, by the ranks of an MPI job, or one by one as array-job members (`--replica K
+// A member of a replica set: replica `index` of `of`, seeded replica_seed(base_seed, index)
+// (pipeline/resolved.hpp). Runs made by `--replicas N`, by the ranks of an MPI job, or one by one as
+// array-job members (`--replica K
 // --of N`) carry it in their checkpoint (section "replica") and summary, so that `vibrobed merge` can join a
 // set in replica order — the same order, and so the same floating-point sums, however the members were run —
 // and refuse a set with a member missing or given twice.

@@ -1,7 +1,7 @@
 #pragma once
-// A scene resolved once: the validated SceneDef, the World's parameters, the statistics configuration (when the
-// scene measures) and its physics identity. Everything downstream (the plan, the trajectories, the analysis)
-// takes this instead of resolving the scene again.
+// A scene resolved once: the validated SceneDef, the World's parameters, the statistics configuration (when
+// the scene measures) and its physics identity. Everything downstream (the plan, the trajectories, the
+// analysis) takes this instead of resolving the scene again.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,8 +29,8 @@ struct Resolved {
   std::vector<dem::ParticleInit> initial_particles() const;
 };
 
-// Throws vb::Error naming the key when the scene cannot run (unstable settings, a [stats] section that makes no
-// grid).
+// Throws vb::Error naming the key when the scene cannot run (unstable settings, a [stats] section that makes
+// no grid).
 Resolved resolve(scene::SceneDef s);
 
 // Observers follow the intruder count: none → lab frame (a reference), one → single, two → pair, more →
@@ -40,8 +40,8 @@ stats::Config stats_config(const scene::SceneDef& s, const dem::WorldParams& p);
 // Resolve the scene a command names (file or built-in default) with --set overrides.
 scene::SceneDef load_scene(const std::optional<std::string>& path, const std::vector<std::string>& sets);
 
-// Seed of replica r: replica 0 keeps run.seed; the others are splitmix64 draws from it (below 2^62, the range of
-// run.seed), so a replica set is reproducible from the scene alone.
+// Seed of replica r: replica 0 keeps run.seed; the others are splitmix64 draws from it (below 2^62, the range
+// of run.seed), so a replica set is reproducible from the scene alone.
 std::uint64_t replica_seed(std::uint64_t seed, int r);
 
 }  // namespace vb::pipeline

@@ -3,21 +3,21 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <map>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "mpi/comm.hpp"
 #include "pipeline/execute.hpp"
 #include "pipeline/trajectory.hpp"
-#include "core/hash.hpp"
-#include "mpi/comm.hpp"
 #include "scene/load.hpp"
 
 namespace vb::pipeline {
@@ -55,17 +55,20 @@ int run(const RunOptions& opt) {
   if (opt.replica_of) {
     // One member of a replica set (an array job): seeded as --replicas seeds member K, tagged "K of R".
     const int k = opt.replica.value_or(-1), of = *opt.replica_of;
-    if (opt.replicas > 1) throw Error("give --replicas N (a whole set here) or --replica K --of N (one member), not both");
+    if (opt.replicas > 1)
+      throw Error("give --replicas N (a whole set here) or --replica K --of N (one member), not both");
     if (of < 1 || of > kMaxReplicas)
-      throw Error("--of " + std::to_string(of) + " is out of range: allowed 1 … " + std::to_string(kMaxReplicas));
+      throw Error("--of " + std::to_string(of) + " is out of range: allowed 1 … " +
+                  std::to_string(kMaxReplicas));
     if (k < 0 || k >= of)
       throw Error("--replica " + std::to_string(k) + " is out of range for --of " + std::to_string(of) +
                   ": members are numbered 0 … " + std::to_string(of - 1));
     if (comm.parallel())
       throw Error("--replica K --of N runs one member in one process; under mpirun use --replicas N instead");
     if (!s.stats_enabled)
-      throw Error("--replica K --of N makes a member of a set to merge: enable statistics with --set "
-                  "stats.enabled=true (or [stats] enabled = true in the scene)");
+      throw Error(
+          "--replica K --of N makes a member of a set to merge: enable statistics with --set "
+          "stats.enabled=true (or [stats] enabled = true in the scene)");
     RunOptions o = opt;
     o.replica_tag = ReplicaTag{k, of, s.seed};
     s.seed = replica_seed(s.seed, k);
@@ -74,8 +77,10 @@ int run(const RunOptions& opt) {
   if (opt.replica) throw Error("--replica K needs --of N, the size of the set");
   if (opt.replicas > 1) return run_ensemble(opt, s, t.dir);
   if (comm.parallel())
-    throw Error("this is an MPI job of " + std::to_string(comm.size()) + " ranks, but a single run has nothing to "
-                "spread over them: give --replicas N (N ≥ " + std::to_string(comm.size()) + ")");
+    throw Error("this is an MPI job of " + std::to_string(comm.size()) +
+                " ranks, but a single run has nothing to "
+                "spread over them: give --replicas N (N ≥ " +
+                std::to_string(comm.size()) + ")");
   if (!s.outputs.empty()) return execute_outputs(opt, s, t.dir);
   return run_single(opt, resolve(s), t.dir);
 }
@@ -202,12 +207,13 @@ stats::StatsSet load_saved(const std::vector<unsigned char>& b, const std::strin
 int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
   mpi::Comm& comm = mpi::Comm::world();
   if (!s.stats_enabled)
-    throw Error("--replicas merges the replicas' statistics: enable them with --set stats.enabled=true (or "
-                "[stats] enabled = true in the scene)");
+    throw Error(
+        "--replicas merges the replicas' statistics: enable them with --set stats.enabled=true (or "
+        "[stats] enabled = true in the scene)");
   const int n = opt.replicas;
   if (comm.size() > n)
-    throw Error("this MPI job has " + std::to_string(comm.size()) + " ranks but --replicas " + std::to_string(n) +
-                ": give at least one replica per rank (--replicas ≥ mpirun -np)");
+    throw Error("this MPI job has " + std::to_string(comm.size()) + " ranks but --replicas " +
+                std::to_string(n) + ": give at least one replica per rank (--replicas ≥ mpirun -np)");
   {
     // Every rank must run the same job: the same physics, length, replica count, folder and resume.
     Hasher h;
@@ -219,7 +225,8 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
     const auto all = comm.all_gather(h.digest());
     for (int k = 1; k < comm.size(); ++k)
       if (all[k] != all[0])
-        throw Error("rank " + std::to_string(k) + " of this MPI job was given another scene, length, --replicas, "
+        throw Error("rank " + std::to_string(k) +
+                    " of this MPI job was given another scene, length, --replicas, "
                     "--out or --resume than rank 0: every rank must run the same command");
   }
   const std::string own = dir + "/checkpoint/state.ckpt";
@@ -239,7 +246,11 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
   std::vector<std::string> all_dirs(n);
   for (int r = 0; r < n; ++r) all_dirs[r] = set.replica_dir(r);
   auto merge_latest = [&](bool complete) {
-    SavedStats merged{dir, set.scene.physics_toml, set.scene.physics_hash, load_saved(latest.at(0), "replica 0"), {},
+    SavedStats merged{dir,
+                      set.scene.physics_toml,
+                      set.scene.physics_hash,
+                      load_saved(latest.at(0), "replica 0"),
+                      {},
                       std::nullopt};
     scene::SceneDef sr = s;
     for (int r = 0; r < n; ++r) {
@@ -255,8 +266,8 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
     f.swap(fresh);
     return f;
   };
-  // Hands this process's fresh snapshots to rank 0 (rank 0 keeps its own, and receives the others'); true when
-  // rank 0 got something new.
+  // Hands this process's fresh snapshots to rank 0 (rank 0 keeps its own, and receives the others'); true
+  // when rank 0 got something new.
   auto forward = [&] {
     bool got = false;
     for (auto& [r, b] : take_fresh()) {
@@ -271,7 +282,8 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
     }
     if (comm.rank() != 0) return false;
     while (auto msg = comm.poll(kTagSnapshot)) {
-      ByteReader rd(msg->bytes.data(), msg->bytes.size(), "a replica's statistics from rank " + std::to_string(msg->source));
+      ByteReader rd(msg->bytes.data(), msg->bytes.size(),
+                    "a replica's statistics from rank " + std::to_string(msg->source));
       const int r = static_cast<int>(rd.get<std::uint32_t>());
       latest[r] = rd.get_vec<unsigned char>();
       got = true;
@@ -328,7 +340,8 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
   for (int left = comm.size() - 1; left > 0;) {
     forward();  // late snapshots: drained, and replaced by the finals
     if (auto msg = comm.poll(kTagFinal)) {
-      ByteReader rd(msg->bytes.data(), msg->bytes.size(), "final statistics from rank " + std::to_string(msg->source));
+      ByteReader rd(msg->bytes.data(), msg->bytes.size(),
+                    "final statistics from rank " + std::to_string(msg->source));
       any_interrupted = any_interrupted || rd.get<std::uint8_t>() != 0;
       const auto count = rd.get<std::uint32_t>();
       for (std::uint32_t q = 0; q < count; ++q) {
@@ -355,7 +368,8 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
                 ranks.c_str(), dir.c_str(), dir.c_str());
     if (j.contains("floor_force_balance"))
       std::printf("  floor force / weight = %.4f ± %.4f over %zu cycles\n",
-                  j["floor_force_balance"]["ratio"].get<double>(), j["floor_force_balance"]["ratio_error"].get<double>(),
+                  j["floor_force_balance"]["ratio"].get<double>(),
+                  j["floor_force_balance"]["ratio_error"].get<double>(),
                   j["floor_force_balance"]["cycles"].get<std::size_t>());
     print_stats_report(j["stats"]);
   }

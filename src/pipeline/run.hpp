@@ -1,6 +1,6 @@
 #pragma once
-// `vibrobed run`: one run of a scene into its folder, a replica set, or (a scene with output sections) the plan
-// executed in memory (pipeline/execute.hpp).
+// `vibrobed run`: one run of a scene into its folder, a replica set, or (a scene with output sections) the
+// plan executed in memory (pipeline/execute.hpp).
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -27,8 +27,8 @@ struct RunOptions {
   bool resume = false;
   std::vector<std::string> sets;
   bool quiet = false;
-  // > 1: that many seeded replicas on as many threads (spread over the ranks of an MPI job), statistics merged
-  // into the folder.
+  // > 1: that many seeded replicas on as many threads (spread over the ranks of an MPI job), statistics
+  // merged into the folder.
   int replicas = 1;
   // --replica K --of N: member K of a set of N (array jobs), seeded and tagged as --replicas would.
   std::optional<int> replica, replica_of;
@@ -74,14 +74,14 @@ struct ReplicaOptions {
 };
 
 struct ReplicaResults {
-  bool interrupted = false;     // some replica was stopped (every replica wrote its checkpoint)
+  bool interrupted = false;      // some replica was stopped (every replica wrote its checkpoint)
   std::vector<SavedStats> runs;  // in the order of the ids, as far as each got
 };
 
 // Runs the replicas `ids` of the set, fresh or resumed, each in its folder (tagged replica k of count), on up
 // to `threads` threads, and returns their statistics in the order of `ids`. Throws vb::Error naming the
-// replica that failed. What ran on which thread (or rank) does not enter the result: the same ids give the same
-// statistics, and merge_in_order (replica order) gives the same sums.
+// replica that failed. What ran on which thread (or rank) does not enter the result: the same ids give the
+// same statistics, and merge_in_order (replica order) gives the same sums.
 ReplicaResults run_replicas(const ReplicaSet& set, std::span<const int> ids, const ReplicaOptions& o);
 
 // `--replicas N`: the whole set, on this process's threads or spread over an MPI job's ranks (rank p runs the

@@ -20,7 +20,8 @@ Trigger Trigger::measured_cycles() {
 }
 
 Trigger Trigger::drive_steps(std::int64_t from, std::int64_t to, std::int64_t stride) {
-  if (stride < 1 || from < 0 || to < from) throw Error("a drive-step trigger needs 0 ≤ from ≤ to and a stride ≥ 1");
+  if (stride < 1 || from < 0 || to < from)
+    throw Error("a drive-step trigger needs 0 ≤ from ≤ to and a stride ≥ 1");
   Trigger t;
   t.kind_ = Kind::range;
   t.from_ = from;
@@ -95,7 +96,8 @@ void Schedule::add(Sink& s) {
 std::int64_t Schedule::measured_cycles() const {
   if (!world_.driving()) return 0;
   return std::max<std::int64_t>(
-      0, (std::min(world_.drive_step(), timeline_.measure_end) - timeline_.measure_start) / clock_.steps_per_cycle);
+      0, (std::min(world_.drive_step(), timeline_.measure_end) - timeline_.measure_start) /
+             clock_.steps_per_cycle);
 }
 
 dem::Effects Schedule::effects() const {
@@ -176,7 +178,8 @@ Outcome Schedule::run(std::int64_t to) {
     } else {
       const std::int64_t ds = world_.drive_step();
       if (ds == timeline_.measure_start && !measuring_) begin_measurement();
-      if (ds == timeline_.measure_end && measuring_ && !measurement_ended_) end_measurement(Outcome::complete);
+      if (ds == timeline_.measure_end && measuring_ && !measurement_ended_)
+        end_measurement(Outcome::complete);
       if (ds >= target) break;
     }
     world_.steps(batch(target));

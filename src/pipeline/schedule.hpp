@@ -36,9 +36,9 @@ struct Timeline {
 
 // The clock as a sink sees it.
 struct Clock {
-  std::int64_t step = 0;        // steps since the World was made
-  std::int64_t drive_step = -1; // −1 before the drive starts
-  int slice = -1;               // phase slice of this step, −1 when it is not on one
+  std::int64_t step = 0;         // steps since the World was made
+  std::int64_t drive_step = -1;  // −1 before the drive starts
+  int slice = -1;                // phase slice of this step, −1 when it is not on one
   std::int64_t steps_per_cycle = 1;
   const Timeline* timeline = nullptr;
   bool measuring() const {
@@ -102,7 +102,8 @@ class Sink {
 // A sink made of a function run when its trigger fires (probes and benches).
 class FunctionSink : public Sink {
  public:
-  explicit FunctionSink(std::function<void(const Schedule&)> f, dem::Effects e = {}) : f_(std::move(f)), e_(e) {}
+  explicit FunctionSink(std::function<void(const Schedule&)> f, dem::Effects e = {})
+      : f_(std::move(f)), e_(e) {}
   dem::Effects effects() const override { return e_; }
   void fire(const Schedule& s) override { f_(s); }
 
@@ -120,8 +121,8 @@ class Schedule {
   // A sink that is told of the run's landmarks but never fired.
   void add(Sink& s);
 
-  // Simulates until drive step `to` (or the end of the timeline, −1), or until stopped. Calling it again goes on
-  // from where it stopped; a World loaded from a checkpoint goes on from its own clock.
+  // Simulates until drive step `to` (or the end of the timeline, −1), or until stopped. Calling it again goes
+  // on from where it stopped; a World loaded from a checkpoint goes on from its own clock.
   Outcome run(std::int64_t to = -1);
   // Asks the run to stop at the end of the current batch: sinks are synced, end_measurement (when inside the
   // window) and finish are told `interrupted`. May be called from a sink or another thread.
@@ -166,8 +167,8 @@ class Schedule {
   const std::atomic<bool>* external_stop_ = nullptr;
 };
 
-// The timeline of a scene's own run: settle_seconds undriven, settle_cycles driven, `cycles` measured, and the
-// drive step `end` (≥ the measured window's end; 0: the window's end).
+// The timeline of a scene's own run: settle_seconds undriven, settle_cycles driven, `cycles` measured, and
+// the drive step `end` (≥ the measured window's end; 0: the window's end).
 Timeline scene_timeline(double settle_seconds, std::int64_t settle_cycles, std::int64_t cycles,
                         const dem::WorldParams& p, std::int64_t end = 0);
 

@@ -87,7 +87,8 @@ PlateauChoice block_plateau(std::span<const BlockLevel> levels, double min_block
 
 StatisticsData read_statistics_data(const std::string& path) {
   const std::string what = "statistics curve " + path;
-  const std::string again = "; write it again with `vibrobed bench accuracy --only stats --write-plan-data " + path + "`";
+  const std::string again =
+      "; write it again with `vibrobed bench accuracy --only stats --write-plan-data " + path + "`";
   if (!io::file_exists(path)) throw Error(what + " does not exist" + again);
   const auto bytes = io::read_file(path);
   const nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
@@ -104,15 +105,16 @@ StatisticsData read_statistics_data(const std::string& path) {
       throw Error(what + ": fits." + q + "." + key + " is missing or not a number" + again);
     const double s = v[key].get<double>();
     if (!(s > 0) || !std::isfinite(s))
-      throw Error(what + ": fits." + q + "." + key + " = " + std::to_string(s) + " is not a positive finite number" +
-                  again);
+      throw Error(what + ": fits." + q + "." + key + " = " + std::to_string(s) +
+                  " is not a positive finite number" + again);
     return s;
   };
   d.halo_sigma1 = sigma1(kHaloQuantity);
   d.force_sigma1 = sigma1(kForceQuantity);
   if (!d.halo_sigma1 && !d.force_sigma1)
     throw Error(what + " has neither fits." + kHaloQuantity + " nor fits." + kForceQuantity + again);
-  if (d.force_sigma1 && fits[kForceQuantity].contains("bin_share") && fits[kForceQuantity]["bin_share"].is_number())
+  if (d.force_sigma1 && fits[kForceQuantity].contains("bin_share") &&
+      fits[kForceQuantity]["bin_share"].is_number())
     d.force_bin_share = fits[kForceQuantity]["bin_share"].get<double>();
   d.max_seconds = j.value("max_sim_seconds", 0.0);
   for (const char* q : {kHaloQuantity, kForceQuantity})

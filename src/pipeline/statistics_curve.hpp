@@ -1,6 +1,6 @@
 #pragma once
-// The measured statistics curve: how the standard error of the halo depth and of the cycle-averaged MD force at
-// 3–4 D falls with simulated time T, σ(T) = σ₁ / √T. `vibrobed bench accuracy` measures it (one run per
+// The measured statistics curve: how the standard error of the halo depth and of the cycle-averaged MD force
+// at 3–4 D falls with simulated time T, σ(T) = σ₁ / √T. `vibrobed bench accuracy` measures it (one run per
 // quantity, its accumulators analysed at doubling T) and writes it as a small JSON file
 // (assets/accuracy/statistics.json); the plan reads it to say what a target error costs.
 #include <cstddef>
@@ -63,7 +63,7 @@ struct StatisticsData {
   double force_bin_share = 0;          // fraction of the force run's time spent at 3–4 D
   double max_seconds = 0;              // longest T measured (of either quantity)
   double halo_max_seconds = 0, force_max_seconds = 0;  // per quantity (0: not recorded)
-  std::string measured;                // date
+  std::string measured;                                // date
   // The bed it was measured on (compared with a scene by the plan).
   int hosts = 0;
   double width = 0, gamma = 0, frequency = 0, restitution = 0, restitution_host_intruder = 0, tc_over_dt = 0;
@@ -72,13 +72,13 @@ struct StatisticsData {
   std::int64_t block_cycles = 0;
 };
 
-// Reads a data file written by `bench accuracy --write-plan-data`; throws vb::Error naming the file and what is
-// wrong (unreadable, not JSON, no quantity with a positive finite sigma1).
+// Reads a data file written by `bench accuracy --write-plan-data`; throws vb::Error naming the file and what
+// is wrong (unreadable, not JSON, no quantity with a positive finite sigma1).
 StatisticsData read_statistics_data(const std::string& path);
 
 // The committed data file: assets/accuracy/statistics.json found by walking up from the executable's folder
-// (build*/src/vibrobed and build*/tests/… sit inside the source tree), then share/vibrobed/accuracy/ beside an
-// installed binary, then the source tree the binary was built from. nullopt when none exists.
+// (build*/src/vibrobed and build*/tests/… sit inside the source tree), then share/vibrobed/accuracy/ beside
+// an installed binary, then the source tree the binary was built from. nullopt when none exists.
 std::optional<std::string> find_statistics_data();
 
 }  // namespace vb::pipeline

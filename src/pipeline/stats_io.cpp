@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <sstream>
 
-#include "pipeline/provenance.hpp"
 #include "core/block_error.hpp"
 #include "core/error.hpp"
 #include "core/field_names.hpp"
@@ -14,6 +13,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/npy.hpp"
+#include "pipeline/provenance.hpp"
 #include "scene/load.hpp"
 
 namespace vb::pipeline {
@@ -44,9 +44,11 @@ nlohmann::json numbers(const std::vector<double>& v) {
 }
 
 nlohmann::json series_json(const Field& f) {
-  nlohmann::json j = {{"label", f.label}, {"units", f.units}, {"samples", f.samples}, {"n_effective", f.n_effective}};
+  nlohmann::json j = {
+      {"label", f.label}, {"units", f.units}, {"samples", f.samples}, {"n_effective", f.n_effective}};
   j["axes"] = nlohmann::json::array();
-  for (const auto& a : f.axes) j["axes"].push_back({{"name", a.name}, {"unit", a.unit}, {"coords", a.coords}});
+  for (const auto& a : f.axes)
+    j["axes"].push_back({{"name", a.name}, {"unit", a.unit}, {"coords", a.coords}});
   auto shaped = [&](const std::vector<double>& v) {
     if (f.axes.size() == 1 || v.empty()) return numbers(v);
     nlohmann::json rows = nlohmann::json::array();
@@ -66,13 +68,15 @@ nlohmann::json series_json(const Field& f) {
 SavedStats load_stats(const std::string& dir) {
   const std::string path = dir + "/checkpoint/state.ckpt";
   if (!io::file_exists(path))
-    throw Error(dir + " holds no run (" + path + " does not exist): give the folder of a run made with "
-                      "stats.enabled = true");
+    throw Error(dir + " holds no run (" + path +
+                " does not exist): give the folder of a run made with "
+                "stats.enabled = true");
   const io::Checkpoint c = io::read_checkpoint(path);
   const auto* sec = c.find("stats");
   if (!sec)
-    throw Error(dir + " has no statistics: it was run with stats.enabled = false; run it again with "
-                      "--set stats.enabled=true (or enable [stats] in its scene)");
+    throw Error(dir +
+                " has no statistics: it was run with stats.enabled = false; run it again with "
+                "--set stats.enabled=true (or enable [stats] in its scene)");
   ByteReader r(sec->data(), sec->size(), "checkpoint " + path + " (stats)");
   SavedStats s{dir, c.physics_toml, c.physics_hash, stats::StatsSet::load(r), {c.physics_hash}, std::nullopt};
   if (const auto* m = c.find("merged")) {
@@ -87,9 +91,8 @@ SavedStats load_stats(const std::string& dir) {
 }
 
 std::string merge_physics(const std::string& t) {
-  return filter_physics(t, [](const std::string& sec, const std::string& key) {
-    return !(sec == "[run]" && key == "seed");
-  });
+  return filter_physics(
+      t, [](const std::string& sec, const std::string& key) { return !(sec == "[run]" && key == "seed"); });
 }
 
 std::string bed_physics(const std::string& t) {
@@ -107,7 +110,8 @@ void check_reference(const SavedStats& ref, const std::string& physics_toml, con
   if (rc.intruders != 0 || !ref.set.lab())
     throw Error("the reference " + ref_dir + " has " + std::to_string(rc.intruders) +
                 " intruder(s): a reference is a run of the same bed with intruders.count = 0");
-  if (const std::string d = scene::physics_difference(bed_physics(physics_toml), bed_physics(ref.physics_toml));
+  if (const std::string d =
+          scene::physics_difference(bed_physics(physics_toml), bed_physics(ref.physics_toml));
       !d.empty())
     throw Error("the reference " + ref_dir + " is not the same bed as this run (" + d +
                 "); run the reference with this scene's bed, contact and drive and intruders.count = 0");
@@ -116,7 +120,8 @@ void check_reference(const SavedStats& ref, const std::string& physics_toml, con
                 "); use the same [stats] pixel and height");
 }
 
-SavedStats load_reference(const std::string& ref_dir, const std::string& physics_toml, const stats::Config& run) {
+SavedStats load_reference(const std::string& ref_dir, const std::string& physics_toml,
+                          const stats::Config& run) {
   SavedStats ref = load_stats(ref_dir);
   check_reference(ref, physics_toml, run);
   return ref;
@@ -198,17 +203,21 @@ nlohmann::json balance_json(const stats::Balance& b) {
   nlohmann::json j;
   if (!b.cycle_floor_force.empty() && b.weight > 0) {
     const MeanError f = block_mean_error(b.cycle_floor_force);
-    j["floor_force_balance"] = {{"mean_floor_force_N", f.mean},  {"error_N", f.error},
-                                {"weight_N", b.weight},          {"ratio", f.mean / b.weight},
-                                {"ratio_error", f.error / b.weight}, {"cycles", f.n},
+    j["floor_force_balance"] = {{"mean_floor_force_N", f.mean},
+                                {"error_N", f.error},
+                                {"weight_N", b.weight},
+                                {"ratio", f.mean / b.weight},
+                                {"ratio_error", f.error / b.weight},
+                                {"cycles", f.n},
                                 {"n_effective", f.n_effective}};
   }
   if (b.injected != 0)
-    j["energy_balance"] = {{"injected_J", b.injected},
-                           {"dissipated_J", b.dissipated},
-                           {"energy_change_J", b.energy_change},
-                           {"residual_over_injected", (b.injected - b.dissipated - b.energy_change) / b.injected},
-                           {"seconds", b.seconds}};
+    j["energy_balance"] = {
+        {"injected_J", b.injected},
+        {"dissipated_J", b.dissipated},
+        {"energy_change_J", b.energy_change},
+        {"residual_over_injected", (b.injected - b.dissipated - b.energy_change) / b.injected},
+        {"seconds", b.seconds}};
   return j;
 }
 
@@ -220,7 +229,8 @@ void merge_into(SavedStats& into, const SavedStats& more, const std::string& wha
                 "); only runs of the same physics (seeds may differ) merge");
   for (std::uint64_t h : more.run_hashes)
     if (std::find(into.run_hashes.begin(), into.run_hashes.end(), h) != into.run_hashes.end())
-      throw Error("cannot merge " + what + ": it holds a run with the same physics and seed as one already "
+      throw Error("cannot merge " + what +
+                  ": it holds a run with the same physics and seed as one already "
                   "merged (the same trajectory would count twice); give runs with different run.seed");
   try {
     into.set.merge(more.set);
@@ -230,8 +240,9 @@ void merge_into(SavedStats& into, const SavedStats& more, const std::string& wha
   into.run_hashes.insert(into.run_hashes.end(), more.run_hashes.begin(), more.run_hashes.end());
 }
 
-nlohmann::json write_merged(const std::string& out, const SavedStats& merged, const std::vector<std::string>& inputs,
-                            const std::string& scene_toml, const SavedStats* reference, bool complete) {
+nlohmann::json write_merged(const std::string& out, const SavedStats& merged,
+                            const std::vector<std::string>& inputs, const std::string& scene_toml,
+                            const SavedStats* reference, bool complete) {
   io::make_dirs(out + "/checkpoint");
   io::Checkpoint c;
   c.physics_hash = merged.physics_hash;
@@ -267,21 +278,24 @@ void order_replica_set(std::vector<SavedStats>& runs) {
   if (tagged != runs.size()) {
     for (const auto& r : runs)
       if (!r.replica)
-        throw Error("cannot merge " + r.dir + " into a replica set: it is not a member of one (the others were run "
-                    "with --replicas or --replica K --of N); merge the set first, then merge the result with it");
+        throw Error(
+            "cannot merge " + r.dir +
+            " into a replica set: it is not a member of one (the others were run "
+            "with --replicas or --replica K --of N); merge the set first, then merge the result with it");
   }
   const ReplicaTag& first = *runs[0].replica;
   std::vector<const SavedStats*> by_index(static_cast<std::size_t>(first.of), nullptr);
   for (const auto& r : runs) {
     const ReplicaTag& t = *r.replica;
     if (t.of != first.of || t.base_seed != first.base_seed)
-      throw Error("cannot merge " + r.dir + " with " + runs[0].dir + ": they belong to different replica sets (" +
-                  "replica " + std::to_string(t.index) + " of " + std::to_string(t.of) + " from run.seed " +
-                  std::to_string(t.base_seed) + " vs replica " + std::to_string(first.index) + " of " +
-                  std::to_string(first.of) + " from run.seed " + std::to_string(first.base_seed) + ")");
+      throw Error("cannot merge " + r.dir + " with " + runs[0].dir +
+                  ": they belong to different replica sets (" + "replica " + std::to_string(t.index) +
+                  " of " + std::to_string(t.of) + " from run.seed " + std::to_string(t.base_seed) +
+                  " vs replica " + std::to_string(first.index) + " of " + std::to_string(first.of) +
+                  " from run.seed " + std::to_string(first.base_seed) + ")");
     if (by_index[t.index])
-      throw Error("replica " + std::to_string(t.index) + " of " + std::to_string(t.of) + " is given twice: " +
-                  by_index[t.index]->dir + " and " + r.dir);
+      throw Error("replica " + std::to_string(t.index) + " of " + std::to_string(t.of) +
+                  " is given twice: " + by_index[t.index]->dir + " and " + r.dir);
     by_index[t.index] = &r;
   }
   std::string missing;
@@ -292,7 +306,8 @@ void order_replica_set(std::vector<SavedStats>& runs) {
                 " missing (run them with --replica K --of " + std::to_string(first.of) + ", then merge all " +
                 std::to_string(first.of) + ")");
   // Replica order: the same sums as --replicas and an MPI job make.
-  std::sort(runs.begin(), runs.end(), [](const SavedStats& a, const SavedStats& b) { return a.replica->index < b.replica->index; });
+  std::sort(runs.begin(), runs.end(),
+            [](const SavedStats& a, const SavedStats& b) { return a.replica->index < b.replica->index; });
 }
 
 SavedStats merge_in_order(std::vector<SavedStats> runs) {
@@ -364,14 +379,16 @@ void print_stats_report(const nlohmann::json& st) {
               num(sc["samples"]["value"]), num(sc["cycles"]["value"]), num(sc["blocks"]["value"]),
               num(sc["runs"]["value"]));
   if (sc.contains("halo_depth"))
-    std::printf("  halo depth (ring D/2+d … 1.5 D): %.4f ± %.4f (n_eff %.0f)\n", num(sc["halo_depth"]["value"]),
-                num(sc["halo_depth"]["error"]), num(sc["halo_depth"]["n_effective"]));
+    std::printf("  halo depth (ring D/2+d … 1.5 D): %.4f ± %.4f (n_eff %.0f)\n",
+                num(sc["halo_depth"]["value"]), num(sc["halo_depth"]["error"]),
+                num(sc["halo_depth"]["n_effective"]));
   if (sc.contains("halo_band_depletion"))
-    std::printf("  halo next to the intruder (its rows, (D+d)/2 … (D+d)/2 + D): %.4f ± %.4f; range %.3g ± %.2g mm; "
-                "excess at 3–6 D %.4f ± %.4f\n",
-                num(sc["halo_band_depletion"]["value"]), num(sc["halo_band_depletion"]["error"]),
-                1e3 * num(sc["halo_band_range"]["value"]), 1e3 * num(sc["halo_band_range"]["error"]),
-                num(sc["halo_band_excess"]["value"]), num(sc["halo_band_excess"]["error"]));
+    std::printf(
+        "  halo next to the intruder (its rows, (D+d)/2 … (D+d)/2 + D): %.4f ± %.4f; range %.3g ± %.2g mm; "
+        "excess at 3–6 D %.4f ± %.4f\n",
+        num(sc["halo_band_depletion"]["value"]), num(sc["halo_band_depletion"]["error"]),
+        1e3 * num(sc["halo_band_range"]["value"]), 1e3 * num(sc["halo_band_range"]["error"]),
+        num(sc["halo_band_excess"]["value"]), num(sc["halo_band_excess"]["error"]));
   if (sc.contains("eos_clip_fired"))
     std::printf("  EOS clip (n̄ > eos_clip · n_c) at the force pixels: %s\n",
                 num(sc["eos_clip_fired"]["value"]) == 0
@@ -385,15 +402,16 @@ void print_stats_report(const nlohmann::json& st) {
     std::printf("  no samples with the intruders 3–4 D apart (time in that bin %.3f)\n",
                 num(se["separation_time"]["value"][3]));
   } else if (se.contains("force_md_mean") && se["force_md_mean"]["value"].size() > 3) {
-    std::printf("  cycle-averaged force at 3–4 D (W_I, attraction > 0): MD %.4f ± %.4f", num(se["force_md_mean"]["value"][3]),
-                num(se["force_md_mean"]["error"][3]));
+    std::printf("  cycle-averaged force at 3–4 D (W_I, attraction > 0): MD %.4f ± %.4f",
+                num(se["force_md_mean"]["value"][3]), num(se["force_md_mean"]["error"][3]));
     std::printf(", EOS %.4f ± %.4f; time in bin %.3f\n", num(se["force_eos_mean"]["value"][3]),
                 num(se["force_eos_mean"]["error"][3]), num(se["separation_time"]["value"][3]));
   }
   if (sc.contains("cluster_nn_distance"))
-    std::printf("  mean nearest-neighbour distance %.4g ± %.2g m, largest cluster %.3f ± %.3f of the intruders\n",
-                num(sc["cluster_nn_distance"]["value"]), num(sc["cluster_nn_distance"]["error"]),
-                num(sc["cluster_largest_fraction"]["value"]), num(sc["cluster_largest_fraction"]["error"]));
+    std::printf(
+        "  mean nearest-neighbour distance %.4g ± %.2g m, largest cluster %.3f ± %.3f of the intruders\n",
+        num(sc["cluster_nn_distance"]["value"]), num(sc["cluster_nn_distance"]["error"]),
+        num(sc["cluster_largest_fraction"]["value"]), num(sc["cluster_largest_fraction"]["error"]));
   for (const auto& n : st["notes"]) std::printf("  note: %s\n", n.get<std::string>().c_str());
 }
 

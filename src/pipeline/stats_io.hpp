@@ -34,7 +34,8 @@ std::string bed_physics(const std::string& physics_toml);
 
 // Loads REFDIR's statistics and checks that it is a no-intruder run of the same bed as the run with
 // `physics_toml`; throws vb::Error naming the difference.
-SavedStats load_reference(const std::string& ref_dir, const std::string& physics_toml, const stats::Config& run);
+SavedStats load_reference(const std::string& ref_dir, const std::string& physics_toml,
+                          const stats::Config& run);
 // The same checks for a reference held in memory.
 void check_reference(const SavedStats& ref, const std::string& physics_toml, const stats::Config& run);
 
@@ -55,8 +56,8 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
 std::map<std::string, double> physics_attributes(const scene::SceneDef& s);
 
 // The fields the analysis writes for a run of configuration `c` (with or without a reference): those of an
-// analysis of no samples, and the maps of every mapped separation bin (written once a bin has samples at every
-// phase slice). The analysis itself is the one list.
+// analysis of no samples, and the maps of every mapped separation bin (written once a bin has samples at
+// every phase slice). The analysis itself is the one list.
 std::vector<std::string> analysis_field_names(const stats::Config& c, bool reference);
 
 // The floor-force and energy balance of summary.json from a Balance.
@@ -68,15 +69,16 @@ void merge_into(SavedStats& into, const SavedStats& more, const std::string& wha
 
 // Merges statistics in the order given (replica order), refusing other physics and the same trajectory twice.
 SavedStats merge_in_order(std::vector<SavedStats> runs);
-// Members of a replica set (tagged) put in replica order; refuses a set with a member missing, given twice, or
-// from another set, and untagged runs among tagged ones. Untagged runs keep the order given.
+// Members of a replica set (tagged) put in replica order; refuses a set with a member missing, given twice,
+// or from another set, and untagged runs among tagged ones. Untagged runs keep the order given.
 void order_replica_set(std::vector<SavedStats>& runs);
 
-// Writes OUT/checkpoint/state.ckpt (sections "stats" and "merged"), OUT/summary.json and OUT/fields for merged
-// statistics; `scene_toml` (may be empty) becomes OUT/scene.toml. Returns the summary.
-// `complete` false: partial statistics of a replica set still running (summary.json "complete": false).
-nlohmann::json write_merged(const std::string& out, const SavedStats& merged, const std::vector<std::string>& inputs,
-                            const std::string& scene_toml, const SavedStats* reference, bool complete = true);
+// Writes OUT/checkpoint/state.ckpt (sections "stats" and "merged"), OUT/summary.json and OUT/fields for
+// merged statistics; `scene_toml` (may be empty) becomes OUT/scene.toml. Returns the summary. `complete`
+// false: partial statistics of a replica set still running (summary.json "complete": false).
+nlohmann::json write_merged(const std::string& out, const SavedStats& merged,
+                            const std::vector<std::string>& inputs, const std::string& scene_toml,
+                            const SavedStats* reference, bool complete = true);
 
 // `vibrobed merge OUT DIR...`: the statistics of DIRS merged in order into OUT (refusing an OUT that holds a
 // simulation or is an input, other physics, the same trajectory twice), analysed against `reference` or the
@@ -84,8 +86,8 @@ nlohmann::json write_merged(const std::string& out, const SavedStats& merged, co
 nlohmann::json merge_runs(const std::string& out, const std::vector<std::string>& dirs,
                           const std::optional<std::string>& reference);
 // `vibrobed analyze DIR`: DIR/fields and the "stats" part of DIR/summary.json again from the saved
-// accumulators, against `reference` (default: the scene's stats.reference). Returns the summary; *used_reference
-// gets the reference folder ("" none).
+// accumulators, against `reference` (default: the scene's stats.reference). Returns the summary;
+// *used_reference gets the reference folder ("" none).
 nlohmann::json analyze_run(const std::string& dir, const std::optional<std::string>& reference,
                            std::string* used_reference = nullptr);
 

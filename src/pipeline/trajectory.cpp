@@ -25,7 +25,9 @@ namespace {
 using WallClock = std::chrono::steady_clock;
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) { g_interrupted = true; }
+extern "C" void on_sigint(int) {
+  g_interrupted = true;
+}
 
 }  // namespace
 
@@ -224,7 +226,10 @@ class Trajectory::FolderSink : public Sink {
 class Trajectory::ProgressSink : public Sink {
  public:
   explicit ProgressSink(const Trajectory& t)
-      : t_(t), start_(WallClock::now()), last_(start_), steps0_(t.world_.step_count()),
+      : t_(t),
+        start_(WallClock::now()),
+        last_(start_),
+        steps0_(t.world_.step_count()),
         tty_(::isatty(STDERR_FILENO)) {}
 
   void fire(const Schedule& s) override {
@@ -239,9 +244,9 @@ class Trajectory::ProgressSink : public Sink {
     const double rate = (w.step_count() - steps0_) / std::max(el, 1e-9);  // steps / s
     const double eta = (total - done) / std::max(rate, 1e-9);
     const double dt = w.params().dt;
-    std::fprintf(stderr, "%s%5.1f%%  t = %.3f s simulated  %.2f sim s / wall s  ETA %.0f s%s", tty_ ? "\r" : "",
-                 100.0 * done / std::max<std::int64_t>(total, 1), w.step_count() * dt, rate * dt, eta,
-                 tty_ ? "   " : "\n");
+    std::fprintf(stderr, "%s%5.1f%%  t = %.3f s simulated  %.2f sim s / wall s  ETA %.0f s%s",
+                 tty_ ? "\r" : "", 100.0 * done / std::max<std::int64_t>(total, 1), w.step_count() * dt,
+                 rate * dt, eta, tty_ ? "   " : "\n");
   }
 
  private:
@@ -256,13 +261,15 @@ void Trajectory::FolderSink::report() const {
   const scene::SceneDef& sc = t_.scene_.scene;
   const dem::World& w = t_.world_;
   std::printf("\nvibrobed: %s → %s\n", sc.name.c_str(), t_.opt_.dir.c_str());
-  std::printf("  %lld particles (%d hosts, %d intruders), dt = %.4g s (T/%lld), %lld steps, %.4g s simulated\n",
-              static_cast<long long>(w.particles().size()), sc.host_count(), sc.intruder_count(),
-              t_.scene_.params.dt, static_cast<long long>(t_.scene_.params.steps_per_cycle()),
-              static_cast<long long>(w.step_count()), j["sim_seconds"].get<double>());
-  std::printf("  measured %lld driven cycles after %lld settling cycles; wall %.2f s (%.2f ns per particle-step)\n",
-              static_cast<long long>(t_.schedule_->measured_cycles()), static_cast<long long>(sc.settle_cycles),
-              j["wall_seconds"].get<double>(), j["ns_per_particle_step"].get<double>());
+  std::printf(
+      "  %lld particles (%d hosts, %d intruders), dt = %.4g s (T/%lld), %lld steps, %.4g s simulated\n",
+      static_cast<long long>(w.particles().size()), sc.host_count(), sc.intruder_count(), t_.scene_.params.dt,
+      static_cast<long long>(t_.scene_.params.steps_per_cycle()), static_cast<long long>(w.step_count()),
+      j["sim_seconds"].get<double>());
+  std::printf(
+      "  measured %lld driven cycles after %lld settling cycles; wall %.2f s (%.2f ns per particle-step)\n",
+      static_cast<long long>(t_.schedule_->measured_cycles()), static_cast<long long>(sc.settle_cycles),
+      j["wall_seconds"].get<double>(), j["ns_per_particle_step"].get<double>());
   std::printf("  largest overlap %.3g of a diameter; centre of mass at %.2f mm\n",
               j["max_overlap_over_d"].get<double>(), 1e3 * j["center_of_mass_height_m"].get<double>());
   if (j.contains("floor_force_balance")) {
@@ -273,8 +280,8 @@ void Trajectory::FolderSink::report() const {
   if (j.contains("energy_balance")) {
     const auto& e = j["energy_balance"];
     std::printf("  energy: injected %.4g J, dissipated %.4g J, change %.3g J (residual %.2g of injected)\n",
-                e["injected_J"].get<double>(), e["dissipated_J"].get<double>(), e["energy_change_J"].get<double>(),
-                e["residual_over_injected"].get<double>());
+                e["injected_J"].get<double>(), e["dissipated_J"].get<double>(),
+                e["energy_change_J"].get<double>(), e["residual_over_injected"].get<double>());
   }
   if (j.contains("stats")) print_stats_report(j["stats"]);
   std::printf("  state_hash %s; summary in %s/summary.json\n", j["state_hash"].get<std::string>().c_str(),
@@ -316,7 +323,8 @@ void Trajectory::check_folder(const Resolved& r, const std::string& dir, bool re
   const std::string ckpt = dir + "/checkpoint/state.ckpt";
   if (!resume) {
     if (io::file_exists(ckpt))
-      throw Error(dir + " already holds a run (" + ckpt + "); continue it with --resume, or choose another --out");
+      throw Error(dir + " already holds a run (" + ckpt +
+                  "); continue it with --resume, or choose another --out");
     return;
   }
   if (!io::file_exists(ckpt))
@@ -338,8 +346,9 @@ void Trajectory::resume_from(const std::string& path) {
   const auto* ws = c.find("world");
   const auto* bk = c.find("run");
   if (c.find("merged"))
-    throw Error(dir + " holds merged statistics (from vibrobed merge or --replicas), not a run: continue a "
-                      "replica set with --replicas N --resume, or resume the runs that were merged");
+    throw Error(dir +
+                " holds merged statistics (from vibrobed merge or --replicas), not a run: continue a "
+                "replica set with --replicas N --resume, or resume the runs that were merged");
   if (!ws || !bk) throw Error("checkpoint " + path + " lacks its world or run section");
   std::optional<ReplicaTag> saved_tag;
   if (const auto* t = c.find("replica")) {
@@ -354,8 +363,8 @@ void Trajectory::resume_from(const std::string& path) {
     throw Error("--resume: the run in " + dir + " is " + name(saved_tag) + ", not " + name(opt_.replica) +
                 ": resume it as it was started (" +
                 (saved_tag ? "--replica " + std::to_string(saved_tag->index) + " --of " +
-                                 std::to_string(saved_tag->of) + ", or --replicas " + std::to_string(saved_tag->of) +
-                                 " on its set's folder"
+                                 std::to_string(saved_tag->of) + ", or --replicas " +
+                                 std::to_string(saved_tag->of) + " on its set's folder"
                            : std::string("without --replica/--replicas")) +
                 ")");
   }
@@ -365,10 +374,12 @@ void Trajectory::resume_from(const std::string& path) {
   book_.load(rb);
   const auto* st = c.find("stats");
   if (stats_ && !st)
-    throw Error("--resume: the run in " + dir + " was started with stats.enabled = false; statistics cannot "
+    throw Error("--resume: the run in " + dir +
+                " was started with stats.enabled = false; statistics cannot "
                 "start in the middle of a run: start a new run with them");
   if (!stats_ && st)
-    throw Error("--resume: the run in " + dir + " collects statistics (stats.enabled = true); resume it with "
+    throw Error("--resume: the run in " + dir +
+                " collects statistics (stats.enabled = true); resume it with "
                 "the same [stats] settings (its scene.toml)");
   if (stats_) {
     ByteReader rs(st->data(), st->size(), "checkpoint " + path + " (stats)");
@@ -384,7 +395,8 @@ void Trajectory::resume_from(const std::string& path) {
   }
   resumed_ = true;
   const std::int64_t done =
-      world_.driving() ? world_.drive_step() / scene_.params.steps_per_cycle() - scene_.scene.settle_cycles : 0;
+      world_.driving() ? world_.drive_step() / scene_.params.steps_per_cycle() - scene_.scene.settle_cycles
+                       : 0;
   if (done > scene_.scene.cycles)
     throw Error("--resume: the run in " + dir + " already has " + std::to_string(done) +
                 " measured cycles, more than the " + std::to_string(scene_.scene.cycles) + " requested");
@@ -424,10 +436,10 @@ Outcome Trajectory::run() {
   try {
     return schedule_->run();
   } catch (const dem::GuardError& e) {
-    throw Error(std::string(e.what()) +
-                (opt_.dir.empty() ? std::string()
-                                  : "\n(the last good checkpoint, if any, is " + opt_.dir +
-                                        "/checkpoint/state.ckpt; it was not touched)"));
+    throw Error(std::string(e.what()) + (opt_.dir.empty()
+                                             ? std::string()
+                                             : "\n(the last good checkpoint, if any, is " + opt_.dir +
+                                                   "/checkpoint/state.ckpt; it was not touched)"));
   }
 }
 

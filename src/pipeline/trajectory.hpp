@@ -1,8 +1,9 @@
 #pragma once
 // One simulated trajectory: the World of a resolved scene on a Schedule with the sinks a run carries — the
-// statistics (when the scene measures), the ledger's bookkeeping, and, with a run folder, checkpoints, resume,
-// scene.toml, summary.json and progress — plus whatever the caller attaches (movie frames, snapshots, the live
-// viewer's monitor). Without a folder it is a pass that only feeds its sinks (a movie's second pass, a bench).
+// statistics (when the scene measures), the ledger's bookkeeping, and, with a run folder, checkpoints,
+// resume, scene.toml, summary.json and progress — plus whatever the caller attaches (movie frames, snapshots,
+// the live viewer's monitor). Without a folder it is a pass that only feeds its sinks (a movie's second pass,
+// a bench).
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -35,7 +36,9 @@ struct RunBook {
 class StatsSink : public Sink {
  public:
   explicit StatsSink(const stats::Config& c) : set_(c) {}
-  dem::Effects effects() const override { return {.ledger = false, .intruder_impulse = set_.needs_impulse()}; }
+  dem::Effects effects() const override {
+    return {.ledger = false, .intruder_impulse = set_.needs_impulse()};
+  }
   void fire(const Schedule& s) override;
   stats::StatsSet& set() { return set_; }
   const stats::StatsSet& set() const { return set_; }
@@ -62,7 +65,7 @@ class BalanceSink : public Sink {
 struct TrajectoryOptions {
   std::string dir;      // run folder (checkpoint/, scene.toml, summary.json); "": a pass without one
   bool resume = false;  // go on from DIR/checkpoint/state.ckpt (refused without one; a fresh run refuses one)
-  std::int64_t end = 0; // drive step to run on to after the measured window (0: the window's end)
+  std::int64_t end = 0;   // drive step to run on to after the measured window (0: the window's end)
   bool progress = false;  // progress lines on stderr
   bool report = false;    // the closing report on stdout
   // The "stats" object of summary.json, written at the end of the measured window and on interrupt (null: the
@@ -72,7 +75,8 @@ struct TrajectoryOptions {
   // A member of a replica set: its tag goes into the checkpoint (section "replica") and the summary, and a
   // resume must be of the same member.
   std::optional<ReplicaTag> replica;
-  // Called on the simulation thread with the statistics after every checkpoint written (ensembles forward them).
+  // Called on the simulation thread with the statistics after every checkpoint written (ensembles forward
+  // them).
   std::function<void(const stats::StatsSet&)> on_checkpoint;
   bool locked = false;  // the caller holds the folder's io::RunLock (else the trajectory takes it)
 };
@@ -91,8 +95,8 @@ class Trajectory {
 
   // Sinks added here run after the trajectory's own (statistics, balance) and before its checkpoints.
   void add(Trigger t, Sink& s);
-  // Runs to the end of the timeline or until stopped. A guard violation becomes vb::Error naming the last good
-  // checkpoint.
+  // Runs to the end of the timeline or until stopped. A guard violation becomes vb::Error naming the last
+  // good checkpoint.
   Outcome run();
 
   const Resolved& scene() const { return scene_; }

@@ -48,8 +48,9 @@ double right_intruder_x(const FieldSet& fs, const Field& map) {
   // The right intruder of a two-intruder bin sits at the bin's centre (its position is blurred by the
   // binning).
   const double lo = fs.attr("bin_lo_m", NAN, &map), hi = fs.attr("bin_hi_m", NAN, &map);
-  return std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi)
-                                                : (std::max(kind.bin, 0) + 0.5) * fs.attr("intruder_diameter_m", 6e-3, &map);
+  return std::isfinite(lo) && std::isfinite(hi)
+             ? 0.5 * (lo + hi)
+             : (std::max(kind.bin, 0) + 0.5) * fs.attr("intruder_diameter_m", 6e-3, &map);
 }
 
 std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {

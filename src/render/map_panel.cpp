@@ -40,7 +40,8 @@ PanelDrawn draw_map_panel(Canvas& c, const View& v, const FieldSet& fs, const Fi
   const double sep = right_intruder_x(fs, map);
   std::vector<Disk> disks = {{0.f, static_cast<float>(z), static_cast<float>(0.5 * d), kIntruder}};
   if (kind.intruders == 2)
-    disks.push_back({static_cast<float>(sep), static_cast<float>(z), static_cast<float>(0.5 * d), kIntruder.with_alpha(0.45f)});
+    disks.push_back({static_cast<float>(sep), static_cast<float>(z), static_cast<float>(0.5 * d),
+                     kIntruder.with_alpha(0.45f)});
   DiskStyle ds;
   ds.edge_px = 1;
   ds.edge = Rgba::hex(0xffffff, 0.9f);

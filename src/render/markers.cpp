@@ -1,8 +1,9 @@
-#include "core/format.hpp"
 #include "render/markers.hpp"
 
 #include <cmath>
 #include <vector>
+
+#include "core/format.hpp"
 
 namespace vb::render {
 

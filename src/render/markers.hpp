@@ -29,8 +29,8 @@ struct ColorbarSpec {
 };
 void colorbar(Canvas& c, const ColorbarSpec& s);
 
-// A horizontal marker across the view at height z (m): a dashed line with a white halo and an arrow at the left
-// edge (the shock front of a movie frame). Nothing when z is not finite or outside the view.
+// A horizontal marker across the view at height z (m): a dashed line with a white halo and an arrow at the
+// left edge (the shock front of a movie frame). Nothing when z is not finite or outside the view.
 void shock_line(Overlay& o, const View& v, double z, float arrow_px, Rgba c);
 
 }  // namespace vb::render

@@ -78,7 +78,7 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
 
   if (u && u->field) {
     const int ns = static_cast<int>(u->field->axes[0].size());
-    const int k = u->slice >= 0 ? u->slice % ns
+    const int k = u->slice >= 0  ? u->slice % ns
                   : p.slice >= 0 ? p.slice % ns
                                  : static_cast<int>(std::lround(p.phase * ns)) % ns;
     Grid g = map_grid(*u->field, k);
@@ -113,7 +113,8 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
     if (framed) {
       const double xr = x0 + (p.x[i] - x0) - p.width * std::floor((p.x[i] - x0) / p.width);
       for (double xi : {xr - p.width, xr, xr + p.width})
-        if (xi + p.radius[i] >= v.x0 && xi - p.radius[i] <= v.x1) disks.push_back({static_cast<float>(xi), z, r, col});
+        if (xi + p.radius[i] >= v.x0 && xi - p.radius[i] <= v.x1)
+          disks.push_back({static_cast<float>(xi), z, r, col});
       continue;
     }
     const auto x = static_cast<float>(p.x[i]);
@@ -175,7 +176,8 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
   std::vector<ColorbarSpec> bars;
   if (by_scalar) bars.push_back({{}, s.scalar_map, s.scalar_limits, s.scalar_label, 0.7f * font});
   if (u && u->field)
-    bars.push_back({{}, u->style.colormap, u->style.limits, u->label, 0.7f * font, u->saturated_lo, u->saturated_hi});
+    bars.push_back(
+        {{}, u->style.colormap, u->style.limits, u->label, 0.7f * font, u->saturated_lo, u->saturated_hi});
   for (ColorbarSpec& cb : bars) {
     const float w = std::round(8 * font);
     if (xr - w < x) break;  // no room on a narrow frame: the colour scale is left out rather than overlapped
@@ -186,8 +188,9 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
   if (u && u->field && !u->note.empty()) {
     const float nf = 0.8f * font;
     const Vec2f ts = o.text_size(nf, u->note);
-    o.rect_filled({s.width - ts.x - 1.0f * font, header + 0.25f * font, ts.x + 0.6f * font, ts.y + 0.3f * font},
-                  Rgba::hex(0xffffff, 0.75f));
+    o.rect_filled(
+        {s.width - ts.x - 1.0f * font, header + 0.25f * font, ts.x + 0.6f * font, ts.y + 0.3f * font},
+        Rgba::hex(0xffffff, 0.75f));
     o.text({s.width - 0.7f * font, header + 0.4f * font}, nf, u->note, kInk, Align::right, VAlign::top);
   }
   return c.finish();

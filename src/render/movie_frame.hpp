@@ -21,7 +21,7 @@ struct MovieStyle {
   double z_hi = std::numeric_limits<double>::quiet_NaN();
   // < 1: hosts drawn translucent with an outline, so that an underlay reads through them.
   float host_alpha = 1;
-  bool colour_by_scalar = false;   // colour disks by ParticleView::scalar instead of species
+  bool colour_by_scalar = false;  // colour disks by ParticleView::scalar instead of species
   std::string scalar_label = "speed [m/s]";
   Limits scalar_limits{0, 0.5};  // fixed for the whole movie
   ColormapId scalar_map = ColormapId::viridis;
@@ -34,10 +34,11 @@ struct MovieStyle {
 struct Underlay {
   const Field* field = nullptr;
   FieldStyle style;
-  bool follow_intruder = false;  // the map's x is relative to an intruder: at x_origin (m), else the first one
+  bool follow_intruder =
+      false;  // the map's x is relative to an intruder: at x_origin (m), else the first one
   double x_origin = std::numeric_limits<double>::quiet_NaN();
-  int slice = -1;                // slice shown; −1: the frame's own
-  std::string label;             // colorbar label with units
+  int slice = -1;                                             // slice shown; −1: the frame's own
+  std::string label;                                          // colorbar label with units
   double shock_z = std::numeric_limits<double>::quiet_NaN();  // m, the shock front of the slice (NaN: none)
   bool saturated_lo = false, saturated_hi = false;            // shown values beyond the limits
   std::string note;  // e.g. the statistics behind the map, shown under the header
@@ -47,7 +48,8 @@ struct Underlay {
 void check_movie_size(int width, int height);
 
 // camera_x: the centre (m) of the framed view (MovieStyle::z_hi set); NaN: the box's centre.
-io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle& s, const Underlay* u = nullptr,
+io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle& s,
+                             const Underlay* u = nullptr,
                              double camera_x = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace vb::render

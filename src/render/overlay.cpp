@@ -268,7 +268,6 @@ void Overlay::pop_clip() {
   impl_->dl()->PopClipRect();
 }
 
-
 std::vector<double> nice_ticks(double lo, double hi, int target, int* decimals) {
   std::vector<double> t;
   if (!(hi > lo) || target < 1) return t;

@@ -1,9 +1,10 @@
 #pragma once
 // Text and vector overlays through Dear ImGui in headless mode: a fixed display size and time step, no ini
-// file, no input, DejaVu Sans from fonts-dejavu-core (another TrueType file with VIBROBED_FONT; ImGui's built-in
-// font, with a warning, when the file is missing), drawn by ImGui's OpenGL3 backend into the current framebuffer
-// after the GL layers. Only this file's .cpp sees ImGui, and the interactive viewer's panel (src/viewer), which
-// submits ImGui widgets into the frame between begin() and end() and feeds ImGui's input itself.
+// file, no input, DejaVu Sans from fonts-dejavu-core (another TrueType file with VIBROBED_FONT; ImGui's
+// built-in font, with a warning, when the file is missing), drawn by ImGui's OpenGL3 backend into the current
+// framebuffer after the GL layers. Only this file's .cpp sees ImGui, and the interactive viewer's panel
+// (src/viewer), which submits ImGui widgets into the frame between begin() and end() and feeds ImGui's input
+// itself.
 #include <memory>
 #include <span>
 #include <string>

@@ -1,8 +1,9 @@
-#include "core/format.hpp"
 #include "render/plot.hpp"
 
 #include <algorithm>
 #include <cmath>
+
+#include "core/format.hpp"
 
 namespace vb::render {
 namespace {
@@ -121,7 +122,8 @@ Corner emptiest_corner(const AxesSpec& s, std::span<const Curve> curves, Vec2f s
 bool make_room(AxesSpec& s, std::span<const Curve> curves, Corner c, Vec2f size, float margin) {
   const Rect b = corner_box(s.px, c, size, margin);
   const bool bottom = c == Corner::bottom_left || c == Corner::bottom_right;
-  // The box's x extent in data units; the data's reach into it (highest top for a top box, lowest bottom else).
+  // The box's x extent in data units; the data's reach into it (highest top for a top box, lowest bottom
+  // else).
   const double xa = s.x0 + (b.x - s.px.x) / s.px.w * (s.x1 - s.x0);
   const double xb = s.x0 + (b.right() - s.px.x) / s.px.w * (s.x1 - s.x0);
   double reach = bottom ? INFINITY : -INFINITY;

@@ -46,9 +46,9 @@ std::pair<double, double> curves_y_range(std::span<const Curve> curves, double p
 Corner emptiest_corner(const AxesSpec& spec, std::span<const Curve> curves, Vec2f size, float margin,
                        std::span<const Corner> order);
 Rect corner_box(const Rect& area, Corner c, Vec2f size, float margin);
-// Widens spec's y range (upwards for a top corner, downwards for a bottom one) until no curve point, band edges
-// included, lies under the box of `size` px at corner c: a legend or inset never hides data. Returns whether
-// the range changed.
+// Widens spec's y range (upwards for a top corner, downwards for a bottom one) until no curve point, band
+// edges included, lies under the box of `size` px at corner c: a legend or inset never hides data. Returns
+// whether the range changed.
 bool make_room(AxesSpec& spec, std::span<const Curve> curves, Corner c, Vec2f size, float margin);
 
 }  // namespace vb::render

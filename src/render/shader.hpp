@@ -1,5 +1,6 @@
 #pragma once
-// GLSL programs from the sources in shaders/, which the build embeds into the binary (core/embed_files.cmake).
+// GLSL programs from the sources in shaders/, which the build embeds into the binary
+// (core/embed_files.cmake).
 #include <cstddef>
 #include <string>
 #include <string_view>

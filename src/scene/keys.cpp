@@ -24,8 +24,8 @@ KeySpec opt_number(std::string sec, std::string key, std::optional<double> Scene
   return keys::opt_number(sec, key, m, lo, hi, lo_open, unit, doc, physics);
 }
 template <class I>
-KeySpec integer(std::string sec, std::string key, I SceneDef::*m, std::int64_t lo, std::int64_t hi, std::string unit,
-                std::string doc, bool physics = true) {
+KeySpec integer(std::string sec, std::string key, I SceneDef::*m, std::int64_t lo, std::int64_t hi,
+                std::string unit, std::string doc, bool physics = true) {
   return keys::integer(sec, key, m, lo, hi, unit, doc, physics);
 }
 KeySpec boolean(std::string sec, std::string key, bool SceneDef::*m, std::string doc, bool physics = true) {
@@ -34,17 +34,22 @@ KeySpec boolean(std::string sec, std::string key, bool SceneDef::*m, std::string
 
 std::vector<KeySpec> build_table() {
   std::vector<KeySpec> t;
-  t.push_back(integer("bed", "hosts", &SceneDef::hosts, 0, 2000000, "", "number of host disks (generated bed)"));
-  t.push_back(number("bed", "host_diameter", &SceneDef::host_diameter, 0, 1, true, "m", "host disk diameter d"));
+  t.push_back(
+      integer("bed", "hosts", &SceneDef::hosts, 0, 2000000, "", "number of host disks (generated bed)"));
+  t.push_back(
+      number("bed", "host_diameter", &SceneDef::host_diameter, 0, 1, true, "m", "host disk diameter d"));
   t.push_back(number("bed", "host_mass", &SceneDef::host_mass, 0, 1e3, true, "kg", "host disk mass m"));
   t.push_back(number("bed", "width", &SceneDef::width, 0, 1e3, true, "m", "bed width W (periodic in x)"));
 
   t.push_back(integer("intruders", "count", &SceneDef::intruders, 0, 100000, "", "number of intruder disks"));
-  t.push_back(number("intruders", "diameter", &SceneDef::intruder_diameter, 0, 10, true, "m", "intruder diameter D"));
+  t.push_back(
+      number("intruders", "diameter", &SceneDef::intruder_diameter, 0, 10, true, "m", "intruder diameter D"));
   t.push_back(opt_number("intruders", "mass", &SceneDef::intruder_mass, 0, 1e6, true, "kg",
                          "intruder mass (default: equal areal density, m (D/d)²)"));
   {
-    KeySpec k{"intruders", "positions", "m", "list of [x, z]", "initial intruder positions (others are placed)", {}, {}, true};
+    KeySpec k{
+        "intruders", "positions", "m", "list of [x, z]", "initial intruder positions (others are placed)",
+        {},          {},          true};
     k.read = [](SceneDef& s, const toml::node& n, const std::string& w) {
       const toml::array* a = n.as_array();
       if (!a) bad(w, "must be an array of [x, z] pairs");
@@ -66,19 +71,38 @@ std::vector<KeySpec> build_table() {
     t.push_back(k);
   }
 
-  t.push_back(number("contact", "stiffness", &SceneDef::stiffness, 0, 1e12, true, "N/m", "spring constant k of every contact"));
+  t.push_back(number("contact", "stiffness", &SceneDef::stiffness, 0, 1e12, true, "N/m",
+                     "spring constant k of every contact"));
   t.push_back(number("contact", "restitution", &SceneDef::restitution, 0, 1, true, "",
                      "coefficient of restitution e of every pair type (γ derived per pair type)"));
   for (int p = 0; p < 5; ++p) {
     const std::string name = kPairNames[p];
-    KeySpec e{"contact", "restitution_" + name, "", "> 0 … 1", "restitution of " + name + " contacts (overrides contact.restitution)", {}, {}, true};
-    e.read = [p](SceneDef& s, const toml::node& n, const std::string& w) { s.pair_restitution[p] = read_ranged(n, w, 0, 1, true); };
+    KeySpec e{"contact",
+              "restitution_" + name,
+              "",
+              "> 0 … 1",
+              "restitution of " + name + " contacts (overrides contact.restitution)",
+              {},
+              {},
+              true};
+    e.read = [p](SceneDef& s, const toml::node& n, const std::string& w) {
+      s.pair_restitution[p] = read_ranged(n, w, 0, 1, true);
+    };
     e.write = [p, name](const SceneDef& s, toml::table& tb) {
       tb.insert("restitution_" + name, s.restitution_of(static_cast<PairType>(p)));
     };
     t.push_back(e);
-    KeySpec g{"contact", "damping_" + name, "kg/s", "≥ 0", "dashpot γ of " + name + " contacts (overrides the e-derived value)", {}, {}, true};
-    g.read = [p](SceneDef& s, const toml::node& n, const std::string& w) { s.pair_damping[p] = read_ranged(n, w, 0, 1e12, false); };
+    KeySpec g{"contact",
+              "damping_" + name,
+              "kg/s",
+              "≥ 0",
+              "dashpot γ of " + name + " contacts (overrides the e-derived value)",
+              {},
+              {},
+              true};
+    g.read = [p](SceneDef& s, const toml::node& n, const std::string& w) {
+      s.pair_damping[p] = read_ranged(n, w, 0, 1e12, false);
+    };
     g.write = [p, name](const SceneDef& s, toml::table& tb) {
       if (s.pair_damping[p]) tb.insert("damping_" + name, *s.pair_damping[p]);
     };
@@ -88,59 +112,79 @@ std::vector<KeySpec> build_table() {
                       "clip the normal force at zero (changes e: the closed form assumes unclipped)"));
 
   t.push_back(boolean("drive", "enabled", &SceneDef::drive, "vibrate the floor"));
-  t.push_back(number("drive", "frequency", &SceneDef::frequency, 0, 1e5, true, "Hz", "vibration frequency f (also the sampling clock)"));
+  t.push_back(number("drive", "frequency", &SceneDef::frequency, 0, 1e5, true, "Hz",
+                     "vibration frequency f (also the sampling clock)"));
   t.push_back(number("drive", "gamma", &SceneDef::gamma, 0, 1000, false, "", "Γ = A ω² / g"));
-  t.push_back(opt_number("drive", "amplitude", &SceneDef::amplitude, 0, 1, false, "m", "floor amplitude A (overrides Γ)"));
-  t.push_back(number("drive", "gravity", &SceneDef::gravity, 0, 1e4, false, "m/s²", "gravitational acceleration (0 switches it off)"));
+  t.push_back(opt_number("drive", "amplitude", &SceneDef::amplitude, 0, 1, false, "m",
+                         "floor amplitude A (overrides Γ)"));
+  t.push_back(number("drive", "gravity", &SceneDef::gravity, 0, 1e4, false, "m/s²",
+                     "gravitational acceleration (0 switches it off)"));
 
   t.push_back(integer("run", "cycles", &SceneDef::cycles, 0, kMaxCycles, "",
                       "driven cycles measured after settling", false));
-  t.push_back(opt_number("run", "seconds", &SceneDef::seconds, 0, 1e9, false, "s", "measured simulated time (alternative to cycles)", false));
-  t.push_back(number("run", "settle_seconds", &SceneDef::settle_seconds, 0, 1e6, false, "s", "undriven settling under gravity before the drive starts"));
+  t.push_back(opt_number("run", "seconds", &SceneDef::seconds, 0, 1e9, false, "s",
+                         "measured simulated time (alternative to cycles)", false));
+  t.push_back(number("run", "settle_seconds", &SceneDef::settle_seconds, 0, 1e6, false, "s",
+                     "undriven settling under gravity before the drive starts"));
   t.push_back(integer("run", "settle_cycles", &SceneDef::settle_cycles, 0, kMaxCycles, "",
                       "driven cycles run before any measurement"));
-  t.push_back(number("run", "tc_over_dt", &SceneDef::tc_over_dt, 0, 1e6, true, "", "N: dt ≤ t_c(shortest pair) / N"));
-  t.push_back(opt_number("run", "dt", &SceneDef::dt, 0, 1, true, "s", "time step upper bound (overrides tc_over_dt)"));
+  t.push_back(
+      number("run", "tc_over_dt", &SceneDef::tc_over_dt, 0, 1e6, true, "", "N: dt ≤ t_c(shortest pair) / N"));
+  t.push_back(opt_number("run", "dt", &SceneDef::dt, 0, 1, true, "s",
+                         "time step upper bound (overrides tc_over_dt)"));
   {
-    KeySpec k{"run", "integrator", "", "velocity_verlet | gear5",
-              "time integrator (velocity Verlet; gear5: Gear's fifth-order predictor–corrector)", {}, {}, true};
+    KeySpec k{"run",
+              "integrator",
+              "",
+              "velocity_verlet | gear5",
+              "time integrator (velocity Verlet; gear5: Gear's fifth-order predictor–corrector)",
+              {},
+              {},
+              true};
     k.read = [](SceneDef& s, const toml::node& n, const std::string& w) {
       auto v = n.value_exact<std::string>();
-      if (!v || (*v != "velocity_verlet" && *v != "gear5")) bad(w, "must be \"velocity_verlet\" or \"gear5\"");
+      if (!v || (*v != "velocity_verlet" && *v != "gear5"))
+        bad(w, "must be \"velocity_verlet\" or \"gear5\"");
       s.integrator = *v;
     };
     k.write = [](const SceneDef& s, toml::table& t) { t.insert("integrator", s.integrator); };
     t.push_back(k);
   }
-  t.push_back(integer("run", "seed", &SceneDef::seed, 0, std::int64_t{1} << 62, "", "random seed of the generated bed"));
+  t.push_back(integer("run", "seed", &SceneDef::seed, 0, std::int64_t{1} << 62, "",
+                      "random seed of the generated bed"));
   t.push_back(number("run", "skin", &SceneDef::skin, 0, 10, true, "d", "Verlet skin in host diameters"));
-  t.push_back(number("run", "max_overlap", &SceneDef::max_overlap, 0, 0.5, true, "", "guard: largest overlap / smaller diameter before the run stops"));
-  t.push_back(number("run", "checkpoint_minutes", &SceneDef::checkpoint_minutes, 0, 1e6, true, "min", "wall-clock minutes between checkpoints", false));
-  // [stats] changes what is measured, never the trajectory: none of it is physics (the intruder impulse log it
-  // may switch on provably leaves the state bit-identical, tests/regression/test_determinism.cpp).
+  t.push_back(number("run", "max_overlap", &SceneDef::max_overlap, 0, 0.5, true, "",
+                     "guard: largest overlap / smaller diameter before the run stops"));
+  t.push_back(number("run", "checkpoint_minutes", &SceneDef::checkpoint_minutes, 0, 1e6, true, "min",
+                     "wall-clock minutes between checkpoints", false));
+  // [stats] changes what is measured, never the trajectory: none of it is physics (the intruder impulse log
+  // it may switch on provably leaves the state bit-identical, tests/regression/test_determinism.cpp).
   t.push_back(boolean("stats", "enabled", &SceneDef::stats_enabled,
-                      "accumulate the phase-resolved statistics (fields, forces, tracks) while measuring", false));
-  t.push_back(KeySpec{"stats", "reference", "", "folder",
-                      "folder of a finished no-intruder run of the same bed supplying n̄₀, K̄₀ (relative to the working "
-                      "directory; \"\": none)",
-                      [](SceneDef& s, const toml::node& n, const std::string& w) {
-                        auto v = n.value_exact<std::string>();
-                        if (!v) bad(w, "must be a string: the folder of a finished reference run");
-                        s.stats_reference = *v;
-                      },
-                      [](const SceneDef& s, toml::table& tb) { tb.insert("reference", s.stats_reference); }, false});
-  t.push_back(integer("stats", "block_cycles", &SceneDef::stats_block_cycles, 1, std::int64_t{1} << 30, "",
-                      "cycles per block for the block-average standard errors (longer than the correlation time)",
+                      "accumulate the phase-resolved statistics (fields, forces, tracks) while measuring",
                       false));
-  t.push_back(number("stats", "pixel", &SceneDef::stats_pixel, 0, 1, true, "m", "pixel side of the lab-frame grid",
-                     false));
+  t.push_back(KeySpec{
+      "stats", "reference", "", "folder",
+      "folder of a finished no-intruder run of the same bed supplying n̄₀, K̄₀ (relative to the working "
+      "directory; \"\": none)",
+      [](SceneDef& s, const toml::node& n, const std::string& w) {
+        auto v = n.value_exact<std::string>();
+        if (!v) bad(w, "must be a string: the folder of a finished reference run");
+        s.stats_reference = *v;
+      },
+      [](const SceneDef& s, toml::table& tb) { tb.insert("reference", s.stats_reference); }, false});
+  t.push_back(integer(
+      "stats", "block_cycles", &SceneDef::stats_block_cycles, 1, std::int64_t{1} << 30, "",
+      "cycles per block for the block-average standard errors (longer than the correlation time)", false));
+  t.push_back(number("stats", "pixel", &SceneDef::stats_pixel, 0, 1, true, "m",
+                     "pixel side of the lab-frame grid", false));
   t.push_back(number("stats", "height", &SceneDef::stats_height, 0, 100, true, "m",
-                     "grid height above the floor's lowest position (hosts above are counted as overflow)", false));
+                     "grid height above the floor's lowest position (hosts above are counted as overflow)",
+                     false));
   t.push_back(number("stats", "max_separation", &SceneDef::stats_max_separation, 0, 1e3, false, "m",
                      "two intruders: separation bins with maps reach this far (0: up to W/2)", false));
   t.push_back(number("stats", "eos_clip", &SceneDef::stats_eos_clip, 0, 0.999, true, "",
                      "the equation of state clips n at this fraction of close packing n_c", false));
-  t.push_back(KeySpec{"scene", "name", "", "text", "name of the scene", 
+  t.push_back(KeySpec{"scene", "name", "", "text", "name of the scene",
                       [](SceneDef& s, const toml::node& n, const std::string& w) {
                         auto v = n.value_exact<std::string>();
                         if (!v) bad(w, "must be a string");
@@ -172,8 +216,8 @@ const std::vector<KeySpec>& key_table() {
 }
 
 const std::vector<std::string>& section_names() {
-  static const std::vector<std::string> s = {"scene", "bed", "intruders", "contact", "drive", "run", "stats", "particle",
-                                              "figure", "movie", "export"};
+  static const std::vector<std::string> s = {"scene", "bed",      "intruders", "contact", "drive", "run",
+                                             "stats", "particle", "figure",    "movie",   "export"};
   return s;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// The table of scene keys: one entry per key with its reader, writer, unit, range and meaning. Unknown keys are
-// found against this table, docs are generated from it, and the resolved scene is written by it.
+// The table of scene keys: one entry per key with its reader, writer, unit, range and meaning. Unknown keys
+// are found against this table, docs are generated from it, and the resolved scene is written by it.
 #include <toml++/toml.h>
 
 #include <cstdint>

@@ -60,7 +60,8 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
         num(p.vz);
       } else {
         const std::string near = keys::nearest(key, particle_keys);
-        throw Error(where + ": unknown key '" + key + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+        throw Error(where + ": unknown key '" + key + "'" +
+                    (near.empty() ? "" : "; did you mean '" + near + "'?") +
                     " Allowed: species, x, z, vx, vz");
       }
     }
@@ -128,8 +129,9 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
   auto given = [&](const char* sec, const char* key) { return root[sec][key].node() != nullptr; };
   if (s.explicit_particles()) {
     if (given("bed", "hosts") || given("intruders", "count"))
-      throw Error(src + ": bed.hosts / intruders.count cannot be combined with a [[particle]] list "
-                        "(the list defines the particles); remove one of them");
+      throw Error(src +
+                  ": bed.hosts / intruders.count cannot be combined with a [[particle]] list "
+                  "(the list defines the particles); remove one of them");
   } else {
     if (static_cast<int>(s.intruder_positions.size()) > s.intruders)
       throw Error(src + ": intruders.positions lists " + std::to_string(s.intruder_positions.size()) +
@@ -141,15 +143,16 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
       const double z_min = floor_z + 0.5 * s.intruder_diameter;
       if (!(x >= 0 && x < s.width) || !(z >= z_min))
         throw Error((label.count("intruders.positions") ? label.at("intruders.positions") : src) +
-                    ": intruders.positions[" + std::to_string(i) + "] = [" + format_number(x, 6) +
-                    ", " + format_number(z, 6) + "] m lies outside the bed: x must be in [0, bed.width = " +
+                    ": intruders.positions[" + std::to_string(i) + "] = [" + format_number(x, 6) + ", " +
+                    format_number(z, 6) + "] m lies outside the bed: x must be in [0, bed.width = " +
                     format_number(s.width, 6) + ") and z at least " + format_number(z_min, 6) +
                     " (the floor's lowest position plus the intruder's radius)");
     }
   }
   if (s.host_count() + s.intruder_count() == 0)
     throw Error(src + ": the scene has no particles: set bed.hosts or give a [[particle]] list");
-  if (s.width < 3 * std::max(s.host_diameter, s.intruders ? s.intruder_diameter : 0.0) && !s.explicit_particles())
+  if (s.width < 3 * std::max(s.host_diameter, s.intruders ? s.intruder_diameter : 0.0) &&
+      !s.explicit_particles())
     throw Error(src + ": bed.width must be at least three particle diameters");
   if (given("drive", "gamma") && given("drive", "amplitude"))
     throw Error(src + ": give drive.gamma or drive.amplitude, not both");
@@ -222,8 +225,8 @@ SceneDef load_scene_text(const std::string& text, const std::string& source,
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     std::ostringstream o;
-    o << source << ": not valid TOML at line " << e.source().begin.line << ", column " << e.source().begin.column
-      << ": " << e.description();
+    o << source << ": not valid TOML at line " << e.source().begin.line << ", column "
+      << e.source().begin.column << ": " << e.description();
     throw Error(o.str());
   }
   return from_table(root, source, overrides);
@@ -359,20 +362,27 @@ std::vector<KeyDoc> key_docs() {
 std::string keys_markdown() {
   std::ostringstream o;
   o << "# Scene files\n\n"
-       "A scene is a TOML file. Every key below is optional; the defaults are the paper's bed (1000 hosts of 2 mm "
-       "and 3 g, 200 mm wide, two 6 mm intruders, k = 1e6 N/m, e = 0.9, f = 30 Hz, Γ = 3.6). Unknown sections and "
-       "keys, wrong types and out-of-range values are refused with the key, the value and what is allowed (with the "
+       "A scene is a TOML file. Every key below is optional; the defaults are the paper's bed (1000 hosts of "
+       "2 mm "
+       "and 3 g, 200 mm wide, two 6 mm intruders, k = 1e6 N/m, e = 0.9, f = 30 Hz, Γ = 3.6). Unknown "
+       "sections and "
+       "keys, wrong types and out-of-range values are refused with the key, the value and what is allowed "
+       "(with the "
        "nearest valid key for a misspelling). Any key can be overridden on the command line: `--set "
        "section.key=value`. `vibrobed run` writes the resolved scene, every default written out, to "
        "`DIR/scene.toml`.\n\n"
-       "Keys marked *physics* determine the trajectory: they form the physics hash that `--resume` and merging "
-       "check. The others (run length, checkpoint cadence, what is measured) can change between a run and its "
+       "Keys marked *physics* determine the trajectory: they form the physics hash that `--resume` and "
+       "merging "
+       "check. The others (run length, checkpoint cadence, what is measured) can change between a run and "
+       "its "
        "continuation.\n\n"
        "An explicit particle list replaces the generated bed:\n\n"
-       "```toml\n[[particle]]\nspecies = \"host\"   # or \"intruder\"\nx = 0.10           # m\nz = 0.01           # m\n"
+       "```toml\n[[particle]]\nspecies = \"host\"   # or \"intruder\"\nx = 0.10           # m\nz = 0.01      "
+       "     # m\n"
        "vx = 0.0           # m/s\nvz = -0.5          # m/s\n```\n\n"
        "With a list, bed.hosts and intruders.count must not be given, and run.settle_seconds and "
-       "run.settle_cycles default to 0 (the scene starts exactly as written). Initial overlaps above 0.1 % of the "
+       "run.settle_cycles default to 0 (the scene starts exactly as written). Initial overlaps above 0.1 % "
+       "of the "
        "smaller diameter are refused, naming the pair.\n\n";
   std::string section;
   const auto docs = key_docs();
@@ -382,7 +392,8 @@ std::string keys_markdown() {
     const std::string sec = d.key.substr(0, d.key.find('.'));
     if (sec != section) {
       section = sec;
-      o << "\n## [" << sec << "]\n\n| key | unit | default | range | physics | meaning |\n|---|---|---|---|---|---|\n";
+      o << "\n## [" << sec
+        << "]\n\n| key | unit | default | range | physics | meaning |\n|---|---|---|---|---|---|\n";
     }
     o << "| `" << d.key << "` | " << d.unit << " | " << d.def << " | " << d.range << " | "
       << (table[i].physics ? "yes" : "") << " | " << d.doc << " |\n";

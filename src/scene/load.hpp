@@ -8,8 +8,8 @@
 namespace vb::scene {
 
 // Parse and validate a scene. `source` names it in messages (a path, or "<built-in default>").
-// Unknown sections and keys, wrong types and out-of-range values throw vb::Error naming the key, the value and
-// what is allowed (with the nearest valid key for a misspelling).
+// Unknown sections and keys, wrong types and out-of-range values throw vb::Error naming the key, the value
+// and what is allowed (with the nearest valid key for a misspelling).
 SceneDef load_scene_text(const std::string& text, const std::string& source,
                          const std::vector<std::string>& overrides = {});
 SceneDef load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});

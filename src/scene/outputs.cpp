@@ -1,6 +1,6 @@
-// The output sections [[figure]], [[movie]], [[export]] in the one key mechanism (keys/keys.hpp): a key table per
-// section (reader, writer, unit, range, meaning; defaults written from a default-made spec), so that unknown keys
-// get the nearest valid one and docs/scenes.md is generated.
+// The output sections [[figure]], [[movie]], [[export]] in the one key mechanism (keys/keys.hpp): a key table
+// per section (reader, writer, unit, range, meaning; defaults written from a default-made spec), so that
+// unknown keys get the nearest valid one and docs/scenes.md is generated.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,25 +33,29 @@ template <class Spec>
 keys::Key<Spec> key(std::string sec, std::string key, std::string unit, std::string range, std::string doc,
                     std::function<void(Spec&, const toml::node&, const std::string&)> read,
                     std::function<void(const Spec&, toml::table&)> write) {
-  return {std::move(sec), std::move(key), std::move(unit), std::move(range), std::move(doc), std::move(read),
-          std::move(write), false};
+  return {std::move(sec), std::move(key),  std::move(unit),  std::move(range),
+          std::move(doc), std::move(read), std::move(write), false};
 }
 
 // A positive number up to `hi` (a duration, a rate).
 template <class Spec>
-keys::Key<Spec> positive(std::string sec, std::string k, double Spec::*m, double hi, std::string unit, std::string doc) {
-  return keys::number<Spec>(std::move(sec), std::move(k), m, 0, hi, true, std::move(unit), std::move(doc), false);
+keys::Key<Spec> positive(std::string sec, std::string k, double Spec::*m, double hi, std::string unit,
+                         std::string doc) {
+  return keys::number<Spec>(std::move(sec), std::move(k), m, 0, hi, true, std::move(unit), std::move(doc),
+                            false);
 }
 
 // A figure side in px: 0 (the default) or what the renderer draws (render/figure.hpp: 200 … 8000).
 int figure_side(const toml::node& n, const std::string& where) {
   const int v = static_cast<int>(read_integer(n, where, 0, 8000));
-  if (v != 0 && v < 200) bad(where, "= " + std::to_string(v) + " is out of range: allowed 0 (default) or 200 … 8000");
+  if (v != 0 && v < 200)
+    bad(where, "= " + std::to_string(v) + " is out of range: allowed 0 (default) or 200 … 8000");
   return v;
 }
 
 // A list of names (strings).
-std::vector<std::string> names(const toml::node& n, const std::string& where, std::size_t max, const std::string& fix) {
+std::vector<std::string> names(const toml::node& n, const std::string& where, std::size_t max,
+                               const std::string& fix) {
   const auto* a = n.as_array();
   if (!a || a->size() > max) bad(where, fix);
   std::vector<std::string> v;
@@ -70,14 +74,16 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
   static const std::vector<keys::Key<F>> k = {
       key<F>(
           "figure", "field", "", "field name",
-          "field drawn: a map (dn1, dk1, dn2, dk2, n0, k0, p1, …; two-intruder maps take the bin) or 'force' (Fig 5)",
+          "field drawn: a map (dn1, dk1, dn2, dk2, n0, k0, p1, …; two-intruder maps take the bin) or 'force' "
+          "(Fig 5)",
           [](F& f, const toml::node& n, const std::string& w) {
             f.field = read_text(n, w);
             if (f.field.empty()) bad(w, "is empty: name a field, e.g. dn2 or force");
           },
           [](const F& f, toml::table& t) { t.insert("field", f.field); }),
       key<F>(
-          "figure", "slices", "", "slices of a cycle", "phase slices k of the panels (ωt = 2πk/slices per cycle)",
+          "figure", "slices", "", "slices of a cycle",
+          "phase slices k of the panels (ωt = 2πk/slices per cycle)",
           [](F& f, const toml::node& n, const std::string& w) {
             const auto* a = n.as_array();
             if (!a || a->empty()) bad(w, "must be a non-empty list of slices, e.g. [0, 4, 8, 12, 16]");
@@ -90,7 +96,8 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
             t.insert("slices", a);
           }),
       keys::integer<F>("figure", "bin", &F::bin, -1, 100000, "",
-                       "separation bin of two-intruder maps (-1: the bin nearest 3.5 D that has data)", false),
+                       "separation bin of two-intruder maps (-1: the bin nearest 3.5 D that has data)",
+                       false),
       key<F>(
           "figure", "file", "", "file name", "PNG name under DIR/figures/ (default: the field's name)",
           [](F& f, const toml::node& n, const std::string& w) {
@@ -99,13 +106,17 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
           },
           [](const F& f, toml::table& t) { t.insert("file", f.file); }),
       keys::text<F>("figure", "colormap", &F::colormap, {"", "viridis", "coolwarm", "gray"},
-                    "viridis | coolwarm | gray", "colormap ('': coolwarm for Δ maps, viridis otherwise)", false),
+                    "viridis | coolwarm | gray", "colormap ('': coolwarm for Δ maps, viridis otherwise)",
+                    false),
       keys::opt_number<F>("figure", "limit", &F::limit, 0, kUnbounded, true, "",
-                          "colour limit: ±L for Δ maps, the top for the others (default: 99.5 % quantile)", false),
-      keys::boolean<F>("figure", "smooth", &F::smooth, "interpolate between pixel centres instead of drawing pixels",
+                          "colour limit: ±L for Δ maps, the top for the others (default: 99.5 % quantile)",
+                          false),
+      keys::boolean<F>("figure", "smooth", &F::smooth,
+                       "interpolate between pixel centres instead of drawing pixels", false),
+      keys::text<F>("figure", "arrows", &F::arrows, {"auto", "on", "off"}, "", "shock-front arrows on K maps",
+                    false),
+      keys::integer<F>("figure", "layers", &F::layers, 1, 1000, "d", "height shown, in host diameters",
                        false),
-      keys::text<F>("figure", "arrows", &F::arrows, {"auto", "on", "off"}, "", "shock-front arrows on K maps", false),
-      keys::integer<F>("figure", "layers", &F::layers, 1, 1000, "d", "height shown, in host diameters", false),
       keys::number<F>("figure", "margin", &F::margin, 0, 1000, false, "D",
                       "width shown beyond the intruders, in intruder diameters", false),
       key<F>(
@@ -116,12 +127,14 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
           "figure", "height", "px", "0, or 200 … 8000", "figure height of the force figure (0: its default)",
           [](F& f, const toml::node& n, const std::string& w) { f.height = figure_side(n, w); },
           [](const F& f, toml::table& t) { t.insert("height", f.height); }),
-      keys::text<F>("figure", "with", &F::with, {}, "folder",
-                    "second run folder for the force inset, e.g. the e = 0.7 run (relative to the working directory)",
-                    false),
+      keys::text<F>(
+          "figure", "with", &F::with, {}, "folder",
+          "second run folder for the force inset, e.g. the e = 0.7 run (relative to the working directory)",
+          false),
       key<F>(
           "figure", "labels", "", "one or two names",
-          "legend names of this run and of `with` (default: from the runs' physics attributes, e.g. e = 0.9 and "
+          "legend names of this run and of `with` (default: from the runs' physics attributes, e.g. e = 0.9 "
+          "and "
           "e_HI = e_II = 0.7)",
           [](F& f, const toml::node& n, const std::string& w) {
             f.labels = names(n, w, 2, "must be a list of one or two names");
@@ -135,7 +148,8 @@ const std::vector<keys::Key<MovieSpec>>& movie_keys() {
   using M = MovieSpec;
   static const std::vector<keys::Key<M>> k = {
       keys::number<M>("movie", "start", &M::start, 0, 1e5, false, "s",
-                      "where the movie begins, in simulated seconds after measurement begins (whole cycles)", false),
+                      "where the movie begins, in simulated seconds after measurement begins (whole cycles)",
+                      false),
       positive<M>("movie", "seconds", &M::seconds, 1e5, "s", "simulated time recorded"),
       positive<M>("movie", "rate", &M::rate, 1e6, "1/s",
                   "samples per simulated second (a whole number per cycle dividing the steps per cycle)"),
@@ -146,33 +160,38 @@ const std::vector<keys::Key<MovieSpec>>& movie_keys() {
             m.size = read_text(n, w);
             int a = 0, b = 0;
             char x = 0;
-            if (std::sscanf(m.size.c_str(), "%d%c%d", &a, &x, &b) != 3 || (x != 'x' && x != 'X') || a <= 0 || b <= 0)
+            if (std::sscanf(m.size.c_str(), "%d%c%d", &a, &x, &b) != 3 || (x != 'x' && x != 'X') || a <= 0 ||
+                b <= 0)
               bad(w, "= '" + m.size + "' must look like 1280x720");
           },
           [](const M& m, toml::table& t) { t.insert("size", m.size); }),
       keys::boolean<M>("movie", "speed", &M::speed, "colour hosts by speed", false),
       keys::boolean<M>("movie", "bar", &M::bar, "phase bar instead of the dial", false),
-      keys::text<M>("movie", "underlay", &M::underlay, {}, "map name",
-                    "map drawn under the disks at the frame's phase slice (dk2, dn1, n0, …; a two-intruder map "
-                    "without _b<K> shows the bin of the frame's separation), with the shock front of that slice",
-                    false),
+      keys::text<M>(
+          "movie", "underlay", &M::underlay, {}, "map name",
+          "map drawn under the disks at the frame's phase slice (dk2, dn1, n0, …; a two-intruder map "
+          "without _b<K> shows the bin of the frame's separation), with the shock front of that slice",
+          false),
       keys::text<M>("movie", "underlay_statistics", &M::underlay_statistics, {"final", "running"}, "",
                     "final: the finished statistics, drawn in a second pass after the analysis; running: the "
                     "statistics as they accumulate (one pass; the movie must lie inside the measured window)",
                     false),
       keys::integer<M>("movie", "underlay_cycles", &M::underlay_cycles, 1, 100000, "",
                        "running: measured cycles between updates of the map", false),
-      keys::opt_number<M>("movie", "limit", &M::limit, 0, kUnbounded, true, "",
-                          "colour limit of the underlay: ±L for Δ maps, the top for the others (default: the "
-                          "figures' rule, fixed for the whole movie; values beyond it saturate, marked on the colour "
-                          "bar)",
-                          false),
-      keys::integer<M>("movie", "layers", &M::layers, 0, 1000, "d",
-                       "height shown, in host diameters above the floor's lowest position; the camera then follows "
-                       "the intruders (0: the whole width, the height following from the frame's aspect)",
-                       false),
+      keys::opt_number<M>(
+          "movie", "limit", &M::limit, 0, kUnbounded, true, "",
+          "colour limit of the underlay: ±L for Δ maps, the top for the others (default: the "
+          "figures' rule, fixed for the whole movie; values beyond it saturate, marked on the colour "
+          "bar)",
+          false),
+      keys::integer<M>(
+          "movie", "layers", &M::layers, 0, 1000, "d",
+          "height shown, in host diameters above the floor's lowest position; the camera then follows "
+          "the intruders (0: the whole width, the height following from the frame's aspect)",
+          false),
       keys::boolean<M>("movie", "mp4", &M::mp4,
-                       "also encode movie.mp4 (when ffmpeg is installed; else the command is printed)", false),
+                       "also encode movie.mp4 (when ffmpeg is installed; else the command is printed)",
+                       false),
   };
   return k;
 }
@@ -180,20 +199,23 @@ const std::vector<keys::Key<MovieSpec>>& movie_keys() {
 const std::vector<keys::Key<ExportSpec>>& export_keys() {
   using E = ExportSpec;
   static const std::vector<keys::Key<E>> k = {
-      keys::text<E>("export", "format", &E::format, {"npy", "vtk", "lammps"}, "",
-                    "npy: the fields as NumPy arrays with index.json; vtk: particle snapshots (.vtp each, "
-                    "particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z) for "
-                    "ParaView; lammps: dump text for OVITO and LAMMPS; in DIR/export/<format>/",
-                    false),
-      keys::number<E>("export", "start", &E::start, 0, 1e5, false, "s",
-                      "vtk, lammps: first snapshot, in simulated seconds after measurement begins (whole cycles)",
-                      false),
+      keys::text<E>(
+          "export", "format", &E::format, {"npy", "vtk", "lammps"}, "",
+          "npy: the fields as NumPy arrays with index.json; vtk: particle snapshots (.vtp each, "
+          "particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z) for "
+          "ParaView; lammps: dump text for OVITO and LAMMPS; in DIR/export/<format>/",
+          false),
+      keys::number<E>(
+          "export", "start", &E::start, 0, 1e5, false, "s",
+          "vtk, lammps: first snapshot, in simulated seconds after measurement begins (whole cycles)", false),
       keys::text<E>("export", "encoding", &E::encoding, {"binary", "ascii"}, "",
-                    "vtk: binary (appended raw data, compact and exact) or ascii (readable text, 17 digits)", false),
+                    "vtk: binary (appended raw data, compact and exact) or ascii (readable text, 17 digits)",
+                    false),
       positive<E>("export", "seconds", &E::seconds, 1e5, "s", "vtk, lammps: simulated time of snapshots"),
-      positive<E>("export", "rate", &E::rate, 1e6, "1/s",
-                  "vtk, lammps: snapshots per simulated second (a whole number per cycle dividing the steps per "
-                  "cycle)"),
+      positive<E>(
+          "export", "rate", &E::rate, 1e6, "1/s",
+          "vtk, lammps: snapshots per simulated second (a whole number per cycle dividing the steps per "
+          "cycle)"),
       key<E>(
           "export", "fields", "", "field names", "fields to export (empty: every field the run wrote)",
           [](E& e, const toml::node& n, const std::string& w) {
@@ -205,8 +227,8 @@ const std::vector<keys::Key<ExportSpec>>& export_keys() {
 }
 
 template <class Spec>
-std::vector<Spec> read_list(const std::string& sec, const std::vector<keys::Key<Spec>>& table, const toml::node& n,
-                            const std::string& source) {
+std::vector<Spec> read_list(const std::string& sec, const std::vector<keys::Key<Spec>>& table,
+                            const toml::node& n, const std::string& source) {
   const toml::array* a = n.as_array();
   if (!a || !a->is_array_of_tables())
     throw Error(source + ": " + sec + " must be written as [[" + sec + "]] tables (one per " + sec + ")");
@@ -229,9 +251,11 @@ std::vector<Spec> read_list(const std::string& sec, const std::vector<keys::Key<
 
 // The docs of a section's keys, defaults as a default-made spec writes them.
 template <class Spec>
-void add_docs(std::vector<OutputKeyDoc>& out, const std::string& sec, const std::vector<keys::Key<Spec>>& table) {
+void add_docs(std::vector<OutputKeyDoc>& out, const std::string& sec,
+              const std::vector<keys::Key<Spec>>& table) {
   const Spec def;
-  for (const auto& k : table) out.push_back({sec + "." + k.key, k.unit, keys::value_text(k, def), k.range, k.doc});
+  for (const auto& k : table)
+    out.push_back({sec + "." + k.key, k.unit, keys::value_text(k, def), k.range, k.doc});
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 // What a scene asks to be produced: [[figure]], [[movie]] and [[export]] sections. None of these keys is
-// physics (they never enter the physics hash); the plan (pipeline/plan.hpp) derives from them what to simulate.
+// physics (they never enter the physics hash); the plan (pipeline/plan.hpp) derives from them what to
+// simulate.
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,8 +25,8 @@ struct FigureSpec {
   std::vector<std::string> labels;  // legend names of this run and `with`
 };
 
-// A slow-motion movie of the scene (frames/ and movie.mp4): it rides on the run's own trajectory when its window
-// lies inside it; an underlay of the finished statistics takes a second pass after the analysis.
+// A slow-motion movie of the scene (frames/ and movie.mp4): it rides on the run's own trajectory when its
+// window lies inside it; an underlay of the finished statistics takes a second pass after the analysis.
 struct MovieSpec {
   double start = 0;               // s after measurement begins (whole cycles)
   double seconds = 1;             // s simulated
@@ -34,12 +35,12 @@ struct MovieSpec {
   std::string size = "1280x720";  // px, even
   bool speed = false;             // colour hosts by speed
   bool bar = false;               // phase bar instead of the dial
-  std::string underlay;           // map drawn under the disks (dk2, dn1, n0, …: the frame's own phase slice)
+  std::string underlay;  // map drawn under the disks (dk2, dn1, n0, …: the frame's own phase slice)
   std::string underlay_statistics = "final";  // final: a second pass; running: as they accumulate (one pass)
-  int underlay_cycles = 30;       // running: measured cycles between updates of the map
-  std::optional<double> limit;    // colour limit of the underlay (default: the figures' rule, fixed per movie)
-  int layers = 15;                // height shown, host diameters above the floor's lowest position (0: all)
-  bool mp4 = true;                // also movie.mp4 when ffmpeg is installed
+  int underlay_cycles = 30;                   // running: measured cycles between updates of the map
+  std::optional<double> limit;  // colour limit of the underlay (default: the figures' rule, fixed per movie)
+  int layers = 15;              // height shown, host diameters above the floor's lowest position (0: all)
+  bool mp4 = true;              // also movie.mp4 when ffmpeg is installed
 };
 
 // Fields written out for other tools (DIR/export/).

@@ -21,8 +21,8 @@ dem::WorldParams base_params(const SceneDef& s) {
   const double k = s.stiffness;
   auto coeffs = [&](PairType t, double m_eff, double dmin) {
     const int i = static_cast<int>(t);
-    const double gamma = s.pair_damping[i] ? *s.pair_damping[i]
-                                           : dem::damping_for_restitution(s.restitution_of(t), m_eff, k);
+    const double gamma =
+        s.pair_damping[i] ? *s.pair_damping[i] : dem::damping_for_restitution(s.restitution_of(t), m_eff, k);
     return dem::make_pair(k, gamma, m_eff, dmin);
   };
   const double mh = p.species[0].mass, mi = p.species[1].mass;
@@ -50,7 +50,8 @@ CheckReport check_scene(const SceneDef& s) {
   dem::WorldParams p = base_params(s);
   const int nh = s.host_count(), ni = s.intruder_count();
   const bool present[5] = {nh >= 2, nh >= 1 && ni >= 1, ni >= 2, nh >= 1, ni >= 1};
-  const dem::PairCoeffs* c[5] = {&p.pair_of(0, 0), &p.pair_of(0, 1), &p.pair_of(1, 1), &p.floor[0], &p.floor[1]};
+  const dem::PairCoeffs* c[5] = {&p.pair_of(0, 0), &p.pair_of(0, 1), &p.pair_of(1, 1), &p.floor[0],
+                                 &p.floor[1]};
   double tc_min = INFINITY;
   for (int t = 0; t < 5; ++t) {
     PairReport pr;
@@ -63,9 +64,10 @@ CheckReport check_scene(const SceneDef& s) {
     pr.contact_time = c[t]->contact_time;
     if (present[t]) {
       if (dem::overdamped(pr.damping, pr.m_eff, c[t]->stiffness))
-        r.errors.push_back(pr.name + " contacts are overdamped: γ = " + format_number(pr.damping, 4) + " kg/s ≥ 2√(k m_eff) = " +
-                           format_number(pr.critical, 4) + " kg/s, so a pair never separates by itself; lower contact.damping_" +
-                           pr.name + " or set contact.restitution_" + pr.name + " instead");
+        r.errors.push_back(pr.name + " contacts are overdamped: γ = " + format_number(pr.damping, 4) +
+                           " kg/s ≥ 2√(k m_eff) = " + format_number(pr.critical, 4) +
+                           " kg/s, so a pair never separates by itself; lower contact.damping_" + pr.name +
+                           " or set contact.restitution_" + pr.name + " instead");
       else
         tc_min = std::min(tc_min, pr.contact_time);
     }
@@ -90,20 +92,23 @@ CheckReport check_scene(const SceneDef& s) {
     const double n = tc_min / r.dt;
     const std::string key = s.dt ? "run.dt" : "run.tc_over_dt";
     if (n < 3)
-      r.errors.push_back("dt = " + format_number(r.dt, 4) + " s is only t_c/" + format_number(n, 4) +
-                         " of the shortest contact: velocity Verlet is not stable there (it needs t_c/dt ≥ 3); " +
-                         (s.dt ? "lower run.dt" : "raise run.tc_over_dt") + " (50 is the default)");
+      r.errors.push_back(
+          "dt = " + format_number(r.dt, 4) + " s is only t_c/" + format_number(n, 4) +
+          " of the shortest contact: velocity Verlet is not stable there (it needs t_c/dt ≥ 3); " +
+          (s.dt ? "lower run.dt" : "raise run.tc_over_dt") + " (50 is the default)");
     else if (n < 20)
-      r.warnings.push_back("dt = t_c/" + format_number(n, 4) + " of the shortest contact: restitution errors of several percent; " +
-                           key + " giving t_c/dt ≥ 20 is advised (50 is the default)");
+      r.warnings.push_back("dt = t_c/" + format_number(n, 4) +
+                           " of the shortest contact: restitution errors of several percent; " + key +
+                           " giving t_c/dt ≥ 20 is advised (50 is the default)");
   }
   const double layers = nh > 0 ? dem::rest_height(p, nh) / s.host_diameter : 0;
   r.static_overlap = s.host_mass * s.gravity * layers / s.stiffness / s.host_diameter;
   for (const auto& pr : r.pairs)
     if (pr.present && pr.impact_overlap > 0.5 * s.max_overlap)
-      r.warnings.push_back(pr.name + " impacts at " + format_number(r.impact_speed, 4) + " m/s overlap by " + format_number(pr.impact_overlap, 4) +
-                           " of the diameter, near the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
-                           ": raise contact.stiffness");
+      r.warnings.push_back(pr.name + " impacts at " + format_number(r.impact_speed, 4) + " m/s overlap by " +
+                           format_number(pr.impact_overlap, 4) +
+                           " of the diameter, near the guard run.max_overlap = " +
+                           format_number(s.max_overlap, 4) + ": raise contact.stiffness");
   return r;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// From a SceneDef to what the World needs: species, γ per pair type, the time step, the initial particles; and
-// the stability report of `vibrobed check`.
+// From a SceneDef to what the World needs: species, γ per pair type, the time step, the initial particles;
+// and the stability report of `vibrobed check`.
 #include <string>
 #include <vector>
 
@@ -11,22 +11,22 @@ namespace vb::scene {
 
 struct PairReport {
   std::string name;
-  bool present = false;         // can this pair type occur in the scene?
-  double m_eff = 0;             // kg
-  double damping = 0;           // kg/s
-  double critical = 0;          // kg/s, 2√(k m_eff)
+  bool present = false;  // can this pair type occur in the scene?
+  double m_eff = 0;      // kg
+  double damping = 0;    // kg/s
+  double critical = 0;   // kg/s, 2√(k m_eff)
   double restitution = 0;
-  double contact_time = 0;      // s
+  double contact_time = 0;  // s
   double tc_over_dt = 0;
-  double impact_overlap = 0;    // overlap / smaller diameter at the reference impact speed
+  double impact_overlap = 0;  // overlap / smaller diameter at the reference impact speed
 };
 
 struct CheckReport {
   std::vector<PairReport> pairs;
-  double dt = 0;                 // s
+  double dt = 0;  // s
   std::int64_t steps_per_slice = 0;
-  double impact_speed = 0;       // m/s, reference speed for the impact overlap
-  double static_overlap = 0;     // overlap / d at the bottom of a column as tall as the bed
+  double impact_speed = 0;    // m/s, reference speed for the impact overlap
+  double static_overlap = 0;  // overlap / d at the bottom of a column as tall as the bed
   std::vector<std::string> warnings;
   std::vector<std::string> errors;  // settings that cannot be stable: refused
   bool ok() const { return errors.empty(); }

@@ -13,14 +13,14 @@ namespace vb::scene {
 
 struct ParticleSpec {
   std::string species = "host";  // "host" or "intruder"
-  double x = 0, z = 0;            // m
-  double vx = 0, vz = 0;          // m/s
+  double x = 0, z = 0;           // m
+  double vx = 0, vz = 0;         // m/s
 };
 
 // Pair types in the order used everywhere (check output, keys, hashes).
 enum class PairType { HostHost, HostIntruder, IntruderIntruder, HostFloor, IntruderFloor };
 inline constexpr const char* kPairNames[5] = {"host_host", "host_intruder", "intruder_intruder", "host_floor",
-                                               "intruder_floor"};
+                                              "intruder_floor"};
 
 struct SceneDef {
   std::string name = "default";
@@ -38,30 +38,30 @@ struct SceneDef {
   std::vector<Vec2> intruder_positions;  // m, optional initial (x, z)
 
   // [contact]
-  double stiffness = 1e6;    // N/m, all pairs and the floor
-  double restitution = 0.9;  // default e for every pair type
+  double stiffness = 1e6;                     // N/m, all pairs and the floor
+  double restitution = 0.9;                   // default e for every pair type
   std::optional<double> pair_restitution[5];  // per pair type, overrides `restitution`
   std::optional<double> pair_damping[5];      // kg/s per pair type, overrides the e-derived γ
   bool clip_tensile = false;
 
   // [drive]
   bool drive = true;
-  double frequency = 30;          // Hz
-  double gamma = 3.6;             // Γ = A ω² / g
+  double frequency = 30;            // Hz
+  double gamma = 3.6;               // Γ = A ω² / g
   std::optional<double> amplitude;  // m; overrides Γ when given
-  double gravity = 9.81;          // m/s²; 0 switches gravity off
+  double gravity = 9.81;            // m/s²; 0 switches gravity off
 
   // [run]
-  std::int64_t cycles = 100;           // driven cycles measured after settling
-  std::optional<double> seconds;       // alternative to cycles (s)
-  double settle_seconds = 0.5;         // s of undriven settling under gravity
-  std::int64_t settle_cycles = 50;     // driven cycles before any measurement
-  double tc_over_dt = 50;              // N: dt ≤ t_c(shortest pair) / N
-  std::optional<double> dt;            // s; overrides tc_over_dt (still rounded to T / (20 m))
+  std::int64_t cycles = 100;        // driven cycles measured after settling
+  std::optional<double> seconds;    // alternative to cycles (s)
+  double settle_seconds = 0.5;      // s of undriven settling under gravity
+  std::int64_t settle_cycles = 50;  // driven cycles before any measurement
+  double tc_over_dt = 50;           // N: dt ≤ t_c(shortest pair) / N
+  std::optional<double> dt;         // s; overrides tc_over_dt (still rounded to T / (20 m))
   std::uint64_t seed = 1;
-  double skin = 0.1;                   // Verlet skin in host diameters
-  double max_overlap = 0.1;            // guard: overlap / smaller diameter
-  double checkpoint_minutes = 5;       // wall-clock minutes between checkpoints
+  double skin = 0.1;                           // Verlet skin in host diameters
+  double max_overlap = 0.1;                    // guard: overlap / smaller diameter
+  double checkpoint_minutes = 5;               // wall-clock minutes between checkpoints
   std::string integrator = "velocity_verlet";  // or "gear5" (accuracy study)
 
   // [stats]: what is measured, never the trajectory (these keys are not physics; see stats/ and DESIGN.md §4)
@@ -76,7 +76,8 @@ struct SceneDef {
   // [[particle]]: an explicit list replaces the generated bed
   std::vector<ParticleSpec> particles;
 
-  // [[figure]], [[movie]], [[export]]: what the run produces (not physics; pipeline/plan.hpp derives the work)
+  // [[figure]], [[movie]], [[export]]: what the run produces (not physics; pipeline/plan.hpp derives the
+  // work)
   Outputs outputs;
 
   bool explicit_particles() const { return !particles.empty(); }

@@ -8,12 +8,12 @@
 #include <filesystem>
 #include <thread>
 
+#include "core/error.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/resolved.hpp"
 #include "pipeline/run.hpp"
-#include "serve/serve_live.hpp"
-#include "core/error.hpp"
 #include "scene/load.hpp"
+#include "serve/serve_live.hpp"
 #include "viewer/server.hpp"
 #include "viewer/session.hpp"
 
@@ -68,7 +68,8 @@ int serve_command(const ServeOptions& o) {
     if (s.stats_reference.empty() && s.intruder_count() > 0) {
       std::string root = std::filesystem::path(dir).parent_path().string();
       if (root.empty()) root = ".";
-      const pipeline::ReferencePlan rp = pipeline::reference_plan(pipeline::fit_blocks_to_length(s, nullptr), root);
+      const pipeline::ReferencePlan rp =
+          pipeline::reference_plan(pipeline::fit_blocks_to_length(s, nullptr), root);
       if (rp.cached_cycles > 0) {
         s.stats_reference = rp.dir;
         std::printf("vibrobed serve: Δ maps against the cached reference %s (%lld cycles)\n", rp.dir.c_str(),

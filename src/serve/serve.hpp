@@ -13,13 +13,13 @@ struct ServeOptions {
   int port = 8080;
   bool allow_remote = false;
   std::string size = "1280x800";
-  std::string view;               // a view.toml to start from
-  std::vector<std::string> sets;  // live: scene overrides
-  std::string out;                // live: the run folder (default out/<scene name>)
-  bool resume = false;            // live: continue the run in --out
+  std::string view;                    // a view.toml to start from
+  std::vector<std::string> sets;       // live: scene overrides
+  std::string out;                     // live: the run folder (default out/<scene name>)
+  bool resume = false;                 // live: continue the run in --out
   std::optional<std::string> seconds;  // live: measured simulated seconds, as typed (checked as run.seconds)
-  bool paused = false;            // live: start with the simulation paused
-  double stats_seconds = 1;       // live: wall seconds between analyses shown (at least)
+  bool paused = false;                 // live: start with the simulation paused
+  double stats_seconds = 1;            // live: wall seconds between analyses shown (at least)
 };
 int serve_command(const ServeOptions& o);
 

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pipeline/particle_view.hpp"
 #include "core/error.hpp"
 #include "dem/world.hpp"
+#include "pipeline/particle_view.hpp"
 #include "render/figure.hpp"
 #include "scene/load.hpp"
 #include "scene/physics.hpp"

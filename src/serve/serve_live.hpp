@@ -21,7 +21,8 @@ namespace vb::serve {
 
 class LiveSource : public viewer::Source, public pipeline::Sink {
  public:
-  LiveSource(scene::SceneDef scene, std::string dir, pipeline::RunOptions run, double stats_seconds, bool paused);
+  LiveSource(scene::SceneDef scene, std::string dir, pipeline::RunOptions run, double stats_seconds,
+             bool paused);
   ~LiveSource() override;  // stops the run (checkpoint written) and joins
 
   void start();

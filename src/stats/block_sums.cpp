@@ -61,7 +61,8 @@ void BlockSums::close_block(bool count) {
 void BlockSums::merge_closed(const BlockSums& o) {
   if (o.groups_ != groups_ || o.entries_ != entries_ || o.components_ != components_)
     throw Error("statistics of different shapes cannot be merged (grid, bins or observers differ)");
-  if (o.open_samples_ > 0 || open_samples_ > 0) throw Error("BlockSums::merge_closed: close the open blocks first");
+  if (o.open_samples_ > 0 || open_samples_ > 0)
+    throw Error("BlockSums::merge_closed: close the open blocks first");
   auto add = [](std::vector<double>& a, const std::vector<double>& b) {
     for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
   };
@@ -129,7 +130,8 @@ void BlockSums::save(ByteWriter& w) const {
   w.put<std::uint64_t>(components_);
   w.put(blocks_);
   w.put(open_samples_);
-  for (const auto* v : {&open_v_, &tot_v_, &sq_v_, &bvv_, &bvw_, &bcross_, &open_w_, &tot_w_, &bww_, &nonempty_})
+  for (const auto* v :
+       {&open_v_, &tot_v_, &sq_v_, &bvv_, &bvw_, &bcross_, &open_w_, &tot_w_, &bww_, &nonempty_})
     w.put_vec(*v);
 }
 
@@ -147,7 +149,8 @@ void BlockSums::load(ByteReader& r) {
     if (v->size() != n) r.fail("accumulator array of the wrong length");
   }
   bcross_ = r.get_vec<double>();
-  if (bcross_.size() != (components_ == 2 ? groups_ * entries_ : 0)) r.fail("accumulator array of the wrong length");
+  if (bcross_.size() != (components_ == 2 ? groups_ * entries_ : 0))
+    r.fail("accumulator array of the wrong length");
   for (auto* v : {&open_w_, &tot_w_, &bww_, &nonempty_}) {
     *v = r.get_vec<double>();
     if (v->size() != groups_) r.fail("accumulator weights of the wrong length");

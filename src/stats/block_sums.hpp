@@ -1,11 +1,12 @@
 #pragma once
-// BlockSums: many means at once, each with a standard error from block averages over cycles, in a form that is
-// serialisable and mergeable.
+// BlockSums: many means at once, each with a standard error from block averages over cycles, in a form that
+// is serialisable and mergeable.
 //
 // Entries are organised as groups × components × entries: a group is one weight (e.g. one phase slice, or one
 // slice and separation bin: every entry of a group sees the same samples), a component is one quantity (e.g.
 // host count and kinetic energy of the same pixel). Every sample adds weight 1 to one group and its values to
-// that group's entries. The mean of an entry is the ratio estimator R = V / W, V = Σ v, W = Σ w over all samples.
+// that group's entries. The mean of an entry is the ratio estimator R = V / W, V = Σ v, W = Σ w over all
+// samples.
 //
 // Errors (cluster sampling; Cochran, Sampling Techniques, §6): the samples are cut into blocks of consecutive
 // cycles (DESIGN.md §4), b = 1 … B, with block sums V_b and W_b. Blocks longer than the correlation time are
@@ -78,7 +79,9 @@ class BlockSums {
   void load(ByteReader& r);
 
  private:
-  std::size_t index(std::size_t g, std::size_t e, std::size_t c) const { return (g * components_ + c) * entries_ + e; }
+  std::size_t index(std::size_t g, std::size_t e, std::size_t c) const {
+    return (g * components_ + c) * entries_ + e;
+  }
   std::int64_t blocks_with_open() const { return blocks_ + (open_samples_ > 0 ? 1 : 0); }
 
   std::size_t groups_ = 0, entries_ = 0, components_ = 1;

@@ -62,10 +62,13 @@ void Config::derive(double height, double max_separation) {
   nx = static_cast<int>(std::llround(cols));
   // The periodic relative frames need the columns to tile the width exactly.
   if (nx < 3 || std::fabs(cols - nx) > 1e-9 * cols)
-    throw Error("stats.pixel = " + format_number(pixel, 10) + " m does not divide bed.width = " + format_number(width, 10) +
-                " m into a whole number (≥ 3) of columns; choose a pixel side W/n, e.g. " + format_number(width / std::max(3.0, std::round(cols)), 10) + " m");
+    throw Error("stats.pixel = " + format_number(pixel, 10) +
+                " m does not divide bed.width = " + format_number(width, 10) +
+                " m into a whole number (≥ 3) of columns; choose a pixel side W/n, e.g. " +
+                format_number(width / std::max(3.0, std::round(cols)), 10) + " m");
   nz = static_cast<int>(rows);
-  if (nz < 1) throw Error("stats.height = " + format_number(height, 10) + " m is less than one pixel; raise it");
+  if (nz < 1)
+    throw Error("stats.height = " + format_number(height, 10) + " m is less than one pixel; raise it");
   const double half_width = 0.5 * width;
   const double bin_width = intruder_diameter > 0 ? intruder_diameter : pixel;
   const double all_bins = std::ceil(half_width / bin_width - 1e-9),
@@ -78,7 +81,8 @@ void Config::derive(double height, double max_separation) {
   total_bins = std::max(1, static_cast<int>(all_bins));
   fine_bins = std::max(1, static_cast<int>(fine));
   const double reach = max_separation > 0 ? std::min(max_separation, half_width) : half_width;
-  bins = obs.pair ? std::max(1, std::min(total_bins, static_cast<int>(std::ceil(reach / bin_width - 1e-9)))) : 0;
+  bins =
+      obs.pair ? std::max(1, std::min(total_bins, static_cast<int>(std::ceil(reach / bin_width - 1e-9)))) : 0;
   if (block_cycles < 1) throw Error("stats.block_cycles must be at least 1");
   if (!(eos_clip > 0 && eos_clip < 1)) throw Error("stats.eos_clip must lie in (0, 1), e.g. 0.95");
   // Refused before any run starts: the plan and the run both derive the grid here.
@@ -96,8 +100,8 @@ void Config::derive(double height, double max_separation) {
 
 void Config::save(ByteWriter& w) const {
   w.put<std::uint32_t>(1);  // layout version
-  for (double v : {width, host_diameter, host_mass, intruder_diameter, intruder_mass, gravity, period, pixel, z_lo,
-                   eos_clip})
+  for (double v : {width, host_diameter, host_mass, intruder_diameter, intruder_mass, gravity, period, pixel,
+                   z_lo, eos_clip})
     w.put(v);
   for (int v : {hosts, intruders, slices, nx, nz, bins, total_bins, fine_bins}) w.put(v);
   w.put(block_cycles);
@@ -107,8 +111,8 @@ void Config::save(ByteWriter& w) const {
 Config Config::load(ByteReader& r) {
   if (r.get<std::uint32_t>() != 1) r.fail("unknown statistics configuration version");
   Config c;
-  for (double* v : {&c.width, &c.host_diameter, &c.host_mass, &c.intruder_diameter, &c.intruder_mass, &c.gravity,
-                    &c.period, &c.pixel, &c.z_lo, &c.eos_clip})
+  for (double* v : {&c.width, &c.host_diameter, &c.host_mass, &c.intruder_diameter, &c.intruder_mass,
+                    &c.gravity, &c.period, &c.pixel, &c.z_lo, &c.eos_clip})
     *v = r.get<double>();
   for (int* v : {&c.hosts, &c.intruders, &c.slices, &c.nx, &c.nz, &c.bins, &c.total_bins, &c.fine_bins})
     *v = r.get<int>();
@@ -122,7 +126,8 @@ Config Config::load(ByteReader& r) {
 
 std::string Config::reference_difference(const Config& o) const {
   auto d = [](const char* what, double a, double b) {
-    return a == b ? std::string() : std::string(what) + ": " + format_number(a, 10) + " vs " + format_number(b, 10);
+    return a == b ? std::string()
+                  : std::string(what) + ": " + format_number(a, 10) + " vs " + format_number(b, 10);
   };
   for (const std::string& s :
        {d("bed.width (m)", width, o.width), d("bed.host_diameter (m)", host_diameter, o.host_diameter),
@@ -137,14 +142,18 @@ std::string Config::reference_difference(const Config& o) const {
 std::string Config::difference(const Config& o) const {
   if (auto s = reference_difference(o); !s.empty()) return s;
   auto d = [](const char* what, double a, double b) {
-    return a == b ? std::string() : std::string(what) + ": " + format_number(a, 10) + " vs " + format_number(b, 10);
+    return a == b ? std::string()
+                  : std::string(what) + ": " + format_number(a, 10) + " vs " + format_number(b, 10);
   };
   for (const std::string& s :
-       {d("intruders.count", intruders, o.intruders), d("intruders.diameter (m)", intruder_diameter, o.intruder_diameter),
-        d("intruders.mass (kg)", intruder_mass, o.intruder_mass), d("drive.gravity (m/s²)", gravity, o.gravity),
+       {d("intruders.count", intruders, o.intruders),
+        d("intruders.diameter (m)", intruder_diameter, o.intruder_diameter),
+        d("intruders.mass (kg)", intruder_mass, o.intruder_mass),
+        d("drive.gravity (m/s²)", gravity, o.gravity),
         d("separation bins (stats.max_separation)", bins, o.bins), d("stats.eos_clip", eos_clip, o.eos_clip),
         d("lab-frame observer", obs.lab, o.obs.lab), d("single-intruder observer", obs.single, o.obs.single),
-        d("two-intruder observer", obs.pair, o.obs.pair), d("cluster observer", obs.clusters, o.obs.clusters)})
+        d("two-intruder observer", obs.pair, o.obs.pair),
+        d("cluster observer", obs.clusters, o.obs.clusters)})
     if (!s.empty()) return s;
   // Blocks of different lengths still merge: each block is one sample of the block-average error.
   return "";

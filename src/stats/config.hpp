@@ -34,7 +34,7 @@ constexpr double kMaxStatsBytes = 8e9;  // B, peak memory of the statistics
 
 struct Config {
   // The bed (copied from the scene so that analysis needs nothing else).
-  double width = 0;              // m, periodic in x
+  double width = 0;  // m, periodic in x
   int hosts = 0;
   int intruders = 0;
   double host_diameter = 0;      // m
@@ -45,20 +45,22 @@ struct Config {
   double period = 0;             // s, one drive cycle
   int slices = 20;               // phase slices per cycle
   // The grid and the estimators.
-  double pixel = 0.002;            // m
-  double z_lo = 0;                 // m, lower edge of row 0
-  int nx = 0, nz = 0;              // columns across W, rows up to z_lo + nz·px
-  int bins = 0;                    // separation bins with maps and forces (bin K: separation in [K·D, (K+1)·D))
-  int total_bins = 0;              // bins covering separations 0 … W/2 (the occupancy histogram)
-  int fine_bins = 0;               // pixel-wide separation bins 0 … W/2
+  double pixel = 0.002;  // m
+  double z_lo = 0;       // m, lower edge of row 0
+  int nx = 0, nz = 0;    // columns across W, rows up to z_lo + nz·px
+  int bins = 0;          // separation bins with maps and forces (bin K: separation in [K·D, (K+1)·D))
+  int total_bins = 0;    // bins covering separations 0 … W/2 (the occupancy histogram)
+  int fine_bins = 0;     // pixel-wide separation bins 0 … W/2
   std::int64_t block_cycles = 50;  // cycles per block of the standard errors
   double eos_clip = 0.95;          // EOS: n clipped at eos_clip · n_c
   Observers obs;
 
-  double window() const { return period / slices; }                 // s, one slice window
+  double window() const { return period / slices; }                   // s, one slice window
   double intruder_weight() const { return intruder_mass * gravity; }  // N, W_I = m_I g
   // Hexagonal close packing, n_c = 2 / (√3 d²), in hosts per pixel (1.1547 for d = px = 2 mm).
-  double n_c_per_pixel() const { return 2.0 / (std::sqrt(3.0) * host_diameter * host_diameter) * pixel * pixel; }
+  double n_c_per_pixel() const {
+    return 2.0 / (std::sqrt(3.0) * host_diameter * host_diameter) * pixel * pixel;
+  }
   int half() const { return nx / 2; }  // column of the intruder in relative frames
   // Offset (columns) of "the pixel just left / right of the intruder": the first column whose centre lies
   // outside the intruder, floor(D / 2px) + 1 (2 for D = 6 mm, px = 2 mm: that pixel spans 3–5 mm).
@@ -81,7 +83,8 @@ struct Config {
   static Config load(ByteReader& r);
   // The first difference that keeps two runs' statistics from being merged ("" when they can be).
   std::string difference(const Config& o) const;
-  // The first difference of grid or bed that keeps `ref` from serving as this run's reference ("" when it can).
+  // The first difference of grid or bed that keeps `ref` from serving as this run's reference ("" when it
+  // can).
   std::string reference_difference(const Config& ref) const;
 };
 

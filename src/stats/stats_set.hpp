@@ -1,7 +1,8 @@
 #pragma once
-// StatsSet: the observers of one run (or of several merged runs), the conservation ledger beside them, and the
-// block bookkeeping they share. The runner feeds it one Sample per phase slice while measuring; it is saved in
-// the checkpoint section "stats" (a resumed run continues it bit for bit) and merged across replicas.
+// StatsSet: the observers of one run (or of several merged runs), the conservation ledger beside them, and
+// the block bookkeeping they share. The runner feeds it one Sample per phase slice while measuring; it is
+// saved in the checkpoint section "stats" (a resumed run continues it bit for bit) and merged across
+// replicas.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -15,12 +16,13 @@ namespace vb::stats {
 
 // Momentum and energy balance (PHYSICS.md §5.2, §5.3), from the World's ledger.
 struct Balance {
-  std::vector<double> cycle_floor_force;  // N, mean vertical floor force of each measured cycle (runs concatenated)
-  double weight = 0;                      // N, weight of the grains of one run
-  double injected = 0;                    // J, work of the floor
-  double dissipated = 0;                  // J, in contacts
-  double energy_change = 0;               // J, change of mechanical energy
-  double seconds = 0;                     // s measured
+  std::vector<double>
+      cycle_floor_force;     // N, mean vertical floor force of each measured cycle (runs concatenated)
+  double weight = 0;         // N, weight of the grains of one run
+  double injected = 0;       // J, work of the floor
+  double dissipated = 0;     // J, in contacts
+  double energy_change = 0;  // J, change of mechanical energy
+  double seconds = 0;        // s measured
 
   void merge(const Balance& o);
   void save(ByteWriter& w) const;
@@ -35,8 +37,9 @@ class StatsSet {
   // The world must log the intruder impulse (dem::Effects::intruder_impulse) for the two-intruder force.
   bool needs_impulse() const { return c_.obs.pair; }
 
-  // One slice sample taken in measured cycle `cycle` (0 = the first measured cycle; a sample at slice 0 closes
-  // the cycle that began at the previous slice 0 and belongs to it). Blocks are `block_cycles` cycles long.
+  // One slice sample taken in measured cycle `cycle` (0 = the first measured cycle; a sample at slice 0
+  // closes the cycle that began at the previous slice 0 and belongs to it). Blocks are `block_cycles` cycles
+  // long.
   void observe(const dem::Sample& s, std::int64_t cycle);
   // Ends the open block (analysis works on a sealed copy; merge seals both sides).
   void close_block();

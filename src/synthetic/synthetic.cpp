@@ -264,11 +264,16 @@ std::vector<Field> synthetic_fields(double restitution) {
     out.push_back(m);
   }
   // The run's physics on every field, as the statistics write it (pipeline/stats_io.hpp, physics_attributes).
-  const std::map<std::string, double> physics = {
-      {"restitution_host_host", 0.9}, {"restitution_host_intruder", restitution},
-      {"restitution_intruder_intruder", restitution}, {"restitution_host_floor", 0.9},
-      {"restitution_intruder_floor", 0.9}, {"gamma", 3.6}, {"frequency_hz", 30}, {"hosts", 1000},
-      {"width_m", 0.2}, {"layers", 10}};
+  const std::map<std::string, double> physics = {{"restitution_host_host", 0.9},
+                                                 {"restitution_host_intruder", restitution},
+                                                 {"restitution_intruder_intruder", restitution},
+                                                 {"restitution_host_floor", 0.9},
+                                                 {"restitution_intruder_floor", 0.9},
+                                                 {"gamma", 3.6},
+                                                 {"frequency_hz", 30},
+                                                 {"hosts", 1000},
+                                                 {"width_m", 0.2},
+                                                 {"layers", 10}};
   for (Field& f : out) f.attrs.insert(physics.begin(), physics.end());
   return out;
 }

@@ -20,8 +20,8 @@ struct SyntheticBed {
 
 SyntheticBed synthetic_bed(int hosts = 1000, int intruders = 2, std::uint64_t seed = 1);
 
-// restitution: the host–intruder and intruder–intruder e recorded in the physics attributes (host–host 0.9); 0.7
-// flips the cycle-averaged force's sign.
+// restitution: the host–intruder and intruder–intruder e recorded in the physics attributes (host–host 0.9);
+// 0.7 flips the cycle-averaged force's sign.
 std::vector<Field> synthetic_fields(double restitution = 0.9);
 
 }  // namespace vb::synthetic

@@ -81,7 +81,8 @@ bool settle_on_field(const render::FieldSet& fs, ViewState& v) {
 namespace {
 
 // A finite number (a camera position, a colour limit).
-keys::Key<ViewState> finite(std::string sec, std::string key, double ViewState::*m, std::string unit, std::string doc) {
+keys::Key<ViewState> finite(std::string sec, std::string key, double ViewState::*m, std::string unit,
+                            std::string doc) {
   keys::Key<ViewState> k{sec, key, unit, "finite", doc, {}, {}, false};
   k.read = [m](ViewState& v, const toml::node& n, const std::string& w) {
     const double x = keys::read_number(n, w);
@@ -135,8 +136,8 @@ std::string view_to_toml(const ViewState& v) {
     }
     toml::table t;
     k.write(v, t);
-    o << k.key << " = " << keys::toml_text(*t.get(k.key)) << "  # " << k.doc << (k.unit.empty() ? "" : " (" + k.unit + ")")
-      << "\n";
+    o << k.key << " = " << keys::toml_text(*t.get(k.key)) << "  # " << k.doc
+      << (k.unit.empty() ? "" : " (" + k.unit + ")") << "\n";
   }
   return o.str();
 }
@@ -155,7 +156,8 @@ ViewState view_from_toml(const std::string& text, const std::string& source) {
     const std::string s(sec.str());
     const auto& secs = view_sections();
     if (std::find(secs.begin(), secs.end(), s) == secs.end() || !node.is_table())
-      throw Error(source + ": unknown section [" + s + "]; a view has [field], [color], [layers], [camera], [image]");
+      throw Error(source + ": unknown section [" + s +
+                  "]; a view has [field], [color], [layers], [camera], [image]");
     keys::read_table(
         v, *node.as_table(), view_keys(), s,
         [&](const std::string& key, const toml::node&) { return source + ": " + s + "." + key; },
@@ -163,8 +165,9 @@ ViewState view_from_toml(const std::string& text, const std::string& source) {
           std::string allowed;
           for (const auto& k : view_keys())
             if (k.section == s) allowed += (allowed.empty() ? "" : ", ") + k.key;
-          return source + ": unknown key " + s + "." + key + (near.empty() ? "" : "; did you mean " + s + "." + near + "?") +
-                 " (allowed: " + allowed + ")";
+          return source + ": unknown key " + s + "." + key +
+                 (near.empty() ? "" : "; did you mean " + s + "." + near + "?") + " (allowed: " + allowed +
+                 ")";
         });
   }
   if (v.colormap != "auto") render::colormap_by_name(v.colormap);  // throws listing the names

@@ -11,7 +11,8 @@ using namespace vb;
 namespace {
 // A 10-layer bed 40 mm wide (200 hosts, one intruder), settled and driven into its steady state.
 struct DrivenBed {
-  dem::World w = test::make_world("[bed]\nhosts = 200\nwidth = 0.04\n[intruders]\ncount = 1\n[run]\nseed = 5\n");
+  dem::World w =
+      test::make_world("[bed]\nhosts = 200\nwidth = 0.04\n[intruders]\ncount = 1\n[run]\nseed = 5\n");
   DrivenBed() {
     for (int s = 0; s < 100000; ++s) w.step();
     w.start_drive();

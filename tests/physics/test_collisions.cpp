@@ -17,8 +17,8 @@ struct Outcome {
 
 const char* kSpecies[2] = {"host", "intruder"};
 
-// One head-on collision at approach speed v (m/s) along a random direction; the starting gap is offset by a random
-// fraction of one step's travel, so that contact begins at a random phase of the step grid.
+// One head-on collision at approach speed v (m/s) along a random direction; the starting gap is offset by a
+// random fraction of one step's travel, so that contact begins at a random phase of the step grid.
 Outcome collide(int pair_type, double e, double v, Rng& rng, double tc_over_dt = 50,
                 const char* integrator = "velocity_verlet") {
   const bool floor = pair_type >= 3;
@@ -29,17 +29,19 @@ Outcome collide(int pair_type, double e, double v, Rng& rng, double tc_over_dt =
   auto scene_text = [&](double gap) {
     std::ostringstream t;
     t.precision(17);
-    t << "[drive]\nenabled = false\ngravity = 0\n[contact]\nrestitution = " << e << "\n[run]\ntc_over_dt = "
-      << tc_over_dt << "\nmax_overlap = 0.5\nintegrator = \"" << integrator << "\"\n";
+    t << "[drive]\nenabled = false\ngravity = 0\n[contact]\nrestitution = " << e
+      << "\n[run]\ntc_over_dt = " << tc_over_dt << "\nmax_overlap = 0.5\nintegrator = \"" << integrator
+      << "\"\n";
     if (floor) {
-      t << "[[particle]]\nspecies = \"" << kSpecies[sa] << "\"\nx = 0.1\nz = " << ra + gap << "\nvz = " << -v << "\n";
+      t << "[[particle]]\nspecies = \"" << kSpecies[sa] << "\"\nx = 0.1\nz = " << ra + gap << "\nvz = " << -v
+        << "\n";
     } else {
       const double cx = 0.1, cz = 0.05, d = ra + rb + gap;
       const double nx = std::cos(th), nz = std::sin(th);
-      t << "[[particle]]\nspecies = \"" << kSpecies[sa] << "\"\nx = " << cx + 0.5 * d * nx << "\nz = " << cz + 0.5 * d * nz
-        << "\nvx = " << -0.5 * v * nx << "\nvz = " << -0.5 * v * nz << "\n";
-      t << "[[particle]]\nspecies = \"" << kSpecies[sb] << "\"\nx = " << cx - 0.5 * d * nx << "\nz = " << cz - 0.5 * d * nz
-        << "\nvx = " << 0.5 * v * nx << "\nvz = " << 0.5 * v * nz << "\n";
+      t << "[[particle]]\nspecies = \"" << kSpecies[sa] << "\"\nx = " << cx + 0.5 * d * nx
+        << "\nz = " << cz + 0.5 * d * nz << "\nvx = " << -0.5 * v * nx << "\nvz = " << -0.5 * v * nz << "\n";
+      t << "[[particle]]\nspecies = \"" << kSpecies[sb] << "\"\nx = " << cx - 0.5 * d * nx
+        << "\nz = " << cz - 0.5 * d * nz << "\nvx = " << 0.5 * v * nx << "\nvz = " << 0.5 * v * nz << "\n";
     }
     return t.str();
   };
@@ -103,20 +105,23 @@ TEST_P(BinaryCollision, RestitutionAndContactTimeMatchClosedForm) {
 }
 
 std::string pair_case_name(const ::testing::TestParamInfo<std::tuple<int, double>>& info) {
-  static const char* names[5] = {"HostHost", "HostIntruder", "IntruderIntruder", "HostFloor", "IntruderFloor"};
+  static const char* names[5] = {"HostHost", "HostIntruder", "IntruderIntruder", "HostFloor",
+                                 "IntruderFloor"};
   return std::string(names[std::get<0>(info.param)]) + (std::get<1>(info.param) > 0.8 ? "_e09" : "_e07");
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPairTypes, BinaryCollision,
-                         ::testing::Combine(::testing::Range(0, 5), ::testing::Values(0.9, 0.7)), pair_case_name);
+                         ::testing::Combine(::testing::Range(0, 5), ::testing::Values(0.9, 0.7)),
+                         pair_case_name);
 
-// e = 1: the undamped contact returns all the energy. Velocity Verlet conserves a shadow energy, so what is left
-// after the contact differs from the start only by O((ω dt)²) boundary terms: below 1e-3 at t_c/dt = 50.
+// e = 1: the undamped contact returns all the energy. Velocity Verlet conserves a shadow energy, so what is
+// left after the contact differs from the start only by O((ω dt)²) boundary terms: below 1e-3 at t_c/dt = 50.
 TEST(BinaryCollision, ElasticConservesEnergy) {
   Rng rng(5);
   for (int type = 0; type < 5; ++type) {
     double worst = 0;
-    for (int k = 0; k < 20; ++k) worst = std::max(worst, std::fabs(collide(type, 1.0, 0.3, rng).energy_ratio - 1));
+    for (int k = 0; k < 20; ++k)
+      worst = std::max(worst, std::fabs(collide(type, 1.0, 0.3, rng).energy_ratio - 1));
     EXPECT_LT(worst, 1e-3) << "pair type " << type;
   }
 }
@@ -125,11 +130,13 @@ TEST(BinaryCollision, LargestOverlapMatchesImpactFormula) {
   Rng rng(9);
   const Outcome o = collide(0, 0.9, 0.5, rng);
   const double g = dem::damping_for_restitution(0.9, 1.5e-3, 1e6);
-  EXPECT_NEAR(o.max_overlap_ratio, dem::impact_max_overlap(0.5, g, 1.5e-3, 1e6) / 0.002, 0.01 * o.max_overlap_ratio);
+  EXPECT_NEAR(o.max_overlap_ratio, dem::impact_max_overlap(0.5, g, 1.5e-3, 1e6) / 0.002,
+              0.01 * o.max_overlap_ratio);
 }
 
 // Gear's predictor–corrector (the accuracy study's alternative): at t_c/dt = 50 its mean restitution error is
-// larger than velocity Verlet's (contact onset is not smooth) but within 1 %, and its contact time within 0.5 %.
+// larger than velocity Verlet's (contact onset is not smooth) but within 1 %, and its contact time within 0.5
+// %.
 TEST(BinaryCollision, Gear5PredictorCorrector) {
   Rng rng(77);
   const int n = 40;

@@ -41,7 +41,8 @@ TEST(Seam, ContactAcrossTheSeamEqualsContactAwayFromIt) {
 
 TEST(Seam, CrossingKeepsMomentumAndWraps) {
   std::ostringstream t;
-  t << "[drive]\nenabled = false\ngravity = 0\n[bed]\nwidth = 0.02\n[[particle]]\nx = 0.0199\nz = 0.01\nvx = 3.0\n"
+  t << "[drive]\nenabled = false\ngravity = 0\n[bed]\nwidth = 0.02\n[[particle]]\nx = 0.0199\nz = 0.01\nvx = "
+       "3.0\n"
        "[[particle]]\nx = 0.0001\nz = 0.005\nvx = -4.0\n";
   dem::World w = test::make_world(t.str());
   const vb::Vec2 p0 = w.momentum();

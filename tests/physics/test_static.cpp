@@ -7,9 +7,9 @@
 
 using namespace vb;
 
-// A column of N frictionless disks at one x under gravity: contact i (between disk i and i+1, counting from the
-// floor as contact −1) carries the weight of the N − 1 − i disks above it, so δ_i = m g (N − 1 − i) / k and the
-// floor overlap is m g N / k. The disks start touching; the dashpots bring the column to rest.
+// A column of N frictionless disks at one x under gravity: contact i (between disk i and i+1, counting from
+// the floor as contact −1) carries the weight of the N − 1 − i disks above it, so δ_i = m g (N − 1 − i) / k
+// and the floor overlap is m g N / k. The disks start touching; the dashpots bring the column to rest.
 TEST(StaticBed, ColumnOverlapsMatchWeightAbove) {
   const int n = 12;
   std::ostringstream t;
@@ -30,7 +30,8 @@ TEST(StaticBed, ColumnOverlapsMatchWeightAbove) {
 
 // A settled generated bed: the largest floor overlap is within a factor of the column estimate for its depth.
 TEST(StaticBed, SettledBedBottomOverlap) {
-  dem::World w = test::make_world("[bed]\nhosts = 200\nwidth = 0.04\n[intruders]\ncount = 0\n[run]\nseed = 3\n");
+  dem::World w =
+      test::make_world("[bed]\nhosts = 200\nwidth = 0.04\n[intruders]\ncount = 0\n[run]\nseed = 3\n");
   for (int s = 0; s < 600000; ++s) w.step();  // 1.5 s of settling
   const auto& p = w.particles();
   double worst_floor = 0, ke = 0;

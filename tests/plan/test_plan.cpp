@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "pipeline/plan.hpp"
 #include "core/error.hpp"
+#include "pipeline/plan.hpp"
 #include "scene/load.hpp"
 
 using namespace vb;

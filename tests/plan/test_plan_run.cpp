@@ -118,8 +118,10 @@ TEST_F(PlanRun, SnapshotExportsNeedNoStatistics) {
   EXPECT_EQ(frames, 7u);
   // One time origin (the drive's start) for both formats, the drive step and time in the dump.
   // The first snapshot is at the start of measurement, 2 settling cycles (1/15 s) after the drive started.
-  EXPECT_EQ(dump.rfind("ITEM: TIME\n0.066666666666666666\nITEM: TIMESTEP\n27400\n", 0), 0u) << dump.substr(0, 200);
-  EXPECT_NE(pvd.find("timestep=\"0.066666666666666666\" file=\"particles_00000.vtp\""), std::string::npos) << pvd;
+  EXPECT_EQ(dump.rfind("ITEM: TIME\n0.066666666666666666\nITEM: TIMESTEP\n27400\n", 0), 0u)
+      << dump.substr(0, 200);
+  EXPECT_NE(pvd.find("timestep=\"0.066666666666666666\" file=\"particles_00000.vtp\""), std::string::npos)
+      << pvd;
   EXPECT_NE(vtp0.find("Name=\"id\""), std::string::npos);
   EXPECT_NE(vtp0.find("Name=\"floor_z\""), std::string::npos);
   EXPECT_NE(vtp0.find("<AppendedData encoding=\"raw\">"), std::string::npos) << "binary by default";
@@ -128,14 +130,15 @@ TEST_F(PlanRun, SnapshotExportsNeedNoStatistics) {
   EXPECT_TRUE(fs::exists(root() / "snap/summary.json"));
 }
 
-// A scene with statistics, a movie inside the measured window and an export simulates one trajectory (plus the
-// reference): the movie and the snapshots ride on the statistics run. Frames made on it are the frames a
+// A scene with statistics, a movie inside the measured window and an export simulates one trajectory (plus
+// the reference): the movie and the snapshots ride on the statistics run. Frames made on it are the frames a
 // separate pass of the same scene makes (the statistics' effects leave the trajectory bit-identical).
 TEST_F(PlanRun, OutputsRideOnTheStatisticsRunAndEqualASeparatePass) {
   setenv("GALLIUM_DRIVER", "llvmpipe", 0);
   const std::string text =
       "[bed]\nhosts = 60\nwidth = 0.04\n[intruders]\ncount = 1\n"
-      "[run]\ncycles = 6\nsettle_seconds = 0.05\nsettle_cycles = 2\n[stats]\n" + kGrid +
+      "[run]\ncycles = 6\nsettle_seconds = 0.05\nsettle_cycles = 2\n[stats]\n" +
+      kGrid +
       "[[figure]]\nfield = \"dn1\"\nwidth = 400\n"
       "[[movie]]\nstart = 0.1\nseconds = 0.0334\nsize = \"160x90\"\nunderlay = \"dk1\"\n"
       "underlay_statistics = \"running\"\nunderlay_cycles = 1\nmp4 = false\n"

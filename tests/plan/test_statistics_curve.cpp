@@ -7,10 +7,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "pipeline/plan.hpp"
-#include "pipeline/statistics_curve.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "pipeline/plan.hpp"
+#include "pipeline/statistics_curve.hpp"
 #include "scene/load.hpp"
 
 using namespace vb;
@@ -26,26 +26,27 @@ double gauss(Rng& rng) {
 
 std::string data_file(const std::string& name, double halo, double force) {
   const std::string path = testing::TempDir() + "/" + name;
-  nlohmann::json j = {{"fits",
-                       {{"halo_depth", {{"sigma1", halo}}},
-                        {"force_md_3_4D", {{"sigma1", force}, {"bin_share", 0.4}}}}},
-                      {"max_sim_seconds", 213.3},
-                      {"measured", "test"},
-                      {"bed",
-                       {{"hosts", 1000},
-                        {"width_m", 0.2},
-                        {"intruder_diameter_m", 0.006},
-                        {"gamma", 3.6},
-                        {"frequency_hz", 30},
-                        {"restitution", 0.9},
-                        {"restitution_host_intruder", 0.9},
-                        {"integrator", "velocity_verlet"},
-                        {"tc_over_dt", 50}}}};
+  nlohmann::json j = {
+      {"fits",
+       {{"halo_depth", {{"sigma1", halo}}}, {"force_md_3_4D", {{"sigma1", force}, {"bin_share", 0.4}}}}},
+      {"max_sim_seconds", 213.3},
+      {"measured", "test"},
+      {"bed",
+       {{"hosts", 1000},
+        {"width_m", 0.2},
+        {"intruder_diameter_m", 0.006},
+        {"gamma", 3.6},
+        {"frequency_hz", 30},
+        {"restitution", 0.9},
+        {"restitution_host_intruder", 0.9},
+        {"integrator", "velocity_verlet"},
+        {"tc_over_dt", 50}}}};
   std::ofstream(path) << j.dump(2);
   return path;
 }
 
-pipeline::Plan plan_with(const std::string& text, std::optional<std::string> data, std::optional<double> target = {}) {
+pipeline::Plan plan_with(const std::string& text, std::optional<std::string> data,
+                         std::optional<double> target = {}) {
   pipeline::PlanOptions o;
   o.root = testing::TempDir() + "/curve_plan_root";
   o.statistics_data = std::move(data);
@@ -74,9 +75,9 @@ TEST(ErrorCurveFit, ExactPowerLawsGiveTheirExponent) {
   }
 }
 
-// Nested estimates as one run makes them: the standard error of the mean of the first B blocks (block means of
-// σ_b, one block per 2 s), at doubling B. σ(T) = σ_b / √(T / 2 s), so σ₁ = σ_b √2 and the exponent −½; the fit
-// must find both within its stated errors (4σ, over 40 seeded runs on average and one by one).
+// Nested estimates as one run makes them: the standard error of the mean of the first B blocks (block means
+// of σ_b, one block per 2 s), at doubling B. σ(T) = σ_b / √(T / 2 s), so σ₁ = σ_b √2 and the exponent −½; the
+// fit must find both within its stated errors (4σ, over 40 seeded runs on average and one by one).
 TEST(ErrorCurveFit, NestedBlockErrorsFollowOneOverRootT) {
   Rng rng(11);
   const double sb = 0.05, block_s = 2.0;
@@ -94,7 +95,8 @@ TEST(ErrorCurveFit, NestedBlockErrorsFollowOneOverRootT) {
     }
     const pipeline::ErrorFit f = pipeline::fit_error_curve(pts);
     EXPECT_LT(std::fabs(f.exponent + 0.5), 4 * f.exponent_error + 0.02) << "run " << r;
-    EXPECT_LT(std::fabs(f.sigma1 / (sb * std::sqrt(block_s)) - 1), 4 * f.sigma1_rel_error + 0.02) << "run " << r;
+    EXPECT_LT(std::fabs(f.sigma1 / (sb * std::sqrt(block_s)) - 1), 4 * f.sigma1_rel_error + 0.02)
+        << "run " << r;
     mean_p += f.exponent / runs;
     mean_s1 += f.sigma1 / runs;
   }
@@ -113,9 +115,11 @@ TEST(ErrorCurveFit, SkipsPointsWithoutAnError) {
 
 // The block length: the first doubling that no longer raises the error beyond twice its noise.
 TEST(BlockPlateau, PicksTheFirstLevelThatStopsRising) {
-  const std::vector<pipeline::BlockLevel> rising_then_flat = {{0.01, 24}, {0.02, 12}, {0.021, 6}, {0.0205, 3}};
+  const std::vector<pipeline::BlockLevel> rising_then_flat = {
+      {0.01, 24}, {0.02, 12}, {0.021, 6}, {0.0205, 3}};
   const pipeline::PlateauChoice a = pipeline::block_plateau(rising_then_flat, 4);
-  EXPECT_EQ(a.level, 2);  // 0.02 → 0.021 is within noise; the larger of the two; the 3-block level is not used
+  EXPECT_EQ(a.level,
+            2);  // 0.02 → 0.021 is within noise; the larger of the two; the 3-block level is not used
   EXPECT_DOUBLE_EQ(a.error, 0.021);
   EXPECT_TRUE(a.plateau);
   const std::vector<pipeline::BlockLevel> rising = {{0.01, 64}, {0.02, 32}, {0.04, 16}};

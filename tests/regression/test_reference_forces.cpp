@@ -1,6 +1,6 @@
 // Reference data (LAMMPS style): tiny systems whose accelerations and state at a few steps are stored at full
-// precision in tests/data/reference_forces*.txt: a scattering system (pairs that collide and fly apart, across
-// the seam too) and a resting pile on the driven floor, whose stored accelerations carry host–host,
+// precision in tests/data/reference_forces*.txt: a scattering system (pairs that collide and fly apart,
+// across the seam too) and a resting pile on the driven floor, whose stored accelerations carry host–host,
 // host–intruder, host–floor, intruder–floor and seam contacts. VB_REGENERATE=1 rewrites the files on purpose.
 #include <gtest/gtest.h>
 
@@ -54,16 +54,18 @@ std::string dump(const dem::World& w) {
   const auto& p = w.particles();
   for (int i = 0; i < p.size(); ++i) {
     char line[256];
-    std::snprintf(line, sizeof line, "%d %a %a %a %a %a %a\n", i, p.x[i], p.z[i], p.vx[i], p.vz[i], p.ax[i], p.az[i]);
+    std::snprintf(line, sizeof line, "%d %a %a %a %a %a %a\n", i, p.x[i], p.z[i], p.vx[i], p.vz[i], p.ax[i],
+                  p.az[i]);
     o << line;
   }
   return o.str();
 }
 }  // namespace
 
-// Hosts resting on the floor in a little pile, one across the seam from another, an intruder on the floor with a
-// host against it; all 1 µm from touching the floor (at −A, where the drive starts) and each other (the initial
-// check wants no overlap), so that gravity and the rising floor press them into contact within the first steps.
+// Hosts resting on the floor in a little pile, one across the seam from another, an intruder on the floor
+// with a host against it; all 1 µm from touching the floor (at −A, where the drive starts) and each other
+// (the initial check wants no overlap), so that gravity and the rising floor press them into contact within
+// the first steps.
 const char* kPile = R"(
 [bed]
 width = 0.02
@@ -124,7 +126,8 @@ double compare_dumps(const char* scene, const std::vector<int>& at, const std::s
   EXPECT_TRUE(in) << "missing " << path << ": run with VB_REGENERATE=1 to create it";
   std::stringstream ref;
   ref << in.rdbuf();
-  EXPECT_EQ(now, ref.str()) << "forces or trajectories changed; if on purpose, regenerate with VB_REGENERATE=1";
+  EXPECT_EQ(now, ref.str())
+      << "forces or trajectories changed; if on purpose, regenerate with VB_REGENERATE=1";
   return contact;
 }
 
@@ -149,6 +152,7 @@ TEST(ReferenceForces, TinySystemMatchesStoredValues) {
   ASSERT_TRUE(in) << "missing " << path << ": run with VB_REGENERATE=1 to create it";
   std::stringstream ref;
   ref << in.rdbuf();
-  EXPECT_EQ(now, ref.str()) << "forces or trajectories changed; if on purpose, regenerate with VB_REGENERATE=1";
+  EXPECT_EQ(now, ref.str())
+      << "forces or trajectories changed; if on purpose, regenerate with VB_REGENERATE=1";
   EXPECT_GT(w.worst_overlap().ratio, 1e-4) << "the reference system must exercise contacts";
 }

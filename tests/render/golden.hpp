@@ -9,8 +9,8 @@
 #include <string>
 
 #include "io/png.hpp"
-#include "render/canvas.hpp"
 #include "regenerate.hpp"
+#include "render/canvas.hpp"
 #include "render/compare.hpp"
 #include "render_test_paths.hpp"
 

@@ -2,19 +2,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
 #include "render/field_set.hpp"
 #include "render/figure.hpp"
 #include "render/frame_sink.hpp"
 #include "render/shader.hpp"
-#include "core/field_names.hpp"
-#include "synthetic/synthetic.hpp"
 #include "render_test_paths.hpp"
+#include "synthetic/synthetic.hpp"
 
 using namespace vb::render;
 using namespace vb::synthetic;

@@ -247,7 +247,8 @@ TEST(GoldenMovie, FrameWithThePhaseMapAndTheShockFront) {
   s.scale_bar_m = 5e-3;
   s.title = "golden";
   const double camera = bed.x[0] + 0.5 * (bed.x[1] - bed.x[0]);
-  expect_golden("movie_frame_map", render_movie_frame(canvas(), bed.view(k / 600.0, k / 20.0), s, &u, camera));
+  expect_golden("movie_frame_map",
+                render_movie_frame(canvas(), bed.view(k / 600.0, k / 20.0), s, &u, camera));
 }
 
 TEST(GoldenMovie, FrameWithPhaseBarBySpecies) {

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "pipeline/particle_view.hpp"
 #include "helpers.hpp"
+#include "pipeline/particle_view.hpp"
 
 TEST(ParticleView, AdaptsASampleOfADrivenBed) {
   const char* toml = "[bed]\nhosts = 40\nwidth = 0.02\n[intruders]\ncount = 1\ndiameter = 0.004\n";

@@ -1,6 +1,6 @@
-// Hard cases (CTest label `stability`): each asserts outcomes — no non-finite value, no particle lost or below the
-// floor, overlap below its stated bound, momentum and energy balance within stated tolerances — or a refusal
-// with a clear message before the first step.
+// Hard cases (CTest label `stability`): each asserts outcomes — no non-finite value, no particle lost or
+// below the floor, overlap below its stated bound, momentum and energy balance within stated tolerances — or
+// a refusal with a clear message before the first step.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,18 +16,19 @@ using namespace vb;
 namespace {
 
 struct Outcome {
-  double max_overlap = 0;       // of the smaller diameter
-  double force_ratio = 0;       // cycle-averaged floor force / weight
+  double max_overlap = 0;  // of the smaller diameter
+  double force_ratio = 0;  // cycle-averaged floor force / weight
   double force_ratio_error = 0;
-  double energy_residual = 0;   // (injected − dissipated − ΔE) / injected
-  double lowest_gap = 1e9;      // m, min over samples of (z − r − floor)
-  double highest = 0;           // m
+  double energy_residual = 0;  // (injected − dissipated − ΔE) / injected
+  double lowest_gap = 1e9;     // m, min over samples of (z − r − floor)
+  double highest = 0;          // m
 };
 
 void check_state(const dem::World& w, Outcome& o) {
   const auto& p = w.particles();
   for (int i = 0; i < p.size(); ++i) {
-    ASSERT_TRUE(std::isfinite(p.x[i]) && std::isfinite(p.z[i]) && std::isfinite(p.vx[i]) && std::isfinite(p.vz[i]))
+    ASSERT_TRUE(std::isfinite(p.x[i]) && std::isfinite(p.z[i]) && std::isfinite(p.vx[i]) &&
+                std::isfinite(p.vz[i]))
         << "particle " << i;
     ASSERT_GE(p.x[i], 0.0);
     ASSERT_LT(p.x[i], w.params().width);
@@ -68,8 +69,9 @@ Outcome drive(const std::string& scene, int warm, int cycles, double settle_seco
   return o;
 }
 
-// Stated tolerances per case: the largest overlap (of the smaller diameter), the standard error the floor-force
-// ratio must reach over the measured cycles (so that its 4σ check can fail), and the energy-balance residual.
+// Stated tolerances per case: the largest overlap (of the smaller diameter), the standard error the
+// floor-force ratio must reach over the measured cycles (so that its 4σ check can fail), and the
+// energy-balance residual.
 struct Bounds {
   double overlap = 0.05;
   double force_error = 0.1;
@@ -96,7 +98,8 @@ std::string err_of(const std::string& scene) {
 }  // namespace
 
 // The paper's bed (1000 hosts) at strong driving. The landing of the whole bed compresses the bottom layer
-// about twice as much as a binary impact at 2Aω (what `vibrobed check` estimates): bounds 5 % (Γ = 6), 8 % (Γ = 10).
+// about twice as much as a binary impact at 2Aω (what `vibrobed check` estimates): bounds 5 % (Γ = 6), 8 % (Γ
+// = 10).
 TEST(HardCases, Gamma6PaperBed) {
   expect_balanced(drive("[drive]\ngamma = 6\n[intruders]\ncount = 2\n", 5, 10), {});
 }
@@ -110,8 +113,9 @@ TEST(HardCases, Gamma10PaperBed) {
 // 30 layers (a Leidenfrost state), 60 mm wide to stay cheap. Cycle-to-cycle floor forces vary strongly in the
 // deep bed (period doubling at Γ = 6), so 30 measured cycles reach only a ~15 % error.
 TEST(HardCases, DeepBed30Layers) {
-  expect_balanced(drive("[bed]\nhosts = 900\nwidth = 0.06\n[intruders]\ncount = 1\n[drive]\ngamma = 6\n", 5, 30, 0.3),
-                  {.force_error = 0.3});
+  expect_balanced(
+      drive("[bed]\nhosts = 900\nwidth = 0.06\n[intruders]\ncount = 1\n[drive]\ngamma = 6\n", 5, 30, 0.3),
+      {.force_error = 0.3});
 }
 
 // 90 disks on a 200 mm floor: few, independent bounces, so the per-cycle floor force is very noisy.
@@ -121,18 +125,21 @@ TEST(HardCases, SingleLayer) {
 
 // e = 0.3: the half-step damping of velocity Verlet leaves a larger energy-balance residual (stated: 3 %).
 TEST(HardCases, LowRestitution) {
-  expect_balanced(drive("[bed]\nhosts = 200\nwidth = 0.04\n[contact]\nrestitution = 0.3\n", 5, 20), {.energy = 0.03});
+  expect_balanced(drive("[bed]\nhosts = 200\nwidth = 0.04\n[contact]\nrestitution = 0.3\n", 5, 20),
+                  {.energy = 0.03});
 }
 
 // A 20 mm intruder (mass ratio 100) resting on the floor across the periodic seam.
 TEST(HardCases, MassRatio100AtSeamAndFloor) {
   std::ostringstream t;
-  t << "[bed]\nhosts = 300\nwidth = 0.06\n[intruders]\ncount = 1\ndiameter = 0.02\npositions = [[0.0, 0.0092]]\n";
+  t << "[bed]\nhosts = 300\nwidth = 0.06\n[intruders]\ncount = 1\ndiameter = 0.02\npositions = [[0.0, "
+       "0.0092]]\n";
   expect_balanced(drive(t.str(), 5, 20), {});
 }
 
-// e = 1, no drive, no gravity: a dense gas of 60 disks conserves energy over 10⁶ steps. Stated drift: below 2e-4
-// of the energy (velocity Verlet conserves a shadow energy; what is left are O((ω dt)²) terms of open contacts).
+// e = 1, no drive, no gravity: a dense gas of 60 disks conserves energy over 10⁶ steps. Stated drift: below
+// 2e-4 of the energy (velocity Verlet conserves a shadow energy; what is left are O((ω dt)²) terms of open
+// contacts).
 TEST(HardCases, ElasticGasConservesEnergy) {
   std::ostringstream t;
   t.precision(17);
@@ -140,8 +147,8 @@ TEST(HardCases, ElasticGasConservesEnergy) {
   Rng rng(17);
   for (int k = 0; k < 60; ++k) {
     const double x = 0.0025 * (k % 12) + 0.001, z = 0.003 + 0.0025 * (k / 12);
-    t << "[[particle]]\nx = " << x << "\nz = " << z << "\nvx = " << rng.uniform(-0.5, 0.5) << "\nvz = "
-      << rng.uniform(-0.1, 0.1) << "\n";
+    t << "[[particle]]\nx = " << x << "\nz = " << z << "\nvx = " << rng.uniform(-0.5, 0.5)
+      << "\nvz = " << rng.uniform(-0.1, 0.1) << "\n";
   }
   dem::World w = test::make_world(t.str());
   const double e0 = w.energy();
@@ -161,7 +168,8 @@ TEST(HardCases, OverdampedPairRefused) {
   EXPECT_NE(e.find("contact.damping_host_floor"), std::string::npos) << e;
 }
 
-// A particle launched upward at 5 m/s rises v²/2g ≈ 1.27 m above the bed and comes back: never lost or wrapped.
+// A particle launched upward at 5 m/s rises v²/2g ≈ 1.27 m above the bed and comes back: never lost or
+// wrapped.
 TEST(HardCases, LaunchedParticleReturns) {
   dem::World w = test::make_world("[drive]\nenabled = false\n[[particle]]\nx = 0.1\nz = 0.0011\nvz = 5\n");
   double top = 0;
@@ -175,8 +183,8 @@ TEST(HardCases, LaunchedParticleReturns) {
   EXPECT_TRUE(back);
 }
 
-// A row of disks at 9–10 m/s (4 % of a diameter per step) crossing the seam hundreds of times and colliding at
-// 1 m/s relative speed: momentum kept to rounding, nothing escapes [0, W).
+// A row of disks at 9–10 m/s (4 % of a diameter per step) crossing the seam hundreds of times and colliding
+// at 1 m/s relative speed: momentum kept to rounding, nothing escapes [0, W).
 TEST(HardCases, FastSeamCrossings) {
   std::ostringstream t;
   t.precision(17);
@@ -208,11 +216,12 @@ TEST(HardCases, TimeStepWarnedAndRefused) {
   // k raised tenfold with dt fixed: warned, and the run itself stays within its guards.
   r = scene::check_scene(scene::load_scene_text("[contact]\nstiffness = 1e7\n[run]\ndt = 2.43e-6\n", "s"));
   EXPECT_FALSE(r.warnings.empty());
-  EXPECT_NE(err_of("[contact]\nstiffness = 1e9\n[run]\ndt = 2.43e-6\n").find("not stable"), std::string::npos);
+  EXPECT_NE(err_of("[contact]\nstiffness = 1e9\n[run]\ndt = 2.43e-6\n").find("not stable"),
+            std::string::npos);
 }
 
-// A long vibrated run in a shortened form (a 40-disk bed, 600 cycles, 8e6 steps; scripts/long-run does 1e5 cycles
-// of the paper's bed): the momentum balance does not drift between the first and the second half.
+// A long vibrated run in a shortened form (a 40-disk bed, 600 cycles, 8e6 steps; scripts/long-run does 1e5
+// cycles of the paper's bed): the momentum balance does not drift between the first and the second half.
 TEST(HardCases, LongRunMomentumBalanceDoesNotDrift) {
   const std::string bed = "[bed]\nhosts = 40\nwidth = 0.008\n[intruders]\ncount = 0\n";
   dem::World w = test::make_world(bed);

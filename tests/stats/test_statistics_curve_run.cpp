@@ -1,14 +1,14 @@
-// The statistics axis of `bench accuracy` on a short real run: a shallow bed (120 hosts, 60 mm: four layers, one
-// intruder, its reference beside it), 16 simulated seconds in blocks of 5 cycles, the halo depth analysed at 4,
-// 8 and 16 s.
+// The statistics axis of `bench accuracy` on a short real run: a shallow bed (120 hosts, 60 mm: four layers,
+// one intruder, its reference beside it), 16 simulated seconds in blocks of 5 cycles, the halo depth analysed
+// at 4, 8 and 16 s.
 //
 // What is asserted and why: the standard error at 4T must be about half that at T. A standard error from B
 // blocks is itself uncertain by ~1/√(2(B − 1)) of itself; with 24 blocks at 4 s and 96 at 16 s the ratio
-// σ(16 s)/σ(4 s) is 0.5 within ±0.08 (1σ; the nested points are positively correlated, which only narrows it).
-// The tolerance 0.5 ± 0.25 is three of those. Seeds 1–5 gave 0.44–0.56. The bed is shallow on purpose: in the
-// paper's ten layers (and in a 200-host, 40 mm bed) the intruder's depth wanders over seconds, the halo's
-// correlation time is then longer than these runs and σ·√T still grows between 4 and 16 s (measured: ratio
-// 0.94 for the 40 mm bed); with four layers the intruder stays at the surface and 1/√T holds from a few
+// σ(16 s)/σ(4 s) is 0.5 within ±0.08 (1σ; the nested points are positively correlated, which only narrows
+// it). The tolerance 0.5 ± 0.25 is three of those. Seeds 1–5 gave 0.44–0.56. The bed is shallow on purpose:
+// in the paper's ten layers (and in a 200-host, 40 mm bed) the intruder's depth wanders over seconds, the
+// halo's correlation time is then longer than these runs and σ·√T still grows between 4 and 16 s (measured:
+// ratio 0.94 for the 40 mm bed); with four layers the intruder stays at the surface and 1/√T holds from a few
 // seconds on. The run is seeded and deterministic, so this cannot flake. About 12 s of CPU.
 #include <gtest/gtest.h>
 
@@ -42,7 +42,8 @@ TEST(StatisticsCurveRun, HaloErrorHalvesAtFourTimesTheTime) {
     EXPECT_EQ(r.block_cycles, 5);
   }
   const double ratio = c.rows[2].standard_error / c.rows[0].standard_error;
-  EXPECT_NEAR(ratio, 0.5, 0.25) << "σ(4 s) = " << c.rows[0].standard_error << ", σ(16 s) = " << c.rows[2].standard_error;
+  EXPECT_NEAR(ratio, 0.5, 0.25) << "σ(4 s) = " << c.rows[0].standard_error
+                                << ", σ(16 s) = " << c.rows[2].standard_error;
   EXPECT_GT(c.halo.sigma1, 0);
   EXPECT_EQ(c.halo.points, 3u);
   EXPECT_EQ(c.force.points, 0u);

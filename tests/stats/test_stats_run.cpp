@@ -2,20 +2,20 @@
 // intruders): fields finite, index.json consistent, momentum balance within its error, resume bit for bit,
 // replicas equal to merging their folders, refusal to merge other physics.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <unistd.h>
 
-#include "pipeline/run.hpp"
-#include "pipeline/stats_io.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/npy.hpp"
+#include "pipeline/run.hpp"
+#include "pipeline/stats_io.hpp"
 #include "scene/load.hpp"
 
 using namespace vb;
@@ -25,7 +25,9 @@ namespace {
 
 const std::string kScene = std::string(VB_TEST_DATA) + "/small.toml";
 
-fs::path work_root() { return fs::temp_directory_path() / ("vb_stats_" + std::to_string(::getpid())); }
+fs::path work_root() {
+  return fs::temp_directory_path() / ("vb_stats_" + std::to_string(::getpid()));
+}
 
 // The run folders of this process go when it ends.
 struct Cleanup : ::testing::Environment {
@@ -85,19 +87,21 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
   const std::vector<Field> fields = io::read_fields(dir);
   std::set<std::string> names;
   for (const Field& f : fields) names.insert(f.name);
-  for (const char* n : {"n0", "k0", "p0", "shock_z", "shock_prominence", "shock_significance", "bed_surface_z",
-                        "force_md", "force_eos", "force_md_mean", "force_eos_mean", "force_eos_window",
-                        "force_eos_rows", "force_eos_rows_window", "eos_clip_fired", "dk2_between", "gap_contrast",
-                        "separation_time", "separation_hist"})
+  for (const char* n : {"n0", "k0", "p0", "shock_z", "shock_prominence", "shock_significance",
+                        "bed_surface_z", "force_md", "force_eos", "force_md_mean", "force_eos_mean",
+                        "force_eos_window", "force_eos_rows", "force_eos_rows_window", "eos_clip_fired",
+                        "dk2_between", "gap_contrast", "separation_time", "separation_hist"})
     EXPECT_TRUE(names.count(n)) << n;
-  // Every field carries the run's physics (app::physics_attributes): what figures label and claims classify by.
+  // Every field carries the run's physics (app::physics_attributes): what figures label and claims classify
+  // by.
   const scene::SceneDef scene = scene::load_scene_file(kScene);
   for (const Field& f : fields) {
     EXPECT_EQ(f.attrs.at("intruders"), 2) << f.name;
     EXPECT_EQ(f.attrs.at("restitution_host_intruder"), scene.restitution_of(scene::PairType::HostIntruder));
     EXPECT_EQ(f.attrs.at("gamma"), scene.gamma) << f.name;
     EXPECT_EQ(f.attrs.at("hosts"), scene.host_count()) << f.name;
-    EXPECT_NEAR(f.attrs.at("layers"), scene.host_count() * scene.host_diameter / scene.width, 1e-12) << f.name;
+    EXPECT_NEAR(f.attrs.at("layers"), scene.host_count() * scene.host_diameter / scene.width, 1e-12)
+        << f.name;
   }
   // The bin the intruders spent most time in has the full set of maps.
   const nlohmann::json summary = read_json(dir + "/summary.json");
@@ -106,7 +110,8 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
   for (std::size_t k = 0; k < occ.size(); ++k)
     if (occ[k].get<double>() > occ[best].get<double>()) best = static_cast<int>(k);
   const std::string b = "_b" + std::to_string(best);
-  for (const std::string n : {"n2", "k2", "dn2", "dk2", "p2", "intruder_z"}) EXPECT_TRUE(names.count(n + b)) << n + b;
+  for (const std::string n : {"n2", "k2", "dn2", "dk2", "p2", "intruder_z"})
+    EXPECT_TRUE(names.count(n + b)) << n + b;
   for (const Field& f : fields) {
     ASSERT_EQ(f.value.size(), f.size()) << f.name;
     if (f.axes.size() == 3) {

@@ -43,8 +43,9 @@ TEST(Checkpoint, EveryTruncationAndBitFlipIsRefused) {
 class WorldCheckpoint : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(WorldCheckpoint, ContinuesBitForBit) {
-  const std::string scene = std::string("[bed]\nhosts = 120\nwidth = 0.03\n[intruders]\ncount = 1\n[run]\nintegrator = \"") +
-                            GetParam() + "\"\n";
+  const std::string scene =
+      std::string("[bed]\nhosts = 120\nwidth = 0.03\n[intruders]\ncount = 1\n[run]\nintegrator = \"") +
+      GetParam() + "\"\n";
   auto a = test::make_world(scene);
   a.set_effects({.ledger = true, .intruder_impulse = true});
   for (int i = 0; i < 3000; ++i) a.step();

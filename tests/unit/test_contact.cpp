@@ -10,9 +10,13 @@ using namespace vb;
 
 // PHYSICS.md §2 table: γ and t_c per pair type at k = 1e6 N/m.
 TEST(Contact, DampingAndContactTimeMatchThePhysicsTable) {
-  struct Row { double m_eff, g09, g07, tc09; };
-  const Row rows[] = {{1.5e-3, 2.596, 8.738, 121.7e-6}, {2.7e-3, 3.483, 11.72, 163.3e-6},
-                      {13.5e-3, 7.789, 26.21, 365.2e-6}, {3e-3, 3.672, 12.36, 172.2e-6},
+  struct Row {
+    double m_eff, g09, g07, tc09;
+  };
+  const Row rows[] = {{1.5e-3, 2.596, 8.738, 121.7e-6},
+                      {2.7e-3, 3.483, 11.72, 163.3e-6},
+                      {13.5e-3, 7.789, 26.21, 365.2e-6},
+                      {3e-3, 3.672, 12.36, 172.2e-6},
                       {27e-3, 11.02, 37.07, 516.5e-6}};
   for (const auto& r : rows) {
     const double g9 = dem::damping_for_restitution(0.9, r.m_eff, 1e6);

@@ -16,7 +16,8 @@ TEST(NeighborList, MatchesBruteForce) {
   Rng rng(11);
   std::vector<dem::ParticleInit> init;
   for (int i = 0; i < 400; ++i) init.push_back({rng.uniform(0, p.width), rng.uniform(0, 0.03), 0, 0, 0});
-  for (int i = 0; i < 6; ++i) init.push_back({i < 2 ? rng.uniform(0, 0.004) : rng.uniform(0, p.width), rng.uniform(0, 0.03), 0, 0, 1});
+  for (int i = 0; i < 6; ++i)
+    init.push_back({i < 2 ? rng.uniform(0, 0.004) : rng.uniform(0, p.width), rng.uniform(0, 0.03), 0, 0, 1});
   p.max_overlap_ratio = 0.5;
   dem::World w(p, init);
   std::set<std::pair<int, int>> listed;

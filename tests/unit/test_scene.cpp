@@ -48,7 +48,8 @@ TEST(Scene, WrongTypeAndRangeNameTheKey) {
 
 TEST(Scene, ConflictsAreRefused) {
   EXPECT_NE(error_of("[drive]\ngamma = 3\namplitude = 0.001\n").find("not both"), std::string::npos);
-  EXPECT_NE(error_of("[bed]\nhosts = 3\n[[particle]]\nx = 0.1\nz = 0.01\n").find("[[particle]]"), std::string::npos);
+  EXPECT_NE(error_of("[bed]\nhosts = 3\n[[particle]]\nx = 0.1\nz = 0.01\n").find("[[particle]]"),
+            std::string::npos);
   EXPECT_NE(error_of("[drive]\ngravity = 0\n").find("drive.amplitude"), std::string::npos);
 }
 
@@ -78,7 +79,8 @@ TEST(Scene, ResolvedTomlRoundTrips) {
 
 TEST(Scene, ExplicitParticles) {
   const auto s = load_scene_text(
-      "[drive]\nenabled = false\n[[particle]]\nx = 0.01\nz = 0.01\nvz = -0.5\n[[particle]]\nspecies = \"intruder\"\n"
+      "[drive]\nenabled = false\n[[particle]]\nx = 0.01\nz = 0.01\nvz = -0.5\n[[particle]]\nspecies = "
+      "\"intruder\"\n"
       "x = 0.05\nz = 0.01\n",
       "s");
   EXPECT_EQ(s.host_count(), 1);
@@ -89,11 +91,13 @@ TEST(Scene, ExplicitParticles) {
   ASSERT_EQ(ps.size(), 2u);
   EXPECT_EQ(ps[1].species, 1);
   EXPECT_DOUBLE_EQ(ps[0].vz, -0.5);
-  EXPECT_NE(error_of("[[particle]]\nx = 0.01\nz = 0.01\nspecies = \"rock\"\n").find("species"), std::string::npos);
+  EXPECT_NE(error_of("[[particle]]\nx = 0.01\nz = 0.01\nspecies = \"rock\"\n").find("species"),
+            std::string::npos);
 }
 
 TEST(Scene, OverlappingInitialParticlesAreRefusedWithThePair) {
-  const auto s = load_scene_text("[[particle]]\nx = 0.01\nz = 0.01\n[[particle]]\nx = 0.0115\nz = 0.01\n", "s");
+  const auto s =
+      load_scene_text("[[particle]]\nx = 0.01\nz = 0.01\n[[particle]]\nx = 0.0115\nz = 0.01\n", "s");
   const auto p = scene::make_world_params(s);
   try {
     scene::initial_particles(s, p);
@@ -140,9 +144,9 @@ TEST(Scene, DocsListEveryKey) {
         << d.key << " is not in docs/scenes.md: regenerate it with vibrobed keys --markdown > docs/scenes.md";
 }
 
-// The campaign behind docs/RESULTS.md ran assets/campaign/*.toml; each must be the physics of the paper preset
-// assets/campaign/campaign.txt names for it (with the campaign's 50 s statistics blocks), so that its results
-// are those of the preset a user runs.
+// The campaign behind docs/RESULTS.md ran assets/campaign/*.toml; each must be the physics of the paper
+// preset assets/campaign/campaign.txt names for it (with the campaign's 50 s statistics blocks), so that its
+// results are those of the preset a user runs.
 TEST(Scene, CampaignScenesAreThePresetsPhysics) {
   const std::string assets = std::string(VB_TEST_DATA) + "/../../assets";
   std::ifstream table(assets + "/campaign/campaign.txt");
@@ -153,7 +157,8 @@ TEST(Scene, CampaignScenesAreThePresetsPhysics) {
     std::string system, preset;
     if (!(in >> system >> preset) || system.front() == '#' || preset == "-") continue;
     const auto campaign = scene::load_scene_file(assets + "/campaign/" + system + ".toml");
-    const auto paper = scene::load_scene_file(assets + "/scenes/" + preset + ".toml", {"stats.block_cycles=1500"});
+    const auto paper =
+        scene::load_scene_file(assets + "/scenes/" + preset + ".toml", {"stats.block_cycles=1500"});
     EXPECT_EQ(scene::physics_difference(scene::physics_toml(campaign), scene::physics_toml(paper)), "")
         << system << " vs " << preset;
     ++checked;

@@ -1,5 +1,5 @@
-// viewer_fixture DIR: writes the synthetic Fields (synthetic/synthetic.hpp) as a run folder's DIR/fields, so the
-// server and browser tests have a run to show without simulating one.
+// viewer_fixture DIR: writes the synthetic Fields (synthetic/synthetic.hpp) as a run folder's DIR/fields, so
+// the server and browser tests have a run to show without simulating one.
 #include <cstdio>
 #include <exception>
 
