@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace vb {
 
@@ -30,6 +31,14 @@ inline std::string format_shortest(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+}
+
+// A list for a message: "a, b, c", at most `max` items then "…", "none" when empty.
+inline std::string format_list(const std::vector<std::string>& v, std::size_t max = 12) {
+  std::string t;
+  for (std::size_t i = 0; i < v.size() && i < max; ++i) t += (t.empty() ? "" : ", ") + v[i];
+  if (v.size() > max) t += ", …";
+  return t.empty() ? std::string("none") : t;
 }
 
 }  // namespace vb

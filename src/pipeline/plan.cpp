@@ -45,41 +45,6 @@ std::string hex16(std::uint64_t h) {
   return b;
 }
 
-std::string human_bytes(double b) {
-  char t[32];
-  if (b >= 1e9)
-    std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
-  else if (b >= 1e6)
-    std::snprintf(t, sizeof t, "%.1f MB", b / 1e6);
-  else
-    std::snprintf(t, sizeof t, "%.0f kB", b / 1e3);
-  return t;
-}
-
-std::string human_seconds(double s) {
-  char t[32];
-  if (s >= 86400)
-    std::snprintf(t, sizeof t, "%.1f d", s / 86400);
-  else if (s >= 3600)
-    std::snprintf(t, sizeof t, "%.1f h", s / 3600);
-  else if (s >= 60)
-    std::snprintf(t, sizeof t, "%.1f min", s / 60);
-  else
-    std::snprintf(t, sizeof t, "%.0f s", s);
-  return t;
-}
-
-std::string human_steps(double n) {
-  char t[32];
-  if (n >= 1e9)
-    std::snprintf(t, sizeof t, "%.2f G", n / 1e9);
-  else if (n >= 1e6)
-    std::snprintf(t, sizeof t, "%.2f M", n / 1e6);
-  else
-    std::snprintf(t, sizeof t, "%.0f", n);
-  return t;
-}
-
 // σ(T) = σ₁/√T for the halo depth and, when measured, the force at 3–4 D, with where they come from.
 struct ErrorModel {
   double halo_sigma1 = kHaloDepth / kHaloSnrAt200 * std::sqrt(kHaloSeconds);  // √s
@@ -153,12 +118,6 @@ ErrorModel error_model(const scene::SceneDef& s, const PlanOptions& o) {
   return m;
 }
 
-nlohmann::json read_json(const std::string& path) {
-  if (!io::file_exists(path)) return nlohmann::json();
-  std::ifstream in(path);
-  return nlohmann::json::parse(in, nullptr, false);
-}
-
 // A run folder's trajectory is done when its summary has the cycles (and, where needed, the statistics).
 struct FolderState {
   std::int64_t cycles = 0, steps = 0;
@@ -187,13 +146,6 @@ std::int64_t frames_on_disk(const std::string& dir, std::int64_t frames) {
     n += io::file_exists(dir + name);
   }
   return n;
-}
-
-std::string list_of(const std::vector<std::string>& v, std::size_t max = 12) {
-  std::string t;
-  for (std::size_t i = 0; i < v.size() && i < max; ++i) t += (t.empty() ? "" : ", ") + v[i];
-  if (v.size() > max) t += ", …";
-  return t.empty() ? std::string("none") : t;
 }
 
 // The checks of one [[figure]] against what the run will produce. Returns what it needs.
@@ -252,6 +204,12 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
 
 }  // namespace
 
+nlohmann::json read_json(const std::string& path) {
+  if (!io::file_exists(path)) return nlohmann::json();
+  std::ifstream in(path);
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
 std::int64_t sample_stride(double rate, double frequency, std::int64_t steps_per_cycle,
                            const std::string& what) {
   const double per_cycle = rate / frequency;
@@ -306,60 +264,6 @@ ReferencePlan reference_plan(const scene::SceneDef& s, const std::string& root) 
   rp.cycles = s.cycles;
   rp.cached_cycles = measured_cycles_in(rp.dir);
   return rp;
-}
-
-std::optional<Throughput> read_throughput(const std::string& root) {
-  char host[256] = {0};
-  gethostname(host, sizeof host - 1);
-  const nlohmann::json j = read_json(root + "/.cache/throughput.json");
-  if (j.is_object() && j.value("host", "") == host && j.contains("ns_per_particle_step"))
-    return Throughput{j["ns_per_particle_step"].get<double>(),
-                      "measured " + j.value("date", std::string("earlier"))};
-  return std::nullopt;
-}
-
-Throughput calibrate_throughput(const std::string& root) {
-  const Resolved r = resolve(scene::default_scene());
-  dem::World w(r.params, r.initial_particles());
-  // Past the fall of the generated bed (rebuild after rebuild) into the driven state the runs spend their
-  // time in, then steps on this thread's CPU clock (the machine's load is priced separately).
-  const std::int64_t spc = r.params.steps_per_cycle();
-  Timeline t;
-  t.settle_steps = std::llround(0.3 / r.params.dt);
-  t.measure_start = t.measure_end = 10 * spc;
-  t.end = std::int64_t{1} << 60;
-  Schedule sch(w, t);
-  sch.run(t.measure_start);
-  auto cpu = [] {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  };
-  const double t0 = cpu();
-  const std::int64_t s0 = w.step_count();
-  while (cpu() - t0 < 1.5) sch.run(w.drive_step() + 1000);
-  const std::int64_t n = w.step_count() - s0;
-  const double ns = 1e9 * (cpu() - t0) / (static_cast<double>(n) * static_cast<double>(w.particles().size()));
-  char host[256] = {0}, date[32];
-  gethostname(host, sizeof host - 1);
-  const std::time_t now = std::time(nullptr);
-  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-  io::make_dirs(root + "/.cache");
-  io::write_file_atomic(root + "/.cache/throughput.json", nlohmann::json{{"host", host},
-                                                                         {"ns_per_particle_step", ns},
-                                                                         {"date", date},
-                                                                         {"steps", n},
-                                                                         {"clock", "thread CPU time"},
-                                                                         {"bed", "default scene, driven"}}
-                                                                  .dump(2) +
-                                                              "\n");
-  return {ns, std::string("measured now (") + date + ")"};
-}
-
-std::pair<double, int> machine_load() {
-  double load = 0;
-  if (std::ifstream in("/proc/loadavg"); in) in >> load;
-  return {load, static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
 }
 
 Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o) {
@@ -466,7 +370,7 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
         }
         if (!found)
           throw Error(at + ".underlay = '" + m.underlay + "' is not among the maps of " + o.underlay_fields +
-                      "/fields: " + list_of(have, 40));
+                      "/fields: " + format_list(have, 40));
         j.underlay = UnderlaySource::folder;
         j.fields_dir = o.underlay_fields;
       } else {
@@ -502,7 +406,7 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
       for (const auto& f : e.fields)
         if (std::find(names.begin(), names.end(), f) == names.end())
           throw Error(at + ".fields: '" + f + "' is not a field this run writes; it writes " +
-                      list_of(names, 40));
+                      format_list(names, 40));
       p.field_exports.push_back({static_cast<int>(i), e, dir + "/export/npy"});
       p.renders.push_back(dir + "/export/npy/");
       continue;
@@ -593,7 +497,7 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
   }
   if (!primary.movies.empty()) rider_kinds.push_back("movie");
   if (!primary.snapshots.empty()) rider_kinds.push_back("snapshots");
-  primary.what = p.stats ? "statistics" : out.empty() ? "run" : list_of(rider_kinds);
+  primary.what = p.stats ? "statistics" : out.empty() ? "run" : format_list(rider_kinds);
   if (primary.what == "none") primary.what = "run";
   p.trajectories.push_back(primary);
 
@@ -682,149 +586,6 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
       p.seconds_for_target = std::pow((force ? *m.force_sigma1 : m.halo_sigma1) / *o.target_error, 2);
   }
   return p;
-}
-
-nlohmann::json plan_json(const Plan& p) {
-  nlohmann::json runs = nlohmann::json::array();
-  for (const auto& t : p.trajectories) {
-    nlohmann::json rides = nlohmann::json::array();
-    for (int i : t.movies) rides.push_back("movie " + std::to_string(p.movies[i].index));
-    for (int i : t.snapshots) rides.push_back("export " + std::to_string(p.snapshots[i].index));
-    runs.push_back({{"what", t.what},
-                    {"kind", t.kind == TrajectoryJob::Kind::primary     ? "primary"
-                             : t.kind == TrajectoryJob::Kind::reference ? "reference"
-                                                                        : "pass"},
-                    {"dir", t.dir},
-                    {"particles", t.particles},
-                    {"steps", t.steps},
-                    {"steps_done", t.steps_done},
-                    {"end_drive_step", t.end},
-                    {"statistics", t.scene.stats.has_value()},
-                    {"rides", rides},
-                    {"after_analysis", t.needs_analysis},
-                    {"particle_steps", t.particle_steps},
-                    {"wall_s_estimate", t.wall_s},
-                    {"skipped", t.skip}});
-  }
-  nlohmann::json figures = nlohmann::json::array();
-  for (const auto& f : p.figures) figures.push_back({{"field", f.spec.field}, {"file", f.path}});
-  nlohmann::json j = {{"scene", p.scene},
-                      {"dir", p.dir},
-                      {"stats", p.stats},
-                      {"observers", p.observers},
-                      {"effects", p.effects},
-                      {"unused", p.unused},
-                      {"renders", p.renders},
-                      {"runs", runs},
-                      {"steps", p.steps},
-                      {"analysis", p.analysis},
-                      {"figures", figures},
-                      {"ns_per_particle_step", p.throughput.ns_per_particle_step},
-                      {"throughput", p.throughput.source},
-                      {"load", p.load},
-                      {"cores", p.cores},
-                      {"slowdown", p.slowdown},
-                      {"wall_s_estimate", p.wall_s},
-                      {"memory_bytes", p.memory_bytes},
-                      {"frames", p.frames},
-                      {"frame_disk_bytes", p.frame_disk_bytes},
-                      {"measured_seconds", p.measured_seconds},
-                      {"halo_depth_error", p.halo_depth_error},
-                      {"error_source", p.error_source},
-                      {"error_notes", p.error_notes}};
-  j["force_error"] = p.force_error ? nlohmann::json(*p.force_error) : nlohmann::json();
-  if (!p.target_quantity.empty()) j["target_quantity"] = p.target_quantity;
-  j["reference"] = nullptr;
-  if (p.reference)
-    j["reference"] = {{"dir", p.reference->dir},
-                      {"hash", p.reference->hash},
-                      {"cycles", p.reference->cycles},
-                      {"cached_cycles", p.reference->cached_cycles},
-                      {"cached", p.reference->cached()}};
-  if (p.seconds_for_target) j["seconds_for_target_error"] = *p.seconds_for_target;
-  return j;
-}
-
-std::string plan_text(const Plan& p) {
-  std::ostringstream o;
-  auto list = [](const std::vector<std::string>& v) { return list_of(v, 100); };
-  o << "plan for " << p.scene << " → " << p.dir << "\n";
-  o << "  statistics: " << (p.stats ? "yes" : "no") << "; observers: " << list(p.observers)
-    << "; effects: " << list(p.effects) << "\n";
-  if (p.reference)
-    o << "  reference: " << p.reference->dir << " (" << p.reference->cycles << " cycles; "
-      << (p.reference->cached()        ? "cached"
-          : p.reference->cached_cycles ? "partly cached, extended"
-                                       : "to run")
-      << ")\n";
-  else
-    o << "  reference: none\n";
-  int running = 0;
-  for (const auto& t : p.trajectories) running += !t.skip;
-  o << "  trajectories: " << running << " to simulate, " << human_steps(static_cast<double>(p.steps))
-    << " steps in all\n";
-  for (const auto& t : p.trajectories) {
-    char line[320];
-    std::snprintf(line, sizeof line, "  %-12s %7d particles, %11lld steps, %.3g particle-steps, ~%s%s\n",
-                  t.kind == TrajectoryJob::Kind::pass ? "pass" : t.what.c_str(), t.particles,
-                  static_cast<long long>(t.steps), t.particle_steps, human_seconds(t.wall_s).c_str(),
-                  t.skip     ? " (already done: skipped)"
-                  : t.resume ? (" (resumed after " + std::to_string(t.steps_done) + " steps)").c_str()
-                             : "");
-    o << line;
-    if (t.kind == TrajectoryJob::Kind::pass) o << "               " << t.what << "\n";
-    for (int i : t.movies) {
-      const MovieJob& m = p.movies[i];
-      o << "               + movie " << m.index << ": " << m.frames - m.frames_on_disk << " frames to render"
-        << (m.frames_on_disk ? " (" + std::to_string(m.frames_on_disk) + " already there)" : "")
-        << (m.spec.underlay.empty() ? ""
-            : m.underlay == UnderlaySource::running_stats
-                ? ", " + m.spec.underlay + " underlay as the statistics accumulate"
-            : m.underlay == UnderlaySource::folder
-                ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
-                : ", " + m.spec.underlay + " underlay of the finished statistics")
-        << "\n";
-    }
-    for (int i : t.snapshots)
-      o << "               + export " << p.snapshots[i].index << ": " << p.snapshots[i].count << " "
-        << p.snapshots[i].spec.format << " snapshots\n";
-  }
-  if (p.analysis)
-    o << "  then: one analysis" << (p.reference ? " against the reference" : "") << ", in memory\n";
-  std::ostringstream speed;
-  speed << p.throughput.ns_per_particle_step << " ns per particle-step (" << p.throughput.source << ")";
-  if (p.slowdown > 1) {
-    char b[160];
-    std::snprintf(b, sizeof b, "; load %.1f on %d cores: ×%.1f", p.load, p.cores, p.slowdown);
-    speed << b;
-  }
-  o << "  wall time ~" << human_seconds(p.wall_s)
-    << (p.parallel ? " (reference and statistics in parallel, two threads)" : "") << " at " << speed.str()
-    << "\n";
-  if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
-  if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
-  char line[320];
-  if (p.force_error) {
-    std::snprintf(line, sizeof line, "  force at 3–4 D standard error ~%.4f W_I for %.0f s\n", *p.force_error,
-                  p.measured_seconds);
-    o << line;
-  } else if (p.halo_depth_error > 0) {
-    std::snprintf(line, sizeof line, "  halo depth standard error ~%.4f of the density for %.0f s%s\n",
-                  p.halo_depth_error, p.measured_seconds,
-                  p.observers.empty() || p.observers[0] != "pair"
-                      ? ""
-                      : " (a two-intruder bin: divide the time by its share)");
-    o << line;
-  }
-  if (!p.error_source.empty()) o << "  error estimates from the " << p.error_source << "\n";
-  for (const auto& n : p.error_notes) o << "  note: " << n << "\n";
-  if (p.seconds_for_target)
-    o << "  for the target error ("
-      << (p.target_quantity == kForceQuantity ? "force at 3–4 D, W_I" : "halo depth") << "): ~"
-      << std::llround(*p.seconds_for_target) << " simulated s\n";
-  for (const auto& r : p.renders) o << "  writes " << r << "\n";
-  for (const auto& u : p.unused) o << "  unused: " << u << "\n";
-  return o.str();
 }
 
 }  // namespace vb::pipeline

@@ -170,6 +170,8 @@ scene::SceneDef reference_scene(const scene::SceneDef& s);
 ReferencePlan reference_plan(const scene::SceneDef& s, const std::string& root);
 
 // ns per particle-step of this host cached in ROOT/.cache/throughput.json (nullopt: none for this host).
+// A JSON file's content, or null when it is missing or does not parse.
+nlohmann::json read_json(const std::string& path);
 std::optional<Throughput> read_throughput(const std::string& root);
 // Measures it on the default scene's driven bed (≈ 2 s: the bring-up through the schedule, then 1.5 s of
 // steps on this thread's CPU clock) and caches it.

@@ -1,0 +1,193 @@
+// The plan as the user reads it: plan_json (DIR/plan.json, `vibrobed plan --json`) and plan_text (what
+// `vibrobed plan` and the start of `vibrobed run` print). The plan itself is made in plan.cpp.
+#include <cstdio>
+#include <string>
+
+#include "core/format.hpp"
+#include "pipeline/plan.hpp"
+#include "pipeline/statistics_curve.hpp"
+
+namespace vb::pipeline {
+namespace {
+
+std::string human_bytes(double b) {
+  char t[32];
+  if (b >= 1e9)
+    std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
+  else if (b >= 1e6)
+    std::snprintf(t, sizeof t, "%.1f MB", b / 1e6);
+  else
+    std::snprintf(t, sizeof t, "%.0f kB", b / 1e3);
+  return t;
+}
+
+std::string human_seconds(double s) {
+  char t[32];
+  if (s >= 86400)
+    std::snprintf(t, sizeof t, "%.1f d", s / 86400);
+  else if (s >= 3600)
+    std::snprintf(t, sizeof t, "%.1f h", s / 3600);
+  else if (s >= 60)
+    std::snprintf(t, sizeof t, "%.1f min", s / 60);
+  else
+    std::snprintf(t, sizeof t, "%.0f s", s);
+  return t;
+}
+
+std::string human_steps(double n) {
+  char t[32];
+  if (n >= 1e9)
+    std::snprintf(t, sizeof t, "%.2f G", n / 1e9);
+  else if (n >= 1e6)
+    std::snprintf(t, sizeof t, "%.2f M", n / 1e6);
+  else
+    std::snprintf(t, sizeof t, "%.0f", n);
+  return t;
+}
+
+}  // namespace
+
+nlohmann::json plan_json(const Plan& p) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& t : p.trajectories) {
+    nlohmann::json rides = nlohmann::json::array();
+    for (int i : t.movies) rides.push_back("movie " + std::to_string(p.movies[i].index));
+    for (int i : t.snapshots) rides.push_back("export " + std::to_string(p.snapshots[i].index));
+    runs.push_back({{"what", t.what},
+                    {"kind", t.kind == TrajectoryJob::Kind::primary     ? "primary"
+                             : t.kind == TrajectoryJob::Kind::reference ? "reference"
+                                                                        : "pass"},
+                    {"dir", t.dir},
+                    {"particles", t.particles},
+                    {"steps", t.steps},
+                    {"steps_done", t.steps_done},
+                    {"end_drive_step", t.end},
+                    {"statistics", t.scene.stats.has_value()},
+                    {"rides", rides},
+                    {"after_analysis", t.needs_analysis},
+                    {"particle_steps", t.particle_steps},
+                    {"wall_s_estimate", t.wall_s},
+                    {"skipped", t.skip}});
+  }
+  nlohmann::json figures = nlohmann::json::array();
+  for (const auto& f : p.figures) figures.push_back({{"field", f.spec.field}, {"file", f.path}});
+  nlohmann::json j = {{"scene", p.scene},
+                      {"dir", p.dir},
+                      {"stats", p.stats},
+                      {"observers", p.observers},
+                      {"effects", p.effects},
+                      {"unused", p.unused},
+                      {"renders", p.renders},
+                      {"runs", runs},
+                      {"steps", p.steps},
+                      {"analysis", p.analysis},
+                      {"figures", figures},
+                      {"ns_per_particle_step", p.throughput.ns_per_particle_step},
+                      {"throughput", p.throughput.source},
+                      {"load", p.load},
+                      {"cores", p.cores},
+                      {"slowdown", p.slowdown},
+                      {"wall_s_estimate", p.wall_s},
+                      {"memory_bytes", p.memory_bytes},
+                      {"frames", p.frames},
+                      {"frame_disk_bytes", p.frame_disk_bytes},
+                      {"measured_seconds", p.measured_seconds},
+                      {"halo_depth_error", p.halo_depth_error},
+                      {"error_source", p.error_source},
+                      {"error_notes", p.error_notes}};
+  j["force_error"] = p.force_error ? nlohmann::json(*p.force_error) : nlohmann::json();
+  if (!p.target_quantity.empty()) j["target_quantity"] = p.target_quantity;
+  j["reference"] = nullptr;
+  if (p.reference)
+    j["reference"] = {{"dir", p.reference->dir},
+                      {"hash", p.reference->hash},
+                      {"cycles", p.reference->cycles},
+                      {"cached_cycles", p.reference->cached_cycles},
+                      {"cached", p.reference->cached()}};
+  if (p.seconds_for_target) j["seconds_for_target_error"] = *p.seconds_for_target;
+  return j;
+}
+
+std::string plan_text(const Plan& p) {
+  std::ostringstream o;
+  auto list = [](const std::vector<std::string>& v) { return format_list(v, 100); };
+  o << "plan for " << p.scene << " → " << p.dir << "\n";
+  o << "  statistics: " << (p.stats ? "yes" : "no") << "; observers: " << list(p.observers)
+    << "; effects: " << list(p.effects) << "\n";
+  if (p.reference)
+    o << "  reference: " << p.reference->dir << " (" << p.reference->cycles << " cycles; "
+      << (p.reference->cached()        ? "cached"
+          : p.reference->cached_cycles ? "partly cached, extended"
+                                       : "to run")
+      << ")\n";
+  else
+    o << "  reference: none\n";
+  int running = 0;
+  for (const auto& t : p.trajectories) running += !t.skip;
+  o << "  trajectories: " << running << " to simulate, " << human_steps(static_cast<double>(p.steps))
+    << " steps in all\n";
+  for (const auto& t : p.trajectories) {
+    char line[320];
+    std::snprintf(line, sizeof line, "  %-12s %7d particles, %11lld steps, %.3g particle-steps, ~%s%s\n",
+                  t.kind == TrajectoryJob::Kind::pass ? "pass" : t.what.c_str(), t.particles,
+                  static_cast<long long>(t.steps), t.particle_steps, human_seconds(t.wall_s).c_str(),
+                  t.skip     ? " (already done: skipped)"
+                  : t.resume ? (" (resumed after " + std::to_string(t.steps_done) + " steps)").c_str()
+                             : "");
+    o << line;
+    if (t.kind == TrajectoryJob::Kind::pass) o << "               " << t.what << "\n";
+    for (int i : t.movies) {
+      const MovieJob& m = p.movies[i];
+      o << "               + movie " << m.index << ": " << m.frames - m.frames_on_disk << " frames to render"
+        << (m.frames_on_disk ? " (" + std::to_string(m.frames_on_disk) + " already there)" : "")
+        << (m.spec.underlay.empty() ? ""
+            : m.underlay == UnderlaySource::running_stats
+                ? ", " + m.spec.underlay + " underlay as the statistics accumulate"
+            : m.underlay == UnderlaySource::folder
+                ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
+                : ", " + m.spec.underlay + " underlay of the finished statistics")
+        << "\n";
+    }
+    for (int i : t.snapshots)
+      o << "               + export " << p.snapshots[i].index << ": " << p.snapshots[i].count << " "
+        << p.snapshots[i].spec.format << " snapshots\n";
+  }
+  if (p.analysis)
+    o << "  then: one analysis" << (p.reference ? " against the reference" : "") << ", in memory\n";
+  std::ostringstream speed;
+  speed << p.throughput.ns_per_particle_step << " ns per particle-step (" << p.throughput.source << ")";
+  if (p.slowdown > 1) {
+    char b[160];
+    std::snprintf(b, sizeof b, "; load %.1f on %d cores: ×%.1f", p.load, p.cores, p.slowdown);
+    speed << b;
+  }
+  o << "  wall time ~" << human_seconds(p.wall_s)
+    << (p.parallel ? " (reference and statistics in parallel, two threads)" : "") << " at " << speed.str()
+    << "\n";
+  if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
+  if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
+  char line[320];
+  if (p.force_error) {
+    std::snprintf(line, sizeof line, "  force at 3–4 D standard error ~%.4f W_I for %.0f s\n", *p.force_error,
+                  p.measured_seconds);
+    o << line;
+  } else if (p.halo_depth_error > 0) {
+    std::snprintf(line, sizeof line, "  halo depth standard error ~%.4f of the density for %.0f s%s\n",
+                  p.halo_depth_error, p.measured_seconds,
+                  p.observers.empty() || p.observers[0] != "pair"
+                      ? ""
+                      : " (a two-intruder bin: divide the time by its share)");
+    o << line;
+  }
+  if (!p.error_source.empty()) o << "  error estimates from the " << p.error_source << "\n";
+  for (const auto& n : p.error_notes) o << "  note: " << n << "\n";
+  if (p.seconds_for_target)
+    o << "  for the target error ("
+      << (p.target_quantity == kForceQuantity ? "force at 3–4 D, W_I" : "halo depth") << "): ~"
+      << std::llround(*p.seconds_for_target) << " simulated s\n";
+  for (const auto& r : p.renders) o << "  writes " << r << "\n";
+  for (const auto& u : p.unused) o << "  unused: " << u << "\n";
+  return o.str();
+}
+
+}  // namespace vb::pipeline
