@@ -50,7 +50,7 @@ set_tests_properties(cli.signal_stop PROPERTIES LABELS unit TIMEOUT 120)
 # The published campaign results (docs/results) redraw their figures pixel for pixel (issue 15).
 add_test(NAME results.regenerate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/results_regenerate.sh
          $<TARGET_FILE:vibrobed> ${PROJECT_SOURCE_DIR}/docs/results ${CMAKE_CURRENT_BINARY_DIR}/results_regenerate
-         two09 one09)
+         two09 one09 many09)
 set_tests_properties(results.regenerate PROPERTIES LABELS "regression;image" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Renderer (label unit: PNG, compare, colormaps, fields, embedded shaders; label image: OSMesa on llvmpipe,

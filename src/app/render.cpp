@@ -77,7 +77,7 @@ int render_command(const RenderOptions& o) {
   }
   std::vector<std::string> names;
   if (!o.field.empty()) {
-    names.push_back(o.field == "force" ? o.field : bin_suffix(o.field, bin));
+    names.push_back(o.field == "force" || o.field == "clusters" ? o.field : bin_suffix(o.field, bin));
   } else {
     for (std::string n : {"dn1", "dk1", "dn2", "dk2"}) {
       n = bin_suffix(n, bin);
@@ -88,12 +88,13 @@ int render_command(const RenderOptions& o) {
                     n.c_str(), bin);
     }
     if (run.find("force_md") || run.find("force_eos")) names.push_back("force");
+    if (run.find("cluster_sizes")) names.push_back("clusters");
     if (names.empty()) {
       std::string have;
       for (const auto& n : run.names()) have += (have.empty() ? "" : ", ") + n;
       throw Error(o.dir + "/fields has none of the standard figures' fields (dn1, dk1, dn2_b" +
                   std::to_string(bin) + ", dk2_b" + std::to_string(bin) +
-                  ", force_md); choose one with --field from: " + have);
+                  ", force_md, cluster_sizes); choose one with --field from: " + have);
     }
   }
   if (!o.out.empty() && names.size() > 1) throw Error("--out names one file: give --field as well");

@@ -13,9 +13,9 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
       app.add_subcommand("render", "draw the paper's figures from a run's saved fields (no simulation)");
   auto* r = render_cmd_;
   r->add_option("dir", render_.dir, "run folder holding fields/")->required();
-  r->add_option(
-      "--field", render_.field,
-      "field to draw: a map (dn1, dk1, n0, p1, dn2_b3, …) or 'force' for Fig 5 (default: every figure)");
+  r->add_option("--field", render_.field,
+                "field to draw: a map (dn1, dk1, n0, p1, dn2_b3, …), 'force' for Fig 5 or 'clusters' "
+                "(default: every figure)");
   r->add_option("--slices", render_.slices, "phase slices of the panels")->delimiter(',');
   r->add_option(
       "--bin", render_.bin,

@@ -35,6 +35,12 @@ io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::Fig
     if (f.height) fo.height = f.height;
     return render::render_force_figure(c, run, other, fo);
   }
+  if (f.field == "clusters") {
+    render::ClusterFigureOptions co;
+    if (f.width) co.width = f.width;
+    if (f.height) co.height = f.height;
+    return render::render_cluster_figure(c, run, other, co);
+  }
   render::MapFigureOptions mo;
   mo.field = figure_field(run, f);
   mo.slices = f.slices;

@@ -42,6 +42,15 @@ io::Image render_force_figure(Canvas& c, const FieldSet& run, const FieldSet* ot
 // The force figure's size limits (300–8000 × 200–8000 px), before any field is read.
 void check_force_figure(const ForceFigureOptions& opt);
 
+struct ClusterFigureOptions {
+  int width = 900, height = 600;
+};
+// cluster_sizes [size] of `run` (and of `other`, the other restitution system, when given) against cluster
+// size.
+io::Image render_cluster_figure(Canvas& c, const FieldSet& run, const FieldSet* other,
+                                const ClusterFigureOptions& opt);
+void check_cluster_figure(const ClusterFigureOptions& opt);
+
 // "ωt = 0.4π": the phase of slice k of `slices`.
 std::string phase_text(int k, int slices);
 // The intruder heights [slice] of a map's frame (intruder_z, or intruder_z_b<K> of a two-intruder bin), or
