@@ -1,0 +1,45 @@
+#pragma once
+// The pieces analysis.cpp builds Fields from, shared with the two-intruder part (analysis_pair.cpp): axes
+// with their origins, maps, profiles and EOS pressure from block sums, series, scalars. Internal to vb_stats.
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "stats/analysis.hpp"
+
+namespace vb::stats::detail {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMicro = 1e6;  // J → µJ
+
+// Where a map's slice k lives: group g0 + k · stride of `b`.
+struct MapSource {
+  const BlockSums* b;
+  std::size_t g0, stride;
+  std::size_t group(int k) const { return g0 + static_cast<std::size_t>(k) * stride; }
+};
+
+std::size_t plane(const Config& c);
+Axis slice_axis(const Config& c);
+Axis bin_axis(int bins);
+double median(std::vector<double> v);
+void common_attrs(Field& f, const Config& c);
+Field map_field(const std::string& name, const std::string& label, const std::string& units, const Config& c,
+                bool relative, const MapSource& src, std::size_t comp, double scale);
+Field pressure_field(const std::string& name, const std::string& label, const Config& c, bool relative,
+                     const MapSource& src);
+// The run map − the reference profile broadcast along x (the Δ maps).
+Field delta_field(const std::string& name, const std::string& label, const Field& map, const Field& profile,
+                  const Config& c);
+Field series_field(const std::string& name, const std::string& label, const std::string& units, Axis axis);
+// Per-slice means of a one-entry BlockSums, groups g0 + k · stride.
+Field slice_series(const std::string& name, const std::string& label, const std::string& units,
+                   const Config& c, const BlockSums& b, std::size_t g0, std::size_t stride);
+void add_scalar(Analysis& a, std::string name, std::string unit, double v, double e, double neff, double n);
+
+// The two-intruder fields (analysis_pair.cpp): Δn₂, ΔK₂ and P₂ per separation bin, the MD and EOS forces and
+// their variants, the gap contrast, the time spent per separation.
+void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field* n0z, const Field* k0z);
+
+}  // namespace vb::stats::detail
