@@ -116,7 +116,11 @@ int main(int argc, char** argv) {
   tp->add_option("--warmup-cycles", bo.warmup_cycles, "driven cycles before timing");
   tp->add_option("--set", bo.sets, "override a key of the default scene, e.g. run.skin=0.2")->take_all();
   tp->add_option("--isa", bo.isa, "kernel path: baseline, avx2 or avx512 (default: the best this CPU runs)");
-  tp->add_flag("--paths", bo.paths, "also time every kernel path and the near lists off, alternating");
+  tp->add_flag("--paths", bo.paths,
+               "also time every kernel path, the near lists off and the tiles off, alternating");
+  tp->add_flag("--against-paper", bo.against_paper,
+               "also time the paper's bed (the default scene, same settling and warm-up) in alternating "
+               "stretches, and print the cost per particle-step relative to it");
   vb::bench::AccuracyOptions ao;
   auto* acc = bench->add_subcommand("accuracy", "error against cost over time step and integrator");
   acc->add_flag("--json", ao.json, "print JSON rows");

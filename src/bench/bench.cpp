@@ -170,16 +170,17 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
   std::vector<PathCost> out;
   struct Variant {
     k::Isa isa;
-    bool near = true, fused = true;
+    bool near = true, fused = true, tiles = true;
   };
   std::vector<Variant> variants;
   for (k::Isa isa : {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512})
     if (k::isa_supported(isa)) variants.push_back({isa});
   variants.push_back({k::best_isa(), false, true});
   variants.push_back({k::best_isa(), true, false});
+  variants.push_back({k::best_isa(), true, true, false});
   for (const Variant& v : variants)
     out.push_back({std::string(k::isa_name(v.isa)) + (v.near ? "" : ", near lists off") +
-                       (v.fused ? "" : ", one step per call"),
+                       (v.fused ? "" : ", one step per call") + (v.tiles ? "" : ", tiles off"),
                    0});
   const k::Isa before = k::current_isa();
   const int rounds = 6;
@@ -189,6 +190,7 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
     for (std::size_t v = 0; v < variants.size(); ++v) {
       k::use_isa(variants[v].isa);
       w.set_near_lists(variants[v].near);
+      w.set_tiles(variants[v].tiles);
       const auto t0 = Clock::now();
       if (variants[v].fused)
         run_batches(w, chunk);
@@ -198,6 +200,7 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
     }
   k::use_isa(before);
   w.set_near_lists(true);
+  w.set_tiles(true);
   return out;
 }
 
@@ -206,6 +209,47 @@ double peak_rss_bytes() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) * 1024.0;
+}
+
+// The bed in the state being measured, reached through the schedule: settled undriven; then, for the vibrated
+// bed, driven to a steady state. The timings are bare step loops.
+dem::World prepared_world(const pipeline::Resolved& r, const ThroughputOptions& o) {
+  dem::World w(r.params, r.initial_particles());
+  const double settle_s = o.settle_seconds >= 0 ? o.settle_seconds : (o.static_bed ? 1.5 : 0.5);
+  pipeline::Timeline t;
+  t.settle_steps = std::llround(settle_s / r.params.dt);
+  t.drive = !o.static_bed;
+  t.measure_start = t.measure_end = t.end = o.warmup_cycles * r.params.steps_per_cycle();
+  pipeline::Schedule(w, t).run();
+  return w;
+}
+
+// This bed against the paper's (the default scene), in alternating stretches of about equal CPU time so that
+// the machine's drifts hit both alike: ns per particle-step of each.
+struct AgainstPaper {
+  double ns = 0, paper_ns = 0;
+  Index paper_particles = 0;
+};
+
+AgainstPaper against_paper(dem::World& w, const ThroughputOptions& o, std::int64_t steps) {
+  const pipeline::Resolved r = pipeline::resolve(scene::default_scene({}));
+  dem::World paper = prepared_world(r, o);
+  const double n = static_cast<double>(w.particles().size()),
+               np = static_cast<double>(paper.particles().size());
+  const int rounds = 8;
+  const std::int64_t chunk = std::max<std::int64_t>(500, steps / rounds);
+  const auto paper_chunk = static_cast<std::int64_t>(static_cast<double>(chunk) * n / np);
+  double el = 0, el_paper = 0;
+  for (int k = 0; k < rounds; ++k) {
+    auto t0 = Clock::now();
+    run_batches(w, chunk);
+    el += seconds_since(t0);
+    t0 = Clock::now();
+    run_batches(paper, paper_chunk);
+    el_paper += seconds_since(t0);
+  }
+  return {el / (static_cast<double>(chunk) * rounds * n) * 1e9,
+          el_paper / (static_cast<double>(paper_chunk) * rounds * np) * 1e9, paper.particles().size()};
 }
 
 }  // namespace
@@ -226,15 +270,7 @@ int bench_throughput(const ThroughputOptions& o) {
   scene::SceneDef s = scene::default_scene(o.sets);
   const pipeline::Resolved r = pipeline::resolve(s);
   const dem::WorldParams& prm = r.params;
-  dem::World w(prm, r.initial_particles());
-  // Reach the state being measured through the schedule: settle undriven; then, for the vibrated bed, drive
-  // to a steady state. The timing below is a bare step loop.
-  const double settle_s = o.settle_seconds >= 0 ? o.settle_seconds : (o.static_bed ? 1.5 : 0.5);
-  pipeline::Timeline t;
-  t.settle_steps = std::llround(settle_s / prm.dt);
-  t.drive = !o.static_bed;
-  t.measure_start = t.measure_end = t.end = o.warmup_cycles * prm.steps_per_cycle();
-  pipeline::Schedule(w, t).run();
+  dem::World w = prepared_world(r, o);
   const auto n = static_cast<double>(w.particles().size());
   std::int64_t steps = o.steps;
   if (steps <= 0) {
@@ -285,6 +321,14 @@ int bench_throughput(const ThroughputOptions& o) {
                        "lab, single-intruder, two-intruder maps + MD force, tracks; ledger and "
                        "intruder impulse on"}};
   }
+  AgainstPaper ap;
+  if (o.against_paper) {
+    ap = against_paper(w, o, steps);
+    j["against_paper"] = {{"ns_per_particle_step", ap.ns},
+                          {"paper_ns_per_particle_step", ap.paper_ns},
+                          {"paper_particles", ap.paper_particles},
+                          {"ratio", ap.ns / ap.paper_ns}};
+  }
   std::vector<PathCost> pc;
   if (o.paths) {
     pc = path_costs(w, steps);
@@ -302,8 +346,8 @@ int bench_throughput(const ThroughputOptions& o) {
         "one near refresh every %.1f\n",
         cpp, pairs, near_pairs, rebuild_every, near_every);
     std::printf(
-        "  kernel path %s; memory %.0f bytes per particle in the World, process peak RSS %.0f bytes per "
-        "particle\n",
+        "  kernel path %s; memory %.0f bytes per particle in the World, process peak RSS / particles %.0f "
+        "bytes\n",
         k::isa_name(k::current_isa()), static_cast<double>(w.bytes()) / n, peak_rss_bytes() / n);
     std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base,
                 ns / base);
@@ -313,6 +357,9 @@ int bench_throughput(const ThroughputOptions& o) {
           "%+.1f %%\n",
           static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
           100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
+    if (o.against_paper)
+      std::printf("  against the paper's bed (%d particles), alternating: %.2f ns vs %.2f ns → %.2f×\n",
+                  static_cast<int>(ap.paper_particles), ap.ns, ap.paper_ns, ap.ns / ap.paper_ns);
     if (o.paths) {
       std::printf("  paths, alternating on the same bed:");
       for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);

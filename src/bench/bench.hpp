@@ -19,6 +19,7 @@ struct ThroughputOptions {
   std::vector<std::string> sets;    // scene overrides, e.g. run.skin=0.2
   std::string isa;                  // kernel path: baseline, avx2, avx512 ("": the best this CPU runs)
   bool paths = false;               // also time every kernel path and the near lists off, alternating
+  bool against_paper = false;       // also time the default scene's bed, alternating, for the cost ratio
 };
 int bench_throughput(const ThroughputOptions& o);
 

@@ -25,6 +25,8 @@ class CellGrid {
   void bin(const double* x, const double* z, const std::vector<Index>& items, double width, double cell);
 
   int columns() const { return ncx_; }
+  // The items binned, in traversal order: cells in (row, column) order, a cell's items in the given order.
+  const std::vector<Index>& items() const { return items_; }
   std::int64_t rows() const { return ncz_; }
   bool sparse() const { return sparse_; }
   // Bytes this grid holds (capacity of its arrays): bounded by a constant times the items binned.

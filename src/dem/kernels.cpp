@@ -19,7 +19,7 @@ namespace {
 // loops. The 'any' flags are kept as doubles set by a select (a reduction GCC vectorises even for SSE2; a
 // count would be a serial floating-point sum). The arrays are restrict parameters: GCC honours restrict there
 // (also once inlined), not on locals copied from a struct.
-template <bool kPending>
+template <bool kPending, bool kMoved>
 VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double* __restrict vx,
                               double* __restrict vz, double* __restrict ax, double* __restrict az,
                               const double* __restrict x0, const double* __restrict z0, const Index n,
@@ -45,9 +45,11 @@ VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double
     vz[i] = vzi;
     ax[i] = 0.0;
     az[i] = -g;
-    const double dx = min_image(xi - x0[i], w);
-    const double dz = zi - z0[i];
-    moved = !(dx * dx + dz * dz <= moved2) ? 1.0 : moved;  // NaN counts: the rebuild's guard stops the run
+    if constexpr (kMoved) {
+      const double dx = min_image(xi - x0[i], w);
+      const double dz = zi - z0[i];
+      moved = !(dx * dx + dz * dz <= moved2) ? 1.0 : moved;  // NaN counts: the rebuild's guard stops the run
+    }
     fast = !(vxi * vxi + vzi * vzi <= fast2) ? 1.0 : fast;
   }
   return {moved != 0.0, fast != 0.0};
@@ -138,7 +140,8 @@ VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t
                         const double* __restrict diss, double* __restrict ax, double* __restrict az,
                         Worst& worst, double* diss_sum) {
   Worst w = worst;
-  double d = 0;
+  // The terms continue the caller's running sum, so that a list added in pieces sums in the same order.
+  double d = kDiss ? *diss_sum : 0.0;
   for (std::size_t t = 0; t < n; ++t) {
     const std::uint32_t k = touch[t];
     const Index i = ni[k], j = nj[k];
@@ -150,7 +153,7 @@ VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t
     if constexpr (kDiss) d += diss[t];
   }
   worst = w;
-  if constexpr (kDiss) *diss_sum += d;
+  if constexpr (kDiss) *diss_sum = d;
 }
 }  // namespace
 
@@ -166,10 +169,12 @@ void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* n
 namespace {
 // The entry points' bodies, compiled once per instruction set below.
 VB_INLINE SweepOut sweep_entry(const SweepIn& in) {
-  return in.pending_kick ? sweep_impl<true>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt,
-                                            in.half_dt, in.width, in.gravity, in.moved2, in.fast2)
-                         : sweep_impl<false>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n,
-                                             in.dt, in.half_dt, in.width, in.gravity, in.moved2, in.fast2);
+#define VB_SWEEP(P, M)                                                                                      \
+  sweep_impl<P, M>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt, in.half_dt, in.width, \
+                   in.gravity, in.moved2, in.fast2)
+  if (in.x0) return in.pending_kick ? VB_SWEEP(true, true) : VB_SWEEP(false, true);
+  return in.pending_kick ? VB_SWEEP(true, false) : VB_SWEEP(false, false);
+#undef VB_SWEEP
 }
 
 VB_INLINE void kick_entry(double* __restrict vx, double* __restrict vz, const double* __restrict ax,

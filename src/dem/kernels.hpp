@@ -27,7 +27,7 @@ struct SweepIn {
   double* vz;
   double* ax;
   double* az;
-  const double* x0;  // positions at the last Verlet build
+  const double* x0;  // positions at the last Verlet build; null: skip that check (moved = false)
   const double* z0;
   Index n;
   double dt, half_dt, width, gravity;
@@ -89,8 +89,8 @@ struct HostContactsIn {
 void host_contacts(const HostContactsIn& in, double* dvx, double* dvz, double* ratio, double* diss);
 
 // Pass two: ax[i] += dvx, az[i] += dvz, ax[j] −= dvx, az[j] −= dvz in list order; the largest ratio above
-// `worst` (the first one on ties) with its pair; when diss is given, its terms summed in order onto
-// *diss_sum.
+// `worst` (the first one on ties) with its pair; when diss is given, its terms added one by one onto
+// *diss_sum (so a list added in pieces gives the sum of one call).
 struct Worst {
   double ratio;
   Index i, j;

@@ -36,6 +36,8 @@ class NeighborList {
   const PairList& small_pairs() const { return small_; }
   const PairList& large_pairs() const { return large_; }
   const std::vector<Index>& large() const { return large_idx_; }
+  const std::vector<Index>& small() const { return small_idx_; }
+  double cell() const { return cell_; }  // m, side of the small particles' cells
   // Particles that can touch the floor before the next build: bottom within skin/2 of the floor's highest
   // position at the build. Ascending index order.
   const std::vector<Index>& floor_candidates() const { return floor_idx_; }

@@ -21,13 +21,16 @@ constexpr double kNearMargin = 1.0 / 8;  // of the skin (fewest instructions per
 constexpr double kNearSpeedFactor = 1.25;
 constexpr std::int64_t kNearMaxSteps = 1 << 20;
 
-void ensure(std::vector<std::uint32_t>& v, std::size_t n) {
-  if (v.size() < n) v.resize(n);
-}
-void ensure(std::vector<Index>& v, std::size_t n) {
-  if (v.size() < n) v.resize(n);
-}
 }  // namespace
+
+void World::NearList::reserve(std::size_t n) {
+  if (i.size() < n) {
+    i.resize(n);
+    j.resize(n);
+    q.resize(n);
+    touch.resize(n);
+  }
+}
 
 void World::pair_forces() {
   find_pairs();
@@ -67,15 +70,12 @@ void World::find_pairs() {
     return;
   }
   ++near_refreshes_;
-  const double margin = kNearMargin * params_.skin;
+  const double margin = near_margin();
   for (int l = 0; l < 2; ++l) {
     const PairList& pl = *lists[l];
     NearList& nr = near_[l];
     const bool uniform = l == 0 && uniform_small_;
-    ensure(nr.i, pl.size());
-    ensure(nr.j, pl.size());
-    ensure(nr.q, pl.size());
-    ensure(nr.touch, pl.size());
+    nr.reserve(pl.size());
     nr.size =
         kernels::find_near({.i = pl.i.data(),
                             .j = pl.j.data(),
@@ -87,13 +87,21 @@ void World::find_pairs() {
                             .width = params_.width},
                            margin, nr.i.data(), nr.j.data(), nr.q.data(), nr.touch.data(), &nr.touching);
   }
-  // The bound: the fastest particle now (half-step velocities, as the sweep checks them), with room to speed
-  // up.
-  const Index n = p_.size();
-  const double v2 = n == 0 ? 0.0
-                           : (Eigen::Map<const Eigen::ArrayXd>(p_.vx.data(), n).square() +
-                              Eigen::Map<const Eigen::ArrayXd>(p_.vz.data(), n).square())
-                                 .maxCoeff();
+  set_near_bound(max_speed2(0, p_.size()));
+}
+
+double World::max_speed2(Index b, Index e) const {
+  return e <= b ? 0.0
+                : (Eigen::Map<const Eigen::ArrayXd>(p_.vx.data() + b, e - b).square() +
+                   Eigen::Map<const Eigen::ArrayXd>(p_.vz.data() + b, e - b).square())
+                      .maxCoeff();
+}
+
+// The bound: the fastest particle now (v2, its squared half-step speed, as the sweep checks it), with room to
+// speed up.
+void World::set_near_bound(double v2) {
+  index_near_tiles();
+  const double margin = kNearMargin * params_.skin;
   near_speed_ = kNearSpeedFactor * std::sqrt(v2);
   // Steps the lists stay valid (0.999: room for the rounding of the positions); an unbounded or non-finite
   // speed gives 0, a refresh at every step.
@@ -101,6 +109,10 @@ void World::find_pairs() {
   near_left_ =
       steps >= 1 ? static_cast<std::int64_t>(std::min(steps, static_cast<double>(kNearMaxSteps))) : 0;
   if (!(near_speed_ < INFINITY)) near_left_ = 0;
+}
+
+double World::near_margin() const {
+  return kNearMargin * params_.skin;
 }
 
 // The contact of each touching pair: the law of dem/contact.hpp along the minimum-image normal, with the
@@ -193,6 +205,21 @@ void World::host_pair_loop(double& worst, Index& wi, Index& wj, double& diss) {
   worst = w.ratio;
   wi = w.i;
   wj = w.j;
+}
+
+void World::large_pair_forces(double& worst, Index& wi, Index& wj, double& diss) {
+  const PairList& l = nl_.large_pairs();
+  if (effects_.ledger) {
+    if (effects_.intruder_impulse)
+      pair_loop<true, true>(l, near_[1], worst, wi, wj, diss);
+    else
+      pair_loop<true, false>(l, near_[1], worst, wi, wj, diss);
+  } else {
+    if (effects_.intruder_impulse)
+      pair_loop<false, true>(l, near_[1], worst, wi, wj, diss);
+    else
+      pair_loop<false, false>(l, near_[1], worst, wi, wj, diss);
+  }
 }
 
 template <bool kLedger, bool kImpulse>

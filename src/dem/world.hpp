@@ -11,6 +11,8 @@
 //                        pass), their forces: small–small list, then the pairs with a large particle
 //   5. kick              second half kick (within steps(n), done by the next step's sweep)
 //   6. clock             integer step count, slice bookkeeping, overlap guard
+// In a bed larger than the cache, stages 1, 3 and 4 run a tile of particles at a time instead of one after
+// the other over the whole bed (dem/tiles.cpp): the same operations in the same order, so the same bits.
 // The damping force uses the half-step velocity, as is usual for velocity Verlet in DEM codes. With
 // run.integrator = gear5, stages 1 and 5 are Gear's predictor and corrector instead (dem/gear.cpp).
 #include <cstdint>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "core/bytes.hpp"
+#include "dem/kernels.hpp"
 #include "dem/neighbor.hpp"
 #include "dem/params.hpp"
 #include "dem/particles.hpp"
@@ -72,13 +75,26 @@ class World {
   int slice() const { return slice_; }
 
   const WorldParams& params() const { return params_; }
+  // The particle arrays in storage order, which pair lists and large() refer to. A bed of at least
+  // kSortedFrom particles is kept sorted by cell (re-sorted at every fourth rebuild, the large particles
+  // staying in their slots), so that a pair's two particles lie close in memory; id(slot) is then the
+  // particle's index in the order it was given, the order sample() exports.
   const Particles& particles() const { return p_; }
+  static constexpr Index kSortedFrom = 8192;
+  static constexpr std::int64_t kSortEvery = 4;  // rebuilds
+  Index id(Index slot) const { return id_.empty() || slot < 0 ? slot : id_[slot]; }
   const NeighborList& neighbors() const { return nl_; }
   // Near lists off: every step tests the whole Verlet list (same trajectory, bit for bit; tests and bench).
   void set_near_lists(bool on) {
     near_on_ = on;
     near_left_ = 0;
   }
+  // Tiles off: every step runs its stages one after the other over the whole bed (same bits; tests, bench).
+  void set_tiles(bool on) { tiles_on_ = on; }
+  // Steps done a tile at a time, and of those the ones whose forces were redone staged (a rebuild or a
+  // broken near-list bound found by the sweep).
+  std::int64_t tiled_steps() const { return tiled_steps_; }
+  std::int64_t tiled_redone() const { return tiled_redone_; }
   // Times the near lists were refreshed from the Verlet list (diagnostics for bench throughput).
   std::int64_t near_refreshes() const { return near_refreshes_; }
   std::size_t near_pairs() const { return near_[0].size + near_[1].size; }
@@ -113,12 +129,45 @@ class World {
     std::vector<std::uint32_t> q;      // position in the Verlet list (pair type, impulse slot)
     std::vector<std::uint32_t> touch;  // positions in this list
     std::size_t size = 0, touching = 0;
+    // Tiled steps (dem/tiles.cpp): per tile of particles, how many of the list's pairs (a prefix) refer only
+    // to particles of that tile and those before it.
+    std::vector<std::size_t> ready;
+    void reserve(std::size_t n);  // room for n pairs in i, j, q and touch
   };
 
   bool kick_drift(bool pending_kick);
+  bool moved_possible() const;
+  bool moved_past_skin() const;
+  bool settle_drift(bool checked, const kernels::SweepOut& out);
   void maybe_rebuild(bool need);
   template <bool kLedger>
   void floor_forces();
+  // The floor forces of the particles cand[0 … count) onto a, in that order; what they add to the overlap
+  // guard and the ledger into s (committed by commit_floor).
+  struct FloorSums {
+    double impulse = 0, work = 0, diss = 0;
+    double worst = 0;
+    Index wi = -1, wj = -1;
+  };
+  template <bool kLedger>
+  void floor_range(const Index* cand, std::size_t count, double zb, double vb, FloorSums& s);
+  template <bool kLedger>
+  void commit_floor(const FloorSums& s);
+  // Stages 1, 3 and 4 a tile at a time (dem/tiles.cpp); false when this step cannot be tiled.
+  bool tiled_usable() const;
+  template <bool kLedger>
+  void tiled_step(bool pending_kick);
+  struct TiledOut {
+    bool moved = false, fast = false;
+  };
+  template <bool kLedger, bool kRefresh>
+  TiledOut tiled_pass(const bool* pending_kick);
+  void index_near_tiles();
+  void index_list_tiles();
+  void large_pair_forces(double& worst, Index& wi, Index& wj, double& diss);
+  double max_speed2(Index begin, Index end) const;
+  void set_near_bound(double v2);
+  double near_margin() const;
   void pair_forces();
   template <bool kLedger, bool kImpulse>
   void pair_forces();
@@ -138,10 +187,18 @@ class World {
   void check_finite() const;
   [[noreturn]] void overlap_guard_failed() const;
   void prime();
+  void sort_by_cell();
 
   WorldParams params_;
   Effects effects_;
   Particles p_;
+  std::vector<Index> id_;  // per slot: the particle's given index; empty while the bed is not sorted
+  CellGrid sort_cells_;
+  std::vector<Index> sort_src_;
+  std::vector<double> sort_tmp_;
+  // sample() of a sorted bed: the arrays in the given order, as of export_step_.
+  mutable Particles export_;
+  mutable std::int64_t export_step_ = -1;
   NeighborList nl_;
   std::int64_t step_ = 0;
   std::int64_t drive_origin_ = -1;
@@ -153,12 +210,16 @@ class World {
   bool reset_impulse_ = false;
   // Gear5 only: scaled derivatives r_k = dt^k/k! d^k x/dt^k for k = 2..5, x then z (8 arrays).
   std::vector<double> gear_[8];
-  NearList near_[2];                   // small–small, then pairs with a large particle
+  NearList near_[2];                     // small–small, then pairs with a large particle
+  std::vector<std::size_t> list_ready_;  // NearList::ready for the small–small Verlet list
   std::vector<double> contact_dv_[4];  // host contacts of this step: Δv x, Δv z, overlap ratio, dissipation
+  double drift_bound_ = INFINITY;      // m, bound on any particle's displacement since the last build
   double near_speed_ = 0;  // m/s, speed bound of the near lists (the fastest particle at the refresh, +25 %)
   std::int64_t near_left_ = 0;  // steps the near lists stay valid while no particle exceeds near_speed_
   std::int64_t near_refreshes_ = 0;
   bool near_on_ = true;
+  bool tiles_on_ = true;
+  std::int64_t tiled_steps_ = 0, tiled_redone_ = 0;
   bool uniform_small_ = false;
   double rad_small_ = 0;  // m
   double step_worst_ = 0;

@@ -40,12 +40,21 @@ TEST(Checkpoint, EveryTruncationAndBitFlipIsRefused) {
     }
 }
 
-class WorldCheckpoint : public ::testing::TestWithParam<const char*> {};
+struct CheckpointCase {
+  const char* integrator;
+  int hosts;  // 9000: a bed kept sorted by cell, whose storage order is part of the state
+};
+
+class WorldCheckpoint : public ::testing::TestWithParam<CheckpointCase> {};
+
+std::string bed(int hosts) {
+  return "[bed]\nhosts = " + std::to_string(hosts) + "\nwidth = " + std::to_string(0.03 * hosts / 120) +
+         "\n[intruders]\ncount = 1\n";
+}
 
 TEST_P(WorldCheckpoint, ContinuesBitForBit) {
-  const std::string scene =
-      std::string("[bed]\nhosts = 120\nwidth = 0.03\n[intruders]\ncount = 1\n[run]\nintegrator = \"") +
-      GetParam() + "\"\n";
+  const int hosts = GetParam().hosts;
+  const std::string scene = bed(hosts) + "[run]\nintegrator = \"" + GetParam().integrator + "\"\n";
   auto a = test::make_world(scene);
   a.set_effects({.ledger = true, .intruder_impulse = true});
   for (int i = 0; i < 3000; ++i) a.step();
@@ -66,9 +75,15 @@ TEST_P(WorldCheckpoint, ContinuesBitForBit) {
   EXPECT_EQ(a.state_hash(), b.state_hash());
   EXPECT_EQ(a.ledger().dissipated, b.ledger().dissipated);
   // A state from another scene is refused.
-  auto c = test::make_world("[bed]\nhosts = 121\nwidth = 0.03\n[intruders]\ncount = 1\n");
+  auto c = test::make_world(bed(hosts + 1));
   ByteReader r2(w.data().data(), w.data().size(), "mem");
   EXPECT_THROW(c.load_state(r2), Error);
 }
 
-INSTANTIATE_TEST_SUITE_P(Integrators, WorldCheckpoint, ::testing::Values("velocity_verlet", "gear5"));
+INSTANTIATE_TEST_SUITE_P(Integrators, WorldCheckpoint,
+                         ::testing::Values(CheckpointCase{"velocity_verlet", 120},
+                                           CheckpointCase{"gear5", 120},
+                                           CheckpointCase{"velocity_verlet", 9000}),
+                         [](const auto& info) {
+                           return std::string(info.param.integrator) + "_" + std::to_string(info.param.hosts);
+                         });

@@ -38,16 +38,19 @@ struct Trajectory {
   std::int64_t steps = 0, near_refreshes = 0;
 };
 
-Trajectory run(bool near_lists) {
-  dem::World w = test::make_world(
-      "[bed]\nhosts = 300\nwidth = 0.04\n[intruders]\ncount = 2\ndiameter = 0.005\n[drive]\ngamma = 6\n");
+Trajectory run(bool near_lists, bool tiles = true, int hosts = 300, int steps = 40000,
+               std::int64_t* tiled = nullptr, std::int64_t* redone = nullptr) {
+  dem::World w = test::make_world("[bed]\nhosts = " + std::to_string(hosts) +
+                                  "\nwidth = " + std::to_string(0.04 * hosts / 300) +
+                                  "\n[intruders]\ncount = 2\ndiameter = 0.005\n[drive]\ngamma = 6\n");
   w.set_near_lists(near_lists);
+  w.set_tiles(tiles);
   w.set_effects({.ledger = true, .intruder_impulse = true});
   Trajectory t;
-  for (int s = 0; s < 20000; ++s) w.step();
+  w.steps(steps / 2);  // fused: the tiles' sweep also does the pending second half kick
   w.start_drive();
   const std::int64_t r0 = w.near_refreshes();
-  for (int s = 0; s < 40000; ++s) {
+  for (int s = 0; s < steps; ++s) {
     w.step();
     if (w.on_slice()) {
       const dem::Sample smp = w.sample();
@@ -56,7 +59,9 @@ Trajectory run(bool near_lists) {
   }
   t.hash = w.state_hash();
   t.ledger = w.ledger();
-  t.steps = 40000;
+  t.steps = steps;
+  if (tiled) *tiled = w.tiled_steps();
+  if (redone) *redone = w.tiled_redone();
   t.near_refreshes = w.near_refreshes() - r0;
   return t;
 }
@@ -93,6 +98,21 @@ TEST(Kernels, NearListsLeaveTheTrajectoryBitIdentical) {
   EXPECT_EQ(without.near_refreshes, without.steps) << "off: the whole Verlet list every step";
   EXPECT_LT(with.near_refreshes, with.steps / 2) << "the near lists must have been used";
   EXPECT_GT(with.near_refreshes, 100) << "the speed bound must have been exercised";
+}
+
+// A bed of 9000 disks is stepped a tile at a time (dem/tiles.cpp); the trajectory, ledger and impulse log are
+// those of the staged step, including the steps whose sweep finds a rebuild due or the near-list bound
+// broken.
+TEST(Kernels, TilesLeaveTheTrajectoryBitIdentical) {
+  std::int64_t tiled = 0, redone = 0, tiled_off = 0;
+  const Trajectory on = run(true, true, 9000, 4000, &tiled, &redone);
+  const Trajectory off = run(true, false, 9000, 4000, &tiled_off);
+  expect_same(on, off, "tiles on vs off");
+  EXPECT_EQ(tiled_off, 0);
+  EXPECT_GT(tiled, on.steps) << "most steps of settling and drive must have been tiled";
+  EXPECT_GT(redone, 10) << "the sweep's checks must have sent steps back to the staged stages";
+  std::printf("tiled %lld of %lld steps, %lld redone staged\n", static_cast<long long>(tiled),
+              static_cast<long long>(on.steps * 3 / 2), static_cast<long long>(redone));
 }
 
 // The touching test at the seam and exactly at half the width agrees with the force loop's minimum image on
