@@ -59,7 +59,8 @@ ViewerTimes bench_viewer(render::Canvas& canvas, const render::FieldSet& fields,
     const auto t0 = Clock::now();
     while (o.frames > 0 ? n < o.frames : since(t0) < o.seconds) {
       const float x = 400 + 300 * std::sin(0.1 * n);
-      v.apply({{viewer::EventType::move, x, 400}, {viewer::EventType::wheel, x, 400, 0, 0.05f}});
+      v.apply({{.type = viewer::EventType::move, .x = x, .y = 400},
+               {.type = viewer::EventType::wheel, .x = x, .y = 400, .dy = 0.05f}});
       bytes += io::encode_png(v.frame(), io::PngOptions::movie()).size();
       ++n;
     }

@@ -70,11 +70,35 @@ template <class F>
 void CellGrid::for_each_pair(F&& f) const {
   // Half stencil: the same cell (later items), then the four forward neighbours.
   static constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
-  const std::size_t cells = sparse_ ? keys_.size() : static_cast<std::size_t>(ncx_) * ncz_;
-  for (std::size_t c = 0; c < cells; ++c) {
+  auto visit = [&](Index b, Index e, const Range(&nb)[4]) {
+    for (Index u = b; u < e; ++u) {
+      const Index a = items_[u];
+      for (Index v = u + 1; v < e; ++v) f(a, items_[v]);
+      for (const Range& r : nb)
+        for (Index v = r.begin; v < r.end; ++v) f(a, items_[v]);
+    }
+  };
+  if (!sparse_) {
+    // Row by row, column by column (the cell index order), neighbours found without dividing.
+    for (std::int64_t cz = 0; cz < ncz_; ++cz) {
+      const bool up = cz + 1 < ncz_;
+      const std::size_t row = static_cast<std::size_t>(cz) * ncx_;
+      for (int cx = 0; cx < ncx_; ++cx) {
+        const Index b = start_[row + cx], e = start_[row + cx + 1];
+        if (b == e) continue;
+        const int left = cx == 0 ? ncx_ - 1 : cx - 1, right = cx + 1 == ncx_ ? 0 : cx + 1;
+        auto dense = [&](std::size_t c) { return Range{start_[c], start_[c + 1]}; };
+        const Range nb[4] = {dense(row + right), up ? dense(row + ncx_ + left) : Range{},
+                             up ? dense(row + ncx_ + cx) : Range{}, up ? dense(row + ncx_ + right) : Range{}};
+        visit(b, e, nb);
+      }
+    }
+    return;
+  }
+  for (std::size_t c = 0; c < keys_.size(); ++c) {
     const Index b = start_[c], e = start_[c + 1];
     if (b == e) continue;
-    const std::uint64_t k = sparse_ ? keys_[c] : c;
+    const std::uint64_t k = keys_[c];
     const int cx = static_cast<int>(k % ncx_);
     const auto cz = static_cast<std::int64_t>(k / ncx_);
     Range nb[4];
@@ -82,12 +106,7 @@ void CellGrid::for_each_pair(F&& f) const {
       const std::int64_t nz = cz + kStencil[s][1];
       if (nz < ncz_) nb[s] = range((cx + kStencil[s][0] + ncx_) % ncx_, nz);
     }
-    for (Index u = b; u < e; ++u) {
-      const Index a = items_[u];
-      for (Index v = u + 1; v < e; ++v) f(a, items_[v]);
-      for (const Range& r : nb)
-        for (Index v = r.begin; v < r.end; ++v) f(a, items_[v]);
-    }
+    visit(b, e, nb);
   }
 }
 

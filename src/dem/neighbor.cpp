@@ -65,24 +65,40 @@ void NeighborList::find_floor_candidates(const Particles& s) {
 
 void NeighborList::add_small_pairs(const Particles& s) {
   const int S = species_count_;
+  // Branch-free: every candidate is written at the end of the list, which advances only when it is a pair
+  // (the arrays grow ahead of it; sized to the pairs at the end).
+  std::size_t m = 0;
+  const std::size_t room = std::max<std::size_t>(1024, small_.i.capacity());
+  small_.i.resize(room);
+  small_.j.resize(room);
+  small_.type.resize(room);
+  auto grow = [&] {
+    const std::size_t cap = std::max<std::size_t>(1024, 2 * small_.i.size());
+    small_.i.resize(cap);
+    small_.j.resize(cap);
+    small_.type.resize(cap);
+  };
   auto try_pair = [&](Index a, Index b) {
+    if (m == small_.i.size()) grow();
     const double dx = min_image(s.x[a] - s.x[b], width_);
     const double dz = s.z[a] - s.z[b];
     const double cut = s.radius[a] + s.radius[b] + skin_;
-    if (dx * dx + dz * dz < cut * cut) {
-      small_.i.push_back(a);
-      small_.j.push_back(b);
-      small_.type.push_back(static_cast<std::uint8_t>(s.species[a] * S + s.species[b]));
-      small_.slot.push_back(-1);
-    }
+    small_.i[m] = a;
+    small_.j[m] = b;
+    small_.type[m] = static_cast<std::uint8_t>(s.species[a] * S + s.species[b]);
+    m += dx * dx + dz * dz < cut * cut;
   };
   if (cells_.columns() < 3) {
     // Too narrow for a periodic stencil without double counting: all pairs (only tiny test boxes get here).
     for (std::size_t u = 0; u < small_idx_.size(); ++u)
       for (std::size_t v = u + 1; v < small_idx_.size(); ++v) try_pair(small_idx_[u], small_idx_[v]);
-    return;
+  } else {
+    cells_.for_each_pair(try_pair);
   }
-  cells_.for_each_pair(try_pair);
+  small_.i.resize(m);
+  small_.j.resize(m);
+  small_.type.resize(m);
+  small_.slot.assign(m, -1);
 }
 
 void NeighborList::add_large_pairs(const Particles& s) {

@@ -32,16 +32,20 @@ std::size_t tile_count(Index n) {
   return static_cast<std::size_t>((n + kTile - 1) / kTile);
 }
 
-// Per tile c, how many pairs of the list (a prefix) refer only to particles of tiles ≤ c.
-void ready_by_tile(const Index* i, const Index* j, std::size_t pairs, Index n, std::vector<std::size_t>& ready) {
+// Per tile c, how many pairs of the list (a prefix) refer only to particles of tiles ≤ c. The largest index
+// seen so far only grows, so tile c's prefix ends at the first pair that reaches past it.
+void ready_by_tile(const Index* i, const Index* j, std::size_t pairs, Index n,
+                   std::vector<std::size_t>& ready) {
   const std::size_t tiles = tile_count(n);
-  ready.assign(tiles, 0);
+  ready.resize(tiles);
   Index reach = 0;
+  std::size_t c = 0;
   for (std::size_t q = 0; q < pairs; ++q) {
     reach = std::max({reach, i[q], j[q]});
-    ++ready[static_cast<std::size_t>(reach / kTile)];
+    const auto t = static_cast<std::size_t>(reach / kTile);
+    while (c < t) ready[c++] = q;
   }
-  for (std::size_t c = 1; c < tiles; ++c) ready[c] += ready[c - 1];
+  while (c < tiles) ready[c++] = pairs;
 }
 }  // namespace
 
@@ -52,7 +56,8 @@ bool World::tiled_usable() const {
 
 void World::index_near_tiles() {
   near_[0].ready.clear();
-  if (!id_.empty()) ready_by_tile(near_[0].i.data(), near_[0].j.data(), near_[0].size, p_.size(), near_[0].ready);
+  if (!id_.empty())
+    ready_by_tile(near_[0].i.data(), near_[0].j.data(), near_[0].size, p_.size(), near_[0].ready);
 }
 
 void World::index_list_tiles() {
@@ -173,15 +178,16 @@ World::TiledOut World::tiled_pass(const bool* pending_kick) {
     NearList& nl = near_[1];
     const PairList& ll = nl_.large_pairs();
     nl.reserve(ll.size());
-    nl.size = kernels::find_near({.i = ll.i.data(),
-                                  .j = ll.j.data(),
-                                  .n = ll.size(),
-                                  .x = p_.x.data(),
-                                  .z = p_.z.data(),
-                                  .radius = p_.radius.data(),
-                                  .rs = 2.0 * rad_small_,
-                                  .width = params_.width},
-                                 margin, nl.i.data(), nl.j.data(), nl.q.data(), nl.touch.data(), &nl.touching);
+    nl.size =
+        kernels::find_near({.i = ll.i.data(),
+                            .j = ll.j.data(),
+                            .n = ll.size(),
+                            .x = p_.x.data(),
+                            .z = p_.z.data(),
+                            .radius = p_.radius.data(),
+                            .rs = 2.0 * rad_small_,
+                            .width = params_.width},
+                           margin, nl.i.data(), nl.j.data(), nl.q.data(), nl.touch.data(), &nl.touching);
     set_near_bound(v2);
   } else {
     --near_left_;  // one step of the near lists' bound, as find_pairs takes it

@@ -140,7 +140,7 @@ FolderState folder_state(const std::string& dir) {
 
 std::int64_t frames_on_disk(const std::string& dir, std::int64_t frames) {
   std::int64_t n = 0;
-  char name[32];
+  char name[48];  // room for any 64-bit frame number
   for (std::int64_t i = 0; i < frames; ++i) {
     std::snprintf(name, sizeof name, "/frames/frame_%05lld.png", static_cast<long long>(i));
     n += io::file_exists(dir + name);
@@ -389,7 +389,7 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     p.frames += j.frames;
     p.frame_disk_bytes += static_cast<double>(j.frames) * j.width * j.height * kPngBytesPerPixel;
     p.renders.push_back(j.dir + "/frames/frame_00000.png … frame_" + [&] {
-      char b[16];
+      char b[24];  // any 64-bit number
       std::snprintf(b, sizeof b, "%05lld", static_cast<long long>(j.frames - 1));
       return std::string(b);
     }() + ".png" + (m.mp4 ? ", " + j.dir + "/movie.mp4" : ""));
