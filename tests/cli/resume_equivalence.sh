@@ -19,4 +19,18 @@ c2=$(grep -A6 '"floor_force_balance"' "$work/split/summary.json" | grep '"mean_f
 "$bin" run "$scene" --out "$work/again" --cycles 6 -q
 h3=$(grep '"state_hash"' "$work/again/summary.json")
 [ "$h1" = "$h3" ] || { echo "FAIL: same seed gave another state"; exit 1; }
-echo "ok"
+echo "ok (small)"
+# A bed kept sorted by cell (≥ 8192 disks, stepped a tile at a time): its storage order is part of the saved
+# state, and the statistics see the particles in the given order on both sides of the resume.
+wide=(--set bed.hosts=9000 bed.width=1.8 intruders.count=1 stats.enabled=true)
+"$bin" run "$scene" "${wide[@]}" --out "$work/wide_whole" --cycles 2 -q
+"$bin" run "$scene" "${wide[@]}" --out "$work/wide_split" --cycles 1 -q
+"$bin" run --out "$work/wide_split" --resume --cycles 2 -q
+w1=$(grep '"state_hash"' "$work/wide_whole/summary.json")
+w2=$(grep '"state_hash"' "$work/wide_split/summary.json")
+echo "wide, uninterrupted: $w1"; echo "wide, resumed:       $w2"
+[ "$w1" = "$w2" ] || { echo "FAIL: resumed wide run differs"; exit 1; }
+for f in "$work"/wide_whole/fields/*.npy; do
+  cmp -s "$f" "$work/wide_split/fields/$(basename "$f")" || { echo "FAIL: wide field $(basename "$f") differs"; exit 1; }
+done
+echo "ok (wide)"
