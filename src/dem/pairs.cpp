@@ -180,23 +180,10 @@ void World::host_pair_loop(double& worst, Index& wi, Index& wj, double& diss) {
   const std::size_t n = near.touching;
   if (contact_dv_[0].size() < n)
     for (auto& v : contact_dv_) v.resize(n + n / 2);
-  const PairCoeffs& c = params_.pair[0];
-  kernels::host_contacts({.touch = near.touch.data(),
-                          .n = n,
-                          .ni = near.i.data(),
-                          .nj = near.j.data(),
-                          .x = p_.x.data(),
-                          .z = p_.z.data(),
-                          .vx = p_.vx.data(),
-                          .vz = p_.vz.data(),
-                          .rs = 2.0 * rad_small_,
-                          .width = params_.width,
-                          .stiffness = c.stiffness,
-                          .damping = c.damping,
-                          .inv_mass = 1.0 / params_.species[0].mass,
-                          .inv_dmin = c.inv_dmin,
-                          .clip = params_.clip_tensile},
-                         contact_dv_[0].data(), contact_dv_[1].data(), contact_dv_[2].data(),
+  kernels::HostContactsIn in = host_contacts_in();
+  in.touch = near.touch.data();
+  in.n = n;
+  kernels::host_contacts(in, contact_dv_[0].data(), contact_dv_[1].data(), contact_dv_[2].data(),
                          kLedger ? contact_dv_[3].data() : nullptr);
   kernels::Worst w{worst, wi, wj};
   kernels::add_host_contacts(near.touch.data(), n, near.i.data(), near.j.data(), contact_dv_[0].data(),
@@ -205,6 +192,26 @@ void World::host_pair_loop(double& worst, Index& wi, Index& wj, double& diss) {
   worst = w.ratio;
   wi = w.i;
   wj = w.j;
+}
+
+// The host contacts' input over the small–small near list (touch and n left for the caller).
+kernels::HostContactsIn World::host_contacts_in() const {
+  const PairCoeffs& c = params_.pair[0];
+  return {.touch = nullptr,
+          .n = 0,
+          .ni = near_[0].i.data(),
+          .nj = near_[0].j.data(),
+          .x = p_.x.data(),
+          .z = p_.z.data(),
+          .vx = p_.vx.data(),
+          .vz = p_.vz.data(),
+          .rs = 2.0 * rad_small_,
+          .width = params_.width,
+          .stiffness = c.stiffness,
+          .damping = c.damping,
+          .inv_mass = 1.0 / params_.species[0].mass,
+          .inv_dmin = c.inv_dmin,
+          .clip = params_.clip_tensile};
 }
 
 void World::large_pair_forces(double& worst, Index& wi, Index& wj, double& diss) {

@@ -81,7 +81,6 @@ World::TiledOut World::tiled_pass(const bool* pending_kick) {
   if (contact_dv_[0].size() < room)
     for (auto& v : contact_dv_) v.resize(room);
   const std::vector<std::size_t>& ready = kRefresh ? list_ready_ : nr.ready;
-  const PairCoeffs& c = params_.pair[0];
   const kernels::PairsIn pairs{.i = kRefresh ? pl.i.data() : nr.i.data(),
                                .j = kRefresh ? pl.j.data() : nr.j.data(),
                                .n = 0,
@@ -90,21 +89,7 @@ World::TiledOut World::tiled_pass(const bool* pending_kick) {
                                .radius = nullptr,
                                .rs = 2.0 * rad_small_,
                                .width = params_.width};
-  kernels::HostContactsIn contact{.touch = nullptr,
-                                  .n = 0,
-                                  .ni = nr.i.data(),
-                                  .nj = nr.j.data(),
-                                  .x = p_.x.data(),
-                                  .z = p_.z.data(),
-                                  .vx = p_.vx.data(),
-                                  .vz = p_.vz.data(),
-                                  .rs = 2.0 * rad_small_,
-                                  .width = params_.width,
-                                  .stiffness = c.stiffness,
-                                  .damping = c.damping,
-                                  .inv_mass = 1.0 / params_.species[0].mass,
-                                  .inv_dmin = c.inv_dmin,
-                                  .clip = params_.clip_tensile};
+  kernels::HostContactsIn contact = host_contacts_in();
   const double margin = near_margin();
   const auto& cand = nl_.floor_candidates();
   FloorSums fs{.worst = step_worst_, .wi = worst_i_, .wj = worst_j_};
@@ -116,22 +101,7 @@ World::TiledOut World::tiled_pass(const bool* pending_kick) {
   for (std::size_t tile = 0; tile < ready.size(); ++tile) {
     const Index b = static_cast<Index>(tile) * kTile, e = std::min(n, b + kTile);
     if (pending_kick) {
-      const kernels::SweepOut o = kernels::sweep({.x = p_.x.data() + b,
-                                                  .z = p_.z.data() + b,
-                                                  .vx = p_.vx.data() + b,
-                                                  .vz = p_.vz.data() + b,
-                                                  .ax = p_.ax.data() + b,
-                                                  .az = p_.az.data() + b,
-                                                  .x0 = check ? nl_.x0().data() + b : nullptr,
-                                                  .z0 = check ? nl_.z0().data() + b : nullptr,
-                                                  .n = e - b,
-                                                  .dt = params_.dt,
-                                                  .half_dt = half_dt_,
-                                                  .width = params_.width,
-                                                  .gravity = params_.gravity,
-                                                  .moved2 = 0.25 * params_.skin * params_.skin,
-                                                  .fast2 = near_speed_ * near_speed_,
-                                                  .pending_kick = *pending_kick});
+      const kernels::SweepOut o = kernels::sweep(sweep_in(b, e, *pending_kick, check));
       out.moved = out.moved || o.moved;
       out.fast = out.fast || o.fast;
     }

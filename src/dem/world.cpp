@@ -180,24 +180,29 @@ bool World::moved_past_skin() const {
   return false;
 }
 
+// The sweep's input for the particles [b, e); check: with the displacement check.
+kernels::SweepIn World::sweep_in(Index b, Index e, bool pending_kick, bool check) {
+  return {.x = p_.x.data() + b,
+          .z = p_.z.data() + b,
+          .vx = p_.vx.data() + b,
+          .vz = p_.vz.data() + b,
+          .ax = p_.ax.data() + b,
+          .az = p_.az.data() + b,
+          .x0 = check ? nl_.x0().data() + b : nullptr,
+          .z0 = check ? nl_.z0().data() + b : nullptr,
+          .n = e - b,
+          .dt = params_.dt,
+          .half_dt = half_dt_,
+          .width = params_.width,
+          .gravity = params_.gravity,
+          .moved2 = 0.25 * params_.skin * params_.skin,
+          .fast2 = near_speed_ * near_speed_,
+          .pending_kick = pending_kick};
+}
+
 bool World::kick_drift(bool pending_kick) {
   const bool check = moved_possible();
-  const kernels::SweepOut out = kernels::sweep({.x = p_.x.data(),
-                                                .z = p_.z.data(),
-                                                .vx = p_.vx.data(),
-                                                .vz = p_.vz.data(),
-                                                .ax = p_.ax.data(),
-                                                .az = p_.az.data(),
-                                                .x0 = check ? nl_.x0().data() : nullptr,
-                                                .z0 = check ? nl_.z0().data() : nullptr,
-                                                .n = p_.size(),
-                                                .dt = params_.dt,
-                                                .half_dt = half_dt_,
-                                                .width = params_.width,
-                                                .gravity = params_.gravity,
-                                                .moved2 = 0.25 * params_.skin * params_.skin,
-                                                .fast2 = near_speed_ * near_speed_,
-                                                .pending_kick = pending_kick});
+  const kernels::SweepOut out = kernels::sweep(sweep_in(0, p_.size(), pending_kick, check));
   if (out.fast) near_left_ = 0;  // the near lists' bound no longer holds
   return settle_drift(check, out);
 }

@@ -136,6 +136,8 @@ class World {
   };
 
   bool kick_drift(bool pending_kick);
+  kernels::SweepIn sweep_in(Index begin, Index end, bool pending_kick, bool check);
+  kernels::HostContactsIn host_contacts_in() const;
   bool moved_possible() const;
   bool moved_past_skin() const;
   bool settle_drift(bool checked, const kernels::SweepOut& out);
