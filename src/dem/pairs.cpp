@@ -50,44 +50,42 @@ void World::pair_forces() {
 // The touching pairs of this step, into near_[·].touch: from the near lists while their bound holds, else
 // from the Verlet lists (which also makes new near lists and a new bound).
 void World::find_pairs() {
-  const PairList* lists[2] = {&nl_.small_pairs(), &nl_.large_pairs()};
-  const double rs_small = 2.0 * rad_small_;
   if (near_left_ > 0 && near_on_) {
     --near_left_;
-    for (int l = 0; l < 2; ++l) {
-      NearList& nr = near_[l];
-      const bool uniform = l == 0 && uniform_small_;
-      nr.touching = kernels::find_touching({.i = nr.i.data(),
-                                            .j = nr.j.data(),
-                                            .n = nr.size,
-                                            .x = p_.x.data(),
-                                            .z = p_.z.data(),
-                                            .radius = uniform ? nullptr : p_.radius.data(),
-                                            .rs = rs_small,
-                                            .width = params_.width},
-                                           nr.touch.data());
-    }
+    for (int l = 0; l < 2; ++l) touch_near(l);
     return;
   }
   ++near_refreshes_;
-  const double margin = near_margin();
-  for (int l = 0; l < 2; ++l) {
-    const PairList& pl = *lists[l];
-    NearList& nr = near_[l];
-    const bool uniform = l == 0 && uniform_small_;
-    nr.reserve(pl.size());
-    nr.size =
-        kernels::find_near({.i = pl.i.data(),
-                            .j = pl.j.data(),
-                            .n = pl.size(),
-                            .x = p_.x.data(),
-                            .z = p_.z.data(),
-                            .radius = uniform ? nullptr : p_.radius.data(),
-                            .rs = rs_small,
-                            .width = params_.width},
-                           margin, nr.i.data(), nr.j.data(), nr.q.data(), nr.touch.data(), &nr.touching);
-  }
+  for (int l = 0; l < 2; ++l) refresh_near(l);
   set_near_bound(max_speed2(0, p_.size()));
+}
+
+// The positions and radii a pass over list l reads (the small–small list of one species needs no radii).
+kernels::PairsIn World::pairs_in(int l, const Index* i, const Index* j, std::size_t n) const {
+  const bool uniform = l == 0 && uniform_small_;
+  return {.i = i,
+          .j = j,
+          .n = n,
+          .x = p_.x.data(),
+          .z = p_.z.data(),
+          .radius = uniform ? nullptr : p_.radius.data(),
+          .rs = 2.0 * rad_small_,
+          .width = params_.width};
+}
+
+// Near list l: the pairs touching now.
+void World::touch_near(int l) {
+  NearList& nr = near_[l];
+  nr.touching = kernels::find_touching(pairs_in(l, nr.i.data(), nr.j.data(), nr.size), nr.touch.data());
+}
+
+// Near list l made afresh from its Verlet list, with the pairs touching now.
+void World::refresh_near(int l) {
+  const PairList& pl = l == 0 ? nl_.small_pairs() : nl_.large_pairs();
+  NearList& nr = near_[l];
+  nr.reserve(pl.size());
+  nr.size = kernels::find_near(pairs_in(l, pl.i.data(), pl.j.data(), pl.size()), near_margin(), nr.i.data(),
+                               nr.j.data(), nr.q.data(), nr.touch.data(), &nr.touching);
 }
 
 double World::max_speed2(Index b, Index e) const {

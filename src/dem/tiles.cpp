@@ -81,14 +81,8 @@ World::TiledOut World::tiled_pass(const bool* pending_kick) {
   if (contact_dv_[0].size() < room)
     for (auto& v : contact_dv_) v.resize(room);
   const std::vector<std::size_t>& ready = kRefresh ? list_ready_ : nr.ready;
-  const kernels::PairsIn pairs{.i = kRefresh ? pl.i.data() : nr.i.data(),
-                               .j = kRefresh ? pl.j.data() : nr.j.data(),
-                               .n = 0,
-                               .x = p_.x.data(),
-                               .z = p_.z.data(),
-                               .radius = nullptr,
-                               .rs = 2.0 * rad_small_,
-                               .width = params_.width};
+  const kernels::PairsIn pairs =
+      kRefresh ? pairs_in(0, pl.i.data(), pl.j.data(), 0) : pairs_in(0, nr.i.data(), nr.j.data(), 0);
   kernels::HostContactsIn contact = host_contacts_in();
   const double margin = near_margin();
   const auto& cand = nl_.floor_candidates();
@@ -145,32 +139,11 @@ World::TiledOut World::tiled_pass(const bool* pending_kick) {
   if constexpr (kRefresh) {
     ++near_refreshes_;
     nr.size = m;
-    NearList& nl = near_[1];
-    const PairList& ll = nl_.large_pairs();
-    nl.reserve(ll.size());
-    nl.size =
-        kernels::find_near({.i = ll.i.data(),
-                            .j = ll.j.data(),
-                            .n = ll.size(),
-                            .x = p_.x.data(),
-                            .z = p_.z.data(),
-                            .radius = p_.radius.data(),
-                            .rs = 2.0 * rad_small_,
-                            .width = params_.width},
-                           margin, nl.i.data(), nl.j.data(), nl.q.data(), nl.touch.data(), &nl.touching);
+    refresh_near(1);
     set_near_bound(v2);
   } else {
     --near_left_;  // one step of the near lists' bound, as find_pairs takes it
-    NearList& nl = near_[1];
-    nl.touching = kernels::find_touching({.i = nl.i.data(),
-                                          .j = nl.j.data(),
-                                          .n = nl.size,
-                                          .x = p_.x.data(),
-                                          .z = p_.z.data(),
-                                          .radius = p_.radius.data(),
-                                          .rs = 2.0 * rad_small_,
-                                          .width = params_.width},
-                                         nl.touch.data());
+    touch_near(1);
   }
   nr.touching = t;
   double worst = step_worst_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <sstream>
 
@@ -434,9 +435,11 @@ double World::energy() const {
 std::size_t World::bytes() const {
   std::size_t b = nl_.bytes() + p_.species.capacity() + impulse_x_.capacity() * sizeof(double) +
                   (id_.capacity() + sort_src_.capacity()) * sizeof(Index) +
-                  sort_tmp_.capacity() * sizeof(double) + sort_cells_.bytes();
-  for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az, &p_.radius, &p_.inv_mass, &p_.mass})
-    b += v->capacity() * sizeof(double);
+                  sort_tmp_.capacity() * sizeof(double) + sort_cells_.bytes() + export_.species.capacity();
+  const std::initializer_list<const std::vector<double>*> arrays = {
+      &p_.x,    &p_.z,      &p_.vx,     &p_.vz,      &p_.ax,      &p_.az,          &p_.radius,   &p_.inv_mass,
+      &p_.mass, &export_.x, &export_.z, &export_.vx, &export_.vz, &export_.radius, &export_.mass};
+  for (const std::vector<double>* v : arrays) b += v->capacity() * sizeof(double);
   for (const NearList& l : near_)
     b += (l.i.capacity() + l.j.capacity()) * sizeof(Index) + (l.q.capacity() + l.touch.capacity()) * 4;
   for (const auto& v : contact_dv_) b += v.capacity() * sizeof(double);

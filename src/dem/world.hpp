@@ -174,6 +174,9 @@ class World {
   template <bool kLedger, bool kImpulse>
   void pair_forces();
   void find_pairs();
+  kernels::PairsIn pairs_in(int l, const Index* i, const Index* j, std::size_t n) const;
+  void touch_near(int l);
+  void refresh_near(int l);
   template <bool kLedger, bool kImpulse>
   void pair_loop(const PairList& l, const NearList& near, double& worst, Index& wi, Index& wj, double& diss);
   template <bool kLedger>
