@@ -225,9 +225,12 @@ dem::World prepared_world(const pipeline::Resolved& r, const ThroughputOptions& 
 }
 
 // This bed against the paper's (the default scene), in alternating stretches of about equal CPU time so that
-// the machine's drifts hit both alike: ns per particle-step of each.
+// the machine's drifts hit both alike: ns per particle-step of each over all rounds, of each one's fastest
+// round (the estimate least touched by other work on a shared machine), and the spread of the rounds' ratios.
 struct AgainstPaper {
   double ns = 0, paper_ns = 0;
+  double best_ns = INFINITY, best_paper_ns = INFINITY;
+  double ratio_lo = INFINITY, ratio_hi = 0;  // of single rounds
   Index paper_particles = 0;
 };
 
@@ -239,17 +242,24 @@ AgainstPaper against_paper(dem::World& w, const ThroughputOptions& o, std::int64
   const int rounds = 8;
   const std::int64_t chunk = std::max<std::int64_t>(500, steps / rounds);
   const auto paper_chunk = static_cast<std::int64_t>(static_cast<double>(chunk) * n / np);
-  double el = 0, el_paper = 0;
+  const double ps = static_cast<double>(chunk) * n, paper_ps = static_cast<double>(paper_chunk) * np;
+  AgainstPaper a;
+  a.paper_particles = paper.particles().size();
   for (int k = 0; k < rounds; ++k) {
     auto t0 = Clock::now();
     run_batches(w, chunk);
-    el += seconds_since(t0);
+    const double ns = seconds_since(t0) / ps * 1e9;
     t0 = Clock::now();
     run_batches(paper, paper_chunk);
-    el_paper += seconds_since(t0);
+    const double paper_ns = seconds_since(t0) / paper_ps * 1e9;
+    a.ns += ns / rounds;
+    a.paper_ns += paper_ns / rounds;
+    a.best_ns = std::min(a.best_ns, ns);
+    a.best_paper_ns = std::min(a.best_paper_ns, paper_ns);
+    a.ratio_lo = std::min(a.ratio_lo, ns / paper_ns);
+    a.ratio_hi = std::max(a.ratio_hi, ns / paper_ns);
   }
-  return {el / (static_cast<double>(chunk) * rounds * n) * 1e9,
-          el_paper / (static_cast<double>(paper_chunk) * rounds * np) * 1e9, paper.particles().size()};
+  return a;
 }
 
 }  // namespace
@@ -280,9 +290,17 @@ int bench_throughput(const ThroughputOptions& o) {
     steps = std::max<std::int64_t>(2000, static_cast<std::int64_t>(o.seconds / (seconds_since(t0) / 2000)));
   }
   const std::int64_t builds0 = w.neighbors().builds(), near0 = w.near_refreshes();
+  const std::int64_t tiled0 = w.tiled_steps(), redone0 = w.tiled_redone();
+  const std::int64_t seg0 = w.near_segment_steps(), segr0 = w.near_segment_refreshes();
   const auto t0 = Clock::now();
   run_batches(w, steps);
   const double el = seconds_since(t0);
+  const auto tiled = static_cast<double>(w.tiled_steps() - tiled0);
+  const auto redone = static_cast<double>(w.tiled_redone() - redone0);
+  // Tiled, each tile's segment of the near list is remade on its own bound: steps per remake, on average.
+  const double segment_every =
+      static_cast<double>(w.near_segment_steps() - seg0) /
+      static_cast<double>(std::max<std::int64_t>(1, w.near_segment_refreshes() - segr0));
   const double near_every =
       static_cast<double>(steps) / std::max<std::int64_t>(1, w.near_refreshes() - near0);
   const double ns = el / (static_cast<double>(steps) * n) * 1e9;
@@ -304,6 +322,9 @@ int bench_throughput(const ThroughputOptions& o) {
                       {"list_pairs_per_particle", pairs},
                       {"steps_per_rebuild", rebuild_every},
                       {"near_pairs_per_particle", near_pairs},
+                      {"tiled_step_fraction", tiled / static_cast<double>(steps)},
+                      {"tiled_redone_fraction", redone / static_cast<double>(steps)},
+                      {"steps_per_near_segment_refresh", segment_every},
                       {"steps_per_near_refresh", near_every},
                       {"kernel_path", k::isa_name(k::current_isa())},
                       {"world_bytes_per_particle", static_cast<double>(w.bytes()) / n},
@@ -327,7 +348,12 @@ int bench_throughput(const ThroughputOptions& o) {
     j["against_paper"] = {{"ns_per_particle_step", ap.ns},
                           {"paper_ns_per_particle_step", ap.paper_ns},
                           {"paper_particles", ap.paper_particles},
-                          {"ratio", ap.ns / ap.paper_ns}};
+                          {"ratio", ap.ns / ap.paper_ns},
+                          {"best_round_ns_per_particle_step", ap.best_ns},
+                          {"best_round_paper_ns_per_particle_step", ap.best_paper_ns},
+                          {"ratio_of_best_rounds", ap.best_ns / ap.best_paper_ns},
+                          {"round_ratio_min", ap.ratio_lo},
+                          {"round_ratio_max", ap.ratio_hi}};
   }
   std::vector<PathCost> pc;
   if (o.paths) {
@@ -345,6 +371,13 @@ int bench_throughput(const ThroughputOptions& o) {
         "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; one rebuild every %.0f steps, "
         "one near refresh every %.1f\n",
         cpp, pairs, near_pairs, rebuild_every, near_every);
+    if (tiled > 0)
+      std::printf(
+          "  %.1f %% of steps tiled, %.2f %% redone staged (a rebuild found by the sweep); each tile's "
+          "segment "
+          "of the near list remade every %.1f steps\n",
+          100.0 * tiled / static_cast<double>(steps), 100.0 * redone / static_cast<double>(steps),
+          segment_every);
     std::printf(
         "  kernel path %s; memory %.0f bytes per particle in the World, process peak RSS / particles %.0f "
         "bytes\n",
@@ -358,8 +391,11 @@ int bench_throughput(const ThroughputOptions& o) {
           static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
           100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
     if (o.against_paper)
-      std::printf("  against the paper's bed (%d particles), alternating: %.2f ns vs %.2f ns → %.2f×\n",
-                  static_cast<int>(ap.paper_particles), ap.ns, ap.paper_ns, ap.ns / ap.paper_ns);
+      std::printf(
+          "  against the paper's bed (%d particles), alternating: %.2f ns vs %.2f ns → %.2f×; fastest rounds "
+          "%.2f vs %.2f ns → %.2f×; single rounds %.2f–%.2f×\n",
+          static_cast<int>(ap.paper_particles), ap.ns, ap.paper_ns, ap.ns / ap.paper_ns, ap.best_ns,
+          ap.best_paper_ns, ap.best_ns / ap.best_paper_ns, ap.ratio_lo, ap.ratio_hi);
     if (o.paths) {
       std::printf("  paths, alternating on the same bed:");
       for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);

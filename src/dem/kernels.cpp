@@ -1,6 +1,8 @@
 #include "dem/kernels.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "core/error.hpp"
 #include "dem/contact.hpp"
@@ -19,13 +21,16 @@ namespace {
 // loops. The 'any' flags are kept as doubles set by a select (a reduction GCC vectorises even for SSE2; a
 // count would be a serial floating-point sum). The arrays are restrict parameters: GCC honours restrict there
 // (also once inlined), not on locals copied from a struct.
-template <bool kPending, bool kMoved>
+template <bool kPending, bool kMoved, bool kSpeed>
 VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double* __restrict vx,
                               double* __restrict vz, double* __restrict ax, double* __restrict az,
                               const double* __restrict x0, const double* __restrict z0, const Index n,
                               const double dt, const double h, const double w, const double g,
                               const double moved2, const double fast2) {
   double moved = 0, fast = 0;
+  // The largest v² as the bits of |v²| (an integer maximum vectorises, a floating-point one would need
+  // -ffinite-math-only): non-negative doubles order as their bit patterns, and a NaN comes out largest.
+  std::int64_t speed2 = 0;
   for (Index i = 0; i < n; ++i) {
     const double axi = ax[i], azi = az[i];
     double vxi = vx[i], vzi = vz[i];
@@ -50,9 +55,14 @@ VB_INLINE SweepOut sweep_impl(double* __restrict x, double* __restrict z, double
       const double dz = zi - z0[i];
       moved = !(dx * dx + dz * dz <= moved2) ? 1.0 : moved;  // NaN counts: the rebuild's guard stops the run
     }
-    fast = !(vxi * vxi + vzi * vzi <= fast2) ? 1.0 : fast;
+    const double v2 = vxi * vxi + vzi * vzi;
+    fast = !(v2 <= fast2) ? 1.0 : fast;
+    if constexpr (kSpeed) {
+      const std::int64_t b = std::bit_cast<std::int64_t>(v2) & 0x7fffffffffffffff;
+      speed2 = b > speed2 ? b : speed2;
+    }
   }
-  return {moved != 0.0, fast != 0.0};
+  return {moved != 0.0, fast != 0.0, std::bit_cast<double>(speed2)};
 }
 
 // Minimum-image squared distance of pair k and its radius sum. |dx| of the minimum image is min(|dx|, W −
@@ -169,11 +179,15 @@ void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* n
 namespace {
 // The entry points' bodies, compiled once per instruction set below.
 VB_INLINE SweepOut sweep_entry(const SweepIn& in) {
-#define VB_SWEEP(P, M)                                                                                      \
-  sweep_impl<P, M>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt, in.half_dt, in.width, \
-                   in.gravity, in.moved2, in.fast2)
-  if (in.x0) return in.pending_kick ? VB_SWEEP(true, true) : VB_SWEEP(false, true);
-  return in.pending_kick ? VB_SWEEP(true, false) : VB_SWEEP(false, false);
+#define VB_SWEEP(P, M, S)                                                                            \
+  sweep_impl<P, M, S>(in.x, in.z, in.vx, in.vz, in.ax, in.az, in.x0, in.z0, in.n, in.dt, in.half_dt, \
+                      in.width, in.gravity, in.moved2, in.fast2)
+  if (in.speed) {
+    if (in.x0) return in.pending_kick ? VB_SWEEP(true, true, true) : VB_SWEEP(false, true, true);
+    return in.pending_kick ? VB_SWEEP(true, false, true) : VB_SWEEP(false, false, true);
+  }
+  if (in.x0) return in.pending_kick ? VB_SWEEP(true, true, false) : VB_SWEEP(false, true, false);
+  return in.pending_kick ? VB_SWEEP(true, false, false) : VB_SWEEP(false, false, false);
 #undef VB_SWEEP
 }
 

@@ -34,11 +34,13 @@ struct SweepIn {
   double moved2;  // m², (skin/2)²: a particle farther than this from its build position needs a rebuild
   double fast2;   // m²/s², a particle faster than this ends the near list's bound
   bool pending_kick = false;  // first the previous step's second half kick, v += ½ dt a
+  bool speed = false;         // also the largest half-step speed (SweepOut::speed2)
 };
 
 struct SweepOut {
   bool moved = false;  // some particle moved more than skin/2 since the build (or is not finite)
   bool fast = false;   // some particle's half-step speed exceeds √fast2 (or is not finite)
+  double speed2 = 0;   // m²/s², with SweepIn::speed: the largest half-step v² (NaN when one is not finite)
 };
 
 // Every particle: [the previous step's second half kick,] half kick, drift, periodic wrap, forces reset to

@@ -50,13 +50,14 @@ void World::pair_forces() {
 // The touching pairs of this step, into near_[·].touch: from the near lists while their bound holds, else
 // from the Verlet lists (which also makes new near lists and a new bound).
 void World::find_pairs() {
-  if (near_left_ > 0 && near_on_) {
+  if (near_left_ > 0 && near_on_ && !seg_.on) {
     --near_left_;
     for (int l = 0; l < 2; ++l) touch_near(l);
     return;
   }
   ++near_refreshes_;
   for (int l = 0; l < 2; ++l) refresh_near(l);
+  seg_.on = false;
   set_near_bound(max_speed2(0, p_.size()));
 }
 
@@ -97,16 +98,24 @@ double World::max_speed2(Index b, Index e) const {
 
 // The bound: the fastest particle now (v2, its squared half-step speed, as the sweep checks it), with room to
 // speed up.
-void World::set_near_bound(double v2) {
-  index_near_tiles();
+World::NearBound World::near_bound(double v2) const {
   const double margin = kNearMargin * params_.skin;
-  near_speed_ = kNearSpeedFactor * std::sqrt(v2);
+  NearBound b;
+  b.speed = kNearSpeedFactor * std::sqrt(v2);
   // Steps the lists stay valid (0.999: room for the rounding of the positions); an unbounded or non-finite
   // speed gives 0, a refresh at every step.
-  const double steps = 0.999 * margin / (2.0 * near_speed_ * params_.dt);
-  near_left_ =
-      steps >= 1 ? static_cast<std::int64_t>(std::min(steps, static_cast<double>(kNearMaxSteps))) : 0;
-  if (!(near_speed_ < INFINITY)) near_left_ = 0;
+  const double steps = 0.999 * margin / (2.0 * b.speed * params_.dt);
+  b.steps = steps >= 1 ? static_cast<std::int64_t>(std::min(steps, static_cast<double>(kNearMaxSteps))) : 0;
+  if (!(b.speed < INFINITY)) b.steps = 0;
+  return b;
+}
+
+// The near lists of the staged step (and the large particles' list of the tiled one) share one bound, which
+// is also the sweep's speed check.
+void World::set_near_bound(double v2) {
+  const NearBound b = near_bound(v2);
+  near_speed_ = b.speed;
+  near_left_ = b.steps;
 }
 
 double World::near_margin() const {

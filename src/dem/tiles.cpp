@@ -4,18 +4,25 @@
 // bed whose state outgrows the cache reads it from memory several times a step: a bed of 10⁵ disks cost
 // twice as much per particle-step as the paper's 10³. Tiled, the sweep runs a tile ahead and the other stages
 // follow it while the tile is still in cache: after tile c is swept come the floor forces of its particles
-// and the prefix of the pair list (the near list, or at a refresh the Verlet list it is made from) whose
-// pairs refer only to tiles ≤ c. A bed this large is kept sorted by cell (World::sort_by_cell), so that
-// prefix trails the sweep by about two rows of cells.
+// and segment c of the pair list, the pairs after tile c − 1's prefix whose pairs refer only to tiles ≤ c. A
+// bed this large is kept sorted by cell (World::sort_by_cell), so that prefix trails the sweep by about two
+// rows of cells.
+//
+// The near list is kept per segment. Staged, one bound (the fastest particle of the bed) decides when the
+// whole near list is made afresh; in a bed of 10⁵ disks the fastest one is faster than in the paper's 10³,
+// so the whole list was remade every 6 steps instead of every 8. Here each segment has its own bound, from
+// the fastest particle of the tiles its pairs refer to (all swept before it), is remade from its stretch of
+// the Verlet list when that bound runs out or a particle of those tiles outgrows it, and is stored at its
+// Verlet positions. A near list only decides which pairs are tested; the touching ones come out the same in
+// the same order, whatever the bounds. The large particles' pairs reach the whole bed and keep one bound.
 //
 // It is the same step, bit for bit. Every particle still gets its sweep first, then its floor force, then
 // its pair forces in list order, then those with the large particles (done after all tiles); the overlap
 // guard keeps the floor's worst and the pairs' worst apart and combines them as the staged order would (the
-// floor's first, a pair's only when strictly larger); running sums continue across tiles, and the near-list
-// bound takes the largest speed of all tiles. The sweep's two checks (a particle moved past skin/2, or is
-// faster than the near lists' bound) are only known once every tile is swept: when one fires that the step
-// must act on, the forces computed so far are dropped — a set back to gravity, nothing committed — and the
-// step goes on from stage 2 as the staged one does.
+// floor's first, a pair's only when strictly larger); running sums continue across tiles. The sweep's
+// displacement check is only known once every tile is swept: when it finds a rebuild due, the forces
+// computed so far are dropped — a set back to gravity, nothing committed — and the step goes on from stage 2
+// as the staged one does.
 #include <algorithm>
 
 #include "dem/kernels.hpp"
@@ -32,18 +39,24 @@ std::size_t tile_count(Index n) {
   return static_cast<std::size_t>((n + kTile - 1) / kTile);
 }
 
-// Per tile c, how many pairs of the list (a prefix) refer only to particles of tiles ≤ c. The largest index
-// seen so far only grows, so tile c's prefix ends at the first pair that reaches past it.
-void ready_by_tile(const Index* i, const Index* j, std::size_t pairs, Index n,
-                   std::vector<std::size_t>& ready) {
+// Per tile c, how many pairs of the list (a prefix) refer only to particles of tiles ≤ c; and per segment c
+// (the pairs between the prefixes of tiles c − 1 and c) the lowest tile its pairs refer to. The largest index
+// seen so far only grows, so tile c's prefix ends at the first pair that reaches past it, and a pair is in
+// the segment of the tile its prefix's reach has got to.
+void segment_tiles(const Index* i, const Index* j, std::size_t pairs, Index n,
+                   std::vector<std::size_t>& ready, std::vector<std::uint32_t>& low) {
   const std::size_t tiles = tile_count(n);
   ready.resize(tiles);
+  low.resize(tiles);
+  for (std::size_t c = 0; c < tiles; ++c) low[c] = static_cast<std::uint32_t>(c);
   Index reach = 0;
   std::size_t c = 0;
   for (std::size_t q = 0; q < pairs; ++q) {
-    reach = std::max({reach, i[q], j[q]});
+    const Index a = std::min(i[q], j[q]), b = std::max(i[q], j[q]);
+    reach = std::max(reach, b);
     const auto t = static_cast<std::size_t>(reach / kTile);
     while (c < t) ready[c++] = q;
+    low[t] = std::min(low[t], static_cast<std::uint32_t>(a / kTile));
   }
   while (c < tiles) ready[c++] = pairs;
 }
@@ -51,75 +64,102 @@ void ready_by_tile(const Index* i, const Index* j, std::size_t pairs, Index n,
 
 bool World::tiled_usable() const {
   return tiles_on_ && near_on_ && uniform_small_ && !id_.empty() &&
-         (near_left_ > 0 ? near_[0].ready.size() : list_ready_.size()) == tile_count(p_.size());
+         list_ready_.size() == tile_count(p_.size());
 }
 
-void World::index_near_tiles() {
-  near_[0].ready.clear();
-  if (!id_.empty())
-    ready_by_tile(near_[0].i.data(), near_[0].j.data(), near_[0].size, p_.size(), near_[0].ready);
-}
-
+// After a build (or a load): the Verlet list's prefixes per tile, and every segment of the near list to be
+// made afresh.
 void World::index_list_tiles() {
   list_ready_.clear();
   const PairList& l = nl_.small_pairs();
-  if (!id_.empty()) ready_by_tile(l.i.data(), l.j.data(), l.size(), p_.size(), list_ready_);
+  if (!id_.empty()) segment_tiles(l.i.data(), l.j.data(), l.size(), p_.size(), list_ready_, seg_.low);
+  const std::size_t tiles = list_ready_.size();
+  seg_.count.assign(tiles, 0);
+  seg_.left.assign(tiles, 0);
+  seg_.bound2.assign(tiles, 0.0);
+  tile_speed2_.assign(tiles, 0.0);
 }
 
-// One pass over the tiles: [the sweep,] the floor, the small–small pairs of the near list (kRefresh: the near
-// list made afresh from the Verlet list), and, unless the sweep's checks say the step must be redone, the
-// rest committed: the large particles' pairs, the guard, the ledger, the near-list bound.
-template <bool kLedger, bool kRefresh>
-World::TiledOut World::tiled_pass(const bool* pending_kick) {
+// One pass over the tiles: [the sweep,] the floor, the small–small pairs of each tile's segment (from its
+// near list, or made afresh from the Verlet list when the segment's bound has run out or a particle of its
+// tiles has outgrown it), and, unless the sweep found a rebuild due (then true: the step must be redone), the
+// rest committed: the large particles' pairs, the guard, the ledger.
+template <bool kLedger>
+bool World::tiled_pass(const bool* pending_kick) {
   const Index n = p_.size();
   double zb, vb;
   floor_at(step_ + 1, zb, vb);
   NearList& nr = near_[0];
   const PairList& pl = nl_.small_pairs();
-  const std::size_t room = kRefresh ? pl.size() : nr.size;
-  if constexpr (kRefresh) nr.reserve(room);
-  if (contact_dv_[0].size() < room)
-    for (auto& v : contact_dv_) v.resize(room);
-  const std::vector<std::size_t>& ready = kRefresh ? list_ready_ : nr.ready;
-  const kernels::PairsIn pairs =
-      kRefresh ? pairs_in(0, pl.i.data(), pl.j.data(), 0) : pairs_in(0, nr.i.data(), nr.j.data(), 0);
+  nr.reserve(pl.size());
+  if (contact_dv_[0].size() < pl.size())
+    for (auto& v : contact_dv_) v.resize(pl.size());
+  if (!seg_.on) {  // the staged step made the near list last: every segment afresh
+    std::fill(seg_.left.begin(), seg_.left.end(), 0);
+    seg_.on = true;
+  }
+  const kernels::PairsIn verlet = pairs_in(0, pl.i.data(), pl.j.data(), 0);
+  const kernels::PairsIn near = pairs_in(0, nr.i.data(), nr.j.data(), 0);
   kernels::HostContactsIn contact = host_contacts_in();
   const double margin = near_margin();
   const auto& cand = nl_.floor_candidates();
   FloorSums fs{.worst = step_worst_, .wi = worst_i_, .wj = worst_j_};
   kernels::Worst pw{0.0, -1, -1};  // the pairs' worst, apart from the floor's
-  double diss = 0, v2 = 0;
-  TiledOut out;
+  double diss = 0;
+  bool moved = false, fast = false;
   const bool check = moved_possible();
-  std::size_t fc = 0, q = 0, m = 0, t = 0;  // floor candidates, list pairs, near pairs, touching pairs done
-  for (std::size_t tile = 0; tile < ready.size(); ++tile) {
+  std::size_t fc = 0, q = 0, t = 0, near_pairs = 0;  // floor candidates, list pairs, touching pairs done
+  for (std::size_t tile = 0; tile < list_ready_.size(); ++tile) {
     const Index b = static_cast<Index>(tile) * kTile, e = std::min(n, b + kTile);
     if (pending_kick) {
-      const kernels::SweepOut o = kernels::sweep(sweep_in(b, e, *pending_kick, check));
-      out.moved = out.moved || o.moved;
-      out.fast = out.fast || o.fast;
+      kernels::SweepIn in = sweep_in(b, e, *pending_kick, check);
+      in.speed = true;
+      const kernels::SweepOut o = kernels::sweep(in);
+      moved = moved || o.moved;
+      fast = fast || o.fast;
+      tile_speed2_[tile] = o.speed2;
+    } else {
+      tile_speed2_[tile] = max_speed2(b, e);
     }
-    if constexpr (kRefresh) v2 = std::max(v2, max_speed2(b, e));
     const std::size_t f0 = fc;
     while (fc < cand.size() && cand[fc] < e) ++fc;
     floor_range<kLedger>(cand.data() + f0, fc - f0, zb, vb, fs);
-    const std::size_t qe = ready[tile];
-    if (qe == q) continue;
-    kernels::PairsIn in = pairs;
-    in.i += q;
-    in.j += q;
-    in.n = qe - q;
-    std::size_t touching;
-    if constexpr (kRefresh) {
-      const std::size_t near = kernels::find_near(in, margin, nr.i.data() + m, nr.j.data() + m,
-                                                  nr.q.data() + m, nr.touch.data() + t, &touching);
-      for (std::size_t u = m; u < m + near; ++u) nr.q[u] += static_cast<std::uint32_t>(q);
-      for (std::size_t u = t; u < t + touching; ++u) nr.touch[u] += static_cast<std::uint32_t>(m);
-      m += near;
-    } else {
-      touching = kernels::find_touching(in, nr.touch.data() + t);
-      for (std::size_t u = t; u < t + touching; ++u) nr.touch[u] += static_cast<std::uint32_t>(q);
+    const std::size_t qe = list_ready_[tile];
+    std::size_t& count = seg_.count[tile];
+    if (qe == q) {
+      count = 0;
+      continue;
     }
+    // The segment's pairs refer to tiles low … tile, all swept: their fastest particle now. (A speed that is
+    // not finite ends the step in a rebuild, whose guard stops the run: the sweep's checks flag it.)
+    double v2 = 0;
+    for (std::size_t u = seg_.low[tile]; u <= tile; ++u) v2 = std::max(v2, tile_speed2_[u]);
+    std::size_t touching;
+    const bool outgrown = !(v2 <= seg_.bound2[tile]);
+    if (seg_.left[tile] == 0 || outgrown) {
+      if (seg_.left[tile] > 0) ++segment_outgrown_;
+      kernels::PairsIn in = verlet;
+      in.i += q;
+      in.j += q;
+      in.n = qe - q;
+      count = kernels::find_near(in, margin, nr.i.data() + q, nr.j.data() + q, nr.q.data() + q,
+                                 nr.touch.data() + t, &touching);
+      for (std::size_t u = q; u < q + count; ++u) nr.q[u] += static_cast<std::uint32_t>(q);
+      const NearBound nb = near_bound(v2);
+      seg_.bound2[tile] = nb.speed * nb.speed;
+      seg_.left[tile] = nb.steps;
+      ++segment_refreshes_;
+    } else {
+      kernels::PairsIn in = near;
+      in.i += q;
+      in.j += q;
+      in.n = count;
+      touching = kernels::find_touching(in, nr.touch.data() + t);
+      --seg_.left[tile];  // one step of the segment's bound, as find_pairs takes the lists'
+    }
+    ++segment_steps_;
+    for (std::size_t u = t; u < t + touching; ++u) nr.touch[u] += static_cast<std::uint32_t>(q);
+    near_pairs += count;
     contact.touch = nr.touch.data() + t;
     contact.n = touching;
     double* dv[4] = {contact_dv_[0].data() + t, contact_dv_[1].data() + t, contact_dv_[2].data() + t,
@@ -130,22 +170,25 @@ World::TiledOut World::tiled_pass(const bool* pending_kick) {
     t += touching;
     q = qe;
   }
-  if (pending_kick) out.moved = settle_drift(check, {out.moved, out.fast});
-  // A rebuild due, or (the near lists in use) their bound broken: this step's forces are not these.
-  if (out.moved || (!kRefresh && out.fast)) return out;
+  if (pending_kick) moved = settle_drift(check, {moved, fast});
+  if (moved) return true;  // a rebuild due: this step's forces are not these
   floor_z_ = zb;
   floor_vz_ = vb;
   commit_floor<kLedger>(fs);
-  if constexpr (kRefresh) {
+  nr.size = near_pairs;
+  nr.touching = t;
+  // The large particles' pairs reach anywhere in the bed: their near list keeps one bound, the fastest
+  // particle of all tiles.
+  if (near_left_ == 0 || fast) {
     ++near_refreshes_;
-    nr.size = m;
     refresh_near(1);
+    double v2 = 0;
+    for (const double s2 : tile_speed2_) v2 = std::max(v2, s2);
     set_near_bound(v2);
   } else {
-    --near_left_;  // one step of the near lists' bound, as find_pairs takes it
+    --near_left_;
     touch_near(1);
   }
-  nr.touching = t;
   double worst = step_worst_;
   Index wi = worst_i_, wj = worst_j_;
   if (pw.ratio > worst) {
@@ -158,24 +201,20 @@ World::TiledOut World::tiled_pass(const bool* pending_kick) {
   worst_i_ = wi;
   worst_j_ = wj;
   if constexpr (kLedger) ledger_.dissipated += params_.dt * diss;
-  return out;
+  return false;
 }
 
 template <bool kLedger>
 void World::tiled_step(bool pending_kick) {
   ++tiled_steps_;
-  const bool refresh = near_left_ == 0;
-  const TiledOut o =
-      refresh ? tiled_pass<kLedger, true>(&pending_kick) : tiled_pass<kLedger, false>(&pending_kick);
-  if (!o.moved && (refresh || !o.fast)) return;
+  if (!tiled_pass<kLedger>(&pending_kick)) return;
   // The staged step from stage 2 on, from the state the sweep left; its forces tiled again when they can be.
   ++tiled_redone_;
   std::fill(p_.ax.begin(), p_.ax.end(), 0.0);
   std::fill(p_.az.begin(), p_.az.end(), -params_.gravity);
-  if (o.fast) near_left_ = 0;
-  maybe_rebuild(o.moved);
-  if (tiled_usable() && near_left_ == 0)
-    tiled_pass<kLedger, true>(nullptr);
+  maybe_rebuild(true);
+  if (tiled_usable())
+    tiled_pass<kLedger>(nullptr);
   else
     compute_forces();
 }

@@ -443,6 +443,9 @@ std::size_t World::bytes() const {
   for (const NearList& l : near_)
     b += (l.i.capacity() + l.j.capacity()) * sizeof(Index) + (l.q.capacity() + l.touch.capacity()) * 4;
   for (const auto& v : contact_dv_) b += v.capacity() * sizeof(double);
+  b += list_ready_.capacity() * sizeof(std::size_t) + seg_.low.capacity() * 4 +
+       seg_.count.capacity() * sizeof(std::size_t) + seg_.left.capacity() * 8 +
+       (seg_.bound2.capacity() + tile_speed2_.capacity()) * sizeof(double);
   for (const auto& v : gear_) b += v.capacity() * sizeof(double);
   return b;
 }

@@ -97,6 +97,11 @@ class World {
   std::int64_t tiled_redone() const { return tiled_redone_; }
   // Times the near lists were refreshed from the Verlet list (diagnostics for bench throughput).
   std::int64_t near_refreshes() const { return near_refreshes_; }
+  // Tiled steps: the near list's segments used, those of them made afresh, and of those the ones remade
+  // before their bound ran out because a particle outgrew its speed (bench throughput, tests).
+  std::int64_t near_segment_steps() const { return segment_steps_; }
+  std::int64_t near_segment_refreshes() const { return segment_refreshes_; }
+  std::int64_t near_segment_outgrown() const { return segment_outgrown_; }
   std::size_t near_pairs() const { return near_[0].size + near_[1].size; }
   // Bytes the World holds (array capacities: particles, neighbour and near lists, cells, scratch).
   std::size_t bytes() const;
@@ -129,9 +134,6 @@ class World {
     std::vector<std::uint32_t> q;      // position in the Verlet list (pair type, impulse slot)
     std::vector<std::uint32_t> touch;  // positions in this list
     std::size_t size = 0, touching = 0;
-    // Tiled steps (dem/tiles.cpp): per tile of particles, how many of the list's pairs (a prefix) refer only
-    // to particles of that tile and those before it.
-    std::vector<std::size_t> ready;
     void reserve(std::size_t n);  // room for n pairs in i, j, q and touch
   };
 
@@ -159,15 +161,18 @@ class World {
   bool tiled_usable() const;
   template <bool kLedger>
   void tiled_step(bool pending_kick);
-  struct TiledOut {
-    bool moved = false, fast = false;
-  };
-  template <bool kLedger, bool kRefresh>
-  TiledOut tiled_pass(const bool* pending_kick);
-  void index_near_tiles();
+  template <bool kLedger>
+  bool tiled_pass(const bool* pending_kick);
   void index_list_tiles();
   void large_pair_forces(double& worst, Index& wi, Index& wj, double& diss);
   double max_speed2(Index begin, Index end) const;
+  // A near list's bound from the fastest particle now (v2, its squared half-step speed): the speed (m/s) no
+  // particle may exceed while it is used, and for how many steps.
+  struct NearBound {
+    double speed = 0;
+    std::int64_t steps = 0;
+  };
+  NearBound near_bound(double v2) const;
   void set_near_bound(double v2);
   double near_margin() const;
   void pair_forces();
@@ -215,8 +220,22 @@ class World {
   bool reset_impulse_ = false;
   // Gear5 only: scaled derivatives r_k = dt^k/k! d^k x/dt^k for k = 2..5, x then z (8 arrays).
   std::vector<double> gear_[8];
-  NearList near_[2];                     // small–small, then pairs with a large particle
-  std::vector<std::size_t> list_ready_;  // NearList::ready for the small–small Verlet list
+  NearList near_[2];  // small–small, then pairs with a large particle
+  // Tiled steps (dem/tiles.cpp): per tile of particles, how many of the small–small Verlet list's pairs (a
+  // prefix) refer only to particles of that tile and those before it.
+  std::vector<std::size_t> list_ready_;
+  // Tiled steps: the small–small near list in segments, one per tile (the Verlet pairs between the prefixes
+  // of tiles c − 1 and c, stored at their Verlet positions), each with its own speed bound from the particles
+  // its pairs refer to, so that one fast particle refreshes the pairs around it, not the whole bed's.
+  struct NearSegments {
+    std::vector<std::uint32_t> low;  // lowest tile a pair of the segment refers to
+    std::vector<std::size_t> count;  // near pairs of the segment
+    std::vector<std::int64_t> left;  // steps it stays valid while its tiles keep under the bound (0: refresh)
+    std::vector<double> bound2;      // m²/s², squared speed bound
+    bool on = false;                 // near_[0] is held in segments: the staged step makes it afresh
+  };
+  NearSegments seg_;
+  std::vector<double> tile_speed2_;    // m²/s², this step's largest half-step v² per tile
   std::vector<double> contact_dv_[4];  // host contacts of this step: Δv x, Δv z, overlap ratio, dissipation
   double drift_bound_ = INFINITY;      // m, bound on any particle's displacement since the last build
   double near_speed_ = 0;  // m/s, speed bound of the near lists (the fastest particle at the refresh, +25 %)
@@ -225,6 +244,7 @@ class World {
   bool near_on_ = true;
   bool tiles_on_ = true;
   std::int64_t tiled_steps_ = 0, tiled_redone_ = 0;
+  std::int64_t segment_steps_ = 0, segment_refreshes_ = 0, segment_outgrown_ = 0;
   bool uniform_small_ = false;
   double rad_small_ = 0;  // m
   double step_worst_ = 0;

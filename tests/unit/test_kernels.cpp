@@ -38,8 +38,13 @@ struct Trajectory {
   std::int64_t steps = 0, near_refreshes = 0;
 };
 
+// Tiled steps' counters (World::tiled_steps, tiled_redone, near_segment_refreshes, near_segment_outgrown).
+struct TileCounts {
+  std::int64_t tiled = 0, redone = 0, segment_refreshes = 0, outgrown = 0;
+};
+
 Trajectory run(bool near_lists, bool tiles = true, int hosts = 300, int steps = 40000,
-               std::int64_t* tiled = nullptr, std::int64_t* redone = nullptr) {
+               TileCounts* counts = nullptr) {
   dem::World w = test::make_world("[bed]\nhosts = " + std::to_string(hosts) +
                                   "\nwidth = " + std::to_string(0.04 * hosts / 300) +
                                   "\n[intruders]\ncount = 2\ndiameter = 0.005\n[drive]\ngamma = 6\n");
@@ -60,8 +65,8 @@ Trajectory run(bool near_lists, bool tiles = true, int hosts = 300, int steps = 
   t.hash = w.state_hash();
   t.ledger = w.ledger();
   t.steps = steps;
-  if (tiled) *tiled = w.tiled_steps();
-  if (redone) *redone = w.tiled_redone();
+  if (counts)
+    *counts = {w.tiled_steps(), w.tiled_redone(), w.near_segment_refreshes(), w.near_segment_outgrown()};
   t.near_refreshes = w.near_refreshes() - r0;
   return t;
 }
@@ -101,18 +106,21 @@ TEST(Kernels, NearListsLeaveTheTrajectoryBitIdentical) {
 }
 
 // A bed of 9000 disks is stepped a tile at a time (dem/tiles.cpp); the trajectory, ledger and impulse log are
-// those of the staged step, including the steps whose sweep finds a rebuild due or the near-list bound
-// broken.
+// those of the staged step, including the steps whose sweep finds a rebuild due and the segments of the near
+// list remade because a particle outgrew their bound.
 TEST(Kernels, TilesLeaveTheTrajectoryBitIdentical) {
-  std::int64_t tiled = 0, redone = 0, tiled_off = 0;
-  const Trajectory on = run(true, true, 9000, 4000, &tiled, &redone);
-  const Trajectory off = run(true, false, 9000, 4000, &tiled_off);
+  TileCounts c, c_off;
+  const Trajectory on = run(true, true, 9000, 4000, &c);
+  const Trajectory off = run(true, false, 9000, 4000, &c_off);
   expect_same(on, off, "tiles on vs off");
-  EXPECT_EQ(tiled_off, 0);
-  EXPECT_GT(tiled, on.steps) << "most steps of settling and drive must have been tiled";
-  EXPECT_GT(redone, 10) << "the sweep's checks must have sent steps back to the staged stages";
-  std::printf("tiled %lld of %lld steps, %lld redone staged\n", static_cast<long long>(tiled),
-              static_cast<long long>(on.steps * 3 / 2), static_cast<long long>(redone));
+  EXPECT_EQ(c_off.tiled, 0);
+  EXPECT_GT(c.tiled, on.steps) << "most steps of settling and drive must have been tiled";
+  EXPECT_GT(c.redone, 10) << "the sweep's checks must have sent steps back to the staged stages";
+  EXPECT_GT(c.outgrown, 0) << "particles must have outgrown segments' speed bounds";
+  std::printf("tiled %lld of %lld steps, %lld redone staged; %lld segment refreshes, %lld of them outgrown\n",
+              static_cast<long long>(c.tiled), static_cast<long long>(on.steps * 3 / 2),
+              static_cast<long long>(c.redone), static_cast<long long>(c.segment_refreshes),
+              static_cast<long long>(c.outgrown));
 }
 
 // The touching test at the seam and exactly at half the width agrees with the force loop's minimum image on
@@ -192,4 +200,42 @@ TEST(Kernels, BatchedStepsEqualSingleSteps) {
   ASSERT_GT(at_c, 0) << "the guard must trip";
   EXPECT_EQ(at_c, at_d);
   EXPECT_EQ(c.state_hash(), d.state_hash()) << "the batch must leave a complete state when a guard stops it";
+}
+
+// Rows of disks at rest, a little apart, fall onto the floor. Their speeds grow from nothing, so a segment's
+// bound (made at rest it would last 2^20 steps) is outgrown again and again before it runs out, and the
+// second row closes a gap wider than the near margin before any particle has moved the half skin that forces
+// a rebuild: a segment kept past its bound would miss those contacts. Tiled and staged give the same bits.
+TEST(Kernels, TiledNearSegmentsFollowParticlesThatSpeedUp) {
+  dem::WorldParams p = test::make_params("[bed]\nhosts = 8400\n[intruders]\ncount = 0\n");
+  const double r = p.species[0].radius, d = 2 * r, floor = -p.amplitude;
+  const int per_row = 2100, rows = 4;
+  p.width = per_row * 1.5 * d;
+  std::vector<dem::ParticleInit> init;
+  for (int row = 0; row < rows; ++row)
+    for (int k = 0; k < per_row; ++k)
+      init.push_back({.x = (k + 0.5) * 1.5 * d, .z = floor + r + p.skin / 4 + row * (d + 3 * p.skin / 16)});
+  auto fall = [&](bool tiles, TileCounts& c) {
+    dem::World w(p, init);
+    w.set_tiles(tiles);
+    double closest = INFINITY;  // m, of the first two rows' disks one above the other, the least distance
+    for (int chunk = 0; chunk < 80; ++chunk) {
+      w.steps(50);
+      const dem::Sample s = w.sample();
+      for (int k = 0; k < per_row; ++k) closest = std::min(closest, s.z[per_row + k] - s.z[k]);
+    }
+    EXPECT_LT(closest, d) << "the second row must have come down onto the first";
+    EXPECT_GT(closest, 0.9 * d) << "and not through it";
+    c = {w.tiled_steps(), w.tiled_redone(), w.near_segment_refreshes(), w.near_segment_outgrown()};
+    std::printf("closest %.4g d\n", closest / d);
+    return w.state_hash();
+  };
+  TileCounts on, off;
+  EXPECT_EQ(fall(true, on), fall(false, off));
+  EXPECT_EQ(off.tiled, 0);
+  EXPECT_GT(on.tiled, 3900);
+  EXPECT_GT(on.outgrown, 20) << "the falling rows must outgrow their segments' bounds";
+  std::printf("%lld segment refreshes, %lld of them outgrown, %lld steps redone staged\n",
+              static_cast<long long>(on.segment_refreshes), static_cast<long long>(on.outgrown),
+              static_cast<long long>(on.redone));
 }
