@@ -116,6 +116,13 @@ void run_batches(dem::World& w, std::int64_t steps) {
   }
 }
 
+// Steps rounded up to whole drive cycles when the bed is driven (it is at a cycle's start after the warm-up).
+std::int64_t whole_cycles(const dem::World& w, std::int64_t steps) {
+  if (!w.driving()) return steps;
+  const std::int64_t spc = w.params().steps_per_cycle();
+  return std::max<std::int64_t>(1, (steps + spc - 1) / spc) * spc;
+}
+
 // Bare stepping against stepping with every observer of the Fig 1–5 scenes attached (lab frame,
 // single-intruder frame on slot 0, two-intruder frame with its MD force, so the ledger and the intruder
 // impulse log are on), on the same World, in alternating stretches so that drifts of the machine's speed hit
@@ -141,7 +148,8 @@ ObserverCost observer_cost(dem::World& w, const scene::SceneDef& s, std::int64_t
   observed.add(pipeline::Trigger::measured_slices(), set);
   observed.add(pipeline::Trigger::measured_cycles(), ledger);
   const int rounds = 6;
-  const std::int64_t chunk = std::max<std::int64_t>(w.params().steps_per_cycle(), steps / rounds);
+  const std::int64_t chunk =
+      whole_cycles(w, std::max<std::int64_t>(w.params().steps_per_cycle(), steps / rounds));
   const auto n = static_cast<double>(w.particles().size());
   double bare = 0, obs = 0;
   for (int r = 0; r < rounds; ++r) {
@@ -158,8 +166,9 @@ ObserverCost observer_cost(dem::World& w, const scene::SceneDef& s, std::int64_t
   return {bare / ps * 1e9, obs / ps * 1e9, set.set().samples()};
 }
 
-// Each kernel path (dem/kernels.hpp), the near lists off, and one step per call (no fused kick), on the same
-// World in alternating stretches.
+// Each kernel path (dem/kernels.hpp), the near lists off, one step per call (no fused kick) and the tiles
+// off, on the same World in alternating stretches. Driven, a stretch is 1/V of a cycle for V variants and the
+// variants' order turns by one each round, so that over V rounds each variant covers every phase once.
 struct PathCost {
   std::string name;
   double ns = 0;  // per particle-step
@@ -183,11 +192,18 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
                        (v.fused ? "" : ", one step per call") + (v.tiles ? "" : ", tiles off"),
                    0});
   const k::Isa before = k::current_isa();
-  const int rounds = 6;
-  const std::int64_t chunk = std::max<std::int64_t>(2000, steps / rounds);
+  const auto nv = static_cast<std::int64_t>(variants.size());
+  int rounds = 6;
+  std::int64_t chunk = std::max<std::int64_t>(2000, steps / rounds);
+  if (w.driving()) {
+    const std::int64_t spc = w.params().steps_per_cycle();
+    chunk = std::max<std::int64_t>(1, spc / nv);
+    rounds = static_cast<int>(nv * std::max<std::int64_t>(1, steps / spc));
+  }
   const auto n = static_cast<double>(w.particles().size());
   for (int r = 0; r < rounds; ++r)
-    for (std::size_t v = 0; v < variants.size(); ++v) {
+    for (std::int64_t u = 0; u < nv; ++u) {
+      const auto v = static_cast<std::size_t>((u + r) % nv);
       k::use_isa(variants[v].isa);
       w.set_near_lists(variants[v].near);
       w.set_tiles(variants[v].tiles);
@@ -227,6 +243,8 @@ dem::World prepared_world(const pipeline::Resolved& r, const ThroughputOptions& 
 // This bed against the paper's (the default scene), in alternating stretches of about equal CPU time so that
 // the machine's drifts hit both alike: ns per particle-step of each over all rounds, of each one's fastest
 // round (the estimate least touched by other work on a shared machine), and the spread of the rounds' ratios.
+// A vibrated bed's cost follows the phase (contacts come with the impact), so each round of the wide bed is
+// whole cycles, and the paper's bed, stepped as many particle-steps, covers a hundred times as many.
 struct AgainstPaper {
   double ns = 0, paper_ns = 0;
   double best_ns = INFINITY, best_paper_ns = INFINITY;
@@ -240,7 +258,7 @@ AgainstPaper against_paper(dem::World& w, const ThroughputOptions& o, std::int64
   const double n = static_cast<double>(w.particles().size()),
                np = static_cast<double>(paper.particles().size());
   const int rounds = 8;
-  const std::int64_t chunk = std::max<std::int64_t>(500, steps / rounds);
+  const std::int64_t chunk = whole_cycles(w, std::max<std::int64_t>(500, steps / rounds));
   const auto paper_chunk = static_cast<std::int64_t>(static_cast<double>(chunk) * n / np);
   const double ps = static_cast<double>(chunk) * n, paper_ps = static_cast<double>(paper_chunk) * np;
   AgainstPaper a;
@@ -288,7 +306,10 @@ int bench_throughput(const ThroughputOptions& o) {
     const auto t0 = Clock::now();
     run_batches(w, 2000);
     steps = std::max<std::int64_t>(2000, static_cast<std::int64_t>(o.seconds / (seconds_since(t0) / 2000)));
+    run_batches(w, whole_cycles(w, 2000) - 2000);  // back at a cycle's start
   }
+  // The vibrated bed's cost follows the phase: whole cycles are timed.
+  steps = whole_cycles(w, steps);
   const std::int64_t builds0 = w.neighbors().builds(), near0 = w.near_refreshes();
   const std::int64_t tiled0 = w.tiled_steps(), redone0 = w.tiled_redone();
   const std::int64_t seg0 = w.near_segment_steps(), segr0 = w.near_segment_refreshes();
