@@ -91,8 +91,8 @@ class World {
   }
   // Tiles off: every step runs its stages one after the other over the whole bed (same bits; tests, bench).
   void set_tiles(bool on) { tiles_on_ = on; }
-  // Steps done a tile at a time, and of those the ones whose forces were redone staged (a rebuild or a
-  // broken near-list bound found by the sweep).
+  // Steps done a tile at a time, and of those the ones whose forces were redone staged (a rebuild found by
+  // the sweep).
   std::int64_t tiled_steps() const { return tiled_steps_; }
   std::int64_t tiled_redone() const { return tiled_redone_; }
   // Times the near lists were refreshed from the Verlet list (diagnostics for bench throughput).
