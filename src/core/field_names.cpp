@@ -40,6 +40,13 @@ const std::vector<std::string>& quantities() {
   return q;
 }
 
+std::string map_quantity(const MapName& m) {
+  std::string q;
+  if (m.delta) q += 'd';
+  q += m.quantity;
+  return q;
+}
+
 std::string map_name(const std::string& quantity, int intruders, int bin) {
   std::string n = quantity + std::to_string(intruders);
   if (bin >= 0) n += "_b" + std::to_string(bin);

@@ -27,6 +27,8 @@ MapName parse_map(const std::string& name);
 const std::vector<std::string>& quantities();
 // "dk2_b3" from its parts (bin < 0: no bin suffix).
 std::string map_name(const std::string& quantity, int intruders, int bin = -1);
+// A parsed map's quantity as map_name takes it: "k", or "dk" for a difference map.
+std::string map_quantity(const MapName& m);
 
 // What an output that names `field` needs: the frame it is measured in, the reference, the MD force's impulse
 // log. `intruders` < 0: not a field an output can name.

@@ -9,7 +9,7 @@ namespace vb::pipeline {
 std::string figure_field(const render::FieldSet& run, const scene::FigureSpec& f) {
   const fields::MapName m = fields::parse_map(f.field);
   if (f.field == "force" || m.intruders != 2 || m.bin >= 0) return f.field;
-  if (f.bin >= 0) return fields::map_name((m.delta ? "d" : "") + std::string(1, m.quantity), 2, f.bin);
+  if (f.bin >= 0) return fields::map_name(fields::map_quantity(m), 2, f.bin);
   std::vector<int> have;
   for (const auto& n : run.names()) {
     const fields::MapName x = fields::parse_map(n);
@@ -21,7 +21,7 @@ std::string figure_field(const render::FieldSet& run, const scene::FigureSpec& f
     throw Error("figure field = '" + f.field +
                 "': the run has no separation bin with maps (every phase slice "
                 "needs samples): run longer (--seconds) or raise stats.max_separation");
-  return fields::map_name((m.delta ? "d" : "") + std::string(1, m.quantity), 2, bin);
+  return fields::map_name(fields::map_quantity(m), 2, bin);
 }
 
 io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::FigureSpec& f,

@@ -50,8 +50,7 @@ std::vector<int> bins_of(const render::FieldSet& fs, const std::string& q) {
   std::vector<int> b;
   for (const auto& n : fs.names()) {
     const fields::MapName m = fields::parse_map(n);
-    if (m.known && m.intruders == 2 && m.bin >= 0 && (m.delta ? "d" : "") + std::string(1, m.quantity) == q)
-      b.push_back(m.bin);
+    if (m.known && m.intruders == 2 && m.bin >= 0 && fields::map_quantity(m) == q) b.push_back(m.bin);
   }
   return b;
 }
@@ -122,7 +121,7 @@ const Field* MovieSink::choose_map(const render::FieldSet& fs, const dem::Sample
   const fields::MapName m = fields::parse_map(job_.spec.underlay);
   if (m.intruders != 2 || m.bin >= 0) return fs.find(job_.spec.underlay);
   // The bin of the frame's separation, or the nearest bin with a map.
-  const std::string q = (m.delta ? "d" : "") + std::string(1, m.quantity);
+  const std::string q = fields::map_quantity(m);
   const int want = std::isfinite(in.separation)
                        ? static_cast<int>(std::floor(in.separation / scene_.intruder_diameter))
                        : fields::kDefaultBin;
@@ -138,7 +137,7 @@ void MovieSink::fix_limits(const render::FieldSet& fs) {
   if (m.intruders == 2 && m.bin < 0) {
     // The bins the intruders spend their time in: a rarely visited bin's map is mostly noise, and its
     // extremes would set a scale that washes out the others.
-    const std::string q = (m.delta ? "d" : "") + std::string(1, m.quantity);
+    const std::string q = fields::map_quantity(m);
     double most = 0;
     for (int b : bins_of(fs, q)) most = std::max(most, fs.find(fields::map_name(q, 2, b))->samples);
     for (int b : bins_of(fs, q))

@@ -66,8 +66,8 @@ int serve_command(const ServeOptions& o) {
     const std::string dir = o.out.empty() ? "out/" + s.name : o.out;
     // The Δ maps need a no-intruder reference: the one `vibrobed run` caches for this bed, when there is one.
     if (s.stats_reference.empty() && s.intruder_count() > 0) {
-      std::string root = std::filesystem::path(dir).parent_path().string();
-      if (root.empty()) root = ".";
+      const std::filesystem::path parent = std::filesystem::path(dir).parent_path();
+      const std::string root = parent.empty() ? std::string(".") : parent.string();
       const pipeline::ReferencePlan rp =
           pipeline::reference_plan(pipeline::fit_blocks_to_length(s, nullptr), root);
       if (rp.cached_cycles > 0) {

@@ -43,7 +43,7 @@ Available available(const render::FieldSet& fs, const ViewState& v) {
     frames.insert(k.intruders);
     if (k.intruders != v.intruders) continue;
     if (k.intruders == 2) bins.insert(k.bin);
-    if (k.intruders < 2 || k.bin == v.bin) qs.insert((k.delta ? "d" : "") + std::string(1, k.quantity));
+    if (k.intruders < 2 || k.bin == v.bin) qs.insert(fields::map_quantity(k));
   }
   for (const auto& q : kQuantities)
     if (qs.count(q)) a.quantities.push_back(q);
