@@ -4,9 +4,11 @@
 // bed whose state outgrows the cache reads it from memory several times a step: a bed of 10⁵ disks cost
 // twice as much per particle-step as the paper's 10³. Tiled, the sweep runs a tile ahead and the other stages
 // follow it while the tile is still in cache: after tile c is swept come the floor forces of its particles
-// and segment c of the pair list, the pairs after tile c − 1's prefix whose pairs refer only to tiles ≤ c. A
+// and segment c of the pair list (the pairs after tile c − 1's prefix, which refer only to tiles ≤ c). A
 // bed this large is kept sorted by cell (World::sort_by_cell), so that prefix trails the sweep by about two
 // rows of cells.
+// Timed over whole cycles, that reuse gains nothing measurable (within ±3 % at 10⁴ and 10⁵ disks,
+// docs/PERFORMANCE.md): what pays here is the near list per segment below.
 //
 // The near list is kept per segment. Staged, one bound (the fastest particle of the bed) decides when the
 // whole near list is made afresh; in a bed of 10⁵ disks the fastest one is faster than in the paper's 10³,
@@ -108,7 +110,8 @@ bool World::tiled_pass(const bool* pending_kick) {
   double diss = 0;
   bool moved = false, fast = false;
   const bool check = moved_possible();
-  std::size_t fc = 0, q = 0, t = 0, near_pairs = 0;  // floor candidates, list pairs, touching pairs done
+  // Done so far: floor candidates, Verlet pairs, touching pairs; near pairs held.
+  std::size_t fc = 0, q = 0, t = 0, near_pairs = 0;
   for (std::size_t tile = 0; tile < list_ready_.size(); ++tile) {
     const Index b = static_cast<Index>(tile) * kTile, e = std::min(n, b + kTile);
     if (pending_kick) {
