@@ -35,8 +35,7 @@ void NeighborList::configure(const WorldParams& p, const Particles& s) {
 }
 
 void NeighborList::build(const Particles& s) {
-  small_.clear();
-  large_.clear();
+  large_.clear();  // the small list is overwritten in place (add_small_pairs): clearing it would zero it first
   cells_.bin(s.x.data(), s.z.data(), small_idx_, width_, cell_);
   add_small_pairs(s);
   add_large_pairs(s);

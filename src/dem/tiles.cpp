@@ -125,7 +125,7 @@ bool World::tiled_pass(const bool* pending_kick) {
       tile_speed2_[tile] = max_speed2(b, e);
     }
     const std::size_t f0 = fc;
-    while (fc < cand.size() && cand[fc] < e) ++fc;
+    fc = static_cast<std::size_t>(std::lower_bound(cand.begin() + f0, cand.end(), e) - cand.begin());
     floor_range<kLedger>(cand.data() + f0, fc - f0, zb, vb, fs);
     const std::size_t qe = list_ready_[tile];
     std::size_t& count = seg_.count[tile];
