@@ -35,7 +35,8 @@ void NeighborList::configure(const WorldParams& p, const Particles& s) {
 }
 
 void NeighborList::build(const Particles& s) {
-  large_.clear();  // the small list is overwritten in place (add_small_pairs): clearing it would zero it first
+  // The small list is overwritten in place (add_small_pairs): clearing it would zero it first.
+  large_.clear();
   cells_.bin(s.x.data(), s.z.data(), small_idx_, width_, cell_);
   add_small_pairs(s);
   add_large_pairs(s);

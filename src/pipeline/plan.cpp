@@ -540,7 +540,6 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
   p.throughput = o.throughput.value_or(Throughput{});
   p.load = o.load;
   p.cores = o.cores > 0 ? o.cores : machine_load().second;
-  const double ns = p.throughput.ns_per_particle_step;
   const bool ref_runs = p.reference && !p.trajectories[1].skip;
   p.parallel = ref_runs && !p.trajectories[0].skip;
   auto slowdown = [&](int threads) { return std::max(1.0, (p.load + threads) / p.cores); };
@@ -553,7 +552,10 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     t.steps = t.skip ? 0 : std::max<std::int64_t>(0, total - t.steps_done);
     t.particle_steps = static_cast<double>(t.steps) * t.particles;
     const bool beside = p.parallel && t.kind != TrajectoryJob::Kind::pass;
-    t.wall_s = t.particle_steps * ns * 1e-9 * slowdown(beside ? 2 : 1);
+    const dem::WorldParams& wp = t.scene.params;
+    const double cost =
+        steps_cost_ns(p.throughput, total - t.end, wp.dt, wp.steps_per_cycle(), total - t.steps, t.steps);
+    t.wall_s = cost * t.particles * 1e-9 * slowdown(beside ? 2 : 1);
     p.steps += t.steps;
     (t.kind == TrajectoryJob::Kind::primary     ? primary_wall
      : t.kind == TrajectoryJob::Kind::reference ? ref_wall

@@ -91,11 +91,22 @@ struct TrajectoryJob {
   double wall_s = 0;  // estimate
 };
 
-// A throughput and where it came from.
+// A throughput and where it came from: ns per particle-step on one core (CPU time) in each regime a run goes
+// through. A generated bed falls and then rests undriven (a resting bed has every disk in contact: several
+// times the cost of a driven one), and the drive takes a few cycles to fluidise it. Empty: priced as driven.
 struct Throughput {
-  double ns_per_particle_step = 8;  // one core, CPU time
+  double ns_per_particle_step = 8;  // driven, once the bed is fluidised
   std::string source = "assumed (PERFORMANCE.md: 7–10 ns; nothing measured yet)";
+  std::vector<double> settle_ns;  // undriven settling, per kSettlePiece from the bed's generation (the last
+                                  // one also for what comes after)
+  std::vector<double> start_ns;   // the first driven cycles, one by one
+  static constexpr double kSettlePiece = 0.1;  // s
 };
+
+// The cost (ns per particle) of the steps [done, done + count) of a trajectory whose undriven settling is
+// settle_steps long, priced regime by regime; dt in s, spc steps per cycle.
+double steps_cost_ns(const Throughput& t, std::int64_t settle_steps, double dt, std::int64_t spc,
+                     std::int64_t done, std::int64_t count);
 
 struct Plan {
   std::string scene;
@@ -173,8 +184,8 @@ ReferencePlan reference_plan(const scene::SceneDef& s, const std::string& root);
 // A JSON file's content, or null when it is missing or does not parse.
 nlohmann::json read_json(const std::string& path);
 std::optional<Throughput> read_throughput(const std::string& root);
-// Measures it on the default scene's driven bed (≈ 2 s: the bring-up through the schedule, then 1.5 s of
-// steps on this thread's CPU clock) and caches it.
+// Measures it on the default scene's bed on this thread's CPU clock (≈ 5 s: its undriven settling and first
+// driven cycles, each regime timed, then 1.5 s of the fluidised bed) and caches it.
 Throughput calibrate_throughput(const std::string& root);
 // The 1-minute load average and the cores of this machine.
 std::pair<double, int> machine_load();

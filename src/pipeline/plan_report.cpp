@@ -1,5 +1,6 @@
 // The plan as the user reads it: plan_json (DIR/plan.json, `vibrobed plan --json`) and plan_text (what
 // `vibrobed plan` and the start of `vibrobed run` print). The plan itself is made in plan.cpp.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -9,6 +10,9 @@
 
 namespace vb::pipeline {
 namespace {
+// Up to about this many particles a bed costs what the paper's does per particle-step (10⁴ disks: 1.02×;
+// 3·10⁴: 1.14×, docs/PERFORMANCE.md).
+constexpr int kCacheBedParticles = 20000;
 
 std::string human_bytes(double b) {
   char t[32];
@@ -83,6 +87,8 @@ nlohmann::json plan_json(const Plan& p) {
                       {"analysis", p.analysis},
                       {"figures", figures},
                       {"ns_per_particle_step", p.throughput.ns_per_particle_step},
+                      {"ns_per_particle_step_settling", p.throughput.settle_ns},
+                      {"ns_per_particle_step_drive_start", p.throughput.start_ns},
                       {"throughput", p.throughput.source},
                       {"load", p.load},
                       {"cores", p.cores},
@@ -155,7 +161,18 @@ std::string plan_text(const Plan& p) {
   if (p.analysis)
     o << "  then: one analysis" << (p.reference ? " against the reference" : "") << ", in memory\n";
   std::ostringstream speed;
-  speed << p.throughput.ns_per_particle_step << " ns per particle-step (" << p.throughput.source << ")";
+  speed << p.throughput.ns_per_particle_step << " ns per particle-step driven";
+  auto range = [](const std::vector<double>& v) {
+    char b[64];
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    std::snprintf(b, sizeof b, "%.3g–%.3g", *lo, *hi);
+    return std::string(b);
+  };
+  if (!p.throughput.settle_ns.empty()) speed << ", " << range(p.throughput.settle_ns) << " settling undriven";
+  if (!p.throughput.start_ns.empty())
+    speed << ", " << range(p.throughput.start_ns) << " in the first " << p.throughput.start_ns.size()
+          << " driven cycles";
+  speed << " (" << p.throughput.source << ")";
   if (p.slowdown > 1) {
     char b[160];
     std::snprintf(b, sizeof b, "; load %.1f on %d cores: ×%.1f", p.load, p.cores, p.slowdown);
@@ -164,6 +181,14 @@ std::string plan_text(const Plan& p) {
   o << "  wall time ~" << human_seconds(p.wall_s)
     << (p.parallel ? " (reference and statistics in parallel, two threads)" : "") << " at " << speed.str()
     << "\n";
+  int largest = 0;
+  for (const TrajectoryJob& t : p.trajectories)
+    if (!t.skip) largest = std::max(largest, t.particles);
+  if (largest > kCacheBedParticles)
+    o << "  note: a bed of " << largest
+      << " particles outgrows the CPU's cache and costs more per particle-step than the paper's bed these "
+         "rates "
+         "were measured on (docs/PERFORMANCE.md, wide beds): this estimate is low\n";
   if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
   if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
   char line[320];

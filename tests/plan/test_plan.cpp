@@ -1,5 +1,6 @@
 // The output sections and the plan: parsing, nearest-key suggestions, docs, what a scene's outputs imply.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -188,4 +189,47 @@ TEST(Plan, EveryPresetPlans) {
     ++n;
   }
   EXPECT_GE(n, 10);
+}
+
+// The cost of a trajectory's steps, regime by regime: settling in pieces of Throughput::kSettlePiece (the
+// last piece's rate for the rest of the settling), then the first driven cycles one by one, then the
+// fluidised rate. dt = 0.05 s makes a piece 2 steps; 4 steps per cycle; settling 5 steps: [0, 2) at 1, [2, 5)
+// at 2, [5, 9) at 10, [9, 13) at 20, then 3 ns per particle-step. The sums below are counted by hand.
+TEST(Plan, StepsArePricedRegimeByRegime) {
+  pipeline::Throughput t;
+  t.ns_per_particle_step = 3;
+  t.settle_ns = {1, 2};
+  t.start_ns = {10, 20};
+  EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(t, 5, 0.05, 4, 0, 20), 2 * 1 + 3 * 2 + 4 * 10 + 4 * 20 + 7 * 3);
+  EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(t, 5, 0.05, 4, 3, 8), 2 * 2 + 4 * 10 + 2 * 20);  // a resumed run
+  EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(t, 5, 0.05, 4, 13, 5), 5 * 3);
+  EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(t, 5, 0.05, 4, 0, 0), 0);
+  // A longer settling than was measured goes on at the last piece's rate; one without settling starts driven.
+  EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(t, 9, 0.05, 4, 0, 9), 2 * 1 + 7 * 2);
+  EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(t, 0, 0.05, 4, 0, 10), 4 * 10 + 4 * 20 + 2 * 3);
+  // Nothing measured: every step at the one rate.
+  pipeline::Throughput flat;
+  flat.ns_per_particle_step = 7;
+  EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(flat, 5, 0.05, 4, 0, 20), 20 * 7);
+}
+
+// A throughput cached by an older vibrobed (one rate, no regimes) is measured again rather than trusted, and
+// one with the regimes is read back whole.
+TEST(Plan, ThroughputCacheWithoutRegimesIsMeasuredAgain) {
+  const std::string root = testing::TempDir() + "/throughput_cache";
+  std::filesystem::create_directories(root + "/.cache");
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const std::string head = std::string("{\"host\": \"") + host + "\", \"ns_per_particle_step\": 2.5";
+  std::ofstream(root + "/.cache/throughput.json") << head << ", \"date\": \"old\"}\n";
+  EXPECT_FALSE(pipeline::read_throughput(root).has_value());
+  std::ofstream(root + "/.cache/throughput.json")
+      << head << ", \"settle_ns\": [4, 16.5], \"start_ns\": [7, 2.2], \"date\": \"new\"}\n";
+  const auto t = pipeline::read_throughput(root);
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->ns_per_particle_step, 2.5);
+  EXPECT_EQ(t->settle_ns, (std::vector<double>{4, 16.5}));
+  EXPECT_EQ(t->start_ns, (std::vector<double>{7, 2.2}));
+  std::ofstream(root + "/.cache/throughput.json") << head << ", \"settle_ns\": [], \"start_ns\": [7]}\n";
+  EXPECT_FALSE(pipeline::read_throughput(root).has_value());
 }
