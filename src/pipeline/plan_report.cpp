@@ -185,10 +185,9 @@ std::string plan_text(const Plan& p) {
   for (const TrajectoryJob& t : p.trajectories)
     if (!t.skip) largest = std::max(largest, t.particles);
   if (largest > kCacheBedParticles)
-    o << "  note: a bed of " << largest
-      << " particles outgrows the CPU's cache and costs more per particle-step than the paper's bed these "
-         "rates "
-         "were measured on (docs/PERFORMANCE.md, wide beds): this estimate is low\n";
+    o << "  note: a bed of " << largest << " particles outgrows the CPU's cache: it costs more per "
+      << "particle-step than the paper's bed these rates were measured on (docs/PERFORMANCE.md, wide beds), "
+      << "so this estimate is low\n";
   if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
   if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
   char line[320];

@@ -38,7 +38,8 @@ std::optional<Throughput> read_throughput(const std::string& root) {
   // A cache without the settling regimes (written by an older vibrobed) is measured again.
   if (!j.is_object() || j.value("host", "") != host || !j.contains("ns_per_particle_step") ||
       !j["ns_per_particle_step"].is_number() || !j.contains("settle_ns") || !numbers(j["settle_ns"]) ||
-      !j.contains("start_ns") || !numbers(j["start_ns"]))
+      !j.contains("start_ns") || !numbers(j["start_ns"]) ||
+      j.value("settle_piece_s", 0.0) != Throughput::kSettlePiece)
     return std::nullopt;
   Throughput t;
   t.ns_per_particle_step = j["ns_per_particle_step"].get<double>();
@@ -110,18 +111,19 @@ Throughput calibrate_throughput(const std::string& root) {
 double steps_cost_ns(const Throughput& t, std::int64_t settle_steps, double dt, std::int64_t spc,
                      std::int64_t done, std::int64_t count) {
   double cost = 0;
-  // Regime g covers the steps [begin, end) at ns per particle-step.
+  // The steps of [done, done + count) that fall in [begin, end), at ns per particle-step.
   auto add = [&](std::int64_t begin, std::int64_t end, double ns) {
     const std::int64_t b = std::max(done, begin), e = std::min(done + count, end);
     if (e > b) cost += static_cast<double>(e - b) * ns;
   };
   const std::int64_t piece = std::max<std::int64_t>(1, std::llround(Throughput::kSettlePiece / dt));
-  std::int64_t at = 0;
-  for (std::size_t k = 0; k < t.settle_ns.size() && at < settle_steps; ++k) {
-    const std::int64_t end = k + 1 == t.settle_ns.size() ? settle_steps : std::min(settle_steps, at + piece);
-    add(at, end, t.settle_ns[k]);
-    at = end;
+  if (t.settle_ns.empty()) add(0, settle_steps, t.ns_per_particle_step);
+  for (std::size_t k = 0, at = 0; k < t.settle_ns.size(); ++k) {
+    const std::int64_t b = static_cast<std::int64_t>(at) * piece;
+    add(b, k + 1 == t.settle_ns.size() ? settle_steps : std::min(settle_steps, b + piece), t.settle_ns[k]);
+    ++at;
   }
+  std::int64_t at = settle_steps;
   for (std::size_t c = 0; c < t.start_ns.size(); ++c) {
     add(at, at + spc, t.start_ns[c]);
     at += spc;

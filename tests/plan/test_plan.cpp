@@ -224,12 +224,18 @@ TEST(Plan, ThroughputCacheWithoutRegimesIsMeasuredAgain) {
   std::ofstream(root + "/.cache/throughput.json") << head << ", \"date\": \"old\"}\n";
   EXPECT_FALSE(pipeline::read_throughput(root).has_value());
   std::ofstream(root + "/.cache/throughput.json")
-      << head << ", \"settle_ns\": [4, 16.5], \"start_ns\": [7, 2.2], \"date\": \"new\"}\n";
+      << head
+      << ", \"settle_ns\": [4, 16.5], \"settle_piece_s\": 0.1, \"start_ns\": [7, 2.2], \"date\": \"new\"}\n";
   const auto t = pipeline::read_throughput(root);
   ASSERT_TRUE(t.has_value());
   EXPECT_EQ(t->ns_per_particle_step, 2.5);
   EXPECT_EQ(t->settle_ns, (std::vector<double>{4, 16.5}));
   EXPECT_EQ(t->start_ns, (std::vector<double>{7, 2.2}));
-  std::ofstream(root + "/.cache/throughput.json") << head << ", \"settle_ns\": [], \"start_ns\": [7]}\n";
+  std::ofstream(root + "/.cache/throughput.json")
+      << head << ", \"settle_ns\": [], \"settle_piece_s\": 0.1, \"start_ns\": [7]}\n";
+  EXPECT_FALSE(pipeline::read_throughput(root).has_value());
+  // Pieces of another length than this build's are not these pieces.
+  std::ofstream(root + "/.cache/throughput.json")
+      << head << ", \"settle_ns\": [4], \"settle_piece_s\": 0.2, \"start_ns\": [7]}\n";
   EXPECT_FALSE(pipeline::read_throughput(root).has_value());
 }

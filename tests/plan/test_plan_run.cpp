@@ -52,9 +52,10 @@ class PlanRun : public testing::Test {
     // measuring.
     char host[256] = {0};
     gethostname(host, sizeof host - 1);
-    std::ofstream(root() / ".cache/throughput.json") << "{\"host\": \"" << host
-                                                     << "\", \"ns_per_particle_step\": 8.0, \"settle_ns\": "
-                                                        "[8.0], \"start_ns\": [8.0], \"date\": \"test\"}\n";
+    const std::string rates =
+        "\"ns_per_particle_step\": 8.0, \"settle_ns\": [8.0], \"settle_piece_s\": 0.1, \"start_ns\": [8.0]";
+    std::ofstream(root() / ".cache/throughput.json")
+        << "{\"host\": \"" << host << "\", " << rates << ", \"date\": \"test\"}\n";
   }
 };
 
