@@ -118,10 +118,9 @@ double steps_cost_ns(const Throughput& t, std::int64_t settle_steps, double dt, 
   };
   const std::int64_t piece = std::max<std::int64_t>(1, std::llround(Throughput::kSettlePiece / dt));
   if (t.settle_ns.empty()) add(0, settle_steps, t.ns_per_particle_step);
-  for (std::size_t k = 0, at = 0; k < t.settle_ns.size(); ++k) {
-    const std::int64_t b = static_cast<std::int64_t>(at) * piece;
+  for (std::size_t k = 0; k < t.settle_ns.size(); ++k) {
+    const std::int64_t b = static_cast<std::int64_t>(k) * piece;
     add(b, k + 1 == t.settle_ns.size() ? settle_steps : std::min(settle_steps, b + piece), t.settle_ns[k]);
-    ++at;
   }
   std::int64_t at = settle_steps;
   for (std::size_t c = 0; c < t.start_ns.size(); ++c) {
