@@ -11,6 +11,7 @@
 #include <ctime>
 #include <nlohmann/json.hpp>
 
+#include "core/cpu_time.hpp"
 #include "core/error.hpp"
 #include "dem/kernels.hpp"
 #include "dem/world.hpp"
@@ -26,11 +27,7 @@ namespace {
 // core.
 struct Clock {
   using time_point = double;
-  static double now() {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  }
+  static double now() { return thread_cpu_seconds(); }
 };
 
 double seconds_since(double t0) {

@@ -16,6 +16,7 @@
 #include "bench/bench.hpp"
 #include "bench/bench_accuracy_stats.hpp"
 #include "core/block_error.hpp"
+#include "core/cpu_time.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "dem/world.hpp"
@@ -30,12 +31,6 @@
 
 namespace vb::bench {
 namespace {
-
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 dem::World world_of(const std::string& text) {
   const pipeline::Resolved r = pipeline::resolve(scene::load_scene_text(text, "<bench accuracy>"));
@@ -181,9 +176,9 @@ BedStats bed(const std::string& integrator, double n, double seconds) {
   pipeline::Schedule sch(w, tl);
   sch.add(pipeline::Trigger::measured_slices(), cycle);
   sch.run(tl.measure_start);  // the bring-up; measurement has begun (the ledger on and reset)
-  const double e0 = w.energy(), t0 = cpu_now();
+  const double e0 = w.energy(), t0 = thread_cpu_seconds();
   sch.run();
-  const double el = cpu_now() - t0;
+  const double el = thread_cpu_seconds() - t0;
   BedStats b;
   b.force_ratio = block_mean_error(force);
   b.com_height = block_mean_error(com);

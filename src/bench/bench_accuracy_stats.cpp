@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/cpu_time.hpp"
 #include "core/error.hpp"
 #include "dem/world.hpp"
 #include "io/png.hpp"
@@ -31,12 +32,6 @@ constexpr int kForceBin = 3;  // separation bin [3 D, 4 D)
 // Target errors whose cost the bench states (docs/ACCURACY.md): the ~−3 % halo to ±0.005 (a 6σ detection),
 // the force at 3–4 D (a few 0.01 W_I in the paper's Fig 5 inset) to ±0.01 W_I.
 constexpr double kHaloTarget = 0.005, kForceTarget = 0.01;
-
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 nlohmann::json num(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
@@ -68,10 +63,10 @@ class MeasuredBed {
 
   // Until `cycles` measured cycles are done.
   void advance_to(std::int64_t cycles) {
-    const double t0 = cpu_now();
+    const double t0 = thread_cpu_seconds();
     const std::int64_t s0 = w_.step_count();
     schedule_.run(r_.measure_start() + cycles * r_.steps_per_cycle());
-    cpu_ += cpu_now() - t0;
+    cpu_ += thread_cpu_seconds() - t0;
     particle_steps_ += static_cast<double>(w_.step_count() - s0) * particles_;
   }
 

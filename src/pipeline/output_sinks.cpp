@@ -80,31 +80,37 @@ std::string RunningFeed::note() const {
                  : "statistics of " + number_text(static_cast<double>(at_)) + " cycles, accumulating";
 }
 
+render::FrameSinkOptions movie_sink_options(const MovieJob& job, const MovieScene& scene, bool underlay) {
+  render::FrameSinkOptions so;
+  so.dir = job.dir;
+  so.fps = job.spec.fps;
+  so.make_movie = job.spec.mp4;
+  so.style.width = job.width;
+  so.style.height = job.height;
+  so.style.title = scene.name;
+  so.style.dial = !job.spec.bar;
+  so.style.colour_by_scalar = job.spec.speed;
+  so.style.z_lo = -scene.amplitude - 2e-3;
+  if (job.spec.layers > 0) so.style.z_hi = -scene.amplitude + job.spec.layers * scene.host_diameter;
+  // With a map under them, hosts are outlines over a light fill so that the map reads through the bed.
+  if (underlay) so.style.host_alpha = 0.15f;
+  // A scale bar of 1, 2 or 5 × 10^k m no longer than an eighth of the frame.
+  const double view_h = std::isfinite(so.style.z_hi) ? so.style.z_hi - so.style.z_lo : 0;
+  const double ppm = view_h > 0 ? job.height * 0.92 / view_h : job.width / scene.width;
+  double bar = 1e-3;
+  for (double m : {1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 1e-1})
+    if (m * ppm <= job.width / 8.0) bar = m;
+  so.style.scale_bar_m = bar;
+  return so;
+}
+
 MovieSink::MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieScene& scene, UnderlayFeed* feed,
                      bool quiet)
-    : job_(job), scene_(scene), feed_(feed), quiet_(quiet), sink_(canvas, [&] {
-        render::FrameSinkOptions so;
-        so.dir = job.dir;
-        so.fps = job.spec.fps;
-        so.make_movie = job.spec.mp4;
-        so.style.width = job.width;
-        so.style.height = job.height;
-        so.style.title = scene.name;
-        so.style.dial = !job.spec.bar;
-        so.style.colour_by_scalar = job.spec.speed;
-        so.style.z_lo = -scene.amplitude - 2e-3;
-        if (job.spec.layers > 0) so.style.z_hi = -scene.amplitude + job.spec.layers * scene.host_diameter;
-        // With a map under them, hosts are outlines over a light fill so that the map reads through the bed.
-        if (feed) so.style.host_alpha = 0.15f;
-        // A scale bar of 1, 2 or 5 × 10^k m no longer than an eighth of the frame.
-        const double view_h = std::isfinite(so.style.z_hi) ? so.style.z_hi - so.style.z_lo : 0;
-        const double ppm = view_h > 0 ? job.height * 0.92 / view_h : job.width / scene.width;
-        double bar = 1e-3;
-        for (double m : {1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 1e-1})
-          if (m * ppm <= job.width / 8.0) bar = m;
-        so.style.scale_bar_m = bar;
-        return so;
-      }()) {
+    : job_(job),
+      scene_(scene),
+      feed_(feed),
+      quiet_(quiet),
+      sink_(canvas, movie_sink_options(job, scene, feed != nullptr)) {
   if (!job_.spec.underlay.empty()) {
     const fields::MapName m = fields::parse_map(job_.spec.underlay);
     under_.style.colormap = m.delta ? render::ColormapId::coolwarm : render::ColormapId::viridis;

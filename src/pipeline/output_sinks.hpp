@@ -68,6 +68,10 @@ struct MovieScene {
   int intruders = 0;
 };
 
+// The frame sink's options for a movie: its size, rate and look (the bed framed to spec.layers, the hosts
+// light over an underlay, a scale bar that fits).
+render::FrameSinkOptions movie_sink_options(const MovieJob& job, const MovieScene& scene, bool underlay);
+
 class MovieSink : public Sink {
  public:
   MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieScene& scene, UnderlayFeed* feed,

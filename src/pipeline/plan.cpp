@@ -553,9 +553,31 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     t.particle_steps = static_cast<double>(t.steps) * t.particles;
     const bool beside = p.parallel && t.kind != TrajectoryJob::Kind::pass;
     const dem::WorldParams& wp = t.scene.params;
-    const double cost =
-        steps_cost_ns(p.throughput, total - t.end, wp.dt, wp.steps_per_cycle(), total - t.steps, t.steps);
-    t.wall_s = cost * t.particles * 1e-9 * slowdown(beside ? 2 : 1);
+    const std::int64_t settle = total - t.end, first = total - t.steps;
+    double cost = steps_cost_ns(p.throughput, settle, wp.dt, wp.steps_per_cycle(), first, t.steps);
+    // The measured window: the ledger's effects where the run keeps one (a run folder, or statistics), and
+    // the observers' samples.
+    const Timeline tl = t.scene.timeline(t.end);
+    std::vector<std::string> observers;
+    if (t.scene.stats) {
+      const stats::Observers& ob = t.scene.stats->obs;
+      for (const auto& [on, name] :
+           {std::pair{ob.lab, "lab"}, {ob.single, "single"}, {ob.pair, "pair"}, {ob.clusters, "clusters"}})
+        if (on) observers.push_back(name);
+    }
+    cost += window_cost_ns(p.throughput, settle + tl.measure_start, settle + tl.measure_end, first, t.steps,
+                           !t.dir.empty() || t.scene.stats.has_value(), wp.steps_per_slice, observers);
+    const double slow = slowdown(beside ? 2 : 1);
+    for (int i : t.movies) {
+      MovieJob& m = p.movies[i];
+      const MovieCost mc =
+          movie_cost_s(p.throughput, m.frames - m.frames_on_disk, m.frames, m.width, m.height, m.spec.mp4);
+      m.frames_wall_s = mc.frames_s * slow;
+      m.encode_wall_s = mc.encode_s;
+      t.frames_wall_s += m.frames_wall_s;
+      t.movie_wall_s += m.encode_wall_s;
+    }
+    t.wall_s = cost * t.particles * 1e-9 * slow + t.frames_wall_s + t.movie_wall_s;
     p.steps += t.steps;
     (t.kind == TrajectoryJob::Kind::primary     ? primary_wall
      : t.kind == TrajectoryJob::Kind::reference ? ref_wall

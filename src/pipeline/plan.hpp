@@ -5,6 +5,7 @@
 // simulated, and priced (steps, particle-steps, wall time from a measured throughput and the machine's load,
 // memory, disk). `vibrobed plan` prints it; `vibrobed run` executes it in memory (pipeline/execute.hpp).
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -42,7 +43,8 @@ struct MovieJob {
   std::int64_t frames = 0, frames_on_disk = 0;
   int width = 0, height = 0;
   UnderlaySource underlay = UnderlaySource::none;
-  std::string fields_dir;  // UnderlaySource::folder
+  std::string fields_dir;                       // UnderlaySource::folder
+  double frames_wall_s = 0, encode_wall_s = 0;  // estimates: its frames still to make, then movie.mp4
   bool complete() const { return frames_on_disk >= frames; }
 };
 
@@ -88,7 +90,9 @@ struct TrajectoryJob {
   std::int64_t steps_done = 0;         // already simulated (a resumed run)
   int particles = 0;
   double particle_steps = 0;
-  double wall_s = 0;  // estimate
+  double wall_s = 0;         // estimate, all of the below
+  double frames_wall_s = 0;  // of which its movies' frames (rendered and written)
+  double movie_wall_s = 0;   // and ffmpeg's encode of their movie.mp4 at the end
 };
 
 // A throughput and where it came from: ns per particle-step on one core (CPU time) in each regime a run goes
@@ -101,12 +105,39 @@ struct Throughput {
                                   // one also for what comes after)
   std::vector<double> start_ns;   // the first driven cycles, one by one
   static constexpr double kSettlePiece = 0.1;  // s
+  // The measured window of a run with a ledger: the fluidised bed with the effects a measurement switches on
+  // (the ledger and the intruders' impulse), ns per particle-step; 0: priced as driven.
+  double effects_ns = 0;
+  // Each observer's cost of one phase-slice sample, ns per particle (lab, single, pair, clusters); a missing
+  // one is not priced.
+  std::map<std::string, double> sample_ns;
+  // A movie frame of kFramePixels rendered and written as PNG (wall ms, the encoders beside the render), and
+  // ffmpeg's encode of movie.mp4: a start plus a cost per frame (wall ms). 0 frame_ms: frames not measured
+  // (frames_note says why); no ffmpeg: the movie is not made, so it costs nothing.
+  double frame_ms = 0;
+  double movie_start_ms = 0, movie_frame_ms = 0;
+  bool ffmpeg = false;
+  std::string frames_note;
+  static constexpr double kFramePixels = 960.0 * 540.0;
 };
 
 // The cost (ns per particle) of the steps [done, done + count) of a trajectory whose undriven settling is
 // settle_steps long, priced regime by regime; dt in s, spc steps per cycle.
 double steps_cost_ns(const Throughput& t, std::int64_t settle_steps, double dt, std::int64_t spc,
                      std::int64_t done, std::int64_t count);
+// What a measured window [begin, end) adds (ns per particle) to those of the steps [done, done + count) that
+// fall in it: the measurement's effects (effects_ns in place of the driven rate), and one sample every
+// steps_per_slice steps for each of the observers.
+double window_cost_ns(const Throughput& t, std::int64_t begin, std::int64_t end, std::int64_t done,
+                      std::int64_t count, bool effects, std::int64_t steps_per_slice,
+                      const std::vector<std::string>& observers);
+// A movie's cost (wall s): `render` frames of width × height still to render and write, then, when it makes
+// movie.mp4 and ffmpeg is installed, the encode of all its `frames`. Nothing when none is left to render.
+struct MovieCost {
+  double frames_s = 0, encode_s = 0;
+};
+MovieCost movie_cost_s(const Throughput& t, std::int64_t render, std::int64_t frames, int width, int height,
+                       bool mp4);
 
 struct Plan {
   std::string scene;
@@ -184,8 +215,9 @@ ReferencePlan reference_plan(const scene::SceneDef& s, const std::string& root);
 // A JSON file's content, or null when it is missing or does not parse.
 nlohmann::json read_json(const std::string& path);
 std::optional<Throughput> read_throughput(const std::string& root);
-// Measures it on the default scene's bed on this thread's CPU clock (≈ 5 s: its undriven settling and first
-// driven cycles, each regime timed, then 1.5 s of the fluidised bed) and caches it.
+// Measures it on the default scene's bed on this thread's CPU clock (≈ 8 s: its undriven settling and first
+// driven cycles, each regime timed, then 1.5 s of the fluidised bed and 0.5 s of it with the measurement's
+// effects; each observer's samples; movie frames and ffmpeg on the wall clock) and caches it.
 Throughput calibrate_throughput(const std::string& root);
 // The 1-minute load average and the cores of this machine.
 std::pair<double, int> machine_load();

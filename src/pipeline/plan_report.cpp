@@ -2,6 +2,7 @@
 // `vibrobed plan` and the start of `vibrobed run` print). The plan itself is made in plan.cpp.
 #include <algorithm>
 #include <cstdio>
+#include <iomanip>
 #include <string>
 
 #include "core/format.hpp"
@@ -71,6 +72,8 @@ nlohmann::json plan_json(const Plan& p) {
                     {"after_analysis", t.needs_analysis},
                     {"particle_steps", t.particle_steps},
                     {"wall_s_estimate", t.wall_s},
+                    {"frames_wall_s_estimate", t.frames_wall_s},
+                    {"movie_encode_wall_s_estimate", t.movie_wall_s},
                     {"skipped", t.skip}});
   }
   nlohmann::json figures = nlohmann::json::array();
@@ -89,6 +92,14 @@ nlohmann::json plan_json(const Plan& p) {
                       {"ns_per_particle_step", p.throughput.ns_per_particle_step},
                       {"ns_per_particle_step_settling", p.throughput.settle_ns},
                       {"ns_per_particle_step_drive_start", p.throughput.start_ns},
+                      {"ns_per_particle_step_measuring", p.throughput.effects_ns},
+                      {"ns_per_particle_sample", p.throughput.sample_ns},
+                      {"frame_ms", p.throughput.frame_ms},
+                      {"frame_pixels", Throughput::kFramePixels},
+                      {"movie_encode_ms",
+                       {{"start", p.throughput.movie_start_ms},
+                        {"per_frame", p.throughput.movie_frame_ms},
+                        {"ffmpeg", p.throughput.ffmpeg}}},
                       {"throughput", p.throughput.source},
                       {"load", p.load},
                       {"cores", p.cores},
@@ -146,6 +157,7 @@ std::string plan_text(const Plan& p) {
       const MovieJob& m = p.movies[i];
       o << "               + movie " << m.index << ": " << m.frames - m.frames_on_disk << " frames to render"
         << (m.frames_on_disk ? " (" + std::to_string(m.frames_on_disk) + " already there)" : "")
+        << (m.frames_wall_s > 0 ? " (~" + human_seconds(m.frames_wall_s) + ")" : "")
         << (m.spec.underlay.empty() ? ""
             : m.underlay == UnderlaySource::running_stats
                 ? ", " + m.spec.underlay + " underlay as the statistics accumulate"
@@ -153,6 +165,8 @@ std::string plan_text(const Plan& p) {
                 ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
                 : ", " + m.spec.underlay + " underlay of the finished statistics")
         << "\n";
+      if (m.encode_wall_s > 0)
+        o << "               then ffmpeg makes movie.mp4 (~" << human_seconds(m.encode_wall_s) << ")\n";
     }
     for (int i : t.snapshots)
       o << "               + export " << p.snapshots[i].index << ": " << p.snapshots[i].count << " "
@@ -172,6 +186,8 @@ std::string plan_text(const Plan& p) {
   if (!p.throughput.start_ns.empty())
     speed << ", " << range(p.throughput.start_ns) << " in the first " << p.throughput.start_ns.size()
           << " driven cycles";
+  if (p.throughput.effects_ns > 0)
+    speed << ", " << std::setprecision(3) << p.throughput.effects_ns << " measuring (ledger, impulse)";
   speed << " (" << p.throughput.source << ")";
   if (p.slowdown > 1) {
     char b[160];
@@ -190,6 +206,7 @@ std::string plan_text(const Plan& p) {
       << "so this estimate is low\n";
   if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
   if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
+  if (p.frames && !p.throughput.frames_note.empty()) o << "  note: " << p.throughput.frames_note << "\n";
   char line[320];
   if (p.force_error) {
     std::snprintf(line, sizeof line, "  force at 3–4 D standard error ~%.4f W_I for %.0f s\n", *p.force_error,

@@ -1,21 +1,30 @@
 // The machine the plan prices its cost on: the cached per-particle-step throughput of each regime a run goes
-// through, its calibration (the default bed's settling, first driven cycles and fluidised drive, on this
-// thread's CPU clock), the cost of a trajectory's steps from them, and the load the runs will share the cores
-// with.
+// through and what rides on a run (the measurement's effects, the observers' samples, movie frames and their
+// encode), its calibration (the default bed's settling, first driven cycles and fluidised drive on this
+// thread's CPU clock; frames and ffmpeg on the wall clock), the cost of a trajectory from them, and the load
+// the runs will share the cores with.
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <thread>
 
+#include "core/cpu_time.hpp"
 #include "dem/world.hpp"
 #include "io/atomic_file.hpp"
+#include "pipeline/output_sinks.hpp"
+#include "pipeline/particle_view.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/schedule.hpp"
+#include "render/frame_sink.hpp"
 #include "scene/load.hpp"
+#include "stats/stats_set.hpp"
+#include "synthetic/synthetic.hpp"
 
 namespace vb::pipeline {
 
@@ -23,11 +32,112 @@ namespace {
 // The calibration's timeline: the default scene's settling and this many driven cycles timed one by one.
 constexpr std::int64_t kStartCycles = 10;
 
+// The frames' calibration: this many frames of kFramePixels through the frame sink, then each set encoded by
+// ffmpeg, so that its start and its cost per frame come apart.
+constexpr int kFrameSets[2] = {8, 24};
+constexpr int kFrameWidth = 960, kFrameHeight = 540;
+static_assert(kFrameWidth * kFrameHeight == Throughput::kFramePixels);
+
 bool numbers(const nlohmann::json& a) {
   if (!a.is_array() || a.empty()) return false;
   for (const auto& v : a)
     if (!v.is_number()) return false;
   return true;
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool ffmpeg_installed() {
+  return !render::find_on_path("ffmpeg").empty();
+}
+
+// Each observer's cost of one sample (the World's export and the observer's pass), on the default bed with
+// the intruders that call for it: none (lab), one (single), two (pair), three (clusters). The beds are as
+// generated, not settled: an observer's work per sample is a pass over the particles wherever they are.
+void measure_samples(Throughput& out) {
+  const std::pair<const char*, int> kinds[] = {{"lab", 0}, {"single", 1}, {"pair", 2}, {"clusters", 3}};
+  for (const auto& [name, count] : kinds) {
+    const Resolved r =
+        resolve(scene::default_scene({"intruders.count=" + std::to_string(count), "stats.enabled=true"}));
+    dem::World w(r.params, r.initial_particles());
+    stats::StatsSet set(*r.stats);
+    w.set_effects({.ledger = false, .intruder_impulse = set.needs_impulse()});
+    const int slices = r.stats->slices;
+    std::int64_t k = 0;
+    const double c0 = thread_cpu_seconds();
+    do {
+      dem::Sample smp = w.sample();
+      smp.slice = static_cast<int>(k % slices);
+      set.observe(smp, k / slices);
+      ++k;
+    } while (thread_cpu_seconds() - c0 < 0.1);
+    out.sample_ns[name] = 1e9 * (thread_cpu_seconds() - c0) / (static_cast<double>(k) * w.particles().size());
+  }
+}
+
+// Movie frames of the default scene's bed w at kFramePixels as its movies look (a movie's framing, a map
+// under the disks: the synthetic n̄₀, as statistics are not at hand), one per phase slice as in a slow-motion
+// movie (an encoder makes little of a still picture), rendered on this thread and written by the frame sink's
+// encoders (wall clock, past a first frame that compiles the shaders), then ffmpeg's encode of each set.
+// Without a GL context the frames stay unpriced and frames_note says why.
+void measure_frames(Throughput& out, dem::World& w, const scene::SceneDef& sc, const std::string& root) {
+  out.ffmpeg = ffmpeg_installed();
+  const std::string base = root + "/.cache/frames-calibration-" + std::to_string(getpid());
+  try {
+    render::Canvas canvas;
+    std::vector<dem::Sample> samples(kFrameSets[1]);
+    std::vector<render::ParticleView> views;
+    for (dem::Sample& smp : samples) {
+      w.steps(w.params().steps_per_slice);
+      smp = w.sample();
+      views.push_back(to_particle_view(smp, sc.frequency));
+    }
+    const render::FieldSet fields(synthetic::synthetic_fields(), "synthetic");
+    render::Underlay under;
+    under.field = &fields.require("n0", "the calibration's underlay");
+    under.style.colormap = render::ColormapId::viridis;
+    under.style.limits = {0, 1};
+    under.style.fade_below = 0.05f;
+    under.label = "n̄₀ [hosts per pixel]";
+    const MovieScene ms{
+        sc.name,  sc.frequency,       sc.amplitude_value(), sc.host_diameter, sc.intruder_diameter,
+        sc.width, sc.intruder_count()};
+    double render_s = 0, encode_s[2] = {0, 0};
+    int timed = 0;
+    for (int set = 0; set < 2; ++set) {
+      MovieJob job;
+      job.dir = base + "/" + std::to_string(set);
+      job.width = kFrameWidth;
+      job.height = kFrameHeight;
+      render::FrameSinkOptions so = movie_sink_options(job, ms, true);
+      so.make_movie = out.ffmpeg;
+      render::FrameSink sink(canvas, so);
+      sink.push(views[0], &under);
+      sink.drain();
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 1; i < kFrameSets[set]; ++i) sink.push(views[i], &under);
+      sink.drain();
+      render_s += since(t0);
+      timed += kFrameSets[set] - 1;
+      const auto t1 = std::chrono::steady_clock::now();
+      sink.finish();
+      encode_s[set] = since(t1);
+    }
+    out.frame_ms = 1e3 * render_s / timed;
+    if (out.ffmpeg) {
+      const double per = (encode_s[1] - encode_s[0]) / (kFrameSets[1] - kFrameSets[0]);
+      out.movie_frame_ms = 1e3 * std::max(0.0, per);
+      out.movie_start_ms = 1e3 * std::max(0.0, encode_s[0] - kFrameSets[0] * std::max(0.0, per));
+    }
+  } catch (const std::exception& e) {
+    out.frame_ms = 0;
+    out.frames_note = std::string("movie frames not priced: ") + e.what() + " (then remove " + root +
+                      "/.cache/throughput.json to measure them)";
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(base, ec);
 }
 }  // namespace
 
@@ -41,10 +151,28 @@ std::optional<Throughput> read_throughput(const std::string& root) {
       !j.contains("start_ns") || !numbers(j["start_ns"]) ||
       j.value("settle_piece_s", 0.0) != Throughput::kSettlePiece)
     return std::nullopt;
+  // Nor is one without what rides on a run, one whose frames were of another size, or one made before ffmpeg
+  // was installed or removed.
+  if (!j.contains("effects_ns") || !j["effects_ns"].is_number() || !j.contains("sample_ns") ||
+      !j["sample_ns"].is_object() || !j.contains("frame_ms") || !j["frame_ms"].is_number() ||
+      j.value("frame_pixels", 0.0) != Throughput::kFramePixels || !j.contains("movie_start_ms") ||
+      !j["movie_start_ms"].is_number() || !j.contains("movie_frame_ms") || !j["movie_frame_ms"].is_number() ||
+      !j.contains("ffmpeg") || !j["ffmpeg"].is_boolean() || j["ffmpeg"].get<bool>() != ffmpeg_installed())
+    return std::nullopt;
   Throughput t;
+  for (const auto& [name, v] : j["sample_ns"].items()) {
+    if (!v.is_number()) return std::nullopt;
+    t.sample_ns[name] = v.get<double>();
+  }
   t.ns_per_particle_step = j["ns_per_particle_step"].get<double>();
   t.settle_ns = j["settle_ns"].get<std::vector<double>>();
   t.start_ns = j["start_ns"].get<std::vector<double>>();
+  t.effects_ns = j["effects_ns"].get<double>();
+  t.frame_ms = j["frame_ms"].get<double>();
+  t.movie_start_ms = j["movie_start_ms"].get<double>();
+  t.movie_frame_ms = j["movie_frame_ms"].get<double>();
+  t.ffmpeg = j["ffmpeg"].get<bool>();
+  t.frames_note = j.value("frames_note", std::string());
   t.source = "measured " + j.value("date", std::string("earlier"));
   return t;
 }
@@ -52,11 +180,7 @@ std::optional<Throughput> read_throughput(const std::string& root) {
 Throughput calibrate_throughput(const std::string& root) {
   const Resolved r = resolve(scene::default_scene());
   dem::World w(r.params, r.initial_particles());
-  auto cpu = [] {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  };
+  const auto cpu = thread_cpu_seconds;
   const double n = static_cast<double>(w.particles().size());
   auto ns = [&](double seconds, std::int64_t steps) {
     return 1e9 * seconds / (static_cast<double>(std::max<std::int64_t>(1, steps)) * n);
@@ -89,16 +213,32 @@ Throughput calibrate_throughput(const std::string& root) {
   while (cpu() - t0 < 1.5) sch.run(w.drive_step() + 1000);
   const std::int64_t steps = w.step_count() - s0;
   out.ns_per_particle_step = ns(cpu() - t0, steps);
+  // The same bed with the effects a measurement switches on (Schedule::begin_measurement).
+  w.set_effects({.ledger = true, .intruder_impulse = true});
+  const double t1 = cpu();
+  const std::int64_t s1 = w.step_count();
+  while (cpu() - t1 < 0.5) sch.run(w.drive_step() + 1000);
+  out.effects_ns = ns(cpu() - t1, w.step_count() - s1);
+  measure_samples(out);
+  io::make_dirs(root + "/.cache");
+  measure_frames(out, w, r.scene, root);
   char host[256] = {0}, date[32];
   gethostname(host, sizeof host - 1);
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-  io::make_dirs(root + "/.cache");
   const nlohmann::json j{{"host", host},
                          {"ns_per_particle_step", out.ns_per_particle_step},
                          {"settle_ns", out.settle_ns},
                          {"settle_piece_s", Throughput::kSettlePiece},
                          {"start_ns", out.start_ns},
+                         {"effects_ns", out.effects_ns},
+                         {"sample_ns", out.sample_ns},
+                         {"frame_ms", out.frame_ms},
+                         {"frame_pixels", Throughput::kFramePixels},
+                         {"movie_start_ms", out.movie_start_ms},
+                         {"movie_frame_ms", out.movie_frame_ms},
+                         {"ffmpeg", out.ffmpeg},
+                         {"frames_note", out.frames_note},
                          {"date", date},
                          {"steps", steps},
                          {"clock", "thread CPU time"},
@@ -129,6 +269,32 @@ double steps_cost_ns(const Throughput& t, std::int64_t settle_steps, double dt, 
   }
   add(at, std::numeric_limits<std::int64_t>::max(), t.ns_per_particle_step);
   return cost;
+}
+
+double window_cost_ns(const Throughput& t, std::int64_t begin, std::int64_t end, std::int64_t done,
+                      std::int64_t count, bool effects, std::int64_t steps_per_slice,
+                      const std::vector<std::string>& observers) {
+  const std::int64_t b = std::max(begin, done), e = std::min(end, done + count);
+  if (e <= b) return 0;
+  const double steps = static_cast<double>(e - b);
+  double cost = 0;
+  if (effects && t.effects_ns > 0) cost += steps * std::max(0.0, t.effects_ns - t.ns_per_particle_step);
+  if (steps_per_slice > 0)
+    for (const std::string& o : observers)
+      if (const auto it = t.sample_ns.find(o); it != t.sample_ns.end())
+        cost += steps / static_cast<double>(steps_per_slice) * it->second;
+  return cost;
+}
+
+MovieCost movie_cost_s(const Throughput& t, std::int64_t render, std::int64_t frames, int width, int height,
+                       bool mp4) {
+  MovieCost c;
+  if (render <= 0) return c;
+  const double scale = static_cast<double>(width) * height / Throughput::kFramePixels;
+  c.frames_s = static_cast<double>(render) * t.frame_ms * scale * 1e-3;
+  if (mp4 && t.ffmpeg)
+    c.encode_s = (t.movie_start_ms + static_cast<double>(frames) * t.movie_frame_ms * scale) * 1e-3;
+  return c;
 }
 
 std::pair<double, int> machine_load() {

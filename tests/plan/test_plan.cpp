@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "pipeline/plan.hpp"
+#include "render/frame_sink.hpp"
 #include "scene/load.hpp"
 
 using namespace vb;
@@ -213,29 +214,108 @@ TEST(Plan, StepsArePricedRegimeByRegime) {
   EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(flat, 5, 0.05, 4, 0, 20), 20 * 7);
 }
 
-// A throughput cached by an older vibrobed (one rate, no regimes) is measured again rather than trusted, and
-// one with the regimes is read back whole.
+// A throughput cached by an older vibrobed (one rate, no regimes, or nothing of what rides on a run) is
+// measured again rather than trusted, as is one made with or without ffmpeg when that has changed since;
+// one with everything is read back whole.
 TEST(Plan, ThroughputCacheWithoutRegimesIsMeasuredAgain) {
   const std::string root = testing::TempDir() + "/throughput_cache";
   std::filesystem::create_directories(root + "/.cache");
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   const std::string head = std::string("{\"host\": \"") + host + "\", \"ns_per_particle_step\": 2.5";
-  std::ofstream(root + "/.cache/throughput.json") << head << ", \"date\": \"old\"}\n";
+  const bool ffmpeg = !render::find_on_path("ffmpeg").empty();
+  auto rides = [&](bool with_ffmpeg) {
+    return std::string(
+               ", \"effects_ns\": 2.75, \"sample_ns\": {\"lab\": 17, \"pair\": 16}, \"frame_ms\": 11, ") +
+           "\"frame_pixels\": 518400, \"movie_start_ms\": 230, \"movie_frame_ms\": 18, \"ffmpeg\": " +
+           (with_ffmpeg ? "true" : "false");
+  };
+  const std::string regimes = ", \"settle_ns\": [4, 16.5], \"settle_piece_s\": 0.1, \"start_ns\": [7, 2.2]";
+  auto write = [&](const std::string& body) {
+    std::ofstream(root + "/.cache/throughput.json") << head << body << "}\n";
+  };
+  write(", \"date\": \"old\"");
   EXPECT_FALSE(pipeline::read_throughput(root).has_value());
-  std::ofstream(root + "/.cache/throughput.json")
-      << head
-      << ", \"settle_ns\": [4, 16.5], \"settle_piece_s\": 0.1, \"start_ns\": [7, 2.2], \"date\": \"new\"}\n";
+  write(regimes + ", \"date\": \"regimes only\"");
+  EXPECT_FALSE(pipeline::read_throughput(root).has_value());
+  write(regimes + rides(!ffmpeg));
+  EXPECT_FALSE(pipeline::read_throughput(root).has_value());
+  write(regimes + rides(ffmpeg) + ", \"date\": \"new\"");
   const auto t = pipeline::read_throughput(root);
   ASSERT_TRUE(t.has_value());
   EXPECT_EQ(t->ns_per_particle_step, 2.5);
   EXPECT_EQ(t->settle_ns, (std::vector<double>{4, 16.5}));
   EXPECT_EQ(t->start_ns, (std::vector<double>{7, 2.2}));
-  std::ofstream(root + "/.cache/throughput.json")
-      << head << ", \"settle_ns\": [], \"settle_piece_s\": 0.1, \"start_ns\": [7]}\n";
+  EXPECT_EQ(t->effects_ns, 2.75);
+  EXPECT_EQ(t->sample_ns, (std::map<std::string, double>{{"lab", 17}, {"pair", 16}}));
+  EXPECT_EQ(t->frame_ms, 11);
+  EXPECT_EQ(t->movie_start_ms, 230);
+  EXPECT_EQ(t->movie_frame_ms, 18);
+  EXPECT_EQ(t->ffmpeg, ffmpeg);
+  write(", \"settle_ns\": [], \"settle_piece_s\": 0.1, \"start_ns\": [7]" + rides(ffmpeg));
   EXPECT_FALSE(pipeline::read_throughput(root).has_value());
-  // Pieces of another length than this build's are not these pieces.
-  std::ofstream(root + "/.cache/throughput.json")
-      << head << ", \"settle_ns\": [4], \"settle_piece_s\": 0.2, \"start_ns\": [7]}\n";
+  // Pieces or frames of another size than this build's are not these.
+  write(", \"settle_ns\": [4], \"settle_piece_s\": 0.2, \"start_ns\": [7]" + rides(ffmpeg));
   EXPECT_FALSE(pipeline::read_throughput(root).has_value());
+  std::string other = rides(ffmpeg);
+  other.replace(other.find("518400"), 6, "921600");
+  write(regimes + other);
+  EXPECT_FALSE(pipeline::read_throughput(root).has_value());
+}
+
+// The measured window and the movies, priced by hand. The window is steps [10, 30) of a run whose steps
+// [done, done + count) are left: 3 ns per particle-step driven, 4 with the effects, a pair sample 50 ns per
+// particle every 5 steps, a lab one 20.
+TEST(Plan, MeasuredWindowAndMoviesArePriced) {
+  pipeline::Throughput t;
+  t.ns_per_particle_step = 3;
+  t.effects_ns = 4;
+  t.sample_ns = {{"pair", 50}, {"lab", 20}};
+  const std::vector<std::string> pair = {"pair"};
+  EXPECT_DOUBLE_EQ(pipeline::window_cost_ns(t, 10, 30, 0, 40, true, 5, pair), 20 * (4 - 3) + 20 / 5 * 50);
+  EXPECT_DOUBLE_EQ(pipeline::window_cost_ns(t, 10, 30, 20, 40, true, 5, pair), 10 * (4 - 3) + 10 / 5 * 50);
+  EXPECT_DOUBLE_EQ(pipeline::window_cost_ns(t, 10, 30, 30, 40, true, 5, pair), 0);  // the window is done
+  EXPECT_DOUBLE_EQ(pipeline::window_cost_ns(t, 10, 30, 0, 40, false, 5, {"lab", "pair"}), 20 / 5 * (20 + 50));
+  EXPECT_DOUBLE_EQ(pipeline::window_cost_ns(t, 10, 30, 0, 40, false, 5, {"clusters"}), 0);  // not measured
+  pipeline::Throughput unmeasured;
+  unmeasured.ns_per_particle_step = 3;
+  EXPECT_DOUBLE_EQ(pipeline::window_cost_ns(unmeasured, 10, 30, 0, 40, true, 5, pair), 0);
+
+  // 10 ms a frame of 960×540 and ffmpeg 0.2 s + 20 ms a frame: 90 of 100 frames of 1920×1080 (4× the pixels)
+  // still to render, then all 100 encoded.
+  t.frame_ms = 10;
+  t.movie_start_ms = 200;
+  t.movie_frame_ms = 20;
+  t.ffmpeg = true;
+  const pipeline::MovieCost c = pipeline::movie_cost_s(t, 90, 100, 1920, 1080, true);
+  EXPECT_DOUBLE_EQ(c.frames_s, 90 * 10 * 4 * 1e-3);
+  EXPECT_DOUBLE_EQ(c.encode_s, (200 + 100 * 20 * 4) * 1e-3);
+  EXPECT_EQ(pipeline::movie_cost_s(t, 90, 100, 1920, 1080, false).encode_s, 0);  // movie.mp4 off
+  EXPECT_EQ(pipeline::movie_cost_s(t, 0, 100, 1920, 1080, true).encode_s, 0);    // nothing left to do
+  t.ffmpeg = false;
+  EXPECT_EQ(pipeline::movie_cost_s(t, 90, 100, 1920, 1080, true).encode_s, 0);  // the run only prints how
+
+  // In a plan: a movie riding on the run adds its frames and its encode to the run's estimate.
+  pipeline::PlanOptions o;
+  o.root = testing::TempDir() + "/plan_priced";
+  o.cores = 2;
+  const auto s =
+      scene::load_scene_text(kSmallBed + "[intruders]\ncount = 0\n[[movie]]\nseconds = 0.2\n", "s.toml");
+  o.throughput = t;
+  o.throughput->ffmpeg = true;
+  const pipeline::Plan with = pipeline::make_plan(s, o.root + "/run", o);
+  o.throughput->frame_ms = 0;
+  o.throughput->ffmpeg = false;
+  const pipeline::Plan without = pipeline::make_plan(s, o.root + "/run", o);
+  ASSERT_EQ(with.movies.size(), 1u);
+  const pipeline::MovieJob& m = with.movies[0];
+  const pipeline::MovieCost expect =
+      pipeline::movie_cost_s(with.throughput, m.frames, m.frames, m.width, m.height, true);
+  EXPECT_GT(expect.frames_s, 0);
+  EXPECT_GT(expect.encode_s, 0);
+  EXPECT_DOUBLE_EQ(with.trajectories[0].frames_wall_s, expect.frames_s);
+  EXPECT_DOUBLE_EQ(with.trajectories[0].movie_wall_s, expect.encode_s);
+  EXPECT_DOUBLE_EQ(with.trajectories[0].wall_s - without.trajectories[0].wall_s,
+                   expect.frames_s + expect.encode_s);
+  EXPECT_DOUBLE_EQ(without.trajectories[0].frames_wall_s, 0);
 }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "pipeline/run.hpp"
+#include "render/frame_sink.hpp"
 
 namespace fs = std::filesystem;
 
@@ -53,7 +54,11 @@ class PlanRun : public testing::Test {
     char host[256] = {0};
     gethostname(host, sizeof host - 1);
     const std::string rates =
-        "\"ns_per_particle_step\": 8.0, \"settle_ns\": [8.0], \"settle_piece_s\": 0.1, \"start_ns\": [8.0]";
+        std::string("\"ns_per_particle_step\": 8.0, \"settle_ns\": [8.0], \"settle_piece_s\": 0.1, ") +
+        "\"start_ns\": [8.0], \"effects_ns\": 8.0, \"sample_ns\": {}, \"frame_ms\": 10, \"frame_pixels\": "
+        "518400, " +
+        "\"movie_start_ms\": 200, \"movie_frame_ms\": 20, \"ffmpeg\": " +
+        (vb::render::find_on_path("ffmpeg").empty() ? "false" : "true");
     std::ofstream(root() / ".cache/throughput.json")
         << "{\"host\": \"" << host << "\", " << rates << ", \"date\": \"test\"}\n";
   }
