@@ -181,8 +181,8 @@ struct PlanOptions {
   std::string root = "out";  // folder holding .cache/
   // The throughput the cost is priced at: the cached measurement (read_throughput), or the assumed default.
   std::optional<Throughput> throughput;
-  // Load of the machine from other processes (the 1-minute load average) and its cores: the wall time of
-  // each thread is its CPU time × max(1, (load + threads) / cores).
+  // Load of the machine from other processes (the cores they keep busy now, machine_load) and its cores: the
+  // wall time of each thread is its CPU time × max(1, (load + threads) / cores).
   double load = 0;
   int cores = 0;  // 0: this machine's
   // Standard error wanted: of the halo depth (fraction of the density), or with two intruders of the force at
@@ -219,8 +219,13 @@ std::optional<Throughput> read_throughput(const std::string& root);
 // driven cycles, each regime timed, then 1.5 s of the fluidised bed and 0.5 s of it with the measurement's
 // effects; each observer's samples; movie frames and ffmpeg on the wall clock) and caches it.
 Throughput calibrate_throughput(const std::string& root);
-// The 1-minute load average and the cores of this machine.
+// The cores other processes keep busy now and the cores of this machine: /proc/stat's busy time (user, nice,
+// system, irq, softirq, and steal, the time other guests of a virtual machine take) over a quarter of a
+// second. Not the 1-minute load average, which lingers for a minute after a run ends: a run planned just
+// after another was priced ×2.0 by it and ran at ×1.0.
 std::pair<double, int> machine_load();
+// The busy cores between two readings of /proc/stat's first line (0 when they do not parse).
+double busy_cores(const std::string& before, const std::string& after, int cores);
 
 // Sample times of movies and snapshot exports fall on steps: the samples per cycle must be a whole number
 // dividing the steps per cycle. Returns the stride in steps, or throws naming `what` (the key or flag).

@@ -191,7 +191,7 @@ std::string plan_text(const Plan& p) {
   speed << " (" << p.throughput.source << ")";
   if (p.slowdown > 1) {
     char b[160];
-    std::snprintf(b, sizeof b, "; load %.1f on %d cores: ×%.1f", p.load, p.cores, p.slowdown);
+    std::snprintf(b, sizeof b, "; other work busy on %.1f of %d cores: ×%.1f", p.load, p.cores, p.slowdown);
     speed << b;
   }
   o << "  wall time ~" << human_seconds(p.wall_s)

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <thread>
 
 #include "core/cpu_time.hpp"
@@ -297,10 +298,34 @@ MovieCost movie_cost_s(const Throughput& t, std::int64_t render, std::int64_t fr
   return c;
 }
 
+double busy_cores(const std::string& before, const std::string& after, int cores) {
+  // The "cpu" line: user nice system idle iowait irq softirq steal (guest time is counted in user already).
+  auto read = [](const std::string& text, double& busy, double& total) {
+    std::istringstream in(text);
+    std::string name;
+    double v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    in >> name;
+    for (double& x : v) in >> x;
+    if (name != "cpu" || !in) return false;
+    busy = v[0] + v[1] + v[2] + v[5] + v[6] + v[7];
+    total = busy + v[3] + v[4];
+    return true;
+  };
+  double b0 = 0, t0 = 0, b1 = 0, t1 = 0;
+  if (!read(before, b0, t0) || !read(after, b1, t1) || !(t1 > t0)) return 0;
+  return std::clamp(cores * (b1 - b0) / (t1 - t0), 0.0, static_cast<double>(cores));
+}
+
 std::pair<double, int> machine_load() {
-  double load = 0;
-  if (std::ifstream in("/proc/loadavg"); in) in >> load;
-  return {load, static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  auto cpu_line = [] {
+    std::string line;
+    if (std::ifstream in("/proc/stat"); in) std::getline(in, line);
+    return line;
+  };
+  const std::string before = cpu_line();
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  return {busy_cores(before, cpu_line(), cores), cores};
 }
 
 }  // namespace vb::pipeline

@@ -263,6 +263,20 @@ TEST(Plan, ThroughputCacheWithoutRegimesIsMeasuredAgain) {
   EXPECT_FALSE(pipeline::read_throughput(root).has_value());
 }
 
+// The machine's load is what other processes take between two readings of /proc/stat: busy jiffies (user,
+// nice, system, irq, softirq, steal) over all of them, times the cores. Here 50 + 25 + 25 busy of 200.
+TEST(Plan, LoadIsTheBusyShareOfTheCoresBetweenTwoReadings) {
+  const std::string before = "cpu  100 0 50 800 10 0 0 40 0 0";
+  EXPECT_DOUBLE_EQ(pipeline::busy_cores(before, "cpu  150 0 75 900 10 0 0 65 0 0", 2), 1.0);
+  EXPECT_DOUBLE_EQ(pipeline::busy_cores(before, "cpu  100 0 50 900 10 0 0 40 0 0", 2), 0.0);  // all idle
+  EXPECT_DOUBLE_EQ(pipeline::busy_cores(before, "cpu  200 0 50 800 10 0 0 40 0 0", 4), 4.0);  // all busy
+  EXPECT_DOUBLE_EQ(pipeline::busy_cores(before, before, 2), 0.0);                         // no time passed
+  EXPECT_DOUBLE_EQ(pipeline::busy_cores("", "cpu  150 0 75 900 10 0 0 65 0 0", 2), 0.0);  // unreadable
+  const auto [load, cores] = pipeline::machine_load();
+  EXPECT_GE(load, 0.0);
+  EXPECT_LE(load, cores);
+}
+
 // The measured window and the movies, priced by hand. The window is steps [10, 30) of a run whose steps
 // [done, done + count) are left: 3 ns per particle-step driven, 4 with the effects, a pair sample 50 ns per
 // particle every 5 steps, a lab one 20.
