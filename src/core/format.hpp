@@ -26,6 +26,20 @@ inline std::string format_decimals(double v, int decimals) {
   return s;
 }
 
+// A duration for people (estimates, reports): "42 s", "1.5 min", "2.3 h", "1.2 d".
+inline std::string human_seconds(double s) {
+  char t[32];
+  if (s >= 86400)
+    std::snprintf(t, sizeof t, "%.1f d", s / 86400);
+  else if (s >= 3600)
+    std::snprintf(t, sizeof t, "%.1f h", s / 3600);
+  else if (s >= 60)
+    std::snprintf(t, sizeof t, "%.1f min", s / 60);
+  else
+    std::snprintf(t, sizeof t, "%.0f s", s);
+  return t;
+}
+
 // The shortest text that reads back as the same double (1e+300, not 17 digits of rounding noise).
 inline std::string format_shortest(double v) {
   char buf[32];

@@ -552,21 +552,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     t.steps = t.skip ? 0 : std::max<std::int64_t>(0, total - t.steps_done);
     t.particle_steps = static_cast<double>(t.steps) * t.particles;
     const bool beside = p.parallel && t.kind != TrajectoryJob::Kind::pass;
-    const dem::WorldParams& wp = t.scene.params;
-    const std::int64_t settle = total - t.end, first = total - t.steps;
-    double cost = steps_cost_ns(p.throughput, settle, wp.dt, wp.steps_per_cycle(), first, t.steps);
-    // The measured window: the ledger's effects where the run keeps one (a run folder, or statistics), and
-    // the observers' samples.
-    const Timeline tl = t.scene.timeline(t.end);
-    std::vector<std::string> observers;
-    if (t.scene.stats) {
-      const stats::Observers& ob = t.scene.stats->obs;
-      for (const auto& [on, name] :
-           {std::pair{ob.lab, "lab"}, {ob.single, "single"}, {ob.pair, "pair"}, {ob.clusters, "clusters"}})
-        if (on) observers.push_back(name);
-    }
-    cost += window_cost_ns(p.throughput, settle + tl.measure_start, settle + tl.measure_end, first, t.steps,
-                           !t.dir.empty() || t.scene.stats.has_value(), wp.steps_per_slice, observers);
+    const double cost = trajectory_cost_ns(p.throughput, t.scene, t.end, total - t.steps, t.steps,
+                                           !t.dir.empty() || t.scene.stats.has_value());
     const double slow = slowdown(beside ? 2 : 1);
     for (int i : t.movies) {
       MovieJob& m = p.movies[i];

@@ -131,6 +131,17 @@ double steps_cost_ns(const Throughput& t, std::int64_t settle_steps, double dt, 
 double window_cost_ns(const Throughput& t, std::int64_t begin, std::int64_t end, std::int64_t done,
                       std::int64_t count, bool effects, std::int64_t steps_per_slice,
                       const std::vector<std::string>& observers);
+// The CPU cost (ns per particle) of the steps [done, done + count) of the scene r run to drive step end: its
+// regimes (steps_cost_ns) and, where the run keeps a ledger (`ledger`: a run folder, or statistics), its
+// measured window's effects and the observers' samples (window_cost_ns).
+double trajectory_cost_ns(const Throughput& t, const Resolved& r, std::int64_t end, std::int64_t done,
+                          std::int64_t count, bool ledger);
+// Replicas of one scene spread over the ranks of a job (`host` per rank: which machine it is on), the
+// replicas of a rank all at once: the wall time (s) of the slowest machine, each priced at its replicas'
+// CPU time × max(1, (load + its replicas) / cores), its cores and load being this machine's (the load of the
+// others is not known here, so counted 0). cpu_s: the CPU seconds each replica has left, by replica.
+double ensemble_wall_s(const std::vector<double>& cpu_s, const std::vector<std::uint64_t>& host, int cores,
+                       double load);
 // A movie's cost (wall s): `render` frames of width × height still to render and write, then, when it makes
 // movie.mp4 and ffmpeg is installed, the encode of all its `frames`. Nothing when none is left to render.
 struct MovieCost {

@@ -26,19 +26,6 @@ std::string human_bytes(double b) {
   return t;
 }
 
-std::string human_seconds(double s) {
-  char t[32];
-  if (s >= 86400)
-    std::snprintf(t, sizeof t, "%.1f d", s / 86400);
-  else if (s >= 3600)
-    std::snprintf(t, sizeof t, "%.1f h", s / 3600);
-  else if (s >= 60)
-    std::snprintf(t, sizeof t, "%.1f min", s / 60);
-  else
-    std::snprintf(t, sizeof t, "%.0f s", s);
-  return t;
-}
-
 std::string human_steps(double n) {
   char t[32];
   if (n >= 1e9)

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -285,6 +286,40 @@ double window_cost_ns(const Throughput& t, std::int64_t begin, std::int64_t end,
       if (const auto it = t.sample_ns.find(o); it != t.sample_ns.end())
         cost += steps / static_cast<double>(steps_per_slice) * it->second;
   return cost;
+}
+
+double trajectory_cost_ns(const Throughput& t, const Resolved& r, std::int64_t end, std::int64_t done,
+                          std::int64_t count, bool ledger) {
+  const Timeline tl = r.timeline(end);
+  const std::int64_t settle = tl.settle_steps;
+  double cost = steps_cost_ns(t, settle, r.params.dt, r.params.steps_per_cycle(), done, count);
+  std::vector<std::string> observers;
+  if (r.stats) {
+    const stats::Observers& ob = r.stats->obs;
+    for (const auto& [on, name] :
+         {std::pair{ob.lab, "lab"}, {ob.single, "single"}, {ob.pair, "pair"}, {ob.clusters, "clusters"}})
+      if (on) observers.push_back(name);
+  }
+  return cost + window_cost_ns(t, settle + tl.measure_start, settle + tl.measure_end, done, count, ledger,
+                               r.params.steps_per_slice, observers);
+}
+
+double ensemble_wall_s(const std::vector<double>& cpu_s, const std::vector<std::uint64_t>& host, int cores,
+                       double load) {
+  if (host.empty()) return 0;
+  // Replica k runs on rank k mod ranks (run_ensemble's deal).
+  std::map<std::uint64_t, std::pair<double, int>> machines;  // host → (largest replica CPU s, replicas)
+  for (std::size_t k = 0; k < cpu_s.size(); ++k) {
+    auto& [longest, count] = machines[host[k % host.size()]];
+    longest = std::max(longest, cpu_s[k]);
+    ++count;
+  }
+  double wall = 0;
+  for (const auto& [h, m] : machines) {
+    const double others = h == host[0] ? load : 0.0;
+    wall = std::max(wall, m.first * std::max(1.0, (others + m.second) / std::max(1, cores)));
+  }
+  return wall;
 }
 
 MovieCost movie_cost_s(const Throughput& t, std::int64_t render, std::int64_t frames, int width, int height,

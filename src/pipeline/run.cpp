@@ -1,5 +1,7 @@
 #include "pipeline/run.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -12,6 +14,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -202,6 +205,40 @@ stats::StatsSet load_saved(const std::vector<unsigned char>& b, const std::strin
   return stats::StatsSet::load(r);
 }
 
+// Before an ensemble starts (rank 0): what it costs, from this host's throughput (measured now when it has
+// none) and what each replica's folder already holds. Returns the wall-time estimate (s).
+double print_ensemble_estimate(const ReplicaSet& set, const std::vector<std::uint64_t>& hosts, bool resume) {
+  PlanOptions po = plan_options_for(set.dir);
+  const Throughput t = po.throughput ? *po.throughput : calibrate_throughput(po.root);
+  const Resolved& r = set.scene;
+  const std::int64_t end = r.timeline().measure_end;
+  const std::int64_t total = r.timeline().settle_steps + end;
+  const double particles = r.scene.host_count() + r.scene.intruder_count();
+  std::vector<double> cpu_s(static_cast<std::size_t>(set.count));
+  double all = 0;
+  for (int k = 0; k < set.count; ++k) {
+    const std::int64_t done =
+        resume ? std::clamp(read_json(set.replica_dir(k) + "/summary.json").value("steps", std::int64_t{0}),
+                            std::int64_t{0}, total)
+               : 0;
+    cpu_s[k] = trajectory_cost_ns(t, r, end, done, total - done, true) * particles * 1e-9;
+    all += cpu_s[k];
+  }
+  std::map<std::uint64_t, int> machines;
+  for (const std::uint64_t h : hosts) ++machines[h];
+  // This job's other ranks here are already busy (running their replicas, or waiting in a collective): not
+  // other work.
+  const double load = std::max(0.0, po.load - (machines[hosts[0]] - 1));
+  const double wall = ensemble_wall_s(cpu_s, hosts, po.cores, load);
+  std::printf(
+      "vibrobed: %s, %d replicas on %zu rank(s), %zu machine(s): ~%s of CPU in all, wall time ~%s "
+      "(%d cores here, other work busy on %.1f; other machines priced as this one; throughput %s)\n",
+      r.scene.name.c_str(), set.count, hosts.size(), machines.size(), human_seconds(all).c_str(),
+      human_seconds(wall).c_str(), po.cores, load, t.source.c_str());
+  std::fflush(stdout);
+  return wall;
+}
+
 }  // namespace
 
 int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
@@ -235,6 +272,15 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
   std::vector<int> mine;
   for (int r = comm.rank(); r < n; r += comm.size()) mine.push_back(r);
   const ReplicaSet set{resolve(s), dir, n};
+  // Which machine each rank is on, for the estimate (a collective: every rank takes part).
+  char host_name[256] = {0};
+  gethostname(host_name, sizeof host_name - 1);
+  Hasher hh;
+  hh.text(host_name);
+  const std::vector<std::uint64_t> hosts = comm.all_gather(hh.digest());
+  double estimate_s = -1;
+  if (!opt.quiet && comm.rank() == 0) estimate_s = print_ensemble_estimate(set, hosts, opt.resume);
+  const auto started_at = std::chrono::steady_clock::now();
   const std::optional<SavedStats> ref = reference_for(set.scene);
 
   // The latest checkpointed statistics of each replica of this process, for the partial merges.
@@ -366,6 +412,9 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
     const std::string ranks = comm.parallel() ? " on " + std::to_string(comm.size()) + " MPI ranks" : "";
     std::printf("\nvibrobed: %s, %d replicas%s → %s (replica folders in %s/replicas)\n", s.name.c_str(), n,
                 ranks.c_str(), dir.c_str(), dir.c_str());
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_at).count();
+    std::printf("  done in %s (estimated %s)\n", human_seconds(took).c_str(),
+                estimate_s >= 0 ? human_seconds(estimate_s).c_str() : "—");
     if (j.contains("floor_force_balance"))
       std::printf("  floor force / weight = %.4f ± %.4f over %zu cycles\n",
                   j["floor_force_balance"]["ratio"].get<double>(),

@@ -263,6 +263,39 @@ TEST(Plan, ThroughputCacheWithoutRegimesIsMeasuredAgain) {
   EXPECT_FALSE(pipeline::read_throughput(root).has_value());
 }
 
+// A trajectory's cost is its steps' regimes, plus, where it keeps a ledger, the effects over exactly its
+// measured cycles and a sample per phase slice of them.
+TEST(Plan, TrajectoryCostAddsTheMeasuredWindow) {
+  const pipeline::Resolved r = pipeline::resolve(scene::load_scene_text(
+      kSmallBed + "[run]\ncycles = 4\nsettle_cycles = 2\n[stats]\nenabled = true\n", "s.toml"));
+  const pipeline::Timeline tl = r.timeline();
+  const std::int64_t total = tl.settle_steps + tl.measure_end, spc = r.params.steps_per_cycle();
+  ASSERT_EQ(tl.measure_end - tl.measure_start, 4 * spc);
+  pipeline::Throughput t;
+  t.ns_per_particle_step = 3;
+  const double plain = pipeline::trajectory_cost_ns(t, r, tl.measure_end, 0, total, false);
+  EXPECT_DOUBLE_EQ(plain, pipeline::steps_cost_ns(t, tl.settle_steps, r.params.dt, spc, 0, total));
+  t.effects_ns = 4;               // 1 ns more per particle-step over the 4 measured cycles
+  t.sample_ns = {{"pair", 100}};  // the scene has two intruders
+  const double samples = 4.0 * r.params.slices_per_cycle;
+  EXPECT_DOUBLE_EQ(pipeline::trajectory_cost_ns(t, r, tl.measure_end, 0, total, true) - plain,
+                   4.0 * spc * 1 + samples * 100);
+  EXPECT_DOUBLE_EQ(pipeline::trajectory_cost_ns(t, r, tl.measure_end, 0, total, false) - plain,
+                   samples * 100);
+}
+
+// An ensemble's wall time is its slowest machine's: the longest replica there, slowed when its replicas (and,
+// on this machine, the other work) outnumber the cores. Replica k runs on rank k mod ranks.
+TEST(Plan, EnsembleWallTimeIsTheSlowestMachine) {
+  const std::uint64_t here = 1, there = 2;
+  EXPECT_DOUBLE_EQ(pipeline::ensemble_wall_s({10, 10, 10}, {here}, 2, 0), 10 * 1.5);
+  EXPECT_DOUBLE_EQ(pipeline::ensemble_wall_s({10, 10}, {here}, 2, 0), 10);
+  EXPECT_DOUBLE_EQ(pipeline::ensemble_wall_s({10, 20, 10, 10}, {here, there}, 2, 0), 20);
+  EXPECT_DOUBLE_EQ(pipeline::ensemble_wall_s({10, 20, 10, 10}, {here, there}, 2, 3), 10 * (3 + 2) / 2.0);
+  EXPECT_DOUBLE_EQ(pipeline::ensemble_wall_s({10, 20, 10, 10}, {here, here}, 2, 0), 20 * 2);  // one machine
+  EXPECT_DOUBLE_EQ(pipeline::ensemble_wall_s({10}, {}, 2, 0), 0);
+}
+
 // The machine's load is what other processes take between two readings of /proc/stat: busy jiffies (user,
 // nice, system, irq, softirq, steal) over all of them, times the cores. Here 50 + 25 + 25 busy of 200.
 TEST(Plan, LoadIsTheBusyShareOfTheCoresBetweenTwoReadings) {
