@@ -12,9 +12,10 @@ namespace vb::app {
 
 int check_command(const scene::SceneDef& s);
 
-// `vibrobed plan SCENE [--json] [--target-error E]`.
+// `vibrobed plan SCENE [--json] [--target-error E] [--replicas N [--ranks M]]`.
 int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets,
-                 bool json, std::optional<double> target_error, const std::string& out_dir);
+                 bool json, std::optional<double> target_error, const std::string& out_dir, int replicas,
+                 int ranks);
 
 // Merges the statistics of runs of the same physics (seeds may differ) into OUT, refusing runs whose physics
 // or statistics grid differ (naming the difference). Returns the exit status.

@@ -68,6 +68,10 @@ int main(int argc, char** argv) {
   auto* plan_target_opt = plan->add_option("--target-error", plan_target,
                                            "standard error wanted (halo depth as a fraction; with two "
                                            "intruders the 3–4 D force in W_I): run length needed");
+  int plan_replicas = 1, plan_ranks = 1;
+  plan->add_option("--replicas", plan_replicas, "also price `run --replicas N` of this scene");
+  plan->add_option("--ranks", plan_ranks,
+                   "with --replicas: spread over N MPI ranks, each on a machine like this");
 
   std::string merge_out;
   std::vector<std::string> merge_dirs;
@@ -183,7 +187,8 @@ int main(int argc, char** argv) {
       if (*plan)
         return vb::app::plan_command(
             plan_scene.empty() ? std::nullopt : std::optional<std::string>(plan_scene), plan_sets, plan_json,
-            plan_target_opt->count() ? std::optional<double>(plan_target) : std::nullopt, plan_out);
+            plan_target_opt->count() ? std::optional<double>(plan_target) : std::nullopt, plan_out,
+            plan_replicas, plan_ranks);
       if (*check) {
         auto s = vb::pipeline::load_scene(
             check_path.empty() ? std::nullopt : std::optional<std::string>(check_path), check_sets);

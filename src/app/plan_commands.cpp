@@ -2,8 +2,10 @@
 #include <cstdio>
 
 #include "app/commands.hpp"
+#include "core/error.hpp"
 #include "pipeline/execute.hpp"
 #include "pipeline/plan.hpp"
+#include "pipeline/run.hpp"
 #include "scene/physics.hpp"
 
 namespace vb::app {
@@ -35,15 +37,38 @@ int check_command(const scene::SceneDef& s) {
 }
 
 int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets,
-                 bool json, std::optional<double> target_error, const std::string& out_dir) {
+                 bool json, std::optional<double> target_error, const std::string& out_dir, int replicas,
+                 int ranks) {
   std::string note;
   const scene::SceneDef s = pipeline::fit_blocks_to_length(pipeline::load_scene(scene_path, sets), &note);
+  if (replicas < 1 || replicas > pipeline::kMaxReplicas)
+    throw Error("--replicas " + std::to_string(replicas) + " is out of range: allowed 1 … " +
+                std::to_string(pipeline::kMaxReplicas));
+  if (ranks < 1 || ranks > replicas)
+    throw Error("--ranks " + std::to_string(ranks) + " is out of range: allowed 1 … --replicas (" +
+                std::to_string(replicas) + "), one replica per rank at least");
+  if (replicas > 1) pipeline::check_ensemble_scene(s);
   if (!json) std::printf("%s", note.c_str());
   const std::string dir = out_dir.empty() ? "out/" + s.name : out_dir;
   pipeline::PlanOptions po = pipeline::plan_options_for(dir);
   po.target_error = target_error;
   const pipeline::Plan p = pipeline::plan_for(s, dir, po);
-  std::printf("%s", json ? (pipeline::plan_json(p).dump(2) + "\n").c_str() : pipeline::plan_text(p).c_str());
+  nlohmann::json j = pipeline::plan_json(p);
+  std::string text = pipeline::plan_text(p);
+  if (replicas > 1) {
+    // Ranks on machines like this one, one each (this machine first).
+    std::vector<std::uint64_t> hosts(static_cast<std::size_t>(ranks));
+    for (int k = 0; k < ranks; ++k) hosts[k] = static_cast<std::uint64_t>(k);
+    const pipeline::EnsembleEstimate e =
+        pipeline::ensemble_estimate({pipeline::resolve(s), dir, replicas}, hosts, true);
+    text += "  run --replicas " + std::to_string(replicas) + ": " + e.text + "\n";
+    j["ensemble"] = {{"replicas", replicas},
+                     {"ranks", ranks},
+                     {"cpu_s_estimate", e.cpu_s},
+                     {"wall_s_estimate", e.wall_s},
+                     {"text", e.text}};
+  }
+  std::printf("%s", json ? (j.dump(2) + "\n").c_str() : text.c_str());
   return 0;
 }
 

@@ -205,9 +205,17 @@ stats::StatsSet load_saved(const std::vector<unsigned char>& b, const std::strin
   return stats::StatsSet::load(r);
 }
 
-// Before an ensemble starts (rank 0): what it costs, from this host's throughput (measured now when it has
-// none) and what each replica's folder already holds. Returns the wall-time estimate (s).
-double print_ensemble_estimate(const ReplicaSet& set, const std::vector<std::uint64_t>& hosts, bool resume) {
+}  // namespace
+
+void check_ensemble_scene(const scene::SceneDef& s) {
+  if (!s.stats_enabled)
+    throw Error(
+        "--replicas merges the replicas' statistics: enable them with --set stats.enabled=true (or "
+        "[stats] enabled = true in the scene)");
+}
+
+EnsembleEstimate ensemble_estimate(const ReplicaSet& set, std::vector<std::uint64_t> hosts, bool resume) {
+  if (hosts.empty()) hosts = {0};
   PlanOptions po = plan_options_for(set.dir);
   const Throughput t = po.throughput ? *po.throughput : calibrate_throughput(po.root);
   const Resolved& r = set.scene;
@@ -217,10 +225,10 @@ double print_ensemble_estimate(const ReplicaSet& set, const std::vector<std::uin
   std::vector<double> cpu_s(static_cast<std::size_t>(set.count));
   double all = 0;
   for (int k = 0; k < set.count; ++k) {
+    const nlohmann::json summary =
+        resume ? read_json(set.replica_dir(k) + "/summary.json") : nlohmann::json();
     const std::int64_t done =
-        resume ? std::clamp(read_json(set.replica_dir(k) + "/summary.json").value("steps", std::int64_t{0}),
-                            std::int64_t{0}, total)
-               : 0;
+        summary.is_object() ? std::clamp(summary.value("steps", std::int64_t{0}), std::int64_t{0}, total) : 0;
     cpu_s[k] = trajectory_cost_ns(t, r, end, done, total - done, true) * particles * 1e-9;
     all += cpu_s[k];
   }
@@ -229,24 +237,22 @@ double print_ensemble_estimate(const ReplicaSet& set, const std::vector<std::uin
   // This job's other ranks here are already busy (running their replicas, or waiting in a collective): not
   // other work.
   const double load = std::max(0.0, po.load - (machines[hosts[0]] - 1));
-  const double wall = ensemble_wall_s(cpu_s, hosts, po.cores, load);
-  std::printf(
-      "vibrobed: %s, %d replicas on %zu rank(s), %zu machine(s): ~%s of CPU in all, wall time ~%s "
-      "(%d cores here, other work busy on %.1f; other machines priced as this one; throughput %s)\n",
-      r.scene.name.c_str(), set.count, hosts.size(), machines.size(), human_seconds(all).c_str(),
-      human_seconds(wall).c_str(), po.cores, load, t.source.c_str());
-  std::fflush(stdout);
-  return wall;
+  EnsembleEstimate e;
+  e.cpu_s = all;
+  e.wall_s = ensemble_wall_s(cpu_s, hosts, po.cores, load);
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s, %d replicas on %zu rank(s), %zu machine(s): ~%s of CPU in all, wall time ~%s (%d cores "
+                "here, other work busy on %.1f; other machines priced as this one; throughput %s)",
+                r.scene.name.c_str(), set.count, hosts.size(), machines.size(), human_seconds(all).c_str(),
+                human_seconds(e.wall_s).c_str(), po.cores, load, t.source.c_str());
+  e.text = line;
+  return e;
 }
-
-}  // namespace
 
 int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
   mpi::Comm& comm = mpi::Comm::world();
-  if (!s.stats_enabled)
-    throw Error(
-        "--replicas merges the replicas' statistics: enable them with --set stats.enabled=true (or "
-        "[stats] enabled = true in the scene)");
+  check_ensemble_scene(s);
   const int n = opt.replicas;
   if (comm.size() > n)
     throw Error("this MPI job has " + std::to_string(comm.size()) + " ranks but --replicas " +
@@ -279,7 +285,12 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
   hh.text(host_name);
   const std::vector<std::uint64_t> hosts = comm.all_gather(hh.digest());
   double estimate_s = -1;
-  if (!opt.quiet && comm.rank() == 0) estimate_s = print_ensemble_estimate(set, hosts, opt.resume);
+  if (!opt.quiet && comm.rank() == 0) {
+    const EnsembleEstimate e = ensemble_estimate(set, hosts, opt.resume);
+    std::printf("vibrobed: %s\n", e.text.c_str());
+    std::fflush(stdout);
+    estimate_s = e.wall_s;
+  }
   const auto started_at = std::chrono::steady_clock::now();
   const std::optional<SavedStats> ref = reference_for(set.scene);
 

@@ -61,6 +61,18 @@ struct ReplicaSet {
   std::string replica_dir(int k) const { return dir + "/replicas/r" + std::to_string(k); }
 };
 
+// What a replica set costs, from this host's throughput (measured now when it has none) and what each
+// replica's folder already holds (resume): one line of text, the CPU time, and the wall time (s) of the
+// slowest of the machines `hosts` (one entry per rank: which machine it is on; the first is this one).
+struct EnsembleEstimate {
+  std::string text;
+  double cpu_s = 0;   // all replicas together
+  double wall_s = 0;  // also priced for the machines' load
+};
+EnsembleEstimate ensemble_estimate(const ReplicaSet& set, std::vector<std::uint64_t> hosts, bool resume);
+// Throws vb::Error naming the key when a scene cannot be run as a replica set (no statistics to merge).
+void check_ensemble_scene(const scene::SceneDef& s);
+
 struct ReplicaOptions {
   bool resume = false;
   bool progress = false;  // progress lines of the first replica listed

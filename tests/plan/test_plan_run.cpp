@@ -221,3 +221,31 @@ TEST_F(PlanRun, AnAutoBinnedFigureIsNamedAfterTheBinItDraws) {
   }
   EXPECT_EQ(drawn, 1);
 }
+
+// An ensemble's estimate prices what its replicas' folders still lack: all of it before they run, nothing
+// once they have finished, and the further cycles of a longer run after that (CPU time: the wall time also
+// follows the machine's load of the moment).
+TEST_F(PlanRun, EnsembleEstimateCountsWhatTheFoldersHold) {
+  const fs::path scene = root() / "set.toml";
+  std::ofstream(scene) << kBed << "[stats]\nenabled = true\n" << kGrid;
+  const vb::scene::SceneDef s = vb::pipeline::load_scene(scene.string(), {});
+  const std::string dir = (root() / "set").string();
+  const vb::pipeline::ReplicaSet set{vb::pipeline::resolve(s), dir, 2};
+  const double fresh = vb::pipeline::ensemble_estimate(set, {0}, true).cpu_s;
+  EXPECT_GT(fresh, 0);
+  EXPECT_DOUBLE_EQ(vb::pipeline::ensemble_estimate(set, {0}, false).cpu_s, fresh);
+  vb::pipeline::RunOptions o;
+  o.scene_path = scene.string();
+  o.out_dir = dir;
+  o.quiet = true;
+  o.replicas = 2;
+  ASSERT_EQ(vb::pipeline::run(o), 0);
+  EXPECT_EQ(vb::pipeline::ensemble_estimate(set, {0}, true).cpu_s, 0);
+  EXPECT_DOUBLE_EQ(vb::pipeline::ensemble_estimate(set, {0}, false).cpu_s, fresh);  // not resumed: all again
+  vb::scene::SceneDef longer = s;
+  longer.cycles = 8;
+  const vb::pipeline::ReplicaSet more{vb::pipeline::resolve(longer), dir, 2};
+  const double rest = vb::pipeline::ensemble_estimate(more, {0}, true).cpu_s;
+  EXPECT_GT(rest, 0);
+  EXPECT_LT(rest, vb::pipeline::ensemble_estimate(more, {0}, false).cpu_s);
+}
