@@ -542,43 +542,15 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
   p.cores = o.cores > 0 ? o.cores : machine_load().second;
   const bool ref_runs = p.reference && !p.trajectories[1].skip;
   p.parallel = ref_runs && !p.trajectories[0].skip;
-  auto slowdown = [&](int threads) { return std::max(1.0, (p.load + threads) / p.cores); };
-  p.slowdown = slowdown(p.parallel ? 2 : 1);
-  double primary_wall = 0, ref_wall = 0, pass_wall = 0;
   for (TrajectoryJob& t : p.trajectories) {
     t.particles = t.scene.scene.host_count() + t.scene.scene.intruder_count();
     const std::int64_t total = t.scene.timeline(t.end).settle_steps + t.end;
     if (t.resume) t.steps_done = folder_state(t.dir).steps;
     t.steps = t.skip ? 0 : std::max<std::int64_t>(0, total - t.steps_done);
     t.particle_steps = static_cast<double>(t.steps) * t.particles;
-    const bool beside = p.parallel && t.kind != TrajectoryJob::Kind::pass;
-    const double cost = trajectory_cost_ns(p.throughput, t.scene, t.end, total - t.steps, t.steps,
-                                           !t.dir.empty() || t.scene.stats.has_value());
-    const double slow = slowdown(beside ? 2 : 1);
-    for (int i : t.movies) {
-      MovieJob& m = p.movies[i];
-      const MovieCost mc =
-          movie_cost_s(p.throughput, m.frames - m.frames_on_disk, m.frames, m.width, m.height, m.spec.mp4);
-      m.frames_wall_s = mc.frames_s * slow;
-      m.encode_wall_s = mc.encode_s;
-      t.frames_wall_s += m.frames_wall_s;
-      t.movie_wall_s += m.encode_wall_s;
-    }
-    t.wall_s = cost * t.particles * 1e-9 * slow + t.frames_wall_s + t.movie_wall_s;
     p.steps += t.steps;
-    (t.kind == TrajectoryJob::Kind::primary     ? primary_wall
-     : t.kind == TrajectoryJob::Kind::reference ? ref_wall
-                                                : pass_wall) += t.wall_s;
   }
-  // A running Δ underlay waits for the reference at its first frame.
-  const TrajectoryJob& pt = p.trajectories[0];
-  double first = primary_wall;
-  if (pt.needs_reference && ref_runs && pt.end > 0) {
-    std::int64_t from = pt.end;
-    for (int i : pt.movies) from = std::min(from, p.movies[i].from);
-    first = primary_wall + std::max(0.0, ref_wall - primary_wall * static_cast<double>(from) / pt.end);
-  }
-  p.wall_s = std::max(first, ref_wall) + pass_wall;
+  price_trajectories(p, ref_runs);
 
   p.measured_seconds = p.stats ? static_cast<double>(s.cycles) / s.frequency : 0;
   if (p.stats && (k > 0 || o.target_error)) {

@@ -188,6 +188,10 @@ struct Plan {
   std::optional<double> seconds_for_target;  // simulated seconds for --target-error
 };
 
+// Prices the trajectories of p, their steps counted (wall_s of each, its movies', the plan's slowdown and
+// wall time: the reference, when it runs, beside the primary trajectory, then the passes).
+void price_trajectories(Plan& p, bool reference_runs);
+
 struct PlanOptions {
   std::string root = "out";  // folder holding .cache/
   // The throughput the cost is priced at: the cached measurement (read_throughput), or the assumed default.
