@@ -58,9 +58,12 @@ ViewerTimes bench_viewer(render::Canvas& canvas, const render::FieldSet& fields,
     int n = 0;
     const auto t0 = Clock::now();
     while (o.frames > 0 ? n < o.frames : since(t0) < o.seconds) {
-      const float x = 400 + 300 * std::sin(0.1 * n);
-      v.apply({{.type = viewer::EventType::move, .x = x, .y = 400},
-               {.type = viewer::EventType::wheel, .x = x, .y = 400, .dy = 0.05f}});
+      viewer::InputEvent move, wheel;
+      move.x = wheel.x = 400 + 300 * static_cast<float>(std::sin(0.1 * n));
+      move.y = wheel.y = 400;
+      wheel.type = viewer::EventType::wheel;
+      wheel.dy = 0.05f;
+      v.apply({move, wheel});
       bytes += io::encode_png(v.frame(), io::PngOptions::movie()).size();
       ++n;
     }
@@ -132,13 +135,7 @@ int bench_render(const RenderOptions& o) {
   render::Canvas canvas;
   const synthetic::SyntheticBed bed = synthetic::synthetic_bed();
   const render::FieldSet fields(synthetic::synthetic_fields(), "synthetic");
-  render::Underlay under;
-  under.field = &fields.require("n0", "the underlay");
-  under.style.colormap = render::ColormapId::viridis;
-  under.style.limits = {0, 1};
-  under.style.alpha = 0.85f;
-  under.style.fade_below = 0.05f;
-  under.label = "n̄₀ [hosts per pixel]";
+  const render::Underlay under = synthetic::synthetic_underlay(fields);
   render::MovieStyle style;
   style.title = "bench";
 

@@ -97,12 +97,7 @@ void measure_frames(Throughput& out, dem::World& w, const scene::SceneDef& sc, c
       views.push_back(to_particle_view(smp, sc.frequency));
     }
     const render::FieldSet fields(synthetic::synthetic_fields(), "synthetic");
-    render::Underlay under;
-    under.field = &fields.require("n0", "the calibration's underlay");
-    under.style.colormap = render::ColormapId::viridis;
-    under.style.limits = {0, 1};
-    under.style.fade_below = 0.05f;
-    under.label = "n̄₀ [hosts per pixel]";
+    const render::Underlay under = synthetic::synthetic_underlay(fields);
     const MovieScene ms{
         sc.name,  sc.frequency,       sc.amplitude_value(), sc.host_diameter, sc.intruder_diameter,
         sc.width, sc.intruder_count()};

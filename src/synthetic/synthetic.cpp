@@ -278,4 +278,15 @@ std::vector<Field> synthetic_fields(double restitution) {
   return out;
 }
 
+render::Underlay synthetic_underlay(const render::FieldSet& fields) {
+  render::Underlay under;
+  under.field = &fields.require("n0", "the underlay");
+  under.style.colormap = render::ColormapId::viridis;
+  under.style.limits = {0, 1};
+  under.style.alpha = 0.85f;
+  under.style.fade_below = 0.05f;
+  under.label = "n̄₀ [hosts per pixel]";
+  return under;
+}
+
 }  // namespace vb::synthetic

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "core/field.hpp"
+#include "render/field_set.hpp"
+#include "render/movie_frame.hpp"
 #include "render/particle_view.hpp"
 
 namespace vb::synthetic {
@@ -23,5 +25,9 @@ SyntheticBed synthetic_bed(int hosts = 1000, int intruders = 2, std::uint64_t se
 // restitution: the host–intruder and intruder–intruder e recorded in the physics attributes (host–host 0.9);
 // 0.7 flips the cycle-averaged force's sign.
 std::vector<Field> synthetic_fields(double restitution = 0.9);
+
+// A movie's underlay of the fields' n̄₀ map (the benchmark's and the plan calibration's frames); `fields` must
+// outlive it.
+render::Underlay synthetic_underlay(const render::FieldSet& fields);
 
 }  // namespace vb::synthetic

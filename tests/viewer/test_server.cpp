@@ -240,7 +240,7 @@ TEST(Server, BytesThatAreNotUtf8NeverKillTheServer) {
   auto big = c.Post("/api/input", R"([{"type": "move", "x": 1e999, "y": 0}])", "application/json");
   ASSERT_TRUE(big);
   EXPECT_EQ(big->status, 400) << big->body;
-  EXPECT_NO_THROW((void)nlohmann::json::parse(big->body));
+  EXPECT_NO_THROW(EXPECT_TRUE(nlohmann::json::parse(big->body).is_object()));
   auto bad = c.Post("/api/input", "[{\"type\": \"text\", \"text\": \"\xff\xfe\"}]", "application/json");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400) << bad->body;
