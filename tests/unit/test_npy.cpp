@@ -31,7 +31,8 @@ TEST(Npy, FieldsFolderRoundTrips) {
   f.name = "dn1";
   f.label = "Δn₁";
   f.units = "hosts per pixel";
-  f.axes = {{"slice", "", {0, 4}}, {"z", "m", {0.001, 0.003, 0.005}}, {"x", "m", {-0.001, 0.001}}};
+  f.axes = {
+      {"slice", "", {0, 4}, ""}, {"z", "m", {0.001, 0.003, 0.005}, ""}, {"x", "m", {-0.001, 0.001}, ""}};
   for (int i = 0; i < 12; ++i) f.value.push_back(i * 0.5), f.error.push_back(0.1);
   f.samples = 200;
   f.attrs["bin_lo_m"] = 0.018;
