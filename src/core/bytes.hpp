@@ -30,6 +30,7 @@ class ByteWriter {
     buf_.insert(buf_.end(), s.begin(), s.end());
   }
   std::vector<unsigned char>& data() { return buf_; }
+  void reserve(std::size_t bytes) { buf_.reserve(bytes); }
 
  private:
   std::vector<unsigned char> buf_;

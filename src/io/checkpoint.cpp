@@ -19,20 +19,23 @@ const std::vector<unsigned char>* Checkpoint::find(const std::string& name) cons
 }
 
 std::vector<unsigned char> encode_checkpoint(const Checkpoint& c) {
-  ByteWriter payload;
-  payload.put_str(c.physics_toml);
-  payload.put<std::uint32_t>(static_cast<std::uint32_t>(c.sections.size()));
-  for (const auto& [name, bytes] : c.sections) {
-    payload.put_str(name);
-    payload.put_vec(bytes);
-  }
+  // Written once into a buffer of the final size: a checkpoint carries the statistics' accumulators (tens of
+  // MB), and every copy or doubling of it costs a page fault per 4 kB of fresh memory.
+  std::size_t payload = 8 + c.physics_toml.size() + 4;
+  for (const auto& [name, bytes] : c.sections) payload += 8 + name.size() + 8 + bytes.size();
   ByteWriter out;
+  out.reserve(sizeof kMagic + sizeof Checkpoint::kFormat + 8 + 8 + payload + 8);
   for (char ch : kMagic) out.put(ch);
   out.put(Checkpoint::kFormat);
   out.put(c.physics_hash);
-  out.put<std::uint64_t>(payload.data().size());
-  auto& d = out.data();
-  d.insert(d.end(), payload.data().begin(), payload.data().end());
+  out.put<std::uint64_t>(payload);
+  out.put_str(c.physics_toml);
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(c.sections.size()));
+  for (const auto& [name, bytes] : c.sections) {
+    out.put_str(name);
+    out.put_vec(bytes);
+  }
+  const auto& d = out.data();
   out.put(hash_bytes(d.data(), d.size()));
   return std::move(out.data());
 }

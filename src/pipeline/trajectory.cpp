@@ -135,7 +135,11 @@ class Trajectory::FolderSink : public Sink {
     c.sections.emplace_back("run", std::move(wb.data()));
     if (const stats::StatsSet* st = t_.stats()) {
       ByteWriter ws;
+      // The last checkpoint's size, or at the first the accumulators' own: saved without growing.
+      ws.reserve(stats_bytes_ > 0 ? stats_bytes_
+                                  : static_cast<std::size_t>(st->config().accumulator_bytes()) + 4096);
       st->save(ws);
+      stats_bytes_ = ws.data().size();
       c.sections.emplace_back("stats", std::move(ws.data()));
     }
     if (t_.opt_.replica) c.sections.emplace_back("replica", t_.opt_.replica->bytes());
@@ -219,6 +223,7 @@ class Trajectory::FolderSink : public Sink {
 
   Trajectory& t_;
   WallClock::time_point start_, last_ckpt_;
+  std::size_t stats_bytes_ = 0;  // B, the statistics section of the last checkpoint
   bool done_ = false;
 };
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "core/hash.hpp"
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
 
@@ -24,6 +25,15 @@ TEST(Checkpoint, RoundTrips) {
   EXPECT_EQ(c.physics_toml, "[bed]\nhosts = 3\n");
   ASSERT_NE(c.find("run"), nullptr);
   EXPECT_EQ(*c.find("run"), (std::vector<unsigned char>{9, 8}));
+}
+
+// The file layout, byte for byte: magic, format, physics hash, payload length, the payload (physics TOML,
+// section count, each section's name and bytes), checksum. Checkpoints written by earlier builds must stay
+// readable and a run resumed from them exact, so the encoding may change how it builds the bytes, not them.
+TEST(Checkpoint, LayoutIsUnchanged) {
+  const auto bytes = io::encode_checkpoint(sample_checkpoint());
+  EXPECT_EQ(bytes.size(), 8u + 4 + 8 + 8 + (8 + 16) + 4 + (8 + 5 + 8 + 5) + (8 + 3 + 8 + 2) + 8);
+  EXPECT_EQ(hash_bytes(bytes.data(), bytes.size()), 0x349a43cdabca886aULL);  // as encoded up to de7e7e0
 }
 
 TEST(Checkpoint, EveryTruncationAndBitFlipIsRefused) {
