@@ -539,7 +539,7 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
   // Cost: steps left of each trajectory, priced at the throughput and the machine's load.
   p.throughput = o.throughput.value_or(Throughput{});
   p.load = o.load;
-  p.cores = o.cores > 0 ? o.cores : machine_load().second;
+  p.cores = o.cores > 0 ? o.cores : machine_cores();
   const bool ref_runs = p.reference && !p.trajectories[1].skip;
   p.parallel = ref_runs && !p.trajectories[0].skip;
   for (TrajectoryJob& t : p.trajectories) {

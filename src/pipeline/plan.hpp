@@ -239,6 +239,7 @@ Throughput calibrate_throughput(const std::string& root);
 // second. Not the 1-minute load average, which lingers for a minute after a run ends: a run planned just
 // after another was priced ×2.0 by it and ran at ×1.0.
 std::pair<double, int> machine_load();
+int machine_cores();  // without measuring the load
 // The busy cores between two readings of /proc/stat's first line (0 when they do not parse).
 double busy_cores(const std::string& before, const std::string& after, int cores);
 

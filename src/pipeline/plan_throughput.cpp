@@ -380,8 +380,12 @@ double busy_cores(const std::string& before, const std::string& after, int cores
   return std::clamp(cores * (b1 - b0) / (t1 - t0), 0.0, static_cast<double>(cores));
 }
 
+int machine_cores() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 std::pair<double, int> machine_load() {
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = machine_cores();
   auto cpu_line = [] {
     std::string line;
     if (std::ifstream in("/proc/stat"); in) std::getline(in, line);
