@@ -146,9 +146,7 @@ int execute(const Plan& p, const ExecuteOptions& o) {
   }
 
   // What rides on a trajectory.
-  const MovieScene ms{
-      sc.name,  sc.frequency,       sc.amplitude_value(), sc.host_diameter, sc.intruder_diameter,
-      sc.width, sc.intruder_count()};
+  const MovieScene ms = MovieScene::of(sc);
   std::vector<std::unique_ptr<UnderlayFeed>> feeds;
   std::vector<std::unique_ptr<render::FieldSet>> folders;
   std::vector<std::unique_ptr<Sink>> riders;

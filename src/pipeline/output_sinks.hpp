@@ -66,6 +66,10 @@ struct MovieScene {
   double host_diameter = 2e-3, intruder_diameter = 6e-3;  // m
   double width = 0.2;                                     // m, the box
   int intruders = 0;
+  static MovieScene of(const scene::SceneDef& s) {
+    return {s.name,  s.frequency,       s.amplitude_value(), s.host_diameter, s.intruder_diameter,
+            s.width, s.intruder_count()};
+  }
 };
 
 // The frame sink's options for a movie: its size, rate and look (the bed framed to spec.layers, the hosts

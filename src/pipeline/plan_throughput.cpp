@@ -98,9 +98,7 @@ void measure_frames(Throughput& out, dem::World& w, const scene::SceneDef& sc, c
     }
     const render::FieldSet fields(synthetic::synthetic_fields(), "synthetic");
     const render::Underlay under = synthetic::synthetic_underlay(fields);
-    const MovieScene ms{
-        sc.name,  sc.frequency,       sc.amplitude_value(), sc.host_diameter, sc.intruder_diameter,
-        sc.width, sc.intruder_count()};
+    const MovieScene ms = MovieScene::of(sc);
     double render_s = 0, encode_s[2] = {0, 0};
     int timed = 0;
     for (int set = 0; set < 2; ++set) {
@@ -150,11 +148,11 @@ std::optional<Throughput> read_throughput(const std::string& root) {
     return std::nullopt;
   // Nor is one without what rides on a run, one whose frames were of another size, or one made before ffmpeg
   // was installed or removed.
-  if (!j.contains("effects_ns") || !j["effects_ns"].is_number() || !j.contains("sample_ns") ||
-      !j["sample_ns"].is_object() || !j.contains("frame_ms") || !j["frame_ms"].is_number() ||
-      j.value("frame_pixels", 0.0) != Throughput::kFramePixels || !j.contains("movie_start_ms") ||
-      !j["movie_start_ms"].is_number() || !j.contains("movie_frame_ms") || !j["movie_frame_ms"].is_number() ||
-      !j.contains("ffmpeg") || !j["ffmpeg"].is_boolean() || j["ffmpeg"].get<bool>() != ffmpeg_installed())
+  auto number = [&](const char* key) { return j.contains(key) && j[key].is_number(); };
+  if (!number("effects_ns") || !number("frame_ms") || !number("movie_start_ms") ||
+      !number("movie_frame_ms") || !j.contains("sample_ns") || !j["sample_ns"].is_object() ||
+      j.value("frame_pixels", 0.0) != Throughput::kFramePixels || !j.contains("ffmpeg") ||
+      !j["ffmpeg"].is_boolean() || j["ffmpeg"].get<bool>() != ffmpeg_installed())
     return std::nullopt;
   Throughput t;
   for (const auto& [name, v] : j["sample_ns"].items()) {
