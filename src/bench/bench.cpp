@@ -339,6 +339,7 @@ int bench_throughput(const ThroughputOptions& o) {
                       {"contacts_per_particle", cpp},
                       {"list_pairs_per_particle", pairs},
                       {"steps_per_rebuild", rebuild_every},
+                      {"skin_host_diameters", s.skin_value()},
                       {"near_pairs_per_particle", near_pairs},
                       {"tiled_step_fraction", tiled / static_cast<double>(steps)},
                       {"tiled_redone_fraction", redone / static_cast<double>(steps)},
@@ -386,9 +387,10 @@ int bench_throughput(const ThroughputOptions& o) {
     std::printf("  %.2f ns per particle-step, %.3f simulated s per wall s (%lld steps)\n", ns,
                 j["sim_seconds_per_wall_second"].get<double>(), static_cast<long long>(steps));
     std::printf(
-        "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; one rebuild every %.0f steps, "
-        "one near refresh every %.1f\n",
-        cpp, pairs, near_pairs, rebuild_every, near_every);
+        "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; skin %g d, one rebuild every "
+        "%.0f "
+        "steps, one near refresh every %.1f\n",
+        cpp, pairs, near_pairs, s.skin_value(), rebuild_every, near_every);
     if (tiled > 0)
       std::printf(
           "  %.1f %% of steps tiled, %.2f %% redone staged (a rebuild found by the sweep); each tile's "

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "dem/world.hpp"
 
 namespace vb::scene {
 namespace {
@@ -152,7 +153,14 @@ std::vector<KeySpec> build_table() {
   }
   t.push_back(integer("run", "seed", &SceneDef::seed, 0, std::int64_t{1} << 62, "",
                       "random seed of the generated bed"));
-  t.push_back(number("run", "skin", &SceneDef::skin, 0, 10, true, "d", "Verlet skin in host diameters"));
+  {
+    // Written as the value in effect, so that the physics hash and a resolved scene name the skin that ran.
+    KeySpec k = opt_number("run", "skin", &SceneDef::skin, 0, 10, true, "d",
+                           "Verlet skin in host diameters (default 0.1; 0.2 in beds of " +
+                               std::to_string(dem::World::kSortedFrom) + " particles or more)");
+    k.write = [](const SceneDef& s, toml::table& t) { t.insert("skin", s.skin_value()); };
+    t.push_back(k);
+  }
   t.push_back(number("run", "max_overlap", &SceneDef::max_overlap, 0, 0.5, true, "",
                      "guard: largest overlap / smaller diameter before the run stops"));
   t.push_back(number("run", "checkpoint_minutes", &SceneDef::checkpoint_minutes, 0, 1e6, true, "min",

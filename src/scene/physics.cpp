@@ -36,7 +36,7 @@ dem::WorldParams base_params(const SceneDef& s) {
   p.gravity = s.gravity;
   p.amplitude = s.amplitude_value();
   p.omega = 2.0 * std::numbers::pi * s.frequency;
-  p.skin = s.skin * s.host_diameter;
+  p.skin = s.skin_value() * s.host_diameter;
   p.max_overlap_ratio = s.max_overlap;
   p.clip_tensile = s.clip_tensile;
   p.integrator = s.integrator == "gear5" ? dem::Integrator::Gear5 : dem::Integrator::VelocityVerlet;

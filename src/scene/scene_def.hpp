@@ -59,7 +59,7 @@ struct SceneDef {
   double tc_over_dt = 50;           // N: dt ≤ t_c(shortest pair) / N
   std::optional<double> dt;         // s; overrides tc_over_dt (still rounded to T / (20 m))
   std::uint64_t seed = 1;
-  double skin = 0.1;                           // Verlet skin in host diameters
+  std::optional<double> skin;                  // Verlet skin in host diameters; default: skin_value()
   double max_overlap = 0.1;                    // guard: overlap / smaller diameter
   double checkpoint_minutes = 5;               // wall-clock minutes between checkpoints
   std::string integrator = "velocity_verlet";  // or "gear5" (accuracy study)
@@ -85,6 +85,7 @@ struct SceneDef {
   int intruder_count() const;
   double intruder_mass_value() const;
   double amplitude_value() const;
+  double skin_value() const;
   double restitution_of(PairType t) const;
 };
 
