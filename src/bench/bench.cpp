@@ -13,6 +13,7 @@
 
 #include "core/cpu_time.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "dem/kernels.hpp"
 #include "dem/world.hpp"
 #include "pipeline/resolved.hpp"
@@ -177,6 +178,7 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
   struct Variant {
     k::Isa isa;
     bool near = true, fused = true, tiles = true;
+    double margin = 0;  // near margin / skin; 0: the World's default
   };
   std::vector<Variant> variants;
   for (k::Isa isa : {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512})
@@ -184,9 +186,12 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
   variants.push_back({k::best_isa(), false, true});
   variants.push_back({k::best_isa(), true, false});
   variants.push_back({k::best_isa(), true, true, false});
+  const double margin = w.near_margin_fraction();
+  for (const double f : {0.5, 2.0}) variants.push_back({k::best_isa(), true, true, true, f * margin});
   for (const Variant& v : variants)
     out.push_back({std::string(k::isa_name(v.isa)) + (v.near ? "" : ", near lists off") +
-                       (v.fused ? "" : ", one step per call") + (v.tiles ? "" : ", tiles off"),
+                       (v.fused ? "" : ", one step per call") + (v.tiles ? "" : ", tiles off") +
+                       (v.margin > 0 ? ", near margin skin/" + format_shortest(1.0 / v.margin) : ""),
                    0});
   const k::Isa before = k::current_isa();
   const auto nv = static_cast<std::int64_t>(variants.size());
@@ -204,6 +209,7 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
       k::use_isa(variants[v].isa);
       w.set_near_lists(variants[v].near);
       w.set_tiles(variants[v].tiles);
+      w.set_near_margin(variants[v].margin > 0 ? variants[v].margin : margin);
       const auto t0 = Clock::now();
       if (variants[v].fused)
         run_batches(w, chunk);
@@ -214,6 +220,7 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
   k::use_isa(before);
   w.set_near_lists(true);
   w.set_tiles(true);
+  w.set_near_margin(margin);
   return out;
 }
 

@@ -12,12 +12,12 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "core/error.hpp"
 #include "dem/kernels.hpp"
 #include "dem/world.hpp"
 
 namespace vb::dem {
 namespace {
-constexpr double kNearMargin = 1.0 / 8;  // of the skin (fewest instructions per step of 1/16 … 1)
 constexpr double kNearSpeedFactor = 1.25;
 constexpr std::int64_t kNearMaxSteps = 1 << 20;
 
@@ -99,7 +99,7 @@ double World::max_speed2(Index b, Index e) const {
 // The bound: the fastest particle now (v2, its squared half-step speed, as the sweep checks it), with room to
 // speed up.
 World::NearBound World::near_bound(double v2) const {
-  const double margin = kNearMargin * params_.skin;
+  const double margin = near_margin();
   NearBound b;
   b.speed = kNearSpeedFactor * std::sqrt(v2);
   // Steps the lists stay valid (0.999: room for the rounding of the positions); an unbounded or non-finite
@@ -119,7 +119,15 @@ void World::set_near_bound(double v2) {
 }
 
 double World::near_margin() const {
-  return kNearMargin * params_.skin;
+  return near_fraction_ * params_.skin;
+}
+
+void World::set_near_margin(double fraction_of_skin) {
+  if (!(fraction_of_skin > 0 && fraction_of_skin <= 1))
+    throw Error("near margin " + std::to_string(fraction_of_skin) + " of the skin: use a fraction in (0, 1]");
+  near_fraction_ = fraction_of_skin;
+  near_left_ = 0;
+  seg_.on = false;  // the tiled pass then makes every segment afresh
 }
 
 // The contact of each touching pair: the law of dem/contact.hpp along the minimum-image normal, with the

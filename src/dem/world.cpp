@@ -55,6 +55,7 @@ World::World(const WorldParams& params, const std::vector<ParticleInit>& init) :
   uniform_small_ = true;
   for (Index i = 0; i < p_.size(); ++i)
     if (p_.radius[i] <= rad_small_ && p_.species[i] != 0) uniform_small_ = false;
+  near_fraction_ = std::min(kNearFraction, kNearMarginMax * 2.0 * rad_small_ / params_.skin);
   prime();
 }
 

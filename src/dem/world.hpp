@@ -89,6 +89,10 @@ class World {
     near_on_ = on;
     near_left_ = 0;
   }
+  // The near lists' margin as a fraction of the skin (bench throughput compares them): every list is made
+  // afresh at the next step. It decides only which Verlet pairs are tested, never a bit of the trajectory.
+  void set_near_margin(double fraction_of_skin);
+  double near_margin_fraction() const { return near_fraction_; }
   // Tiles off: every step runs its stages one after the other over the whole bed (same bits; tests, bench).
   void set_tiles(bool on) { tiles_on_ = on; }
   // Steps done a tile at a time, and of those the ones whose forces were redone staged (a rebuild found by
@@ -242,6 +246,13 @@ class World {
   std::int64_t near_left_ = 0;  // steps the near lists stay valid while no particle exceeds near_speed_
   std::int64_t near_refreshes_ = 0;
   bool near_on_ = true;
+  // The near margin is skin/8, but no more than d/80 (d the hosts' diameter). Measured with `bench
+  // throughput --paths`: the paper's bed (skin 0.1 d) is fastest at skin/8 (2.14 ns against 2.28 at skin/16
+  // and 2.22 at skin/4), the 10⁵ bed (skin 0.2 d) at skin/16 (3.04 ns against 3.20 at skin/8 and 3.46 at
+  // skin/4): both d/80. A wider margin puts more pairs in the touching pass at every step; a narrower one
+  // remakes the near lists from the Verlet list more often, and that list grows with the skin.
+  static constexpr double kNearFraction = 1.0 / 8, kNearMarginMax = 1.0 / 80;
+  double near_fraction_ = kNearFraction;  // near margin / skin
   bool tiles_on_ = true;
   std::int64_t tiled_steps_ = 0, tiled_redone_ = 0;
   std::int64_t segment_steps_ = 0, segment_refreshes_ = 0, segment_outgrown_ = 0;

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/rng.hpp"
 #include "dem/kernels.hpp"
 #include "helpers.hpp"
@@ -44,12 +45,13 @@ struct TileCounts {
 };
 
 Trajectory run(bool near_lists, bool tiles = true, int hosts = 300, int steps = 40000,
-               TileCounts* counts = nullptr) {
+               TileCounts* counts = nullptr, double near_margin = 0) {
   dem::World w = test::make_world("[bed]\nhosts = " + std::to_string(hosts) +
                                   "\nwidth = " + std::to_string(0.04 * hosts / 300) +
                                   "\n[intruders]\ncount = 2\ndiameter = 0.005\n[drive]\ngamma = 6\n");
   w.set_near_lists(near_lists);
   w.set_tiles(tiles);
+  if (near_margin > 0) w.set_near_margin(near_margin);
   w.set_effects({.ledger = true, .intruder_impulse = true});
   Trajectory t;
   w.steps(steps / 2);  // fused: the tiles' sweep also does the pending second half kick
@@ -103,6 +105,36 @@ TEST(Kernels, NearListsLeaveTheTrajectoryBitIdentical) {
   EXPECT_EQ(without.near_refreshes, without.steps) << "off: the whole Verlet list every step";
   EXPECT_LT(with.near_refreshes, with.steps / 2) << "the near lists must have been used";
   EXPECT_GT(with.near_refreshes, 100) << "the speed bound must have been exercised";
+}
+
+// The near margin is skin/8, at most d/80 (World::kNearMarginMax): the paper's skin of 0.1 d gets skin/8, the
+// wide beds' 0.2 d skin/16. It decides only which pairs are tested: a bed stepped with a margin four times
+// narrower or wider, staged and tiled, follows the same trajectory, with the near lists remade more or less
+// often.
+TEST(Kernels, NearMarginLeavesTheTrajectoryBitIdentical) {
+  const auto fraction = [](const std::string& skin) {
+    return test::make_world("[run]\nskin = " + skin + "\n").near_margin_fraction();
+  };
+  EXPECT_EQ(fraction("0.1"), 1.0 / 8);
+  EXPECT_EQ(fraction("0.05"), 1.0 / 8);
+  EXPECT_DOUBLE_EQ(fraction("0.2"), 1.0 / 16);
+  EXPECT_DOUBLE_EQ(fraction("0.5"), 1.0 / 40);
+  EXPECT_THROW(test::make_world("").set_near_margin(0), Error);
+  for (const bool tiles : {false, true}) {
+    TileCounts c, c_narrow, c_wide;
+    const Trajectory ref = run(true, tiles, 9000, 3000, &c);
+    const Trajectory narrow = run(true, tiles, 9000, 3000, &c_narrow, 1.0 / 64);
+    const Trajectory wide = run(true, tiles, 9000, 3000, &c_wide, 1.0 / 4);
+    expect_same(ref, narrow, tiles ? "tiled, margin skin/64" : "staged, margin skin/64");
+    expect_same(ref, wide, tiles ? "tiled, margin skin/4" : "staged, margin skin/4");
+    if (tiles) {
+      EXPECT_GT(c_narrow.segment_refreshes, c.segment_refreshes);
+      EXPECT_LT(c_wide.segment_refreshes, c.segment_refreshes);
+    } else {
+      EXPECT_GT(narrow.near_refreshes, ref.near_refreshes);
+      EXPECT_LT(wide.near_refreshes, ref.near_refreshes);
+    }
+  }
 }
 
 // A bed of 9000 disks is stepped a tile at a time (dem/tiles.cpp); the trajectory, ledger and impulse log are
