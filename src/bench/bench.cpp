@@ -394,9 +394,8 @@ int bench_throughput(const ThroughputOptions& o) {
     std::printf("  %.2f ns per particle-step, %.3f simulated s per wall s (%lld steps)\n", ns,
                 j["sim_seconds_per_wall_second"].get<double>(), static_cast<long long>(steps));
     std::printf(
-        "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; skin %g d, one rebuild every "
-        "%.0f "
-        "steps, one near refresh every %.1f\n",
+        "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; skin %g d, "
+        "one rebuild every %.0f steps, one near refresh every %.1f\n",
         cpp, pairs, near_pairs, s.skin_value(), rebuild_every, near_every);
     if (tiled > 0)
       std::printf(

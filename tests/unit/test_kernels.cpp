@@ -107,8 +107,8 @@ TEST(Kernels, NearListsLeaveTheTrajectoryBitIdentical) {
   EXPECT_GT(with.near_refreshes, 100) << "the speed bound must have been exercised";
 }
 
-// The near margin is skin/8, at most d/80 (World::kNearMarginMax): the paper's skin of 0.1 d gets skin/8, the
-// wide beds' 0.2 d skin/16. It decides only which pairs are tested: a bed stepped with a margin four times
+// The near margin is skin/8, at most d/80 (World::kNearMarginMax): the paper's skin of 0.1 d gets skin/8, a
+// skin of 0.2 d skin/16. It decides only which pairs are tested: a bed stepped with a margin four times
 // narrower or wider, staged and tiled, follows the same trajectory, with the near lists remade more or less
 // often.
 TEST(Kernels, NearMarginLeavesTheTrajectoryBitIdentical) {

@@ -78,7 +78,7 @@ TEST(Scene, ResolvedTomlRoundTrips) {
 }
 
 // The skin's default follows the bed's size (SceneDef::skin_value): 0.1 d below World::kSortedFrom particles,
-// 0.2 d from there. The physics hash sees the skin in effect: an unset skin hashes as its value written out,
+// 0.3 d from there. The physics hash sees the skin in effect: an unset skin hashes as its value written out,
 // so the paper's bed keeps the hash (and the trajectory) it had when the default was a plain 0.1.
 TEST(Scene, SkinDefaultFollowsTheBedSize) {
   const auto paper = scene::default_scene();
@@ -89,15 +89,15 @@ TEST(Scene, SkinDefaultFollowsTheBedSize) {
   const auto below = scene::default_scene({"bed.hosts=8189", "bed.width=2"});
   const auto at = scene::default_scene({"bed.hosts=8190", "bed.width=2"});
   EXPECT_DOUBLE_EQ(below.skin_value(), 0.1);
-  EXPECT_DOUBLE_EQ(at.skin_value(), 0.2);
-  EXPECT_DOUBLE_EQ(scene::make_world_params(at).skin, 0.2 * at.host_diameter);
+  EXPECT_DOUBLE_EQ(at.skin_value(), 0.3);
+  EXPECT_DOUBLE_EQ(scene::make_world_params(at).skin, 0.3 * at.host_diameter);
   EXPECT_EQ(scene::physics_hash(at),
-            scene::physics_hash(scene::default_scene({"bed.hosts=8190", "bed.width=2", "run.skin=0.2"})));
+            scene::physics_hash(scene::default_scene({"bed.hosts=8190", "bed.width=2", "run.skin=0.3"})));
   const auto chosen = scene::default_scene({"bed.hosts=8190", "bed.width=2", "run.skin=0.1"});
   EXPECT_DOUBLE_EQ(chosen.skin_value(), 0.1);
   EXPECT_NE(scene::physics_hash(at), scene::physics_hash(chosen));
   const auto again = load_scene_text(scene::to_toml(at), "resolved");
-  EXPECT_DOUBLE_EQ(again.skin_value(), 0.2);
+  EXPECT_DOUBLE_EQ(again.skin_value(), 0.3);
   EXPECT_EQ(scene::to_toml(at), scene::to_toml(again));
 }
 
