@@ -11,7 +11,7 @@
 #include <ctime>
 #include <nlohmann/json.hpp>
 
-#include "core/cpu_time.hpp"
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "dem/kernels.hpp"

@@ -16,7 +16,7 @@
 #include "bench/bench.hpp"
 #include "bench/bench_accuracy_stats.hpp"
 #include "core/block_error.hpp"
-#include "core/cpu_time.hpp"
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "dem/world.hpp"

@@ -11,7 +11,7 @@
 #include <optional>
 #include <sstream>
 
-#include "core/cpu_time.hpp"
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "dem/world.hpp"
 #include "io/png.hpp"

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "bench/bench.hpp"
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "io/png.hpp"
 #include "render/figure.hpp"
@@ -26,9 +27,6 @@ namespace vb::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // Frame i of the benchmark: 600 samples per simulated second, as in a slow-motion movie.
 render::ParticleView frame_view(const synthetic::SyntheticBed& bed, int i) {
@@ -57,7 +55,7 @@ ViewerTimes bench_viewer(render::Canvas& canvas, const render::FieldSet& fields,
     v.frame();
     int n = 0;
     const auto t0 = Clock::now();
-    while (o.frames > 0 ? n < o.frames : since(t0) < o.seconds) {
+    while (o.frames > 0 ? n < o.frames : wall_seconds_since(t0) < o.seconds) {
       viewer::InputEvent move, wheel;
       move.x = wheel.x = 400 + 300 * static_cast<float>(std::sin(0.1 * n));
       move.y = wheel.y = 400;
@@ -67,7 +65,7 @@ ViewerTimes bench_viewer(render::Canvas& canvas, const render::FieldSet& fields,
       bytes += io::encode_png(v.frame(), io::PngOptions::movie()).size();
       ++n;
     }
-    return std::pair{n / since(t0), n};
+    return std::pair{n / wall_seconds_since(t0), n};
   };
   const auto [fps, n1] = run(nullptr);
   t.fps = fps;
@@ -100,7 +98,7 @@ ViewerTimes bench_viewer(render::Canvas& canvas, const render::FieldSet& fields,
   httplib::Client c("127.0.0.1", port);
   std::vector<double> ms;
   const auto t0 = Clock::now();
-  while (ms.size() < 200 && (ms.size() < 5 || since(t0) < o.seconds)) {
+  while (ms.size() < 200 && (ms.size() < 5 || wall_seconds_since(t0) < o.seconds)) {
     const auto a = Clock::now();
     auto r = c.Post("/api/input",
                     R"([{"type":"key_down","key":"ArrowRight"},{"type":"key_up","key":"ArrowRight"}])",
@@ -114,7 +112,7 @@ ViewerTimes bench_viewer(render::Canvas& canvas, const render::FieldSet& fields,
       seq = std::stoull(f->get_header_value("X-Frame-Seq"));
       got = std::stoull(f->get_header_value("X-Input-Ticket"));
     }
-    ms.push_back(since(a) * 1e3);
+    ms.push_back(wall_seconds_since(a) * 1e3);
   }
   server.stop();
   th.join();
@@ -144,9 +142,9 @@ int bench_render(const RenderOptions& o) {
 
   int n_render = 0;
   auto t0 = Clock::now();
-  while (budget(n_render, since(t0)))
+  while (budget(n_render, wall_seconds_since(t0)))
     render::render_movie_frame(canvas, frame_view(bed, n_render++), style, &under);
-  const double render_fps = n_render / since(t0);
+  const double render_fps = n_render / wall_seconds_since(t0);
 
   const bool temp = o.dir.empty();
   const std::string dir =
@@ -166,9 +164,9 @@ int bench_render(const RenderOptions& o) {
     so.encoders = o.encoders;
     render::FrameSink sink(canvas, so);
     t0 = Clock::now();
-    while (budget(n_png, since(t0))) sink.push(frame_view(bed, n_png++), &under);
+    while (budget(n_png, wall_seconds_since(t0))) sink.push(frame_view(bed, n_png++), &under);
     sink.finish();
-    png_fps = n_png / since(t0);
+    png_fps = n_png / wall_seconds_since(t0);
     for (const auto& e : std::filesystem::directory_iterator(dir + "/frames")) bytes += e.file_size();
   }
   if (temp) std::filesystem::remove_all(dir);
@@ -180,10 +178,10 @@ int bench_render(const RenderOptions& o) {
   io::Image figure;
   t0 = Clock::now();
   for (int i = 0; i < reps; ++i) figure = render::render_map_figure(canvas, fields, mo);
-  const double figure_ms = since(t0) / reps * 1e3;
+  const double figure_ms = wall_seconds_since(t0) / reps * 1e3;
   t0 = Clock::now();
   for (int i = 0; i < reps; ++i) io::encode_png(figure);
-  const double figure_png_ms = since(t0) / reps * 1e3;
+  const double figure_png_ms = wall_seconds_since(t0) / reps * 1e3;
 
   const ViewerTimes vt = bench_viewer(canvas, fields, bed, o);
 

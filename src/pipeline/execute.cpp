@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/npy.hpp"
@@ -24,9 +25,6 @@ namespace vb::pipeline {
 namespace {
 
 using WallClock = std::chrono::steady_clock;
-double since(WallClock::time_point t0) {
-  return std::chrono::duration<double>(WallClock::now() - t0).count();
-}
 
 // DIR/summary.json with a new "stats" object (the run itself was done before).
 void update_summary_stats(const std::string& dir, const nlohmann::json& stats) {
@@ -76,7 +74,7 @@ int execute(const Plan& p, const ExecuteOptions& o) {
   io::write_file_atomic(p.dir + "/plan.json", pj.dump(2) + "\n");
   nlohmann::json measured = nlohmann::json::object();
   auto write_measured = [&] {
-    measured["wall_s"] = since(t_all);
+    measured["wall_s"] = wall_seconds_since(t_all);
     pj["measured"] = measured;
     io::write_file_atomic(p.dir + "/plan.json", pj.dump(2) + "\n");
   };
@@ -215,7 +213,7 @@ int execute(const Plan& p, const ExecuteOptions& o) {
     write_measured();
     return 130;
   }
-  if (prim_t || ref_t) measured["simulation_wall_s"] = since(t_sim);
+  if (prim_t || ref_t) measured["simulation_wall_s"] = wall_seconds_since(t_sim);
 
   // The analysis, once: done at the end of the primary's window, or now when only the reference ran, or read
   // back when nothing ran.
@@ -244,7 +242,7 @@ int execute(const Plan& p, const ExecuteOptions& o) {
     io::write_png(path, img);
     if (!o.quiet) std::printf("  %s (%d×%d)\n", path.c_str(), img.width, img.height);
   }
-  if (!p.figures.empty()) measured["figures_wall_s"] = since(t_fig);
+  if (!p.figures.empty()) measured["figures_wall_s"] = wall_seconds_since(t_fig);
   for (const FieldExportJob& e : p.field_exports) export_fields(e, p.dir, o.quiet);
 
   // The passes: outputs that need the finished statistics, or that are missing from a finished run.
@@ -265,7 +263,7 @@ int execute(const Plan& p, const ExecuteOptions& o) {
     }
   }
   if (p.trajectories.size() > 1 && p.trajectories.back().kind == TrajectoryJob::Kind::pass)
-    measured["pass_wall_s"] = since(t_pass);
+    measured["pass_wall_s"] = wall_seconds_since(t_pass);
   write_measured();
   if (!o.quiet)
     std::printf("vibrobed: %s done in %.0f s (estimated %.0f s); plan and measured cost in %s/plan.json\n",

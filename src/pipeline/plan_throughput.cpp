@@ -16,7 +16,7 @@
 #include <sstream>
 #include <thread>
 
-#include "core/cpu_time.hpp"
+#include "core/clock.hpp"
 #include "dem/world.hpp"
 #include "io/atomic_file.hpp"
 #include "pipeline/output_sinks.hpp"
@@ -45,10 +45,6 @@ bool numbers(const nlohmann::json& a) {
   for (const auto& v : a)
     if (!v.is_number()) return false;
   return true;
-}
-
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 bool ffmpeg_installed() {
@@ -114,11 +110,11 @@ void measure_frames(Throughput& out, dem::World& w, const scene::SceneDef& sc, c
       const auto t0 = std::chrono::steady_clock::now();
       for (int i = 1; i < kFrameSets[set]; ++i) sink.push(views[i], &under);
       sink.drain();
-      render_s += since(t0);
+      render_s += wall_seconds_since(t0);
       timed += kFrameSets[set] - 1;
       const auto t1 = std::chrono::steady_clock::now();
       sink.finish();
-      encode_s[set] = since(t1);
+      encode_s[set] = wall_seconds_since(t1);
     }
     out.frame_ms = 1e3 * render_s / timed;
     if (out.ffmpeg) {

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/hash.hpp"
@@ -423,7 +424,7 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
     const std::string ranks = comm.parallel() ? " on " + std::to_string(comm.size()) + " MPI ranks" : "";
     std::printf("\nvibrobed: %s, %d replicas%s → %s (replica folders in %s/replicas)\n", s.name.c_str(), n,
                 ranks.c_str(), dir.c_str(), dir.c_str());
-    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_at).count();
+    const double took = wall_seconds_since(started_at);
     std::printf("  done in %s (estimated %s)\n", human_seconds(took).c_str(),
                 estimate_s >= 0 ? human_seconds(estimate_s).c_str() : "—");
     if (j.contains("floor_force_balance"))

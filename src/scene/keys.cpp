@@ -156,7 +156,8 @@ std::vector<KeySpec> build_table() {
   {
     // Written as the value in effect, so that the physics hash and a resolved scene name the skin that ran.
     KeySpec k = opt_number("run", "skin", &SceneDef::skin, 0, 10, true, "d",
-                           "Verlet skin in host diameters (default 0.1; 0.3 in beds of " +
+                           "Verlet skin in host diameters (default " + format_shortest(SceneDef::kSkin) +
+                               "; " + format_shortest(SceneDef::kWideBedSkin) + " in beds of " +
                                std::to_string(dem::World::kSortedFrom) + " particles or more)");
     k.write = [](const SceneDef& s, toml::table& t) { t.insert("skin", s.skin_value()); };
     t.push_back(k);

@@ -42,7 +42,7 @@ double SceneDef::amplitude_value() const {
 double SceneDef::skin_value() const {
   if (skin) return *skin;
   const std::int64_t n = std::int64_t{host_count()} + intruder_count();
-  return n >= dem::World::kSortedFrom ? 0.3 : 0.1;
+  return n >= dem::World::kSortedFrom ? kWideBedSkin : kSkin;
 }
 
 double SceneDef::restitution_of(PairType t) const {

@@ -59,10 +59,11 @@ struct SceneDef {
   double tc_over_dt = 50;           // N: dt ≤ t_c(shortest pair) / N
   std::optional<double> dt;         // s; overrides tc_over_dt (still rounded to T / (20 m))
   std::uint64_t seed = 1;
-  std::optional<double> skin;                  // Verlet skin in host diameters; default: skin_value()
-  double max_overlap = 0.1;                    // guard: overlap / smaller diameter
-  double checkpoint_minutes = 5;               // wall-clock minutes between checkpoints
-  std::string integrator = "velocity_verlet";  // or "gear5" (accuracy study)
+  std::optional<double> skin;  // Verlet skin in host diameters; default: skin_value()
+  static constexpr double kSkin = 0.1, kWideBedSkin = 0.3;  // skin_value()'s defaults (host diameters)
+  double max_overlap = 0.1;                                 // guard: overlap / smaller diameter
+  double checkpoint_minutes = 5;                            // wall-clock minutes between checkpoints
+  std::string integrator = "velocity_verlet";               // or "gear5" (accuracy study)
 
   // [stats]: what is measured, never the trajectory (these keys are not physics; see stats/ and DESIGN.md §4)
   bool stats_enabled = false;
