@@ -44,6 +44,10 @@ set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
 add_test(NAME cli.hostile_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_hostile)
 set_tests_properties(cli.hostile_input PROPERTIES LABELS unit TIMEOUT 300)
+# The second hostile probe (issue 27): physics attributes, step counts, output collisions, disk space, flags.
+add_test(NAME cli.probe_numbers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/probe_numbers.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_probe_numbers)
+set_tests_properties(cli.probe_numbers PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cli.signal_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_stop.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_signal)
 set_tests_properties(cli.signal_stop PROPERTIES LABELS unit TIMEOUT 120)

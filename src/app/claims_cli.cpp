@@ -11,6 +11,8 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/npy.hpp"
+#include "pipeline/stats_io.hpp"
+#include "scene/load.hpp"
 #include "stats/claims.hpp"
 
 namespace vb::app {
@@ -66,6 +68,18 @@ stats::ClaimRun load_run(const std::string& dir) {
       j = nlohmann::json::parse(bytes.begin(), bytes.end());
     } catch (const nlohmann::json::exception& e) {
       throw Error(spath + " is not valid JSON (" + e.what() + "): vibrobed analyze " + dir + " rewrites it");
+    }
+    // The physics that ran, from the resolved scene: fields written before the effective Γ was recorded
+    // carry the raw drive.gamma key, and none carry gravity, stiffness or masses.
+    if (j.contains("producer") && j["producer"].value("scene_toml", nlohmann::json()).is_string()) {
+      try {
+        r.physics = pipeline::physics_attributes(
+            scene::load_scene_text(j["producer"]["scene_toml"].get<std::string>(), spath + " (producer)"));
+      } catch (const Error& e) {
+        std::fprintf(stderr,
+                     "vibrobed: note: %s: its scene does not load here (%s); classified by its fields\n",
+                     dir.c_str(), e.what());
+      }
     }
     if (j.contains("stats") && j["stats"].contains("scalars"))
       for (const auto& [name, s] : j["stats"]["scalars"].items())
@@ -173,6 +187,23 @@ std::string markdown(const std::vector<stats::ClaimResult>& results,
 
 }  // namespace
 
+// Why a run belongs to none of the systems the claims use: the differences from the nearest one (fewest
+// differences); empty when it belongs to one.
+std::string outside_every_system(const stats::RunPhysics& p) {
+  std::vector<std::string> best;
+  bool first = true;
+  for (const auto& c : stats::paper_claims())
+    for (const auto& sys : c.systems) {
+      const auto d = stats::system_differences(p, sys);
+      if (d.empty()) return "";
+      if (first || d.size() < best.size()) best = d;
+      first = false;
+    }
+  std::string out;
+  for (const auto& x : best) out += (out.empty() ? "" : "; ") + x;
+  return out;
+}
+
 int claims_command(const std::vector<std::string>& dirs, bool json, const std::string& md_path) {
   std::vector<stats::ClaimRun> runs;
   for (const auto& d : run_folders(dirs)) runs.push_back(load_run(d));
@@ -190,7 +221,8 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
           {{"dir", r.dir},
            {"seconds", std::isfinite(r.seconds()) ? nlohmann::json(r.seconds()) : nlohmann::json()},
            {"intruders", p.intruders},
-           {"physics_known", p.known}});
+           {"physics_known", p.known},
+           {"outside_systems", outside_every_system(p)}});
     }
     j["claims"] = nlohmann::json::array();
     for (const auto& r : results) j["claims"].push_back(to_json(r));
@@ -200,10 +232,12 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
   std::printf("vibrobed claims: %zu run folder(s)\n", runs.size());
   for (const auto& r : runs) {
     const stats::RunPhysics p = stats::run_physics(r);
-    if (p.known)
+    if (p.known) {
       std::printf("  %s: %.0f s, %d intruder(s), e_HH %.2g e_HI %.2g e_II %.2g, Γ %g, %.3g layers\n",
                   r.dir.c_str(), r.seconds(), p.intruders, p.e_hh, p.e_hi, p.e_ii, p.gamma, p.layers);
-    else
+      if (const std::string d = p.intruders > 0 ? outside_every_system(p) : ""; !d.empty())
+        std::printf("    in none of the paper's systems: %s\n", d.c_str());
+    } else
       std::printf(
           "  %s: no physics attributes (written by vibrobed analyze since claims exist): not classified\n",
           r.dir.c_str());

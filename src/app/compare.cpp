@@ -5,12 +5,16 @@
 
 #include "app/render_commands.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "io/atomic_file.hpp"
 
 namespace vb::app {
 
 int compare_command(const CompareOptions& o) {
-  if (o.rms < 0 || o.max < 0 || o.max > 255) throw Error("--rms must be ≥ 0 and --max 0–255");
+  if (!(o.rms >= 0 && o.rms <= 255))
+    throw Error("--rms " + format_number(o.rms, 6) + " is out of range: allowed 0 … 255");
+  if (o.max < 0 || o.max > 255)
+    throw Error("--max " + std::to_string(o.max) + " is out of range: allowed 0 … 255");
   if (!o.diff.empty())
     for (const std::string& in : {o.a, o.b})
       if (io::same_file(o.diff, in))

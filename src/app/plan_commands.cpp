@@ -11,7 +11,14 @@
 namespace vb::app {
 
 int check_command(const scene::SceneDef& s) {
-  const scene::CheckReport r = scene::check_scene(s);
+  scene::CheckReport r = scene::check_scene(s);
+  // The initial bed too: the generator's placement and explicit particles are refused by the run before
+  // any step, so check says so rather than "ok".
+  if (r.ok()) try {
+      scene::initial_particles(s, scene::make_world_params(s));
+    } catch (const Error& e) {
+      r.errors.push_back(e.what());
+    }
   std::printf("scene %s: %d hosts, %d intruders, k = %.4g N/m\n", s.name.c_str(), s.host_count(),
               s.intruder_count(), s.stiffness);
   std::printf("%-18s %8s %10s %10s %8s %10s %8s %12s\n", "pair", "m_eff/g", "gamma kg/s", "crit kg/s", "e",

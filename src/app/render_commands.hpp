@@ -1,6 +1,7 @@
 #pragma once
 // The renderer's subcommands: render (figures from saved Fields), compare (images), movie; and the
 // registration of those and of `bench render` on the command line.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,10 +48,14 @@ int compare_command(const CompareOptions& o);
 struct MovieOptions {
   std::optional<std::string> scene_path;
   std::vector<std::string> sets;
-  std::string out_dir;     // default out/<scene>
-  scene::MovieSpec movie;  // from the flags
-  bool flags = false;      // some movie flag was given: one movie from them instead of the scene's
-  std::string fields;      // folder holding the underlay's fields/ (default: this run's statistics)
+  std::string out_dir;  // default out/<scene>
+  // One movie from the flags instead of the scene's, when any was given: (flag, movie key, value text) in
+  // the order the key table reads them, each through its key's reader.
+  struct Flag {
+    std::string flag, key, value;
+  };
+  std::vector<Flag> flags;
+  std::string fields;  // folder holding the underlay's fields/ (default: this run's statistics)
   bool quiet = false;
 };
 int movie_command(const MovieOptions& o);
@@ -64,13 +69,20 @@ class RenderCli {
 
  private:
   RenderOptions render_;
-  double render_limit_ = 0;
   CompareOptions compare_;
   bench::RenderOptions bench_;
   MovieOptions movie_;
   std::string movie_scene_;
-  bool movie_no_mp4_ = false;
-  std::vector<CLI::Option*> movie_flags_;
+  bool movie_no_mp4_ = false, movie_speed_ = false, movie_bar_ = false;
+  // The movie flags as text (key → value), read by the [[movie]] keys' readers in movie_command.
+  std::map<std::string, std::string> movie_text_;
+  // A flag that stands for an output key: the key, the flag's name, its option.
+  struct CliFlag {
+    std::string key, flag;
+    CLI::Option* option;
+  };
+  std::vector<CliFlag> movie_flags_, render_flags_;
+  std::map<std::string, std::string> render_text_;
   CLI::App *render_cmd_ = nullptr, *compare_cmd_ = nullptr, *bench_cmd_ = nullptr, *movie_cmd_ = nullptr;
 };
 

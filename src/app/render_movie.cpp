@@ -4,6 +4,7 @@
 #include "app/render_commands.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/frame_size.hpp"
 #include "pipeline/execute.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/resolved.hpp"
@@ -15,21 +16,16 @@ namespace vb::app {
 
 int movie_command(const MovieOptions& o) {
   scene::SceneDef s = pipeline::load_scene(o.scene_path, o.sets);
-  if (o.flags || s.outputs.movies.empty()) {
-    // The flags' own names in their errors.
-    const scene::MovieSpec& m = o.movie;
-    int w = 0, h = 0;
-    char x = 0;
-    if (std::sscanf(m.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X'))
-      throw Error("--size must look like 1280x720 (got '" + m.size + "')");
-    render::check_movie_size(w, h);
-    // The bound of [[movie]] seconds: simulated time recorded (a larger value would overflow the step count).
-    if (!(m.seconds > 0 && m.seconds <= 1e5))
-      throw Error("--seconds " + format_number(m.seconds, 6) + " is out of range: allowed > 0 … 100000 (s)");
-    if (!(m.fps > 0)) throw Error("--fps must be positive");
-    if (m.underlay_statistics != "final" && m.underlay_statistics != "running")
-      throw Error("--underlay-statistics must be final or running (got '" + m.underlay_statistics + "')");
-    if (m.layers < 0 || m.layers > 1000) throw Error("--layers must be 0 … 1000 host diameters");
+  if (!o.flags.empty() || s.outputs.movies.empty()) {
+    scene::MovieSpec m;
+    // Each flag through its [[movie]] key's reader: the same ranges and messages as the scene file's.
+    for (const auto& f : o.flags) scene::apply_movie_flag(m, f.flag, f.key, f.value);
+    const auto size = parse_frame_size(m.size);
+    try {
+      render::check_movie_size(size->first, size->second);
+    } catch (const Error& e) {
+      throw Error("--size " + m.size + ": " + e.what());
+    }
     pipeline::sample_stride(m.rate, s.frequency, scene::make_world_params(s).steps_per_cycle(), "--rate");
     s.outputs.movies = {m};
   }

@@ -40,6 +40,20 @@ inline std::string human_seconds(double s) {
   return t;
 }
 
+// A size for people: "812 kB", "3.4 MB", "13.8 TB".
+inline std::string human_bytes(double b) {
+  char t[32];
+  if (b >= 1e12)
+    std::snprintf(t, sizeof t, "%.1f TB", b / 1e12);
+  else if (b >= 1e9)
+    std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
+  else if (b >= 1e6)
+    std::snprintf(t, sizeof t, "%.1f MB", b / 1e6);
+  else
+    std::snprintf(t, sizeof t, "%.0f kB", b / 1e3);
+  return t;
+}
+
 // The shortest text that reads back as the same double (1e+300, not 17 digits of rounding noise).
 inline std::string format_shortest(double v) {
   char buf[32];

@@ -42,6 +42,16 @@ inline double contact_time(double gamma, double m_eff, double k) {
   return wd2 > 0 ? std::numbers::pi / std::sqrt(wd2) : INFINITY;
 }
 
+// The time scale the step must resolve for a pair: t_c, but at most 1.2 π/ω0 (ω0 = √(k/m_eff)). Why: as γ
+// approaches critical damping (e → 0) t_c = π/ω_d diverges while velocity Verlet still integrates the spring
+// at ω0 (stable only for ω0 dt < 2) and the dashpot at γ/m_eff ≤ 2 ω0; bounding dt by t_c alone lets e =
+// 1e-300 take a step of 10/ω0, which blows up in three steps. The factor 1.2 leaves every pair with e ≥ 0.13
+// at its t_c (t_c/(π/ω0) = 1/√(1 − ζ²), ζ = −ln e/√(π² + ln² e)), so those scenes keep their dt bit for bit,
+// and at the stability floor t_c/dt = 3 it still gives ω0 dt ≤ 1.26.
+inline double step_time_scale(double gamma, double m_eff, double k) {
+  return std::fmin(contact_time(gamma, m_eff, k), 1.2 * std::numbers::pi * std::sqrt(m_eff / k));
+}
+
 inline double restitution_for_damping(double gamma, double m_eff, double k) {
   const double tc = contact_time(gamma, m_eff, k);
   return std::isfinite(tc) ? std::exp(-gamma * tc / (2.0 * m_eff)) : 0.0;

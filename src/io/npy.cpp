@@ -1,6 +1,7 @@
 #include "io/npy.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -50,9 +51,19 @@ std::vector<double> decode_npy(const std::vector<unsigned char>& b, std::vector<
   std::stringstream ss(header.substr(lp + 1, rp - lp - 1));
   std::string tok;
   while (std::getline(ss, tok, ',')) {
-    if (tok.find_first_not_of(' ') == std::string::npos) continue;
-    shape.push_back(std::stoull(tok));
-    n *= shape.back();
+    const auto a = tok.find_first_not_of(' ');
+    if (a == std::string::npos) continue;
+    const auto z = tok.find_last_not_of(' ') + 1;
+    std::size_t d = 0;
+    const auto [end, ec] = std::from_chars(tok.data() + a, tok.data() + z, d);
+    if (ec != std::errc() || end != tok.data() + z)
+      throw Error(what + ": the header's shape has '" + tok.substr(a, z - a) + "', not a size");
+    shape.push_back(d);
+    // Bounded by the file's own size as it goes: a shape claiming more elements than the bytes hold (or
+    // one whose product overflows) is refused here.
+    if (d != 0 && n > (b.size() / sizeof(double)) / d)
+      throw Error(what + ": data size does not match its shape");
+    n *= d;
   }
   if (b.size() != 10 + hl + n * sizeof(double)) throw Error(what + ": data size does not match its shape");
   std::vector<double> v(n);

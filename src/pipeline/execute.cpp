@@ -234,8 +234,16 @@ int execute(const Plan& p, const ExecuteOptions& o) {
   const auto t_fig = WallClock::now();
   for (const FigureJob& f : p.figures) {
     std::optional<render::FieldSet> other;
-    if (!f.spec.with.empty()) other.emplace(render::FieldSet::load(f.spec.with));
-    const io::Image img = draw_figure(gl(), *fields, f.spec, other ? &*other : nullptr);
+    scene::FigureSpec spec = f.spec;
+    if (!spec.with.empty() && !io::file_exists(spec.with + "/fields/index.json")) {
+      // Planned as a prerequisite (plan.prerequisites): drawn with this run alone, said once more here.
+      std::fprintf(stderr, "vibrobed: note: %s has no fields yet: %s drawn without its curve\n",
+                   spec.with.c_str(), f.path.c_str());
+      spec.with.clear();
+      if (spec.labels.size() > 1) spec.labels.resize(1);
+    }
+    if (!spec.with.empty()) other.emplace(render::FieldSet::load(spec.with));
+    const io::Image img = draw_figure(gl(), *fields, spec, other ? &*other : nullptr);
     const std::string path =
         f.named_by_bin ? p.dir + "/figures/" + figure_field(*fields, f.spec) + ".png" : f.path;
     io::make_dirs(std::filesystem::path(path).parent_path().string());

@@ -11,12 +11,15 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "core/field_names.hpp"
 #include "core/format.hpp"
+#include "core/frame_size.hpp"
 #include "core/hash.hpp"
 #include "dem/world.hpp"
 #include "io/atomic_file.hpp"
@@ -25,6 +28,7 @@
 #include "pipeline/stats_io.hpp"
 #include "render/figure.hpp"
 #include "render/movie_frame.hpp"
+#include "scene/keys.hpp"
 #include "scene/load.hpp"
 #include "scene/physics.hpp"
 
@@ -138,14 +142,54 @@ FolderState folder_state(const std::string& dir) {
   return f;
 }
 
+// Frames 0 … frames−1 already in DIR/frames: one listing of the folder (a long movie's plan must not stat
+// every frame it could have).
 std::int64_t frames_on_disk(const std::string& dir, std::int64_t frames) {
+  std::error_code ec;
+  std::filesystem::directory_iterator it(dir + "/frames", ec), end;
   std::int64_t n = 0;
-  char name[48];  // room for any 64-bit frame number
-  for (std::int64_t i = 0; i < frames; ++i) {
-    std::snprintf(name, sizeof name, "/frames/frame_%05lld.png", static_cast<long long>(i));
-    n += io::file_exists(dir + name);
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::string f = it->path().filename().string();
+    long long i = -1;
+    char tail[8] = "";
+    if (f.size() == 15 && std::sscanf(f.c_str(), "frame_%5lld.%3s", &i, tail) == 2 &&
+        std::string(tail) == "png" && i >= 0 && i < frames)
+      ++n;
   }
   return n;
+}
+
+// The space the plan's new files take against what the folder's file system has free: refused before any
+// work (a run on a full disk fails after its first frames). Frames at kPngBytesPerPixel, snapshots at their
+// bytes per particle.
+void refuse_short_disk(const Plan& p, const std::string& dir, int particles) {
+  double need = 0;
+  for (const MovieJob& m : p.movies)
+    need += static_cast<double>(m.frames - m.frames_on_disk) * m.width * m.height * kPngBytesPerPixel;
+  for (const SnapshotJob& j : p.snapshots)
+    if (!j.done) need += static_cast<double>(j.count) * particles * (j.spec.format == "vtk" ? 64 : 100);
+  std::filesystem::path at = std::filesystem::absolute(dir);
+  std::error_code ec;
+  while (!at.empty() && !std::filesystem::exists(at, ec) && at != at.parent_path()) at = at.parent_path();
+  const auto sp = std::filesystem::space(at, ec);
+  if (ec || need <= static_cast<double>(sp.available)) return;
+  throw Error(
+      "the outputs need about " + human_bytes(need) + " (movie frames and snapshots) but " + at.string() +
+      " has " + human_bytes(static_cast<double>(sp.available)) +
+      " free: shorten movie.seconds or export.seconds, lower their rate or movie.size, or free space");
+}
+
+// A force figure's `with` run that has no fields yet: the run goes ahead, and its inset gains that curve once
+// the other run exists. Says which scene makes it where a preset of that name is at hand.
+std::string with_prerequisite(const std::string& with, std::size_t i, const std::string& dir) {
+  const std::string name = std::filesystem::path(with).filename().string();
+  const std::string preset = "assets/scenes/" + name + ".toml";
+  const std::string make =
+      io::file_exists(preset) ? "vibrobed plan " + preset + " prices it, vibrobed run " + preset + " makes it"
+                              : "run the scene whose folder it is";
+  return "figure[" + std::to_string(i) + "].with = '" + with + "' has no fields yet (" + make +
+         "): until then the inset shows this run alone; afterwards vibrobed render " + dir +
+         " --field force --with " + with + " redraws it";
 }
 
 // The checks of one [[figure]] against what the run will produce. Returns what it needs.
@@ -191,10 +235,6 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
     if (f.field != "force")
       throw Error(at + ".with = '" + f.with +
                   "' is a second run for the force inset: use it with field = 'force'");
-    if (!io::file_exists(f.with + "/fields/index.json"))
-      throw Error(at + ".with = '" + f.with + "': " + f.with +
-                  "/fields/index.json does not exist: run that scene first (its folder must hold fields), or "
-                  "remove `with`");
   }
   if (f.labels.size() > (f.with.empty() ? 1u : 2u))
     throw Error(at + ".labels names this run" + std::string(f.with.empty() ? "" : " and `with`") +
@@ -266,6 +306,31 @@ ReferencePlan reference_plan(const scene::SceneDef& s, const std::string& root) 
   return rp;
 }
 
+namespace {
+
+// Two outputs that would write the same file or folder: the second would silently replace the first's work.
+// Refused before any work, naming both sections and the fix.
+void refuse_output_collisions(const Plan& p) {
+  std::map<std::string, int> figures;
+  for (const FigureJob& f : p.figures)
+    if (const auto [it, fresh] = figures.emplace(f.path, f.index); !fresh)
+      throw Error("figure[" + std::to_string(it->second) + "] and figure[" + std::to_string(f.index) +
+                  "] would both write " + f.path + ": give one of them its own file = \"NAME.png\"" +
+                  (f.named_by_bin ? " or bin = N" : ""));
+  std::map<std::string, int> exports;
+  auto claim = [&](const std::string& dir, int index) {
+    if (const auto [it, fresh] = exports.emplace(dir, index); !fresh)
+      throw Error("export[" + std::to_string(it->second) + "] and export[" + std::to_string(index) +
+                  "] would both write " + dir +
+                  "/: one [[export]] per format (list every field of an npy export "
+                  "in one fields = [...], one snapshot window per format)");
+  };
+  for (const FieldExportJob& e : p.field_exports) claim(e.dir, e.index);
+  for (const SnapshotJob& e : p.snapshots) claim(e.dir, e.index);
+}
+
+}  // namespace
+
 Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o) {
   if (o.target_error && (!(*o.target_error > 0) || !std::isfinite(*o.target_error)))
     throw Error(
@@ -301,6 +366,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
   for (std::size_t i = 0; i < out.figures.size(); ++i) {
     const scene::FigureSpec& f = out.figures[i];
     const fields::Need n = check_figure(f, i, k, c, prm);
+    if (!f.with.empty() && !io::file_exists(f.with + "/fields/index.json"))
+      p.prerequisites.push_back(with_prerequisite(f.with, i, dir));
     need_ref |= (n.reference || f.arrows == "on") && k > 0;
     need_impulse |= n.impulse;
     const fields::MapName m = fields::parse_map(f.field);
@@ -320,9 +387,9 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     MovieJob j;
     j.index = static_cast<int>(i);
     j.spec = m;
-    char x = 0;
-    if (std::sscanf(m.size.c_str(), "%d%c%d", &j.width, &x, &j.height) != 3)
-      throw Error(at + ".size = '" + m.size + "' must look like 1280x720");
+    const auto size = parse_frame_size(m.size);
+    if (!size) throw Error(at + ".size = '" + m.size + "' must look like 1280x720");
+    std::tie(j.width, j.height) = *size;
     try {
       render::check_movie_size(j.width, j.height);
     } catch (const Error& e) {
@@ -426,6 +493,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
                              : "dump.lammpstrj (" + std::to_string(j.count) + " frames)"));
     p.snapshots.push_back(j);
   }
+  refuse_output_collisions(p);
+  refuse_short_disk(p, dir, s.host_count() + s.intruder_count());
   if (!out.empty() && !need_stats && s.stats_enabled)
     p.unused.push_back("stats.enabled = true: no output needs statistics (they are not accumulated)");
   if (!need_ref && !s.stats_reference.empty())
@@ -553,6 +622,10 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
   price_trajectories(p, ref_runs);
 
   p.measured_seconds = p.stats ? static_cast<double>(s.cycles) / s.frequency : 0;
+  if (o.target_error && !p.stats)
+    throw Error(
+        "--target-error needs statistics: this scene measures nothing (add a [[figure]] or "
+        "[stats] enabled = true)");
   if (p.stats && (k > 0 || o.target_error)) {
     const ErrorModel m = error_model(s, o);
     p.error_source = m.source;
@@ -565,8 +638,19 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     // then divides by the separation bin's share).
     const bool force = k == 2 && m.force_sigma1;
     p.target_quantity = force ? kForceQuantity : kHaloQuantity;
-    if (o.target_error)
-      p.seconds_for_target = std::pow((force ? *m.force_sigma1 : m.halo_sigma1) / *o.target_error, 2);
+    if (o.target_error) {
+      const double sigma1 = force ? *m.force_sigma1 : m.halo_sigma1;
+      const double t = std::pow(sigma1 / *o.target_error, 2);
+      // In floating point before anything converts it: a target past run.seconds' range is not a run.
+      if (!(t <= scene::kMaxRunSeconds))
+        throw Error(
+            "--target-error " + format_number(*o.target_error, 4) + " would take " +
+            (std::isfinite(t) ? format_number(t, 3) + " s of simulated time, more" : "more simulated time") +
+            " than run.seconds allows (" + format_number(scene::kMaxRunSeconds, 3) +
+            " s, where the error is " + format_number(sigma1 / std::sqrt(scene::kMaxRunSeconds), 3) +
+            "): ask for a larger error");
+      p.seconds_for_target = t;
+    }
   }
   return p;
 }

@@ -157,6 +157,8 @@ struct Plan {
   std::vector<std::string> observers;  // lab, single, pair, clusters
   std::vector<std::string> effects;    // what the world computes beyond the step: ledger, intruder_impulse
   std::vector<std::string> unused;     // effects or settings that no output needs, with why
+  std::vector<std::string>
+      prerequisites;  // runs an output reads that are not there yet, and how to make them
   std::optional<ReferencePlan> reference;
   std::vector<TrajectoryJob> trajectories;
   std::vector<MovieJob> movies;

@@ -15,17 +15,6 @@ namespace {
 // 3·10⁴: 1.14×, docs/PERFORMANCE.md).
 constexpr int kCacheBedParticles = 20000;
 
-std::string human_bytes(double b) {
-  char t[32];
-  if (b >= 1e9)
-    std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
-  else if (b >= 1e6)
-    std::snprintf(t, sizeof t, "%.1f MB", b / 1e6);
-  else
-    std::snprintf(t, sizeof t, "%.0f kB", b / 1e3);
-  return t;
-}
-
 std::string human_steps(double n) {
   char t[32];
   if (n >= 1e9)
@@ -71,6 +60,7 @@ nlohmann::json plan_json(const Plan& p) {
                       {"observers", p.observers},
                       {"effects", p.effects},
                       {"unused", p.unused},
+                      {"prerequisites", p.prerequisites},
                       {"renders", p.renders},
                       {"runs", runs},
                       {"steps", p.steps},
@@ -212,9 +202,10 @@ std::string plan_text(const Plan& p) {
   if (p.seconds_for_target)
     o << "  for the target error ("
       << (p.target_quantity == kForceQuantity ? "force at 3–4 D, W_I" : "halo depth") << "): ~"
-      << std::llround(*p.seconds_for_target) << " simulated s\n";
+      << format_number(*p.seconds_for_target, 4) << " simulated s\n";
   for (const auto& r : p.renders) o << "  writes " << r << "\n";
   for (const auto& u : p.unused) o << "  unused: " << u << "\n";
+  for (const auto& u : p.prerequisites) o << "  needs first: " << u << "\n";
   return o.str();
 }
 

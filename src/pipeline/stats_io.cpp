@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <sstream>
 
 #include "core/block_error.hpp"
 #include "core/error.hpp"
 #include "core/field_names.hpp"
+#include "core/format.hpp"
 #include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -127,11 +129,33 @@ SavedStats load_reference(const std::string& ref_dir, const std::string& physics
   return ref;
 }
 
+scene::SceneDef physics_scene(const std::string& physics_toml) {
+  // The physics text writes Γ beside the amplitude in effect (with a drive); a scene takes one of them, and
+  // the amplitude is the one that ran (drive.amplitude overrides Γ).
+  const bool has_amplitude = physics_toml.find("\namplitude = ") != std::string::npos;
+  const std::string drive_one_way =
+      filter_physics(physics_toml, [&](const std::string& sec, const std::string& key) {
+        return !(sec == "[drive]" && key == (has_amplitude ? "gamma" : "amplitude"));
+      });
+  return scene::load_scene_text(drive_one_way, "the run's physics");
+}
+
 std::map<std::string, double> physics_attributes(const scene::SceneDef& s) {
   std::map<std::string, double> m;
   for (int p = 0; p < 5; ++p)
     m[std::string("restitution_") + scene::kPairNames[p]] = s.restitution_of(static_cast<scene::PairType>(p));
-  m["gamma"] = s.gamma;
+  // The drive as it ran: Γ = A ω²/g from the amplitude in effect (drive.amplitude, or the one drive.gamma
+  // gives), to 12 significant digits so that a scene written with Γ = 3.6 reads 3.6 again; no drive, Γ = 0;
+  // without gravity Γ is undefined and left out.
+  const double omega = 2.0 * std::numbers::pi * s.frequency;
+  const double amplitude = s.amplitude_value();
+  m["drive"] = s.drive ? 1 : 0;
+  m["amplitude_m"] = amplitude;
+  if (s.gravity > 0) m["gamma"] = std::stod(format_number(amplitude * omega * omega / s.gravity, 12));
+  m["gravity_m_s2"] = s.gravity;
+  m["stiffness_n_m"] = s.stiffness;
+  m["host_mass_kg"] = s.host_mass;
+  if (s.intruder_count() > 0) m["intruder_mass_kg"] = s.intruder_mass_value();
   m["frequency_hz"] = s.frequency;
   m["hosts"] = s.host_count();
   m["width_m"] = s.width;
@@ -144,12 +168,7 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
                                const SavedStats* reference, const std::string& physics_toml) {
   WrittenAnalysis out{stats::analyse(set, reference ? &reference->set : nullptr), {}};
   stats::Analysis& a = out.analysis;
-  // The physics text writes Γ and the amplitude it gives; a scene takes one of them.
-  const std::string drive_by_gamma =
-      filter_physics(physics_toml, [](const std::string& sec, const std::string& key) {
-        return !(sec == "[drive]" && key == "amplitude");
-      });
-  const auto physics = physics_attributes(scene::load_scene_text(drive_by_gamma, "the run's physics"));
+  const auto physics = physics_attributes(physics_scene(physics_toml));
   for (auto& f : a.fields) f.attrs.insert(physics.begin(), physics.end());
   io::write_fields(dir, a.fields, fields_about(dir, set.config()));
   nlohmann::json& j = out.json;

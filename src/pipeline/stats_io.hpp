@@ -51,9 +51,14 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
                                const SavedStats* reference, const std::string& physics_toml);
 
 // The run's physics a figure or a claim may name, as field attributes: the five restitutions
-// (restitution_host_host, …_host_intruder, …_intruder_intruder, …_host_floor, …_intruder_floor), gamma,
-// frequency_hz, hosts, width_m, layers (hosts · d / W), intruders.
+// (restitution_host_host, …_host_intruder, …_intruder_intruder, …_host_floor, …_intruder_floor), drive (1 or
+// 0), amplitude_m, gamma (the effective Γ = A ω²/g: 0 without drive, absent without gravity), gravity_m_s2,
+// stiffness_n_m, host_mass_kg, intruder_mass_kg (with intruders), frequency_hz, hosts, width_m, layers
+// (hosts · d / W), intruders.
 std::map<std::string, double> physics_attributes(const scene::SceneDef& s);
+// The scene a run's physics text (scene::physics_toml, summary.json's physics) describes, the drive by the
+// amplitude that ran.
+scene::SceneDef physics_scene(const std::string& physics_toml);
 
 // The fields the analysis writes for a run of configuration `c` (with or without a reference): those of an
 // analysis of no samples, and the maps of every mapped separation bin (written once a bin has samples at

@@ -123,7 +123,7 @@ std::vector<KeySpec> build_table() {
 
   t.push_back(integer("run", "cycles", &SceneDef::cycles, 0, kMaxCycles, "",
                       "driven cycles measured after settling", false));
-  t.push_back(opt_number("run", "seconds", &SceneDef::seconds, 0, 1e9, false, "s",
+  t.push_back(opt_number("run", "seconds", &SceneDef::seconds, 0, kMaxRunSeconds, false, "s",
                          "measured simulated time (alternative to cycles)", false));
   t.push_back(number("run", "settle_seconds", &SceneDef::settle_seconds, 0, 1e6, false, "s",
                      "undriven settling under gravity before the drive starts"));

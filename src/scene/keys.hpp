@@ -20,6 +20,8 @@ const std::vector<KeySpec>& key_table();
 
 // The most cycles run.cycles and run.settle_cycles allow (and run.seconds may amount to).
 constexpr std::int64_t kMaxCycles = std::int64_t{1} << 40;
+// s: the longest run.seconds a scene may ask for (and the plan may answer --target-error with).
+constexpr double kMaxRunSeconds = 1e9;
 // Throws vb::Error (prefixed by `where`) unless `name` can name a run folder out/NAME: one path component of
 // letters, digits, '_', '-', '.' (not first).
 void check_scene_name(const std::string& name, const std::string& where);

@@ -70,31 +70,6 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
   }
 }
 
-// A TOML value written on the command line ("0.7", "true", "[[0.1, 0.02]]"; a bare word is a string).
-// Returned as its holder table {v = VALUE}.
-toml::table parse_value(const std::string& value, const std::string& label) {
-  // One value only: a line break would let the rest of the text add keys or sections nobody checks.
-  if (value.find_first_of("\n\r") != std::string::npos) {
-    std::string shown;
-    for (char c : label)
-      shown += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
-    throw Error(shown + ": the value spans several lines; give one value (a key's value, no line breaks)");
-  }
-  toml::table holder;
-  try {
-    holder = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    const bool numeric = !value.empty() && value.find_first_not_of("+-0123456789._eE") == std::string::npos;
-    if (numeric)
-      throw Error(label + ": '" + value +
-                  "' is not a number TOML can hold (integers are 64-bit); give a "
-                  "smaller value");
-    holder = toml::table{{"v", value}};  // a bare word is a string
-  }
-  if (holder.size() != 1) throw Error(label + ": give one value");
-  return holder;
-}
-
 // Applies `--set section.key=value` to the parsed scene; returns "section.key".
 std::string apply_override(toml::table& root, const std::string& assignment) {
   const std::string label = "--set " + assignment;
@@ -158,6 +133,13 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
     throw Error(src + ": give drive.gamma or drive.amplitude, not both");
   if (s.drive && s.gravity == 0 && !s.amplitude)
     throw Error(src + ": with drive.gravity = 0, Γ does not define an amplitude: set drive.amplitude (m)");
+  // The amplitude Γ gives is written into the resolved scene as drive.amplitude: it must be one that key
+  // takes (0 … 1 m), or the run's own scene.toml would not load again.
+  if (s.drive && !s.amplitude && !(s.amplitude_value() <= 1))
+    throw Error(src + ": drive.gamma = " + format_number(s.gamma, 6) +
+                " at drive.frequency = " + format_number(s.frequency, 6) + " Hz is a floor amplitude of " +
+                format_number(s.amplitude_value(), 4) +
+                " m, beyond drive.amplitude's range (0 … 1 m): raise drive.frequency or lower drive.gamma");
   if (given("run", "cycles") && given("run", "seconds"))
     throw Error(src + ": give run.cycles or run.seconds, not both");
   if (s.intruder_count() > 0 && s.intruder_diameter < s.host_diameter && !s.explicit_particles())
@@ -178,6 +160,17 @@ SceneDef from_table(toml::table& root, const std::string& source, const std::vec
   }
   for (auto&& [sk, sv] : root) {
     const std::string sec(sk.str());
+    if (!sv.is_table() && !sv.is_array()) {
+      // A key before any [section] header: name the section(s) that have it.
+      std::string home;
+      for (const auto& k : key_table())
+        if (k.key == sec) home += (home.empty() ? "[" : " or [") + k.section + "]";
+      throw Error(source + ": " + sec + " = " + keys::toml_text(sv) + line_of(sv) +
+                  " stands before any section header" +
+                  (home.empty() ? "; every key belongs to a section (vibrobed keys lists them)"
+                                : ": put it under " + home + " (e.g. a line [" +
+                                      home.substr(1, home.find(']') - 1) + "] above it)"));
+    }
     if (std::find(sections.begin(), sections.end(), sec) == sections.end()) {
       const std::string near = keys::nearest(sec, sections);
       throw Error(source + ": unknown section [" + sec + "]" + line_of(sv) +
@@ -217,6 +210,31 @@ SceneDef from_table(toml::table& root, const std::string& source, const std::vec
 }
 
 }  // namespace
+
+// A TOML value written on the command line ("0.7", "true", "[[0.1, 0.02]]"; a bare word is a string).
+// Returned as its holder table {v = VALUE}.
+toml::table parse_value(const std::string& value, const std::string& label) {
+  // One value only: a line break would let the rest of the text add keys or sections nobody checks.
+  if (value.find_first_of("\n\r") != std::string::npos) {
+    std::string shown;
+    for (char c : label)
+      shown += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
+    throw Error(shown + ": the value spans several lines; give one value (a key's value, no line breaks)");
+  }
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    const bool numeric = !value.empty() && value.find_first_not_of("+-0123456789._eE") == std::string::npos;
+    if (numeric)
+      throw Error(label + ": '" + value +
+                  "' is not a number TOML can hold (integers are 64-bit); give a "
+                  "smaller value");
+    holder = toml::table{{"v", value}};  // a bare word is a string
+  }
+  if (holder.size() != 1) throw Error(label + ": give one value");
+  return holder;
+}
 
 SceneDef load_scene_text(const std::string& text, const std::string& source,
                          const std::vector<std::string>& overrides) {
@@ -373,9 +391,10 @@ std::string keys_markdown() {
        "`DIR/scene.toml`.\n\n"
        "Keys marked *physics* determine the trajectory: they form the physics hash that `--resume` and "
        "merging "
-       "check. The others (run length, checkpoint cadence, what is measured) can change between a run and "
-       "its "
-       "continuation.\n\n"
+       "check. The others (run length, checkpoint cadence, outputs) can change between a run and its "
+       "continuation, except `[stats]`: the accumulators are saved with their grid, observers and block "
+       "length, so `--resume` refuses a changed `[stats]` key, naming it (start a new run to measure "
+       "differently).\n\n"
        "An explicit particle list replaces the generated bed:\n\n"
        "```toml\n[[particle]]\nspecies = \"host\"   # or \"intruder\"\nx = 0.10           # m\nz = 0.01      "
        "     # m\n"

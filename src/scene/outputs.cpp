@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/frame_size.hpp"
 #include "keys/keys.hpp"
 #include "scene/outputs_read.hpp"
 
@@ -158,11 +159,7 @@ const std::vector<keys::Key<MovieSpec>>& movie_keys() {
           "movie", "size", "px", "WxH, even", "frame size",
           [](M& m, const toml::node& n, const std::string& w) {
             m.size = read_text(n, w);
-            int a = 0, b = 0;
-            char x = 0;
-            if (std::sscanf(m.size.c_str(), "%d%c%d", &a, &x, &b) != 3 || (x != 'x' && x != 'X') || a <= 0 ||
-                b <= 0)
-              bad(w, "= '" + m.size + "' must look like 1280x720");
+            if (!parse_frame_size(m.size)) bad(w, "= '" + m.size + "' must look like 1280x720");
           },
           [](const M& m, toml::table& t) { t.insert("size", m.size); }),
       keys::boolean<M>("movie", "speed", &M::speed, "colour hosts by speed", false),
@@ -276,6 +273,30 @@ void read_output_section(Outputs& o, const std::string& section, const toml::nod
   } else {
     throw Error(source + ": [[" + section + "]] is not an output section");
   }
+}
+
+namespace {
+
+template <class Spec>
+void apply_output_flag(Spec& spec, const std::vector<keys::Key<Spec>>& table, const std::string& section,
+                       const std::string& flag, const std::string& key, const std::string& value) {
+  const auto it = std::find_if(table.begin(), table.end(), [&](const auto& k) { return k.key == key; });
+  if (it == table.end()) throw Error("apply_output_flag: no [[" + section + "]] key " + key);
+  const std::string where = flag + " " + value + " (" + section + "." + key + ")";
+  const toml::table holder = parse_value(value, where);
+  it->read(spec, *holder.get("v"), where);
+}
+
+}  // namespace
+
+void apply_movie_flag(MovieSpec& m, const std::string& flag, const std::string& key,
+                      const std::string& value) {
+  apply_output_flag(m, movie_keys(), "movie", flag, key, value);
+}
+
+void apply_figure_flag(FigureSpec& f, const std::string& flag, const std::string& key,
+                       const std::string& value) {
+  apply_output_flag(f, figure_keys(), "figure", flag, key, value);
 }
 
 std::vector<OutputKeyDoc> output_key_docs() {

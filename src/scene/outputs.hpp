@@ -70,4 +70,12 @@ std::vector<OutputKeyDoc> output_key_docs();
 // The markdown of the output sections for docs/scenes.md.
 std::string output_keys_markdown();
 
+// A command-line flag that stands for a [[movie]] key (`movie --start 2` is movie.start = 2): the value text
+// is read and checked by the key's own reader, and errors name the flag ("--start -5 (movie.start) …").
+void apply_movie_flag(MovieSpec& m, const std::string& flag, const std::string& key,
+                      const std::string& value);
+// The same for a [[figure]] key (`render --limit 0.02` is figure.limit = 0.02).
+void apply_figure_flag(FigureSpec& f, const std::string& flag, const std::string& key,
+                       const std::string& value);
+
 }  // namespace vb::scene

@@ -43,6 +43,30 @@ dem::WorldParams base_params(const SceneDef& s) {
   return p;
 }
 
+// The step counts the run makes (steps per slice, settling, the whole run) are int64: each is bounded here in
+// floating point before any conversion, naming the key that sets it. Returns false when one is out of range.
+bool check_step_counts(const SceneDef& s, double steps_per_slice, CheckReport& r) {
+  const std::string key = s.dt ? "run.dt = " + format_number(*s.dt, 4) + " s" : "run.tc_over_dt";
+  const std::string fix = s.dt ? "raise run.dt" : "lower run.tc_over_dt";
+  if (!(steps_per_slice <= kMaxStepsPerSlice)) {
+    r.errors.push_back(key + " makes " + format_number(steps_per_slice, 3) +
+                       " steps per phase slice, more than vibrobed runs (" +
+                       format_number(kMaxStepsPerSlice, 3) + "): " + fix);
+    return false;
+  }
+  const double dt = 1.0 / s.frequency / 20 / std::ceil(steps_per_slice);
+  const double total = s.settle_seconds / dt +
+                       static_cast<double>(s.settle_cycles + s.cycles) * 20.0 * std::ceil(steps_per_slice);
+  if (!(total <= kMaxSteps)) {
+    r.errors.push_back(
+        "the run would take " + format_number(total, 3) + " steps at dt = " + format_number(dt, 3) +
+        " s, more than vibrobed counts (" + format_number(kMaxSteps, 3) +
+        "): shorten run.cycles (or run.seconds, run.settle_seconds, run.settle_cycles) or " + fix);
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 CheckReport check_scene(const SceneDef& s) {
@@ -53,6 +77,7 @@ CheckReport check_scene(const SceneDef& s) {
   const dem::PairCoeffs* c[5] = {&p.pair_of(0, 0), &p.pair_of(0, 1), &p.pair_of(1, 1), &p.floor[0],
                                  &p.floor[1]};
   double tc_min = INFINITY;
+  bool underflow_said = false;
   for (int t = 0; t < 5; ++t) {
     PairReport pr;
     pr.name = kPairNames[t];
@@ -62,19 +87,32 @@ CheckReport check_scene(const SceneDef& s) {
     pr.critical = dem::critical_damping(c[t]->m_eff, c[t]->stiffness);
     pr.restitution = c[t]->restitution;
     pr.contact_time = c[t]->contact_time;
-    if (present[t]) {
+    // Products and ratios of k and m_eff that leave the normal doubles (k = m = 1e-300 gives k m_eff = 0, so
+    // γ = 0 "≥" a critical damping of 0): the contact law is not computable; said once, not per pair type.
+    const double km = c[t]->stiffness * pr.m_eff, k_over_m = c[t]->stiffness / pr.m_eff;
+    if (present[t] && !(std::isnormal(km) && std::isnormal(k_over_m) && std::isfinite(1 / km))) {
+      if (!underflow_said)
+        r.errors.push_back("contact.stiffness = " + format_number(s.stiffness, 4) +
+                           " N/m with bed.host_mass = " + format_number(s.host_mass, 4) +
+                           " kg puts k·m_eff = " + format_number(km, 4) +
+                           " and k/m_eff = " + format_number(k_over_m, 4) +
+                           " outside the range of doubles, so the contact law cannot be computed: use SI "
+                           "values (the paper's k = 1e6 N/m, m = 0.003 kg)");
+      underflow_said = true;
+    } else if (present[t]) {
       if (dem::overdamped(pr.damping, pr.m_eff, c[t]->stiffness))
         r.errors.push_back(pr.name + " contacts are overdamped: γ = " + format_number(pr.damping, 4) +
                            " kg/s ≥ 2√(k m_eff) = " + format_number(pr.critical, 4) +
                            " kg/s, so a pair never separates by itself; lower contact.damping_" + pr.name +
                            " or set contact.restitution_" + pr.name + " instead");
       else
-        tc_min = std::min(tc_min, pr.contact_time);
+        tc_min = std::min(tc_min, dem::step_time_scale(pr.damping, pr.m_eff, c[t]->stiffness));
     }
     r.pairs.push_back(pr);
   }
   const double period = 1.0 / s.frequency;
   const double dt_max = s.dt ? *s.dt : tc_min / s.tc_over_dt;
+  if (std::isfinite(dt_max) && !check_step_counts(s, period / 20 / dt_max, r)) return r;
   if (std::isfinite(dt_max)) {
     r.steps_per_slice = dem::steps_per_slice_for(period, 20, dt_max);
     r.dt = period / (20.0 * static_cast<double>(r.steps_per_slice));
@@ -89,6 +127,7 @@ CheckReport check_scene(const SceneDef& s) {
         dem::impact_max_overlap(r.impact_speed, pr.damping, pr.m_eff, c[t]->stiffness) * c[t]->inv_dmin;
   }
   if (std::isfinite(tc_min) && r.dt > 0) {
+    // tc_min is the shortest step time scale: t_c, or 1.2 π/ω0 for a nearly critically damped pair.
     const double n = tc_min / r.dt;
     const std::string key = s.dt ? "run.dt" : "run.tc_over_dt";
     if (n < 3)
@@ -103,12 +142,24 @@ CheckReport check_scene(const SceneDef& s) {
   }
   const double layers = nh > 0 ? dem::rest_height(p, nh) / s.host_diameter : 0;
   r.static_overlap = s.host_mass * s.gravity * layers / s.stiffness / s.host_diameter;
-  for (const auto& pr : r.pairs)
-    if (pr.present && pr.impact_overlap > 0.5 * s.max_overlap)
-      r.warnings.push_back(pr.name + " impacts at " + format_number(r.impact_speed, 4) + " m/s overlap by " +
-                           format_number(pr.impact_overlap, 4) +
-                           " of the diameter, near the guard run.max_overlap = " +
-                           format_number(s.max_overlap, 4) + ": raise contact.stiffness");
+  // Overlaps past the guard stop the run at its first impact or under the bed's own weight: refused here.
+  if (nh > 0 && r.static_overlap > s.max_overlap)
+    r.errors.push_back("the weight of bed.hosts = " + std::to_string(nh) + " (" + format_number(layers, 4) +
+                       " layers) compresses the bottom contacts by " + format_number(r.static_overlap, 4) +
+                       " of d (m g × layers / k with contact.stiffness = " + format_number(s.stiffness, 4) +
+                       " N/m), beyond the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
+                       ": raise contact.stiffness (the paper's is 1e6 N/m) or lower bed.hosts");
+  for (const auto& pr : r.pairs) {
+    if (!pr.present || !(pr.impact_overlap > 0.5 * s.max_overlap)) continue;
+    const std::string what = pr.name + " impacts at " + format_number(r.impact_speed, 4) +
+                             " m/s overlap by " + format_number(pr.impact_overlap, 4) + " of the diameter, ";
+    if (pr.impact_overlap > s.max_overlap)
+      r.errors.push_back(what + "beyond the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
+                         ", which stops the run at the first such impact: raise contact.stiffness");
+    else
+      r.warnings.push_back(what + "near the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
+                           ": raise contact.stiffness");
+  }
   return r;
 }
 
@@ -152,9 +203,16 @@ std::vector<dem::ParticleInit> initial_particles(const SceneDef& s, const dem::W
       throw Error(who(w->i) + " starts " + format_number(w->overlap, 4) +
                   " m into the floor (the floor rests at z = " + format_number(-p.amplitude, 4) +
                   " m): raise its z");
-    throw Error(who(w->i) + " and " + who(w->j) + " start overlapping by " + format_number(w->overlap, 4) +
-                " m (" + format_number(w->ratio, 4) +
-                " of the smaller diameter): move them apart; initial overlaps above 0.1 % are refused");
+    const std::string what = who(w->i) + " and " + who(w->j) + " start overlapping by " +
+                             format_number(w->overlap, 4) + " m (" + format_number(w->ratio, 4) +
+                             " of the smaller diameter)";
+    // Both placed by the generator: nothing of theirs the user can move; the bed is too small for them.
+    if (!s.explicit_particles() && what.find("generated") == 0 && who(w->j).find("generated") == 0)
+      throw Error("the generator cannot place " + std::to_string(s.hosts) + " hosts and " +
+                  std::to_string(s.intruders) + " intruders of " + format_number(s.intruder_diameter, 4) +
+                  " m in bed.width = " + format_number(s.width, 4) + " m without overlaps (" + what +
+                  "): lower intruders.count, widen bed.width, or place them with intruders.positions");
+    throw Error(what + ": move them apart; initial overlaps above 0.1 % are refused");
   }
   return ps;
 }

@@ -32,6 +32,11 @@ struct CheckReport {
   bool ok() const { return errors.empty(); }
 };
 
+// Bounds on the run's step counts (int64 in the World and the schedule): 10⁸ steps per phase slice is a step
+// of 1.7e-11 s at 30 Hz; 2⁶² steps leave every sum of two counts representable.
+constexpr double kMaxStepsPerSlice = 1e8;
+constexpr double kMaxSteps = 4.611686018427387904e18;
+
 CheckReport check_scene(const SceneDef& s);
 // Throws vb::Error with every refusal when the scene cannot be stable.
 dem::WorldParams make_world_params(const SceneDef& s);

@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <thread>
+#include <tuple>
 
 #include "core/error.hpp"
+#include "core/frame_size.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/resolved.hpp"
 #include "pipeline/run.hpp"
@@ -26,14 +28,9 @@ extern "C" void on_stop_signal(int) {
 }
 
 void parse_size(const std::string& s, int& w, int& h) {
-  const auto x = s.find('x');
-  try {
-    if (x == std::string::npos) throw std::invalid_argument(s);
-    w = std::stoi(s.substr(0, x));
-    h = std::stoi(s.substr(x + 1));
-  } catch (const std::exception&) {
-    throw Error("--size " + s + " is not WIDTHxHEIGHT, e.g. 1280x800");
-  }
+  const auto size = parse_frame_size(s);
+  if (!size) throw Error("--size " + s + " is not WIDTHxHEIGHT, e.g. 1280x800");
+  std::tie(w, h) = *size;
   if (w < 320 || h < 240 || w > viewer::kMaxViewSide || h > viewer::kMaxViewSide)
     throw Error("--size " + s + " is out of range: 320x240 to 4096x4096");
 }

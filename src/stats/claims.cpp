@@ -58,6 +58,7 @@ const Scalar* ClaimRun::scalar(const std::string& name) const {
 }
 
 double ClaimRun::attr(const std::string& key) const {
+  if (auto it = physics.find(key); it != physics.end()) return it->second;
   for (const auto& f : fields)
     if (auto it = f.attrs.find(key); it != f.attrs.end()) return it->second;
   return kNaN;
@@ -84,6 +85,11 @@ RunPhysics run_physics(const ClaimRun& r) {
   p.width = r.attr("width_m");
   p.host_diameter = r.attr("host_diameter_m");
   p.intruder_diameter = r.attr("intruder_diameter_m");
+  p.drive = r.attr("drive");
+  p.gravity = r.attr("gravity_m_s2");
+  p.stiffness = r.attr("stiffness_n_m");
+  p.host_mass = r.attr("host_mass_kg");
+  p.intruder_mass = r.attr("intruder_mass_kg");
   if (!p.known) p.intruders = -1;
   return p;
 }
@@ -100,22 +106,57 @@ std::string System::describe() const {
   return s + b;
 }
 
-bool in_system(const RunPhysics& p, const System& s, std::string* why) {
-  auto no = [&](const std::string& w) {
-    if (why) *why = w;
-    return false;
+std::vector<std::string> system_differences(const RunPhysics& p, const System& s) {
+  if (!p.known) return {"no physics attributes (vibrobed analyze DIR writes them)"};
+  std::vector<std::string> d;
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return std::string(b);
   };
-  if (!p.known) return no("no physics attributes (vibrobed analyze DIR writes them)");
-  if (!near(p.host_diameter, 0.002) || !near(p.intruder_diameter, 0.006))
-    return no("not the paper's d = 2 mm, D = 6 mm");
-  if (!near(p.frequency, 30)) return no("f is not 30 Hz");
-  if (!near(p.e_hh, 0.9) || !near(p.e_hf, 0.9)) return no("host–host or host–floor e is not 0.9");
-  if (!near(p.gamma, s.gamma)) return no("Γ differs");
-  if (s.deep ? !(p.layers >= 20) : !(std::fabs(p.layers - 10) <= 0.5)) return no("another bed depth");
-  if (s.bed_only) return true;
-  if (s.intruders >= 3 ? p.intruders < 3 : p.intruders != s.intruders) return no("another intruder count");
-  if (!near(p.e_hi, s.e) || !near(p.e_ii, s.e)) return no("host–intruder or intruder–intruder e differs");
-  return true;
+  // `what` = the run's value (the system's): compared only where the run records it, so older fields that
+  // lack an attribute are judged by the rest.
+  auto differs = [&](const char* what, double run, double want, const char* unit = "") {
+    if (std::isnan(run) && !std::isnan(want)) return;
+    if (!near(run, want))
+      d.push_back(std::string(what) + " = " + num(run) + unit + " (the system's " + num(want) + unit + ")");
+  };
+  differs("host diameter", p.host_diameter, 0.002, " m");
+  differs("intruder diameter", p.intruder_diameter, 0.006, " m");
+  differs("f", p.frequency, 30, " Hz");
+  differs("host–host e", p.e_hh, 0.9);
+  differs("host–floor e", p.e_hf, 0.9);
+  if (p.drive == 0)
+    d.push_back("the floor is not driven (drive.enabled = false)");
+  else if (std::isnan(p.gamma) || !near(p.gamma, s.gamma))
+    d.push_back("Γ = " + num(p.gamma) + " (the system's " + num(s.gamma) + ")");
+  differs("gravity", p.gravity, 9.81, " m/s²");
+  differs("contact.stiffness", p.stiffness, 1e6, " N/m");
+  differs("host mass", p.host_mass, 0.003, " kg");
+  if (s.deep ? !(p.layers >= 20) : !(std::fabs(p.layers - 10) <= 0.5))
+    d.push_back(num(p.layers) + " layers (the system's " + (s.deep ? "≥ 20" : "10") + ")");
+  // The paper's bed is 200 mm wide; a narrower one puts a pair next to its periodic image (a 40 mm bed
+  // holds 3–4 D separations on both sides), so only many intruders may run wider, never narrower.
+  if (!std::isnan(p.width) && (s.intruders >= 3 ? !(p.width >= 0.2 * (1 - 1e-6)) : !near(p.width, 0.2)))
+    d.push_back("bed width " + num(p.width) + " m (the system's " + (s.intruders >= 3 ? "≥ 0.2" : "0.2") +
+                " m)");
+  if (s.bed_only) return d;
+  if (s.intruders >= 3 ? p.intruders < 3 : p.intruders != s.intruders)
+    d.push_back(std::to_string(p.intruders) + " intruder(s) (the system's " +
+                (s.intruders >= 3 ? std::string("≥ 3") : std::to_string(s.intruders)) + ")");
+  if (p.intruders > 0) differs("intruder mass", p.intruder_mass, 0.027, " kg");
+  differs("host–intruder e", p.e_hi, s.e);
+  differs("intruder–intruder e", p.e_ii, s.e);
+  return d;
+}
+
+bool in_system(const RunPhysics& p, const System& s, std::string* why) {
+  const std::vector<std::string> d = system_differences(p, s);
+  if (why) {
+    why->clear();
+    for (const auto& x : d) *why += (why->empty() ? "" : "; ") + x;
+  }
+  return d.empty();
 }
 
 const char* verdict_name(Verdict v) {

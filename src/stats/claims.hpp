@@ -31,7 +31,10 @@ struct ClaimRun {
   const Field* find(const std::string& name) const;
   const Scalar* scalar(const std::string& name) const;
   bool has(const std::string& name) const { return find(name) || scalar(name); }
-  // An attribute from any field (NaN when none has it).
+  // The run's physics as its resolved scene states it (summary.json's producer.scene_toml, read by the
+  // caller): preferred over the fields' attributes, which older versions wrote with the raw drive.gamma key.
+  std::map<std::string, double> physics;
+  // A physics value from `physics`, else an attribute from any field (NaN when none has it).
   double attr(const std::string& key) const;
   // Measured simulated seconds: the scalar `cycles` times the period_s attribute (NaN when unknown).
   double seconds() const;
@@ -41,9 +44,13 @@ struct ClaimRun {
 struct RunPhysics {
   bool known = false;
   int intruders = 0;
-  double e_hh = 0, e_hi = 0, e_ii = 0, e_hf = 0, e_if = 0;  // the five restitutions
-  double gamma = 0, frequency = 0, layers = 0, hosts = 0, width = 0;
-  double host_diameter = 0, intruder_diameter = 0;
+  double e_hh = 0, e_hi = 0, e_ii = 0, e_hf = 0, e_if = 0;            // the five restitutions
+  double gamma = 0, frequency = 0, layers = 0, hosts = 0, width = 0;  // Γ, Hz, -, -, m
+  double host_diameter = 0, intruder_diameter = 0;                    // m
+  // NaN where older fields do not record them (then not compared).
+  double drive = kUnrecorded, gravity = kUnrecorded, stiffness = kUnrecorded;  // 1/0, m/s², N/m
+  double host_mass = kUnrecorded, intruder_mass = kUnrecorded;                 // kg
+  static constexpr double kUnrecorded = __builtin_nan("");
 };
 RunPhysics run_physics(const ClaimRun& r);
 
@@ -60,7 +67,10 @@ struct System {
   bool bed_only = false;
   std::string describe() const;
 };
-// Whether `r` belongs to `s`, and, when it does not, why (for the report).
+// Every way `p` differs from `s`, one phrase each naming the quantity, the run's value and the system's
+// ("Γ = 6.16 (the system's 3.6)"); empty when the run belongs to the system.
+std::vector<std::string> system_differences(const RunPhysics& p, const System& s);
+// Whether `r` belongs to `s`, and, when it does not, why (every difference, for the report).
 bool in_system(const RunPhysics& p, const System& s, std::string* why = nullptr);
 
 enum class Verdict { reproduced, contradicted, undecided, not_run };

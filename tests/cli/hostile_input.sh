@@ -33,7 +33,7 @@ expect_error "--cycles 99999999999999999999" run --out flags --cycles 9999999999
 expect_error "--cycles 1.5" run --out flags --cycles 1.5
 [ ! -e flags ] || fail "a refused flag created its folder"
 expect_error "--seconds nan" serve --seconds nan --port 0
-expect_error "--seconds 1e+300 is out of range" movie --seconds 1e300 --out mv
+expect_error "--seconds 1e300 (movie.seconds)" movie --seconds 1e300 --out mv
 
 # Defect 10: names and paths. A name cannot leave out/; a folder or a device is not a scene.
 printf '[scene]\nname = "../../escape"\n[run]\ncycles = 1\n' > escape.toml
@@ -59,7 +59,7 @@ expect_error "would overwrite it" compare small.png b.png --diff ./b.png
 expect_error "--set contact.restitution=2: contact.restitution" run "$scene" --out m1 --set contact.restitution=2
 echo "$out" | grep -q "small.toml" && fail "a --set error blames the scene file: $out"
 expect_error "spans several lines" run "$scene" --out m2 --set $'bed.hosts=40\n[foo]'
-expect_error "bed.hosts = 400000 do not fit" run --out m3 --set intruders.count=0 --set bed.hosts=400000 --set bed.width=0.006
+expect_error "bed.hosts = 400000 (1.155e+05 layers)" run --out m3 --set intruders.count=0 --set bed.hosts=400000 --set bed.width=0.006
 echo "$out" | grep -q "intruders" && fail "a bed without intruders blames intruders: $out"
 expect_error "--set intruders.positions=[[100,-100]]: intruders.positions[0]" run --out m4 --set 'intruders.positions=[[100,-100]]'
 printf '[[particle]]\nspecies = "host"\nx = 0.01\nz = 0.01\nvz = 1e300\n' > fast.toml

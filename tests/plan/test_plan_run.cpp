@@ -68,8 +68,7 @@ class PlanRun : public testing::Test {
 
 TEST_F(PlanRun, UnrelatedOutputDoesNotChangeTheFields) {
   ASSERT_EQ(run_text("plain", kBed + "[stats]\nenabled = true\n" + kGrid), 0);
-  ASSERT_EQ(run_text("export", kBed + "[stats]\n" + kGrid + "[[export]]\n[[export]]\nfields = [\"n0\"]\n"),
-            0);
+  ASSERT_EQ(run_text("export", kBed + "[stats]\n" + kGrid + "[[export]]\n"), 0);
   int fields = 0;
   for (const auto& e : fs::directory_iterator(root() / "plain/fields")) {
     const fs::path other = root() / "export/fields" / e.path().filename();

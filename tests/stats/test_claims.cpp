@@ -332,6 +332,43 @@ TEST(Claims, RunsAreClassifiedByTheirPhysics) {
   EXPECT_NE(why.find("analyze"), std::string::npos);
 }
 
+// Issue 27: every physics key that defines the paper's systems is compared, each difference named; the
+// resolved scene's physics (ClaimRun::physics) wins over older fields' raw drive.gamma attribute.
+TEST(Claims, EveryDifferingPhysicsKeyIsNamed) {
+  stats::System base;
+  base.intruders = 2;
+  Synth narrow("w", 2, 0.9);
+  narrow.run.fields[0].attrs["width_m"] = 0.04;
+  narrow.run.fields[0].attrs["gravity_m_s2"] = 1.62;
+  narrow.run.fields[0].attrs["stiffness_n_m"] = 1e5;
+  narrow.run.fields[0].attrs["host_mass_kg"] = 0.003;
+  narrow.run.fields[0].attrs["intruder_mass_kg"] = 0.054;
+  const auto d = stats::system_differences(stats::run_physics(narrow.run), base);
+  ASSERT_EQ(d.size(), 4u) << ::testing::PrintToString(d);
+  EXPECT_NE(d[0].find("gravity = 1.62"), std::string::npos) << d[0];
+  EXPECT_NE(d[1].find("contact.stiffness = 1e+05"), std::string::npos) << d[1];
+  EXPECT_NE(d[2].find("bed width 0.04 m"), std::string::npos) << d[2];
+  EXPECT_NE(d[3].find("intruder mass = 0.054"), std::string::npos) << d[3];
+  // Many intruders may run wider than the paper's bed, never narrower.
+  stats::System many = base;
+  many.intruders = 3;
+  Synth wide("m", 12, 0.9);
+  wide.run.fields[0].attrs["width_m"] = 0.4;
+  EXPECT_TRUE(stats::in_system(stats::run_physics(wide.run), many));
+  EXPECT_FALSE(stats::in_system(stats::run_physics(wide.run), base));
+  // An undriven bed is no system; the resolved scene's Γ overrides the fields' raw key.
+  Synth still("s", 2, 0.9);
+  still.run.fields[0].attrs["drive"] = 0;
+  std::string why;
+  EXPECT_FALSE(stats::in_system(stats::run_physics(still.run), base, &why));
+  EXPECT_NE(why.find("not driven"), std::string::npos) << why;
+  Synth by_amplitude("a", 2, 0.9);
+  EXPECT_TRUE(stats::in_system(stats::run_physics(by_amplitude.run), base));
+  by_amplitude.run.physics["gamma"] = 6.157;
+  EXPECT_FALSE(stats::in_system(stats::run_physics(by_amplitude.run), base, &why));
+  EXPECT_NE(why.find("Γ = 6.157"), std::string::npos) << why;
+}
+
 TEST(Claims, EveryClaimGivesEachVerdictOnFieldsBuiltForIt) {
   const auto sc = scenarios();
   for (const auto& c : stats::paper_claims()) {
