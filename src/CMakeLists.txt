@@ -28,7 +28,7 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET GLOBAL libpng)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
 
-add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp io/png.cpp io/run_lock.cpp
+add_library(vb_io STATIC io/atomic_file.cpp io/checkpoint.cpp io/npy.cpp io/png.cpp io/run_folder.cpp io/run_lock.cpp
             io/snapshots.cpp)
 target_link_libraries(vb_io PUBLIC vb_core PRIVATE nlohmann_json::nlohmann_json PkgConfig::PNG)
 

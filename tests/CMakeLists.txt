@@ -44,6 +44,11 @@ set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
 add_test(NAME cli.hostile_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_hostile)
 set_tests_properties(cli.hostile_input PROPERTIES LABELS unit TIMEOUT 300)
+# Run folders under a hostile probe (issue 27): what --out may be, links and FIFOs as run.lock, SIGHUP, locks of
+# merge/analyze/render, outputs over inputs, scene file names, the shared reference cache.
+add_test(NAME cli.probe_folders COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/probe_folders.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_probe_folders)
+set_tests_properties(cli.probe_folders PROPERTIES LABELS cli TIMEOUT 180)
 add_test(NAME cli.signal_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_stop.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_signal)
 set_tests_properties(cli.signal_stop PROPERTIES LABELS unit TIMEOUT 120)

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/npy.hpp"
+#include "io/run_folder.hpp"
 #include "stats/claims.hpp"
 
 namespace vb::app {
@@ -174,6 +175,8 @@ std::string markdown(const std::vector<stats::ClaimResult>& results,
 }  // namespace
 
 int claims_command(const std::vector<std::string>& dirs, bool json, const std::string& md_path) {
+  // The table never replaces what it reads: a run's summary.json, fields or checkpoint.
+  if (!md_path.empty()) io::check_output_file(md_path, "--markdown");
   std::vector<stats::ClaimRun> runs;
   for (const auto& d : run_folders(dirs)) runs.push_back(load_run(d));
   const std::vector<stats::ClaimResult> results = stats::evaluate_claims(runs);

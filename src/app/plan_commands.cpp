@@ -3,6 +3,7 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "io/run_folder.hpp"
 #include "pipeline/execute.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/run.hpp"
@@ -50,6 +51,8 @@ int plan_command(const std::optional<std::string>& scene_path, const std::vector
   if (replicas > 1) pipeline::check_ensemble_scene(s);
   if (!json) std::printf("%s", note.c_str());
   const std::string dir = out_dir.empty() ? "out/" + s.name : out_dir;
+  io::check_out_folder(dir,
+                       out_dir.empty() ? "the run folder" : "--out");  // as `vibrobed run` would refuse it
   pipeline::PlanOptions po = pipeline::plan_options_for(dir);
   po.target_error = target_error;
   const pipeline::Plan p = pipeline::plan_for(s, dir, po);

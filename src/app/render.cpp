@@ -1,11 +1,14 @@
 // `vibrobed render DIR`: the paper's figures from the Fields a run saved, without simulating.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "app/render_commands.hpp"
 #include "core/error.hpp"
 #include "core/field_names.hpp"
 #include "io/atomic_file.hpp"
+#include "io/run_folder.hpp"
+#include "io/run_lock.hpp"
 #include "pipeline/figures.hpp"
 #include "render/figure.hpp"
 #include "viewer/source.hpp"
@@ -56,6 +59,15 @@ int render_saved_view(const RenderOptions& o) {
 int render_command(const RenderOptions& o) {
   if (!std::filesystem::is_directory(o.dir))
     throw Error("run folder " + o.dir + " does not exist: give the --out folder of a finished run");
+  // Into DIR/figures: the folder's lock, held while drawing; elsewhere: only not while a run writes the
+  // fields. An --out never replaces what a run reads (its fields, checkpoint, summary), nor the --view drawn.
+  std::optional<io::RunLock> lock;
+  if (o.out.empty()) {
+    lock.emplace(o.dir);
+  } else {
+    io::check_output_file(o.out, "--out", o.view.empty() ? std::vector<std::string>{} : std::vector{o.view});
+    io::RunLock::check_free(o.dir);
+  }
   if (!o.view.empty()) return render_saved_view(o);
   render::FieldSet run = render::FieldSet::load(o.dir);
   std::optional<render::FieldSet> other;

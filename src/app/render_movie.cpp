@@ -4,6 +4,7 @@
 #include "app/render_commands.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "io/run_folder.hpp"
 #include "pipeline/execute.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/resolved.hpp"
@@ -36,6 +37,7 @@ int movie_command(const MovieOptions& o) {
   s.outputs.figures.clear();
   s.outputs.exports.clear();
   const std::string dir = o.out_dir.empty() ? "out/" + s.name : o.out_dir;
+  io::check_out_folder(dir, o.out_dir.empty() ? "the run folder" : "--out");
   pipeline::PlanOptions po = pipeline::plan_options_for(dir);
   po.underlay_fields = o.fields;
   const pipeline::Plan plan = pipeline::plan_for(s, dir, po);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,13 +16,14 @@
 namespace vb::io {
 namespace {
 
+// The holder's line: at most its first 200 bytes up to the first line break, control characters shown as '?'
+// (the file is ours, but a message never prints whatever someone put there).
 std::string read_all(int fd) {
+  char buf[200];
+  const ssize_t n = ::pread(fd, buf, sizeof buf, 0);
   std::string s;
-  char buf[512];
-  ::lseek(fd, 0, SEEK_SET);
-  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0 && s.size() < 4096;)
-    s.append(buf, static_cast<std::size_t>(n));
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  for (ssize_t i = 0; i < n && buf[i] != '\n' && buf[i] != '\r'; ++i)
+    s += static_cast<unsigned char>(buf[i]) < 0x20 || buf[i] == 0x7f ? '?' : buf[i];
   return s;
 }
 
@@ -35,20 +37,55 @@ std::string holder_line() {
   return "pid " + std::to_string(::getpid()) + " on " + host + ", started " + when + "\n";
 }
 
+std::string in_use(const std::string& dir, const std::string& holder) {
+  return dir + " is in use by another run (" + (holder.empty() ? "holder unknown" : holder) +
+         "): wait for it to finish, stop it, or choose another --out";
+}
+
 }  // namespace
+
+std::optional<std::string> RunLock::holder(const std::string& dir) {
+  const std::string path = dir + "/run.lock";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+  if (fd < 0) return std::nullopt;  // no lock (or none we would follow): no run holds the folder
+  std::optional<std::string> h;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::flock(fd, LOCK_SH | LOCK_NB) != 0 &&
+      errno == EWOULDBLOCK) {
+    h = read_all(fd);
+    if (h->empty()) *h = "holder unknown";
+  }
+  ::close(fd);  // also releases the shared lock, when it was taken
+  return h;
+}
+
+void RunLock::check_free(const std::string& dir) {
+  if (const auto h = holder(dir)) throw Error(in_use(dir, *h));
+}
 
 RunLock::RunLock(const std::string& dir) : path_(dir + "/run.lock") {
   make_dirs(dir);
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // Never through a link (the lock is emptied on release: a link would empty its target) and never waiting
+  // (a FIFO blocks open(2) without O_NONBLOCK); only a regular file is a lock.
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
+  if (fd_ < 0 && errno == ELOOP)
+    throw Error(path_ +
+                " is a symbolic link, not a run lock: vibrobed does not follow it; remove the link (" +
+                path_ + ") or choose another --out");
   if (fd_ < 0) throw Error("cannot open the run folder's lock " + path_ + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw Error(path_ + " is not a regular file (a FIFO, device or folder), not a run lock: remove it (" +
+                path_ + ") or choose another --out");
+  }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     const std::string holder = read_all(fd_);
     ::close(fd_);
     fd_ = -1;
-    if (err == EWOULDBLOCK)
-      throw Error(dir + " is in use by another run (" + (holder.empty() ? "holder unknown" : holder) +
-                  "): wait for it to finish, stop it, or choose another --out");
+    if (err == EWOULDBLOCK) throw Error(in_use(dir, holder));
     throw Error("cannot lock " + path_ + ": " + std::strerror(err));
   }
   // A released lock is left empty; text in it means its holder died without releasing it (kill −9, a crash).

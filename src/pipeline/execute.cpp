@@ -108,6 +108,17 @@ int execute(const Plan& p, const ExecuteOptions& o) {
   // Every trajectory is made (its folder checked) before any simulation starts.
   std::unique_ptr<Trajectory> ref_t, prim_t;
   std::optional<WrittenAnalysis> analysis;
+  // The reference is shared by every scene of the same bed (its cache entry): say so when another run is
+  // computing it, and name the entry to delete when it cannot be read.
+  auto bad_cache = [&](const Error& e) {
+    return Error("the cached reference " + refjob->dir + " cannot be used (" + e.what() + "): delete " +
+                 refjob->dir + " and run again, which recomputes it");
+  };
+  if (refjob)
+    if (const auto h = io::RunLock::holder(refjob->dir))
+      throw Error("the reference this scene needs (" + refjob->dir +
+                  ", shared by scenes of the same bed) is " + "being computed by another run (" + *h +
+                  "): run this again when that run is done, and the " + "reference is read from the cache");
   if (refjob && !refjob->skip) {
     TrajectoryOptions to;
     to.dir = refjob->dir;
@@ -117,9 +128,18 @@ int execute(const Plan& p, const ExecuteOptions& o) {
                                                                            Outcome) {
       return write_analysis(dir, set, nullptr, physics).json;
     };
-    ref_t = std::make_unique<Trajectory>(refjob->scene, to);
+    try {
+      ref_t = std::make_unique<Trajectory>(refjob->scene, to);
+    } catch (const Error& e) {
+      if (!refjob->resume) throw;
+      throw bad_cache(e);  // its checkpoint
+    }
   } else if (refjob) {
-    ref.emplace(load_reference(refjob->dir, primary.scene.physics_toml, *primary.scene.stats));
+    try {
+      ref.emplace(load_reference(refjob->dir, primary.scene.physics_toml, *primary.scene.stats));
+    } catch (const Error& e) {
+      throw bad_cache(e);
+    }
     ref_ok = true;
     ref_ready.set_value();
   } else {

@@ -19,6 +19,8 @@
 #include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_folder.hpp"
+#include "io/run_lock.hpp"
 #include "mpi/comm.hpp"
 #include "pipeline/execute.hpp"
 #include "pipeline/trajectory.hpp"
@@ -40,12 +42,27 @@ std::optional<SavedStats> reference_for(const Resolved& r) {
 RunTarget run_target(const RunOptions& opt) {
   std::optional<std::string> path = opt.scene_path;
   std::string dir = opt.out_dir;
-  if (opt.resume && !path && !dir.empty() && io::file_exists(dir + "/scene.toml")) path = dir + "/scene.toml";
+  if (opt.resume && !path && !dir.empty()) {
+    if (io::file_exists(dir + "/scene.toml"))
+      path = dir + "/scene.toml";
+    else if (io::file_exists(dir + "/checkpoint/state.ckpt"))
+      // Not the built-in scene in its place: its physics would only be refused against the checkpoint.
+      throw Error("--resume: " + dir +
+                  "/scene.toml is missing: the folder has lost the scene that made its run; "
+                  "give that scene file (vibrobed run SCENE --out " +
+                  dir + " --resume), which is checked against the checkpoint's physics");
+  }
   scene::SceneDef s = load_scene(path, opt.sets);
   if (opt.cycles && opt.seconds) throw Error("give --cycles or --seconds, not both");
   if (opt.cycles) scene::apply_flag(s, "--cycles", "run.cycles", *opt.cycles);
   if (opt.seconds) scene::apply_flag(s, "--seconds", "run.seconds", *opt.seconds);
   if (dir.empty()) dir = "out/" + s.name;
+  // Written into only when it is nothing yet or a run's; never over the scene file being read.
+  io::check_out_folder(dir, opt.out_dir.empty() ? "the run folder" : "--out");
+  if (opt.scene_path && !opt.resume && io::same_file(*opt.scene_path, dir + "/scene.toml"))
+    throw Error(*opt.scene_path + " is " + dir +
+                "/scene.toml, which the run replaces by the scene it resolves: " +
+                "copy the scene elsewhere and run that, or choose another --out");
   return {std::move(s), std::move(dir)};
 }
 
@@ -273,6 +290,11 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
                     " of this MPI job was given another scene, length, --replicas, "
                     "--out or --resume than rank 0: every rank must run the same command");
   }
+  for (int r = 0; r < n; ++r) io::check_out_folder(dir + "/replicas/r" + std::to_string(r), "replica folder");
+  // The set's folder (its scene.toml and merged statistics) is rank 0's while the set runs; each replica
+  // locks its own.
+  std::optional<io::RunLock> set_lock;
+  if (comm.rank() == 0) set_lock.emplace(dir);
   const std::string own = dir + "/checkpoint/state.ckpt";
   if (io::file_exists(own) && io::read_checkpoint(own).find("world"))
     throw Error(dir + " holds a single run (" + own + "); give --replicas another --out folder");

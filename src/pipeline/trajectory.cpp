@@ -29,12 +29,20 @@ extern "C" void on_sigint(int) {
   g_interrupted = true;
 }
 
+// Where the scene that made the run in `dir` is: its scene.toml, or the news that the folder has lost it.
+std::string scene_record(const std::string& dir) {
+  const std::string path = dir + "/scene.toml";
+  return io::file_exists(path)
+             ? path
+             : path + " is missing: the folder has lost it; give the scene file that made the run";
+}
+
 }  // namespace
 
 const std::atomic<bool>* interrupt_flag() {
   static const bool installed = [] {
-    std::signal(SIGINT, on_sigint);
-    std::signal(SIGTERM, on_sigint);
+    // A closed terminal or ssh session (SIGHUP) stops the run as Ctrl-C and kill do: with its checkpoint.
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_sigint);
     return true;
   }();
   (void)installed;
@@ -338,7 +346,7 @@ void Trajectory::check_folder(const Resolved& r, const std::string& dir, bool re
   if (c.physics_hash != r.physics_hash)
     throw Error("--resume: the checkpoint in " + dir + " was made by different physics (" +
                 scene::physics_difference(c.physics_toml, r.physics_toml) +
-                "); resume with the scene that made it (" + dir + "/scene.toml), or start a new --out");
+                "); resume with the scene that made it (" + scene_record(dir) + "), or start a new --out");
 }
 
 void Trajectory::resume_from(const std::string& path) {
@@ -347,7 +355,7 @@ void Trajectory::resume_from(const std::string& path) {
   if (c.physics_hash != scene_.physics_hash)
     throw Error("--resume: the checkpoint in " + dir + " was made by different physics (" +
                 scene::physics_difference(c.physics_toml, scene_.physics_toml) +
-                "); resume with the scene that made it (" + dir + "/scene.toml), or start a new --out");
+                "); resume with the scene that made it (" + scene_record(dir) + "), or start a new --out");
   const auto* ws = c.find("world");
   const auto* bk = c.find("run");
   if (c.find("merged"))

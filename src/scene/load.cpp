@@ -164,10 +164,33 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
     throw Error(src + ": intruders.diameter must not be smaller than bed.host_diameter");
 }
 
+// No string of a scene holds a control character: a NUL would cut a file or folder name short where it
+// reaches the system, and no key has a use for the others. `path` names the key as errors do
+// (figure[0].file).
+void check_strings(const toml::node& n, const std::string& path, const std::string& source,
+                   const std::map<std::string, std::string>& label) {
+  if (const auto* v = n.as_string()) {
+    for (const char c : v->get())
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+        const auto given = label.find(path);
+        throw Error((given != label.end() ? given->second : source) + ": " + path + line_of(n) +
+                    " holds a control character (byte " + std::to_string(static_cast<unsigned char>(c)) +
+                    "): write it without one");
+      }
+  } else if (const auto* t = n.as_table()) {
+    for (auto&& [k, v] : *t)
+      check_strings(v, (path.empty() ? "" : path + ".") + std::string(k.str()), source, label);
+  } else if (const auto* a = n.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i)
+      check_strings((*a)[i], path + "[" + std::to_string(i) + "]", source, label);
+  }
+}
+
 SceneDef from_table(toml::table& root, const std::string& source, const std::vector<std::string>& overrides) {
   // Errors about an overridden key name the --set that gave it, not the file.
   std::map<std::string, std::string> label;
   for (const auto& o : overrides) label[apply_override(root, o)] = "--set " + o;
+  check_strings(root, "", source, label);
   SceneDef s;
   const auto& table = key_table();
   const auto& sections = section_names();
@@ -236,9 +259,23 @@ SceneDef load_scene_file(const std::string& path, const std::vector<std::string>
   // A folder, a device (/dev/zero) or a huge file is refused before reading: a scene is a small text file.
   SceneDef s = load_scene_text(read_regular_file(path, kMaxSceneBytes, "scene file"), path, overrides);
   if (s.name == "default") {
-    std::string stem = path.substr(path.find_last_of('/') + 1);
-    s.name = stem.substr(0, stem.rfind('.'));
-    check_scene_name(s.name, path + ": the scene's name (from its file name; set [scene] name)");
+    // The run folder's name (out/NAME) from the file name, made safe rather than refused: any file can be
+    // checked and run ("my scene.toml" → my_scene, ".hidden.toml" → hidden, "été.toml" → t): what
+    // check_scene_name allows, each run of other bytes one '_', no '.', '-' or '_' at either end.
+    const std::string file = path.substr(path.find_last_of('/') + 1);
+    const std::string stem = file.substr(0, file.rfind('.') == 0 ? file.size() : file.rfind('.'));
+    std::string name;
+    for (const char c : stem) {
+      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '_' || c == '-' || c == '.';
+      if (ok)
+        name += c;
+      else if (name.empty() || name.back() != '_')
+        name += '_';
+    }
+    const auto first = name.find_first_not_of("._-"), last = name.find_last_not_of("._-");
+    name = first == std::string::npos ? "scene" : name.substr(first, last - first + 1).substr(0, 128);
+    s.name = name;
   }
   return s;
 }

@@ -101,8 +101,15 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
       key<F>(
           "figure", "file", "", "file name", "PNG name under DIR/figures/ (default: the field's name)",
           [](F& f, const toml::node& n, const std::string& w) {
+            // Checked here, not when the figure is drawn after the whole run: one PNG file name in
+            // DIR/figures.
             f.file = read_text(n, w);
-            if (f.file.find('/') != std::string::npos) bad(w, "= '" + f.file + "' must be a bare file name");
+            const std::string& v = f.file;
+            if (v.find('/') != std::string::npos || v.find('\\') != std::string::npos || v == "." ||
+                v == "..")
+              bad(w, "= '" + v + "' must be a plain file name (no folder), e.g. \"fig3.png\"");
+            if (!v.empty() && (v.size() < 5 || v.compare(v.size() - 4, 4, ".png") != 0 || v.front() == '.'))
+              bad(w, "= '" + v + "' must be a PNG file name ending in .png, e.g. \"fig3.png\"");
           },
           [](const F& f, toml::table& t) { t.insert("file", f.file); }),
       keys::text<F>("figure", "colormap", &F::colormap, {"", "viridis", "coolwarm", "gray"},

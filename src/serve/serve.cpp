@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "io/run_folder.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/resolved.hpp"
 #include "pipeline/run.hpp"
@@ -20,8 +21,9 @@
 namespace vb::serve {
 namespace {
 
-std::atomic<bool> g_stop{false};
+std::atomic<bool> g_stop{false}, g_signalled{false};
 extern "C" void on_stop_signal(int) {
+  g_signalled = true;
   g_stop = true;
 }
 
@@ -64,6 +66,7 @@ int serve_command(const ServeOptions& o) {
       s.stats_enabled = true;
     }
     const std::string dir = o.out.empty() ? "out/" + s.name : o.out;
+    io::check_out_folder(dir, o.out.empty() ? "the run folder" : "--out");
     // The Δ maps need a no-intruder reference: the one `vibrobed run` caches for this bed, when there is one.
     if (s.stats_reference.empty() && s.intruder_count() > 0) {
       const std::filesystem::path parent = std::filesystem::path(dir).parent_path();
@@ -107,11 +110,12 @@ int serve_command(const ServeOptions& o) {
               session.source().label().c_str(), server.url().c_str(),
               live ? "; the run writes its checkpoint" : "", session.state().value("renderer", "").c_str());
   std::fflush(stdout);
-  if (live) live->start();
-
+  // Ctrl-C, kill and a closed terminal (SIGHUP) all stop the server and the run with its checkpoint;
+  // installed before the run starts, so that none of them kills it first.
   g_stop = false;
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  g_signalled = false;
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_stop_signal);
+  if (live) live->start();
   std::thread watcher([&] {
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     server.stop();
@@ -129,11 +133,12 @@ int serve_command(const ServeOptions& o) {
           "--resume\n",
           session.source().dir().c_str(), o.target.empty() ? "" : o.target.c_str(),
           session.source().dir().c_str());
-    rc = rc == 130 ? 0 : rc;
   }
   session.stop();
   std::printf("vibrobed serve: stopped\n");
-  return rc;
+  // Stopped by a signal: 130, as `vibrobed run` (unless the run failed: its own status).
+  if (g_signalled && (rc == 0 || rc == 130)) return 130;
+  return rc == 130 ? 0 : rc;
 }
 
 }  // namespace vb::serve

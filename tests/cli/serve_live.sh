@@ -55,12 +55,12 @@ sleep 1
 t2=$(api "$port" /api/state | jq_py "j['live']['lines'][0].split()[2]")
 [ "$t1" = "$t2" ] || fail "the paused run advanced from $t1 to $t2 s"
 
-# SIGINT: the run writes its checkpoint, the server stops, the exit status is 0.
+# SIGINT: the run writes its checkpoint, the server stops, the exit status is 130 (as vibrobed run's).
 kill -INT "$pid"
 for _ in $(seq 1 150); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
 kill -0 "$pid" 2>/dev/null && fail "still running 15 s after SIGINT"
 wait "$pid"; rc=$?; pid=""
-[ $rc -eq 0 ] || fail "exit status $rc after SIGINT: $(cat "$work/out.txt")"
+[ $rc -eq 130 ] || fail "exit status $rc after SIGINT: $(cat "$work/out.txt")"
 [ -f "$work/live/checkpoint/state.ckpt" ] || fail "no checkpoint after SIGINT"
 grep -q -- "--resume" "$work/out.txt" || fail "no resume hint: $(cat "$work/out.txt")"
 
