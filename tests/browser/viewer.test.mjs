@@ -143,10 +143,10 @@ try {
   await browser.close();
 }
 
-// Ctrl-C: a clean stop.
+// Ctrl-C: a clean stop, exit 130 (as vibrobed run).
 server.kill('SIGINT');
 const how = await Promise.race([exited, sleep(10000).then(() => null)]);
 if (!how) server.kill('SIGKILL');
-check(how && how.code === 0, `SIGINT stops the server cleanly (${JSON.stringify(how)})`);
+check(how && how.code === 130, `SIGINT stops the server cleanly, exit 130 as vibrobed run (${JSON.stringify(how)})`);
 console.log(failures ? `${failures} check(s) failed` : 'all checks passed');
 process.exit(failures ? 1 : 0);
