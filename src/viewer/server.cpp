@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 #include <thread>
 
 #include "core/error.hpp"
+#include "viewer/gate.hpp"
 #include "viewer/request_check.hpp"
 #include "viewer/viewer.hpp"
 
@@ -42,6 +44,52 @@ std::optional<std::uint64_t> uint_param(const httplib::Request& req, const char*
   return std::stoull(v);
 }
 
+// httplib's server with its connections handed to the Gate: listen_internal accepts and passes each socket,
+// through the task queue, to process_and_close_socket, which here gives it to the gate and returns at once;
+// the gate's workers then answer each request with httplib's own process_request.
+class GatedHttp final : public httplib::Server {
+ public:
+  Gate* gate = nullptr;
+  bool serve(httplib::Stream& s, bool close_connection, bool& connection_closed) {
+    return process_request(s, close_connection, connection_closed, nullptr);
+  }
+  // httplib listens with a backlog of 5: a burst of connects past it waits for the kernel's SYN retries (a
+  // second or more each), so the backlog is raised once bound (listen() again only changes it).
+  void raise_backlog() {
+    if (svr_sock_ != INVALID_SOCKET) ::listen(svr_sock_, SOMAXCONN);
+  }
+
+ private:
+  bool process_and_close_socket(socket_t sock) override {
+    gate->admit(sock);
+    return true;
+  }
+};
+
+// Runs the listener's hand-over on the listener itself (admit only queues the socket).
+struct InlineQueue final : httplib::TaskQueue {
+  void enqueue(std::function<void()> fn) override { fn(); }
+  void shutdown() override {}
+};
+
+// Counts a long poll that waits; at most `cap` at once.
+class PollSlot {
+ public:
+  PollSlot(std::atomic<int>& n, int cap) : n_(n), held_(n.fetch_add(1) < cap) {
+    if (!held_) n_.fetch_sub(1);
+  }
+  ~PollSlot() {
+    if (held_) n_.fetch_sub(1);
+  }
+  PollSlot(const PollSlot&) = delete;
+  PollSlot& operator=(const PollSlot&) = delete;
+  bool held() const { return held_; }
+
+ private:
+  std::atomic<int>& n_;
+  bool held_;
+};
+
 }  // namespace
 
 Server::Server(Session& session, ServerOptions opt) : session_(session), opt_(std::move(opt)) {
@@ -50,13 +98,23 @@ Server::Server(Session& session, ServerOptions opt) : session_(session), opt_(st
                 " would let other machines reach the viewer (and write views and "
                 "exports into the run folder): add --allow-remote if that is intended");
   if (opt_.port < 0 || opt_.port > 65535) throw Error("--port must be 0–65535 (0: any free port)");
-  http_ = std::make_unique<httplib::Server>();
-  const int threads = opt_.threads;
-  http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  if (opt_.threads < 1 || opt_.threads > 1024) throw Error("the viewer needs 1–1024 request threads");
+  max_waiting_polls_ = opt_.max_waiting_polls > 0 ? opt_.max_waiting_polls : std::max(1, opt_.threads / 2);
+  auto gated = std::make_unique<GatedHttp>();
+  GateOptions g;
+  g.workers = opt_.threads;
+  g.max_connections = opt_.max_connections;
+  g.max_per_peer = opt_.max_connections_per_peer;
+  gate_ = std::make_unique<Gate>(g, [h = gated.get()](httplib::Stream& s, bool close, bool& closed) {
+    return h->serve(s, close, closed);
+  });
+  gated->gate = gate_.get();
+  http_ = std::move(gated);
+  http_->new_task_queue = [] { return new InlineQueue; };
   http_->set_payload_max_length(opt_.max_body);
-  http_->set_keep_alive_timeout(3);
-  http_->set_read_timeout(5);
-  http_->set_write_timeout(5);
+  // Only what the answers' Keep-Alive header advertises: the gate enforces its own deadlines (gate.hpp).
+  http_->set_keep_alive_timeout(4);
+  http_->set_keep_alive_max_count(100);
   http_->set_default_headers({{"Cache-Control", "no-store"}, {"X-Content-Type-Options", "nosniff"}});
   // SO_REUSEADDR only (restart while old connections linger), never SO_REUSEPORT: a second viewer on the same
   // port must fail to bind instead of silently sharing the requests.
@@ -65,9 +123,16 @@ Server::Server(Session& session, ServerOptions opt) : session_(session), opt_(st
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
   // Before any body is read: refuse chunked bodies (httplib does not apply the payload limit to them),
-  // foreign Host names and foreign Origins.
+  // foreign Host names and foreign Origins, and a header that holds a CR, LF or NUL once httplib has
+  // percent-decoded it (the raw head was checked by the gate; httplib decodes %0D in header values).
   http_->set_pre_routing_handler([allow = opt_.allow_remote](const httplib::Request& req,
                                                              httplib::Response& res) {
+    for (const auto& [name, value] : req.headers)
+      if (value.find_first_of(std::string_view("\r\n\0", 3)) != std::string::npos) {
+        res.set_header("Connection", "close");
+        error_reply(res, 400, "the header " + name + " holds a CR, LF or NUL");
+        return httplib::Server::HandlerResponse::Handled;
+      }
     const std::string why = request_refusal(req.get_header_value("Host"), req.get_header_value("Origin"),
                                             req.has_header("Transfer-Encoding"), allow);
     if (why.empty()) return httplib::Server::HandlerResponse::Unhandled;
@@ -101,8 +166,23 @@ void Server::routes() {
     const auto after = uint_param(req, "after", 0);
     const auto wait = uint_param(req, "wait", 2000);
     if (!after || !wait) return error_reply(res, 400, "after and wait must be non-negative integers");
-    const auto f =
-        session_.frame_after(*after, std::chrono::milliseconds(std::min<std::uint64_t>(*wait, 5000)));
+    // Past the cap on waiting long polls, no wait: a newer frame if there is one, else come back later.
+    const PollSlot slot(waiting_polls_, max_waiting_polls_);
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::milliseconds(slot.held() ? std::min<std::uint64_t>(*wait, 5000) : 0);
+    auto f = session_.frame_after(*after, std::chrono::milliseconds(0));
+    // In slices, so that a poll whose client left stops waiting (and frees its slot) within 100 ms.
+    while (!f && !Gate::client_left()) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      f = session_.frame_after(*after, std::min(left, std::chrono::milliseconds(100)));
+    }
+    if (!f && !slot.held() && *wait > 0) {
+      res.set_header("Retry-After", "1");
+      return error_reply(
+          res, 503, std::to_string(max_waiting_polls_) + " long polls are waiting already: retry in 1 s");
+    }
     if (!f) {
       res.status = 204;
       return;
@@ -182,6 +262,7 @@ int Server::bind() {
                   " (in use by another program?): choose another with --port, or --port 0 for any free one");
     port_ = opt_.port;
   }
+  static_cast<GatedHttp&>(*http_).raise_backlog();
   return port_;
 }
 
@@ -189,7 +270,9 @@ void Server::run() {
   // httplib's stop() only acts on a server that is already listening: stop() and run() meet through these
   // flags so that a stop() that comes first (even from another thread, just before listening) still ends it.
   run_called_ = true;
+  gate_->start();
   if (!stop_called_) http_->listen_after_bind();
+  gate_->stop();
   run_returned_ = true;
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -311,4 +312,162 @@ TEST(Server, WritesAreCapped) {
   auto again = c.Post("/api/save-view", "", "application/json");
   ASSERT_TRUE(again);
   EXPECT_EQ(again->status, 200) << again->body;
+}
+
+namespace {
+
+// A connected socket to the fixture's server (-1 when the connect failed).
+int connect_raw() {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(fx().port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(s);
+    return -1;
+  }
+  return s;
+}
+
+// What the server sends on s within `seconds` (until it closes, or the time passes); closed tells which.
+std::string read_for(int s, int seconds, bool* closed = nullptr) {
+  timeval tv{seconds, 0};
+  ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::string got;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::recv(s, buf, sizeof buf, 0);
+    if (n > 0) {
+      got.append(buf, static_cast<std::size_t>(n));
+      continue;
+    }
+    if (closed) *closed = n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK);
+    return got;
+  }
+}
+
+}  // namespace
+
+// Issue 27, item 16: a slowloris client (one header line every 2 s: each read well within a per-read timeout)
+// held a request thread for as long as it went on; 17 of them, or 40 waiting long polls, left every other
+// request waiting 13–27 s. A plain request now answers promptly under both at once. The bound is a generous
+// margin on the server's responsiveness under a denial-of-service pattern (the defect never answers within
+// the client's 10 s), not a measure of speed.
+TEST(Server, SlowClientsAndLongPollsDoNotStarveOtherRequests) {
+  const std::uint64_t seq = nlohmann::json::parse(fx().client().Get("/api/state")->body)["frame"];
+  std::vector<int> slow, polls;
+  for (int i = 0; i < 17; ++i) {
+    const int s = connect_raw();
+    ASSERT_GE(s, 0);
+    ::send(s, "GET /api/state HTTP/1.1\r\n", 25, MSG_NOSIGNAL);
+    slow.push_back(s);
+  }
+  std::atomic<bool> done{false};
+  std::thread trickle([&] {
+    for (int k = 0; !done; ++k) {
+      for (int s : slow) ::send(s, "X-Slow: 1\r\n", 11, MSG_NOSIGNAL);
+      for (int t = 0; t < 20 && !done; ++t) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  const std::string poll =
+      "GET /api/frame?after=" + std::to_string(seq + 1000) + "&wait=5000 HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  for (int i = 0; i < 40; ++i) {
+    const int s = connect_raw();
+    ASSERT_GE(s, 0);
+    ::send(s, poll.data(), poll.size(), MSG_NOSIGNAL);
+    polls.push_back(s);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = fx().client().Get("/api/state");
+  const auto took = std::chrono::steady_clock::now() - t0;
+  done = true;
+  trickle.join();
+  ASSERT_TRUE(r) << "no answer while slow clients and long polls were open";
+  EXPECT_EQ(r->status, 200);
+  EXPECT_LT(took, std::chrono::seconds(5));
+  // Long polls past the cap are answered at once (503, Retry-After), not left holding threads.
+  int refused = 0;
+  for (int s : polls) {
+    timeval tv{0, 200000};
+    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    char buf[512];
+    const ssize_t n = ::recv(s, buf, sizeof buf, MSG_PEEK);
+    if (n > 0 && std::string(buf, static_cast<std::size_t>(n)).find(" 503") != std::string::npos) ++refused;
+  }
+  EXPECT_GE(refused, 20);
+  for (int s : slow) ::close(s);
+  for (int s : polls) ::close(s);
+}
+
+// Item 16: the whole head has a deadline, not each read: a client sending a header line every second is cut
+// off within seconds (each line well inside the per-read timeout, it used to be kept for as long as it went
+// on; the test gives up after 15 s).
+TEST(Server, ASlowHeadIsCutOffWhole) {
+  const int s = connect_raw();
+  ASSERT_GE(s, 0);
+  ::send(s, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n", 42, MSG_NOSIGNAL);
+  bool closed = false;
+  std::string got;
+  for (int i = 0; i < 15 && !closed; ++i) {
+    ::send(s, "X-Slow: 1\r\n", 11, MSG_NOSIGNAL);
+    got += read_for(s, 1, &closed);
+  }
+  ::close(s);
+  EXPECT_TRUE(closed) << "a head trickled for 15 s was never cut off";
+  EXPECT_TRUE(got.empty() || got.find(" 408") != std::string::npos) << got;
+  EXPECT_EQ(fx().client().Get("/api/state")->status, 200);
+}
+
+// Item 16: the connections one address may hold open are capped (64); past the cap it is answered 503 at
+// once. The server may accept the 70 in another order than they connected, so the refused ones are counted.
+TEST(Server, ConnectionsFromOnePeerAreCapped) {
+  std::vector<int> held;
+  for (int i = 0; i < 70; ++i) {
+    const int s = connect_raw();
+    ASSERT_GE(s, 0);
+    held.push_back(s);
+  }
+  std::vector<bool> refused(held.size(), false);
+  int n_refused = 0;
+  for (int round = 0; round < 100 && n_refused < 6; ++round) {
+    std::vector<pollfd> p;
+    for (int s : held) p.push_back(pollfd{s, POLLIN, 0});
+    ::poll(p.data(), p.size(), 100);
+    for (std::size_t i = 0; i < held.size(); ++i) {
+      if (refused[i] || !(p[i].revents & POLLIN)) continue;
+      char buf[1024];
+      const ssize_t n = ::recv(held[i], buf, sizeof buf, MSG_DONTWAIT);
+      const std::string got = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "";
+      if (got.find(" 503") != std::string::npos && got.find("Retry-After") != std::string::npos) {
+        refused[i] = true;
+        ++n_refused;
+      }
+    }
+  }
+  for (int s : held) ::close(s);
+  EXPECT_EQ(n_refused, 6);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(fx().client().Get("/api/state")->status, 200);
+}
+
+// Issue 27, item 22: heads httplib read leniently (the first of two Host headers won, a line ending in a
+// bare LF was skipped, a bare CR stayed inside a value) are refused with 400.
+TEST(Server, AmbiguousHeadsAreRefused) {
+  const std::string get = "GET /api/state HTTP/1.1\r\n";
+  EXPECT_NE(raw(get + "Host: 127.0.0.1\r\n\r\n").find(" 200"), std::string::npos);
+  for (const std::string& head : {
+           get + "Host: 127.0.0.1\r\nHost: evil.example\r\n\r\n",
+           get + "Host: 127.0.0.1\r\nhost: 127.0.0.1\r\n\r\n",
+           get + "Host: 127.0.0.1\r\nContent-Length: 0\r\nContent-Length: 5\r\n\r\n",
+           get + "Host: 127.0.0.1\r\nContent-Length: 0\r\nContent-Length: 0\r\n\r\n",
+           get + "Host: 127.0.0.1\r\nX-A: a\rb\r\n\r\n",
+           get + "Host: 127.0.0.1\rX-Evil: 1\r\n\r\n",
+           get + "Host: 127.0.0.1\r\nX-A: 1\n\r\n",
+           get + "Host: 127.0.0.1\r\nX-A: a%0Db\r\n\r\n",
+           get + "Host: 127.0.0.1\r\n X-Folded: 1\r\n\r\n",
+       })
+    EXPECT_NE(raw(head).find(" 400"), std::string::npos) << head;
+  EXPECT_EQ(fx().client().Get("/api/state")->status, 200);
 }

@@ -55,6 +55,10 @@
           lastUrl = url;
           img.dataset.seq = String(seq);
           setStatus('frame ' + seq);
+        } else if (r.status === 503) {
+          // Too many long polls wait already (other tabs): come back when the server says.
+          const after = Number(r.headers.get('Retry-After')) || 1;
+          await new Promise((ok) => setTimeout(ok, 1000 * Math.min(after, 10)));
         } else if (r.status !== 204) {
           setStatus('frame request failed: ' + r.status, true);
           await new Promise((ok) => setTimeout(ok, 1000));
