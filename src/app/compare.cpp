@@ -6,6 +6,7 @@
 #include "app/render_commands.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
+#include "io/png.hpp"
 
 namespace vb::app {
 
@@ -17,7 +18,14 @@ int compare_command(const CompareOptions& o) {
         throw Error("--diff " + o.diff + " is the input " + in +
                     ": writing the diff would overwrite it; give "
                     "another file name");
-  const io::Image a = io::read_png(o.a), b = io::read_png(o.b);
+  if (o.max_pixels < 1 || o.max_pixels > io::kMaxPngPixels)
+    throw Error("--max-pixels " + std::to_string(o.max_pixels) + " is out of range: 1 … " +
+                std::to_string(io::kMaxPngPixels) + " (64 Mpixel)");
+  // A small file may inflate to the whole limit (a PNG of 190 KB holds 64 Mpixel): the default is lower
+  // than what the PNG reader allows, and the refusal names the flag that raises it.
+  const std::string raise = "raise the limit with --max-pixels (default 16777216 = 16 Mpixel, at most " +
+                            std::to_string(io::kMaxPngPixels) + ")";
+  const io::Image a = io::read_png(o.a, o.max_pixels, raise), b = io::read_png(o.b, o.max_pixels, raise);
   io::Image diff;
   const render::CompareResult r = render::compare_images(a, b, o.diff.empty() ? nullptr : &diff);
   if (!r.same_size) {

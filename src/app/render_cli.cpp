@@ -43,6 +43,8 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
   c->add_option("--diff", compare_.diff, "write a diff image here");
   c->add_option("--rms", compare_.rms, "largest RMS channel difference allowed (0–255 scale; default 0)");
   c->add_option("--max", compare_.max, "largest single channel difference allowed (default 0)");
+  c->add_option("--max-pixels", compare_.max_pixels,
+                "largest image read, in pixels (default 16777216 = 16 Mpixel; at most 67108864 = 64 Mpixel)");
 
   bench_cmd_ =
       bench.add_subcommand("render", "frames per second of 1280×720 movie frames and a five-panel figure");

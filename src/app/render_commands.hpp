@@ -1,6 +1,7 @@
 #pragma once
 // The renderer's subcommands: render (figures from saved Fields), compare (images), movie; and the
 // registration of those and of `bench render` on the command line.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,10 @@ struct CompareOptions {
   std::string a, b, diff;
   double rms = 0;
   int max = 0;
+  // Pixels an input may have: the default keeps compare under about 200 MB (two RGBA inputs and an RGB
+  // diff); --max-pixels raises it up to io::kMaxPngPixels (64 Mpixel, about 1 GB).
+  static constexpr std::uint64_t kDefaultMaxPixels = std::uint64_t{16} << 20;
+  std::uint64_t max_pixels = kDefaultMaxPixels;
 };
 int compare_command(const CompareOptions& o);
 

@@ -2,6 +2,7 @@
 
 #include <png.h>
 
+#include <algorithm>
 #include <csetjmp>
 #include <cstring>
 
@@ -83,7 +84,9 @@ std::vector<unsigned char> encode_png(const Image& img, const PngOptions& opt) {
   return out;
 }
 
-Image decode_png(const std::vector<unsigned char>& bytes, const std::string& what) {
+Image decode_png(const std::vector<unsigned char>& bytes, const std::string& what, std::uint64_t max_pixels,
+                 const std::string& raise) {
+  max_pixels = std::min(max_pixels, kMaxPngPixels);
   png_image pi;
   std::memset(&pi, 0, sizeof pi);
   pi.version = PNG_IMAGE_VERSION;
@@ -91,13 +94,17 @@ Image decode_png(const std::vector<unsigned char>& bytes, const std::string& wha
     throw Error(what + " is not a readable PNG (" + pi.message + ")");
   // The header's size is checked before any pixel memory is taken: a small file may claim 65535² pixels, or
   // inflate (a decompression bomb) to gigabytes.
-  if (pi.width > kMaxPngSide || pi.height > kMaxPngSide ||
-      std::uint64_t{pi.width} * pi.height > kMaxPngPixels) {
+  if (pi.width > kMaxPngSide || pi.height > kMaxPngSide || std::uint64_t{pi.width} * pi.height > max_pixels) {
+    const std::uint64_t px = std::uint64_t{pi.width} * pi.height;
     const std::string dims = std::to_string(pi.width) + "×" + std::to_string(pi.height);
+    // Past the hard limits no flag helps.
+    const bool hard = px > kMaxPngPixels || pi.width > kMaxPngSide || pi.height > kMaxPngSide;
     png_image_free(&pi);
-    throw Error(what + " claims " + dims + " pixels, more than vibrobed reads (at most " +
-                std::to_string(kMaxPngSide) + " per side and " + std::to_string(kMaxPngPixels >> 20) +
-                " Mpixel)");
+    throw Error(what + " (" + std::to_string(bytes.size()) + " bytes) claims " + dims + " = " +
+                std::to_string(px) + " pixels (" + std::to_string(px * 4 >> 20) +
+                " MB as RGBA), more than vibrobed reads here (at most " + std::to_string(kMaxPngSide) +
+                " per side and " + std::to_string(max_pixels) + " pixels)" +
+                (raise.empty() || hard ? std::string() : ": " + raise));
   }
   const bool alpha = (pi.format & PNG_FORMAT_FLAG_ALPHA) != 0;
   pi.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
@@ -114,8 +121,8 @@ void write_png(const std::string& path, const Image& img, const PngOptions& opt)
   write_file_atomic(path, encode_png(img, opt));
 }
 
-Image read_png(const std::string& path) {
-  return decode_png(read_file(path, kMaxPngFileBytes, "PNG image"), path);
+Image read_png(const std::string& path, std::uint64_t max_pixels, const std::string& raise) {
+  return decode_png(read_file(path, kMaxPngFileBytes, "PNG image"), path, max_pixels, raise);
 }
 
 Image with_channels(const Image& img, int channels) {

@@ -37,11 +37,15 @@ constexpr std::uint64_t kMaxPngFileBytes = std::uint64_t{256} << 20;
 
 std::vector<unsigned char> encode_png(const Image& img, const PngOptions& opt = {});
 // `what` names the source in error messages. RGBA when the file has alpha (or a transparent colour), else
-// RGB.
-Image decode_png(const std::vector<unsigned char>& bytes, const std::string& what);
+// RGB. A header claiming more than `max_pixels` (at most kMaxPngPixels) is refused before any pixel memory
+// is taken, naming the source, its size in bytes and the image's, and ending with `raise` (how a caller
+// lets its user raise a lower limit, e.g. "raise the limit with --max-pixels") when it is not empty.
+Image decode_png(const std::vector<unsigned char>& bytes, const std::string& what,
+                 std::uint64_t max_pixels = kMaxPngPixels, const std::string& raise = "");
 
 void write_png(const std::string& path, const Image& img, const PngOptions& opt = {});
-Image read_png(const std::string& path);
+Image read_png(const std::string& path, std::uint64_t max_pixels = kMaxPngPixels,
+               const std::string& raise = "");
 
 // The same image with `channels` channels (alpha 255 added, or dropped).
 Image with_channels(const Image& img, int channels);

@@ -14,13 +14,17 @@ CompareResult compare_images(const io::Image& a0, const io::Image& b0, io::Image
   r.height_b = b0.height;
   r.same_size = a0.width == b0.width && a0.height == b0.height;
   if (!r.same_size) return r;
-  const io::Image a = io::with_channels(a0, 4), b = io::with_channels(b0, 4);
+  // Read in place, a missing alpha as 255: no 4-channel copies (two inputs of 16 Mpixel would be 128 MB
+  // more).
+  const io::Image &a = a0, &b = b0;
   r.pixels = std::int64_t(a.width) * a.height;
   if (diff) *diff = io::Image(a.width, a.height, 3);
   double sum = 0;
   for (std::int64_t i = 0; i < r.pixels; ++i) {
-    const std::uint8_t* p = a.pixels.data() + 4 * i;
-    const std::uint8_t* q = b.pixels.data() + 4 * i;
+    const std::uint8_t* pa = a.pixels.data() + a.channels * i;
+    const std::uint8_t* pb = b.pixels.data() + b.channels * i;
+    const std::uint8_t p[4] = {pa[0], pa[1], pa[2], a.channels == 4 ? pa[3] : std::uint8_t{255}};
+    const std::uint8_t q[4] = {pb[0], pb[1], pb[2], b.channels == 4 ? pb[3] : std::uint8_t{255}};
     int m = 0;
     for (int c = 0; c < 4; ++c) {
       const int d = std::abs(int(p[c]) - int(q[c]));

@@ -48,6 +48,15 @@ expect_error "not a regular file" check /dev/zero
 /usr/bin/python3 "$here/make_pngs.py" . || fail "could not write the test PNGs"
 expect_error "claims 65535×65535" compare huge.png small.png
 expect_error "claims 9000×9000" compare bomb.png small.png
+# Issue 27, item 17: a small file inflating to the reader's 64 Mpixel made compare take about 1 GB; its
+# default is 16 Mpixel, the refusal names the file, its sizes and the flag that raises it.
+expect_error "claims 4096×4097" compare big.png small.png
+echo "$out" | grep -q "big.png (.* bytes)" || fail "the pixel refusal does not name the file and its size: $out"
+echo "$out" | grep -qF -- "--max-pixels" || fail "the pixel refusal does not name --max-pixels: $out"
+out=$(timeout 60 "$bin" compare big.png big.png --max-pixels 20000000 2>&1) ||
+  fail "compare --max-pixels 20000000 did not read a 16.8 Mpixel image: $out"
+expect_error "--max-pixels 0" compare small.png small.png --max-pixels 0
+expect_error "--max-pixels 99999999999" compare small.png small.png --max-pixels 99999999999
 expect_error "it is a folder" compare adir small.png
 cp small.png b.png
 before=$(sha256sum b.png)

@@ -1,6 +1,7 @@
 """Writes the PNGs the hostile-input test feeds to `vibrobed compare` (standard library only):
 small.png (4×4 RGB), huge.png (a header claiming 65535×65535 over a few bytes of data) and bomb.png
-(9000×9000 grey zeros that inflate from about 80 KB to 81 MB)."""
+(9000×9000 grey zeros that inflate from about 80 KB to 81 MB) and big.png (4096×4097 grey zeros, just
+over compare's default of 16 Mpixel, from about 16 KB)."""
 import os
 import struct
 import sys
@@ -27,6 +28,11 @@ def main(out):
     idat = b"".join(z.compress(row) for _ in range(9000)) + z.flush()
     with open(os.path.join(out, "bomb.png"), "wb") as f:
         f.write(png(9000, 9000, 0, idat))
+    z = zlib.compressobj(9)
+    row = b"\x00" * 4097
+    idat = b"".join(z.compress(row) for _ in range(4097)) + z.flush()
+    with open(os.path.join(out, "big.png"), "wb") as f:
+        f.write(png(4096, 4097, 0, idat))
 
 
 if __name__ == "__main__":
