@@ -106,7 +106,7 @@ set_tests_properties(cli.mpi PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 3
 # runs VB_FUZZ_SECONDS (30) over its corpus in tests/fuzz/corpus. Skipped (77) without clang's libFuzzer.
 add_test(NAME fuzz.build COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --build ${CMAKE_BINARY_DIR}/fuzz)
 set_tests_properties(fuzz.build PROPERTIES LABELS fuzz FIXTURES_SETUP fuzz_targets SKIP_RETURN_CODE 77 TIMEOUT 1200)
-foreach(target scene http png)
+foreach(target scene http head png runfolder)
   add_test(NAME fuzz.${target} COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --run ${target} ${CMAKE_BINARY_DIR}/fuzz)
   set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz FIXTURES_REQUIRED fuzz_targets SKIP_RETURN_CODE 77
                        TIMEOUT 300)

@@ -51,7 +51,15 @@ std::vector<double> decode_npy(const std::vector<unsigned char>& b, std::vector<
   std::string tok;
   while (std::getline(ss, tok, ',')) {
     if (tok.find_first_not_of(' ') == std::string::npos) continue;
-    shape.push_back(std::stoull(tok));
+    // Digits only, and a size the file can hold (a product that overflows, or a token std::stoull throws on,
+    // is a damaged header, not a crash: issue 27's fuzz target).
+    const auto b0 = tok.find_first_not_of(' '), e0 = tok.find_last_not_of(' ');
+    const std::string digits = tok.substr(b0, e0 - b0 + 1);
+    if (digits.empty() || digits.size() > 18 || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw Error(what + ": the shape in the header is not a list of sizes");
+    shape.push_back(std::stoull(digits));
+    if (shape.back() != 0 && n > (b.size() / sizeof(double)) / shape.back())
+      throw Error(what + ": data size does not match its shape");
     n *= shape.back();
   }
   if (b.size() != 10 + hl + n * sizeof(double)) throw Error(what + ": data size does not match its shape");

@@ -1,4 +1,5 @@
-# The fuzz targets (issue 14): the scene loader, the viewer's HTTP input checks and the PNG reader, built with
+# The fuzz targets (issues 14 and 27): the scene loader, the viewer's HTTP input checks, the raw HTTP heads the
+# viewer's connection gate checks, the PNG reader and a run folder's files through their readers, built with
 # clang's libFuzzer and AddressSanitizer + UndefinedBehaviorSanitizer (the project's sanitizer build). A project
 # of its own so the main build stays GCC: scripts/fuzz configures it into build/fuzz and runs each target for a
 # bounded time over tests/fuzz/corpus/<target>.
@@ -35,9 +36,20 @@ target_link_libraries(fz_png PUBLIC fz_core PkgConfig::PNG)
 add_library(fz_http STATIC ${SRC}/viewer/input.cpp ${SRC}/viewer/request_check.cpp)
 target_link_libraries(fz_http PUBLIC fz_core nlohmann_json::nlohmann_json)
 
+add_library(fz_head STATIC ${SRC}/viewer/request_check.cpp)
+target_include_directories(fz_head PUBLIC ${SRC})
+target_link_libraries(fz_head PUBLIC nlohmann_json::nlohmann_json)
+
+add_library(fz_runfolder STATIC ${SRC}/io/npy.cpp ${SRC}/io/atomic_file.cpp ${SRC}/io/run_lock.cpp)
+target_link_libraries(fz_runfolder PUBLIC fz_core nlohmann_json::nlohmann_json)
+
 add_executable(fuzz_scene fuzz_scene.cpp)
 target_link_libraries(fuzz_scene PRIVATE fz_scene)
 add_executable(fuzz_png fuzz_png.cpp)
 target_link_libraries(fuzz_png PRIVATE fz_png)
 add_executable(fuzz_http fuzz_http.cpp)
 target_link_libraries(fuzz_http PRIVATE fz_http)
+add_executable(fuzz_head fuzz_head.cpp)
+target_link_libraries(fuzz_head PRIVATE fz_head)
+add_executable(fuzz_runfolder fuzz_runfolder.cpp)
+target_link_libraries(fuzz_runfolder PRIVATE fz_runfolder)
