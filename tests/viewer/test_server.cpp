@@ -471,3 +471,20 @@ TEST(Server, AmbiguousHeadsAreRefused) {
     EXPECT_NE(raw(head).find(" 400"), std::string::npos) << head;
   EXPECT_EQ(fx().client().Get("/api/state")->status, 200);
 }
+
+// Item 16: the gate reads ahead of a request; what it read past one head (a pipelined request) is answered
+// next, on the same connection.
+TEST(Server, PipelinedRequestsAreAllAnswered) {
+  const int s = connect_raw();
+  ASSERT_GE(s, 0);
+  const std::string two =
+      "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"
+      "GET /nope HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+  ::send(s, two.data(), two.size(), MSG_NOSIGNAL);
+  bool closed = false;
+  const std::string got = read_for(s, 10, &closed);
+  ::close(s);
+  EXPECT_EQ(got.find("HTTP/1.1 200"), 0u) << got;
+  EXPECT_NE(got.find("HTTP/1.1 404"), std::string::npos) << got;
+  EXPECT_TRUE(closed);
+}
