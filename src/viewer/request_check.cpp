@@ -124,8 +124,12 @@ HeadCheck check_head(std::string_view head) {
       return refuse(400, "a header line is not NAME: VALUE");
     const std::string_view name = line.substr(0, colon);
     if (iequal(name, "Host") && ++hosts > 1) return refuse(400, "the request has two Host headers");
-    if (iequal(name, "Content-Length") && ++lengths > 1)
-      return refuse(400, "the request has two Content-Length headers");
+    if (iequal(name, "Content-Length")) {
+      if (++lengths > 1) return refuse(400, "the request has two Content-Length headers");
+      const std::string_view v = trim(line.substr(colon + 1));
+      if (v.empty() || v.size() > 18 || v.find_first_not_of("0123456789") != std::string_view::npos)
+        return refuse(400, "Content-Length is not a number of bytes");
+    }
     return true;
   });
   if (out.status == 0 && !ended) return {400, "the request's head does not end in a blank line"};

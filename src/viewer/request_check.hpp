@@ -32,8 +32,8 @@ struct HeadCheck {
 // The raw head's framing, which httplib parses leniently (it keeps the first of two Host headers, skips lines
 // that end in a bare LF, keeps a bare CR inside a value): every line ends in CRLF, no other CR, LF, NUL or
 // control byte (tab aside) anywhere, a request line of three words, header names that are tokens followed by
-// a colon, no folded (continuation) lines, at most one Host and one Content-Length, and the size limits
-// above.
+// a colon, no folded (continuation) lines, at most one Host and one Content-Length (digits only), and the
+// size limits above.
 HeadCheck check_head(std::string_view head);
 
 // The value of the first header `name` (case-insensitive) in a head that check_head accepted, spaces and tabs

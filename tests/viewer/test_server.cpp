@@ -467,6 +467,8 @@ TEST(Server, AmbiguousHeadsAreRefused) {
            get + "Host: 127.0.0.1\r\nX-A: 1\n\r\n",
            get + "Host: 127.0.0.1\r\nX-A: a%0Db\r\n\r\n",
            get + "Host: 127.0.0.1\r\n X-Folded: 1\r\n\r\n",
+           get + "Host: 127.0.0.1\r\nContent-Length: -1\r\n\r\n",
+           get + "Host: 127.0.0.1\r\nContent-Length: 0, 0\r\n\r\n",
        })
     EXPECT_NE(raw(head).find(" 400"), std::string::npos) << head;
   EXPECT_EQ(fx().client().Get("/api/state")->status, 200);
