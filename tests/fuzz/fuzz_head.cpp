@@ -62,6 +62,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (head.size() > kMaxHeadBytes || count_header(head, "host") > 1 ||
         count_header(head, "content-length") > 1)
       std::abort();
+    const std::string length = first_header(head, "Content-Length");
+    if (length.find_first_not_of("0123456789") != std::string::npos || length.size() > 18) std::abort();
     const std::string host = first_header(head, "Host"), origin = first_header(head, "Origin");
     if (host.find_first_of("\r\n") != std::string::npos) std::abort();
     const bool chunked = !first_header(head, "Transfer-Encoding").empty();

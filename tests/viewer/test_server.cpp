@@ -490,3 +490,25 @@ TEST(Server, PipelinedRequestsAreAllAnswered) {
   EXPECT_NE(got.find("HTTP/1.1 404"), std::string::npos) << got;
   EXPECT_TRUE(closed);
 }
+
+// Item 22, the checks themselves (the fuzz target fuzz_head drives them with any bytes).
+TEST(Server, HeadChecksWithoutTheNetwork) {
+  EXPECT_EQ(head_end("GET / HTTP/1.1\r\nHost: a\r\n"), std::string::npos);
+  EXPECT_EQ(head_end("GET / HTTP/1.1\r\nHost: a\r\n\r\nbody"), 27u);
+  EXPECT_EQ(head_end("GET / HTTP/1.1\nHost: a\n\nbody"), 24u);
+  EXPECT_EQ(head_end("\r\n"), 2u);
+  EXPECT_EQ(check_head("GET / HTTP/1.1\r\nHost: a\r\nX: 1\r\n\r\n").status, 0);
+  EXPECT_EQ(check_head("GET / HTTP/1.1\r\nHost: a\r\n").status, 400);  // no blank line
+  EXPECT_EQ(check_head("\r\n").status, 400);
+  EXPECT_EQ(check_head("GET  / HTTP/1.1\r\n\r\n").status, 400);
+  EXPECT_EQ(check_head("GET / HTTP/1.1\r\nX\0Y: 1\r\n\r\n").status, 400);
+  EXPECT_EQ(check_head("GET / HTTP/1.1\r\nBad Name: 1\r\n\r\n").status, 400);
+  std::string many = "GET / HTTP/1.1\r\n";
+  for (int i = 0; i < 101; ++i) many += "X-" + std::to_string(i) + ": 1\r\n";
+  EXPECT_EQ(check_head(many + "\r\n").status, 431);
+  EXPECT_EQ(check_head("GET / HTTP/1.1\r\nX: " + std::string(kMaxHeadBytes, 'a') + "\r\n\r\n").status, 431);
+  const std::string head = "GET / HTTP/1.1\r\nhOsT:  127.0.0.1:80 \r\nOrigin: http://x\r\n\r\n";
+  EXPECT_EQ(first_header(head, "Host"), "127.0.0.1:80");
+  EXPECT_EQ(first_header(head, "origin"), "http://x");
+  EXPECT_EQ(first_header(head, "Content-Length"), "");
+}
