@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <httplib.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -186,6 +187,10 @@ void Gate::wake() {
 }
 
 void Gate::admit(int fd) {
+  // An answer goes out in two sends (head, body): without TCP_NODELAY the body waits for the client's delayed
+  // ACK of the head, about 40 ms per request on a keep-alive connection.
+  int yes = 1;
+  ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
   auto c = std::make_unique<Conn>();
   c->fd = fd;
   int port = 0;
