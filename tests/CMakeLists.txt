@@ -47,6 +47,16 @@ set_tests_properties(cli.hostile_input PROPERTIES LABELS unit TIMEOUT 300)
 add_test(NAME cli.signal_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_stop.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_signal)
 set_tests_properties(cli.signal_stop PROPERTIES LABELS unit TIMEOUT 120)
+# Issue 27's probes of what the outputs say (fields written as one unit, killed at every rename; block length
+# of a shortened run; --seconds of 0 cycles; merging an interrupted run; analyze's reference; temporaries).
+# kill_at_rename: an LD_PRELOAD shim that SIGKILLs a process at its N-th rename (VB_KILL_AT_RENAME=N).
+enable_language(C)
+add_library(kill_at_rename MODULE cli/kill_at_rename.c)
+target_link_libraries(kill_at_rename PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(kill_at_rename PROPERTIES PREFIX "")
+add_test(NAME cli.probe_fields COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/probe_fields.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_probe_fields $<TARGET_FILE:kill_at_rename>)
+set_tests_properties(cli.probe_fields PROPERTIES LABELS cli TIMEOUT 300)
 # The published campaign results (docs/results) redraw their figures pixel for pixel (issue 15).
 add_test(NAME results.regenerate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/results_regenerate.sh
          $<TARGET_FILE:vibrobed> ${PROJECT_SOURCE_DIR}/docs/results ${CMAKE_CURRENT_BINARY_DIR}/results_regenerate

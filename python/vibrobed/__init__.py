@@ -7,10 +7,14 @@
     snaps = vibrobed.read_pvd("out/demo/export/vtk/particles.pvd")   # VTK snapshots
     frames = vibrobed.read_lammps_dump("out/demo/export/lammps/dump.lammpstrj")
 
+A run folder's fields are read only when they are the analysis its summary.json names: a pair a stopped writer
+left (fields of one length, summary of another) raises vibrobed.InconsistentRun, naming the repair
+(`vibrobed analyze DIR`).
+
 numpy is required; xarray only for load_dataset.
 """
 
-from .fields import Field, Run, load_run, load_dataset
+from .fields import Field, InconsistentRun, Run, load_run, load_dataset
 from .snapshots import Snapshot, read_vtp, read_pvd, read_lammps_dump
 
-__all__ = ["Field", "Run", "load_run", "load_dataset", "Snapshot", "read_vtp", "read_pvd", "read_lammps_dump"]
+__all__ = ["Field", "InconsistentRun", "Run", "load_run", "load_dataset", "Snapshot", "read_vtp", "read_pvd", "read_lammps_dump"]

@@ -75,11 +75,50 @@ def _fields_dir(folder):
     raise FileNotFoundError(f"{folder} has no fields/index.json: run the scene with statistics first (vibrobed run)")
 
 
+class InconsistentRun(ValueError):
+    """A run folder whose fields/ and summary.json are from different analyses (a writer was stopped between
+    the two): nothing of it is read. `vibrobed analyze DIR` rewrites both."""
+
+
+def _check_summary(folder, about):
+    # index.json's "about" names the analysis that wrote the fields ("fields_hash", "cycles"); summary.json's
+    # "stats" names the same one (src/io/npy.cpp, check_fields_match_summary).
+    if "fields_hash" not in about:
+        return  # fields written before the pair was recorded, or not by a run's analysis
+    ident, cycles = about["fields_hash"], about.get("cycles")
+    repair = (f"; nothing was read: `vibrobed run --resume --out {folder}` finishes a run that was stopped, "
+              f"`vibrobed analyze {folder}` rewrites both from its saved statistics")
+    path = os.path.join(folder, "summary.json")
+    if not os.path.isfile(path):
+        raise InconsistentRun(f"{folder}/fields (analysis {ident}, {cycles} cycles) has no summary.json beside it: "
+                              f"the writer was stopped between the two{repair}")
+    try:
+        with open(path, encoding="utf-8") as f:
+            summary = json.load(f)
+    except ValueError as e:
+        raise InconsistentRun(f"{path} is not valid JSON ({e}){repair}") from None
+    stats = summary.get("stats") if isinstance(summary, dict) else None
+    if not isinstance(stats, dict) or "fields_hash" not in stats:
+        raise InconsistentRun(f"{path} does not describe the fields in {folder}/fields (analysis {ident}, {cycles} "
+                              f"cycles): it was written by a run in progress or stopped before its analysis{repair}")
+    if stats["fields_hash"] != ident:
+        theirs = stats.get("scalars", {}).get("cycles", {}).get("value")
+        raise InconsistentRun(f"{folder}/fields (analysis {ident}, {cycles} cycles) and {path} (analysis "
+                              f"{stats['fields_hash']}, {theirs} cycles) are from different analyses: a writer was "
+                              f"stopped between the two{repair}")
+
+
 def load_run(folder):
-    """Loads every field of a run folder (or of an NPY export folder) with its error, axes and attributes."""
+    """Loads every field of a run folder (or of an NPY export folder) with its error, axes and attributes.
+
+    A run folder's fields must be the analysis its summary.json names (index.json "about" → "fields_hash"
+    against summary.json "stats" → "fields_hash"): a pair that disagrees, left by a writer stopped between the
+    two, raises InconsistentRun (a ValueError) naming the repair, `vibrobed analyze DIR`."""
     fdir = _fields_dir(folder)
     with open(os.path.join(fdir, "index.json"), encoding="utf-8") as f:
         doc = json.load(f)
+    if fdir != folder and isinstance(doc, dict):
+        _check_summary(folder, doc.get("about", {}))
     # Version 1 was the bare list of fields; version 2 is {"about": ..., "fields": [...]}.
     entries, about = (doc, {}) if isinstance(doc, list) else (doc["fields"], doc.get("about", {}))
     fields = {}

@@ -66,7 +66,25 @@ void remove_stale_temporaries(const std::string& folder) {
     // Only a writer that no longer exists: a live process (even an unrelated one that reused the pid) keeps
     // it.
     if (pid == ::getpid() || pid <= 0 || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
-    if (it->is_regular_file(ec)) std::filesystem::remove(it->path(), ec);
+    const auto type = it->symlink_status(ec).type();
+    if (type == std::filesystem::file_type::regular) std::filesystem::remove(it->path(), ec);
+    // A staging folder (io::write_fields writes DIR/fields.tmp.PID and swaps it in whole).
+    if (type == std::filesystem::file_type::directory) std::filesystem::remove_all(it->path(), ec);
+  }
+}
+
+void remove_stale_temporaries_of_run(const std::string& dir, int depth) {
+  remove_stale_temporaries(dir);
+  if (depth <= 0) return;
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator(dir, ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    std::error_code e2;
+    // Real subfolders only (no links out of the run folder), and not another run's folder (replicas/rK, a
+    // reference): that one is cleaned when its own lock is taken.
+    if (it->symlink_status(e2).type() != std::filesystem::file_type::directory) continue;
+    if (std::filesystem::exists(it->path() / "run.lock", e2)) continue;
+    remove_stale_temporaries_of_run(it->path().string(), depth - 1);
   }
 }
 

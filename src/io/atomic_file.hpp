@@ -17,7 +17,12 @@ std::vector<unsigned char> read_file(const std::string& path,
                                      const std::string& what = "file");
 // Removes the temporaries (NAME.tmp.PID) in `folder` that a writer killed mid-write left behind: only those
 // whose process no longer exists. Call it while holding the folder's RunLock.
+// Staging folders of that name (io::write_fields) are removed with what they hold.
 void remove_stale_temporaries(const std::string& folder);
+// The same in a run folder and every subfolder it writes (checkpoint/, fields/, figures/, frames/, export/…,
+// `depth` levels down), not following links and leaving out subfolders that are runs of their own (they hold
+// a run.lock: replicas/rK). RunLock calls it whenever it takes a folder.
+void remove_stale_temporaries_of_run(const std::string& dir, int depth = 6);
 bool file_exists(const std::string& path);
 // Whether two paths name the same existing file (links and different spellings included).
 bool same_file(const std::string& a, const std::string& b);

@@ -1,7 +1,14 @@
 #include "io/npy.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -62,34 +69,178 @@ std::vector<double> decode_npy(const std::vector<unsigned char>& b, std::vector<
 
 namespace {
 
-// index.json: what produced the fields and what their numbers mean ("about"), then the fields.
-void write_index(const std::string& fdir, const nlohmann::json& fields, const nlohmann::json& about) {
+void write_staged(const std::string& stage, const std::vector<Field>& fields, const nlohmann::json& about);
+
+std::string index_text(const nlohmann::json& fields, const nlohmann::json& about) {
   const nlohmann::json doc = {
       {"format", "vibrobed fields"}, {"version", 2}, {"about", about}, {"fields", fields}};
-  write_file_atomic(fdir + "/index.json",
-                    doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-nlohmann::json read_index(const std::string& fdir) {
-  const std::string ipath = fdir + "/index.json";
-  if (!file_exists(ipath)) throw Error(ipath + " does not exist: run the scene first (vibrobed run)");
+// index.json: what produced the fields and what their numbers mean ("about"), then the fields.
+void write_index(const std::string& fdir, const nlohmann::json& fields, const nlohmann::json& about) {
+  write_file_atomic(fdir + "/index.json", index_text(fields, about));
+}
+
+// A file of a staging folder: written and flushed in place (the folder is what gets renamed).
+void write_file_synced(const std::string& path, std::string_view bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error("cannot write " + path + ": " + std::strerror(errno));
+  std::size_t off = 0;
+  while (off < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + off, bytes.size() - off);
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      throw Error("cannot write " + path + ": " + why + " (disk full?); the previous fields are untouched");
+    }
+    off += static_cast<std::size_t>(w);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+    throw Error("cannot flush " + path + " to disk; the previous fields are untouched");
+}
+void write_file_synced(const std::string& path, const std::vector<unsigned char>& bytes) {
+  write_file_synced(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+void sync_folder(const std::string& dir) {
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+// Puts the complete folder `stage` in place of `target` in one step: renameat2(RENAME_EXCHANGE) swaps the two
+// names atomically (the old set then sits at `stage` and is removed); without it (a file system or kernel
+// that lacks it) the old set is renamed aside first, so a reader in between finds no fields rather than a
+// mix.
+void swap_in(const std::string& stage, const std::string& target) {
+  const std::string parent = std::filesystem::path(target).parent_path().string();
+  std::error_code ec;
+  auto fail = [&](const std::string& what) {
+    const std::string why = std::strerror(errno);
+    std::filesystem::remove_all(stage, ec);
+    throw Error("cannot " + what + ": " + why + "; the previous " + target + " is untouched");
+  };
+  struct stat st {};
+  if (::lstat(target.c_str(), &st) != 0 && errno == ENOENT) {
+    if (::rename(stage.c_str(), target.c_str()) != 0) fail("rename " + stage + " to " + target);
+  } else if (::renameat2(AT_FDCWD, stage.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+    sync_folder(parent.empty() ? "." : parent);
+  } else if (errno == EINVAL || errno == ENOSYS || errno == EOPNOTSUPP) {
+    const std::string aside = target + ".old.tmp." + std::to_string(::getpid());
+    std::filesystem::remove_all(aside, ec);
+    if (::rename(target.c_str(), aside.c_str()) != 0) fail("rename " + target + " aside to " + aside);
+    if (::rename(stage.c_str(), target.c_str()) != 0) {
+      const int err = errno;
+      [[maybe_unused]] const int back = ::rename(aside.c_str(), target.c_str());
+      errno = err;
+      fail("rename " + stage + " to " + target);
+    }
+    sync_folder(parent.empty() ? "." : parent);
+    std::filesystem::remove_all(aside, ec);
+    return;
+  } else {
+    fail("swap " + stage + " with " + target);
+  }
+  sync_folder(parent.empty() ? "." : parent);
+  std::filesystem::remove_all(stage, ec);
+}
+
+nlohmann::json parse_index(const std::vector<unsigned char>& bytes, const std::string& ipath) {
   try {
-    const auto bytes = read_file(ipath, std::uint64_t{1} << 30, "fields index");
     return nlohmann::json::parse(bytes.begin(), bytes.end());
   } catch (const nlohmann::json::exception& e) {
     throw Error(ipath + " is not valid JSON: " + e.what());
   }
 }
 
+std::vector<unsigned char> read_index_bytes(const std::string& fdir) {
+  const std::string ipath = fdir + "/index.json";
+  if (!file_exists(ipath)) throw Error(ipath + " does not exist: run the scene first (vibrobed run)");
+  return read_file(ipath, std::uint64_t{1} << 30, "fields index");
+}
+
+nlohmann::json read_index(const std::string& fdir) {
+  return parse_index(read_index_bytes(fdir), fdir + "/index.json");
+}
+
+// index.json's "about" names the analysis that wrote the fields ("fields_hash", a hash of their contents,
+// and its "cycles"); the "stats" of summary.json beside them names the same one. Fields and summary are two
+// renames, so a writer stopped between them leaves a pair that disagrees: refused, naming the repair.
+void check_fields_match_summary(const std::string& dir, const nlohmann::json& index_doc) {
+  if (!index_doc.is_object() || !index_doc.contains("about") || !index_doc["about"].is_object()) return;
+  const nlohmann::json& about = index_doc["about"];
+  if (!about.contains("fields_hash")) return;  // written by a version that did not pair them, or no run's
+  const std::string id = about["fields_hash"].is_string() ? about["fields_hash"].get<std::string>() : "?";
+  auto cycles_of = [](const nlohmann::json& j) {
+    return j.is_number() ? std::to_string(j.get<std::int64_t>()) + " cycles" : std::string("? cycles");
+  };
+  const std::string repair = "; nothing was read: `vibrobed run --resume --out " + dir +
+                             "` finishes a run that was stopped, `vibrobed analyze " + dir +
+                             "` rewrites both from its saved statistics";
+  const std::string spath = dir + "/summary.json";
+  if (!file_exists(spath))
+    throw Error(dir + "/fields (analysis " + id + ", " + cycles_of(about.value("cycles", nlohmann::json())) +
+                ") has no summary.json beside it: the writer was stopped between the two" + repair);
+  nlohmann::json summary;
+  try {
+    const auto bytes = read_file(spath, std::uint64_t{1} << 30, "run summary");
+    summary = nlohmann::json::parse(bytes.begin(), bytes.end());
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(spath + " is not valid JSON (" + e.what() + ")" + repair);
+  }
+  const nlohmann::json stats =
+      summary.is_object() && summary.contains("stats") ? summary["stats"] : nlohmann::json::object();
+  if (!stats.is_object() || !stats.contains("fields_hash"))
+    throw Error(spath + " does not describe the fields in " + dir + "/fields (analysis " + id + ", " +
+                cycles_of(about.value("cycles", nlohmann::json())) +
+                "): it was written by a run in progress or stopped before its analysis" + repair);
+  if (stats["fields_hash"] != about["fields_hash"]) {
+    const nlohmann::json sc = stats.contains("scalars") && stats["scalars"].contains("cycles")
+                                  ? stats["scalars"]["cycles"].value("value", nlohmann::json())
+                                  : nlohmann::json();
+    throw Error(dir + "/fields (analysis " + id + ", " + cycles_of(about.value("cycles", nlohmann::json())) +
+                ") and " + spath + " (analysis " + stats["fields_hash"].dump() + ", " + cycles_of(sc) +
+                ") are from different analyses: a writer was stopped between the two" + repair);
+  }
+}
+
 }  // namespace
 
 void write_fields(const std::string& dir, const std::vector<Field>& fields, const std::string& about_json) {
-  const std::string fdir = dir + "/fields";
-  make_dirs(fdir);
-  nlohmann::json index = nlohmann::json::array();
+  const nlohmann::json about =
+      about_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(about_json);
   for (const auto& f : fields) {
     if (f.value.size() != f.size()) throw Error("field " + f.name + ": value size does not match its axes");
-    write_file_atomic(fdir + "/" + f.name + ".npy", encode_npy(f.value, f.shape()));
+    if (!f.error.empty() && f.error.size() != f.value.size())
+      throw Error("field " + f.name + ": error size differs from value size");
+  }
+  // The whole set goes into a staging folder first and is swapped in with one rename: a writer stopped at
+  // any point leaves the previous set or the new one, never a mix (a stopped writer's staging folder is a
+  // temporary, NAME.tmp.PID, that remove_stale_temporaries takes away).
+  const std::string fdir = dir + "/fields";
+  const std::string stage = fdir + ".tmp." + std::to_string(::getpid());
+  std::error_code ec;
+  std::filesystem::remove_all(stage, ec);
+  make_dirs(stage);
+  try {
+    write_staged(stage, fields, about);
+  } catch (...) {
+    std::filesystem::remove_all(stage, ec);
+    throw;
+  }
+  swap_in(stage, fdir);
+}
+
+namespace {
+
+void write_staged(const std::string& stage, const std::vector<Field>& fields, const nlohmann::json& about) {
+  nlohmann::json index = nlohmann::json::array();
+  for (const auto& f : fields) {
+    write_file_synced(stage + "/" + f.name + ".npy", encode_npy(f.value, f.shape()));
     nlohmann::json e = {{"name", f.name},
                         {"label", f.label},
                         {"units", f.units},
@@ -98,9 +249,7 @@ void write_fields(const std::string& dir, const std::vector<Field>& fields, cons
                         {"samples", f.samples},
                         {"n_effective", f.n_effective}};
     if (!f.error.empty()) {
-      if (f.error.size() != f.value.size())
-        throw Error("field " + f.name + ": error size differs from value size");
-      write_file_atomic(fdir + "/" + f.name + ".err.npy", encode_npy(f.error, f.shape()));
+      write_file_synced(stage + "/" + f.name + ".err.npy", encode_npy(f.error, f.shape()));
       e["error_file"] = f.name + ".err.npy";
     }
     e["axes"] = nlohmann::json::array();
@@ -112,13 +261,17 @@ void write_fields(const std::string& dir, const std::vector<Field>& fields, cons
     e["attrs"] = f.attrs;
     index.push_back(e);
   }
-  write_index(fdir, index, about_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(about_json));
+  write_file_synced(stage + "/index.json", index_text(index, about));
+  sync_folder(stage);
 }
+
+}  // namespace
 
 std::vector<std::string> copy_fields(const std::string& from_dir, const std::string& to,
                                      const std::vector<std::string>& names) {
   const std::string fdir = from_dir + "/fields";
   const nlohmann::json doc = read_index(fdir);
+  check_fields_match_summary(from_dir, doc);
   const nlohmann::json& all = doc.is_array() ? doc : doc.at("fields");
   for (const auto& n : names) {
     const bool known =
@@ -145,10 +298,10 @@ std::vector<std::string> copy_fields(const std::string& from_dir, const std::str
   return copied;
 }
 
-std::vector<Field> read_fields(const std::string& dir) {
-  const std::string fdir = dir + "/fields";
-  const std::string ipath = fdir + "/index.json";
-  const nlohmann::json doc = read_index(fdir);
+namespace {
+
+std::vector<Field> read_fields_of(const nlohmann::json& doc, const std::string& fdir,
+                                  const std::string& ipath) {
   std::vector<Field> out;
   try {
     // Version 1 was the bare array of fields; version 2 is {"about": …, "fields": […]}.
@@ -178,6 +331,46 @@ std::vector<Field> read_fields(const std::string& dir) {
     throw Error(ipath + " is inconsistent: " + e.what());
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Field> read_fields(const std::string& dir) {
+  const std::string fdir = dir + "/fields";
+  const std::string ipath = fdir + "/index.json";
+  // A writer swaps the whole folder in at once; a reader that straddled a swap (index.json before and after
+  // differ) reads again rather than keep arrays of two sets.
+  for (int attempt = 0;; ++attempt) {
+    const std::vector<unsigned char> before = read_index_bytes(fdir);
+    const nlohmann::json doc = parse_index(before, ipath);
+    std::vector<Field> out;
+    try {
+      out = read_fields_of(doc, fdir, ipath);
+    } catch (const Error&) {
+      if (attempt < 3 && read_index_bytes(fdir) != before) continue;
+      throw;
+    }
+    if (read_index_bytes(fdir) != before) {
+      if (attempt < 3) continue;
+      throw Error(fdir +
+                  " kept changing while being read (a run or vibrobed analyze is writing it): read it "
+                  "again when that is done");
+    }
+    check_fields_match_summary(dir, doc);
+    return out;
+  }
+}
+
+std::vector<std::string> indexed_field_names(const std::string& dir) {
+  std::vector<std::string> names;
+  try {
+    const nlohmann::json doc = read_index(dir + "/fields");
+    for (const auto& e : doc.is_array() ? doc : doc.at("fields"))
+      names.push_back(e.at("name").get<std::string>());
+  } catch (const std::exception&) {
+    return {};
+  }
+  return names;
 }
 
 }  // namespace vb::io

@@ -57,9 +57,10 @@ RunLock::RunLock(const std::string& dir) : path_(dir + "/run.lock") {
     std::fprintf(stderr,
                  "vibrobed: note: %s was left by a run that is no longer running (%s); taking it over\n",
                  path_.c_str(), stale.c_str());
-    remove_stale_temporaries(dir);
-    remove_stale_temporaries(dir + "/checkpoint");
   }
+  // Temporaries of writers that no longer exist, in every subfolder: a killed run's, or a command's that
+  // wrote here without the lock.
+  remove_stale_temporaries_of_run(dir);
   const std::string line = holder_line();
   if (::ftruncate(fd_, 0) != 0 ||
       ::pwrite(fd_, line.data(), line.size(), 0) != static_cast<ssize_t>(line.size()))

@@ -226,10 +226,12 @@ scene::SceneDef fit_blocks_to_length(const scene::SceneDef& s, std::string* note
   scene::SceneDef r = s;
   if (s.stats_block_cycles * 2 > s.cycles && s.cycles >= 2) {
     r.stats_block_cycles = std::max<std::int64_t>(1, s.cycles / 10);
+    if (!r.stats_block_cycles_asked) r.stats_block_cycles_asked = s.stats_block_cycles;
     if (note)
       *note = "stats.block_cycles " + std::to_string(s.stats_block_cycles) + " → " +
               std::to_string(r.stats_block_cycles) + ": the run (" + std::to_string(s.cycles) +
-              " cycles) is shorter than two blocks\n";
+              " cycles) is shorter than two blocks (for this run only: its scene.toml keeps " +
+              std::to_string(r.stats_block_cycles_asked) + "; extending it keeps its blocks)\n";
   }
   return r;
 }

@@ -1,5 +1,6 @@
 #include "pipeline/provenance.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/hash.hpp"
@@ -68,8 +69,30 @@ nlohmann::json conventions(const stats::Config& c) {
         {"bin", "separation bin K: the intruders' centres K·D … (K+1)·D apart (D the intruder diameter)"}}}};
 }
 
-std::string fields_about(const std::string& dir, const stats::Config& c) {
-  return nlohmann::json{{"producer", producer_of_dir(dir)}, {"conventions", conventions(c)}}.dump();
+std::string fields_about(const std::string& dir, const stats::Config& c, const std::string& fields_hash,
+                         double cycles) {
+  nlohmann::json j{{"producer", producer_of_dir(dir)}, {"conventions", conventions(c)}};
+  if (!fields_hash.empty()) {
+    j["fields_hash"] = fields_hash;
+    j["cycles"] = std::isfinite(cycles) ? nlohmann::json(cycles) : nlohmann::json();
+  }
+  return j.dump();
+}
+
+std::string fields_hash(const std::vector<Field>& fields) {
+  Hasher h;
+  for (const Field& f : fields) {
+    h.text(f.name);
+    for (std::size_t n : f.shape()) h.value(n);
+    h.bytes(f.value.data(), f.value.size() * sizeof(double));
+    h.value(f.error.size());
+    h.bytes(f.error.data(), f.error.size() * sizeof(double));
+    for (const auto& [k, v] : f.attrs) {
+      h.text(k);
+      h.value(v);
+    }
+  }
+  return hex64(h.digest());
 }
 
 std::string relative_to_run(const std::string& path, const std::string& dir) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "core/block_error.hpp"
@@ -61,6 +62,24 @@ nlohmann::json series_json(const Field& f) {
   j["error"] = shaped(f.error);
   for (const auto& [k, v] : f.attrs) j["attrs"][k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
   return j;
+}
+
+// DIR/summary.json (null when missing or not JSON).
+nlohmann::json read_summary(const std::string& dir) {
+  const std::string path = dir + "/summary.json";
+  if (!io::file_exists(path)) return nlohmann::json();
+  try {
+    const auto bytes = io::read_file(path, std::uint64_t{1} << 30, "run summary");
+    return nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+  } catch (const Error&) {
+    return nlohmann::json();
+  }
+}
+
+double scalar_value(const stats::Analysis& a, const std::string& name) {
+  for (const auto& s : a.scalars)
+    if (s.name == name) return s.value;
+  return NAN;
 }
 
 }  // namespace
@@ -141,9 +160,17 @@ std::map<std::string, double> physics_attributes(const scene::SceneDef& s) {
 }
 
 WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set,
-                               const SavedStats* reference, const std::string& physics_toml) {
+                               const SavedStats* reference, const std::string& physics_toml,
+                               const std::vector<std::string>& keep, const std::string& keep_hint) {
   WrittenAnalysis out{stats::analyse(set, reference ? &reference->set : nullptr), {}};
   stats::Analysis& a = out.analysis;
+  std::string dropped;
+  for (const auto& name : keep)
+    if (std::none_of(a.fields.begin(), a.fields.end(), [&](const Field& f) { return f.name == name; }))
+      dropped += (dropped.empty() ? "" : ", ") + name;
+  if (!dropped.empty())
+    throw Error("the analysis of " + dir + " would drop fields that " + dir + "/fields holds now (" +
+                dropped + "); nothing was written" + keep_hint);
   // The physics text writes Γ and the amplitude it gives; a scene takes one of them.
   const std::string drive_by_gamma =
       filter_physics(physics_toml, [](const std::string& sec, const std::string& key) {
@@ -151,8 +178,11 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
       });
   const auto physics = physics_attributes(scene::load_scene_text(drive_by_gamma, "the run's physics"));
   for (auto& f : a.fields) f.attrs.insert(physics.begin(), physics.end());
-  io::write_fields(dir, a.fields, fields_about(dir, set.config()));
+  // Fields and summary.json name the same analysis, so that a reader can tell a pair a stopped writer left.
+  const std::string analysis_id = fields_hash(a.fields);
+  io::write_fields(dir, a.fields, fields_about(dir, set.config(), analysis_id, scalar_value(a, "cycles")));
   nlohmann::json& j = out.json;
+  j["fields_hash"] = analysis_id;
   // Paths relative to the run folder: outputs hold no absolute paths and survive moving the folder.
   j["reference"] = reference ? nlohmann::json(relative_to_run(reference->dir, dir)) : nlohmann::json();
   j["fields_dir"] = "fields";
@@ -242,7 +272,8 @@ void merge_into(SavedStats& into, const SavedStats& more, const std::string& wha
 
 nlohmann::json write_merged(const std::string& out, const SavedStats& merged,
                             const std::vector<std::string>& inputs, const std::string& scene_toml,
-                            const SavedStats* reference, bool complete) {
+                            const SavedStats* reference, bool complete,
+                            const std::vector<std::string>& incomplete) {
   io::make_dirs(out + "/checkpoint");
   io::Checkpoint c;
   c.physics_hash = merged.physics_hash;
@@ -264,7 +295,11 @@ nlohmann::json write_merged(const std::string& out, const SavedStats& merged,
   for (const auto& d : inputs) j["merged_from"].push_back(relative_to_run(d, out));
   j["runs"] = merged.set.runs();
   j["physics_hash"] = hex64(merged.physics_hash);
-  j["complete"] = complete;
+  j["complete"] = complete && incomplete.empty();
+  if (!incomplete.empty()) {
+    j["incomplete_members"] = nlohmann::json::array();
+    for (const auto& d : incomplete) j["incomplete_members"].push_back(relative_to_run(d, out));
+  }
   j.update(balance_json(merged.set.balance));
   j["stats"] = write_analysis(out, merged.set, reference, merged.physics_toml).json;
   io::write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
@@ -343,19 +378,28 @@ nlohmann::json merge_runs(const std::string& out, const std::vector<std::string>
   }
   std::optional<SavedStats> ref;
   if (ref_dir) ref = load_reference(*ref_dir, merged.physics_toml, merged.set.config());
-  return write_merged(out, merged, inputs, scene_toml, ref ? &*ref : nullptr);
+  // A member that is not a finished run (interrupted, a periodic checkpoint, a partial merge) makes the merge
+  // partial: merged all the same (a set still running is worth a look), but said so, naming the members.
+  std::vector<std::string> incomplete;
+  for (const auto& d : inputs) {
+    const nlohmann::json s = read_summary(d);
+    if (!(s.is_object() && s.value("complete", false) == true)) {
+      incomplete.push_back(d);
+      std::fprintf(
+          stderr,
+          "vibrobed merge: note: %s is not a finished run (%s): the merged statistics in %s are "
+          "marked incomplete; finish it (vibrobed run --resume --out %s) and merge again\n",
+          d.c_str(),
+          s.is_object() ? "its summary.json says \"complete\": false" : "it has no readable summary.json",
+          out.c_str(), d.c_str());
+    }
+  }
+  return write_merged(out, merged, inputs, scene_toml, ref ? &*ref : nullptr, true, incomplete);
 }
 
 nlohmann::json analyze_run(const std::string& dir, const std::optional<std::string>& reference,
                            std::string* used_reference) {
   SavedStats run = load_stats(dir);
-  std::optional<std::string> ref_dir = reference;
-  if (!ref_dir && io::file_exists(dir + "/scene.toml")) {
-    const scene::SceneDef s = scene::load_scene_file(dir + "/scene.toml");
-    if (!s.stats_reference.empty()) ref_dir = s.stats_reference;
-  }
-  std::optional<SavedStats> ref;
-  if (ref_dir) ref = load_reference(*ref_dir, run.physics_toml, run.set.config());
   nlohmann::json summary;
   const std::string spath = dir + "/summary.json";
   if (io::file_exists(spath)) {
@@ -366,7 +410,43 @@ nlohmann::json analyze_run(const std::string& dir, const std::optional<std::stri
       throw Error(spath + " is not valid JSON (" + e.what() + "); remove it and analyze again");
     }
   }
-  summary["stats"] = write_analysis(dir, run.set, ref ? &*ref : nullptr, run.physics_toml).json;
+  std::optional<std::string> ref_dir = reference;
+  // The reference the run was analysed against, as summary.json records it (relative to the run folder; a
+  // plan's cached reference, ROOT/.cache/reference/<hash>, is named nowhere else).
+  const nlohmann::json recorded =
+      summary.is_object() && summary.contains("stats") && summary["stats"].is_object()
+          ? summary["stats"].value("reference", nlohmann::json())
+          : nlohmann::json();
+  const std::string hint =
+      ": pass the reference with --reference REFDIR (a run of the same bed and grid with intruders.count = "
+      "0)";
+  if (!ref_dir && recorded.is_string() && !recorded.get<std::string>().empty()) {
+    const std::string rel = recorded.get<std::string>();
+    const std::filesystem::path p = std::filesystem::path(rel).is_absolute()
+                                        ? std::filesystem::path(rel)
+                                        : std::filesystem::path(dir) / rel;
+    const std::string path = p.lexically_normal().string();
+    if (!io::file_exists(path + "/checkpoint/state.ckpt"))
+      throw Error(dir + " was analysed against the reference " + path + " (summary.json: \"reference\": \"" +
+                  rel + "\"), which is gone (no " + path + "/checkpoint/state.ckpt); analysed without it, " +
+                  dir + " would lose the fields that need it" + hint + ", or remake it by running " + dir +
+                  "'s scene again");
+    ref_dir = path;
+  }
+  if (!ref_dir && io::file_exists(dir + "/scene.toml")) {
+    const scene::SceneDef s = scene::load_scene_file(dir + "/scene.toml");
+    if (!s.stats_reference.empty()) ref_dir = s.stats_reference;
+  }
+  std::optional<SavedStats> ref;
+  if (ref_dir) ref = load_reference(*ref_dir, run.physics_toml, run.set.config());
+  // Never fewer fields than DIR/fields has: a field that needed a reference now missing is refused, not
+  // dropped (and the old arrays left unindexed).
+  const std::vector<std::string> keep = io::indexed_field_names(dir);
+  summary["stats"] =
+      write_analysis(dir, run.set, ref ? &*ref : nullptr, run.physics_toml, keep,
+                     ref ? "; remove " + dir + "/fields to write the fields anew"
+                         : "; they need the reference run, and none was given or recorded" + hint)
+          .json;
   io::write_file_atomic(spath, summary.dump(2) + "\n");
   if (used_reference) *used_reference = ref ? ref->dir : "";
   return summary;

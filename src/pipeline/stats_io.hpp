@@ -47,8 +47,12 @@ struct WrittenAnalysis {
   stats::Analysis analysis;
   nlohmann::json json;
 };
+// `keep`: fields the analysis must write (vibrobed analyze: those DIR/fields holds now); one missing is
+// refused before anything is written, the message ending in `keep_hint`. The fields and the "stats" object
+// name the same analysis ("fields_hash"; io::read_fields checks the pair).
 WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set,
-                               const SavedStats* reference, const std::string& physics_toml);
+                               const SavedStats* reference, const std::string& physics_toml,
+                               const std::vector<std::string>& keep = {}, const std::string& keep_hint = "");
 
 // The run's physics a figure or a claim may name, as field attributes: the five restitutions
 // (restitution_host_host, …_host_intruder, …_intruder_intruder, …_host_floor, …_intruder_floor), gamma,
@@ -75,19 +79,24 @@ void order_replica_set(std::vector<SavedStats>& runs);
 
 // Writes OUT/checkpoint/state.ckpt (sections "stats" and "merged"), OUT/summary.json and OUT/fields for
 // merged statistics; `scene_toml` (may be empty) becomes OUT/scene.toml. Returns the summary. `complete`
-// false: partial statistics of a replica set still running (summary.json "complete": false).
+// false: partial statistics of a replica set still running (summary.json "complete": false); `incomplete`:
+// members that are not finished runs (summary.json "complete": false and "incomplete_members").
 nlohmann::json write_merged(const std::string& out, const SavedStats& merged,
                             const std::vector<std::string>& inputs, const std::string& scene_toml,
-                            const SavedStats* reference, bool complete = true);
+                            const SavedStats* reference, bool complete = true,
+                            const std::vector<std::string>& incomplete = {});
 
 // `vibrobed merge OUT DIR...`: the statistics of DIRS merged in order into OUT (refusing an OUT that holds a
 // simulation or is an input, other physics, the same trajectory twice), analysed against `reference` or the
-// first run's stats.reference. Returns OUT's summary.
+// first run's stats.reference. A member whose summary.json is not "complete": true makes OUT's summary
+// "complete": false with "incomplete_members" (and a note on stderr). Returns OUT's summary.
 nlohmann::json merge_runs(const std::string& out, const std::vector<std::string>& dirs,
                           const std::optional<std::string>& reference);
 // `vibrobed analyze DIR`: DIR/fields and the "stats" part of DIR/summary.json again from the saved
-// accumulators, against `reference` (default: the scene's stats.reference). Returns the summary;
-// *used_reference gets the reference folder ("" none).
+// accumulators, against `reference` (default: the reference summary.json records, relative to DIR, else the
+// scene's stats.reference; a recorded one that is gone is refused, naming --reference). Refuses an analysis
+// that would write fewer fields than DIR/fields holds. Returns the summary; *used_reference gets the
+// reference folder ("" none).
 nlohmann::json analyze_run(const std::string& dir, const std::optional<std::string>& reference,
                            std::string* used_reference = nullptr);
 

@@ -206,6 +206,7 @@ class Trajectory::FolderSink : public Sink {
     std::vector<double> iz;
     for (Index i : w.neighbors().large()) iz.push_back(p.z[i]);
     j["intruder_heights_m"] = iz;
+    if (!t_.block_note_.empty()) j["notes"] = {t_.block_note_};
     return j;
   }
 
@@ -319,7 +320,20 @@ Trajectory::Trajectory(const Resolved& r, TrajectoryOptions o)
                 "); continue it with --resume, or choose another --out");
   }
   io::make_dirs(opt_.dir + "/checkpoint");
-  io::write_file_atomic(opt_.dir + "/scene.toml", scene::to_toml(scene_.scene));
+  // The scene as asked: a block length shortened for a short run is this run's own (the checkpoint, the
+  // summary), not the folder's scene, which an extension resumes from.
+  scene::SceneDef asked = scene_.scene;
+  if (asked.stats_block_cycles_asked > 0) {
+    asked.stats_block_cycles = asked.stats_block_cycles_asked;
+    if (block_note_.empty() && scene_.stats && scene_.stats->block_cycles != asked.stats_block_cycles)
+      block_note_ =
+          "stats.block_cycles " + std::to_string(asked.stats_block_cycles) + " → " +
+          std::to_string(scene_.stats->block_cycles) + " for this run of " +
+          std::to_string(scene_.scene.cycles) + " cycles (shorter than two blocks); scene.toml keeps " +
+          std::to_string(asked.stats_block_cycles) + ", and an extension (--resume --cycles N) keeps " +
+          std::to_string(scene_.stats->block_cycles) + "-cycle blocks";
+  }
+  io::write_file_atomic(opt_.dir + "/scene.toml", scene::to_toml(asked));
 }
 
 Trajectory::~Trajectory() = default;
@@ -389,10 +403,22 @@ void Trajectory::resume_from(const std::string& path) {
   if (stats_) {
     ByteReader rs(st->data(), st->size(), "checkpoint " + path + " (stats)");
     stats::StatsSet saved = stats::StatsSet::load(rs);
-    std::string d = stats_->set().config().difference(saved.config());
-    if (d.empty() && saved.config().block_cycles != stats_->set().config().block_cycles)
-      d = "stats.block_cycles: " + std::to_string(saved.config().block_cycles) + " vs " +
-          std::to_string(stats_->set().config().block_cycles);
+    const std::string d = stats_->set().config().difference(saved.config());
+    const std::int64_t saved_block = saved.config().block_cycles, asked = stats_->set().config().block_cycles;
+    if (d.empty() && saved_block != asked) {
+      // Blocks cannot be re-cut: only each block's sums are kept, not its cycles. The run keeps its blocks
+      // and says so (stderr, summary.json "notes").
+      block_note_ =
+          "stats.block_cycles: the statistics in " + dir + " are cut into blocks of " +
+          std::to_string(saved_block) + " cycle(s) (its first run was shorter than two blocks of " +
+          std::to_string(asked) +
+          ", or another value was given), and saved block sums cannot be re-cut, so this run keeps " +
+          std::to_string(saved_block) + "-cycle blocks instead of the scene's " + std::to_string(asked) +
+          ": its standard errors are too small where successive cycles are correlated; for " +
+          std::to_string(asked) + "-cycle blocks run the scene anew into another folder (vibrobed run " +
+          dir + "/scene.toml --out NEW --cycles " + std::to_string(scene_.scene.cycles) + ")";
+      std::fprintf(stderr, "vibrobed: note: %s\n", block_note_.c_str());
+    }
     if (!d.empty())
       throw Error("--resume: the statistics in " + dir + " were configured differently (" + d +
                   "); resume with the [stats] settings of its scene.toml");

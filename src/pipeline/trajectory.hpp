@@ -133,6 +133,8 @@ class Trajectory {
   std::vector<Sink*> added_;
   nlohmann::json summary_;
   bool own_sinks_added_ = false, resumed_ = false;
+  // Why this run's blocks differ from the scene's stats.block_cycles (shortened, or kept on resume); "" none.
+  std::string block_note_;
 };
 
 // Installs the SIGINT/SIGTERM handler once and returns the flag it sets.

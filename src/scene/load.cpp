@@ -120,6 +120,14 @@ std::int64_t cycles_of_seconds(double seconds, double frequency, const std::stri
     throw Error(where + " = " + format_number(seconds, 6) + " s is " + format_number(cycles, 6) +
                 " cycles at drive.frequency = " + format_number(frequency, 6) +
                 " Hz, more than run.cycles allows (" + std::to_string(kMaxCycles) + "); give fewer seconds");
+  // A time asked for that rounds to no cycle would give a "complete" run of no samples.
+  if (cycles == 0 && seconds > 0)
+    throw Error(where + " = " + format_number(seconds, 6) + " s is " + format_number(seconds * frequency, 3) +
+                " drive cycles of period T = " + format_number(1 / frequency, 6) +
+                " s (drive.frequency = " + format_number(frequency, 6) +
+                " Hz), which rounds to 0: nothing would be measured; give at least " +
+                format_number(0.5 / frequency, 6) + " s (T/2 rounds to one cycle), e.g. " +
+                format_number(1 / frequency, 6) + " s for one cycle");
   return static_cast<std::int64_t>(cycles);
 }
 

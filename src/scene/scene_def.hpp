@@ -73,6 +73,9 @@ struct SceneDef {
   double stats_height = 0.06;            // m, grid height above the floor's lowest position (−A)
   double stats_max_separation = 0;       // m, separation bins with maps reach this far; 0: up to W/2
   double stats_eos_clip = 0.95;          // the EOS clips n at this fraction of close packing n_c
+  // Not a key: the stats.block_cycles the scene asked for when pipeline::fit_blocks_to_length shortened it
+  // for a short run (0: not shortened). The run's scene.toml keeps this one; the shortened one is the run's.
+  std::int64_t stats_block_cycles_asked = 0;
 
   // [[particle]]: an explicit list replaces the generated bed
   std::vector<ParticleSpec> particles;
