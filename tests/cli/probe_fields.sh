@@ -81,6 +81,36 @@ claims_old=$(claims_of base); claims_new=$(claims_of new)
 "$bin" render base --out old.png >/dev/null 2>&1 || fail "render of the base run failed"
 "$bin" render new --out new.png >/dev/null 2>&1 || fail "render of the extended run failed"
 cmp -s old.png new.png && fail "the old and new runs render alike: the probe cannot tell them apart"
+# check_readers WHAT DIR: claims, render and the Python loader accept DIR only when it is the old or the new
+# run, and then give what they give for that run; else they refuse naming the repair.
+check_readers() {
+  local what=$1 d=$2 state out crc got want
+  state=$(classify "$d")
+  out=$("$bin" claims "$d" --json 2>&1); crc=$?
+  if [ $crc -eq 0 ]; then
+    [ "$state" != mixed ] || fail "$what: claims accepted a mixed run folder"
+    got=$(echo "$out" | sed "s#\"$d\"#\"RUN\"#g")
+    want=$claims_old; [ "$state" = new ] && want=$claims_new
+    [ "$got" = "$want" ] || fail "$what: claims on the $state run differs from the $state run's claims"
+  else
+    echo "$out" | grep -q "vibrobed analyze $d" || fail "$what: claims refused without naming the repair: $out"
+  fi
+  if "$bin" render "$d" --out k.png >/dev/null 2>render.err; then
+    [ "$state" != mixed ] || fail "$what: render accepted a mixed run folder"
+    cmp -s k.png "$([ "$state" = new ] && echo new.png || echo old.png)" ||
+      fail "$what: render of the $state run differs from the $state run's figure"
+  else
+    grep -q "vibrobed analyze $d" render.err || fail "$what: render refused without naming the repair: $(cat render.err)"
+  fi
+  if [ $have_numpy = 1 ]; then
+    got=$(pyload "$d" 2>py.err)
+    case "$got" in
+      refused) ;;
+      old | new) [ "$state" = "$got" ] || fail "$what: the Python loader read the $got run from a $state folder" ;;
+      *) fail "$what: the Python loader accepted a mixed run folder ($got): $(cat py.err)" ;;
+    esac
+  fi
+}
 n=0; finished=0
 while [ $n -lt 200 ]; do
   n=$((n + 1)); rm -rf k; cp -a base k
@@ -89,31 +119,7 @@ while [ $n -lt 200 ]; do
     [ $rc -eq 0 ] || fail "the extension with the shim (rename $n) exited $rc: $(cat kill.err)"
     finished=1; break
   fi
-  state=$(classify k)
-  out=$("$bin" claims k --json 2>&1); crc=$?
-  if [ $crc -eq 0 ]; then
-    [ "$state" != mixed ] || fail "rename $n: claims accepted a mixed run folder"
-    got=$(echo "$out" | sed 's#"k"#"RUN"#g')
-    want=$claims_old; [ "$state" = new ] && want=$claims_new
-    [ "$got" = "$want" ] || fail "rename $n: claims on the $state run differs from the $state run's claims"
-  else
-    echo "$out" | grep -q "vibrobed analyze k" || fail "rename $n: claims refused without naming the repair: $out"
-  fi
-  if "$bin" render k --out k.png >/dev/null 2>render.err; then
-    [ "$state" != mixed ] || fail "rename $n: render accepted a mixed run folder"
-    cmp -s k.png "$([ "$state" = new ] && echo new.png || echo old.png)" ||
-      fail "rename $n: render of the $state run differs from the $state run's figure"
-  else
-    grep -q "vibrobed analyze k" render.err || fail "rename $n: render refused without naming the repair: $(cat render.err)"
-  fi
-  if [ $have_numpy = 1 ]; then
-    got=$(pyload k 2>py.err)
-    case "$got" in
-      refused) ;;
-      old | new) [ "$state" = "$got" ] || fail "rename $n: the Python loader read the $got run from a $state folder" ;;
-      *) fail "rename $n: the Python loader accepted a mixed run folder ($got): $(cat py.err)" ;;
-    esac
-  fi
+  check_readers "rename $n" k
   # The run goes on from wherever it was killed (the stale lock, the staging folder and temporaries go).
   "$bin" run --resume --out k --cycles 6 -q >/dev/null 2>resume.err || fail "rename $n: --resume after the kill failed: $(cat resume.err)"
   [ "$(classify k)" = new ] || fail "rename $n: --resume after the kill did not give the new run"
@@ -123,6 +129,22 @@ done
 [ $finished = 1 ] || fail "the extension never ran through under the shim"
 [ $n -ge 3 ] || fail "the extension made only $((n - 1)) renames: the probe killed nothing of interest"
 echo "item 2: killed at each of $((n - 1)) renames"
+# analyze killed at each of its renames, from what a kill at the fields' swap leaves (the checkpoint of 6
+# cycles and its scene.toml, fields and summary of 3): analyze writes the 6-cycle analysis.
+rm -rf a0; cp -a base a0; cp new/checkpoint/state.ckpt a0/checkpoint/state.ckpt; cp new/scene.toml a0/scene.toml
+m=0; finished=0
+while [ $m -lt 50 ]; do
+  m=$((m + 1)); rm -rf a; cp -a a0 a
+  LD_PRELOAD=$shim VB_KILL_AT_RENAME=$m "$bin" analyze a >/dev/null 2>kill.err; rc=$?
+  if [ $rc -ne 137 ]; then
+    [ $rc -eq 0 ] || fail "analyze with the shim (rename $m) exited $rc: $(cat kill.err)"
+    finished=1; break
+  fi
+  check_readers "analyze, rename $m" a
+done
+[ $finished = 1 ] || fail "analyze never ran through under the shim"
+[ "$(classify a)" = new ] || fail "analyze of the 6-cycle checkpoint did not give the new run's fields"
+echo "item 2: analyze killed at each of $((m - 1)) renames"
 
 # --- Item 14: dead writers' temporaries and staging folders in every subfolder go; live ones stay. ----------
 for sub in fields figures frames export/npy checkpoint; do
