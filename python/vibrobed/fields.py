@@ -72,6 +72,13 @@ def _fields_dir(folder):
     for d in (os.path.join(folder, "fields"), folder):
         if os.path.isfile(os.path.join(d, "index.json")):
             return d
+    # Where the writer's swap is two renames, one stopped between them leaves the old set aside, none in place.
+    aside = [n for n in os.listdir(folder) if n.startswith("fields.old.tmp.")] if os.path.isdir(folder) else []
+    if aside:
+        raise InconsistentRun(f"{folder}/fields is missing: a writer was stopped while swapping in new fields (the old "
+                              f"set is {os.path.join(folder, aside[0])}); nothing was read: `vibrobed run --resume "
+                              f"--out {folder}` finishes a run that was stopped, `vibrobed analyze {folder}` rewrites "
+                              f"both from its saved statistics")
     raise FileNotFoundError(f"{folder} has no fields/index.json: run the scene with statistics first (vibrobed run)")
 
 

@@ -19,7 +19,13 @@ namespace {
 namespace fs = std::filesystem;
 
 bool is_run(const fs::path& d) {
-  return fs::exists(d / "fields" / "index.json");
+  if (fs::exists(d / "fields" / "index.json")) return true;
+  // A run whose writer was stopped between the two renames of a fields swap (io::write_fields): a run, which
+  // io::read_fields refuses with the repair.
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(d, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+    if (it->path().filename().string().rfind("fields.old.tmp.", 0) == 0) return true;
+  return false;
 }
 
 // The run folders named: a run itself, or the runs directly inside a folder (hidden ones left out).

@@ -68,8 +68,16 @@ void remove_stale_temporaries(const std::string& folder) {
     if (pid == ::getpid() || pid <= 0 || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
     const auto type = it->symlink_status(ec).type();
     if (type == std::filesystem::file_type::regular) std::filesystem::remove(it->path(), ec);
-    // A staging folder (io::write_fields writes DIR/fields.tmp.PID and swaps it in whole).
-    if (type == std::filesystem::file_type::directory) std::filesystem::remove_all(it->path(), ec);
+    // A staging folder (io::write_fields writes DIR/fields.tmp.PID and swaps it in whole). A set put aside
+    // (NAME.old.tmp.PID, where the swap had to be two renames) whose replacement never arrived goes back.
+    if (type != std::filesystem::file_type::directory) continue;
+    const std::string base = name.substr(0, at);
+    if (base.size() > 4 && base.compare(base.size() - 4, 4, ".old") == 0 &&
+        !std::filesystem::exists(it->path().parent_path() / base.substr(0, base.size() - 4), ec) &&
+        ::rename(it->path().c_str(), (it->path().parent_path() / base.substr(0, base.size() - 4)).c_str()) ==
+            0)
+      continue;
+    std::filesystem::remove_all(it->path(), ec);
   }
 }
 

@@ -159,7 +159,22 @@ nlohmann::json parse_index(const std::vector<unsigned char>& bytes, const std::s
 
 std::vector<unsigned char> read_index_bytes(const std::string& fdir) {
   const std::string ipath = fdir + "/index.json";
-  if (!file_exists(ipath)) throw Error(ipath + " does not exist: run the scene first (vibrobed run)");
+  if (!file_exists(ipath)) {
+    // Where the swap is two renames, a writer stopped between them leaves the old set aside and none in
+    // place.
+    std::error_code ec;
+    const std::filesystem::path f(fdir);
+    for (auto it = std::filesystem::directory_iterator(f.parent_path().empty() ? "." : f.parent_path(), ec);
+         !ec && it != std::filesystem::directory_iterator(); it.increment(ec))
+      if (it->path().filename().string().rfind(f.filename().string() + ".old.tmp.", 0) == 0) {
+        const std::string dir = f.parent_path().string();
+        throw Error(fdir + " is missing: a writer was stopped while swapping in new fields (the old set is " +
+                    it->path().string() + "); nothing was read: `vibrobed run --resume --out " + dir +
+                    "` finishes a run that was stopped, `vibrobed analyze " + dir +
+                    "` rewrites both from its saved statistics");
+      }
+    throw Error(ipath + " does not exist: run the scene first (vibrobed run)");
+  }
   return read_file(ipath, std::uint64_t{1} << 30, "fields index");
 }
 

@@ -2,8 +2,10 @@
 // rename(2), renameat(2) or renameat2(2), before that rename happens (a crash at exactly that point: every
 // earlier rename done, that one and every later one not). Without the variable it only counts; with
 // VB_RENAME_LOG=FILE it appends "N from to" per call, so a test can see how many renames a command makes.
+// VB_NO_RENAME_EXCHANGE=1 makes renameat2(RENAME_EXCHANGE) fail with EINVAL, as on a file system without it.
 #define _GNU_SOURCE
 #include <dlfcn.h>
+#include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
@@ -47,5 +49,10 @@ int renameat2(int fd1, const char* from, int fd2, const char* to, unsigned int f
   static int (*real)(int, const char*, int, const char*, unsigned int);
   if (!real) real = (int (*)(int, const char*, int, const char*, unsigned int))dlsym(RTLD_NEXT, "renameat2");
   at_rename(from, to);
+  const char* no_exchange = getenv("VB_NO_RENAME_EXCHANGE");
+  if ((flags & RENAME_EXCHANGE) && no_exchange && *no_exchange == '1') {
+    errno = EINVAL;
+    return -1;
+  }
   return real(fd1, from, fd2, to, flags);
 }

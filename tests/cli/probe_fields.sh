@@ -111,24 +111,34 @@ check_readers() {
     esac
   fi
 }
-n=0; finished=0
-while [ $n -lt 200 ]; do
-  n=$((n + 1)); rm -rf k; cp -a base k
-  LD_PRELOAD=$shim VB_KILL_AT_RENAME=$n "$bin" run --resume --out k --cycles 6 -q >/dev/null 2>kill.err; rc=$?
-  if [ $rc -ne 137 ]; then
-    [ $rc -eq 0 ] || fail "the extension with the shim (rename $n) exited $rc: $(cat kill.err)"
-    finished=1; break
-  fi
-  check_readers "rename $n" k
-  # The run goes on from wherever it was killed (the stale lock, the staging folder and temporaries go).
-  "$bin" run --resume --out k --cycles 6 -q >/dev/null 2>resume.err || fail "rename $n: --resume after the kill failed: $(cat resume.err)"
-  [ "$(classify k)" = new ] || fail "rename $n: --resume after the kill did not give the new run"
-  left=$(find k -name '*.tmp.*')
-  [ -z "$left" ] || fail "rename $n: temporaries left after --resume: $left"
-done
-[ $finished = 1 ] || fail "the extension never ran through under the shim"
-[ $n -ge 3 ] || fail "the extension made only $((n - 1)) renames: the probe killed nothing of interest"
-echo "item 2: killed at each of $((n - 1)) renames"
+# kill_extension NO_EXCHANGE: the extension killed at its 1st, 2nd, … rename (NO_EXCHANGE=1: as on a file
+# system without renameat2's RENAME_EXCHANGE, where the fields' swap is two renames).
+kill_extension() {
+  local mode=$1 how="rename"
+  [ "$mode" = 1 ] && how="rename without RENAME_EXCHANGE"
+  n=0; finished=0
+  while [ $n -lt 200 ]; do
+    n=$((n + 1)); rm -rf k; cp -a base k
+    VB_NO_RENAME_EXCHANGE=$mode LD_PRELOAD=$shim VB_KILL_AT_RENAME=$n "$bin" run --resume --out k --cycles 6 -q \
+      >/dev/null 2>kill.err; rc=$?
+    if [ $rc -ne 137 ]; then
+      [ $rc -eq 0 ] || fail "the extension with the shim ($how $n) exited $rc: $(cat kill.err)"
+      finished=1; break
+    fi
+    check_readers "$how $n" k
+    # The run goes on from wherever it was killed (the stale lock, the staging folder and temporaries go).
+    VB_NO_RENAME_EXCHANGE=$mode LD_PRELOAD=$shim "$bin" run --resume --out k --cycles 6 -q >/dev/null 2>resume.err ||
+      fail "$how $n: --resume after the kill failed: $(cat resume.err)"
+    [ "$(classify k)" = new ] || fail "$how $n: --resume after the kill did not give the new run"
+    left=$(find k -name '*.tmp.*')
+    [ -z "$left" ] || fail "$how $n: temporaries left after --resume: $left"
+  done
+  [ $finished = 1 ] || fail "the extension never ran through under the shim ($how)"
+  [ $n -ge 3 ] || fail "the extension made only $((n - 1)) renames: the probe killed nothing of interest"
+  echo "item 2: killed at each of $((n - 1)) renames ($how)"
+}
+kill_extension 0
+kill_extension 1
 # analyze killed at each of its renames, from what a kill at the fields' swap leaves (the checkpoint of 6
 # cycles and its scene.toml, fields and summary of 3): analyze writes the 6-cycle analysis.
 rm -rf a0; cp -a base a0; cp new/checkpoint/state.ckpt a0/checkpoint/state.ckpt; cp new/scene.toml a0/scene.toml
