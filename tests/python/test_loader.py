@@ -1,5 +1,6 @@
 """The Python loader (python/vibrobed) against a real run: fields, errors, axes and attributes equal the NPY
-files and index.json; the NPY export of a subset holds exactly that subset with its errors; the xarray Dataset
+files and index.json; fields and a summary.json of different analyses are refused; the NPY export of a subset
+holds exactly that subset with its errors; the xarray Dataset
 (when xarray is installed) has the same numbers; VTK and LAMMPS snapshots of the same instants agree.
 
     /usr/bin/python3 tests/python/test_loader.py VIBROBED WORKDIR
@@ -101,6 +102,28 @@ class Loader(unittest.TestCase):
         full = vibrobed.load_run(self.dir)
         np.testing.assert_array_equal(sub["n1"].error, full["n1"].error)
         self.assertEqual(sub.producer["physics_hash"], full.producer["physics_hash"])
+
+    def test_fields_of_another_analysis_than_the_summary_are_refused(self):
+        # A writer stopped between the fields' swap and summary.json leaves a pair naming different analyses.
+        copy = os.path.join(WORK, "mismatch")
+        shutil.rmtree(copy, ignore_errors=True)
+        shutil.copytree(self.dir, copy)
+        self.assertEqual(self.summary["stats"]["fields_hash"], vibrobed.load_run(copy).about["fields_hash"])
+        summary = dict(self.summary, stats=dict(self.summary["stats"], fields_hash="0000000000000000"))
+        with open(os.path.join(copy, "summary.json"), "w") as f:
+            json.dump(summary, f)
+        with self.assertRaisesRegex(vibrobed.InconsistentRun, "different analyses.*vibrobed analyze"):
+            vibrobed.load_run(copy)
+        del summary["stats"]  # a periodic checkpoint's summary: no analysis
+        with open(os.path.join(copy, "summary.json"), "w") as f:
+            json.dump(summary, f)
+        with self.assertRaisesRegex(vibrobed.InconsistentRun, "does not describe the fields"):
+            vibrobed.load_run(copy)
+        os.remove(os.path.join(copy, "summary.json"))
+        with self.assertRaisesRegex(vibrobed.InconsistentRun, "no summary.json"):
+            vibrobed.load_run(copy)
+        # An export folder has no summary: read as it is.
+        self.assertEqual(vibrobed.load_run(os.path.join(copy, "export", "npy")).names(), ["k1", "n1"])
 
     def test_no_absolute_paths_in_outputs(self):
         for name in ("summary.json", os.path.join("fields", "index.json")):
