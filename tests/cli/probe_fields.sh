@@ -10,6 +10,7 @@ bin=$1; work=$2; shim=$3
 here=$(cd "$(dirname "$0")" && pwd)
 scene=$here/../data/small.toml
 py=/usr/bin/python3
+[ -f "$shim" ] || { echo "FAIL: the shim $shim is not built: cmake --build build --target kill_at_rename"; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
 cd "$work" || exit 1
 # KEEP_GOING=1 reports every failing probe instead of stopping at the first.
