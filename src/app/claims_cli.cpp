@@ -11,9 +11,9 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/npy.hpp"
+#include "io/run_folder.hpp"
 #include "pipeline/stats_io.hpp"
 #include "scene/load.hpp"
-#include "io/run_folder.hpp"
 #include "stats/claims.hpp"
 
 namespace vb::app {

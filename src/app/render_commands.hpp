@@ -1,8 +1,8 @@
 #pragma once
 // The renderer's subcommands: render (figures from saved Fields), compare (images), movie; and the
 // registration of those and of `bench render` on the command line.
-#include <map>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <filesystem>
+#include <numbers>
 #include <sstream>
 
 #include "core/block_error.hpp"

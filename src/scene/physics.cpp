@@ -153,11 +153,13 @@ CheckReport check_scene(const SceneDef& s) {
     if (!pr.present || !(pr.impact_overlap > 0.5 * s.max_overlap)) continue;
     const std::string what = pr.name + " impacts at " + format_number(r.impact_speed, 4) +
                              " m/s overlap by " + format_number(pr.impact_overlap, 4) + " of the diameter, ";
-    if (pr.impact_overlap > s.max_overlap)
-      r.errors.push_back(what + "beyond the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
-                         ", which stops the run at the first such impact: raise contact.stiffness");
+    // The reference speed is a bound, not a prediction (most beds never reach it), so an overlap past the
+    // guard is a warning; one past the whole diameter means the disks pass through each other: refused.
+    if (pr.impact_overlap > 1)
+      r.errors.push_back(what + "so the disks would pass through each other: raise contact.stiffness");
     else
-      r.warnings.push_back(what + "near the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
+      r.warnings.push_back(what + (pr.impact_overlap > s.max_overlap ? "beyond" : "near") +
+                           " the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
                            ": raise contact.stiffness");
   }
   return r;

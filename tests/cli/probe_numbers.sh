@@ -71,7 +71,7 @@ printf '[scene]\nname = "mv"\n[bed]\nhosts = 200\nwidth = 0.04\n[[movie]]\nsecon
 start=$(date +%s)
 expect_error "free: shorten movie.seconds" plan mv.toml
 [ $(( $(date +%s) - start )) -lt 30 ] || fail "planning a 1e5 s movie took more than 30 s"
-mkdir -p out/mv2/frames && touch out/mv2/frames/frame_00000.png out/mv2/frames/frame_00003.png out/mv2/frames/junk.png
+mkdir -p out/mv2/frames && touch out/mv2/run.lock out/mv2/frames/frame_00000.png out/mv2/frames/frame_00003.png out/mv2/frames/junk.png
 printf '[scene]\nname = "mv2"\n[bed]\nhosts = 200\nwidth = 0.04\n[[movie]]\nseconds = 0.1\nsize = "320x240"\n' > mv2.toml
 out=$("$bin" plan mv2.toml 2>&1)
 echo "$out" | grep -q "(2 already there)" || fail "the frames on disk are not counted: $out"

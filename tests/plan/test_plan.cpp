@@ -170,17 +170,16 @@ TEST(Plan, EveryPresetPlans) {
     o.root = testing::TempDir() + "/plan_root";
     for (auto& f : s.outputs.figures) {
       if (f.with.empty()) continue;
-      // A second run for the inset is checked before anything is simulated; here it stands in for out/fig5.
+      // A second run for the inset that is not there yet is planned as a prerequisite (issue 27: the preset
+      // plans on a fresh clone); here it stands in for out/paper-two.
       const std::string with = o.root + "/with_run";
       std::filesystem::create_directories(with + "/fields");
       std::filesystem::remove(with + "/fields/index.json");
       f.with = with;
-      try {
-        pipeline::make_plan(s, o.root + "/" + s.name, o);
-        FAIL() << "a missing `with` run was accepted";
-      } catch (const Error& err) {
-        EXPECT_NE(std::string(err.what()).find(".with = '" + with + "'"), std::string::npos) << err.what();
-      }
+      const pipeline::Plan missing = pipeline::make_plan(s, o.root + "/" + s.name, o);
+      ASSERT_EQ(missing.prerequisites.size(), 1u);
+      EXPECT_NE(missing.prerequisites[0].find(".with = '" + with + "'"), std::string::npos)
+          << missing.prerequisites[0];
       std::ofstream(with + "/fields/index.json") << "[]\n";
     }
     const auto p = pipeline::make_plan(s, o.root + "/" + s.name, o);

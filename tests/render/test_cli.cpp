@@ -89,7 +89,7 @@ TEST(Cli, BadInputGetsOneClearError) {
       {"render " + d, "index.json does not exist"},
       {"render " + d + "/a --field dq1", "no field 'dq1'"},
       {"render " + d + "/a --field dn1 --slices 0,40", "slice 40"},
-      {"render " + d + "/a --field dn1 --colormap jet", "unknown colormap"},
+      {"render " + d + "/a --field dn1 --colormap jet", "--colormap jet (figure.colormap)"},
       {"compare " + d + "/junk.png " + d + "/junk.png", "not a readable PNG"},
       {"compare " + d + "/missing.png " + d + "/junk.png", "no such file"},
       {"render " + d + "/a --field dn1 --out " + d + "/x.png", "GALLIUM_DRIVER=bogus",
