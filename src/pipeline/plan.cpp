@@ -111,13 +111,10 @@ ErrorModel error_model(const scene::SceneDef& s, const PlanOptions& o) {
     m.notes.push_back("the curve was measured on another bed (" + diff +
                       "): the estimate only carries its 1/√T scaling over to this scene");
   if (s.intruder_count() == 2 && m.force_sigma1) {
-    char t[200];
-    std::snprintf(
-        t, sizeof t,
-        "the force curve's intruders (started 3.5 D apart) spent %.2f of the time at 3–4 D; a run whose "
-        "intruders spend a share f there has errors × √(%.2f / f)",
-        d.force_bin_share, d.force_bin_share);
-    m.notes.push_back(t);
+    const std::string share = format_decimals(d.force_bin_share, 2);
+    m.notes.push_back("the force curve's intruders (started 3.5 D apart) spent " + share +
+                      " of the time at 3–4 D; a run whose intruders spend a share f there has errors × √(" +
+                      share + " / f)");
   }
   return m;
 }

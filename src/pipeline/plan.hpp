@@ -1,9 +1,10 @@
 #pragma once
-// The plan of a scene with output sections (DESIGN.md §6): from the outputs alone, the typed jobs — the
-// trajectories to simulate and what rides on each (statistics, movie frames, snapshots), the reference run,
-// the analysis, the figures and field exports — checked against what the run will produce before anything is
-// simulated, and priced (steps, particle-steps, wall time from a measured throughput and the machine's load,
-// memory, disk). `vibrobed plan` prints it; `vibrobed run` executes it in memory (pipeline/execute.hpp).
+// The plan of a scene with output sections (docs/ARCHITECTURE.md, "Outputs and the plan"): from the outputs
+// alone, the typed jobs — the trajectories to simulate and what rides on each (statistics, movie frames,
+// snapshots), the reference run, the analysis, the figures and field exports — checked against what the run
+// will produce before anything is simulated, and priced (steps, particle-steps, wall time from a measured
+// throughput and the machine's load, memory, disk). `vibrobed plan` prints it; `vibrobed run` executes it in
+// memory (pipeline/execute.hpp).
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>

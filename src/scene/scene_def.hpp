@@ -65,7 +65,8 @@ struct SceneDef {
   double checkpoint_minutes = 5;                            // wall-clock minutes between checkpoints
   std::string integrator = "velocity_verlet";               // or "gear5" (accuracy study)
 
-  // [stats]: what is measured, never the trajectory (these keys are not physics; see stats/ and DESIGN.md §4)
+  // [stats]: what is measured, never the trajectory (these keys are not physics; see stats/ and
+  // docs/ARCHITECTURE.md)
   bool stats_enabled = false;
   std::string stats_reference;           // folder of a finished no-intruder run of the same bed ("" none)
   std::int64_t stats_block_cycles = 50;  // cycles per block of the block-average standard errors

@@ -1,6 +1,6 @@
 #pragma once
-// Analysis: Fields and numbers from accumulators alone, no simulation (DESIGN.md §1, §4). Every value carries
-// a standard error and the number of samples behind it.
+// Analysis: Fields and numbers from accumulators alone, no simulation (docs/ARCHITECTURE.md, "Statistics").
+// Every value carries a standard error and the number of samples behind it.
 //
 // Fields (names are the contract with the renderer, core/field.hpp; maps are [slice, z, x]):
 //   reference (lab frame, x = lab pixel centres): n0, k0, p0; x-averaged profiles n0_z, k0_z [slice, z];

@@ -9,8 +9,8 @@
 // samples.
 //
 // Errors (cluster sampling; Cochran, Sampling Techniques, §6): the samples are cut into blocks of consecutive
-// cycles (DESIGN.md §4), b = 1 … B, with block sums V_b and W_b. Blocks longer than the correlation time are
-// independent draws, and
+// cycles (docs/ARCHITECTURE.md, "Statistics"), b = 1 … B, with block sums V_b and W_b. Blocks longer than the
+// correlation time are independent draws, and
 //     var(R) = B / (B − 1) · Σ_b (V_b − R W_b)² / W²,
 // which holds for equal block weights (the plain block-average error) and for weights that vary from block to
 // block, as the time spent in a separation bin does (a block without a sample of the group contributes V_b =

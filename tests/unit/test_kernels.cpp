@@ -87,6 +87,8 @@ void expect_same(const Trajectory& a, const Trajectory& b, const std::string& wh
 TEST(Kernels, EveryInstructionSetGivesTheSameTrajectory) {
   PathGuard guard;
   const auto paths = supported_paths();
+  // On a CPU with the baseline path only there is nothing to compare: say so rather than pass.
+  if (paths.size() < 2) GTEST_SKIP() << "this CPU runs only the baseline path: no second path to compare";
   k::use_isa(k::Isa::Baseline);
   const Trajectory ref = run(true);
   for (k::Isa isa : paths) {
