@@ -3,7 +3,8 @@
     import vibrobed
     run = vibrobed.load_run("out/fig3")          # fields with errors, axes, attributes
     dn = run["dn2_b3"]                           # a Field: .value, .error, .axes, .attrs, .units
-    ds = vibrobed.load_dataset("out/fig3")       # the same as an xarray.Dataset (needs xarray)
+    ds = vibrobed.load_dataset("out/fig3")       # an xarray.Dataset (needs xarray): shared dims (x lab,
+                                                 # x_rel from the intruder), phase and bin coords, CF units
     snaps = vibrobed.read_pvd("out/demo/export/vtk/particles.pvd")   # VTK snapshots
     frames = vibrobed.read_lammps_dump("out/demo/export/lammps/dump.lammpstrj")
 
@@ -11,10 +12,11 @@ A run folder's fields are read only when they are the analysis its summary.json 
 left (fields of one length, summary of another) raises vibrobed.InconsistentRun, naming the repair
 (`vibrobed analyze DIR`).
 
-numpy is required; xarray only for load_dataset.
+numpy is required; xarray only for load_dataset (netCDF: ds.to_netcdf with python3-netcdf4).
+Install: pip install --no-build-isolation ./python (offline; setuptools from Debian).
 """
 
-from .fields import Field, InconsistentRun, Run, load_run, load_dataset
+from .fields import INTEGER_ATTRS, UNITS, Field, InconsistentRun, Run, cf_units, load_run, load_dataset
 from .snapshots import Snapshot, read_vtp, read_pvd, read_lammps_dump
 
-__all__ = ["Field", "InconsistentRun", "Run", "load_run", "load_dataset", "Snapshot", "read_vtp", "read_pvd", "read_lammps_dump"]
+__all__ = ["INTEGER_ATTRS", "UNITS", "Field", "InconsistentRun", "Run", "cf_units", "load_run", "load_dataset", "Snapshot", "read_vtp", "read_pvd", "read_lammps_dump"]

@@ -1,7 +1,10 @@
 """The Python loader (python/vibrobed) against a real run: fields, errors, axes and attributes equal the NPY
 files and index.json; fields and a summary.json of different analyses are refused; the NPY export of a subset
 holds exactly that subset with its errors; the xarray Dataset
-(when xarray is installed) has the same numbers; VTK and LAMMPS snapshots of the same instants agree.
+(when xarray is installed) has the same numbers, one dim per axis (lab x and intruder-relative x_rel apart),
+physical coordinates, CF units and linked errors, and round-trips through netCDF; the committed
+docs/results load; the package pip-installs into a fresh venv; the README's example runs; VTK and LAMMPS
+snapshots of the same instants agree.
 
     /usr/bin/python3 tests/python/test_loader.py VIBROBED WORKDIR
 """
@@ -9,6 +12,7 @@ holds exactly that subset with its errors; the xarray Dataset
 import importlib.util
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -17,7 +21,8 @@ import unittest
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "python"))
 import vibrobed  # noqa: E402
 
 BIN, WORK = sys.argv[1], sys.argv[2]
@@ -38,6 +43,7 @@ seed = 3
 [stats]
 enabled = true
 block_cycles = 3
+reference = "ref"
 [[export]]
 format = "npy"
 fields = ["n1", "k1"]
@@ -50,6 +56,11 @@ format = "lammps"
 seconds = 0.05
 rate = 600
 """
+# The no-intruder reference of the same bed: n0, k0, p0 (lab x) beside the run's n1, dn1 (x from the intruder).
+REF_SCENE = SCENE.split("[[export]]")[0].replace("count = 1", "count = 0").replace('reference = "ref"', "")
+HAS_XARRAY = importlib.util.find_spec("xarray") is not None
+NETCDF = "netCDF4" if importlib.util.find_spec("netCDF4") else "scipy" if importlib.util.find_spec("scipy") else None
+COMMITTED = os.path.join(ROOT, "docs", "results")
 
 
 class Loader(unittest.TestCase):
@@ -60,6 +71,10 @@ class Loader(unittest.TestCase):
         scene = os.path.join(WORK, "pyload.toml")
         with open(scene, "w") as f:
             f.write(SCENE)
+        ref = os.path.join(WORK, "ref.toml")
+        with open(ref, "w") as f:
+            f.write(REF_SCENE)
+        subprocess.run([BIN, "run", ref, "--out", os.path.join(WORK, "ref"), "-q"], check=True, cwd=WORK)
         cls.dir = os.path.join(WORK, "run")
         subprocess.run([BIN, "run", scene, "--out", cls.dir, "-q"], check=True, cwd=WORK)
         with open(os.path.join(cls.dir, "summary.json")) as f:
@@ -131,16 +146,182 @@ class Loader(unittest.TestCase):
                 text = f.read()
             self.assertNotIn(os.path.abspath(WORK), text, name)
 
-    @unittest.skipUnless(importlib.util.find_spec("xarray"), "xarray is not installed")
+    @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
     def test_xarray_dataset_has_the_same_numbers(self):
         ds = vibrobed.load_dataset(self.dir)
         run = vibrobed.load_run(self.dir)
-        self.assertEqual(ds["n1"].dims, ("slice", "z", "x"))
-        np.testing.assert_array_equal(ds["n1"].values, run["n1"].value)
-        np.testing.assert_array_equal(ds["n1_error"].values, run["n1"].error)
-        np.testing.assert_array_equal(ds["x"].values, run["n1"].coords("x"))
-        self.assertEqual(ds["n1"].attrs["units"], run["n1"].units)
+        self.assertEqual(ds["n1"].dims, ("slice", "z", "x_rel"))
+        # Per-pixel counts become per m²: the Dataset's values are the file's over pixel_m².
+        scale = 1 / run["n1"].attrs["pixel_m"] ** 2
+        self.assertEqual(ds["n1"].attrs["vibrobed_scale"], scale)
+        np.testing.assert_array_equal(ds["n1"].values, run["n1"].value * scale)
+        np.testing.assert_array_equal(ds["n1_error"].values, run["n1"].error * scale)
+        np.testing.assert_array_equal(ds["x_rel"].values, run["n1"].coords("x"))
+        np.testing.assert_array_equal(ds["intruder_z"].values, run["intruder_z"].value)  # m stays m
+        self.assertEqual(ds["n1"].attrs["units"], "m-2")
+        self.assertEqual(ds["n1"].attrs["vibrobed_units"], run["n1"].units)
         self.assertEqual(ds.attrs["producer_physics_hash"], self.summary["physics_hash"])
+        # The bed's 150 hosts again, from the density in m⁻² times the pixel area in m².
+        pixel_area = (ds["x_rel"][1] - ds["x_rel"][0]) * (ds["z"][1] - ds["z"][0])
+        np.testing.assert_allclose((ds["n1"] * pixel_area).sum(("z", "x_rel")), 150, rtol=1e-9)
+
+    @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
+    def test_fields_on_one_axis_share_one_dim_and_lab_x_never_aliases_relative_x(self):
+        ds = vibrobed.load_dataset(self.dir)
+        run = vibrobed.load_run(self.dir)
+        for name in ("n0", "k0", "p0"):
+            self.assertEqual(ds[name].dims, ("slice", "z", "x"), name)
+        for name in ("n1", "k1", "dn1", "dk1"):
+            self.assertEqual(ds[name].dims, ("slice", "z", "x_rel"), name)
+        self.assertEqual((ds.n0 * ds.k0).dims, ("slice", "z", "x"))
+        self.assertEqual((ds.dn1 * ds.n1).dims, ("slice", "z", "x_rel"))
+        self.assertEqual((ds.n0_z * ds.n0).dims, ("slice", "z", "x"))
+        np.testing.assert_array_equal(ds["x"].values, run["n0"].coords("x"))
+        self.assertGreaterEqual(ds["x"].values.min(), 0)  # from the bed's left edge
+        self.assertLess(ds["x_rel"].values.min(), 0)      # from the intruder's centre
+        self.assertNotIn("n0_x", ds.dims)
+        self.assertEqual(set(ds.dims), {"slice", "z", "x", "x_rel"})
+
+    @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
+    def test_physical_coordinates_integer_attributes_and_n_effective(self):
+        ds = vibrobed.load_dataset(os.path.join(COMMITTED, "two09"))
+        run = vibrobed.load_run(os.path.join(COMMITTED, "two09"))
+        np.testing.assert_allclose(ds["phase"].values, np.arange(20) / 20)
+        self.assertEqual(ds["slice"].dtype.kind, "i")
+        self.assertEqual(ds["force_md"].dims, ("bin", "slice"))
+        d = run["force_md"].attrs["intruder_diameter_m"]
+        np.testing.assert_allclose(ds["bin_lo_m"].values, np.arange(8) * d)
+        np.testing.assert_allclose(ds["bin_hi_m"].values, np.arange(1, 9) * d)
+        np.testing.assert_allclose(ds["sep_D"].values, np.arange(8) + 0.5)
+        self.assertEqual(ds["bin_lo_m"].attrs["units"], "m")
+        # The bin of dn2_b3 is the one whose edges its attributes name.
+        b = ds["dn2_b3"].attrs["bin"]
+        self.assertIsInstance(b, int)
+        self.assertAlmostEqual(float(ds["bin_lo_m"][b]), ds["dn2_b3"].attrs["bin_lo_m"])
+        self.assertAlmostEqual(float(ds["bin_hi_m"][b]), ds["dn2_b3"].attrs["bin_hi_m"])
+        # separation_time has more bins than the force: its own dim, the same bins' edges.
+        self.assertEqual(ds["separation_time"].dims, ("bin_17",))
+        np.testing.assert_allclose(ds["bin_17_lo_m"].values[:8], ds["bin_lo_m"].values)
+        for key in ("hosts", "intruders", "slices"):
+            self.assertIsInstance(ds["force_md"].attrs[key], int, key)
+            self.assertIsInstance(run["force_md"].attrs[key], int, key)
+        self.assertIsInstance(ds["force_md"].attrs["gamma"], float)
+        # n_effective where the error is a block error of single samples; absent (not 0) where it means nothing.
+        self.assertGreater(ds["force_md"].attrs["n_effective"], 0)
+        self.assertNotIn("n_effective", ds["force_eos"].attrs)
+        self.assertIsNone(run["force_eos"].n_effective)
+
+    @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
+    def test_units_are_cf_spellings_and_errors_are_linked(self):
+        cf = re.compile(r"^(1|[A-Za-z]+(-?[0-9]+)?( [A-Za-z]+(-?[0-9]+)?)*)$")
+        spellings = {u for u, _ in vibrobed.UNITS.values()}
+        folders = [self.dir, os.path.join(WORK, "ref")] + sorted(
+            os.path.join(COMMITTED, r) for r in os.listdir(COMMITTED) if os.path.isdir(os.path.join(COMMITTED, r)))
+        for folder in folders:
+            # Every unit the program writes is in the table (a new one must be added there).
+            for f in vibrobed.load_run(folder):
+                self.assertIn(f.units, vibrobed.UNITS, f"{folder}: {f.name}")
+                for a in f.axes:
+                    self.assertIn(a[1], vibrobed.UNITS, f"{folder}: {f.name} axis {a[0]}")
+            ds = vibrobed.load_dataset(folder)
+            for name, v in ds.variables.items():
+                self.assertRegex(v.attrs["units"], cf, f"{folder}: {name}")
+                self.assertIn(v.attrs["units"], spellings, f"{folder}: {name}")
+            for name in ds.data_vars:
+                if name.endswith("_error"):
+                    self.assertEqual(ds[name].attrs["standard_error_of"], name[:-len("_error")])
+                    self.assertIn("standard error", ds[name].attrs["long_name"])
+                    self.assertEqual(ds[name].attrs["units"], ds[name[:-len("_error")]].attrs["units"])
+                elif name + "_error" in ds:
+                    self.assertEqual(ds[name].attrs["ancillary_variables"], name + "_error")
+                else:
+                    self.assertNotIn("ancillary_variables", ds[name].attrs)
+        ds = vibrobed.load_dataset(self.dir)
+        self.assertEqual(ds["k0"].attrs["units"], "J m-2")
+        self.assertEqual(ds["p0"].attrs["units"], "N m-1")  # K per area and the EOS pressure: one dimension
+        self.assertEqual(ds["z"].attrs["units"], "m")
+        self.assertEqual(ds["slice"].attrs["units"], "1")
+
+    @unittest.skipUnless(HAS_XARRAY and NETCDF, "needs xarray and a netCDF backend (apt-get install python3-netcdf4)")
+    def test_netcdf_round_trip(self):
+        import xarray as xr
+        for folder in (self.dir, os.path.join(COMMITTED, "two09"), os.path.join(COMMITTED, "many09")):
+            ds = vibrobed.load_dataset(folder)
+            path = os.path.join(WORK, os.path.basename(folder) + ".nc")
+            ds.to_netcdf(path, engine="netcdf4" if NETCDF == "netCDF4" else "scipy")
+            with xr.open_dataset(path) as back:
+                xr.testing.assert_identical(back.load(), ds)
+                for name in ds.variables:
+                    self.assertEqual(back[name].attrs, ds[name].attrs, f"{folder}: {name}")
+                    self.assertEqual(back[name].dims, ds[name].dims, f"{folder}: {name}")
+
+    def test_committed_results_load(self):
+        for r in ("two09", "one09"):
+            run = vibrobed.load_run(os.path.join(COMMITTED, r))
+            self.assertEqual(run[{"two09": "dn2_b3", "one09": "dn1"}[r]].dims, ("slice", "z", "x"))
+            if HAS_XARRAY:
+                ds = vibrobed.load_dataset(os.path.join(COMMITTED, r))
+                self.assertIn("x_rel", ds.dims)
+                self.assertNotIn("x", ds.dims)
+
+    def test_pip_installs_into_a_fresh_venv(self):
+        try:
+            import venv  # noqa: F401
+            import ensurepip  # noqa: F401
+        except ImportError:
+            self.skipTest("python3 -m venv is unavailable (apt-get install python3-venv)")
+        env = os.path.join(WORK, "venv")
+        shutil.rmtree(env, ignore_errors=True)
+        made = subprocess.run(["/usr/bin/python3", "-m", "venv", "--system-site-packages", env],
+                              capture_output=True, text=True)
+        if made.returncode != 0:
+            self.skipTest(f"python3 -m venv is unavailable (apt-get install python3-venv): {made.stderr.strip()}")
+        # A copy of python/: pip builds in the tree it is given, and the source tree stays clean.
+        src = os.path.join(WORK, "pkg")
+        shutil.rmtree(src, ignore_errors=True)
+        shutil.copytree(os.path.join(ROOT, "python"), src, ignore=shutil.ignore_patterns(
+            "__pycache__", "build", "*.egg-info"))
+        py = os.path.join(env, "bin", "python")
+        subprocess.run([py, "-m", "pip", "install", "-q", "--no-build-isolation", "--no-deps", "--no-index", src],
+                       check=True, cwd=WORK)
+        out = subprocess.run([py, "-c", "import vibrobed, sys; print(vibrobed.__file__); "
+                              "print(vibrobed.load_run(sys.argv[1]).names()[0])", self.dir],
+                             check=True, cwd=WORK, capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=""))
+        where, first = out.stdout.split("\n")[:2]
+        self.assertTrue(where.startswith(env), where)
+        self.assertEqual(first, vibrobed.load_run(self.dir).names()[0])
+
+    def test_pyproject_version_is_the_program_version(self):
+        with open(os.path.join(ROOT, "python", "pyproject.toml")) as f:
+            ours = re.search(r'^version = "([^"]+)"', f.read(), re.M).group(1)
+        with open(os.path.join(ROOT, "CMakeLists.txt")) as f:
+            program = re.search(r"project\(vibrobed VERSION ([0-9.]+)", f.read()).group(1)
+        self.assertEqual(ours, program)
+
+    @unittest.skipUnless(importlib.util.find_spec("matplotlib"), "matplotlib is not installed "
+                         "(apt-get install python3-matplotlib)")
+    def test_readme_example_runs(self):
+        # The README's Python block, run as written from the repository root (Agg: no window).
+        with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+            readme = f.read()
+        section = readme[readme.index("## Reading the results in Python"):]
+        code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+        self.assertIn('"docs/results/two09"', code)
+        import matplotlib
+        matplotlib.use("Agg")
+        here, ns = os.getcwd(), {"__name__": "readme"}
+        os.chdir(ROOT)
+        try:
+            exec(compile(code, "README.md", "exec"), ns)
+        finally:
+            os.chdir(here)
+            import matplotlib.pyplot as plt
+            plt.close("all")
+        # The colour scale is the bed's, not the covered pixels' (which are several times larger).
+        k, dn = ns["k"], ns["dn"]
+        self.assertGreater(ns["covered"].sum(), 0)
+        self.assertLess(ns["lim"], 0.5 * np.nanmax(abs(dn.value[k])))
+        self.assertGreaterEqual(ns["lim"], np.nanpercentile(abs(dn.value[k]), 50))
 
     def test_vtk_and_lammps_snapshots_agree(self):
         vtk = vibrobed.read_pvd(os.path.join(self.dir, "export", "vtk", "particles.pvd"))
