@@ -26,32 +26,34 @@ inline std::string format_decimals(double v, int decimals) {
   return s;
 }
 
+// A number for people in the largest unit it reaches: `units` from the largest, each with its size; below
+// the last, the last ("%.0f"), else one decimal.
+struct HumanUnit {
+  double size;
+  const char* name;
+};
+template <std::size_t N>
+std::string human_scaled(double v, const HumanUnit (&units)[N]) {
+  char t[32];
+  for (std::size_t i = 0; i + 1 < N; ++i)
+    if (v >= units[i].size) {
+      std::snprintf(t, sizeof t, "%.1f %s", v / units[i].size, units[i].name);
+      return t;
+    }
+  std::snprintf(t, sizeof t, "%.0f %s", v / units[N - 1].size, units[N - 1].name);
+  return t;
+}
+
 // A duration for people (estimates, reports): "42 s", "1.5 min", "2.3 h", "1.2 d".
 inline std::string human_seconds(double s) {
-  char t[32];
-  if (s >= 86400)
-    std::snprintf(t, sizeof t, "%.1f d", s / 86400);
-  else if (s >= 3600)
-    std::snprintf(t, sizeof t, "%.1f h", s / 3600);
-  else if (s >= 60)
-    std::snprintf(t, sizeof t, "%.1f min", s / 60);
-  else
-    std::snprintf(t, sizeof t, "%.0f s", s);
-  return t;
+  static constexpr HumanUnit kUnits[] = {{86400, "d"}, {3600, "h"}, {60, "min"}, {1, "s"}};
+  return human_scaled(s, kUnits);
 }
 
 // A size for people: "812 kB", "3.4 MB", "13.8 TB".
 inline std::string human_bytes(double b) {
-  char t[32];
-  if (b >= 1e12)
-    std::snprintf(t, sizeof t, "%.1f TB", b / 1e12);
-  else if (b >= 1e9)
-    std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
-  else if (b >= 1e6)
-    std::snprintf(t, sizeof t, "%.1f MB", b / 1e6);
-  else
-    std::snprintf(t, sizeof t, "%.0f kB", b / 1e3);
-  return t;
+  static constexpr HumanUnit kUnits[] = {{1e12, "TB"}, {1e9, "GB"}, {1e6, "MB"}, {1e3, "kB"}};
+  return human_scaled(b, kUnits);
 }
 
 // The shortest text that reads back as the same double (1e+300, not 17 digits of rounding noise).

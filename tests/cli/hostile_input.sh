@@ -4,20 +4,12 @@
 # are recognised.
 set -uo pipefail
 bin=$1; work=$2
-here=$(dirname "$0")
+here=$(cd "$(dirname "$0")" && pwd)
 scene=$here/../data/small.toml
 rm -rf "$work"; mkdir -p "$work"
 cd "$work" || exit 1
-# KEEP_GOING=1 reports every failing probe instead of stopping at the first (to list what old code gets wrong).
-failures=0
-fail() { echo "FAIL: $*" | head -c 600; echo; failures=$((failures + 1)); [ "${KEEP_GOING:-0}" = 1 ] || exit 1; }
-expect_error() {  # expect_error PATTERN ARGS...: exit 2, one error line containing PATTERN, within 60 s
-  local pat=$1; shift
-  out=$(timeout 60 "$bin" "$@" 2>&1); rc=$?
-  [ $rc -eq 2 ] || { fail "'$*' exited $rc, expected 2: $out"; return; }
-  echo "$out" | grep -qF -- "$pat" || { fail "'$*' error lacks '$pat': $out"; return; }
-  [ "$(echo "$out" | grep -c 'error')" -eq 1 ] || fail "'$*' printed more than one error: $out"
-}
+FAIL_CHARS=600
+source "$here/probe_lib.sh"
 
 # Defect 2: one key must not size an allocation beyond memory; refused before the run with the key and the size.
 expect_error "stats.pixel" run --out mem --set stats.enabled=true --set stats.pixel=1e-5 --cycles 1
@@ -92,5 +84,4 @@ echo "$out" | grep -q "no longer running" || fail "the stale lock was not report
 [ ! -e busy/checkpoint/state.ckpt.tmp.4194303 ] || fail "a dead writer's temporary was left behind"
 [ -e "busy/checkpoint/state.ckpt.tmp.$$" ] || fail "a live process's temporary was removed"
 [ ! -s busy/run.lock ] || fail "a finished run left its lock: $(cat busy/run.lock)"
-[ "$failures" -eq 0 ] || { echo "$failures probes failed"; exit 1; }
-echo "ok"
+probes_done

@@ -13,9 +13,8 @@ py=/usr/bin/python3
 [ -f "$shim" ] || { echo "FAIL: the shim $shim is not built: cmake --build build --target kill_at_rename"; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
 cd "$work" || exit 1
-# KEEP_GOING=1 reports every failing probe instead of stopping at the first.
-failures=0
-fail() { echo "FAIL: $*" | head -c 900; echo; failures=$((failures + 1)); [ "${KEEP_GOING:-0}" = 1 ] || exit 1; }
+FAIL_CHARS=900
+source "$here/probe_lib.sh"
 have_numpy=1
 $py -c 'import numpy' 2>/dev/null || { have_numpy=0; echo "note: $py has no numpy: the Python loader's probes are skipped"; }
 
@@ -222,5 +221,4 @@ for w in "is gone" "--reference"; do echo "$out" | grep -qF -- "$w" || fail "ana
 out=$("$bin" analyze out/one --reference out/cache.moved/reference/* 2>&1) || fail "analyze --reference failed: $out"
 [ "$(names out/one)" = "$before" ] || fail "analyze --reference changed the fields"
 
-[ "$failures" -eq 0 ] || { echo "$failures probes failed"; exit 1; }
-echo "ok"
+probes_done

@@ -10,19 +10,11 @@ scene=$here/../data/small.toml
 rm -rf "$work"; mkdir -p "$work"
 cd "$work" || exit 1
 export GALLIUM_DRIVER=llvmpipe
-# KEEP_GOING=1 reports every failing probe instead of stopping at the first (to list what old code gets wrong).
-failures=0
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; }
 trap cleanup EXIT
-fail() { echo "FAIL: $*" | head -c 600; echo; failures=$((failures + 1)); [ "${KEEP_GOING:-0}" = 1 ] || exit 1; }
-expect_error() {  # expect_error PATTERN ARGS...: exit 2, one error line containing PATTERN, within 20 s
-  local pat=$1; shift
-  out=$(timeout -k 5 20 "$bin" "$@" 2>&1 </dev/null); rc=$?
-  [ $rc -eq 2 ] || { fail "'$*' exited $rc, expected 2: $out"; return 1; }
-  echo "$out" | grep -qF -- "$pat" || { fail "'$*' error lacks '$pat': $out"; return 1; }
-  [ "$(echo "$out" | grep -c 'error')" -eq 1 ] || { fail "'$*' printed more than one error: $out"; return 1; }
-}
+FAIL_CHARS=600 EXPECT_SECONDS=20
+source "$here/probe_lib.sh"
 json() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))$2)" "$1"; }
 wait_lock() { for _ in $(seq 200); do [ -s "$1/run.lock" ] && return 0; sleep 0.05; done; return 1; }
 stats=(--set stats.enabled=true)
@@ -159,5 +151,4 @@ entry=$(ls -d refs/.cache/reference/*)
 head -c 100 "$entry/checkpoint/state.ckpt" > x && mv x "$entry/checkpoint/state.ckpt"
 expect_error "delete $entry" run fig.toml --out refs/b --cycles 2 -q
 
-[ "$failures" -eq 0 ] || { echo "$failures probes failed"; exit 1; }
-echo "ok"
+probes_done

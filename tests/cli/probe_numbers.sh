@@ -7,16 +7,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work"; mkdir -p "$work"
 cd "$work" || exit 1
 small=(--set bed.hosts=200 bed.width=0.04 run.settle_seconds=0.05 run.settle_cycles=2)
-# KEEP_GOING=1 reports every failing probe instead of stopping at the first.
-failures=0
-fail() { echo "FAIL: $*" | head -c 800; echo; failures=$((failures + 1)); [ "${KEEP_GOING:-0}" = 1 ] || exit 1; }
-expect_error() {  # expect_error PATTERN ARGS...: exit 2, one error line containing PATTERN, within 60 s
-  local pat=$1; shift
-  out=$(timeout 60 "$bin" "$@" 2>&1); rc=$?
-  [ $rc -eq 2 ] || { fail "'$*' exited $rc, expected 2: $out"; return; }
-  echo "$out" | grep -qF -- "$pat" || { fail "'$*' error lacks '$pat': $out"; return; }
-  [ "$(echo "$out" | grep -c 'error')" -eq 1 ] || fail "'$*' printed more than one error: $out"
-}
+source "$here/probe_lib.sh"
 attr() {  # attr DIR NAME: the attribute NAME of the first field in DIR/fields/index.json
   /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]+"/fields/index.json"))["fields"][0]["attrs"].get(sys.argv[2], "absent"))' "$1" "$2"
 }
@@ -113,5 +104,4 @@ echo "$out" | grep -q "needs first: figure\[0\].with = 'out/not-yet'" || fail "t
 out=$("$bin" run inset.toml -q 2>&1) || fail "the run with a missing 'with' failed: $out"
 [ -s out/inset/figures/force.png ] || fail "the force figure was not drawn without its 'with' run: $out"
 
-[ "$failures" -eq 0 ] || { echo "$failures probes failed"; exit 1; }
-echo "ok"
+probes_done

@@ -68,8 +68,8 @@ Fixture& fx() {
   return f;
 }
 
-// Sends raw bytes and returns the status line (or "" when the server closed without answering).
-std::string raw(const std::string& bytes, bool close_early = false) {
+// A connected socket to the fixture's server (-1 when the connect failed).
+int connect_raw() {
   const int s = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -77,8 +77,15 @@ std::string raw(const std::string& bytes, bool close_early = false) {
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
     ::close(s);
-    return "connect failed";
+    return -1;
   }
+  return s;
+}
+
+// Sends raw bytes and returns the status line (or "" when the server closed without answering).
+std::string raw(const std::string& bytes, bool close_early = false) {
+  const int s = connect_raw();
+  if (s < 0) return "connect failed";
   ::send(s, bytes.data(), bytes.size(), MSG_NOSIGNAL);
   std::string got;
   if (!close_early) {
@@ -315,20 +322,6 @@ TEST(Server, WritesAreCapped) {
 }
 
 namespace {
-
-// A connected socket to the fixture's server (-1 when the connect failed).
-int connect_raw() {
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(fx().port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(s);
-    return -1;
-  }
-  return s;
-}
 
 // What the server sends on s within `seconds` (until it closes, or the time passes); closed tells which.
 std::string read_for(int s, int seconds, bool* closed = nullptr) {
