@@ -19,7 +19,7 @@ vb_test(test_unit unit unit/test_contact.cpp unit/test_scene.cpp unit/test_check
         unit/test_block_error.cpp unit/test_npy.cpp)
 vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp physics/test_static.cpp
         physics/test_balance.cpp)
-vb_test(test_regression regression regression/test_reference_forces.cpp)
+vb_test(test_regression regression regression/test_reference_cases.cpp)
 vb_test(test_determinism determinism regression/test_determinism.cpp)
 vb_test(test_stats unit stats/test_binning.cpp stats/test_accumulators.cpp stats/test_claims.cpp
         stats/test_measures.cpp)

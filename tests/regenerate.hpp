@@ -1,5 +1,5 @@
 #pragma once
-// The one switch for the tests' stored references (golden images, reference forces, the viewer's recorded
+// The one switch for the tests' stored references (golden images, reference cases, the viewer's recorded
 // input): VB_REGENERATE=1 (scripts/regenerate) writes what the code makes now instead of comparing with it.
 // Look at every changed file before committing it: a test can only catch what differs from what was approved.
 #include <cstdlib>
