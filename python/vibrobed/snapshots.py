@@ -96,13 +96,15 @@ def read_pvd(path):
 
 
 def read_lammps_dump(path):
-    """Every frame of a LAMMPS text dump ("ITEM: ATOMS id type x y z vx vy vz radius"): type 1 is a host, 2 an
-    intruder (species = type − 1); y is the height."""
+    """Every frame of a LAMMPS text dump ("ITEM: ATOMS id type x y z vx vy vz fx fy fz radius"): type 1 is a host,
+    2 an intruder (species = type − 1); y is the height. fx, fz: the force each particle felt at that step (N;
+    the dump's fx and fy, None in older dumps); floor_z: the floor's height, the box's y lower bound (m); units:
+    the ITEM: UNITS value ("si"), None without it."""
     frames = []
     with open(path, encoding="ascii") as f:
         lines = iter(f.read().splitlines())
     item = None
-    step = time = None
+    step = time = units = None
     box = []
     n = 0
     for line in lines:
@@ -115,13 +117,18 @@ def read_lammps_dump(path):
                 frames.append(Snapshot(c["x"], c["y"], c.get("vx"), c.get("vy"), c.get("radius"),
                                        c["type"].astype(int) - 1, c["id"].astype(int) if "id" in c else None,
                                        time, step, (box[0], box[1]) if len(box) >= 2 else None))
-                step = time = None
+                frames[-1].fx, frames[-1].fz = c.get("fx"), c.get("fy")
+                frames[-1].floor_z = box[1][0] if len(box) >= 2 else None
+                frames[-1].units = units
+                step = time = units = None
                 box = []
             continue
         if item == "TIMESTEP":
             step = int(line)
         elif item == "TIME":
             time = float(line)
+        elif item == "UNITS":
+            units = line.strip()
         elif item == "NUMBER OF ATOMS":
             n = int(line)
         elif item is not None and item.startswith("BOX BOUNDS"):

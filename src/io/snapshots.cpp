@@ -103,16 +103,17 @@ void write_lammps_frame(std::ostream& out, const ParticleSnapshot& s) {
   const double slab = r_min > 0 ? r_min : 0.5e-3;
   // x periodic; the bed's height is y (fixed boundaries from the floor up to the highest particle's top); z
   // is a thin slab around the disks' plane.
-  out << "ITEM: TIME\n"
+  out << "ITEM: UNITS\nsi\nITEM: TIME\n"
       << num(s.time) << "\nITEM: TIMESTEP\n"
       << s.step << "\nITEM: NUMBER OF ATOMS\n"
       << n << "\nITEM: BOX BOUNDS pp ff pp\n0 " << num(s.width) << '\n'
       << num(s.floor_z) << ' ' << num(top_m) << '\n'
-      << num(-slab) << ' ' << num(slab) << "\nITEM: ATOMS id type x y z vx vy vz radius\n";
+      << num(-slab) << ' ' << num(slab) << "\nITEM: ATOMS id type x y z vx vy vz fx fy fz radius\n";
   for (std::size_t i = 0; i < n; ++i)
     out << i + 1 << ' ' << (s.species.empty() ? 1 : static_cast<int>(s.species[i]) + 1) << ' ' << num(s.x[i])
-        << ' ' << num(s.z[i]) << " 0 " << num(s.vx[i]) << ' ' << num(s.vz[i]) << " 0 " << num(s.radius[i])
-        << '\n';
+        << ' ' << num(s.z[i]) << " 0 " << num(s.vx[i]) << ' ' << num(s.vz[i]) << " 0 "
+        << (s.fx.empty() ? "0" : num(s.fx[i])) << ' ' << (s.fz.empty() ? "0" : num(s.fz[i])) << " 0 "
+        << num(s.radius[i]) << '\n';
 }
 
 std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries) {

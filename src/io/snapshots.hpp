@@ -18,15 +18,21 @@ struct ParticleSnapshot {
   double floor_z = 0;     // m, the floor's height now
   std::span<const double> x, z, vx, vz, radius;
   std::span<const std::uint8_t> species;
+  // N, the force each particle felt at this step (mass × acceleration: contacts, floor and gravity); empty:
+  // written as 0.
+  std::span<const double> fx, fz;
 };
 
 // PolyData with point arrays id (1-based, as in the dump), radius, velocity, species and field data TIME,
 // step and floor_z. binary: the arrays as raw appended little-endian data (exact, compact); else ascii with
 // 17 significant digits.
 void write_vtp(std::ostream& out, const ParticleSnapshot& s, bool binary);
-// One dump frame: ITEM: TIME (the drive's time), ITEM: TIMESTEP (the drive step), the box (x periodic from 0
-// to W; y from the floor up to the highest particle's top; z a thin slab of one host radius each side, the
-// disks' plane), atoms id type x y z vx vy vz radius (z and vz zero).
+// One dump frame as LAMMPS writes it with dump_modify units yes time yes: ITEM: UNITS (si), ITEM: TIME (the
+// drive's time), ITEM: TIMESTEP (the drive step), the box (x periodic from 0 to W; y, the height, from the
+// floor's height at this step up to the highest particle's top; z a thin slab of one host radius each side,
+// the disks' plane), atoms id type x y z vx vy vz fx fy fz radius (the third components zero). LAMMPS's
+// read_dump skips UNITS and TIME before TIMESTEP, OVITO reads TIME and skips UNITS; a floor item of our own
+// would break read_dump, so the floor's height is the box's y lower bound.
 void write_lammps_frame(std::ostream& out, const ParticleSnapshot& s);
 // The .pvd collection: (time, file) per snapshot, times with 17 significant digits.
 std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries);

@@ -1,5 +1,6 @@
 #include "pipeline/execute.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -15,6 +16,7 @@
 #include "io/npy.hpp"
 #include "io/png.hpp"
 #include "io/run_lock.hpp"
+#include "io/vti.hpp"
 #include "pipeline/figures.hpp"
 #include "pipeline/output_sinks.hpp"
 #include "pipeline/trajectory.hpp"
@@ -42,6 +44,19 @@ void update_summary_stats(const std::string& dir, const nlohmann::json& stats) {
 // The fields of a [[export]] format = "npy": exactly those named (all when none are), values and errors, with
 // an index of what was copied.
 void export_fields(const FieldExportJob& e, const std::string& dir, bool quiet) {
+  if (e.spec.format == "vti") {
+    // The maps of DIR/fields as VTK images: those named, else every map.
+    std::size_t files = 0, maps = 0;
+    for (const Field& f : io::read_fields(dir)) {
+      const bool named = std::find(e.spec.fields.begin(), e.spec.fields.end(), f.name) != e.spec.fields.end();
+      if (!(e.spec.fields.empty() ? io::is_vti_map(f) : named)) continue;
+      files += io::write_vti_map(e.dir, f).size();
+      ++maps;
+    }
+    if (!quiet)
+      std::printf("  %s (%zu maps, %zu files: .vti per slice, .pvd per map)\n", e.dir.c_str(), maps, files);
+    return;
+  }
   const std::vector<std::string> files = io::copy_fields(dir, e.dir, e.spec.fields);
   if (!quiet) std::printf("  %s (%zu files: values, errors, index.json)\n", e.dir.c_str(), files.size());
 }

@@ -85,6 +85,8 @@ render::FrameSinkOptions movie_sink_options(const MovieJob& job, const MovieScen
   so.dir = job.dir;
   so.fps = job.spec.fps;
   so.make_movie = job.spec.mp4;
+  so.crf = job.spec.crf;
+  so.keep_frames = job.spec.keep_frames;
   so.style.width = job.width;
   so.style.height = job.height;
   so.style.title = scene.name;
@@ -259,8 +261,24 @@ void SnapshotSink::fire(const Schedule& s) {
   const std::string path = part(i);
   if (io::file_exists(path)) return;
   const dem::Sample smp = s.world().sample();
-  io::ParticleSnapshot snap{smp.drive_step, smp.time, smp.width, smp.floor_z, smp.x,
-                            smp.z,          smp.vx,   smp.vz,    smp.radius,  smp.species};
+  io::ParticleSnapshot snap{smp.drive_step, smp.time, smp.width,  smp.floor_z, smp.x, smp.z,
+                            smp.vx,         smp.vz,   smp.radius, smp.species, {},    {}};
+  std::vector<double> fx, fz;
+  if (job_.spec.format == "lammps") {
+    // The force of this step, m·a, from the World's arrays in storage order, put in the order sample()
+    // exports.
+    const dem::World& w = s.world();
+    const dem::Particles& p = w.particles();
+    fx.resize(p.x.size());
+    fz.resize(p.x.size());
+    for (std::size_t k = 0; k < p.x.size(); ++k) {
+      const auto i = static_cast<std::size_t>(w.id(static_cast<Index>(k)));
+      fx[i] = p.mass[k] * p.ax[k];
+      fz[i] = p.mass[k] * p.az[k];
+    }
+    snap.fx = fx;
+    snap.fz = fz;
+  }
   std::ostringstream text;
   if (job_.spec.format == "vtk")
     io::write_vtp(text, snap, job_.spec.encoding == "binary");

@@ -167,7 +167,7 @@ void refuse_short_disk(const Plan& p, const std::string& dir, int particles) {
   for (const MovieJob& m : p.movies)
     need += static_cast<double>(m.frames - m.frames_on_disk) * m.width * m.height * kPngBytesPerPixel;
   for (const SnapshotJob& j : p.snapshots)
-    if (!j.done) need += static_cast<double>(j.count) * particles * (j.spec.format == "vtk" ? 64 : 100);
+    if (!j.done) need += static_cast<double>(j.count) * particles * (j.spec.format == "vtk" ? 64 : 160);
   std::filesystem::path at = std::filesystem::absolute(dir);
   std::error_code ec;
   while (!at.empty() && !std::filesystem::exists(at, ec) && at != at.parent_path()) at = at.parent_path();
@@ -406,6 +406,12 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     // The first movie's frames go to DIR/frames, the others' to DIR/movie<i>/frames.
     j.dir = i == 0 ? dir : dir + "/movie" + std::to_string(i);
     j.frames_on_disk = frames_on_disk(j.dir, j.frames);
+    // movie.mp4 only ever appears whole (renamed from movie.mp4.part after a successful encode), and frames
+    // are deleted only after it: with keep_frames = false it stands for the frames.
+    j.encoded = m.mp4 && !m.keep_frames && io::file_exists(j.dir + "/movie.mp4");
+    if (!m.keep_frames && !m.mp4)
+      p.unused.push_back(at +
+                         ".keep_frames = false: no movie.mp4 is made (mp4 = false), so the frames are kept");
     if (!m.underlay.empty()) {
       const fields::Need n = fields::need(m.underlay);
       if (!n.map)
@@ -457,11 +463,15 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     }
     p.frames += j.frames;
     p.frame_disk_bytes += static_cast<double>(j.frames) * j.width * j.height * kPngBytesPerPixel;
-    p.renders.push_back(j.dir + "/frames/frame_00000.png … frame_" + [&] {
-      char b[24];  // any 64-bit number
-      std::snprintf(b, sizeof b, "%05lld", static_cast<long long>(j.frames - 1));
-      return std::string(b);
-    }() + ".png" + (m.mp4 ? ", " + j.dir + "/movie.mp4" : ""));
+    p.renders.push_back(j.dir + "/frames/frame_00000.png … frame_" +
+                        [&] {
+                          char b[24];  // any 64-bit number
+                          std::snprintf(b, sizeof b, "%05lld", static_cast<long long>(j.frames - 1));
+                          return std::string(b);
+                        }() +
+                        ".png" +
+                        (m.mp4 ? ", " + j.dir + "/movie.mp4 (crf " + std::to_string(m.crf) + ")" : "") +
+                        (m.mp4 && !m.keep_frames ? "; the frames are deleted once movie.mp4 is made" : ""));
     p.movies.push_back(j);
   }
   for (std::size_t i = 0; i < out.exports.size(); ++i) {
@@ -476,6 +486,22 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
         if (std::find(names.begin(), names.end(), f) == names.end())
           throw Error(at + ".fields: '" + f + "' is not a field this run writes; it writes " +
                       format_list(names, 40));
+      if (e.format == "vti") {
+        // VTK images are of maps [slice, z, x]: those named, else every map the run writes.
+        std::vector<std::string> maps;
+        for (const auto& f : names)
+          if (fields::need(f).map) maps.push_back(f);
+        for (const auto& f : e.fields)
+          if (!fields::need(f).map)
+            throw Error(at + ".fields: '" + f +
+                        "' is not a map [slice, z, x], so it has no VTK image; maps: " +
+                        format_list(maps, 40) + " (export it with format = \"npy\")");
+        const std::vector<std::string>& shown = e.fields.empty() ? maps : e.fields;
+        p.field_exports.push_back({static_cast<int>(i), e, dir + "/export/vti"});
+        p.renders.push_back(dir + "/export/vti/ (<map>_NNN.vti per phase slice and <map>.pvd, of " +
+                            format_list(shown, 40) + ")");
+        continue;
+      }
       p.field_exports.push_back({static_cast<int>(i), e, dir + "/export/npy"});
       p.renders.push_back(dir + "/export/npy/");
       continue;

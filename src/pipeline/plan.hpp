@@ -45,7 +45,9 @@ struct MovieJob {
   UnderlaySource underlay = UnderlaySource::none;
   std::string fields_dir;                       // UnderlaySource::folder
   double frames_wall_s = 0, encode_wall_s = 0;  // estimates: its frames still to make, then movie.mp4
-  bool complete() const { return frames_on_disk >= frames; }
+  // movie.mp4 is there and keep_frames = false: its frames were deleted after it was made.
+  bool encoded = false;
+  bool complete() const { return frames_on_disk >= frames || encoded; }
 };
 
 // One particle-snapshot [[export]] (vtk, lammps): a snapshot every `stride` drive steps over [from, to].

@@ -143,7 +143,12 @@ std::string plan_text(const Plan& p) {
                 : ", " + m.spec.underlay + " underlay of the finished statistics")
         << "\n";
       if (m.encode_wall_s > 0)
-        o << "               then ffmpeg makes movie.mp4 (~" << human_seconds(m.encode_wall_s) << ")\n";
+        o << "               then ffmpeg makes movie.mp4 (crf " << m.spec.crf << ", ~"
+          << human_seconds(m.encode_wall_s) << ")"
+          << (m.spec.keep_frames ? "" : " and the frames are deleted (keep_frames = false)") << "\n";
+      else if (m.spec.mp4 && !m.spec.keep_frames)
+        o << "               ffmpeg is not installed: no movie.mp4, so the frames are kept (keep_frames = "
+             "false)\n";
     }
     for (int i : t.snapshots)
       o << "               + export " << p.snapshots[i].index << ": " << p.snapshots[i].count << " "

@@ -37,6 +37,8 @@ FrameSink::FrameSink(Canvas& canvas, FrameSinkOptions opt) : canvas_(canvas), op
   if (opt_.queue_depth < 1 || opt_.encoders < 1)
     throw Error("frame queue depth and encoder threads must be ≥ 1");
   if (!(opt_.fps > 0)) throw Error("movie frame rate must be positive");
+  if (opt_.crf < 0 || opt_.crf > 51)
+    throw Error("movie crf = " + std::to_string(opt_.crf) + " is outside 0 … 51");
   io::make_dirs(opt_.dir + "/frames");
   for (int i = 0; i < opt_.encoders; ++i) encoders_.emplace_back([this] { encoder_loop(); });
 }
@@ -132,8 +134,8 @@ std::string FrameSink::ffmpeg_line() const {
   char fps[32];
   std::snprintf(fps, sizeof fps, "%g", opt_.fps);
   return std::string("ffmpeg -y -framerate ") + fps + " -i '" + opt_.dir +
-         "/frames/frame_%05d.png' -c:v libx264 -pix_fmt yuv420p -crf 18 -movflags +faststart '" + opt_.dir +
-         "/movie.mp4'";
+         "/frames/frame_%05d.png' -c:v libx264 -pix_fmt yuv420p -crf " + std::to_string(opt_.crf) +
+         " -movflags +faststart '" + opt_.dir + "/movie.mp4'";
 }
 
 std::string FrameSink::finish() {
@@ -150,10 +152,11 @@ std::string FrameSink::finish() {
   const std::string out = opt_.dir + "/movie.mp4", tmp = out + ".part";
   char fps[32];
   std::snprintf(fps, sizeof fps, "%g", opt_.fps);
+  const std::string crf = std::to_string(opt_.crf);
   std::vector<std::string> args = {"ffmpeg",     "-y",      "-loglevel", "error",
                                    "-framerate", fps,       "-i",        opt_.dir + "/frames/frame_%05d.png",
                                    "-c:v",       "libx264", "-pix_fmt",  "yuv420p",
-                                   "-crf",       "18",      "-movflags", "+faststart",
+                                   "-crf",       crf,       "-movflags", "+faststart",
                                    "-f",         "mp4",     tmp};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -168,6 +171,12 @@ std::string FrameSink::finish() {
                 " (is libx264 available?); the frames are kept; try: " + ffmpeg_line());
   }
   std::filesystem::rename(tmp, out);
+  // Only now, with movie.mp4 in place: an interrupted or failed encode above keeps every frame.
+  if (!opt_.keep_frames) {
+    for (std::int64_t i = 0; i < next_; ++i) std::filesystem::remove(frame_path(i));
+    std::error_code ec;
+    std::filesystem::remove(opt_.dir + "/frames", ec);  // only if nothing else is in it
+  }
   return out;
 }
 

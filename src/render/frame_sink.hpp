@@ -27,6 +27,8 @@ struct FrameSinkOptions {
   int encoders = 2;
   double fps = 30;  // playback rate of movie.mp4
   bool make_movie = true;
+  int crf = 23;             // H.264 constant rate factor (0 … 51)
+  bool keep_frames = true;  // false: delete the frames once movie.mp4 is made (never before)
 };
 
 class FrameSink {
@@ -51,13 +53,14 @@ class FrameSink {
   // Waits until every frame pushed so far is on disk.
   void drain();
   // Waits for every frame, then makes the movie (or prints how). Returns the movie's path, or "" if none.
+  // Without keep_frames the frames are deleted after movie.mp4 is renamed into place, and only then.
   std::string finish();
 
   std::int64_t frames() const { return next_; }
   std::int64_t skipped() const { return skipped_; }
   std::int64_t written() const;
   std::string frame_path(std::int64_t i) const;
-  // The ffmpeg command that turns the frames into movie.mp4 (H.264, yuv420p).
+  // The ffmpeg command that turns the frames into movie.mp4 (H.264, yuv420p, -crf of the options).
   std::string ffmpeg_line() const;
 
  private:

@@ -196,6 +196,14 @@ const std::vector<keys::Key<MovieSpec>>& movie_keys() {
       keys::boolean<M>("movie", "mp4", &M::mp4,
                        "also encode movie.mp4 (when ffmpeg is installed; else the command is printed)",
                        false),
+      keys::integer<M>("movie", "crf", &M::crf, 0, 51, "",
+                       "H.264 quality of movie.mp4 (ffmpeg -crf: 0 lossless, 23 ffmpeg's default, 51 worst; "
+                       "lower is larger and sharper)",
+                       false),
+      keys::boolean<M>("movie", "keep_frames", &M::keep_frames,
+                       "keep the PNG frames; false deletes them once movie.mp4 is written (only after a "
+                       "successful encode: an interrupted or failed movie keeps them to resume from)",
+                       false),
   };
   return k;
 }
@@ -204,10 +212,14 @@ const std::vector<keys::Key<ExportSpec>>& export_keys() {
   using E = ExportSpec;
   static const std::vector<keys::Key<E>> k = {
       keys::text<E>(
-          "export", "format", &E::format, {"npy", "vtk", "lammps"}, "",
-          "npy: the fields as NumPy arrays with index.json; vtk: particle snapshots (.vtp each, "
-          "particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z) for "
-          "ParaView; lammps: dump text for OVITO and LAMMPS; in DIR/export/<format>/",
+          "export", "format", &E::format, {"npy", "vti", "vtk", "lammps"}, "",
+          "npy: the fields as NumPy arrays with index.json; vti: each map as VTK image data for ParaView "
+          "(<map>_NNN.vti per phase slice, spacing the pixel size in m, origin the first pixel centre, "
+          "arrays <map> and <map>_error; <map>.pvd with the phase ωt/2π as time); vtk: particle snapshots "
+          "(.vtp each, particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z) "
+          "for ParaView; lammps: dump text for OVITO and LAMMPS (units si; columns id type x y z vx vy vz fx "
+          "fy fz radius: height is y, f the force of that step, m·a; the box's y lower bound is the "
+          "floor's height); in DIR/export/<format>/",
           false),
       keys::number<E>(
           "export", "start", &E::start, 0, 1e5, false, "s",
@@ -221,7 +233,8 @@ const std::vector<keys::Key<ExportSpec>>& export_keys() {
           "vtk, lammps: snapshots per simulated second (a whole number per cycle dividing the steps per "
           "cycle)"),
       key<E>(
-          "export", "fields", "", "field names", "fields to export (empty: every field the run wrote)",
+          "export", "fields", "", "field names",
+          "npy, vti: fields to export (empty: every field the run wrote; vti: every map)",
           [](E& e, const toml::node& n, const std::string& w) {
             e.fields = names(n, w, SIZE_MAX, "must be a list of field names, e.g. [\"dn1\", \"force_md\"]");
           },

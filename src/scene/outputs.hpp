@@ -41,17 +41,20 @@ struct MovieSpec {
   std::optional<double> limit;  // colour limit of the underlay (default: the figures' rule, fixed per movie)
   int layers = 15;              // height shown, host diameters above the floor's lowest position (0: all)
   bool mp4 = true;              // also movie.mp4 when ffmpeg is installed
+  int crf = 23;                 // H.264 constant rate factor of movie.mp4 (0 lossless … 51 worst)
+  bool keep_frames = true;      // false: the frames are deleted once movie.mp4 is made (only then)
 };
 
 // Fields written out for other tools (DIR/export/).
 struct ExportSpec {
-  std::string format = "npy";       // npy: the fields' .npy files; vtk, lammps: particle snapshots
-  std::vector<std::string> fields;  // npy: empty means every field the run wrote
+  std::string format = "npy";       // npy: the fields' .npy files; vti: the maps as VTK images; vtk, lammps:
+                                    // particle snapshots
+  std::vector<std::string> fields;  // npy, vti: empty means every field (vti: every map) the run wrote
   double seconds = 1;               // vtk, lammps: s simulated after settling
   double rate = 30;                 // vtk, lammps: snapshots per simulated second
   double start = 0;                 // vtk, lammps: s after measurement begins (whole cycles)
   std::string encoding = "binary";  // vtk: binary (appended raw data) or ascii
-  bool snapshots() const { return format != "npy"; }
+  bool snapshots() const { return format == "vtk" || format == "lammps"; }
 };
 
 struct Outputs {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "pipeline/output_sinks.hpp"
 #include "pipeline/plan.hpp"
 #include "render/frame_sink.hpp"
 #include "scene/load.hpp"
@@ -365,4 +366,37 @@ TEST(Plan, MeasuredWindowAndMoviesArePriced) {
   EXPECT_DOUBLE_EQ(with.trajectories[0].wall_s - without.trajectories[0].wall_s,
                    expect.frames_s + expect.encode_s);
   EXPECT_DOUBLE_EQ(without.trajectories[0].frames_wall_s, 0);
+}
+
+// issue 28 §5: movie.mp4 at crf 23 by default (crf 18 made the demo 8 Mb/s), and frames deleted after the
+// encode when keep_frames = false — the plan says so, and a movie.mp4 without its frames counts as done.
+TEST(Plan, MovieQualityAndKeepFrames) {
+  const std::string bed = kSmallBed + "[intruders]\ncount = 0\n";
+  EXPECT_NE(error_of("[[movie]]\ncrf = 52\n").find("movie[0].crf"), std::string::npos);
+  EXPECT_NE(error_of("[[movie]]\nkeep_frames = 1\n").find("movie[0].keep_frames"), std::string::npos);
+  const auto def = plan_of(bed + "[[movie]]\nseconds = 0.2\n");
+  ASSERT_EQ(def.movies.size(), 1u);
+  EXPECT_EQ(def.movies[0].spec.crf, 23);
+  EXPECT_TRUE(def.movies[0].spec.keep_frames);
+  EXPECT_TRUE(mentions(def.renders, "movie.mp4 (crf 23)"));
+  EXPECT_FALSE(mentions(def.renders, "deleted"));
+  EXPECT_EQ(pipeline::movie_sink_options(def.movies[0], {}, false).crf, 23);
+
+  const std::string text = bed + "[[movie]]\nseconds = 0.2\ncrf = 30\nkeep_frames = false\n";
+  const auto p = plan_of(text);
+  EXPECT_TRUE(mentions(p.renders, "movie.mp4 (crf 30); the frames are deleted once movie.mp4 is made"));
+  EXPECT_EQ(pipeline::movie_sink_options(p.movies[0], {}, false).crf, 30);
+  EXPECT_FALSE(pipeline::movie_sink_options(p.movies[0], {}, false).keep_frames);
+  EXPECT_FALSE(p.movies[0].complete());
+  // A finished movie whose frames were deleted is not made again; with keep_frames = true it would be.
+  const std::string dir = testing::TempDir() + "/plan_root/run";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/movie.mp4") << "x";
+  EXPECT_TRUE(plan_of(text).movies[0].complete());
+  EXPECT_TRUE(plan_of(text).trajectories[0].movies.empty());
+  EXPECT_FALSE(plan_of(bed + "[[movie]]\nseconds = 0.2\n").movies[0].complete());
+  std::filesystem::remove(dir + "/movie.mp4");
+  // Without movie.mp4 there is nothing to delete the frames after: said, not silently ignored.
+  EXPECT_TRUE(mentions(plan_of(bed + "[[movie]]\nseconds = 0.2\nmp4 = false\nkeep_frames = false\n").unused,
+                       "keep_frames = false: no movie.mp4"));
 }

@@ -3,11 +3,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "pipeline/run.hpp"
 #include "render/frame_sink.hpp"
 
@@ -91,6 +95,47 @@ TEST_F(PlanRun, UnrelatedOutputDoesNotChangeTheFields) {
   EXPECT_TRUE(fs::exists(root() / "export/plan.json"));
 }
 
+// [[export]] format = "vti": every map of the run as a VTK image per phase slice and a .pvd per map; a field
+// that is no map is refused at plan time.
+TEST_F(PlanRun, MapsExportAsVtkImages) {
+  ASSERT_EQ(run_text("vti", kBed + "[stats]\n" + kGrid + "[[export]]\nformat = \"vti\"\n"), 0);
+  const auto index = nlohmann::json::parse(slurp(root() / "vti/fields/index.json"));
+  int maps = 0;
+  std::string non_map;
+  for (const auto& f : index["fields"]) {
+    const auto& axes = f["axes"];
+    if (axes.size() != 3 || axes[0]["name"] != "slice") {
+      non_map = f["name"];
+      EXPECT_FALSE(fs::exists(root() / "vti/export/vti" / (f["name"].get<std::string>() + ".pvd")));
+      continue;
+    }
+    ++maps;
+    const std::string name = f["name"];
+    const std::size_t slices = axes[0]["coords"].size();
+    EXPECT_TRUE(fs::exists(root() / "vti/export/vti" / (name + ".pvd"))) << name;
+    char last[32];
+    std::snprintf(last, sizeof last, "_%03zu.vti", slices - 1);
+    const std::string vti = slurp(root() / "vti/export/vti" / (name + last));
+    EXPECT_NE(vti.find("<VTKFile type=\"ImageData\""), std::string::npos) << name;
+    EXPECT_NE(vti.find("WholeExtent=\"0 " + std::to_string(axes[2]["coords"].size() - 1) + " 0 " +
+                       std::to_string(axes[1]["coords"].size() - 1) + " 0 0\""),
+              std::string::npos)
+        << vti.substr(0, 300);
+    EXPECT_NE(vti.find("Name=\"" + name + "_error\""), std::string::npos);
+  }
+  EXPECT_GE(maps, 2);
+  ASSERT_FALSE(non_map.empty());
+  try {
+    run_text("vti_bad",
+             kBed + "[stats]\n" + kGrid + "[[export]]\nformat = \"vti\"\nfields = [\"" + non_map + "\"]\n");
+    ADD_FAILURE() << "a field that is no map was exported as an image";
+  } catch (const vb::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("export[0].fields: '" + non_map + "' is not a map"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(PlanRun, FinishedRunIsReused) {
   const std::string text = kBed + "[stats]\n" + kGrid + "[[export]]\n";
   ASSERT_EQ(run_text("again", text), 0);
@@ -124,8 +169,50 @@ TEST_F(PlanRun, SnapshotExportsNeedNoStatistics) {
   EXPECT_EQ(frames, 7u);
   // One time origin (the drive's start) for both formats, the drive step and time in the dump.
   // The first snapshot is at the start of measurement, 2 settling cycles (1/15 s) after the drive started.
-  EXPECT_EQ(dump.rfind("ITEM: TIME\n0.066666666666666666\nITEM: TIMESTEP\n27400\n", 0), 0u)
+  EXPECT_EQ(dump.rfind("ITEM: UNITS\nsi\nITEM: TIME\n0.066666666666666666\nITEM: TIMESTEP\n27400\n", 0), 0u)
       << dump.substr(0, 200);
+  // The force each particle felt (m·a), LAMMPS's column names; height is y. A host in free flight (touching
+  // neither another disk, across the periodic seam too, nor the floor, the box's y lower bound) feels its
+  // weight alone: fx exactly 0, and fy/r² one negative number for every such host (m ∝ r²).
+  EXPECT_NE(dump.find("ITEM: ATOMS id type x y z vx vy vz fx fy fz radius\n"), std::string::npos);
+  std::istringstream in(dump);
+  std::string line;
+  std::vector<double> weight_per_r2;
+  int touching = 0;
+  while (std::getline(in, line)) {
+    if (line != "ITEM: NUMBER OF ATOMS") continue;
+    std::size_t n = 0;
+    double x_lo, width, floor_z, top, z_lo, z_hi;
+    in >> n >> std::ws;
+    std::getline(in, line);  // ITEM: BOX BOUNDS
+    in >> x_lo >> width >> floor_z >> top >> z_lo >> z_hi >> std::ws;
+    std::getline(in, line);  // ITEM: ATOMS
+    std::vector<std::array<double, 12>> a(n);
+    for (auto& r : a)
+      for (double& v : r) in >> v;
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(a[i][10], 0);  // fz: the third component
+      bool free = a[i][3] - a[i][11] > floor_z;
+      for (std::size_t j = 0; j < n && free; ++j) {
+        if (j == i) continue;
+        double dx = std::fabs(a[i][2] - a[j][2]);
+        dx = std::min(dx, width - dx);
+        free = std::hypot(dx, a[i][3] - a[j][3]) > a[i][11] + a[j][11];
+      }
+      if (!free) {
+        ++touching;
+      } else if (a[i][1] == 1) {  // a host (an intruder may be of another density)
+        EXPECT_EQ(a[i][8], 0) << "a disk in free flight felt a horizontal force";
+        weight_per_r2.push_back(a[i][9] / (a[i][11] * a[i][11]));
+      }
+    }
+  }
+  EXPECT_GT(touching, 0);
+  ASSERT_FALSE(weight_per_r2.empty()) << "no host in free flight in 7 snapshots";
+  for (double w : weight_per_r2) {
+    EXPECT_LT(w, 0);
+    EXPECT_NEAR(w, weight_per_r2[0], 1e-9 * std::fabs(weight_per_r2[0]));
+  }
   EXPECT_NE(pvd.find("timestep=\"0.066666666666666666\" file=\"particles_00000.vtp\""), std::string::npos)
       << pvd;
   EXPECT_NE(vtp0.find("Name=\"id\""), std::string::npos);

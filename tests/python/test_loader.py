@@ -155,6 +155,12 @@ class Loader(unittest.TestCase):
             self.assertEqual(a.step, b.step)
             np.testing.assert_array_equal(a.ids, b.ids)
             self.assertAlmostEqual(a.floor_z, b.box[1][0], places=15)
+            self.assertEqual(a.floor_z, b.floor_z)
+            self.assertEqual(b.units, "si")
+            # The force of that step, m·a: every particle feels something (at least its weight), finite.
+            self.assertEqual(len(b.fx), len(b))
+            self.assertTrue(np.all(np.isfinite(b.fx)) and np.all(np.isfinite(b.fz)))
+            self.assertTrue(np.all((b.fx != 0) | (b.fz != 0)))
             self.assertEqual(len(a), self.summary["particles"])
             self.assertEqual(int(np.sum(a.species == 1)), 1)
             np.testing.assert_array_equal(a.species, b.species)

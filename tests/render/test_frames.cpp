@@ -75,6 +75,40 @@ TEST(FrameSink, RefusesOddSizesAndPrintsTheFfmpegCommand) {
   EXPECT_NE(cmd.find("frame_%05d.png"), std::string::npos) << cmd;
   EXPECT_NE(cmd.find("-c:v libx264 -pix_fmt yuv420p"), std::string::npos) << cmd;
   EXPECT_NE(cmd.find(o.dir + "/movie.mp4"), std::string::npos) << cmd;
+  // crf 23 by default (ffmpeg's own; 18 made the demo 8 Mb/s), the option otherwise.
+  EXPECT_NE(cmd.find(" -crf 23 "), std::string::npos) << cmd;
+  o.crf = 30;
+  EXPECT_NE(FrameSink(canvas(), o).ffmpeg_line().find(" -crf 30 "), std::string::npos);
+  o.crf = 52;
+  EXPECT_THROW(FrameSink(canvas(), o), vb::Error);
+}
+
+// keep_frames = false deletes the frames once movie.mp4 is in place, and only then: a sink closed before
+// finish() (an interrupted run) keeps them, and a resumed sink skips them and makes the movie.
+TEST(FrameSink, DeletesFramesOnlyAfterTheMovieIsMade) {
+  const SyntheticBed bed = synthetic_bed();
+  FrameSinkOptions o;
+  o.dir = fresh_dir("keep_frames");
+  o.style.width = 160;
+  o.style.height = 90;
+  o.keep_frames = false;
+  {
+    FrameSink sink(canvas(), o);
+    for (int i = 0; i < 3; ++i) sink.push(bed.view(i / 600.0, i / 20.0));
+    sink.drain();
+  }  // interrupted: no finish()
+  for (int i = 0; i < 3; ++i)
+    EXPECT_TRUE(std::filesystem::exists(o.dir + "/frames/frame_0000" + std::to_string(i) + ".png"));
+  if (find_on_path("ffmpeg").empty())
+    GTEST_SKIP() << "ffmpeg is not installed: the deletion after an encode is not tried";
+  FrameSink sink(canvas(), o);
+  for (int i = 0; i < 6; ++i) sink.push(bed.view(i / 600.0, i / 20.0));
+  const std::string movie = sink.finish();
+  EXPECT_EQ(sink.skipped(), 3);
+  ASSERT_EQ(movie, o.dir + "/movie.mp4");
+  EXPECT_GT(std::filesystem::file_size(movie), 0u);
+  EXPECT_FALSE(std::filesystem::exists(o.dir + "/frames")) << "the frames were kept";
+  EXPECT_FALSE(std::filesystem::exists(o.dir + "/movie.mp4.part"));
 }
 
 TEST(FrameSink, EncoderErrorsReachTheCaller) {
