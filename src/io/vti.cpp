@@ -62,7 +62,7 @@ double spacing(const Axis& a, const std::string& field) {
 }
 
 std::string slice_file(const Field& f, std::size_t k) {
-  char b[24];
+  char b[32];  // any 64-bit number
   std::snprintf(b, sizeof b, "_%03zu.vti", k);
   return f.name + b;
 }

@@ -94,8 +94,12 @@ render::FrameSinkOptions movie_sink_options(const MovieJob& job, const MovieScen
   so.style.colour_by_scalar = job.spec.speed;
   so.style.z_lo = -scene.amplitude - 2e-3;
   if (job.spec.layers > 0) so.style.z_hi = -scene.amplitude + job.spec.layers * scene.host_diameter;
-  // With a map under them, hosts are outlines over a light fill so that the map reads through the bed.
-  if (underlay) so.style.host_alpha = 0.15f;
+  so.style.layout = job.spec.layout == "map"            ? render::MovieLayout::map
+                    : job.spec.layout == "side_by_side" ? render::MovieLayout::side_by_side
+                                                        : render::MovieLayout::particles;
+  // With a map under them, hosts are outlines over a light fill so that the map reads through the bed (not
+  // beside it: side by side, the disks have a panel of their own).
+  if (underlay && so.style.layout == render::MovieLayout::particles) so.style.host_alpha = 0.15f;
   // A scale bar of 1, 2 or 5 × 10^k m no longer than an eighth of the frame.
   const double view_h = std::isfinite(so.style.z_hi) ? so.style.z_hi - so.style.z_lo : 0;
   const double ppm = view_h > 0 ? job.height * 0.92 / view_h : job.width / scene.width;

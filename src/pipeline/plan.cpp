@@ -165,7 +165,8 @@ std::int64_t frames_on_disk(const std::string& dir, std::int64_t frames) {
 void refuse_short_disk(const Plan& p, const std::string& dir, int particles) {
   double need = 0;
   for (const MovieJob& m : p.movies)
-    need += static_cast<double>(m.frames - m.frames_on_disk) * m.width * m.height * kPngBytesPerPixel;
+    if (!m.complete())
+      need += static_cast<double>(m.frames - m.frames_on_disk) * m.width * m.height * kPngBytesPerPixel;
   for (const SnapshotJob& j : p.snapshots)
     if (!j.done) need += static_cast<double>(j.count) * particles * (j.spec.format == "vtk" ? 64 : 160);
   std::filesystem::path at = std::filesystem::absolute(dir);
@@ -397,6 +398,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     } catch (const Error& e) {
       throw Error(at + ".size: " + e.what());
     }
+    // Checked at load too; again here for flags set after it (`vibrobed movie`).
+    if (const std::string why = scene::movie_layout_problem(m, i); !why.empty()) throw Error(why);
     j.stride = sample_stride(m.rate, s.frequency, spc, at + ".rate");
     j.from = ms + std::llround(m.start * s.frequency) * spc;
     j.frames = std::llround(m.seconds * s.frequency) * spc / j.stride;
@@ -462,7 +465,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
                     " s): shorten it, move movie.start, or use underlay_statistics = 'final'");
     }
     p.frames += j.frames;
-    p.frame_disk_bytes += static_cast<double>(j.frames) * j.width * j.height * kPngBytesPerPixel;
+    if (!j.encoded)  // its frames were deleted after movie.mp4 was made
+      p.frame_disk_bytes += static_cast<double>(j.frames) * j.width * j.height * kPngBytesPerPixel;
     p.renders.push_back(j.dir + "/frames/frame_00000.png … frame_" +
                         [&] {
                           char b[24];  // any 64-bit number

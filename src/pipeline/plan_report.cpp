@@ -135,6 +135,9 @@ std::string plan_text(const Plan& p) {
       o << "               + movie " << m.index << ": " << m.frames - m.frames_on_disk << " frames to render"
         << (m.frames_on_disk ? " (" + std::to_string(m.frames_on_disk) + " already there)" : "")
         << (m.frames_wall_s > 0 ? " (~" + human_seconds(m.frames_wall_s) + ")" : "")
+        << (m.spec.layout == "map"            ? ", the map alone"
+            : m.spec.layout == "side_by_side" ? ", map | particles side by side"
+                                              : "")
         << (m.spec.underlay.empty() ? ""
             : m.underlay == UnderlaySource::running_stats
                 ? ", " + m.spec.underlay + " underlay as the statistics accumulate"

@@ -58,19 +58,26 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
   if (!(p.width > 0)) throw Error("movie frame: the particle view has no box width");
   const float font = std::max(11.0f, std::round(s.height / 40.0f));  // px; readable on small frames too
   const float header = std::round(3.2f * font);
+  const bool map_only = s.layout == MovieLayout::map, side = s.layout == MovieLayout::side_by_side;
+  // Side by side: two panels of half the width, the map's on the left, the same view of the bed in each.
+  const float panel_w = side ? std::floor(0.5f * s.width) : static_cast<float>(s.width);
   // px per m: the framed height down the frame (its width following around camera_x; a box narrower than that
-  // is shown once, centred, with blank margins), or the whole box width across it.
+  // is shown once, centred, with blank margins), or the whole box width across a panel.
   const bool framed = std::isfinite(s.z_hi) && s.z_hi > s.z_lo;
   const float ppm = framed ? (s.height - header) / static_cast<float>(s.z_hi - s.z_lo)
-                           : s.width / static_cast<float>(p.width);
-  const double shown_w = std::min(static_cast<double>(s.width / ppm), framed ? p.width : 1e300);
-  const float px_w = framed ? static_cast<float>(shown_w) * ppm : static_cast<float>(s.width);
+                           : panel_w / static_cast<float>(p.width);
+  const double shown_w = std::min(static_cast<double>(panel_w / ppm), framed ? p.width : 1e300);
+  const float px_w = framed ? static_cast<float>(shown_w) * ppm : panel_w;
   const double x0 = framed ? (std::isfinite(camera_x) ? camera_x : 0.5 * p.width) - 0.5 * shown_w : 0.0;
-  const View v{{std::round(0.5f * (s.width - px_w)), header, px_w, s.height - header},
-               x0,
-               framed ? x0 + shown_w : p.width,
-               s.z_lo,
-               s.z_lo + (s.height - header) / ppm};
+  auto panel = [&](float left) {
+    return View{{left + std::round(0.5f * (panel_w - px_w)), header, px_w, s.height - header},
+                x0,
+                framed ? x0 + shown_w : p.width,
+                s.z_lo,
+                s.z_lo + (s.height - header) / ppm};
+  };
+  const View v = panel(side ? panel_w : 0.0f);  // the particles' panel (or the map's alone)
+  const View vm = side ? panel(0.0f) : v;       // the map's panel
   // The header keeps the clear colour: the GL layers are clipped to the bed below it, and the colorbar's ramp
   // is drawn there through GL, so the header cannot be an overlay rectangle painted afterwards.
   c.begin(s.width, s.height, kBackground);
@@ -94,18 +101,18 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
     }
     st.periodic_x = std::fabs((g.x1 - g.x0) - p.width) < 1e-6 * p.width;
     st.over = kBackground;
-    c.draw_field(v, g, st);
+    c.draw_field(vm, g, st);
   }
 
   // Disks, with copies across the periodic seam for those that straddle it (framed: each disk's image nearest
-  // the view, and its neighbours where they reach into it).
+  // the view, and its neighbours where they reach into it). None on a map-only frame.
   std::vector<Disk> disks;
-  disks.reserve(p.x.size() + 64);
+  disks.reserve(map_only ? 0 : p.x.size() + 64);
   const Colormap& cm = colormap(s.scalar_map);
-  const bool by_scalar = s.colour_by_scalar && p.scalar.size() == p.x.size();
+  const bool by_scalar = !map_only && s.colour_by_scalar && p.scalar.size() == p.x.size();
   const double span = s.scalar_limits.hi - s.scalar_limits.lo;
   const bool see_through = s.host_alpha < 1;
-  for (std::size_t i = 0; i < p.x.size(); ++i) {
+  for (std::size_t i = 0; i < (map_only ? 0 : p.x.size()); ++i) {
     const std::uint8_t sp = p.species.empty() ? 0 : p.species[i];
     Rgba col = by_scalar && sp == 0 ? cm.at((p.scalar[i] - s.scalar_limits.lo) / span) : species_colour(sp);
     if (see_through && sp == 0) col = col.with_alpha(s.host_alpha);
@@ -128,15 +135,16 @@ io::Image render_movie_frame(Canvas& c, const ParticleView& p, const MovieStyle&
     ds.edge_px = std::max(1.0f, std::min(2.0f, ppm * 1.5e-4f));
     ds.edge = Rgba::hex(0x1a1a1a, 0.7f);
   }
-  c.draw_disks(v, disks, ds);
+  if (!disks.empty()) c.draw_disks(v, disks, ds);
   if (u && u->field && std::isfinite(u->shock_z))
-    shock_line(o, v, u->shock_z, std::min(1.8f * font, 0.25f * v.px.h), kInk);
+    shock_line(o, vm, u->shock_z, std::min(1.8f * font, 0.25f * vm.px.h), kInk);
 
   // The floor, then the header's contents.
   const float fy = v.to_px_y(p.floor_z);
   if (fy < s.height) o.rect_filled({0, fy, static_cast<float>(s.width), s.height - fy}, Rgba::hex(0x5a5a5a));
   o.line({0, fy}, {static_cast<float>(s.width), fy}, kInk, 2);
   o.line({0, header - 0.5f}, {static_cast<float>(s.width), header - 0.5f}, Rgba::hex(0xb0b0b0), 1);
+  if (side) o.line({panel_w, header}, {panel_w, static_cast<float>(s.height)}, kInk, 2);
   const float mid = 0.5f * header;
   char buf[160];
   std::snprintf(buf, sizeof buf, "t = %.4f s", p.time);

@@ -13,6 +13,10 @@
 
 namespace vb::render {
 
+// What a frame shows: the particles (over the underlay, when there is one), the underlay map alone, or the
+// map on the left and the particles on the right, each in half the frame's width.
+enum class MovieLayout { particles, map, side_by_side };
+
 struct MovieStyle {
   int width = 1280, height = 720;  // px, even (H.264 in yuv420p needs even sizes)
   double z_lo = -4e-3;             // m at the bottom of the view
@@ -28,6 +32,7 @@ struct MovieStyle {
   bool dial = true;           // phase dial; false: a phase bar
   double scale_bar_m = 0.01;  // m
   std::string title;          // e.g. the scene name
+  MovieLayout layout = MovieLayout::particles;
 };
 
 // A map [slice, z, x] drawn under the disks at the frame's phase slice, with limits fixed for the movie.

@@ -200,6 +200,12 @@ const std::vector<keys::Key<MovieSpec>>& movie_keys() {
                        "H.264 quality of movie.mp4 (ffmpeg -crf: 0 lossless, 23 ffmpeg's default, 51 worst; "
                        "lower is larger and sharper)",
                        false),
+      keys::text<M>(
+          "movie", "layout", &M::layout, {"particles", "map", "side_by_side"}, "",
+          "particles: the disks (over the underlay, when there is one); map: the underlay map alone, "
+          "with its colour bar; side_by_side: the map on the left, the disks on the right, each half "
+          "the frame's width (map and side_by_side need an underlay)",
+          false),
       keys::boolean<M>("movie", "keep_frames", &M::keep_frames,
                        "keep the PNG frames; false deletes them once movie.mp4 is written (only after a "
                        "successful encode: an interrupted or failed movie keeps them to resume from)",
@@ -288,6 +294,9 @@ void read_output_section(Outputs& o, const std::string& section, const toml::nod
     o.figures = read_list(section, figure_keys(), n, source);
   } else if (section == "movie") {
     o.movies = read_list(section, movie_keys(), n, source);
+    for (std::size_t i = 0; i < o.movies.size(); ++i)
+      if (const std::string why = movie_layout_problem(o.movies[i], i); !why.empty())
+        throw Error(source + ": " + why);
   } else if (section == "export") {
     o.exports = read_list(section, export_keys(), n, source);
   } else {
@@ -317,6 +326,13 @@ void apply_movie_flag(MovieSpec& m, const std::string& flag, const std::string& 
 void apply_figure_flag(FigureSpec& f, const std::string& flag, const std::string& key,
                        const std::string& value) {
   apply_output_flag(f, figure_keys(), "figure", flag, key, value);
+}
+
+std::string movie_layout_problem(const MovieSpec& m, std::size_t index) {
+  if (m.layout == "particles" || !m.underlay.empty()) return "";
+  const std::string at = "movie[" + std::to_string(index) + "]";
+  return at + ".layout = '" + m.layout + "' shows the underlay map, but " + at +
+         ".underlay is not set: name a map, e.g. underlay = \"dn1\" (or n0), or use layout = \"particles\"";
 }
 
 std::vector<OutputKeyDoc> output_key_docs() {

@@ -43,6 +43,7 @@ struct MovieSpec {
   bool mp4 = true;              // also movie.mp4 when ffmpeg is installed
   int crf = 23;                 // H.264 constant rate factor of movie.mp4 (0 lossless … 51 worst)
   bool keep_frames = true;      // false: the frames are deleted once movie.mp4 is made (only then)
+  std::string layout = "particles";  // particles, map (the underlay alone), side_by_side (map | particles)
 };
 
 // Fields written out for other tools (DIR/export/).
@@ -72,6 +73,10 @@ struct OutputKeyDoc {
 std::vector<OutputKeyDoc> output_key_docs();
 // The markdown of the output sections for docs/scenes.md.
 std::string output_keys_markdown();
+
+// Why movie `index` cannot be made as laid out (layout map or side_by_side without an underlay), naming
+// the keys and the fix; "" when it can.
+std::string movie_layout_problem(const MovieSpec& m, std::size_t index);
 
 // A command-line flag that stands for a [[movie]] key (`movie --start 2` is movie.start = 2): the value text
 // is read and checked by the key's own reader, and errors name the flag ("--start -5 (movie.start) …").

@@ -400,3 +400,25 @@ TEST(Plan, MovieQualityAndKeepFrames) {
   EXPECT_TRUE(mentions(plan_of(bed + "[[movie]]\nseconds = 0.2\nmp4 = false\nkeep_frames = false\n").unused,
                        "keep_frames = false: no movie.mp4"));
 }
+
+// movie.layout = map or side_by_side draws the underlay: without one it is refused when the scene is loaded,
+// naming both keys; with one it reaches the frame sink.
+TEST(Plan, MapLayoutsNeedAnUnderlay) {
+  for (const char* layout : {"map", "side_by_side"}) {
+    const std::string e = error_of(std::string("[[movie]]\nlayout = \"") + layout + "\"\n");
+    EXPECT_NE(e.find(std::string("movie[0].layout = '") + layout + "'"), std::string::npos) << e;
+    EXPECT_NE(e.find("movie[0].underlay is not set"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of("[[movie]]\nlayout = \"maps\"\n").find("movie[0].layout"), std::string::npos);
+  const auto p =
+      plan_of(kSmallBed + "[intruders]\ncount = 1\n[[movie]]\nseconds = 0.2\nunderlay = \"dn1\"\n" +
+              "layout = \"side_by_side\"\n");
+  ASSERT_EQ(p.movies.size(), 1u);
+  const render::FrameSinkOptions so = pipeline::movie_sink_options(p.movies[0], {}, true);
+  EXPECT_EQ(so.style.layout, render::MovieLayout::side_by_side);
+  EXPECT_EQ(so.style.host_alpha, 1) << "beside the map the hosts need not be see-through";
+  EXPECT_EQ(
+      pipeline::movie_sink_options(plan_of(kSmallBed + "[[movie]]\n").movies[0], {}, false).style.layout,
+      render::MovieLayout::particles);
+  EXPECT_TRUE(mentions({pipeline::plan_text(p)}, "map | particles side by side"));
+}

@@ -1,11 +1,14 @@
 // The movie frame sink: numbering from 0, even sizes, atomic files, resume skips existing frames, the encoder
-// thread's output equals a direct render, and the ffmpeg fallback command.
+// thread's output equals a direct render, the ffmpeg fallback command and its crf, frames deleted only after
+// a made movie (keep_frames = false); the map-only and side-by-side frame layouts.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "core/error.hpp"
 #include "golden.hpp"
+#include "render/field_set.hpp"
 #include "render/frame_sink.hpp"
 #include "synthetic/synthetic.hpp"
 
@@ -131,4 +134,67 @@ TEST(FrameSink, EncoderErrorsReachTheCaller) {
   } catch (const vb::Error& e) {
     EXPECT_NE(std::string(e.what()).find("cannot write"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+// Pixels of the frame's rectangle [x0, x1) × [y0, y1) that have exactly colour `hex` (opaque).
+int pixels_of(const vb::io::Image& img, std::uint32_t hex, int x0, int x1, int y0, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      n += p[0] == (hex >> 16) && p[1] == ((hex >> 8) & 0xff) && p[2] == (hex & 0xff);
+    }
+  return n;
+}
+
+}  // namespace
+
+// movie.layout: map is the underlay alone (no disk anywhere, the map's colours in the bed), side_by_side the
+// map on the left exactly as a map-only frame of half the width draws it, and the disks on the right.
+TEST(MovieFrame, MapAloneAndSideBySide) {
+  const SyntheticBed bed = synthetic_bed();
+  const FieldSet fs(synthetic_fields(0.9), "synthetic");
+  Underlay u = synthetic_underlay(fs);
+  MovieStyle s;
+  s.width = 512;
+  s.height = 288;
+  s.z_lo = -3e-3;
+  s.z_hi = 0.029;
+  s.title = "layout";
+  const double camera = bed.x[0] + 0.5 * (bed.x[1] - bed.x[0]);
+  const auto view = bed.view(7 / 600.0, 7 / 20.0);
+  const std::uint32_t intruder = 0xd9622b, host = 0x5b84b1;  // movie_frame.cpp's species colours
+  const int header = 36;  // 3.2 × the font of a 288 px frame (11 px), rounded; the bed lies below it
+
+  const vb::io::Image particles = render_movie_frame(canvas(), view, s, &u, camera);
+  EXPECT_GT(pixels_of(particles, intruder, 0, 512, header, 288), 500);
+  EXPECT_GT(pixels_of(particles, host, 0, 512, header, 288), 500);
+
+  s.layout = MovieLayout::map;
+  const vb::io::Image map = render_movie_frame(canvas(), view, s, &u, camera);
+  EXPECT_EQ(map.width, 512);
+  EXPECT_EQ(map.height, 288);
+  EXPECT_EQ(pixels_of(map, intruder, 0, 512, header, 288), 0) << "a map-only frame drew the intruders";
+  EXPECT_EQ(pixels_of(map, host, 0, 512, header, 288), 0) << "a map-only frame drew the hosts";
+  EXPECT_LT(pixels_of(map, 0xffffff, 0, 512, header, 288), 512 * (288 - header) / 2) << "no map drawn";
+
+  s.layout = MovieLayout::side_by_side;
+  const vb::io::Image side = render_movie_frame(canvas(), view, s, &u, camera);
+  EXPECT_EQ(side.width, 512);
+  EXPECT_EQ(side.height, 288);
+  EXPECT_EQ(pixels_of(side, intruder, 0, 255, header, 288), 0) << "disks in the map's panel";
+  EXPECT_GT(pixels_of(side, intruder, 257, 512, header, 288), 500) << "no intruders in the particles' panel";
+  EXPECT_GT(pixels_of(side, host, 257, 512, header, 288), 500) << "hosts are opaque beside the map";
+  // The map's panel is the map-only frame of half the width, up to the divider (and a grey level at the end
+  // of the floor's anti-aliased line, which stops at 256 px in the narrower frame).
+  s.layout = MovieLayout::map;
+  s.width = 256;
+  const vb::io::Image half = render_movie_frame(canvas(), view, s, &u, camera);
+  int differ = 0;
+  for (int y = header + 1; y < 288; ++y)
+    for (int x = 0; x < 254; ++x)
+      for (int c = 0; c < 3; ++c) differ += std::abs(side.at(x, y)[c] - half.at(x, y)[c]) > 2;
+  EXPECT_EQ(differ, 0);
 }
