@@ -8,6 +8,7 @@
 #include "core/format.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/statistics_curve.hpp"
+#include "render/frame_sink.hpp"
 
 namespace vb::pipeline {
 namespace {
@@ -145,9 +146,11 @@ std::string plan_text(const Plan& p) {
                 ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
                 : ", " + m.spec.underlay + " underlay of the finished statistics")
         << "\n";
-      if (m.encode_wall_s > 0)
-        o << "               then ffmpeg makes movie.mp4 (crf " << m.spec.crf << ", ~"
-          << human_seconds(m.encode_wall_s) << ")"
+      // The estimate is 0 with nothing left to render too (frames all on disk): ask for ffmpeg itself then.
+      const bool ffmpeg = m.encode_wall_s > 0 || !render::find_on_path("ffmpeg").empty();
+      if (m.spec.mp4 && ffmpeg)
+        o << "               then ffmpeg makes movie.mp4 (crf " << m.spec.crf
+          << (m.encode_wall_s > 0 ? ", ~" + human_seconds(m.encode_wall_s) : std::string()) << ")"
           << (m.spec.keep_frames ? "" : " and the frames are deleted (keep_frames = false)") << "\n";
       else if (m.spec.mp4 && !m.spec.keep_frames)
         o << "               ffmpeg is not installed: no movie.mp4, so the frames are kept (keep_frames = "
