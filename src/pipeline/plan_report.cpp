@@ -8,6 +8,7 @@
 #include "core/format.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/statistics_curve.hpp"
+#include "render/frame_sink.hpp"
 
 namespace vb::pipeline {
 namespace {
@@ -135,6 +136,9 @@ std::string plan_text(const Plan& p) {
       o << "               + movie " << m.index << ": " << m.frames - m.frames_on_disk << " frames to render"
         << (m.frames_on_disk ? " (" + std::to_string(m.frames_on_disk) + " already there)" : "")
         << (m.frames_wall_s > 0 ? " (~" + human_seconds(m.frames_wall_s) + ")" : "")
+        << (m.spec.layout == "map"            ? ", the map alone"
+            : m.spec.layout == "side_by_side" ? ", map | particles side by side"
+                                              : "")
         << (m.spec.underlay.empty() ? ""
             : m.underlay == UnderlaySource::running_stats
                 ? ", " + m.spec.underlay + " underlay as the statistics accumulate"
@@ -142,8 +146,15 @@ std::string plan_text(const Plan& p) {
                 ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
                 : ", " + m.spec.underlay + " underlay of the finished statistics")
         << "\n";
-      if (m.encode_wall_s > 0)
-        o << "               then ffmpeg makes movie.mp4 (~" << human_seconds(m.encode_wall_s) << ")\n";
+      // The estimate is 0 with nothing left to render too (frames all on disk): ask for ffmpeg itself then.
+      const bool ffmpeg = m.encode_wall_s > 0 || !render::find_on_path("ffmpeg").empty();
+      if (m.spec.mp4 && ffmpeg)
+        o << "               then ffmpeg makes movie.mp4 (crf " << m.spec.crf
+          << (m.encode_wall_s > 0 ? ", ~" + human_seconds(m.encode_wall_s) : std::string()) << ")"
+          << (m.spec.keep_frames ? "" : " and the frames are deleted (keep_frames = false)") << "\n";
+      else if (m.spec.mp4 && !m.spec.keep_frames)
+        o << "               ffmpeg is not installed: no movie.mp4, so the frames are kept (keep_frames = "
+             "false)\n";
     }
     for (int i : t.snapshots)
       o << "               + export " << p.snapshots[i].index << ": " << p.snapshots[i].count << " "

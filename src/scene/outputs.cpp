@@ -196,6 +196,20 @@ const std::vector<keys::Key<MovieSpec>>& movie_keys() {
       keys::boolean<M>("movie", "mp4", &M::mp4,
                        "also encode movie.mp4 (when ffmpeg is installed; else the command is printed)",
                        false),
+      keys::integer<M>("movie", "crf", &M::crf, 0, 51, "",
+                       "H.264 quality of movie.mp4 (ffmpeg -crf: 0 lossless, 23 ffmpeg's default, 51 worst; "
+                       "lower is larger and sharper)",
+                       false),
+      keys::text<M>(
+          "movie", "layout", &M::layout, {"particles", "map", "side_by_side"}, "",
+          "particles: the disks (over the underlay, when there is one); map: the underlay map alone, "
+          "with its colour bar; side_by_side: the map on the left, the disks on the right, each half "
+          "the frame's width (map and side_by_side need an underlay)",
+          false),
+      keys::boolean<M>("movie", "keep_frames", &M::keep_frames,
+                       "keep the PNG frames; false deletes them once movie.mp4 is written (only after a "
+                       "successful encode: an interrupted or failed movie keeps them to resume from)",
+                       false),
   };
   return k;
 }
@@ -204,10 +218,14 @@ const std::vector<keys::Key<ExportSpec>>& export_keys() {
   using E = ExportSpec;
   static const std::vector<keys::Key<E>> k = {
       keys::text<E>(
-          "export", "format", &E::format, {"npy", "vtk", "lammps"}, "",
-          "npy: the fields as NumPy arrays with index.json; vtk: particle snapshots (.vtp each, "
-          "particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z) for "
-          "ParaView; lammps: dump text for OVITO and LAMMPS; in DIR/export/<format>/",
+          "export", "format", &E::format, {"npy", "vti", "vtk", "lammps"}, "",
+          "npy: the fields as NumPy arrays with index.json; vti: each map as VTK image data for ParaView "
+          "(<map>_NNN.vti per phase slice, spacing the pixel size in m, origin the first pixel centre, "
+          "arrays <map> and <map>_error; <map>.pvd with the phase ωt/2π as time); vtk: particle snapshots "
+          "(.vtp each, particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z) "
+          "for ParaView; lammps: dump text for OVITO and LAMMPS (units si; columns id type x y z vx vy vz fx "
+          "fy fz radius: height is y, f the force of that step, m·a; the box's y lower bound is the "
+          "floor's height); in DIR/export/<format>/",
           false),
       keys::number<E>(
           "export", "start", &E::start, 0, 1e5, false, "s",
@@ -221,7 +239,8 @@ const std::vector<keys::Key<ExportSpec>>& export_keys() {
           "vtk, lammps: snapshots per simulated second (a whole number per cycle dividing the steps per "
           "cycle)"),
       key<E>(
-          "export", "fields", "", "field names", "fields to export (empty: every field the run wrote)",
+          "export", "fields", "", "field names",
+          "npy, vti: fields to export (empty: every field the run wrote; vti: every map)",
           [](E& e, const toml::node& n, const std::string& w) {
             e.fields = names(n, w, SIZE_MAX, "must be a list of field names, e.g. [\"dn1\", \"force_md\"]");
           },
@@ -275,6 +294,9 @@ void read_output_section(Outputs& o, const std::string& section, const toml::nod
     o.figures = read_list(section, figure_keys(), n, source);
   } else if (section == "movie") {
     o.movies = read_list(section, movie_keys(), n, source);
+    for (std::size_t i = 0; i < o.movies.size(); ++i)
+      if (const std::string why = movie_layout_problem(o.movies[i], i); !why.empty())
+        throw Error(source + ": " + why);
   } else if (section == "export") {
     o.exports = read_list(section, export_keys(), n, source);
   } else {
@@ -304,6 +326,13 @@ void apply_movie_flag(MovieSpec& m, const std::string& flag, const std::string& 
 void apply_figure_flag(FigureSpec& f, const std::string& flag, const std::string& key,
                        const std::string& value) {
   apply_output_flag(f, figure_keys(), "figure", flag, key, value);
+}
+
+std::string movie_layout_problem(const MovieSpec& m, std::size_t index) {
+  if (m.layout == "particles" || !m.underlay.empty()) return "";
+  const std::string at = "movie[" + std::to_string(index) + "]";
+  return at + ".layout = '" + m.layout + "' shows the underlay map, but " + at +
+         ".underlay is not set: name a map, e.g. underlay = \"dn1\" (or n0), or use layout = \"particles\"";
 }
 
 std::vector<OutputKeyDoc> output_key_docs() {

@@ -41,17 +41,21 @@ struct MovieSpec {
   std::optional<double> limit;  // colour limit of the underlay (default: the figures' rule, fixed per movie)
   int layers = 15;              // height shown, host diameters above the floor's lowest position (0: all)
   bool mp4 = true;              // also movie.mp4 when ffmpeg is installed
+  int crf = 23;                 // H.264 constant rate factor of movie.mp4 (0 lossless … 51 worst)
+  bool keep_frames = true;      // false: the frames are deleted once movie.mp4 is made (only then)
+  std::string layout = "particles";  // particles, map (the underlay alone), side_by_side (map | particles)
 };
 
 // Fields written out for other tools (DIR/export/).
 struct ExportSpec {
-  std::string format = "npy";       // npy: the fields' .npy files; vtk, lammps: particle snapshots
-  std::vector<std::string> fields;  // npy: empty means every field the run wrote
+  std::string format = "npy";       // npy: the fields' .npy files; vti: the maps as VTK images; vtk, lammps:
+                                    // particle snapshots
+  std::vector<std::string> fields;  // npy, vti: empty means every field (vti: every map) the run wrote
   double seconds = 1;               // vtk, lammps: s simulated after settling
   double rate = 30;                 // vtk, lammps: snapshots per simulated second
   double start = 0;                 // vtk, lammps: s after measurement begins (whole cycles)
   std::string encoding = "binary";  // vtk: binary (appended raw data) or ascii
-  bool snapshots() const { return format != "npy"; }
+  bool snapshots() const { return format == "vtk" || format == "lammps"; }
 };
 
 struct Outputs {
@@ -69,6 +73,10 @@ struct OutputKeyDoc {
 std::vector<OutputKeyDoc> output_key_docs();
 // The markdown of the output sections for docs/scenes.md.
 std::string output_keys_markdown();
+
+// Why movie `index` cannot be made as laid out (layout map or side_by_side without an underlay), naming
+// the keys and the fix; "" when it can.
+std::string movie_layout_problem(const MovieSpec& m, std::size_t index);
 
 // A command-line flag that stands for a [[movie]] key (`movie --start 2` is movie.start = 2): the value text
 // is read and checked by the key's own reader, and errors name the flag ("--start -5 (movie.start) …").

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "pipeline/output_sinks.hpp"
 #include "pipeline/plan.hpp"
 #include "render/frame_sink.hpp"
 #include "scene/load.hpp"
@@ -364,4 +365,73 @@ TEST(Plan, MeasuredWindowAndMoviesArePriced) {
   EXPECT_DOUBLE_EQ(with.trajectories[0].wall_s - without.trajectories[0].wall_s,
                    expect.frames_s + expect.encode_s);
   EXPECT_DOUBLE_EQ(without.trajectories[0].frames_wall_s, 0);
+}
+
+// issue 28 §5: movie.mp4 at crf 23 by default (crf 18 made the demo 8 Mb/s), and frames deleted after the
+// encode when keep_frames = false — the plan says so, and a movie.mp4 without its frames counts as done.
+TEST(Plan, MovieQualityAndKeepFrames) {
+  const std::string bed = kSmallBed + "[intruders]\ncount = 0\n";
+  EXPECT_NE(error_of("[[movie]]\ncrf = 52\n").find("movie[0].crf"), std::string::npos);
+  EXPECT_NE(error_of("[[movie]]\nkeep_frames = 1\n").find("movie[0].keep_frames"), std::string::npos);
+  const auto def = plan_of(bed + "[[movie]]\nseconds = 0.2\n");
+  ASSERT_EQ(def.movies.size(), 1u);
+  EXPECT_EQ(def.movies[0].spec.crf, 23);
+  EXPECT_TRUE(def.movies[0].spec.keep_frames);
+  EXPECT_TRUE(mentions(def.renders, "movie.mp4 (crf 23)"));
+  EXPECT_FALSE(mentions(def.renders, "deleted"));
+  EXPECT_EQ(pipeline::movie_sink_options(def.movies[0], {}, false).crf, 23);
+
+  const std::string text = bed + "[[movie]]\nseconds = 0.2\ncrf = 30\nkeep_frames = false\n";
+  const auto p = plan_of(text);
+  EXPECT_TRUE(mentions(p.renders, "movie.mp4 (crf 30); the frames are deleted once movie.mp4 is made"));
+  EXPECT_EQ(pipeline::movie_sink_options(p.movies[0], {}, false).crf, 30);
+  EXPECT_FALSE(pipeline::movie_sink_options(p.movies[0], {}, false).keep_frames);
+  EXPECT_FALSE(p.movies[0].complete());
+  // A finished movie whose frames were deleted is not made again; with keep_frames = true it would be.
+  const std::string dir = testing::TempDir() + "/plan_root/run";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/movie.mp4") << "x";
+  EXPECT_TRUE(plan_of(text).movies[0].complete());
+  EXPECT_TRUE(plan_of(text).trajectories[0].movies.empty());
+  EXPECT_FALSE(plan_of(bed + "[[movie]]\nseconds = 0.2\n").movies[0].complete());
+  std::filesystem::remove(dir + "/movie.mp4");
+  // Without movie.mp4 there is nothing to delete the frames after: said, not silently ignored.
+  EXPECT_TRUE(mentions(plan_of(bed + "[[movie]]\nseconds = 0.2\nmp4 = false\nkeep_frames = false\n").unused,
+                       "keep_frames = false: no movie.mp4"));
+}
+
+// movie.layout = map or side_by_side draws the underlay: without one it is refused when the scene is loaded,
+// naming both keys; with one it reaches the frame sink.
+TEST(Plan, MapLayoutsNeedAnUnderlay) {
+  for (const char* layout : {"map", "side_by_side"}) {
+    const std::string e = error_of(std::string("[[movie]]\nlayout = \"") + layout + "\"\n");
+    EXPECT_NE(e.find(std::string("movie[0].layout = '") + layout + "'"), std::string::npos) << e;
+    EXPECT_NE(e.find("movie[0].underlay is not set"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of("[[movie]]\nlayout = \"maps\"\n").find("movie[0].layout"), std::string::npos);
+  const auto p =
+      plan_of(kSmallBed + "[intruders]\ncount = 1\n[[movie]]\nseconds = 0.2\nunderlay = \"dn1\"\n" +
+              "layout = \"side_by_side\"\n");
+  ASSERT_EQ(p.movies.size(), 1u);
+  const render::FrameSinkOptions so = pipeline::movie_sink_options(p.movies[0], {}, true);
+  EXPECT_EQ(so.style.layout, render::MovieLayout::side_by_side);
+  EXPECT_EQ(so.style.host_alpha, 1) << "beside the map the hosts need not be see-through";
+  EXPECT_EQ(
+      pipeline::movie_sink_options(plan_of(kSmallBed + "[[movie]]\n").movies[0], {}, false).style.layout,
+      render::MovieLayout::particles);
+  EXPECT_TRUE(mentions({pipeline::plan_text(p)}, "map | particles side by side"));
+}
+
+// The plan's text says what becomes of the frames, ffmpeg installed or not.
+TEST(Plan, TextSaysWhatBecomesOfTheFrames) {
+  const auto p = plan_of(kSmallBed +
+                         "[intruders]\ncount = 0\n[[movie]]\nseconds = 0.2\ncrf = 28\nkeep_frames = false\n");
+  const std::string text = pipeline::plan_text(p);
+  if (render::find_on_path("ffmpeg").empty())
+    EXPECT_NE(text.find("ffmpeg is not installed: no movie.mp4, so the frames are kept"), std::string::npos)
+        << text;
+  else
+    EXPECT_NE(text.find("then ffmpeg makes movie.mp4 (crf 28"), std::string::npos) << text;
+  if (!render::find_on_path("ffmpeg").empty())
+    EXPECT_NE(text.find("and the frames are deleted (keep_frames = false)"), std::string::npos) << text;
 }
