@@ -427,11 +427,11 @@ TEST(Plan, TextSaysWhatBecomesOfTheFrames) {
   const auto p = plan_of(kSmallBed +
                          "[intruders]\ncount = 0\n[[movie]]\nseconds = 0.2\ncrf = 28\nkeep_frames = false\n");
   const std::string text = pipeline::plan_text(p);
-  if (render::find_on_path("ffmpeg").empty())
+  if (render::find_on_path("ffmpeg").empty()) {
     EXPECT_NE(text.find("ffmpeg is not installed: no movie.mp4, so the frames are kept"), std::string::npos)
         << text;
-  else
+  } else {
     EXPECT_NE(text.find("then ffmpeg makes movie.mp4 (crf 28"), std::string::npos) << text;
-  if (!render::find_on_path("ffmpeg").empty())
     EXPECT_NE(text.find("and the frames are deleted (keep_frames = false)"), std::string::npos) << text;
+  }
 }
