@@ -244,6 +244,7 @@ std::vector<std::string> analysis_field_names(const stats::Config& c, bool refer
         names.push_back(fields::map_name("dk", 2, b));
       }
       names.push_back("intruder_z_b" + std::to_string(b));
+      names.push_back("intruder_z2_b" + std::to_string(b));
     }
   return names;
 }

@@ -411,6 +411,8 @@ void Trajectory::resume_from(const std::string& path) {
   if (stats_) {
     ByteReader rs(st->data(), st->size(), "checkpoint " + path + " (stats)");
     stats::StatsSet saved = stats::StatsSet::load(rs);
+    if (const std::string why = saved.cannot_continue(); !why.empty())
+      throw Error("--resume: in " + dir + ", " + why);
     const std::string d = stats_->set().config().difference(saved.config());
     const std::int64_t saved_block = saved.config().block_cycles, asked = stats_->set().config().block_cycles;
     if (d.empty() && saved_block != asked) {

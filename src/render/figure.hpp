@@ -26,6 +26,9 @@ struct MapFigureOptions {
 };
 
 io::Image render_map_figure(Canvas& c, const FieldSet& fields, const MapFigureOptions& opt);
+// Where render_map_figure draws its data panels, one View per slice of `opt.slices` (px and the window in m),
+// with the same checks; e.g. for where an intruder's disk lands.
+std::vector<View> map_figure_panels(const FieldSet& fields, const MapFigureOptions& opt);
 // What render_map_figure refuses before it looks at any field: the width (200–8000 px), no slices, panels too
 // narrow for their number. Throws vb::Error saying which and what to change.
 void check_map_figure(const MapFigureOptions& opt);
@@ -56,6 +59,10 @@ std::string phase_text(int k, int slices);
 // The intruder heights [slice] of a map's frame (intruder_z, or intruder_z_b<K> of a two-intruder bin), or
 // null.
 const Field* intruder_heights(const FieldSet& fields, const Field& map);
+// The right intruder's heights [slice] of a two-intruder bin's map: intruder_z2_b<K> where the run wrote it,
+// else the left one's (intruder_heights: fields from before the right height was recorded); null for other
+// maps or without heights.
+const Field* right_intruder_heights(const FieldSet& fields, const Field& map);
 // Where a two-intruder map draws its right intruder (m from the left one): the bin's centre; 0 for other
 // maps.
 double right_intruder_x(const FieldSet& fields, const Field& map);
@@ -63,8 +70,9 @@ double right_intruder_x(const FieldSet& fields, const Field& map);
 // pixel nearer than (D + d)/2 to the left one's centre column, or to anywhere in the right one's bin), where
 // the run's density in the same frame (n1, n2_b<K>) is more than 10 % below the reference n̄₀(z): the intruder
 // covers the pixel more than a tenth of the time (twice the depth of the paper's halo, which is never
-// masked), joined side by side to the pixels at its mean height in its own columns. Without n1/n2_b<K> and
-// n0_z: the pixels within (D + d)/2 + a pixel of the drawn intruders. Figures mask them; colour scales leave
+// masked), joined side by side to the pixels at its mean height in its own columns (each intruder its own:
+// right_intruder_heights). Without n1/n2_b<K> and n0_z: the pixels within (D + d)/2 + a pixel of the drawn
+// intruders. Figures mask them; colour scales leave
 // them out.
 std::vector<char> occupied_pixels(const FieldSet& fields, const Field& map, int slice);
 // The values of `slices` of a map inside [x0, x1] × [z0, z1] (m) that a colour scale should span: the pixels

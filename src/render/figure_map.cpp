@@ -42,6 +42,13 @@ const Field* intruder_heights(const FieldSet& fs, const Field& map) {
   return fs.find(kind.intruders == 2 ? "intruder_z_b" + std::to_string(kind.bin) : "intruder_z");
 }
 
+const Field* right_intruder_heights(const FieldSet& fs, const Field& map) {
+  const fields::MapName kind = fields::parse_map(map.name);
+  if (kind.intruders != 2) return nullptr;
+  if (const Field* z2 = fs.find("intruder_z2_b" + std::to_string(kind.bin))) return z2;
+  return intruder_heights(fs, map);
+}
+
 double right_intruder_x(const FieldSet& fs, const Field& map) {
   const fields::MapName kind = fields::parse_map(map.name);
   if (kind.intruders != 2) return 0;
@@ -78,6 +85,9 @@ std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
                     n0z->axes.size() == 2 && n0z->axes[1].size() == zc.size();
   const Field* iz = intruder_heights(fs, f);
   const std::vector<double> iz_v = iz ? series(*iz) : std::vector<double>();
+  const Field* iz2 = right_intruder_heights(fs, f);
+  const std::vector<double> iz2_v = iz2 ? series(*iz2) : std::vector<double>();
+  const double z2 = k < static_cast<int>(iz2_v.size()) ? iz2_v[k] : NAN;  // m, the right one's mean height
   const double excl = contact + px;
   for (std::size_t r = 0; r < zc.size(); ++r)
     for (std::size_t a = 0; a < xc.size(); ++a) {
@@ -93,7 +103,8 @@ std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
         if (k >= static_cast<int>(iz_v.size()) || !std::isfinite(iz_v[k])) continue;
         const double dz = zc[r] - iz_v[k];
         m = std::hypot(xc[a], dz) < excl ||
-            (kind.intruders == 2 && std::fabs(xc[a] - sep) < excl + 0.5 * d_int && std::fabs(dz) < excl);
+            (kind.intruders == 2 && std::fabs(xc[a] - sep) < excl + 0.5 * d_int &&
+             std::fabs(zc[r] - z2) < excl);
       }
       mask[r * xc.size() + a] = m;
     }
@@ -103,13 +114,20 @@ std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
   // intruder.
   std::vector<char> joined(mask.size(), 0);
   std::vector<std::size_t> todo;
-  std::size_t row = 0;
-  for (std::size_t r = 0; r < zc.size(); ++r)
-    if (std::fabs(zc[r] - iz_v[k]) < std::fabs(zc[row] - iz_v[k])) row = r;
-  for (std::size_t a = 0; a < xc.size(); ++a) {
-    const bool own =
-        std::fabs(xc[a]) <= 0.5 * px * (1 + 1e-9) || (kind.intruders == 2 && xc[a] >= lo && xc[a] < hi);
-    if (own && mask[row * xc.size() + a]) todo.push_back(row * xc.size() + a);
+  auto nearest_row = [&](double z) {
+    std::size_t row = 0;
+    for (std::size_t r = 0; r < zc.size(); ++r)
+      if (std::fabs(zc[r] - z) < std::fabs(zc[row] - z)) row = r;
+    return row;
+  };
+  const std::size_t row = nearest_row(iz_v[k]);
+  for (std::size_t a = 0; a < xc.size(); ++a)
+    if (std::fabs(xc[a]) <= 0.5 * px * (1 + 1e-9) && mask[row * xc.size() + a])
+      todo.push_back(row * xc.size() + a);
+  if (kind.intruders == 2 && std::isfinite(z2)) {
+    const std::size_t row2 = nearest_row(z2);
+    for (std::size_t a = 0; a < xc.size(); ++a)
+      if (xc[a] >= lo && xc[a] < hi && mask[row2 * xc.size() + a]) todo.push_back(row2 * xc.size() + a);
   }
   while (!todo.empty()) {
     const std::size_t i = todo.back();
@@ -180,8 +198,15 @@ bool shock_shown(const FieldSet& fs, int k, double* z, double* error) {
   return true;
 }
 
-io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt) {
-  const Field& f = fs.require(opt.field, "the map figure");
+namespace {
+// The figure's window (m) and its data panels (px), after the checks every map figure makes.
+struct MapGeometry {
+  Window w;
+  MapLayout lay;
+  float ph;
+  std::vector<View> panels;
+};
+MapGeometry map_geometry(const FieldSet& fs, const Field& f, const MapFigureOptions& opt) {
   require_map(f);
   check_map_figure(opt);
   const int nslices = static_cast<int>(f.axes[0].size());
@@ -189,17 +214,39 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
     if (k < 0 || k >= nslices)
       throw Error("slice " + std::to_string(k) + " is outside field '" + f.name + "' (slices 0–" +
                   std::to_string(nslices - 1) + ")");
-  const fields::MapName kind = fields::parse_map(f.name);
   const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
   const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
-
   const double sep = right_intruder_x(fs, f);
   const Grid g0 = map_grid(f, opt.slices[0]);
   const double margin = opt.margin_d * d_int;
-  Window w{std::max(g0.x0, -margin), std::min(g0.x1, sep + margin), g0.z0,
-           std::min(g0.z1, g0.z0 + opt.layers * d_host)};
+  MapGeometry g;
+  g.w = {std::max(g0.x0, -margin), std::min(g0.x1, sep + margin), g0.z0,
+         std::min(g0.z1, g0.z0 + opt.layers * d_host)};
+  const Window& w = g.w;
   if (!(w.x1 > w.x0) || !(w.z1 > w.z0))
     throw Error("field '" + f.name + "' has no pixels in the figure's window");
+  g.lay = map_layout(opt);
+  const float left = g.lay.left, gap = g.lay.gap, top = g.lay.top, pw = g.lay.pw;
+  g.ph = std::round(pw * static_cast<float>((w.z1 - w.z0) / (w.x1 - w.x0)));
+  for (std::size_t p = 0; p < opt.slices.size(); ++p)
+    g.panels.push_back(
+        {{std::round(left + p * (pw + gap)), top, std::round(pw), g.ph}, w.x0, w.x1, w.z0, w.z1});
+  return g;
+}
+}  // namespace
+
+std::vector<View> map_figure_panels(const FieldSet& fs, const MapFigureOptions& opt) {
+  return map_geometry(fs, fs.require(opt.field, "the map figure"), opt).panels;
+}
+
+io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt) {
+  const Field& f = fs.require(opt.field, "the map figure");
+  const MapGeometry geo = map_geometry(fs, f, opt);
+  const int nslices = static_cast<int>(f.axes[0].size());
+  const fields::MapName kind = fields::parse_map(f.name);
+  const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
+  const double sep = right_intruder_x(fs, f);
+  const Window& w = geo.w;
 
   // Intruder heights and shock fronts, where the run wrote them.
   const Field* iz = intruder_heights(fs, f);
@@ -224,9 +271,9 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
 
   // Layout (px). Everything scales with the font, which scales with the width.
   const int n = static_cast<int>(opt.slices.size());
-  const MapLayout lay = map_layout(opt);
+  const MapLayout& lay = geo.lay;
   const float font = lay.font, left = lay.left, gap = lay.gap, top = lay.top, pw = lay.pw;
-  const float ph = std::round(pw * static_cast<float>((w.z1 - w.z0) / (w.x1 - w.x0)));
+  const float ph = geo.ph;
   const float axis_h = 3.1f * font, bar_h = 0.9f * font;
   const int height = static_cast<int>(std::ceil(top + ph + axis_h + 0.5f * font + bar_h + 3.4f * font));
 
@@ -245,7 +292,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   bool masked = false;
   for (int p = 0; p < n; ++p) {
     const int k = opt.slices[p];
-    const View v{{std::round(left + p * (pw + gap)), top, std::round(pw), ph}, w.x0, w.x1, w.z0, w.z1};
+    const View& v = geo.panels[p];
     PanelStyle ps;
     ps.field = style;
     ps.mask_occupied = true;

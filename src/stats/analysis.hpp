@@ -7,7 +7,8 @@
 //     shock_z [slice]
 //   one intruder (x relative to it): n1, k1, p1, dn1, dk1; intruder_z [slice]; halo_depth [slice]
 //   two intruders, bin K (separation in [K·D, (K+1)·D), x relative to the left one): n2_b<K>, k2_b<K>,
-//     p2_b<K>, dn2_b<K>, dk2_b<K>, intruder_z_b<K> [slice]; force_md, force_eos [bin, slice];
+//     p2_b<K>, dn2_b<K>, dk2_b<K>, intruder_z_b<K> (left), intruder_z2_b<K> (right; not from statistics
+//     before layout 3) [slice]; force_md, force_eos [bin, slice];
 //     force_md_mean, force_eos_mean [bin]; separation_time [bin] (all bins to W/2), separation_hist [sep]
 //   many intruders: cluster_sizes [size], cluster_nn_series [block], intruder_z [slice]
 // Units: n in hosts per pixel, k in µJ per pixel, p in N/m, forces in intruder weights (attraction positive),

@@ -95,6 +95,10 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
       out.push_back(delta_field("dk2" + b, "ΔK₂", k2, *k0z, c));
     }
     for (Field* f : {&n2, &k2, &p2, &zl}) out.push_back(std::move(*f));
+    // The right intruder's height, from the same samples (absent in statistics from before layout 3).
+    if (pf.has_right_height())
+      out.push_back(
+          slice_series("intruder_z2" + b, "right intruder height", "m", c, pf.right_height(), K, bins));
     for (Field& f : out) {
       f.attrs["bin"] = K;
       f.attrs["bin_lo_m"] = K * c.intruder_diameter;

@@ -192,6 +192,7 @@ PairFrame::PairFrame(const Config& c)
       occupancy_(1, c.total_bins),
       fine_(1, c.fine_bins),
       gap_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
+      right_height_(static_cast<std::size_t>(c.slices) * c.bins, 1),
       occ_(c.total_bins),
       fine_row_(c.fine_bins) {}
 
@@ -227,6 +228,7 @@ bool gap_densities(const dem::Sample& s, const Config& c, Index left, Index righ
 
 void PairFrame::observe(const dem::Sample& s) {
   need_intruders(s, 2, "two-intruder");
+  if (!has_right_height_) throw Error(std::string("the two-intruder statistics ") + kNoRightHeight);
   if (s.impulse_x.size() < 2)
     throw Error("the two-intruder observer needs the intruder impulse: switch on Effects::intruder_impulse");
   const PairGeometry g = pair_geometry(s.x[s.large[0]], s.x[s.large[1]], c_.width);
@@ -245,6 +247,7 @@ void PairFrame::observe(const dem::Sample& s) {
   const std::size_t gr = group(s.slice, bin);
   maps_.add(gr, grid_.data());
   height_.add(gr, s.z[left]);
+  right_height_.add(gr, s.z[s.large[g.right]]);
   // Towards the other intruder is +x from the left one.
   const double force = s.impulse_x[g.left] / c_.window() / c_.intruder_weight();
   force_.add(gr, force);
@@ -258,6 +261,7 @@ void PairFrame::observe(const dem::Sample& s) {
 
 void PairFrame::close_block(bool count) {
   for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) b->close_block(count);
+  if (has_right_height_) right_height_.close_block(count);
 }
 
 void PairFrame::merge_closed(const PairFrame& o) {
@@ -267,20 +271,44 @@ void PairFrame::merge_closed(const PairFrame& o) {
   occupancy_.merge_closed(o.occupancy_);
   fine_.merge_closed(o.fine_);
   gap_.merge_closed(o.gap_);
+  // The right height of the union only where both sides have it (it must cover the same samples as the
+  // left's): the result is the same whatever the order.
+  if (has_right_height_ && o.has_right_height_)
+    right_height_.merge_closed(o.right_height_);
+  else
+    drop_right_height();
   overflow_ += o.overflow_;
+}
+
+void PairFrame::drop_right_height() {
+  has_right_height_ = false;
+  right_height_ = BlockSums(static_cast<std::size_t>(c_.slices) * c_.bins, 1);
 }
 
 void PairFrame::save(ByteWriter& w) const {
   for (const BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->save(w);
   w.put(overflow_);
   gap_.save(w);
+  // Layout 3: whether the right height is there, then its sums (the last of the pair's bytes).
+  w.put<std::uint8_t>(has_right_height_ ? 1 : 0);
+  if (has_right_height_) right_height_.save(w);
 }
 
-void PairFrame::load(ByteReader& r) {
+void PairFrame::load(ByteReader& r, std::uint32_t layout) {
   for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->load(r);
   overflow_ = r.get<double>();
   gap_.load(r);
   const auto sb = static_cast<std::size_t>(c_.slices) * c_.bins;
+  const std::uint8_t right = layout >= 3 ? r.get<std::uint8_t>() : 0;
+  if (right > 1) r.fail("two-intruder statistics: a bad right-height flag");
+  if (right == 1) {
+    has_right_height_ = true;
+    right_height_.load(r);
+    if (right_height_.groups() != sb || right_height_.entries() != 1)
+      r.fail("two-intruder right-height accumulator does not match the grid and bins");
+  } else {
+    drop_right_height();
+  }
   if (maps_.groups() != sb || maps_.entries() != plane(c_) || force_.groups() != sb + c_.bins ||
       occupancy_.entries() != static_cast<std::size_t>(c_.total_bins) ||
       fine_.entries() != static_cast<std::size_t>(c_.fine_bins) || gap_.groups() != sb + c_.bins ||

@@ -105,7 +105,8 @@ class SingleFrame {
 // of W_I. The gap (Fig 3: "the low density regions around each intruder merge"): per sample, hosts per pixel
 // area in the region between the intruders, x_L + D/2 … x_R − D/2, and in regions of the same width just
 // outside each of them, all in the band |z − (z_L + z_R)/2| < D/2, and between − outside; the contrast needs
-// no reference run and carries its own error (both from the same samples).
+// no reference run and carries its own error (both from the same samples). Both heights are kept per group:
+// the left one's (the frame's centre; the other lies within W/2 to its right, pair_geometry) and the right's.
 class PairFrame {
  public:
   explicit PairFrame(const Config& c);
@@ -113,11 +114,22 @@ class PairFrame {
   void close_block(bool count);
   void merge_closed(const PairFrame& o);
   void save(ByteWriter& w) const;
-  void load(ByteReader& r);
+  // `layout`: the statistics layout the bytes were written in (StatsSet); before 3 there is no right height.
+  void load(ByteReader& r, std::uint32_t layout);
 
   std::size_t group(int slice, int bin) const { return static_cast<std::size_t>(slice) * c_.bins + bin; }
   const BlockSums& maps() const { return maps_; }      // groups (slice, bin)
   const BlockSums& height() const { return height_; }  // groups (slice, bin), left intruder z (m)
+  // groups (slice, bin), the right intruder's z (m), from the same samples as height(). Absent (false) in
+  // statistics written before layout 3, or merged with such: they cannot be continued (observe throws).
+  bool has_right_height() const { return has_right_height_; }
+  const BlockSums& right_height() const { return right_height_; }
+  // Why statistics without the right height cannot take more samples (observe's refusal).
+  static constexpr const char* kNoRightHeight =
+      "were written by an earlier vibrobed (statistics layout 2, without the right intruder's height per "
+      "separation bin) and cannot be continued: a right height from the resumed part alone would not match "
+      "the left one's samples. Analyse them as they are (vibrobed analyze DIR: the maps then draw the right "
+      "intruder at the left one's height), or run the scene anew into another folder";
   // groups (slice, bin), then `bins` more groups: every slice of bin K (the cycle-averaged force)
   const BlockSums& force() const { return force_; }
   const BlockSums& occupancy() const {
@@ -131,7 +143,10 @@ class PairFrame {
 
  private:
   Config c_;
-  BlockSums maps_, height_, force_, occupancy_, fine_, gap_;
+  void drop_right_height();
+
+  BlockSums maps_, height_, force_, occupancy_, fine_, gap_, right_height_;
+  bool has_right_height_ = true;
   double overflow_ = 0;
   std::vector<double> grid_, occ_, fine_row_;
 };

@@ -6,7 +6,7 @@
 
 namespace vb::stats {
 namespace {
-constexpr std::uint32_t kLayout = 2;  // statistics layout version in checkpoints
+constexpr std::uint32_t kLayout = 3;  // statistics layout version in checkpoints
 }  // namespace
 
 void Balance::merge(const Balance& o) {
@@ -99,11 +99,12 @@ void StatsSet::save(ByteWriter& w) const {
 
 StatsSet StatsSet::load(ByteReader& r) {
   const auto layout = r.get<std::uint32_t>();
-  if (layout != 1 && layout != kLayout)
+  if (layout < 1 || layout > kLayout)
     r.fail("unknown statistics layout version (made by another vibrobed version)");
   StatsSet s(Config::load(r));
   // Layout 2 added the band, gap and null accumulators to the intruder observers; the lab frame is unchanged,
-  // so a layout-1 reference still serves.
+  // so a layout-1 reference still serves. Layout 3 added the two-intruder right height: layout-2 pair
+  // statistics load without it (analysis and merges go on; cannot_continue() says why a resume cannot).
   if (layout == 1 && (s.single_ || s.pair_ || s.clusters_))
     r.fail(
         "intruder statistics written by an earlier vibrobed (layout 1, before the band, gap and null "
@@ -115,11 +116,17 @@ StatsSet StatsSet::load(ByteReader& r) {
   s.runs_ = r.get<int>();
   if (s.lab_) s.lab_->load(r);
   if (s.single_) s.single_->load(r);
-  if (s.pair_) s.pair_->load(r);
+  if (s.pair_) s.pair_->load(r, layout);
   if (s.clusters_) s.clusters_->load(r);
   s.balance.load(r);
   if (!r.done()) r.fail("trailing bytes after the statistics");
   return s;
+}
+
+std::string StatsSet::cannot_continue() const {
+  if (pair_ && !pair_->has_right_height())
+    return std::string("the two-intruder statistics ") + PairFrame::kNoRightHeight;
+  return {};
 }
 
 }  // namespace vb::stats

@@ -5,6 +5,7 @@
 // replicas.
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/bytes.hpp"
@@ -49,6 +50,10 @@ class StatsSet {
 
   void save(ByteWriter& w) const;
   static StatsSet load(ByteReader& r);
+  // Empty when these statistics can take more samples (a resume); else why not: loaded from an older layout
+  // that lacks an accumulator the observers now keep (the two-intruder right height, before layout 3). Such
+  // statistics still analyse and merge.
+  std::string cannot_continue() const;
 
   std::int64_t samples() const { return samples_; }
   std::int64_t blocks() const { return blocks_ + (open_samples_ > 0 ? 1 : 0); }

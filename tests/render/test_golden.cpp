@@ -186,6 +186,43 @@ TEST(GoldenFigure, Fig4TwoIntrudersKineticEnergy) {
   expect_golden("figure_dk2", render_map_figure(canvas(), fields(), o));
 }
 
+// The right intruder of a bin at its own mean height (intruder_z2_b<K>) where the fields have it; fields
+// without it (the goldens above, the published results) keep it at the left one's height.
+TEST(FigureMap, TwoIntrudersDrawTheRightOneAtItsOwnHeight) {
+  const FieldSet& before = fields();
+  const vb::Field& zl = before.require("intruder_z_b3", "the test");
+  vb::Field z2 = zl;
+  z2.name = "intruder_z2_b3";
+  z2.label = "right intruder height";
+  for (double& z : z2.value) z += 9e-3;  // m: 1.5 D above the left one, inside the window
+  std::vector<vb::Field> with = synthetic_fields(0.9);
+  with.push_back(z2);
+  const FieldSet after(with, "synthetic, both heights");
+  MapFigureOptions o;
+  o.field = "dn2_b3";
+  o.width = 512;
+  const vb::io::Image old_img = render_map_figure(canvas(), before, o);
+  const vb::io::Image new_img = render_map_figure(canvas(), after, o);
+  const std::vector<View> panels = map_figure_panels(after, o);
+  ASSERT_EQ(panels.size(), o.slices.size());
+  const double sep = right_intruder_x(after, after.require(o.field, "the test"));
+  auto grey = [](const vb::io::Image& im, Vec2f p) {
+    const std::uint8_t* c = im.at(static_cast<int>(p.x), static_cast<int>(p.y));
+    return (c[0] + c[1] + c[2]) / 3.0;
+  };
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    const int k = o.slices[p];
+    const Vec2f own = panels[p].to_px(sep, z2.value[k]), left_height = panels[p].to_px(sep, zl.value[k]);
+    const Vec2f left = panels[p].to_px(0.0, zl.value[k]);
+    // The translucent dark disk (alpha 0.45 of #141414) darkens what is under it by ≥ 0.45 of its distance
+    // from #141414: ≥ 40 levels over the lightest (white-ish) or the masked grey (#6e6e6e) pixels.
+    EXPECT_LT(grey(new_img, own), grey(old_img, own) - 30) << "slice " << k << ": no disk at its own height";
+    EXPECT_GT(grey(new_img, left_height), grey(old_img, left_height) + 30)
+        << "slice " << k << ": still drawn at the left one's height";
+    EXPECT_EQ(grey(new_img, left), grey(old_img, left)) << "slice " << k << ": the left one moved";
+  }
+}
+
 TEST(GoldenFigure, SequentialMapSmoothGreyOtherSlices) {
   MapFigureOptions o;
   o.field = "n0";

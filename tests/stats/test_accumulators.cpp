@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -50,9 +51,11 @@ void expect_same_analysis(const stats::Analysis& a, const stats::Analysis& b) {
     const Field &fa = a.fields[i], &fb = b.fields[i];
     ASSERT_EQ(fa.name, fb.name);
     ASSERT_EQ(fa.value.size(), fb.value.size());
+    ASSERT_EQ(fa.error.size(), fb.error.size()) << fa.name;  // counts carry none
     EXPECT_EQ(fa.samples, fb.samples) << fa.name;
     for (std::size_t j = 0; j < fa.value.size(); ++j) {
-      for (auto [x, y] : {std::pair{fa.value[j], fb.value[j]}, std::pair{fa.error[j], fb.error[j]}}) {
+      const double ea = j < fa.error.size() ? fa.error[j] : 0.0, eb = j < fb.error.size() ? fb.error[j] : 0.0;
+      for (auto [x, y] : {std::pair{fa.value[j], fb.value[j]}, std::pair{ea, eb}}) {
         if (std::isnan(x)) {
           EXPECT_TRUE(std::isnan(y)) << fa.name << "[" << j << "]";
         } else {
@@ -201,6 +204,65 @@ TEST(StatsMerge, SavedStatisticsContinueBitForBit) {
   b.resize(b.size() - 9);
   ByteReader r(b.data(), b.size(), "truncated");
   EXPECT_THROW(stats::StatsSet::load(r), Error);
+}
+
+// The right intruder's height per bin and slice (layout 3), and statistics written before it (layout 2):
+// they load, analyse (without intruder_z2_b<K>) and merge, but cannot be continued.
+TEST(StatsMerge, RightHeightAndLayoutTwoStatistics) {
+  const stats::Config c = test::small_config({.pair = true}, 2);
+  stats::StatsSet set(c);
+  feed(set, 11, 0, 12, 2);
+  const stats::Analysis a = stats::analyse(set, nullptr);
+  int right = 0;
+  for (const Field& f : a.fields) {
+    if (f.name.rfind("intruder_z_b", 0) != 0) continue;
+    const std::string bin = f.name.substr(std::string("intruder_z_b").size());
+    const Field* z2 = a.find("intruder_z2_b" + bin);
+    ASSERT_NE(z2, nullptr) << f.name;
+    ASSERT_EQ(z2->value.size(), f.value.size());
+    for (int k = 0; k < c.slices; ++k) {
+      const auto g = set.pair()->group(k, std::stoi(bin));
+      EXPECT_EQ(z2->value[k], set.pair()->right_height().estimate(g, 0).mean);
+      EXPECT_NE(z2->value[k], f.value[k]);  // random heights: the two differ
+    }
+    ++right;
+  }
+  EXPECT_GT(right, 0);
+
+  // Layout 2 is layout 3 without the pair's last bytes (the flag and the right-height sums).
+  std::vector<unsigned char> old = bytes_of(set);
+  ByteWriter tail, extra;
+  set.balance.save(tail);
+  extra.put<std::uint8_t>(1);
+  set.pair()->right_height().save(extra);
+  old.resize(old.size() - tail.data().size() - extra.data().size());
+  old.insert(old.end(), tail.data().begin(), tail.data().end());
+  const std::uint32_t two = 2;
+  std::memcpy(old.data(), &two, sizeof two);
+  ByteReader r(old.data(), old.size(), "layout 2");
+  stats::StatsSet loaded = stats::StatsSet::load(r);
+  EXPECT_FALSE(loaded.pair()->has_right_height());
+  EXPECT_NE(loaded.cannot_continue().find("layout 2"), std::string::npos) << loaded.cannot_continue();
+  EXPECT_TRUE(set.cannot_continue().empty());
+  Rng more(1);
+  EXPECT_THROW(loaded.observe(random_bed(more, 2).sample(0), 12), Error);
+  // Its analysis: every field of the new one but the right heights, the same numbers.
+  stats::Analysis without = a;
+  std::erase_if(without.fields, [](const Field& f) { return f.name.rfind("intruder_z2_b", 0) == 0; });
+  expect_same_analysis(stats::analyse(loaded, nullptr), without);
+  // Saved again (layout 3, flag 0) it stays without; merged with a full set the union has none either way.
+  const auto again = bytes_of(loaded);
+  ByteReader r2(again.data(), again.size(), "again");
+  EXPECT_FALSE(stats::StatsSet::load(r2).pair()->has_right_height());
+  stats::StatsSet ab = set, ba = loaded;
+  ab.merge(loaded);
+  ba.merge(set);
+  EXPECT_FALSE(ab.pair()->has_right_height());
+  EXPECT_FALSE(ba.pair()->has_right_height());
+  expect_same_analysis(stats::analyse(ab, nullptr), stats::analyse(ba, nullptr));
+  stats::StatsSet both = set;
+  both.merge(set);
+  EXPECT_TRUE(both.pair()->has_right_height());
 }
 
 TEST(StatsEos, PressureAndClipping) {

@@ -158,6 +158,9 @@ TEST(StatsObservers, PairFrameUsesTheLeftIntruderAndItsImpulse) {
   EXPECT_EQ(pf.maps().weight(pf.group(5, 0)), 0);
   EXPECT_DOUBLE_EQ(pf.maps().estimate(g, 0 * c.nx + c.half() + 2, 0).mean, 1.0);
   EXPECT_DOUBLE_EQ(pf.height().estimate(g, 0).mean, 0.007);
+  ASSERT_TRUE(pf.has_right_height());
+  EXPECT_DOUBLE_EQ(pf.right_height().estimate(g, 0).mean, 0.009);  // slot 0, the other one
+  EXPECT_EQ(pf.right_height().weight(pf.group(5, 0)), 0);
   // The left intruder's impulse, per window, in intruder weights; +x points at the other one.
   const double expected = 3e-4 / c.window() / (0.027 * 9.81);
   EXPECT_NEAR(pf.force().estimate(g, 0).mean, expected, 1e-12 * expected);
