@@ -1,5 +1,5 @@
 #pragma once
-// One panel of a phase-resolved map: the map's slice in a view, and the intruder(s) at their mean height in
+// One panel of a phase-resolved map: the map's slice in a view, and the intruder(s) at their mean heights in
 // that slice (the right one of a separation bin translucent with a dashed outline, its position blurred by
 // the binning). Figures (Figs 1–4) and the viewer draw their maps through it; each adds its own frame, ticks
 // and shock-front arrow. Figures also mask the pixels the intruders occupy (occupied_pixels, drawn in the
@@ -24,7 +24,8 @@ struct PanelDrawn {
 };
 
 // Draws into a frame begun on `c`. Intruders are drawn when the fields hold their heights (intruder_z, or
-// intruder_z_b<K> of a two-intruder bin).
+// intruder_z_b<K> of a two-intruder bin; its right one at intruder_z2_b<K> where the run wrote it, else at
+// the left one's height: right_intruder_heights).
 PanelDrawn draw_map_panel(Canvas& c, const View& v, const FieldSet& fs, const Field& map, int slice,
                           const PanelStyle& s);
 
