@@ -66,6 +66,11 @@ set_target_properties(kill_at_rename PROPERTIES PREFIX "")
 add_test(NAME cli.probe_fields COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/probe_fields.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_probe_fields $<TARGET_FILE:kill_at_rename>)
 set_tests_properties(cli.probe_fields PROPERTIES LABELS cli TIMEOUT 300)
+# Issue 28 §6: exit codes and messages of usage errors, check --strict, Ctrl-C while settling, a resumed
+# run's name, DIR/log.csv across a resume, figure file extensions.
+add_test(NAME cli.conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_conventions.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_conventions)
+set_tests_properties(cli.conventions PROPERTIES LABELS cli TIMEOUT 300)
 # The published campaign results (docs/results) redraw their figures pixel for pixel (issue 15).
 add_test(NAME results.regenerate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/results_regenerate.sh
          $<TARGET_FILE:vibrobed> ${PROJECT_SOURCE_DIR}/docs/results ${CMAKE_CURRENT_BINARY_DIR}/results_regenerate

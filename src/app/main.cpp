@@ -1,8 +1,10 @@
 // The vibrobed command: subcommands wire scene, core and outputs together.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "app/claims_cli.hpp"
 #include "app/commands.hpp"
@@ -10,6 +12,7 @@
 #include "bench/bench.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
+#include "keys/keys.hpp"
 #include "mpi/comm.hpp"
 #include "pipeline/resolved.hpp"
 #include "pipeline/run.hpp"
@@ -24,6 +27,82 @@ int fail(const std::string& msg, int code) {
   if (comm.parallel()) comm.abort(code, msg);
   std::fprintf(stderr, "vibrobed: %s\n", msg.c_str());
   return code;
+}
+
+// Exit status of a usage error (CLI11's own codes — 104, 106, 109, … — are folded into it) and of a
+// vb::Error: the command was given wrongly. 4 stays an internal failure, 1 a negative answer (check,
+// compare), 130 a stop.
+constexpr int kUsageError = 2;
+
+std::string names_of(const std::vector<CLI::App*>& subs) {
+  std::string s;
+  for (const CLI::App* a : subs) s += (s.empty() ? "" : ", ") + a->get_name();
+  return s;
+}
+
+// The command a command line is for ("vibrobed bench render"): its subcommand words, walked before parsing.
+// A word where a command has subcommands but none of that name is the unknown command (else "").
+struct CommandPath {
+  CLI::App* app;
+  std::string path = "vibrobed";
+  std::string unknown;
+};
+CommandPath command_path(CLI::App& root, int argc, char** argv) {
+  CommandPath c{&root, "vibrobed", ""};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto subs = c.app->get_subcommands([](CLI::App*) { return true; });
+    if (a.empty() || a[0] == '-' || subs.empty()) break;
+    CLI::App* next = nullptr;
+    for (CLI::App* s : subs)
+      if (s->get_name() == a) next = s;
+    if (!next) {
+      c.unknown = a;
+      break;
+    }
+    c.app = next;
+    c.path += " " + a;
+  }
+  return c;
+}
+
+// One line for a command line CLI11 refused, naming the flag (CLI11's message does) and where help is.
+std::string usage_message(const CommandPath& c, const CLI::ParseError& e) {
+  const auto subs = c.app->get_subcommands([](CLI::App*) { return true; });
+  std::string what = e.what();
+  if (dynamic_cast<const CLI::RequiredError*>(&e) && !subs.empty() &&
+      what.find("ubcommand") != std::string::npos)
+    what = "a command is required (commands: " + names_of(subs) + ")";
+  if (!what.empty() && what[0] >= 'A' && what[0] <= 'Z' &&
+      (what.size() < 2 || what[1] < 'A' || what[1] > 'Z'))
+    what[0] = static_cast<char>(what[0] - 'A' + 'a');
+  std::string hint;
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    // CLI11 lists the unexpected words last first ("… not expected: c b" for "a b c"): in order, and the
+    // option nearest the first one that looks like an option.
+    const auto colon = what.find(": ");
+    std::vector<std::string> words;
+    for (std::size_t at = colon == std::string::npos ? what.size() : colon + 2; at < what.size();) {
+      const std::size_t end = std::min(what.find(' ', at), what.size());
+      words.insert(words.begin(), what.substr(at, end - at));
+      at = end + 1;
+    }
+    std::string list;
+    for (const std::string& w : words) list += (list.empty() ? "" : " ") + w;
+    what = std::string(words.size() > 1 ? "unexpected arguments " : "unexpected argument ") + list;
+    std::vector<std::string> flags;
+    for (const CLI::Option* o : c.app->get_options())
+      for (const std::string& n : o->get_lnames()) flags.push_back("--" + n);
+    for (const std::string& w : words)
+      if (w.rfind("--", 0) == 0) {
+        const std::string flag = w.substr(0, w.find('='));
+        if (const std::string near = vb::keys::nearest(flag, flags); !near.empty() && near != flag)
+          hint = "did you mean " + near + "? ";
+        break;
+      }
+  }
+  const std::string where = c.path.substr(std::string("vibrobed").size());
+  return (where.empty() ? "" : where.substr(1) + ": ") + what + "; " + hint + "see '" + c.path + " --help'";
 }
 }  // namespace
 
@@ -163,7 +242,24 @@ int main(int argc, char** argv) {
   serve->add_flag("--paused", so.paused, "live: start with the simulation paused");
   serve->add_option("--stats-interval", so.stats_seconds, "live: wall seconds between analyses (at least)");
 
-  CLI11_PARSE(app, argc, argv);
+  const CommandPath cmd = command_path(app, argc, argv);
+  if (!cmd.unknown.empty()) {
+    const auto subs = cmd.app->get_subcommands([](CLI::App*) { return true; });
+    std::vector<std::string> names;
+    for (const CLI::App* a : subs) names.push_back(a->get_name());
+    const std::string near = vb::keys::nearest(cmd.unknown, names);
+    return fail("error: unknown command '" + cmd.unknown + "'" +
+                    (cmd.path == "vibrobed" ? "" : " of " + cmd.path) +
+                    (near.empty() ? "" : "; did you mean " + near + "?") + " (commands: " + names_of(subs) +
+                    "); see '" + cmd.path + " --help'",
+                kUsageError);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --help-all, --version
+    return fail("error: " + usage_message(cmd, e), kUsageError);
+  }
   try {
     if (vb::mpi::launched_by_mpi()) {
       if (!vb::mpi::mpi_compiled()) {
@@ -228,7 +324,7 @@ int main(int argc, char** argv) {
     vb::mpi::Comm::finalize();
     return rc;
   } catch (const vb::Error& e) {
-    return fail(std::string("error: ") + e.what(), 2);
+    return fail(std::string("error: ") + e.what(), kUsageError);
   } catch (const std::exception& e) {
     return fail(std::string("unexpected error: ") + e.what(), 4);
   }

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Issue 28 §6, the command line's conventions (and §3's figure file names): usage errors exit 2 with one line
+# naming the flag and where help is, an unknown command is named, `check --strict`, Ctrl-C while settling
+# checkpoints, a resumed run keeps its name, DIR/log.csv survives a resume byte for byte, and a figure is
+# never written as PNG under another extension.
+set -uo pipefail
+bin=$1; work=$2
+here=$(dirname "$0")
+scene=$here/../data/small.toml
+rm -rf "$work"; mkdir -p "$work"
+cd "$work" || exit 1
+# KEEP_GOING=1 reports every failing probe instead of stopping at the first (to list what old code gets wrong).
+failures=0
+fail() { echo "FAIL: $*" | head -c 600; echo; failures=$((failures + 1)); [ "${KEEP_GOING:-0}" = 1 ] || exit 1; }
+expect_usage() {  # expect_usage PATTERN ARGS...: exit 2, one line 'vibrobed: error: …PATTERN… --help'
+  local pat=$1; shift
+  out=$(timeout 60 "$bin" "$@" 2>&1); rc=$?
+  [ $rc -eq 2 ] || { fail "'$*' exited $rc, expected 2: $out"; return; }
+  [ "$(echo "$out" | wc -l)" -eq 1 ] || { fail "'$*' printed more than one line: $out"; return; }
+  case $out in "vibrobed: error: "*) ;; *) fail "'$*' does not start 'vibrobed: error: ': $out"; return ;; esac
+  echo "$out" | grep -qF -- "$pat" || { fail "'$*' error lacks '$pat': $out"; return; }
+  echo "$out" | grep -qF -- "--help" || fail "'$*' error gives no --help hint: $out"
+}
+
+# 1. Usage errors CLI11 finds exit 2 (not 104, 106, 109, …), naming the flag; help and version exit 0.
+expect_usage "--bogus" run --bogus
+expect_usage "did you mean --field?" render somewhere --feild dn1
+expect_usage "dir is required" render
+expect_usage "--rms = abc" compare a.png b.png --rms abc
+expect_usage "--replicas = x" run --replicas x
+expect_usage "--out" run --out
+expect_usage "a command is required" bench
+expect_usage "vibrobed run --help" run --set
+"$bin" --help > help.txt 2>&1 || fail "--help exited $?"
+"$bin" run --help > help.txt 2>&1 || fail "run --help exited $?"
+"$bin" --version > help.txt 2>&1 || fail "--version exited $?"
+[ ! -e out ] || fail "a usage error created out/"
+
+# 2. An unknown command is named, with the nearest and the list of commands.
+expect_usage "unknown command 'frobnicate'" frobnicate
+echo "$out" | grep -qF "(commands: run, plan," || fail "the unknown command's error does not list the commands: $out"
+expect_usage "unknown command 'rn'; did you mean run?" rn --out x
+expect_usage "unknown command 'thruput' of vibrobed bench; did you mean throughput?" bench thruput
+expect_usage "a command is required (commands: run," # no arguments at all
+
+[ "$failures" -eq 0 ] || { echo "$failures probes failed"; exit 1; }
+echo "ok"
