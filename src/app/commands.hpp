@@ -10,7 +10,8 @@
 
 namespace vb::app {
 
-int check_command(const scene::SceneDef& s);
+// 0 stable, 1 refused; strict: 1 also when there are warnings.
+int check_command(const scene::SceneDef& s, bool strict = false);
 
 // `vibrobed plan SCENE [--json] [--target-error E] [--replicas N [--ranks M]]`.
 int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets,

@@ -181,6 +181,8 @@ int main(int argc, char** argv) {
       "check", "print contact times, damping and dt per pair type; refuse unstable settings");
   check->add_option("scene", check_path, "scene file (TOML); default: the built-in scene");
   check->add_option("--set", check_sets, "override a scene key")->take_all();
+  bool check_strict = false;
+  check->add_flag("--strict", check_strict, "exit 1 also when there are warnings (not only refusals)");
 
   bool keys_markdown = false;
   auto* keys = app.add_subcommand("keys", "list every scene key with its unit, default and range");
@@ -288,7 +290,7 @@ int main(int argc, char** argv) {
       if (*check) {
         auto s = vb::pipeline::load_scene(
             check_path.empty() ? std::nullopt : std::optional<std::string>(check_path), check_sets);
-        return vb::app::check_command(s);
+        return vb::app::check_command(s, check_strict);
       }
       if (*keys) {
         if (keys_markdown) {

@@ -11,7 +11,7 @@
 
 namespace vb::app {
 
-int check_command(const scene::SceneDef& s) {
+int check_command(const scene::SceneDef& s, bool strict) {
   scene::CheckReport r = scene::check_scene(s);
   // The initial bed too: the generator's placement and explicit particles are refused by the run before
   // any step, so check says so rather than "ok".
@@ -40,8 +40,19 @@ int check_command(const scene::SceneDef& s) {
               r.static_overlap);
   for (const auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
   for (const auto& e : r.errors) std::printf("refused: %s\n", e.c_str());
-  std::printf("%s\n", r.ok() ? "ok: the settings are stable" : "the scene cannot be stable");
-  return r.ok() ? 0 : 1;
+  if (!r.ok()) {
+    std::printf("the scene cannot be stable\n");
+    return 1;
+  }
+  // A warning (the overlap guard nearly reached, t_c/dt below 20) is a run that may stop or be inaccurate:
+  // --strict refuses it, for scripts that must not start one.
+  if (strict && !r.warnings.empty()) {
+    std::printf("not ok under --strict: %zu warning%s\n", r.warnings.size(),
+                r.warnings.size() > 1 ? "s" : "");
+    return 1;
+  }
+  std::printf("ok: the settings are stable\n");
+  return 0;
 }
 
 int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets,

@@ -5,7 +5,7 @@
 # never written as PNG under another extension.
 set -uo pipefail
 bin=$1; work=$2
-here=$(dirname "$0")
+here=$(cd "$(dirname "$0")" && pwd)
 scene=$here/../data/small.toml
 rm -rf "$work"; mkdir -p "$work"
 cd "$work" || exit 1
@@ -42,6 +42,18 @@ echo "$out" | grep -qF "(commands: run, plan," || fail "the unknown command's er
 expect_usage "unknown command 'rn'; did you mean run?" rn --out x
 expect_usage "unknown command 'thruput' of vibrobed bench; did you mean throughput?" bench thruput
 expect_usage "a command is required (commands: run," # no arguments at all
+
+# 3. check --strict exits 1 when there are warnings (the overlap guard nearly reached); without it, as before.
+out=$("$bin" check "$scene" --set contact.stiffness=3e4 2>&1); rc=$?
+[ $rc -eq 0 ] && echo "$out" | grep -q "^warning: .*near the guard" && echo "$out" | grep -q "^ok: the settings are stable" ||
+  fail "check without --strict changed (exit $rc): $out"
+out=$("$bin" check "$scene" --set contact.stiffness=3e4 --strict 2>&1); rc=$?
+[ $rc -eq 1 ] || fail "check --strict with warnings exited $rc, expected 1: $out"
+echo "$out" | grep -q "^ok:" && fail "check --strict says ok with warnings: $out"
+echo "$out" | grep -q "not ok under --strict: 3 warnings" || fail "check --strict does not say why: $out"
+out=$("$bin" check "$scene" --strict 2>&1) || fail "check --strict of a scene without warnings exited $?: $out"
+out=$("$bin" check "$scene" --strict --set run.tc_over_dt=2 2>&1); rc=$?
+[ $rc -eq 1 ] && echo "$out" | grep -q "cannot be stable" || fail "check --strict of a refused scene: exit $rc: $out"
 
 [ "$failures" -eq 0 ] || { echo "$failures probes failed"; exit 1; }
 echo "ok"
