@@ -16,6 +16,7 @@ int compare_command(const CompareOptions& o) {
     throw Error("--rms " + format_number(o.rms, 6) + " is out of range: allowed 0 … 255");
   if (o.max < 0 || o.max > 255)
     throw Error("--max " + std::to_string(o.max) + " is out of range: allowed 0 … 255");
+  if (!o.diff.empty()) check_png_name(o.diff, "--diff");
   if (!o.diff.empty())
     for (const std::string& in : {o.a, o.b})
       if (io::same_file(o.diff, in))

@@ -56,6 +56,16 @@ int render_saved_view(const RenderOptions& o) {
 
 }  // namespace
 
+void check_png_name(const std::string& path, const std::string& flag) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  std::string lower;
+  for (const char c : ext) lower += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  if (lower != ".png")
+    throw Error(flag + " " + path + ": vibrobed writes images as PNG only (" +
+                (ext.empty() ? std::string("this name has no extension") : "'" + ext + "' is not PNG") +
+                "): name the file NAME.png");
+}
+
 int render_command(const RenderOptions& o) {
   if (!std::filesystem::is_directory(o.dir))
     throw Error("run folder " + o.dir + " does not exist: give the --out folder of a finished run");
@@ -67,6 +77,8 @@ int render_command(const RenderOptions& o) {
   } else {
     io::check_output_file(o.out, "--out", o.view.empty() ? std::vector<std::string>{} : std::vector{o.view});
     io::RunLock::check_free(o.dir);
+    // Before anything is read or drawn: the name says what the bytes will be.
+    check_png_name(o.out, "--out");
   }
   if (!o.view.empty()) return render_saved_view(o);
   render::FieldSet run = render::FieldSet::load(o.dir);

@@ -1,8 +1,8 @@
 #pragma once
 // The renderer's subcommands: render (figures from saved Fields), compare (images), movie; and the
 // registration of those and of `bench render` on the command line.
-#include <map>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +35,10 @@ struct RenderOptions {
   std::string view;     // a view.toml (from the viewer's Save view): draw that view instead of the figures
 };
 int render_command(const RenderOptions& o);
+
+// An image file a command writes (render --out, compare --diff) is PNG, so its name must end in .png (any
+// case): x.pdf or x.svg would get PNG bytes under the wrong name. Refused naming the flag.
+void check_png_name(const std::string& path, const std::string& flag);
 
 struct CompareOptions {
   std::string a, b, diff;

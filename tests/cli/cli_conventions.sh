@@ -12,6 +12,14 @@ cd "$work" || exit 1
 # KEEP_GOING=1 reports every failing probe instead of stopping at the first (to list what old code gets wrong).
 failures=0
 fail() { echo "FAIL: $*" | head -c 600; echo; failures=$((failures + 1)); [ "${KEEP_GOING:-0}" = 1 ] || exit 1; }
+expect_error() {  # expect_error PATTERN ARGS...: exit 2, one line 'vibrobed: error: …PATTERN…'
+  local pat=$1; shift
+  out=$(timeout 60 "$bin" "$@" 2>&1); rc=$?
+  [ $rc -eq 2 ] || { fail "'$*' exited $rc, expected 2: $out"; return; }
+  [ "$(echo "$out" | wc -l)" -eq 1 ] || { fail "'$*' printed more than one line: $out"; return; }
+  case $out in "vibrobed: error: "*) ;; *) fail "'$*' does not start 'vibrobed: error: ': $out"; return ;; esac
+  echo "$out" | grep -qF -- "$pat" || fail "'$*' error lacks '$pat': $out"
+}
 expect_usage() {  # expect_usage PATTERN ARGS...: exit 2, one line 'vibrobed: error: …PATTERN… --help'
   local pat=$1; shift
   out=$(timeout 60 "$bin" "$@" 2>&1); rc=$?
@@ -54,6 +62,22 @@ echo "$out" | grep -q "not ok under --strict: 3 warnings" || fail "check --stric
 out=$("$bin" check "$scene" --strict 2>&1) || fail "check --strict of a scene without warnings exited $?: $out"
 out=$("$bin" check "$scene" --strict --set run.tc_over_dt=2 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "cannot be stable" || fail "check --strict of a refused scene: exit $rc: $out"
+
+# 7 (§3). An image is PNG, so a name with another extension is refused before anything is drawn (it used to
+# get PNG bytes: render -o x.pdf wrote a PNG named x.pdf); a figure's file too, at scene load.
+export GALLIUM_DRIVER=llvmpipe
+"$bin" run "$scene" --out fig --set stats.enabled=true intruders.count=1 --cycles 2 -q > /dev/null 2>&1 ||
+  fail "the run for the figure probes failed"
+for name in x.pdf x.svg x.jpg noext; do
+  expect_error "--out $name: " render fig --field n1 -o "$name"
+  echo "$out" | grep -q "PNG only" || fail "the refusal of $name does not say PNG: $out"
+  [ ! -e "$name" ] || fail "render -o $name wrote $name"
+done
+expect_error "--diff d.svg: " compare a.png b.png --diff d.svg
+printf '[stats]\nenabled = true\n[[figure]]\nfield = "n1"\nfile = "x.pdf"\n' > pdf.toml
+out=$("$bin" check pdf.toml --set intruders.count=1 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "figure\[0\].file .* must be a PNG file name" ||
+  fail "[[figure]] file = \"x.pdf\" is not refused at load (exit $rc): $out"
 
 [ "$failures" -eq 0 ] || { echo "$failures probes failed"; exit 1; }
 echo "ok"
