@@ -42,9 +42,10 @@ std::optional<SavedStats> reference_for(const Resolved& r) {
 RunTarget run_target(const RunOptions& opt) {
   std::optional<std::string> path = opt.scene_path;
   std::string dir = opt.out_dir;
+  bool recorded = false;  // the scene is the run folder's own scene.toml
   if (opt.resume && !path && !dir.empty()) {
     if (io::file_exists(dir + "/scene.toml"))
-      path = dir + "/scene.toml";
+      path = dir + "/scene.toml", recorded = true;
     else if (io::file_exists(dir + "/checkpoint/state.ckpt"))
       // Not the built-in scene in its place: its physics would only be refused against the checkpoint.
       throw Error("--resume: " + dir +
@@ -52,7 +53,8 @@ RunTarget run_target(const RunOptions& opt) {
                   "give that scene file (vibrobed run SCENE --out " +
                   dir + " --resume), which is checked against the checkpoint's physics");
   }
-  scene::SceneDef s = load_scene(path, opt.sets);
+  // A resumed run keeps the name it was started with (summary.json, messages), not its file's ("scene").
+  scene::SceneDef s = recorded ? scene::load_run_scene(*path, opt.sets) : load_scene(path, opt.sets);
   if (opt.cycles && opt.seconds) throw Error("give --cycles or --seconds, not both");
   if (opt.cycles) scene::apply_flag(s, "--cycles", "run.cycles", *opt.cycles);
   if (opt.seconds) scene::apply_flag(s, "--seconds", "run.seconds", *opt.seconds);

@@ -306,6 +306,10 @@ SceneDef load_scene_file(const std::string& path, const std::vector<std::string>
   return s;
 }
 
+SceneDef load_run_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_scene_text(read_regular_file(path, kMaxSceneBytes, "scene file"), path, overrides);
+}
+
 void apply_flag(SceneDef& s, const std::string& flag, const std::string& key, const std::string& value) {
   const auto dot = key.find('.');
   const auto& table = key_table();

@@ -13,6 +13,9 @@ namespace vb::scene {
 SceneDef load_scene_text(const std::string& text, const std::string& source,
                          const std::vector<std::string>& overrides = {});
 SceneDef load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+// A run folder's DIR/scene.toml (the resolved scene a run wrote): its [scene] name is the run's, kept as
+// written — also "default", which load_scene_file would replace by the file's name ("scene").
+SceneDef load_run_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // A command-line flag that stands for a scene key (`run --cycles N` is run.cycles = N): the value text is
 // read and checked by the key's own reader, and errors name the flag. run.seconds becomes run.cycles.

@@ -63,6 +63,15 @@ out=$("$bin" check "$scene" --strict 2>&1) || fail "check --strict of a scene wi
 out=$("$bin" check "$scene" --strict --set run.tc_over_dt=2 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "cannot be stable" || fail "check --strict of a refused scene: exit $rc: $out"
 
+# 5. A resumed run keeps its scene's name: the built-in scene's run is "default", resumed from DIR/scene.toml
+# alone as well (it became "scene", the file's name, in summary.json and the report).
+tiny=(--set bed.hosts=200 bed.width=0.04 run.settle_seconds=0.05 run.settle_cycles=2)
+"$bin" run --out named "${tiny[@]}" --cycles 2 > named.log 2>&1 || fail "the run for the name failed: $(tail -3 named.log)"
+grep -q '"scene": "default"' named/summary.json || fail "the first run is not named default: $(grep '"scene"' named/summary.json)"
+"$bin" run --out named --resume --cycles 3 > named.log 2>&1 || fail "the resume failed: $(tail -3 named.log)"
+grep -q '"scene": "default"' named/summary.json || fail "the resumed run lost its name: $(grep '"scene"' named/summary.json)"
+grep -q "vibrobed: default → named" named.log || fail "the resumed run's report has another name: $(grep 'vibrobed:' named.log)"
+
 # 7 (§3). An image is PNG, so a name with another extension is refused before anything is drawn (it used to
 # get PNG bytes: render -o x.pdf wrote a PNG named x.pdf); a figure's file too, at scene load.
 export GALLIUM_DRIVER=llvmpipe
