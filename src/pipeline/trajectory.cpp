@@ -123,6 +123,22 @@ class Trajectory::FolderSink : public Sink {
       report();
   }
 
+  // A stop before the measured window (the undriven settling, the drive's settling cycles) has no
+  // end_measurement to checkpoint it: the checkpoint and summary are written here, so --resume goes on from
+  // this step bit for bit instead of finding no checkpoint.
+  void finish(const Schedule& s, Outcome o) override {
+    if (done_ || o != Outcome::interrupted) return;
+    for (Sink* x : t_.added_) x->sync();
+    const auto now = WallClock::now();
+    write_checkpoint(now);
+    write_summary(o, false, now);
+    done_ = true;
+    const dem::World& w = s.world();
+    std::fprintf(stderr, "\ninterrupted %s: checkpoint written at step %lld; continue with --resume\n",
+                 w.driving() ? "in the drive's settling cycles" : "while the bed settles (undriven)",
+                 static_cast<long long>(w.step_count()));
+  }
+
  private:
   double wall_total(WallClock::time_point now) const {
     return t_.book_.wall_seconds + std::chrono::duration<double>(now - start_).count();

@@ -63,6 +63,25 @@ out=$("$bin" check "$scene" --strict 2>&1) || fail "check --strict of a scene wi
 out=$("$bin" check "$scene" --strict --set run.tc_over_dt=2 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "cannot be stable" || fail "check --strict of a refused scene: exit $rc: $out"
 
+# 4. Ctrl-C while the bed settles (undriven) writes a checkpoint and says so (there was no checkpoint and no
+# message: --resume found none); --resume then continues bit for bit.
+settle=(--set run.settle_seconds=4)
+"$bin" run "$scene" --out settle "${settle[@]}" --cycles 2 -q > settle.log 2>&1 &
+pid=$!
+for _ in $(seq 300); do [ -s settle/run.lock ] && break; sleep 0.1; done  # the handler is installed by now
+sleep 1
+kill -INT $pid
+wait $pid; rc=$?
+[ $rc -eq 130 ] || fail "exit $rc after SIGINT while settling, expected 130: $(tail -3 settle.log)"
+grep -q "interrupted while the bed settles (undriven): checkpoint written at step" settle.log ||
+  fail "no checkpoint message after SIGINT while settling: $(tail -3 settle.log)"
+[ -s settle/checkpoint/state.ckpt ] || fail "no checkpoint after SIGINT while settling"
+grep -q '"complete": false' settle/summary.json || fail "the interrupted run's summary is missing or complete"
+"$bin" run --out settle --resume -q > settle.log 2>&1 || fail "--resume after settling failed: $(tail -3 settle.log)"
+"$bin" run "$scene" --out settle_whole "${settle[@]}" --cycles 2 -q > /dev/null 2>&1 || fail "the whole run failed"
+h1=$(grep '"state_hash"' settle_whole/summary.json); h2=$(grep '"state_hash"' settle/summary.json 2>/dev/null)
+[ -n "$h1" ] && [ "$h1" = "$h2" ] || fail "the run resumed from settling differs: $h2 vs $h1"
+
 # 5. A resumed run keeps its scene's name: the built-in scene's run is "default", resumed from DIR/scene.toml
 # alone as well (it became "scene", the file's name, in summary.json and the report).
 tiny=(--set bed.hosts=200 bed.width=0.04 run.settle_seconds=0.05 run.settle_cycles=2)
