@@ -7,10 +7,12 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <limits>
 
 #include "core/block_error.hpp"
 #include "core/bytes.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -50,19 +52,52 @@ const std::atomic<bool>* interrupt_flag() {
 }
 
 void RunBook::save(ByteWriter& w) const {
-  w.put<std::uint32_t>(1);
+  w.put<std::uint32_t>(2);
   w.put(wall_seconds);
   w.put(energy_at_measure);
   w.put_vec(cycle_floor_force);
   w.put(impulse_at_cycle);
+  w.put_vec(cycle_time);
+  w.put_vec(cycle_energy);
+  w.put_vec(cycle_com_z);
 }
 
 void RunBook::load(ByteReader& r) {
-  if (r.get<std::uint32_t>() != 1) r.fail("unknown run bookkeeping version");
+  const auto version = r.get<std::uint32_t>();
+  if (version != 1 && version != 2) r.fail("unknown run bookkeeping version");
   wall_seconds = r.get<double>();
   energy_at_measure = r.get<double>();
   cycle_floor_force = r.get_vec<double>();
   impulse_at_cycle = r.get<double>();
+  if (version >= 2) {
+    cycle_time = r.get_vec<double>();
+    cycle_energy = r.get_vec<double>();
+    cycle_com_z = r.get_vec<double>();
+  }
+  // A run checkpointed before version 2 has no rows for its earlier cycles: NaN there, so that rows stay
+  // aligned with the cycles.
+  const std::size_t n = cycle_floor_force.size();
+  for (auto* v : {&cycle_time, &cycle_energy, &cycle_com_z})
+    if (v->size() != n) v->resize(n, std::numeric_limits<double>::quiet_NaN());
+}
+
+std::string RunBook::log_csv(double weight) const {
+  std::string t = "time_s,cycle,floor_force_over_weight,energy_J,com_height_m\n";
+  t.reserve(t.size() + 96 * cycle_floor_force.size());
+  for (std::size_t c = 0; c < cycle_floor_force.size(); ++c) {
+    t += format_shortest(cycle_time[c]);
+    t += ',' + std::to_string(c + 1) + ',';
+    t += format_shortest(cycle_floor_force[c] / weight);
+    t += ',' + format_shortest(cycle_energy[c]) + ',' + format_shortest(cycle_com_z[c]) + '\n';
+  }
+  return t;
+}
+
+double center_of_mass_height(const dem::World& w) {
+  const auto& p = w.particles();
+  double zc = 0;
+  for (Index i = 0; i < p.size(); ++i) zc += p.z[i] * p.mass[i];
+  return zc / w.total_mass();
 }
 
 void StatsSink::fire(const Schedule& s) {
@@ -73,12 +108,19 @@ void BalanceSink::begin_measurement(const Schedule& s) {
   book_.energy_at_measure = s.world().energy();
   book_.impulse_at_cycle = 0;
   book_.cycle_floor_force.clear();
+  book_.cycle_time.clear();
+  book_.cycle_energy.clear();
+  book_.cycle_com_z.clear();
 }
 
 void BalanceSink::fire(const Schedule& s) {
-  const double imp = s.world().ledger().floor_impulse_z;
-  book_.cycle_floor_force.push_back((imp - book_.impulse_at_cycle) / s.world().params().period());
+  const dem::World& w = s.world();
+  const double imp = w.ledger().floor_impulse_z;
+  book_.cycle_floor_force.push_back((imp - book_.impulse_at_cycle) / w.params().period());
   book_.impulse_at_cycle = imp;
+  book_.cycle_time.push_back(static_cast<double>(w.step_count()) * w.params().dt);
+  book_.cycle_energy.push_back(w.energy());
+  book_.cycle_com_z.push_back(center_of_mass_height(w));
 }
 
 void BalanceSink::fill(stats::Balance& b, const Schedule& s) const {
@@ -98,7 +140,8 @@ void BalanceSink::fill(stats::Balance& b, const Schedule& s) const {
 // interrupt), each with summary.json; the closing report.
 class Trajectory::FolderSink : public Sink {
  public:
-  explicit FolderSink(Trajectory& t) : t_(t), start_(WallClock::now()), last_ckpt_(start_) {}
+  explicit FolderSink(Trajectory& t)
+      : t_(t), start_(WallClock::now()), last_ckpt_(start_), last_log_(start_) {}
 
   void fire(const Schedule&) override {
     if (done_) return;
@@ -107,6 +150,9 @@ class Trajectory::FolderSink : public Sink {
       for (Sink* s : t_.added_) s->sync();
       write_checkpoint(now);
       write_summary(Outcome::interrupted, false, now);
+    } else if (t_.book_.cycle_floor_force.size() != logged_rows_ &&
+               now - last_log_ > std::chrono::duration<double>(kLogSeconds)) {
+      write_log(now);
     }
   }
 
@@ -169,6 +215,7 @@ class Trajectory::FolderSink : public Sink {
     if (t_.opt_.replica) c.sections.emplace_back("replica", t_.opt_.replica->bytes());
     io::write_checkpoint(t_.opt_.dir + "/checkpoint/state.ckpt", c);
     last_ckpt_ = now;
+    write_log(now);
     if (t_.opt_.on_checkpoint)
       if (const stats::StatsSet* st = t_.stats()) t_.opt_.on_checkpoint(*st);
   }
@@ -224,9 +271,7 @@ class Trajectory::FolderSink : public Sink {
                               l.floor_work != 0 ? (l.floor_work - l.dissipated - de) / l.floor_work : 0.0},
                              {"seconds", l.time}};
     }
-    double zc = 0;
-    for (Index i = 0; i < p.size(); ++i) zc += p.z[i] * p.mass[i];
-    j["center_of_mass_height_m"] = zc / w.total_mass();
+    j["center_of_mass_height_m"] = center_of_mass_height(w);
     std::vector<double> iz;
     for (Index i : w.neighbors().large()) iz.push_back(p.z[i]);
     j["intruder_heights_m"] = iz;
@@ -244,10 +289,22 @@ class Trajectory::FolderSink : public Sink {
     t_.summary_ = std::move(j);
   }
 
+  // DIR/log.csv rewritten whole from the rows in memory, atomically: a crash leaves the previous complete
+  // file, never a torn row, and rows past the checkpoint a resumed run recomputes are the same bytes. Written
+  // with each checkpoint and, for a log to watch, at most every kLogSeconds between them.
+  static constexpr double kLogSeconds = 10;  // s of wall time
+  void write_log(WallClock::time_point now) {
+    const dem::World& w = t_.world_;
+    io::write_file_atomic(t_.opt_.dir + "/log.csv", t_.book_.log_csv(w.total_mass() * w.params().gravity));
+    logged_rows_ = t_.book_.cycle_floor_force.size();
+    last_log_ = now;
+  }
+
   void report() const;
 
   Trajectory& t_;
-  WallClock::time_point start_, last_ckpt_;
+  WallClock::time_point start_, last_ckpt_, last_log_;
+  std::size_t logged_rows_ = 0;
   std::size_t stats_bytes_ = 0;  // B, the statistics section of the last checkpoint
   bool done_ = false;
 };

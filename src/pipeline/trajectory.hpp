@@ -22,15 +22,26 @@
 
 namespace vb::pipeline {
 
-// Run bookkeeping that is not world state but must survive a resume (checkpoint section "run", version 1).
+// Run bookkeeping that is not world state but must survive a resume (checkpoint section "run", version 2;
+// version 1 lacks the per-cycle time, energy and height, read as NaN).
 struct RunBook {
   double wall_seconds = 0;                // accumulated over every process that worked on this run
   double energy_at_measure = 0;           // J
   std::vector<double> cycle_floor_force;  // N, mean floor force of each measured cycle
   double impulse_at_cycle = 0;            // N·s, ledger reading at the last cycle boundary
+  // At the end of each measured cycle (the rows of DIR/log.csv):
+  std::vector<double> cycle_time;    // s, simulated since the World was made
+  std::vector<double> cycle_energy;  // J, mechanical energy (kinetic + gravitational + elastic)
+  std::vector<double> cycle_com_z;   // m, height of the centre of mass
   void save(ByteWriter& w) const;
   void load(ByteReader& r);
+  // DIR/log.csv: a header with units, then one row per measured cycle (the shortest text of each double, so
+  // the file is a function of the rows: a resumed run writes the same bytes). `weight` in N.
+  std::string log_csv(double weight) const;
 };
+
+// Height of the centre of mass (m).
+double center_of_mass_height(const dem::World& w);
 
 // The statistics' observers, fed every measured phase slice.
 class StatsSink : public Sink {
@@ -48,7 +59,8 @@ class StatsSink : public Sink {
 };
 
 // The conservation ledger of the measured window: the mean floor force of every measured cycle and the
-// energy when measurement began (momentum and energy balance, PHYSICS.md §5).
+// energy when measurement began (momentum and energy balance, PHYSICS.md §5); and, per cycle, the time,
+// energy and centre-of-mass height at its end (DIR/log.csv).
 class BalanceSink : public Sink {
  public:
   explicit BalanceSink(RunBook& book) : book_(book) {}

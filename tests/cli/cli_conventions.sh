@@ -91,6 +91,43 @@ grep -q '"scene": "default"' named/summary.json || fail "the first run is not na
 grep -q '"scene": "default"' named/summary.json || fail "the resumed run lost its name: $(grep '"scene"' named/summary.json)"
 grep -q "vibrobed: default → named" named.log || fail "the resumed run's report has another name: $(grep 'vibrobed:' named.log)"
 
+# 6. DIR/log.csv: a header with units and one row per measured cycle (time, cycle, floor force / weight,
+# energy, centre-of-mass height), the same bytes whether the run went through at once, was extended with
+# --resume, had a torn row appended (a crash while writing), or was stopped by Ctrl-C in its window and resumed.
+"$bin" run "$scene" --out log_whole --cycles 6 -q > /dev/null 2>&1 || fail "the run for log.csv failed"
+[ "$(head -1 log_whole/log.csv 2>/dev/null)" = "time_s,cycle,floor_force_over_weight,energy_J,com_height_m" ] ||
+  fail "log.csv lacks its header: $(head -2 log_whole/log.csv 2>&1)"
+[ "$(wc -l < log_whole/log.csv)" -eq 7 ] || fail "log.csv of 6 cycles has $(wc -l < log_whole/log.csv) lines"
+[ "$(sed -n 7p log_whole/log.csv | cut -d, -f2)" = 6 ] || fail "the last row is not cycle 6: $(tail -1 log_whole/log.csv)"
+# The last row's height is the summary's centre of mass; the rows' mean force ratio the summary's.
+com=$(grep '"center_of_mass_height_m"' log_whole/summary.json | sed 's/.*: //; s/,$//')
+[ "$(tail -1 log_whole/log.csv | cut -d, -f5)" = "$com" ] || fail "log.csv's last height is not summary's $com"
+/usr/bin/python3 - log_whole <<'PY' || fail "log.csv's force ratios do not average to summary.json's"
+import csv, json, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/log.csv")))
+ratio = json.load(open(d + "/summary.json"))["floor_force_balance"]["ratio"]
+mean = sum(float(r["floor_force_over_weight"]) for r in rows) / len(rows)
+sys.exit(0 if abs(mean - ratio) <= 1e-12 * abs(ratio) else 1)
+PY
+"$bin" run "$scene" --out log_split --cycles 3 -q > /dev/null 2>&1 || fail "the first half failed"
+[ "$(wc -l < log_split/log.csv)" -eq 4 ] || fail "log.csv of 3 cycles has $(wc -l < log_split/log.csv) lines"
+printf '0.25,4,0.99' >> log_split/log.csv  # a torn row, as a crash in a plain append would leave
+"$bin" run --out log_split --resume --cycles 6 -q > /dev/null 2>&1 || fail "the resume for log.csv failed"
+cmp -s log_whole/log.csv log_split/log.csv || fail "log.csv of the resumed run differs: $(diff log_whole/log.csv log_split/log.csv | head -5)"
+"$bin" run "$scene" --out log_long --cycles 600 -q > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 300); do [ -s log_long/run.lock ] && break; sleep 0.1; done
+sleep 1
+kill -INT $pid
+wait $pid; rc=$?
+rows=$(($(wc -l < log_long/log.csv 2>/dev/null || echo 1) - 1))
+[ $rc -eq 130 ] && [ "$rows" -gt 0 ] && [ "$rows" -lt 600 ] ||
+  fail "Ctrl-C in the window: exit $rc, $rows rows in log.csv (the probe wants 0 < rows < 600)"
+"$bin" run --out log_long --resume -q > /dev/null 2>&1 || fail "the resume of the stopped run failed"
+"$bin" run "$scene" --out log_long_whole --cycles 600 -q > /dev/null 2>&1 || fail "the long run failed"
+cmp -s log_long/log.csv log_long_whole/log.csv || fail "log.csv after Ctrl-C and --resume differs from the whole run's"
+
 # 7 (§3). An image is PNG, so a name with another extension is refused before anything is drawn (it used to
 # get PNG bytes: render -o x.pdf wrote a PNG named x.pdf); a figure's file too, at scene load.
 export GALLIUM_DRIVER=llvmpipe
