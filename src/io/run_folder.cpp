@@ -63,8 +63,8 @@ void check_output_file(const std::string& path, const std::string& what,
   const fs::path p = resolved(path);
   const fs::path parent = p.parent_path();
   const std::string name = p.filename().string();
-  if (is_run_folder(parent.string()) &&
-      (name == "summary.json" || name == "scene.toml" || name == "plan.json" || name == "run.lock"))
+  if (is_run_folder(parent.string()) && (name == "summary.json" || name == "scene.toml" ||
+                                         name == "plan.json" || name == "run.lock" || name == "log.csv"))
     throw Error(what + " " + path + " is the run's own " + name + " (in " + parent.string() +
                 "); it would be overwritten: write elsewhere, e.g. " + (parent / "figures").string() + "/");
   for (fs::path up = parent; !up.empty() && up != up.root_path(); up = up.parent_path()) {

@@ -15,7 +15,8 @@ bool is_run_folder(const std::string& dir);
 void check_out_folder(const std::string& dir, const std::string& what);
 
 // Refuses an output file that is one of `inputs` (any spelling or link) or a file a run folder owns and reads
-// back: its summary.json, scene.toml, plan.json, run.lock, anything under its fields/ or checkpoint/.
+// back: its summary.json, scene.toml, plan.json, run.lock, log.csv, anything under its fields/ or
+// checkpoint/.
 void check_output_file(const std::string& path, const std::string& what,
                        const std::vector<std::string>& inputs = {});
 

@@ -110,6 +110,7 @@ ratio = json.load(open(d + "/summary.json"))["floor_force_balance"]["ratio"]
 mean = sum(float(r["floor_force_over_weight"]) for r in rows) / len(rows)
 sys.exit(0 if abs(mean - ratio) <= 1e-12 * abs(ratio) else 1)
 PY
+expect_error "is the run's own log.csv" claims log_whole --markdown log_whole/log.csv
 "$bin" run "$scene" --out log_split --cycles 3 -q > /dev/null 2>&1 || fail "the first half failed"
 [ "$(wc -l < log_split/log.csv)" -eq 4 ] || fail "log.csv of 3 cycles has $(wc -l < log_split/log.csv) lines"
 printf '0.25,4,0.99' >> log_split/log.csv  # a torn row, as a crash in a plain append would leave
