@@ -36,6 +36,10 @@ struct RenderOptions {
 };
 int render_command(const RenderOptions& o);
 
+// An image file a command writes (render --out, compare --diff) is PNG, so its name must end in .png (any
+// case): x.pdf or x.svg would get PNG bytes under the wrong name. Refused naming the flag.
+void check_png_name(const std::string& path, const std::string& flag);
+
 struct CompareOptions {
   std::string a, b, diff;
   double rms = 0;
