@@ -101,7 +101,9 @@ int render_command(const RenderOptions& o) {
   }
   std::vector<std::string> names;
   if (!o.field.empty()) {
-    names.push_back(o.field == "force" || o.field == "clusters" ? o.field : bin_suffix(o.field, bin));
+    const bool plot =
+        o.field == "force" || o.field == "clusters" || o.field == "halo_profile" || o.field == "separation";
+    names.push_back(plot ? o.field : bin_suffix(o.field, bin));
   } else {
     for (std::string n : {"dn1", "dk1", "dn2", "dk2"}) {
       n = bin_suffix(n, bin);

@@ -56,6 +56,10 @@ std::string map_name(const std::string& quantity, int intruders, int bin) {
 Need need(const std::string& field) {
   if (field == "force" || field.rfind("force_md", 0) == 0) return {2, false, true, false};
   if (field.rfind("force_eos", 0) == 0) return {2, false, false, false};
+  // The companion panels: the band's cycle-averaged Δn₁/n̄₀ (against the reference), the pair's separation
+  // time (no reference).
+  if (field == "halo_profile") return {1, true, false, false};
+  if (field == "separation") return {2, false, false, false};
   const MapName m = parse_map(field);
   if (!m.known) return {};
   // n0, k0, p0 are the reference itself when the scene has intruders.

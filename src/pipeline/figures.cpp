@@ -8,7 +8,9 @@ namespace vb::pipeline {
 
 std::string figure_field(const render::FieldSet& run, const scene::FigureSpec& f) {
   const fields::MapName m = fields::parse_map(f.field);
-  if (f.field == "force" || m.intruders != 2 || m.bin >= 0) return f.field;
+  if (f.field == "force" || f.field == "halo_profile" || f.field == "separation" || m.intruders != 2 ||
+      m.bin >= 0)
+    return f.field;
   if (f.bin >= 0) return fields::map_name(fields::map_quantity(m), 2, f.bin);
   std::vector<int> have;
   for (const auto& n : run.names()) {
@@ -40,6 +42,13 @@ io::Image draw_figure(render::Canvas& c, render::FieldSet& run, const scene::Fig
     if (f.width) co.width = f.width;
     if (f.height) co.height = f.height;
     return render::render_cluster_figure(c, run, other, co);
+  }
+  if (f.field == "halo_profile" || f.field == "separation") {
+    render::PanelFigureOptions po;
+    if (f.width) po.width = f.width;
+    if (f.height) po.height = f.height;
+    return f.field == "halo_profile" ? render::render_halo_profile_figure(c, run, po)
+                                     : render::render_separation_figure(c, run, po);
   }
   render::MapFigureOptions mo;
   mo.field = figure_field(run, f);

@@ -197,8 +197,10 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
   const fields::Need n = fields::need(f.field);
   const std::string where = at + ".field = '" + f.field + "'";
   if (n.intruders < 0)
-    throw Error(where +
-                " is not a field: choose dn1, dk1, dn2, dk2, n0, k0, p0, n1, k1, p1, n2, k2 or force");
+    throw Error(
+        where +
+        " is not a field: choose dn1, dk1, dn2, dk2, n0, k0, p0, n1, k1, p1, n2, k2, force, halo_profile or "
+        "separation");
   if (n.intruders != 0 && n.intruders != k)
     throw Error(where + " is measured around " + std::to_string(n.intruders) + " intruder" +
                 (n.intruders == 1 ? "" : "s") + ", but the scene has " + std::to_string(k) +
@@ -225,6 +227,16 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
     if (f.width) mo.width = f.width;
     try {
       render::check_map_figure(mo);
+    } catch (const Error& e) {
+      throw Error(at + ": " + e.what());
+    }
+  }
+  if (f.field == "halo_profile" || f.field == "separation") {
+    render::PanelFigureOptions po;
+    if (f.width) po.width = f.width;
+    if (f.height) po.height = f.height;
+    try {
+      render::check_panel_figure(po);
     } catch (const Error& e) {
       throw Error(at + ": " + e.what());
     }

@@ -54,6 +54,24 @@ io::Image render_cluster_figure(Canvas& c, const FieldSet& run, const FieldSet* 
                                 const ClusterFigureOptions& opt);
 void check_cluster_figure(const ClusterFigureOptions& opt);
 
+// The companion panels (laid out as the force figure).
+struct PanelFigureOptions {
+  int width = 900, height = 600;
+  double reach_d = 8;  // the halo profile's |x| range, in intruder diameters (at least contact + 1 D)
+};
+// dband1_rel_mean [x] (Δn₁/n̄₀ in the rows within D/2 of the intruder's height, cycle-averaged) against |x|/D,
+// both sides drawn (right solid, left dashed and mirrored), with its error band, the zero line, the contact
+// distance (D + d)/2 marked and the columns inside it left out, and a caption of the run's physics and
+// measured time. Refuses fields without dband1_rel_mean, or whose `intruders` attribute is not 1.
+io::Image render_halo_profile_figure(Canvas& c, const FieldSet& run, const PanelFigureOptions& opt);
+// separation_time [bin] (else separation_hist [separation]) as the share of the measured time per bin, with
+// its errors, against two non-interacting intruders placed uniformly in the periodic bed (share
+// (hi − lo)/(W/2) per bin, W from width_m; the last bin ends at W/2). Refuses fields without either, without
+// width_m, or whose `intruders` attribute is not 2.
+io::Image render_separation_figure(Canvas& c, const FieldSet& run, const PanelFigureOptions& opt);
+// The panels' size limits (300–8000 × 200–8000 px), before any field is read.
+void check_panel_figure(const PanelFigureOptions& opt);
+
 // "ωt = 0.4π": the phase of slice k of `slices`.
 std::string phase_text(int k, int slices);
 // The intruder heights [slice] of a map's frame (intruder_z, or intruder_z_b<K> of a two-intruder bin), or

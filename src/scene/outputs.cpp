@@ -75,8 +75,10 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
   static const std::vector<keys::Key<F>> k = {
       key<F>(
           "figure", "field", "", "field name",
-          "field drawn: a map (dn1, dk1, dn2, dk2, n0, k0, p1, …; two-intruder maps take the bin) or 'force' "
-          "(Fig 5)",
+          "field drawn: a map (dn1, dk1, dn2, dk2, n0, k0, p1, …; two-intruder maps take the bin), 'force' "
+          "(Fig 5), 'halo_profile' (one intruder: the band's Δn₁/n̄₀ against the distance from it) or "
+          "'separation' (two: the "
+          "time per separation bin against a uniform pair)",
           [](F& f, const toml::node& n, const std::string& w) {
             f.field = read_text(n, w);
             if (f.field.empty()) bad(w, "is empty: name a field, e.g. dn2 or force");
@@ -132,7 +134,8 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
           [](F& f, const toml::node& n, const std::string& w) { f.width = figure_side(n, w); },
           [](const F& f, toml::table& t) { t.insert("width", f.width); }),
       key<F>(
-          "figure", "height", "px", "0, or 200 … 8000", "figure height of the force figure (0: its default)",
+          "figure", "height", "px", "0, or 200 … 8000",
+          "figure height of the plots: force, halo_profile, separation (0: its default)",
           [](F& f, const toml::node& n, const std::string& w) { f.height = figure_side(n, w); },
           [](const F& f, toml::table& t) { t.insert("height", f.height); }),
       keys::text<F>(

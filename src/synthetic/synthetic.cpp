@@ -278,6 +278,91 @@ std::vector<Field> synthetic_fields(double restitution) {
   return out;
 }
 
+namespace {
+
+void add_physics(std::vector<Field>& out, int intruders) {
+  const std::map<std::string, double> physics = {{"restitution_host_host", 0.9},
+                                                 {"restitution_host_intruder", 0.9},
+                                                 {"restitution_intruder_intruder", 0.9},
+                                                 {"restitution_host_floor", 0.9},
+                                                 {"restitution_intruder_floor", 0.9},
+                                                 {"gamma", 3.6},
+                                                 {"frequency_hz", 30},
+                                                 {"hosts", 1000},
+                                                 {"width_m", 0.2},
+                                                 {"layers", 10},
+                                                 {"intruders", intruders},
+                                                 {"intruder_diameter_m", kD},
+                                                 {"host_diameter_m", kd},
+                                                 {"pixel_m", kPx},
+                                                 {"slices", kSlices},
+                                                 {"period_s", 1.0 / 30}};
+  for (Field& f : out) f.attrs.insert(physics.begin(), physics.end());
+}
+
+}  // namespace
+
+std::vector<Field> synthetic_halo_fields() {
+  Field f;
+  f.name = "dband1_rel_mean";
+  f.label = "Δn₁ / n̄₀ in the intruder's rows, cycle-averaged";
+  // Relative columns, the intruder's centred on x = 0 exactly (stats::Config::rel_x_centre).
+  f.axes = {Axis{"x", "m", {}, "horizontal distance from the intruder's centre, periodic"}};
+  for (int i = 0; i < kNx; ++i) f.axes[0].coords.push_back((i - kNx / 2) * kPx);
+  for (double x : f.axes[0].coords) {
+    const double r = std::fabs(x), side = x < 0 ? 0.9 : 1.0;
+    const double inside = r < 0.5 * (kD + kd) ? -0.6 * (1 - r / (0.5 * (kD + kd))) : 0.0;
+    f.value.push_back(inside + side * (-0.05 * std::exp(-std::pow((r - 0.6 * kD) / (1.1 * kD), 2)) +
+                                       0.012 * std::exp(-std::pow((r - 4.0 * kD) / (1.2 * kD), 2))));
+    f.error.push_back(0.002 + 0.0002 * r / kD);
+  }
+  f.samples = 750;  // per slice: the measured cycles
+  f.n_effective = 75;
+  f.attrs["band_half_height_m"] = 0.5 * kD;
+  std::vector<Field> out{f};
+  add_physics(out, 1);
+  return out;
+}
+
+std::vector<Field> synthetic_pair_fields() {
+  const double half = 0.1;  // W/2
+  const int bins = static_cast<int>(std::ceil(half / kD - 1e-9)), fine = static_cast<int>(half / kPx + 0.5);
+  // A made-up preference for 2–5 D over a uniform density 1/(W/2), normalised over [0, W/2].
+  auto density = [&](double s) {
+    return (s < kD ? 0.3 * s / kD : 1.0) * (1 + 0.8 * std::exp(-std::pow((s - 3.5 * kD) / (1.5 * kD), 2)));
+  };
+  auto share = [&](double lo, double hi) {
+    double a = 0;
+    for (int i = 0; i < 400; ++i) a += density(lo + (i + 0.5) * (hi - lo) / 400) * (hi - lo) / 400;
+    return a;
+  };
+  const double norm = share(0, half);
+  Field t;
+  t.name = "separation_time";
+  t.label = "fraction of time in separation bin";
+  t.axes = {axis("bin", "", bins, 0, 1)};
+  for (int k = 0; k < bins; ++k) {
+    const double p = share(k * kD, std::min((k + 1) * kD, half)) / norm;
+    t.value.push_back(p);
+    t.error.push_back(0.15 * std::sqrt(p / 750));
+  }
+  t.samples = 750.0 * kSlices;  // every sample of every slice
+  t.attrs["bin_width_m"] = kD;
+  Field h;
+  h.name = "separation_hist";
+  h.label = "separation histogram (fraction per pixel-wide bin)";
+  h.axes = {axis("separation", "m", fine, 0.5 * kPx, kPx)};
+  for (int i = 0; i < fine; ++i) {
+    const double p = share(i * kPx, (i + 1) * kPx) / norm;
+    h.value.push_back(p);
+    h.error.push_back(0.15 * std::sqrt(p / 750));
+  }
+  h.samples = t.samples;
+  std::vector<Field> out{t, h};
+  add_physics(out, 2);
+  return out;
+}
+
 render::Underlay synthetic_underlay(const render::FieldSet& fields) {
   render::Underlay under;
   under.field = &fields.require("n0", "the underlay");

@@ -26,6 +26,14 @@ SyntheticBed synthetic_bed(int hosts = 1000, int intruders = 2, std::uint64_t se
 // 0.7 flips the cycle-averaged force's sign.
 std::vector<Field> synthetic_fields(double restitution = 0.9);
 
+// The companion panels' fields, with the physics attributes of synthetic_fields() and the intruder count:
+// one intruder — dband1_rel_mean [x] (the band's Δn₁/n̄₀, cycle-averaged, a ~5 % depletion beside the
+// intruder, a slight excess further out, slightly asymmetric, errors growing outwards), 750 cycles;
+// two intruders — separation_time [bin] (17 bins of D to W/2 = 16.7 D, the last 0.67 D wide: the pair's time
+// above uniform at 2–5 D, below it further out) and separation_hist [separation] (pixel-wide), 750 cycles.
+std::vector<Field> synthetic_halo_fields();
+std::vector<Field> synthetic_pair_fields();
+
 // A movie's underlay of the fields' n̄₀ map (the benchmark's and the plan calibration's frames); `fields` must
 // outlive it.
 render::Underlay synthetic_underlay(const render::FieldSet& fields);

@@ -139,6 +139,30 @@ TEST(Plan, FieldOfTheWrongIntruderCountIsRefused) {
   }
 }
 
+// The companion panels: the halo profile is of one intruder and needs the reference (Δn₁/n̄₀); the
+// separation histogram is of two and needs none; the wrong count is refused naming intruders.count.
+TEST(Plan, CompanionPanelsFollowTheIntruderCount) {
+  const auto halo = plan_of("[intruders]\ncount = 1\n[[figure]]\nfield = \"halo_profile\"\n");
+  EXPECT_TRUE(halo.reference);
+  ASSERT_EQ(halo.figures.size(), 1u);
+  EXPECT_NE(halo.figures[0].path.find("figures/halo_profile.png"), std::string::npos) << halo.figures[0].path;
+  const auto sep = plan_of("[[figure]]\nfield = \"separation\"\n");
+  EXPECT_FALSE(sep.reference) << "the separation time needs no reference";
+  ASSERT_EQ(sep.figures.size(), 1u);
+  EXPECT_NE(sep.figures[0].path.find("figures/separation.png"), std::string::npos) << sep.figures[0].path;
+  for (const auto& [text, want] :
+       {std::pair{"[intruders]\ncount = 2\n[[figure]]\nfield = \"halo_profile\"\n", "intruders.count = 1"},
+        std::pair{"[intruders]\ncount = 1\n[[figure]]\nfield = \"separation\"\n", "intruders.count = 2"},
+        std::pair{"[[figure]]\nfield = \"separation\"\nwidth = 250\n", "choose 300–8000"}}) {
+    try {
+      plan_of(text);
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Plan, ReferenceIsSharedAndIgnoresOutputsAndIntruders) {
   const std::string bed = "[stats]\nblock_cycles = 300\n";
   const auto one = plan_of(bed + "[intruders]\ncount = 1\n[[figure]]\nfield = \"dn1\"\n");

@@ -57,6 +57,28 @@ TEST(Cli, RenderDrawsSavedFieldsLikeTheGoldenFigure) {
     EXPECT_TRUE(std::filesystem::exists(d + "/a/figures/" + f + ".png")) << f << "\n" << r.output;
 }
 
+// The companion panels from saved fields: the same pixels as the golden figures; a run without the field
+// gets one clear error naming it.
+TEST(Cli, RenderDrawsTheCompanionPanels) {
+  const std::string d = work("panels");
+  vb::io::write_fields(d + "/one", vb::synthetic::synthetic_halo_fields());
+  vb::io::write_fields(d + "/two", vb::synthetic::synthetic_pair_fields());
+  CommandResult r =
+      run("render " + d + "/one --field halo_profile --width 512 --height 340 --out " + d + "/h.png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  vb::test::expect_golden("figure_halo_profile", vb::io::read_png(d + "/h.png"));
+  r = run("render " + d + "/two --field separation --width 512 --height 340");
+  ASSERT_EQ(r.status, 0) << r.output;
+  vb::test::expect_golden("figure_separation", vb::io::read_png(d + "/two/figures/separation.png"));
+  r = run("render " + d + "/two --field halo_profile --out " + d + "/x.png");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no field 'dband1_rel_mean'"), std::string::npos) << r.output;
+  std::size_t errors = 0;
+  for (std::size_t p = r.output.find("error"); p != std::string::npos; p = r.output.find("error", p + 1))
+    ++errors;
+  EXPECT_EQ(errors, 1u) << r.output;
+}
+
 TEST(Cli, CompareExitsZeroWithinToleranceAndOneOutside) {
   const std::string d = work("compare");
   vb::io::Image a(20, 10, 3), b(20, 10, 3);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "golden.hpp"
 #include "render/figure.hpp"
 #include "render/markers.hpp"
@@ -295,4 +296,59 @@ TEST(GoldenMovie, FrameWithPhaseBarBySpecies) {
   s.height = 288;
   s.dial = false;
   expect_golden("movie_frame_bar", render_movie_frame(canvas(), bed.view(0.5, 0.8), s));
+}
+
+// The companion panels (issue 28 §3): the halo's profile beside one intruder, both sides, and the pair's
+// separation time against a uniform pair, laid out as the force figure.
+TEST(GoldenFigure, HaloProfileBothSidesWithContactDistance) {
+  const FieldSet one(synthetic_halo_fields(), "synthetic-one");
+  PanelFigureOptions o;
+  o.width = 512;
+  o.height = 340;
+  expect_golden("figure_halo_profile", render_halo_profile_figure(canvas(), one, o));
+}
+
+TEST(GoldenFigure, SeparationTimeAgainstAUniformPair) {
+  const FieldSet two(synthetic_pair_fields(), "synthetic-two");
+  PanelFigureOptions o;
+  o.width = 512;
+  o.height = 340;
+  expect_golden("figure_separation", render_separation_figure(canvas(), two, o));
+}
+
+namespace {
+std::string panel_error(const FieldSet& fs, bool halo) {
+  try {
+    PanelFigureOptions o;
+    halo ? render_halo_profile_figure(canvas(), fs, o) : render_separation_figure(canvas(), fs, o);
+  } catch (const vb::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// A run without the panel's field, or of the other intruder count, is refused with one message naming what
+// is missing; separation_hist serves where separation_time is missing.
+TEST(FigurePanels, RunWithoutTheFieldIsRefusedWithOneClearError) {
+  const std::string halo = panel_error(fields(), true);
+  EXPECT_NE(halo.find("no field 'dband1_rel_mean' in synthetic/fields (needed for the halo profile"),
+            std::string::npos)
+      << halo;
+  const std::string sep = panel_error(FieldSet(synthetic_halo_fields(), "one"), false);
+  EXPECT_NE(sep.find("no field 'separation_time' in one/fields (needed for the separation figure"),
+            std::string::npos)
+      << sep;
+  const std::string count = panel_error(FieldSet(synthetic_pair_fields(), "two"), true);
+  EXPECT_NE(count.find("no field 'dband1_rel_mean'"), std::string::npos) << count;
+  std::vector<vb::Field> wrong = synthetic_halo_fields();
+  for (vb::Field& f : wrong) f.attrs["intruders"] = 2;
+  const std::string c2 = panel_error(FieldSet(wrong, "two"), true);
+  EXPECT_NE(c2.find("measured around 1 intruder, but two is a run of 2: draw it from a run with "
+                    "intruders.count = 1"),
+            std::string::npos)
+      << c2;
+  std::vector<vb::Field> hist_only = synthetic_pair_fields();
+  hist_only.erase(hist_only.begin());  // separation_time
+  EXPECT_EQ(panel_error(FieldSet(hist_only, "hist"), false), "");
 }
