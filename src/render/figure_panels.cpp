@@ -22,8 +22,9 @@ const Rgba kNote = Rgba::hex(0x555555);
 void require_intruders(const FieldSet& fs, const Field& f, int want, const std::string& figure) {
   const double n = fs.attr("intruders", NAN, &f);
   if (std::isfinite(n) && static_cast<int>(n) != want)
-    throw Error(figure + " is measured around " + std::to_string(want) + " intruder" + (want == 1 ? "" : "s") +
-                ", but " + fs.source() + " is a run of " + std::to_string(static_cast<int>(n)) +
+    throw Error(figure + " is measured around " + std::to_string(want) + " intruder" +
+                (want == 1 ? "" : "s") + ", but " + fs.source() + " is a run of " +
+                std::to_string(static_cast<int>(n)) +
                 ": draw it from a run with intruders.count = " + std::to_string(want));
 }
 
@@ -52,8 +53,7 @@ AxesSpec panel_axes(int width, int height, float font) {
 
 void draw_caption(Overlay& o, const AxesSpec& ax, const std::string& text) {
   if (!text.empty())
-    o.text({ax.px.x, ax.px.bottom() + 3.0f * ax.font}, 0.8f * ax.font, text, kNote, Align::left,
-           VAlign::top);
+    o.text({ax.px.x, ax.px.bottom() + 3.0f * ax.font}, 0.8f * ax.font, text, kNote, Align::left, VAlign::top);
 }
 
 std::string short_number(double v) {
@@ -83,7 +83,10 @@ io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const Pane
   const double d_int = run.attr("intruder_diameter_m", 6e-3, &f);
   const double d_host = run.attr("host_diameter_m", 2e-3, &f);
   const double contact = 0.5 * (d_int + d_host) / d_int;  // in D
-  const double reach = std::max(contact + 1, opt.reach_d);
+  // Out to reach_d, at least 1 D beyond contact, at most the farthest column (W/2 in a run's fields).
+  double widest = 0;
+  for (double v : f.axes[0].coords) widest = std::max(widest, std::fabs(v) / d_int);
+  const double reach = std::max(contact + 0.5, std::min(std::max(contact + 1, opt.reach_d), widest));
 
   // Both sides of the intruder drawn against |x|, right (x > 0) solid and left (x < 0) dashed: folding them
   // would hide an asymmetry (a drift, a bad frame) that the two sides' agreement within their errors rules
@@ -176,8 +179,7 @@ void bin_edges(const FieldSet& fs, const Field& f, double half_width, std::vecto
     }
   } else {
     const double w = fs.attr("bin_width_m", fs.attr("intruder_diameter_m", NAN, &f), &f);
-    if (!(w > 0))
-      throw Error("field '" + f.name + "' in " + fs.source() + " has no bin width (bin_width_m)");
+    if (!(w > 0)) throw Error("field '" + f.name + "' in " + fs.source() + " has no bin width (bin_width_m)");
     for (double k : a.coords) {
       lo->push_back(k * w);
       hi->push_back((k + 1) * w);
@@ -193,7 +195,8 @@ io::Image render_separation_figure(Canvas& cv, const FieldSet& run, const PanelF
   check_panel_figure(opt);
   const Field* ft = run.find("separation_time");
   const Field* fh = run.find("separation_hist");
-  if (!ft && !fh) run.require("separation_time", "the separation figure (separation_time or separation_hist)");
+  if (!ft && !fh)
+    run.require("separation_time", "the separation figure (separation_time or separation_hist)");
   const Field& f = ft ? *ft : *fh;
   require_intruders(run, f, 2, "the separation histogram");
   if (f.axes.size() != 1 || f.value.empty())
