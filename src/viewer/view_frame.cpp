@@ -69,6 +69,16 @@ render::View camera_window(const Field& f, const ViewState& v, const render::Rec
   return {px, cx - 0.5 * w, cx + 0.5 * w, cz - 0.5 * h, cz + 0.5 * h};
 }
 
+render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, const render::View& view,
+                                bool diverging) {
+  std::vector<int> slices(f.axes[0].size());
+  for (std::size_t k = 0; k < slices.size(); ++k) slices[k] = static_cast<int>(k);
+  const std::vector<double> shown = render::shown_values(fs, f, slices, view.x0, view.x1, view.z0, view.z1);
+  render::Limits lim = diverging ? render::symmetric_limits(shown) : render::sequential_limits(shown);
+  if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
+  return lim;
+}
+
 ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
                        const render::ParticleView* live, const std::string& status) {
   using render::Align;
@@ -98,13 +108,8 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
       v.colormap == "auto" ? (kind.delta ? render::ColormapId::coolwarm : render::ColormapId::viridis)
                            : render::colormap_by_name(v.colormap);
   const bool diverging = render::colormap(cmap).diverging;
-  render::Limits lim{v.limit_lo, v.limit_hi};
-  if (v.auto_limits) {
-    const std::vector<double> shown =
-        render::shown_values(fs, *f, {v.slice}, view.x0, view.x1, view.z0, view.z1);
-    lim = diverging ? render::symmetric_limits(shown) : render::sequential_limits(shown);
-    if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
-  }
+  const render::Limits lim =
+      v.auto_limits ? automatic_limits(fs, *f, view, diverging) : render::Limits{v.limit_lo, v.limit_hi};
   geo.limits = lim;
 
   render::PanelStyle ps;

@@ -34,6 +34,13 @@ io::Image render_view(render::Canvas& c, const render::FieldSet& fs, const ViewS
 // camera_width ≤ 0.
 render::View camera_window(const Field& f, const ViewState& v, const render::Rect& map_px);
 
+// The automatic colour scale of field `f` under the camera window `view`: the figures' and movies' rule, the
+// 99.5 % quantile (symmetric_limits for a diverging colormap, else sequential_limits) of every pixel inside
+// the window of every phase slice, the pixels the intruders occupy left out (render::shown_values). The
+// same for every slice, so that stepping or playing the slices keeps the colour bar fixed.
+render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, const render::View& view,
+                                bool diverging);
+
 // The pixel rectangle of the map inside a view of width × height px.
 render::Rect map_rect(int width, int height);
 

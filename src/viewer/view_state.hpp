@@ -20,7 +20,7 @@ struct ViewState {
   int slice = 0;  // phase slice k (ωt = 2πk/slices)
 
   std::string colormap = "auto";  // auto (coolwarm for Δ fields, viridis otherwise), viridis, coolwarm, gray
-  bool auto_limits = true;        // from the shown slice, as the figures choose them
+  bool auto_limits = true;        // from every slice of the field: automatic_limits (view_frame)
   double limit_lo = -1, limit_hi = 1;
   bool smooth = false;  // bilinear between pixel centres instead of the paper's pixels
 

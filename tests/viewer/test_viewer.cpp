@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "golden.hpp"
+#include "render/figure.hpp"
 #include "synthetic/synthetic.hpp"
 #include "viewer/input.hpp"
 #include "viewer/view_state.hpp"
@@ -225,4 +226,41 @@ TEST(ViewerScript, ExportFramesWritesEverySlice) {
   const auto files = v.export_frames();
   EXPECT_EQ(files.size(), 20u);
   for (const auto& f : files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+}
+
+// The automatic colour limit is the figures' rule over every phase slice (render::shown_values: the pixels
+// the intruders occupy left out), so stepping or playing the slices keeps the colour bar fixed; a limit the
+// user set still wins.
+TEST(ViewerLimits, AutomaticLimitIsTheFiguresRuleOverEverySlice) {
+  render::Canvas& c = vb::test::canvas();
+  const auto fs = synthetic_set();
+  Viewer v(c, small_view(), out_dir("limits"), "synthetic run");
+  v.set_fields(fs);
+  const Field& f = *fs->find(v.state().field_name());
+  const int slices = static_cast<int>(f.axes[0].size());
+  const render::View w = camera_window(f, v.state(), map_rect(v.state().width, v.state().height));
+  // Two slices whose own limits differ: the per-slice rule would change the colour bar between them.
+  auto own = [&](int k) {
+    return render::symmetric_limits(render::shown_values(*fs, f, {k}, w.x0, w.x1, w.z0, w.z1));
+  };
+  int a = 0, b = -1;
+  for (int k = 1; k < slices && b < 0; ++k)
+    if (own(k).hi != own(a).hi) b = k;
+  ASSERT_GE(b, 0) << "the synthetic field's slices all have the same limit: the test shows nothing";
+  std::vector<int> all(slices);
+  for (int k = 0; k < slices; ++k) all[k] = k;
+  const render::Limits rule =
+      render::symmetric_limits(render::shown_values(*fs, f, all, w.x0, w.x1, w.z0, w.z1));
+  for (int k : {a, b}) {
+    v.state().slice = k;
+    v.frame();
+    const auto lim = v.state_json()["limits"];
+    EXPECT_DOUBLE_EQ(lim[0].get<double>(), rule.lo) << "slice " << k << " of " << f.name;
+    EXPECT_DOUBLE_EQ(lim[1].get<double>(), rule.hi) << "slice " << k << " of " << f.name;
+  }
+  v.state().auto_limits = false;
+  v.state().limit_lo = -0.25;
+  v.state().limit_hi = 0.5;
+  v.frame();
+  EXPECT_EQ(v.state_json()["limits"], nlohmann::json::array({-0.25, 0.5}));
 }
