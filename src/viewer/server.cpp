@@ -4,7 +4,9 @@
 #include <sys/socket.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string_view>
 #include <thread>
@@ -42,6 +44,19 @@ std::optional<std::uint64_t> uint_param(const httplib::Request& req, const char*
       !std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; }))
     return std::nullopt;
   return std::stoull(v);
+}
+
+// A finite number query parameter (a frame pixel: decimals allowed), nullopt when absent or malformed.
+std::optional<double> number_param(const httplib::Request& req, const char* key) {
+  if (!req.has_param(key)) return std::nullopt;
+  const std::string v = req.get_param_value(key);
+  if (v.empty() || v.size() > 32 ||
+      !std::all_of(v.begin(), v.end(), [](char c) { return (c >= '0' && c <= '9') || c == '.' || c == '-'; }))
+    return std::nullopt;
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (end != v.c_str() + v.size() || !std::isfinite(d)) return std::nullopt;
+  return d;
 }
 
 // httplib's server with its connections handed to the Gate: listen_internal accepts and passes each socket,
@@ -191,6 +206,17 @@ void Server::routes() {
     res.set_header("X-Input-Ticket", std::to_string(f->ticket));
     res.set_content(reinterpret_cast<const char*>(f->png.data()), f->png.size(), "image/png");
   });
+  h.Get("/api/probe", [this](const httplib::Request& req, httplib::Response& res) {
+    const auto x = number_param(req, "x"), y = number_param(req, "y");
+    if (!x || !y) return error_reply(res, 400, "probe needs x and y, frame pixels as numbers");
+    if (*x < 0 || *x >= session_.width() || *y < 0 || *y >= session_.height())
+      return error_reply(res, 400,
+                         "x and y must lie inside the frame (0 ≤ x < " + std::to_string(session_.width()) +
+                             ", 0 ≤ y < " + std::to_string(session_.height()) + ")");
+    const auto p = session_.probe(*x, *y);
+    if (!p) return error_reply(res, 409, "no fields to probe yet");
+    json_reply(res, 200, probe_json(*p));
+  });
   h.Post("/api/input", [this](const httplib::Request& req, httplib::Response& res) {
     try {
       auto events = parse_events_text(req.body, session_.width(), session_.height());
@@ -220,6 +246,7 @@ void Server::routes() {
                                                                  {"/viewer.js", "GET"},
                                                                  {"/api/state", "GET"},
                                                                  {"/api/frame", "GET"},
+                                                                 {"/api/probe", "GET"},
                                                                  {"/api/input", "POST"},
                                                                  {"/api/save-view", "POST"},
                                                                  {"/api/export", "POST"},

@@ -1,11 +1,14 @@
 #pragma once
 // The viewer's HTTP backend (cpp-httplib): one page, its script, and a small JSON/PNG API over a Session.
-//   GET  /                  the page        GET /viewer.js   its script
-//   GET  /api/state         the view, the controls' rectangles, the live run's status (JSON)
-//   GET  /api/frame?after=N[&wait=MS]   the newest frame (PNG) once its seq > N; 204 after MS (≤ 5000)
-//   without POST /api/input         {"events": [...]} (viewer/input.hpp) → {"ticket": T} POST /api/save-view
-//   DIR/view.toml     POST /api/export   DIR/exports/view_NNN.png POST /api/export-frames
-//   DIR/exports/frames_NNN/slice_KK.png
+//   GET  /, /viewer.js               the page and its script
+//   GET  /api/state                  the view, the controls' rectangles, the live run's status (JSON)
+//   GET  /api/frame?after=N[&wait=MS] the newest frame (PNG) once its seq > N; 204 after MS (≤ 5000)
+//   GET  /api/probe?x=PX&y=PY        the newest frame's map at frame pixel (PX, PY): value ± error,
+//                                    x and z (mm), slice (JSON: probe_json; 409 before there are fields)
+//   POST /api/input                  {"events": [...]} (viewer/input.hpp) → {"ticket": T}
+//   POST /api/save-view              DIR/view.toml (and DIR/views/view_NNN.toml)
+//   POST /api/export                 DIR/exports/view_NNN.png
+//   POST /api/export-frames          DIR/exports/frames_NNN/slice_KK.png
 // Every answer is JSON or PNG with the right status: 400 bad input (with the reason), 404 unknown path, 405
 // wrong method, 409 refused in this state (no fields, export cap), 411 chunked body, 413 too large, 403 a
 // Host or Origin that is not the viewer's own, 400 a head whose framing is ambiguous (two Host or

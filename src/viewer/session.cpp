@@ -91,11 +91,23 @@ nlohmann::json Session::call(std::function<nlohmann::json(Viewer&)> fn) {
   return c.result;
 }
 
-void Session::publish(std::shared_ptr<Frame> f, nlohmann::json state) {
+std::optional<Probe> Session::probe(double px, double py) {
+  Shown s;
+  {
+    std::lock_guard lk(mu_);
+    s = shown_;
+  }
+  // The fields are immutable and shared: the probe needs no lock and never waits for the render thread.
+  if (!s.fields) return std::nullopt;
+  return probe_frame(*s.fields, s.view, s.panel, px, py);
+}
+
+void Session::publish(std::shared_ptr<Frame> f, nlohmann::json state, Shown shown) {
   {
     std::lock_guard lk(mu_);
     latest_ = std::move(f);
     state_ = std::move(state);
+    shown_ = std::move(shown);
     started_ = true;
   }
   frames_.notify_all();
@@ -191,7 +203,8 @@ void Session::loop() {
         st["ticket"] = f->ticket;
         st["renderer"] = renderer;
         st["live_source"] = source_->live();
-        publish(std::move(f), std::move(st));
+        publish(std::move(f), std::move(st),
+                {viewer->fields(), viewer->state(), panel_ ? viewer->panel_rect() : render::Rect{}});
         last_frame = now;
         dirty = false;
       }

@@ -10,12 +10,14 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "viewer/input.hpp"
 #include "viewer/source.hpp"
+#include "viewer/view_frame.hpp"
 #include "viewer/view_state.hpp"
 
 namespace vb::viewer {
@@ -46,6 +48,9 @@ class Session {
   std::shared_ptr<const Frame> frame_after(std::uint64_t after, std::chrono::milliseconds timeout);
   // The viewer's state after the newest frame, with the frame's seq and the GL renderer.
   nlohmann::json state();
+  // What the newest frame shows under its pixel (px, py) (probe_frame: over the panel is not over the map),
+  // computed on the caller's thread from that frame's fields and view; nullopt before there are fields.
+  std::optional<Probe> probe(double px, double py);
   // Runs `fn` on the render thread (between frames) and returns its result; rethrows its vb::Error.
   nlohmann::json call(std::function<nlohmann::json(Viewer&)> fn);
 
@@ -55,7 +60,13 @@ class Session {
 
  private:
   void loop();
-  void publish(std::shared_ptr<Frame> f, nlohmann::json state);
+  // The newest frame and what it showed (for probe).
+  struct Shown {
+    std::shared_ptr<const render::FieldSet> fields;
+    ViewState view;
+    render::Rect panel;
+  };
+  void publish(std::shared_ptr<Frame> f, nlohmann::json state, Shown shown);
 
   std::unique_ptr<Source> source_;
   ViewState initial_;
@@ -77,6 +88,7 @@ class Session {
   std::condition_variable calls_done_;
   std::shared_ptr<const Frame> latest_;
   nlohmann::json state_;
+  Shown shown_;
   std::string start_error_;
   bool started_ = false, stopping_ = false;
   std::chrono::steady_clock::time_point last_poll_{};  // of the newest frame request

@@ -79,6 +79,37 @@ render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, cons
   return lim;
 }
 
+Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py) {
+  Probe p;
+  const Field* f = fs.find(v.field_name());
+  if (!f) return p;
+  render::require_map(*f);
+  p.field = f->name;
+  p.label = f->label.empty() ? f->name : f->label;
+  p.units = f->units;
+  p.slices = static_cast<int>(f->axes[0].size());
+  p.slice = std::clamp(v.slice, 0, p.slices - 1);
+  p.z_origin = f->axes[1].origin;
+  p.x_origin = f->axes[2].origin;
+  const render::Rect mr = map_rect(v.width, v.height);
+  if (!(px >= mr.x && px < mr.right() && py >= mr.y && py < mr.bottom())) return p;
+  const render::View w = camera_window(*f, v, mr);
+  p.x = w.x0 + (px - mr.x) / mr.w * (w.x1 - w.x0);
+  p.z = w.z1 - (py - mr.y) / mr.h * (w.z1 - w.z0);
+  // The grid's pixels are uniform between its outer edges (render::map_grid).
+  const render::Grid g = render::map_grid(*f, p.slice);
+  const double fx = (p.x - g.x0) / (g.x1 - g.x0) * g.nx, fz = (p.z - g.z0) / (g.z1 - g.z0) * g.nz;
+  if (!(fx >= 0 && fx < g.nx && fz >= 0 && fz < g.nz)) return p;
+  p.ix = std::min(static_cast<int>(fx), g.nx - 1);
+  p.iz = std::min(static_cast<int>(fz), g.nz - 1);
+  const std::size_t o = f->offset(
+      {static_cast<std::size_t>(p.slice), static_cast<std::size_t>(p.iz), static_cast<std::size_t>(p.ix)});
+  p.value = f->value[o];
+  p.error = f->error.size() == f->value.size() ? f->error[o] : NAN;
+  p.over_map = true;
+  return p;
+}
+
 ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
                        const render::ParticleView* live, const std::string& status) {
   using render::Align;

@@ -41,6 +41,22 @@ render::View camera_window(const Field& f, const ViewState& v, const render::Rec
 render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, const render::View& view,
                                 bool diverging);
 
+// What the map shows under a frame pixel (px, py) of view `v`: the field's pixel there (nearest, as drawn
+// without smoothing) with its value and standard error, and the pointer's x and z in the field's own axes
+// (m, from the axes' origins). over_map is false outside the map's rectangle or the field's grid (field and
+// slice are still set when the field exists); value and error are NaN where the field has no data or no
+// errors.
+struct Probe {
+  bool over_map = false;
+  std::string field, label, units;  // the field's name, its label ("" → the name) and units
+  int slice = 0, slices = 0;
+  double x = 0, z = 0;             // the pointer (m)
+  std::string x_origin, z_origin;  // what x and z are measured from (the axes' origins; "" unknown)
+  int ix = -1, iz = -1;            // the field's pixel
+  double value = 0, error = 0;
+};
+Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py);
+
 // The pixel rectangle of the map inside a view of width × height px.
 render::Rect map_rect(int width, int height);
 

@@ -465,6 +465,36 @@ std::vector<std::string> Viewer::export_frames() {
   return out;
 }
 
+Probe probe_frame(const render::FieldSet& fs, const ViewState& v, const render::Rect& panel, double px,
+                  double py) {
+  Probe p = probe_view(fs, v, px, py);
+  if (panel.w > 0 && panel.h > 0 && px >= panel.x && px < panel.right() && py >= panel.y &&
+      py < panel.bottom())
+    p.over_map = false;
+  return p;
+}
+
+nlohmann::json probe_json(const Probe& p) {
+  // NaN (no data, no errors) becomes null, as nlohmann writes it.
+  nlohmann::json j = {{"over_map", p.over_map}, {"field", p.field}, {"label", p.label},
+                      {"units", p.units},       {"slice", p.slice}, {"slices", p.slices}};
+  if (p.over_map) {
+    j["value"] = p.value;
+    j["error"] = p.error;
+    j["x_mm"] = p.x * 1e3;
+    j["z_mm"] = p.z * 1e3;
+    j["x_origin"] = p.x_origin;
+    j["z_origin"] = p.z_origin;
+    j["pixel"] = {p.ix, p.iz};
+  }
+  return j;
+}
+
+Probe Viewer::probe(double px, double py) const {
+  if (!fields_) throw Error("no fields to probe yet");
+  return probe_frame(*fields_, view_, panel_ ? panel_rect_ : render::Rect{}, px, py);
+}
+
 nlohmann::json Viewer::state_json() const {
   using nlohmann::json;
   json j;

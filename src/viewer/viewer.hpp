@@ -31,6 +31,13 @@ struct LiveControls {
   std::function<void(bool)> set_running;  // the panel's Run / Pause button
 };
 
+// The probe (view_frame.hpp) under frame pixel (px, py) of a frame whose panel covered `panel` (px; empty:
+// no panel): not over the map where the panel is. And as the JSON GET /api/probe answers (lengths in mm, NaN
+// as null).
+Probe probe_frame(const render::FieldSet& fs, const ViewState& v, const render::Rect& panel, double px,
+                  double py);
+nlohmann::json probe_json(const Probe& p);
+
 class Viewer {
  public:
   // `dir`: where Save view and Export write (DIR/view.toml, DIR/views/, DIR/exports/).
@@ -59,6 +66,9 @@ class Viewer {
   std::string export_figure();
   std::vector<std::string> export_frames();
 
+  const std::shared_ptr<const render::FieldSet>& fields() const { return fields_; }
+  // What the map shows under (px, py) of the last frame (probe_frame); throws vb::Error without fields.
+  Probe probe(double px, double py) const;
   const ViewState& state() const { return view_; }
   ViewState& state() { return view_; }
   bool playing() const { return playing_; }

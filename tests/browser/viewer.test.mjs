@@ -101,6 +101,17 @@ try {
   for (let i = 0; i < 100 && s2.view.slice === s1.view.slice; i++) { await sleep(50); s2 = await state(); }
   check(s2.view.slice === (s1.view.slice + 1) % s1.available.slices, `→ steps the slice to ${s2.view.slice}`);
 
+  // The value probe: hovering the map shows value ± error, x and z (mm) and the slice next to the cursor.
+  await page.mouse.move(mid.x + 6, mid.y + 4);
+  const probed = await page.waitForFunction(() => {
+    const p = document.getElementById('probe');
+    return !p.hidden && p.textContent.includes('±') ? p.textContent : null;
+  }, null, { timeout: 10000 }).then((h) => h.jsonValue()).catch(() => null);
+  check(probed !== null && /x = -?[\d.]+ mm, z = -?[\d.]+ mm/.test(probed) && probed.includes(`k = ${s2.view.slice} of`),
+        `hovering the map shows the probe (${JSON.stringify(probed)})`);
+  const pr = await page.locator('#probe').boundingBox();
+  check(pr && Math.abs(pr.x - (mid.x + 6)) < 60 && Math.abs(pr.y - (mid.y + 4)) < 60, 'the probe sits next to the cursor');
+
   // A second tab sees the same view; closing it while its frame request waits leaves the first one working.
   const tab2 = await browser.newPage({ viewport: { width: 800, height: 600 } });
   await tab2.goto(url);

@@ -177,6 +177,36 @@ TEST(Server, AnswersBadRequestsWithTheRightStatusAndKeepsServing) {
   EXPECT_EQ(c.Get("/api/state")->status, 200);
 }
 
+// The probe route: what the newest frame's map shows at a frame pixel, as JSON; bad pixels are refused.
+TEST(Server, ProbeAnswersTheValueUnderAPixel) {
+  auto c = fx().client();
+  const auto st = nlohmann::json::parse(c.Get("/api/state")->body);
+  const render::Rect mr = map_rect(480, 360);
+  // Right of the panel, in the middle of the map.
+  const auto panel = st["panel"];
+  const float x = 0.5f * (panel[0].get<float>() + panel[2].get<float>() + mr.right());
+  const float y = mr.y + 0.5f * mr.h;
+  auto r = c.Get(("/api/probe?x=" + std::to_string(x) + "&y=" + std::to_string(y)).c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+  const auto j = nlohmann::json::parse(r->body);
+  EXPECT_TRUE(j["over_map"].get<bool>()) << r->body;
+  EXPECT_EQ(j["field"], st["view"]["field"]);
+  EXPECT_EQ(j["slice"], st["view"]["slice"]);
+  EXPECT_TRUE(j["value"].is_number() && j["error"].is_number() && j["x_mm"].is_number() &&
+              j["z_mm"].is_number())
+      << r->body;
+  // The title line is not the map.
+  EXPECT_FALSE(nlohmann::json::parse(c.Get("/api/probe?x=100&y=2")->body)["over_map"].get<bool>());
+  EXPECT_EQ(c.Get("/api/probe")->status, 400);
+  EXPECT_EQ(c.Get("/api/probe?x=1&y=abc")->status, 400);
+  EXPECT_EQ(c.Get("/api/probe?x=1e400&y=1")->status, 400);
+  EXPECT_EQ(c.Get("/api/probe?x=480&y=1")->status, 400);
+  EXPECT_EQ(c.Get("/api/probe?x=-1&y=1")->status, 400);
+  EXPECT_EQ(c.Post("/api/probe", "", "application/json")->status, 405);
+}
+
 TEST(Server, NoRequestReachesFilesOutsideTheRunFolder) {
   auto c = fx().client();
   for (const char* p : {"/../../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/fields/index.json",

@@ -264,3 +264,44 @@ TEST(ViewerLimits, AutomaticLimitIsTheFiguresRuleOverEverySlice) {
   v.frame();
   EXPECT_EQ(v.state_json()["limits"], nlohmann::json::array({-0.25, 0.5}));
 }
+
+// The probe under a pixel centre of the synthetic map: that pixel's value and error, the pointer's x and z in
+// the field's axes, the slice; not over the map outside it or over the panel.
+TEST(ViewerProbe, APixelOfTheMapGivesItsValueErrorAndPosition) {
+  render::Canvas& c = vb::test::canvas();
+  const auto fs = synthetic_set();
+  Viewer v(c, small_view(), out_dir("probe"), "synthetic run");
+  v.set_fields(fs);
+  v.state().slice = 5;
+  v.frame();
+  const Field& f = *fs->find(v.state().field_name());
+  ASSERT_EQ(f.error.size(), f.value.size()) << "the synthetic map has no errors";
+  const render::Rect mr = map_rect(v.state().width, v.state().height);
+  const render::View w = camera_window(f, v.state(), mr);
+  const auto& zc = f.axes[1].coords;
+  const auto& xc = f.axes[2].coords;
+  const std::size_t ix = xc.size() * 4 / 5, iz = zc.size() / 2;
+  const double px = mr.x + (xc[ix] - w.x0) / (w.x1 - w.x0) * mr.w;
+  const double py = mr.y + (w.z1 - zc[iz]) / (w.z1 - w.z0) * mr.h;
+  const render::Rect pr = v.panel_rect();
+  ASSERT_FALSE(px >= pr.x && px < pr.right() && py >= pr.y && py < pr.bottom()) << "under the panel";
+  const Probe p = v.probe(px, py);
+  ASSERT_TRUE(p.over_map);
+  EXPECT_EQ(p.ix, static_cast<int>(ix));
+  EXPECT_EQ(p.iz, static_cast<int>(iz));
+  const std::size_t o = f.offset({5, iz, ix});
+  EXPECT_EQ(p.value, f.value[o]);
+  EXPECT_EQ(p.error, f.error[o]);
+  EXPECT_NE(p.value, f.value[f.offset({6, iz, ix})]) << "the probe must read the shown slice";
+  EXPECT_EQ(p.slice, 5);
+  EXPECT_EQ(p.field, f.name);
+  EXPECT_NEAR(p.x, xc[ix], 1e-9);
+  EXPECT_NEAR(p.z, zc[iz], 1e-9);
+  const nlohmann::json j = probe_json(p);
+  EXPECT_NEAR(j["x_mm"].get<double>(), xc[ix] * 1e3, 1e-6);
+  EXPECT_NEAR(j["z_mm"].get<double>(), zc[iz] * 1e3, 1e-6);
+  EXPECT_EQ(j["value"].get<double>(), f.value[o]);
+  EXPECT_EQ(j["error"].get<double>(), f.error[o]);
+  EXPECT_FALSE(v.probe(px, 2).over_map) << "the title line";
+  EXPECT_FALSE(v.probe(pr.x + 4, pr.y + 4).over_map) << "the panel";
+}

@@ -1,10 +1,12 @@
 // The page is a thin client: it shows the frames the server renders and forwards pointer, wheel and keyboard
-// events, in frame pixels, to ImGui on the server. All controls are ImGui widgets drawn into the frame.
+// events, in frame pixels, to ImGui on the server. All controls are ImGui widgets drawn into the frame; the
+// one thing drawn by the page is the value probe next to the cursor (GET /api/probe on the newest frame).
 'use strict';
 (() => {
   const img = document.getElementById('view');
   const status = document.getElementById('status');
   const info = document.getElementById('info');
+  const probe = document.getElementById('probe');
   let frameW = 0, frameH = 0, seq = 0, queue = [], sending = false, lastUrl = null;
 
   function setStatus(text, error) {
@@ -43,6 +45,56 @@
     if (queue.length) flush();
   }
 
+  // The probe: what the map shows under the pointer (value ± error, x and z in mm in the field's axes, the
+  // slice), asked for again on each pointer move and each new frame; one request at a time, the newest
+  // position.
+  let pointer = null, hovering = false, probing = false, probeWanted = false;
+  // value ± error with the error to two significant figures and the value to the same decimal place.
+  function valueText(v, e) {
+    if (v === null || v === undefined) return 'no data';
+    if (e === null || e === undefined || !(e > 0)) return `${Number(v).toPrecision(3)} ± –`;
+    const d = 1 - Math.floor(Math.log10(e));
+    if (d > 8) return `${v.toExponential(2)} ± ${e.toExponential(1)}`;
+    const step = 10 ** -d, r = Math.round(v / step) * step || 0;  // || 0: no "-0.00"
+    return d >= 0 ? `${r.toFixed(d)} ± ${e.toFixed(d)}` : `${r.toFixed(0)} ± ${(Math.round(e / step) * step).toFixed(0)}`;
+  }
+  function placeProbe() {
+    if (!pointer) return;
+    const pad = 14, w = probe.offsetWidth, h = probe.offsetHeight;
+    const left = pointer.cx + pad + w > window.innerWidth ? pointer.cx - pad - w : pointer.cx + pad;
+    const top = pointer.cy + pad + h > window.innerHeight ? pointer.cy - pad - h : pointer.cy + pad;
+    probe.style.left = Math.max(0, left) + 'px';
+    probe.style.top = Math.max(0, top) + 'px';
+  }
+  function showProbe(p) {
+    if (!hovering || !p || !p.over_map) {
+      probe.hidden = true;
+      return;
+    }
+    probe.textContent = `${p.label} = ${valueText(p.value, p.error)}${p.units ? ' ' + p.units : ''}\n` +
+                        `x = ${p.x_mm.toFixed(2)} mm, z = ${p.z_mm.toFixed(2)} mm\n` +
+                        `slice k = ${p.slice} of ${p.slices}`;
+    probe.title = `x: ${p.x_origin || 'origin unknown'}\nz: ${p.z_origin || 'origin unknown'}`;
+    probe.hidden = false;
+    placeProbe();
+  }
+  async function askProbe() {
+    probeWanted = true;
+    if (probing) return;
+    probing = true;
+    while (probeWanted && pointer && hovering) {
+      probeWanted = false;
+      try {
+        const r = await fetch(`/api/probe?x=${pointer.x.toFixed(1)}&y=${pointer.y.toFixed(1)}`, { cache: 'no-store' });
+        showProbe(r.ok ? await r.json() : null);
+      } catch {
+        showProbe(null);
+      }
+    }
+    probing = false;
+    if (!hovering) probe.hidden = true;
+  }
+
   async function frames() {
     while (true) {
       try {
@@ -55,6 +107,7 @@
           lastUrl = url;
           img.dataset.seq = String(seq);
           setStatus('frame ' + seq);
+          if (hovering) askProbe();  // the slice, the camera or the fields may have changed under the pointer
         } else if (r.status === 503) {
           // Too many long polls wait already (other tabs): come back when the server says.
           const after = Number(r.headers.get('Retry-After')) || 1;
@@ -80,7 +133,18 @@
     frames();
   }
 
-  img.addEventListener('pointermove', (ev) => push({ type: 'move', ...pos(ev), ...mods(ev) }));
+  img.addEventListener('pointermove', (ev) => {
+    const p = pos(ev);
+    push({ type: 'move', ...p, ...mods(ev) });
+    pointer = { ...p, cx: ev.clientX, cy: ev.clientY };
+    hovering = true;
+    placeProbe();
+    askProbe();
+  });
+  img.addEventListener('pointerleave', () => {
+    hovering = false;
+    probe.hidden = true;
+  });
   img.addEventListener('pointerdown', (ev) => {
     img.focus();
     img.setPointerCapture(ev.pointerId);
