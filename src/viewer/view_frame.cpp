@@ -9,6 +9,7 @@
 #include "render/figure.hpp"
 #include "render/map_panel.hpp"
 #include "render/markers.hpp"
+#include "render/overlay.hpp"
 
 namespace vb::viewer {
 namespace {
@@ -51,8 +52,9 @@ std::vector<render::Disk> live_disks(const render::ParticleView& p, int intruder
 
 render::Rect map_rect(int width, int height) {
   const float font = font_px(height);
-  const float top = std::round(2.2f * font), bottom = std::round(4.2f * font);
-  return {0, top, static_cast<float>(width), static_cast<float>(height) - top - bottom};
+  // Above: the title line; left: the z ticks' labels; below: the x ticks' labels, the scale bar and colorbar.
+  const float top = std::round(2.2f * font), bottom = std::round(5.4f * font), left = std::round(3.4f * font);
+  return {left, top, static_cast<float>(width) - left, static_cast<float>(height) - top - bottom};
 }
 
 render::View camera_window(const Field& f, const ViewState& v, const render::Rect& px) {
@@ -190,18 +192,46 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   o.line({0, mr.bottom() + 0.5f}, {static_cast<float>(v.width), mr.bottom() + 0.5f},
          render::Rgba::hex(0xb0b0b0), 1);
 
+  // Axes in mm, as the figures: ticks outside the map's bottom (x) and left (z) edges, in the field's own
+  // axes (x from the intruder in an intruder frame, z from the floor's mean position).
+  {
+    const float tick = 0.35f * font, small = 0.8f * font;
+    int xdec = 0, zdec = 0;
+    geo.x_ticks_mm = render::nice_ticks(view.x0 * 1e3, view.x1 * 1e3,
+                                        std::max(3, static_cast<int>(mr.w / (5.0f * font))), &xdec);
+    geo.z_ticks_mm = render::nice_ticks(view.z0 * 1e3, view.z1 * 1e3,
+                                        std::max(2, static_cast<int>(mr.h / (3.5f * font))), &zdec);
+    for (double t : geo.x_ticks_mm) {
+      const float x = std::round(view.to_px_x(t * 1e-3)) + 0.5f;
+      std::snprintf(buf, sizeof buf, "%.*f", xdec, t == 0 ? 0.0 : t);
+      const float half = 0.5f * o.text_size(small, buf).x;
+      o.line({x, mr.bottom()}, {x, mr.bottom() + tick}, kInk, 1);
+      if (x - half >= 0 && x + half <= v.width)
+        o.text({x, mr.bottom() + tick + 0.05f * font}, small, buf, kInk, Align::centre);
+    }
+    for (double t : geo.z_ticks_mm) {
+      const float y = std::round(view.to_px_y(t * 1e-3)) + 0.5f;
+      std::snprintf(buf, sizeof buf, "%.*f", zdec, t == 0 ? 0.0 : t);
+      o.line({mr.x - tick, y}, {mr.x, y}, kInk, 1);
+      if (y - 0.5f * small >= mr.y && y + 0.5f * small <= mr.bottom())
+        o.text({mr.x - tick - 0.2f * font, y}, small, buf, kInk, Align::right, VAlign::middle);
+    }
+    o.line({mr.x - 0.5f, mr.y}, {mr.x - 0.5f, mr.bottom()}, render::Rgba::hex(0xb0b0b0), 1);
+    o.text({0.3f * font, mr.bottom() + tick + 0.05f * font}, small, "mm", render::Rgba::hex(0x444444));
+  }
+
   // Scale bar (bottom left) and colorbar (bottom centre).
   const double span = view.x1 - view.x0;
   const double bar_m = render::nice_ceil(span / 8);
   const float bar_px = static_cast<float>(bar_m / span) * mr.w;
-  const float by = mr.bottom() + 1.4f * font;
+  const float by = mr.bottom() + 2.6f * font;
   o.line({font, by}, {font + bar_px, by}, kInk, 3);
   std::snprintf(buf, sizeof buf, "%g mm", bar_m * 1e3);
   o.text({font + 0.5f * bar_px, by + 0.4f * font}, 0.85f * font, buf, kInk, Align::centre);
   if (v.show_field) {
     render::ColorbarSpec cb;
     const float bw = std::round(std::min(0.45f * v.width, 34.0f * font));
-    cb.px = {std::round(0.5f * (v.width - bw)), std::round(mr.bottom() + 0.6f * font), bw,
+    cb.px = {std::round(0.5f * (v.width - bw)), std::round(mr.bottom() + 1.8f * font), bw,
              std::round(0.8f * font)};
     cb.map = cmap;
     cb.limits = lim;

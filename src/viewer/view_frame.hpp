@@ -4,6 +4,7 @@
 // ImGui panel over this same frame; `vibrobed render DIR --view` draws it alone, so the two agree pixel for
 // pixel outside the panel.
 #include <string>
+#include <vector>
 
 #include "render/canvas.hpp"
 #include "render/field_set.hpp"
@@ -14,10 +15,11 @@ namespace vb::viewer {
 
 // Where the map went, so that pointer drags and the wheel can move the camera.
 struct ViewGeometry {
-  render::View map;       // the map's pixel rectangle and the world window it shows
-  render::Limits limits;  // the colour scale used
-  std::string field;      // the field drawn ("" when there was none to draw)
-  int slices = 0;         // of that field
+  render::View map;                            // the map's pixel rectangle and the world window it shows
+  render::Limits limits;                       // the colour scale used
+  std::string field;                           // the field drawn ("" when there was none to draw)
+  int slices = 0;                              // of that field
+  std::vector<double> x_ticks_mm, z_ticks_mm;  // the axes' ticks (mm in the field's axes)
 };
 
 // Draws the view into a frame the caller has begun on `c` (c.begin(v.width, v.height, …)); the caller adds

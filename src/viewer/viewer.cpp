@@ -181,7 +181,7 @@ void Viewer::panel() {
   // The overlay bakes 11, 13, 15, … px; widgets use the one nearest the frame's scale.
   ImFont* f = io.Fonts->Fonts[std::min(font >= 15 ? 2 : font >= 13 ? 1 : 0, io.Fonts->Fonts.Size - 1)];
   ImGui::PushFont(f);
-  ImGui::SetNextWindowPos(ImVec2(8, mr.y + 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(mr.x + 8, mr.y + 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(view_.width * 0.6f, mr.h - 16));
   ImGui::Begin("vibrobed view", nullptr,
                ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
@@ -521,6 +521,7 @@ nlohmann::json Viewer::state_json() const {
   j["message"] = message_;
   j["source"] = source_;
   j["limits"] = {geo_.limits.lo, geo_.limits.hi};
+  j["ticks_mm"] = {{"x", geo_.x_ticks_mm}, {"z", geo_.z_ticks_mm}};
   j["panel"] = {panel_rect_.x, panel_rect_.y, panel_rect_.w, panel_rect_.h};
   json w = json::object();
   for (const auto& [k, r] : widgets_) w[k] = {r.x, r.y, r.w, r.h};

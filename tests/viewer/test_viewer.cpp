@@ -305,3 +305,34 @@ TEST(ViewerProbe, APixelOfTheMapGivesItsValueErrorAndPosition) {
   EXPECT_FALSE(v.probe(px, 2).over_map) << "the title line";
   EXPECT_FALSE(v.probe(pr.x + 4, pr.y + 4).over_map) << "the panel";
 }
+
+// The map's axes are ticked in mm in the field's own axes, as the figures', and follow the camera.
+TEST(ViewerAxes, TicksInMillimetresSpanTheCameraWindow) {
+  render::Canvas& c = vb::test::canvas();
+  const auto fs = synthetic_set();
+  Viewer v(c, small_view(), out_dir("axes"), "synthetic run");
+  v.set_fields(fs);
+  const Field& f = *fs->find(v.state().field_name());
+  const render::Rect mr = map_rect(v.state().width, v.state().height);
+  auto check = [&](std::size_t nx, std::size_t nz) {
+    v.frame();
+    const auto t = v.state_json()["ticks_mm"];
+    const render::View w = camera_window(f, v.state(), mr);
+    ASSERT_GE(t["x"].size(), nx);
+    ASSERT_GE(t["z"].size(), nz);
+    for (const auto& x : t["x"]) {
+      EXPECT_GE(x.get<double>(), w.x0 * 1e3 - 1e-9);
+      EXPECT_LE(x.get<double>(), w.x1 * 1e3 + 1e-9);
+    }
+    for (const auto& z : t["z"]) {
+      EXPECT_GE(z.get<double>(), w.z0 * 1e3 - 1e-9);
+      EXPECT_LE(z.get<double>(), w.z1 * 1e3 + 1e-9);
+    }
+  };
+  check(3, 2);
+  v.state().camera_x = 0.01;
+  v.state().camera_z = 0.02;
+  v.state().camera_width = 0.02;
+  check(3, 2);
+  EXPECT_GE(v.state_json()["ticks_mm"]["x"][0].get<double>(), 0.0) << "zoomed to x = 0–20 mm";
+}
