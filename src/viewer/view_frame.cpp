@@ -9,6 +9,7 @@
 #include "render/figure.hpp"
 #include "render/map_panel.hpp"
 #include "render/markers.hpp"
+#include "render/overlay.hpp"
 
 namespace vb::viewer {
 namespace {
@@ -51,8 +52,9 @@ std::vector<render::Disk> live_disks(const render::ParticleView& p, int intruder
 
 render::Rect map_rect(int width, int height) {
   const float font = font_px(height);
-  const float top = std::round(2.2f * font), bottom = std::round(4.2f * font);
-  return {0, top, static_cast<float>(width), static_cast<float>(height) - top - bottom};
+  // Above: the title line; left: the z ticks' labels; below: the x ticks' labels, the scale bar and colorbar.
+  const float top = std::round(2.2f * font), bottom = std::round(5.4f * font), left = std::round(3.4f * font);
+  return {left, top, static_cast<float>(width) - left, static_cast<float>(height) - top - bottom};
 }
 
 render::View camera_window(const Field& f, const ViewState& v, const render::Rect& px) {
@@ -67,6 +69,47 @@ render::View camera_window(const Field& f, const ViewState& v, const render::Rec
   }
   const double h = w * px.h / px.w;
   return {px, cx - 0.5 * w, cx + 0.5 * w, cz - 0.5 * h, cz + 0.5 * h};
+}
+
+render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, const render::View& view,
+                                bool diverging) {
+  std::vector<int> slices(f.axes[0].size());
+  for (std::size_t k = 0; k < slices.size(); ++k) slices[k] = static_cast<int>(k);
+  const std::vector<double> shown = render::shown_values(fs, f, slices, view.x0, view.x1, view.z0, view.z1);
+  render::Limits lim = diverging ? render::symmetric_limits(shown) : render::sequential_limits(shown);
+  if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
+  return lim;
+}
+
+Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py) {
+  Probe p;
+  const Field* f = fs.find(v.field_name());
+  if (!f) return p;
+  render::require_map(*f);
+  p.field = f->name;
+  p.label = f->label.empty() ? f->name : f->label;
+  p.units = f->units;
+  p.slices = static_cast<int>(f->axes[0].size());
+  p.slice = std::clamp(v.slice, 0, p.slices - 1);
+  p.z_origin = f->axes[1].origin;
+  p.x_origin = f->axes[2].origin;
+  const render::Rect mr = map_rect(v.width, v.height);
+  if (!(px >= mr.x && px < mr.right() && py >= mr.y && py < mr.bottom())) return p;
+  const render::View w = camera_window(*f, v, mr);
+  p.x = w.x0 + (px - mr.x) / mr.w * (w.x1 - w.x0);
+  p.z = w.z1 - (py - mr.y) / mr.h * (w.z1 - w.z0);
+  // The grid's pixels are uniform between its outer edges (render::map_grid).
+  const render::Grid g = render::map_grid(*f, p.slice);
+  const double fx = (p.x - g.x0) / (g.x1 - g.x0) * g.nx, fz = (p.z - g.z0) / (g.z1 - g.z0) * g.nz;
+  if (!(fx >= 0 && fx < g.nx && fz >= 0 && fz < g.nz)) return p;
+  p.ix = std::min(static_cast<int>(fx), g.nx - 1);
+  p.iz = std::min(static_cast<int>(fz), g.nz - 1);
+  const std::size_t o = f->offset(
+      {static_cast<std::size_t>(p.slice), static_cast<std::size_t>(p.iz), static_cast<std::size_t>(p.ix)});
+  p.value = f->value[o];
+  p.error = f->error.size() == f->value.size() ? f->error[o] : NAN;
+  p.over_map = true;
+  return p;
 }
 
 ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
@@ -98,13 +141,8 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
       v.colormap == "auto" ? (kind.delta ? render::ColormapId::coolwarm : render::ColormapId::viridis)
                            : render::colormap_by_name(v.colormap);
   const bool diverging = render::colormap(cmap).diverging;
-  render::Limits lim{v.limit_lo, v.limit_hi};
-  if (v.auto_limits) {
-    const std::vector<double> shown =
-        render::shown_values(fs, *f, {v.slice}, view.x0, view.x1, view.z0, view.z1);
-    lim = diverging ? render::symmetric_limits(shown) : render::sequential_limits(shown);
-    if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
-  }
+  const render::Limits lim =
+      v.auto_limits ? automatic_limits(fs, *f, view, diverging) : render::Limits{v.limit_lo, v.limit_hi};
   geo.limits = lim;
 
   render::PanelStyle ps;
@@ -154,18 +192,46 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   o.line({0, mr.bottom() + 0.5f}, {static_cast<float>(v.width), mr.bottom() + 0.5f},
          render::Rgba::hex(0xb0b0b0), 1);
 
+  // Axes in mm, as the figures: ticks outside the map's bottom (x) and left (z) edges, in the field's own
+  // axes (x from the intruder in an intruder frame, z from the floor's mean position).
+  {
+    const float tick = 0.35f * font, small = 0.8f * font;
+    int xdec = 0, zdec = 0;
+    geo.x_ticks_mm = render::nice_ticks(view.x0 * 1e3, view.x1 * 1e3,
+                                        std::max(3, static_cast<int>(mr.w / (5.0f * font))), &xdec);
+    geo.z_ticks_mm = render::nice_ticks(view.z0 * 1e3, view.z1 * 1e3,
+                                        std::max(2, static_cast<int>(mr.h / (3.5f * font))), &zdec);
+    for (double t : geo.x_ticks_mm) {
+      const float x = std::round(view.to_px_x(t * 1e-3)) + 0.5f;
+      std::snprintf(buf, sizeof buf, "%.*f", xdec, t == 0 ? 0.0 : t);
+      const float half = 0.5f * o.text_size(small, buf).x;
+      o.line({x, mr.bottom()}, {x, mr.bottom() + tick}, kInk, 1);
+      if (x - half >= 0 && x + half <= v.width)
+        o.text({x, mr.bottom() + tick + 0.05f * font}, small, buf, kInk, Align::centre);
+    }
+    for (double t : geo.z_ticks_mm) {
+      const float y = std::round(view.to_px_y(t * 1e-3)) + 0.5f;
+      std::snprintf(buf, sizeof buf, "%.*f", zdec, t == 0 ? 0.0 : t);
+      o.line({mr.x - tick, y}, {mr.x, y}, kInk, 1);
+      if (y - 0.5f * small >= mr.y && y + 0.5f * small <= mr.bottom())
+        o.text({mr.x - tick - 0.2f * font, y}, small, buf, kInk, Align::right, VAlign::middle);
+    }
+    o.line({mr.x - 0.5f, mr.y}, {mr.x - 0.5f, mr.bottom()}, render::Rgba::hex(0xb0b0b0), 1);
+    o.text({0.3f * font, mr.bottom() + tick + 0.05f * font}, small, "mm", render::Rgba::hex(0x444444));
+  }
+
   // Scale bar (bottom left) and colorbar (bottom centre).
   const double span = view.x1 - view.x0;
   const double bar_m = render::nice_ceil(span / 8);
   const float bar_px = static_cast<float>(bar_m / span) * mr.w;
-  const float by = mr.bottom() + 1.4f * font;
+  const float by = mr.bottom() + 2.6f * font;
   o.line({font, by}, {font + bar_px, by}, kInk, 3);
   std::snprintf(buf, sizeof buf, "%g mm", bar_m * 1e3);
   o.text({font + 0.5f * bar_px, by + 0.4f * font}, 0.85f * font, buf, kInk, Align::centre);
   if (v.show_field) {
     render::ColorbarSpec cb;
     const float bw = std::round(std::min(0.45f * v.width, 34.0f * font));
-    cb.px = {std::round(0.5f * (v.width - bw)), std::round(mr.bottom() + 0.6f * font), bw,
+    cb.px = {std::round(0.5f * (v.width - bw)), std::round(mr.bottom() + 1.8f * font), bw,
              std::round(0.8f * font)};
     cb.map = cmap;
     cb.limits = lim;

@@ -4,6 +4,7 @@
 // ImGui panel over this same frame; `vibrobed render DIR --view` draws it alone, so the two agree pixel for
 // pixel outside the panel.
 #include <string>
+#include <vector>
 
 #include "render/canvas.hpp"
 #include "render/field_set.hpp"
@@ -14,10 +15,11 @@ namespace vb::viewer {
 
 // Where the map went, so that pointer drags and the wheel can move the camera.
 struct ViewGeometry {
-  render::View map;       // the map's pixel rectangle and the world window it shows
-  render::Limits limits;  // the colour scale used
-  std::string field;      // the field drawn ("" when there was none to draw)
-  int slices = 0;         // of that field
+  render::View map;                            // the map's pixel rectangle and the world window it shows
+  render::Limits limits;                       // the colour scale used
+  std::string field;                           // the field drawn ("" when there was none to draw)
+  int slices = 0;                              // of that field
+  std::vector<double> x_ticks_mm, z_ticks_mm;  // the axes' ticks (mm in the field's axes)
 };
 
 // Draws the view into a frame the caller has begun on `c` (c.begin(v.width, v.height, …)); the caller adds
@@ -33,6 +35,29 @@ io::Image render_view(render::Canvas& c, const render::FieldSet& fs, const ViewS
 // The camera window the view shows for `v` over field `f` in a map rectangle of w × h px: the fit when
 // camera_width ≤ 0.
 render::View camera_window(const Field& f, const ViewState& v, const render::Rect& map_px);
+
+// The automatic colour scale of field `f` under the camera window `view`: the figures' and movies' rule, the
+// 99.5 % quantile (symmetric_limits for a diverging colormap, else sequential_limits) of every pixel inside
+// the window of every phase slice, the pixels the intruders occupy left out (render::shown_values). The
+// same for every slice, so that stepping or playing the slices keeps the colour bar fixed.
+render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, const render::View& view,
+                                bool diverging);
+
+// What the map shows under a frame pixel (px, py) of view `v`: the field's pixel there (nearest, as drawn
+// without smoothing) with its value and standard error, and the pointer's x and z in the field's own axes
+// (m, from the axes' origins). over_map is false outside the map's rectangle or the field's grid (field and
+// slice are still set when the field exists); value and error are NaN where the field has no data or no
+// errors.
+struct Probe {
+  bool over_map = false;
+  std::string field, label, units;  // the field's name, its label ("" → the name) and units
+  int slice = 0, slices = 0;
+  double x = 0, z = 0;             // the pointer (m)
+  std::string x_origin, z_origin;  // what x and z are measured from (the axes' origins; "" unknown)
+  int ix = -1, iz = -1;            // the field's pixel
+  double value = 0, error = 0;
+};
+Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py);
 
 // The pixel rectangle of the map inside a view of width × height px.
 render::Rect map_rect(int width, int height);

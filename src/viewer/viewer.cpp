@@ -181,7 +181,7 @@ void Viewer::panel() {
   // The overlay bakes 11, 13, 15, … px; widgets use the one nearest the frame's scale.
   ImFont* f = io.Fonts->Fonts[std::min(font >= 15 ? 2 : font >= 13 ? 1 : 0, io.Fonts->Fonts.Size - 1)];
   ImGui::PushFont(f);
-  ImGui::SetNextWindowPos(ImVec2(8, mr.y + 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(mr.x + 8, mr.y + 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(view_.width * 0.6f, mr.h - 16));
   ImGui::Begin("vibrobed view", nullptr,
                ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
@@ -465,6 +465,36 @@ std::vector<std::string> Viewer::export_frames() {
   return out;
 }
 
+Probe probe_frame(const render::FieldSet& fs, const ViewState& v, const render::Rect& panel, double px,
+                  double py) {
+  Probe p = probe_view(fs, v, px, py);
+  if (panel.w > 0 && panel.h > 0 && px >= panel.x && px < panel.right() && py >= panel.y &&
+      py < panel.bottom())
+    p.over_map = false;
+  return p;
+}
+
+nlohmann::json probe_json(const Probe& p) {
+  // NaN (no data, no errors) becomes null, as nlohmann writes it.
+  nlohmann::json j = {{"over_map", p.over_map}, {"field", p.field}, {"label", p.label},
+                      {"units", p.units},       {"slice", p.slice}, {"slices", p.slices}};
+  if (p.over_map) {
+    j["value"] = p.value;
+    j["error"] = p.error;
+    j["x_mm"] = p.x * 1e3;
+    j["z_mm"] = p.z * 1e3;
+    j["x_origin"] = p.x_origin;
+    j["z_origin"] = p.z_origin;
+    j["pixel"] = {p.ix, p.iz};
+  }
+  return j;
+}
+
+Probe Viewer::probe(double px, double py) const {
+  if (!fields_) throw Error("no fields to probe yet");
+  return probe_frame(*fields_, view_, panel_ ? panel_rect_ : render::Rect{}, px, py);
+}
+
 nlohmann::json Viewer::state_json() const {
   using nlohmann::json;
   json j;
@@ -491,6 +521,7 @@ nlohmann::json Viewer::state_json() const {
   j["message"] = message_;
   j["source"] = source_;
   j["limits"] = {geo_.limits.lo, geo_.limits.hi};
+  j["ticks_mm"] = {{"x", geo_.x_ticks_mm}, {"z", geo_.z_ticks_mm}};
   j["panel"] = {panel_rect_.x, panel_rect_.y, panel_rect_.w, panel_rect_.h};
   json w = json::object();
   for (const auto& [k, r] : widgets_) w[k] = {r.x, r.y, r.w, r.h};

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "golden.hpp"
+#include "render/figure.hpp"
 #include "synthetic/synthetic.hpp"
 #include "viewer/input.hpp"
 #include "viewer/view_state.hpp"
@@ -225,4 +226,113 @@ TEST(ViewerScript, ExportFramesWritesEverySlice) {
   const auto files = v.export_frames();
   EXPECT_EQ(files.size(), 20u);
   for (const auto& f : files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+}
+
+// The automatic colour limit is the figures' rule over every phase slice (render::shown_values: the pixels
+// the intruders occupy left out), so stepping or playing the slices keeps the colour bar fixed; a limit the
+// user set still wins.
+TEST(ViewerLimits, AutomaticLimitIsTheFiguresRuleOverEverySlice) {
+  render::Canvas& c = vb::test::canvas();
+  const auto fs = synthetic_set();
+  Viewer v(c, small_view(), out_dir("limits"), "synthetic run");
+  v.set_fields(fs);
+  const Field& f = *fs->find(v.state().field_name());
+  const int slices = static_cast<int>(f.axes[0].size());
+  const render::View w = camera_window(f, v.state(), map_rect(v.state().width, v.state().height));
+  // Two slices whose own limits differ: the per-slice rule would change the colour bar between them.
+  auto own = [&](int k) {
+    return render::symmetric_limits(render::shown_values(*fs, f, {k}, w.x0, w.x1, w.z0, w.z1));
+  };
+  int a = 0, b = -1;
+  for (int k = 1; k < slices && b < 0; ++k)
+    if (own(k).hi != own(a).hi) b = k;
+  ASSERT_GE(b, 0) << "the synthetic field's slices all have the same limit: the test shows nothing";
+  std::vector<int> all(slices);
+  for (int k = 0; k < slices; ++k) all[k] = k;
+  const render::Limits rule =
+      render::symmetric_limits(render::shown_values(*fs, f, all, w.x0, w.x1, w.z0, w.z1));
+  for (int k : {a, b}) {
+    v.state().slice = k;
+    v.frame();
+    const auto lim = v.state_json()["limits"];
+    EXPECT_DOUBLE_EQ(lim[0].get<double>(), rule.lo) << "slice " << k << " of " << f.name;
+    EXPECT_DOUBLE_EQ(lim[1].get<double>(), rule.hi) << "slice " << k << " of " << f.name;
+  }
+  v.state().auto_limits = false;
+  v.state().limit_lo = -0.25;
+  v.state().limit_hi = 0.5;
+  v.frame();
+  EXPECT_EQ(v.state_json()["limits"], nlohmann::json::array({-0.25, 0.5}));
+}
+
+// The probe under a pixel centre of the synthetic map: that pixel's value and error, the pointer's x and z in
+// the field's axes, the slice; not over the map outside it or over the panel.
+TEST(ViewerProbe, APixelOfTheMapGivesItsValueErrorAndPosition) {
+  render::Canvas& c = vb::test::canvas();
+  const auto fs = synthetic_set();
+  Viewer v(c, small_view(), out_dir("probe"), "synthetic run");
+  v.set_fields(fs);
+  v.state().slice = 5;
+  v.frame();
+  const Field& f = *fs->find(v.state().field_name());
+  ASSERT_EQ(f.error.size(), f.value.size()) << "the synthetic map has no errors";
+  const render::Rect mr = map_rect(v.state().width, v.state().height);
+  const render::View w = camera_window(f, v.state(), mr);
+  const auto& zc = f.axes[1].coords;
+  const auto& xc = f.axes[2].coords;
+  const std::size_t ix = xc.size() * 4 / 5, iz = zc.size() / 2;
+  const double px = mr.x + (xc[ix] - w.x0) / (w.x1 - w.x0) * mr.w;
+  const double py = mr.y + (w.z1 - zc[iz]) / (w.z1 - w.z0) * mr.h;
+  const render::Rect pr = v.panel_rect();
+  ASSERT_FALSE(px >= pr.x && px < pr.right() && py >= pr.y && py < pr.bottom()) << "under the panel";
+  const Probe p = v.probe(px, py);
+  ASSERT_TRUE(p.over_map);
+  EXPECT_EQ(p.ix, static_cast<int>(ix));
+  EXPECT_EQ(p.iz, static_cast<int>(iz));
+  const std::size_t o = f.offset({5, iz, ix});
+  EXPECT_EQ(p.value, f.value[o]);
+  EXPECT_EQ(p.error, f.error[o]);
+  EXPECT_NE(p.value, f.value[f.offset({6, iz, ix})]) << "the probe must read the shown slice";
+  EXPECT_EQ(p.slice, 5);
+  EXPECT_EQ(p.field, f.name);
+  EXPECT_NEAR(p.x, xc[ix], 1e-9);
+  EXPECT_NEAR(p.z, zc[iz], 1e-9);
+  const nlohmann::json j = probe_json(p);
+  EXPECT_NEAR(j["x_mm"].get<double>(), xc[ix] * 1e3, 1e-6);
+  EXPECT_NEAR(j["z_mm"].get<double>(), zc[iz] * 1e3, 1e-6);
+  EXPECT_EQ(j["value"].get<double>(), f.value[o]);
+  EXPECT_EQ(j["error"].get<double>(), f.error[o]);
+  EXPECT_FALSE(v.probe(px, 2).over_map) << "the title line";
+  EXPECT_FALSE(v.probe(pr.x + 4, pr.y + 4).over_map) << "the panel";
+}
+
+// The map's axes are ticked in mm in the field's own axes, as the figures', and follow the camera.
+TEST(ViewerAxes, TicksInMillimetresSpanTheCameraWindow) {
+  render::Canvas& c = vb::test::canvas();
+  const auto fs = synthetic_set();
+  Viewer v(c, small_view(), out_dir("axes"), "synthetic run");
+  v.set_fields(fs);
+  const Field& f = *fs->find(v.state().field_name());
+  const render::Rect mr = map_rect(v.state().width, v.state().height);
+  auto check = [&](std::size_t nx, std::size_t nz) {
+    v.frame();
+    const auto t = v.state_json()["ticks_mm"];
+    const render::View w = camera_window(f, v.state(), mr);
+    ASSERT_GE(t["x"].size(), nx);
+    ASSERT_GE(t["z"].size(), nz);
+    for (const auto& x : t["x"]) {
+      EXPECT_GE(x.get<double>(), w.x0 * 1e3 - 1e-9);
+      EXPECT_LE(x.get<double>(), w.x1 * 1e3 + 1e-9);
+    }
+    for (const auto& z : t["z"]) {
+      EXPECT_GE(z.get<double>(), w.z0 * 1e3 - 1e-9);
+      EXPECT_LE(z.get<double>(), w.z1 * 1e3 + 1e-9);
+    }
+  };
+  check(3, 2);
+  v.state().camera_x = 0.01;
+  v.state().camera_z = 0.02;
+  v.state().camera_width = 0.02;
+  check(3, 2);
+  EXPECT_GE(v.state_json()["ticks_mm"]["x"][0].get<double>(), 0.0) << "zoomed to x = 0–20 mm";
 }
