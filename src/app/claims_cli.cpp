@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "io/atomic_file.hpp"
 #include "io/npy.hpp"
 #include "io/run_folder.hpp"
@@ -31,13 +32,19 @@ bool is_run(const fs::path& d) {
   return false;
 }
 
+// A run folder to read, and whether the user named it (else it was found inside a folder named).
+struct RunFolder {
+  std::string dir;
+  bool named = true;
+};
+
 // The run folders named: a run itself, or the runs directly inside a folder (hidden ones left out).
-std::vector<std::string> run_folders(const std::vector<std::string>& args) {
-  std::vector<std::string> out;
+std::vector<RunFolder> run_folders(const std::vector<std::string>& args) {
+  std::vector<RunFolder> out;
   for (const auto& a : args) {
     const fs::path p(a);
     if (is_run(p)) {
-      out.push_back(a);
+      out.push_back({a, true});
       continue;
     }
     if (!fs::is_directory(p))
@@ -54,7 +61,7 @@ std::vector<std::string> run_folders(const std::vector<std::string>& args) {
           "/fields/index.json, nor in a subfolder): "
           "run a preset first (vibrobed run assets/scenes/paper-one.toml) or analyze it (vibrobed analyze)");
     std::sort(inside.begin(), inside.end());
-    out.insert(out.end(), inside.begin(), inside.end());
+    for (const auto& d : inside) out.push_back({d, false});
   }
   return out;
 }
@@ -215,7 +222,24 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
   // The table never replaces what it reads: a run's summary.json, fields or checkpoint.
   if (!md_path.empty()) io::check_output_file(md_path, "--markdown");
   std::vector<stats::ClaimRun> runs;
-  for (const auto& d : run_folders(dirs)) runs.push_back(load_run(d));
+  // A run found inside a folder that cannot be read now (an extension rewriting it, a damaged pair) is
+  // skipped with a note, so one busy folder does not hide the others; a run named itself is read or refused.
+  std::vector<std::string> skipped;
+  for (const RunFolder& f : run_folders(dirs)) {
+    if (f.named) {
+      runs.push_back(load_run(f.dir));
+      continue;
+    }
+    try {
+      runs.push_back(load_run(f.dir));
+    } catch (const Error& e) {
+      std::fprintf(stderr, "vibrobed: note: claims skips %s: %s\n", f.dir.c_str(), e.what());
+      skipped.push_back(f.dir);
+    }
+  }
+  if (runs.empty())
+    throw Error("claims: no run could be read (skipped: " + format_list(skipped) +
+                "); name one run folder to see why");
   const std::vector<stats::ClaimResult> results = stats::evaluate_claims(runs);
   if (!md_path.empty()) {
     if (const auto parent = fs::path(md_path).parent_path(); !parent.empty()) io::make_dirs(parent.string());
@@ -233,6 +257,7 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
            {"physics_known", p.known},
            {"outside_systems", outside_every_system(p)}});
     }
+    j["skipped"] = skipped;
     j["claims"] = nlohmann::json::array();
     for (const auto& r : results) j["claims"].push_back(to_json(r));
     std::printf("%s\n", j.dump(2).c_str());

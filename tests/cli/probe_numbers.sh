@@ -29,6 +29,18 @@ echo "$out" | grep -q "bed width 0.04 m" || fail "claims does not say the bed is
 out=$("$bin" claims nd 2>&1)
 echo "$out" | grep -q "not driven" || fail "claims does not say the bed is undriven: $out"
 
+# Claims over a folder of runs: one that cannot be read (here, fields and summary of two analyses) is skipped
+# with a note and the others are judged; named itself, it is refused.
+mkdir -p many && cp -r g6 many/a && cp -r g6 many/b
+/usr/bin/python3 - many/b/summary.json <<'EOF'
+import json, sys
+p = sys.argv[1]; j = json.load(open(p)); j["stats"]["fields_hash"] = "0" * 16; json.dump(j, open(p, "w"))
+EOF
+out=$("$bin" claims many 2>&1) || fail "claims over a folder failed on one unreadable run: $out"
+echo "$out" | grep -q "claims skips many/b" || fail "the skipped run is not named: $out"
+echo "$out" | grep -q "many/a: " || fail "the readable run was not judged: $out"
+expect_error "many/b" claims many/b
+
 # 4. check bounds dt by √(m_eff/k) too, and refuses overlaps past the guard (they blew up at step 3).
 out=$("$bin" check "${small[@]}" contact.restitution=1e-300 2>&1)
 echo "$out" | grep -q "T/80 " && fail "restitution 1e-300 still steps at T/80: $out"
