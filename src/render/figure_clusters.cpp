@@ -61,10 +61,8 @@ io::Image render_cluster_figure(Canvas& cv, const FieldSet& run, const FieldSet*
 
   cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
   Overlay& o = cv.overlay();
-  const Vec2f leg = legend_size(o, curves, font);
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
-  ax.legend_corner = emptiest_corner(ax, curves, leg, 0.5f * font, order);
-  make_room(ax, curves, ax.legend_corner, leg, 0.5f * font);
+  place_legend(o, ax, curves, font, order);
   draw_axes(o, ax, curves);
   return cv.finish();
 }

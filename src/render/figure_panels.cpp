@@ -142,10 +142,8 @@ io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const Pane
 
   cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
   Overlay& o = cv.overlay();
-  const Vec2f leg = legend_size(o, curves, font);
   const Corner order[] = {Corner::bottom_right, Corner::top_right, Corner::top_left, Corner::bottom_left};
-  ax.legend_corner = emptiest_corner(ax, curves, leg, 0.5f * font, order);
-  make_room(ax, curves, ax.legend_corner, leg, 0.5f * font);
+  place_legend(o, ax, curves, font, order);
   // Inside the contact distance, shaded; the contact distance itself marked.
   const float xc = ax.px.x + static_cast<float>(contact / (ax.x1 - ax.x0)) * ax.px.w;
   o.rect_filled({ax.px.x, ax.px.y, xc - ax.px.x, ax.px.h}, Rgba::hex(0xe8e8e8));
@@ -259,10 +257,8 @@ io::Image render_separation_figure(Canvas& cv, const FieldSet& run, const PanelF
 
   cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
   Overlay& o = cv.overlay();
-  const Vec2f leg = legend_size(o, curves, font);
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
-  ax.legend_corner = emptiest_corner(ax, curves, leg, 0.5f * font, order);
-  make_room(ax, curves, ax.legend_corner, leg, 0.5f * font);
+  place_legend(o, ax, curves, font, order);
   draw_axes(o, ax, curves);
   draw_caption(o, ax, cap);
   return cv.finish();

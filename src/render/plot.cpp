@@ -119,6 +119,13 @@ Corner emptiest_corner(const AxesSpec& s, std::span<const Curve> curves, Vec2f s
   return best;
 }
 
+void place_legend(const Overlay& o, AxesSpec& spec, std::span<const Curve> curves, float font,
+                  std::span<const Corner> order) {
+  const Vec2f leg = legend_size(o, curves, font);
+  spec.legend_corner = emptiest_corner(spec, curves, leg, 0.5f * font, order);
+  make_room(spec, curves, spec.legend_corner, leg, 0.5f * font);
+}
+
 bool make_room(AxesSpec& s, std::span<const Curve> curves, Corner c, Vec2f size, float margin) {
   const Rect b = corner_box(s.px, c, size, margin);
   const bool bottom = c == Corner::bottom_left || c == Corner::bottom_right;

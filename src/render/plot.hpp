@@ -50,5 +50,9 @@ Rect corner_box(const Rect& area, Corner c, Vec2f size, float margin);
 // edges included, lies under the box of `size` px at corner c: a legend or inset never hides data. Returns
 // whether the range changed.
 bool make_room(AxesSpec& spec, std::span<const Curve> curves, Corner c, Vec2f size, float margin);
+// The legend of a one-panel plot: put in the emptiest corner of `order` (margin half the font), the y range
+// widened so that it hides no data.
+void place_legend(const Overlay& o, AxesSpec& spec, std::span<const Curve> curves, float font,
+                  std::span<const Corner> order);
 
 }  // namespace vb::render

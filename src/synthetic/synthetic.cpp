@@ -85,6 +85,21 @@ Field slice_series(const std::string& name, const std::string& label, const std:
   return f;
 }
 
+// The paper's bed as the statistics label it (pipeline/stats_io.hpp, physics_attributes), host–intruder and
+// intruder–intruder restitution `e`.
+std::map<std::string, double> paper_physics(double e) {
+  return {{"restitution_host_host", 0.9},
+          {"restitution_host_intruder", e},
+          {"restitution_intruder_intruder", e},
+          {"restitution_host_floor", 0.9},
+          {"restitution_intruder_floor", 0.9},
+          {"gamma", 3.6},
+          {"frequency_hz", 30},
+          {"hosts", 1000},
+          {"width_m", 0.2},
+          {"layers", 10}};
+}
+
 }  // namespace
 
 render::ParticleView SyntheticBed::view(double time, double ph) const {
@@ -264,16 +279,7 @@ std::vector<Field> synthetic_fields(double restitution) {
     out.push_back(m);
   }
   // The run's physics on every field, as the statistics write it (pipeline/stats_io.hpp, physics_attributes).
-  const std::map<std::string, double> physics = {{"restitution_host_host", 0.9},
-                                                 {"restitution_host_intruder", restitution},
-                                                 {"restitution_intruder_intruder", restitution},
-                                                 {"restitution_host_floor", 0.9},
-                                                 {"restitution_intruder_floor", 0.9},
-                                                 {"gamma", 3.6},
-                                                 {"frequency_hz", 30},
-                                                 {"hosts", 1000},
-                                                 {"width_m", 0.2},
-                                                 {"layers", 10}};
+  const std::map<std::string, double> physics = paper_physics(restitution);
   for (Field& f : out) f.attrs.insert(physics.begin(), physics.end());
   return out;
 }
@@ -281,22 +287,13 @@ std::vector<Field> synthetic_fields(double restitution) {
 namespace {
 
 void add_physics(std::vector<Field>& out, int intruders) {
-  const std::map<std::string, double> physics = {{"restitution_host_host", 0.9},
-                                                 {"restitution_host_intruder", 0.9},
-                                                 {"restitution_intruder_intruder", 0.9},
-                                                 {"restitution_host_floor", 0.9},
-                                                 {"restitution_intruder_floor", 0.9},
-                                                 {"gamma", 3.6},
-                                                 {"frequency_hz", 30},
-                                                 {"hosts", 1000},
-                                                 {"width_m", 0.2},
-                                                 {"layers", 10},
-                                                 {"intruders", intruders},
-                                                 {"intruder_diameter_m", kD},
-                                                 {"host_diameter_m", kd},
-                                                 {"pixel_m", kPx},
-                                                 {"slices", kSlices},
-                                                 {"period_s", 1.0 / 30}};
+  std::map<std::string, double> physics = paper_physics(0.9);
+  physics.insert({{"intruders", intruders},
+                  {"intruder_diameter_m", kD},
+                  {"host_diameter_m", kd},
+                  {"pixel_m", kPx},
+                  {"slices", kSlices},
+                  {"period_s", 1.0 / 30}});
   for (Field& f : out) f.attrs.insert(physics.begin(), physics.end());
 }
 
