@@ -9,10 +9,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 scene=$here/../data/small.toml
 rm -rf "$work"; mkdir -p "$work"
 cd "$work" || exit 1
-# KEEP_GOING=1 reports every failing probe instead of stopping at the first (to list what old code gets wrong).
-failures=0
-fail() { echo "FAIL: $*" | head -c 600; echo; failures=$((failures + 1)); [ "${KEEP_GOING:-0}" = 1 ] || exit 1; }
-expect_error() {  # expect_error PATTERN ARGS...: exit 2, one line 'vibrobed: error: …PATTERN…'
+FAIL_CHARS=600
+source "$here/probe_lib.sh"
+# Stricter than probe_lib's: the whole output is the one line 'vibrobed: error: …PATTERN…'.
+expect_error() {  # expect_error PATTERN ARGS...
   local pat=$1; shift
   out=$(timeout 60 "$bin" "$@" 2>&1); rc=$?
   [ $rc -eq 2 ] || { fail "'$*' exited $rc, expected 2: $out"; return; }
@@ -145,5 +145,4 @@ out=$("$bin" check pdf.toml --set intruders.count=1 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$out" | grep -q "figure\[0\].file .* must be a PNG file name" ||
   fail "[[figure]] file = \"x.pdf\" is not refused at load (exit $rc): $out"
 
-[ "$failures" -eq 0 ] || { echo "$failures probes failed"; exit 1; }
-echo "ok"
+probes_done
