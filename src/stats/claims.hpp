@@ -14,6 +14,7 @@
 // caller's error curve says otherwise): every run it uses made f times longer, f = (z / |z_now|)^(1/−p), with
 // z the threshold it is heading for; a claim is decided when its slowest condition is.
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -50,7 +51,7 @@ struct RunPhysics {
   // NaN where older fields do not record them (then not compared).
   double drive = kUnrecorded, gravity = kUnrecorded, stiffness = kUnrecorded;  // 1/0, m/s², N/m
   double host_mass = kUnrecorded, intruder_mass = kUnrecorded;                 // kg
-  static constexpr double kUnrecorded = __builtin_nan("");
+  static constexpr double kUnrecorded = std::numeric_limits<double>::quiet_NaN();
 };
 RunPhysics run_physics(const ClaimRun& r);
 
