@@ -27,6 +27,20 @@ struct Field {
   double samples = 0;                // samples averaged into each entry (per slice where it varies: the mean)
   double n_effective = 0;            // effective independent samples behind the errors (0: unknown)
   std::map<std::string, double> attrs;  // extra numbers (bin edges, intruder diameter, clip counts, ...)
+  // Jackknife replicas (docs/ARCHITECTURE.md, "Statistics"): replica j is this field computed again with one
+  // block of one independent run left out, row-major [j][entry] (jack.size() = J · size()). `jack_groups`
+  // counts the replicas of each independent run, in order (the run's blocks, then its reference's), so the
+  // error of any quantity q derived from the field is
+  //     σ² = Σ_g (B_g − 1) / B_g · Σ_{j ∈ g} (q_j − q̄_g)²,
+  // which carries every covariance between entries. NaN in a replica: that entry cannot be formed without the
+  // block (a bin seen only there) or its accumulator keeps no blocks (the large maps). Empty: no replicas.
+  std::vector<double> jack{};
+  std::vector<int> jack_groups{};
+  std::size_t replicas() const {
+    std::size_t n = 0;
+    for (int g : jack_groups) n += static_cast<std::size_t>(g);
+    return n;
+  }
 
   std::vector<std::size_t> shape() const {
     std::vector<std::size_t> s;

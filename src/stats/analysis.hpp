@@ -29,6 +29,9 @@ struct Scalar {
   double error = 0;
   double n_effective = 0;
   double samples = 0;
+  // Jackknife replicas, as Field::jack and Field::jack_groups (one value per replica).
+  std::vector<double> jack{};
+  std::vector<int> jack_groups{};
 };
 
 struct Analysis {
