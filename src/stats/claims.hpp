@@ -93,7 +93,15 @@ struct Condition {
   // of): when it fails the claim cannot be judged at these values (undecided, never decided), not
   // contradicted.
   bool prerequisite = false;
+  // The value the paper's statement implies for q (e.g. −0.05 for "around 5 %"), for the power calculation
+  // that prices an undecided condition; NaN when the paper gives none.
+  double effect = std::numeric_limits<double>::quiet_NaN();
 };
+// The condition with the effect the paper implies set (see Condition::effect).
+inline Condition with_effect(Condition c, double effect) {
+  c.effect = effect;
+  return c;
+}
 // Marks a condition as a prerequisite.
 Condition prerequisite(Condition c);
 
