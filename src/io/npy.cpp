@@ -241,6 +241,8 @@ void write_fields(const std::string& dir, const std::vector<Field>& fields, cons
       about_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(about_json);
   for (const auto& f : fields) {
     if (f.value.size() != f.size()) throw Error("field " + f.name + ": value size does not match its axes");
+    if (f.jack.size() != f.replicas() * f.size())
+      throw Error("field " + f.name + ": jackknife replicas do not match their groups");
     if (!f.error.empty() && f.error.size() != f.value.size())
       throw Error("field " + f.name + ": error size differs from value size");
   }
@@ -278,6 +280,12 @@ void write_staged(const std::string& stage, const std::vector<Field>& fields, co
       write_file_synced(stage + "/" + f.name + ".err.npy", encode_npy(f.error, f.shape()));
       e["error_file"] = f.name + ".err.npy";
     }
+    if (!f.jack.empty()) {
+      std::vector<std::size_t> shape{f.replicas()};
+      for (std::size_t n : f.shape()) shape.push_back(n);
+      write_file_synced(stage + "/" + f.name + ".jack.npy", encode_npy(f.jack, shape));
+      e["jackknife"] = {{"file", f.name + ".jack.npy"}, {"groups", f.jack_groups}};
+    }
     e["axes"] = nlohmann::json::array();
     for (const auto& a : f.axes) {
       nlohmann::json ja = {{"name", a.name}, {"unit", a.unit}, {"coords", a.coords}};
@@ -310,12 +318,14 @@ std::vector<std::string> copy_fields(const std::string& from_dir, const std::str
   for (const auto& e : all) {
     const std::string name = e.at("name").get<std::string>();
     if (!names.empty() && std::find(names.begin(), names.end(), name) == names.end()) continue;
+    std::vector<std::string> files;
     for (const char* k : {"file", "error_file"})
-      if (e.contains(k)) {
-        const std::string file = e[k].get<std::string>();
-        write_file_atomic(to + "/" + file, read_file(fdir + "/" + file));
-        copied.push_back(file);
-      }
+      if (e.contains(k)) files.push_back(e[k].get<std::string>());
+    if (e.contains("jackknife")) files.push_back(e["jackknife"].at("file").get<std::string>());
+    for (const std::string& file : files) {
+      write_file_atomic(to + "/" + file, read_file(fdir + "/" + file));
+      copied.push_back(file);
+    }
     kept.push_back(e);
   }
   write_index(to, kept,
@@ -325,6 +335,20 @@ std::vector<std::string> copy_fields(const std::string& from_dir, const std::str
 }
 
 namespace {
+
+// NAME.jack.npy: [J, *shape] with J the sum of the groups (Field::jack).
+void read_replicas(const nlohmann::json& jk, const std::string& fdir, Field& f) {
+  const std::string jf = fdir + "/" + jk.at("file").get<std::string>();
+  f.jack_groups = jk.at("groups").get<std::vector<int>>();
+  for (int g : f.jack_groups)
+    if (g < 2) throw Error(jf + ": index.json gives a replica group of fewer than two blocks");
+  std::vector<std::size_t> shape;
+  f.jack = decode_npy(read_file(jf), shape, jf);
+  std::vector<std::size_t> want{f.replicas()};
+  for (std::size_t n : f.shape()) want.push_back(n);
+  if (shape != want)
+    throw Error(jf + ": shape differs from index.json's (replicas of its groups × the field's shape)");
+}
 
 std::vector<Field> read_fields_of(const nlohmann::json& doc, const std::string& fdir,
                                   const std::string& ipath) {
@@ -351,6 +375,7 @@ std::vector<Field> read_fields_of(const nlohmann::json& doc, const std::string& 
         f.error = decode_npy(read_file(ef), shape, ef);
         if (shape != f.shape()) throw Error(ef + ": shape differs from index.json");
       }
+      if (e.contains("jackknife")) read_replicas(e["jackknife"], fdir, f);
       out.push_back(std::move(f));
     }
   } catch (const nlohmann::json::exception& e) {

@@ -188,6 +188,7 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
                                const std::vector<std::string>& keep, const std::string& keep_hint) {
   WrittenAnalysis out{stats::analyse(set, reference ? &reference->set : nullptr), {}};
   stats::Analysis& a = out.analysis;
+  stats::add_replicas(a, set, reference ? &reference->set : nullptr);
   std::string dropped;
   for (const auto& name : keep)
     if (std::none_of(a.fields.begin(), a.fields.end(), [&](const Field& f) { return f.name == name; }))
@@ -212,6 +213,13 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
                             {"n_effective", s.n_effective},
                             {"samples", s.samples},
                             {"unit", s.unit}};
+  for (const auto& s : a.scalars)
+    if (!s.jack.empty()) {
+      nlohmann::json v = nlohmann::json::array();
+      for (double x : s.jack) v.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
+      j["scalars"][s.name]["jackknife"] = v;
+      j["scalars"][s.name]["jackknife_groups"] = s.jack_groups;
+    }
   j["maps"] = nlohmann::json::array();
   for (const auto& f : a.fields) {
     if (f.axes.size() >= 3 || f.name == "n0_z" || f.name == "k0_z")

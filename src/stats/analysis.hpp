@@ -46,4 +46,14 @@ struct Analysis {
 // reference cannot serve (no lab frame, another grid or bed).
 Analysis analyse(const StatsSet& run, const StatsSet* reference);
 
+// The jackknife (issue 23; Efron & Tibshirani, An Introduction to the Bootstrap, §11): adds to every field of
+// `a` = analyse(run, reference) with at most kReplicaMaxEntries entries, and to every scalar with an error,
+// its replicas: the whole analysis again with one closed block of the run left out, then one of the
+// reference's (StatsSet::without_block). Any quantity derived from those fields then has the error of its own
+// spread over blocks (Field::jack), covariances included, with no simulation. Fields drawn from the large
+// two-intruder maps (which keep no blocks) get none. Statistics that keep no blocks (layout < 4), or have
+// fewer than two, get none either, and a note says why.
+constexpr std::size_t kReplicaMaxEntries = 10000;
+void add_replicas(Analysis& a, const StatsSet& run, const StatsSet* reference);
+
 }  // namespace vb::stats

@@ -14,6 +14,7 @@ BlockSums::BlockSums(std::size_t groups, std::size_t entries, std::size_t compon
   for (auto* v : {&open_v_, &tot_v_, &sq_v_, &bvv_, &bvw_}) v->assign(n, 0.0);
   bcross_.assign(components_ == 2 ? groups_ * entries_ : 0, 0.0);
   for (auto* v : {&open_w_, &tot_w_, &bww_, &nonempty_}) v->assign(groups_, 0.0);
+  keep_blocks_ = n <= kKeepBlocksMax;
 }
 
 void BlockSums::add(std::size_t g, const double* values) {
@@ -31,6 +32,10 @@ void BlockSums::add(std::size_t g, const double* values) {
 
 void BlockSums::close_block(bool count) {
   if (open_samples_ == 0 && !count) return;
+  if (keep_blocks_) {
+    block_v_.insert(block_v_.end(), open_v_.begin(), open_v_.end());
+    block_w_.insert(block_w_.end(), open_w_.begin(), open_w_.end());
+  }
   const std::size_t n = components_ * entries_;
   for (std::size_t g = 0; g < groups_; ++g) {
     const double w = open_w_[g];
@@ -75,6 +80,47 @@ void BlockSums::merge_closed(const BlockSums& o) {
   add(bww_, o.bww_);
   add(nonempty_, o.nonempty_);
   blocks_ += o.blocks_;
+  if (keep_blocks_ && o.keep_blocks_) {
+    block_v_.insert(block_v_.end(), o.block_v_.begin(), o.block_v_.end());
+    block_w_.insert(block_w_.end(), o.block_w_.begin(), o.block_w_.end());
+  } else {
+    keep_blocks_ = false;
+    block_v_.clear();
+    block_w_.clear();
+  }
+  stale_ = stale_ || o.stale_;
+}
+
+void BlockSums::drop_block(std::int64_t b) {
+  if (open_samples_ > 0) throw Error("BlockSums::drop_block: close the open block first");
+  if (b < 0 || b >= blocks_) throw Error("BlockSums::drop_block: no such block");
+  if (!keep_blocks_) {
+    stale_ = true;
+    return;
+  }
+  const std::size_t n = components_ * entries_, vals = groups_ * n;
+  const double* vb = block_v_.data() + static_cast<std::size_t>(b) * vals;
+  const double* wb = block_w_.data() + static_cast<std::size_t>(b) * groups_;
+  for (std::size_t g = 0; g < groups_; ++g) {
+    const double w = wb[g];
+    if (w == 0) continue;
+    for (std::size_t i = g * n; i < (g + 1) * n; ++i) {
+      tot_v_[i] -= vb[i];
+      bvv_[i] -= vb[i] * vb[i];
+      bvw_[i] -= vb[i] * w;
+    }
+    if (components_ == 2)
+      for (std::size_t e = 0; e < entries_; ++e)
+        bcross_[g * entries_ + e] -= vb[g * n + e] * vb[g * n + entries_ + e];
+    tot_w_[g] -= w;
+    bww_[g] -= w * w;
+    nonempty_[g] -= 1;
+  }
+  block_v_.erase(block_v_.begin() + static_cast<std::ptrdiff_t>(b * vals),
+                 block_v_.begin() + static_cast<std::ptrdiff_t>((b + 1) * vals));
+  block_w_.erase(block_w_.begin() + static_cast<std::ptrdiff_t>(b * groups_),
+                 block_w_.begin() + static_cast<std::ptrdiff_t>((b + 1) * groups_));
+  --blocks_;
 }
 
 double BlockSums::total_weight() const {
@@ -89,6 +135,7 @@ Estimate BlockSums::estimate(std::size_t g, std::size_t e, std::size_t c) const 
   const double ow = open_w_[g], ov = open_v_[i];
   const double W = tot_w_[g] + ow;
   const double V = tot_v_[i] + ov;
+  if (stale_) return {nan, nan, 0, W};
   Estimate r;
   r.samples = W;
   if (W == 0) return {nan, nan, 0, 0};
@@ -124,7 +171,7 @@ double BlockSums::covariance(std::size_t g, std::size_t e) const {
   return B / (B - 1) * s / (W * W);
 }
 
-void BlockSums::save(ByteWriter& w) const {
+void BlockSums::save(ByteWriter& w, std::uint32_t layout) const {
   w.put<std::uint64_t>(groups_);
   w.put<std::uint64_t>(entries_);
   w.put<std::uint64_t>(components_);
@@ -133,9 +180,16 @@ void BlockSums::save(ByteWriter& w) const {
   for (const auto* v :
        {&open_v_, &tot_v_, &sq_v_, &bvv_, &bvw_, &bcross_, &open_w_, &tot_w_, &bww_, &nonempty_})
     w.put_vec(*v);
+  if (layout < 4) return;
+  // Layout 4: the kept blocks.
+  w.put<std::uint8_t>(keep_blocks_ ? 1 : 0);
+  if (keep_blocks_) {
+    w.put_vec(block_v_);
+    w.put_vec(block_w_);
+  }
 }
 
-void BlockSums::load(ByteReader& r) {
+void BlockSums::load(ByteReader& r, std::uint32_t layout) {
   groups_ = r.get<std::uint64_t>();
   entries_ = r.get<std::uint64_t>();
   components_ = r.get<std::uint64_t>();
@@ -155,6 +209,75 @@ void BlockSums::load(ByteReader& r) {
     *v = r.get_vec<double>();
     if (v->size() != groups_) r.fail("accumulator weights of the wrong length");
   }
+  stale_ = false;
+  keep_blocks_ = false;
+  block_v_.clear();
+  block_w_.clear();
+  if (layout < 4) return;
+  const auto keep = r.get<std::uint8_t>();
+  if (keep > 1) r.fail("a bad kept-blocks flag");
+  if (keep == 0) return;
+  keep_blocks_ = true;
+  block_v_ = r.get_vec<double>();
+  block_w_ = r.get_vec<double>();
+  if (block_v_.size() != static_cast<std::size_t>(blocks_) * n ||
+      block_w_.size() != static_cast<std::size_t>(blocks_) * groups_)
+    r.fail("kept blocks that do not match the block count");
+}
+
+void BlockTotals::close_block(bool count) {
+  if (!count) return;
+  if (keep_blocks_)
+    for (std::size_t i = 0; i < total_.size(); ++i) blocks_.push_back(total_[i] - at_close_[i]);
+  at_close_ = total_;
+}
+
+void BlockTotals::merge_closed(const BlockTotals& o) {
+  for (std::size_t i = 0; i < total_.size(); ++i) total_[i] += o.total_[i];
+  at_close_ = total_;
+  if (keep_blocks_ && o.keep_blocks_) {
+    blocks_.insert(blocks_.end(), o.blocks_.begin(), o.blocks_.end());
+  } else {
+    keep_blocks_ = false;
+    blocks_.clear();
+  }
+}
+
+void BlockTotals::drop_block(std::int64_t b) {
+  // Without kept blocks the totals stay: they are weights the estimates are formed with, not estimates.
+  if (!keep_blocks_) return;
+  const std::size_t n = total_.size();
+  if (b < 0 || static_cast<std::size_t>(b + 1) * n > blocks_.size())
+    throw Error("BlockTotals::drop_block: no such block");
+  for (std::size_t i = 0; i < n; ++i) total_[i] -= blocks_[static_cast<std::size_t>(b) * n + i];
+  at_close_ = total_;
+  blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(b * n),
+                blocks_.begin() + static_cast<std::ptrdiff_t>((b + 1) * n));
+}
+
+void BlockTotals::save(ByteWriter& w, std::uint32_t layout) const {
+  w.put_vec(total_);
+  if (layout < 4) return;
+  w.put_vec(at_close_);
+  w.put<std::uint8_t>(keep_blocks_ ? 1 : 0);
+  if (keep_blocks_) w.put_vec(blocks_);
+}
+
+void BlockTotals::load(ByteReader& r, std::size_t n, std::uint32_t layout, const char* what) {
+  total_ = r.get_vec<double>();
+  if (total_.size() != n) r.fail(std::string(what) + " of the wrong length");
+  blocks_.clear();
+  if (layout < 4) {
+    at_close_ = total_;
+    keep_blocks_ = false;
+    return;
+  }
+  at_close_ = r.get_vec<double>();
+  const auto keep = r.get<std::uint8_t>();
+  if (at_close_.size() != n || keep > 1) r.fail(std::string(what) + ": inconsistent block bookkeeping");
+  keep_blocks_ = keep == 1;
+  if (keep_blocks_) blocks_ = r.get_vec<double>();
+  if (n > 0 && blocks_.size() % n != 0) r.fail(std::string(what) + ": kept blocks of the wrong length");
 }
 
 }  // namespace vb::stats

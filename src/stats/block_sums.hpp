@@ -21,6 +21,13 @@
 // Merging adds the sums: the blocks of both runs together, as one accumulator fed both with a block boundary
 // between them. Sums of doubles agree with that to rounding, not bit for bit (floating-point addition is not
 // associative); checkpoints store every sum exactly, so a resumed run continues bit for bit.
+//
+// Blocks kept (issue 23): an accumulator of at most kKeepBlocksMax values also keeps every block's V_b and
+// W_b, so that a block can be left out (drop_block) and any quantity derived from many entries, slices or
+// runs gets its error from its own spread over blocks (the jackknife, analysis.hpp) with every covariance
+// carried. The large maps (the two-intruder maps: slices × bins × pixels × 2) keep none; leaving a block out
+// of them makes their estimates NaN (stale), so nothing derived from them claims a jackknife error. Merging
+// concatenates the kept blocks (merging with an accumulator that keeps none keeps none).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -38,6 +45,9 @@ struct Estimate {
 
 class BlockSums {
  public:
+  static constexpr std::size_t kKeepBlocksMax = std::size_t{1}
+                                                << 18;  // values (groups × components × entries)
+
   BlockSums() = default;
   BlockSums(std::size_t groups, std::size_t entries, std::size_t components = 1);
 
@@ -60,6 +70,14 @@ class BlockSums {
   // shape mismatch.
   void merge_closed(const BlockSums& o);
 
+  // Whether every closed block's sums are kept (small accumulators written by layout 4 or later).
+  bool keeps_blocks() const { return keep_blocks_; }
+  // Takes closed block b out of every sum, as if its samples had never been added (needs no open block). An
+  // accumulator that keeps no blocks turns stale instead: its estimates are NaN from then on. Σ v² (for
+  // n_effective only) keeps the block.
+  void drop_block(std::int64_t b);
+  bool stale() const { return stale_; }
+
   // Mean, error, effective samples of entry e of component c in group g. The open block, if any, counts as a
   // block.
   Estimate estimate(std::size_t g, std::size_t e, std::size_t c = 0) const;
@@ -75,8 +93,10 @@ class BlockSums {
     return tot_v_[i] + open_v_[i];
   }
 
-  void save(ByteWriter& w) const;
-  void load(ByteReader& r);
+  // `layout`: the statistics layout (StatsSet) to write or that the bytes were written in; before 4 no
+  // blocks were kept (older layouts are written only to test that they still load).
+  void save(ByteWriter& w, std::uint32_t layout = 4) const;
+  void load(ByteReader& r, std::uint32_t layout);
 
  private:
   std::size_t index(std::size_t g, std::size_t e, std::size_t c) const {
@@ -97,6 +117,29 @@ class BlockSums {
   std::vector<double> bcross_;
   // per group; nonempty_: closed blocks with W_b > 0 (a group seen in one block only has no error estimate)
   std::vector<double> open_w_, tot_w_, bww_, nonempty_;
+  // Kept blocks: V_b per value ([b][value]) and W_b per group ([b][group]), one row per closed block.
+  bool keep_blocks_ = false, stale_ = false;
+  std::vector<double> block_v_, block_w_;
+};
+
+// Plain totals over samples (how often each row was in the band, say) kept per block like BlockSums, so that
+// leaving a block out changes them too. The owner adds to total(); each closed block records what it added.
+class BlockTotals {
+ public:
+  BlockTotals() = default;
+  explicit BlockTotals(std::size_t n) : total_(n, 0.0), at_close_(n, 0.0) {}
+  double& operator[](std::size_t i) { return total_[i]; }
+  const std::vector<double>& total() const { return total_; }
+  void close_block(bool count);
+  void merge_closed(const BlockTotals& o);
+  void drop_block(std::int64_t b);
+  // Before layout 4 only the totals were written: no blocks are kept then.
+  void save(ByteWriter& w, std::uint32_t layout = 4) const;
+  void load(ByteReader& r, std::size_t n, std::uint32_t layout, const char* what);
+
+ private:
+  std::vector<double> total_, at_close_, blocks_;  // blocks_: [b][i]
+  bool keep_blocks_ = true;
 };
 
 }  // namespace vb::stats

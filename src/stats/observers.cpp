@@ -21,15 +21,6 @@ void need_intruders(const dem::Sample& s, std::size_t n, const char* who) {
                 " intruder(s) but the sample has " + std::to_string(s.large.size()));
 }
 
-void put_vec(ByteWriter& w, const std::vector<double>& v) {
-  w.put_vec(v);
-}
-std::vector<double> get_vec(ByteReader& r, std::size_t n, const char* what) {
-  auto v = r.get_vec<double>();
-  if (v.size() != n) r.fail(std::string(what) + " of the wrong length");
-  return v;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -67,15 +58,20 @@ void LabFrame::merge_closed(const LabFrame& o) {
   overflow_ += o.overflow_;
 }
 
-void LabFrame::save(ByteWriter& w) const {
-  map_.save(w);
-  profile_.save(w);
+void LabFrame::drop_block(std::int64_t b) {
+  map_.drop_block(b);
+  profile_.drop_block(b);
+}
+
+void LabFrame::save(ByteWriter& w, std::uint32_t layout) const {
+  map_.save(w, layout);
+  profile_.save(w, layout);
   w.put(overflow_);
 }
 
-void LabFrame::load(ByteReader& r) {
-  map_.load(r);
-  profile_.load(r);
+void LabFrame::load(ByteReader& r, std::uint32_t layout) {
+  map_.load(r, layout);
+  profile_.load(r, layout);
   overflow_ = r.get<double>();
   if (map_.entries() != plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
       profile_.entries() != static_cast<std::size_t>(c_.nz))
@@ -89,8 +85,8 @@ SingleFrame::SingleFrame(const Config& c)
       height_(c.slices, 1),
       ring_(c.slices + 1, 1),
       band_(c.slices + 1, static_cast<std::size_t>(c.nx)),
-      ring_rows_(static_cast<std::size_t>(c.slices) * c.nz, 0.0),
-      band_rows_(static_cast<std::size_t>(c.slices) * c.nz, 0.0),
+      ring_rows_(static_cast<std::size_t>(c.slices) * c.nz),
+      band_rows_(static_cast<std::size_t>(c.slices) * c.nz),
       band_row_(static_cast<std::size_t>(c.nx)) {}
 
 void SingleFrame::observe(const dem::Sample& s) {
@@ -146,6 +142,8 @@ void SingleFrame::close_block(bool count) {
   height_.close_block(count);
   ring_.close_block(count);
   band_.close_block(count);
+  ring_rows_.close_block(count);
+  band_rows_.close_block(count);
 }
 
 void SingleFrame::merge_closed(const SingleFrame& o) {
@@ -153,29 +151,36 @@ void SingleFrame::merge_closed(const SingleFrame& o) {
   height_.merge_closed(o.height_);
   ring_.merge_closed(o.ring_);
   band_.merge_closed(o.band_);
-  for (std::size_t i = 0; i < ring_rows_.size(); ++i) ring_rows_[i] += o.ring_rows_[i];
-  for (std::size_t i = 0; i < band_rows_.size(); ++i) band_rows_[i] += o.band_rows_[i];
+  ring_rows_.merge_closed(o.ring_rows_);
+  band_rows_.merge_closed(o.band_rows_);
   overflow_ += o.overflow_;
 }
 
-void SingleFrame::save(ByteWriter& w) const {
-  map_.save(w);
-  height_.save(w);
-  ring_.save(w);
-  put_vec(w, ring_rows_);
-  w.put(overflow_);
-  band_.save(w);
-  put_vec(w, band_rows_);
+void SingleFrame::drop_block(std::int64_t b) {
+  for (BlockSums* s : {&map_, &height_, &ring_, &band_}) s->drop_block(b);
+  ring_rows_.drop_block(b);
+  band_rows_.drop_block(b);
 }
 
-void SingleFrame::load(ByteReader& r) {
-  map_.load(r);
-  height_.load(r);
-  ring_.load(r);
-  ring_rows_ = get_vec(r, static_cast<std::size_t>(c_.slices) * c_.nz, "ring rows");
+void SingleFrame::save(ByteWriter& w, std::uint32_t layout) const {
+  map_.save(w, layout);
+  height_.save(w, layout);
+  ring_.save(w, layout);
+  ring_rows_.save(w, layout);
+  w.put(overflow_);
+  band_.save(w, layout);
+  band_rows_.save(w, layout);
+}
+
+void SingleFrame::load(ByteReader& r, std::uint32_t layout) {
+  const std::size_t rows = static_cast<std::size_t>(c_.slices) * c_.nz;
+  map_.load(r, layout);
+  height_.load(r, layout);
+  ring_.load(r, layout);
+  ring_rows_.load(r, rows, layout, "ring rows");
   overflow_ = r.get<double>();
-  band_.load(r);
-  band_rows_ = get_vec(r, static_cast<std::size_t>(c_.slices) * c_.nz, "band rows");
+  band_.load(r, layout);
+  band_rows_.load(r, rows, layout, "band rows");
   if (map_.entries() != plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
       ring_.groups() != static_cast<std::size_t>(c_.slices + 1) ||
       band_.groups() != static_cast<std::size_t>(c_.slices + 1) ||
@@ -280,30 +285,36 @@ void PairFrame::merge_closed(const PairFrame& o) {
   overflow_ += o.overflow_;
 }
 
+void PairFrame::drop_block(std::int64_t b) {
+  for (BlockSums* s : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) s->drop_block(b);
+  if (has_right_height_) right_height_.drop_block(b);
+}
+
 void PairFrame::drop_right_height() {
   has_right_height_ = false;
   right_height_ = BlockSums(static_cast<std::size_t>(c_.slices) * c_.bins, 1);
 }
 
-void PairFrame::save(ByteWriter& w) const {
-  for (const BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->save(w);
+void PairFrame::save(ByteWriter& w, std::uint32_t layout) const {
+  for (const BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->save(w, layout);
   w.put(overflow_);
-  gap_.save(w);
+  gap_.save(w, layout);
+  if (layout < 3) return;
   // Layout 3: whether the right height is there, then its sums (the last of the pair's bytes).
   w.put<std::uint8_t>(has_right_height_ ? 1 : 0);
-  if (has_right_height_) right_height_.save(w);
+  if (has_right_height_) right_height_.save(w, layout);
 }
 
 void PairFrame::load(ByteReader& r, std::uint32_t layout) {
-  for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->load(r);
+  for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_}) b->load(r, layout);
   overflow_ = r.get<double>();
-  gap_.load(r);
+  gap_.load(r, layout);
   const auto sb = static_cast<std::size_t>(c_.slices) * c_.bins;
   const std::uint8_t right = layout >= 3 ? r.get<std::uint8_t>() : 0;
   if (right > 1) r.fail("two-intruder statistics: a bad right-height flag");
   if (right == 1) {
     has_right_height_ = true;
-    right_height_.load(r);
+    right_height_.load(r, layout);
     if (right_height_.groups() != sb || right_height_.entries() != 1)
       r.fail("two-intruder right-height accumulator does not match the grid and bins");
   } else {
@@ -442,24 +453,28 @@ void Clusters::merge_closed(const Clusters& o) {
   blocks_seen_ = std::max(blocks_seen_, o.blocks_seen_);
 }
 
-void Clusters::save(ByteWriter& w) const {
-  for (const BlockSums* b : {&scalars_, &sizes_, &height_}) b->save(w);
+void Clusters::drop_block(std::int64_t b) {
+  for (BlockSums* s : {&scalars_, &sizes_, &height_, &null_}) s->drop_block(b);
+}
+
+void Clusters::save(ByteWriter& w, std::uint32_t layout) const {
+  for (const BlockSums* b : {&scalars_, &sizes_, &height_}) b->save(w, layout);
   w.put_vec(series_);
   w.put_vec(series_runs_);
   w.put(open_nn_);
   w.put(open_n_);
   w.put<std::uint64_t>(blocks_seen_);
-  null_.save(w);
+  null_.save(w, layout);
 }
 
-void Clusters::load(ByteReader& r) {
-  for (BlockSums* b : {&scalars_, &sizes_, &height_}) b->load(r);
+void Clusters::load(ByteReader& r, std::uint32_t layout) {
+  for (BlockSums* b : {&scalars_, &sizes_, &height_}) b->load(r, layout);
   series_ = r.get_vec<double>();
   series_runs_ = r.get_vec<double>();
   open_nn_ = r.get<double>();
   open_n_ = r.get<double>();
   blocks_seen_ = r.get<std::uint64_t>();
-  null_.load(r);
+  null_.load(r, layout);
   if (series_runs_.size() != series_.size() || blocks_seen_ > series_.size() ||
       null_.entries() != static_cast<std::size_t>(kNullEntries) ||
       sizes_.entries() != static_cast<std::size_t>(std::max(1, c_.intruders)))

@@ -46,8 +46,9 @@ class LabFrame {
   void observe(const dem::Sample& s);
   void close_block(bool count);
   void merge_closed(const LabFrame& o);
-  void save(ByteWriter& w) const;
-  void load(ByteReader& r);
+  void drop_block(std::int64_t b);  // leaves closed block b out (BlockSums::drop_block)
+  void save(ByteWriter& w, std::uint32_t layout) const;
+  void load(ByteReader& r, std::uint32_t layout);
 
   const BlockSums& map() const { return map_; }
   const BlockSums& profile() const { return profile_; }
@@ -73,14 +74,15 @@ class SingleFrame {
   void observe(const dem::Sample& s);
   void close_block(bool count);
   void merge_closed(const SingleFrame& o);
-  void save(ByteWriter& w) const;
-  void load(ByteReader& r);
+  void drop_block(std::int64_t b);
+  void save(ByteWriter& w, std::uint32_t layout) const;
+  void load(ByteReader& r, std::uint32_t layout);
 
   const BlockSums& map() const { return map_; }        // groups = slices
   const BlockSums& height() const { return height_; }  // groups = slices, intruder z (m)
   const BlockSums& ring() const { return ring_; }      // groups = slices + 1 (the last: all samples), hosts
   // Σ over samples of the ring pixels in row r at slice k, [k · nz + r].
-  const std::vector<double>& ring_rows() const { return ring_rows_; }
+  const std::vector<double>& ring_rows() const { return ring_rows_.total(); }
   double overflow() const { return overflow_; }
   double ring_inner() const { return 0.5 * c_.intruder_diameter + c_.host_diameter; }  // m
   double ring_outer() const { return 1.5 * c_.intruder_diameter; }                     // m
@@ -88,12 +90,13 @@ class SingleFrame {
     return band_;
   }  // groups = slices + 1 (the last: all), entries = nx columns
   // Σ over samples of 1/m for row r in the band at slice k, [k · nz + r].
-  const std::vector<double>& band_rows() const { return band_rows_; }
+  const std::vector<double>& band_rows() const { return band_rows_.total(); }
 
  private:
   Config c_;
   BlockSums map_, height_, ring_, band_;
-  std::vector<double> ring_rows_, band_rows_, band_row_;
+  BlockTotals ring_rows_, band_rows_;
+  std::vector<double> band_row_;
   double overflow_ = 0;
   std::vector<double> grid_;
 };
@@ -113,7 +116,8 @@ class PairFrame {
   void observe(const dem::Sample& s);
   void close_block(bool count);
   void merge_closed(const PairFrame& o);
-  void save(ByteWriter& w) const;
+  void drop_block(std::int64_t b);
+  void save(ByteWriter& w, std::uint32_t layout) const;
   // `layout`: the statistics layout the bytes were written in (StatsSet); before 3 there is no right height.
   void load(ByteReader& r, std::uint32_t layout);
 
@@ -164,8 +168,10 @@ class Clusters {
   void observe(const dem::Sample& s);
   void close_block(bool count);
   void merge_closed(const Clusters& o);
-  void save(ByteWriter& w) const;
-  void load(ByteReader& r);
+  // The series (one value per block of time) keeps every block: it is shown, not judged.
+  void drop_block(std::int64_t b);
+  void save(ByteWriter& w, std::uint32_t layout) const;
+  void load(ByteReader& r, std::uint32_t layout);
 
   const BlockSums& scalars() const { return scalars_; }  // entries: mean nn distance (m), largest cluster / N
   const BlockSums& sizes() const {

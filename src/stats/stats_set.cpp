@@ -6,7 +6,7 @@
 
 namespace vb::stats {
 namespace {
-constexpr std::uint32_t kLayout = 3;  // statistics layout version in checkpoints
+constexpr std::uint32_t kLayout = 4;  // statistics layout version in checkpoints
 }  // namespace
 
 void Balance::merge(const Balance& o) {
@@ -76,24 +76,45 @@ void StatsSet::merge(const StatsSet& other) {
   if (pair_) pair_->merge_closed(*o.pair_);
   if (clusters_) clusters_->merge_closed(*o.clusters_);
   blocks_ += o.blocks_;
+  keeps_blocks_ = keeps_blocks_ && o.keeps_blocks_;
   samples_ += o.samples_;
   runs_ += o.runs_;
   block_ = -1;
   balance.merge(o.balance);
 }
 
+StatsSet StatsSet::without_block(std::int64_t b) const {
+  StatsSet s = *this;
+  s.close_block();
+  if (!s.keeps_blocks_) throw Error("these statistics keep no blocks (written before statistics layout 4)");
+  if (b < 0 || b >= s.blocks_) throw Error("StatsSet::without_block: no block " + std::to_string(b));
+  if (s.lab_) s.lab_->drop_block(b);
+  if (s.single_) s.single_->drop_block(b);
+  if (s.pair_) s.pair_->drop_block(b);
+  if (s.clusters_) s.clusters_->drop_block(b);
+  --s.blocks_;
+  s.block_ = -1;
+  return s;
+}
+
 void StatsSet::save(ByteWriter& w) const {
-  w.put<std::uint32_t>(kLayout);
+  save(w, kLayout);
+}
+
+void StatsSet::save(ByteWriter& w, std::uint32_t layout) const {
+  if (layout < 2 || layout > kLayout)
+    throw Error("StatsSet::save: no statistics layout " + std::to_string(layout));
+  w.put<std::uint32_t>(layout);
   c_.save(w);
   w.put(block_);
   w.put(open_samples_);
   w.put(samples_);
   w.put(blocks_);
   w.put(runs_);
-  if (lab_) lab_->save(w);
-  if (single_) single_->save(w);
-  if (pair_) pair_->save(w);
-  if (clusters_) clusters_->save(w);
+  if (lab_) lab_->save(w, layout);
+  if (single_) single_->save(w, layout);
+  if (pair_) pair_->save(w, layout);
+  if (clusters_) clusters_->save(w, layout);
   balance.save(w);
 }
 
@@ -114,10 +135,12 @@ StatsSet StatsSet::load(ByteReader& r) {
   s.samples_ = r.get<std::int64_t>();
   s.blocks_ = r.get<std::int64_t>();
   s.runs_ = r.get<int>();
-  if (s.lab_) s.lab_->load(r);
-  if (s.single_) s.single_->load(r);
+  // Layout 4 keeps every block's sums (BlockSums); earlier statistics analyse with propagated errors only.
+  s.keeps_blocks_ = layout >= 4;
+  if (s.lab_) s.lab_->load(r, layout);
+  if (s.single_) s.single_->load(r, layout);
   if (s.pair_) s.pair_->load(r, layout);
-  if (s.clusters_) s.clusters_->load(r);
+  if (s.clusters_) s.clusters_->load(r, layout);
   s.balance.load(r);
   if (!r.done()) r.fail("trailing bytes after the statistics");
   return s;

@@ -48,13 +48,20 @@ class StatsSet {
   // the configurations when they cannot be merged.
   void merge(const StatsSet& o);
 
+  // The current layout, or an older one (2 …) to test that those still load.
   void save(ByteWriter& w) const;
+  void save(ByteWriter& w, std::uint32_t layout) const;
   static StatsSet load(ByteReader& r);
   // Empty when these statistics can take more samples (a resume); else why not: loaded from an older layout
   // that lacks an accumulator the observers now keep (the two-intruder right height, before layout 3). Such
   // statistics still analyse and merge.
   std::string cannot_continue() const;
 
+  // Whether every closed block can be left out (without_block): statistics of layout 4 or later, merged only
+  // with such. The large two-intruder maps keep no blocks even then (BlockSums::kKeepBlocksMax).
+  bool keeps_blocks() const { return keeps_blocks_; }
+  // A sealed copy with closed block b left out of every accumulator (for the jackknife, analysis.hpp).
+  StatsSet without_block(std::int64_t b) const;
   std::int64_t samples() const { return samples_; }
   std::int64_t blocks() const { return blocks_ + (open_samples_ > 0 ? 1 : 0); }
   int runs() const { return runs_; }
@@ -75,6 +82,7 @@ class StatsSet {
   std::int64_t block_ = -1;  // id (cycle / block_cycles) of the open block
   std::int64_t open_samples_ = 0, samples_ = 0, blocks_ = 0;
   int runs_ = 1;
+  bool keeps_blocks_ = true;
 };
 
 }  // namespace vb::stats

@@ -229,16 +229,10 @@ TEST(StatsMerge, RightHeightAndLayoutTwoStatistics) {
   }
   EXPECT_GT(right, 0);
 
-  // Layout 2 is layout 3 without the pair's last bytes (the flag and the right-height sums).
-  std::vector<unsigned char> old = bytes_of(set);
-  ByteWriter tail, extra;
-  set.balance.save(tail);
-  extra.put<std::uint8_t>(1);
-  set.pair()->right_height().save(extra);
-  old.resize(old.size() - tail.data().size() - extra.data().size());
-  old.insert(old.end(), tail.data().begin(), tail.data().end());
-  const std::uint32_t two = 2;
-  std::memcpy(old.data(), &two, sizeof two);
+  // Layout 2: without the pair's right-height flag and sums (and the kept blocks of layout 4).
+  ByteWriter w2;
+  set.save(w2, 2);
+  const std::vector<unsigned char> old = w2.data();
   ByteReader r(old.data(), old.size(), "layout 2");
   stats::StatsSet loaded = stats::StatsSet::load(r);
   EXPECT_FALSE(loaded.pair()->has_right_height());
@@ -250,7 +244,8 @@ TEST(StatsMerge, RightHeightAndLayoutTwoStatistics) {
   stats::Analysis without = a;
   std::erase_if(without.fields, [](const Field& f) { return f.name.rfind("intruder_z2_b", 0) == 0; });
   expect_same_analysis(stats::analyse(loaded, nullptr), without);
-  // Saved again (layout 3, flag 0) it stays without; merged with a full set the union has none either way.
+  // Saved again (the current layout, flag 0) it stays without; merged with a full set the union has none
+  // either way.
   const auto again = bytes_of(loaded);
   ByteReader r2(again.data(), again.size(), "again");
   EXPECT_FALSE(stats::StatsSet::load(r2).pair()->has_right_height());
