@@ -189,6 +189,7 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
   WrittenAnalysis out{stats::analyse(set, reference ? &reference->set : nullptr), {}};
   stats::Analysis& a = out.analysis;
   stats::add_replicas(a, set, reference ? &reference->set : nullptr);
+  stats::block_correlations(a, set);
   std::string dropped;
   for (const auto& name : keep)
     if (std::none_of(a.fields.begin(), a.fields.end(), [&](const Field& f) { return f.name == name; }))

@@ -56,4 +56,12 @@ Analysis analyse(const StatsSet& run, const StatsSet* reference);
 constexpr std::size_t kReplicaMaxEntries = 10000;
 void add_replicas(Analysis& a, const StatsSet& run, const StatsSet* reference);
 
+// Whether the blocks are long enough (block_correlation.cpp): a block error holds only when consecutive
+// blocks are independent. For the quantities with slow dynamics — the intruder's height, the pair's height
+// and separation, the clusters — adds the lag-1 autocorrelation of their block means, r₁ = Σ (x_b −
+// x̄)(x_{b+1} − x̄) / Σ (x_b − x̄)², as scalars block_r1_<name> (± 1/√B, its spread for independent blocks; Box
+// & Jenkins, Time Series Analysis, §2.1.6), and a note for each with r₁ > 2/√B: the blocks are shorter than
+// that quantity's correlation time, and its errors too small. Needs kept blocks (layout 4) and five of them.
+void block_correlations(Analysis& a, const StatsSet& run);
+
 }  // namespace vb::stats

@@ -91,6 +91,23 @@ void BlockSums::merge_closed(const BlockSums& o) {
   stale_ = stale_ || o.stale_;
 }
 
+std::vector<double> BlockSums::block_means(std::size_t g0, std::size_t stride, std::size_t count,
+                                           std::size_t e, std::size_t c) const {
+  if (!keep_blocks_) return {};
+  const std::size_t n = components_ * entries_, vals = groups_ * n;
+  std::vector<double> out;
+  for (std::int64_t b = 0; b < blocks_; ++b) {
+    double v = 0, w = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t g = g0 + k * stride;
+      v += block_v_[static_cast<std::size_t>(b) * vals + g * n + c * entries_ + e];
+      w += block_w_[static_cast<std::size_t>(b) * groups_ + g];
+    }
+    out.push_back(w > 0 ? v / w : std::numeric_limits<double>::quiet_NaN());
+  }
+  return out;
+}
+
 void BlockSums::drop_block(std::int64_t b) {
   if (open_samples_ > 0) throw Error("BlockSums::drop_block: close the open block first");
   if (b < 0 || b >= blocks_) throw Error("BlockSums::drop_block: no such block");

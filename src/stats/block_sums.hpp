@@ -77,6 +77,10 @@ class BlockSums {
   // n_effective only) keeps the block.
   void drop_block(std::int64_t b);
   bool stale() const { return stale_; }
+  // The series of block means of entry e, component c, pooled over groups g0, g0 + stride, … (count of them):
+  // per kept block Σ_g V_b / Σ_g W_b (NaN for a block without samples of them). Empty without kept blocks.
+  std::vector<double> block_means(std::size_t g0, std::size_t stride, std::size_t count, std::size_t e,
+                                  std::size_t c = 0) const;
 
   // Mean, error, effective samples of entry e of component c in group g. The open block, if any, counts as a
   // block.

@@ -169,3 +169,33 @@ TEST(StatsReplicas, JackknifeEqualsBatchMeansAndCarriesCovariance) {
   // Scalars with an error get replicas too; counts do not.
   for (const auto& s : a.scalars) EXPECT_EQ(s.jack.empty(), !(s.error > 0 || std::isnan(s.error))) << s.name;
 }
+
+// Blocks shorter than the height's correlation time are named: a height that wanders over ten blocks gives
+// block means with a lag-1 correlation far above 2/√B; heights drawn afresh every cycle do not.
+TEST(StatsReplicas, BlocksShorterThanTheHeightsCorrelationTimeAreNamed) {
+  const stats::Config c = test::small_config({.single = true}, 1);
+  for (bool slow : {false, true}) {
+    stats::StatsSet set(c);
+    Rng rng(3);
+    const int blocks = 24;
+    for (std::int64_t cy = 0; cy < blocks * c.block_cycles; ++cy)
+      for (int k = 0; k < 20; ++k) {
+        test::SyntheticBed bed = random_bed(rng, 0);
+        const double z = slow ? 0.008 + 0.002 * std::sin(2 * M_PI * cy / (10.0 * c.block_cycles))
+                              : rng.uniform(0.006, 0.01);
+        bed.intruder(0.01, z);
+        set.observe(bed.sample(k), cy);
+      }
+    stats::Analysis a = stats::analyse(set, nullptr);
+    stats::block_correlations(a, set);
+    const stats::Scalar* r1 = a.scalar("block_r1_intruder_z");
+    ASSERT_NE(r1, nullptr);
+    EXPECT_NEAR(r1->error, 1 / std::sqrt(24.0), 1e-12);
+    bool named = false;
+    for (const auto& n : a.notes) named = named || n.find("the intruder's height") != std::string::npos;
+    EXPECT_EQ(named, slow) << r1->value;
+    if (slow) {
+      EXPECT_GT(r1->value, 0.7);
+    }
+  }
+}
