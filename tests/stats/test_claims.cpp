@@ -91,177 +91,6 @@ auto harmonic(double c, double a, double theta, double e) {
     return std::pair{c + a * std::cos(phi - theta), e};
   };
 }
-// Attraction around k = 4, repulsion around k = 8 (sign −1 reverses it).
-auto sign_change(double amp, double e, double sign = 1) {
-  return [=](int, int k) {
-    const double v = k >= 3 && k <= 6 ? amp : (k >= 7 && k <= 10 ? -amp : 0.0);
-    return std::pair{sign * v, e};
-  };
-}
-
-using Runs = std::vector<Synth>;
-// For each claim and verdict, the runs (one per system the claim needs, in its order).
-std::map<std::string, std::function<Runs(Verdict)>> scenarios() {
-  std::map<std::string, std::function<Runs(Verdict)>> s;
-  s["fig1_depletion"] = [](Verdict v) {
-    Synth r("one", 1, 0.9);
-    const double err = v == Verdict::undecided ? 0.03 : 0.005;
-    r.scalar("halo_band_depletion", -0.05, err);
-    r.series("halo_band_depletion", 20, [&](int k) {
-      // Contradicted: one slice positive by 5σ.
-      return std::pair{v == Verdict::contradicted && k == 7 ? 0.05 : -0.05, 0.01};
-    });
-    return Runs{r};
-  };
-  s["fig1_range"] = [](Verdict v) {
-    Synth r("one", 1, 0.9);
-    r.scalar("halo_band_depletion", -0.05, 0.005);
-    if (v == Verdict::reproduced) r.scalar("halo_band_range", 3 * kD, 0.001);
-    if (v == Verdict::contradicted) r.scalar("halo_band_range", 10 * kD, 0.001);
-    if (v == Verdict::undecided) r.scalar("halo_band_range", 3 * kD, 0.01);
-    return Runs{r};
-  };
-  s["fig1_excess"] = [](Verdict v) {
-    Synth r("one", 1, 0.9);
-    r.scalar("halo_band_excess",
-             v == Verdict::reproduced     ? 0.01
-             : v == Verdict::contradicted ? -0.01
-                                          : 0.001,
-             0.002);
-    return Runs{r};
-  };
-  s["shock_front"] = [](Verdict v) {
-    // Any run of the bed (here two intruders at e = 0.7: the reference is the same bed).
-    Synth r("ref", 2, 0.7);
-    r.series("shock_z", 20, [&](int k) {
-      const bool gone = k > 10 || (v == Verdict::contradicted && k == 8);
-      return std::pair{gone ? NAN : 0.002 + 0.002 * k, 1e-4};
-    });
-    r.series("shock_prominence", 20, [&](int k) {
-      if (k > 10 || (v == Verdict::contradicted && k == 8)) return std::pair{0.0, 0.0};
-      if (v == Verdict::undecided && k == 4) return std::pair{10.0, 5.0};  // 2σ: not the 3σ a front needs
-      return std::pair{100.0, 5.0};
-    });
-    r.series("shock_significance", 20, [](int) { return std::pair{0.0, 0.0}; });
-    r.run.fields.back().attrs["significance_threshold"] = 3;
-    return Runs{r};
-  };
-  s["fig3_merge"] = [](Verdict v) {
-    Synth r("two", 2, 0.9);
-    r.series("gap_contrast_mean", 8,
-             at_bin3(v == Verdict::reproduced     ? -0.02
-                     : v == Verdict::contradicted ? 0.02
-                                                  : -0.005,
-                     0.005));
-    return Runs{r};
-  };
-  s["fig4_dk2"] = [](Verdict v) {
-    Synth r("two", 2, 0.9);
-    const double e = v == Verdict::undecided ? 2.0 : 0.5, flip = v == Verdict::contradicted ? -1 : 1;
-    auto f = [=](int, int k) { return std::pair{k == 4 ? -2.0 * flip : (k == 8 ? 2.0 : 0.0), e}; };
-    r.table("dk2_between", f).table("dk2_contrast", f);
-    return Runs{r};
-  };
-  s["fig5_sign"] = [](Verdict v) {
-    Synth r("two", 2, 0.9);
-    r.table("force_md",
-            sign_change(0.1, v == Verdict::undecided ? 0.2 : 0.01, v == Verdict::contradicted ? -1 : 1),
-            -0.5);
-    return Runs{r};
-  };
-  s["fig5_agree"] = [](Verdict v) {
-    Synth r("two", 2, 0.9);
-    const double slope = v == Verdict::contradicted ? 5.0 : 1.2,
-                 e_eos = v == Verdict::undecided ? 0.13 : 0.005;
-    r.table("force_md", harmonic(0, 0.1, 1.0, 0.001), -0.5);
-    r.table(
-        "force_eos_window",
-        [&](int b, int k) {
-          return std::pair{slope * harmonic(0, 0.1, 1.0, 0)(b, k).first, e_eos};
-        },
-        -0.5);
-    return Runs{r};
-  };
-  s["inset_attractive"] = [](Verdict v) {
-    Synth r("two", 2, 0.9);
-    r.series("force_md_mean", 8,
-             at_bin3(v == Verdict::reproduced     ? 0.02
-                     : v == Verdict::contradicted ? -0.02
-                                                  : 0.005,
-                     0.005));
-    return Runs{r};
-  };
-  s["inset_repulsive"] = [](Verdict v) {
-    Synth r("two07", 2, 0.7);
-    r.series("force_md_mean", 8,
-             at_bin3(v == Verdict::reproduced     ? -0.02
-                     : v == Verdict::contradicted ? 0.02
-                                                  : -0.005,
-                     0.005));
-    return Runs{r};
-  };
-  s["e07_no_halo"] = [](Verdict v) {
-    Synth r("one07", 1, 0.7);
-    r.scalar("halo_band_depletion",
-             v == Verdict::reproduced     ? -0.005
-             : v == Verdict::contradicted ? -0.06
-                                          : -0.02,
-             0.005);
-    return Runs{r};
-  };
-  s["e07_force_shift"] = [](Verdict v) {
-    Synth r7("two07", 2, 0.7), r9("two", 2, 0.9);
-    const double e = v == Verdict::undecided ? 0.2 : 0.005, shift = v == Verdict::contradicted ? 0.05 : -0.05;
-    r9.table("force_md", sign_change(0.1, e));
-    r7.table("force_md", [&](int b, int k) { return std::pair{sign_change(0.1, e)(b, k).first + shift, e}; });
-    return Runs{r7, r9};
-  };
-  s["clustering_09"] = [](Verdict v) {
-    Synth r("many", 12, 0.9);
-    const double x = v == Verdict::reproduced ? 0.2 : v == Verdict::contradicted ? -0.2 : 0.02;
-    r.scalar("cluster_clustered_fraction_excess", x, 0.02).scalar("cluster_largest_fraction_excess", x, 0.02);
-    return Runs{r};
-  };
-  s["clustering_07"] = [](Verdict v) {
-    Synth r7("many07", 12, 0.7), r9("many", 12, 0.9);
-    r9.scalar("cluster_clustered_fraction_excess", 0.3, 0.02);
-    r7.scalar("cluster_clustered_fraction_excess",
-              v == Verdict::reproduced     ? 0.01
-              : v == Verdict::contradicted ? 0.3
-                                           : 0.14,
-              0.01);
-    return Runs{r7, r9};
-  };
-  auto gamma6 = [](Verdict v, double a6, double lag, double e) {
-    Synth r6("g6", 2, 0.9, 6), r3("two", 2, 0.9);
-    r3.table("force_md", harmonic(0.02, 0.1, 1.0, 0.005), -0.5);
-    r6.table("force_md", harmonic(0.02, a6, 1.0 + lag, v == Verdict::undecided ? e : 0.005), -0.5);
-    return Runs{r6, r3};
-  };
-  s["gamma6_weaker"] = [=](Verdict v) {
-    return gamma6(v, v == Verdict::reproduced ? 0.05 : v == Verdict::contradicted ? 0.2 : 0.095, 0.3, 0.05);
-  };
-  s["gamma6_later"] = [=](Verdict v) {
-    return gamma6(v, 0.08, v == Verdict::reproduced ? 0.3 : v == Verdict::contradicted ? -0.3 : 0.02, 0.05);
-  };
-  s["gamma6_attraction"] = [=](Verdict v) {
-    return gamma6(v, v == Verdict::reproduced ? 0.05 : v == Verdict::contradicted ? 0.2 : 0.095, 0.3, 0.05);
-  };
-  s["gamma6_e07"] = [](Verdict v) {
-    Synth r9("g6", 2, 0.9, 6), r7("g607", 2, 0.7, 6);
-    const double e = v == Verdict::undecided ? 0.02 : 0.005;
-    r9.series("force_md_mean", 8, at_bin3(0.02, e));
-    r7.series("force_md_mean", 8, at_bin3(v == Verdict::contradicted ? 0.02 : -0.02, e));
-    return Runs{r9, r7};
-  };
-  s["deep_no_interaction"] = [](Verdict v) {
-    Synth rd("deep", 2, 0.9, 3.6, 30), r10("two", 2, 0.9);
-    r10.series("force_md_mean", 8, at_bin3(v == Verdict::undecided ? 0.004 : 0.03, 0.003));
-    rd.series("force_md_mean", 8, at_bin3(v == Verdict::contradicted ? 0.03 : 0.001, 0.002));
-    return Runs{rd, r10};
-  };
-  return s;
-}
 
 }  // namespace
 
@@ -369,28 +198,7 @@ TEST(Claims, EveryDifferingPhysicsKeyIsNamed) {
   EXPECT_NE(why.find("Γ = 6.157"), std::string::npos) << why;
 }
 
-TEST(Claims, EveryClaimGivesEachVerdictOnFieldsBuiltForIt) {
-  const auto sc = scenarios();
-  for (const auto& c : stats::paper_claims()) {
-    ASSERT_TRUE(sc.count(c.id)) << "no synthetic scenario for claim " << c.id;
-    for (Verdict v : {Verdict::reproduced, Verdict::contradicted, Verdict::undecided}) {
-      const Runs runs = sc.at(c.id)(v);
-      std::vector<stats::ClaimRun> plain;
-      for (const auto& r : runs) plain.push_back(r.run);
-      // Through the whole path: classification, choice of runs, the claim's function.
-      const auto results = stats::evaluate_claims(plain);
-      const auto it =
-          std::find_if(results.begin(), results.end(), [&](const auto& r) { return r.id == c.id; });
-      ASSERT_NE(it, results.end());
-      EXPECT_EQ(it->verdict, v) << c.id << ": expected " << stats::verdict_name(v) << ", got "
-                                << stats::verdict_name(it->verdict) << " (" << it->note << ")";
-      EXPECT_EQ(it->runs.size(), c.systems.size()) << c.id;
-      if (v == Verdict::undecided) {
-        EXPECT_GT(it->decide_seconds, 100) << c.id << ": the runs are 100 s long";
-      }
-    }
-  }
-}
+// Every claim against fields built for each verdict: tests/stats/test_claims_rules.cpp.
 
 TEST(Claims, AClaimWithoutItsRunIsNotRunAndNamesThePreset) {
   const auto results = stats::evaluate_claims({Synth("one", 1, 0.9).run});
@@ -411,31 +219,32 @@ TEST(Claims, AClaimWithoutItsRunIsNotRunAndNamesThePreset) {
 TEST(Claims, AComparisonWithoutItsScaleIsNotJudged) {
   // The all-0.9 system does not cluster (its excess over the null is negative by 5σ): "no clustering at 0.7"
   // has no scale, whatever the 0.7 system does; likewise a deep bed against a ten-layer bed that does not
-  // attract, and a range of a halo that is not there.
+  // attract (a range of a halo that is not there: test_claims_rules.cpp).
   Synth r7("many07", 12, 0.7), r9("many", 12, 0.9);
   r9.scalar("cluster_clustered_fraction_excess", -0.1, 0.02);
   r7.scalar("cluster_clustered_fraction_excess", -0.3, 0.01);
   Synth rd("deep", 2, 0.9, 3.6, 30), r10("two", 2, 0.9);
   r10.series("force_md_mean", 8, at_bin3(-0.03, 0.003));
   rd.series("force_md_mean", 8, at_bin3(0.0, 0.002));
-  Synth one("one", 1, 0.9);
-  one.scalar("halo_band_depletion", 0.02, 0.005).scalar("halo_band_range", 0.018, 0.001);
-  const auto results = stats::evaluate_claims({r7.run, r9.run, rd.run, r10.run, one.run});
+  const auto results = stats::evaluate_claims({r7.run, r9.run, rd.run, r10.run});
   int seen = 0;
   for (const auto& r : results)
-    if (r.id == "clustering_07" || r.id == "deep_no_interaction" || r.id == "fig1_range") {
+    if (r.id == "clustering_07" || r.id == "deep_no_interaction") {
       ++seen;
       EXPECT_EQ(r.verdict, Verdict::undecided) << r.id;
       EXPECT_TRUE(std::isinf(r.decide_factor)) << r.id;
       EXPECT_NE(r.note.find("not judged"), std::string::npos) << r.id << ": " << r.note;
     }
-  EXPECT_EQ(seen, 3);
+  EXPECT_EQ(seen, 2);
 }
 
 TEST(Claims, TheLongestRunOfASystemIsUsed) {
   Synth short_run("short", 2, 0.9, 3.6, 10, 50), long_run("long", 2, 0.9, 3.6, 10, 500);
-  short_run.series("force_md_mean", 8, at_bin3(-0.02, 0.005));
-  long_run.series("force_md_mean", 8, at_bin3(0.02, 0.005));
+  // The curve over the separations, every bin the same (inset_attractive reads the pair's time per bin too).
+  auto occupancy = [](int) { return std::pair{1.0 / 17, 0.001}; };
+  auto flat = [](double v) { return [=](int) { return std::pair{v, 0.005}; }; };
+  short_run.series("force_md_mean", 8, flat(-0.02)).series("separation_time", 17, occupancy);
+  long_run.series("force_md_mean", 8, flat(0.02)).series("separation_time", 17, occupancy);
   const auto results = stats::evaluate_claims({short_run.run, long_run.run});
   for (const auto& r : results)
     if (r.id == "inset_attractive") {
