@@ -120,21 +120,24 @@ double redrawn_error(const std::vector<Series>& in,
   std::mt19937_64 gen(0x5eedc1a1);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<Series> d = in;
-  double s = 0, s2 = 0;
-  int finite = 0;
+  std::vector<double> q;
   for (int i = 0; i < draws; ++i) {
     for (std::size_t a = 0; a < in.size(); ++a)
       for (std::size_t k = 0; k < in[a].size(); ++k)
         d[a].value[k] = in[a].value[k] + (has_error(in[a].error[k]) ? in[a].error[k] * normal(gen) : 0.0);
-    const double q = f(d);
-    if (!std::isfinite(q)) continue;
-    s += q;
-    s2 += q * q;
-    ++finite;
+    const double v = f(d);
+    if (std::isfinite(v)) q.push_back(v);
   }
-  if (finite < std::max(2, draws / 2)) return kNaN;
-  const double m = s / finite;
-  return std::sqrt(std::max(0.0, (s2 - finite * m * m) / (finite - 1)));
+  if (static_cast<int>(q.size()) < std::max(2, draws / 2)) return kNaN;
+  // Half the central 68 % of the draws: the standard deviation of a normal number, and not blown up by the
+  // tails of a ratio or a crossing whose denominator can come near zero.
+  std::sort(q.begin(), q.end());
+  auto quantile = [&](double p) {
+    const double x = p * static_cast<double>(q.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(x);
+    return i + 1 < q.size() ? q[i] + (x - i) * (q[i + 1] - q[i]) : q[i];
+  };
+  return 0.5 * (quantile(0.8413447) - quantile(0.1586553));
 }
 
 Number mean_of(const Series& s, const std::vector<std::size_t>& idx) {

@@ -23,9 +23,10 @@ struct Series {
 // Row `r` of the outer axis of a 2-D field, or the whole of a 1-D field (r = 0); empty when out of range.
 Series row_of(const Field& f, std::size_t r);
 
-// The standard deviation of `f` over `draws` redrawings of every entry of `in` from N(value, error²) (a fixed
-// seed: the same inputs give the same error). Entries without a finite positive error stay fixed. NaN when
-// fewer than half the draws give a finite number.
+// The spread of `f` over `draws` redrawings of every entry of `in` from N(value, error²) (a fixed seed: the
+// same inputs give the same error): half its central 68 % interval, the standard deviation where `f` is
+// normal and robust where it has long tails (a ratio, a crossing). Entries without a finite positive error
+// stay fixed. NaN when fewer than half the draws give a finite number.
 double redrawn_error(const std::vector<Series>& in,
                      const std::function<double(const std::vector<Series>&)>& f, int draws = 400);
 

@@ -277,28 +277,46 @@ Series windows_of(const Series& s) {
   return w;
 }
 
-// The slope (shape = false) or correlation (true) of EOS against MD at each pixel choice, the error
-// redrawn from the MD windows and the EOS snapshots (neighbouring windows share a snapshot).
-std::vector<Number> agreement_at_pixels(const ClaimRun& run, bool shape) {
+// The slope (shape = false) or correlation (true) of EOS against MD at each pixel choice, and how the second
+// choice compares with the first (r₂ − r₁, a₂ / a₁); errors redrawn from the MD windows and the EOS
+// snapshots (neighbouring windows share a snapshot; both choices share the MD force).
+struct AtPixels {
+  std::vector<Number> at;
+  Number compare;
+};
+AtPixels agreement_at_pixels(const ClaimRun& run, bool shape) {
   const Series md = row_of(*run.find("force_md"), kBin);
-  std::vector<Number> out;
+  std::vector<Series> win, inputs{md};
   for (const PixelChoice& p : kPixels) {
-    const Series win = row_of(*run.find(p.window), kBin), snap = row_of(*run.find(p.snapshot), kBin);
-    auto stat = [&](const std::vector<Series>& in) {
-      const Agreement g = eos_md_agreement(one_bin(in[0], md), one_bin(windows_of(in[1]), win), 0);
-      return shape ? g.correlation.value : g.slope.value;
-    };
-    const Agreement g = eos_md_agreement(one_bin(md, md), one_bin(win, win), 0);
-    const Number v = shape ? g.correlation : g.slope;
-    out.push_back(
-        {std::string(shape ? "correlation over phase" : "slope of EOS against MD") + " at " + p.name, v.value,
-         std::isfinite(v.value) ? redrawn_error({md, snap}, stat) : kNaN, ""});
+    win.push_back(row_of(*run.find(p.window), kBin));
+    inputs.push_back(row_of(*run.find(p.snapshot), kBin));
   }
+  // Statistic of choice i from redrawn MD windows and EOS snapshots (the windows' own errors as weights).
+  auto stat = [&](const std::vector<Series>& in, std::size_t i) {
+    const Agreement g = eos_md_agreement(one_bin(in[0], md), one_bin(windows_of(in[i + 1]), win[i]), 0);
+    return shape ? g.correlation.value : g.slope.value;
+  };
+  auto compare = [&](const std::vector<Series>& in) {
+    return shape ? stat(in, 1) - stat(in, 0) : stat(in, 1) / stat(in, 0);
+  };
+  AtPixels out;
+  for (std::size_t i = 0; i < win.size(); ++i) {
+    const Agreement g = eos_md_agreement(one_bin(md, md), one_bin(win[i], win[i]), 0);
+    const Number v = shape ? g.correlation : g.slope;
+    auto stat_i = [&](const std::vector<Series>& in) { return stat(in, i); };
+    out.at.push_back(
+        {std::string(shape ? "correlation over phase" : "slope of EOS against MD") + " at " + kPixels[i].name,
+         v.value, std::isfinite(v.value) ? redrawn_error(inputs, stat_i) : kNaN, ""});
+  }
+  const double c = shape ? out.at[1].value - out.at[0].value : out.at[1].value / out.at[0].value;
+  out.compare = {shape ? "correlation, rows − the paper's pixel" : "slope, rows / the paper's pixel", c,
+                 std::isfinite(c) ? redrawn_error(inputs, compare) : kNaN, ""};
   return out;
 }
 
 void fig5_agreement(const ClaimInput& in, ClaimResult& r, bool shape) {
-  const std::vector<Number> at = agreement_at_pixels(*in.runs[0], shape);
+  const AtPixels p = agreement_at_pixels(*in.runs[0], shape);
+  const std::vector<Number>& at = p.at;
   for (const Number& n : at) r.numbers.push_back(n);
   double lo = INFINITY, hi = -INFINITY;
   for (const Number& n : at) {
@@ -306,8 +324,9 @@ void fig5_agreement(const ClaimInput& in, ClaimResult& r, bool shape) {
     hi = std::max(hi, n.value);
   }
   r.numbers.push_back({"spread over the pixel choices (max − min)", hi - lo, kNaN, ""});
+  r.numbers.push_back(p.compare);
   // The pixel must not decide the verdict: the choices agree within the claim's own tolerance.
-  const Number d = difference(at[1], at[0], 1, "");
+  const Number& d = p.compare;
   if (shape) {
     r.conditions.push_back(
         prerequisite(cond_between("the pixel choices' correlations within ± 0.5 of each other", d.value,
@@ -316,12 +335,9 @@ void fig5_agreement(const ClaimInput& in, ClaimResult& r, bool shape) {
         cond_greater("correlation at the paper's pixel above 0.5", at[0].value, at[0].error, 0.5, opts(in)),
         0.9));
   } else {
-    const double ratio = at[1].value / at[0].value;
-    const double ratio_err =
-        std::fabs(ratio) * std::hypot(at[1].error / at[1].value, at[0].error / at[0].value);
     r.conditions.push_back(
-        prerequisite(cond_between("the pixel choices' slopes within a factor of two of each other", ratio,
-                                  ratio_err, 0.5, 2.0, opts(in))));
+        prerequisite(cond_between("the pixel choices' slopes within a factor of two of each other", d.value,
+                                  d.error, 0.5, 2.0, opts(in))));
     r.conditions.push_back(with_effect(cond_between("slope at the paper's pixel within a factor of two of 1",
                                                     at[0].value, at[0].error, 0.5, 2.0, opts(in)),
                                        1.0));
@@ -394,8 +410,11 @@ constexpr std::size_t kRangeBins = 4;
 // contradicts).
 void shift_at_bins(const ClaimInput& in, ClaimResult& r, const std::vector<std::size_t>& bins,
                    const std::function<Number(const ClaimRun&, std::size_t)>& q, const std::string& what) {
+  // The paper's separation first: the headline.
+  std::vector<std::size_t> order = bins;
+  std::stable_partition(order.begin(), order.end(), [](std::size_t b) { return b == kBin; });
   std::vector<Condition> parts;
-  for (std::size_t b : bins) {
+  for (std::size_t b : order) {
     const Number d =
         difference(q(*in.runs[0], b), q(*in.runs[1], b), 1, what + ", 0.7 − 0.9, " + bin_name(b));
     r.numbers.push_back(d);
