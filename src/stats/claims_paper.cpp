@@ -125,32 +125,58 @@ const std::vector<Claim>& paper_claims() {
        {"paper-two"},
        {{"gap_contrast_mean"}},
        rules::fig3_merge},
-      {"fig4_dk2",
+      {"fig4b_more_negative",
        "Fig 4",
-       "In Fig. 4(b) … The value of ΔK₂ is more negative between the intruders than outside. In Fig. 4(c) "
-       "the "
-       "value of ΔK₂ is positive between the intruders and more positive than it is outside.",
-       "at 3–4 D, in the rows of the left intruder's mean height ± D/2: ΔK₂ between the intruders "
-       "(dk2_between) "
-       "negative at k = 4 and positive at k = 8, and between − outside (dk2_contrast, equal widths) negative "
-       "at "
-       "k = 4 and positive at k = 8",
+       "In Fig. 4(b) the negative part of ΔK₂ travels upward and has just passed the intruders … The value "
+       "of "
+       "ΔK₂ is more negative between the intruders than outside.",
+       "at 3–4 D, in the rows of the left intruder's mean height ± D/2, at Fig 4(b)'s k = 4: ΔK₂ between the "
+       "intruders minus outside them (dk2_contrast, equal widths) negative; ΔK₂ between (dk2_between) "
+       "reported "
+       "beside",
        {sys(2, 0.9)},
        {"paper-two"},
-       {{"dk2_between", "dk2_contrast"}},
-       rules::fig4_dk2},
-      {"fig5_sign",
+       {{"dk2_contrast", "dk2_between"}},
+       rules::fig4b_more_negative},
+      {"fig4c_positive",
+       "Fig 4",
+       "In Fig. 4(c) the value of ΔK₂ is positive between the intruders",
+       "at 3–4 D, in the rows of the left intruder's mean height ± D/2, at Fig 4(c)'s k = 8: ΔK₂ between the "
+       "intruders (dk2_between) positive",
+       {sys(2, 0.9)},
+       {"paper-two"},
+       {{"dk2_between"}},
+       rules::fig4c_positive},
+      {"fig4c_more_positive",
+       "Fig 4",
+       "and more positive than it is outside.",
+       "at 3–4 D, same rows, at k = 8: ΔK₂ between minus outside (dk2_contrast, equal widths) positive; ΔK₂ "
+       "outside (dk2_outside) reported beside",
+       {sys(2, 0.9)},
+       {"paper-two"},
+       {{"dk2_contrast", "dk2_outside"}},
+       rules::fig4c_more_positive},
+      {"fig5_early_attraction",
        "Fig 5",
        "there is both attraction and repulsion during the cycle … a gradient in kinetic energy which leads "
        "to "
-       "attraction early in the cycle and repulsion later on",
+       "attraction early in the cycle",
        "the MD force at 3–4 D averaged over the windows (k−1, k] whose mean phase lies around Fig 4(b)'s k = "
        "4 "
-       "(2 … 6 slices: k = 3 … 6) positive, and around Fig 4(c)'s k = 8 (6 … 10: k = 7 … 10) negative",
+       "(2 … 6 slices: k = 3 … 6) positive",
        {sys(2, 0.9)},
        {"paper-two"},
        {md},
-       rules::fig5_sign},
+       rules::fig5_early_attraction},
+      {"fig5_late_repulsion",
+       "Fig 5",
+       "and repulsion later on",
+       "the MD force at 3–4 D averaged over the windows around Fig 4(c)'s k = 8 (6 … 10 slices: k = 7 … 10) "
+       "negative",
+       {sys(2, 0.9)},
+       {"paper-two"},
+       {md},
+       rules::fig5_late_repulsion},
       {"fig5_shape",
        "Fig 5",
        "The agreement is remarkably good, given the approximate nature of the pressure calculation.",

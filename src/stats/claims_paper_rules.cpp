@@ -228,28 +228,43 @@ void fig3_merge(const ClaimInput& in, ClaimResult& r) {
   r.conditions.push_back(cond_less("negative (more depleted between)", c.value, c.error, 0, opts(in)));
 }
 
-void fig4_dk2(const ClaimInput& in, ClaimResult& r) {
-  const ClaimRun& run = *in.runs[0];
-  const Number b4 = table(run, "dk2_between", kBin, 4, "ΔK₂ between at k = 4");
-  const Number b8 = table(run, "dk2_between", kBin, 8, "ΔK₂ between at k = 8");
-  const Number c4 = table(run, "dk2_contrast", kBin, 4, "ΔK₂ between − outside at k = 4");
-  const Number c8 = table(run, "dk2_contrast", kBin, 8, "ΔK₂ between − outside at k = 8");
-  for (const Number* n : {&b4, &b8, &c4, &c8}) r.numbers.push_back(*n);
-  r.conditions.push_back(cond_less("negative between at k = 4", b4.value, b4.error, 0, opts(in)));
-  r.conditions.push_back(cond_greater("positive between at k = 8", b8.value, b8.error, 0, opts(in)));
+// Fig 4 at 3–4 D, in the rows of the left intruder's mean height ± D/2: ΔK₂ between the intruders and
+// between − outside (equal widths) at panel (b) k = 4 and (c) k = 8.
+Number dk2(const ClaimInput& in, const char* field, int k, const char* what) {
+  return table(*in.runs[0], field, kBin, k, std::string("ΔK₂ ") + what + " at k = " + std::to_string(k));
+}
+
+void fig4b_more_negative(const ClaimInput& in, ClaimResult& r) {
+  const Number c4 = dk2(in, "dk2_contrast", 4, "between − outside");
+  r.numbers.push_back(c4);
+  r.numbers.push_back(dk2(in, "dk2_between", 4, "between"));
   r.conditions.push_back(
       cond_less("more negative between than outside at k = 4", c4.value, c4.error, 0, opts(in)));
+}
+
+void fig4c_positive(const ClaimInput& in, ClaimResult& r) {
+  const Number b8 = dk2(in, "dk2_between", 8, "between");
+  r.numbers.push_back(b8);
+  r.conditions.push_back(cond_greater("positive between at k = 8", b8.value, b8.error, 0, opts(in)));
+}
+
+void fig4c_more_positive(const ClaimInput& in, ClaimResult& r) {
+  const Number c8 = dk2(in, "dk2_contrast", 8, "between − outside");
+  r.numbers.push_back(c8);
+  r.numbers.push_back(dk2(in, "dk2_outside", 8, "outside"));
   r.conditions.push_back(
       cond_greater("more positive between than outside at k = 8", c8.value, c8.error, 0, opts(in)));
 }
 
-void fig5_sign(const ClaimInput& in, ClaimResult& r) {
-  const Field& md = *in.runs[0]->find("force_md");
-  const Number e = named(early(md), "MD force, windows at phase 2–6 slices");
-  const Number l = named(late(md), "MD force, windows at phase 6–10 slices");
+void fig5_early_attraction(const ClaimInput& in, ClaimResult& r) {
+  const Number e = named(early(*in.runs[0]->find("force_md")), "MD force, windows at phase 2–6 slices");
   r.numbers.push_back(e);
-  r.numbers.push_back(l);
   r.conditions.push_back(cond_greater("attraction early", e.value, e.error, 0, opts(in)));
+}
+
+void fig5_late_repulsion(const ClaimInput& in, ClaimResult& r) {
+  const Number l = named(late(*in.runs[0]->find("force_md")), "MD force, windows at phase 6–10 slices");
+  r.numbers.push_back(l);
   r.conditions.push_back(cond_less("repulsion later", l.value, l.error, 0, opts(in)));
 }
 

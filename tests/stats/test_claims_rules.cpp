@@ -229,19 +229,31 @@ std::map<std::string, std::function<Runs(Verdict)>> scenarios() {
                      0.005));
     return Runs{r};
   };
-  s["fig4_dk2"] = [](Verdict v) {
+  // Fig 4 at 3–4 D: ΔK₂ between and between − outside at k = 4 (−2) and k = 8 (+2), `flip` reversing one.
+  auto fig4 = [](Verdict v, const char* flipped) {
     Synth r("two", 2, 0.9);
-    const double e = v == Verdict::undecided ? 2.0 : 0.5, flip = v == Verdict::contradicted ? -1 : 1;
-    auto f = [=](int, int k) { return Entry{k == 4 ? -2.0 * flip : (k == 8 ? 2.0 : 0.0), e}; };
-    r.table("dk2_between", f).table("dk2_contrast", f);
+    const double e = v == Verdict::undecided ? 2.0 : 0.5;
+    auto f = [=](const char* name) {
+      const double flip = v == Verdict::contradicted && std::string(name) == flipped ? -1 : 1;
+      return [=](int, int k) { return Entry{flip * (k == 4 ? -2.0 : (k == 8 ? 2.0 : 0.0)), e}; };
+    };
+    r.table("dk2_between", f("dk2_between"))
+        .table("dk2_contrast", f("dk2_contrast"))
+        .table("dk2_outside", f("dk2_outside"));
     return Runs{r};
   };
-  s["fig5_sign"] = [](Verdict v) {
+  s["fig4b_more_negative"] = [=](Verdict v) { return fig4(v, "dk2_contrast"); };
+  s["fig4c_positive"] = [=](Verdict v) { return fig4(v, "dk2_between"); };
+  s["fig4c_more_positive"] = [=](Verdict v) { return fig4(v, "dk2_contrast"); };
+  // Attraction 0.1 over k = 3 … 6, repulsion −0.1 over k = 7 … 10; contradicted: both reversed.
+  auto fig5 = [](Verdict v) {
     Synth r("two", 2, 0.9);
     const double sign = v == Verdict::contradicted ? -1 : 1;
     r.table("force_md", pulse(0.1 * sign, -0.1 * sign, 7, v == Verdict::undecided ? 0.2 : 0.01));
     return Runs{r};
   };
+  s["fig5_early_attraction"] = fig5;
+  s["fig5_late_repulsion"] = fig5;
   s["fig5_shape"] = [](Verdict v) {
     // r = cos δ: 1 (the same pulse), 0 (a quarter cycle apart), 0.7 with errors that leave it open.
     if (v == Verdict::reproduced) return Runs{fig5_run(1.2, 1.0, 0, 0.002)};
