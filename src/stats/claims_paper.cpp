@@ -103,19 +103,31 @@ const std::vector<Claim>& paper_claims() {
       {"shock_front",
        "Figs 2, 4",
        "The arrows in the first three panels indicate the vertical height of the shock wave, defined by the "
-       "position of the maximum of −dK̄₀/dz. By a phase of k=12 the shock wave has largely dissipated. (And: "
-       "the "
-       "wave propagates upwards.)",
+       "position of the maximum of −dK̄₀/dz.",
        "on the no-intruder reference of the paper's bed (any run with it): a significant front (a peak of "
-       "−dK̄₀/dz inside the bed with prominence ≥ 3σ, stats/eos.hpp) at k = 0, 4 and 8, none of them missing; "
-       "its "
-       "height rising from k = 0 to 4 and from 4 to 8 (2σ each); at k = 12 a prominence below half that at k "
-       "= 8 "
-       "(no peak counts as zero)",
+       "−dK̄₀/dz inside the bed with prominence ≥ 3σ, stats/eos.hpp) at k = 0, 4 and 8, none of them missing",
        {bed()},
        {"paper-one"},
        {{"shock_z", "shock_prominence", "shock_significance"}},
-       rules::shock},
+       rules::shock_front},
+      {"shock_rising",
+       "Figs 2, 4",
+       "In Fig. 4(b) the negative part of ΔK₂ travels upward … The positions of the arrows are correlated "
+       "with "
+       "the dark region passing the intruder.",
+       "the front's height (shock_z) rising from k = 0 to 4 and from 4 to 8 (2σ each)",
+       {bed()},
+       {"paper-one"},
+       {{"shock_z"}},
+       rules::shock_rising},
+      {"shock_dissipated",
+       "Figs 2, 4",
+       "By a phase of k=12 the shock wave has largely dissipated.",
+       "the front's prominence at k = 12 below half that at k = 8 (no peak counts as zero)",
+       {bed()},
+       {"paper-one"},
+       {{"shock_prominence"}},
+       rules::shock_dissipated},
       {"fig3_merge",
        "Fig 3",
        "The low density regions around each intruder merge and create a larger low density area.",

@@ -189,7 +189,9 @@ void e07_no_halo(const ClaimInput& in, ClaimResult& r) {
       cond_greater("above half the all-0.9 system's halo", q.value, q.error, 0, opts(in)), -0.5 * c9.value));
 }
 
-void shock(const ClaimInput& in, ClaimResult& r) {
+// The shock front on the no-intruder reference: the height of the maximum of −dK̄₀/dz per slice and its
+// prominence (stats/eos.hpp).
+void shock_front(const ClaimInput& in, ClaimResult& r) {
   const ClaimRun& run = *in.runs[0];
   const Field* z = run.find("shock_z");
   const Field* prom = run.find("shock_prominence");
@@ -209,10 +211,21 @@ void shock(const ClaimInput& in, ClaimResult& r) {
     r.conditions.push_back(
         cond_greater("significant front at k = " + std::to_string(k), p.value, p.error, 0, strict));
   }
+}
+
+void shock_rising(const ClaimInput& in, ClaimResult& r) {
+  const Field* z = in.runs[0]->find("shock_z");
   const Number z0 = entry(z, 0, ""), z4 = entry(z, 4, ""), z8 = entry(z, 8, "");
-  const Number up1 = difference(z4, z0, 1, ""), up2 = difference(z8, z4, 1, "");
+  const Number up1 = difference(z4, z0, 1, "front's rise from k = 0 to 4");
+  const Number up2 = difference(z8, z4, 1, "front's rise from k = 4 to 8");
+  r.numbers.push_back(up1);
+  r.numbers.push_back(up2);
   r.conditions.push_back(cond_greater("rising from k = 0 to 4", up1.value, up1.error, 0, opts(in)));
   r.conditions.push_back(cond_greater("rising from k = 4 to 8", up2.value, up2.error, 0, opts(in)));
+}
+
+void shock_dissipated(const ClaimInput& in, ClaimResult& r) {
+  const Field* prom = in.runs[0]->find("shock_prominence");
   const Number p8 = entry(prom, 8, ""), p12 = entry(prom, 12, "prominence at k = 12");
   const Number d = difference(p12, p8, 0.5, "");
   r.numbers.push_back(named(p12, "prominence at k = 12"));

@@ -205,21 +205,30 @@ std::map<std::string, std::function<Runs(Verdict)>> scenarios() {
     r.band(halo(-0.02, mid, 0.006, 0.003));  // 3–6 D against the far field: ± 0.0008
     return Runs{r};
   };
-  s["shock_front"] = [](Verdict v) {
+  // The front on any run of the bed (here two intruders at e = 0.7: the reference is the same bed): rising
+  // 2 mm per slice, prominent (100 ± 5) to k = 10, gone after; each claim's own failure, or a 2σ reading.
+  auto shock = [](Verdict v, const std::string& which) {
     Synth r("ref", 2, 0.7);
-    r.series("shock_z", 20, [&](int k) {
-      const bool gone = k > 10 || (v == Verdict::contradicted && k == 8);
-      return Entry{gone ? NAN : 0.002 + 0.002 * k, 1e-4};
+    const bool fail = v == Verdict::contradicted, open = v == Verdict::undecided;
+    r.series("shock_z", 20, [=](int k) {
+      const bool gone = k > 10 || (fail && which == "front" && k == 8);
+      const double z = fail && which == "rising" && k == 8 ? 0.004 : 0.002 + 0.002 * k;
+      return Entry{gone ? NAN : z, open && which == "rising" ? 0.006 : 1e-4};
     });
-    r.series("shock_prominence", 20, [&](int k) {
-      if (k > 10 || (v == Verdict::contradicted && k == 8)) return Entry{0.0, 0.0};
-      if (v == Verdict::undecided && k == 4) return Entry{10.0, 5.0};
+    r.series("shock_prominence", 20, [=](int k) {
+      if (open && which == "dissipated" && k == 12) return Entry{45.0, 5.0};  // 45 − 50 ± 5.6
+      if (k > 10 && !(fail && which == "dissipated")) return Entry{0.0, 0.0};
+      if (fail && which == "front" && k == 8) return Entry{0.0, 0.0};
+      if (open && which == "front" && k == 4) return Entry{10.0, 5.0};  // 2σ: not the 3σ a front needs
       return Entry{100.0, 5.0};
     });
     r.series("shock_significance", 20, [](int) { return Entry{0.0, 0.0}; });
     r.run.fields.back().attrs["significance_threshold"] = 3;
     return Runs{r};
   };
+  s["shock_front"] = [=](Verdict v) { return shock(v, "front"); };
+  s["shock_rising"] = [=](Verdict v) { return shock(v, "rising"); };
+  s["shock_dissipated"] = [=](Verdict v) { return shock(v, "dissipated"); };
   s["fig3_merge"] = [](Verdict v) {
     Synth r("two", 2, 0.9);
     r.series("gap_contrast_mean", 8,
