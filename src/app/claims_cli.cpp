@@ -70,6 +70,58 @@ double num(const nlohmann::json& v) {
   return v.is_number() ? v.get<double>() : NAN;
 }
 
+// A scalar of summary.json's stats.scalars, with its jackknife replicas ("jackknife": values, null for NaN;
+// "jackknife_groups": replicas per independent run) where the analysis exported them.
+stats::Scalar read_scalar(const std::string& name, const nlohmann::json& s, const std::string& spath) {
+  stats::Scalar out{
+      name, s.value("unit", ""), num(s["value"]), num(s["error"]), num(s["n_effective"]), num(s["samples"])};
+  if (!s.contains("jackknife")) return out;
+  const auto& jack = s["jackknife"];
+  const auto& groups = s.contains("jackknife_groups") ? s["jackknife_groups"] : nlohmann::json();
+  if (!jack.is_array() || !groups.is_array())
+    throw Error(spath + ": stats.scalars." + name +
+                ".jackknife must be an array of values with an array jackknife_groups beside it: vibrobed "
+                "analyze rewrites it");
+  for (const auto& v : jack) out.jack.push_back(num(v));
+  std::size_t total = 0;
+  for (const auto& g : groups) {
+    if (!g.is_number_integer() || g.get<int>() < 0)
+      throw Error(spath + ": stats.scalars." + name + ".jackknife_groups holds " + g.dump() +
+                  ": replicas per run are counts (e.g. [10, 30]); vibrobed analyze rewrites it");
+    out.jack_groups.push_back(g.get<int>());
+    total += g.get<std::size_t>();
+  }
+  if (total != out.jack.size())
+    throw Error(spath + ": stats.scalars." + name + " has " + std::to_string(out.jack.size()) +
+                " jackknife values but its jackknife_groups count " + std::to_string(total) +
+                ": vibrobed analyze rewrites it");
+  return out;
+}
+
+// The simulated seconds of a run folder from its summary.json (cycles × period), NaN when unreadable.
+double folder_seconds(const fs::path& dir) {
+  try {
+    const auto bytes = io::read_file((dir / "summary.json").string());
+    const auto j = nlohmann::json::parse(bytes.begin(), bytes.end());
+    const auto& st = j.at("stats");
+    return num(st.at("scalars").at("cycles").at("value")) * num(st.at("conventions").at("period_s"));
+  } catch (const std::exception&) {
+    return NAN;
+  }
+}
+
+// The independent runs behind the jackknife groups: the run itself, then its reference (stats.reference,
+// relative to the run, as a normal path from here), so that runs sharing a reference leave its blocks out
+// together.
+void name_jack_sources(stats::ClaimRun& r, const nlohmann::json& st) {
+  r.jack_sources = {r.dir};
+  r.jack_source_seconds = {NAN};  // the run's own: ClaimRun::seconds() once the fields are read
+  if (!st.contains("reference") || !st["reference"].is_string()) return;
+  const fs::path ref = (fs::path(r.dir) / st["reference"].get<std::string>()).lexically_normal();
+  r.jack_sources.push_back(ref.string());
+  r.jack_source_seconds.push_back(folder_seconds(ref));
+}
+
 stats::ClaimRun load_run(const std::string& dir) {
   stats::ClaimRun r;
   r.dir = dir;
@@ -97,13 +149,10 @@ stats::ClaimRun load_run(const std::string& dir) {
     }
     if (j.contains("stats") && j["stats"].contains("scalars"))
       for (const auto& [name, s] : j["stats"]["scalars"].items())
-        r.scalars[name] = {name,
-                           s.value("unit", ""),
-                           num(s["value"]),
-                           num(s["error"]),
-                           num(s["n_effective"]),
-                           num(s["samples"])};
+        r.scalars[name] = read_scalar(name, s, spath);
+    if (j.contains("stats")) name_jack_sources(r, j["stats"]);
   }
+  if (!r.jack_source_seconds.empty()) r.jack_source_seconds[0] = r.seconds();
   return r;
 }
 
@@ -118,13 +167,20 @@ std::string pm(double v, double e, const std::string& unit) {
 }
 
 std::string decide_text(const stats::ClaimResult& r) {
-  if (r.verdict != stats::Verdict::undecided) return "";
-  if (std::isnan(r.decide_factor)) return "not estimable yet (a value or its error is missing)";
-  if (!std::isfinite(r.decide_factor)) return "never at these values";
-  char b[96];
-  std::snprintf(b, sizeof b, "at ≈ %.0f s simulated (every run used × %.2g)", r.decide_seconds,
-                r.decide_factor);
-  return b;
+  if (r.verdict != stats::Verdict::undecided && r.verdict != stats::Verdict::first_look) return "";
+  if (std::isinf(r.decide_factor)) return r.decide_note.empty() ? "never at these values" : r.decide_note;
+  if (std::isnan(r.decide_seconds) && std::isnan(r.decide_factor))
+    return r.decide_note.empty() ? "not estimable yet (a value or its error is missing)" : r.decide_note;
+  char b[160];
+  if (r.decide_run == "every run")
+    std::snprintf(b, sizeof b, "every run × %.2g (the longest to ≈ %.0f s simulated)", r.decide_factor,
+                  r.decide_seconds);
+  else
+    std::snprintf(b, sizeof b, "%s to ≈ %.0f s simulated (× %.2g)", r.decide_run.c_str(), r.decide_seconds,
+                  r.decide_factor);
+  std::string out = b;
+  if (!r.decide_note.empty()) out += "; " + r.decide_note;
+  return out;
 }
 
 std::string headline(const stats::ClaimResult& r) {
@@ -140,6 +196,45 @@ std::string significance_text(const stats::ClaimResult& r) {
   return b;
 }
 
+// A condition's z, with the t and ν it came from where ν is finite: " (t = 2.1, ν = 2: 1.3σ)".
+std::string z_text(const stats::Condition& c) {
+  if (!std::isfinite(c.z)) return "";
+  char b[96];
+  if (std::isfinite(c.origin.dof) && std::isfinite(c.t))
+    std::snprintf(b, sizeof b, " (t = %.3g, ν = %.3g: %.3gσ)", c.t, c.origin.dof, c.z);
+  else
+    std::snprintf(b, sizeof b, " (%.3gσ)", c.z);
+  return b;
+}
+
+// The verdict with the way an undecided claim or a first look is heading.
+std::string verdict_line(const stats::ClaimResult& r) {
+  const std::string h = stats::heading_text(r);
+  return stats::verdict_text(r) + (h.empty() ? "" : ", " + h);
+}
+
+nlohmann::json origin_json(const stats::ErrorOrigin& o) {
+  return {{"error_source", o.source},
+          {"dof", std::isfinite(o.dof) ? nlohmann::json(o.dof) : nlohmann::json("inf")}};
+}
+
+nlohmann::json condition_json(const stats::Condition& c) {
+  auto jn = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json j = {{"text", c.text},
+                      {"value", jn(c.value)},
+                      {"error", jn(c.error)},
+                      {"z", jn(c.z)},
+                      {"t", jn(c.t)},
+                      {"effect", jn(c.effect)},
+                      {"verdict", stats::verdict_name(c.verdict)}};
+  j.update(origin_json(c.origin));
+  if (!c.parts.empty()) {
+    j["parts"] = nlohmann::json::array();
+    for (const auto& p : c.parts) j["parts"].push_back(condition_json(p));
+  }
+  return j;
+}
+
 nlohmann::json to_json(const stats::ClaimResult& r) {
   auto jn = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   nlohmann::json j = {
@@ -150,21 +245,28 @@ nlohmann::json to_json(const stats::ClaimResult& r) {
       {"presets", r.presets},
       {"runs", r.runs},
       {"verdict", stats::verdict_name(r.verdict)},
+      {"verdict_text", stats::verdict_text(r)},
+      {"blocks", r.blocks < 0 ? nlohmann::json() : nlohmann::json(r.blocks)},
+      {"heading", stats::heading_text(r)},
+      {"lean_z", jn(r.lean_z)},
       {"significance", jn(r.significance)},
       {"decide_factor", std::isinf(r.decide_factor) ? nlohmann::json("never") : jn(r.decide_factor)},
       {"decide_seconds", jn(r.decide_seconds)},
+      {"decide_run", r.decide_run},
+      {"decide_note", r.decide_note},
+      {"error_note", r.error_note},
       {"note", r.note}};
+  j["decide_runs"] = nlohmann::json::array();
+  for (const auto& s : r.decide_runs)
+    j["decide_runs"].push_back({{"run", s.run}, {"seconds", jn(s.seconds)}});
   j["numbers"] = nlohmann::json::array();
-  for (const auto& n : r.numbers)
-    j["numbers"].push_back(
-        {{"name", n.name}, {"value", jn(n.value)}, {"error", jn(n.error)}, {"unit", n.unit}});
+  for (const auto& n : r.numbers) {
+    nlohmann::json jn_ = {{"name", n.name}, {"value", jn(n.value)}, {"error", jn(n.error)}, {"unit", n.unit}};
+    jn_.update(origin_json(n.origin));
+    j["numbers"].push_back(jn_);
+  }
   j["conditions"] = nlohmann::json::array();
-  for (const auto& c : r.conditions)
-    j["conditions"].push_back({{"text", c.text},
-                               {"value", jn(c.value)},
-                               {"error", jn(c.error)},
-                               {"z", jn(c.z)},
-                               {"verdict", stats::verdict_name(c.verdict)}});
+  for (const auto& c : r.conditions) j["conditions"].push_back(condition_json(c));
   return j;
 }
 
@@ -186,8 +288,8 @@ std::string markdown(const std::vector<stats::ClaimResult>& results,
     std::string used;
     for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + ("`" + d + "`");
     if (r.verdict == stats::Verdict::not_run) used = r.note;
-    o << "| `" << r.id << "` | " << r.figure << " | " << stats::verdict_name(r.verdict) << " | "
-      << headline(r) << " | " << significance_text(r) << " | " << decide_text(r) << " | " << used << " |\n";
+    o << "| `" << r.id << "` | " << r.figure << " | " << verdict_line(r) << " | " << headline(r) << " | "
+      << significance_text(r) << " | " << decide_text(r) << " | " << used << " |\n";
   }
   o << "\n" << stats::claims_method_markdown() << "\n### The claims and their rules\n\n";
   for (const auto& r : results) {
@@ -277,14 +379,18 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
           r.dir.c_str());
   }
   for (const auto& r : results) {
-    std::printf("\n%-20s %-22s %s", r.id.c_str(), r.figure.c_str(), stats::verdict_name(r.verdict));
-    if (r.verdict != stats::Verdict::not_run) std::printf(" (%s)", significance_text(r).c_str());
+    std::printf("\n%-20s %-22s %s", r.id.c_str(), r.figure.c_str(), stats::verdict_text(r).c_str());
+    // Decided: how strongly; undecided or a first look: which way it leans, with that z.
+    if (const std::string h = stats::heading_text(r); !h.empty())
+      std::printf(", %s", h.c_str());
+    else if (r.verdict != stats::Verdict::not_run)
+      std::printf(" (%s)", significance_text(r).c_str());
     std::printf("\n  paper: \"%s\"\n", r.paper.c_str());
     for (const auto& n : r.numbers)
-      std::printf("  %s = %s\n", n.name.c_str(), pm(n.value, n.error, n.unit).c_str());
+      std::printf("  %s = %s%s\n", n.name.c_str(), pm(n.value, n.error, n.unit).c_str(),
+                  n.origin.source.empty() ? "" : ("  [" + n.origin.source + "]").c_str());
     for (const auto& c : r.conditions)
-      std::printf("    [%s] %s%s\n", stats::verdict_name(c.verdict), c.text.c_str(),
-                  std::isfinite(c.z) ? (" (" + std::to_string(c.z).substr(0, 5) + "σ)").c_str() : "");
+      std::printf("    [%s] %s%s\n", stats::verdict_name(c.verdict), c.text.c_str(), z_text(c).c_str());
     if (const std::string d = decide_text(r); !d.empty()) std::printf("  decided: %s\n", d.c_str());
     if (!r.runs.empty()) {
       std::string used;
@@ -292,6 +398,7 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
       std::printf("  runs: %s\n", used.c_str());
     }
     if (!r.note.empty()) std::printf("  %s\n", r.note.c_str());
+    if (!r.error_note.empty()) std::printf("  %s\n", r.error_note.c_str());
   }
   if (!md_path.empty()) std::printf("\nwrote %s\n", md_path.c_str());
   return 0;

@@ -7,6 +7,8 @@
 #include <limits>
 #include <numbers>
 
+#include "stats/claims_errors.hpp"
+
 namespace vb::stats {
 namespace {
 
@@ -17,34 +19,103 @@ bool near(double a, double b, double rel = 1e-6) {
   return std::fabs(a - b) <= rel * std::max(std::fabs(b), 1e-12);
 }
 
-// The factor on the runs' length that takes |z| to `target` with σ ∝ T^p.
-double factor_to(double z, double target, const ClaimOptions& o) {
-  if (!(std::fabs(z) > 0)) return kInf;
-  return std::pow(target / std::fabs(z), 1.0 / -o.error_exponent);
+// The factor on every run's length that brings σ to σ_req with σ ∝ T^p (at least 1).
+double every_run_factor(double sigma, double sigma_req, double p) {
+  if (!(sigma_req >= 0) || !(sigma > 0)) return kNaN;
+  if (sigma_req == 0) return kInf;
+  return std::max(1.0, std::pow(sigma_req / sigma, 1.0 / p));
 }
 
-// A condition from its signed z (towards holding).
-Condition from_z(const std::string& text, double q, double sigma, double z, double z_hold, double z_fail,
-                 const ClaimOptions& o) {
-  Condition c{text, q, sigma, z, Verdict::undecided, kNaN};
-  if (!std::isfinite(q)) return c;  // nothing measured: undecided, no time
-  if (!(sigma > 0) || !std::isfinite(sigma)) {
-    // No error: NaN (fewer than two blocks) leaves it undecided; 0 is an exact value (a count, a peak that is
-    // not there), decided by its side.
-    if (sigma == 0 && z != 0 && !std::isnan(z))
-      c.verdict = z > 0 ? Verdict::reproduced : Verdict::contradicted;
-    return c;
+// One side of a comparison: t towards holding, its normal-equivalent z, and the verdict at the bars. No
+// error: NaN (fewer than two blocks) leaves it undecided; 0 is an exact value (a count, a peak that is not
+// there), decided by its side.
+struct Side {
+  double t = kNaN, z = kNaN;
+  Verdict verdict = Verdict::undecided;
+};
+Side one_side(double towards, double sigma, const Condition& c) {
+  Side s;
+  if (std::isnan(towards)) return s;
+  if (sigma == 0) {
+    s.t = s.z = towards > 0 ? kInf : (towards < 0 ? -kInf : 0);
+    if (towards != 0) s.verdict = towards > 0 ? Verdict::reproduced : Verdict::contradicted;
+    return s;
   }
-  if (z >= z_hold)
-    c.verdict = Verdict::reproduced;
-  else if (z <= -z_fail)
+  if (!(sigma > 0) || !std::isfinite(sigma)) return s;
+  s.t = towards / sigma;
+  s.z = t_to_z(s.t, c.origin.dof);
+  if (s.z >= c.z_hold)
+    s.verdict = Verdict::reproduced;
+  else if (s.z <= -c.z_fail)
+    s.verdict = Verdict::contradicted;
+  return s;
+}
+
+void judge_all(Condition& c) {
+  for (auto& p : c.parts) {
+    if (std::isnan(p.effect)) p.effect = c.effect;  // "every slice": the parts share the statement's effect
+    judge(p);
+  }
+  c.z = kInf;
+  c.verdict = c.parts.empty() ? Verdict::undecided : Verdict::reproduced;
+  c.decide_factor = kNaN;
+  bool any_undecided = false;
+  double factor = 0;
+  for (const auto& p : c.parts) {
+    c.z = std::min(c.z, p.z);
+    if (p.verdict == Verdict::contradicted) c.verdict = Verdict::contradicted;
+    if (p.verdict == Verdict::undecided) {
+      any_undecided = true;
+      factor = std::isnan(p.decide_factor) || std::isnan(factor) ? kNaN : std::max(factor, p.decide_factor);
+    }
+  }
+  if (c.verdict != Verdict::contradicted && any_undecided) {
+    c.verdict = Verdict::undecided;
+    c.decide_factor = factor;
+  }
+}
+
+void judge_between(Condition& c) {
+  const Side a = one_side(c.value - c.lo, c.error, c), b = one_side(c.hi - c.value, c.error, c);
+  const bool a_nearer = !(a.z > b.z);  // the nearer edge gives z (NaN: a)
+  c.t = a_nearer ? a.t : b.t;
+  c.z = a_nearer ? a.z : b.z;
+  if (a.verdict == Verdict::contradicted || b.verdict == Verdict::contradicted)
     c.verdict = Verdict::contradicted;
+  else if (a.verdict == Verdict::reproduced && b.verdict == Verdict::reproduced)
+    c.verdict = Verdict::reproduced;
   else
-    c.decide_factor = factor_to(z, z > 0 ? z_hold : z_fail, o);
-  return c;
+    c.verdict = Verdict::undecided;
 }
 
 }  // namespace
+
+void judge(Condition& c) {
+  switch (c.comparison) {
+    case Comparison::none:
+      return;
+    case Comparison::all:
+      judge_all(c);
+      return;
+    case Comparison::between:
+      judge_between(c);
+      break;
+    case Comparison::greater:
+    case Comparison::less: {
+      const Side s =
+          one_side(c.comparison == Comparison::greater ? c.value - c.lo : c.hi - c.value, c.error, c);
+      c.t = s.t;
+      c.z = s.z;
+      c.verdict = s.verdict;
+      break;
+    }
+  }
+  c.decide_factor = kNaN;
+  if (c.verdict == Verdict::undecided && std::isfinite(c.value))
+    c.decide_factor = every_run_factor(c.error, sigma_required(c, assumed_effect(c)), c.error_exponent);
+}
+
+namespace {}  // namespace
 
 const Field* ClaimRun::find(const std::string& name) const {
   for (const auto& f : fields)
@@ -169,39 +240,54 @@ const char* verdict_name(Verdict v) {
       return "undecided at this statistics";
     case Verdict::not_run:
       return "not run";
+    case Verdict::first_look:
+      return "first look";
   }
   return "?";
 }
 
+std::string verdict_text(const ClaimResult& r) {
+  if (r.verdict != Verdict::first_look) return verdict_name(r.verdict);
+  return "first look (" + std::to_string(r.blocks) + " blocks)";
+}
+
+std::string heading_text(const ClaimResult& r) {
+  if ((r.verdict != Verdict::undecided && r.verdict != Verdict::first_look) || std::isnan(r.lean_z))
+    return "";
+  char b[96];
+  std::snprintf(b, sizeof b, "towards %s (z = %+.2g)", r.lean_z > 0 ? "reproduced" : "contradicted",
+                r.lean_z);
+  return b;
+}
+
+namespace {
+Condition comparison(const std::string& text, double q, double sigma, Comparison kind, double lo, double hi,
+                     const ClaimOptions& o, double z_fail) {
+  Condition c{text, q, sigma, 0, Verdict::undecided, kNaN};
+  c.comparison = kind;
+  c.lo = lo;
+  c.hi = hi;
+  c.z_hold = o.z_hold;
+  c.z_fail = z_fail > 0 ? z_fail : o.z_fail;
+  c.error_exponent = o.error_exponent;
+  judge(c);
+  return c;
+}
+}  // namespace
+
 Condition cond_greater(const std::string& text, double q, double sigma, double threshold,
                        const ClaimOptions& o, double z_fail) {
-  const double z = sigma > 0 ? (q - threshold) / sigma : (q > threshold ? kInf : (q < threshold ? -kInf : 0));
-  return from_z(text, q, sigma, z, o.z_hold, z_fail > 0 ? z_fail : o.z_fail, o);
+  return comparison(text, q, sigma, Comparison::greater, threshold, threshold, o, z_fail);
 }
 
 Condition cond_less(const std::string& text, double q, double sigma, double threshold, const ClaimOptions& o,
                     double z_fail) {
-  const double z = sigma > 0 ? (threshold - q) / sigma : (q < threshold ? kInf : (q > threshold ? -kInf : 0));
-  return from_z(text, q, sigma, z, o.z_hold, z_fail > 0 ? z_fail : o.z_fail, o);
+  return comparison(text, q, sigma, Comparison::less, threshold, threshold, o, z_fail);
 }
 
 Condition cond_between(const std::string& text, double q, double sigma, double lo, double hi,
                        const ClaimOptions& o) {
-  const Condition a = cond_greater(text, q, sigma, lo, o), b = cond_less(text, q, sigma, hi, o);
-  Condition c = a.z <= b.z ? a : b;  // the nearer edge gives z
-  if (a.verdict == Verdict::contradicted || b.verdict == Verdict::contradicted) {
-    c.verdict = Verdict::contradicted;
-    c.decide_factor = kNaN;
-  } else if (a.verdict == Verdict::reproduced && b.verdict == Verdict::reproduced) {
-    c.verdict = Verdict::reproduced;
-    c.decide_factor = kNaN;
-  } else if (c.z > 0) {
-    // Inside: both edges must be cleared.
-    c.verdict = Verdict::undecided;
-    c.decide_factor = std::max(a.verdict == Verdict::undecided ? a.decide_factor : 0.0,
-                               b.verdict == Verdict::undecided ? b.decide_factor : 0.0);
-  }  // outside, not yet by z_fail: the nearer edge's condition as it is
-  return c;
+  return comparison(text, q, sigma, Comparison::between, lo, hi, o, 0);
 }
 
 Condition prerequisite(Condition c) {
@@ -212,41 +298,25 @@ Condition prerequisite(Condition c) {
 
 Condition cond_all(const std::string& text, const std::vector<Condition>& parts) {
   Condition c{text, kNaN, kNaN, kInf, Verdict::reproduced, kNaN};
-  bool any_undecided = false;
-  double factor = 0;
-  for (const auto& p : parts) {
-    c.z = std::min(c.z, p.z);
-    if (p.verdict == Verdict::contradicted) c.verdict = Verdict::contradicted;
-    if (p.verdict == Verdict::undecided) {
-      any_undecided = true;
-      factor = std::isnan(p.decide_factor) || std::isnan(factor) ? kNaN : std::max(factor, p.decide_factor);
-    }
-  }
-  if (c.verdict != Verdict::contradicted && any_undecided) {
-    c.verdict = Verdict::undecided;
-    c.decide_factor = factor;
-  }
-  if (parts.empty()) c.verdict = Verdict::undecided;
+  c.comparison = Comparison::all;
+  c.parts = parts;
+  judge(c);
   return c;
 }
 
-ClaimResult evaluate_claim(const Claim& claim, const std::vector<const ClaimRun*>& runs,
-                           const ClaimOptions& o) {
-  ClaimResult r{claim.id, claim.figure,     claim.paper, claim.rule, claim.presets, {}, {},
-                {},       Verdict::not_run, 0,           kNaN,       kNaN,          ""};
-  for (const ClaimRun* run : runs) r.runs.push_back(run->dir);
-  claim.evaluate(ClaimInput{runs, &o}, r);
-  if (r.conditions.empty()) {
-    r.verdict = Verdict::undecided;
-    return r;
-  }
+namespace {
+
+// The claim's verdict from its conditions (judged with their final errors): every one holds, one fails, or
+// neither; a failing prerequisite leaves it unjudged.
+void combine(ClaimResult& r) {
   for (const auto& c : r.conditions)
     if (c.prerequisite && c.verdict == Verdict::contradicted) {
       r.verdict = Verdict::undecided;
       r.significance = std::fabs(c.z);
       r.decide_factor = r.decide_seconds = kInf;
+      r.decide_note = "never at these values (a prerequisite fails)";
       r.note += (r.note.empty() ? "" : "; ") + ("not judged at these values: " + c.text + " fails");
-      return r;
+      return;
     }
   const Condition all = cond_all("", r.conditions);
   r.verdict = all.verdict;
@@ -260,11 +330,32 @@ ClaimResult evaluate_claim(const Claim& claim, const std::vector<const ClaimRun*
     r.significance = kInf;
     for (const auto& c : r.conditions)
       if (c.verdict == Verdict::undecided) r.significance = std::min(r.significance, std::fabs(c.z));
-    r.decide_factor = all.decide_factor;
-    double longest = 0;
-    for (const ClaimRun* run : runs) longest = std::max(longest, run->seconds());
-    r.decide_seconds = r.decide_factor * longest;
   }
+}
+
+}  // namespace
+
+ClaimResult evaluate_claim(const Claim& claim, const std::vector<const ClaimRun*>& runs,
+                           const ClaimOptions& o) {
+  ClaimResult r{claim.id, claim.figure,     claim.paper, claim.rule, claim.presets, {}, {},
+                {},       Verdict::not_run, 0,           kNaN,       kNaN,          ""};
+  for (const ClaimRun* run : runs) {
+    r.runs.push_back(run->dir);
+    if (const int b = run->fewest_blocks(); b >= 0) r.blocks = r.blocks < 0 ? b : std::min(r.blocks, b);
+  }
+  claim.evaluate(ClaimInput{runs, &o}, r);
+  jackknife_errors(claim, runs, o, r);
+  if (r.conditions.empty()) {
+    r.verdict = Verdict::undecided;
+    return r;
+  }
+  combine(r);
+  if (r.blocks >= 0 && r.blocks < kFirstLookBlocks) {
+    r.verdict = Verdict::first_look;
+    r.significance = kNaN;
+  }
+  plan_decision(runs, r);
+  if (r.verdict == Verdict::first_look) r.significance = std::fabs(r.lean_z);
   return r;
 }
 
@@ -310,43 +401,63 @@ std::vector<ClaimResult> evaluate_claims(const std::vector<ClaimRun>& runs, cons
 }
 
 std::string claims_method_markdown(const ClaimOptions& o) {
-  char b[2800];
+  char b[6400];
   std::snprintf(
       b, sizeof b,
       "### How a claim is judged\n\n"
       "Each claim is a small pure function of a run's Fields and scalars (`src/stats/claims_paper.cpp`) with "
-      "a "
-      "rule written from the paper's sentence, never from a run's output. The runs are classified by the "
-      "physics "
-      "attributes the statistics write on every field (intruder count; the five restitutions; Γ; f; depth = "
-      "hosts · d / W): the paper's bed is d = 2 mm, D = 6 mm, f = 30 Hz, host–host and host–floor e = 0.9, "
-      "ten "
-      "layers (or a deep bed of at least 20); its systems are *all e = 0.9* and *the 0.7 system* "
-      "(host–intruder "
-      "and intruder–intruder 0.7), at Γ = 3.6 or 6. For each system a claim needs, the longest run of that "
-      "system holding the fields it reads is used, so any mix of folders works.\n\n"
+      "a rule written from the paper's sentence, never from a run's output. The runs are classified by the "
+      "physics attributes the statistics write on every field (intruder count; the five restitutions; Γ; f; "
+      "depth = hosts · d / W): the paper's bed is d = 2 mm, D = 6 mm, f = 30 Hz, host–host and host–floor "
+      "e = 0.9, ten layers (or a deep bed of at least 20); its systems are *all e = 0.9* and *the 0.7 "
+      "system* "
+      "(host–intruder and intruder–intruder 0.7), at Γ = 3.6 or 6. For each system a claim needs, the "
+      "longest "
+      "run of that system holding the fields it reads is used, so any mix of folders works.\n\n"
       "A claim is a set of conditions \"q ± σ beyond a threshold\": a condition holds when q is beyond it by "
       "%gσ on the claimed side, fails when it is beyond it by %gσ on the other side (3σ where one condition "
       "looks at every phase slice), and is undecided in between. The claim is *reproduced* when every "
-      "condition holds, *contradicted* when one fails, *undecided at this statistics* otherwise (with the "
-      "simulated time that would decide it: σ ∝ T^%g, so every run it uses made (z / |z_now|)^%g times "
-      "longer "
-      "reaches the bar it is heading for; the slowest condition sets the time), and *not run* when a system "
-      "it "
-      "needs has no run (the table names the preset). A comparison whose scale is not there (a prerequisite "
-      "fails: e.g. the all-0.9 system does not cluster) is not judged: undecided, never decided at these "
-      "values. The significance is |z| of the weakest condition "
-      "(reproduced) or of the failing one (contradicted). The paper's words become numbers one way "
-      "throughout: "
-      "\"about / around X\" is a factor of two either way of X; \"no (significant) X\" is X below half of "
-      "what the paper reports for it, or, where it gives no number, below half of what the all-0.9 system "
-      "shows; \"early\" and \"later\" in the cycle are the phases of Fig 4's panels (b) k = 4 and (c) k = 8, "
-      "± 2 slices; two-intruder numbers are those of the paper's separation 3–4 D.\n\n"
-      "The standard errors are block errors (`stats.block_cycles`); a short run cut into blocks shorter than "
-      "the bed's correlation time (docs/ACCURACY.md: about 100 cycles) has optimistic errors, so a verdict "
-      "of "
-      "a run of a few tens of seconds is a first look, not a result.\n",
-      o.z_hold, o.z_fail, o.error_exponent, 1.0 / -o.error_exponent);
+      "condition holds, *contradicted* when one fails, *undecided at this statistics* otherwise, and *not "
+      "run* when a system it needs has no run (the table names the preset). A comparison whose scale is not "
+      "there (a prerequisite fails: e.g. the all-0.9 system does not cluster) is not judged: undecided, "
+      "never "
+      "decided at these values. The significance is |z| of the weakest condition (reproduced) or of the "
+      "failing one (contradicted). The paper's words become numbers one way throughout: \"about / around X\" "
+      "is a factor of two either way of X; \"no (significant) X\" is X below half of what the paper reports "
+      "for it, or, where it gives no number, below half of what the all-0.9 system shows; \"early\" and "
+      "\"later\" in the cycle are the phases of Fig 4's panels (b) k = 4 and (c) k = 8, ± 2 slices; "
+      "two-intruder numbers are those of the paper's separation 3–4 D.\n\n"
+      "**Errors from the quantity's own blocks.** Every run is cut into blocks of `stats.block_cycles` "
+      "cycles, and the analysis exports jackknife replicas: each field and scalar computed again with one "
+      "block of one independent run (the run, or its reference) left out. The claim's rule is evaluated on "
+      "the full runs and again on every replica (runs that share a reference leave its blocks out together), "
+      "and every number and condition value q gets σ² = Σ_g (B_g − 1)/B_g Σ_j (q_gj − q̄_g)² over the "
+      "independent runs g with B_g blocks, so the covariance between pixels, slices, bins and runs is "
+      "carried "
+      "and a nonlinear number (a range, a slope, a harmonic's phase) gets the error of that number itself. "
+      "Where a replica cannot give a value (a field without replicas, a bin seen in one block only, a rule "
+      "whose conditions change shape) or the replicas do not move it, the rule's propagated error stays; the "
+      "table says which (`blocks (jackknife, N)` or `propagated (why)`).\n\n"
+      "**Degrees of freedom.** With v_g the variance run g contributes, ν = (Σ v_g)² / Σ v_g² / (B_g − 1) "
+      "(Welch–Satterthwaite); a propagated error has ν = blocks − 1 of the fewest-block run. A condition is "
+      "judged on t = (q − threshold)/σ through Student's t: z is the normal deviate with the same one-sided "
+      "tail probability, z = Φ⁻¹(F_t(t; ν)), so the bars above keep their meaning (with 2 degrees of freedom "
+      "t = 4.5 is needed for z = 2).\n\n"
+      "**First look.** When the fewest independent blocks (or replicas) among the runs a claim uses is below "
+      "%d, its error is itself too uncertain for a verdict: the claim is a *first look (N blocks)*, never "
+      "reproduced or contradicted, and says which way it leans. Every undecided claim and first look says "
+      "which way it is heading: towards reproduced or contradicted, with the z of its weakest condition.\n\n"
+      "**Time to decide.** A power calculation: for each undecided condition the σ at which the effect the "
+      "paper states (or, where it states none, the measured value once |z| ≥ 1; else \"effect unknown\") "
+      "would be seen beyond the bar it needs with 84 %% probability, σ_req = |effect − threshold| / (z_bar + "
+      "1). The variance each run contributes (from the jackknife split; the propagated σ² for a single run) "
+      "scales as T^%g; the run contributing most is the bottleneck, and the table gives the simulated "
+      "seconds "
+      "it needs (or, where it alone cannot reach σ_req, the factor on every run). A claim heading for a "
+      "failure is decided by its quickest failing condition, one heading to hold by its slowest; a first "
+      "look "
+      "also needs %d blocks of its fewest-block run.\n",
+      o.z_hold, o.z_fail, kFirstLookBlocks, 2 * o.error_exponent, kFirstLookBlocks);
   return b;
 }
 

@@ -8,11 +8,19 @@
 // to conditions of the form "quantity q ± σ compared with a threshold". A condition holds when q is beyond
 // the threshold by at least z_hold σ on the claimed side, fails when it is beyond it by z_fail σ on the other
 // side, and is undecided in between. A claim is reproduced when every condition holds, contradicted when one
-// fails, undecided otherwise, and not run when a run it needs is missing.
+// fails, undecided otherwise, a first look when a run it uses has fewer than kFirstLookBlocks independent
+// blocks, and not run when a run it needs is missing.
 //
-// The simulated time that would decide an undecided condition follows from σ ∝ T^p (p = −½ unless the
-// caller's error curve says otherwise): every run it uses made f times longer, f = (z / |z_now|)^(1/−p), with
-// z the threshold it is heading for; a claim is decided when its slowest condition is.
+// Errors (evaluate_claim): the rule runs once on the full runs and once per jackknife replica of every
+// independent run behind them (a block left out, Field::jack); the spread of each number and condition value
+// over the replicas is its error, ν its Welch–Satterthwaite degrees of freedom, and the conditions are judged
+// again with it through Student's t (z below is the normal-equivalent z of the same one-sided tail). Where
+// the replicas cannot give a value, the rule's propagated error stays, with ν = blocks − 1.
+//
+// The simulated time that would decide an undecided condition is a power calculation: the σ at which the
+// effect the paper states (Condition::effect; else the measured value when |z| ≥ 1) would be seen at the z
+// the condition needs with 84 % probability, reached by lengthening the run that contributes most variance
+// (σ² ∝ T^2p per run, p = −½ unless the caller's error curve says otherwise).
 #include <functional>
 #include <limits>
 #include <map>
@@ -39,6 +47,15 @@ struct ClaimRun {
   double attr(const std::string& key) const;
   // Measured simulated seconds: the scalar `cycles` times the period_s attribute (NaN when unknown).
   double seconds() const;
+  // The independent runs behind the jackknife groups of its fields and scalars, in jack_groups order (the
+  // run, then its reference), with their simulated seconds (NaN unknown): runs that share a reference leave
+  // its blocks out together. Empty: the run's folder, then "DIR's reference".
+  std::vector<std::string> jack_sources{};
+  std::vector<double> jack_source_seconds{};
+  // The longest jack_groups of its fields and scalars (empty: no replicas), and the fewest independent
+  // blocks behind it (the smallest group; without replicas the scalar `blocks`; −1 unknown).
+  std::vector<int> jack_groups() const;
+  int fewest_blocks() const;
 };
 
 // The physics a claim's system is defined by, from the attributes (known = false when they are missing).
@@ -74,8 +91,11 @@ std::vector<std::string> system_differences(const RunPhysics& p, const System& s
 // Whether `r` belongs to `s`, and, when it does not, why (every difference, for the report).
 bool in_system(const RunPhysics& p, const System& s, std::string* why = nullptr);
 
-enum class Verdict { reproduced, contradicted, undecided, not_run };
+// first_look: a run the claim uses has fewer than kFirstLookBlocks independent blocks (or replicas), too few
+// for its error to be trusted: never reproduced or contradicted, it says which way it leans.
+enum class Verdict { reproduced, contradicted, undecided, not_run, first_look };
 const char* verdict_name(Verdict v);
+constexpr int kFirstLookBlocks = 10;
 
 struct ClaimOptions {
   double z_hold = 2.0;           // σ beyond the threshold on the claimed side to hold
@@ -83,12 +103,31 @@ struct ClaimOptions {
   double error_exponent = -0.5;  // σ ∝ T^p
 };
 
+// How a condition compares q with its thresholds (kept so it can be judged again when σ or ν change).
+enum class Comparison { none, greater, less, between, all };
+
+// Where an error came from: "blocks (jackknife, N)" (N replicas), or "propagated (why)"; empty before
+// evaluate_claim.
+struct ErrorOrigin {
+  std::string source;
+  double dof = std::numeric_limits<double>::infinity();  // degrees of freedom of σ (inf: normal)
+  // The variance each independent run contributes (jackknife split; the propagated σ² of a single run), for
+  // the power calculation: run (folder), variance, its simulated seconds (NaN unknown).
+  struct Share {
+    std::string run;
+    double variance = 0, seconds = 0;
+  };
+  std::vector<Share> shares{};
+};
+
 struct Condition {
   std::string text;  // e.g. "Δn₁/n̄₀ next to the intruder in (−10 %, −2.5 %)"
   double value = 0, error = 0;
-  double z = 0;  // signed: > 0 towards holding
+  double z = 0;  // signed, normal-equivalent of t = (q − threshold)/σ with `origin.dof`: > 0 towards holding
   Verdict verdict = Verdict::undecided;
-  double decide_factor = 0;  // undecided: the factor on every run's length that decides it (inf: never)
+  // Undecided: the factor on every run's length that decides it at 84 % power against the effect (inf:
+  // never; NaN: the effect or σ unknown).
+  double decide_factor = 0;
   // A prerequisite sets the scale a comparison needs (the all-0.9 system clusters, the depletion a range is
   // of): when it fails the claim cannot be judged at these values (undecided, never decided), not
   // contradicted.
@@ -96,7 +135,18 @@ struct Condition {
   // The value the paper's statement implies for q (e.g. −0.05 for "around 5 %"), for the power calculation
   // that prices an undecided condition; NaN when the paper gives none.
   double effect = std::numeric_limits<double>::quiet_NaN();
+  // What cond_* compared, so judge() can repeat it: the kind, the threshold (lo; hi for less and between),
+  // the bars, the error exponent of the time projection, and the parts of a cond_all.
+  Comparison comparison = Comparison::none;
+  double lo = 0, hi = 0;
+  double z_hold = 2, z_fail = 2, error_exponent = -0.5;
+  std::vector<Condition> parts{};
+  double t = std::numeric_limits<double>::quiet_NaN();  // (q − threshold)/σ towards holding
+  ErrorOrigin origin{};
 };
+// Judges `c` again from its value, error and origin.dof (and a cond_all from its parts, judged again
+// first); a Comparison::none condition is left as it is.
+void judge(Condition& c);
 // The condition with the effect the paper implies set (see Condition::effect).
 inline Condition with_effect(Condition c, double effect) {
   c.effect = effect;
@@ -120,6 +170,7 @@ struct Number {
   std::string name;
   double value = 0, error = 0;
   std::string unit;
+  ErrorOrigin origin{};
 };
 
 struct ClaimResult {
@@ -129,11 +180,25 @@ struct ClaimResult {
   std::vector<Number> numbers;       // the measured numbers, the first is the headline
   std::vector<Condition> conditions;
   Verdict verdict = Verdict::not_run;
-  double significance = 0;    // |z| of the weakest condition (reproduced), of the failing one (contradicted)
-  double decide_factor = 0;   // undecided: every run's length × this decides it (inf: never at these values)
-  double decide_seconds = 0;  // the longest run used × decide_factor
+  double significance = 0;   // |z| of the weakest condition (reproduced), of the failing one (contradicted)
+  double decide_factor = 0;  // undecided: decide_run's length × this decides it (inf: never at these values)
+  double decide_seconds = 0;  // undecided: the simulated seconds decide_run needs in all (NaN: unknown)
   std::string note;           // what is missing, or how the runs were chosen
+  // The fewest independent blocks behind the runs used (−1 unknown); a first look below kFirstLookBlocks.
+  int blocks = -1;
+  // Undecided and first look: the weakest condition's z (its sign: towards reproduced or contradicted).
+  double lean_z = std::numeric_limits<double>::quiet_NaN();
+  // The power calculation: the run whose length decides it ("every run" when it alone cannot), the seconds
+  // each run named needs, and why there is no time ("effect unknown", …).
+  std::string decide_run{};
+  std::vector<ErrorOrigin::Share> decide_runs{};
+  std::string decide_note{};
+  std::string error_note{};  // where the errors came from: "7 from blocks (jackknife, 40); …"
 };
+// "first look (5 blocks)" for a first look, else verdict_name.
+std::string verdict_text(const ClaimResult& r);
+// "towards reproduced (z = 1.2)" for an undecided claim or a first look, else "".
+std::string heading_text(const ClaimResult& r);
 
 // What a claim evaluates: the runs of each system it asked for, in order (none missing).
 struct ClaimInput {
@@ -162,6 +227,14 @@ std::vector<ClaimResult> evaluate_claims(const std::vector<ClaimRun>& runs, cons
 // One claim against given runs (one per system), for tests.
 ClaimResult evaluate_claim(const Claim& c, const std::vector<const ClaimRun*>& runs,
                            const ClaimOptions& o = {});
+
+// Student's t distribution (for significance with the blocks' degrees of freedom): its CDF, from the
+// regularized incomplete beta function; the standard normal's quantile; and the normal-equivalent z of t
+// with ν degrees of freedom (the same one-sided tail probability; ν = inf gives t).
+double regularized_beta(double a, double b, double x);
+double student_t_cdf(double t, double nu);
+double normal_quantile(double p);
+double t_to_z(double t, double nu);
 
 // Measures shared by the claims (pure; exposed for tests).
 // The mean of slices [k0, k1] of row `bin` of a [bin, slice] table, errors in quadrature (slices

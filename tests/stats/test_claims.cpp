@@ -271,13 +271,23 @@ TEST(Claims, ConditionsHoldFailOrWaitWithTheTimeThatDecidesThem) {
   EXPECT_EQ(stats::cond_greater("", -3, 1, 0, o).verdict, Verdict::contradicted);
   const auto u = stats::cond_greater("", 1, 1, 0, o);
   EXPECT_EQ(u.verdict, Verdict::undecided);
-  // σ ∝ 1/√T: z = 1 reaches 2 with 4× the time; z = −0.5 reaches −2 with 16×.
-  EXPECT_NEAR(u.decide_factor, 4.0, 1e-12);
-  EXPECT_NEAR(stats::cond_less("", 0.5, 1, 0, o).decide_factor, 16.0, 1e-12);
-  // Another error exponent: σ ∝ T^−¼ needs (2/1)^4.
+  // The time is a power calculation (σ ∝ 1/√T): with no effect stated, the measured z = 1 is the effect,
+  // seen at z_hold = 2 with 84 % power when σ = 1/(2 + 1): 9× the time. Within 1σ (z = 0.5) the side is
+  // unknown: no time.
+  EXPECT_NEAR(u.decide_factor, 9.0, 1e-12);
+  EXPECT_TRUE(std::isnan(stats::cond_less("", 0.5, 1, 0, o).decide_factor));
+  // The effect the paper states (priced when judged): −2 against "below 0" heads for holding at σ = 2/3,
+  // (3/2)² = 2.25×; +1 against it heads for failing at σ = 1/3, 9×.
+  auto led = stats::with_effect(stats::cond_less("", -0.5, 1, 0, o), -2);
+  stats::judge(led);
+  EXPECT_NEAR(led.decide_factor, 2.25, 1e-12);
+  auto against = stats::with_effect(stats::cond_less("", 0.5, 1, 0, o), 1);
+  stats::judge(against);
+  EXPECT_NEAR(against.decide_factor, 9.0, 1e-12);
+  // Another error exponent: σ ∝ T^−¼ needs (3/1)^4.
   stats::ClaimOptions slow;
   slow.error_exponent = -0.25;
-  EXPECT_NEAR(stats::cond_greater("", 1, 1, 0, slow).decide_factor, 16.0, 1e-12);
+  EXPECT_NEAR(stats::cond_greater("", 1, 1, 0, slow).decide_factor, 81.0, 1e-12);
   // A stricter failing bar (many looks).
   EXPECT_EQ(stats::cond_less("", 2.5, 1, 0, o, 3.0).verdict, Verdict::undecided);
   EXPECT_EQ(stats::cond_less("", 3.5, 1, 0, o, 3.0).verdict, Verdict::contradicted);
@@ -286,16 +296,18 @@ TEST(Claims, ConditionsHoldFailOrWaitWithTheTimeThatDecidesThem) {
   EXPECT_EQ(stats::cond_between("", 10, 1, 1.5, 6, o).verdict, Verdict::contradicted);
   const auto b = stats::cond_between("", 3, 1, 1.5, 6, o);
   EXPECT_EQ(b.verdict, Verdict::undecided);
-  EXPECT_NEAR(b.decide_factor, std::pow(2 / 1.5, 2), 1e-12);
+  // Inside: the nearer edge (1.5 away) must be cleared by 2σ at 84 % power, σ = 1.5/3: 4×.
+  EXPECT_NEAR(b.decide_factor, 4.0, 1e-12);
   // No error: undecided without a time; an exact zero error decides by the side.
   EXPECT_EQ(stats::cond_greater("", 1, NAN, 0, o).verdict, Verdict::undecided);
   EXPECT_TRUE(std::isnan(stats::cond_greater("", 1, NAN, 0, o).decide_factor));
   EXPECT_EQ(stats::cond_less("", 0, 0, 1, o).verdict, Verdict::reproduced);
-  // All of them: one failure decides, else the slowest undecided one.
+  // All of them: one failure decides, else the slowest undecided one (unknown when one is unknown).
   const auto all =
-      stats::cond_all("", {stats::cond_greater("", 3, 1, 0, o), u, stats::cond_less("", 0.5, 1, 0, o)});
+      stats::cond_all("", {stats::cond_greater("", 3, 1, 0, o), u, stats::cond_less("", 1.5, 1, 0, o)});
   EXPECT_EQ(all.verdict, Verdict::undecided);
-  EXPECT_NEAR(all.decide_factor, 16.0, 1e-12);
+  EXPECT_NEAR(all.decide_factor, 9.0, 1e-12);
+  EXPECT_TRUE(std::isnan(stats::cond_all("", {u, stats::cond_less("", 0.5, 1, 0, o)}).decide_factor));
   EXPECT_EQ(stats::cond_all("", {u, stats::cond_greater("", -3, 1, 0, o)}).verdict, Verdict::contradicted);
 }
 
@@ -386,7 +398,11 @@ TEST(Claims, EveryClaimGivesEachVerdictOnFieldsBuiltForIt) {
                                 << stats::verdict_name(it->verdict) << " (" << it->note << ")";
       EXPECT_EQ(it->runs.size(), c.systems.size()) << c.id;
       if (v == Verdict::undecided) {
-        EXPECT_GT(it->decide_seconds, 100) << c.id << ": the runs are 100 s long";
+        // A power calculation: the effect the rule states, or the measured value beyond 1σ; else unknown.
+        if (std::fabs(it->lean_z) >= 1 || it->decide_note.find("effect unknown") == std::string::npos) {
+          EXPECT_GT(it->decide_seconds, 100) << c.id << ": the runs are 100 s long; " << it->decide_note;
+        }
+        EXPECT_NE(stats::heading_text(*it).find("towards"), std::string::npos) << c.id;
       }
     }
   }

@@ -1,0 +1,534 @@
+// Errors from the runs' own blocks (the jackknife replicas each Field and Scalar carries), Student's t, and
+// the power calculation that prices an undecided claim.
+#include "stats/claims_errors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <optional>
+
+namespace vb::stats {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Beyond this many degrees of freedom t is normal to better than 1e-6 in the tail probabilities used here,
+// and the continued fraction would need O(√ν) terms.
+constexpr double kNormalDof = 1e6;
+
+// The continued fraction of the incomplete beta function (modified Lentz; Numerical Recipes §6.4), which
+// converges quickly for x < (a + 1)/(a + b + 2).
+double beta_fraction(double a, double b, double x) {
+  constexpr double kTiny = 1e-300, kEps = 1e-15;
+  const double qab = a + b, qap = a + 1, qam = a - 1;
+  auto guard = [](double v) { return std::fabs(v) < kTiny ? kTiny : v; };
+  double c = 1, d = 1 / guard(1 - qab * x / qap), h = d;
+  for (int m = 1; m <= 2000; ++m) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+    d = 1 / guard(1 + aa * d);
+    c = guard(1 + aa / c);
+    h *= d * c;
+    aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+    d = 1 / guard(1 + aa * d);
+    c = guard(1 + aa / c);
+    const double del = d * c;
+    h *= del;
+    if (std::fabs(del - 1) < kEps) break;
+  }
+  return h;
+}
+
+// P(T > |t|) for Student's t with ν degrees of freedom: ½ I_{ν/(ν+t²)}(ν/2, ½).
+double t_tail(double t, double nu) {
+  return 0.5 * regularized_beta(nu / 2, 0.5, nu / (nu + t * t));
+}
+
+}  // namespace
+
+double regularized_beta(double a, double b, double x) {
+  if (std::isnan(x) || !(a > 0) || !(b > 0)) return kNaN;
+  if (x <= 0) return 0;
+  if (x >= 1) return 1;
+  const double front =
+      std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x));
+  if (x < (a + 1) / (a + b + 2)) return front * beta_fraction(a, b, x) / a;
+  return 1 - front * beta_fraction(b, a, 1 - x) / b;
+}
+
+double student_t_cdf(double t, double nu) {
+  if (std::isnan(t) || !(nu > 0)) return kNaN;
+  if (nu > kNormalDof) return 0.5 * std::erfc(-t / std::numbers::sqrt2);
+  if (std::isinf(t)) return t > 0 ? 1 : 0;
+  const double tail = t_tail(t, nu);
+  return t > 0 ? 1 - tail : tail;
+}
+
+double normal_quantile(double p) {
+  if (!(p > 0) || !(p < 1)) return p == 0 ? -kInf : (p == 1 ? kInf : kNaN);
+  // Acklam's rational approximation (relative error 1.15e-9), then one Halley step on erfc to full precision.
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01, -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  constexpr double kLow = 0.02425;
+  double x;
+  if (p < kLow || p > 1 - kLow) {
+    const double q = std::sqrt(-2 * std::log(p < kLow ? p : 1 - p));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+    if (p > kLow) x = -x;
+  } else {
+    const double q = p - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+  }
+  const double e = 0.5 * std::erfc(-x / std::numbers::sqrt2) - p;
+  const double u = e * std::sqrt(2 * std::numbers::pi) * std::exp(x * x / 2);
+  return x - u / (1 + x * u / 2);
+}
+
+double t_to_z(double t, double nu) {
+  if (std::isnan(t) || std::isnan(nu) || !(nu > 0)) return kNaN;
+  if (nu > kNormalDof || std::isinf(t)) return t;
+  // From the tail, not the CDF, so a large t keeps its precision.
+  const double tail = t_tail(t, nu);
+  if (tail <= 0) return t > 0 ? 37.5 : -37.5;  // below the smallest double's quantile
+  const double z = -normal_quantile(tail);
+  return t >= 0 ? z : -z;
+}
+
+std::vector<int> ClaimRun::jack_groups() const {
+  std::vector<int> best;
+  for (const auto& f : fields)
+    if (f.jack_groups.size() > best.size()) best = f.jack_groups;
+  for (const auto& [name, s] : scalars)
+    if (s.jack_groups.size() > best.size()) best = s.jack_groups;
+  return best;
+}
+
+int ClaimRun::fewest_blocks() const {
+  const std::vector<int> g = jack_groups();
+  if (!g.empty()) return *std::min_element(g.begin(), g.end());
+  const Scalar* b = scalar("blocks");
+  return b && std::isfinite(b->value) && b->value >= 0 ? static_cast<int>(b->value) : -1;
+}
+
+namespace {
+
+// Every error-carrying value of a claim in a fixed order, its numbers then its conditions depth first (a
+// cond_all's parts after it): f(value, error, origin, replaced), replaced = an error the jackknife replaces
+// (not a cond_all's summary value, nor a condition written by hand without a comparison).
+template <class F>
+void visit_condition(Condition& c, F& f) {
+  f(c.value, c.error, c.origin, c.comparison != Comparison::none && c.comparison != Comparison::all);
+  for (auto& p : c.parts) visit_condition(p, f);
+}
+template <class F>
+void visit(ClaimResult& r, F f) {
+  for (auto& n : r.numbers) f(n.value, n.error, n.origin, true);
+  for (auto& c : r.conditions) visit_condition(c, f);
+}
+
+// What a replica's evaluation must share with the full one for its values to be matched by position.
+void shape_of(const Condition& c, std::string& s) {
+  s += static_cast<char>('0' + static_cast<int>(c.comparison));
+  if (c.parts.empty()) return;
+  s += '(';
+  for (const auto& p : c.parts) shape_of(p, s);
+  s += ')';
+}
+std::string shape(const ClaimResult& r) {
+  std::string s = std::to_string(r.numbers.size()) + ":";
+  for (const auto& c : r.conditions) shape_of(c, s);
+  return s;
+}
+
+std::vector<double> values_of(ClaimResult& r) {
+  std::vector<double> v;
+  visit(r, [&](double q, double&, ErrorOrigin&, bool) { v.push_back(q); });
+  return v;
+}
+
+std::size_t replicas_of(const std::vector<int>& groups) {
+  std::size_t n = 0;
+  for (int g : groups) n += static_cast<std::size_t>(std::max(g, 0));
+  return n;
+}
+
+// A run whose fields and scalars hold the values of one jackknife replica (set), or none (blank). A value
+// with no replica for the block left out is NaN: a field without replicas, or whose groups do not match the
+// run's; a field with fewer groups than the run (a prefix of them) does not depend on the later independent
+// runs and keeps its full values. Only values that change are written (the large maps, which keep no
+// blocks, are blanked once).
+class ReplicaView {
+ public:
+  explicit ReplicaView(const ClaimRun& full) : full_(&full), groups_(full.jack_groups()) {
+    view_ = full;
+    for (auto& f : view_.fields) f.jack = {};
+    for (auto& [name, s] : view_.scalars) s.jack = {};
+    field_state_.assign(view_.fields.size(), kFull);
+    scalar_state_.assign(view_.scalars.size(), kFull);
+  }
+  const ClaimRun* set(std::size_t group, int j) {
+    for (std::size_t i = 0; i < view_.fields.size(); ++i) {
+      const Field& f = full_->fields[i];
+      write(view_.fields[i].value, f.value, f.jack,
+            row(f.jack_groups, f.jack.size(), f.value.size(), group, j), field_state_[i]);
+    }
+    std::size_t i = 0;
+    for (auto& [name, s] : view_.scalars) {
+      const Scalar& full = full_->scalars.at(name);
+      std::vector<double> one{s.value};
+      write(one, {full.value}, full.jack, row(full.jack_groups, full.jack.size(), 1, group, j),
+            scalar_state_[i++]);
+      s.value = one[0];
+    }
+    return &view_;
+  }
+  const ClaimRun* blank() { return set(groups_.size() + 1, -1); }
+
+ private:
+  static constexpr long kFull = -2, kNone = -1;
+  // Where replica j of `group` starts in an item's jack (kNone: no replica; kFull: keeps its values).
+  long row(const std::vector<int>& groups, std::size_t jack_size, std::size_t n, std::size_t group,
+           int j) const {
+    if (j < 0 || groups.empty() || jack_size != replicas_of(groups) * n) return kNone;
+    for (std::size_t k = 0; k < groups.size(); ++k)
+      if (k >= groups_.size() || groups[k] != groups_[k]) return kNone;
+    if (group >= groups.size()) return kFull;
+    long start = j;
+    for (std::size_t k = 0; k < group; ++k) start += groups[k];
+    return start * static_cast<long>(n);
+  }
+  static void write(std::vector<double>& out, const std::vector<double>& full,
+                    const std::vector<double>& jack, long where, long& state) {
+    if (where == state) return;
+    state = where;
+    if (where == kNone)
+      std::fill(out.begin(), out.end(), kNaN);
+    else if (where == kFull)
+      std::copy(full.begin(), full.end(), out.begin());
+    else
+      std::copy(jack.begin() + where, jack.begin() + where + static_cast<long>(out.size()), out.begin());
+  }
+  const ClaimRun* full_;
+  std::vector<int> groups_;
+  ClaimRun view_;
+  std::vector<long> field_state_, scalar_state_;
+};
+
+// An independent run behind the claim's runs: its name, blocks, simulated seconds, and where it sits in the
+// runs that use it (run index, group).
+struct Source {
+  std::string name;
+  int blocks = 0;
+  double seconds = kNaN;
+  std::vector<std::pair<std::size_t, std::size_t>> members;
+};
+
+std::vector<Source> sources_of(const std::vector<const ClaimRun*>& runs, std::vector<std::size_t>& without) {
+  std::vector<Source> out;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const ClaimRun& run = *runs[i];
+    const std::vector<int> g = run.jack_groups();
+    if (g.empty()) without.push_back(i);
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      std::string name = k < run.jack_sources.size() ? run.jack_sources[k]
+                         : k == 0                    ? run.dir
+                                                     : run.dir + "'s reference";
+      const double seconds = k < run.jack_source_seconds.size() ? run.jack_source_seconds[k]
+                             : k == 0                           ? run.seconds()
+                                                                : kNaN;
+      auto it = std::find_if(out.begin(), out.end(), [&](const Source& s) { return s.name == name; });
+      if (it != out.end() && it->blocks != g[k]) {
+        name += " (as " + run.dir + " has it)";  // the same name, other blocks: not the same run
+        it = out.end();
+      }
+      if (it == out.end()) it = out.insert(out.end(), Source{name, g[k], seconds, {}});
+      it->members.emplace_back(i, k);
+    }
+  }
+  return out;
+}
+
+// The rule on these runs: every value in visit order, or nothing when it throws or its shape differs.
+std::optional<std::vector<double>> replica_values(const Claim& claim,
+                                                  const std::vector<const ClaimRun*>& runs,
+                                                  const ClaimOptions& o, const std::string& want) {
+  ClaimResult r;
+  try {
+    claim.evaluate(ClaimInput{runs, &o}, r);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (shape(r) != want) return std::nullopt;
+  return values_of(r);
+}
+
+bool same(double a, double b) {
+  return a == b || (std::isnan(a) && std::isnan(b));
+}
+
+// The jackknife over every source: per value, each source's variance (B − 1)/B Σ_j (q_j − q̄)², and why a
+// value cannot have it ("" where it can).
+struct Spread {
+  std::vector<std::vector<double>> variance;  // [value][source]
+  std::vector<std::string> why;
+};
+
+Spread spread(const Claim& claim, const std::vector<const ClaimRun*>& runs, const ClaimOptions& o,
+              const std::vector<Source>& sources, const std::vector<std::size_t>& without,
+              const std::string& want, const std::vector<double>& full) {
+  const std::size_t n = full.size();
+  Spread s{std::vector<std::vector<double>>(n, std::vector<double>(sources.size(), 0)),
+           std::vector<std::string>(n, sources.empty() ? "no blocks exported" : "")};
+  if (sources.empty()) return s;
+  std::vector<std::unique_ptr<ReplicaView>> views(runs.size());
+  auto view = [&](std::size_t i) -> ReplicaView& {
+    if (!views[i]) views[i] = std::make_unique<ReplicaView>(*runs[i]);
+    return *views[i];
+  };
+  const std::string changed = "a replica changes the claim's structure";
+  // A run without replicas: the values that change when its values are blanked depend on it.
+  for (std::size_t i : without) {
+    std::vector<const ClaimRun*> rs = runs;
+    rs[i] = view(i).blank();
+    const auto q = replica_values(claim, rs, o, want);
+    if (!q) return {s.variance, std::vector<std::string>(n, changed)};
+    for (std::size_t k = 0; k < n; ++k)
+      if (!same((*q)[k], full[k])) s.why[k] = "no blocks exported for " + runs[i]->dir;
+  }
+  for (std::size_t si = 0; si < sources.size(); ++si) {
+    const Source& src = sources[si];
+    std::vector<std::vector<double>> q(n);
+    for (int j = 0; j < src.blocks; ++j) {
+      std::vector<const ClaimRun*> rs = runs;
+      for (const auto& [i, g] : src.members) rs[i] = view(i).set(g, j);
+      const auto v = replica_values(claim, rs, o, want);
+      if (!v) return {s.variance, std::vector<std::string>(n, changed)};
+      for (std::size_t k = 0; k < n; ++k) q[k].push_back((*v)[k]);
+    }
+    const double B = src.blocks;
+    for (std::size_t k = 0; k < n && B > 1; ++k) {
+      double mean = 0, ss = 0;
+      for (double x : q[k]) mean += x / B;
+      for (double x : q[k]) ss += (x - mean) * (x - mean);
+      if (std::isnan(ss) && s.why[k].empty()) s.why[k] = "a replica of " + src.name + " gives no value";
+      s.variance[k][si] = (B - 1) / B * ss;
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+double sigma_required(const Condition& c, double e) {
+  if (!std::isfinite(e)) return kNaN;
+  auto one = [&](double d) { return d >= 0 ? d / (c.z_hold + 1) : -d / (c.z_fail + 1); };
+  switch (c.comparison) {
+    case Comparison::greater:
+      return one(e - c.lo);
+    case Comparison::less:
+      return one(c.hi - e);
+    case Comparison::between:
+      if (e > c.lo && e < c.hi) return std::min(e - c.lo, c.hi - e) / (c.z_hold + 1);
+      return std::min(std::fabs(e - c.lo), std::fabs(e - c.hi)) / (c.z_fail + 1);
+    default:
+      return kNaN;
+  }
+}
+
+double assumed_effect(const Condition& c) {
+  if (std::isfinite(c.effect)) return c.effect;
+  return std::fabs(c.z) >= 1 ? c.value : kNaN;
+}
+
+void jackknife_errors(const Claim& claim, const std::vector<const ClaimRun*>& runs, const ClaimOptions& o,
+                      ClaimResult& r) {
+  const std::string want = shape(r);
+  const std::vector<double> full = values_of(r);
+  std::vector<std::size_t> without;
+  const std::vector<Source> sources = sources_of(runs, without);
+  const Spread sp = spread(claim, runs, o, sources, without, want, full);
+  // Without replicas: ν from the fewest blocks of the runs (NaN-safe: unknown blocks keep the normal).
+  int fewest = -1;
+  for (const ClaimRun* run : runs)
+    if (const int b = run->fewest_blocks(); b >= 0) fewest = fewest < 0 ? b : std::min(fewest, b);
+  const double fallback_dof = fewest < 0 ? kInf : fewest - 1.0;
+  std::size_t replicas = 0;
+  for (const auto& s : sources) replicas += static_cast<std::size_t>(s.blocks);
+  std::map<std::string, int> counts;
+  std::size_t k = 0;
+  visit(r, [&](double q, double& err, ErrorOrigin& origin, bool replaced) {
+    const std::size_t i = k++;
+    if (!replaced || !std::isfinite(q)) return;
+    double var = 0, var2 = 0;
+    for (std::size_t si = 0; si < sources.size(); ++si) {
+      const double v = sp.variance[i][si];
+      var += v;
+      if (sources[si].blocks > 1) var2 += v * v / (sources[si].blocks - 1);
+    }
+    std::string why = sp.why[i];
+    if (why.empty() && !(var > 0) && err != 0) why = "no spread over blocks";
+    origin.shares.clear();
+    if (why.empty()) {
+      err = std::sqrt(var);
+      origin.dof = var2 > 0 ? var * var / var2 : kInf;
+      for (std::size_t si = 0; si < sources.size(); ++si)
+        origin.shares.push_back({sources[si].name, sp.variance[i][si], sources[si].seconds});
+      origin.source = "blocks (jackknife, " + std::to_string(replicas) + ")";
+    } else {
+      origin.dof = fallback_dof;
+      if (runs.size() == 1 && std::isfinite(err))
+        origin.shares.push_back({runs[0]->dir, err * err, runs[0]->seconds()});
+      origin.source = "propagated (" + why + ")";
+    }
+    ++counts[origin.source];
+  });
+  for (auto& c : r.conditions) judge(c);
+  for (const auto& [source, count] : counts)
+    r.error_note += (r.error_note.empty() ? "errors: " : "; ") + std::to_string(count) + " " + source;
+  if (fewest >= 0 && sources.empty())
+    r.error_note += ", t with " + std::to_string(std::max(fewest - 1, 0)) + " dof";
+}
+
+namespace {
+
+// The time that decides one undecided comparison at 84 % power.
+struct Plan {
+  bool known = false, fails = false;
+  std::string why, run;
+  double factor = kNaN, cost = kNaN;
+  std::vector<ErrorOrigin::Share> runs;
+};
+
+// The factor on a run's length that brings its variance v to v_target with σ ∝ T^p (at least 1).
+double length_factor(double v, double v_target, double p) {
+  return std::max(1.0, std::pow(v_target / v, 1.0 / (2 * p)));
+}
+
+Plan plan_condition(const Condition& c, const std::vector<const ClaimRun*>& used) {
+  Plan p;
+  const double e = assumed_effect(c);
+  if (std::isnan(e)) {
+    p.why = "effect unknown (the paper states none and |z| < 1)";
+    return p;
+  }
+  if (!(c.error > 0)) {
+    p.why = "no error to project";
+    return p;
+  }
+  p.fails = c.comparison == Comparison::greater ? e < c.lo
+            : c.comparison == Comparison::less  ? e > c.hi
+                                                : !(e > c.lo && e < c.hi);
+  const double req = sigma_required(c, e);
+  p.known = true;
+  if (!(req > 0)) {
+    p.factor = p.cost = kInf;
+    p.why = "never (the effect lies on the threshold)";
+    return p;
+  }
+  const double expo = c.error_exponent, target = req * req, total = c.error * c.error;
+  std::vector<ErrorOrigin::Share> shares = c.origin.shares;
+  if (shares.empty())
+    for (const ClaimRun* r : used) shares.push_back({r->dir, kNaN, r->seconds()});
+  auto cost_of = [](double seconds, double f) { return (std::isfinite(seconds) ? seconds : 1.0) * (f - 1); };
+  auto bottleneck = std::max_element(shares.begin(), shares.end(),
+                                     [](const auto& a, const auto& b) { return a.variance < b.variance; });
+  const double others = total - bottleneck->variance;
+  if (std::isfinite(bottleneck->variance) && bottleneck->variance > 0 && target > others) {
+    p.factor = length_factor(bottleneck->variance, target - others, expo);
+    p.run = bottleneck->run;
+    p.runs.push_back({p.run, bottleneck->variance, bottleneck->seconds * p.factor});
+    p.cost = cost_of(bottleneck->seconds, p.factor);
+    return p;
+  }
+  // The bottleneck alone cannot (or the variance is not split): every run made longer by one factor.
+  p.factor = length_factor(total, target, expo);
+  p.run = "every run";
+  p.cost = 0;
+  for (const auto& s : shares) {
+    p.runs.push_back({s.run, s.variance, s.seconds * p.factor});
+    p.cost += cost_of(s.seconds, p.factor);
+  }
+  return p;
+}
+
+void undecided_leaves(const Condition& c, std::vector<const Condition*>& out) {
+  if (c.comparison == Comparison::all) {
+    for (const auto& p : c.parts) undecided_leaves(p, out);
+    return;
+  }
+  if (c.comparison != Comparison::none && c.verdict == Verdict::undecided) out.push_back(&c);
+}
+
+void apply(const Plan& p, ClaimResult& r) {
+  r.decide_factor = p.factor;
+  r.decide_run = p.run;
+  r.decide_runs = p.runs;
+  r.decide_seconds = kNaN;
+  for (const auto& s : p.runs)
+    r.decide_seconds = std::isnan(r.decide_seconds) ? s.seconds : std::max(r.decide_seconds, s.seconds);
+  if (!p.why.empty()) r.decide_note = p.why;
+}
+
+}  // namespace
+
+void plan_decision(const std::vector<const ClaimRun*>& runs, ClaimResult& r) {
+  if (r.verdict != Verdict::undecided && r.verdict != Verdict::first_look) return;
+  r.lean_z = kNaN;
+  for (const auto& c : r.conditions)
+    if (!std::isnan(c.z)) r.lean_z = std::isnan(r.lean_z) ? c.z : std::min(r.lean_z, c.z);
+  if (std::isinf(r.decide_factor)) return;  // not judged at these values
+  r.decide_factor = r.decide_seconds = kNaN;
+  std::vector<const Condition*> leaves;
+  for (const auto& c : r.conditions) undecided_leaves(c, leaves);
+  std::optional<Plan> quickest_fail, slowest_hold;
+  std::string unknown;
+  for (const Condition* c : leaves) {
+    const Plan p = plan_condition(*c, runs);
+    if (!p.known) {
+      unknown = p.why;
+    } else if (p.fails) {
+      if (!quickest_fail || p.cost < quickest_fail->cost) quickest_fail = p;
+    } else if (!slowest_hold || p.cost > slowest_hold->cost) {
+      slowest_hold = p;
+    }
+  }
+  // One failing condition decides a claim (the quickest); holding needs every one (the slowest).
+  if (quickest_fail)
+    apply(*quickest_fail, r);
+  else if (!unknown.empty())
+    r.decide_note = unknown;
+  else if (slowest_hold)
+    apply(*slowest_hold, r);
+  if (r.verdict != Verdict::first_look || r.blocks <= 0) return;
+  // A first look also needs kFirstLookBlocks blocks of its fewest-block run.
+  for (const ClaimRun* run : runs) {
+    if (run->fewest_blocks() != r.blocks) continue;
+    const double f = static_cast<double>(kFirstLookBlocks) / r.blocks;
+    if (r.decide_run == run->dir || leaves.empty()) {
+      r.decide_factor = std::isnan(r.decide_factor) ? f : std::max(r.decide_factor, f);
+      r.decide_run = run->dir;
+      r.decide_seconds = run->seconds() * r.decide_factor;
+      r.decide_runs = {{run->dir, kNaN, r.decide_seconds}};
+    } else {
+      char b[160];
+      std::snprintf(b, sizeof b, "%s%s needs %d blocks (%.0f s)", r.decide_note.empty() ? "" : "; ",
+                    run->dir.c_str(), kFirstLookBlocks, run->seconds() * f);
+      r.decide_note += b;
+    }
+    break;
+  }
+}
+
+}  // namespace vb::stats
