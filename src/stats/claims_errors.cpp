@@ -329,6 +329,77 @@ Spread spread(const Claim& claim, const std::vector<const ClaimRun*>& runs, cons
   return s;
 }
 
+std::vector<double> errors_of(ClaimResult& r) {
+  std::vector<double> e;
+  visit(r, [&](double, double& err, ErrorOrigin&, bool) { e.push_back(err); });
+  return e;
+}
+
+// The propagated variance each run contributes to every value, [value][run]: σ² less σ² with that run's
+// errors set to 0 (exact where the rule adds errors in quadrature), NaN where the rule gives no error then.
+std::vector<std::vector<double>> propagated_split(const Claim& claim,
+                                                  const std::vector<const ClaimRun*>& runs,
+                                                  const ClaimOptions& o, const std::string& want,
+                                                  const std::vector<double>& errors) {
+  std::vector<std::vector<double>> out(errors.size(), std::vector<double>(runs.size(), kNaN));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (std::find(runs.begin(), runs.begin() + static_cast<long>(i), runs[i]) !=
+        runs.begin() + static_cast<long>(i))
+      continue;  // the same run twice: split once
+    ClaimRun exact = *runs[i];
+    for (auto& f : exact.fields) {
+      f.jack = {};
+      std::fill(f.error.begin(), f.error.end(), 0.0);
+    }
+    for (auto& [name, sc] : exact.scalars) sc.error = 0;
+    std::vector<const ClaimRun*> rs = runs;
+    for (auto& p : rs)
+      if (p == runs[i]) p = &exact;
+    ClaimResult res;
+    try {
+      claim.evaluate(ClaimInput{rs, &o}, res);
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (shape(res) != want) continue;
+    const std::vector<double> e = errors_of(res);
+    for (std::size_t k = 0; k < e.size(); ++k)
+      if (std::isfinite(e[k]) && std::isfinite(errors[k]))
+        out[k][i] = std::max(0.0, errors[k] * errors[k] - e[k] * e[k]);
+  }
+  return out;
+}
+
+// The propagated error's shares and ν: one run's σ² is its own; several runs' split by propagated_split,
+// with ν by Welch–Satterthwaite over their blocks (without a split: no shares, ν from the fewest blocks).
+void propagated_origin(double err, std::size_t k, const std::vector<const ClaimRun*>& runs,
+                       const std::vector<std::vector<double>>& split, double fallback_dof,
+                       ErrorOrigin& origin) {
+  origin.dof = fallback_dof;
+  if (!std::isfinite(err)) return;
+  if (runs.size() == 1) {
+    origin.shares.push_back({runs[0]->dir, err * err, runs[0]->seconds()});
+    return;
+  }
+  if (split.empty()) return;
+  std::vector<ErrorOrigin::Share> shares;
+  double var = 0, var2 = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (std::find(runs.begin(), runs.begin() + static_cast<long>(i), runs[i]) !=
+        runs.begin() + static_cast<long>(i))
+      continue;
+    const double v = split[k][i];
+    const int blocks = runs[i]->fewest_blocks();
+    if (std::isnan(v)) return;
+    if (v > 0 && blocks <= 1) var2 = kNaN;  // a run of unknown (or one) block: ν from the fewest
+    shares.push_back({runs[i]->dir, v, runs[i]->seconds()});
+    var += v;
+    if (v > 0 && blocks > 1) var2 += v * v / (blocks - 1);
+  }
+  origin.shares = shares;
+  if (var2 > 0) origin.dof = var * var / var2;
+}
+
 }  // namespace
 
 double sigma_required(const Condition& c, double e) {
@@ -366,7 +437,12 @@ void jackknife_errors(const Claim& claim, const std::vector<const ClaimRun*>& ru
   const double fallback_dof = fewest < 0 ? kInf : fewest - 1.0;
   std::size_t replicas = 0;
   for (const auto& s : sources) replicas += static_cast<std::size_t>(s.blocks);
+  // Several runs with a propagated value: split its variance between them.
+  std::vector<std::vector<double>> split;
+  if (runs.size() > 1 && std::any_of(sp.why.begin(), sp.why.end(), [](const auto& w) { return !w.empty(); }))
+    split = propagated_split(claim, runs, o, want, errors_of(r));
   std::map<std::string, int> counts;
+  double dof_lo = kInf, dof_hi = 0;
   std::size_t k = 0;
   visit(r, [&](double q, double& err, ErrorOrigin& origin, bool replaced) {
     const std::size_t i = k++;
@@ -387,18 +463,24 @@ void jackknife_errors(const Claim& claim, const std::vector<const ClaimRun*>& ru
         origin.shares.push_back({sources[si].name, sp.variance[i][si], sources[si].seconds});
       origin.source = "blocks (jackknife, " + std::to_string(replicas) + ")";
     } else {
-      origin.dof = fallback_dof;
-      if (runs.size() == 1 && std::isfinite(err))
-        origin.shares.push_back({runs[0]->dir, err * err, runs[0]->seconds()});
+      propagated_origin(err, i, runs, split, fallback_dof, origin);
       origin.source = "propagated (" + why + ")";
     }
     ++counts[origin.source];
+    if (std::isfinite(origin.dof)) {
+      dof_lo = std::min(dof_lo, origin.dof);
+      dof_hi = std::max(dof_hi, origin.dof);
+    }
   });
   for (auto& c : r.conditions) judge(c);
   for (const auto& [source, count] : counts)
     r.error_note += (r.error_note.empty() ? "errors: " : "; ") + std::to_string(count) + " " + source;
-  if (fewest >= 0 && sources.empty())
-    r.error_note += ", t with " + std::to_string(std::max(fewest - 1, 0)) + " dof";
+  if (dof_hi > 0) {
+    char b[64];
+    std::snprintf(b, sizeof b, dof_lo < dof_hi ? "; t with ν = %.3g … %.3g" : "; t with ν = %.3g", dof_lo,
+                  dof_hi);
+    r.error_note += b;
+  }
 }
 
 namespace {

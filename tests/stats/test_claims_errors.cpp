@@ -226,6 +226,40 @@ TEST(ClaimErrors, WithoutReplicasThePropagatedErrorStaysWithBlocksDof) {
   const auto mixed = stats::evaluate_claim(claim_of(2), {&a.run, &b.run});
   EXPECT_EQ(mixed.numbers[0].origin.source, "propagated (no blocks exported for b)");
   EXPECT_NEAR(mixed.numbers[0].error, std::hypot(a.run.fields.back().error[0], 0.01), 1e-12);
+  // Two runs without replicas: the propagated variance is split by leaving each run's errors out (0.01² and
+  // 0.02² here), ν by Welch–Satterthwaite over their blocks (40 and 3), and the time names the bottleneck.
+  Blocked c("c", 400), d("d", 30);
+  c.blocks(40);
+  d.blocks(3);
+  c.run.fields.push_back(f);
+  Field fd = f;
+  fd.value = {0.03, 0};
+  fd.error = {0.02, 0.02};
+  d.run.fields.push_back(fd);
+  const auto split = stats::evaluate_claim(claim_of(2), {&c.run, &d.run});
+  const auto& sh = split.numbers[0].origin.shares;
+  ASSERT_EQ(sh.size(), 2u);
+  EXPECT_NEAR(sh[0].variance, 1e-4, 1e-12);
+  EXPECT_NEAR(sh[1].variance, 4e-4, 1e-12);
+  EXPECT_NEAR(split.numbers[0].origin.dof, 25e-8 / (1e-8 / 39 + 16e-8 / 2), 1e-9);
+  // q = 0.055 ± 0.0224 heads for holding (z ≥ 1): σ_req = 0.055/3, d alone must bring 4e-4 to σ_req² − 1e-4
+  // (1.7×); being a first look, d also needs ten blocks, 10/3×, which is more.
+  ASSERT_EQ(split.verdict, Verdict::first_look);
+  EXPECT_EQ(split.decide_run, "d");
+  const double req = 0.055 / 3, fac = 4e-4 / (req * req - 1e-4);
+  EXPECT_NEAR(fac, 1.694, 1e-3);
+  EXPECT_NEAR(split.decide_factor, 10.0 / 3, 1e-12);
+  EXPECT_NEAR(split.decide_seconds, 100, 1e-9);
+  // At 12 blocks and q = 0.04 (t = 1.79, ν = 16.9: undecided) it is no first look: the power calculation
+  // alone, σ_req = 0.04/3.
+  d.blocks(12);
+  d.run.fields.back().value[0] = 0.015;
+  const auto powered = stats::evaluate_claim(claim_of(2), {&c.run, &d.run});
+  ASSERT_EQ(powered.verdict, Verdict::undecided);
+  EXPECT_EQ(powered.decide_run, "d");
+  const double req2 = std::pow(0.04 / 3, 2), fac2 = 4e-4 / (req2 - 1e-4);
+  EXPECT_NEAR(powered.decide_factor, fac2, 1e-9 * fac2);
+  EXPECT_NEAR(powered.decide_seconds, 30 * fac2, 1e-6 * fac2);
 }
 
 TEST(ClaimErrors, ANaNReplicaKeepsThePropagatedError) {
