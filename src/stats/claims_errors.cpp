@@ -322,8 +322,16 @@ Spread spread(const Claim& claim, const std::vector<const ClaimRun*>& runs, cons
       double mean = 0, ss = 0;
       for (double x : q[k]) mean += x / B;
       for (double x : q[k]) ss += (x - mean) * (x - mean);
-      if (std::isnan(ss) && s.why[k].empty()) s.why[k] = "a replica of " + src.name + " gives no value";
       s.variance[k][si] = (B - 1) / B * ss;
+      if (!s.why[k].empty() || !std::isfinite(full[k])) continue;
+      const bool none = std::all_of(q[k].begin(), q[k].end(), [](double x) { return std::isnan(x); });
+      if (std::isnan(ss))
+        s.why[k] = none ? "no blocks exported for what it reads of " + src.name
+                        : "a replica of " + src.name + " gives no value";
+      // The replicas scatter about the full value by ≈ σ/√B (their mean is it, up to an O(σ²) bias): a mean
+      // far from it is a value the replicas cannot form (a rule falling back on a missing input).
+      else if (std::fabs(mean - full[k]) > 3 * std::sqrt(s.variance[k][si]) + 1e-12 * std::fabs(full[k]))
+        s.why[k] = "the replicas of " + src.name + " do not scatter about the value";
     }
   }
   return s;

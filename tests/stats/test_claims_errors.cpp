@@ -271,6 +271,24 @@ TEST(ClaimErrors, ANaNReplicaKeepsThePropagatedError) {
   EXPECT_EQ(res.numbers[0].origin.source, "propagated (a replica of run gives no value)");
   EXPECT_NEAR(res.numbers[0].error, f.error[0], 0);
   EXPECT_NEAR(res.numbers[0].origin.dof, 19, 0);  // ν from the run's blocks (its replicas' groups)
+  // A rule that turns a missing input into a number (a count of finite entries of a field without replicas:
+  // 0 in every replica, 2 in full) is caught by the replicas' mean, not given a zero error.
+  Field plain{"g", "g", "", {Axis{"i", "", {0, 1}, ""}}, {1, 2}, {0.1, 0.1}, 0, 0, {}};
+  r.run.fields.push_back(plain);
+  stats::Claim count;
+  count.id = "count";
+  count.systems.resize(1);
+  count.presets.resize(1);
+  count.needs.resize(1);
+  count.evaluate = [](const stats::ClaimInput& in, stats::ClaimResult& out) {
+    double n = 0;
+    for (double v : in.runs[0]->find("g")->value) n += std::isfinite(v);
+    out.numbers.push_back({"finite entries", n, NAN, ""});
+  };
+  const auto counted = stats::evaluate_claim(count, {&r.run});
+  EXPECT_EQ(counted.numbers[0].origin.source,
+            "propagated (the replicas of run do not scatter about the value)");
+  EXPECT_TRUE(std::isnan(counted.numbers[0].error));
 }
 
 TEST(ClaimErrors, TheBottleneckRunAndTheSecondsItNeeds) {
