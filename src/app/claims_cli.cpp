@@ -270,6 +270,13 @@ nlohmann::json to_json(const stats::ClaimResult& r) {
   return j;
 }
 
+// A markdown table cell: a '|' in the text would end it.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char ch : text) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  return out;
+}
+
 std::string markdown(const std::vector<stats::ClaimResult>& results,
                      const std::vector<stats::ClaimRun>& runs) {
   std::ostringstream o;
@@ -288,8 +295,9 @@ std::string markdown(const std::vector<stats::ClaimResult>& results,
     std::string used;
     for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + ("`" + d + "`");
     if (r.verdict == stats::Verdict::not_run) used = r.note;
-    o << "| `" << r.id << "` | " << r.figure << " | " << verdict_line(r) << " | " << headline(r) << " | "
-      << significance_text(r) << " | " << decide_text(r) << " | " << used << " |\n";
+    o << "| `" << r.id << "` | " << cell(r.figure) << " | " << cell(verdict_line(r)) << " | "
+      << cell(headline(r)) << " | " << significance_text(r) << " | " << cell(decide_text(r)) << " | "
+      << cell(used) << " |\n";
   }
   o << "\n" << stats::claims_method_markdown() << "\n### The claims and their rules\n\n";
   for (const auto& r : results) {

@@ -510,7 +510,7 @@ Plan plan_condition(const Condition& c, const std::vector<const ClaimRun*>& used
   Plan p;
   const double e = assumed_effect(c);
   if (std::isnan(e)) {
-    p.why = "effect unknown (the paper states none and |z| < 1)";
+    p.why = "effect unknown (the paper states none, and the value is within 1σ of the threshold)";
     return p;
   }
   if (!(c.error > 0)) {
