@@ -33,6 +33,7 @@
 namespace vb::stats {
 
 // One analysed run: its fields (with their attributes) and scalars, from DIR/fields and DIR/summary.json.
+// (A member added here is also copied by without_replicas in claims_errors.cpp.)
 struct ClaimRun {
   std::string dir;
   std::vector<Field> fields;

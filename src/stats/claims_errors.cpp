@@ -164,6 +164,25 @@ std::size_t replicas_of(const std::vector<int>& groups) {
   return n;
 }
 
+// A copy of a run without its replicas (one field's replicas copied at a time, not the whole run's).
+ClaimRun without_replicas(const ClaimRun& full) {
+  ClaimRun c;
+  c.dir = full.dir;
+  c.physics = full.physics;
+  c.jack_sources = full.jack_sources;
+  c.jack_source_seconds = full.jack_source_seconds;
+  c.fields.reserve(full.fields.size());
+  for (const auto& f : full.fields) {
+    c.fields.push_back(f);
+    c.fields.back().jack = {};
+  }
+  for (const auto& [name, s] : full.scalars) {
+    Scalar& copy = c.scalars[name] = s;
+    copy.jack = {};
+  }
+  return c;
+}
+
 // A run whose fields and scalars hold the values of one jackknife replica (set), or none (blank). A value
 // with no replica for the block left out is NaN: a field without replicas, or whose groups do not match the
 // run's; a field with fewer groups than the run (a prefix of them) does not depend on the later independent
@@ -171,10 +190,8 @@ std::size_t replicas_of(const std::vector<int>& groups) {
 // blocks, are blanked once).
 class ReplicaView {
  public:
-  explicit ReplicaView(const ClaimRun& full) : full_(&full), groups_(full.jack_groups()) {
-    view_ = full;
-    for (auto& f : view_.fields) f.jack = {};
-    for (auto& [name, s] : view_.scalars) s.jack = {};
+  explicit ReplicaView(const ClaimRun& full)
+      : full_(&full), groups_(full.jack_groups()), view_(without_replicas(full)) {
     field_state_.assign(view_.fields.size(), kFull);
     scalar_state_.assign(view_.scalars.size(), kFull);
   }
@@ -354,11 +371,8 @@ std::vector<std::vector<double>> propagated_split(const Claim& claim,
     if (std::find(runs.begin(), runs.begin() + static_cast<long>(i), runs[i]) !=
         runs.begin() + static_cast<long>(i))
       continue;  // the same run twice: split once
-    ClaimRun exact = *runs[i];
-    for (auto& f : exact.fields) {
-      f.jack = {};
-      std::fill(f.error.begin(), f.error.end(), 0.0);
-    }
+    ClaimRun exact = without_replicas(*runs[i]);
+    for (auto& f : exact.fields) std::fill(f.error.begin(), f.error.end(), 0.0);
     for (auto& [name, sc] : exact.scalars) sc.error = 0;
     std::vector<const ClaimRun*> rs = runs;
     for (auto& p : rs)
