@@ -520,21 +520,20 @@ double length_factor(double v, double v_target, double p) {
   return std::max(1.0, std::pow(v_target / v, 1.0 / (2 * p)));
 }
 
-Plan plan_condition(const Condition& c, const std::vector<const ClaimRun*>& used) {
+// The plan if the true value were `e`.
+Plan plan_at(const Condition& c, double e, const std::vector<const ClaimRun*>& used) {
   Plan p;
-  const double e = assumed_effect(c);
-  if (std::isnan(e)) {
-    p.why = "effect unknown (the paper states none, and the value is within 1σ of the threshold)";
-    return p;
-  }
-  if (!(c.error > 0)) {
-    p.why = "no error to project";
-    return p;
-  }
   p.fails = c.comparison == Comparison::greater ? e < c.lo
             : c.comparison == Comparison::less  ? e > c.hi
                                                 : !(e > c.lo && e < c.hi);
   const double req = sigma_required(c, e);
+  std::vector<ErrorOrigin::Share> shares = c.origin.shares;
+  if (shares.empty())
+    for (const ClaimRun* r : used) shares.push_back({r->dir, kNaN, r->seconds()});
+  if (shares.empty() || std::isnan(req)) {
+    p.why = "no run to project";
+    return p;
+  }
   p.known = true;
   if (!(req > 0)) {
     p.factor = p.cost = kInf;
@@ -542,9 +541,6 @@ Plan plan_condition(const Condition& c, const std::vector<const ClaimRun*>& used
     return p;
   }
   const double expo = c.error_exponent, target = req * req, total = c.error * c.error;
-  std::vector<ErrorOrigin::Share> shares = c.origin.shares;
-  if (shares.empty())
-    for (const ClaimRun* r : used) shares.push_back({r->dir, kNaN, r->seconds()});
   auto cost_of = [](double seconds, double f) { return (std::isfinite(seconds) ? seconds : 1.0) * (f - 1); };
   auto bottleneck = std::max_element(shares.begin(), shares.end(),
                                      [](const auto& a, const auto& b) { return a.variance < b.variance; });
@@ -564,6 +560,30 @@ Plan plan_condition(const Condition& c, const std::vector<const ClaimRun*>& used
     p.runs.push_back({s.run, s.variance, s.seconds * p.factor});
     p.cost += cost_of(s.seconds, p.factor);
   }
+  return p;
+}
+
+Plan plan_condition(const Condition& c, const std::vector<const ClaimRun*>& used) {
+  Plan p;
+  const double e = assumed_effect(c);
+  if (std::isnan(e)) {
+    p.why = "effect unknown (the paper states none, and the value is within 1σ of the threshold)";
+    return p;
+  }
+  if (!(c.error > 0)) {
+    p.why = "no error to project";
+    return p;
+  }
+  p = plan_at(c, e, used);
+  if (!p.known || p.factor > 1 || !std::isfinite(c.effect)) return p;
+  // The runs would already show the paper's effect with 84 % power, and do not decide it: the value falls
+  // short of the effect. The measured value, once 1σ from the threshold, prices it instead.
+  if (std::fabs(c.z) >= 1 && c.value != c.effect) {
+    Plan m = plan_at(c, c.value, used);
+    m.why = "the paper's effect would already show; priced from the measured value";
+    return m;
+  }
+  p.why = "the runs would already show the paper's effect with 84 % power: the value falls short of it";
   return p;
 }
 

@@ -321,6 +321,11 @@ TEST(ClaimErrors, TheBottleneckRunAndTheSecondsItNeeds) {
   EXPECT_NEAR(small.decide_factor, std::pow(sigma / (0.1 * sigma / 3), 2), 1e-6 * small.decide_factor);
   ASSERT_EQ(small.decide_runs.size(), 2u);
   EXPECT_NEAR(small.decide_runs[0].seconds, 400 * small.decide_factor, 1e-6 * small.decide_runs[0].seconds);
+  // An effect far beyond the measured value would already show: the measured value prices it instead.
+  const auto large = stats::evaluate_claim(claim_of(2, 1, 0, 10 * sigma), {&a.run, &b.run});
+  EXPECT_EQ(large.decide_run, "b");
+  EXPECT_NEAR(large.decide_factor, f, 1e-9 * f);
+  EXPECT_NE(large.decide_note.find("priced from the measured value"), std::string::npos) << large.decide_note;
   // Within 1σ and no effect stated: the effect is unknown, no time, but the heading is there.
   const auto vague = stats::evaluate_claim(claim_of(2, 1, 0), {&a.run, &a.run});
   if (std::fabs(vague.lean_z) < 1) {
