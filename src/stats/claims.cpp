@@ -339,7 +339,7 @@ ClaimResult evaluate_claim(const Claim& claim, const std::vector<const ClaimRun*
                 {},       Verdict::not_run, 0,           kNaN,       kNaN,          ""};
   for (const ClaimRun* run : runs) {
     r.runs.push_back(run->dir);
-    if (const int b = run->fewest_blocks(); b >= 0) r.blocks = r.blocks < 0 ? b : std::min(r.blocks, b);
+    if (const int b = run->own_blocks(); b >= 0) r.blocks = r.blocks < 0 ? b : std::min(r.blocks, b);
   }
   claim.evaluate(ClaimInput{runs, &o}, r);
   jackknife_errors(claim, runs, o, r);
@@ -440,8 +440,9 @@ std::string claims_method_markdown(const ClaimOptions& o) {
       "Student's t: z is the normal deviate with the same one-sided tail probability, z = Φ⁻¹(F_t(t; ν)), "
       "so the bars above keep their meaning (with 2 degrees of freedom t = 4.5 is needed for z = "
       "2).\n\n**First look.** When the fewest independent blocks (or replicas) among the runs a claim uses "
-      "is below %d, its error is itself too uncertain for a verdict: the claim is a *first look (N "
-      "blocks)*, never reproduced or contradicted, and says which way it leans. Every undecided claim and "
+      "is below %d (a run's own blocks; its reference's enter through ν), its error is itself too "
+      "uncertain for a verdict: the claim is a *first look (N blocks)*, never reproduced or contradicted, "
+      "and says which way it leans. Every undecided claim and "
       "first look says which way it is heading: towards reproduced or contradicted, with the z of its "
       "weakest condition.\n\n**Time to decide.** A power calculation: for each undecided condition the σ "
       "at which the effect the paper states (or, where it states none, the measured value once |z| ≥ 1; "

@@ -53,10 +53,11 @@ struct ClaimRun {
   // its blocks out together. Empty: the run's folder, then "DIR's reference".
   std::vector<std::string> jack_sources{};
   std::vector<double> jack_source_seconds{};
-  // The longest jack_groups of its fields and scalars (empty: no replicas), and the fewest independent
-  // blocks behind it (the smallest group; without replicas the scalar `blocks`; −1 unknown).
+  // The longest jack_groups of its fields and scalars (empty: no replicas), and the run's own independent
+  // blocks (its first group; without replicas the scalar `blocks`; −1 unknown): a first look counts these,
+  // a reference's blocks enter through ν.
   std::vector<int> jack_groups() const;
-  int fewest_blocks() const;
+  int own_blocks() const;
 };
 
 // The physics a claim's system is defined by, from the attributes (known = false when they are missing).

@@ -115,9 +115,10 @@ std::vector<int> ClaimRun::jack_groups() const {
   return best;
 }
 
-int ClaimRun::fewest_blocks() const {
+int ClaimRun::own_blocks() const {
+  // The run's own blocks (its first group): a reference's blocks enter through ν, weighted by its share.
   const std::vector<int> g = jack_groups();
-  if (!g.empty()) return *std::min_element(g.begin(), g.end());
+  if (!g.empty() && g[0] > 0) return g[0];
   const Scalar* b = scalar("blocks");
   return b && std::isfinite(b->value) && b->value >= 0 ? static_cast<int>(b->value) : -1;
 }
@@ -411,7 +412,7 @@ void propagated_origin(double err, std::size_t k, const std::vector<const ClaimR
         runs.begin() + static_cast<long>(i))
       continue;
     const double v = split[k][i];
-    const int blocks = runs[i]->fewest_blocks();
+    const int blocks = runs[i]->own_blocks();
     if (std::isnan(v)) return;
     if (v > 0 && blocks <= 1) var2 = kNaN;  // a run of unknown (or one) block: ν from the fewest
     shares.push_back({runs[i]->dir, v, runs[i]->seconds()});
@@ -455,7 +456,7 @@ void jackknife_errors(const Claim& claim, const std::vector<const ClaimRun*>& ru
   // Without replicas: ν from the fewest blocks of the runs (NaN-safe: unknown blocks keep the normal).
   int fewest = -1;
   for (const ClaimRun* run : runs)
-    if (const int b = run->fewest_blocks(); b >= 0) fewest = fewest < 0 ? b : std::min(fewest, b);
+    if (const int b = run->own_blocks(); b >= 0) fewest = fewest < 0 ? b : std::min(fewest, b);
   const double fallback_dof = fewest < 0 ? kInf : fewest - 1.0;
   std::size_t replicas = 0;
   for (const auto& s : sources) replicas += static_cast<std::size_t>(s.blocks);
@@ -638,7 +639,7 @@ void plan_decision(const std::vector<const ClaimRun*>& runs, ClaimResult& r) {
   if (r.verdict != Verdict::first_look || r.blocks <= 0) return;
   // A first look also needs kFirstLookBlocks blocks of its fewest-block run.
   for (const ClaimRun* run : runs) {
-    if (run->fewest_blocks() != r.blocks) continue;
+    if (run->own_blocks() != r.blocks) continue;
     const double f = static_cast<double>(kFirstLookBlocks) / r.blocks;
     if (r.decide_run == run->dir || leaves.empty()) {
       r.decide_factor = std::isnan(r.decide_factor) ? f : std::max(r.decide_factor, f);

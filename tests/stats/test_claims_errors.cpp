@@ -43,6 +43,23 @@ struct Blocked {
     run.fields.push_back(f);
     return *this;
   }
+  // The same with a reference's blocks added (a Δ field): the run's blocks, then the reference's, named.
+  Blocked& field_with_reference(const std::vector<double>& own, const std::vector<double>& ref,
+                                const std::string& ref_name) {
+    const double B = own.size(), R = ref.size();
+    double mo = 0, mr = 0, vo = 0, vr = 0;
+    for (double x : own) mo += x / B;
+    for (double x : ref) mr += x / R;
+    for (double x : own) vo += (x - mo) * (x - mo) / (B * (B - 1));
+    for (double x : ref) vr += (x - mr) * (x - mr) / (R * (R - 1));
+    Field f{"f", "f", "", {Axis{"i", "", {0}, ""}}, {mo + mr}, {std::sqrt(vo + vr)}, 0, 0, {}};
+    for (double x : own) f.jack.push_back((mo * B - x) / (B - 1) + mr);
+    for (double x : ref) f.jack.push_back(mo + (mr * R - x) / (R - 1));
+    f.jack_groups = {static_cast<int>(B), static_cast<int>(R)};
+    run.fields.push_back(f);
+    run.jack_sources = {run.dir, ref_name};
+    return *this;
+  }
   // A scalar without replicas (the published runs' case) and the run's block count.
   Blocked& plain(const std::string& name, double v, double e) {
     run.scalars[name] = {name, "", v, e, 0, 0};
@@ -170,6 +187,38 @@ TEST(ClaimErrors, CorrelatedEntriesAndIndependentRuns) {
   // The same run used twice (a shared reference) leaves its blocks out together: the error doubles.
   const auto same = stats::evaluate_claim(claim_of(2), {&a.run, &a.run});
   EXPECT_NEAR(same.numbers[0].error, 2 * ea, 1e-12);
+}
+
+TEST(ClaimErrors, RunsSharingAReferenceLeaveItsBlocksOutTogether) {
+  // q = f_a + f_b, each with the same reference's mean added: its variance counts (2σ_r)² when shared, not
+  // 2σ_r² as for two references; a reference of 5 blocks does not make a run of 20 a first look.
+  auto column = [](std::size_t n, double sd, unsigned seed) {
+    std::vector<double> v;
+    for (const auto& b : draws(n, 1, 0, sd, seed)) v.push_back(b[0]);
+    return v;
+  };
+  const auto xa = column(20, 0.05, 12), xb = column(20, 0.05, 13), ref = column(5, 0.05, 14);
+  auto var_of = [](const std::vector<double>& x) {
+    double m = 0, v = 0;
+    for (double y : x) m += y / x.size();
+    for (double y : x) v += (y - m) * (y - m) / (x.size() * (x.size() - 1.0));
+    return v;
+  };
+  const double va = var_of(xa), vb = var_of(xb), vr = var_of(ref);
+  Blocked a("a", 200), b("b", 200), b2("b2", 200);
+  a.field_with_reference(xa, ref, "ref");
+  b.field_with_reference(xb, ref, "ref");
+  b2.field_with_reference(xb, ref, "another ref");
+  const auto shared = stats::evaluate_claim(claim_of(2), {&a.run, &b.run});
+  EXPECT_NEAR(shared.numbers[0].error, std::sqrt(va + vb + 4 * vr), 1e-12);
+  EXPECT_EQ(shared.numbers[0].origin.shares.size(), 3u);
+  const auto apart = stats::evaluate_claim(claim_of(2), {&a.run, &b2.run});
+  EXPECT_NEAR(apart.numbers[0].error, std::sqrt(va + vb + 2 * vr), 1e-12);
+  EXPECT_EQ(shared.blocks, 20);
+  EXPECT_NE(shared.verdict, Verdict::first_look);
+  // ν: the reference's 4 degrees of freedom weigh by its share.
+  const double v = va + vb + 4 * vr, nu = v * v / (va * va / 19 + vb * vb / 19 + 16 * vr * vr / 4);
+  EXPECT_NEAR(shared.numbers[0].origin.dof, nu, 1e-9 * nu);
 }
 
 TEST(ClaimErrors, FewerThanTenBlocksIsAFirstLookThatLeans) {
