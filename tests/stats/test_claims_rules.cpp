@@ -405,6 +405,16 @@ TEST(ClaimRules, EveryClaimGivesEachVerdictOnFieldsBuiltForIt) {
       EXPECT_EQ(r.verdict, v) << c.id << ": expected " << stats::verdict_name(v) << ", got "
                               << stats::verdict_name(r.verdict) << " (" << r.note << ")";
       EXPECT_EQ(r.runs.size(), c.systems.size()) << c.id;
+      if (v == Verdict::undecided) {
+        // A power calculation: the effect the rule states, or the measured value beyond 1σ; else unknown.
+        // (A value that falls short of an effect the runs would already show is not priced by more time.)
+        const bool short_of_effect = r.decide_note.find("falls short") != std::string::npos;
+        if (!short_of_effect &&
+            (std::fabs(r.lean_z) >= 1 || r.decide_note.find("effect unknown") == std::string::npos)) {
+          EXPECT_GT(r.decide_seconds, 100) << c.id << ": the runs are 100 s long; " << r.decide_note;
+        }
+        EXPECT_NE(stats::heading_text(r).find("towards"), std::string::npos) << c.id;
+      }
     }
   }
 }
