@@ -140,3 +140,7 @@ endforeach()
 # optional: its test is skipped without it). Skipped (77) when numpy is missing.
 add_test(NAME python.loader COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\" \"$2\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_loader.py $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/python_loader)
 set_tests_properties(python.loader PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The loader's jackknife replicas and vibrobed.jackknife on a synthetic run folder the test writes (closed-form
+# errors; no simulation). Skipped (77) when numpy is missing.
+add_test(NAME python.jackknife COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_jackknife.py ${CMAKE_CURRENT_BINARY_DIR}/python_jackknife)
+set_tests_properties(python.jackknife PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 120)
