@@ -63,6 +63,26 @@ NETCDF = "netCDF4" if importlib.util.find_spec("netCDF4") else "scipy" if import
 COMMITTED = os.path.join(ROOT, "docs", "results")
 
 
+def readme_python_blocks():
+    """The Python blocks of the README's section on the loader, in order."""
+    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+        readme = f.read()
+    section = readme[readme.index("## Reading the results in Python"):]
+    section = section[:section.index("\n## ", 1)]
+    return re.findall(r"```python\n(.*?)```", section, re.S)
+
+
+def run_in_root(code):
+    """Runs README code as written, from the repository root; its namespace."""
+    here, ns = os.getcwd(), {"__name__": "readme"}
+    os.chdir(ROOT)
+    try:
+        exec(compile(code, "README.md", "exec"), ns)
+    finally:
+        os.chdir(here)
+    return ns
+
+
 class Loader(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -232,10 +252,13 @@ class Loader(unittest.TestCase):
                     self.assertEqual(ds[name].attrs["standard_error_of"], name[:-len("_error")])
                     self.assertIn("standard error", ds[name].attrs["long_name"])
                     self.assertEqual(ds[name].attrs["units"], ds[name[:-len("_error")]].attrs["units"])
-                elif name + "_error" in ds:
-                    self.assertEqual(ds[name].attrs["ancillary_variables"], name + "_error")
+                elif name.endswith("_jack"):
+                    self.assertEqual(ds[name].attrs["jackknife_of"], name[:-len("_jack")])
+                    self.assertEqual(ds[name].attrs["units"], ds[name[:-len("_jack")]].attrs["units"])
+                    self.assertEqual(ds[name].dims, ("block",) + ds[name[:-len("_jack")]].dims)
                 else:
-                    self.assertNotIn("ancillary_variables", ds[name].attrs)
+                    linked = " ".join(n for n in (name + "_error", name + "_jack") if n in ds)
+                    self.assertEqual(ds[name].attrs.get("ancillary_variables", ""), linked, f"{folder}: {name}")
         ds = vibrobed.load_dataset(self.dir)
         self.assertEqual(ds["k0"].attrs["units"], "J m-2")
         self.assertEqual(ds["p0"].attrs["units"], "N m-1")  # K per area and the EOS pressure: one dimension
@@ -301,20 +324,14 @@ class Loader(unittest.TestCase):
     @unittest.skipUnless(importlib.util.find_spec("matplotlib"), "matplotlib is not installed "
                          "(apt-get install python3-matplotlib)")
     def test_readme_example_runs(self):
-        # The README's Python block, run as written from the repository root (Agg: no window).
-        with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
-            readme = f.read()
-        section = readme[readme.index("## Reading the results in Python"):]
-        code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+        # The README's first Python block, run as written from the repository root (Agg: no window).
+        code = readme_python_blocks()[0]
         self.assertIn('"docs/results/two09"', code)
         import matplotlib
         matplotlib.use("Agg")
-        here, ns = os.getcwd(), {"__name__": "readme"}
-        os.chdir(ROOT)
         try:
-            exec(compile(code, "README.md", "exec"), ns)
+            ns = run_in_root(code)
         finally:
-            os.chdir(here)
             import matplotlib.pyplot as plt
             plt.close("all")
         # The colour scale is the bed's, not the covered pixels' (which are several times larger).
@@ -322,6 +339,23 @@ class Loader(unittest.TestCase):
         self.assertGreater(ns["covered"].sum(), 0)
         self.assertLess(ns["lim"], 0.5 * np.nanmax(abs(dn.value[k])))
         self.assertGreaterEqual(ns["lim"], np.nanpercentile(abs(dn.value[k]), 50))
+
+    def test_readme_jackknife_example_runs(self):
+        # The README's second block: the far field of one09 against n̄₀ with its jackknife error. Where the
+        # committed run predates the replicas, the same code runs on this test's run (its bed is 7.5 D wide, so
+        # its far field starts at 2 D).
+        code = readme_python_blocks()[1]
+        self.assertIn('"docs/results/one09"', code)
+        if vibrobed.load_run(os.path.join(COMMITTED, "one09"))["dband1_rel"].jack is None:
+            if vibrobed.load_run(self.dir)["dband1_rel"].jack is None:
+                self.skipTest("neither docs/results/one09 nor this test's run has jackknife replicas")
+            code = code.replace('"docs/results/one09"', repr(self.dir)).replace("6 * D", "2 * D")
+        ns = run_in_root(code)
+        res, rel, far = ns["res"], ns["rel"], ns["far"]
+        self.assertGreater(far.sum(), 0)
+        self.assertAlmostEqual(res.value, float(np.mean(rel.value[:, far])), places=12)
+        self.assertTrue(np.isfinite(res.error) and res.error > 0, res)
+        self.assertGreater(res.dof, 0)
 
     def test_vtk_and_lammps_snapshots_agree(self):
         vtk = vibrobed.read_pvd(os.path.join(self.dir, "export", "vtk", "particles.pvd"))
