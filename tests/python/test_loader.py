@@ -3,8 +3,9 @@ files and index.json; fields and a summary.json of different analyses are refuse
 holds exactly that subset with its errors; the xarray Dataset
 (when xarray is installed) has the same numbers, one dim per axis (lab x and intruder-relative x_rel apart),
 physical coordinates, CF units and linked errors, and round-trips through netCDF; the committed
-docs/results load; the package pip-installs into a fresh venv; the README's example runs; VTK and LAMMPS
-snapshots of the same instants agree.
+docs/results load; the package pip-installs into a fresh venv; the README's examples run; the run's jackknife
+replicas (one J for every field, exported with it) give the quoted error of a linear entry within 15 %; VTK and
+LAMMPS snapshots of the same instants agree.
 
     /usr/bin/python3 tests/python/test_loader.py VIBROBED WORKDIR
 """
@@ -131,12 +132,48 @@ class Loader(unittest.TestCase):
 
     def test_npy_export_holds_exactly_the_subset_with_errors(self):
         export = os.path.join(self.dir, "export", "npy")
-        self.assertEqual(sorted(os.listdir(export)), ["index.json", "k1.err.npy", "k1.npy", "n1.err.npy", "n1.npy"])
+        full = vibrobed.load_run(self.dir)
+        # Values, errors and, where the analysis kept them, the jackknife replicas.
+        want = ["index.json"] + [f"{n}{ext}" for n in ("k1", "n1") for ext in (".err.npy", ".npy")
+                                 + ((".jack.npy",) if full[n].jack is not None else ())]
+        self.assertEqual(sorted(os.listdir(export)), sorted(want))
         sub = vibrobed.load_run(export)
         self.assertEqual(sub.names(), ["k1", "n1"])
-        full = vibrobed.load_run(self.dir)
         np.testing.assert_array_equal(sub["n1"].error, full["n1"].error)
+        if full["n1"].jack is not None:
+            np.testing.assert_array_equal(sub["n1"].jack, full["n1"].jack)
+            self.assertEqual(sub["n1"].jack_groups, full["n1"].jack_groups)
         self.assertEqual(sub.producer["physics_hash"], full.producer["physics_hash"])
+
+    def test_replicas_of_a_real_run_give_the_quoted_error(self):
+        run = vibrobed.load_run(self.dir)
+        if all(f.jack is None for f in run):
+            self.skipTest("this build's analysis writes no jackknife replicas")
+        # Every field of at most 10 000 entries with an error has replicas, one J for all: the run's 4 blocks
+        # (12 cycles of 3) and its reference's 4.
+        for f in run:
+            if f.value.size <= 10000 and f.error is not None:
+                self.assertIsNotNone(f.jack, f.name)
+                self.assertEqual(f.jack_groups, (4, 4), f.name)
+                self.assertEqual(f.jack.shape, (8,) + f.value.shape, f.name)
+        self.assertEqual(run.scalars["halo_depth"].jack_groups, (4, 4))
+        # A linear entry: the intruder's height at slice 0, one sample per cycle in every block, so the
+        # jackknife is the batch-means error the analysis quotes (15 %: the ratio estimator's weights).
+        res = vibrobed.jackknife(lambda r: r["intruder_z"].value[0], run)
+        quoted = run["intruder_z"].error[0]
+        self.assertAlmostEqual(res.value, run["intruder_z"].value[0], places=15)
+        self.assertLess(abs(res.error / quoted - 1), 0.15, f"jackknife {res.error} against quoted {quoted}")
+        self.assertLess(res.variances[1], 1e-6 * res.variances[0])  # the reference does not enter it
+        # A Δ against the reference: both runs' blocks enter.
+        dn = vibrobed.jackknife(lambda r: r["dband1_rel_mean"].value[0], run)
+        self.assertTrue(dn.variances[0] > 0 and dn.variances[1] > 0, dn)
+        self.assertLess(abs(dn.error / run["dband1_rel_mean"].error[0] - 1), 0.5, dn)
+        if HAS_XARRAY:
+            ds = vibrobed.load_dataset(self.dir)
+            self.assertEqual(ds.sizes["block"], 8)
+            self.assertEqual(ds["intruder_z_jack"].dims, ("block", "slice"))
+            self.assertAlmostEqual(vibrobed.jackknife(lambda d: d.intruder_z.isel(slice=0), ds).error, res.error,
+                                   places=15)
 
     def test_fields_of_another_analysis_than_the_summary_are_refused(self):
         # A writer stopped between the fields' swap and summary.json leaves a pair naming different analyses.
@@ -274,6 +311,8 @@ class Loader(unittest.TestCase):
             ds.to_netcdf(path, engine="netcdf4" if NETCDF == "netCDF4" else "scipy")
             with xr.open_dataset(path) as back:
                 xr.testing.assert_identical(back.load(), ds)
+                self.assertEqual([v for v in back.data_vars if v.endswith("_jack")],
+                                 [v for v in ds.data_vars if v.endswith("_jack")])
                 for name in ds.variables:
                     self.assertEqual(back[name].attrs, ds[name].attrs, f"{folder}: {name}")
                     self.assertEqual(back[name].dims, ds[name].dims, f"{folder}: {name}")
