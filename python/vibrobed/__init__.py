@@ -2,7 +2,8 @@
 
     import vibrobed
     run = vibrobed.load_run("out/fig3")          # fields with errors, axes, attributes
-    dn = run["dn2_b3"]                           # a Field: .value, .error, .axes, .attrs, .units
+    dn = run["dn2_b3"]                           # a Field: .value, .error, .axes, .attrs, .units, .jack
+    run.scalars["halo_depth"]                    # summary.json's numbers: .value, .error, .jack
     ds = vibrobed.load_dataset("out/fig3")       # an xarray.Dataset (needs xarray): shared dims (x lab,
                                                  # x_rel from the intruder), phase and bin coords, CF units
     res = vibrobed.jackknife(lambda r: r["force_md_mean"].value[2:5].mean(), run)  # a derived number's

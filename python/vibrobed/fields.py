@@ -179,16 +179,16 @@ def _attr(key, v):
     return v
 
 
-def _jack_groups(groups, where):
+def _jack_groups(groups, where, repair):
     # The replicas of each independent run: whole positive numbers (index.json writes numbers as doubles).
     if (not isinstance(groups, list) or not groups
             or not all(isinstance(g, (int, float)) and g >= 1 and float(g).is_integer() for g in groups)):
         raise ValueError(f"{where}: jackknife groups {groups!r} are not a list of positive whole numbers (the "
-                         f"replicas of each independent run); `vibrobed analyze DIR` rewrites them")
+                         f"replicas of each independent run); {repair}")
     return tuple(int(g) for g in groups)
 
 
-def _read_jack(fdir, e, shape):
+def _read_jack(fdir, e, shape, repair):
     """A field's jackknife replicas [J, *shape] and groups from its index.json entry, or (None, ())."""
     jk = e.get("jackknife")
     if jk is None:
@@ -196,18 +196,18 @@ def _read_jack(fdir, e, shape):
     where = f"{os.path.join(fdir, 'index.json')}, field {e['name']}"
     if not isinstance(jk, dict) or "file" not in jk or "groups" not in jk:
         raise ValueError(f"{where}: \"jackknife\" is {jk!r}, not {{\"file\": NAME.jack.npy, \"groups\": [B_1, "
-                         f"...]}}; `vibrobed analyze DIR` rewrites the fields")
-    groups = _jack_groups(jk["groups"], where)
+                         f"...]}}; {repair}")
+    groups = _jack_groups(jk["groups"], where, repair)
     path = os.path.join(fdir, jk["file"])
     if not os.path.isfile(path):
         raise FileNotFoundError(f"{path}: the jackknife replicas of {e['name']} that index.json names are missing "
-                                f"(a partial copy?); `vibrobed analyze DIR` rewrites the fields")
+                                f"(a partial copy?); {repair}")
     jack = np.load(path)
     want = (sum(groups),) + shape
     if jack.shape != want:
         raise ValueError(f"{jk['file']}: shape {jack.shape} is not index.json's [J, *shape] = {want} for field "
                          f"{e['name']} (J = {sum(groups)}, the sum of groups {list(groups)}): the file and index.json "
-                         f"are not of one analysis; `vibrobed analyze DIR` rewrites both")
+                         f"are not of one analysis; {repair}")
     return jack, groups
 
 
@@ -215,7 +215,7 @@ def _number(v):
     return np.nan if v is None else v  # JSON has no NaN: the program writes null
 
 
-def _read_scalars(summary, path):
+def _read_scalars(summary, path, repair):
     """summary.json's stats.scalars as name → Scalar, with their jackknife replicas where it has them."""
     stats = summary.get("stats") if isinstance(summary, dict) else None
     raw = stats.get("scalars", {}) if isinstance(stats, dict) else {}
@@ -226,12 +226,12 @@ def _read_scalars(summary, path):
         jack, groups = None, ()
         if "jackknife" in s or "jackknife_groups" in s:
             where = f"{path}, stats.scalars.{name}"
-            groups = _jack_groups(s.get("jackknife_groups"), where)
+            groups = _jack_groups(s.get("jackknife_groups"), where, repair)
             values = s.get("jackknife")
             if not isinstance(values, list) or len(values) != sum(groups):
                 n = len(values) if isinstance(values, list) else values
                 raise ValueError(f"{where}: jackknife has {n} values, not J = {sum(groups)} (the sum of "
-                                 f"jackknife_groups {list(groups)}); `vibrobed analyze DIR` rewrites summary.json")
+                                 f"jackknife_groups {list(groups)}); {repair}")
             jack = np.array([_number(v) for v in values], dtype=float)
         n_eff = s.get("n_effective")
         out[name] = Scalar(name, s.get("unit", ""), _number(s.get("value")), _number(s.get("error")),
@@ -259,6 +259,8 @@ def load_run(folder):
         summary = _check_summary(folder, doc.get("about", {}) if isinstance(doc, dict) else {})
     # Version 1 was the bare list of fields; version 2 is {"about": ..., "fields": [...]}.
     entries, about = (doc, {}) if isinstance(doc, list) else (doc["fields"], doc.get("about", {}))
+    repair = (f"`vibrobed analyze {folder}` rewrites the fields and summary.json" if fdir != folder else
+              "export them again from the run (after `vibrobed analyze RUN` if its own fields are refused too)")
     fields = {}
     for e in entries:
         value = np.load(os.path.join(fdir, e["file"]))
@@ -270,14 +272,14 @@ def load_run(folder):
             error = np.load(os.path.join(fdir, e["error_file"]))
             if error.shape != shape:
                 raise ValueError(f"{e['error_file']}: shape {error.shape} differs from index.json's {shape}")
-        jack, groups = _read_jack(fdir, e, shape)
+        jack, groups = _read_jack(fdir, e, shape, repair)
         axes = [(a["name"], a.get("unit", ""), np.asarray(a["coords"], dtype=float), a.get("origin", ""))
                 for a in e["axes"]]
         attrs = {k: _attr(k, v) for k, v in e.get("attrs", {}).items()}
         n_eff = e.get("n_effective")
         fields[e["name"]] = Field(e["name"], e.get("label", e["name"]), e.get("units", ""), value, error, axes,
                                   e.get("samples", 0.0), n_eff if n_eff else None, attrs, jack, groups)
-    scalars = _read_scalars(summary, os.path.join(folder, "summary.json")) if summary else {}
+    scalars = _read_scalars(summary, os.path.join(folder, "summary.json"), repair) if summary else {}
     return Run(folder, fields, about, scalars)
 
 

@@ -124,7 +124,7 @@ def _like(q_full):
 
 
 def _common_groups(items, what):
-    """The groups most items with replicas have (one analysis gives all the same); None without any."""
+    """The groups most items with replicas have (one analysis gives all the same); ValueError without any."""
     count = {}
     for g in items:
         if g:
