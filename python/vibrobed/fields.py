@@ -180,11 +180,12 @@ def _attr(key, v):
 
 
 def _jack_groups(groups, where, repair):
-    # The replicas of each independent run: whole positive numbers (index.json writes numbers as doubles).
+    # The replicas of each independent run: whole numbers (index.json writes numbers as doubles), at least two
+    # (a run of one block has no spread: its variance would silently be left out), as io::read_fields asks.
     if (not isinstance(groups, list) or not groups
-            or not all(isinstance(g, (int, float)) and g >= 1 and float(g).is_integer() for g in groups)):
-        raise ValueError(f"{where}: jackknife groups {groups!r} are not a list of positive whole numbers (the "
-                         f"replicas of each independent run); {repair}")
+            or not all(isinstance(g, (int, float)) and g >= 2 and float(g).is_integer() for g in groups)):
+        raise ValueError(f"{where}: jackknife groups {groups!r} are not a list of whole numbers of at least 2 (the "
+                         f"replicas of each independent run, one per block); {repair}")
     return tuple(int(g) for g in groups)
 
 

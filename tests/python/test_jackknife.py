@@ -228,9 +228,9 @@ class Replicas(unittest.TestCase):
                 r"dn\.jack\.npy: shape \(16, 4, 6\) is not .* \(15, 4, 6\) .*J = 15, the sum of groups \[10, 5\]"
                 r".*vibrobed analyze")
         refused("half", lambda d: entry(d, "dn").update(jackknife={"file": "dn.jack.npy", "groups": [10, 5.5]}),
-                r"field dn: jackknife groups \[10, 5\.5\] are not a list of positive whole numbers")
-        refused("zero", lambda d: entry(d, "dn").update(jackknife={"file": "dn.jack.npy", "groups": [16, 0]}),
-                r"field dn: jackknife groups \[16, 0\]")
+                r"field dn: jackknife groups \[10, 5\.5\] are not a list of whole numbers of at least 2")
+        refused("one", lambda d: entry(d, "dn").update(jackknife={"file": "dn.jack.npy", "groups": [15, 1]}),
+                r"field dn: jackknife groups \[15, 1\]")
         refused("nofile", lambda d: entry(d, "dn").update(jackknife={"groups": [10, 6]}),
                 r"field dn: \"jackknife\" is .* not \{\"file\"")
         refused("gone", lambda d: entry(d, "dn").update(jackknife={"file": "gone.jack.npy", "groups": [10, 6]}),
