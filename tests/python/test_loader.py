@@ -164,7 +164,8 @@ class Loader(unittest.TestCase):
         self.assertAlmostEqual(res.value, run["intruder_z"].value[0], places=15)
         self.assertLess(abs(res.error / quoted - 1), 0.15, f"jackknife {res.error} against quoted {quoted}")
         self.assertLess(res.variances[1], 1e-6 * res.variances[0])  # the reference does not enter it
-        # A Δ against the reference: both runs' blocks enter.
+        # A Δ against the reference, a ratio to n̄₀: both runs' blocks enter, and its jackknife is the quoted
+        # (propagated) error to first order (within 50 % at 4 blocks; measured 0.96 at x[0], 0.96 … 1.20 over x).
         dn = vibrobed.jackknife(lambda r: r["dband1_rel_mean"].value[0], run)
         self.assertTrue(dn.variances[0] > 0 and dn.variances[1] > 0, dn)
         self.assertLess(abs(dn.error / run["dband1_rel_mean"].error[0] - 1), 0.5, dn)
@@ -237,7 +238,7 @@ class Loader(unittest.TestCase):
         self.assertGreaterEqual(ds["x"].values.min(), 0)  # from the bed's left edge
         self.assertLess(ds["x_rel"].values.min(), 0)      # from the intruder's centre
         self.assertNotIn("n0_x", ds.dims)
-        self.assertEqual(set(ds.dims), {"slice", "z", "x", "x_rel"})
+        self.assertEqual(set(ds.dims), {"slice", "z", "x", "x_rel", "block"})  # block: the jackknife replicas
 
     @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
     def test_physical_coordinates_integer_attributes_and_n_effective(self):
