@@ -201,15 +201,16 @@ def _replica_scalar(s, j):
 
 
 def _dataset_views(ds, dim):
-    if dim not in ds.dims:
-        raise ValueError(f"jackknife: the Dataset has no {dim!r} dim, so no jackknife replicas (NAME_jack): load it "
-                         f"with vibrobed.load_dataset from an analysis that keeps them (`vibrobed analyze DIR`)")
-    group = ds[dim + "_group"].values if dim + "_group" in ds.coords else np.zeros(ds.sizes[dim], dtype=int)
+    # A replica dim is one load_dataset made: it has its coordinate DIM_group (an axis of a field never does).
+    if dim not in ds.dims or dim + "_group" not in ds.coords:
+        raise ValueError(f"jackknife: the Dataset has no replica dim {dim!r} (with coordinate {dim}_group), so no "
+                         f"jackknife replicas (NAME_jack): load it with vibrobed.load_dataset from an analysis that "
+                         f"keeps them (`vibrobed analyze DIR`)")
+    group = ds[dim + "_group"].values
     groups = tuple(int(np.sum(group == g)) for g in np.unique(group))
     if np.any(np.diff(group) < 0):
         raise ValueError(f"jackknife: the Dataset's {dim}_group is not in run order: {group}")
-    blocks = [d for d in ds.dims if d == dim or d.startswith("block_")]
-    base = ds.drop_dims(blocks)
+    base = ds.drop_dims([d for d in ds.dims if d + "_group" in ds.coords])
     kept = [v for v in base.data_vars if v + "_jack" in ds and ds[v + "_jack"].dims[0] == dim]
     errors = [v + "_error" for v in kept if v + "_error" in base]
     missing = {v: (f"jackknife: {v}'s replicas are over {ds[v + '_jack'].dims[0]}, not {dim}" if v + "_jack" in ds

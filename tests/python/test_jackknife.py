@@ -276,6 +276,26 @@ class Replicas(unittest.TestCase):
         with self.assertRaisesRegex(KeyError, "big has no replicas"):
             vibrobed.jackknife(lambda d: d["big"].sum(), ds)
 
+    @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
+    def test_a_field_axis_named_block_keeps_its_name(self):
+        # A per-block series (an axis "block" of its own) is not the replicas: they move to block_16.
+        folder = self.copy("blockaxis")
+        np.save(os.path.join(folder, "fields", "series.npy"), np.arange(3.0))
+
+        def add(doc):
+            doc["fields"].append({"name": "series", "file": "series.npy", "shape": [3], "units": "",
+                                  "axes": [{"name": "block", "unit": "", "coords": [0, 1, 2]}]})
+        edit(folder, os.path.join("fields", "index.json"), add)
+        ds = vibrobed.load_dataset(folder)
+        self.assertEqual(ds["series"].dims, ("block",))
+        self.assertEqual(ds["n_jack"].dims, ("block_16", "slice", "x_rel"))
+        with self.assertRaisesRegex(ValueError, "no replica dim 'block' \\(with coordinate block_group\\)"):
+            vibrobed.jackknife(lambda d: d.dn.mean(), ds)
+        res = vibrobed.jackknife(lambda d: d.dn.mean(), ds, dim="block_16")
+        self.assertAlmostEqual(res.error, vibrobed.jackknife(lambda r: r["dn"].value.mean(), self.syn).error, 15)
+        with self.assertRaisesRegex(KeyError, "series has no replicas"):
+            vibrobed.jackknife(lambda d: d.series.sum(), ds, dim="block_16")
+
     @unittest.skipUnless(HAS_XARRAY and NETCDF, "needs xarray and a netCDF backend (apt-get install python3-netcdf4)")
     def test_netcdf_round_trip_keeps_the_replicas(self):
         import xarray as xr
