@@ -55,6 +55,7 @@ def jackknife(fn, data, dim="block"):
     without replicas (the large maps) and replicas of other groups are left out, and using one raises KeyError
     naming it. fn returns a number or an array (of one shape for every replica). Where a replica gives NaN and
     the full value does not, the error is NaN and a JackknifeNaNWarning says how many: never a silent drop.
+    dim: a Dataset's replica dim (load_dataset's `block`; `block_J` where a field has an axis named block).
 
         res = vibrobed.jackknife(lambda r: r["dband1_rel"].value[:, far].mean(), run)
         res.value, res.error, res.dof
