@@ -3,8 +3,9 @@ files and index.json; fields and a summary.json of different analyses are refuse
 holds exactly that subset with its errors; the xarray Dataset
 (when xarray is installed) has the same numbers, one dim per axis (lab x and intruder-relative x_rel apart),
 physical coordinates, CF units and linked errors, and round-trips through netCDF; the committed
-docs/results load; the package pip-installs into a fresh venv; the README's example runs; VTK and LAMMPS
-snapshots of the same instants agree.
+docs/results load; the package pip-installs into a fresh venv; the README's examples run; the run's jackknife
+replicas (one J for every field, exported with it) give the quoted error of a linear entry within 15 %; VTK and
+LAMMPS snapshots of the same instants agree.
 
     /usr/bin/python3 tests/python/test_loader.py VIBROBED WORKDIR
 """
@@ -63,6 +64,26 @@ NETCDF = "netCDF4" if importlib.util.find_spec("netCDF4") else "scipy" if import
 COMMITTED = os.path.join(ROOT, "docs", "results")
 
 
+def readme_python_blocks():
+    """The Python blocks of the README's section on the loader, in order."""
+    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+        readme = f.read()
+    section = readme[readme.index("## Reading the results in Python"):]
+    section = section[:section.index("\n## ", 1)]
+    return re.findall(r"```python\n(.*?)```", section, re.S)
+
+
+def run_in_root(code):
+    """Runs README code as written, from the repository root; its namespace."""
+    here, ns = os.getcwd(), {"__name__": "readme"}
+    os.chdir(ROOT)
+    try:
+        exec(compile(code, "README.md", "exec"), ns)
+    finally:
+        os.chdir(here)
+    return ns
+
+
 class Loader(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -111,12 +132,49 @@ class Loader(unittest.TestCase):
 
     def test_npy_export_holds_exactly_the_subset_with_errors(self):
         export = os.path.join(self.dir, "export", "npy")
-        self.assertEqual(sorted(os.listdir(export)), ["index.json", "k1.err.npy", "k1.npy", "n1.err.npy", "n1.npy"])
+        full = vibrobed.load_run(self.dir)
+        # Values, errors and, where the analysis kept them, the jackknife replicas.
+        want = ["index.json"] + [f"{n}{ext}" for n in ("k1", "n1") for ext in (".err.npy", ".npy")
+                                 + ((".jack.npy",) if full[n].jack is not None else ())]
+        self.assertEqual(sorted(os.listdir(export)), sorted(want))
         sub = vibrobed.load_run(export)
         self.assertEqual(sub.names(), ["k1", "n1"])
-        full = vibrobed.load_run(self.dir)
         np.testing.assert_array_equal(sub["n1"].error, full["n1"].error)
+        if full["n1"].jack is not None:
+            np.testing.assert_array_equal(sub["n1"].jack, full["n1"].jack)
+            self.assertEqual(sub["n1"].jack_groups, full["n1"].jack_groups)
         self.assertEqual(sub.producer["physics_hash"], full.producer["physics_hash"])
+
+    def test_replicas_of_a_real_run_give_the_quoted_error(self):
+        run = vibrobed.load_run(self.dir)
+        if all(f.jack is None for f in run):
+            self.skipTest("this build's analysis writes no jackknife replicas")
+        # Every field of at most 10 000 entries with an error has replicas, one J for all: the run's 4 blocks
+        # (12 cycles of 3) and its reference's 4.
+        for f in run:
+            if f.value.size <= 10000 and f.error is not None:
+                self.assertIsNotNone(f.jack, f.name)
+                self.assertEqual(f.jack_groups, (4, 4), f.name)
+                self.assertEqual(f.jack.shape, (8,) + f.value.shape, f.name)
+        self.assertEqual(run.scalars["halo_depth"].jack_groups, (4, 4))
+        # A linear entry: the intruder's height at slice 0, one sample per cycle in every block, so the
+        # jackknife is the batch-means error the analysis quotes (15 %: the ratio estimator's weights).
+        res = vibrobed.jackknife(lambda r: r["intruder_z"].value[0], run)
+        quoted = run["intruder_z"].error[0]
+        self.assertAlmostEqual(res.value, run["intruder_z"].value[0], places=15)
+        self.assertLess(abs(res.error / quoted - 1), 0.15, f"jackknife {res.error} against quoted {quoted}")
+        self.assertLess(res.variances[1], 1e-6 * res.variances[0])  # the reference does not enter it
+        # A Δ against the reference, a ratio to n̄₀: both runs' blocks enter, and its jackknife is the quoted
+        # (propagated) error to first order (within 50 % at 4 blocks; measured 0.96 at x[0], 0.96 … 1.20 over x).
+        dn = vibrobed.jackknife(lambda r: r["dband1_rel_mean"].value[0], run)
+        self.assertTrue(dn.variances[0] > 0 and dn.variances[1] > 0, dn)
+        self.assertLess(abs(dn.error / run["dband1_rel_mean"].error[0] - 1), 0.5, dn)
+        if HAS_XARRAY:
+            ds = vibrobed.load_dataset(self.dir)
+            self.assertEqual(ds.sizes["block"], 8)
+            self.assertEqual(ds["intruder_z_jack"].dims, ("block", "slice"))
+            self.assertAlmostEqual(vibrobed.jackknife(lambda d: d.intruder_z.isel(slice=0), ds).error, res.error,
+                                   places=15)
 
     def test_fields_of_another_analysis_than_the_summary_are_refused(self):
         # A writer stopped between the fields' swap and summary.json leaves a pair naming different analyses.
@@ -180,7 +238,7 @@ class Loader(unittest.TestCase):
         self.assertGreaterEqual(ds["x"].values.min(), 0)  # from the bed's left edge
         self.assertLess(ds["x_rel"].values.min(), 0)      # from the intruder's centre
         self.assertNotIn("n0_x", ds.dims)
-        self.assertEqual(set(ds.dims), {"slice", "z", "x", "x_rel"})
+        self.assertEqual(set(ds.dims), {"slice", "z", "x", "x_rel", "block"})  # block: the jackknife replicas
 
     @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
     def test_physical_coordinates_integer_attributes_and_n_effective(self):
@@ -232,10 +290,13 @@ class Loader(unittest.TestCase):
                     self.assertEqual(ds[name].attrs["standard_error_of"], name[:-len("_error")])
                     self.assertIn("standard error", ds[name].attrs["long_name"])
                     self.assertEqual(ds[name].attrs["units"], ds[name[:-len("_error")]].attrs["units"])
-                elif name + "_error" in ds:
-                    self.assertEqual(ds[name].attrs["ancillary_variables"], name + "_error")
+                elif name.endswith("_jack"):
+                    self.assertEqual(ds[name].attrs["jackknife_of"], name[:-len("_jack")])
+                    self.assertEqual(ds[name].attrs["units"], ds[name[:-len("_jack")]].attrs["units"])
+                    self.assertEqual(ds[name].dims, ("block",) + ds[name[:-len("_jack")]].dims)
                 else:
-                    self.assertNotIn("ancillary_variables", ds[name].attrs)
+                    linked = " ".join(n for n in (name + "_error", name + "_jack") if n in ds)
+                    self.assertEqual(ds[name].attrs.get("ancillary_variables", ""), linked, f"{folder}: {name}")
         ds = vibrobed.load_dataset(self.dir)
         self.assertEqual(ds["k0"].attrs["units"], "J m-2")
         self.assertEqual(ds["p0"].attrs["units"], "N m-1")  # K per area and the EOS pressure: one dimension
@@ -251,6 +312,8 @@ class Loader(unittest.TestCase):
             ds.to_netcdf(path, engine="netcdf4" if NETCDF == "netCDF4" else "scipy")
             with xr.open_dataset(path) as back:
                 xr.testing.assert_identical(back.load(), ds)
+                self.assertEqual([v for v in back.data_vars if v.endswith("_jack")],
+                                 [v for v in ds.data_vars if v.endswith("_jack")])
                 for name in ds.variables:
                     self.assertEqual(back[name].attrs, ds[name].attrs, f"{folder}: {name}")
                     self.assertEqual(back[name].dims, ds[name].dims, f"{folder}: {name}")
@@ -301,20 +364,14 @@ class Loader(unittest.TestCase):
     @unittest.skipUnless(importlib.util.find_spec("matplotlib"), "matplotlib is not installed "
                          "(apt-get install python3-matplotlib)")
     def test_readme_example_runs(self):
-        # The README's Python block, run as written from the repository root (Agg: no window).
-        with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
-            readme = f.read()
-        section = readme[readme.index("## Reading the results in Python"):]
-        code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+        # The README's first Python block, run as written from the repository root (Agg: no window).
+        code = readme_python_blocks()[0]
         self.assertIn('"docs/results/two09"', code)
         import matplotlib
         matplotlib.use("Agg")
-        here, ns = os.getcwd(), {"__name__": "readme"}
-        os.chdir(ROOT)
         try:
-            exec(compile(code, "README.md", "exec"), ns)
+            ns = run_in_root(code)
         finally:
-            os.chdir(here)
             import matplotlib.pyplot as plt
             plt.close("all")
         # The colour scale is the bed's, not the covered pixels' (which are several times larger).
@@ -322,6 +379,23 @@ class Loader(unittest.TestCase):
         self.assertGreater(ns["covered"].sum(), 0)
         self.assertLess(ns["lim"], 0.5 * np.nanmax(abs(dn.value[k])))
         self.assertGreaterEqual(ns["lim"], np.nanpercentile(abs(dn.value[k]), 50))
+
+    def test_readme_jackknife_example_runs(self):
+        # The README's second block: the far field of one09 against n̄₀ with its jackknife error. Where the
+        # committed run predates the replicas, the same code runs on this test's run (its bed is 7.5 D wide, so
+        # its far field starts at 2 D).
+        code = readme_python_blocks()[1]
+        self.assertIn('"docs/results/one09"', code)
+        if vibrobed.load_run(os.path.join(COMMITTED, "one09"))["dband1_rel"].jack is None:
+            if vibrobed.load_run(self.dir)["dband1_rel"].jack is None:
+                self.skipTest("neither docs/results/one09 nor this test's run has jackknife replicas")
+            code = code.replace('"docs/results/one09"', repr(self.dir)).replace("6 * D", "2 * D")
+        ns = run_in_root(code)
+        res, rel, far = ns["res"], ns["rel"], ns["far"]
+        self.assertGreater(far.sum(), 0)
+        self.assertAlmostEqual(res.value, float(np.mean(rel.value[:, far])), places=12)
+        self.assertTrue(np.isfinite(res.error) and res.error > 0, res)
+        self.assertGreater(res.dof, 0)
 
     def test_vtk_and_lammps_snapshots_agree(self):
         vtk = vibrobed.read_pvd(os.path.join(self.dir, "export", "vtk", "particles.pvd"))
