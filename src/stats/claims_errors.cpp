@@ -301,6 +301,7 @@ bool same(double a, double b) {
 struct Spread {
   std::vector<std::vector<double>> variance;  // [value][source]
   std::vector<std::string> why;
+  std::string blocking{};  // the headline's error against block length (blocking_note)
 };
 
 Spread spread(const Claim& claim, const std::vector<const ClaimRun*>& runs, const ClaimOptions& o,
@@ -316,6 +317,7 @@ Spread spread(const Claim& claim, const std::vector<const ClaimRun*>& runs, cons
     return *views[i];
   };
   const std::string changed = "a replica changes the claim's structure";
+  std::vector<std::vector<double>> headline;  // the headline value's replicas, per source
   // A run without replicas: the values that change when its values are blanked depend on it.
   for (std::size_t i : without) {
     std::vector<const ClaimRun*> rs = runs;
@@ -336,6 +338,7 @@ Spread spread(const Claim& claim, const std::vector<const ClaimRun*>& runs, cons
       for (std::size_t k = 0; k < n; ++k) q[k].push_back((*v)[k]);
     }
     const double B = src.blocks;
+    if (n > 0) headline.push_back(q[0]);
     for (std::size_t k = 0; k < n && B > 1; ++k) {
       double mean = 0, ss = 0;
       for (double x : q[k]) mean += x / B;
@@ -352,6 +355,13 @@ Spread spread(const Claim& claim, const std::vector<const ClaimRun*>& runs, cons
         s.why[k] = "the replicas of " + src.name + " do not scatter about the value";
     }
   }
+  // The headline's blocking note from the source that gives it most of its variance.
+  std::size_t top = 0;
+  for (std::size_t si = 1; si < headline.size(); ++si)
+    if (s.variance[0][si] > s.variance[0][top]) top = si;
+  // (A variance at rounding level is none: the value does not depend on that source.)
+  if (!headline.empty() && s.variance[0][top] > 1e-20 * full[0] * full[0])
+    s.blocking = blocking_note(sources[top].name, full[0], headline[top]);
   return s;
 }
 
@@ -496,6 +506,7 @@ void jackknife_errors(const Claim& claim, const std::vector<const ClaimRun*>& ru
     }
   });
   for (auto& c : r.conditions) judge(c);
+  if (!sp.blocking.empty() && sp.why[0].empty()) r.note += (r.note.empty() ? "" : "; ") + sp.blocking;
   for (const auto& [source, count] : counts)
     r.error_note += (r.error_note.empty() ? "errors: " : "; ") + std::to_string(count) + " " + source;
   if (dof_hi > 0) {
@@ -654,6 +665,49 @@ void plan_decision(const std::vector<const ClaimRun*>& runs, ClaimResult& r) {
     }
     break;
   }
+}
+
+// Blocking analysis (claims_errors.hpp): Tukey's pseudo-values p_j = B q − (B − 1) q_(j) are the
+// block values of the statistic (exactly, for a linear one), so their pairwise means are those of blocks
+// twice as long. σ at 1×, 2×, 4× the block length: a σ that still rises beyond its own noise, √(1/(2(n − 1)))
+// of itself for n blocks, says the blocks are shorter than the statistic's correlation time.
+std::string blocking_note(const std::string& source, double full, const std::vector<double>& q) {
+  const std::size_t B = q.size();
+  if (B < 8 || !std::isfinite(full)) return {};
+  std::vector<double> p;
+  for (double x : q) {
+    if (!std::isfinite(x)) return {};
+    p.push_back(static_cast<double>(B) * full - (B - 1.0) * x);
+  }
+  std::string out = "blocking (" + source + "): σ at 1×, 2×, 4× the block length =";
+  const std::vector<double> pv = p;
+  std::vector<double> sig;
+  while (p.size() >= 4 && sig.size() < 3) {
+    double m = 0, ss = 0;
+    for (double x : p) m += x / p.size();
+    for (double x : p) ss += (x - m) * (x - m);
+    sig.push_back(std::sqrt(ss / (p.size() - 1.0) / p.size()));
+    char b[32];
+    std::snprintf(b, sizeof b, " %.2g", sig.back());
+    out += b;
+    std::vector<double> half;
+    for (std::size_t i = 0; i + 1 < p.size(); i += 2) half.push_back(0.5 * (p[i] + p[i + 1]));
+    p.swap(half);
+  }
+  // Whether consecutive blocks are independent: the lag-1 correlation of the pseudo-values against 2/√B (its
+  // spread for independent blocks is 1/√B; more powerful than the levels' rise with few blocks).
+  double m = 0, num = 0, den = 0;
+  for (double x : pv) m += x / B;
+  for (std::size_t j = 0; j < B; ++j) {
+    den += (pv[j] - m) * (pv[j] - m);
+    if (j + 1 < B) num += (pv[j] - m) * (pv[j + 1] - m);
+  }
+  char r[160];
+  std::snprintf(r, sizeof r, "; lag-1 correlation of the blocks %.2f", den > 0 ? num / den : 0.0);
+  out += r;
+  if (den > 0 && num / den > 2 / std::sqrt(static_cast<double>(B)))
+    out += ", above 2/√B: the blocks are shorter than its correlation time and the error is too small";
+  return out;
 }
 
 }  // namespace vb::stats

@@ -1,5 +1,6 @@
 #pragma once
 // The errors and the time to decide of a claim (claims_errors.cpp), used by evaluate_claim (claims.cpp).
+#include <string>
 #include <vector>
 
 #include "stats/claims.hpp"
@@ -21,6 +22,15 @@ double assumed_effect(const Condition& c);
 // Adds a short account to r.error_note.
 void jackknife_errors(const Claim& claim, const std::vector<const ClaimRun*>& runs, const ClaimOptions& o,
                       ClaimResult& r);
+
+// Blocking analysis of a value from its jackknife replicas q_j over the B blocks of one run (issue 23):
+// Tukey's pseudo-values p_j = B q − (B − 1) q_j are the block values of the statistic (exactly, for a linear
+// one), so their pairwise means are those of blocks twice as long. Returns "blocking (SOURCE): σ at 1×, 2×,
+// 4× the block length = …" (Flyvbjerg & Petersen 1989: a σ that still rises means the blocks are too short)
+// with the lag-1 correlation of the pseudo-values, and says the blocks are shorter than the statistic's
+// correlation time when that exceeds 2/√B (1/√B is its spread for independent blocks). Empty under 8 blocks
+// or with a replica without a value.
+std::string blocking_note(const std::string& source, double full, const std::vector<double>& q);
 
 // The claim's heading and, for an undecided claim or a first look, the power calculation of the simulated
 // time that decides it (decide_run, decide_runs, decide_factor, decide_seconds, decide_note).

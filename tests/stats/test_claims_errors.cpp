@@ -6,7 +6,9 @@
 #include <cmath>
 #include <random>
 
+#include "core/rng.hpp"
 #include "stats/claims.hpp"
+#include "stats/claims_errors.hpp"
 
 using namespace vb;
 using stats::Verdict;
@@ -414,4 +416,25 @@ TEST(ClaimErrors, AConditionIsJudgedAgainAfterItsErrorChanges) {
     EXPECT_EQ(p.verdict, Verdict::reproduced);
     EXPECT_EQ(p.origin.source, "blocks (jackknife, 40)");
   }
+}
+
+// Blocking from pseudo-values: independent block values give a flat σ against block length; block values that
+// follow a slow wave (correlated over many blocks) give a σ that still rises, and the note says so.
+TEST(ClaimErrors, BlockingAnalysisNamesBlocksShorterThanTheCorrelationTime) {
+  const int B = 32;
+  for (bool slow : {false, true}) {
+    Rng rng(4);
+    std::vector<double> x(B);
+    for (int b = 0; b < B; ++b)
+      x[b] = slow ? std::sin(2 * M_PI * b / 16.0) + 0.1 * (rng.uniform() - 0.5) : rng.uniform() - 0.5;
+    double mean = 0;
+    for (double v : x) mean += v / B;
+    // The leave-one-out means of a linear statistic: q_j = (B x̄ − x_j) / (B − 1).
+    std::vector<double> q;
+    for (double v : x) q.push_back((B * mean - v) / (B - 1.0));
+    const std::string note = stats::blocking_note("run", mean, q);
+    EXPECT_NE(note.find("σ at 1×, 2×, 4×"), std::string::npos) << note;
+    EXPECT_EQ(note.find("shorter than its correlation time") != std::string::npos, slow) << note;
+  }
+  EXPECT_TRUE(stats::blocking_note("run", 0.0, std::vector<double>(5, 0.0)).empty());  // under 8 blocks
 }
