@@ -1,8 +1,10 @@
 #include "render/field_set.hpp"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 #include "io/npy.hpp"
 
 namespace vb::render {
@@ -10,8 +12,44 @@ namespace vb::render {
 FieldSet::FieldSet(std::vector<Field> fields, std::string source)
     : fields_(std::move(fields)), source_(std::move(source)) {}
 
+namespace {
+// A scalar of summary.json's stats.scalars: {"value": …}; NaN where it is missing.
+double scalar_value(const nlohmann::json& scalars, const char* key) {
+  if (!scalars.is_object() || !scalars.contains(key)) return NAN;
+  const nlohmann::json& s = scalars[key];
+  const nlohmann::json v = s.is_object() ? s.value("value", nlohmann::json()) : s;
+  return v.is_number() ? v.get<double>() : NAN;
+}
+}  // namespace
+
+RunStatistics read_run_statistics(const std::string& dir, double period_s) {
+  RunStatistics r;
+  r.period_s = period_s;
+  const std::string path = dir + "/summary.json";
+  if (!io::file_exists(path)) return r;
+  nlohmann::json j;
+  try {
+    const auto bytes = io::read_file(path, std::uint64_t{1} << 30, "run summary");
+    j = nlohmann::json::parse(bytes.begin(), bytes.end());
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path + " is not valid JSON (" + e.what() + "): `vibrobed analyze " + dir + "` rewrites it");
+  }
+  if (!j.is_object() || !j.contains("stats") || !j["stats"].is_object()) return r;
+  const nlohmann::json& st = j["stats"];
+  const nlohmann::json sc = st.value("scalars", nlohmann::json::object());
+  r.cycles = scalar_value(sc, "cycles");
+  const double blocks = scalar_value(sc, "blocks"), runs = scalar_value(sc, "runs");
+  if (std::isfinite(blocks)) r.blocks = static_cast<int>(std::lround(blocks));
+  if (std::isfinite(runs)) r.runs = static_cast<int>(std::lround(runs));
+  const nlohmann::json bc = st.value("block_cycles", nlohmann::json());
+  if (bc.is_number()) r.block_cycles = bc.get<double>();
+  return r;
+}
+
 FieldSet FieldSet::load(const std::string& dir) {
-  return FieldSet(io::read_fields(dir), dir);
+  FieldSet fs(io::read_fields(dir), dir);
+  fs.statistics_ = read_run_statistics(dir, fs.attr("period_s", 1.0 / fs.attr("frequency_hz", NAN)));
+  return fs;
 }
 
 const Field* FieldSet::find(const std::string& name) const {

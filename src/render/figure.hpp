@@ -2,12 +2,15 @@
 // The paper's figures from saved Fields (no simulation): rows of phase-slice maps like Figs 1–4, and the
 // force against phase with its inset like Fig 5. Same Fields and options → the same pixels.
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "io/png.hpp"
 #include "render/canvas.hpp"
 #include "render/field_set.hpp"
+#include "render/footer.hpp"
+#include "render/plot.hpp"
 
 namespace vb::render {
 
@@ -25,7 +28,10 @@ struct MapFigureOptions {
   Toggle arrows = Toggle::automatic;   // shock-front arrows; automatic: on for K fields when shock_z exists
 };
 
-io::Image render_map_figure(Canvas& c, const FieldSet& fields, const MapFigureOptions& opt);
+// Every figure ends in the footer of its run's statistics (footer_lines); `layout`, when given, gets where
+// its parts went (FigureLayout).
+io::Image render_map_figure(Canvas& c, const FieldSet& fields, const MapFigureOptions& opt,
+                            FigureLayout* layout = nullptr);
 // Where render_map_figure draws its data panels, one View per slice of `opt.slices` (px and the window in m),
 // with the same checks; e.g. for where an intruder's disk lands.
 std::vector<View> map_figure_panels(const FieldSet& fields, const MapFigureOptions& opt);
@@ -39,9 +45,15 @@ struct ForceFigureOptions {
 };
 
 // force_md and force_eos [bin, slice] of `run` against phase; the inset shows force_md_mean [bin] of `run`
-// and, when given, of `other` (the e = 0.9 and e = 0.7 runs).
+// and, when given, of `other` (the e = 0.9 and e = 0.7 runs), its y range set by the bins ≥ 1 with data
+// (inset_y_range): bin 0, stacked or touching intruders, is drawn clipped with a break mark and its value
+// noted.
 io::Image render_force_figure(Canvas& c, const FieldSet& run, const FieldSet* other,
-                              const ForceFigureOptions& opt);
+                              const ForceFigureOptions& opt, FigureLayout* layout = nullptr);
+// The inset's y range over curves of force_md_mean against separation (point i = bin i): the points of
+// bins ≥ 1 with their error bands, zero included, padded by `pad` of the span; every point where bins ≥ 1
+// hold none.
+std::pair<double, double> inset_y_range(std::span<const Curve> curves, double pad);
 // The force figure's size limits (300–8000 × 200–8000 px), before any field is read.
 void check_force_figure(const ForceFigureOptions& opt);
 
@@ -51,7 +63,7 @@ struct ClusterFigureOptions {
 // cluster_sizes [size] of `run` (and of `other`, the other restitution system, when given) against cluster
 // size.
 io::Image render_cluster_figure(Canvas& c, const FieldSet& run, const FieldSet* other,
-                                const ClusterFigureOptions& opt);
+                                const ClusterFigureOptions& opt, FigureLayout* layout = nullptr);
 void check_cluster_figure(const ClusterFigureOptions& opt);
 
 // The companion panels (laid out as the force figure).
@@ -63,12 +75,14 @@ struct PanelFigureOptions {
 // both sides drawn (right solid, left dashed and mirrored), with its error band, the zero line, the contact
 // distance (D + d)/2 marked and the columns inside it left out, and a caption of the run's physics and
 // measured time. Refuses fields without dband1_rel_mean, or whose `intruders` attribute is not 1.
-io::Image render_halo_profile_figure(Canvas& c, const FieldSet& run, const PanelFigureOptions& opt);
+io::Image render_halo_profile_figure(Canvas& c, const FieldSet& run, const PanelFigureOptions& opt,
+                                     FigureLayout* layout = nullptr);
 // separation_time [bin] (else separation_hist [separation]) as the share of the measured time per bin, with
 // its errors, against two non-interacting intruders placed uniformly in the periodic bed (share
 // (hi − lo)/(W/2) per bin, W from width_m; the last bin ends at W/2). Refuses fields without either, without
 // width_m, or whose `intruders` attribute is not 2.
-io::Image render_separation_figure(Canvas& c, const FieldSet& run, const PanelFigureOptions& opt);
+io::Image render_separation_figure(Canvas& c, const FieldSet& run, const PanelFigureOptions& opt,
+                                   FigureLayout* layout = nullptr);
 // The panels' size limits (300–8000 × 200–8000 px), before any field is read.
 void check_panel_figure(const PanelFigureOptions& opt);
 

@@ -30,16 +30,16 @@ Curve size_curve(const FieldSet& fs, bool dashed, const FieldSet* other) {
 }  // namespace
 
 io::Image render_cluster_figure(Canvas& cv, const FieldSet& run, const FieldSet* other,
-                                const ClusterFigureOptions& opt) {
+                                const ClusterFigureOptions& opt, FigureLayout* layout) {
   check_cluster_figure(opt);
   const bool run_dashed = other && reduced_restitution(run) && !reduced_restitution(*other);
   std::vector<Curve> curves{size_curve(run, run_dashed, other)};
   if (other) curves.push_back(size_curve(*other, !run_dashed, &run));
 
   const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
+  const PlotFrame frame = plot_frame(cv.overlay(), opt.width, opt.height, font, {}, footer_lines(run, other));
   AxesSpec ax;
-  ax.px = {std::round(6.0f * font), std::round(2.6f * font), std::round(opt.width - 7.2f * font),
-           std::round(opt.height - 6.4f * font)};
+  ax.px = frame.axes;
   double xmax = 1;
   for (const Curve& c : curves)
     if (!c.x.empty()) xmax = std::max(xmax, c.x.back());
@@ -64,6 +64,7 @@ io::Image render_cluster_figure(Canvas& cv, const FieldSet& run, const FieldSet*
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
   place_legend(o, ax, curves, font, order);
   draw_axes(o, ax, curves);
+  draw_plot_notes(o, frame, opt.width, opt.height, layout);
   return cv.finish();
 }
 

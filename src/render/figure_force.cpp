@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/field_names.hpp"
+#include "core/format.hpp"
 #include "render/figure.hpp"
 #include "render/plot.hpp"
 
@@ -183,35 +184,13 @@ void check_force_figure(const ForceFigureOptions& opt) {
     throw Error("force figure size must be 300–8000 × 200–8000 px");
 }
 
-io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* other,
-                              const ForceFigureOptions& opt) {
-  const Field* md = run.find("force_md");
-  const Field* eos = run.find("force_eos");
-  if (!md && !eos) run.require("force_md", "the force figure (force_md or force_eos)");
-  const Field& table = md ? *md : *eos;
-  if (table.axes.size() != 2 || table.axes[0].name != "bin" || table.axes[1].name != "slice")
-    throw Error("field '" + table.name + "' in " + run.source() + " is not a [bin, slice] table");
-  const int nbins = static_cast<int>(table.axes[0].size());
-  const int bin = opt.bin >= 0 ? opt.bin : default_bin(run, table);
-  if (bin >= nbins)
-    throw Error("--bin " + std::to_string(bin) + " is outside " + run.source() + " (bins 0–" +
-                std::to_string(nbins - 1) + ")");
-  if (!bin_has_data(table, bin)) {
-    std::string have;
-    for (int b = 0; b < nbins; ++b)
-      if (bin_has_data(table, b)) have += (have.empty() ? "" : ", ") + std::to_string(b);
-    throw Error("separation bin " + std::to_string(bin) + " of " + run.source() +
-                " has no force values: the intruders were never at that separation while measuring; bins "
-                "with data: " +
-                (have.empty() ? "none (a longer run is needed)" : have));
-  }
-  check_force_figure(opt);
-  const double d_int = run.attr("intruder_diameter_m", 6e-3, &table);
-  const double centre = bin_centres(run, table)[bin];
+namespace {
 
-  // Like with like (Fig 5): the MD force is the mean over each window (k−1, k]; the EOS force drawn beside it
-  // is the average of its snapshots at k−1 and k over the same window (force_eos_window), where the run wrote
-  // it, else the snapshot at k. The variant over the rows of the intruder's height ± D/2, thinner.
+// The bin's curves against phase (Fig 5): like with like, the MD force is the mean over each window (k−1, k];
+// the EOS force drawn beside it is the average of its snapshots at k−1 and k over the same window
+// (force_eos_window), where the run wrote it, else the snapshot at k. The variant over the rows of the
+// intruder's height ± D/2, thinner.
+std::vector<Curve> phase_curves(const FieldSet& run, const Field* md, const Field* eos, int bin) {
   const Field* eos_w = run.find("force_eos_window");
   const Field* rows_w = run.find("force_eos_rows_window");
   std::vector<Curve> curves;
@@ -227,27 +206,192 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
     r.err.clear();
     curves.push_back(std::move(r));
   }
-  // How often the EOS clip (not in the paper) fired at the pixels of this bin's force.
-  std::string clip_note;
-  if (const Field* clip = run.find("eos_clip_fired");
-      clip && clip->axes.size() == 1 && bin < static_cast<int>(clip->value.size())) {
-    const double fired = clip->value[bin], total = run.attr("force_pixel_values_per_bin", NAN, clip);
-    const double frac = run.attr("eos_clip", 0.95, clip);
-    char b[160];
-    if (fired == 0)
-      std::snprintf(b, sizeof b,
-                    "EOS clip n̄ ≤ %g n_c (not in the paper): never fired at this bin's force pixels", frac);
-    else
-      std::snprintf(b, sizeof b,
-                    "EOS clip n̄ ≤ %g n_c (not in the paper): fired at %g of %g force-pixel values", frac,
-                    fired, total);
-    clip_note = b;
+  return curves;
+}
+
+// How often the EOS clip (not in the paper) fired at the pixels of this bin's force; empty without the count.
+std::string clip_note(const FieldSet& run, int bin) {
+  const Field* clip = run.find("eos_clip_fired");
+  if (!clip || clip->axes.size() != 1 || bin >= static_cast<int>(clip->value.size())) return "";
+  const double fired = clip->value[bin], total = run.attr("force_pixel_values_per_bin", NAN, clip);
+  const double frac = run.attr("eos_clip", 0.95, clip);
+  char b[160];
+  if (fired == 0)
+    std::snprintf(b, sizeof b,
+                  "EOS clip n̄ ≤ %g n_c (not in the paper): never fired at this bin's force pixels", frac);
+  else
+    std::snprintf(b, sizeof b, "EOS clip n̄ ≤ %g n_c (not in the paper): fired at %g of %g force-pixel values",
+                  frac, fired, total);
+  return b;
+}
+
+int bin_or_refuse(const FieldSet& run, const Field& table, int asked) {
+  const int nbins = static_cast<int>(table.axes[0].size());
+  const int bin = asked >= 0 ? asked : default_bin(run, table);
+  if (bin >= nbins)
+    throw Error("--bin " + std::to_string(bin) + " is outside " + run.source() + " (bins 0–" +
+                std::to_string(nbins - 1) + ")");
+  if (!bin_has_data(table, bin)) {
+    std::string have;
+    for (int b = 0; b < nbins; ++b)
+      if (bin_has_data(table, b)) have += (have.empty() ? "" : ", ") + std::to_string(b);
+    throw Error("separation bin " + std::to_string(bin) + " of " + run.source() +
+                " has no force values: the intruders were never at that separation while measuring; bins "
+                "with data: " +
+                (have.empty() ? "none (a longer run is needed)" : have));
   }
+  return bin;
+}
+
+// The curves without their first point (bin 0).
+std::vector<Curve> beyond_bin0(std::span<const Curve> curves) {
+  std::vector<Curve> rest;
+  for (const Curve& c : curves) {
+    Curve r;
+    if (c.y.size() > 1) {
+      r.x.assign(c.x.begin() + 1, c.x.end());
+      r.y.assign(c.y.begin() + 1, c.y.end());
+      if (c.err.size() == c.y.size()) r.err.assign(c.err.begin() + 1, c.err.end());
+    }
+    rest.push_back(std::move(r));
+  }
+  return rest;
+}
+
+// The curves' bin-0 points outside [y0, y1]: where each curve leaves the range on its way to bin 1 (px on the
+// inset's edge, for the break mark) and the note of their values.
+struct OffScale {
+  std::vector<Vec2f> marks;
+  std::string note;
+};
+// A bin edge in D to two decimals ("0", not "-1.1e-16").
+std::string edge_text(double d) {
+  return format_number(std::round(d * 100) / 100 + 0.0, 3);
+}
+
+OffScale off_scale(const AxesSpec& in, std::span<const Curve> curves) {
+  OffScale r;
+  auto px_x = [&](double x) { return in.px.x + static_cast<float>((x - in.x0) / (in.x1 - in.x0)) * in.px.w; };
+  std::string values;
+  double lo = NAN, hi = NAN;
+  for (const Curve& c : curves) {
+    if (c.y.empty() || !std::isfinite(c.y[0]) || (c.y[0] <= in.y1 && c.y[0] >= in.y0)) continue;
+    const bool up = c.y[0] > in.y1;
+    const double edge = up ? in.y1 : in.y0;
+    double x = c.x[0];
+    if (c.y.size() > 1 && std::isfinite(c.y[1]) && c.y[1] <= in.y1 && c.y[1] >= in.y0)
+      x += (edge - c.y[0]) / (c.y[1] - c.y[0]) * (c.x[1] - c.x[0]);
+    r.marks.push_back({px_x(x), up ? in.px.y : in.px.bottom()});
+    const double half = c.x.size() > 1 ? 0.5 * (c.x[1] - c.x[0]) : 0.5;
+    lo = c.x[0] - half;
+    hi = c.x[0] + half;
+    std::string v = format_number(c.y[0], 2);
+    if (c.err.size() == c.y.size() && std::isfinite(c.err[0])) v += " ± " + format_number(c.err[0], 1);
+    if (curves.size() > 1) v = (c.dashed ? "dashed " : "solid ") + v;
+    values += (values.empty() ? "" : ", ") + v;
+  }
+  if (!values.empty()) r.note = edge_text(lo) + "–" + edge_text(hi) + " D (touching) off scale: " + values;
+  return r;
+}
+
+// The axis-break mark where a curve leaves the inset: a white gap between two slanted strokes across the
+// edge.
+void break_mark(Overlay& o, Vec2f at, float f) {
+  const float a = 0.3f * f, b = 0.45f * f, g = 0.25f * f;
+  const Vec2f gap[4] = {
+      {at.x - a - g, at.y + b}, {at.x + a - g, at.y - b}, {at.x + a + g, at.y - b}, {at.x - a + g, at.y + b}};
+  o.convex_filled_sharp(gap, Rgba::hex(0xffffff));
+  o.line({at.x - a - g, at.y + b}, {at.x + a - g, at.y - b}, kInk, 1.2f);
+  o.line({at.x - a + g, at.y + b}, {at.x + a + g, at.y - b}, kInk, 1.2f);
+}
+
+// The inset in `box`: force_md_mean against separation, the main plot's bin (centre_d ± ½, in D) shaded, its
+// y range from the bins ≥ 1 (inset_y_range), bin 0 clipped with a break mark and its value in a note under
+// the axis.
+void draw_inset(Overlay& o, const Rect& box, std::span<const Curve> curves, double centre_d, float font,
+                FigureLayout* layout) {
+  o.rect_filled(box, Rgba::hex(0xffffff));
+  o.rect(box, Rgba::hex(0xb0b0b0), 1);
+  const float f2 = 0.8f * font;
+  AxesSpec in;
+  in.font = f2;
+  double xlo = INFINITY, xhi = -INFINITY;
+  for (const Curve& c : curves)
+    for (double x : c.x) {
+      xlo = std::min(xlo, x);
+      xhi = std::max(xhi, x);
+    }
+  in.x0 = std::floor(xlo);
+  in.x1 = std::ceil(xhi);
+  if (!(in.x1 > in.x0)) in.x1 = in.x0 + 1;
+  std::tie(in.y0, in.y1) = inset_y_range(curves, 0.12);
+  // The title drawn here, not by draw_axes, a little higher: a break mark on the top edge stays clear of it.
+  in.px = {std::round(box.x + 4.2f * f2), std::round(box.y + 2.2f * f2), std::round(box.w - 5.0f * f2),
+           std::round(box.h - 5.0f * f2)};
+  OffScale off = off_scale(in, curves);
+  const TextStack note = stack_lines(o, {off.note}, 0.9f * f2, box.w - 1.0f * f2);
+  in.px.h -= note.height();
+  off = off_scale(in, curves);  // the marks on the shortened axes
+  in.xlabel = "separation / D";
+  // The separation bin of the main plot, shaded.
+  const float bx0 = in.px.x + static_cast<float>((centre_d - 0.5 - in.x0) / (in.x1 - in.x0)) * in.px.w;
+  const float bx1 = in.px.x + static_cast<float>((centre_d + 0.5 - in.x0) / (in.x1 - in.x0)) * in.px.w;
+  o.rect_filled(in.px, Rgba::hex(0xffffff));
+  o.rect_filled(
+      {std::max(bx0, in.px.x), in.px.y, std::min(bx1, in.px.right()) - std::max(bx0, in.px.x), in.px.h},
+      Rgba::hex(0xe8e8e8));
+  const Vec2f ileg = legend_size(o, curves, f2);
+  const Corner iorder[] = {Corner::top_right, Corner::bottom_right, Corner::top_left, Corner::bottom_left};
+  in.legend_corner = emptiest_corner(in, curves, ileg, 0.4f * f2, iorder);
+  // As on the main plot, the legend hides no data of the bins ≥ 1: the range widens until it is clear.
+  make_room(in, beyond_bin0(curves), in.legend_corner, ileg, 0.4f * f2);
+  off = off_scale(in, curves);
+  draw_axes(o, in, curves);
+  o.text({in.px.x, box.y + 0.3f * f2}, 1.1f * f2, "cycle average", kInk, Align::left, VAlign::top);
+  for (const Vec2f& m : off.marks) break_mark(o, m, f2);
+  draw_stack(o, {box.x + 0.5f * f2, in.px.bottom() + 2.85f * f2},
+             stack_lines(o, {off.note}, note.size, box.w - 1.0f * f2), Rgba::hex(0x555555));
+  if (layout) {
+    layout->inset = in.px;
+    layout->inset_y0 = in.y0;
+    layout->inset_y1 = in.y1;
+    layout->inset_off_scale = static_cast<int>(off.marks.size());
+  }
+}
+
+}  // namespace
+
+std::pair<double, double> inset_y_range(std::span<const Curve> curves, double pad) {
+  // Bin 0 (separations below one bin: stacked or touching intruders) carries the intruders' direct contact,
+  // ten times the force of the other bins in the paper's bed: in the range it flattens the curves the inset
+  // is about (0.9 against 0.7 at 1–5 D) into the zero line.
+  const std::vector<Curve> rest = beyond_bin0(curves);
+  const bool data = std::any_of(rest.begin(), rest.end(), [](const Curve& c) {
+    return std::any_of(c.y.begin(), c.y.end(), [](double v) { return std::isfinite(v); });
+  });
+  return data ? curves_y_range(rest, pad, true) : curves_y_range(curves, pad, true);
+}
+
+io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* other,
+                              const ForceFigureOptions& opt, FigureLayout* layout) {
+  const Field* md = run.find("force_md");
+  const Field* eos = run.find("force_eos");
+  if (!md && !eos) run.require("force_md", "the force figure (force_md or force_eos)");
+  const Field& table = md ? *md : *eos;
+  if (table.axes.size() != 2 || table.axes[0].name != "bin" || table.axes[1].name != "slice")
+    throw Error("field '" + table.name + "' in " + run.source() + " is not a [bin, slice] table");
+  const int bin = bin_or_refuse(run, table, opt.bin);
+  check_force_figure(opt);
+  const double d_int = run.attr("intruder_diameter_m", 6e-3, &table);
+  const double centre = bin_centres(run, table)[bin];
+  const std::vector<Curve> curves = phase_curves(run, md, eos, bin);
+  const std::string note = clip_note(run, bin);
+
   const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
+  const PlotFrame frame =
+      plot_frame(cv.overlay(), opt.width, opt.height, font, {note}, footer_lines(run, other));
   AxesSpec ax;
-  const float note_h = clip_note.empty() ? 0.0f : 1.1f * font;
-  ax.px = {std::round(6.0f * font), std::round(2.6f * font), std::round(opt.width - 7.2f * font),
-           std::round(opt.height - 6.4f * font - note_h)};
+  ax.px = frame.axes;
   const int slices = static_cast<int>(table.axes[1].size());
   ax.x0 = 0;
   ax.x1 = slices;
@@ -298,50 +442,9 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
     if (!changed) break;
   }
   draw_axes(o, ax, curves);
-  if (!clip_note.empty())
-    o.text({ax.px.x, ax.px.bottom() + 3.0f * font}, 0.8f * font, clip_note, Rgba::hex(0x555555), Align::left,
-           VAlign::top);
-
-  if (!inset_curves.empty()) {
-    const Rect box = corner_box(ax.px, ic, inset_size, 0.5f * font);
-    o.rect_filled(box, Rgba::hex(0xffffff));
-    o.rect(box, Rgba::hex(0xb0b0b0), 1);
-    const float f2 = 0.8f * font;
-    AxesSpec in;
-    in.font = f2;
-    in.px = {std::round(box.x + 4.2f * f2), std::round(box.y + 1.8f * f2), std::round(box.w - 5.0f * f2),
-             std::round(box.h - 4.6f * f2)};
-    double xlo = INFINITY, xhi = -INFINITY;
-    for (const Curve& c : inset_curves)
-      for (double x : c.x) {
-        xlo = std::min(xlo, x);
-        xhi = std::max(xhi, x);
-      }
-    in.x0 = std::floor(xlo);
-    in.x1 = std::ceil(xhi);
-    if (!(in.x1 > in.x0)) in.x1 = in.x0 + 1;
-    auto [iy0, iy1] = curves_y_range(inset_curves, 0.12, true);
-    in.y0 = iy0;
-    in.y1 = iy1;
-    in.xlabel = "separation / D";
-    in.title = "cycle average";
-    in.background = true;
-    in.legend_corner = Corner::top_right;
-    // The separation bin of the main plot, shaded.
-    const float bx0 =
-        in.px.x + static_cast<float>((centre / d_int - 0.5 - in.x0) / (in.x1 - in.x0)) * in.px.w;
-    const float bx1 =
-        in.px.x + static_cast<float>((centre / d_int + 0.5 - in.x0) / (in.x1 - in.x0)) * in.px.w;
-    o.rect_filled(in.px, Rgba::hex(0xffffff));
-    in.background = false;
-    o.rect_filled(
-        {std::max(bx0, in.px.x), in.px.y, std::min(bx1, in.px.right()) - std::max(bx0, in.px.x), in.px.h},
-        Rgba::hex(0xe8e8e8));
-    const Vec2f ileg = legend_size(o, inset_curves, f2);
-    const Corner iorder[] = {Corner::top_right, Corner::bottom_right, Corner::top_left, Corner::bottom_left};
-    in.legend_corner = emptiest_corner(in, inset_curves, ileg, 0.4f * f2, iorder);
-    draw_axes(o, in, inset_curves);
-  }
+  draw_plot_notes(o, frame, opt.width, opt.height, layout);
+  if (!inset_curves.empty())
+    draw_inset(o, corner_box(ax.px, ic, inset_size, 0.5f * font), inset_curves, centre / d_int, font, layout);
   return cv.finish();
 }
 

@@ -239,7 +239,8 @@ std::vector<View> map_figure_panels(const FieldSet& fs, const MapFigureOptions& 
   return map_geometry(fs, fs.require(opt.field, "the map figure"), opt).panels;
 }
 
-io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt) {
+io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt,
+                            FigureLayout* layout) {
   const Field& f = fs.require(opt.field, "the map figure");
   const MapGeometry geo = map_geometry(fs, f, opt);
   const int nslices = static_cast<int>(f.axes[0].size());
@@ -275,7 +276,12 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   const float font = lay.font, left = lay.left, gap = lay.gap, top = lay.top, pw = lay.pw;
   const float ph = geo.ph;
   const float axis_h = 3.1f * font, bar_h = 0.9f * font;
-  const int height = static_cast<int>(std::ceil(top + ph + axis_h + 0.5f * font + bar_h + 3.4f * font));
+  // Under the colour bar: its tick labels and label (2.8 fonts), the footer, a margin.
+  const float bar_bottom = std::round(top + ph + axis_h + 0.5f * font) + std::round(bar_h);
+  const TextStack footer =
+      stack_lines(c.overlay(), footer_lines(fs, nullptr), 0.8f * font, opt.width - left - 0.5f * font);
+  const Vec2f footer_at{left, bar_bottom + 2.8f * font};
+  const int height = static_cast<int>(std::ceil(footer_at.y + footer.height() + 0.6f * font));
 
   c.begin(opt.width, height, Rgba::hex(0xffffff));
   Overlay& o = c.overlay();
@@ -352,6 +358,15 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   const float xlabel_left = left + 0.5f * panels_w - 0.5f * o.text_size(font, xlabel).x;
   if (!physics.empty() && left + o.text_size(small, physics).x < xlabel_left - font)
     o.text({left, top + ph + 1.5f * font}, small, physics, Rgba::hex(0x555555));
+  const Rect foot = draw_stack(o, footer_at, footer, Rgba::hex(0x555555));
+  if (layout) {
+    *layout = {};
+    layout->width = opt.width;
+    layout->height = height;
+    layout->body = {0, 0, static_cast<float>(opt.width), footer_at.y};
+    layout->footer = foot;
+    layout->footer_lines = footer.lines;
+  }
   return c.finish();
 }
 

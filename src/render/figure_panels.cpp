@@ -15,7 +15,6 @@ namespace {
 const Rgba kInk = Rgba::hex(0x1a1a1a);
 const Rgba kRight = Rgba::hex(0x2166ac);
 const Rgba kLeft = Rgba::hex(0xb2182b);
-const Rgba kNote = Rgba::hex(0x555555);
 
 // Refuses fields of another intruder count where the run recorded it (the `intruders` physics attribute);
 // fields without it (hand-made, older) are drawn when the field itself is there.
@@ -28,10 +27,12 @@ void require_intruders(const FieldSet& fs, const Field& f, int want, const std::
                 ": draw it from a run with intruders.count = " + std::to_string(want));
 }
 
-// The caption: the run's physics (physics_label) and how long it measured, from the field's attributes:
-// `cycles` measured cycles × period_s (else 1/frequency_hz).
+// The caption: the run's physics (physics_label) and, where the footer cannot say it (no summary.json
+// statistics), how long it measured from the field's attributes: `cycles` measured cycles × period_s (else
+// 1/frequency_hz).
 std::string caption(const FieldSet& fs, const Field& f, double cycles) {
   std::string l = physics_label(fs);
+  if (fs.statistics().known()) return l;
   const double period = fs.attr("period_s", 1.0 / fs.attr("frequency_hz", NAN, &f), &f);
   if (cycles > 0 && std::isfinite(period)) {
     char b[96];
@@ -40,20 +41,6 @@ std::string caption(const FieldSet& fs, const Field& f, double cycles) {
     l += b;
   }
   return l;
-}
-
-AxesSpec panel_axes(int width, int height, float font) {
-  AxesSpec ax;
-  // The force figure's margins, with one caption line below the x label.
-  ax.px = {std::round(6.0f * font), std::round(2.6f * font), std::round(width - 7.2f * font),
-           std::round(height - 6.4f * font - 1.1f * font)};
-  ax.font = font;
-  return ax;
-}
-
-void draw_caption(Overlay& o, const AxesSpec& ax, const std::string& text) {
-  if (!text.empty())
-    o.text({ax.px.x, ax.px.bottom() + 3.0f * ax.font}, 0.8f * ax.font, text, kNote, Align::left, VAlign::top);
 }
 
 std::string short_number(double v) {
@@ -74,7 +61,8 @@ void check_panel_figure(const PanelFigureOptions& opt) {
   check_size(opt.width, opt.height, "the panel figure");
 }
 
-io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const PanelFigureOptions& opt) {
+io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const PanelFigureOptions& opt,
+                                     FigureLayout* layout) {
   check_panel_figure(opt);
   const Field& f = run.require("dband1_rel_mean", "the halo profile (a one-intruder run with a reference)");
   require_intruders(run, f, 1, "the halo profile");
@@ -129,7 +117,11 @@ io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const Pane
   std::vector<Curve> curves{right, left};
 
   const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
-  AxesSpec ax = panel_axes(opt.width, opt.height, font);
+  const PlotFrame frame = plot_frame(cv.overlay(), opt.width, opt.height, font, {caption(run, f, f.samples)},
+                                     footer_lines(run, nullptr));
+  AxesSpec ax;
+  ax.px = frame.axes;
+  ax.font = font;
   ax.x0 = 0;
   ax.x1 = reach;
   auto [y0, y1] = curves_y_range(curves, 0.1, true);
@@ -138,7 +130,6 @@ io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const Pane
   ax.xlabel = "|x| from the intruder's centre / D";
   ax.ylabel = "Δn₁ / n̄₀ in the intruder's rows";
   ax.title = "The halo beside the intruder, cycle-averaged";
-  const std::string cap = caption(run, f, f.samples);
 
   cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
   Overlay& o = cv.overlay();
@@ -152,7 +143,7 @@ io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const Pane
   o.text({xc + 0.3f * font, ax.px.y + 0.3f * font}, 0.8f * font, "(D + d)/2: contact", kInk, Align::left,
          VAlign::top);
   draw_axes(o, ax, curves);
-  draw_caption(o, ax, cap);
+  draw_plot_notes(o, frame, opt.width, opt.height, layout);
   return cv.finish();
 }
 
@@ -189,7 +180,8 @@ void bin_edges(const FieldSet& fs, const Field& f, double half_width, std::vecto
 
 }  // namespace
 
-io::Image render_separation_figure(Canvas& cv, const FieldSet& run, const PanelFigureOptions& opt) {
+io::Image render_separation_figure(Canvas& cv, const FieldSet& run, const PanelFigureOptions& opt,
+                                   FigureLayout* layout) {
   check_panel_figure(opt);
   const Field* ft = run.find("separation_time");
   const Field* fh = run.find("separation_hist");
@@ -239,8 +231,14 @@ io::Image render_separation_figure(Canvas& cv, const FieldSet& run, const PanelF
   uniform.label = "two uniform, non-interacting intruders: bin width / (W/2)";
   std::vector<Curve> curves{measured, uniform};
 
+  // separation_time's samples count every sample of every slice: cycles = samples / slices.
+  const double slices = run.attr("slices", 20, &f);
   const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
-  AxesSpec ax = panel_axes(opt.width, opt.height, font);
+  const PlotFrame frame = plot_frame(cv.overlay(), opt.width, opt.height, font,
+                                     {caption(run, f, f.samples / slices)}, footer_lines(run, nullptr));
+  AxesSpec ax;
+  ax.px = frame.axes;
+  ax.font = font;
   ax.x0 = 0;
   ax.x1 = half / d_int;
   auto [y0, y1] = curves_y_range(curves, 0.1, true);
@@ -251,16 +249,13 @@ io::Image render_separation_figure(Canvas& cv, const FieldSet& run, const PanelF
   ax.title = ft ? "Time the pair spent at each separation (bins of " + short_number((hi[0] - lo[0]) / d_int) +
                       " D), against a uniform pair"
                 : "Time the pair spent at each separation (pixel-wide bins), against a uniform pair";
-  // separation_time's samples count every sample of every slice: cycles = samples / slices.
-  const double slices = run.attr("slices", 20, &f);
-  const std::string cap = caption(run, f, f.samples / slices);
 
   cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
   Overlay& o = cv.overlay();
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
   place_legend(o, ax, curves, font, order);
   draw_axes(o, ax, curves);
-  draw_caption(o, ax, cap);
+  draw_plot_notes(o, frame, opt.width, opt.height, layout);
   return cv.finish();
 }
 

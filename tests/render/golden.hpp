@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <string>
 
+#include "io/atomic_file.hpp"
 #include "io/png.hpp"
 #include "regenerate.hpp"
 #include "render/canvas.hpp"
 #include "render/compare.hpp"
+#include "render/field_set.hpp"
 #include "render_test_paths.hpp"
 
 namespace vb::test {
@@ -24,6 +26,29 @@ inline constexpr render::Tolerance kGoldenTolerance{0.5, 48};
 inline render::Canvas& canvas() {
   static render::Canvas c;
   return c;
+}
+
+// What the golden figures' footers say (read_run_statistics' fields): `blocks` of 50 cycles at 30 Hz from
+// `runs` replicas. The 0.9 fields are a merged ensemble (30 blocks, 3 replicas), the 0.7 fields one short run
+// (5 blocks: a first look), the companion panels' one run of 15 blocks.
+inline render::RunStatistics golden_statistics(int blocks, int runs) {
+  render::RunStatistics s;
+  s.block_cycles = 50;
+  s.cycles = 50.0 * blocks;
+  s.period_s = 1.0 / 30;  // s
+  s.blocks = blocks;
+  s.runs = runs;
+  return s;
+}
+// DIR/summary.json holding those statistics, as a run writes them (stats.block_cycles, stats.scalars), so
+// that `vibrobed render DIR` draws the golden figure's footer.
+inline void write_summary(const std::string& dir, const render::RunStatistics& s) {
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "{\"stats\": {\"block_cycles\": %g, \"scalars\": {\"cycles\": {\"value\": %g}, "
+                "\"blocks\": {\"value\": %d}, \"runs\": {\"value\": %d}}}}\n",
+                s.block_cycles, s.cycles, s.blocks, s.runs);
+  io::write_file_atomic(dir + "/summary.json", std::string_view(b));
 }
 
 inline void expect_golden(const std::string& name, const io::Image& actual) {

@@ -42,6 +42,8 @@ TEST(Cli, RenderDrawsSavedFieldsLikeTheGoldenFigure) {
   const std::string d = work("render");
   vb::io::write_fields(d + "/a", vb::synthetic::synthetic_fields(0.9));
   vb::io::write_fields(d + "/b", vb::synthetic::synthetic_fields(0.7));
+  vb::test::write_summary(d + "/a", vb::test::golden_statistics(30, 3));
+  vb::test::write_summary(d + "/b", vb::test::golden_statistics(5, 1));
   CommandResult r = run("render " + d + "/a --field dn1 --width 512 --out " + d + "/dn1.png");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("llvmpipe"), std::string::npos) << r.output;  // the renderer is logged
@@ -63,6 +65,8 @@ TEST(Cli, RenderDrawsTheCompanionPanels) {
   const std::string d = work("panels");
   vb::io::write_fields(d + "/one", vb::synthetic::synthetic_halo_fields());
   vb::io::write_fields(d + "/two", vb::synthetic::synthetic_pair_fields());
+  for (const char* run : {"/one", "/two"})
+    vb::test::write_summary(d + run, vb::test::golden_statistics(15, 1));
   CommandResult r =
       run("render " + d + "/one --field halo_profile --width 512 --height 340 --out " + d + "/h.png");
   ASSERT_EQ(r.status, 0) << r.output;

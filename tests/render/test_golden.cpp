@@ -18,12 +18,18 @@ using vb::test::expect_golden;
 
 namespace {
 const Rgba kInk = Rgba::hex(0x1a1a1a);
+FieldSet with_stats(FieldSet fs, const RunStatistics& s) {
+  fs.set_statistics(s);
+  return fs;
+}
 const FieldSet& fields() {
-  static const FieldSet fs(synthetic_fields(0.9), "synthetic");
+  static const FieldSet fs =
+      with_stats(FieldSet(synthetic_fields(0.9), "synthetic"), vb::test::golden_statistics(30, 3));
   return fs;
 }
 const FieldSet& fields_e07() {
-  static const FieldSet fs(synthetic_fields(0.7), "synthetic-e07");
+  static const FieldSet fs =
+      with_stats(FieldSet(synthetic_fields(0.7), "synthetic-e07"), vb::test::golden_statistics(5, 1));
   return fs;
 }
 }  // namespace
@@ -198,7 +204,7 @@ TEST(FigureMap, TwoIntrudersDrawTheRightOneAtItsOwnHeight) {
   for (double& z : z2.value) z += 9e-3;  // m: 1.5 D above the left one, inside the window
   std::vector<vb::Field> with = synthetic_fields(0.9);
   with.push_back(z2);
-  const FieldSet after(with, "synthetic, both heights");
+  const FieldSet after = with_stats(FieldSet(with, "synthetic, both heights"), before.statistics());
   MapFigureOptions o;
   o.field = "dn2_b3";
   o.width = 512;
@@ -301,7 +307,8 @@ TEST(GoldenMovie, FrameWithPhaseBarBySpecies) {
 // The companion panels (issue 28 §3): the halo's profile beside one intruder, both sides, and the pair's
 // separation time against a uniform pair, laid out as the force figure.
 TEST(GoldenFigure, HaloProfileBothSidesWithContactDistance) {
-  const FieldSet one(synthetic_halo_fields(), "synthetic-one");
+  const FieldSet one =
+      with_stats(FieldSet(synthetic_halo_fields(), "synthetic-one"), vb::test::golden_statistics(15, 1));
   PanelFigureOptions o;
   o.width = 512;
   o.height = 340;
@@ -309,7 +316,8 @@ TEST(GoldenFigure, HaloProfileBothSidesWithContactDistance) {
 }
 
 TEST(GoldenFigure, SeparationTimeAgainstAUniformPair) {
-  const FieldSet two(synthetic_pair_fields(), "synthetic-two");
+  const FieldSet two =
+      with_stats(FieldSet(synthetic_pair_fields(), "synthetic-two"), vb::test::golden_statistics(15, 1));
   PanelFigureOptions o;
   o.width = 512;
   o.height = 340;
