@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The published results redraw themselves (issue 15): `vibrobed render` on a copy of docs/results/SYSTEM (its
-# fields only, with the render arguments it was drawn with) gives every committed figure pixel for pixel
+# fields and summary.json only, with the render arguments it was drawn with) gives every committed figure pixel for pixel
 # (`vibrobed compare`, tolerance 0). Fig 5 with its e = 0.7 inset and the Fig 3 map: two09 (and two07 beside it).
 set -uo pipefail
 bin=$1; results=$2; work=$3; shift 3
@@ -11,11 +11,12 @@ fail() { echo "FAIL: $*"; exit 1; }
 export GALLIUM_DRIVER=llvmpipe
 for s in "${systems[@]}"; do
   [ -f "$results/$s/render.json" ] || fail "$results/$s has no render.json (scripts/publish-results writes it)"
-  # Copy the fields of the system and of every folder its render arguments name, nothing else.
-  mkdir -p "$work/$s" && cp -r "$results/$s/fields" "$work/$s/" || fail "copy $s"
+  # Copy the fields of the system and of every folder its render arguments name, with the summary.json each
+  # figure's footer reads (simulated time, blocks, replicas), nothing else.
+  mkdir -p "$work/$s" && cp -r "$results/$s/fields" "$results/$s/summary.json" "$work/$s/" || fail "copy $s"
   mapfile -t args < <(/usr/bin/python3 -c 'import json,sys; [print(a) for a in json.load(open(sys.argv[1]))["render_args"]]' "$results/$s/render.json")
   for a in "${args[@]}"; do
-    case "$a" in ../*) t=${a#../}; mkdir -p "$work/$t" && cp -r "$results/$t/fields" "$work/$t/" ;; esac
+    case "$a" in ../*) t=${a#../}; mkdir -p "$work/$t" && cp -r "$results/$t/fields" "$results/$t/summary.json" "$work/$t/" ;; esac
   done
   (cd "$work/$s" && "$bin" render . "${args[@]}") > "$work/$s.log" 2>&1 || { cat "$work/$s.log"; fail "render $s"; }
   mapfile -t figs < <(/usr/bin/python3 -c 'import json,sys; [print(f) for f in json.load(open(sys.argv[1]))["figures"]]' "$results/$s/render.json")
