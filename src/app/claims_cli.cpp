@@ -150,6 +150,10 @@ stats::ClaimRun load_run(const std::string& dir) {
     if (j.contains("stats") && j["stats"].contains("scalars"))
       for (const auto& [name, s] : j["stats"]["scalars"].items())
         r.scalars[name] = read_scalar(name, s, spath);
+    if (j.contains("stats") && j["stats"].value("notes", nlohmann::json()).is_array())
+      for (const auto& n : j["stats"]["notes"])
+        if (n.is_string() && n.get<std::string>().find("correlation time") != std::string::npos)
+          r.block_notes.push_back(n.get<std::string>());
     if (j.contains("stats")) name_jack_sources(r, j["stats"]);
   }
   if (!r.jack_source_seconds.empty()) r.jack_source_seconds[0] = r.seconds();

@@ -343,6 +343,8 @@ ClaimResult evaluate_claim(const Claim& claim, const std::vector<const ClaimRun*
   }
   claim.evaluate(ClaimInput{runs, &o}, r);
   jackknife_errors(claim, runs, o, r);
+  for (const ClaimRun* run : runs)
+    for (const auto& n : run->block_notes) r.note += (r.note.empty() ? "" : "; ") + run->dir + ": " + n;
   if (r.conditions.empty()) {
     r.verdict = Verdict::undecided;
     return r;

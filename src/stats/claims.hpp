@@ -38,6 +38,9 @@ struct ClaimRun {
   std::string dir;
   std::vector<Field> fields;
   std::map<std::string, Scalar> scalars;
+  // What the analysis found wrong with the run's blocks (summary.json's notes on blocks shorter than a slow
+  // quantity's correlation time, stats::block_correlations): repeated on every claim that uses the run.
+  std::vector<std::string> block_notes{};
   const Field* find(const std::string& name) const;
   const Scalar* scalar(const std::string& name) const;
   bool has(const std::string& name) const { return find(name) || scalar(name); }

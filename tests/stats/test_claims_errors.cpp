@@ -438,3 +438,12 @@ TEST(ClaimErrors, BlockingAnalysisNamesBlocksShorterThanTheCorrelationTime) {
   }
   EXPECT_TRUE(stats::blocking_note("run", 0.0, std::vector<double>(5, 0.0)).empty());  // under 8 blocks
 }
+
+// A run whose blocks the analysis found too short for a slow quantity says so on every claim that uses it.
+TEST(ClaimErrors, ARunsBlockNotesReachItsClaims) {
+  Blocked r("slow", 400);
+  r.field("f", draws(40, 2, 0.01, 0.05, 1));
+  r.run.block_notes = {"blocks of 30 cycles are shorter than the correlation time of the pair's separation"};
+  const auto res = stats::evaluate_claim(claim_of(1), {&r.run});
+  EXPECT_NE(res.note.find("slow: blocks of 30 cycles are shorter"), std::string::npos) << res.note;
+}
