@@ -355,9 +355,9 @@ const std::vector<Claim>& paper_claims() {
        "the "
        "attraction into a repulsion.",
        "at Γ = 6, the curve of the cycle-averaged MD force over the visited bins ≥ 1 D (time-weighted, as "
-       "inset_attractive) positive with all e = 0.9 and negative in the 0.7 system (the bed's period-1 "
-       "motion at "
-       "Γ = 6 is not checked: the runs do not record even and odd cycles apart)",
+       "inset_attractive) positive with all e = 0.9 and negative in the 0.7 system; a prerequisite at Γ = 6 "
+       "(every gamma6 claim): the bed is period-1, the even − odd centre-of-mass height within ± 5 % of its "
+       "excursion at every slice (com_z_even_minus_odd; runs before this version: not checked, noted)",
        {sys(2, 0.9, 6), sys(2, 0.7, 6)},
        {"gamma6", "gamma6-e07"},
        {curve_fields, curve_fields},
@@ -371,8 +371,9 @@ const std::vector<Claim>& paper_claims() {
        "bed's "
        "(all e = 0.9, Γ = 3.6); a prerequisite: the ten-layer force is attractive (by 2σ), else there is no "
        "scale "
-       "and the claim is not judged (the intruders' mobility is not recorded by the runs, so \"prevents the "
-       "intruders from moving freely\" is not judged)",
+       "and the claim is not judged; and the intruders move less freely: the deep bed's horizontal diffusion "
+       "coefficient (intruder_diffusion_x, MSD / 2τ at the longest lag) below half the ten-layer bed's (runs "
+       "before this version do not record it: noted, not judged)",
        {sys(2, 0.9, 3.6, true), sys(2, 0.9)},
        {"leidenfrost", "paper-two"},
        {{"force_md_mean"}, {"force_md_mean"}},

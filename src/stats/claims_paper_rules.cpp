@@ -18,6 +18,7 @@ constexpr int kBin = 3;               // separation 3–4 D
 constexpr double kFarFieldD = 6.0;    // the far field begins 6 D from the intruder
 constexpr double kPaperHalo = -0.05;  // "of around 5 %"
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const ClaimOptions& opts(const ClaimInput& in) {
   static const ClaimOptions defaults;
@@ -555,6 +556,45 @@ Matched matched(const ClaimInput& in) {
                         row_of(*in.runs[1]->find("force_md"), kBin));
 }
 
+// The period-1 check (issue 23): the Γ = 6 claims fold the force onto one cycle, which holds only if the bed
+// repeats every cycle. Equivalence, not the absence of evidence: the even − odd centre-of-mass height within
+// ± 5 % of the centre of mass's excursion through the cycle at every slice (fails at 3σ beyond it in one
+// slice: 20 slices), a prerequisite. Statistics before this version lack the field: a note says so.
+constexpr double kPeriodTolerance = 0.05;
+
+void period_one(const ClaimRun& run, const std::string& which, const ClaimInput& in, ClaimResult& r) {
+  const Field* d = run.find("com_z_even_minus_odd");
+  const Field* p = run.find("com_z_parity");
+  if (!d || !p || d->error.empty() || p->value.size() != 2 * d->value.size()) {
+    const std::string note = "period-1 not checked (runs before this version)";
+    if (r.note.find(note) == std::string::npos) r.note += (r.note.empty() ? "" : "; ") + note;
+    return;
+  }
+  const std::size_t n = d->value.size();
+  double lo = kInf, hi = -kInf;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double z = 0.5 * (p->value[k] + p->value[n + k]);
+    lo = std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+  const double tol = kPeriodTolerance * (hi - lo);
+  std::vector<Condition> parts;
+  for (std::size_t k = 0; k < n; ++k) {
+    Condition c = cond_between("slice " + std::to_string(k), d->value[k], d->error[k], -tol, tol, opts(in));
+    c.z_fail = 3.0;
+    judge(c);
+    parts.push_back(with_effect(c, 0.0));
+  }
+  r.numbers.push_back(
+      named(scalar(run, "com_z_period2_rms", ""), "even − odd centre-of-mass RMS over slices" + which, "m"));
+  r.numbers.push_back(named(scalar(run, "com_z_period2_noise", ""),
+                            "its noise floor (RMS of the slices' errors)" + which, "m"));
+  r.numbers.push_back({"centre of mass excursion through the cycle" + which, hi - lo, kNaN, "m"});
+  r.conditions.push_back(prerequisite(cond_all(
+      "period-1" + which + ": even − odd centre-of-mass height within ± 5 % of its excursion at every slice",
+      parts)));
+}
+
 void gamma6_weaker(const ClaimInput& in, ClaimResult& r) {
   const Matched m = matched(in);
   r.numbers.push_back(named(m.strength, "Γ = 6 waveform projected on the Γ = 3.6 one (at the best lag)"));
@@ -564,6 +604,7 @@ void gamma6_weaker(const ClaimInput& in, ClaimResult& r) {
   r.numbers.push_back(named(h3.amplitude, "first-harmonic amplitude at Γ = 3.6"));
   r.conditions.push_back(
       cond_less("weaker at Γ = 6 (projection below 1)", m.strength.value, m.strength.error, 1, opts(in)));
+  period_one(*in.runs[0], " at Γ = 6", in, r);
 }
 
 void gamma6_later(const ClaimInput& in, ClaimResult& r) {
@@ -576,6 +617,7 @@ void gamma6_later(const ClaimInput& in, ClaimResult& r) {
                        std::remainder(h6.phase.value - h3.phase.value, 2 * std::numbers::pi) * to_slices,
                        std::hypot(h6.phase.error, h3.phase.error) * to_slices, "slices"});
   r.conditions.push_back(cond_greater("later at Γ = 6", lag.value, lag.error, 0, opts(in)));
+  period_one(*in.runs[0], " at Γ = 6", in, r);
 }
 
 // The attraction's window mean: Γ = 3.6's early windows, and the same windows moved by the matched lag at
@@ -601,6 +643,7 @@ void gamma6_attraction(const ClaimInput& in, ClaimResult& r) {
   r.numbers.push_back(
       {"the integer lag the Γ = 6 windows move by", static_cast<double>(shift), kNaN, "windows"});
   r.conditions.push_back(cond_less("weaker at Γ = 6", diff.value, diff.error, 0, opts(in)));
+  period_one(*in.runs[0], " at Γ = 6", in, r);
 }
 
 void gamma6_e07(const ClaimInput& in, ClaimResult& r) {
@@ -611,6 +654,32 @@ void gamma6_e07(const ClaimInput& in, ClaimResult& r) {
   curve_evidence(*in.runs[1], " (0.7)", r);
   r.conditions.push_back(cond_greater("attractive at 0.9", c9.value, c9.error, 0, opts(in)));
   r.conditions.push_back(cond_less("repulsive at 0.7", c7.value, c7.error, 0, opts(in)));
+  period_one(*in.runs[0], " at Γ = 6, 0.9", in, r);
+  period_one(*in.runs[1], " at Γ = 6, 0.7", in, r);
+}
+
+// "Prevents the intruders from moving freely": the deep bed's horizontal diffusion coefficient below half the
+// ten-layer bed's (the paper gives no size; half is the smallest change called "prevents"), where both runs
+// recorded it (Mobility, issue 23).
+void deep_mobility(const ClaimInput& in, ClaimResult& r) {
+  const Number dd = scalar(*in.runs[0], "intruder_diffusion_x", "intruders' horizontal diffusion, deep bed");
+  const Number d10 = scalar(*in.runs[1], "intruder_diffusion_x", "the same, ten layers");
+  if (!std::isfinite(dd.value) || !std::isfinite(d10.value)) {
+    r.note =
+        "the intruders' mobility (the paper's \"prevents the intruders from moving freely\") is not "
+        "recorded (runs before this version)";
+    return;
+  }
+  r.numbers.push_back(dd);
+  r.numbers.push_back(d10);
+  r.numbers.push_back(
+      {"deep / ten layers", dd.value / d10.value,
+       std::fabs(dd.value / d10.value) * std::hypot(dd.error / dd.value, d10.error / d10.value), ""});
+  const Number q = difference(dd, d10, 0.5, "");
+  r.conditions.push_back(with_effect(
+      cond_less("the intruders move less freely than in the ten-layer bed (diffusion below half of it)",
+                q.value, q.error, 0, opts(in)),
+      -0.5 * d10.value));
 }
 
 void deep(const ClaimInput& in, ClaimResult& r) {
@@ -619,8 +688,7 @@ void deep(const ClaimInput& in, ClaimResult& r) {
   const Number f10 = entry(in.runs[1]->find("force_md_mean"), kBin, "the same, ten layers");
   r.numbers.push_back(fd);
   r.numbers.push_back(f10);
-  r.note =
-      "the intruders' mobility (the paper's \"prevents the intruders from moving freely\") is not recorded";
+  deep_mobility(in, r);
   // The scale of an interaction: the ten-layer bed's attraction must itself be established.
   r.conditions.push_back(
       prerequisite(cond_greater("the ten-layer bed attracts", f10.value, f10.error, 0, opts(in))));

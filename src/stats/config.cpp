@@ -40,6 +40,11 @@ double Config::accumulator_bytes() const {
   if (obs.clusters)
     b += sums_bytes(1, 2, 1) + sums_bytes(1, intruders, 1) + sums_bytes(sl, 1, 1) + sums_bytes(1, 16, 1) +
          16.0 * intruders;
+  // The intruders' mobility (its lags and the ring of recent positions, observers.hpp Mobility) and the
+  // period check (parity × slice).
+  if (intruders > 0 && (obs.single || obs.pair || obs.clusters))
+    b += sums_bytes(8, 1, 1) + 8.0 * (129.0 * (intruders + 1) + 2.0 * intruders);
+  b += sums_bytes(2 * sl, 1, 1);
   return b;
 }
 

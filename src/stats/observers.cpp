@@ -482,3 +482,109 @@ void Clusters::load(ByteReader& r, std::uint32_t layout) {
 }
 
 }  // namespace vb::stats
+
+namespace vb::stats {
+
+// ---------------------------------------------------------------------------------------------------------------
+Mobility::Mobility(const Config& c)
+    : c_(c),
+      msd_(kLags, 1),
+      last_x_(static_cast<std::size_t>(c.intruders), 0.0),
+      unwrapped_(static_cast<std::size_t>(c.intruders), 0.0),
+      ring_(static_cast<std::size_t>(kMaxLag + 1) * c.intruders, 0.0),
+      ring_cycle_(static_cast<std::size_t>(kMaxLag + 1), -1) {}
+
+void Mobility::observe(const dem::Sample& s, std::int64_t cycle) {
+  if (merged_)
+    throw Error(
+        "the mobility statistics of a merged set cannot take more samples (its recent positions "
+        "belong to no single run)");
+  const std::size_t n = last_x_.size();
+  need_intruders(s, n, "mobility");
+  const double w = c_.width;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = s.x[s.large[i]];
+    if (started_) {
+      // Minimum image of the step: wrapping adds or removes one W.
+      double dx = x - last_x_[i];
+      dx -= w * std::round(dx / w);
+      unwrapped_[i] += dx;
+    } else {
+      unwrapped_[i] = x;
+    }
+    last_x_[i] = x;
+  }
+  started_ = true;
+  if (s.slice != 0) return;
+  const std::size_t here = slot(cycle);
+  for (int g = 0; g < kLags; ++g) {
+    const std::int64_t then = cycle - lag(g);
+    if (then < 0 || ring_cycle_[slot(then)] != then) continue;
+    const double* old = &ring_[slot(then) * n];
+    double sum = 0;
+    for (std::size_t i = 0; i < n; ++i) sum += (unwrapped_[i] - old[i]) * (unwrapped_[i] - old[i]);
+    msd_.add(static_cast<std::size_t>(g), sum / static_cast<double>(n));
+  }
+  std::copy(unwrapped_.begin(), unwrapped_.end(), ring_.begin() + static_cast<std::ptrdiff_t>(here * n));
+  ring_cycle_[here] = cycle;
+}
+
+void Mobility::close_block(bool count) {
+  msd_.close_block(count);
+}
+
+void Mobility::merge_closed(const Mobility& o) {
+  msd_.merge_closed(o.msd_);
+  merged_ = true;
+  started_ = false;
+  std::fill(ring_cycle_.begin(), ring_cycle_.end(), -1);
+}
+
+void Mobility::drop_block(std::int64_t b) {
+  msd_.drop_block(b);
+}
+
+void Mobility::save(ByteWriter& w) const {
+  msd_.save(w, 4);
+  w.put_vec(last_x_);
+  w.put_vec(unwrapped_);
+  w.put_vec(ring_);
+  w.put_vec(ring_cycle_);
+  w.put<std::uint8_t>(started_);
+  w.put<std::uint8_t>(merged_);
+}
+
+void Mobility::load(ByteReader& r) {
+  msd_.load(r, 4);
+  last_x_ = r.get_vec<double>();
+  unwrapped_ = r.get_vec<double>();
+  ring_ = r.get_vec<double>();
+  ring_cycle_ = r.get_vec<std::int64_t>();
+  started_ = r.get<std::uint8_t>() != 0;
+  merged_ = r.get<std::uint8_t>() != 0;
+  const std::size_t n = static_cast<std::size_t>(c_.intruders);
+  if (msd_.groups() != static_cast<std::size_t>(kLags) || last_x_.size() != n || unwrapped_.size() != n ||
+      ring_cycle_.size() != static_cast<std::size_t>(kMaxLag + 1) || ring_.size() != ring_cycle_.size() * n)
+    r.fail("mobility accumulators do not match the intruders");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+PeriodCheck::PeriodCheck(const Config& c) : c_(c), com_(2 * static_cast<std::size_t>(c.slices), 1) {}
+
+void PeriodCheck::observe(const dem::Sample& s, std::int64_t cycle) {
+  double mz = 0, m = 0;
+  for (std::size_t i = 0; i < s.z.size(); ++i) {
+    mz += s.mass[i] * s.z[i];
+    m += s.mass[i];
+  }
+  if (m <= 0) return;
+  com_.add(static_cast<std::size_t>(cycle % 2) * c_.slices + s.slice, mz / m);
+}
+
+void PeriodCheck::load(ByteReader& r) {
+  com_.load(r, 4);
+  if (com_.groups() != 2 * static_cast<std::size_t>(c_.slices) || com_.entries() != 1)
+    r.fail("period-check accumulators do not match the phase slices");
+}
+
+}  // namespace vb::stats

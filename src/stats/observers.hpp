@@ -207,3 +207,63 @@ class Clusters {
 };
 
 }  // namespace vb::stats
+
+namespace vb::stats {
+
+// The intruders' horizontal mobility (issue 23, the deep bed: "prevents the intruders from moving freely").
+// Per intruder its x unwrapped across the periodic seam (each sample adds the minimum-image step since the
+// previous one: an intruder moves far less than W/2 in one slice window), and at slice 0 of every measured
+// cycle c the squared displacement since slice 0 of cycle c − L, averaged over the intruders, for L = 1, 2,
+// 4, …, kMaxLag: group i of msd() is lag 2^i, one entry (m²). The recent positions (a ring of kMaxLag + 1
+// cycles) are state: saved, so a resumed run continues bit for bit. A merged set's ring belongs to none of
+// its members: the sums add, the ring is dropped and the set cannot take more samples (cannot_continue).
+class Mobility {
+ public:
+  static constexpr int kLags = 8;
+  static constexpr std::int64_t kMaxLag = std::int64_t{1} << (kLags - 1);  // cycles
+  static std::int64_t lag(int i) { return std::int64_t{1} << i; }          // cycles of group i
+
+  explicit Mobility(const Config& c);
+  void observe(const dem::Sample& s, std::int64_t cycle);
+  void close_block(bool count);
+  void merge_closed(const Mobility& o);
+  void drop_block(std::int64_t b);
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
+
+  const BlockSums& msd() const { return msd_; }  // groups = lags, mean over intruders of Δx² (m²)
+  bool merged() const { return merged_; }
+
+ private:
+  std::size_t slot(std::int64_t cycle) const { return static_cast<std::size_t>(cycle % (kMaxLag + 1)); }
+
+  Config c_;
+  BlockSums msd_;
+  std::vector<double> last_x_, unwrapped_;  // per intruder: x of the previous sample (m), unwrapped x (m)
+  std::vector<double> ring_;                // [slot × intruders], unwrapped x at slice 0 of a cycle (m)
+  std::vector<std::int64_t> ring_cycle_;    // cycle of each slot (−1: empty)
+  bool started_ = false, merged_ = false;
+};
+
+// The period-1 check (issue 23, Γ = 6): folding onto one cycle assumes the bed repeats every cycle. Per
+// sample the centre of mass height of all grains (mass-weighted, m) in group (cycle parity, slice) = parity ·
+// slices + slice; even − odd cycles at each slice is zero for a period-1 bed and the period-2
+// (period-doubled) signal otherwise.
+class PeriodCheck {
+ public:
+  explicit PeriodCheck(const Config& c);
+  void observe(const dem::Sample& s, std::int64_t cycle);
+  void close_block(bool count) { com_.close_block(count); }
+  void merge_closed(const PeriodCheck& o) { com_.merge_closed(o.com_); }
+  void drop_block(std::int64_t b) { com_.drop_block(b); }
+  void save(ByteWriter& w) const { com_.save(w, 4); }
+  void load(ByteReader& r);
+
+  const BlockSums& com() const { return com_; }  // groups (parity, slice), centre of mass z (m)
+
+ private:
+  Config c_;
+  BlockSums com_;
+};
+
+}  // namespace vb::stats

@@ -33,6 +33,8 @@ StatsSet::StatsSet(const Config& c) : c_(c) {
   if (c_.obs.single) single_.emplace(c_);
   if (c_.obs.pair) pair_.emplace(c_);
   if (c_.obs.clusters) clusters_.emplace(c_);
+  if (c_.intruders > 0 && (c_.obs.single || c_.obs.pair || c_.obs.clusters)) mobility_.emplace(c_);
+  period_.emplace(c_);
 }
 
 void StatsSet::observe(const dem::Sample& s, std::int64_t cycle) {
@@ -49,6 +51,8 @@ void StatsSet::observe(const dem::Sample& s, std::int64_t cycle) {
   if (single_) single_->observe(s);
   if (pair_) pair_->observe(s);
   if (clusters_) clusters_->observe(s);
+  if (mobility_) mobility_->observe(s, cycle);
+  if (period_) period_->observe(s, cycle);
   ++open_samples_;
   ++samples_;
 }
@@ -61,6 +65,8 @@ void StatsSet::close_block() {
   if (single_) single_->close_block(count);
   if (pair_) pair_->close_block(count);
   if (clusters_) clusters_->close_block(count);
+  if (mobility_) mobility_->close_block(count);
+  if (period_) period_->close_block(count);
   if (count) ++blocks_;
   open_samples_ = 0;
 }
@@ -75,6 +81,15 @@ void StatsSet::merge(const StatsSet& other) {
   if (single_) single_->merge_closed(*o.single_);
   if (pair_) pair_->merge_closed(*o.pair_);
   if (clusters_) clusters_->merge_closed(*o.clusters_);
+  // Statistics without them (older layouts) leave the union without them.
+  if (mobility_ && o.mobility_)
+    mobility_->merge_closed(*o.mobility_);
+  else
+    mobility_.reset();
+  if (period_ && o.period_)
+    period_->merge_closed(*o.period_);
+  else
+    period_.reset();
   blocks_ += o.blocks_;
   keeps_blocks_ = keeps_blocks_ && o.keeps_blocks_;
   samples_ += o.samples_;
@@ -92,6 +107,8 @@ StatsSet StatsSet::without_block(std::int64_t b) const {
   if (s.single_) s.single_->drop_block(b);
   if (s.pair_) s.pair_->drop_block(b);
   if (s.clusters_) s.clusters_->drop_block(b);
+  if (s.mobility_) s.mobility_->drop_block(b);
+  if (s.period_) s.period_->drop_block(b);
   --s.blocks_;
   s.block_ = -1;
   return s;
@@ -116,6 +133,13 @@ void StatsSet::save(ByteWriter& w, std::uint32_t layout) const {
   if (pair_) pair_->save(w, layout);
   if (clusters_) clusters_->save(w, layout);
   balance.save(w);
+  // After the ledger, so that layout-4 statistics written before these accumulators existed still load.
+  if (layout >= 4) {
+    w.put<std::uint8_t>(mobility_.has_value());
+    if (mobility_) mobility_->save(w);
+    w.put<std::uint8_t>(period_.has_value());
+    if (period_) period_->save(w);
+  }
 }
 
 StatsSet StatsSet::load(ByteReader& r) {
@@ -142,6 +166,21 @@ StatsSet StatsSet::load(ByteReader& r) {
   if (s.pair_) s.pair_->load(r, layout);
   if (s.clusters_) s.clusters_->load(r, layout);
   s.balance.load(r);
+  // Layouts before 4, and layout-4 statistics written before the mobility and the period check (this
+  // version's development), end at the ledger: they load without them.
+  if (layout < 4 || r.done()) {
+    s.mobility_.reset();
+    s.period_.reset();
+  } else {
+    // Flag 0: statistics that came from an older layout (saved again) or a union with such.
+    const bool mobility = r.get<std::uint8_t>() != 0;
+    if (mobility && !s.mobility_) r.fail("mobility statistics where the observers have none");
+    if (!mobility) s.mobility_.reset();
+    if (s.mobility_) s.mobility_->load(r);
+    const bool period = r.get<std::uint8_t>() != 0;
+    if (!period) s.period_.reset();
+    if (s.period_) s.period_->load(r);
+  }
   if (!r.done()) r.fail("trailing bytes after the statistics");
   return s;
 }
@@ -149,6 +188,9 @@ StatsSet StatsSet::load(ByteReader& r) {
 std::string StatsSet::cannot_continue() const {
   if (pair_ && !pair_->has_right_height())
     return std::string("the two-intruder statistics ") + PairFrame::kNoRightHeight;
+  if (mobility_ && mobility_->merged())
+    return "the statistics are a merged set: the intruders' mobility needs one run's recent positions to go "
+           "on, and a merged set has none; analyse it as it is, or resume each member run";
   return {};
 }
 

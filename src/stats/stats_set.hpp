@@ -53,8 +53,9 @@ class StatsSet {
   void save(ByteWriter& w, std::uint32_t layout) const;
   static StatsSet load(ByteReader& r);
   // Empty when these statistics can take more samples (a resume); else why not: loaded from an older layout
-  // that lacks an accumulator the observers now keep (the two-intruder right height, before layout 3). Such
-  // statistics still analyse and merge.
+  // that lacks an accumulator the observers now keep (the two-intruder right height, before layout 3), or a
+  // merged set whose intruder mobility has no single run's recent positions. Such statistics still analyse
+  // and merge.
   std::string cannot_continue() const;
 
   // Whether every closed block can be left out (without_block): statistics of layout 4 or later, merged only
@@ -70,6 +71,10 @@ class StatsSet {
   const std::optional<SingleFrame>& single() const { return single_; }
   const std::optional<PairFrame>& pair() const { return pair_; }
   const std::optional<Clusters>& clusters() const { return clusters_; }
+  // The intruders' horizontal mobility (any run with intruder statistics) and the period-1 check (every
+  // run): statistics layout 4 or later, and absent after a merge with statistics that lack them.
+  const std::optional<Mobility>& mobility() const { return mobility_; }
+  const std::optional<PeriodCheck>& period() const { return period_; }
 
   Balance balance;
 
@@ -79,6 +84,8 @@ class StatsSet {
   std::optional<SingleFrame> single_;
   std::optional<PairFrame> pair_;
   std::optional<Clusters> clusters_;
+  std::optional<Mobility> mobility_;
+  std::optional<PeriodCheck> period_;
   std::int64_t block_ = -1;  // id (cycle / block_cycles) of the open block
   std::int64_t open_samples_ = 0, samples_ = 0, blocks_ = 0;
   int runs_ = 1;

@@ -44,12 +44,15 @@ std::vector<unsigned char> bytes_of(const stats::StatsSet& s) {
   return w.data();
 }
 
-// Every field of two analyses agrees to rounding (merging adds sums in another order).
+// Every field of two analyses agrees to rounding (merging adds sums in another order). The intruders' squared
+// displacement over lags is the exception: a lag that spans the two halves exists only in the run fed both
+// (a merged set has no displacement from one member's end to the other's start: Mobility).
 void expect_same_analysis(const stats::Analysis& a, const stats::Analysis& b) {
   ASSERT_EQ(a.fields.size(), b.fields.size());
   for (std::size_t i = 0; i < a.fields.size(); ++i) {
     const Field &fa = a.fields[i], &fb = b.fields[i];
     ASSERT_EQ(fa.name, fb.name);
+    if (fa.name == "intruder_msd_x") continue;
     ASSERT_EQ(fa.value.size(), fb.value.size());
     ASSERT_EQ(fa.error.size(), fb.error.size()) << fa.name;  // counts carry none
     EXPECT_EQ(fa.samples, fb.samples) << fa.name;
@@ -240,9 +243,13 @@ TEST(StatsMerge, RightHeightAndLayoutTwoStatistics) {
   EXPECT_TRUE(set.cannot_continue().empty());
   Rng more(1);
   EXPECT_THROW(loaded.observe(random_bed(more, 2).sample(0), 12), Error);
-  // Its analysis: every field of the new one but the right heights, the same numbers.
+  // Its analysis: every field of the new one but the right heights (and layout 4's mobility and period
+  // check), the same numbers.
   stats::Analysis without = a;
-  std::erase_if(without.fields, [](const Field& f) { return f.name.rfind("intruder_z2_b", 0) == 0; });
+  std::erase_if(without.fields, [](const Field& f) {
+    return f.name.rfind("intruder_z2_b", 0) == 0 || f.name == "intruder_msd_x" ||
+           f.name.rfind("com_z_", 0) == 0;
+  });
   expect_same_analysis(stats::analyse(loaded, nullptr), without);
   // Saved again (the current layout, flag 0) it stays without; merged with a full set the union has none
   // either way.

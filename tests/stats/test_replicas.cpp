@@ -76,6 +76,9 @@ TEST(StatsReplicas, LeavingABlockOutEqualsNeverFeedingIt) {
     for (const Field& fb : b.fields) {
       const Field* fa = a.find(fb.name);
       ASSERT_NE(fa, nullptr) << fb.name;
+      // Displacements over lags that span the block are no samples of it: leaving it out keeps them, a run
+      // never fed it has none (test_motion.cpp checks that it drops the block's own samples).
+      if (fb.name == "intruder_msd_x") continue;
       for (std::size_t i = 0; i < fb.value.size(); ++i) {
         if (std::isnan(fb.value[i])) continue;
         EXPECT_NEAR(fa->value[i], fb.value[i], 1e-9 * (std::fabs(fb.value[i]) + 1e-6))
