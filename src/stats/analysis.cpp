@@ -402,99 +402,102 @@ void cluster_fields(Analysis& a, const Config& c, const Clusters& cl) {
   a.fields.push_back(slice_series("intruder_z", "mean intruder height", "m", c, cl.height(), 0, 1));
 }
 
-// The intruders' mobility and the period-1 check (issue 23; Mobility, PeriodCheck in observers.hpp).
+// The intruders' mobility (issue 23, the deep bed; Mobility in observers.hpp): the mean squared horizontal
+// displacement per lag, and the diffusion coefficient MSD / 2τ at the longest lag seen in two blocks or more.
+void mobility_fields(Analysis& a, const Config& c, const Mobility& mob) {
+  Axis lags{"lag", "s", {}, "time between slice 0 of two measured cycles (1, 2, 4, … cycles)"};
+  for (int g = 0; g < Mobility::kLags; ++g)
+    lags.coords.push_back(static_cast<double>(Mobility::lag(g)) * c.period);
+  Field msd = series_field("intruder_msd_x", "intruders' horizontal mean squared displacement", "m²", lags);
+  std::vector<Estimate> m(Mobility::kLags);
+  int last = -1;
+  for (int g = 0; g < Mobility::kLags; ++g) {
+    m[g] = mob.msd().estimate(g, 0);
+    if (m[g].samples <= 0) continue;
+    msd.value[g] = m[g].mean;
+    msd.error[g] = m[g].error;
+    if (mob.msd().blocks_with_samples(g) >= 2) last = g;
+  }
+  msd.samples = m[0].samples;
+  msd.n_effective = m[0].n_effective;
+  common_attrs(msd, c);
+  msd.attrs["intruders"] = c.intruders;
+  a.fields.push_back(std::move(msd));
+  if (last < 0) return;
+  const double tau = static_cast<double>(Mobility::lag(last)) * c.period;
+  add_scalar(a, "intruder_diffusion_x", "m²/s", m[last].mean / (2 * tau), m[last].error / (2 * tau),
+             m[last].n_effective, m[last].samples);
+  add_scalar(a, "intruder_diffusion_lag", "s", tau, 0, 0, m[last].samples);
+}
+
+// Error of even − odd at slice k. Even and odd cycles share every block: from the difference's own series of
+// block means where the blocks are kept (a slow drift both share cancels), else both errors in quadrature
+// (too large by that drift).
+double even_odd_error(const BlockSums& com, int k, int slices, double quadrature) {
+  const std::vector<double> be = com.block_means(k, 1, 1, 0), bo = com.block_means(slices + k, 1, 1, 0);
+  std::vector<double> db;
+  for (std::size_t b = 0; b < be.size() && b < bo.size(); ++b)
+    if (std::isfinite(be[b]) && std::isfinite(bo[b])) db.push_back(be[b] - bo[b]);
+  if (db.size() < 2) return quadrature;
+  const double n = static_cast<double>(db.size());
+  double mean = 0, ss = 0;
+  for (double v : db) mean += v / n;
+  for (double v : db) ss += (v - mean) * (v - mean);
+  return std::sqrt(ss / (n * (n - 1)));
+}
+
+// The period-1 check (issue 23, Γ = 6; PeriodCheck in observers.hpp): the centre of mass height per parity
+// and slice, even − odd per slice, and its RMS over the slices beside the RMS noise alone would give.
+void period_fields(Analysis& a, const Config& c, const PeriodCheck& per) {
+  const BlockSums& com = per.com();
+  Field par{"com_z_parity",
+            "centre of mass height in even and odd cycles",
+            "m",
+            {Axis{"parity", "", {0, 1}, "measured cycle number modulo 2"}, slice_axis(c)},
+            {},
+            {},
+            0,
+            0,
+            {}};
+  par.value.assign(par.size(), kNaN);
+  par.error.assign(par.size(), kNaN);
+  Field diff =
+      series_field("com_z_even_minus_odd", "centre of mass height, even − odd cycles", "m", slice_axis(c));
+  double sum2 = 0, var2 = 0, noise2 = 0;
+  int formed = 0;
+  for (int k = 0; k < c.slices; ++k) {
+    const Estimate e = com.estimate(k, 0), o = com.estimate(c.slices + k, 0);
+    par.value[k] = e.mean;
+    par.error[k] = e.error;
+    par.value[c.slices + k] = o.mean;
+    par.error[c.slices + k] = o.error;
+    const double d = e.mean - o.mean, err = even_odd_error(com, k, c.slices, std::hypot(e.error, o.error));
+    diff.value[k] = d;
+    diff.error[k] = err;
+    if (!std::isfinite(d)) continue;
+    sum2 += d * d;
+    var2 += d * d * err * err;
+    noise2 += err * err;
+    ++formed;
+  }
+  par.samples = diff.samples = com.total_weight() / (2.0 * c.slices);
+  common_attrs(par, c);
+  common_attrs(diff, c);
+  a.fields.push_back(std::move(par));
+  a.fields.push_back(std::move(diff));
+  if (formed == 0) return;
+  // Its error is linear in the slices' errors (taken as independent; the jackknife replicas carry their
+  // correlation). Noise alone gives an RMS near the noise floor, not 0.
+  const double rms = std::sqrt(sum2 / formed);
+  add_scalar(a, "com_z_period2_rms", "m", rms, rms > 0 ? std::sqrt(var2) / (formed * rms) : kNaN, 0,
+             com.total_weight());
+  add_scalar(a, "com_z_period2_noise", "m", std::sqrt(noise2 / formed), 0, 0, com.total_weight());
+}
+
+// The fields of the mobility and the period check, where the statistics have them (layout 4).
 void motion_fields(Analysis& a, const Config& c, const StatsSet& run) {
-  if (const auto& mob = run.mobility()) {
-    Axis lags{"lag", "s", {}, "time between slice 0 of two measured cycles (1, 2, 4, … cycles)"};
-    for (int g = 0; g < Mobility::kLags; ++g)
-      lags.coords.push_back(static_cast<double>(Mobility::lag(g)) * c.period);
-    Field msd = series_field("intruder_msd_x", "intruders' horizontal mean squared displacement", "m²", lags);
-    const Estimate* last = nullptr;
-    std::vector<Estimate> m(Mobility::kLags);
-    int last_lag = -1;
-    for (int g = 0; g < Mobility::kLags; ++g) {
-      m[g] = mob->msd().estimate(g, 0);
-      if (m[g].samples <= 0) continue;
-      msd.value[g] = m[g].mean;
-      msd.error[g] = m[g].error;
-      // The diffusion coefficient from the longest lag seen in two blocks or more (an error exists).
-      if (mob->msd().blocks_with_samples(g) >= 2) {
-        last = &m[g];
-        last_lag = g;
-      }
-    }
-    msd.samples = m[0].samples;
-    msd.n_effective = m[0].n_effective;
-    common_attrs(msd, c);
-    msd.attrs["intruders"] = c.intruders;
-    a.fields.push_back(std::move(msd));
-    if (last) {
-      const double tau = static_cast<double>(Mobility::lag(last_lag)) * c.period;
-      add_scalar(a, "intruder_diffusion_x", "m²/s", last->mean / (2 * tau), last->error / (2 * tau),
-                 last->n_effective, last->samples);
-      add_scalar(a, "intruder_diffusion_lag", "s", tau, 0, 0, last->samples);
-    }
-  }
-  if (const auto& per = run.period()) {
-    const BlockSums& com = per->com();
-    Field par{"com_z_parity",
-              "centre of mass height in even and odd cycles",
-              "m",
-              {Axis{"parity", "", {0, 1}, "measured cycle number modulo 2"}, slice_axis(c)},
-              {},
-              {},
-              0,
-              0,
-              {}};
-    par.value.assign(par.size(), kNaN);
-    par.error.assign(par.size(), kNaN);
-    Field diff =
-        series_field("com_z_even_minus_odd", "centre of mass height, even − odd cycles", "m", slice_axis(c));
-    double sum2 = 0, var2 = 0, noise2 = 0;
-    int formed = 0;
-    for (int k = 0; k < c.slices; ++k) {
-      const Estimate e = com.estimate(k, 0), o = com.estimate(c.slices + k, 0);
-      par.value[k] = e.mean;
-      par.error[k] = e.error;
-      par.value[c.slices + k] = o.mean;
-      par.error[c.slices + k] = o.error;
-      const double d = e.mean - o.mean;
-      // Even and odd cycles share every block: the difference's error from its own block series where the
-      // blocks are kept (the shared slow drift cancels), else both errors in quadrature (too large).
-      double err = std::hypot(e.error, o.error);
-      const std::vector<double> be = com.block_means(k, 1, 1, 0), bo = com.block_means(c.slices + k, 1, 1, 0);
-      std::vector<double> db;
-      for (std::size_t b = 0; b < be.size(); ++b)
-        if (std::isfinite(be[b]) && std::isfinite(bo[b])) db.push_back(be[b] - bo[b]);
-      if (db.size() >= 2) {
-        double mean = 0, ss = 0;
-        for (double v : db) mean += v / static_cast<double>(db.size());
-        for (double v : db) ss += (v - mean) * (v - mean);
-        err = std::sqrt(ss / (static_cast<double>(db.size()) * (db.size() - 1)));
-      }
-      diff.value[k] = d;
-      diff.error[k] = err;
-      if (!std::isfinite(d)) continue;
-      sum2 += d * d;
-      var2 += d * d * err * err;
-      noise2 += err * err;
-      ++formed;
-    }
-    par.samples = com.total_weight() / (2.0 * c.slices);
-    diff.samples = par.samples;
-    common_attrs(par, c);
-    common_attrs(diff, c);
-    a.fields.push_back(std::move(par));
-    a.fields.push_back(std::move(diff));
-    if (formed > 0) {
-      // RMS over slices; its error is linear in the slices' errors (slices taken as independent; the
-      // jackknife replicas carry their correlation). Pure noise gives an RMS near the noise floor, not 0.
-      const double rms = std::sqrt(sum2 / formed);
-      add_scalar(a, "com_z_period2_rms", "m", rms, rms > 0 ? std::sqrt(var2) / (formed * rms) : kNaN, 0,
-                 com.total_weight());
-      add_scalar(a, "com_z_period2_noise", "m", std::sqrt(noise2 / formed), 0, 0, com.total_weight());
-    }
-  }
+  if (run.mobility()) mobility_fields(a, c, *run.mobility());
+  if (run.period()) period_fields(a, c, *run.period());
 }
 
 }  // namespace detail
