@@ -301,6 +301,8 @@ UNITS = {
     "µJ per pixel per m": ("J m-3", "1e-6/pixel2"),  # its height derivative
     "intruder weights": ("1", "1"),               # a force over the intruder's weight (attribute intruder_weight_N)
     "hosts per sample": ("1", "1"),
+    "m²": ("m2", "1"),
+    "m²/s": ("m2 s-1", "1"),
 }
 
 

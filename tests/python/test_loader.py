@@ -238,7 +238,8 @@ class Loader(unittest.TestCase):
         self.assertGreaterEqual(ds["x"].values.min(), 0)  # from the bed's left edge
         self.assertLess(ds["x_rel"].values.min(), 0)      # from the intruder's centre
         self.assertNotIn("n0_x", ds.dims)
-        self.assertEqual(set(ds.dims), {"slice", "z", "x", "x_rel", "block"})  # block: the jackknife replicas
+        # block: the jackknife replicas; lag: the intruder's squared displacement; parity: the period check
+        self.assertEqual(set(ds.dims), {"slice", "z", "x", "x_rel", "block", "lag", "parity"})
 
     @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
     def test_physical_coordinates_integer_attributes_and_n_effective(self):
