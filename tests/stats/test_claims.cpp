@@ -8,6 +8,7 @@
 #include <map>
 #include <numbers>
 
+#include "claims_synth.hpp"
 #include "stats/claims.hpp"
 
 using namespace vb;
@@ -15,83 +16,16 @@ using stats::Verdict;
 
 namespace {
 
-constexpr double kD = 0.006;
-constexpr double kPeriod = 1.0 / 30;
-
-std::map<std::string, double> physics(int intruders, double e, double gamma, double layers) {
-  return {{"restitution_host_host", 0.9},
-          {"restitution_host_intruder", e},
-          {"restitution_intruder_intruder", e},
-          {"restitution_host_floor", 0.9},
-          {"restitution_intruder_floor", 0.9},
-          {"gamma", gamma},
-          {"frequency_hz", 30},
-          {"layers", layers},
-          {"hosts", layers * 100},
-          {"width_m", 0.2},
-          {"intruders", static_cast<double>(intruders)},
-          {"host_diameter_m", 0.002},
-          {"intruder_diameter_m", kD},
-          {"period_s", kPeriod},
-          {"slices", 20}};
-}
-
-struct Synth {
-  stats::ClaimRun run;
-  Synth(const std::string& dir, int intruders, double e, double gamma = 3.6, double layers = 10,
-        double seconds = 100) {
-    run.dir = dir;
-    Field meta{
-        "meta", "", "", {Axis{"i", "", {0}, ""}}, {0}, {0}, 0, 0, physics(intruders, e, gamma, layers)};
-    run.fields.push_back(meta);
-    run.scalars["cycles"] = {"cycles", "", seconds / kPeriod, 0, 0, 0};
-  }
-  Synth& scalar(const std::string& name, double v, double e) {
-    run.scalars[name] = {name, "", v, e, 0, 0};
-    return *this;
-  }
-  // A [n] series from f(i) = (value, error).
-  Synth& series(const std::string& name, int n, const std::function<std::pair<double, double>(int)>& f) {
-    Field s{name, name, "", {Axis{"i", "", {}, ""}}, {}, {}, 0, 0, {}};
-    for (int i = 0; i < n; ++i) {
-      s.axes[0].coords.push_back(i);
-      const auto [v, e] = f(i);
-      s.value.push_back(v);
-      s.error.push_back(e);
-    }
-    run.fields.push_back(s);
-    return *this;
-  }
-  // A [bin, slice] table (8 bins × 20 slices) from f(bin, k).
-  Synth& table(const std::string& name, const std::function<std::pair<double, double>(int, int)>& f,
-               double offset = 0) {
-    Field t{name, name, "intruder weights", {Axis{"bin", "", {}, ""}, Axis{"slice", "", {}, ""}}, {}, {}, 0,
-            0,    {}};
-    for (int b = 0; b < 8; ++b) t.axes[0].coords.push_back(b);
-    for (int k = 0; k < 20; ++k) t.axes[1].coords.push_back(k);
-    for (int b = 0; b < 8; ++b)
-      for (int k = 0; k < 20; ++k) {
-        const auto [v, e] = f(b, k);
-        t.value.push_back(v);
-        t.error.push_back(e);
-      }
-    if (offset != 0) t.attrs["window_phase_offset_slices"] = offset;
-    run.fields.push_back(t);
-    return *this;
-  }
-};
+using test::Entry;
+using test::harmonic;
+using test::kD;
+using test::kPeriod;
+using test::physics;
+using test::Synth;
 
 auto at_bin3(double v, double e) {
   return [=](int b) { return std::pair{b == 3 ? v : 0.0, e}; };
 }
-// The MD force of a phase: c + A cos(φ − θ) at the windows' mean phases (k − ½).
-auto harmonic(double c, double a, double theta, double e) {
-  return [=](int, int k) {
-    const double phi = 2 * std::numbers::pi * (k - 0.5) / 20;
-    return std::pair{c + a * std::cos(phi - theta), e};
-  };
-}
-
 }  // namespace
 
 TEST(Claims, ConditionsHoldFailOrWaitWithTheTimeThatDecidesThem) {
