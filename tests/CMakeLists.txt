@@ -34,6 +34,9 @@ vb_test(test_statistics_curve unit plan/test_statistics_curve.cpp)
 vb_test(test_statistics_curve_run physics stats/test_statistics_curve_run.cpp)
 # The one test of a bench's own measurement: it links the bench library, which the other tests do not.
 target_link_libraries(test_statistics_curve_run PRIVATE vb_bench)
+# Issue 23: 20 replicas of the small bed, their spread against each replica's errors (about a minute).
+vb_test(test_calibration physics stats/test_calibration.cpp)
+target_link_libraries(test_calibration PRIVATE vb_bench)
 
 add_test(NAME cli.resume_equivalence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_equivalence.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_resume)

@@ -10,6 +10,7 @@
 #include "app/commands.hpp"
 #include "app/render_commands.hpp"
 #include "bench/bench.hpp"
+#include "bench/bench_calibration.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "keys/keys.hpp"
@@ -224,6 +225,15 @@ int main(int argc, char** argv) {
                   "no simulation: --stats-markdown and --stats-plot from this data file");
   acc->add_option("--set", ao.sets, "override a key of the statistics part's bed, e.g. bed.hosts=200")
       ->take_all();
+  vb::bench::CalibrationOptions co;
+  auto* cal = bench->add_subcommand("calibration", "replicas' spread against each replica's quoted errors");
+  cal->add_option("--out", co.out, "folder for the reference and the replica sets (reused when complete)");
+  cal->add_option("--replicas", co.replicas, "independent replicas per bed");
+  cal->add_option("--seconds", co.seconds, "measured simulated seconds per replica");
+  cal->add_option("--reference-seconds", co.reference_seconds, "seconds of the one shared reference");
+  cal->add_option("--block-cycles", co.block_cycles, "stats.block_cycles of every run");
+  cal->add_option("--markdown", co.markdown, "also write the tables to this file");
+  cal->add_option("--set", co.sets, "override a scene key of every run, e.g. bed.hosts=200")->take_all();
   vb::app::RenderCli render_cli(app, *bench);
 
   vb::serve::ServeOptions so;
@@ -310,6 +320,7 @@ int main(int argc, char** argv) {
       }
       if (*tp) return vb::bench::bench_throughput(bo);
       if (*acc) return vb::bench::bench_accuracy(ao);
+      if (*cal) return vb::bench::bench_calibration(co);
       if (auto rc = render_cli.dispatch()) return *rc;
       if (*serve) {
         if (serve->count("--seconds")) so.seconds = serve_seconds;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include "core/error.hpp"
 #include "stats/analysis_fields.hpp"
@@ -255,6 +256,68 @@ void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) 
   add_scalar(a, "halo_ring_hosts", "hosts per sample", all.mean, all.error, all.n_effective, all.samples);
 }
 
+namespace {
+
+// The band's errors against the reference over the same rows, from each block's own sums. The band's rows
+// follow the intruder's height: a block in which it sat lower puts the band into rows of another density (the
+// layering near the floor), raising V_b and the reference's expectation E_b = Σ_r w_rb n̄₀(r) together. So
+// σ of V/W − E/W and of V/E − 1 is the spread of V_b − E_b and V_b − R E_b over blocks (the ratio estimator
+// with E_b as the weight); σ(V/W) and σ(E/W) apart add that common variation, the same in every column, in
+// quadrature (issue 23: ~4× the replicas' spread). Without kept blocks (before layout 4) the errors stay
+// propagated from σ(V/W) alone.
+class BandBlocks {
+ public:
+  BandBlocks(const Config& c, const SingleFrame& s, const Field& n0z) : band_(&s.band()) {
+    const BlockTotals& rows = s.band_row_blocks();
+    blocks_ = band_->blocks();
+    if (!band_->keeps_blocks() || rows.kept_blocks() != static_cast<std::size_t>(blocks_)) {
+      blocks_ = 0;
+      return;
+    }
+    const std::size_t groups = static_cast<std::size_t>(c.slices) + 1;
+    e_.assign(static_cast<std::size_t>(blocks_) * groups, 0.0);
+    for (std::size_t b = 0; b < static_cast<std::size_t>(blocks_); ++b)
+      for (int k = 0; k < c.slices; ++k)
+        for (int r = 0; r < c.nz; ++r) {
+          const std::size_t i = static_cast<std::size_t>(k) * c.nz + r;
+          const double w = rows.block(b, i);
+          if (w == 0) continue;  // a row outside the band (where n̄₀ may be NaN)
+          const double e = w * n0z.value[i];
+          e_[b * groups + k] += e;
+          e_[b * groups + c.slices] += e;
+        }
+    groups_ = groups;
+  }
+  bool ok() const { return blocks_ >= 2; }
+  // The block errors of Δ = (V − E)/W and of V/E − 1 in column i of group g (the run's part only).
+  std::pair<double, double> errors(std::size_t g, std::size_t i) const {
+    double V = 0, E = 0, W = 0;
+    for (std::int64_t b = 0; b < blocks_; ++b) {
+      V += band_->block_sum(b, g, i);
+      E += e(b, g);
+      W += band_->block_weight(b, g);
+    }
+    const double d = (V - E) / W, r = V / E;
+    double sd = 0, sr = 0;
+    for (std::int64_t b = 0; b < blocks_; ++b) {
+      const double v = band_->block_sum(b, g, i), eb = e(b, g);
+      sd += std::pow(v - eb - d * band_->block_weight(b, g), 2);
+      sr += std::pow(v - r * eb, 2);
+    }
+    const double f = static_cast<double>(blocks_) / static_cast<double>(blocks_ - 1);
+    return {std::sqrt(f * sd) / W, std::sqrt(f * sr) / E};
+  }
+
+ private:
+  double e(std::int64_t b, std::size_t g) const { return e_[static_cast<std::size_t>(b) * groups_ + g]; }
+  const BlockSums* band_;
+  std::int64_t blocks_ = 0;
+  std::size_t groups_ = 0;
+  std::vector<double> e_;  // E_b per block and group [b][group]
+};
+
+}  // namespace
+
 // The band next to a single intruder (SingleFrame::band): n̄ per relative column in the rows within D/2 of its
 // height, per slice and cycle-averaged, and against the reference over exactly the same rows,
 // E = Σ_r w_r n̄₀(r) / Σ_r w_r with w_r the band weight of row r (rows of the reference taken as independent).
@@ -287,6 +350,7 @@ void band_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field
   std::vector<double> neff;
   double e_all = 0, ve_all = 0;
   const double w_all = s.band().weight(c.slices);
+  const std::optional<BandBlocks> blocks = n0z ? std::optional<BandBlocks>(std::in_place, c, s, *n0z) : std::nullopt;
   for (int g = 0; g < groups; ++g) {
     const bool all = g == c.slices;
     double e = 0, ve = 0;
@@ -316,10 +380,13 @@ void band_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field
       if (!n0z || !(e > 0)) continue;
       Field& fd = all ? dband_mean : dband;
       Field& fr = all ? rel_mean : rel;
+      const auto [de, re] =
+          blocks && blocks->ok() ? blocks->errors(static_cast<std::size_t>(g), static_cast<std::size_t>(i))
+                                 : std::pair{m.error, m.error / e};
       fd.value[o] = m.mean - e;
-      fd.error[o] = std::hypot(m.error, std::sqrt(ve));
+      fd.error[o] = std::hypot(de, std::sqrt(ve));
       fr.value[o] = m.mean / e - 1.0;
-      fr.error[o] = std::hypot(m.error / e, m.mean * std::sqrt(ve) / (e * e));
+      fr.error[o] = std::hypot(re, m.mean * std::sqrt(ve) / (e * e));
     }
   }
   std::vector<Field*> out{&band, &band_mean};

@@ -81,6 +81,14 @@ class BlockSums {
   // per kept block Σ_g V_b / Σ_g W_b (NaN for a block without samples of them). Empty without kept blocks.
   std::vector<double> block_means(std::size_t g0, std::size_t stride, std::size_t count, std::size_t e,
                                   std::size_t c = 0) const;
+  // Closed block b's V_b of entry e, component c in group g, and its W_b (only where keeps_blocks()): for an
+  // error of a quantity whose denominator moves from block to block with V_b (the band's reference).
+  double block_sum(std::int64_t b, std::size_t g, std::size_t e, std::size_t c = 0) const {
+    return block_v_[static_cast<std::size_t>(b) * groups_ * components_ * entries_ + index(g, e, c)];
+  }
+  double block_weight(std::int64_t b, std::size_t g) const {
+    return block_w_[static_cast<std::size_t>(b) * groups_ + g];
+  }
 
   // Mean, error, effective samples of entry e of component c in group g. The open block, if any, counts as a
   // block.
@@ -137,6 +145,9 @@ class BlockTotals {
   void close_block(bool count);
   void merge_closed(const BlockTotals& o);
   void drop_block(std::int64_t b);
+  // The kept blocks (none before layout 4, or after a merge with totals that keep none): block b's share of i.
+  std::size_t kept_blocks() const { return total_.empty() ? 0 : blocks_.size() / total_.size(); }
+  double block(std::size_t b, std::size_t i) const { return blocks_[b * total_.size() + i]; }
   // Before layout 4 only the totals were written: no blocks are kept then.
   void save(ByteWriter& w, std::uint32_t layout = 4) const;
   void load(ByteReader& r, std::size_t n, std::uint32_t layout, const char* what);

@@ -91,6 +91,7 @@ class SingleFrame {
   }  // groups = slices + 1 (the last: all), entries = nx columns
   // Σ over samples of 1/m for row r in the band at slice k, [k · nz + r].
   const std::vector<double>& band_rows() const { return band_rows_.total(); }
+  const BlockTotals& band_row_blocks() const { return band_rows_; }  // the same, per block
 
  private:
   Config c_;
