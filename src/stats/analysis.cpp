@@ -215,15 +215,78 @@ void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Field& 
   if (hs > 0) add_scalar(a, "overflow_fraction_reference", "", lab.overflow() / hs, 0, 0, hs);
 }
 
+namespace {
+
+// The errors of the band (and the ring) against the reference over the same rows, from each block's own
+// sums. Their rows follow the intruder's height: a block in which it sat lower puts them into rows of another
+// density (the layering near the floor), raising V_b and the reference's expectation E_b = Σ_r w_rb n̄₀(r)
+// together. So σ of V/W − E/W and of V/E − 1 is the spread of V_b − E_b and V_b − R E_b over blocks (the ratio
+// estimator with E_b as the weight); σ(V/W) and σ(E/W) apart add that common variation, the same in every
+// column, in quadrature (issue 23: ~4× the replicas' spread for the band, ~8× for the ring). Without kept
+// blocks (before layout 4) the errors stay propagated from σ(V/W) alone.
+class RowBlocks {
+ public:
+  // `sums`: groups slices + 1 (the last: every slice); `rows`: per block and [slice · nz + row] the rows'
+  // weights.
+  RowBlocks(const Config& c, const BlockSums& sums, const BlockTotals& rows, const Field& n0z) : sums_(&sums) {
+    blocks_ = sums.blocks();
+    if (!sums.keeps_blocks() || rows.kept_blocks() != static_cast<std::size_t>(blocks_)) {
+      blocks_ = 0;
+      return;
+    }
+    groups_ = static_cast<std::size_t>(c.slices) + 1;
+    e_.assign(static_cast<std::size_t>(blocks_) * groups_, 0.0);
+    for (std::size_t b = 0; b < static_cast<std::size_t>(blocks_); ++b)
+      for (int k = 0; k < c.slices; ++k)
+        for (int r = 0; r < c.nz; ++r) {
+          const std::size_t i = static_cast<std::size_t>(k) * c.nz + r;
+          const double w = rows.block(b, i);
+          if (w == 0) continue;  // a row outside the band (where n̄₀ may be NaN)
+          const double e = w * n0z.value[i];
+          e_[b * groups_ + k] += e;
+          e_[b * groups_ + c.slices] += e;
+        }
+  }
+  bool ok() const { return blocks_ >= 2; }
+  // The block errors of Δ = (V − E)/W and of V/E − 1 in entry i of group g (the run's part only).
+  std::pair<double, double> errors(std::size_t g, std::size_t i) const {
+    double V = 0, E = 0, W = 0;
+    for (std::int64_t b = 0; b < blocks_; ++b) {
+      V += sums_->block_sum(b, g, i);
+      E += e(b, g);
+      W += sums_->block_weight(b, g);
+    }
+    const double d = (V - E) / W, r = V / E;
+    double sd = 0, sr = 0;
+    for (std::int64_t b = 0; b < blocks_; ++b) {
+      const double v = sums_->block_sum(b, g, i), eb = e(b, g);
+      sd += std::pow(v - eb - d * sums_->block_weight(b, g), 2);
+      sr += std::pow(v - r * eb, 2);
+    }
+    const double f = static_cast<double>(blocks_) / static_cast<double>(blocks_ - 1);
+    return {std::sqrt(f * sd) / W, std::sqrt(f * sr) / E};
+  }
+
+ private:
+  double e(std::int64_t b, std::size_t g) const { return e_[static_cast<std::size_t>(b) * groups_ + g]; }
+  const BlockSums* sums_;
+  std::int64_t blocks_ = 0;
+  std::size_t groups_ = 0;
+  std::vector<double> e_;  // E_b per block and group [b][group]
+};
+
+}  // namespace
+
 // Halo depth around a single intruder: hosts in the ring D/2 + d … 1.5 D of pixels around its instantaneous
 // centre, against what the reference density would put into the same pixels: h = N̄ / E − 1, with
-// E = Σ_r (ring pixels in row r per sample) · n̄₀(r). σ² = (σ_N / E)² + (N̄ σ_E / E²)², where σ_E adds the
-// reference rows' errors in quadrature (rows taken as independent; the x-averaged reference is the minor
-// term).
+// E = Σ_r (ring pixels in row r per sample) · n̄₀(r). σ² = σ²_run + (N̄ σ_E / E²)², σ_run from the blocks'
+// ring counts against their own rows' reference (RowBlocks), σ_E adding the reference rows' errors in
+// quadrature (rows taken as independent; the x-averaged reference is the minor term).
 void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) {
   Field f = series_field("halo_depth", "halo depth Δn₁ / n̄₀ in the ring", "", slice_axis(c));
   double e_all = 0, var_e_all = 0;
   const double w_all = s.ring().weight(c.slices);
+  const RowBlocks blocks(c, s.ring(), s.ring_row_blocks(), n0z);
   for (int k = 0; k < c.slices; ++k) {
     const Estimate nr = s.ring().estimate(k, 0);
     double e = 0, ve = 0, e_tot = 0;
@@ -237,13 +300,16 @@ void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) 
       var_e_all += std::pow(rows / w_all * s0, 2);
     }
     e_all += e_tot / w_all;
+    // The ring's own part: from each block's ring count against the same rows' reference (RowBlocks).
+    const double re = blocks.ok() ? blocks.errors(static_cast<std::size_t>(k), 0).second : nr.error / e;
     f.value[k] = nr.mean / e - 1.0;
-    f.error[k] = std::sqrt(std::pow(nr.error / e, 2) + std::pow(nr.mean * std::sqrt(ve) / (e * e), 2));
+    f.error[k] = std::hypot(re, nr.mean * std::sqrt(ve) / (e * e));
   }
   const Estimate all = s.ring().estimate(c.slices, 0);
   const double h = all.mean / e_all - 1.0;
-  const double he = std::sqrt(std::pow(all.error / e_all, 2) +
-                              std::pow(all.mean * std::sqrt(var_e_all) / (e_all * e_all), 2));
+  const double re_all =
+      blocks.ok() ? blocks.errors(static_cast<std::size_t>(c.slices), 0).second : all.error / e_all;
+  const double he = std::hypot(re_all, all.mean * std::sqrt(var_e_all) / (e_all * e_all));
   f.samples = w_all / c.slices;
   f.n_effective = all.n_effective / c.slices;
   common_attrs(f, c);
@@ -256,67 +322,6 @@ void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) 
   add_scalar(a, "halo_ring_hosts", "hosts per sample", all.mean, all.error, all.n_effective, all.samples);
 }
 
-namespace {
-
-// The band's errors against the reference over the same rows, from each block's own sums. The band's rows
-// follow the intruder's height: a block in which it sat lower puts the band into rows of another density (the
-// layering near the floor), raising V_b and the reference's expectation E_b = Σ_r w_rb n̄₀(r) together. So
-// σ of V/W − E/W and of V/E − 1 is the spread of V_b − E_b and V_b − R E_b over blocks (the ratio estimator
-// with E_b as the weight); σ(V/W) and σ(E/W) apart add that common variation, the same in every column, in
-// quadrature (issue 23: ~4× the replicas' spread). Without kept blocks (before layout 4) the errors stay
-// propagated from σ(V/W) alone.
-class BandBlocks {
- public:
-  BandBlocks(const Config& c, const SingleFrame& s, const Field& n0z) : band_(&s.band()) {
-    const BlockTotals& rows = s.band_row_blocks();
-    blocks_ = band_->blocks();
-    if (!band_->keeps_blocks() || rows.kept_blocks() != static_cast<std::size_t>(blocks_)) {
-      blocks_ = 0;
-      return;
-    }
-    const std::size_t groups = static_cast<std::size_t>(c.slices) + 1;
-    e_.assign(static_cast<std::size_t>(blocks_) * groups, 0.0);
-    for (std::size_t b = 0; b < static_cast<std::size_t>(blocks_); ++b)
-      for (int k = 0; k < c.slices; ++k)
-        for (int r = 0; r < c.nz; ++r) {
-          const std::size_t i = static_cast<std::size_t>(k) * c.nz + r;
-          const double w = rows.block(b, i);
-          if (w == 0) continue;  // a row outside the band (where n̄₀ may be NaN)
-          const double e = w * n0z.value[i];
-          e_[b * groups + k] += e;
-          e_[b * groups + c.slices] += e;
-        }
-    groups_ = groups;
-  }
-  bool ok() const { return blocks_ >= 2; }
-  // The block errors of Δ = (V − E)/W and of V/E − 1 in column i of group g (the run's part only).
-  std::pair<double, double> errors(std::size_t g, std::size_t i) const {
-    double V = 0, E = 0, W = 0;
-    for (std::int64_t b = 0; b < blocks_; ++b) {
-      V += band_->block_sum(b, g, i);
-      E += e(b, g);
-      W += band_->block_weight(b, g);
-    }
-    const double d = (V - E) / W, r = V / E;
-    double sd = 0, sr = 0;
-    for (std::int64_t b = 0; b < blocks_; ++b) {
-      const double v = band_->block_sum(b, g, i), eb = e(b, g);
-      sd += std::pow(v - eb - d * band_->block_weight(b, g), 2);
-      sr += std::pow(v - r * eb, 2);
-    }
-    const double f = static_cast<double>(blocks_) / static_cast<double>(blocks_ - 1);
-    return {std::sqrt(f * sd) / W, std::sqrt(f * sr) / E};
-  }
-
- private:
-  double e(std::int64_t b, std::size_t g) const { return e_[static_cast<std::size_t>(b) * groups_ + g]; }
-  const BlockSums* band_;
-  std::int64_t blocks_ = 0;
-  std::size_t groups_ = 0;
-  std::vector<double> e_;  // E_b per block and group [b][group]
-};
-
-}  // namespace
 
 // The band next to a single intruder (SingleFrame::band): n̄ per relative column in the rows within D/2 of its
 // height, per slice and cycle-averaged, and against the reference over exactly the same rows,
@@ -350,7 +355,8 @@ void band_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field
   std::vector<double> neff;
   double e_all = 0, ve_all = 0;
   const double w_all = s.band().weight(c.slices);
-  const std::optional<BandBlocks> blocks = n0z ? std::optional<BandBlocks>(std::in_place, c, s, *n0z) : std::nullopt;
+  std::optional<RowBlocks> blocks;
+  if (n0z) blocks.emplace(c, s.band(), s.band_row_blocks(), *n0z);
   for (int g = 0; g < groups; ++g) {
     const bool all = g == c.slices;
     double e = 0, ve = 0;

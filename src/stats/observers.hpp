@@ -83,6 +83,7 @@ class SingleFrame {
   const BlockSums& ring() const { return ring_; }      // groups = slices + 1 (the last: all samples), hosts
   // Σ over samples of the ring pixels in row r at slice k, [k · nz + r].
   const std::vector<double>& ring_rows() const { return ring_rows_.total(); }
+  const BlockTotals& ring_row_blocks() const { return ring_rows_; }  // the same, per block
   double overflow() const { return overflow_; }
   double ring_inner() const { return 0.5 * c_.intruder_diameter + c_.host_diameter; }  // m
   double ring_outer() const { return 1.5 * c_.intruder_diameter; }                     // m
