@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 
 #include "core/error.hpp"
@@ -53,6 +53,17 @@ std::pair<double, double> entry(const Field& f, std::size_t i, ErrorSource sourc
     if (std::isfinite(er)) e = std::sqrt(std::max(0.0, e * e - er * er));
   }
   return {v, e};
+}
+
+// A scalar with the error of `source` (as entry()).
+std::pair<double, double> scalar(const stats::Scalar& s, ErrorSource source) {
+  if (s.jack_groups.empty()) return {s.value, s.error};
+  const auto b0 = static_cast<std::size_t>(s.jack_groups[0]);
+  if (source == ErrorSource::kJackknife) return {s.value, jack_group_error(s.jack, 0, b0)};
+  const double er = s.jack_groups.size() > 1
+                        ? jack_group_error(s.jack, b0, static_cast<std::size_t>(s.jack_groups[1]))
+                        : kNaN;
+  return {s.value, std::isfinite(er) ? std::sqrt(std::max(0.0, s.error * s.error - er * er)) : s.error};
 }
 
 // The columns of a relative x axis with lo ≤ |x| ≤ hi.
@@ -104,23 +115,15 @@ void single_statistics(Collector& c, const stats::Analysis& a, std::size_t r, Er
   c.field("Δn₁/n̄₀ per pixel in the band (dband1_rel_mean)", rel, r, source);
   const double D = rel->attrs.at("intruder_diameter_m"), d = rel->attrs.at("host_diameter_m");
   const double contact = 0.5 * (D + d);
-  const std::vector<std::size_t> next = columns(*rel, contact, contact + D), far = columns(*rel, 3 * D, 6 * D);
+  const std::vector<std::size_t> next = columns(*rel, contact, contact + D),
+                                 far = columns(*rel, 3 * D, 6 * D);
   if (!next.empty() && !far.empty())
     c.put("band contrast next to the intruder − far field", r, 0,
           derived(*rel, [&](const double* v) { return mean_of(v, next) - mean_of(v, far); }));
   c.field("halo_band_depletion per slice", a.find("halo_band_depletion"), r, source);
-  if (const stats::Scalar* s = a.scalar("halo_band_depletion")) {
-    double e = s->error;
-    if (!s->jack_groups.empty()) {
-      const auto b0 = static_cast<std::size_t>(s->jack_groups[0]);
-      const double ej = jack_group_error(s->jack, 0, b0);
-      const double er = s->jack_groups.size() > 1
-                            ? jack_group_error(s->jack, b0, static_cast<std::size_t>(s->jack_groups[1]))
-                            : 0.0;
-      e = source == ErrorSource::kJackknife ? ej : std::sqrt(std::max(0.0, e * e - er * er));
-    }
-    c.put("halo_band_depletion, cycle-averaged", r, 0, {s->value, e});
-  }
+  for (const auto& [name, label] : {std::pair{"halo_band_depletion", "halo_band_depletion, cycle-averaged"},
+                                    std::pair{"halo_depth", "halo_depth (the ring), cycle-averaged"}})
+    if (const stats::Scalar* s = a.scalar(name)) c.put(label, r, 0, scalar(*s, source));
   if (const Field* z = a.find("intruder_z")) {
     c.field("intruder height per slice (intruder_z)", z, r, source);
     c.put("intruder height, cycle mean", r, 0, derived(*z, [&](const double* v) {
@@ -133,8 +136,9 @@ void single_statistics(Collector& c, const stats::Analysis& a, std::size_t r, Er
 
 // The two-intruder statistics of replica r: per separation bin except bin 0 (stacked or touching).
 void pair_statistics(Collector& c, const stats::Analysis& a, std::size_t r, ErrorSource source) {
-  for (const auto& [field, label] : {std::pair{"force_md_mean", "cycle-averaged MD force, bin "},
-                                     std::pair{"gap_contrast_mean", "gap contrast between − outside, bin "}}) {
+  for (const auto& [field, label] :
+       {std::pair{"force_md_mean", "cycle-averaged MD force, bin "},
+        std::pair{"gap_contrast_mean", "gap contrast between − outside, bin "}}) {
     const Field* f = a.find(field);
     if (!f) continue;
     for (std::size_t K = 1; K < f->size(); ++K)
@@ -248,11 +252,18 @@ std::string calibration_table(const std::vector<CalibrationRow>& rows) {
   return t;
 }
 
-std::vector<stats::Analysis> analyse_replicas(const std::string& dir, int replicas, const std::string& ref_dir) {
+std::vector<std::string> replica_folders(const std::string& dir, int replicas) {
+  std::vector<std::string> out;
+  for (int k = 0; k < replicas; ++k) out.push_back(dir + "/replicas/r" + std::to_string(k));
+  return out;
+}
+
+std::vector<stats::Analysis> analyse_replicas(const std::vector<std::string>& dirs,
+                                              const std::string& ref_dir) {
   const pipeline::SavedStats ref = pipeline::load_stats(ref_dir);
   std::vector<stats::Analysis> out;
-  for (int k = 0; k < replicas; ++k) {
-    const pipeline::SavedStats s = pipeline::load_stats(dir + "/replicas/r" + std::to_string(k));
+  for (const std::string& d : dirs) {
+    const pipeline::SavedStats s = pipeline::load_stats(d);
     stats::Analysis a = stats::analyse(s.set, &ref.set);
     stats::add_replicas(a, s.set, &ref.set);
     out.push_back(std::move(a));
@@ -263,7 +274,8 @@ std::vector<stats::Analysis> analyse_replicas(const std::string& dir, int replic
 namespace {
 
 // One run (or replica set) into `dir`, unless a finished one is there already.
-void run_once(const std::string& dir, int intruders, double seconds, int replicas, const CalibrationOptions& o) {
+void run_once(const std::string& dir, int intruders, double seconds, int replicas,
+              const CalibrationOptions& o) {
   if (std::filesystem::exists(dir + "/summary.json")) return;
   pipeline::RunOptions r;
   r.out_dir = dir;
@@ -289,12 +301,13 @@ int bench_calibration(const CalibrationOptions& o) {
     if ((intruders == 1 && !o.one) || (intruders == 2 && !o.two)) continue;
     const std::string dir = o.out + (intruders == 1 ? "/one" : "/two");
     run_once(dir, intruders, o.seconds, o.replicas, o);
-    const auto runs = analyse_replicas(dir, o.replicas, ref);
+    const auto runs = analyse_replicas(replica_folders(dir, o.replicas), ref);
     for (const ErrorSource src : {ErrorSource::kQuoted, ErrorSource::kJackknife}) {
       std::vector<CalibrationRow> rows;
       for (const auto& s : calibration_statistics(runs, src)) rows.push_back(calibrate(s));
-      std::snprintf(head, sizeof head, "\n%d intruder(s), %d replicas × %g s in blocks of %lld cycles, errors %s\n\n",
-                    intruders, o.replicas, o.seconds, static_cast<long long>(o.block_cycles),
+      std::snprintf(head, sizeof head,
+                    "\n%d intruder(s), %d replicas × %g s in blocks of %lld cycles, errors %s\n\n", intruders,
+                    o.replicas, o.seconds, static_cast<long long>(o.block_cycles),
                     src == ErrorSource::kQuoted ? "as quoted (less the shared reference's part)"
                                                 : "from the jackknife over each replica's blocks");
       text += head + calibration_table(rows);

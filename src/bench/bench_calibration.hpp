@@ -19,16 +19,16 @@ struct ReplicaStatistic {
 
 // Which error a replica quotes.
 enum class ErrorSource {
-  kQuoted,    // the analysis's own error, less the shared reference's part (the replicas share it, so it
-              // is not in their spread): σ² − σ²_J,ref with σ_J,ref from the reference's jackknife group
+  kQuoted,  // the analysis's own error, less the shared reference's part (the replicas share it, so it
+            // is not in their spread): σ² − σ²_J,ref with σ_J,ref from the reference's jackknife group
   kJackknife  // the jackknife over the run's own blocks (its first group)
 };
 
 // The claim-like statistics of the analyses of independent replicas (one intruder: the band per pixel, the
 // band contrast next to the intruder against the far field, the depletion per slice and cycle-averaged, the
-// intruder's height per slice and cycle-averaged; two: the cycle-averaged MD force and the gap contrast per
-// separation bin). A number the analysis does not quote an error for (a contrast, a cycle mean of a
-// field) takes its jackknife with either source.
+// ring's halo depth, the intruder's height per slice and cycle-averaged; two: the cycle-averaged MD force and
+// the gap contrast per separation bin). A number the analysis does not quote an error for (a contrast, a
+// cycle mean of a field) takes its jackknife with either source.
 std::vector<ReplicaStatistic> calibration_statistics(const std::vector<stats::Analysis>& runs,
                                                      ErrorSource source);
 
@@ -36,12 +36,12 @@ struct CalibrationRow {
   std::string name;
   std::size_t entries = 0;  // entries with at least three replicas' values
   std::size_t replicas = 0;
-  double spread = 0;    // median over entries of the replicas' standard deviation
-  double quoted = 0;    // median over entries of the median error the replicas quote
-  double ratio = 0;     // median over entries of quoted / spread
+  double spread = 0;  // median over entries of the replicas' standard deviation
+  double quoted = 0;  // median over entries of the median error the replicas quote
+  double ratio = 0;   // median over entries of quoted / spread
   double chi2_dof = 0;  // Σ ((x − x̄)/σ)² over replicas and entries / Σ (N_e − 1): ≈ 1 for right errors
   double coverage = 0;  // fraction of |x − x̄| · √(N/(N − 1)) ≤ σ: ≈ 0.68 for right, Gaussian errors
-  double pairs = 0;     // replica × entry values behind chi2_dof and coverage
+  double pairs = 0;                       // replica × entry values behind chi2_dof and coverage
   double chi2 = 0, dof = 0, covered = 0;  // the sums behind chi2_dof and coverage (for pooling)
 };
 
@@ -56,9 +56,12 @@ CalibrationRow pool(const std::vector<CalibrationRow>& rows, const std::string& 
 // 1σ coverage.
 std::string calibration_table(const std::vector<CalibrationRow>& rows);
 
-// Analyses of replicas DIR/replicas/r0 … r<N−1> (a `run --replicas N` folder) against the reference REFDIR,
-// each with its jackknife replicas.
-std::vector<stats::Analysis> analyse_replicas(const std::string& dir, int replicas, const std::string& ref_dir);
+// Analyses of the replica folders `dirs` (each one run, or member) against the reference REFDIR, each with
+// its jackknife replicas.
+std::vector<stats::Analysis> analyse_replicas(const std::vector<std::string>& dirs,
+                                              const std::string& ref_dir);
+// The member folders of a `run --replicas N` folder: DIR/replicas/r0 … r<N−1>.
+std::vector<std::string> replica_folders(const std::string& dir, int replicas);
 
 struct CalibrationOptions {
   std::string out = "out/bench-calibration";  // REF, one/, two/ under it (reused when complete)

@@ -220,15 +220,16 @@ namespace {
 // The errors of the band (and the ring) against the reference over the same rows, from each block's own
 // sums. Their rows follow the intruder's height: a block in which it sat lower puts them into rows of another
 // density (the layering near the floor), raising V_b and the reference's expectation E_b = Σ_r w_rb n̄₀(r)
-// together. So σ of V/W − E/W and of V/E − 1 is the spread of V_b − E_b and V_b − R E_b over blocks (the ratio
-// estimator with E_b as the weight); σ(V/W) and σ(E/W) apart add that common variation, the same in every
-// column, in quadrature (issue 23: ~4× the replicas' spread for the band, ~8× for the ring). Without kept
-// blocks (before layout 4) the errors stay propagated from σ(V/W) alone.
+// together. So σ of V/W − E/W and of V/E − 1 is the spread of V_b − E_b and V_b − R E_b over blocks (the
+// ratio estimator with E_b as the weight); σ(V/W) and σ(E/W) apart add that common variation, the same in
+// every column, in quadrature (issue 23: ~4× the replicas' spread for the band, ~8× for the ring). Without
+// kept blocks (before layout 4) the errors stay propagated from σ(V/W) alone.
 class RowBlocks {
  public:
   // `sums`: groups slices + 1 (the last: every slice); `rows`: per block and [slice · nz + row] the rows'
   // weights.
-  RowBlocks(const Config& c, const BlockSums& sums, const BlockTotals& rows, const Field& n0z) : sums_(&sums) {
+  RowBlocks(const Config& c, const BlockSums& sums, const BlockTotals& rows, const Field& n0z)
+      : sums_(&sums) {
     blocks_ = sums.blocks();
     if (!sums.keeps_blocks() || rows.kept_blocks() != static_cast<std::size_t>(blocks_)) {
       blocks_ = 0;
@@ -322,7 +323,6 @@ void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) 
   add_scalar(a, "halo_ring_hosts", "hosts per sample", all.mean, all.error, all.n_effective, all.samples);
 }
 
-
 // The band next to a single intruder (SingleFrame::band): n̄ per relative column in the rows within D/2 of its
 // height, per slice and cycle-averaged, and against the reference over exactly the same rows,
 // E = Σ_r w_r n̄₀(r) / Σ_r w_r with w_r the band weight of row r (rows of the reference taken as independent).
@@ -386,9 +386,9 @@ void band_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field
       if (!n0z || !(e > 0)) continue;
       Field& fd = all ? dband_mean : dband;
       Field& fr = all ? rel_mean : rel;
-      const auto [de, re] =
-          blocks && blocks->ok() ? blocks->errors(static_cast<std::size_t>(g), static_cast<std::size_t>(i))
-                                 : std::pair{m.error, m.error / e};
+      const auto [de, re] = blocks && blocks->ok()
+                                ? blocks->errors(static_cast<std::size_t>(g), static_cast<std::size_t>(i))
+                                : std::pair{m.error, m.error / e};
       fd.value[o] = m.mean - e;
       fd.error[o] = std::hypot(de, std::sqrt(ve));
       fr.value[o] = m.mean / e - 1.0;

@@ -145,7 +145,8 @@ class BlockTotals {
   void close_block(bool count);
   void merge_closed(const BlockTotals& o);
   void drop_block(std::int64_t b);
-  // The kept blocks (none before layout 4, or after a merge with totals that keep none): block b's share of i.
+  // The kept blocks (none before layout 4, or after a merge with totals that keep none): block b's share of
+  // i.
   std::size_t kept_blocks() const { return total_.empty() ? 0 : blocks_.size() / total_.size(); }
   double block(std::size_t b, std::size_t i) const { return blocks_[b * total_.size() + i]; }
   // Before layout 4 only the totals were written: no blocks are kept then.

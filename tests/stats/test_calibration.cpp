@@ -18,6 +18,8 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "bench/bench_calibration.hpp"
 #include "pipeline/run.hpp"
@@ -44,14 +46,19 @@ struct Cleanup : ::testing::Environment {
 // The small bed made shallow (75 hosts: five layers), where the intruder's height decorrelates within about
 // a second (ten layers: its block means at 0.5 s correlate by 0.8 from block to block, and no short run
 // calibrates it). Driven 2 s before measuring (the scene itself settles for two cycles only): the replicas
-// start from independent, settled beds. Blocks of 30 cycles (1 s).
-void run(const std::string& dir, int intruders, double seconds, int replicas) {
+// start from independent, settled beds. Blocks of 30 cycles (1 s). Each replica runs as a member of its set
+// (--replica K --of N: seeded as --replicas seeds it), one after the other: `--replicas N` would also analyse
+// the merged set, whose jackknife over all N · B blocks costs more than the runs.
+void run(const std::string& dir, int intruders, double seconds, std::optional<int> member = std::nullopt) {
   pipeline::RunOptions o;
   o.scene_path = kScene;
   o.out_dir = dir;
   o.seconds = std::to_string(seconds);
   o.quiet = true;
-  o.replicas = replicas;
+  if (member) {
+    o.replica = *member;
+    o.replica_of = kReplicas;
+  }
   o.sets = {"intruders.count=" + std::to_string(intruders), "bed.hosts=75", "stats.enabled=true",
             "stats.block_cycles=30", "run.settle_cycles=60"};
   ASSERT_EQ(pipeline::run(o), 0) << dir;
@@ -63,13 +70,18 @@ struct Ensemble {
     const fs::path root = work_root();
     fs::remove_all(root);
     fs::create_directories(root);
-    const std::string ref = (root / "ref").string(), one_dir = (root / "one").string(),
-                      two_dir = (root / "two").string();
-    run(ref, 0, 40, 1);
-    run(one_dir, 1, 20, kReplicas);
-    run(two_dir, 2, 20, kReplicas);
-    one = bench::analyse_replicas(one_dir, kReplicas, ref);
-    two = bench::analyse_replicas(two_dir, kReplicas, ref);
+    const std::string ref = (root / "ref").string();
+    run(ref, 0, 40);
+    for (const int intruders : {1, 2}) {
+      std::vector<std::string> dirs;
+      for (int k = 0; k < kReplicas; ++k) {
+        std::ostringstream member;  // not "r" + std::to_string(k): GCC 12 warns falsely (-Wrestrict)
+        member << "r" << k;
+        dirs.push_back((root / (intruders == 1 ? "one" : "two") / member.str()).string());
+        run(dirs.back(), intruders, 20, k);
+      }
+      (intruders == 1 ? one : two) = bench::analyse_replicas(dirs, ref);
+    }
   }
 };
 const Ensemble& ensemble() {
@@ -80,20 +92,21 @@ const Ensemble& ensemble() {
 std::vector<CalibrationRow> rows(ErrorSource source, double scale) {
   std::vector<CalibrationRow> out;
   for (const auto* runs : {&ensemble().one, &ensemble().two})
-    for (const auto& s : bench::calibration_statistics(*runs, source)) out.push_back(bench::calibrate(s, scale));
+    for (const auto& s : bench::calibration_statistics(*runs, source))
+      out.push_back(bench::calibrate(s, scale));
   return out;
 }
 
 // Empty when the rows pass the acceptance bands (see the top of the file), else what failed.
 std::string verdict(const std::vector<CalibrationRow>& r) {
-  std::string why;
+  std::ostringstream why;
   const CalibrationRow p = bench::pool(r, "pooled");
-  if (!(p.chi2_dof >= 0.7 && p.chi2_dof <= 1.6)) why += "pooled χ²/dof " + std::to_string(p.chi2_dof) + "; ";
-  if (!(p.coverage >= 0.56 && p.coverage <= 0.80)) why += "pooled coverage " + std::to_string(p.coverage) + "; ";
+  if (!(p.chi2_dof >= 0.7 && p.chi2_dof <= 1.6)) why << "pooled χ²/dof " << p.chi2_dof << "; ";
+  if (!(p.coverage >= 0.56 && p.coverage <= 0.80)) why << "pooled coverage " << p.coverage << "; ";
   for (const auto& row : r)
     if (!(row.chi2_dof >= 0.35 && row.chi2_dof <= 2.8))
-      why += row.name + ": χ²/dof " + std::to_string(row.chi2_dof) + "; ";
-  return why;
+      why << row.name << ": χ²/dof " << row.chi2_dof << "; ";
+  return why.str();
 }
 
 void expect_calibrated(ErrorSource source) {
