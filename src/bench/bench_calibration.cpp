@@ -163,6 +163,13 @@ std::vector<ReplicaStatistic> calibration_statistics(const std::vector<stats::An
     single_statistics(c, runs[r], r, source);
     pair_statistics(c, runs[r], r, source);
   }
+  // A statistic no replica formed (a separation bin the bed is too narrow for) is no row.
+  std::erase_if(c.out, [](const ReplicaStatistic& s) {
+    for (const auto& v : s.value)
+      for (double x : v)
+        if (std::isfinite(x)) return false;
+    return true;
+  });
   return std::move(c.out);
 }
 

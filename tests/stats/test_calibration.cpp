@@ -1,13 +1,13 @@
-// Calibration of the errors (issue 23 §1): 20 independent replicas of the small bed (tests/data/small.toml:
-// 150 hosts, 30 mm wide, 4 mm intruders), with one intruder and with two, each analysed alone against one
+// Calibration of the errors (issue 23 §1): 20 independent replicas of the small bed (tests/data/small.toml,
+// made shallow: 75 hosts, 30 mm wide, 4 mm intruders), with one intruder and with two, each analysed alone against one
 // shared no-intruder reference; for each claim-like statistic the replicas' spread must match the errors
 // each replica quotes (bench/bench_calibration.hpp).
 //
 // Acceptance bands. With N = 20 replicas one statistic's χ²/dof = Σ ((x − x̄)/σ)² / (N − 1) scatters by
 // √(2/19) ≈ 0.32 about its mean, and that mean is ν/(ν − 2) ≈ 1.1 rather than 1 when σ is itself estimated
-// from ν ≈ 20 blocks (a Student t). Pooled over the S statistics (each weighing alike; S ≈ 9 here, several
-// correlated) the mean χ²/dof scatters by about 0.32/√(S/2) ≈ 0.15 and the 1σ coverage, from ≈ N·S/2 = 90
-// effectively independent draws, by √(0.68 · 0.32 / 90) ≈ 0.05. An error wrong by a factor f moves χ²/dof to
+// from ν ≈ 20 blocks (a Student t). Pooled over the S statistics (each weighing alike; S = 12 here, several
+// correlated: count half) the mean χ²/dof scatters by about 0.32/√(S/2) ≈ 0.13 and the 1σ coverage, from
+// ≈ N·S/2 = 120 effectively independent draws, by √(0.68 · 0.32 / 120) ≈ 0.045. An error wrong by a factor f moves χ²/dof to
 // 1.1/f² and the coverage to P(|t| < f): 0.49 and 87 % for f = 1.5, 2.5 and 50 % for f = 1/1.5. So the pooled
 // bands χ²/dof ∈ [0.7, 1.6] and coverage ∈ [0.56, 0.80] (the issue's 68 % ± 12 %) hold for right errors
 // with about 2.5σ to spare and fail for a factor 1.5 either way; each statistic alone must have χ²/dof ∈
@@ -111,7 +111,8 @@ std::string verdict(const std::vector<CalibrationRow>& r) {
 
 void expect_calibrated(ErrorSource source) {
   std::vector<CalibrationRow> r = rows(source, 1.0);
-  ASSERT_GE(r.size(), 8u) << "the statistics of both beds";
+  // One intruder: 7 statistics; two: the force and the gap contrast at 1–2 D, 2–3 D and the force at 3–4 D.
+  ASSERT_GE(r.size(), 12u) << "the statistics of both beds";
   for (const auto& row : r) EXPECT_GE(row.entries, 1u) << row.name;
   r.push_back(bench::pool(r, "pooled"));
   std::cout << bench::calibration_table(r);
@@ -134,6 +135,10 @@ TEST(Calibration, ReplicaSpreadMatchesTheQuotedErrors) {
     expect_calibrated(ErrorSource::kQuoted);
   }
   // The check can fail: every error scaled by 2, 1/2, 1.5 or 1/1.5 is refused.
-  for (const double f : {2.0, 0.5, 1.5, 1.0 / 1.5})
-    EXPECT_NE(verdict(rows(ErrorSource::kJackknife, f)), "") << "errors × " << f << " passed";
+  for (const double f : {2.0, 0.5, 1.5, 1.0 / 1.5}) {
+    const std::vector<CalibrationRow> r = rows(ErrorSource::kJackknife, f);
+    const CalibrationRow p = bench::pool(r, "pooled");
+    std::cout << "errors × " << f << ": pooled χ²/dof " << p.chi2_dof << ", coverage " << p.coverage << "\n";
+    EXPECT_NE(verdict(r), "") << "errors × " << f << " passed";
+  }
 }
