@@ -1,18 +1,18 @@
 // Calibration of the errors (issue 23 §1): 20 independent replicas of the small bed (tests/data/small.toml,
-// made shallow: 75 hosts, 30 mm wide, 4 mm intruders), with one intruder and with two, each analysed alone against one
-// shared no-intruder reference; for each claim-like statistic the replicas' spread must match the errors
-// each replica quotes (bench/bench_calibration.hpp).
+// made shallow: 75 hosts, 30 mm wide, 4 mm intruders), with one intruder and with two, each analysed alone
+// against one shared no-intruder reference; for each claim-like statistic the replicas' spread must match the
+// errors each replica quotes (bench/bench_calibration.hpp).
 //
 // Acceptance bands. With N = 20 replicas one statistic's χ²/dof = Σ ((x − x̄)/σ)² / (N − 1) scatters by
 // √(2/19) ≈ 0.32 about its mean, and that mean is ν/(ν − 2) ≈ 1.1 rather than 1 when σ is itself estimated
 // from ν ≈ 20 blocks (a Student t). Pooled over the S statistics (each weighing alike; S = 12 here, several
 // correlated: count half) the mean χ²/dof scatters by about 0.32/√(S/2) ≈ 0.13 and the 1σ coverage, from
-// ≈ N·S/2 = 120 effectively independent draws, by √(0.68 · 0.32 / 120) ≈ 0.045. An error wrong by a factor f moves χ²/dof to
-// 1.1/f² and the coverage to P(|t| < f): 0.49 and 87 % for f = 1.5, 2.5 and 50 % for f = 1/1.5. So the pooled
-// bands χ²/dof ∈ [0.7, 1.6] and coverage ∈ [0.56, 0.80] (the issue's 68 % ± 12 %) hold for right errors
-// with about 2.5σ to spare and fail for a factor 1.5 either way; each statistic alone must have χ²/dof ∈
-// [0.35, 2.8] (its own 3σ range), which a factor 2 (0.28 or 4.4) leaves. The negative controls below scale
-// every error by 2, 1/2, 1.5 and 1/1.5 and require the check to fail.
+// ≈ N·S/2 = 120 effectively independent draws, by √(0.68 · 0.32 / 120) ≈ 0.045. An error wrong by a factor f
+// moves χ²/dof to 1.1/f² and the coverage to P(|t| < f): 0.49 and 87 % for f = 1.5, 2.5 and 50 % for f =
+// 1/1.5. So the pooled bands χ²/dof ∈ [0.7, 1.6] and coverage ∈ [0.56, 0.80] (the issue's 68 % ± 12 %) hold
+// for right errors with about 2.5σ to spare and fail for a factor 1.5 either way; each statistic alone must
+// have χ²/dof ∈ [0.35, 2.8] (its own 3σ range), which a factor 2 (0.28 or 4.4) leaves. The negative controls
+// below scale every error by 2, 1/2, 1.5 and 1/1.5 and require the check to fail.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
