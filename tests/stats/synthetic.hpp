@@ -2,6 +2,7 @@
 // Hand-made Samples for the statistics tests: a bed of hosts and intruders placed exactly where a test wants.
 #include <vector>
 
+#include "core/rng.hpp"
 #include "dem/sample.hpp"
 #include "stats/config.hpp"
 
@@ -68,5 +69,21 @@ struct SyntheticBed {
     species.push_back(sp);
   }
 };
+
+// An approximately normal draw (Irwin–Hall: the sum of 12 uniforms less 6).
+inline double normal(Rng& rng) {
+  double e = -6;
+  for (int k = 0; k < 12; ++k) e += rng.uniform();
+  return e;
+}
+
+// A bed of the small grid whose hosts (and intruders) sit and move at random, so that every field has noise.
+inline SyntheticBed random_bed(Rng& rng, int intruders) {
+  SyntheticBed bed;
+  for (int i = 0; i < intruders; ++i)
+    bed.intruder(rng.uniform(0, 0.02), rng.uniform(0.006, 0.01), 1e-4 * normal(rng));
+  for (int i = 0; i < 30; ++i) bed.host(rng.uniform(0, 0.02), rng.uniform(0, 0.022), 0.1 * normal(rng));
+  return bed;
+}
 
 }  // namespace vb::test

@@ -17,20 +17,8 @@ using namespace vb;
 
 namespace {
 
-double normal(Rng& rng) {
-  double e = -6;
-  for (int k = 0; k < 12; ++k) e += rng.uniform();
-  return e;
-}
-
-// A bed whose hosts move about at random, so that every field has noise.
-test::SyntheticBed random_bed(Rng& rng, int intruders) {
-  test::SyntheticBed bed;
-  for (int i = 0; i < intruders; ++i)
-    bed.intruder(rng.uniform(0, 0.02), rng.uniform(0.006, 0.01), 1e-4 * normal(rng));
-  for (int i = 0; i < 30; ++i) bed.host(rng.uniform(0, 0.02), rng.uniform(0, 0.022), 0.1 * normal(rng));
-  return bed;
-}
+using test::normal;
+using test::random_bed;
 
 void feed(stats::StatsSet& set, std::uint64_t seed, std::int64_t first_cycle, int cycles, int intruders) {
   Rng rng(seed);

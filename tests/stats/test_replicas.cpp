@@ -17,19 +17,7 @@ using namespace vb;
 
 namespace {
 
-double normal(Rng& rng) {
-  double e = -6;
-  for (int k = 0; k < 12; ++k) e += rng.uniform();
-  return e;
-}
-
-test::SyntheticBed random_bed(Rng& rng, int intruders) {
-  test::SyntheticBed bed;
-  for (int i = 0; i < intruders; ++i)
-    bed.intruder(rng.uniform(0, 0.02), rng.uniform(0.006, 0.01), 1e-4 * normal(rng));
-  for (int i = 0; i < 30; ++i) bed.host(rng.uniform(0, 0.02), rng.uniform(0, 0.022), 0.1 * normal(rng));
-  return bed;
-}
+using test::random_bed;
 
 // `cycles` cycles from `first`, skipping the cycles of block `skip` (blocks of c.block_cycles cycles).
 void feed(stats::StatsSet& set, std::uint64_t seed, int cycles, int intruders, std::int64_t skip = -1) {
