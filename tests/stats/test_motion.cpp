@@ -7,6 +7,7 @@
 #include <map>
 #include <numbers>
 
+#include "claims_synth.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "stats/analysis.hpp"
@@ -215,22 +216,9 @@ TEST(Mobility, LeavingABlockOutRemovesItsSamples) {
 // ---- the claims' new clauses
 namespace {
 
+// Two intruders of the paper's bed (claims_synth.hpp).
 std::map<std::string, double> physics(double e, double gamma, double layers) {
-  return {{"restitution_host_host", 0.9},
-          {"restitution_host_intruder", e},
-          {"restitution_intruder_intruder", e},
-          {"restitution_host_floor", 0.9},
-          {"restitution_intruder_floor", 0.9},
-          {"gamma", gamma},
-          {"frequency_hz", 30},
-          {"layers", layers},
-          {"hosts", layers * 100},
-          {"width_m", 0.2},
-          {"intruders", 2},
-          {"host_diameter_m", 0.002},
-          {"intruder_diameter_m", 0.006},
-          {"period_s", 1.0 / 30},
-          {"slices", 20}};
+  return test::physics(2, e, gamma, layers);
 }
 
 stats::ClaimRun run_of(const std::string& dir, double e, double gamma, double layers) {
