@@ -487,7 +487,10 @@ void jackknife_errors(const Claim& claim, const std::vector<const ClaimRun*>& ru
       if (sources[si].blocks > 1) var2 += v * v / (sources[si].blocks - 1);
     }
     std::string why = sp.why[i];
-    if (why.empty() && !(var > 0) && err != 0) why = "no spread over blocks";
+    // A spread at rounding level is none: a constant the rule reports (the paper's reading) keeps error 0.
+    const bool none = !(var > 1e-24 * q * q);
+    if (why.empty() && none && err == 0) return;
+    if (why.empty() && none) why = "no spread over blocks";
     origin.shares.clear();
     if (why.empty()) {
       err = std::sqrt(var);
