@@ -185,10 +185,14 @@ std::map<std::string, double> physics_attributes(const scene::SceneDef& s) {
 
 WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set,
                                const SavedStats* reference, const std::string& physics_toml,
-                               const std::vector<std::string>& keep, const std::string& keep_hint) {
+                               const std::vector<std::string>& keep, const std::string& keep_hint,
+                               bool replicas) {
   WrittenAnalysis out{stats::analyse(set, reference ? &reference->set : nullptr), {}};
   stats::Analysis& a = out.analysis;
-  stats::add_replicas(a, set, reference ? &reference->set : nullptr);
+  if (replicas)
+    stats::add_replicas(a, set, reference ? &reference->set : nullptr);
+  else
+    a.notes.push_back("a partial merge: no jackknife replicas (the complete merge has them)");
   stats::block_correlations(a, set);
   std::string dropped;
   for (const auto& name : keep)
@@ -330,7 +334,11 @@ nlohmann::json write_merged(const std::string& out, const SavedStats& merged,
     for (const auto& d : incomplete) j["incomplete_members"].push_back(relative_to_run(d, out));
   }
   j.update(balance_json(merged.set.balance));
-  j["stats"] = write_analysis(out, merged.set, reference, merged.physics_toml).json;
+  // A partial merge (a set still running) is a look, rewritten every interval: the N·B replicas wait for the
+  // complete one.
+  j["stats"] =
+      write_analysis(out, merged.set, reference, merged.physics_toml, {}, "", complete && incomplete.empty())
+          .json;
   io::write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
   return j;
 }

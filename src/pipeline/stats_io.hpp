@@ -49,10 +49,13 @@ struct WrittenAnalysis {
 };
 // `keep`: fields the analysis must write (vibrobed analyze: those DIR/fields holds now); one missing is
 // refused before anything is written, the message ending in `keep_hint`. The fields and the "stats" object
-// name the same analysis ("fields_hash"; io::read_fields checks the pair).
+// name the same analysis ("fields_hash"; io::read_fields checks the pair). `replicas`: with the jackknife
+// replicas (stats::add_replicas); a partial merge, rewritten every interval while its members run, goes
+// without.
 WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& set,
                                const SavedStats* reference, const std::string& physics_toml,
-                               const std::vector<std::string>& keep = {}, const std::string& keep_hint = "");
+                               const std::vector<std::string>& keep = {}, const std::string& keep_hint = "",
+                               bool replicas = true);
 
 // The run's physics a figure or a claim may name, as field attributes: the five restitutions
 // (restitution_host_host, …_host_intruder, …_intruder_intruder, …_host_floor, …_intruder_floor), drive (1 or
