@@ -1,0 +1,104 @@
+// The jackknife replicas of an analysis (analysis.hpp, add_replicas): the whole analysis again with one block
+// of the run, then of its reference, left out.
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "stats/analysis.hpp"
+
+namespace vb::stats {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Where each replica's values go: the fields and scalars of the full analysis that take replicas.
+struct ReplicaTable {
+  std::vector<Field*> fields;
+  std::vector<Scalar*> scalars;
+  std::size_t total = 0;  // replicas
+  void fill(std::size_t j, const Analysis& r) {
+    for (Field* f : fields) {
+      const Field* g = r.find(f->name);
+      double* out = f->jack.data() + j * f->size();
+      for (std::size_t i = 0; i < f->size(); ++i) out[i] = g && g->size() == f->size() ? g->value[i] : kNaN;
+    }
+    for (Scalar* s : scalars) {
+      const Scalar* t = r.scalar(s->name);
+      s->jack[j] = t ? t->value : kNaN;
+    }
+  }
+};
+
+// A field keeps its replicas when, in every group, some entry is formed in a replica where the full analysis
+// formed it: a field of the stale maps is NaN in every replica of the run's own blocks.
+bool formed(const Field& f) {
+  std::size_t j0 = 0;
+  for (int g : f.jack_groups) {
+    bool any = false;
+    for (std::size_t i = j0 * f.size(); i < (j0 + g) * f.size() && !any; ++i)
+      any = std::isfinite(f.jack[i]) && std::isfinite(f.value[i % f.size()]);
+    if (!any) return false;
+    j0 += static_cast<std::size_t>(g);
+  }
+  return true;
+}
+
+}  // namespace
+
+void add_replicas(Analysis& a, const StatsSet& run_in, const StatsSet* reference) {
+  StatsSet run = run_in;
+  run.close_block();
+  std::optional<StatsSet> ref;
+  if (reference) {
+    ref = *reference;
+    ref->close_block();
+  }
+  auto usable = [](const StatsSet& s) { return s.keeps_blocks() && s.blocks() >= 2; };
+  if (!usable(run)) {
+    a.notes.push_back(
+        run.keeps_blocks()
+            ? "fewer than two blocks: no jackknife replicas (errors of derived numbers are "
+              "propagated)"
+            : "statistics written before layout 4 keep no blocks: no jackknife replicas (errors "
+              "of derived numbers are propagated); rerun to have them");
+    return;
+  }
+  std::vector<int> groups{static_cast<int>(run.blocks())};
+  if (ref && usable(*ref))
+    groups.push_back(static_cast<int>(ref->blocks()));
+  else if (ref)
+    a.notes.push_back("the reference keeps no blocks: its error is left out of the jackknife replicas");
+  ReplicaTable t;
+  for (int g : groups) t.total += static_cast<std::size_t>(g);
+  // Estimates only (a field with errors): counts such as the EOS clip's are not judged.
+  for (Field& f : a.fields)
+    if (f.size() <= kReplicaMaxEntries && !f.error.empty()) {
+      f.jack.assign(t.total * f.size(), kNaN);
+      f.jack_groups = groups;
+      t.fields.push_back(&f);
+    }
+  for (Scalar& s : a.scalars)
+    if (s.error > 0 || std::isnan(s.error)) {
+      s.jack.assign(t.total, kNaN);
+      s.jack_groups = groups;
+      t.scalars.push_back(&s);
+    }
+  std::size_t j = 0;
+  for (std::int64_t b = 0; b < run.blocks(); ++b)
+    t.fill(j++, analyse(run.without_block(b), ref ? &*ref : nullptr));
+  if (groups.size() > 1)
+    for (std::int64_t b = 0; b < ref->blocks(); ++b) {
+      const StatsSet rb = ref->without_block(b);
+      t.fill(j++, analyse(run, &rb));
+    }
+  for (Field* f : t.fields)
+    if (!formed(*f)) {
+      f->jack.clear();
+      f->jack_groups.clear();
+    }
+}
+
+}  // namespace vb::stats
