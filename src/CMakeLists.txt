@@ -6,7 +6,7 @@ target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_
 target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 
 add_library(vb_dem STATIC dem/params.cpp dem/cells.cpp dem/neighbor.cpp dem/world.cpp dem/pairs.cpp dem/kernels.cpp
-            dem/bed.cpp dem/gear.cpp dem/tiles.cpp)
+            dem/bed.cpp dem/gear.cpp dem/tiles.cpp dem/hold.cpp)
 target_link_libraries(vb_dem PUBLIC vb_core)
 # sqrt without the errno branch (changes no value): lets the contact pass vectorise.
 target_compile_options(vb_dem PRIVATE -fno-math-errno)
@@ -52,7 +52,7 @@ if(NOT EXISTS ${VB_IMGUI_OPENGL3_BACKEND})
 endif()
 add_library(vb_render STATIC render/context.cpp render/shader.cpp render/colormap.cpp render/colormap_data.cpp
             render/disks.cpp render/field_layer.cpp render/overlay.cpp render/imgui_backend.cpp render/canvas.cpp
-            render/plot.cpp render/markers.cpp render/map_panel.cpp render/field_set.cpp render/figure_map.cpp render/figure_force.cpp render/figure_clusters.cpp render/figure_panels.cpp render/footer.cpp
+            render/plot.cpp render/markers.cpp render/map_panel.cpp render/field_set.cpp render/figure_map.cpp render/figure_force.cpp render/figure_sweep.cpp render/figure_clusters.cpp render/figure_panels.cpp render/footer.cpp
             render/movie_frame.cpp render/frame_sink.cpp render/compare.cpp
             ${VB_SHADER_CPP})
 target_link_libraries(vb_render PUBLIC vb_core vb_io PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI Threads::Threads)
@@ -137,6 +137,6 @@ target_link_libraries(vb_serve PUBLIC vb_pipeline vb_viewer PRIVATE vb_io Thread
 
 # The command line: registration and the commands' entry points.
 add_executable(vibrobed app/main.cpp app/render_cli.cpp app/plan_commands.cpp app/stats_commands.cpp app/claims_cli.cpp
-               app/render.cpp app/render_movie.cpp app/compare.cpp)
+               app/render.cpp app/render_movie.cpp app/render_sweep.cpp app/compare.cpp)
 target_link_libraries(vibrobed PRIVATE vb_pipeline vb_bench vb_serve vb_viewer vb_render vb_io vb_scene vb_mpi
                       vb_core CLI11::CLI11)

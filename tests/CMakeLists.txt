@@ -26,6 +26,8 @@ vb_test(test_stats unit stats/test_binning.cpp stats/test_accumulators.cpp stats
         stats/test_motion.cpp stats/test_measures.cpp stats/test_band_errors.cpp)
 target_link_libraries(test_stats PRIVATE vb_stats)
 vb_test(test_stats_run physics stats/test_stats_run.cpp)
+# Issue 24: held pairs (the constraint, the force at a separation the pair cannot feel) and both forces.
+vb_test(test_held_pair physics stats/test_held_pair.cpp)
 vb_test(test_plan unit plan/test_plan.cpp)
 vb_test(test_plan_run regression plan/test_plan_run.cpp)
 vb_test(test_stability stability stability/test_hard_cases.cpp stability/test_fuzz.cpp)

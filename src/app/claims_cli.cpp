@@ -157,6 +157,7 @@ stats::ClaimRun load_run(const std::string& dir) {
     if (j.contains("stats")) name_jack_sources(r, j["stats"]);
   }
   if (!r.jack_source_seconds.empty()) r.jack_source_seconds[0] = r.seconds();
+  stats::pad_held_bins(r);
   return r;
 }
 
@@ -170,8 +171,40 @@ std::string pm(double v, double e, const std::string& unit) {
   return std::string(b) + (unit.empty() ? "" : " " + unit);
 }
 
+std::string decide_time_text(const stats::ClaimResult& r);
+
+// An undecided claim (or a first look) bounds its effect where it cannot decide it (issue 24 §4): the weakest
+// undecided condition's q lies within q ± 2σ (95 % for a normal error), stated with the condition.
+std::string bound_text(const stats::ClaimResult& r) {
+  if (r.verdict != stats::Verdict::undecided && r.verdict != stats::Verdict::first_look) return "";
+  const stats::Condition* best = nullptr;
+  auto consider = [&](const stats::Condition& c) {
+    if (c.verdict != stats::Verdict::undecided || c.prerequisite || !std::isfinite(c.value) ||
+        !(c.error > 0) || !std::isfinite(c.error))
+      return;
+    if (!best || std::fabs(c.z) < std::fabs(best->z)) best = &c;
+  };
+  for (const auto& c : r.conditions) {
+    if (c.comparison == stats::Comparison::all)
+      for (const auto& p : c.parts) consider(p);
+    else
+      consider(c);
+  }
+  if (!best) return "";
+  char b[96];
+  std::snprintf(b, sizeof b, "bound (2σ): q in [%.3g, %.3g] for ", best->value - 2 * best->error,
+                best->value + 2 * best->error);
+  return b + best->text;
+}
+
 std::string decide_text(const stats::ClaimResult& r) {
   if (r.verdict != stats::Verdict::undecided && r.verdict != stats::Verdict::first_look) return "";
+  const std::string bound = bound_text(r);
+  std::string d = decide_time_text(r);
+  return bound.empty() ? d : d + "; " + bound;
+}
+
+std::string decide_time_text(const stats::ClaimResult& r) {
   if (std::isinf(r.decide_factor)) return r.decide_note.empty() ? "never at these values" : r.decide_note;
   if (std::isnan(r.decide_seconds) && std::isnan(r.decide_factor))
     return r.decide_note.empty() ? "not estimable yet (a value or its error is missing)" : r.decide_note;
@@ -256,6 +289,7 @@ nlohmann::json to_json(const stats::ClaimResult& r) {
       {"significance", jn(r.significance)},
       {"decide_factor", std::isinf(r.decide_factor) ? nlohmann::json("never") : jn(r.decide_factor)},
       {"decide_seconds", jn(r.decide_seconds)},
+      {"bound", bound_text(r)},
       {"decide_run", r.decide_run},
       {"decide_note", r.decide_note},
       {"error_note", r.error_note},

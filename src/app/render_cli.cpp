@@ -42,6 +42,20 @@ RenderCli::RenderCli(CLI::App& app, CLI::App& bench) {
   r->add_option("--view", render_.view,
                 "replay a view.toml saved by the viewer (vibrobed serve) to the same image");
 
+  sweep_cmd_ = app.add_subcommand(
+      "render-sweep",
+      "draw the held-pair force curve from held runs (one per separation) beside the free pair's");
+  auto* sw = sweep_cmd_;
+  sw->add_option("--held", sweep_.held, "held-pair run folders, one per separation")->required();
+  sw->add_option("--free", sweep_.free, "the free pair's run folder of the same physics");
+  sw->add_option("--held-with", sweep_.held_with, "a second series' held runs (e.g. e = 0.7)");
+  sw->add_option("--free-with", sweep_.free_with, "the second series' free pair");
+  sw->add_option("--labels", sweep_.labels, "legend names of the series (default: their physics)")
+      ->delimiter(',');
+  sw->add_option("--out,-o", sweep_.out, "PNG to write")->required();
+  sw->add_option("--width", sweep_.width, "figure width in px");
+  sw->add_option("--height", sweep_.height, "figure height in px");
+
   compare_cmd_ = app.add_subcommand("compare", "compare two PNG images; exit 0 within tolerance, 1 if not");
   auto* c = compare_cmd_;
   c->add_option("a", compare_.a, "first image")->required();
@@ -106,6 +120,7 @@ std::optional<int> RenderCli::dispatch() {
     return render_command(render_);
   }
   if (*compare_cmd_) return compare_command(compare_);
+  if (*sweep_cmd_) return render_sweep_command(sweep_);
   if (*bench_cmd_) return bench::bench_render(bench_);
   if (*movie_cmd_) {
     if (!movie_scene_.empty()) movie_.scene_path = movie_scene_;

@@ -69,6 +69,17 @@ struct MovieOptions {
 };
 int movie_command(const MovieOptions& o);
 
+// `vibrobed render-sweep`: the held-pair force curve (issue 24) from held runs, one per separation, beside
+// the free pair's binned curve, for one restitution or two (--held-with, --free-with).
+struct SweepOptions {
+  std::vector<std::string> held, held_with;
+  std::string free, free_with;
+  std::vector<std::string> labels;  // legend names of the two series
+  std::string out;                  // PNG to write
+  int width = 900, height = 600;
+};
+int render_sweep_command(const SweepOptions& o);
+
 // Registers render, compare, movie and `bench render` on the command line; after parsing, dispatch() runs the
 // one that was chosen (nullopt when none of these was).
 class RenderCli {
@@ -81,6 +92,7 @@ class RenderCli {
   CompareOptions compare_;
   bench::RenderOptions bench_;
   MovieOptions movie_;
+  SweepOptions sweep_;
   std::string movie_scene_;
   bool movie_no_mp4_ = false, movie_speed_ = false, movie_bar_ = false;
   // The movie flags as text (key → value), read by the [[movie]] keys' readers in movie_command.
@@ -92,7 +104,8 @@ class RenderCli {
   };
   std::vector<CliFlag> movie_flags_, render_flags_;
   std::map<std::string, std::string> render_text_;
-  CLI::App *render_cmd_ = nullptr, *compare_cmd_ = nullptr, *bench_cmd_ = nullptr, *movie_cmd_ = nullptr;
+  CLI::App *render_cmd_ = nullptr, *compare_cmd_ = nullptr, *bench_cmd_ = nullptr, *movie_cmd_ = nullptr,
+           *sweep_cmd_ = nullptr;
 };
 
 }  // namespace vb::app

@@ -36,6 +36,9 @@ std::vector<ParticleInit> generate_bed(const WorldParams& p, const BedSpec& spec
       if (k < static_cast<int>(spec.intruder_positions.size())) {
         q.x = spec.intruder_positions[k].x();
         q.z = spec.intruder_positions[k].y();
+      } else if (spec.held_separation > 0) {
+        q.x = 0.5 * p.width + (k == 0 ? -0.5 : 0.5) * spec.held_separation;
+        q.z = mid;
       } else {
         q.x = spacing * (k + 0.5);
         q.z = mid + (k % 2) * (2 * ri + s) * (spacing < 2 * ri + s ? 1 : 0);

@@ -14,6 +14,7 @@ struct BedSpec {
   int hosts = 0;
   int intruders = 0;
   std::vector<Vec2> intruder_positions;  // m; may be shorter than `intruders` (the rest are placed)
+  double held_separation = 0;            // m, > 0: two intruders placed this far apart about the middle
   double gap = 0.1;                      // lattice spacing (1 + gap) · d
   double speed = 0.05;                   // m/s, scale of the random initial velocities
 };

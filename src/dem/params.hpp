@@ -35,6 +35,9 @@ struct WorldParams {
   double max_overlap_ratio = 0.1;  // guard: overlap / smaller diameter of the pair
   bool clip_tensile = false;       // clip the normal force at zero (off: the closed form assumes unclipped)
   Integrator integrator = Integrator::VelocityVerlet;
+  // A held pair (dem/hold.cpp): the two large particles keep their horizontal separation, their pair free to
+  // move in x and each free in z.
+  bool hold_pair = false;
 
   int species_count() const { return static_cast<int>(species.size()); }
   const PairCoeffs& pair_of(int a, int b) const { return pair[a * species_count() + b]; }

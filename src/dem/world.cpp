@@ -50,6 +50,7 @@ World::World(const WorldParams& params, const std::vector<ParticleInit>& init) :
     for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<Index>(i);
   }
   impulse_x_.assign(nl_.large().size(), 0.0);
+  init_hold();
   // The small–small list needs no per-pair coefficients when every small particle is a host (species 0).
   rad_small_ = params_.species[0].radius;
   uniform_small_ = true;
@@ -80,6 +81,7 @@ void World::prime() {
     }
   }
   pair_forces();
+  hold_forces();
   step_worst_ = 0;
   if (params_.integrator == Integrator::Gear5) gear_start();
 }
@@ -122,6 +124,7 @@ void World::steps(std::int64_t n) {
         maybe_rebuild(gear_predict());
         near_left_ = 0;  // the predictor has no speed check: the near lists are made afresh every step
         compute_forces();
+        hold_forces();
         gear_correct();
       } else {
         const bool owed = pending;  // the sweep does it
@@ -135,6 +138,7 @@ void World::steps(std::int64_t n) {
           maybe_rebuild(kick_drift(owed));
           compute_forces();
         }
+        hold_forces();
         if (s + 1 < n)
           pending = true;
         else

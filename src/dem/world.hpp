@@ -192,6 +192,10 @@ class World {
   void host_pair_loop(double& worst, Index& wi, Index& wj, double& diss);
   void kick();
   void compute_forces();
+  // Held pair (dem/hold.cpp): checks and equal x velocities at construction; the shared x acceleration after
+  // every force stage.
+  void init_hold();
+  void hold_forces();
   // Gear's predictor–corrector (dem/gear.cpp).
   void gear_start();
   bool gear_predict();

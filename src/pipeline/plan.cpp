@@ -375,13 +375,20 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     const ErrorModel m = error_model(s, o);
     p.error_source = m.source;
     p.error_notes = m.notes;
+    // A held pair measures at its separation all the time: the free pair's curve (time shared among the bins)
+    // does not price its force.
+    const bool held = s.held_separation.has_value();
+    if (held)
+      p.error_notes.push_back(
+          "a held pair (intruders.held_separation): the force's error is not priced from the free pair's "
+          "curve; its runs measure it (docs/RESULTS.md, the held pairs)");
     if (k > 0 && p.measured_seconds > 0) {
       p.halo_depth_error = m.halo_sigma1 / std::sqrt(p.measured_seconds);
-      if (k == 2 && m.force_sigma1) p.force_error = *m.force_sigma1 / std::sqrt(p.measured_seconds);
+      if (k == 2 && m.force_sigma1 && !held) p.force_error = *m.force_sigma1 / std::sqrt(p.measured_seconds);
     }
     // With two intruders the force is what the run is for; without its curve the halo's stands in (the time
     // then divides by the separation bin's share).
-    const bool force = k == 2 && m.force_sigma1;
+    const bool force = k == 2 && m.force_sigma1 && !held;
     p.target_quantity = force ? kForceQuantity : kHaloQuantity;
     if (o.target_error) {
       const double sigma1 = force ? *m.force_sigma1 : m.halo_sigma1;

@@ -46,7 +46,7 @@ stats::Config stats_config(const scene::SceneDef& s, const dem::WorldParams& p) 
   c.obs.clusters = c.intruders >= 3;
   if (c.obs.pair && !(c.gravity > 0))
     throw Error("stats with two intruders give forces in intruder weights m_I g: drive.gravity must be > 0");
-  c.derive(s.stats_height, s.stats_max_separation);
+  c.derive(s.stats_height, s.stats_max_separation, s.held_separation.value_or(0.0));
   return c;
 }
 

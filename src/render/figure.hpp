@@ -57,6 +57,21 @@ std::pair<double, double> inset_y_range(std::span<const Curve> curves, double pa
 // The force figure's size limits (300–8000 × 200–8000 px), before any field is read.
 void check_force_figure(const ForceFigureOptions& opt);
 
+// The held-pair curve (issue 24, figure_sweep.cpp): one series per restitution, its held runs (one per
+// separation, each with force_md_mean of one bin and the attribute held_separation_m) and optionally the free
+// pair's run of the same physics (force_md_mean [bin]).
+struct SweepSeries {
+  std::vector<FieldSet> held;
+  const FieldSet* free = nullptr;
+  std::string label;  // empty: run_label
+};
+struct SweepFigureOptions {
+  int width = 900, height = 600;
+};
+void check_sweep_figure(const SweepFigureOptions& opt);
+io::Image render_sweep_figure(Canvas& c, std::span<const SweepSeries> series, const SweepFigureOptions& opt,
+                              FigureLayout* layout = nullptr);
+
 struct ClusterFigureOptions {
   int width = 900, height = 600;
 };

@@ -403,8 +403,10 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
   ax.xlabel = "phase slice k   (ωt = 2πk/" + std::to_string(slices) + ")";
   ax.ylabel = "force / intruder weight m_I g";
   char title[256];
-  std::snprintf(title, sizeof title,
-                "Force on the left intruder (attraction > 0), separation %.1f–%.1f D,  %s",
+  // Statistics of layout 5 measure both intruders (their mean); earlier ones the left intruder alone.
+  const bool both = md && md->label.find("mean of both") != std::string::npos;
+  std::snprintf(title, sizeof title, "%s (attraction > 0), separation %.1f–%.1f D,  %s",
+                both ? "Force towards the other intruder" : "Force on the left intruder",
                 centre / d_int - 0.5, centre / d_int + 0.5,
                 (run.label().empty() ? run_label(run, other) : run.label()).c_str());
   ax.title = title;

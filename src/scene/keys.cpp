@@ -71,6 +71,9 @@ std::vector<KeySpec> build_table() {
     };
     t.push_back(k);
   }
+  t.push_back(opt_number("intruders", "held_separation", &SceneDef::held_separation, 0, 1e3, true, "m",
+                         "hold the two intruders this far apart horizontally, their pair free to move "
+                         "(docs/PHYSICS.md, held pairs)"));
 
   t.push_back(number("contact", "stiffness", &SceneDef::stiffness, 0, 1e12, true, "N/m",
                      "spring constant k of every contact"));

@@ -106,6 +106,39 @@ std::int64_t cycles_of_seconds(double seconds, double frequency, const std::stri
   return static_cast<std::int64_t>(cycles);
 }
 
+// intruders.held_separation: two generated intruders, far enough apart never to touch side by side and within
+// half the bed (the separation is a minimum image); given positions must lie that far apart.
+void validate_held(const SceneDef& s, const std::string& src,
+                   const std::map<std::string, std::string>& label) {
+  if (!s.held_separation) return;
+  const double sep = *s.held_separation, d = s.intruder_diameter;
+  const std::string where =
+      (label.count("intruders.held_separation") ? label.at("intruders.held_separation") : src) +
+      ": intruders.held_separation = " + format_number(sep, 6) + " m";
+  if (s.explicit_particles() || s.intruders != 2)
+    throw Error(where + " holds a pair: it needs intruders.count = 2 (and no [[particle]] list), not " +
+                std::to_string(s.explicit_particles() ? 0 : s.intruders) + " intruders");
+  if (!(sep > d * (1 + 1e-9)))
+    throw Error(where + " is not more than the intruder diameter D = " + format_number(d, 6) +
+                " m: the held intruders would overlap; give at least " + format_number(1.25 * d, 6) + " m");
+  if (!(sep <= 0.5 * s.width))
+    throw Error(where + " is more than half of bed.width = " + format_number(s.width, 6) +
+                " m: the separation is measured across the nearer side of the periodic bed; give at most " +
+                format_number(0.5 * s.width, 6) + " m or widen the bed");
+  if (s.intruder_positions.size() == 2) {
+    double dx = std::fabs(s.intruder_positions[1].x() - s.intruder_positions[0].x());
+    dx = std::min(dx, s.width - dx);
+    if (std::fabs(dx - sep) > 1e-9 * std::max(1.0, sep))
+      throw Error(where + " but intruders.positions are " + format_number(dx, 6) +
+                  " m apart: remove intruders.positions (the pair is then placed about the bed's middle) or "
+                  "place them held_separation apart");
+  } else if (!s.intruder_positions.empty()) {
+    throw Error(where +
+                ": give both intruders.positions or none (the pair is then placed about the bed's "
+                "middle)");
+  }
+}
+
 // `label`: the --set that gave a key (errors about it name that, not the file).
 void validate(const SceneDef& s, const std::string& src, const toml::table& root,
               const std::map<std::string, std::string>& label) {
@@ -132,6 +165,7 @@ void validate(const SceneDef& s, const std::string& src, const toml::table& root
                     " (the floor's lowest position plus the intruder's radius)");
     }
   }
+  validate_held(s, src, label);
   if (s.host_count() + s.intruder_count() == 0)
     throw Error(src + ": the scene has no particles: set bed.hosts or give a [[particle]] list");
   if (s.width < 3 * std::max(s.host_diameter, s.intruders ? s.intruder_diameter : 0.0) &&

@@ -40,6 +40,7 @@ dem::WorldParams base_params(const SceneDef& s) {
   p.max_overlap_ratio = s.max_overlap;
   p.clip_tensile = s.clip_tensile;
   p.integrator = s.integrator == "gear5" ? dem::Integrator::Gear5 : dem::Integrator::VelocityVerlet;
+  p.hold_pair = s.held_separation.has_value();
   return p;
 }
 
@@ -189,6 +190,7 @@ std::vector<dem::ParticleInit> initial_particles(const SceneDef& s, const dem::W
     spec.hosts = s.hosts;
     spec.intruders = s.intruders;
     spec.intruder_positions = s.intruder_positions;
+    spec.held_separation = s.held_separation.value_or(0.0);
     ps = dem::generate_bed(p, spec, rng);
   }
   // Names a particle as the scene gave it: a [[particle]] entry, an intruders.positions entry, or a generated

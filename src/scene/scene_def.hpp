@@ -36,6 +36,8 @@ struct SceneDef {
   double intruder_diameter = 0.006;      // m
   std::optional<double> intruder_mass;   // kg; default: same areal density as the hosts
   std::vector<Vec2> intruder_positions;  // m, optional initial (x, z)
+  // m: the two intruders' horizontal centre distance, held fixed (dem::WorldParams::hold_pair); unset: free.
+  std::optional<double> held_separation;
 
   // [contact]
   double stiffness = 1e6;                     // N/m, all pairs and the floor

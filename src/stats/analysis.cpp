@@ -50,9 +50,9 @@ Axis x_axis(const Config& c, bool relative) {
   for (int i = 0; i < c.nx; ++i) a.coords.push_back(relative ? c.rel_x_centre(i) : c.lab_x_centre(i));
   return a;
 }
-Axis bin_axis(int bins) {
+Axis bin_axis(int bins, int first) {
   Axis a{"bin", "", {}, "separation bin K: intruder centres K·D … (K+1)·D apart horizontally"};
-  for (int k = 0; k < bins; ++k) a.coords.push_back(k);
+  for (int k = 0; k < bins; ++k) a.coords.push_back(first + k);
   return a;
 }
 
@@ -68,6 +68,7 @@ void common_attrs(Field& f, const Config& c) {
   f.attrs["pixel_m"] = c.pixel;
   f.attrs["slices"] = c.slices;
   f.attrs["period_s"] = c.period;
+  if (c.held_separation > 0) f.attrs["held_separation_m"] = c.held_separation;
 }
 
 Field map_field(const std::string& name, const std::string& label, const std::string& units, const Config& c,

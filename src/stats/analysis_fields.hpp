@@ -22,7 +22,7 @@ struct MapSource {
 
 std::size_t plane(const Config& c);
 Axis slice_axis(const Config& c);
-Axis bin_axis(int bins);
+Axis bin_axis(int bins, int first = 0);  // coordinates first … first + bins − 1
 double median(std::vector<double> v);
 void common_attrs(Field& f, const Config& c);
 Field map_field(const std::string& name, const std::string& label, const std::string& units, const Config& c,

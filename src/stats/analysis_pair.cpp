@@ -30,14 +30,79 @@ void eos_force(const Config& c, const Field& p, const Field& zleft, int k, doubl
   e = std::hypot(p.error[base + al], p.error[base + ar]) * scale;
 }
 
+// The ratio estimator of entry e pooled over groups g0 … g0 + count − 1, with the cluster-sampling error of
+// BlockSums over the kept blocks (NaN without them): the pooled quantity's own spread over blocks.
+Estimate pooled(const BlockSums& s, std::size_t g0, std::size_t count, std::size_t e) {
+  Estimate r;
+  double v = 0, w = 0;
+  for (std::size_t g = g0; g < g0 + count; ++g) {
+    v += s.sum(g, e);
+    w += s.weight(g);
+  }
+  r.samples = w;
+  r.mean = w > 0 ? v / w : kNaN;
+  r.error = kNaN;
+  const std::int64_t blocks = s.blocks();
+  if (!s.keeps_blocks() || s.open() || blocks < 2 || !(w > 0)) return r;
+  double ss = 0;
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    double vb = 0, wb = 0;
+    for (std::size_t g = g0; g < g0 + count; ++g) {
+      vb += s.block_sum(b, g, e);
+      wb += s.block_weight(b, g);
+    }
+    ss += (vb - r.mean * wb) * (vb - r.mean * wb);
+  }
+  r.error = std::sqrt(static_cast<double>(blocks) / (blocks - 1) * ss) / w;
+  return r;
+}
+
+// Each intruder's cycle-averaged force towards the other, and left − right with its own block error: the
+// mirror symmetry that lets force_md be their mean (issue 24). The scalar force_asymmetry pools every
+// visited separation (time-weighted); a note reports a difference beyond 3σ.
+void force_sides(Analysis& a, const Config& c, const PairFrame& pf) {
+  if (!pf.has_sides()) {
+    a.notes.push_back(
+        "the MD force is the left intruder's alone: these statistics were written before layout 5 (both "
+        "intruders' forces), or merged with such");
+    return;
+  }
+  static constexpr const char* kSide[3][2] = {
+      {"force_md_left_mean", "cycle-averaged MD force on the left intruder towards the other"},
+      {"force_md_right_mean", "cycle-averaged MD force on the right intruder towards the other"},
+      {"force_md_asymmetry_mean", "left − right cycle-averaged MD force (0 by mirror symmetry)"}};
+  const std::size_t g0 = static_cast<std::size_t>(c.slices) * c.bins;
+  for (int q = 0; q < 3; ++q) {
+    Field f = series_field(kSide[q][0], kSide[q][1], "intruder weights", bin_axis(c.bins, c.first_bin));
+    for (int K = 0; K < c.bins; ++K) {
+      const Estimate m = pf.sides().estimate(g0 + K, q);
+      if (m.samples == 0) continue;
+      f.value[K] = m.mean;
+      f.error[K] = m.error;
+    }
+    common_attrs(f, c);
+    f.attrs["bin_width_m"] = c.intruder_diameter;
+    f.samples = pf.occupancy().total_weight() / c.slices;
+    a.fields.push_back(std::move(f));
+  }
+  const Estimate d = pooled(pf.sides(), g0, static_cast<std::size_t>(c.bins), 2);
+  const Estimate l = pooled(pf.sides(), g0, static_cast<std::size_t>(c.bins), 0);
+  add_scalar(a, "force_asymmetry", "intruder weights", d.mean, d.error, 0, d.samples);
+  add_scalar(a, "force_left", "intruder weights", l.mean, l.error, 0, l.samples);
+  if (std::isfinite(d.error) && d.error > 0 && std::fabs(d.mean) > 3 * d.error)
+    a.notes.push_back("the left and right intruders' mean forces differ by " + std::to_string(d.mean) +
+                      " ± " + std::to_string(d.error) + " W_I (beyond 3σ): the mirror symmetry fails");
+}
+
 }  // namespace
 
 void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field* n0z, const Field* k0z) {
   const int bins = c.bins;
   Field fmd{"force_md",
-            "MD force on the left intruder towards the other",
+            pf.has_sides() ? "MD force towards the other intruder (mean of both)"
+                           : "MD force on the left intruder towards the other",
             "intruder weights",
-            {bin_axis(bins), slice_axis(c)},
+            {bin_axis(bins, c.first_bin), slice_axis(c)},
             {},
             {},
             0,
@@ -48,10 +113,10 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
   Field feos = fmd;
   feos.name = "force_eos";
   feos.label = "EOS force (P_left − P_right) D on the left intruder";
-  Field fmd_mean =
-      series_field("force_md_mean", "cycle-averaged MD force", "intruder weights", bin_axis(bins));
-  Field feos_mean =
-      series_field("force_eos_mean", "cycle-averaged EOS force", "intruder weights", bin_axis(bins));
+  Field fmd_mean = series_field("force_md_mean", "cycle-averaged MD force", "intruder weights",
+                                bin_axis(bins, c.first_bin));
+  Field feos_mean = series_field("force_eos_mean", "cycle-averaged EOS force", "intruder weights",
+                                 bin_axis(bins, c.first_bin));
   std::vector<double> neff_md;
   for (int K = 0; K < bins; ++K) {
     for (int k = 0; k < c.slices; ++k) {
@@ -67,12 +132,12 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
     double min_w = INFINITY;
     for (int k = 0; k < c.slices; ++k) min_w = std::min(min_w, pf.maps().weight(pf.group(k, K)));
     if (min_w < 1) {
-      a.notes.push_back("bin " + std::to_string(K) +
+      a.notes.push_back("bin " + std::to_string(c.bin_label(K)) +
                         " has a phase slice without samples: no maps or EOS force");
       continue;
     }
     const MapSource src{&pf.maps(), static_cast<std::size_t>(K), static_cast<std::size_t>(bins)};
-    const std::string b = "_b" + std::to_string(K);
+    const std::string b = "_b" + std::to_string(c.bin_label(K));
     Field n2 = map_field("n2" + b, "n̄₂", "hosts per pixel", c, true, src, 0, 1.0);
     Field k2 = map_field("k2" + b, "K̄₂", "µJ per pixel", c, true, src, 1, kMicro);
     Field p2 = pressure_field("p2" + b, "P₂ (EOS)", c, true, src);
@@ -100,9 +165,10 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
       out.push_back(
           slice_series("intruder_z2" + b, "right intruder height", "m", c, pf.right_height(), K, bins));
     for (Field& f : out) {
-      f.attrs["bin"] = K;
-      f.attrs["bin_lo_m"] = K * c.intruder_diameter;
-      f.attrs["bin_hi_m"] = (K + 1) * c.intruder_diameter;
+      f.attrs["bin"] = c.bin_label(K);
+      f.attrs["bin_lo_m"] = c.bin_label(K) * c.intruder_diameter;
+      f.attrs["bin_hi_m"] = (c.bin_label(K) + 1) * c.intruder_diameter;
+      if (c.held_separation > 0) f.attrs["held_separation_m"] = c.held_separation;
       a.fields.push_back(std::move(f));
     }
   }
@@ -121,6 +187,7 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
   // The window of slice k ends at ωt = 2πk/20: its mean phase lies half a slice earlier.
   fmd.attrs["window_phase_offset_slices"] = -0.5;
   for (Field* f : {&fmd, &feos, &fmd_mean, &feos_mean}) a.fields.push_back(std::move(*f));
+  force_sides(a, c, pf);
 
   // The gap between the intruders and equal regions outside them (PairFrame::gap), per bin and slice.
   static constexpr const char* kGap[3][2] = {
@@ -128,11 +195,13 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
       {"gap_outside", "n̄ just outside the intruders, same widths and band"},
       {"gap_contrast", "n̄ between − n̄ outside the intruders"}};
   for (int q = 0; q < 3; ++q) {
-    Field f{kGap[q][0], kGap[q][1], "hosts per pixel", {bin_axis(bins), slice_axis(c)}, {}, {}, 0, 0, {}};
+    Field f{
+        kGap[q][0], kGap[q][1], "hosts per pixel", {bin_axis(bins, c.first_bin), slice_axis(c)}, {}, {}, 0,
+        0,          {}};
     f.value.assign(f.size(), kNaN);
     f.error.assign(f.size(), kNaN);
     Field fm = series_field(std::string(kGap[q][0]) + "_mean", std::string(kGap[q][1]) + ", cycle-averaged",
-                            "hosts per pixel", bin_axis(bins));
+                            "hosts per pixel", bin_axis(bins, c.first_bin));
     for (int K = 0; K < bins; ++K) {
       for (int k = 0; k < c.slices; ++k) {
         const Estimate m = pf.gap().estimate(pf.group(k, K), q);

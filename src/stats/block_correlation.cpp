@@ -62,7 +62,8 @@ void block_correlations(Analysis& a, const StatsSet& run_in) {
     const PairFrame& p = *run.pair();
     const auto groups = slices * static_cast<std::size_t>(c.bins);
     judge(a, c, "intruder_z_pair", "the pair's left height", p.height().block_means(0, 1, groups, 0));
-    // The mean separation per block from its pixel-wide histogram.
+    // The mean separation per block from its pixel-wide histogram (a held pair's is fixed: nothing to judge).
+    if (c.held_separation > 0) return;
     std::vector<double> sep;
     for (std::size_t i = 0; i < p.fine().entries(); ++i) {
       const std::vector<double> f = p.fine().block_means(0, 1, 1, i);

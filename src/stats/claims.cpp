@@ -159,8 +159,36 @@ RunPhysics run_physics(const ClaimRun& r) {
   p.stiffness = r.attr("stiffness_n_m");
   p.host_mass = r.attr("host_mass_kg");
   p.intruder_mass = r.attr("intruder_mass_kg");
+  const double held = r.attr("held_separation_m");
+  p.held = std::isfinite(held) ? held : 0;
   if (!p.known) p.intruders = -1;
   return p;
+}
+
+void pad_held_bins(ClaimRun& r) {
+  for (Field& f : r.fields) {
+    if (f.axes.empty() || f.axes[0].name != "bin" || f.axes[0].coords.empty() ||
+        !f.attrs.count("held_separation_m"))
+      continue;
+    const auto first = static_cast<std::size_t>(std::llround(f.axes[0].coords[0]));
+    if (first == 0) continue;
+    const std::size_t old_size = f.size(), stride = old_size / f.axes[0].size(), pad = first * stride;
+    std::vector<double> c(first);
+    for (std::size_t k = 0; k < first; ++k) c[k] = static_cast<double>(k);
+    f.axes[0].coords.insert(f.axes[0].coords.begin(), c.begin(), c.end());
+    f.value.insert(f.value.begin(), pad, kNaN);
+    if (!f.error.empty()) f.error.insert(f.error.begin(), pad, kNaN);
+    if (!f.jack.empty()) {
+      const std::size_t reps = f.jack.size() / old_size;
+      std::vector<double> jack;
+      jack.reserve(reps * f.size());
+      for (std::size_t j = 0; j < reps; ++j) {
+        jack.insert(jack.end(), pad, kNaN);
+        jack.insert(jack.end(), f.jack.begin() + j * old_size, f.jack.begin() + (j + 1) * old_size);
+      }
+      f.jack = std::move(jack);
+    }
+  }
 }
 
 std::string System::describe() const {
@@ -170,6 +198,7 @@ std::string System::describe() const {
                   : intruders == 2 ? "two intruders"
                                    : "many intruders";
   if (!bed_only) s += e < 0.8 ? ", e_HI = e_II = 0.7 (host–host 0.9)" : ", all e = 0.9";
+  if (held) s += ", held 3.5 D apart";
   char b[64];
   std::snprintf(b, sizeof b, ", Γ = %g, %s", gamma, deep ? "deep bed (≥ 20 layers)" : "ten layers");
   return s + b;
@@ -216,6 +245,12 @@ std::vector<std::string> system_differences(const RunPhysics& p, const System& s
   if (p.intruders > 0) differs("intruder mass", p.intruder_mass, 0.027, " kg");
   differs("host–intruder e", p.e_hi, s.e);
   differs("intruder–intruder e", p.e_ii, s.e);
+  // A held pair measures at one separation: never the free pair's system, and a held system only at 3.5 D.
+  if (s.held && !near(p.held, 0.021))
+    d.push_back(p.held > 0 ? "held " + num(p.held) + " m apart (the system's 0.021 m = 3.5 D)"
+                           : std::string("a free pair (the system's is held 3.5 D apart)"));
+  if (!s.held && p.held > 0)
+    d.push_back("a held pair (intruders.held_separation = " + num(p.held) + " m; the system's is free)");
   return d;
 }
 

@@ -73,9 +73,14 @@ struct RunPhysics {
   // NaN where older fields do not record them (then not compared).
   double drive = kUnrecorded, gravity = kUnrecorded, stiffness = kUnrecorded;  // 1/0, m/s², N/m
   double host_mass = kUnrecorded, intruder_mass = kUnrecorded;                 // kg
+  double held = 0;  // m, a held pair's separation (intruders.held_separation); 0: free
   static constexpr double kUnrecorded = std::numeric_limits<double>::quiet_NaN();
 };
 RunPhysics run_physics(const ClaimRun& r);
+// A held pair's fields carry one separation bin (coordinate K, held_separation_m): padded here with NaN to
+// bins 0 … K, so that every rule reads bin K at index K as in a free pair's fields. Other runs are left as
+// they are.
+void pad_held_bins(ClaimRun& r);
 
 // The systems the paper reports. The paper's bed: d = 2 mm, D = 6 mm, f = 30 Hz, host–host and host–floor
 // e = 0.9; restitution "0.9" (every pair 0.9) or "0.7" (host–intruder and intruder–intruder 0.7); Γ = 3.6 or
@@ -88,6 +93,9 @@ struct System {
   bool deep = false;
   // Only the bed (host–host and host–floor restitution, Γ, f, depth): any intruder count and intruder e.
   bool bed_only = false;
+  // A held pair at the paper's 3–4 D (3.5 D, intruders.held_separation = 21 mm): the second measurement of a
+  // claim about the force at 3–4 D (issue 24), never the free pair's system.
+  bool held = false;
   std::string describe() const;
 };
 // Every way `p` differs from `s`, one phrase each naming the quantity, the run's value and the system's
@@ -220,7 +228,8 @@ struct Claim {
   std::function<void(const ClaimInput&, ClaimResult&)> evaluate;
 };
 
-// The paper's claims, in the paper's order (claims_paper.cpp).
+// The paper's claims, in the paper's order (claims_paper.cpp), then the second measurements: each claim about
+// the force at 3–4 D again on held pairs at 3.5 D (id + "_held"), reported beside, never in place of it.
 const std::vector<Claim>& paper_claims();
 // How a claim is judged, as markdown (for docs/RESULTS.md, written by `vibrobed claims --markdown`).
 std::string claims_method_markdown(const ClaimOptions& o = {});

@@ -8,6 +8,8 @@
 // (the columns wholly beyond 6 D, out to W/2): the intruder's area raises the bed, so n̄₀ is not the level the
 // halo departs from (the n̄₀-referenced numbers are reported beside). Every number is computed from the
 // fields' values (claims_measures.hpp), so its error can come from the fields' block replicas.
+#include <map>
+
 #include "stats/claims.hpp"
 #include "stats/claims_paper_rules.hpp"
 
@@ -28,6 +30,29 @@ System bed() {
   return s;
 }
 
+// The second measurement (issue 24): every claim about the force at 3–4 D again on held pairs 3.5 D apart,
+// the same rule and the same thresholds, its systems the held pairs of the same physics. A held pair's only
+// bin is 3–4 D, so a rule over the bins 1–5 D reads that one.
+std::vector<Claim> with_held(std::vector<Claim> claims) {
+  static const std::map<std::string, std::string> kHeldPreset = {
+      {"paper-two", "held-pair"}, {"paper-two-e07", "held-pair-e07"}, {"gamma6", "gamma6-held"}};
+  static const char* kIds[] = {
+      "fig5_early_attraction",  "fig5_late_repulsion", "fig5_shape",    "fig5_scale",   "e07_early_weaker",
+      "e07_repulsion_stronger", "e07_net_shift",       "gamma6_weaker", "gamma6_later", "gamma6_attraction"};
+  const std::size_t n = claims.size();
+  for (const char* id : kIds)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (claims[i].id != id) continue;
+      Claim c = claims[i];
+      c.id += "_held";
+      c.rule = "second measurement, held pairs 3.5 D apart (intruders.held_separation = 21 mm): " + c.rule;
+      for (System& s : c.systems) s.held = true;
+      for (std::string& p : c.presets) p = kHeldPreset.at(p);
+      claims.push_back(std::move(c));
+    }
+  return claims;
+}
+
 }  // namespace
 
 const std::vector<Claim>& paper_claims() {
@@ -46,7 +71,7 @@ const std::vector<Claim>& paper_claims() {
       "the band next to the intruder is the mean over the columns wholly between the contact distance (D + "
       "d)/2 "
       "and one D further, both sides, in the rows the intruder occupies (dband1_rel)";
-  static const std::vector<Claim> claims = {
+  static const std::vector<Claim> claims = with_held({
       {"fig1_depletion",
        "Fig 1",
        kHalo,
@@ -378,7 +403,7 @@ const std::vector<Claim>& paper_claims() {
        {"leidenfrost", "paper-two"},
        {{"force_md_mean"}, {"force_md_mean"}},
        rules::deep},
-  };
+  });
   return claims;
 }
 

@@ -56,7 +56,12 @@ double Config::peak_bytes() const {
   return 2 * accumulator_bytes() + fields;  // the accumulators, their copy in a checkpoint being written
 }
 
-void Config::derive(double height, double max_separation) {
+int Config::bin_of(double sep) const {
+  if (held_separation > 0) return 0;
+  return separation_bin(sep, intruder_diameter, bins);
+}
+
+void Config::derive(double height, double max_separation, double held) {
   if (!(pixel > 0)) throw Error("stats.pixel must be positive (m), e.g. 0.002");
   // Counts are checked as doubles before they become ints: a tiny pixel must give an error, not an overflow.
   const double cols = width / pixel, rows = std::ceil(height / pixel - 1e-9);
@@ -88,6 +93,12 @@ void Config::derive(double height, double max_separation) {
   const double reach = max_separation > 0 ? std::min(max_separation, half_width) : half_width;
   bins =
       obs.pair ? std::max(1, std::min(total_bins, static_cast<int>(std::ceil(reach / bin_width - 1e-9)))) : 0;
+  held_separation = obs.pair ? held : 0;
+  first_bin = 0;
+  if (held_separation > 0) {
+    first_bin = std::min(total_bins - 1, static_cast<int>(std::floor(held_separation / bin_width)));
+    bins = 1;
+  }
   if (block_cycles < 1) throw Error("stats.block_cycles must be at least 1");
   if (!(eos_clip > 0 && eos_clip < 1)) throw Error("stats.eos_clip must lie in (0, 1), e.g. 0.95");
   // Refused before any run starts: the plan and the run both derive the grid here.
@@ -104,17 +115,20 @@ void Config::derive(double height, double max_separation) {
 }
 
 void Config::save(ByteWriter& w) const {
-  w.put<std::uint32_t>(1);  // layout version
+  w.put<std::uint32_t>(2);  // layout version (2: the held pair's separation and bin)
   for (double v : {width, host_diameter, host_mass, intruder_diameter, intruder_mass, gravity, period, pixel,
                    z_lo, eos_clip})
     w.put(v);
   for (int v : {hosts, intruders, slices, nx, nz, bins, total_bins, fine_bins}) w.put(v);
   w.put(block_cycles);
   for (bool b : {obs.lab, obs.single, obs.pair, obs.clusters}) w.put<std::uint8_t>(b);
+  w.put(held_separation);
+  w.put(first_bin);
 }
 
 Config Config::load(ByteReader& r) {
-  if (r.get<std::uint32_t>() != 1) r.fail("unknown statistics configuration version");
+  const auto version = r.get<std::uint32_t>();
+  if (version != 1 && version != 2) r.fail("unknown statistics configuration version");
   Config c;
   for (double* v : {&c.width, &c.host_diameter, &c.host_mass, &c.intruder_diameter, &c.intruder_mass,
                     &c.gravity, &c.period, &c.pixel, &c.z_lo, &c.eos_clip})
@@ -123,6 +137,12 @@ Config Config::load(ByteReader& r) {
     *v = r.get<int>();
   c.block_cycles = r.get<std::int64_t>();
   for (bool* b : {&c.obs.lab, &c.obs.single, &c.obs.pair, &c.obs.clusters}) *b = r.get<std::uint8_t>() != 0;
+  if (version >= 2) {
+    c.held_separation = r.get<double>();
+    c.first_bin = r.get<int>();
+  }
+  if (!(c.held_separation >= 0) || c.first_bin < 0 || c.first_bin + c.bins > std::max(1, c.total_bins))
+    r.fail("implausible held-pair separation or first bin");
   if (c.slices < 1 || c.nx < 1 || c.nz < 1 || c.bins < 0 || c.total_bins < 1 || c.fine_bins < 1 ||
       c.nx > 1 << 20 || c.nz > 1 << 20 || c.bins > 1 << 16 || c.slices > 1 << 12)
     r.fail("implausible statistics grid");
@@ -156,6 +176,7 @@ std::string Config::difference(const Config& o) const {
         d("intruders.mass (kg)", intruder_mass, o.intruder_mass),
         d("drive.gravity (m/s²)", gravity, o.gravity),
         d("separation bins (stats.max_separation)", bins, o.bins), d("stats.eos_clip", eos_clip, o.eos_clip),
+        d("intruders.held_separation (m)", held_separation, o.held_separation),
         d("lab-frame observer", obs.lab, o.obs.lab), d("single-intruder observer", obs.single, o.obs.single),
         d("two-intruder observer", obs.pair, o.obs.pair),
         d("cluster observer", obs.clusters, o.obs.clusters)})

@@ -49,8 +49,12 @@ struct Config {
   double z_lo = 0;       // m, lower edge of row 0
   int nx = 0, nz = 0;    // columns across W, rows up to z_lo + nz·px
   int bins = 0;          // separation bins with maps and forces (bin K: separation in [K·D, (K+1)·D))
-  int total_bins = 0;    // bins covering separations 0 … W/2 (the occupancy histogram)
-  int fine_bins = 0;     // pixel-wide separation bins 0 … W/2
+  // A held pair (intruders.held_separation, m; 0: free): one bin, the one its separation lies in, numbered
+  // first_bin so that its fields carry the free pair's names (…_b3 for 3–4 D).
+  double held_separation = 0;
+  int first_bin = 0;
+  int total_bins = 0;              // bins covering separations 0 … W/2 (the occupancy histogram)
+  int fine_bins = 0;               // pixel-wide separation bins 0 … W/2
   std::int64_t block_cycles = 50;  // cycles per block of the standard errors
   double eos_clip = 0.95;          // EOS: n clipped at eos_clip · n_c
   Observers obs;
@@ -72,7 +76,11 @@ struct Config {
   // Derives the grid from width, pixel, the requested height and the reach of the mapped separation bins
   // (0: all of 0 … W/2). Throws vb::Error naming the key when they do not make a grid, or when the statistics
   // would need more than kMaxStatsBytes (peak_bytes), naming the keys and the memory.
-  void derive(double height, double max_separation);
+  // A held pair maps only its own separation (held_separation > 0): one bin.
+  void derive(double height, double max_separation, double held = 0);
+  // The bin (0 … bins − 1) of a separation, −1 beyond the mapped ones; a held pair's always 0.
+  int bin_of(double sep) const;
+  int bin_label(int k) const { return first_bin + k; }  // the separation bin K of mapped bin k
   // Bytes the observers' accumulators hold (block_sums.hpp: five sums per value).
   double accumulator_bytes() const;
   // The most the statistics take at once: the accumulators, their serialised copy while a checkpoint is

@@ -106,7 +106,7 @@ void pair_measures(Analysis& a, const Config& c) {
   const double contact = 0.5 * (c.intruder_diameter + c.host_diameter);
   double fired = 0, total = 0, fired_rows = 0, total_rows = 0;
   for (int K = 0; K < bins; ++K) {
-    const std::string b = "_b" + std::to_string(K);
+    const std::string b = "_b" + std::to_string(c.bin_label(K));
     const Field* p2 = a.find("p2" + b);
     const Field* n2 = a.find("n2" + b);
     const Field* zl = a.find("intruder_z" + b);

@@ -198,6 +198,7 @@ PairFrame::PairFrame(const Config& c)
       fine_(1, c.fine_bins),
       gap_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
       right_height_(static_cast<std::size_t>(c.slices) * c.bins, 1),
+      sides_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
       occ_(c.total_bins),
       fine_row_(c.fine_bins) {}
 
@@ -245,7 +246,7 @@ void PairFrame::observe(const dem::Sample& s) {
   std::fill(fine_row_.begin(), fine_row_.end(), 0.0);
   fine_row_[std::min(c_.fine_bins - 1, static_cast<int>(g.separation / c_.pixel))] = 1.0;
   fine_.add(0, fine_row_.data());
-  const int bin = separation_bin(g.separation, bw, c_.bins);
+  const int bin = c_.bin_of(g.separation);
   if (bin < 0) return;  // beyond the mapped bins (stats.max_separation)
   const double x0 = s.x[left];
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return relative_column(x, x0, c_); });
@@ -253,10 +254,18 @@ void PairFrame::observe(const dem::Sample& s) {
   maps_.add(gr, grid_.data());
   height_.add(gr, s.z[left]);
   right_height_.add(gr, s.z[s.large[g.right]]);
-  // Towards the other intruder is +x from the left one.
-  const double force = s.impulse_x[g.left] / c_.window() / c_.intruder_weight();
+  // Towards the other intruder is +x from the left one, −x from the right one.
+  const double scale = 1 / (c_.window() * c_.intruder_weight());
+  const double f_left = s.impulse_x[g.left] * scale, f_right = -s.impulse_x[g.right] * scale;
+  const double force = 0.5 * (f_left + f_right);
+  const std::size_t gm = static_cast<std::size_t>(c_.slices) * c_.bins + bin;
   force_.add(gr, force);
-  force_.add(static_cast<std::size_t>(c_.slices) * c_.bins + bin, force);
+  force_.add(gm, force);
+  if (has_sides_) {
+    const double sides[3] = {f_left, f_right, f_left - f_right};
+    sides_.add(gr, sides);
+    sides_.add(gm, sides);
+  }
   double gap[3];
   if (gap_densities(s, c_, left, s.large[g.right], g.separation, gap)) {
     gap_.add(gr, gap);
@@ -267,6 +276,7 @@ void PairFrame::observe(const dem::Sample& s) {
 void PairFrame::close_block(bool count) {
   for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) b->close_block(count);
   if (has_right_height_) right_height_.close_block(count);
+  if (has_sides_) sides_.close_block(count);
 }
 
 void PairFrame::merge_closed(const PairFrame& o) {
@@ -282,17 +292,29 @@ void PairFrame::merge_closed(const PairFrame& o) {
     right_height_.merge_closed(o.right_height_);
   else
     drop_right_height();
+  // Both sides only where both have them; the mean force of one and the left one's of the other measure the
+  // same quantity (mirror symmetry), so force() merges either way.
+  if (has_sides_ && o.has_sides_)
+    sides_.merge_closed(o.sides_);
+  else
+    drop_sides();
   overflow_ += o.overflow_;
 }
 
 void PairFrame::drop_block(std::int64_t b) {
   for (BlockSums* s : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) s->drop_block(b);
   if (has_right_height_) right_height_.drop_block(b);
+  if (has_sides_) sides_.drop_block(b);
 }
 
 void PairFrame::drop_right_height() {
   has_right_height_ = false;
   right_height_ = BlockSums(static_cast<std::size_t>(c_.slices) * c_.bins, 1);
+}
+
+void PairFrame::drop_sides() {
+  has_sides_ = false;
+  sides_ = BlockSums(static_cast<std::size_t>(c_.slices + 1) * c_.bins, 3);
 }
 
 void PairFrame::save(ByteWriter& w, std::uint32_t layout) const {
@@ -303,6 +325,10 @@ void PairFrame::save(ByteWriter& w, std::uint32_t layout) const {
   // Layout 3: whether the right height is there, then its sums (the last of the pair's bytes).
   w.put<std::uint8_t>(has_right_height_ ? 1 : 0);
   if (has_right_height_) right_height_.save(w, layout);
+  if (layout < 5) return;
+  // Layout 5: whether both intruders' forces are there, then their sums.
+  w.put<std::uint8_t>(has_sides_ ? 1 : 0);
+  if (has_sides_) sides_.save(w, layout);
 }
 
 void PairFrame::load(ByteReader& r, std::uint32_t layout) {
@@ -319,6 +345,16 @@ void PairFrame::load(ByteReader& r, std::uint32_t layout) {
       r.fail("two-intruder right-height accumulator does not match the grid and bins");
   } else {
     drop_right_height();
+  }
+  const std::uint8_t sides = layout >= 5 ? r.get<std::uint8_t>() : 0;
+  if (sides > 1) r.fail("two-intruder statistics: a bad both-forces flag");
+  if (sides == 1) {
+    has_sides_ = true;
+    sides_.load(r, layout);
+    if (sides_.groups() != sb + c_.bins || sides_.entries() != 3)
+      r.fail("two-intruder both-forces accumulator does not match the bins");
+  } else {
+    drop_sides();
   }
   if (maps_.groups() != sb || maps_.entries() != plane(c_) || force_.groups() != sb + c_.bins ||
       occupancy_.entries() != static_cast<std::size_t>(c_.total_bins) ||

@@ -105,13 +105,16 @@ class SingleFrame {
 
 // Two intruders (slots 0, 1), binned by their minimum-image horizontal separation (bin width D), relative to
 // the left one (Figs 3–5). Group g = k · bins + K for slice k and bin K. The MD force is the horizontal
-// impulse of the host contacts on the left intruder over the slice window that ends at the sample, divided by
-// the window and projected towards the other intruder (+x from the left one): positive = attraction, in units
-// of W_I. The gap (Fig 3: "the low density regions around each intruder merge"): per sample, hosts per pixel
-// area in the region between the intruders, x_L + D/2 … x_R − D/2, and in regions of the same width just
-// outside each of them, all in the band |z − (z_L + z_R)/2| < D/2, and between − outside; the contrast needs
-// no reference run and carries its own error (both from the same samples). Both heights are kept per group:
-// the left one's (the frame's centre; the other lies within W/2 to its right, pair_geometry) and the right's.
+// impulse of the host contacts on an intruder over the slice window that ends at the sample, divided by
+// the window and projected towards the other intruder (+x from the left one, −x from the right one):
+// positive = attraction, in units of W_I. By the mirror symmetry of the bed both are measurements of the same
+// force, so force() takes their mean per sample (issue 24); sides() keeps each and their difference, whose
+// block error tests that symmetry. The gap (Fig 3: "the low density regions around each intruder merge"): per
+// sample, hosts per pixel area in the region between the intruders, x_L + D/2 … x_R − D/2, and in regions of
+// the same width just outside each of them, all in the band |z − (z_L + z_R)/2| < D/2, and between − outside;
+// the contrast needs no reference run and carries its own error (both from the same samples). Both heights
+// are kept per group: the left one's (the frame's centre; the other lies within W/2 to its right,
+// pair_geometry) and the right's.
 class PairFrame {
  public:
   explicit PairFrame(const Config& c);
@@ -136,8 +139,13 @@ class PairFrame {
       "separation bin) and cannot be continued: a right height from the resumed part alone would not match "
       "the left one's samples. Analyse them as they are (vibrobed analyze DIR: the maps then draw the right "
       "intruder at the left one's height), or run the scene anew into another folder";
-  // groups (slice, bin), then `bins` more groups: every slice of bin K (the cycle-averaged force)
+  // groups (slice, bin), then `bins` more groups: every slice of bin K (the cycle-averaged force). The mean
+  // of both intruders' forces, or the left one's alone in statistics written before layout 5 (has_sides()).
   const BlockSums& force() const { return force_; }
+  // groups as force(); entries: the left intruder's force, the right one's, left − right. Absent (false) in
+  // statistics written before layout 5, or merged with such.
+  bool has_sides() const { return has_sides_; }
+  const BlockSums& sides() const { return sides_; }
   const BlockSums& occupancy() const {
     return occupancy_;
   }                                                // 1 group, total_bins entries: fraction of samples
@@ -150,9 +158,10 @@ class PairFrame {
  private:
   Config c_;
   void drop_right_height();
+  void drop_sides();
 
-  BlockSums maps_, height_, force_, occupancy_, fine_, gap_, right_height_;
-  bool has_right_height_ = true;
+  BlockSums maps_, height_, force_, occupancy_, fine_, gap_, right_height_, sides_;
+  bool has_right_height_ = true, has_sides_ = true;
   double overflow_ = 0;
   std::vector<double> grid_, occ_, fine_row_;
 };

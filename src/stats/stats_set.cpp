@@ -6,7 +6,7 @@
 
 namespace vb::stats {
 namespace {
-constexpr std::uint32_t kLayout = 4;  // statistics layout version in checkpoints
+constexpr std::uint32_t kLayout = 5;  // statistics layout version in checkpoints
 }  // namespace
 
 void Balance::merge(const Balance& o) {
@@ -150,6 +150,8 @@ StatsSet StatsSet::load(ByteReader& r) {
   // Layout 2 added the band, gap and null accumulators to the intruder observers; the lab frame is unchanged,
   // so a layout-1 reference still serves. Layout 3 added the two-intruder right height: layout-2 pair
   // statistics load without it (analysis and merges go on; cannot_continue() says why a resume cannot).
+  // Layout 5 added both intruders' forces: earlier pair statistics load with the left one's force alone, and
+  // a resume goes on without the sides (the mean force measures the same quantity).
   if (layout == 1 && (s.single_ || s.pair_ || s.clusters_))
     r.fail(
         "intruder statistics written by an earlier vibrobed (layout 1, before the band, gap and null "

@@ -42,6 +42,35 @@ std::vector<vb::Field> cluster_fields(double restitution) {
   return {f};
 }
 
+// A held pair's fields (issue 24): force_md_mean of its one bin, with the held separation s (m).
+std::vector<vb::Field> held_fields(double s, double force, double restitution) {
+  vb::Field f;
+  f.name = "force_md_mean";
+  f.axes = {{"bin", "", {std::floor(s / 0.006)}, ""}};
+  f.value = {force};
+  f.error = {0.004};
+  f.attrs = {{"held_separation_m", s},
+             {"intruder_diameter_m", 0.006},
+             {"restitution_host_host", 0.9},
+             {"restitution_host_intruder", restitution},
+             {"restitution_intruder_intruder", restitution},
+             {"restitution_host_floor", 0.9},
+             {"restitution_intruder_floor", 0.9},
+             {"period_s", 1.0 / 30}};
+  return {f};
+}
+
+// The sweep figure's series: held runs at 1.75 … 5.75 D (a decaying attraction) beside the free pair.
+std::vector<SweepSeries> sweep_series(const RunStatistics& a, const FieldSet* free) {
+  SweepSeries s;
+  for (int i = 0; i < 9; ++i) {
+    const double d = 1.75 + 0.5 * i;
+    s.held.push_back(with_stats(held_fields(d * 0.006, 0.05 * std::exp(-(d - 1.75)), 0.9), "h", a));
+  }
+  s.free = free;
+  return {s};
+}
+
 // One figure kind drawn from a run (and another run) with the given statistics.
 struct Kind {
   const char* name;
@@ -89,6 +118,11 @@ std::vector<Kind> kinds() {
        [po](const RunStatistics& a, const RunStatistics&, FigureLayout* l) {
          return render_separation_figure(canvas(), with_stats(vb::synthetic::synthetic_pair_fields(), "a", a),
                                          po, l);
+       }},
+      {"sweep",
+       [](const RunStatistics& a, const RunStatistics& b, FigureLayout* l) {
+         const FieldSet free = with_stats(synthetic_fields(0.9), "b", b);
+         return render_sweep_figure(canvas(), sweep_series(a, &free), {512, 340}, l);
        }},
   };
 }
@@ -295,4 +329,31 @@ TEST(GoldenFigure, Fig5InsetWithBinZeroBroken) {
   o.width = 512;
   o.height = 340;
   vb::test::expect_golden("figure_force_inset_broken", render_force_figure(canvas(), run, &other, o));
+}
+
+// The held-pair sweep (issue 24): the held points in their series' colour, the free pair's binned curve
+// beside them, and a folder that is not a held pair refused naming the key that makes one.
+TEST(FigureSweep, DrawsHeldPointsBesideTheFreePairAndRefusesAFreeRun) {
+  const RunStatistics st = golden_statistics(20, 2);
+  const FieldSet free = with_stats(vb::synthetic::synthetic_fields(0.9), "free", st);
+  FigureLayout layout;
+  const vb::io::Image im = render_sweep_figure(canvas(), sweep_series(st, &free), {600, 400}, &layout);
+  ASSERT_EQ(im.width, 600);
+  int red = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const std::uint8_t* c = im.at(x, y);
+      red += c[0] > 150 && c[1] < 80 && c[2] < 80;
+    }
+  EXPECT_GT(red, 200) << "the held points and their line";
+  ASSERT_GE(layout.footer_lines.size(), 2u);
+  EXPECT_NE(layout.footer_lines[0].find("9 separations"), std::string::npos) << layout.footer_lines[0];
+  SweepSeries bad;
+  bad.held.push_back(free);
+  try {
+    render_sweep_figure(canvas(), std::vector<SweepSeries>{bad}, {600, 400});
+    ADD_FAILURE() << "a free pair's folder drawn as a held one";
+  } catch (const vb::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("intruders.held_separation"), std::string::npos) << e.what();
+  }
 }

@@ -236,9 +236,24 @@ TEST(StatsMerge, RightHeightAndLayoutTwoStatistics) {
   stats::Analysis without = a;
   std::erase_if(without.fields, [](const Field& f) {
     return f.name.rfind("intruder_z2_b", 0) == 0 || f.name == "intruder_msd_x" ||
-           f.name.rfind("com_z_", 0) == 0;
+           f.name.rfind("com_z_", 0) == 0 || f.name.rfind("force_md_left", 0) == 0 ||
+           f.name.rfind("force_md_right", 0) == 0 || f.name.rfind("force_md_asymmetry", 0) == 0;
   });
   expect_same_analysis(stats::analyse(loaded, nullptr), without);
+  // Layout 4: the right height and kept blocks, without both intruders' forces (layout 5): it analyses with
+  // the mean force it holds, and a note says whose force that is.
+  ByteWriter w4;
+  set.save(w4, 4);
+  ByteReader r4(w4.data().data(), w4.data().size(), "layout 4");
+  const stats::StatsSet four = stats::StatsSet::load(r4);
+  EXPECT_TRUE(four.pair()->has_right_height());
+  EXPECT_FALSE(four.pair()->has_sides());
+  EXPECT_TRUE(set.pair()->has_sides());
+  const stats::Analysis a4 = stats::analyse(four, nullptr);
+  EXPECT_EQ(a4.find("force_md_left_mean"), nullptr);
+  bool noted = false;
+  for (const auto& n : a4.notes) noted = noted || n.find("left intruder's alone") != std::string::npos;
+  EXPECT_TRUE(noted);
   // Saved again (the current layout, flag 0) it stays without; merged with a full set the union has none
   // either way.
   const auto again = bytes_of(loaded);
@@ -360,8 +375,8 @@ TEST(StatsEos, AttractionIsPositive) {
       for (int k = 0; k < 20; ++k) {
         test::SyntheticBed bed;
         bed.width = 0.06;
-        bed.intruder(0.010, 0.009, side * 1e-5);  // left, impulse towards (+1) or away from (−1) the other
-        bed.intruder(0.031, 0.009);               // 21 mm right: bin 3
+        bed.intruder(0.010, 0.009, side * 1e-5);   // left, impulse towards (+1) or away from (−1) the other
+        bed.intruder(0.031, 0.009, -side * 1e-5);  // 21 mm right (bin 3), its mirror image
         const double vx = 0.1 + 0.01 * cyc;
         bed.host(0.010 + side * 0.0045 * -1, 0.0091, vx);  // the pixel just left (side −1: just right)
         set.observe(bed.sample(k), cyc);

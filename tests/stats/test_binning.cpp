@@ -142,7 +142,7 @@ TEST(StatsObservers, HaloRingCountsHostsBetweenItsRadii) {
   EXPECT_DOUBLE_EQ(counted, pixels);
 }
 
-TEST(StatsObservers, PairFrameUsesTheLeftIntruderAndItsImpulse) {
+TEST(StatsObservers, PairFrameUsesTheLeftIntruderAndBothImpulses) {
   const Config c = test::small_config({.pair = true}, 2);
   ASSERT_EQ(c.bins, 2);
   stats::StatsSet set(c);
@@ -161,10 +161,16 @@ TEST(StatsObservers, PairFrameUsesTheLeftIntruderAndItsImpulse) {
   ASSERT_TRUE(pf.has_right_height());
   EXPECT_DOUBLE_EQ(pf.right_height().estimate(g, 0).mean, 0.009);  // slot 0, the other one
   EXPECT_EQ(pf.right_height().weight(pf.group(5, 0)), 0);
-  // The left intruder's impulse, per window, in intruder weights; +x points at the other one.
-  const double expected = 3e-4 / c.window() / (0.027 * 9.81);
+  // Each intruder's impulse per window, in intruder weights, towards the other: +x from the left one (3e-4),
+  // −x from the right one (−2e-4 along x: 2e-4 towards the left one); force() is their mean.
+  const double scale = 1 / c.window() / (0.027 * 9.81), left = 3e-4 * scale, right = 2e-4 * scale;
+  const double expected = 0.5 * (left + right);
   EXPECT_NEAR(pf.force().estimate(g, 0).mean, expected, 1e-12 * expected);
   EXPECT_NEAR(pf.force().estimate(c.slices * c.bins + 1, 0).mean, expected, 1e-12 * expected);
+  ASSERT_TRUE(pf.has_sides());
+  EXPECT_NEAR(pf.sides().estimate(g, 0).mean, left, 1e-12 * left);
+  EXPECT_NEAR(pf.sides().estimate(g, 1).mean, right, 1e-12 * right);
+  EXPECT_NEAR(pf.sides().estimate(c.slices * c.bins + 1, 2).mean, left - right, 1e-12 * left);
   EXPECT_DOUBLE_EQ(pf.occupancy().estimate(0, 1).mean, 1.0);
   EXPECT_DOUBLE_EQ(pf.fine().estimate(0, 3).mean, 1.0);  // 7 mm in 2 mm bins
   // Without the impulse log the force cannot be measured: refused, not silently zero.
@@ -315,10 +321,15 @@ TEST(StatsObservers, ImpulseWindowsAddUpToTheMomentumChange) {
   }
   ASSERT_GT(windows_with_force, 0);
   ASSERT_EQ(w.particles().vx[0] == v0, false) << "the host never hit the left intruder";
-  const auto& f = set.pair()->force();
-  double total = 0;  // Σ over windows of F · window, in N·s
-  for (int K = 0; K < c.bins; ++K)
-    total += f.sum(c.slices * c.bins + K, 0) * c.window() * c.intruder_weight();
+  // The left intruder's own force (sides() entry 0), and the mean of both (force()): the right one was never
+  // hit, so the mean carries half of it.
+  const auto& pf = *set.pair();
+  double total = 0, mean = 0;  // Σ over windows of F · window, in N·s
+  for (int K = 0; K < c.bins; ++K) {
+    total += pf.sides().sum(c.slices * c.bins + K, 0) * c.window() * c.intruder_weight();
+    mean += pf.force().sum(c.slices * c.bins + K, 0) * c.window() * c.intruder_weight();
+  }
   const double dp = 0.027 * (w.particles().vx[0] - v0);
   EXPECT_NEAR(total, dp, 1e-9 * std::fabs(dp));
+  EXPECT_NEAR(mean, 0.5 * dp, 1e-9 * std::fabs(dp));
 }

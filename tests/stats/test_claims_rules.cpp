@@ -304,14 +304,31 @@ const stats::Number* number_named(const stats::ClaimResult& r, const std::string
   return nullptr;
 }
 
+// A claim's second measurement on held pairs (id + "_held"): its base claim's scenario with every run a held
+// pair 3.5 D apart.
+Runs held_runs(Runs runs) {
+  for (Synth& s : runs) s.run.fields[0].attrs["held_separation_m"] = 0.021;
+  return runs;
+}
+Runs scenario_of(const std::map<std::string, std::function<Runs(Verdict)>>& sc, const std::string& id,
+                 Verdict v) {
+  const std::string held = "_held";
+  if (id.size() > held.size() && id.compare(id.size() - held.size(), held.size(), held) == 0)
+    return held_runs(sc.at(id.substr(0, id.size() - held.size()))(v));
+  return sc.at(id)(v);
+}
+bool has_scenario(const std::map<std::string, std::function<Runs(Verdict)>>& sc, const std::string& id) {
+  return sc.count(id) || (id.size() > 5 && id.ends_with("_held") && sc.count(id.substr(0, id.size() - 5)));
+}
+
 }  // namespace
 
 TEST(ClaimRules, EveryClaimGivesEachVerdictOnFieldsBuiltForIt) {
   const auto sc = scenarios();
   for (const auto& c : stats::paper_claims()) {
-    ASSERT_TRUE(sc.count(c.id)) << "no synthetic scenario for claim " << c.id;
+    ASSERT_TRUE(has_scenario(sc, c.id)) << "no synthetic scenario for claim " << c.id;
     for (Verdict v : {Verdict::reproduced, Verdict::contradicted, Verdict::undecided}) {
-      const auto results = judge(sc.at(c.id)(v));
+      const auto results = judge(scenario_of(sc, c.id, v));
       const auto& r = result_of(results, c.id);
       EXPECT_EQ(r.verdict, v) << c.id << ": expected " << stats::verdict_name(v) << ", got "
                               << stats::verdict_name(r.verdict) << " (" << r.note << ")";
@@ -475,4 +492,33 @@ TEST(ClaimRules, MeasuresRecoverKnownValues) {
   }
   EXPECT_NEAR(stats::matched_filter(g, c).lag.value, 1.5, 1e-9);
   EXPECT_NEAR(stats::matched_filter(c, g).lag.value, -1.5, 1e-9);
+}
+
+// Held pairs are a second measurement, never the free pair's: the same runs marked held leave the free claim
+// not run and give the held one its verdict; a held run's one bin (coordinate 3) is read at index 3.
+TEST(ClaimRules, AHeldPairIsASecondMeasurementNeverTheFreePairs) {
+  const auto sc = scenarios();
+  const auto results = judge(held_runs(sc.at("e07_net_shift")(Verdict::reproduced)));
+  EXPECT_EQ(result_of(results, "e07_net_shift").verdict, Verdict::not_run);
+  EXPECT_EQ(result_of(results, "e07_net_shift_held").verdict, Verdict::reproduced);
+  const auto free = judge(sc.at("e07_net_shift")(Verdict::reproduced));
+  EXPECT_EQ(result_of(free, "e07_net_shift").verdict, Verdict::reproduced);
+  EXPECT_EQ(result_of(free, "e07_net_shift_held").verdict, Verdict::not_run);
+
+  stats::ClaimRun r;
+  Field f{"force_md_mean", "", "intruder weights", {Axis{"bin", "", {3}, ""}}, {0.01}, {0.002}, 0, 0, {}};
+  f.attrs["held_separation_m"] = 0.021;
+  f.jack = {0.011, 0.009};
+  f.jack_groups = {2};
+  r.fields.push_back(f);
+  stats::pad_held_bins(r);
+  const Field& p = r.fields[0];
+  ASSERT_EQ(p.axes[0].coords, (std::vector<double>{0, 1, 2, 3}));
+  EXPECT_TRUE(std::isnan(p.value[0]) && std::isnan(p.error[2]));
+  EXPECT_EQ(p.value[3], 0.01);
+  EXPECT_EQ(p.error[3], 0.002);
+  ASSERT_EQ(p.jack.size(), 8u);
+  EXPECT_EQ(p.jack[3], 0.011);
+  EXPECT_EQ(p.jack[7], 0.009);
+  EXPECT_TRUE(std::isnan(p.jack[4]));
 }
