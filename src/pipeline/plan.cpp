@@ -381,7 +381,8 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     if (held)
       p.error_notes.push_back(
           "a held pair (intruders.held_separation): the force's error is not priced from the free pair's "
-          "curve; its runs measure it (docs/RESULTS.md, the held pairs)");
+          "curve (its share of time at a separation does not carry over: the second campaign's held pairs "
+          "at 3.5 D had 2.4 times the error that share predicts; docs/RESULTS.md, the held pairs)");
     if (k > 0 && p.measured_seconds > 0) {
       p.halo_depth_error = m.halo_sigma1 / std::sqrt(p.measured_seconds);
       if (k == 2 && m.force_sigma1 && !held) p.force_error = *m.force_sigma1 / std::sqrt(p.measured_seconds);

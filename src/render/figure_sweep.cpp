@@ -101,8 +101,15 @@ io::Image render_sweep_figure(Canvas& cv, std::span<const SweepSeries> series, c
       footer.push_back("Statistics, free pair, " + run_label(*s.free) + ": " +
                        statistics_text(s.free->statistics()));
   }
-  const PlotFrame frame = plot_frame(cv.overlay(), opt.width, opt.height, font,
-                                     {"error bars: ± 1 standard error from blocks"}, footer);
+  // Below D + d no host fits between the held intruders at one height; one caught there when they meet cannot
+  // leave, as it would from a free pair: shaded, another configuration than the free pair's.
+  const FieldSet& first = series[0].held.front();
+  const double touch = 1 + first.attr("host_diameter_m", NAN) / diameter(first);
+  const PlotFrame frame = plot_frame(
+      cv.overlay(), opt.width, opt.height, font,
+      {"error bars: ± 1 standard error from blocks; shaded: s < D + d, where no host fits between the held "
+       "intruders at one height"},
+      footer);
   AxesSpec ax;
   ax.px = frame.axes;
   ax.x0 = 1;
@@ -116,6 +123,11 @@ io::Image render_sweep_figure(Canvas& cv, std::span<const SweepSeries> series, c
   Overlay& o = cv.overlay();
   const Corner order[] = {Corner::top_right, Corner::bottom_right, Corner::top_left, Corner::bottom_left};
   place_legend(o, ax, curves, font, order);
+  if (std::isfinite(touch) && touch > ax.x0) {
+    const float x1 =
+        ax.px.x + static_cast<float>((std::min(touch, ax.x1) - ax.x0) / (ax.x1 - ax.x0)) * ax.px.w;
+    o.rect_filled({ax.px.x, ax.px.y, x1 - ax.px.x, ax.px.h}, Rgba::hex(0xececec));
+  }
   draw_axes(o, ax, curves);
   draw_plot_notes(o, frame, opt.width, opt.height, layout);
   return cv.finish();
