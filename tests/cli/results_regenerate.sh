@@ -27,3 +27,20 @@ for s in "${systems[@]}"; do
     echo "ok: $s/figures/$f redrawn pixel for pixel"
   done
 done
+# The held-pair sweep (issue 24): drawn from copies of the sweep's folders and the free pairs beside them.
+if [ -f "$results/held_sweep.png" ]; then
+  h9=(); h7=(); free=()
+  for d in "$results"/held0[79]_s[0-9][0-9][0-9]; do
+    s=$(basename "$d"); mkdir -p "$work/$s" && cp -r "$d/fields" "$d/summary.json" "$work/$s/" || fail "copy $s"
+    case $s in held09_*) h9+=("$work/$s") ;; *) h7+=("$work/$s") ;; esac
+  done
+  for t in two09 two07; do
+    [ -d "$results/$t" ] && mkdir -p "$work/sweep-$t" && cp -r "$results/$t/fields" "$results/$t/summary.json" "$work/sweep-$t/"
+  done
+  args=(--held "${h9[@]}"); [ -d "$work/sweep-two09" ] && args+=(--free "$work/sweep-two09")
+  [ ${#h7[@]} -gt 0 ] && args+=(--held-with "${h7[@]}") && [ -d "$work/sweep-two07" ] && args+=(--free-with "$work/sweep-two07")
+  "$bin" render-sweep "${args[@]}" --out "$work/held_sweep.png" > "$work/sweep.log" 2>&1 || { cat "$work/sweep.log"; fail "render-sweep"; }
+  "$bin" compare "$work/held_sweep.png" "$results/held_sweep.png" --diff "$work/held_sweep-diff.png" ||
+    fail "held_sweep.png differs from the published figure (diff in $work)"
+  echo "ok: held_sweep.png redrawn pixel for pixel"
+fi
