@@ -405,10 +405,15 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
   char title[256];
   // Statistics of layout 5 measure both intruders (their mean); earlier ones the left intruder alone.
   const bool both = md && md->label.find("mean of both") != std::string::npos;
-  std::snprintf(title, sizeof title, "%s (attraction > 0), separation %.1f–%.1f D,  %s",
-                both ? "Force towards the other intruder" : "Force on the left intruder",
-                centre / d_int - 0.5, centre / d_int + 0.5,
-                (run.label().empty() ? run_label(run, other) : run.label()).c_str());
+  const std::string label = run.label().empty() ? run_label(run, other) : run.label();
+  const char* what = both ? "Force towards the other intruder" : "Force on the left intruder";
+  // A held pair sits at one separation (intruders.held_separation), not across a bin.
+  if (run.has_attr("held_separation_m"))
+    std::snprintf(title, sizeof title, "%s (attraction > 0), held %.2g D apart,  %s", what,
+                  run.attr("held_separation_m", NAN, &table) / d_int, label.c_str());
+  else
+    std::snprintf(title, sizeof title, "%s (attraction > 0), separation %.1f–%.1f D,  %s", what,
+                  centre / d_int - 0.5, centre / d_int + 0.5, label.c_str());
   ax.title = title;
 
   // The inset: cycle-averaged MD force against separation, for this run and the other one when given.
