@@ -167,18 +167,19 @@ TEST(FigureFooter, SaysTimeBlocksAndReplicasAndFirstLook) {
 // The published runs' summary.json files carry stats.scalars.cycles/blocks/runs and stats.block_cycles.
 TEST(FigureFooter, ReadsThePublishedSummaries) {
   const std::string results = std::string(VB_SOURCE_DIR) + "/docs/results";
+  // The second campaign's two09 (issue 24): 4 replicas of 250 s, blocks of 1500 cycles.
   const RunStatistics two09 = read_run_statistics(results + "/two09", 1.0 / 30);
-  EXPECT_EQ(two09.cycles, 60000);
-  EXPECT_EQ(two09.blocks, 40);
-  EXPECT_EQ(two09.runs, 8);
+  EXPECT_EQ(two09.cycles, 30000);
+  EXPECT_EQ(two09.blocks, 20);
+  EXPECT_EQ(two09.runs, 4);
   EXPECT_EQ(two09.block_cycles, 1500);
-  EXPECT_NEAR(two09.seconds(), 2000, 1e-9);
+  EXPECT_NEAR(two09.seconds(), 1000, 1e-9);
   const RunStatistics one07 = read_run_statistics(results + "/one07", 1.0 / 30);
   EXPECT_EQ(one07.blocks, 9);
   EXPECT_NE(statistics_text(one07).find("first look: 9 blocks"), std::string::npos);
   const FieldSet loaded = FieldSet::load(results + "/two07");
-  EXPECT_EQ(loaded.statistics().blocks, 25);
-  EXPECT_EQ(loaded.statistics().runs, 5);
+  EXPECT_EQ(loaded.statistics().blocks, 20);
+  EXPECT_EQ(loaded.statistics().runs, 4);
   EXPECT_NEAR(loaded.statistics().period_s, 1.0 / 30, 1e-12);
 
   const std::string d = std::string(VB_OUTPUT_DIR) + "/footer_summary";
