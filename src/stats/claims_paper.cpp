@@ -9,6 +9,7 @@
 // halo departs from (the n̄₀-referenced numbers are reported beside). Every number is computed from the
 // fields' values (claims_measures.hpp), so its error can come from the fields' block replicas.
 #include <map>
+#include <utility>
 
 #include "stats/claims.hpp"
 #include "stats/claims_paper_rules.hpp"
@@ -36,15 +37,23 @@ System bed() {
 std::vector<Claim> with_held(std::vector<Claim> claims) {
   static const std::map<std::string, std::string> kHeldPreset = {
       {"paper-two", "held-pair"}, {"paper-two-e07", "held-pair-e07"}, {"gamma6", "gamma6-held"}};
-  static const char* kIds[] = {
-      "fig5_early_attraction",  "fig5_late_repulsion", "fig5_shape",    "fig5_scale",   "e07_early_weaker",
-      "e07_repulsion_stronger", "e07_net_shift",       "gamma6_weaker", "gamma6_later", "gamma6_attraction"};
+  static const std::pair<const char*, const char*> kIds[] = {
+      {"fig5_early_attraction", "fig5_early_attraction_held"},
+      {"fig5_late_repulsion", "fig5_late_repulsion_held"},
+      {"fig5_shape", "fig5_shape_held"},
+      {"fig5_scale", "fig5_scale_held"},
+      {"e07_early_weaker", "e07_early_weaker_held"},
+      {"e07_repulsion_stronger", "e07_repulsion_stronger_held"},
+      {"e07_net_shift", "e07_net_shift_held"},
+      {"gamma6_weaker", "gamma6_weaker_held"},
+      {"gamma6_later", "gamma6_later_held"},
+      {"gamma6_attraction", "gamma6_attraction_held"}};
   const std::size_t n = claims.size();
-  for (const char* id : kIds)
+  for (const auto& [id, held] : kIds)
     for (std::size_t i = 0; i < n; ++i) {
       if (claims[i].id != id) continue;
       Claim c = claims[i];
-      c.id += "_held";
+      c.id = held;
       c.rule = "second measurement, held pairs 3.5 D apart (intruders.held_separation = 21 mm): " + c.rule;
       for (System& s : c.systems) s.held = true;
       for (std::string& p : c.presets) p = kHeldPreset.at(p);
