@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 
 #include "core/error.hpp"
 #include "golden.hpp"
@@ -25,6 +26,18 @@ FieldSet with_stats(std::vector<vb::Field> f, const std::string& name, const Run
   return fs;
 }
 
+// The physics attributes a run's fields carry: the paper's bed with host–intruder and intruder–intruder
+// restitution e, plus `extra`.
+std::map<std::string, double> physics_attrs(double restitution, std::map<std::string, double> extra) {
+  extra.insert({{"restitution_host_host", 0.9},
+                {"restitution_host_intruder", restitution},
+                {"restitution_intruder_intruder", restitution},
+                {"restitution_host_floor", 0.9},
+                {"restitution_intruder_floor", 0.9},
+                {"period_s", 1.0 / 30}});
+  return extra;
+}
+
 // cluster_sizes [size] for the clustering figure (the synthetic fields have none).
 std::vector<vb::Field> cluster_fields(double restitution) {
   vb::Field f;
@@ -32,13 +45,7 @@ std::vector<vb::Field> cluster_fields(double restitution) {
   f.axes = {{"size", "", {1, 2, 3, 4}, ""}};
   f.value = {0.5, 0.3, 0.15, 0.05};
   f.error = {0.02, 0.02, 0.01, 0.01};
-  f.attrs = {{"intruders", 16},
-             {"restitution_host_host", 0.9},
-             {"restitution_host_intruder", restitution},
-             {"restitution_intruder_intruder", restitution},
-             {"restitution_host_floor", 0.9},
-             {"restitution_intruder_floor", 0.9},
-             {"period_s", 1.0 / 30}};
+  f.attrs = physics_attrs(restitution, {{"intruders", 16}});
   return {f};
 }
 
@@ -49,14 +56,7 @@ std::vector<vb::Field> held_fields(double s, double force, double restitution) {
   f.axes = {{"bin", "", {std::floor(s / 0.006)}, ""}};
   f.value = {force};
   f.error = {0.004};
-  f.attrs = {{"held_separation_m", s},
-             {"intruder_diameter_m", 0.006},
-             {"restitution_host_host", 0.9},
-             {"restitution_host_intruder", restitution},
-             {"restitution_intruder_intruder", restitution},
-             {"restitution_host_floor", 0.9},
-             {"restitution_intruder_floor", 0.9},
-             {"period_s", 1.0 / 30}};
+  f.attrs = physics_attrs(restitution, {{"held_separation_m", s}, {"intruder_diameter_m", 0.006}});
   return {f};
 }
 
