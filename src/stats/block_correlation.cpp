@@ -63,14 +63,15 @@ void block_correlations(Analysis& a, const StatsSet& run_in) {
     const auto groups = slices * static_cast<std::size_t>(c.bins);
     judge(a, c, "intruder_z_pair", "the pair's left height", p.height().block_means(0, 1, groups, 0));
     // The mean separation per block from its pixel-wide histogram (a held pair's is fixed: nothing to judge).
-    if (c.held_separation > 0) return;
-    std::vector<double> sep;
-    for (std::size_t i = 0; i < p.fine().entries(); ++i) {
-      const std::vector<double> f = p.fine().block_means(0, 1, 1, i);
-      if (sep.empty()) sep.assign(f.size(), 0.0);
-      for (std::size_t b = 0; b < f.size(); ++b) sep[b] += (i + 0.5) * c.pixel * f[b];
+    if (c.held_separation == 0) {
+      std::vector<double> sep;
+      for (std::size_t i = 0; i < p.fine().entries(); ++i) {
+        const std::vector<double> f = p.fine().block_means(0, 1, 1, i);
+        if (sep.empty()) sep.assign(f.size(), 0.0);
+        for (std::size_t b = 0; b < f.size(); ++b) sep[b] += (i + 0.5) * c.pixel * f[b];
+      }
+      judge(a, c, "separation", "the pair's separation", sep);
     }
-    judge(a, c, "separation", "the pair's separation", sep);
   }
   if (run.clusters()) {
     judge(a, c, "cluster_nn", "the intruders' nearest-neighbour distance",

@@ -42,20 +42,28 @@ double min_image_dx(double xa, double xb, double w) {
   return std::min(d, w - d);
 }
 
+// A run of the small bed with statistics and these keys set, into DIR; its exit status.
+int run_small(const std::string& dir, const char* cycles, std::vector<std::string> sets) {
+  pipeline::RunOptions o;
+  o.scene_path = kScene;
+  o.out_dir = dir;
+  o.cycles = cycles;
+  o.quiet = true;
+  sets.push_back("stats.enabled=true");
+  o.sets = std::move(sets);
+  return pipeline::run(o);
+}
+
 // One held run of the small bed made 80 mm wide, the pair 30 mm = 7.5 D apart (12.5 D the other way round:
 // not the mirror-symmetric W/2, where the mean force would vanish by symmetry alone), far beyond the bed's
 // 2–3 D reach; shared by the tests that read its summary.
 std::string held_run() {
   static const std::string dir = [] {
     const std::string d = (work_root() / "held").string();
-    pipeline::RunOptions o;
-    o.scene_path = kScene;
-    o.out_dir = d;
-    o.cycles = "400";
-    o.quiet = true;
-    o.sets = {"bed.width=0.08", "bed.hosts=400", "intruders.held_separation=0.03", "stats.enabled=true",
-              "stats.block_cycles=20"};
-    EXPECT_EQ(pipeline::run(o), 0);
+    EXPECT_EQ(run_small(d, "400",
+                        {"bed.width=0.08", "bed.hosts=400", "intruders.held_separation=0.03",
+                         "stats.block_cycles=20"}),
+              0);
     return d;
   }();
   return dir;
@@ -122,13 +130,7 @@ TEST(HeldPair, AtALargeSeparationTheMeanForceIsZeroWithinErrors) {
 // in every bin the pair visited.
 TEST(HeldPair, BothIntrudersForcesMirrorEachOther) {
   const std::string d = (work_root() / "free").string();
-  pipeline::RunOptions o;
-  o.scene_path = kScene;
-  o.out_dir = d;
-  o.cycles = "120";
-  o.quiet = true;
-  o.sets = {"stats.enabled=true", "stats.block_cycles=6"};
-  ASSERT_EQ(pipeline::run(o), 0);
+  ASSERT_EQ(run_small(d, "120", {"stats.block_cycles=6"}), 0);
   const nlohmann::json sum = read_json(d + "/summary.json");
   const auto* asym = scalar(sum, "force_asymmetry");
   ASSERT_TRUE(asym);
