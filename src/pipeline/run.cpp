@@ -37,6 +37,21 @@ std::optional<SavedStats> reference_for(const Resolved& r) {
   return load_reference(s.stats_reference, r.physics_toml, *r.stats);
 }
 
+// The set's run.seed of member k of `of`. A member resumed from its own folder's scene.toml reads the seed it
+// ran with, already replica_seed(base, k): seeding it again would make other physics than the checkpoint's.
+// The checkpoint's replica tag names the base; a tag of another member is refused later, by the Trajectory.
+std::uint64_t member_base_seed(const RunTarget& t, int k, int of) {
+  const std::string ckpt = t.dir + "/checkpoint/state.ckpt";
+  if (!t.recorded || !io::file_exists(ckpt)) return t.scene.seed;
+  const io::Checkpoint c = io::read_checkpoint(ckpt);
+  const auto* tag = c.find("replica");
+  if (!tag) return t.scene.seed;
+  ByteReader r(tag->data(), tag->size(), "checkpoint " + ckpt + " (replica)");
+  const ReplicaTag saved = ReplicaTag::from(r);
+  const bool same = saved.index == k && saved.of == of && replica_seed(saved.base_seed, k) == t.scene.seed;
+  return same ? saved.base_seed : t.scene.seed;
+}
+
 }  // namespace
 
 RunTarget run_target(const RunOptions& opt) {
@@ -65,7 +80,7 @@ RunTarget run_target(const RunOptions& opt) {
     throw Error(*opt.scene_path + " is " + dir +
                 "/scene.toml, which the run replaces by the scene it resolves: " +
                 "copy the scene elsewhere and run that, or choose another --out");
-  return {std::move(s), std::move(dir)};
+  return {std::move(s), std::move(dir), recorded};
 }
 
 int run(const RunOptions& opt) {
@@ -93,8 +108,8 @@ int run(const RunOptions& opt) {
           "--replica K --of N makes a member of a set to merge: enable statistics with --set "
           "stats.enabled=true (or [stats] enabled = true in the scene)");
     RunOptions o = opt;
-    o.replica_tag = ReplicaTag{k, of, s.seed};
-    s.seed = replica_seed(s.seed, k);
+    o.replica_tag = ReplicaTag{k, of, member_base_seed(t, k, of)};
+    s.seed = replica_seed(o.replica_tag->base_seed, k);
     return run_single(o, resolve(s), t.dir);
   }
   if (opt.replica) throw Error("--replica K needs --of N, the size of the set");

@@ -45,6 +45,7 @@ int run(const RunOptions& opt);
 struct RunTarget {
   scene::SceneDef scene;
   std::string dir;
+  bool recorded = false;  // the scene is the run folder's own scene.toml (a resume without SCENE)
 };
 RunTarget run_target(const RunOptions& opt);
 

@@ -20,6 +20,16 @@ c2=$(grep -A6 '"floor_force_balance"' "$work/split/summary.json" | grep '"mean_f
 h3=$(grep '"state_hash"' "$work/again/summary.json")
 [ "$h1" = "$h3" ] || { echo "FAIL: same seed gave another state"; exit 1; }
 echo "ok (small)"
+# A member of a replica set extended from its own folder (no SCENE: its scene.toml holds the member's seed,
+# which must not be seeded again) gives the member run for the whole length at once.
+member=(--set stats.enabled=true --replica 1 --of 3 -q)
+"$bin" run "$scene" "${member[@]}" --out "$work/member_whole" --cycles 6
+"$bin" run "$scene" "${member[@]}" --out "$work/member_split" --cycles 3
+"$bin" run --out "$work/member_split" --resume "${member[@]}" --cycles 6
+m1=$(grep '"state_hash"' "$work/member_whole/summary.json")
+m2=$(grep '"state_hash"' "$work/member_split/summary.json")
+[ "$m1" = "$m2" ] || { echo "FAIL: member 1 of 3 extended from its folder differs: $m1 vs $m2"; exit 1; }
+echo "ok (replica member)"
 # A bed kept sorted by cell (≥ 8192 disks, stepped a tile at a time): its storage order is part of the saved
 # state, and the statistics see the particles in the given order on both sides of the resume.
 wide=(--set bed.hosts=9000 bed.width=1.8 intruders.count=1 stats.enabled=true)
