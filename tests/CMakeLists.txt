@@ -43,6 +43,10 @@ target_link_libraries(test_calibration PRIVATE vb_bench)
 add_test(NAME cli.resume_equivalence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_equivalence.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_resume)
 set_tests_properties(cli.resume_equivalence PROPERTIES LABELS determinism)
+# Statistics of an earlier vibrobed (layout 5, no K_z): analysed, never continued or merged with this one's.
+add_test(NAME cli.old_statistics COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/old_statistics.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_old_statistics)
+set_tests_properties(cli.old_statistics PROPERTIES LABELS cli)
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad)
 set_tests_properties(cli.bad_input PROPERTIES LABELS unit)

@@ -17,15 +17,6 @@
 namespace vb::app {
 namespace {
 
-std::string bin_suffix(const std::string& field, int bin) {
-  const fields::MapName k = fields::parse_map(field);
-  return k.known && k.intruders == 2 && k.bin < 0 ? field + "_b" + std::to_string(bin) : field;
-}
-
-}  // namespace
-
-namespace {
-
 // The view a viewer saved, drawn alone: the pixels the viewer showed outside its panel.
 int render_saved_view(const RenderOptions& o) {
   if (!o.field.empty() || !o.with.empty())
@@ -92,35 +83,43 @@ int render_command(const RenderOptions& o) {
   if (o.arrows != "auto" && o.arrows != "on" && o.arrows != "off")
     throw Error("--arrows must be auto, on or off (got '" + o.arrows + "')");
 
-  // The bin the two-intruder figures show: asked for, else the one holding 3.5 D from the force table.
-  int bin = o.bin;
-  if (bin < 0) {
-    const Field* table = run.find("force_md");
-    if (!table) table = run.find("force_eos");
-    bin = table ? render::default_bin(run, *table) : 3;
-  }
+  // Two-intruder maps take the bin asked for, else the one `vibrobed run` draws for the same figure
+  // (pipeline::figure_field: of the bins with that map, the nearest 3.5 D).
+  auto resolved = [&](const std::string& field) {
+    scene::FigureSpec f;
+    f.field = field;
+    f.bin = o.bin;
+    return pipeline::figure_field(run, f);
+  };
   std::vector<std::string> names;
   if (!o.field.empty()) {
-    const bool plot =
-        o.field == "force" || o.field == "clusters" || o.field == "halo_profile" || o.field == "separation";
-    names.push_back(plot ? o.field : bin_suffix(o.field, bin));
+    names.push_back(resolved(o.field));
   } else {
-    for (std::string n : {"dn1", "dk1", "dn2", "dk2"}) {
-      n = bin_suffix(n, bin);
-      if (run.find(n))
+    for (const char* field : {"dn1", "dk1", "dn2", "dk2"}) {
+      if (fields::parse_map(field).intruders == 2 && !run.find("force_md") && !run.find("force_eos"))
+        continue;
+      std::string n;
+      try {
+        n = resolved(field);
+      } catch (const Error&) {
+      }
+      if (!n.empty() && run.find(n))
         names.push_back(n);
-      else if (n.find("_b") != std::string::npos && run.find("force_md"))
-        std::printf("  (no %s: the run has no maps for separation bin %d; choose one with --bin)\n",
-                    n.c_str(), bin);
+      else if (fields::parse_map(field).intruders == 2)
+        std::printf("  (no %s: the run has no %s maps%s)\n", field, field,
+                    o.bin >= 0
+                        ? (" for separation bin " + std::to_string(o.bin) + "; choose one with --bin").c_str()
+                        : " in any separation bin");
     }
     if (run.find("force_md") || run.find("force_eos")) names.push_back("force");
     if (run.find("cluster_sizes")) names.push_back("clusters");
     if (names.empty()) {
       std::string have;
       for (const auto& n : run.names()) have += (have.empty() ? "" : ", ") + n;
-      throw Error(o.dir + "/fields has none of the standard figures' fields (dn1, dk1, dn2_b" +
-                  std::to_string(bin) + ", dk2_b" + std::to_string(bin) +
-                  ", force_md, cluster_sizes); choose one with --field from: " + have);
+      throw Error(o.dir +
+                  "/fields has none of the standard figures' fields (dn1, dk1, dn2_b<K>, dk2_b<K>, "
+                  "force_md, cluster_sizes); choose one with --field from: " +
+                  have);
     }
   }
   if (!o.out.empty() && names.size() > 1) throw Error("--out names one file: give --field as well");

@@ -119,7 +119,7 @@ MovieSink::MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieSce
       sink_(canvas, movie_sink_options(job, scene, feed != nullptr)) {
   if (!job_.spec.underlay.empty()) {
     const fields::MapName m = fields::parse_map(job_.spec.underlay);
-    under_.style.colormap = m.delta ? render::ColormapId::coolwarm : render::ColormapId::viridis;
+    under_.style.colormap = render::default_colormap(fields::colour(m));
     if (!m.delta) under_.style.fade_below = 0.05f;
     under_.follow_intruder = m.intruders > 0;
   }
@@ -179,11 +179,7 @@ void MovieSink::fix_limits(const render::FieldSet& fs) {
     const std::vector<double> v = render::shown_values(fs, *f, slices, x0, x1, z0, z1);
     shown.insert(shown.end(), v.begin(), v.end());
   }
-  const bool diverging = render::colormap(under_.style.colormap).diverging;
-  render::Limits lim = diverging ? render::symmetric_limits(shown) : render::sequential_limits(shown);
-  if (job_.spec.limit)
-    lim = diverging ? render::Limits{-std::fabs(*job_.spec.limit), std::fabs(*job_.spec.limit)}
-                    : render::Limits{lim.lo, *job_.spec.limit};
+  render::Limits lim = render::map_limits(under_.style.colormap, shown, job_.spec.limit);
   if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
   under_.style.limits = lim;
   limits_fixed_ = true;

@@ -63,12 +63,12 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
   const std::string at = "figure[" + std::to_string(i) + "]";
   const fields::Need n = fields::need(f.field);
   const std::string where = at + ".field = '" + f.field + "'";
-  if (n.intruders < 0)
-    throw Error(
-        where +
-        " is not a field: choose dn1, dk1, dn2, dk2, n0, k0, p0, n1, k1, p1, n2, k2, force, halo_profile or "
-        "separation");
-  if (n.intruders != 0 && n.intruders != k)
+  if (n.intruders < 0) throw Error(where + " is not a field: choose " + fields::figure_fields_text());
+  if (n.at_least && k < n.intruders)
+    throw Error(where + " is drawn for " + std::to_string(n.intruders) +
+                " intruders or more, but the scene has " + std::to_string(k) + ": set intruders.count ≥ " +
+                std::to_string(n.intruders));
+  if (!n.at_least && n.intruders != 0 && n.intruders != k)
     throw Error(where + " is measured around " + std::to_string(n.intruders) + " intruder" +
                 (n.intruders == 1 ? "" : "s") + ", but the scene has " + std::to_string(k) +
                 ": set intruders.count = " + std::to_string(n.intruders) + " or choose a field of " +
@@ -180,10 +180,7 @@ void plan_underlay(const OutputContext& x, std::size_t i, MovieJob& j, OutputNee
   const std::string at = "movie[" + std::to_string(i) + "]";
   const fields::Need n = fields::need(m.underlay);
   if (!n.map)
-    throw Error(at + ".underlay = '" + m.underlay + "' is not a map: choose one of n0, k0, p0, " +
-                (k == 1   ? "n1, k1, p1, dn1, dk1"
-                 : k == 2 ? "n2, k2, p2, dn2, dk2 (or with _b<K>)"
-                          : "…"));
+    throw Error(at + ".underlay = '" + m.underlay + "' is not a map: choose one of " + fields::maps_text(k));
   if (n.intruders != 0 && n.intruders != k)
     throw Error(at + ".underlay = '" + m.underlay + "' is measured around " + std::to_string(n.intruders) +
                 " intruder(s), but the scene has " + std::to_string(k) + ": choose a map of " +

@@ -227,7 +227,7 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
     }
   j["maps"] = nlohmann::json::array();
   for (const auto& f : a.fields) {
-    if (f.axes.size() >= 3 || f.name == "n0_z" || f.name == "k0_z")
+    if (f.axes.size() >= 3 || fields::is_profile(f.name))
       j["maps"].push_back(f.name);
     else
       j["series"][f.name] = series_json(f);
@@ -251,10 +251,10 @@ std::vector<std::string> analysis_field_names(const stats::Config& c, bool refer
   for (const Field& f : stats::analyse(run, ref ? &*ref : nullptr).fields) names.push_back(f.name);
   if (c.obs.pair)
     for (int b = 0; b < c.bins; ++b) {
-      for (const char* q : {"n", "k", "p"}) names.push_back(fields::map_name(q, 2, b));
-      if (reference) {
-        names.push_back(fields::map_name("dn", 2, b));
-        names.push_back(fields::map_name("dk", 2, b));
+      for (const quantities::Quantity& q : quantities::all()) {
+        names.push_back(fields::map_name(std::string(q.stem), 2, b));
+        if (reference && !q.delta_label.empty())
+          names.push_back(fields::map_name(std::string("d").append(q.stem), 2, b));
       }
       names.push_back("intruder_z_b" + std::to_string(b));
       names.push_back("intruder_z2_b" + std::to_string(b));

@@ -144,6 +144,13 @@ ColormapId colormap_by_name(const std::string& name) {
               "or gray (greyscale-safe)");
 }
 
+Limits map_limits(ColormapId map, const std::vector<double>& shown, std::optional<double> limit) {
+  const bool diverging = colormap(map).diverging;
+  if (limit && diverging) return {-std::fabs(*limit), std::fabs(*limit)};
+  const Limits lim = diverging ? symmetric_limits(shown) : sequential_limits(shown);
+  return limit ? Limits{lim.lo, *limit} : lim;
+}
+
 double nice_ceil(double x) {
   if (!(x > 0) || !std::isfinite(x)) return 1;
   const double e = std::pow(10.0, std::floor(std::log10(x)));

@@ -5,9 +5,11 @@
 //   coolwarm  Moreland's diverging map (blue–grey–red, built in Msh space) for Δn, ΔK, centred on zero
 //   gray      black to white, linear in CIE L*: prints in greyscale like the paper's figures
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/quantities.hpp"
 #include "render/geometry.hpp"
 
 namespace vb::render {
@@ -27,6 +29,10 @@ struct Colormap {
 };
 
 const Colormap& colormap(ColormapId id);
+// The map drawn for a colour policy by default: viridis (sequential) or coolwarm (diverging).
+inline ColormapId default_colormap(quantities::Colour c) {
+  return c == quantities::Colour::diverging ? ColormapId::coolwarm : ColormapId::viridis;
+}
 // Throws vb::Error listing the known names.
 ColormapId colormap_by_name(const std::string& name);
 std::vector<std::string> colormap_names();
@@ -40,6 +46,11 @@ struct Limits {
 Limits symmetric_limits(const std::vector<double>& values, double quantile = 0.995);
 // [0, q] when nothing is negative, else [1 − q, q] quantiles; the upper end rounded up the same way.
 Limits sequential_limits(const std::vector<double>& values, double quantile = 0.995);
+// A map's colour limits over the values it shows, one rule for figures, movies and the viewer: symmetric
+// about zero for a diverging map, the sequential quantiles otherwise; `limit` (a --limit or limit key)
+// replaces ±L of a diverging map or the upper end of a sequential one. May be empty (hi ≤ lo): the caller
+// says what that means for it.
+Limits map_limits(ColormapId map, const std::vector<double>& shown, std::optional<double> limit = {});
 // The smallest "nice" number ≥ x > 0.
 double nice_ceil(double x);
 

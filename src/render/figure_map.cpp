@@ -255,19 +255,16 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
     std::fprintf(stderr, "vibrobed: warning: no intruder heights for %s in %s: the intruder is not drawn\n",
                  f.name.c_str(), fs.source().c_str());
   const bool shock = fs.find("shock_z") && fs.find("shock_significance");
-  const bool arrows =
-      opt.arrows == Toggle::on || (opt.arrows == Toggle::automatic && kind.quantity == 'k' && shock);
+  const bool arrows = opt.arrows == Toggle::on ||
+                      (opt.arrows == Toggle::automatic && fields::quantity(kind).shock_arrows && shock);
   if (opt.arrows == Toggle::on && !shock)
     throw Error("--arrows needs the fields shock_z and shock_significance, which " + fs.source() +
                 " lacks (vibrobed analyze DIR writes them)");
 
   // Colour limits: fixed for the whole figure, from every shown pixel of every shown slice.
   const std::vector<double> shown = shown_values(fs, f, opt.slices, w.x0, w.x1, w.z0, w.z1);
-  const ColormapId cmap = opt.colormap.value_or(kind.delta ? ColormapId::coolwarm : ColormapId::viridis);
-  const bool diverging = colormap(cmap).diverging;
-  Limits lim = diverging ? symmetric_limits(shown) : sequential_limits(shown);
-  if (opt.limit)
-    lim = diverging ? Limits{-std::fabs(*opt.limit), std::fabs(*opt.limit)} : Limits{lim.lo, *opt.limit};
+  const ColormapId cmap = opt.colormap.value_or(default_colormap(fields::colour(kind)));
+  const Limits lim = map_limits(cmap, shown, opt.limit);
   if (!(lim.hi > lim.lo)) throw Error("--limit must be above the field's minimum " + std::to_string(lim.lo));
 
   // Layout (px). Everything scales with the font, which scales with the width.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
 #include "core/frame_size.hpp"
 #include "keys/keys.hpp"
 #include "scene/outputs_read.hpp"
@@ -75,10 +76,12 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
   static const std::vector<keys::Key<F>> k = {
       key<F>(
           "figure", "field", "", "field name",
-          "field drawn: a map (dn1, dk1, dn2, dk2, n0, k0, p1, …; two-intruder maps take the bin), 'force' "
-          "(Fig 5), 'halo_profile' (one intruder: the band's Δn₁/n̄₀ against the distance from it) or "
-          "'separation' (two: the "
-          "time per separation bin against a uniform pair)",
+          "field drawn: a map (" + fields::quantity_list() +
+              " with the frame 0, 1 or 2: dn1, dk2, kz1, n0, …; two-intruder maps take the bin), 'force' "
+              "(Fig 5), 'clusters' (3 or more intruders: the fraction in clusters of each size), "
+              "'halo_profile' "
+              "(one intruder: the band's Δn₁/n̄₀ against the distance from it) or 'separation' (two: the time "
+              "per separation bin against a uniform pair)",
           [](F& f, const toml::node& n, const std::string& w) {
             f.field = read_text(n, w);
             if (f.field.empty()) bad(w, "is empty: name a field, e.g. dn2 or force");
@@ -176,7 +179,7 @@ const std::vector<keys::Key<MovieSpec>>& movie_keys() {
       keys::boolean<M>("movie", "bar", &M::bar, "phase bar instead of the dial", false),
       keys::text<M>(
           "movie", "underlay", &M::underlay, {}, "map name",
-          "map drawn under the disks at the frame's phase slice (dk2, dn1, n0, …; a two-intruder map "
+          "map drawn under the disks at the frame's phase slice (dk2, dn1, kz1, n0, …; a two-intruder map "
           "without _b<K> shows the bin of the frame's separation), with the shock front of that slice",
           false),
       keys::text<M>("movie", "underlay_statistics", &M::underlay_statistics, {"final", "running"}, "",

@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
+#include "core/quantities.hpp"
 #include "stats/analysis_fields.hpp"
 #include "stats/eos.hpp"
 #include "stats/measures.hpp"
@@ -202,16 +204,55 @@ void add_scalar(Analysis& a, std::string name, std::string unit, double v, doubl
   a.scalars.push_back({std::move(name), std::move(unit), v, e, neff, n});
 }
 
-// Reference fields (n0, k0, p0, profiles, shock front) from a lab-frame observer.
-void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Field& n0z, Field& k0z) {
+std::vector<Field> frame_maps(Analysis& a, const Config& c, const MapSource& src, int frame,
+                              const std::string& suffix, const Profiles* profiles) {
+  const bool relative = frame > 0;
+  const std::string sub(quantities::frame_subscript(frame));
+  // "P (EOS)" → "P₁ (EOS)": the frame's subscript goes after the symbol.
+  auto label = [&](std::string_view l) {
+    std::string s(l);
+    const std::size_t sp = s.find(' ');
+    return sp == std::string::npos ? s + sub : s.substr(0, sp) + sub + s.substr(sp);
+  };
+  std::vector<Field> maps, deltas;
+  for (const quantities::Quantity& q : quantities::all()) {
+    const std::string name = fields::map_name(std::string(q.stem), frame) + suffix;
+    if (q.component < 0) {
+      maps.push_back(pressure_field(name, label(q.label), c, relative, src));
+      continue;
+    }
+    if (static_cast<std::size_t>(q.component) >= src.b->components()) {
+      const std::string note =
+          std::string(q.label) +
+          " maps are absent: these statistics were written by an earlier vibrobed, before "
+          "it accumulated them (statistics layout 6)";
+      if (std::find(a.notes.begin(), a.notes.end(), note) == a.notes.end()) a.notes.push_back(note);
+      continue;
+    }
+    Field m = map_field(name, label(q.label), std::string(q.units), c, relative, src,
+                        static_cast<std::size_t>(q.component), q.scale);
+    if (frame > 0 && profiles && !q.delta_label.empty() &&
+        static_cast<std::size_t>(q.component) < profiles->size())
+      deltas.push_back(delta_field("d" + name, label(q.delta_label), m, (*profiles)[q.component], c));
+    maps.push_back(std::move(m));
+  }
+  for (Field& m : maps) deltas.push_back(std::move(m));
+  return deltas;
+}
+
+// Reference fields (n0, k0, p0, …, profiles) from a lab-frame observer.
+void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profiles& profiles) {
   const MapSource src{&lab.map(), 0, 1};
-  a.fields.push_back(map_field("n0", "n̄₀", "hosts per pixel", c, false, src, 0, 1.0));
-  a.fields.push_back(map_field("k0", "K̄₀", "µJ per pixel", c, false, src, 1, kMicro));
-  a.fields.push_back(pressure_field("p0", "P₀ (EOS)", c, false, src));
-  n0z = profile_field("n0_z", "n̄₀(z), x-averaged", "hosts per pixel", c, lab.profile(), 0, 1.0);
-  k0z = profile_field("k0_z", "K̄₀(z), x-averaged", "µJ per pixel", c, lab.profile(), 1, kMicro);
-  a.fields.push_back(n0z);
-  a.fields.push_back(k0z);
+  for (Field& f : frame_maps(a, c, src, 0, "", nullptr)) a.fields.push_back(std::move(f));
+  profiles.clear();
+  for (const quantities::Quantity& q : quantities::all()) {
+    if (q.component < 0 || static_cast<std::size_t>(q.component) >= lab.profile().components()) continue;
+    if (profiles.size() <= static_cast<std::size_t>(q.component)) profiles.resize(q.component + 1);
+    profiles[q.component] =
+        profile_field(fields::profile_name(std::string(q.stem)), std::string(q.label) + "₀(z), x-averaged",
+                      std::string(q.units), c, lab.profile(), static_cast<std::size_t>(q.component), q.scale);
+  }
+  for (const Field& f : profiles) a.fields.push_back(f);
   const double hs = static_cast<double>(c.hosts) * lab.map().weight(0) * c.slices;
   if (hs > 0) add_scalar(a, "overflow_fraction_reference", "", lab.overflow() / hs, 0, 0, hs);
 }
@@ -407,17 +448,10 @@ void band_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field
   }
 }
 
-void single_fields(Analysis& a, const Config& c, const SingleFrame& s, const Field* n0z, const Field* k0z) {
-  const MapSource src{&s.map(), 0, 1};
-  Field n1 = map_field("n1", "n̄₁", "hosts per pixel", c, true, src, 0, 1.0);
-  Field k1 = map_field("k1", "K̄₁", "µJ per pixel", c, true, src, 1, kMicro);
-  if (n0z) {
-    a.fields.push_back(delta_field("dn1", "Δn₁", n1, *n0z, c));
-    a.fields.push_back(delta_field("dk1", "ΔK₁", k1, *k0z, c));
-  }
-  a.fields.push_back(std::move(n1));
-  a.fields.push_back(std::move(k1));
-  a.fields.push_back(pressure_field("p1", "P₁ (EOS)", c, true, src));
+void single_fields(Analysis& a, const Config& c, const SingleFrame& s, const Profiles* profiles) {
+  for (Field& f : frame_maps(a, c, MapSource{&s.map(), 0, 1}, 1, "", profiles))
+    a.fields.push_back(std::move(f));
+  const Field* n0z = profiles && !profiles->empty() ? &profiles->front() : nullptr;
   a.fields.push_back(slice_series("intruder_z", "intruder height", "m", c, s.height(), 0, 1));
   band_fields(a, c, s, n0z);
   if (n0z)
@@ -615,17 +649,17 @@ Analysis analyse(const StatsSet& run_in, const StatsSet* reference_in) {
     a.notes.push_back(
         "fewer than two blocks of stats.block_cycles cycles: the standard errors are undefined (NaN)");
 
-  Field n0z, k0z;
+  Profiles profiles;
   bool have_ref = false;
   if (ref) {
-    reference_fields(a, c, *ref->lab(), n0z, k0z);
+    reference_fields(a, c, *ref->lab(), profiles);
     have_ref = true;
   } else if (run.lab()) {
-    reference_fields(a, c, *run.lab(), n0z, k0z);
+    reference_fields(a, c, *run.lab(), profiles);
     have_ref = true;
   }
-  if (run.single()) single_fields(a, c, *run.single(), have_ref ? &n0z : nullptr, have_ref ? &k0z : nullptr);
-  if (run.pair()) pair_fields(a, c, *run.pair(), have_ref ? &n0z : nullptr, have_ref ? &k0z : nullptr);
+  if (run.single()) single_fields(a, c, *run.single(), have_ref ? &profiles : nullptr);
+  if (run.pair()) pair_fields(a, c, *run.pair(), have_ref ? &profiles : nullptr);
   if (run.clusters()) cluster_fields(a, c, *run.clusters());
   motion_fields(a, c, run);
   const double host_samples = static_cast<double>(c.hosts) * static_cast<double>(run.samples());

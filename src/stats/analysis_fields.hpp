@@ -38,8 +38,19 @@ Field slice_series(const std::string& name, const std::string& label, const std:
                    const Config& c, const BlockSums& b, std::size_t g0, std::size_t stride);
 void add_scalar(Analysis& a, std::string name, std::string unit, double v, double e, double neff, double n);
 
+// The reference's x-averaged profiles [slice, z], one per accumulated component (n̄₀(z), K̄₀(z), …): what the
+// Δ maps are taken against.
+using Profiles = std::vector<Field>;
+
+// The maps of one frame (0, 1 or 2 intruders; `suffix` "_b3" or "") from the quantity table
+// (core/quantities.hpp): with the reference's profiles, the Δ map of every quantity that has one, then every
+// quantity's map (P from n̄ and K̄). A quantity the statistics did not accumulate (written before it was
+// added) is left out, with a note in `a`.
+std::vector<Field> frame_maps(Analysis& a, const Config& c, const MapSource& src, int frame,
+                              const std::string& suffix, const Profiles* profiles);
+
 // The two-intruder fields (analysis_pair.cpp): Δn₂, ΔK₂ and P₂ per separation bin, the MD and EOS forces and
 // their variants, the gap contrast, the time spent per separation.
-void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field* n0z, const Field* k0z);
+void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profiles* profiles);
 
 }  // namespace vb::stats::detail

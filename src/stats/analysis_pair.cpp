@@ -96,7 +96,7 @@ void force_sides(Analysis& a, const Config& c, const PairFrame& pf) {
 
 }  // namespace
 
-void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field* n0z, const Field* k0z) {
+void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profiles* profiles) {
   const int bins = c.bins;
   Field fmd{"force_md",
             pf.has_sides() ? "MD force towards the other intruder (mean of both)"
@@ -138,9 +138,9 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
     }
     const MapSource src{&pf.maps(), static_cast<std::size_t>(K), static_cast<std::size_t>(bins)};
     const std::string b = "_b" + std::to_string(c.bin_label(K));
-    Field n2 = map_field("n2" + b, "n̄₂", "hosts per pixel", c, true, src, 0, 1.0);
-    Field k2 = map_field("k2" + b, "K̄₂", "µJ per pixel", c, true, src, 1, kMicro);
-    Field p2 = pressure_field("p2" + b, "P₂ (EOS)", c, true, src);
+    std::vector<Field> out = frame_maps(a, c, src, 2, b, profiles);
+    const Field& p2 =
+        *std::find_if(out.begin(), out.end(), [&](const Field& f) { return f.name == "p2" + b; });
     Field zl = slice_series("intruder_z" + b, "left intruder height", "m", c, pf.height(), K, bins);
     double sum = 0, var = 0;
     for (int k = 0; k < c.slices; ++k) {
@@ -154,12 +154,7 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
     // Mean over the slices; the slices' errors add in quadrature.
     feos_mean.value[K] = sum / c.slices;
     feos_mean.error[K] = std::sqrt(var) / c.slices;
-    std::vector<Field> out;
-    if (n0z) {
-      out.push_back(delta_field("dn2" + b, "Δn₂", n2, *n0z, c));
-      out.push_back(delta_field("dk2" + b, "ΔK₂", k2, *k0z, c));
-    }
-    for (Field* f : {&n2, &k2, &p2, &zl}) out.push_back(std::move(*f));
+    out.push_back(std::move(zl));
     // The right intruder's height, from the same samples (absent in statistics from before layout 3).
     if (pf.has_right_height())
       out.push_back(
@@ -172,7 +167,7 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field*
       a.fields.push_back(std::move(f));
     }
   }
-  if (!n0z) a.notes.push_back("Δn₂, ΔK₂ need a reference run (stats.reference or --reference)");
+  if (!profiles) a.notes.push_back("Δn₂, ΔK₂ need a reference run (stats.reference or --reference)");
   const double total = pf.occupancy().total_weight();
   for (Field* f : {&fmd, &feos, &fmd_mean, &feos_mean}) {
     common_attrs(*f, c);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "core/error.hpp"
 
@@ -9,10 +10,10 @@ namespace vb::stats {
 
 BlockSums::BlockSums(std::size_t groups, std::size_t entries, std::size_t components)
     : groups_(groups), entries_(entries), components_(components) {
-  if (components_ < 1 || components_ > 2) throw Error("BlockSums: one or two components");
+  if (components_ < 1 || components_ > kMaxComponents) throw Error("BlockSums: one to four components");
   const std::size_t n = groups_ * components_ * entries_;
   for (auto* v : {&open_v_, &tot_v_, &sq_v_, &bvv_, &bvw_}) v->assign(n, 0.0);
-  bcross_.assign(components_ == 2 ? groups_ * entries_ : 0, 0.0);
+  bcross_.assign(components_ >= 2 ? groups_ * entries_ : 0, 0.0);
   for (auto* v : {&open_w_, &tot_w_, &bww_, &nonempty_}) v->assign(groups_, 0.0);
   keep_blocks_ = n <= kKeepBlocksMax;
 }
@@ -49,7 +50,7 @@ void BlockSums::close_block(bool count) {
       vv[i] += ov[i] * ov[i];
       vw[i] += ov[i] * w;
     }
-    if (components_ == 2) {
+    if (components_ >= 2) {
       double* cr = bcross_.data() + g * entries_;
       for (std::size_t e = 0; e < entries_; ++e) cr[e] += ov[e] * ov[entries_ + e];
     }
@@ -64,6 +65,10 @@ void BlockSums::close_block(bool count) {
 }
 
 void BlockSums::merge_closed(const BlockSums& o) {
+  if (o.groups_ == groups_ && o.entries_ == entries_ && o.components_ != components_)
+    throw Error("statistics with " + std::to_string(components_) + " and " + std::to_string(o.components_) +
+                " quantities per entry cannot be merged: one set was written by an earlier vibrobed (before "
+                "the maps' K_z, statistics layout 6); merge runs made by one version");
   if (o.groups_ != groups_ || o.entries_ != entries_ || o.components_ != components_)
     throw Error("statistics of different shapes cannot be merged (grid, bins or observers differ)");
   if (o.open_samples_ > 0 || open_samples_ > 0)
@@ -126,7 +131,7 @@ void BlockSums::drop_block(std::int64_t b) {
       bvv_[i] -= vb[i] * vb[i];
       bvw_[i] -= vb[i] * w;
     }
-    if (components_ == 2)
+    if (components_ >= 2)
       for (std::size_t e = 0; e < entries_; ++e)
         bcross_[g * entries_ + e] -= vb[g * n + e] * vb[g * n + entries_ + e];
     tot_w_[g] -= w;
@@ -212,7 +217,7 @@ void BlockSums::load(ByteReader& r, std::uint32_t layout) {
   components_ = r.get<std::uint64_t>();
   blocks_ = r.get<std::int64_t>();
   open_samples_ = r.get<std::int64_t>();
-  if (components_ < 1 || components_ > 2 || groups_ > (1u << 24) || entries_ > (1u << 26))
+  if (components_ < 1 || components_ > kMaxComponents || groups_ > (1u << 24) || entries_ > (1u << 26))
     r.fail("implausible accumulator shape");
   const std::size_t n = groups_ * components_ * entries_;
   for (auto* v : {&open_v_, &tot_v_, &sq_v_, &bvv_, &bvw_}) {
@@ -220,7 +225,7 @@ void BlockSums::load(ByteReader& r, std::uint32_t layout) {
     if (v->size() != n) r.fail("accumulator array of the wrong length");
   }
   bcross_ = r.get_vec<double>();
-  if (bcross_.size() != (components_ == 2 ? groups_ * entries_ : 0))
+  if (bcross_.size() != (components_ >= 2 ? groups_ * entries_ : 0))
     r.fail("accumulator array of the wrong length");
   for (auto* v : {&open_w_, &tot_w_, &bww_, &nonempty_}) {
     *v = r.get_vec<double>();

@@ -45,6 +45,9 @@ struct Estimate {
 
 class BlockSums {
  public:
+  // Components per entry: a pixel's host count, K_x and K_z (quantities.hpp), with room for one more. The
+  // covariance is kept for components 0 and 1 only (the EOS pressure's n and K).
+  static constexpr std::size_t kMaxComponents = 4;
   static constexpr std::size_t kKeepBlocksMax = std::size_t{1}
                                                 << 18;  // values (groups × components × entries)
 
@@ -93,7 +96,8 @@ class BlockSums {
   // Mean, error, effective samples of entry e of component c in group g. The open block, if any, counts as a
   // block.
   Estimate estimate(std::size_t g, std::size_t e, std::size_t c = 0) const;
-  // Covariance of the means of components 0 and 1 of entry e in group g (0 for one component).
+  // Covariance of the means of components 0 and 1 of entry e in group g (0 for one component; the others'
+  // cross sums are not kept).
   double covariance(std::size_t g, std::size_t e) const;
   double weight(std::size_t g) const { return tot_w_[g] + open_w_[g]; }
   // Blocks (the open one included) in which group g had samples.

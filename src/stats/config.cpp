@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/quantities.hpp"
 
 namespace vb::stats {
 
@@ -13,7 +14,7 @@ namespace {
 // Bytes of one BlockSums (block_sums.hpp): five sums per value, the cross term with two components, four per
 // group.
 double sums_bytes(double groups, double entries, double components) {
-  return 8.0 * (groups * entries * (5.0 * components + (components == 2 ? 1.0 : 0.0)) + 4.0 * groups);
+  return 8.0 * (groups * entries * (5.0 * components + (components >= 2 ? 1.0 : 0.0)) + 4.0 * groups);
 }
 
 std::string gigabytes(double b) {
@@ -25,16 +26,18 @@ std::string gigabytes(double b) {
 }  // namespace
 
 double Config::accumulator_bytes() const {
-  const double px = static_cast<double>(nx) * nz, sl = slices, scratch = 8.0 * 2 * px;
+  // Components per pixel: the quantity table's accumulated rows (n, K_x, K_z).
+  const double mc = quantities::accumulated_components();
+  const double px = static_cast<double>(nx) * nz, sl = slices, scratch = 8.0 * mc * px;
   double b = 0;
-  if (obs.lab) b += sums_bytes(sl, px, 2) + sums_bytes(sl, nz, 2) + scratch;
+  if (obs.lab) b += sums_bytes(sl, px, mc) + sums_bytes(sl, nz, mc) + scratch;
   // The shapes of observers.cpp's constructors (maps, heights, rings, bands, forces, gaps, histograms,
   // nulls).
   if (obs.single)
-    b += sums_bytes(sl, px, 2) + sums_bytes(sl, 1, 1) + sums_bytes(sl + 1, 1, 1) + sums_bytes(sl + 1, nx, 1) +
-         8.0 * (2 * sl * nz + nx) + scratch;
+    b += sums_bytes(sl, px, mc) + sums_bytes(sl, 1, 1) + sums_bytes(sl + 1, 1, 1) +
+         sums_bytes(sl + 1, nx, 1) + 8.0 * (2 * sl * nz + nx) + scratch;
   if (obs.pair)
-    b += sums_bytes(sl * bins, px, 2) + sums_bytes(sl * bins, 1, 1) + sums_bytes((sl + 1) * bins, 1, 1) +
+    b += sums_bytes(sl * bins, px, mc) + sums_bytes(sl * bins, 1, 1) + sums_bytes((sl + 1) * bins, 1, 1) +
          sums_bytes((sl + 1) * bins, 3, 1) + sums_bytes(1, total_bins, 1) + sums_bytes(1, fine_bins, 1) +
          8.0 * (total_bins + fine_bins) + scratch;
   if (obs.clusters)
@@ -51,8 +54,10 @@ double Config::accumulator_bytes() const {
 double Config::peak_bytes() const {
   // Map groups: the lab or single frame's slices, or every slice of every mapped separation bin.
   const double groups = obs.pair ? static_cast<double>(slices) * bins : (obs.lab || obs.single ? slices : 0);
-  // The analysis writes up to four maps per group (n, K and their Δ against the reference), value and error.
-  const double fields = groups * nx * nz * 4 * 2 * 8.0;
+  // The analysis writes every quantity's map per group and the Δ maps against the reference, value and error.
+  double maps = 0;
+  for (const quantities::Quantity& q : quantities::all()) maps += q.delta_label.empty() ? 1 : 2;
+  const double fields = groups * nx * nz * maps * 2 * 8.0;
   return 2 * accumulator_bytes() + fields;  // the accumulators, their copy in a checkpoint being written
 }
 

@@ -23,27 +23,32 @@ void need_intruders(const dem::Sample& s, std::size_t n, const char* who) {
 
 }  // namespace
 
+void check_map_components(const BlockSums& map, const char* who) {
+  if (map.components() != map_components())
+    throw Error(std::string("the ") + who + " maps hold " + std::to_string(map.components()) +
+                " quantities per pixel, this vibrobed accumulates " + std::to_string(map_components()) +
+                ": statistics of an earlier vibrobed cannot take more samples");
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 LabFrame::LabFrame(const Config& c)
     : c_(c),
-      map_(c.slices, plane(c), 2),
-      profile_(c.slices, c.nz, 2),
-      row_(2 * static_cast<std::size_t>(c.nz)) {}
+      map_(c.slices, plane(c), map_components()),
+      profile_(c.slices, c.nz, map_components()),
+      row_(map_components() * static_cast<std::size_t>(c.nz)) {}
 
 void LabFrame::observe(const dem::Sample& s) {
+  check_map_components(map_, "lab-frame");
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return lab_column(x, c_); });
   map_.add(s.slice, grid_.data());
   const std::size_t p = plane(c_);
   const double inv_nx = 1.0 / c_.nx;
-  for (int r = 0; r < c_.nz; ++r) {
-    double n = 0, k = 0;
-    for (int a = 0; a < c_.nx; ++a) {
-      n += grid_[static_cast<std::size_t>(r) * c_.nx + a];
-      k += grid_[p + static_cast<std::size_t>(r) * c_.nx + a];
+  for (std::size_t q = 0; q < map_components(); ++q)
+    for (int r = 0; r < c_.nz; ++r) {
+      double v = 0;
+      for (int a = 0; a < c_.nx; ++a) v += grid_[q * p + static_cast<std::size_t>(r) * c_.nx + a];
+      row_[q * c_.nz + r] = v * inv_nx;
     }
-    row_[r] = n * inv_nx;
-    row_[c_.nz + r] = k * inv_nx;
-  }
   profile_.add(s.slice, row_.data());
 }
 
@@ -74,14 +79,15 @@ void LabFrame::load(ByteReader& r, std::uint32_t layout) {
   profile_.load(r, layout);
   overflow_ = r.get<double>();
   if (map_.entries() != plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
-      profile_.entries() != static_cast<std::size_t>(c_.nz))
+      profile_.entries() != static_cast<std::size_t>(c_.nz) || !readable_map_components(map_) ||
+      profile_.components() != map_.components())
     r.fail("lab-frame accumulators do not match the grid");
 }
 
 // ---------------------------------------------------------------------------------------------------------------
 SingleFrame::SingleFrame(const Config& c)
     : c_(c),
-      map_(c.slices, plane(c), 2),
+      map_(c.slices, plane(c), map_components()),
       height_(c.slices, 1),
       ring_(c.slices + 1, 1),
       band_(c.slices + 1, static_cast<std::size_t>(c.nx)),
@@ -93,6 +99,7 @@ void SingleFrame::observe(const dem::Sample& s) {
   need_intruders(s, 1, "single-intruder");
   const Index ii = s.large[0];
   const double x0 = s.x[ii], z0 = s.z[ii];
+  check_map_components(map_, "single-intruder");
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return relative_column(x, x0, c_); });
   map_.add(s.slice, grid_.data());
   height_.add(s.slice, z0);
@@ -182,7 +189,7 @@ void SingleFrame::load(ByteReader& r, std::uint32_t layout) {
   band_.load(r, layout);
   band_rows_.load(r, rows, layout, "band rows");
   if (map_.entries() != plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
-      ring_.groups() != static_cast<std::size_t>(c_.slices + 1) ||
+      !readable_map_components(map_) || ring_.groups() != static_cast<std::size_t>(c_.slices + 1) ||
       band_.groups() != static_cast<std::size_t>(c_.slices + 1) ||
       band_.entries() != static_cast<std::size_t>(c_.nx))
     r.fail("single-intruder accumulators do not match the grid");
@@ -191,7 +198,7 @@ void SingleFrame::load(ByteReader& r, std::uint32_t layout) {
 // ---------------------------------------------------------------------------------------------------------------
 PairFrame::PairFrame(const Config& c)
     : c_(c),
-      maps_(static_cast<std::size_t>(c.slices) * c.bins, plane(c), 2),
+      maps_(static_cast<std::size_t>(c.slices) * c.bins, plane(c), map_components()),
       height_(static_cast<std::size_t>(c.slices) * c.bins, 1),
       force_(static_cast<std::size_t>(c.slices + 1) * c.bins, 1),
       occupancy_(1, c.total_bins),
@@ -249,6 +256,7 @@ void PairFrame::observe(const dem::Sample& s) {
   const int bin = c_.bin_of(g.separation);
   if (bin < 0) return;  // beyond the mapped bins (stats.max_separation)
   const double x0 = s.x[left];
+  check_map_components(maps_, "two-intruder");
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return relative_column(x, x0, c_); });
   const std::size_t gr = group(s.slice, bin);
   maps_.add(gr, grid_.data());
@@ -356,8 +364,8 @@ void PairFrame::load(ByteReader& r, std::uint32_t layout) {
   } else {
     drop_sides();
   }
-  if (maps_.groups() != sb || maps_.entries() != plane(c_) || force_.groups() != sb + c_.bins ||
-      occupancy_.entries() != static_cast<std::size_t>(c_.total_bins) ||
+  if (maps_.groups() != sb || maps_.entries() != plane(c_) || !readable_map_components(maps_) ||
+      force_.groups() != sb + c_.bins || occupancy_.entries() != static_cast<std::size_t>(c_.total_bins) ||
       fine_.entries() != static_cast<std::size_t>(c_.fine_bins) || gap_.groups() != sb + c_.bins ||
       gap_.entries() != 3)
     r.fail("two-intruder accumulators do not match the grid and bins");

@@ -3,24 +3,46 @@
 // World. Each keeps its sums in BlockSums (block_sums.hpp) and closes blocks when its owner (StatsSet) says
 // so.
 //
-// Per sample every host (species 0) is put into the pixel that holds its centre (config.hpp) with its count
-// and its horizontal kinetic energy ½ m v_x² (J). Hosts above the grid are counted as overflow.
+// Per sample every host (species 0) is put into the pixel that holds its centre (config.hpp) with its count,
+// its horizontal kinetic energy ½ m v_x² and its vertical one ½ m v_z² (J): the quantity table's accumulated
+// rows (core/quantities.hpp). Hosts above the grid are counted as overflow.
 #include <cstdint>
 #include <vector>
 
 #include "core/bytes.hpp"
+#include "core/quantities.hpp"
 #include "dem/sample.hpp"
 #include "stats/block_sums.hpp"
 #include "stats/config.hpp"
 
 namespace vb::stats {
 
-// Fills `grid` (2 × nz × nx: counts, then J) with the sample's hosts, columns from `column(x)`; returns the
-// number of hosts above the grid.
+// Components per pixel of the maps: one per accumulated row of the quantity table (core/quantities.hpp).
+inline std::size_t map_components() {
+  return static_cast<std::size_t>(quantities::accumulated_components());
+}
+
+// A host's contribution to component c of its pixel, in the quantity table's order: its count, ½ m v_x² and
+// ½ m v_z² (J). A new accumulated quantity adds its row to the table and its value here.
+inline double pixel_value(std::size_t c, double mass, double vx, double vz) {
+  switch (c) {
+    case 0:
+      return 1.0;
+    case 1:
+      return 0.5 * mass * vx * vx;
+    case 2:
+      return 0.5 * mass * vz * vz;
+    default:
+      return 0.0;
+  }
+}
+
+// Fills `grid` (components × nz × nx, map_components()) with the sample's hosts, columns from `column(x)`;
+// returns the number of hosts above the grid.
 template <class Column>
 double fill_grid(const dem::Sample& s, const Config& c, std::vector<double>& grid, Column column) {
-  const std::size_t plane = static_cast<std::size_t>(c.nz) * c.nx;
-  grid.assign(2 * plane, 0.0);
+  const std::size_t plane = static_cast<std::size_t>(c.nz) * c.nx, comps = map_components();
+  grid.assign(comps * plane, 0.0);
   double over = 0;
   const std::size_t n = s.x.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -32,14 +54,24 @@ double fill_grid(const dem::Sample& s, const Config& c, std::vector<double>& gri
     }
     if (r < 0) r = 0;  // below the floor's lowest position only through an overlap the guards bound
     const std::size_t p = static_cast<std::size_t>(r) * c.nx + column(s.x[i]);
-    grid[p] += 1.0;
-    grid[plane + p] += 0.5 * s.mass[i] * s.vx[i] * s.vx[i];
+    for (std::size_t k = 0; k < comps; ++k)
+      grid[k * plane + p] += pixel_value(k, s.mass[i], s.vx[i], s.vz[i]);
   }
   return over;
 }
 
-// Lab frame: the no-intruder reference. map: groups = slices, entries = nz × nx (row-major), components n, K;
-// profile: the same averaged over the columns (the reference bed is homogeneous in x, PHYSICS.md §3).
+// Refuses more samples into maps written with another set of components (StatsSet::cannot_continue says why
+// before a resume starts; this guards every other path).
+void check_map_components(const BlockSums& map, const char* who);
+// Whether loaded maps have a set of components this vibrobed reads: its own, or the two (n, K_x) of
+// statistics layout 5 and before.
+inline bool readable_map_components(const BlockSums& map) {
+  return map.components() == map_components() || map.components() == 2;
+}
+
+// Lab frame: the no-intruder reference. map: groups = slices, entries = nz × nx (row-major), components n,
+// K_x, K_z (map_components()); profile: the same averaged over the columns (the reference bed is homogeneous
+// in x, PHYSICS.md §3).
 class LabFrame {
  public:
   explicit LabFrame(const Config& c);

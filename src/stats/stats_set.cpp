@@ -6,7 +6,7 @@
 
 namespace vb::stats {
 namespace {
-constexpr std::uint32_t kLayout = 5;  // statistics layout version in checkpoints
+constexpr std::uint32_t kLayout = 6;  // statistics layout version in checkpoints
 }  // namespace
 
 void Balance::merge(const Balance& o) {
@@ -151,7 +151,9 @@ StatsSet StatsSet::load(ByteReader& r) {
   // so a layout-1 reference still serves. Layout 3 added the two-intruder right height: layout-2 pair
   // statistics load without it (analysis and merges go on; cannot_continue() says why a resume cannot).
   // Layout 5 added both intruders' forces: earlier pair statistics load with the left one's force alone, and
-  // a resume goes on without the sides (the mean force measures the same quantity).
+  // a resume goes on without the sides (the mean force measures the same quantity). Layout 6 added the
+  // vertical kinetic energy K_z to the maps (a third component): earlier maps load with n and K_x, analyse
+  // and merge among themselves, and cannot take more samples (cannot_continue()).
   if (layout == 1 && (s.single_ || s.pair_ || s.clusters_))
     r.fail(
         "intruder statistics written by an earlier vibrobed (layout 1, before the band, gap and null "
@@ -188,6 +190,17 @@ StatsSet StatsSet::load(ByteReader& r) {
 }
 
 std::string StatsSet::cannot_continue() const {
+  const std::size_t want = map_components();
+  for (const BlockSums* m :
+       {lab_ ? &lab_->map() : nullptr, single_ ? &single_->map() : nullptr, pair_ ? &pair_->maps() : nullptr})
+    if (m && m->components() != want)
+      return "the statistics' maps hold " + std::to_string(m->components()) +
+             " quantities per pixel but this vibrobed accumulates " + std::to_string(want) +
+             " (n, K_x, K_z: core/quantities.hpp); they were written by an earlier vibrobed (statistics "
+             "layout "
+             "5 or before) and cannot be continued: extend the run with the vibrobed that made it, or "
+             "analyse "
+             "and merge it as it is (vibrobed analyze DIR; its maps then have no K_z)";
   if (pair_ && !pair_->has_right_height())
     return std::string("the two-intruder statistics ") + PairFrame::kNoRightHeight;
   if (mobility_ && mobility_->merged())

@@ -76,7 +76,8 @@ render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, cons
   std::vector<int> slices(f.axes[0].size());
   for (std::size_t k = 0; k < slices.size(); ++k) slices[k] = static_cast<int>(k);
   const std::vector<double> shown = render::shown_values(fs, f, slices, view.x0, view.x1, view.z0, view.z1);
-  render::Limits lim = diverging ? render::symmetric_limits(shown) : render::sequential_limits(shown);
+  render::Limits lim =
+      render::map_limits(diverging ? render::ColormapId::coolwarm : render::ColormapId::viridis, shown);
   if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
   return lim;
 }
@@ -137,9 +138,8 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   geo.field = f->name;
   geo.slices = slices;
 
-  const render::ColormapId cmap =
-      v.colormap == "auto" ? (kind.delta ? render::ColormapId::coolwarm : render::ColormapId::viridis)
-                           : render::colormap_by_name(v.colormap);
+  const render::ColormapId cmap = v.colormap == "auto" ? render::default_colormap(fields::colour(kind))
+                                                       : render::colormap_by_name(v.colormap);
   const bool diverging = render::colormap(cmap).diverging;
   const render::Limits lim =
       v.auto_limits ? automatic_limits(fs, *f, view, diverging) : render::Limits{v.limit_lo, v.limit_hi};

@@ -97,7 +97,7 @@ keys::Key<ViewState> finite(std::string sec, std::string key, double ViewState::
 const std::vector<keys::Key<ViewState>>& view_keys() {
   using V = ViewState;
   static const std::vector<keys::Key<V>> k = {
-      keys::text<V>("field", "quantity", &V::quantity, kQuantities, "", "n, k, p, dn, dk", false),
+      keys::text<V>("field", "quantity", &V::quantity, kQuantities, "", fields::quantity_list(), false),
       keys::integer<V>("field", "intruders", &V::intruders, 0, 2, "", "frame: 0 (lab), 1, 2", false),
       keys::integer<V>("field", "bin", &V::bin, 0, 1000000, "", "separation bin of two-intruder maps", false),
       keys::integer<V>("field", "slice", &V::slice, 0, 1000000, "", "phase slice k", false),

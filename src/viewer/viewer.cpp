@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/field_names.hpp"
 #include "io/atomic_file.hpp"
 #include "render/figure.hpp"
 
@@ -49,7 +50,6 @@ int key_index(const std::string& dom) {
   return -1;  // not a key ImGui needs (modifiers arrive as flags)
 }
 
-const char* kQuantityLabels[][2] = {{"n", "n̄"}, {"k", "K̄"}, {"p", "P"}, {"dn", "Δn"}, {"dk", "ΔK"}};
 const char* kFrameLabels[] = {"lab frame", "1 intruder", "2 intruders"};
 const char* kColormaps[] = {"auto", "viridis", "coolwarm", "gray"};
 
@@ -201,15 +201,15 @@ void Viewer::panel() {
       note(("frame" + std::to_string(fr)).c_str());
     }
     bool first = true;
-    for (const auto& [q, label] : kQuantityLabels) {
+    for (const std::string& q : fields::quantities()) {
       if (std::find(a.quantities.begin(), a.quantities.end(), q) == a.quantities.end()) continue;
       if (!first) ImGui::SameLine();
       first = false;
-      if (ImGui::RadioButton(label, view_.quantity == q)) {
+      if (ImGui::RadioButton(fields::quantity_label(q).c_str(), view_.quantity == q)) {
         view_.quantity = q;
         settle_on_field(*fields_, view_);
       }
-      note(("quantity_" + std::string(q)).c_str());
+      note(("quantity_" + q).c_str());
     }
     if (view_.intruders == 2 && !a.bins.empty()) {
       const double d = fields_->attr("intruder_diameter_m", 6e-3);

@@ -22,7 +22,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/../../src)
-add_library(fz_core STATIC ${SRC}/core/rng.cpp ${SRC}/core/hash.cpp ${SRC}/core/files.cpp)
+add_library(fz_core STATIC ${SRC}/core/rng.cpp ${SRC}/core/hash.cpp ${SRC}/core/files.cpp ${SRC}/core/field_names.cpp
+            ${SRC}/core/quantities.cpp)
 target_include_directories(fz_core PUBLIC ${SRC})
 target_link_libraries(fz_core PUBLIC Eigen3::Eigen)
 

@@ -139,6 +139,30 @@ TEST(Plan, FieldOfTheWrongIntruderCountIsRefused) {
   }
 }
 
+// The clustering figure, which `vibrobed render` draws for 3 or more intruders, is one the plan accepts for
+// them too; fewer are refused naming the count. Maps of the quantity table's K̄z are figures like any other,
+// and an unknown field's error lists them.
+TEST(Plan, ClustersAndKzFiguresFollowTheQuantityTable) {
+  const auto many = plan_of("[intruders]\ncount = 4\n[[figure]]\nfield = \"clusters\"\n");
+  ASSERT_EQ(many.figures.size(), 1u);
+  EXPECT_NE(many.figures[0].path.find("figures/clusters.png"), std::string::npos) << many.figures[0].path;
+  try {
+    plan_of("[intruders]\ncount = 2\n[[figure]]\nfield = \"clusters\"\n");
+    FAIL() << "clusters of two intruders planned";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("3 intruders or more"), std::string::npos) << e.what();
+  }
+  const auto kz = plan_of("[intruders]\ncount = 1\n[[figure]]\nfield = \"dkz1\"\n");
+  EXPECT_TRUE(kz.reference) << "a Δ map needs the reference";
+  try {
+    plan_of("[[figure]]\nfield = \"kx2\"\n");
+    FAIL() << "kx2 planned";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("n, k, p, kz in the frame of 0, 1 or 2"), std::string::npos)
+        << e.what();
+  }
+}
+
 // The companion panels: the halo profile is of one intruder and needs the reference (Δn₁/n̄₀); the
 // separation histogram is of two and needs none; the wrong count is refused naming intruders.count.
 TEST(Plan, CompanionPanelsFollowTheIntruderCount) {

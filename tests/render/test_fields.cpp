@@ -40,7 +40,7 @@ TEST(FieldNames, ParseKindIntrudersAndBin) {
   using vb::fields::parse_map;
   auto k = parse_map("dk2_b3");
   EXPECT_TRUE(k.known && k.delta);
-  EXPECT_EQ(k.quantity, 'k');
+  EXPECT_EQ(k.quantity, "k");
   EXPECT_EQ(k.intruders, 2);
   EXPECT_EQ(k.bin, 3);
   k = parse_map("n0");
@@ -51,6 +51,36 @@ TEST(FieldNames, ParseKindIntrudersAndBin) {
     EXPECT_FALSE(parse_map(bad).known) << bad;
   EXPECT_EQ(vb::fields::map_name("dk", 2, 3), "dk2_b3");
   EXPECT_EQ(vb::fields::map_name("n", 0), "n0");
+}
+
+// The grammar comes from the quantity table: a stem of two letters parses (the longest stem that fits), a
+// quantity without a Δ map has no "d" name, and a profile is not a map.
+TEST(FieldNames, StemsFromTheQuantityTable) {
+  using namespace vb::fields;
+  auto k = parse_map("dkz2_b3");
+  EXPECT_TRUE(k.known && k.delta);
+  EXPECT_EQ(k.quantity, "kz");
+  EXPECT_EQ(k.intruders, 2);
+  EXPECT_EQ(k.bin, 3);
+  EXPECT_EQ(parse_map("kz0").quantity, "kz");
+  EXPECT_EQ(parse_map("k1").quantity, "k");
+  for (const char* bad : {"kz0_z", "k0_z", "dp1", "kz", "kz3", "kzz1", "dkz"})
+    EXPECT_FALSE(parse_map(bad).known) << bad;
+  EXPECT_TRUE(is_profile("kz0_z") && is_profile("n0_z") && !is_profile("p0_z") && !is_profile("kz0"));
+  EXPECT_EQ(quantity(parse_map("kz1")).units, "µJ per pixel");
+  EXPECT_EQ(quantity_label("dkz"), "ΔKz");
+  EXPECT_EQ(quantity_label("p"), "P");
+  EXPECT_EQ(quantity_list(), "n, k, p, kz, dn, dk, dkz");
+  EXPECT_TRUE(colour(parse_map("dn1")) == vb::quantities::Colour::diverging);
+  EXPECT_TRUE(colour(parse_map("kz1")) == vb::quantities::Colour::sequential);
+  EXPECT_TRUE(quantity(parse_map("k0")).shock_arrows && !quantity(parse_map("kz0")).shock_arrows);
+  // Every accumulated row has its own component, 0 … accumulated_components() − 1.
+  std::vector<int> seen(vb::quantities::accumulated_components(), 0);
+  for (const auto& q : vb::quantities::all()) {
+    EXPECT_NE(q.stem.front(), 'd') << q.stem << ": 'd' is the Δ prefix";
+    if (q.component >= 0) ++seen[q.component];
+  }
+  for (int c : seen) EXPECT_EQ(c, 1);
 }
 
 // What an output naming a field needs, and the default bin.

@@ -36,7 +36,7 @@ struct SyntheticBed {
   std::vector<double> impulse;
   double width = 0.02;
 
-  void host(double xi, double zi, double vxi = 0) { add(xi, zi, vxi, 0.001, 0.003, 0); }
+  void host(double xi, double zi, double vxi = 0, double vzi = 0) { add(xi, zi, vxi, 0.001, 0.003, 0, vzi); }
   void intruder(double xi, double zi, double impulse_x = 0) {
     large.push_back(static_cast<Index>(x.size()));
     impulse.push_back(impulse_x);
@@ -59,11 +59,11 @@ struct SyntheticBed {
   }
 
  private:
-  void add(double xi, double zi, double vxi, double r, double m, std::uint8_t sp) {
+  void add(double xi, double zi, double vxi, double r, double m, std::uint8_t sp, double vzi = 0) {
     x.push_back(xi);
     z.push_back(zi);
     vx.push_back(vxi);
-    vz.push_back(0);
+    vz.push_back(vzi);
     radius.push_back(r);
     mass.push_back(m);
     species.push_back(sp);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
+#include "stats/analysis.hpp"
 #include "stats/observers.hpp"
 #include "stats/stats_set.hpp"
 #include "synthetic.hpp"
@@ -95,6 +96,36 @@ TEST(StatsObservers, LabFrameCountsAndKineticEnergyPerSlice) {
   EXPECT_DOUBLE_EQ(set.lab()->overflow(), 2.0);
   // The profile is the row averaged over the 10 columns.
   EXPECT_DOUBLE_EQ(set.lab()->profile().estimate(3, 2, 0).mean, 0.2);
+}
+
+// The vertical kinetic energy per pixel (the quantity table's kz row): ½ m v_z² summed per sample, apart from
+// the horizontal one, in the map, the profile and the analysis's kz0 / kz0_z (µJ).
+TEST(StatsObservers, LabFrameKeepsTheVerticalKineticEnergyApart) {
+  const Config c = lab_config();
+  stats::StatsSet set(c);
+  test::SyntheticBed bed;
+  bed.host(0.0030, 0.0050, 0.2, -0.5);  // column 1, row 2
+  bed.host(0.0039, 0.0041, 0.0, 0.3);   // same pixel
+  bed.host(0.0195, 0.0001, 0.1, 0.0);   // column 9, row 0
+  for (int b = 0; b < 2; ++b) {
+    set.observe(bed.sample(3), b);
+    set.close_block();
+  }
+  const auto& m = set.lab()->map();
+  ASSERT_EQ(m.components(), 3u);
+  const std::size_t p = 2 * c.nx + 1;
+  EXPECT_DOUBLE_EQ(m.estimate(3, p, 1).mean, 0.5 * 0.003 * 0.04);
+  EXPECT_DOUBLE_EQ(m.estimate(3, p, 2).mean, 0.5 * 0.003 * (0.25 + 0.09));
+  EXPECT_DOUBLE_EQ(m.estimate(3, 9, 2).mean, 0.0);
+  EXPECT_DOUBLE_EQ(set.lab()->profile().estimate(3, 2, 2).mean, 0.5 * 0.003 * 0.34 / 10);
+  const stats::Analysis a = stats::analyse(set, nullptr);
+  const Field* kz = a.find("kz0");
+  const Field* kzz = a.find("kz0_z");
+  ASSERT_TRUE(kz && kzz);
+  EXPECT_EQ(kz->units, "µJ per pixel");
+  EXPECT_NEAR(kz->value[kz->offset({3, 2, 1})], 1e6 * 0.5 * 0.003 * 0.34, 1e-9);
+  EXPECT_NEAR(kzz->value[kzz->offset({3, 2})], 1e6 * 0.5 * 0.003 * 0.034, 1e-9);
+  EXPECT_NEAR(a.find("k0")->value[kz->offset({3, 2, 1})], 1e6 * 0.5 * 0.003 * 0.04, 1e-9);
 }
 
 TEST(StatsObservers, SingleFrameFollowsTheIntruderAcrossTheSeam) {

@@ -87,10 +87,27 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
   const std::vector<Field> fields = io::read_fields(dir);
   std::set<std::string> names;
   for (const Field& f : fields) names.insert(f.name);
-  for (const char* n : {"n0", "k0", "p0", "shock_z", "shock_prominence", "shock_significance",
-                        "bed_surface_z", "force_md", "force_eos", "force_md_mean", "force_eos_mean",
-                        "force_eos_window", "force_eos_rows", "force_eos_rows_window", "eos_clip_fired",
-                        "dk2_between", "gap_contrast", "separation_time", "separation_hist"})
+  for (const char* n : {"n0",
+                        "k0",
+                        "p0",
+                        "kz0",
+                        "kz0_z",
+                        "shock_z",
+                        "shock_prominence",
+                        "shock_significance",
+                        "bed_surface_z",
+                        "force_md",
+                        "force_eos",
+                        "force_md_mean",
+                        "force_eos_mean",
+                        "force_eos_window",
+                        "force_eos_rows",
+                        "force_eos_rows_window",
+                        "eos_clip_fired",
+                        "dk2_between",
+                        "gap_contrast",
+                        "separation_time",
+                        "separation_hist"})
     EXPECT_TRUE(names.count(n)) << n;
   // Every field carries the run's physics (app::physics_attributes): what figures label and claims classify
   // by.
@@ -110,7 +127,7 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
   for (std::size_t k = 0; k < occ.size(); ++k)
     if (occ[k].get<double>() > occ[best].get<double>()) best = static_cast<int>(k);
   const std::string b = "_b" + std::to_string(best);
-  for (const std::string n : {"n2", "k2", "dn2", "dk2", "p2", "intruder_z"})
+  for (const std::string n : {"n2", "k2", "kz2", "dn2", "dk2", "dkz2", "p2", "intruder_z"})
     EXPECT_TRUE(names.count(n + b)) << n + b;
   for (const Field& f : fields) {
     ASSERT_EQ(f.value.size(), f.size()) << f.name;
