@@ -154,6 +154,11 @@ TEST(Plan, ClustersAndKzFiguresFollowTheQuantityTable) {
   }
   const auto kz = plan_of("[intruders]\ncount = 1\n[[figure]]\nfield = \"dkz1\"\n");
   EXPECT_TRUE(kz.reference) << "a Δ map needs the reference";
+  // As a movie's underlay and in an export of two intruders' bins, as the analysis will write them.
+  const auto under = plan_of("[intruders]\ncount = 1\n[[movie]]\nseconds = 0.2\nunderlay = \"dkz1\"\n");
+  EXPECT_TRUE(under.reference);
+  EXPECT_NO_THROW(
+      plan_of("[stats]\nenabled = true\n[[export]]\nfields = [\"kz2_b3\", \"dkz2_b3\", \"kz0_z\"]\n"));
   try {
     plan_of("[[figure]]\nfield = \"kx2\"\n");
     FAIL() << "kx2 planned";

@@ -120,6 +120,12 @@ class Loader(unittest.TestCase):
         # inside the grid, none above it), so n1 summed over a slice's pixels is 150.
         total = np.nansum(n1.value, axis=(1, 2))
         np.testing.assert_allclose(total, 150, rtol=0, atol=1e-9)
+        # The vertical kinetic energy (the quantity table's kz row) loads like any map, and its Δ map is the
+        # map less the reference's x-averaged profile at the same slice and height.
+        kz1, dkz1, kz0z = run["kz1"], run["dkz1"], run["kz0_z"]
+        self.assertEqual((kz1.dims, kz1.units, dkz1.units), (("slice", "z", "x"), "µJ per pixel", "µJ per pixel"))
+        np.testing.assert_allclose(dkz1.value, kz1.value - kz0z.value[:, :, None], rtol=0, atol=1e-12)
+        self.assertGreater(np.nansum(kz1.value), 0)
         # What produced it and what the numbers mean.
         self.assertEqual(run.producer["physics_hash"], self.summary["physics_hash"])
         self.assertEqual(run.producer["physics_hash"], self.summary["producer"]["physics_hash"])
