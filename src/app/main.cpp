@@ -338,6 +338,11 @@ int main(int argc, char** argv) {
     return rc;
   } catch (const vb::Error& e) {
     return fail(std::string("error: ") + e.what(), kUsageError);
+  } catch (const vb::InternalError& e) {
+    return fail(std::string("internal error (a bug in vibrobed, not in the input: please report it with the "
+                            "command and scene): ") +
+                    e.what(),
+                4);
   } catch (const std::exception& e) {
     return fail(std::string("unexpected error: ") + e.what(), 4);
   }

@@ -59,7 +59,7 @@ std::string quantity_list() {
 
 const quantities::Quantity& quantity(const MapName& m) {
   const quantities::Quantity* q = quantities::find(m.quantity);
-  if (!q) throw Error("fields::quantity: '" + m.quantity + "' is not in the quantity table");
+  if (!q) throw InternalError("fields::quantity: '" + m.quantity + "' is not in the quantity table");
   return *q;
 }
 

@@ -530,7 +530,7 @@ const stats::StatsSet* Trajectory::stats() {
 
 SavedStats Trajectory::saved() {
   const stats::StatsSet* st = stats();
-  if (!st) throw Error("Trajectory::saved: the run in " + opt_.dir + " collects no statistics");
+  if (!st) throw InternalError("Trajectory::saved: the run in " + opt_.dir + " collects no statistics");
   return {opt_.dir, scene_.physics_toml, scene_.physics_hash, *st, {scene_.physics_hash}, std::nullopt};
 }
 

@@ -10,7 +10,8 @@ namespace vb::stats {
 
 BlockSums::BlockSums(std::size_t groups, std::size_t entries, std::size_t components)
     : groups_(groups), entries_(entries), components_(components) {
-  if (components_ < 1 || components_ > kMaxComponents) throw Error("BlockSums: one to four components");
+  if (components_ < 1 || components_ > kMaxComponents)
+    throw InternalError("BlockSums: one to four components");
   const std::size_t n = groups_ * components_ * entries_;
   for (auto* v : {&open_v_, &tot_v_, &sq_v_, &bvv_, &bvw_}) v->assign(n, 0.0);
   bcross_.assign(components_ >= 2 ? groups_ * entries_ : 0, 0.0);
@@ -72,7 +73,7 @@ void BlockSums::merge_closed(const BlockSums& o) {
   if (o.groups_ != groups_ || o.entries_ != entries_ || o.components_ != components_)
     throw Error("statistics of different shapes cannot be merged (grid, bins or observers differ)");
   if (o.open_samples_ > 0 || open_samples_ > 0)
-    throw Error("BlockSums::merge_closed: close the open blocks first");
+    throw InternalError("BlockSums::merge_closed: close the open blocks first");
   auto add = [](std::vector<double>& a, const std::vector<double>& b) {
     for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
   };
@@ -114,8 +115,8 @@ std::vector<double> BlockSums::block_means(std::size_t g0, std::size_t stride, s
 }
 
 void BlockSums::drop_block(std::int64_t b) {
-  if (open_samples_ > 0) throw Error("BlockSums::drop_block: close the open block first");
-  if (b < 0 || b >= blocks_) throw Error("BlockSums::drop_block: no such block");
+  if (open_samples_ > 0) throw InternalError("BlockSums::drop_block: close the open block first");
+  if (b < 0 || b >= blocks_) throw InternalError("BlockSums::drop_block: no such block");
   if (!keep_blocks_) {
     stale_ = true;
     return;
@@ -270,7 +271,7 @@ void BlockTotals::drop_block(std::int64_t b) {
   if (!keep_blocks_) return;
   const std::size_t n = total_.size();
   if (b < 0 || static_cast<std::size_t>(b + 1) * n > blocks_.size())
-    throw Error("BlockTotals::drop_block: no such block");
+    throw InternalError("BlockTotals::drop_block: no such block");
   for (std::size_t i = 0; i < n; ++i) total_[i] -= blocks_[static_cast<std::size_t>(b) * n + i];
   at_close_ = total_;
   blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(b * n),

@@ -102,7 +102,7 @@ StatsSet StatsSet::without_block(std::int64_t b) const {
   StatsSet s = *this;
   s.close_block();
   if (!s.keeps_blocks_) throw Error("these statistics keep no blocks (written before statistics layout 4)");
-  if (b < 0 || b >= s.blocks_) throw Error("StatsSet::without_block: no block " + std::to_string(b));
+  if (b < 0 || b >= s.blocks_) throw InternalError("StatsSet::without_block: no block " + std::to_string(b));
   if (s.lab_) s.lab_->drop_block(b);
   if (s.single_) s.single_->drop_block(b);
   if (s.pair_) s.pair_->drop_block(b);
@@ -120,7 +120,7 @@ void StatsSet::save(ByteWriter& w) const {
 
 void StatsSet::save(ByteWriter& w, std::uint32_t layout) const {
   if (layout < 2 || layout > kLayout)
-    throw Error("StatsSet::save: no statistics layout " + std::to_string(layout));
+    throw InternalError("StatsSet::save: no statistics layout " + std::to_string(layout));
   w.put<std::uint32_t>(layout);
   c_.save(w);
   w.put(block_);

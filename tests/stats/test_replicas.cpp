@@ -93,7 +93,7 @@ TEST(StatsReplicas, AnAccumulatorWithoutBlocksTurnsStale) {
   big.drop_block(1);
   EXPECT_TRUE(big.stale());
   EXPECT_TRUE(std::isnan(big.estimate(0, 7).mean));
-  EXPECT_THROW(small.drop_block(0), Error);  // no such block
+  EXPECT_THROW(small.drop_block(0), InternalError);  // no such block: a caller's bug, not the user's input
 }
 
 TEST(StatsReplicas, MergedAndSavedStatisticsKeepTheirBlocks) {
