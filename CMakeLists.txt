@@ -19,17 +19,16 @@ if(VIBROBED_NATIVE)
   add_compile_options(-march=native)
 endif()
 
-# The commit the build is configured from (summary.json, index.json, vibrobed --version); "unknown" outside git.
-set(VB_GIT_COMMIT "unknown")
+# The commit the build is made from (summary.json, index.json, vibrobed --version), checked at every build by
+# cmake/version.cmake ("unknown" outside git; "-dirty" with uncommitted changes to tracked files).
 find_package(Git QUIET)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
-                  OUTPUT_VARIABLE vb_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE vb_git_rc)
-  if(vb_git_rc EQUAL 0 AND NOT vb_commit STREQUAL "")
-    set(VB_GIT_COMMIT ${vb_commit})
-  endif()
-endif()
-configure_file(src/core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/core/version.hpp @ONLY)
+set(VB_VERSION_ARGS -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/core/version.hpp
+    -DTEMPLATE=${PROJECT_SOURCE_DIR}/src/core/version.hpp.in -DPROJECT_VERSION=${PROJECT_VERSION}
+    -DGIT=${GIT_EXECUTABLE})
+execute_process(COMMAND ${CMAKE_COMMAND} ${VB_VERSION_ARGS} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake)
+add_custom_target(vb_version ALL COMMAND ${CMAKE_COMMAND} ${VB_VERSION_ARGS} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+                  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/core/version.hpp
+                  COMMENT "version.hpp: the commit being built")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)

@@ -141,3 +141,7 @@ add_executable(vibrobed app/main.cpp app/render_cli.cpp app/plan_commands.cpp ap
                app/render.cpp app/render_movie.cpp app/render_sweep.cpp app/compare.cpp)
 target_link_libraries(vibrobed PRIVATE vb_pipeline vb_bench vb_serve vb_viewer vb_render vb_io vb_scene vb_mpi
                       vb_core CLI11::CLI11)
+
+# The two that include core/version.hpp see the commit being built, not the one configured.
+add_dependencies(vb_pipeline vb_version)
+add_dependencies(vibrobed vb_version)
