@@ -101,12 +101,19 @@ try {
   for (let i = 0; i < 100 && s2.view.slice === s1.view.slice; i++) { await sleep(50); s2 = await state(); }
   check(s2.view.slice === (s1.view.slice + 1) % s1.available.slices, `→ steps the slice to ${s2.view.slice}`);
 
-  // The value probe: hovering the map shows value ± error, x and z (mm) and the slice next to the cursor.
-  await page.mouse.move(mid.x + 6, mid.y + 4);
-  const probed = await page.waitForFunction(() => {
+  // The value probe: hovering the map shows value ± error, x and z (mm) and the slice next to the cursor. It
+  // reads the newest rendered frame, which may still be the previous slice's for a moment after the view
+  // changed (a loaded machine): the pointer moves a pixel at a time until the probe names the new slice.
+  const probeText = () => page.evaluate(() => {
     const p = document.getElementById('probe');
     return !p.hidden && p.textContent.includes('±') ? p.textContent : null;
-  }, null, { timeout: 10000 }).then((h) => h.jsonValue()).catch(() => null);
+  });
+  let probed = null;
+  for (let i = 0; i < 50 && !(probed && probed.includes(`k = ${s2.view.slice} of`)); i++) {
+    await page.mouse.move(mid.x + 6 + (i % 2), mid.y + 4);
+    await sleep(200);
+    probed = await probeText();
+  }
   check(probed !== null && /x = -?[\d.]+ mm, z = -?[\d.]+ mm/.test(probed) && probed.includes(`k = ${s2.view.slice} of`),
         `hovering the map shows the probe (${JSON.stringify(probed)})`);
   const pr = await page.locator('#probe').boundingBox();
