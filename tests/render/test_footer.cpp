@@ -167,18 +167,23 @@ TEST(FigureFooter, SaysTimeBlocksAndReplicasAndFirstLook) {
 // The published runs' summary.json files carry stats.scalars.cycles/blocks/runs and stats.block_cycles.
 TEST(FigureFooter, ReadsThePublishedSummaries) {
   const std::string results = std::string(VB_SOURCE_DIR) + "/docs/results";
-  // The second campaign's two09 (issue 24): 4 replicas of 250 s, blocks of 1500 cycles.
+  // The second campaign's two09 (issue 24), extended to 4 replicas of 725 s: blocks of 1500 cycles, 15 per
+  // replica (the last one half full).
   const RunStatistics two09 = read_run_statistics(results + "/two09", 1.0 / 30);
-  EXPECT_EQ(two09.cycles, 30000);
-  EXPECT_EQ(two09.blocks, 20);
+  EXPECT_EQ(two09.cycles, 87000);
+  EXPECT_EQ(two09.blocks, 60);
   EXPECT_EQ(two09.runs, 4);
   EXPECT_EQ(two09.block_cycles, 1500);
-  EXPECT_NEAR(two09.seconds(), 1000, 1e-9);
-  const RunStatistics one07 = read_run_statistics(results + "/one07", 1.0 / 30);
-  EXPECT_EQ(one07.blocks, 9);
+  EXPECT_NEAR(two09.seconds(), 2900, 1e-9);
+  // one07 extended to 3 × 200 s (issue 24): 12 blocks, no longer a first look; with 9 it would say so.
+  RunStatistics one07 = read_run_statistics(results + "/one07", 1.0 / 30);
+  EXPECT_EQ(one07.blocks, 12);
+  EXPECT_EQ(statistics_text(one07).find("first look"), std::string::npos);
+  one07.blocks = 9;
   EXPECT_NE(statistics_text(one07).find("first look: 9 blocks"), std::string::npos);
+  // two07 extended to 4 × 825 s: 17 blocks of 1500 cycles per replica (the last one half full), 68.
   const FieldSet loaded = FieldSet::load(results + "/two07");
-  EXPECT_EQ(loaded.statistics().blocks, 20);
+  EXPECT_EQ(loaded.statistics().blocks, 68);
   EXPECT_EQ(loaded.statistics().runs, 4);
   EXPECT_NEAR(loaded.statistics().period_s, 1.0 / 30, 1e-12);
 
