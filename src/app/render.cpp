@@ -93,7 +93,14 @@ int render_command(const RenderOptions& o) {
   };
   std::vector<std::string> names;
   if (!o.field.empty()) {
-    names.push_back(resolved(o.field));
+    // Before the GL context opens: a name that is no figure vibrobed draws, or a map the run lacks.
+    const std::string n = resolved(o.field);
+    const fields::Need need = fields::need(n);
+    if (need.intruders < 0)
+      throw Error("--field " + o.field + " is not a field vibrobed draws: choose " +
+                  fields::figure_fields_text());
+    if (need.map) run.require(n, "--field " + o.field);
+    names.push_back(n);
   } else {
     for (const char* field : {"dn1", "dk1", "dn2", "dk2"}) {
       if (fields::parse_map(field).intruders == 2 && !run.find("force_md") && !run.find("force_eos"))

@@ -139,6 +139,9 @@ for name in x.pdf x.svg x.jpg noext; do
   echo "$out" | grep -q "PNG only" || fail "the refusal of $name does not say PNG: $out"
   [ ! -e "$name" ] || fail "render -o $name wrote $name"
 done
+# A --field that is no figure, or a map the run lacks, is one line before any drawing (the GL context).
+expect_error "is not a field vibrobed draws: choose a map (n, k, p, kz" render fig --field kz9
+expect_error "no field 'p0' in fig/fields (needed for --field p0)" render fig --field p0
 expect_error "--diff d.svg: " compare a.png b.png --diff d.svg
 printf '[stats]\nenabled = true\n[[figure]]\nfield = "n1"\nfile = "x.pdf"\n' > pdf.toml
 out=$("$bin" check pdf.toml --set intruders.count=1 2>&1); rc=$?
