@@ -113,7 +113,7 @@ TEST(Cli, BadInputGetsOneClearError) {
   const Case cases[] = {
       {"render " + d + "/nowhere", "does not exist"},
       {"render " + d, "index.json does not exist"},
-      {"render " + d + "/a --field dq1", "no field 'dq1'"},
+      {"render " + d + "/a --field dq1", "--field dq1 is not a field vibrobed draws"},
       {"render " + d + "/a --field dn1 --slices 0,40", "slice 40"},
       {"render " + d + "/a --field dn1 --colormap jet",
        "--colormap jet (figure.colormap) = 'jet' is not allowed"},
