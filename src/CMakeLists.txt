@@ -62,7 +62,7 @@ set_source_files_properties(render/imgui_backend.cpp PROPERTIES
 
 # stats sees core and the dem Sample view only (docs/ARCHITECTURE.md); its headers expose dem::Sample.
 add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observers.cpp stats/stats_set.cpp
-            stats/eos.cpp stats/analysis.cpp stats/analysis_pair.cpp stats/block_correlation.cpp
+            stats/eos.cpp stats/analysis.cpp stats/analysis_maps.cpp stats/analysis_pair.cpp stats/block_correlation.cpp
             stats/replicas.cpp stats/measures.cpp stats/claims.cpp stats/claims_errors.cpp stats/student_t.cpp
             stats/claims_paper.cpp stats/claims_rules_bed.cpp stats/claims_rules_force.cpp
             stats/claims_rules_text.cpp stats/claims_measures.cpp)

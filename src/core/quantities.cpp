@@ -8,15 +8,15 @@ namespace {
 // The error of every map entry is the one-sigma standard error of its mean from block averages (the blocks'
 // spread; stats/block_sums.hpp); a Δ map adds the reference profile's in quadrature (independent runs).
 constexpr Quantity kTable[] = {
-    {"n", "n̄", "Δn", "hosts per pixel", 1.0, 0,
+    {"n", "n̄", "", "Δn", "hosts per pixel", 1.0, 0,
      "host centres in the pixel, averaged over the samples of the slice", Colour::sequential, false},
-    {"k", "K̄", "ΔK", "µJ per pixel", 1e6, 1,
+    {"k", "K̄", "", "ΔK", "µJ per pixel", 1e6, 1,
      "horizontal kinetic energy ½ m v_x² of the hosts in the pixel, summed per sample and averaged",
      Colour::sequential, true},
-    {"p", "P", "", "N/m", 1.0, -1,
+    {"p", "P", " (EOS)", "", "N/m", 1.0, -1,
      "the paper's equation of state P = 2 K (n_c + n) / (n_c − n) from n̄ and K̄ (Eq. 1, PHYSICS.md)",
      Colour::sequential, false},
-    {"kz", "K̄z", "ΔKz", "µJ per pixel", 1e6, 2,
+    {"kz", "K̄z", "", "ΔKz", "µJ per pixel", 1e6, 2,
      "vertical kinetic energy ½ m v_z² of the hosts in the pixel (lab frame: the drive's motion included), "
      "summed per sample and averaged",
      Colour::sequential, false},

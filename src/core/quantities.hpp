@@ -21,8 +21,9 @@ namespace vb::quantities {
 enum class Colour { sequential, diverging };
 
 struct Quantity {
-  std::string_view stem;   // map-name stem: "n", "k", "kz", "p" (no stem starts with 'd', the Δ prefix)
-  std::string_view label;  // the symbol figures print, "K̄" (the frame's subscript is appended)
+  std::string_view stem;        // map-name stem: "n", "k", "kz", "p" (no stem starts with 'd', the Δ prefix)
+  std::string_view label;       // the symbol figures print, "K̄" (the frame's subscript is appended)
+  std::string_view label_note;  // after the subscript in a field's label: " (EOS)" for P₁ (EOS)
   std::string_view delta_label;  // "ΔK"; empty: no Δ map
   std::string_view units;        // the unit the fields are written in, one spelling
   double scale = 1;              // SI value × scale = value in `units` (1e6: J → µJ)

@@ -22,6 +22,8 @@ struct MapSource {
 
 std::size_t plane(const Config& c);
 Axis slice_axis(const Config& c);
+Axis z_axis(const Config& c);
+Axis x_axis(const Config& c, bool relative);
 Axis bin_axis(int bins, int first = 0);  // coordinates first … first + bins − 1
 double median(std::vector<double> v);
 void common_attrs(Field& f, const Config& c);
@@ -48,6 +50,9 @@ using Profiles = std::vector<Field>;
 // added) is left out, with a note in `a`.
 std::vector<Field> frame_maps(Analysis& a, const Config& c, const MapSource& src, int frame,
                               const std::string& suffix, const Profiles* profiles);
+
+// Reference fields (n0, k0, p0, …, and the profiles the Δ maps are taken against) from a lab-frame observer.
+void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profiles& profiles);
 
 // The two-intruder fields (analysis_pair.cpp): Δn₂, ΔK₂ and P₂ per separation bin, the MD and EOS forces and
 // their variants, the gap contrast, the time spent per separation.
