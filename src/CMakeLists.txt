@@ -137,7 +137,7 @@ add_library(vb_serve STATIC serve/serve.cpp serve/serve_live.cpp)
 target_link_libraries(vb_serve PUBLIC vb_pipeline vb_viewer PRIVATE vb_io Threads::Threads)
 
 # The command line: registration and the commands' entry points.
-add_executable(vibrobed app/main.cpp app/render_cli.cpp app/plan_commands.cpp app/stats_commands.cpp app/claims_cli.cpp
+add_executable(vibrobed app/main.cpp app/cli_commands.cpp app/render_cli.cpp app/plan_commands.cpp app/stats_commands.cpp app/claims_cli.cpp
                app/render.cpp app/render_movie.cpp app/render_sweep.cpp app/compare.cpp)
 target_link_libraries(vibrobed PRIVATE vb_pipeline vb_bench vb_serve vb_viewer vb_render vb_io vb_scene vb_mpi
                       vb_core CLI11::CLI11)

@@ -366,13 +366,14 @@ std::string outside_every_system(const stats::RunPhysics& p) {
   return out;
 }
 
-int claims_command(const std::vector<std::string>& dirs, bool json, const std::string& md_path) {
-  // The table never replaces what it reads: a run's summary.json, fields or checkpoint.
-  if (!md_path.empty()) io::check_output_file(md_path, "--markdown");
+namespace {
+
+// The runs found: a run found inside a folder that cannot be read now (an extension rewriting it, a damaged
+// pair) is skipped with a note, so one busy folder does not hide the others; a run named itself is read or
+// refused.
+std::vector<stats::ClaimRun> read_runs(const std::vector<std::string>& dirs,
+                                       std::vector<std::string>& skipped) {
   std::vector<stats::ClaimRun> runs;
-  // A run found inside a folder that cannot be read now (an extension rewriting it, a damaged pair) is
-  // skipped with a note, so one busy folder does not hide the others; a run named itself is read or refused.
-  std::vector<std::string> skipped;
   for (const RunFolder& f : run_folders(dirs)) {
     if (f.named) {
       runs.push_back(load_run(f.dir));
@@ -388,29 +389,29 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
   if (runs.empty())
     throw Error("claims: no run could be read (skipped: " + format_list(skipped) +
                 "); name one run folder to see why");
-  const std::vector<stats::ClaimResult> results = stats::evaluate_claims(runs);
-  if (!md_path.empty()) {
-    if (const auto parent = fs::path(md_path).parent_path(); !parent.empty()) io::make_dirs(parent.string());
-    io::write_file_atomic(md_path, markdown(results, runs));
+  return runs;
+}
+
+void print_json(const std::vector<stats::ClaimRun>& runs, const std::vector<std::string>& skipped,
+                const std::vector<stats::ClaimResult>& results) {
+  nlohmann::json j;
+  j["runs"] = nlohmann::json::array();
+  for (const auto& r : runs) {
+    const stats::RunPhysics p = stats::run_physics(r);
+    j["runs"].push_back(
+        {{"dir", r.dir},
+         {"seconds", std::isfinite(r.seconds()) ? nlohmann::json(r.seconds()) : nlohmann::json()},
+         {"intruders", p.intruders},
+         {"physics_known", p.known},
+         {"outside_systems", outside_every_system(p)}});
   }
-  if (json) {
-    nlohmann::json j;
-    j["runs"] = nlohmann::json::array();
-    for (const auto& r : runs) {
-      const stats::RunPhysics p = stats::run_physics(r);
-      j["runs"].push_back(
-          {{"dir", r.dir},
-           {"seconds", std::isfinite(r.seconds()) ? nlohmann::json(r.seconds()) : nlohmann::json()},
-           {"intruders", p.intruders},
-           {"physics_known", p.known},
-           {"outside_systems", outside_every_system(p)}});
-    }
-    j["skipped"] = skipped;
-    j["claims"] = nlohmann::json::array();
-    for (const auto& r : results) j["claims"].push_back(to_json(r));
-    std::printf("%s\n", j.dump(2).c_str());
-    return 0;
-  }
+  j["skipped"] = skipped;
+  j["claims"] = nlohmann::json::array();
+  for (const auto& r : results) j["claims"].push_back(to_json(r));
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+void print_runs(const std::vector<stats::ClaimRun>& runs) {
   std::printf("vibrobed claims: %zu run folder(s)\n", runs.size());
   for (const auto& r : runs) {
     const stats::RunPhysics p = stats::run_physics(r);
@@ -424,28 +425,49 @@ int claims_command(const std::vector<std::string>& dirs, bool json, const std::s
           "  %s: no physics attributes (written by vibrobed analyze since claims exist): not classified\n",
           r.dir.c_str());
   }
-  for (const auto& r : results) {
-    std::printf("\n%-20s %-22s %s", r.id.c_str(), r.figure.c_str(), stats::verdict_text(r).c_str());
-    // Decided: how strongly; undecided or a first look: which way it leans, with that z.
-    if (const std::string h = stats::heading_text(r); !h.empty())
-      std::printf(", %s", h.c_str());
-    else if (r.verdict != stats::Verdict::not_run)
-      std::printf(" (%s)", significance_text(r).c_str());
-    std::printf("\n  paper: \"%s\"\n", r.paper.c_str());
-    for (const auto& n : r.numbers)
-      std::printf("  %s = %s%s\n", n.name.c_str(), pm(n.value, n.error, n.unit).c_str(),
-                  n.origin.source.empty() ? "" : ("  [" + n.origin.source + "]").c_str());
-    for (const auto& c : r.conditions)
-      std::printf("    [%s] %s%s\n", stats::verdict_name(c.verdict), c.text.c_str(), z_text(c).c_str());
-    if (const std::string d = decide_text(r); !d.empty()) std::printf("  decided: %s\n", d.c_str());
-    if (!r.runs.empty()) {
-      std::string used;
-      for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + d;
-      std::printf("  runs: %s\n", used.c_str());
-    }
-    if (!r.note.empty()) std::printf("  %s\n", r.note.c_str());
-    if (!r.error_note.empty()) std::printf("  %s\n", r.error_note.c_str());
+}
+
+void print_claim(const stats::ClaimResult& r) {
+  std::printf("\n%-20s %-22s %s", r.id.c_str(), r.figure.c_str(), stats::verdict_text(r).c_str());
+  // Decided: how strongly; undecided or a first look: which way it leans, with that z.
+  if (const std::string h = stats::heading_text(r); !h.empty())
+    std::printf(", %s", h.c_str());
+  else if (r.verdict != stats::Verdict::not_run)
+    std::printf(" (%s)", significance_text(r).c_str());
+  std::printf("\n  paper: \"%s\"\n", r.paper.c_str());
+  for (const auto& n : r.numbers)
+    std::printf("  %s = %s%s\n", n.name.c_str(), pm(n.value, n.error, n.unit).c_str(),
+                n.origin.source.empty() ? "" : ("  [" + n.origin.source + "]").c_str());
+  for (const auto& c : r.conditions)
+    std::printf("    [%s] %s%s\n", stats::verdict_name(c.verdict), c.text.c_str(), z_text(c).c_str());
+  if (const std::string d = decide_text(r); !d.empty()) std::printf("  decided: %s\n", d.c_str());
+  if (!r.runs.empty()) {
+    std::string used;
+    for (const auto& d : r.runs) used += (used.empty() ? "" : ", ") + d;
+    std::printf("  runs: %s\n", used.c_str());
   }
+  if (!r.note.empty()) std::printf("  %s\n", r.note.c_str());
+  if (!r.error_note.empty()) std::printf("  %s\n", r.error_note.c_str());
+}
+
+}  // namespace
+
+int claims_command(const std::vector<std::string>& dirs, bool json, const std::string& md_path) {
+  // The table never replaces what it reads: a run's summary.json, fields or checkpoint.
+  if (!md_path.empty()) io::check_output_file(md_path, "--markdown");
+  std::vector<std::string> skipped;
+  const std::vector<stats::ClaimRun> runs = read_runs(dirs, skipped);
+  const std::vector<stats::ClaimResult> results = stats::evaluate_claims(runs);
+  if (!md_path.empty()) {
+    if (const auto parent = fs::path(md_path).parent_path(); !parent.empty()) io::make_dirs(parent.string());
+    io::write_file_atomic(md_path, markdown(results, runs));
+  }
+  if (json) {
+    print_json(runs, skipped, results);
+    return 0;
+  }
+  print_runs(runs);
+  for (const auto& r : results) print_claim(r);
   if (!md_path.empty()) std::printf("\nwrote %s\n", md_path.c_str());
   return 0;
 }

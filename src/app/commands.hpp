@@ -13,6 +13,9 @@ namespace vb::app {
 // 0 stable, 1 refused; strict: 1 also when there are warnings.
 int check_command(const scene::SceneDef& s, bool strict = false);
 
+// `vibrobed keys [--markdown]`: every scene and output key with its unit, default, range and meaning.
+int keys_command(bool markdown);
+
 // `vibrobed plan SCENE [--json] [--target-error E] [--replicas N [--ranks M]]`.
 int plan_command(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets,
                  bool json, std::optional<double> target_error, const std::string& out_dir, int replicas,

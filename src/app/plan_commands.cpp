@@ -1,4 +1,5 @@
-// `vibrobed check` and `vibrobed plan`: what a scene is and what it will take, before any simulation.
+// `vibrobed check`, `vibrobed keys` and `vibrobed plan`: what a scene is and what it will take, before any
+// simulation.
 #include <cstdio>
 
 #include "app/commands.hpp"
@@ -7,9 +8,28 @@
 #include "pipeline/execute.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/run.hpp"
+#include "scene/load.hpp"
+#include "scene/outputs.hpp"
 #include "scene/physics.hpp"
 
 namespace vb::app {
+
+int keys_command(bool markdown) {
+  if (markdown) {
+    std::printf("%s", scene::keys_markdown().c_str());
+    return 0;
+  }
+  for (const auto& k : scene::key_docs())
+    std::printf("%-36s %-6s default %-12s range %-18s %s\n", k.key.c_str(), k.unit.c_str(), k.def.c_str(),
+                k.range.c_str(), k.doc.c_str());
+  for (const auto& k : scene::output_key_docs()) {
+    const auto dot = k.key.find('.');
+    const std::string name = "[[" + k.key.substr(0, dot) + "]]." + k.key.substr(dot + 1);
+    std::printf("%-36s %-6s default %-12s range %-18s %s\n", name.c_str(), k.unit.c_str(), k.def.c_str(),
+                k.range.c_str(), k.doc.c_str());
+  }
+  return 0;
+}
 
 int check_command(const scene::SceneDef& s, bool strict) {
   scene::CheckReport r = scene::check_scene(s);

@@ -17,6 +17,14 @@
 namespace vb::app {
 namespace {
 
+// The PNG written, its folder made first, and its name and size said.
+void write_image(const std::string& path, const io::Image& img) {
+  if (const auto parent = std::filesystem::path(path).parent_path(); !parent.empty())
+    io::make_dirs(parent.string());
+  io::write_png(path, img);
+  std::printf("  %s (%d×%d)\n", path.c_str(), img.width, img.height);
+}
+
 // The view a viewer saved, drawn alone: the pixels the viewer showed outside its panel.
 int render_saved_view(const RenderOptions& o) {
   if (!o.field.empty() || !o.with.empty())
@@ -32,16 +40,7 @@ int render_saved_view(const RenderOptions& o) {
   render::Canvas canvas;
   std::printf("vibrobed render: OpenGL %s on %s\n", canvas.gl().version().c_str(),
               canvas.gl().renderer().c_str());
-  const io::Image img = viewer::render_view(canvas, *fs, v);
-  std::string path = o.out;
-  if (path.empty()) {
-    io::make_dirs(o.dir + "/figures");
-    path = o.dir + "/figures/view.png";
-  } else if (const auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) {
-    io::make_dirs(parent.string());
-  }
-  io::write_png(path, img);
-  std::printf("  %s (%d×%d)\n", path.c_str(), img.width, img.height);
+  write_image(o.out.empty() ? o.dir + "/figures/view.png" : o.out, viewer::render_view(canvas, *fs, v));
   return 0;
 }
 
@@ -57,11 +56,13 @@ void check_png_name(const std::string& path, const std::string& flag) {
                 "): name the file NAME.png");
 }
 
-int render_command(const RenderOptions& o) {
+namespace {
+
+// Into DIR/figures: the folder's lock, held while drawing; elsewhere: only not while a run writes the fields.
+// An --out never replaces what a run reads (its fields, checkpoint, summary), nor the --view drawn.
+std::optional<io::RunLock> lock_for(const RenderOptions& o) {
   if (!std::filesystem::is_directory(o.dir))
     throw Error("run folder " + o.dir + " does not exist: give the --out folder of a finished run");
-  // Into DIR/figures: the folder's lock, held while drawing; elsewhere: only not while a run writes the
-  // fields. An --out never replaces what a run reads (its fields, checkpoint, summary), nor the --view drawn.
   std::optional<io::RunLock> lock;
   if (o.out.empty()) {
     lock.emplace(o.dir);
@@ -71,6 +72,84 @@ int render_command(const RenderOptions& o) {
     // Before anything is read or drawn: the name says what the bytes will be.
     check_png_name(o.out, "--out");
   }
+  return lock;
+}
+
+// Two-intruder maps take the bin asked for, else the one `vibrobed run` draws for the same figure
+// (pipeline::figure_field: of the bins with that map, the nearest 3.5 D).
+std::string resolved(const render::FieldSet& run, const RenderOptions& o, const std::string& field) {
+  scene::FigureSpec f;
+  f.field = field;
+  f.bin = o.bin;
+  return pipeline::figure_field(run, f);
+}
+
+// --field's figure, checked before the GL context opens: a name that is no figure vibrobed draws, or a map
+// the run lacks, is refused.
+std::string asked_figure(const render::FieldSet& run, const RenderOptions& o) {
+  const std::string n = resolved(run, o, o.field);
+  const fields::Need need = fields::need(n);
+  if (need.intruders < 0)
+    throw Error("--field " + o.field + " is not a field vibrobed draws: choose " +
+                fields::figure_fields_text());
+  if (need.map) run.require(n, "--field " + o.field);
+  return n;
+}
+
+// Without --field: every standard figure the folder has the fields of (a note for each two-intruder map it
+// lacks), refused when it has none.
+std::vector<std::string> standard_figures(const render::FieldSet& run, const RenderOptions& o) {
+  const bool pair = run.find("force_md") || run.find("force_eos");
+  std::vector<std::string> names;
+  for (const char* field : {"dn1", "dk1", "dn2", "dk2"}) {
+    const bool two = fields::parse_map(field).intruders == 2;
+    if (two && !pair) continue;
+    std::string n;
+    try {
+      n = resolved(run, o, field);
+    } catch (const Error&) {
+    }
+    if (!n.empty() && run.find(n))
+      names.push_back(n);
+    else if (two)
+      std::printf("  (no %s: the run has no %s maps%s)\n", field, field,
+                  o.bin >= 0
+                      ? (" for separation bin " + std::to_string(o.bin) + "; choose one with --bin").c_str()
+                      : " in any separation bin");
+  }
+  if (pair) names.push_back("force");
+  if (run.find("cluster_sizes")) names.push_back("clusters");
+  if (names.empty()) {
+    std::string have;
+    for (const auto& n : run.names()) have += (have.empty() ? "" : ", ") + n;
+    throw Error(o.dir +
+                "/fields has none of the standard figures' fields (dn1, dk1, dn2_b<K>, dk2_b<K>, "
+                "force_md, cluster_sizes); choose one with --field from: " +
+                have);
+  }
+  return names;
+}
+
+scene::FigureSpec figure_spec(const RenderOptions& o, const std::string& name) {
+  scene::FigureSpec f;
+  f.field = name;
+  f.slices = o.slices;
+  f.bin = o.bin;
+  f.width = o.width;
+  f.height = o.height;
+  f.colormap = o.colormap;
+  f.limit = o.limit;
+  f.smooth = o.smooth;
+  f.arrows = o.arrows;
+  f.layers = o.layers;
+  f.margin = o.margin;
+  return f;
+}
+
+}  // namespace
+
+int render_command(const RenderOptions& o) {
+  const std::optional<io::RunLock> lock = lock_for(o);
   if (!o.view.empty()) return render_saved_view(o);
   render::FieldSet run = render::FieldSet::load(o.dir);
   std::optional<render::FieldSet> other;
@@ -82,81 +161,17 @@ int render_command(const RenderOptions& o) {
   if (o.labels.size() > 1) other->set_label(o.labels[1]);
   if (o.arrows != "auto" && o.arrows != "on" && o.arrows != "off")
     throw Error("--arrows must be auto, on or off (got '" + o.arrows + "')");
-
-  // Two-intruder maps take the bin asked for, else the one `vibrobed run` draws for the same figure
-  // (pipeline::figure_field: of the bins with that map, the nearest 3.5 D).
-  auto resolved = [&](const std::string& field) {
-    scene::FigureSpec f;
-    f.field = field;
-    f.bin = o.bin;
-    return pipeline::figure_field(run, f);
-  };
-  std::vector<std::string> names;
-  if (!o.field.empty()) {
-    // Before the GL context opens: a name that is no figure vibrobed draws, or a map the run lacks.
-    const std::string n = resolved(o.field);
-    const fields::Need need = fields::need(n);
-    if (need.intruders < 0)
-      throw Error("--field " + o.field + " is not a field vibrobed draws: choose " +
-                  fields::figure_fields_text());
-    if (need.map) run.require(n, "--field " + o.field);
-    names.push_back(n);
-  } else {
-    for (const char* field : {"dn1", "dk1", "dn2", "dk2"}) {
-      if (fields::parse_map(field).intruders == 2 && !run.find("force_md") && !run.find("force_eos"))
-        continue;
-      std::string n;
-      try {
-        n = resolved(field);
-      } catch (const Error&) {
-      }
-      if (!n.empty() && run.find(n))
-        names.push_back(n);
-      else if (fields::parse_map(field).intruders == 2)
-        std::printf("  (no %s: the run has no %s maps%s)\n", field, field,
-                    o.bin >= 0
-                        ? (" for separation bin " + std::to_string(o.bin) + "; choose one with --bin").c_str()
-                        : " in any separation bin");
-    }
-    if (run.find("force_md") || run.find("force_eos")) names.push_back("force");
-    if (run.find("cluster_sizes")) names.push_back("clusters");
-    if (names.empty()) {
-      std::string have;
-      for (const auto& n : run.names()) have += (have.empty() ? "" : ", ") + n;
-      throw Error(o.dir +
-                  "/fields has none of the standard figures' fields (dn1, dk1, dn2_b<K>, dk2_b<K>, "
-                  "force_md, cluster_sizes); choose one with --field from: " +
-                  have);
-    }
-  }
+  const std::vector<std::string> names =
+      o.field.empty() ? standard_figures(run, o) : std::vector<std::string>{asked_figure(run, o)};
   if (!o.out.empty() && names.size() > 1) throw Error("--out names one file: give --field as well");
 
   render::Canvas canvas;
   std::printf("vibrobed render: OpenGL %s on %s\n", canvas.gl().version().c_str(),
               canvas.gl().renderer().c_str());
   for (const auto& name : names) {
-    scene::FigureSpec f;
-    f.field = name;
-    f.slices = o.slices;
-    f.bin = o.bin;
-    f.width = o.width;
-    f.height = o.height;
-    f.colormap = o.colormap;
-    f.limit = o.limit;
-    f.smooth = o.smooth;
-    f.arrows = o.arrows;
-    f.layers = o.layers;
-    f.margin = o.margin;
-    const io::Image img = pipeline::draw_figure(canvas, run, f, other ? &*other : nullptr);
-    std::string path = o.out;
-    if (path.empty()) {
-      io::make_dirs(o.dir + "/figures");
-      path = o.dir + "/figures/" + name + ".png";
-    } else if (const auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) {
-      io::make_dirs(parent.string());
-    }
-    io::write_png(path, img);
-    std::printf("  %s (%d×%d)\n", path.c_str(), img.width, img.height);
+    const io::Image img = pipeline::draw_figure(canvas, run, figure_spec(o, name), other ? &*other : nullptr);
+    const std::string path = o.out.empty() ? o.dir + "/figures/" + name + ".png" : o.out;
+    write_image(path, img);
   }
   return 0;
 }

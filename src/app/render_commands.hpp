@@ -1,19 +1,13 @@
 #pragma once
-// The renderer's subcommands: render (figures from saved Fields), compare (images), movie; and the
-// registration of those and of `bench render` on the command line.
+// The renderer's subcommands: render (figures from saved Fields), render-sweep, compare (images), movie.
+// Their registration on the command line is add_render_commands (app/command_table.hpp).
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "bench/bench.hpp"
 #include "scene/outputs.hpp"
-
-namespace CLI {
-class App;
-class Option;
-}  // namespace CLI
 
 namespace vb::app {
 
@@ -79,33 +73,5 @@ struct SweepOptions {
   int width = 900, height = 600;
 };
 int render_sweep_command(const SweepOptions& o);
-
-// Registers render, compare, movie and `bench render` on the command line; after parsing, dispatch() runs the
-// one that was chosen (nullopt when none of these was).
-class RenderCli {
- public:
-  RenderCli(CLI::App& app, CLI::App& bench);
-  std::optional<int> dispatch();
-
- private:
-  RenderOptions render_;
-  CompareOptions compare_;
-  bench::RenderOptions bench_;
-  MovieOptions movie_;
-  SweepOptions sweep_;
-  std::string movie_scene_;
-  bool movie_no_mp4_ = false, movie_speed_ = false, movie_bar_ = false;
-  // The movie flags as text (key → value), read by the [[movie]] keys' readers in movie_command.
-  std::map<std::string, std::string> movie_text_;
-  // A flag that stands for an output key: the key, the flag's name, its option.
-  struct CliFlag {
-    std::string key, flag;
-    CLI::Option* option;
-  };
-  std::vector<CliFlag> movie_flags_, render_flags_;
-  std::map<std::string, std::string> render_text_;
-  CLI::App *render_cmd_ = nullptr, *compare_cmd_ = nullptr, *bench_cmd_ = nullptr, *movie_cmd_ = nullptr,
-           *sweep_cmd_ = nullptr;
-};
 
 }  // namespace vb::app
