@@ -62,25 +62,26 @@ std::vector<Claim> with_held(std::vector<Claim> claims) {
   return claims;
 }
 
-}  // namespace
+using V = std::vector<std::string>;
+// The fields the rules read, and the sentences several claims share.
+const V md{"force_md"}, curve_fields{"force_md_mean", "separation_time"},
+    band{"dband1_rel", "dband1_rel_mean"}, band_mean{"dband1_rel_mean"},
+    eos{"force_md", "force_eos", "force_eos_window", "force_eos_rows", "force_eos_rows_window"};
+const char* const kHalo =
+    "around the intruder (shown as a dark blob) there is a slight decrease in the density (of "
+    "around 5%) which is shown as a light halo which persists throughout the cycle";
+const char* const kFar =
+    "the far field is the mean Δn₁/n̄₀ over the columns wholly beyond 6 D from the intruder out to W/2, in "
+    "the "
+    "same rows and slice";
+const char* const kNext =
+    "the band next to the intruder is the mean over the columns wholly between the contact distance (D + "
+    "d)/2 "
+    "and one D further, both sides, in the rows the intruder occupies (dband1_rel)";
 
-const std::vector<Claim>& paper_claims() {
-  using V = std::vector<std::string>;
-  static const V md{"force_md"}, curve_fields{"force_md_mean", "separation_time"},
-      band{"dband1_rel", "dband1_rel_mean"}, band_mean{"dband1_rel_mean"},
-      eos{"force_md", "force_eos", "force_eos_window", "force_eos_rows", "force_eos_rows_window"};
-  static const char* kHalo =
-      "around the intruder (shown as a dark blob) there is a slight decrease in the density (of "
-      "around 5%) which is shown as a light halo which persists throughout the cycle";
-  static const char* kFar =
-      "the far field is the mean Δn₁/n̄₀ over the columns wholly beyond 6 D from the intruder out to W/2, in "
-      "the "
-      "same rows and slice";
-  static const char* kNext =
-      "the band next to the intruder is the mean over the columns wholly between the contact distance (D + "
-      "d)/2 "
-      "and one D further, both sides, in the rows the intruder occupies (dband1_rel)";
-  static const std::vector<Claim> claims = with_held({
+// Fig 1: the halo around one intruder.
+std::vector<Claim> one_intruder_claims() {
+  return {
       {"fig1_depletion",
        "Fig 1",
        kHalo,
@@ -134,6 +135,12 @@ const std::vector<Claim>& paper_claims() {
        {"paper-one"},
        {band_mean},
        rules::fig1_excess},
+  };
+}
+
+// Figs 2–4: the shock front and its merging.
+std::vector<Claim> shock_claims() {
+  return {
       {"shock_front",
        "Figs 2, 4",
        "The arrows in the first three panels indicate the vertical height of the shock wave, defined by the "
@@ -171,6 +178,12 @@ const std::vector<Claim>& paper_claims() {
        {"paper-two"},
        {{"gap_contrast_mean"}},
        rules::fig3_merge},
+  };
+}
+
+// Fig 4: the kinetic energy between the pair.
+std::vector<Claim> pair_map_claims() {
+  return {
       {"fig4b_more_negative",
        "Fig 4",
        "In Fig. 4(b) the negative part of ΔK₂ travels upward and has just passed the intruders … The value "
@@ -202,6 +215,12 @@ const std::vector<Claim>& paper_claims() {
        {"paper-two"},
        {{"dk2_contrast", "dk2_outside"}},
        rules::fig4c_more_positive},
+  };
+}
+
+// Fig 5 and its inset: the force between the pair against phase and separation.
+std::vector<Claim> force_claims() {
+  return {
       {"fig5_early_attraction",
        "Fig 5",
        "there is both attraction and repulsion during the cycle … a gradient in kinetic energy which leads "
@@ -276,6 +295,12 @@ const std::vector<Claim>& paper_claims() {
        {"paper-two-e07"},
        {curve_fields},
        [](const ClaimInput& in, ClaimResult& r) { rules::net_force(in, r, false); }},
+  };
+}
+
+// Host–intruder e = 0.7: the halo and the force.
+std::vector<Claim> restitution_claims() {
+  return {
       {"e07_no_halo",
        "text (e = 0.7)",
        "The simulations show that there is no longer a significant density reduction around a single "
@@ -326,6 +351,12 @@ const std::vector<Claim>& paper_claims() {
        {"paper-two-e07", "paper-two"},
        {{"force_md_mean"}, {"force_md_mean"}},
        rules::e07_net_shift},
+  };
+}
+
+// Many intruders: clustering.
+std::vector<Claim> cluster_claims() {
+  return {
       {"clustering_09",
        "text (many intruders)",
        "whereas the system strongly clusters if the coefficients of restitution are all 0.9",
@@ -349,6 +380,12 @@ const std::vector<Claim>& paper_claims() {
        {"clustering-e07", "clustering"},
        {{"cluster_clustered_fraction_excess"}, {"cluster_clustered_fraction_excess"}},
        rules::clustering_07},
+  };
+}
+
+// Γ = 6.
+std::vector<Claim> gamma6_claims() {
+  return {
       {"gamma6_weaker",
        "text (Γ = 6)",
        "increasing Γ from 3.6 to 6 reduces the overall strength of the interaction",
@@ -396,6 +433,12 @@ const std::vector<Claim>& paper_claims() {
        {"gamma6", "gamma6-e07"},
        {curve_fields, curve_fields},
        rules::gamma6_e07},
+  };
+}
+
+// The deep bed.
+std::vector<Claim> deep_claims() {
+  return {
       {"deep_no_interaction",
        "text (deep bed)",
        "If the bed is sufficiently deep, the granular Leidenfrost effect occurs, which prevents the "
@@ -412,7 +455,19 @@ const std::vector<Claim>& paper_claims() {
        {"leidenfrost", "paper-two"},
        {{"force_md_mean"}, {"force_md_mean"}},
        rules::deep},
-  });
+  };
+}
+
+}  // namespace
+
+const std::vector<Claim>& paper_claims() {
+  static const std::vector<Claim> claims = [] {
+    std::vector<Claim> all;
+    for (auto* group : {one_intruder_claims, shock_claims, pair_map_claims, force_claims, restitution_claims,
+                        cluster_claims, gamma6_claims, deep_claims})
+      for (Claim& c : group()) all.push_back(std::move(c));
+    return with_held(std::move(all));
+  }();
   return claims;
 }
 
