@@ -61,9 +61,9 @@ set_source_files_properties(render/imgui_backend.cpp PROPERTIES
   COMPILE_DEFINITIONS "IMGUI_OPENGL3_BACKEND_SOURCE=\"${VB_IMGUI_OPENGL3_BACKEND}\"" COMPILE_OPTIONS "-w")
 
 # stats sees core and the dem Sample view only (docs/ARCHITECTURE.md); its headers expose dem::Sample.
-add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observers.cpp stats/stats_set.cpp
+add_library(vb_stats STATIC stats/config.cpp stats/block_sums.cpp stats/observers.cpp stats/observers_pair.cpp stats/observers_clusters.cpp stats/stats_set.cpp
             stats/eos.cpp stats/analysis.cpp stats/analysis_maps.cpp stats/analysis_pair.cpp stats/block_correlation.cpp
-            stats/replicas.cpp stats/measures.cpp stats/claims.cpp stats/claims_errors.cpp stats/student_t.cpp
+            stats/replicas.cpp stats/measures.cpp stats/claims.cpp stats/claims_errors.cpp stats/claims_decision.cpp stats/student_t.cpp
             stats/claims_paper.cpp stats/claims_rules_bed.cpp stats/claims_rules_force.cpp
             stats/claims_rules_text.cpp stats/claims_measures.cpp)
 target_link_libraries(vb_stats PUBLIC vb_core PRIVATE vb_dem)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 
 namespace vb::stats {
@@ -257,6 +258,116 @@ Matched matched_filter(const Series& f, const Series& t, bool errors) {
   out.strength.error = redrawn_error(
       {f, t}, [](const std::vector<Series>& in) { return matched_values(in[0], in[1]).strength; });
   return out;
+}
+
+// The tables' numbers (force against phase and separation): slice means, harmonics, EOS against MD.
+Number slice_mean(const Field& t, int bin, int k0, int k1) {
+  Number n{"", kNaN, kNaN, t.units};
+  if (t.axes.size() != 2 || bin < 0 || bin >= static_cast<int>(t.axes[0].size())) return n;
+  const int slices = static_cast<int>(t.axes[1].size());
+  double s = 0, v = 0;
+  int count = 0;
+  for (int k = k0; k <= k1; ++k) {
+    const std::size_t i = t.offset({std::size_t(bin), std::size_t(((k % slices) + slices) % slices)});
+    s += t.value[i];
+    v += t.error.empty() ? kNaN : t.error[i] * t.error[i];
+    ++count;
+  }
+  if (count) {
+    n.value = s / count;
+    n.error = std::sqrt(v) / count;
+  }
+  return n;
+}
+
+Harmonic first_harmonic(const Field& t, int bin, double offset) {
+  Harmonic h;
+  for (Number* n : {&h.mean, &h.amplitude, &h.phase, &h.peak}) *n = {"", kNaN, kNaN, t.units};
+  h.phase.unit = "rad";
+  if (t.axes.size() != 2 || bin < 0 || bin >= static_cast<int>(t.axes[0].size())) return h;
+  const int n = static_cast<int>(t.axes[1].size());
+  double c = 0, a = 0, b = 0, vc = 0, va = 0, vb = 0, cab = 0, cca = 0, ccb = 0;
+  for (int k = 0; k < n; ++k) {
+    const std::size_t i = t.offset({std::size_t(bin), std::size_t(k)});
+    const double f = t.value[i], e2 = t.error.empty() ? kNaN : t.error[i] * t.error[i];
+    const double phi = 2 * std::numbers::pi * (k + offset) / n, co = std::cos(phi), si = std::sin(phi);
+    c += f / n;
+    a += 2.0 / n * f * co;
+    b += 2.0 / n * f * si;
+    vc += e2 / (n * n);
+    va += 4.0 / (n * n) * e2 * co * co;
+    vb += 4.0 / (n * n) * e2 * si * si;
+    cab += 4.0 / (n * n) * e2 * co * si;
+    cca += 2.0 / (n * n) * e2 * co;
+    ccb += 2.0 / (n * n) * e2 * si;
+  }
+  const double A = std::hypot(a, b);
+  h.mean = {"", c, std::sqrt(vc), t.units};
+  h.amplitude = {"", A, std::sqrt(std::max(0.0, (a * a * va + b * b * vb + 2 * a * b * cab))) / A, t.units};
+  h.phase = {"", std::atan2(b, a),
+             std::sqrt(std::max(0.0, b * b * va + a * a * vb - 2 * a * b * cab)) / (A * A), "rad"};
+  const double cov_cA = (a * cca + b * ccb) / A;
+  h.peak = {"", c + A, std::sqrt(std::max(0.0, vc + h.amplitude.error * h.amplitude.error + 2 * cov_cA)),
+            t.units};
+  return h;
+}
+
+Agreement eos_md_agreement(const Field& md, const Field& eos, int bin) {
+  Agreement g;
+  g.slope = {"", kNaN, kNaN, ""};
+  g.correlation = {"", kNaN, kNaN, ""};
+  g.chi2_per_slice = {"", kNaN, kNaN, ""};
+  if (md.axes.size() != 2 || eos.axes.size() != 2 || md.value.size() != eos.value.size() || bin < 0 ||
+      bin >= static_cast<int>(md.axes[0].size()))
+    return g;
+  std::vector<double> m, e, sm, se;
+  for (std::size_t k = 0; k < md.axes[1].size(); ++k) {
+    const std::size_t i = md.offset({std::size_t(bin), k});
+    if (!std::isfinite(md.value[i]) || !std::isfinite(eos.value[i])) continue;
+    m.push_back(md.value[i]);
+    e.push_back(eos.value[i]);
+    sm.push_back(md.error.empty() ? kNaN : md.error[i]);
+    se.push_back(eos.error.empty() ? kNaN : eos.error[i]);
+  }
+  const std::size_t n = m.size();
+  if (n < 3) return g;
+  // Slope through the origin with errors in both: weights w = 1/(σ_E² + a² σ_M²), iterated, and the noise in
+  // MD taken out of the denominator (Σ w (M² − σ_M²), regression calibration): without it a noisy MD force
+  // biases the slope towards zero. A denominator ≤ 0 (MD consistent with zero) leaves the slope undefined.
+  double sxy = 0, sxx = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    sxy += m[k] * e[k];
+    sxx += m[k] * m[k] - sm[k] * sm[k];
+  }
+  double a = sxx > 0 ? sxy / sxx : kNaN, wxx = 0, den = 0;
+  for (int it = 0; it < 20 && std::isfinite(a); ++it) {
+    double wy = 0;
+    wxx = den = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double w = 1.0 / (se[k] * se[k] + a * a * sm[k] * sm[k]);
+      wy += w * m[k] * e[k];
+      wxx += w * m[k] * m[k];
+      den += w * (m[k] * m[k] - sm[k] * sm[k]);
+    }
+    a = den > 0 ? wy / den : kNaN;
+  }
+  g.slope = {"", a, std::isfinite(a) ? std::sqrt(wxx) / den : kNaN, ""};
+  double mm = 0, me = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    mm += m[k] / n;
+    me += e[k] / n;
+  }
+  double cxy = 0, cxx = 0, cyy = 0, chi2 = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    cxy += (m[k] - mm) * (e[k] - me);
+    cxx += (m[k] - mm) * (m[k] - mm);
+    cyy += (e[k] - me) * (e[k] - me);
+    chi2 += std::pow(m[k] - e[k], 2) / (sm[k] * sm[k] + se[k] * se[k]);
+  }
+  const double r = cxy / std::sqrt(cxx * cyy);
+  g.correlation = {"", r, n > 3 ? (1 - r * r) / std::sqrt(static_cast<double>(n) - 3) : kNaN, ""};
+  g.chi2_per_slice = {"", chi2 / n, std::sqrt(2.0 / n), ""};
+  return g;
 }
 
 }  // namespace vb::stats
