@@ -96,95 +96,114 @@ void force_sides(Analysis& a, const Config& c, const PairFrame& pf) {
 
 }  // namespace
 
-void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profiles* profiles) {
-  const int bins = c.bins;
-  Field fmd{"force_md",
-            pf.has_sides() ? "MD force towards the other intruder (mean of both)"
-                           : "MD force on the left intruder towards the other",
-            "intruder weights",
-            {bin_axis(bins, c.first_bin), slice_axis(c)},
-            {},
-            {},
-            0,
-            0,
-            {}};
-  fmd.value.assign(fmd.size(), kNaN);
-  fmd.error.assign(fmd.size(), kNaN);
-  Field feos = fmd;
-  feos.name = "force_eos";
-  feos.label = "EOS force (P_left − P_right) D on the left intruder";
-  Field fmd_mean = series_field("force_md_mean", "cycle-averaged MD force", "intruder weights",
-                                bin_axis(bins, c.first_bin));
-  Field feos_mean = series_field("force_eos_mean", "cycle-averaged EOS force", "intruder weights",
-                                 bin_axis(bins, c.first_bin));
-  std::vector<double> neff_md;
-  for (int K = 0; K < bins; ++K) {
-    for (int k = 0; k < c.slices; ++k) {
-      const Estimate m = pf.force().estimate(pf.group(k, K), 0);
-      fmd.value[fmd.offset({std::size_t(K), std::size_t(k)})] = m.mean;
-      fmd.error[fmd.offset({std::size_t(K), std::size_t(k)})] = m.error;
-      if (m.error > 0) neff_md.push_back(m.n_effective);
-    }
-    // The time average over every window spent in bin K (all slices pooled), with its own block error.
-    const Estimate mm = pf.force().estimate(static_cast<std::size_t>(c.slices) * bins + K, 0);
-    fmd_mean.value[K] = mm.mean;
-    fmd_mean.error[K] = mm.error;
-    double min_w = INFINITY;
-    for (int k = 0; k < c.slices; ++k) min_w = std::min(min_w, pf.maps().weight(pf.group(k, K)));
-    if (min_w < 1) {
-      a.notes.push_back("bin " + std::to_string(c.bin_label(K)) +
-                        " has a phase slice without samples: no maps or EOS force");
-      continue;
-    }
-    const MapSource src{&pf.maps(), static_cast<std::size_t>(K), static_cast<std::size_t>(bins)};
-    const std::string b = "_b" + std::to_string(c.bin_label(K));
-    std::vector<Field> out = frame_maps(a, c, src, 2, b, profiles);
-    const Field& p2 =
-        *std::find_if(out.begin(), out.end(), [&](const Field& f) { return f.name == "p2" + b; });
-    Field zl = slice_series("intruder_z" + b, "left intruder height", "m", c, pf.height(), K, bins);
-    double sum = 0, var = 0;
-    for (int k = 0; k < c.slices; ++k) {
-      double f, e;
-      eos_force(c, p2, zl, k, f, e);
-      feos.value[feos.offset({std::size_t(K), std::size_t(k)})] = f;
-      feos.error[feos.offset({std::size_t(K), std::size_t(k)})] = e;
-      sum += f;
-      var += e * e;
-    }
-    // Mean over the slices; the slices' errors add in quadrature.
-    feos_mean.value[K] = sum / c.slices;
-    feos_mean.error[K] = std::sqrt(var) / c.slices;
-    out.push_back(std::move(zl));
-    // The right intruder's height, from the same samples (absent in statistics from before layout 3).
-    if (pf.has_right_height())
-      out.push_back(
-          slice_series("intruder_z2" + b, "right intruder height", "m", c, pf.right_height(), K, bins));
-    for (Field& f : out) {
-      f.attrs["bin"] = c.bin_label(K);
-      f.attrs["bin_lo_m"] = c.bin_label(K) * c.intruder_diameter;
-      f.attrs["bin_hi_m"] = (c.bin_label(K) + 1) * c.intruder_diameter;
-      if (c.held_separation > 0) f.attrs["held_separation_m"] = c.held_separation;
-      a.fields.push_back(std::move(f));
-    }
-  }
-  if (!profiles) a.notes.push_back("Δn₂, ΔK₂ need a reference run (stats.reference or --reference)");
-  const double total = pf.occupancy().total_weight();
-  for (Field* f : {&fmd, &feos, &fmd_mean, &feos_mean}) {
-    common_attrs(*f, c);
-    f->attrs["intruder_weight_N"] = c.intruder_weight();
-    f->attrs["bin_width_m"] = c.intruder_diameter;
-    f->samples = total / c.slices;
-  }
-  feos.attrs["eos_offset_m"] = c.eos_offset() * c.pixel;
-  feos_mean.attrs["eos_offset_m"] = feos.attrs["eos_offset_m"];
-  fmd.n_effective = median(neff_md);
-  fmd.attrs["window_s"] = c.window();
-  // The window of slice k ends at ωt = 2πk/20: its mean phase lies half a slice earlier.
-  fmd.attrs["window_phase_offset_slices"] = -0.5;
-  for (Field* f : {&fmd, &feos, &fmd_mean, &feos_mean}) a.fields.push_back(std::move(*f));
-  force_sides(a, c, pf);
+namespace {
 
-  // The gap between the intruders and equal regions outside them (PairFrame::gap), per bin and slice.
+// The force between the pair against separation bin and phase slice: the MD force from the impulse the
+// intruders receive, the EOS force from the pressure maps, and both cycle-averaged.
+struct ForceFields {
+  Field md, eos, md_mean, eos_mean;
+  std::vector<double> neff_md;  // the MD force's effective samples per (bin, slice) with an error
+};
+
+ForceFields empty_force_fields(const Config& c, const PairFrame& pf) {
+  const int bins = c.bins;
+  ForceFields f;
+  f.md = Field{"force_md",
+               pf.has_sides() ? "MD force towards the other intruder (mean of both)"
+                              : "MD force on the left intruder towards the other",
+               "intruder weights",
+               {bin_axis(bins, c.first_bin), slice_axis(c)},
+               {},
+               {},
+               0,
+               0,
+               {}};
+  f.md.value.assign(f.md.size(), kNaN);
+  f.md.error.assign(f.md.size(), kNaN);
+  f.eos = f.md;
+  f.eos.name = "force_eos";
+  f.eos.label = "EOS force (P_left − P_right) D on the left intruder";
+  f.md_mean = series_field("force_md_mean", "cycle-averaged MD force", "intruder weights",
+                           bin_axis(bins, c.first_bin));
+  f.eos_mean = series_field("force_eos_mean", "cycle-averaged EOS force", "intruder weights",
+                            bin_axis(bins, c.first_bin));
+  return f;
+}
+
+void md_force_of_bin(ForceFields& f, const Config& c, const PairFrame& pf, int K) {
+  for (int k = 0; k < c.slices; ++k) {
+    const Estimate m = pf.force().estimate(pf.group(k, K), 0);
+    f.md.value[f.md.offset({std::size_t(K), std::size_t(k)})] = m.mean;
+    f.md.error[f.md.offset({std::size_t(K), std::size_t(k)})] = m.error;
+    if (m.error > 0) f.neff_md.push_back(m.n_effective);
+  }
+  // The time average over every window spent in bin K (all slices pooled), with its own block error.
+  const Estimate mm = pf.force().estimate(static_cast<std::size_t>(c.slices) * c.bins + K, 0);
+  f.md_mean.value[K] = mm.mean;
+  f.md_mean.error[K] = mm.error;
+}
+
+// Bin K's maps, intruder heights and EOS force, when every phase slice has samples in it (else a note).
+void bin_maps(Analysis& a, ForceFields& f, const Config& c, const PairFrame& pf, int K,
+              const Profiles* profiles) {
+  const int bins = c.bins;
+  double min_w = INFINITY;
+  for (int k = 0; k < c.slices; ++k) min_w = std::min(min_w, pf.maps().weight(pf.group(k, K)));
+  if (min_w < 1) {
+    a.notes.push_back("bin " + std::to_string(c.bin_label(K)) +
+                      " has a phase slice without samples: no maps or EOS force");
+    return;
+  }
+  const MapSource src{&pf.maps(), static_cast<std::size_t>(K), static_cast<std::size_t>(bins)};
+  const std::string b = "_b" + std::to_string(c.bin_label(K));
+  std::vector<Field> out = frame_maps(a, c, src, 2, b, profiles);
+  const Field& p2 = *std::find_if(out.begin(), out.end(), [&](const Field& g) { return g.name == "p2" + b; });
+  Field zl = slice_series("intruder_z" + b, "left intruder height", "m", c, pf.height(), K, bins);
+  double sum = 0, var = 0;
+  for (int k = 0; k < c.slices; ++k) {
+    double fk, e;
+    eos_force(c, p2, zl, k, fk, e);
+    f.eos.value[f.eos.offset({std::size_t(K), std::size_t(k)})] = fk;
+    f.eos.error[f.eos.offset({std::size_t(K), std::size_t(k)})] = e;
+    sum += fk;
+    var += e * e;
+  }
+  // Mean over the slices; the slices' errors add in quadrature.
+  f.eos_mean.value[K] = sum / c.slices;
+  f.eos_mean.error[K] = std::sqrt(var) / c.slices;
+  out.push_back(std::move(zl));
+  // The right intruder's height, from the same samples (absent in statistics from before layout 3).
+  if (pf.has_right_height())
+    out.push_back(
+        slice_series("intruder_z2" + b, "right intruder height", "m", c, pf.right_height(), K, bins));
+  for (Field& g : out) {
+    g.attrs["bin"] = c.bin_label(K);
+    g.attrs["bin_lo_m"] = c.bin_label(K) * c.intruder_diameter;
+    g.attrs["bin_hi_m"] = (c.bin_label(K) + 1) * c.intruder_diameter;
+    if (c.held_separation > 0) g.attrs["held_separation_m"] = c.held_separation;
+    a.fields.push_back(std::move(g));
+  }
+}
+
+void add_force_fields(Analysis& a, ForceFields& f, const Config& c, double total) {
+  for (Field* g : {&f.md, &f.eos, &f.md_mean, &f.eos_mean}) {
+    common_attrs(*g, c);
+    g->attrs["intruder_weight_N"] = c.intruder_weight();
+    g->attrs["bin_width_m"] = c.intruder_diameter;
+    g->samples = total / c.slices;
+  }
+  f.eos.attrs["eos_offset_m"] = c.eos_offset() * c.pixel;
+  f.eos_mean.attrs["eos_offset_m"] = f.eos.attrs["eos_offset_m"];
+  f.md.n_effective = median(f.neff_md);
+  f.md.attrs["window_s"] = c.window();
+  // The window of slice k ends at ωt = 2πk/20: its mean phase lies half a slice earlier.
+  f.md.attrs["window_phase_offset_slices"] = -0.5;
+  for (Field* g : {&f.md, &f.eos, &f.md_mean, &f.eos_mean}) a.fields.push_back(std::move(*g));
+}
+
+// The gap between the intruders and equal regions outside them (PairFrame::gap), per bin and slice.
+void gap_fields(Analysis& a, const Config& c, const PairFrame& pf, double total) {
+  const int bins = c.bins;
   static constexpr const char* kGap[3][2] = {
       {"gap_between", "n̄ between the intruders (band of their mean height)"},
       {"gap_outside", "n̄ just outside the intruders, same widths and band"},
@@ -216,7 +235,10 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profil
       a.fields.push_back(std::move(*g));
     }
   }
+}
 
+// The fraction of time in each separation bin and the pixel-wide separation histogram.
+void separation_fields(Analysis& a, const Config& c, const PairFrame& pf, double total) {
   Field occ =
       series_field("separation_time", "fraction of time in separation bin", "", bin_axis(c.total_bins));
   for (int K = 0; K < c.total_bins; ++K) {
@@ -242,6 +264,22 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profil
   hist.samples = total;
   common_attrs(hist, c);
   a.fields.push_back(std::move(hist));
+}
+
+}  // namespace
+
+void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profiles* profiles) {
+  ForceFields force = empty_force_fields(c, pf);
+  for (int K = 0; K < c.bins; ++K) {
+    md_force_of_bin(force, c, pf, K);
+    bin_maps(a, force, c, pf, K, profiles);
+  }
+  if (!profiles) a.notes.push_back("Δn₂, ΔK₂ need a reference run (stats.reference or --reference)");
+  const double total = pf.occupancy().total_weight();
+  add_force_fields(a, force, c, total);
+  force_sides(a, c, pf);
+  gap_fields(a, c, pf, total);
+  separation_fields(a, c, pf, total);
 }
 
 }  // namespace vb::stats::detail

@@ -83,6 +83,47 @@ Field window_average(const Field& t, const std::string& name, const std::string&
   return w;
 }
 
+// ΔK₂ between and outside the pair in slice k of bin K, into entry i of the tables: the columns entirely
+// within (D + d)/2 of neither intruder, the right one anywhere in its bin [K D, (K + 1) D).
+void dk2_gap(const Analysis& a, const Config& c, int K, const std::string& b, int k,
+             const std::vector<int>& rr, std::size_t i, Field& between, Field& outside, Field& contrast) {
+  const Field* dk2 = a.find("dk2" + b);
+  const Field* k2 = a.find("k2" + b);
+  const double contact = 0.5 * (c.intruder_diameter + c.host_diameter);
+  const double gap_lo = contact, gap_hi = K * c.intruder_diameter - contact;
+  if (!dk2 || !k2 || !(gap_hi > gap_lo)) return;
+  const std::vector<int> in = columns_within(c, gap_lo, gap_hi);
+  const double w = gap_hi - gap_lo, right = (K + 1) * c.intruder_diameter + contact;
+  std::vector<int> out = columns_within(c, -contact - w, -contact);
+  for (int col : columns_within(c, right, right + w)) out.push_back(col);
+  if (in.empty() || out.empty()) return;
+  const MeanErr bi = pixel_mean(c, *dk2, k, rr, in), bo = pixel_mean(c, *dk2, k, rr, out);
+  const MeanErr ki = pixel_mean(c, *k2, k, rr, in), ko = pixel_mean(c, *k2, k, rr, out);
+  between.value[i] = bi.mean;
+  between.error[i] = bi.error;
+  outside.value[i] = bo.mean;
+  outside.error[i] = bo.error;
+  contrast.value[i] = ki.mean - ko.mean;
+  contrast.error[i] = std::hypot(ki.error, ko.error);
+}
+
+// The force pixels of slice k with n̄ above the EOS clip: in the paper's row r1 (fired f1 of t1) and in the
+// rows rr of the intruder's height ± D/2 (fr of tr).
+void count_clipped(const Config& c, const Field& n2, int k, int r1, const std::vector<int>& rr,
+                   double nc_clip, double& f1, double& t1, double& fr, double& tr) {
+  for (int side : {-1, +1}) {
+    const int col = wrap(c.half() + side * c.eos_offset(), c.nx);
+    if (r1 >= 0 && r1 < c.nz) {
+      t1 += 1;
+      f1 += n2.value[n2.offset({std::size_t(k), std::size_t(r1), std::size_t(col)})] > nc_clip;
+    }
+    for (int r : rr) {
+      tr += 1;
+      fr += n2.value[n2.offset({std::size_t(k), std::size_t(r), std::size_t(col)})] > nc_clip;
+    }
+  }
+}
+
 void pair_measures(Analysis& a, const Config& c) {
   const Field* eos = a.find("force_eos");
   if (!eos) return;
@@ -116,17 +157,7 @@ void pair_measures(Analysis& a, const Config& c) {
     for (int k = 0; k < c.slices; ++k) {
       const std::vector<int> rr = rows_near(c, zl->value[k]);
       const int r1 = grid_row(zl->value[k], c);  // the paper's row (force_eos)
-      for (int side : {-1, +1}) {
-        const int col = wrap(c.half() + side * off, c.nx);
-        if (r1 >= 0 && r1 < c.nz) {
-          t1 += 1;
-          f1 += n2->value[n2->offset({std::size_t(k), std::size_t(r1), std::size_t(col)})] > nc_clip;
-        }
-        for (int r : rr) {
-          tr += 1;
-          fr += n2->value[n2->offset({std::size_t(k), std::size_t(r), std::size_t(col)})] > nc_clip;
-        }
-      }
+      count_clipped(c, *n2, k, r1, rr, nc_clip, f1, t1, fr, tr);
       const MeanErr pl = pixel_mean(c, *p2, k, rr, {c.half() - off}),
                     pr = pixel_mean(c, *p2, k, rr, {c.half() + off});
       const std::size_t i = rows.offset({std::size_t(K), std::size_t(k)});
@@ -138,27 +169,7 @@ void pair_measures(Analysis& a, const Config& c) {
       } else {
         complete = false;
       }
-      // ΔK₂ between and outside: the columns entirely within (D + d)/2 of neither intruder, the right one
-      // anywhere in its bin [K D, (K + 1) D).
-      const Field* dk2 = a.find("dk2" + b);
-      const Field* k2 = a.find("k2" + b);
-      const double gap_lo = contact, gap_hi = K * c.intruder_diameter - contact;
-      if (dk2 && k2 && gap_hi > gap_lo) {
-        const std::vector<int> in = columns_within(c, gap_lo, gap_hi);
-        const double w = gap_hi - gap_lo, right = (K + 1) * c.intruder_diameter + contact;
-        std::vector<int> out = columns_within(c, -contact - w, -contact);
-        for (int col : columns_within(c, right, right + w)) out.push_back(col);
-        if (!in.empty() && !out.empty()) {
-          const MeanErr bi = pixel_mean(c, *dk2, k, rr, in), bo = pixel_mean(c, *dk2, k, rr, out);
-          const MeanErr ki = pixel_mean(c, *k2, k, rr, in), ko = pixel_mean(c, *k2, k, rr, out);
-          between.value[i] = bi.mean;
-          between.error[i] = bi.error;
-          outside.value[i] = bo.mean;
-          outside.error[i] = bo.error;
-          contrast.value[i] = ki.mean - ko.mean;
-          contrast.error[i] = std::hypot(ki.error, ko.error);
-        }
-      }
+      dk2_gap(a, c, K, b, k, rr, i, between, outside, contrast);
     }
     clip.value[K] = f1;
     clip_rows.value[K] = fr;
