@@ -53,7 +53,7 @@ endif()
 add_library(vb_render STATIC render/context.cpp render/shader.cpp render/colormap.cpp render/colormap_data.cpp
             render/disks.cpp render/field_layer.cpp render/overlay.cpp render/imgui_backend.cpp render/canvas.cpp
             render/plot.cpp render/markers.cpp render/map_panel.cpp render/field_set.cpp render/figure_map.cpp render/figure_force.cpp render/figure_sweep.cpp render/figure_clusters.cpp render/figure_panels.cpp render/footer.cpp
-            render/movie_frame.cpp render/frame_sink.cpp render/compare.cpp
+            render/movie_frame.cpp render/underlay.cpp render/frame_sink.cpp render/compare.cpp
             ${VB_SHADER_CPP})
 target_link_libraries(vb_render PUBLIC vb_core vb_io PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI Threads::Threads)
 target_include_directories(vb_render PRIVATE ${IMGUI_INCLUDEDIR}/backends)

@@ -101,7 +101,8 @@ function(vb_render_test name label)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 vb_render_test(test_render_unit unit render/test_png.cpp render/test_compare.cpp render/test_colormap.cpp
-               render/test_fields.cpp)
+               render/test_fields.cpp
+               render/test_underlay.cpp)
 vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_footer.cpp render/test_frames.cpp
                render/test_cli.cpp)
 vb_test(test_render_adapter unit render/test_particle_view.cpp)

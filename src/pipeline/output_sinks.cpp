@@ -14,6 +14,7 @@
 #include "pipeline/particle_view.hpp"
 #include "pipeline/trajectory.hpp"
 #include "render/figure.hpp"
+#include "render/underlay.hpp"
 #include "stats/analysis.hpp"
 #include "stats/config.hpp"
 
@@ -43,16 +44,6 @@ Intruders intruders_of(const dem::Sample& s) {
     r.centre = r.origin + 0.5 * g.separation;
   }
   return r;
-}
-
-// The separation bins whose map of quantity q ("dk", "n", …) the fields hold.
-std::vector<int> bins_of(const render::FieldSet& fs, const std::string& q) {
-  std::vector<int> b;
-  for (const auto& n : fs.names()) {
-    const fields::MapName m = fields::parse_map(n);
-    if (m.known && m.intruders == 2 && m.bin >= 0 && fields::map_quantity(m) == q) b.push_back(m.bin);
-  }
-  return b;
 }
 
 std::string number_text(double v) {
@@ -100,13 +91,9 @@ render::FrameSinkOptions movie_sink_options(const MovieJob& job, const MovieScen
   // With a map under them, hosts are outlines over a light fill so that the map reads through the bed (not
   // beside it: side by side, the disks have a panel of their own).
   if (underlay && so.style.layout == render::MovieLayout::particles) so.style.host_alpha = 0.15f;
-  // A scale bar of 1, 2 or 5 × 10^k m no longer than an eighth of the frame.
   const double view_h = std::isfinite(so.style.z_hi) ? so.style.z_hi - so.style.z_lo : 0;
-  const double ppm = view_h > 0 ? job.height * 0.92 / view_h : job.width / scene.width;
-  double bar = 1e-3;
-  for (double m : {1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 1e-1})
-    if (m * ppm <= job.width / 8.0) bar = m;
-  so.style.scale_bar_m = bar;
+  so.style.scale_bar_m =
+      render::scale_bar_length(view_h > 0 ? job.height * 0.92 / view_h : job.width / scene.width, job.width);
   return so;
 }
 
@@ -117,12 +104,7 @@ MovieSink::MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieSce
       feed_(feed),
       quiet_(quiet),
       sink_(canvas, movie_sink_options(job, scene, feed != nullptr)) {
-  if (!job_.spec.underlay.empty()) {
-    const fields::MapName m = fields::parse_map(job_.spec.underlay);
-    under_.style.colormap = render::default_colormap(fields::colour(m));
-    if (!m.delta) under_.style.fade_below = 0.05f;
-    under_.follow_intruder = m.intruders > 0;
-  }
+  if (!job_.spec.underlay.empty()) render::style_underlay(under_, fields::parse_map(job_.spec.underlay));
 }
 
 const Field* MovieSink::choose_map(const render::FieldSet& fs, const dem::Sample& smp, double& origin,
@@ -138,51 +120,17 @@ const Field* MovieSink::choose_map(const render::FieldSet& fs, const dem::Sample
                        ? static_cast<int>(std::floor(in.separation / scene_.intruder_diameter))
                        : fields::kDefaultBin;
   int best = -1;
-  for (int b : bins_of(fs, q))
+  for (int b : render::map_bins(fs, q))
     if (best < 0 || std::abs(b - want) < std::abs(best - want)) best = b;
   return best < 0 ? nullptr : fs.find(fields::map_name(q, 2, best));
 }
 
 void MovieSink::fix_limits(const render::FieldSet& fs) {
-  const fields::MapName m = fields::parse_map(job_.spec.underlay);
-  std::vector<const Field*> maps;
-  if (m.intruders == 2 && m.bin < 0) {
-    // The bins the intruders spend their time in: a rarely visited bin's map is mostly noise, and its
-    // extremes would set a scale that washes out the others.
-    const std::string q = fields::map_quantity(m);
-    double most = 0;
-    for (int b : bins_of(fs, q)) most = std::max(most, fs.find(fields::map_name(q, 2, b))->samples);
-    for (int b : bins_of(fs, q))
-      if (const Field* f = fs.find(fields::map_name(q, 2, b)); f->samples >= 0.25 * most) maps.push_back(f);
-  } else if (const Field* f = fs.find(job_.spec.underlay)) {
-    maps.push_back(f);
+  if (const auto lim = render::underlay_limits(fs, job_.spec.underlay, sink_.style(), under_.style.colormap,
+                                               job_.spec.limit)) {
+    under_.style.limits = *lim;
+    limits_fixed_ = true;
   }
-  if (maps.empty()) return;
-  // Every slice of every map the movie can show, inside the framed window (its x relative to the map's
-  // intruder, centred where the camera looks), pixels under the intruders left out: the figures' rule.
-  const render::MovieStyle& st = sink_.style();
-  const bool framed = std::isfinite(st.z_hi);
-  std::vector<double> shown;
-  for (const Field* f : maps) {
-    const render::Grid g = render::map_grid(*f, 0);
-    double x0 = g.x0, x1 = g.x1, z0 = g.z0, z1 = g.z1;
-    if (framed) {
-      const double half = 0.5 * (st.z_hi - st.z_lo) * st.width / st.height;
-      const double c = 0.5 * render::right_intruder_x(fs, *f);
-      x0 = m.intruders > 0 ? c - half : x0;
-      x1 = m.intruders > 0 ? c + half : x1;
-      z0 = st.z_lo;
-      z1 = st.z_hi;
-    }
-    std::vector<int> slices(f->axes[0].size());
-    for (std::size_t k = 0; k < slices.size(); ++k) slices[k] = static_cast<int>(k);
-    const std::vector<double> v = render::shown_values(fs, *f, slices, x0, x1, z0, z1);
-    shown.insert(shown.end(), v.begin(), v.end());
-  }
-  render::Limits lim = render::map_limits(under_.style.colormap, shown, job_.spec.limit);
-  if (!(lim.hi > lim.lo)) lim = {lim.lo, lim.lo + 1};
-  under_.style.limits = lim;
-  limits_fixed_ = true;
 }
 
 void MovieSink::fire(const Schedule& s) {
@@ -213,13 +161,7 @@ void MovieSink::fire(const Schedule& s) {
         // The shock front where it is significant (the figures' rule); none where it is not.
         double shock_z, shock_err;
         under_.shock_z = render::shock_shown(*fs, k, &shock_z, &shock_err) ? shock_z : kNaN;
-        under_.saturated_lo = under_.saturated_hi = false;
-        const std::size_t plane = map->axes[1].size() * map->axes[2].size();
-        for (std::size_t q = 0; q < plane; ++q) {
-          const double v = map->value[k * plane + q];
-          under_.saturated_lo |= v < under_.style.limits.lo;
-          under_.saturated_hi |= v > under_.style.limits.hi;
-        }
+        render::mark_saturation(under_, k);
         under_.note = feed_->note();
         u = &under_;
       }

@@ -9,6 +9,7 @@
 #include "core/field.hpp"
 #include "io/png.hpp"
 #include "render/canvas.hpp"
+#include "render/geometry.hpp"
 #include "render/particle_view.hpp"
 
 namespace vb::render {
@@ -48,6 +49,16 @@ struct Underlay {
   bool saturated_lo = false, saturated_hi = false;            // shown values beyond the limits
   std::string note;  // e.g. the statistics behind the map, shown under the header
 };
+
+// Where a frame's parts go (pure: no drawing): the font and header height (px), the panels' width, the scale
+// (px per m), the bed's panel and the map's (the same one unless side by side), the scale bar's length.
+struct MovieFrameLayout {
+  float font = 0, header = 0, panel_w = 0, ppm = 0, scale_bar_px = 0;
+  bool framed = false;  // the bed's height framed (MovieStyle::z_hi), not the whole box width
+  View bed, map;
+};
+// camera_x as for render_movie_frame; box_width: the periodic box's width (m).
+MovieFrameLayout movie_frame_layout(const MovieStyle& s, double box_width, double camera_x);
 
 // Throws vb::Error for odd or tiny sizes.
 void check_movie_size(int width, int height);

@@ -3,6 +3,7 @@
 // a made movie (keep_frames = false); the map-only and side-by-side frame layouts.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -10,6 +11,7 @@
 #include "golden.hpp"
 #include "render/field_set.hpp"
 #include "render/frame_sink.hpp"
+#include "render/movie_frame.hpp"
 #include "synthetic/synthetic.hpp"
 
 using namespace vb::render;
@@ -197,4 +199,45 @@ TEST(MovieFrame, MapAloneAndSideBySide) {
     for (int x = 0; x < 254; ++x)
       for (int c = 0; c < 3; ++c) differ += std::abs(side.at(x, y)[c] - half.at(x, y)[c]) > 2;
   EXPECT_EQ(differ, 0);
+}
+
+// The frame's layout is pure (no GL): a framed bed is scaled by its height below the header and centred on
+// the camera; side by side, the map's panel is the left half and the bed's the right, the same view in each.
+TEST(MovieFrame, LayoutFramesTheBedAroundTheCameraAndSplitsSideBySide) {
+  MovieStyle s;
+  s.width = 1280;
+  s.height = 720;
+  s.z_lo = -4e-3;
+  s.z_hi = 0.026;  // 30 mm framed
+  s.scale_bar_m = 0.005;
+  const double box = 0.2;  // m, wider than the framed view
+  const MovieFrameLayout l = movie_frame_layout(s, box, 0.05);
+  EXPECT_FLOAT_EQ(l.font, 18.0f);  // round(720/40)
+  EXPECT_FLOAT_EQ(l.header, std::round(3.2f * 18.0f));
+  ASSERT_TRUE(l.framed);
+  EXPECT_NEAR(l.ppm, (720 - l.header) / 0.030, 1e-6 * l.ppm);  // float px per m
+  const double shown = 1280 / l.ppm;                           // m across the frame
+  EXPECT_NEAR(l.bed.x0, 0.05 - 0.5 * shown, 1e-9);
+  EXPECT_NEAR(l.bed.x1, 0.05 + 0.5 * shown, 1e-9);
+  EXPECT_NEAR(l.bed.z0, -4e-3, 1e-12);
+  EXPECT_NEAR(l.bed.z1, 0.026, 1e-6);
+  EXPECT_FLOAT_EQ(l.bed.px.y, l.header);
+  EXPECT_NEAR(l.scale_bar_px, 0.005 * l.ppm, 1e-3);
+  EXPECT_EQ(l.map.px.x, l.bed.px.x);  // one panel: the map is under the disks
+
+  s.layout = MovieLayout::side_by_side;
+  const MovieFrameLayout sl = movie_frame_layout(s, box, 0.05);
+  EXPECT_FLOAT_EQ(sl.panel_w, 640.0f);
+  EXPECT_NEAR(sl.map.px.x, 0.0f, 1e-4);
+  EXPECT_NEAR(sl.bed.px.x, 640.0f, 1e-4);
+  EXPECT_DOUBLE_EQ(sl.map.x0, sl.bed.x0);
+  EXPECT_DOUBLE_EQ(sl.map.x1, sl.bed.x1);
+
+  // Unframed: the whole box across the panel.
+  MovieStyle w;
+  const MovieFrameLayout wl = movie_frame_layout(w, box, 0.05);
+  ASSERT_FALSE(wl.framed);
+  EXPECT_NEAR(wl.ppm, 1280 / box, 1e-6 * wl.ppm);
+  EXPECT_DOUBLE_EQ(wl.bed.x0, 0.0);
+  EXPECT_DOUBLE_EQ(wl.bed.x1, box);
 }
