@@ -35,6 +35,25 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fields, const MapFigureOp
 // Where render_map_figure draws its data panels, one View per slice of `opt.slices` (px and the window in m),
 // with the same checks; e.g. for where an intruder's disk lands.
 std::vector<View> map_figure_panels(const FieldSet& fields, const MapFigureOptions& opt);
+// The map figure's layout model (pure: no GL), after the checks every map figure makes: the window shown (m),
+// the panels (px, one per slice of opt.slices), the font and spacing, the ticks (mm) and axis texts; the
+// colour map, limits and whether shock arrows are drawn once colour_map_figure has set them.
+struct MapFigureModel {
+  const Field* field = nullptr;
+  double x0 = 0, x1 = 0, z0 = 0, z1 = 0;  // m, the window
+  float font = 0, left = 0, gap = 0, top = 0, pw = 0, ph = 0;
+  std::vector<View> panels;
+  std::vector<double> x_ticks, z_ticks;  // mm
+  int x_decimals = 0, z_decimals = 0;
+  std::string x_label, bin_text;  // bin_text: the separation bin of a two-intruder map, else empty
+  ColormapId colormap = ColormapId::viridis;
+  Limits limits{0, 1};
+  bool arrows = false;
+};
+MapFigureModel map_figure_model(const FieldSet& fields, const MapFigureOptions& opt);
+// The colour map (the quantity's policy unless opt.colormap), the limits over every shown pixel of every
+// shown slice (render::map_limits), and whether the shock arrows are drawn.
+void colour_map_figure(MapFigureModel& m, const FieldSet& fields, const MapFigureOptions& opt);
 // What render_map_figure refuses before it looks at any field: the width (200–8000 px), no slices, panels too
 // narrow for their number. Throws vb::Error saying which and what to change.
 void check_map_figure(const MapFigureOptions& opt);

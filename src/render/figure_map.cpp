@@ -19,9 +19,9 @@ const Rgba kOccupied = Rgba::hex(0x6e6e6e);  // masked pixels: where the intrude
 // of the time: twice the depth of the paper's halo (~5 %), so that the halo itself is never masked.
 constexpr double kOccupiedFraction = 0.1;
 
-struct Window {
-  double x0, x1, z0, z1;
-};
+fields::MapName kind_of(const Field& f) {
+  return fields::parse_map(f.name);
+}
 
 }  // namespace
 
@@ -198,15 +198,8 @@ bool shock_shown(const FieldSet& fs, int k, double* z, double* error) {
   return true;
 }
 
-namespace {
-// The figure's window (m) and its data panels (px), after the checks every map figure makes.
-struct MapGeometry {
-  Window w;
-  MapLayout lay;
-  float ph;
-  std::vector<View> panels;
-};
-MapGeometry map_geometry(const FieldSet& fs, const Field& f, const MapFigureOptions& opt) {
+MapFigureModel map_figure_model(const FieldSet& fs, const MapFigureOptions& opt) {
+  const Field& f = fs.require(opt.field, "the map figure");
   require_map(f);
   check_map_figure(opt);
   const int nslices = static_cast<int>(f.axes[0].size());
@@ -214,148 +207,165 @@ MapGeometry map_geometry(const FieldSet& fs, const Field& f, const MapFigureOpti
     if (k < 0 || k >= nslices)
       throw Error("slice " + std::to_string(k) + " is outside field '" + f.name + "' (slices 0–" +
                   std::to_string(nslices - 1) + ")");
+  MapFigureModel m;
+  m.field = &f;
   const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
   const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
   const double sep = right_intruder_x(fs, f);
   const Grid g0 = map_grid(f, opt.slices[0]);
   const double margin = opt.margin_d * d_int;
-  MapGeometry g;
-  g.w = {std::max(g0.x0, -margin), std::min(g0.x1, sep + margin), g0.z0,
-         std::min(g0.z1, g0.z0 + opt.layers * d_host)};
-  const Window& w = g.w;
-  if (!(w.x1 > w.x0) || !(w.z1 > w.z0))
+  m.x0 = std::max(g0.x0, -margin);
+  m.x1 = std::min(g0.x1, sep + margin);
+  m.z0 = g0.z0;
+  m.z1 = std::min(g0.z1, g0.z0 + opt.layers * d_host);
+  if (!(m.x1 > m.x0) || !(m.z1 > m.z0))
     throw Error("field '" + f.name + "' has no pixels in the figure's window");
-  g.lay = map_layout(opt);
-  const float left = g.lay.left, gap = g.lay.gap, top = g.lay.top, pw = g.lay.pw;
-  g.ph = std::round(pw * static_cast<float>((w.z1 - w.z0) / (w.x1 - w.x0)));
+  const MapLayout lay = map_layout(opt);
+  m.font = lay.font;
+  m.left = lay.left;
+  m.gap = lay.gap;
+  m.top = lay.top;
+  m.pw = lay.pw;
+  m.ph = std::round(lay.pw * static_cast<float>((m.z1 - m.z0) / (m.x1 - m.x0)));
   for (std::size_t p = 0; p < opt.slices.size(); ++p)
-    g.panels.push_back(
-        {{std::round(left + p * (pw + gap)), top, std::round(pw), g.ph}, w.x0, w.x1, w.z0, w.z1});
-  return g;
-}
-}  // namespace
-
-std::vector<View> map_figure_panels(const FieldSet& fs, const MapFigureOptions& opt) {
-  return map_geometry(fs, fs.require(opt.field, "the map figure"), opt).panels;
-}
-
-io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt,
-                            FigureLayout* layout) {
-  const Field& f = fs.require(opt.field, "the map figure");
-  const MapGeometry geo = map_geometry(fs, f, opt);
-  const int nslices = static_cast<int>(f.axes[0].size());
-  const fields::MapName kind = fields::parse_map(f.name);
-  const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
-  const double sep = right_intruder_x(fs, f);
-  const Window& w = geo.w;
-
-  // Intruder heights and shock fronts, where the run wrote them.
-  const Field* iz = intruder_heights(fs, f);
-  if (kind.intruders > 0 && !iz)
-    std::fprintf(stderr, "vibrobed: warning: no intruder heights for %s in %s: the intruder is not drawn\n",
-                 f.name.c_str(), fs.source().c_str());
-  const bool shock = fs.find("shock_z") && fs.find("shock_significance");
-  const bool arrows = opt.arrows == Toggle::on ||
-                      (opt.arrows == Toggle::automatic && fields::quantity(kind).shock_arrows && shock);
-  if (opt.arrows == Toggle::on && !shock)
-    throw Error("--arrows needs the fields shock_z and shock_significance, which " + fs.source() +
-                " lacks (vibrobed analyze DIR writes them)");
-
-  // Colour limits: fixed for the whole figure, from every shown pixel of every shown slice.
-  const std::vector<double> shown = shown_values(fs, f, opt.slices, w.x0, w.x1, w.z0, w.z1);
-  const ColormapId cmap = opt.colormap.value_or(default_colormap(fields::colour(kind)));
-  const Limits lim = map_limits(cmap, shown, opt.limit);
-  if (!(lim.hi > lim.lo)) throw Error("--limit must be above the field's minimum " + std::to_string(lim.lo));
-
-  // Layout (px). Everything scales with the font, which scales with the width.
-  const int n = static_cast<int>(opt.slices.size());
-  const MapLayout& lay = geo.lay;
-  const float font = lay.font, left = lay.left, gap = lay.gap, top = lay.top, pw = lay.pw;
-  const float ph = geo.ph;
-  const float axis_h = 3.1f * font, bar_h = 0.9f * font;
-  // Under the colour bar: its tick labels and label (2.8 fonts), the footer, a margin.
-  const float bar_bottom = std::round(top + ph + axis_h + 0.5f * font) + std::round(bar_h);
-  const TextStack footer =
-      stack_lines(c.overlay(), footer_lines(fs, nullptr), 0.8f * font, opt.width - left - 0.5f * font);
-  const Vec2f footer_at{left, bar_bottom + 2.8f * font};
-  const int height = static_cast<int>(std::ceil(footer_at.y + footer.height() + 0.6f * font));
-
-  c.begin(opt.width, height, Rgba::hex(0xffffff));
-  Overlay& o = c.overlay();
-  FieldStyle style;
-  style.colormap = cmap;
-  style.limits = lim;
-  style.smooth = opt.smooth;
-  style.nan_colour = kOccupied;
-  int zdec = 0, xdec = 0;
-  const auto zt = nice_ticks(w.z0 * 1e3, w.z1 * 1e3, 4, &zdec);
-  const auto xt =
-      nice_ticks(w.x0 * 1e3, w.x1 * 1e3, std::max(3, static_cast<int>(pw / (3.2f * font))), &xdec);
-  const float tick = 0.35f * font, small = 0.85f * font;
-  bool masked = false;
-  for (int p = 0; p < n; ++p) {
-    const int k = opt.slices[p];
-    const View& v = geo.panels[p];
-    PanelStyle ps;
-    ps.field = style;
-    ps.mask_occupied = true;
-    masked |= draw_map_panel(c, v, fs, f, k, ps).masked;
-    o.rect(v.px.inset(-1), kInk, 1);  // on the pixels just outside the data
-    double sz, se;
-    if (arrows && shock_shown(fs, k, &sz, &se))
-      shock_arrow(o, v, sz, Side::left, std::min(1.6f * font, 0.3f * ph), kInk, se);
-    // Panel letter and phase above; shortened when the panel is narrow.
-    char title[96];
-    std::snprintf(title, sizeof title, "(%c)  k = %d,  %s", 'a' + p, k, phase_text(k, nslices).c_str());
-    if (o.text_size(font, title).x > pw) std::snprintf(title, sizeof title, "(%c) k = %d", 'a' + p, k);
-    o.text({v.px.x, top - 0.45f * font}, font, title, kInk, Align::left, VAlign::bottom);
-    for (double t : xt) {
-      const float x = std::round(v.to_px_x(t * 1e-3)) + 0.5f;
-      o.line({x, v.px.bottom()}, {x, v.px.bottom() + tick}, kInk, 1);
-      // A label reaching into the gap's far half would run into the neighbour's: leave it out.
-      const std::string l = format_decimals(t, xdec);
-      const float half = 0.5f * o.text_size(small, l).x;
-      const float lo = p == 0 ? 0.0f : v.px.x - 0.4f * gap;
-      const float hi = p == n - 1 ? static_cast<float>(opt.width) : v.px.right() + 0.4f * gap;
-      if (x - half >= lo && x + half <= hi)
-        o.text({x, v.px.bottom() + tick + 0.1f * font}, small, l, kInk, Align::centre);
-    }
-    if (p == 0)
-      for (double t : zt) {
-        const float y = std::round(v.to_px_y(t * 1e-3)) + 0.5f;
-        o.line({v.px.x - tick, y}, {v.px.x, y}, kInk, 1);
-        o.text({v.px.x - tick - 0.25f * font, y}, small, format_decimals(t, zdec), kInk, Align::right,
-               VAlign::middle);
-      }
-  }
-  const float panels_w = n * pw + (n - 1) * gap;
-  const std::string xlabel = kind.intruders == 2   ? "x relative to the left intruder [mm]"
-                             : kind.intruders == 1 ? "x relative to the intruder [mm]"
-                                                   : "x [mm]";
-  o.text({left + 0.5f * panels_w, top + ph + 1.5f * font}, font, xlabel, kInk, Align::centre);
-  o.text_vertical({1.0f * font, top + 0.5f * ph}, font, "z [mm]", kInk);
-  if (kind.intruders == 2) {
+    m.panels.push_back(
+        {{std::round(m.left + p * (m.pw + m.gap)), m.top, std::round(m.pw), m.ph}, m.x0, m.x1, m.z0, m.z1});
+  m.x_ticks = nice_ticks(m.x0 * 1e3, m.x1 * 1e3, std::max(3, static_cast<int>(m.pw / (3.2f * m.font))),
+                         &m.x_decimals);
+  m.z_ticks = nice_ticks(m.z0 * 1e3, m.z1 * 1e3, 4, &m.z_decimals);
+  m.x_label = kind_of(f).intruders == 2   ? "x relative to the left intruder [mm]"
+              : kind_of(f).intruders == 1 ? "x relative to the intruder [mm]"
+                                          : "x [mm]";
+  if (kind_of(f).intruders == 2) {
     char b[96];
     std::snprintf(b, sizeof b, "separation %.1f–%.1f D", fs.attr("bin_lo_m", sep - 0.5 * d_int, &f) / d_int,
                   fs.attr("bin_hi_m", sep + 0.5 * d_int, &f) / d_int);
-    o.text({left + panels_w, top + ph + 1.5f * font}, font, b, kInk, Align::right);
+    m.bin_text = b;
   }
-  const float bar_w = std::min(0.5f * panels_w, 40.0f * font);
+  return m;
+}
+
+void colour_map_figure(MapFigureModel& m, const FieldSet& fs, const MapFigureOptions& opt) {
+  const Field& f = *m.field;
+  const fields::MapName kind = kind_of(f);
+  const bool shock = fs.find("shock_z") && fs.find("shock_significance");
+  m.arrows = opt.arrows == Toggle::on ||
+             (opt.arrows == Toggle::automatic && fields::quantity(kind).shock_arrows && shock);
+  if (opt.arrows == Toggle::on && !shock)
+    throw Error("--arrows needs the fields shock_z and shock_significance, which " + fs.source() +
+                " lacks (vibrobed analyze DIR writes them)");
+  // Colour limits: fixed for the whole figure, from every shown pixel of every shown slice.
+  const std::vector<double> shown = shown_values(fs, f, opt.slices, m.x0, m.x1, m.z0, m.z1);
+  m.colormap = opt.colormap.value_or(default_colormap(fields::colour(kind)));
+  m.limits = map_limits(m.colormap, shown, opt.limit);
+  if (!(m.limits.hi > m.limits.lo))
+    throw Error("--limit must be above the field's minimum " + std::to_string(m.limits.lo));
+}
+
+std::vector<View> map_figure_panels(const FieldSet& fs, const MapFigureOptions& opt) {
+  return map_figure_model(fs, opt).panels;
+}
+
+namespace {
+
+// Panel p: the map of its slice, its frame, the shock arrow, the letter and phase above, the x ticks below
+// (and the z ticks left of the first). Returns whether intruder pixels were masked.
+bool draw_map_panel_at(Canvas& c, const FieldSet& fs, const MapFigureModel& m, const MapFigureOptions& opt,
+                       int p) {
+  Overlay& o = c.overlay();
+  const int n = static_cast<int>(opt.slices.size()), k = opt.slices[p];
+  const int nslices = static_cast<int>(m.field->axes[0].size());
+  const View& v = m.panels[p];
+  const float font = m.font, tick = 0.35f * font, small = 0.85f * font;
+  PanelStyle ps;
+  ps.field.colormap = m.colormap;
+  ps.field.limits = m.limits;
+  ps.field.smooth = opt.smooth;
+  ps.field.nan_colour = kOccupied;
+  ps.mask_occupied = true;
+  const bool masked = draw_map_panel(c, v, fs, *m.field, k, ps).masked;
+  o.rect(v.px.inset(-1), kInk, 1);  // on the pixels just outside the data
+  double sz, se;
+  if (m.arrows && shock_shown(fs, k, &sz, &se))
+    shock_arrow(o, v, sz, Side::left, std::min(1.6f * font, 0.3f * m.ph), kInk, se);
+  // Panel letter and phase above; shortened when the panel is narrow.
+  char title[96];
+  std::snprintf(title, sizeof title, "(%c)  k = %d,  %s", 'a' + p, k, phase_text(k, nslices).c_str());
+  if (o.text_size(font, title).x > m.pw) std::snprintf(title, sizeof title, "(%c) k = %d", 'a' + p, k);
+  o.text({v.px.x, m.top - 0.45f * font}, font, title, kInk, Align::left, VAlign::bottom);
+  for (double t : m.x_ticks) {
+    const float x = std::round(v.to_px_x(t * 1e-3)) + 0.5f;
+    o.line({x, v.px.bottom()}, {x, v.px.bottom() + tick}, kInk, 1);
+    // A label reaching into the gap's far half would run into the neighbour's: leave it out.
+    const std::string l = format_decimals(t, m.x_decimals);
+    const float half = 0.5f * o.text_size(small, l).x;
+    const float lo = p == 0 ? 0.0f : v.px.x - 0.4f * m.gap;
+    const float hi = p == n - 1 ? static_cast<float>(opt.width) : v.px.right() + 0.4f * m.gap;
+    if (x - half >= lo && x + half <= hi)
+      o.text({x, v.px.bottom() + tick + 0.1f * font}, small, l, kInk, Align::centre);
+  }
+  if (p == 0)
+    for (double t : m.z_ticks) {
+      const float y = std::round(v.to_px_y(t * 1e-3)) + 0.5f;
+      o.line({v.px.x - tick, y}, {v.px.x, y}, kInk, 1);
+      o.text({v.px.x - tick - 0.25f * font, y}, small, format_decimals(t, m.z_decimals), kInk, Align::right,
+             VAlign::middle);
+    }
+  return masked;
+}
+
+// Under the panels: the axis labels, the separation bin, the colour bar and the run's physics.
+void draw_map_labels(Canvas& c, const FieldSet& fs, const MapFigureModel& m, int n, bool masked) {
+  Overlay& o = c.overlay();
+  const Field& f = *m.field;
+  const float font = m.font, small = 0.85f * font, left = m.left, top = m.top, ph = m.ph;
+  const float panels_w = n * m.pw + (n - 1) * m.gap;
+  o.text({left + 0.5f * panels_w, top + ph + 1.5f * font}, font, m.x_label, kInk, Align::centre);
+  o.text_vertical({1.0f * font, top + 0.5f * ph}, font, "z [mm]", kInk);
+  if (!m.bin_text.empty())
+    o.text({left + panels_w, top + ph + 1.5f * font}, font, m.bin_text, kInk, Align::right);
+  const float bar_w = std::min(0.5f * panels_w, 40.0f * font), bar_h = 0.9f * font, axis_h = 3.1f * font;
   ColorbarSpec cb;
   cb.px = {std::round(left + 0.5f * (panels_w - bar_w)), std::round(top + ph + axis_h + 0.5f * font),
            std::round(bar_w), std::round(bar_h)};
-  cb.map = cmap;
-  cb.limits = lim;
+  cb.map = m.colormap;
+  cb.limits = m.limits;
   cb.label = (f.label.empty() ? f.name : f.label) + (f.units.empty() ? "" : " [" + f.units + "]");
   if (masked) cb.label += "   (grey: occupied by the intruder, left out of the colour scale)";
   cb.font = small;
   colorbar(c, cb);
   // The run's physics, from the fields' attributes, left of the axis label where it fits.
   const std::string physics = physics_label(fs);
-  const float xlabel_left = left + 0.5f * panels_w - 0.5f * o.text_size(font, xlabel).x;
+  const float xlabel_left = left + 0.5f * panels_w - 0.5f * o.text_size(font, m.x_label).x;
   if (!physics.empty() && left + o.text_size(small, physics).x < xlabel_left - font)
     o.text({left, top + ph + 1.5f * font}, small, physics, Rgba::hex(0x555555));
-  const Rect foot = draw_stack(o, footer_at, footer, Rgba::hex(0x555555));
+}
+
+}  // namespace
+
+io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOptions& opt,
+                            FigureLayout* layout) {
+  MapFigureModel m = map_figure_model(fs, opt);
+  const Field& f = *m.field;
+  // Intruder heights and shock fronts, where the run wrote them.
+  if (kind_of(f).intruders > 0 && !intruder_heights(fs, f))
+    std::fprintf(stderr, "vibrobed: warning: no intruder heights for %s in %s: the intruder is not drawn\n",
+                 f.name.c_str(), fs.source().c_str());
+  colour_map_figure(m, fs, opt);
+  // Under the colour bar: its tick labels and label (2.8 fonts), the footer, a margin.
+  const float font = m.font, axis_h = 3.1f * font, bar_h = 0.9f * font;
+  const float bar_bottom = std::round(m.top + m.ph + axis_h + 0.5f * font) + std::round(bar_h);
+  const TextStack footer =
+      stack_lines(c.overlay(), footer_lines(fs, nullptr), 0.8f * font, opt.width - m.left - 0.5f * font);
+  const Vec2f footer_at{m.left, bar_bottom + 2.8f * font};
+  const int height = static_cast<int>(std::ceil(footer_at.y + footer.height() + 0.6f * font));
+
+  c.begin(opt.width, height, Rgba::hex(0xffffff));
+  const int n = static_cast<int>(opt.slices.size());
+  bool masked = false;
+  for (int p = 0; p < n; ++p) masked |= draw_map_panel_at(c, fs, m, opt, p);
+  draw_map_labels(c, fs, m, n, masked);
+  const Rect foot = draw_stack(c.overlay(), footer_at, footer, Rgba::hex(0x555555));
   if (layout) {
     *layout = {};
     layout->width = opt.width;

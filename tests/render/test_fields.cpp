@@ -163,3 +163,45 @@ TEST(FieldSet, DefaultBinHoldsThreeAndAHalfDiametersInEitherBinConvention) {
   fs.set_label("run A");
   EXPECT_EQ(fs.label(), "run A");
 }
+
+// The map figure's layout model is pure (no GL): the window is the margin beyond the intruders and the
+// layers asked for, the panels tile the width with square data pixels, the ticks lie inside the window, and
+// the colour policy comes from the quantity table (diverging and symmetric for a Δ map; arrows for K maps
+// where the shock front exists).
+TEST(MapFigureModel, WindowPanelsTicksAndColourFromTheOptions) {
+  const FieldSet fs(synthetic_fields(), "synthetic");
+  MapFigureOptions o;
+  o.field = "dk2_b3";
+  o.width = 1000;
+  o.layers = 10;
+  o.margin_d = 2;
+  MapFigureModel m = map_figure_model(fs, o);
+  const vb::Field& f = fs.require("dk2_b3", "the test");
+  const double d = fs.attr("intruder_diameter_m", 6e-3, &f), dh = fs.attr("host_diameter_m", 2e-3, &f);
+  const Grid g = map_grid(f, 0);
+  EXPECT_DOUBLE_EQ(m.x0, std::max(g.x0, -2 * d));
+  EXPECT_DOUBLE_EQ(m.x1, std::min(g.x1, right_intruder_x(fs, f) + 2 * d));
+  EXPECT_DOUBLE_EQ(m.z0, g.z0);
+  EXPECT_DOUBLE_EQ(m.z1, std::min(g.z1, g.z0 + 10 * dh));
+  ASSERT_EQ(m.panels.size(), o.slices.size());
+  for (std::size_t p = 1; p < m.panels.size(); ++p)
+    EXPECT_NEAR(m.panels[p].px.x - m.panels[p - 1].px.x, m.pw + m.gap, 1.0);  // tiled, rounded to px
+  EXPECT_LE(m.panels.back().px.right(), o.width);
+  // Square data pixels: px per m the same across and up.
+  EXPECT_NEAR(m.panels[0].px_per_m_x() / m.panels[0].px_per_m_z(), 1.0, 2.0 / m.ph);
+  for (double t : m.x_ticks) EXPECT_TRUE(t >= m.x0 * 1e3 - 1e-9 && t <= m.x1 * 1e3 + 1e-9) << t;
+  for (double t : m.z_ticks) EXPECT_TRUE(t >= m.z0 * 1e3 - 1e-9 && t <= m.z1 * 1e3 + 1e-9) << t;
+  EXPECT_EQ(m.x_label, "x relative to the left intruder [mm]");
+  EXPECT_NE(m.bin_text.find("separation 3.0–4.0 D"), std::string::npos) << m.bin_text;
+
+  colour_map_figure(m, fs, o);
+  EXPECT_EQ(m.colormap, ColormapId::coolwarm);
+  EXPECT_DOUBLE_EQ(m.limits.lo, -m.limits.hi);  // a Δ map: symmetric about zero
+  EXPECT_EQ(m.arrows, fs.find("shock_z") != nullptr && fs.find("shock_significance") != nullptr);
+  o.arrows = Toggle::off;
+  colour_map_figure(m, fs, o);
+  EXPECT_FALSE(m.arrows);
+  o.limit = 0.25;
+  colour_map_figure(m, fs, o);
+  EXPECT_DOUBLE_EQ(m.limits.hi, 0.25);
+}
