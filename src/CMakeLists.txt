@@ -121,7 +121,7 @@ add_library(vb_pipeline STATIC pipeline/schedule.cpp pipeline/resolved.cpp pipel
             pipeline/stats_io.cpp pipeline/plan.cpp pipeline/plan_outputs.cpp pipeline/plan_report.cpp pipeline/plan_throughput.cpp pipeline/execute.cpp pipeline/output_sinks.cpp
             pipeline/figures.cpp pipeline/particle_view.cpp pipeline/statistics_curve.cpp pipeline/provenance.cpp)
 target_link_libraries(vb_pipeline PUBLIC vb_core vb_dem vb_scene vb_stats vb_render vb_mpi
-                      nlohmann_json::nlohmann_json PRIVATE vb_io vb_synthetic Threads::Threads)
+                      nlohmann_json::nlohmann_json PRIVATE vb_io Threads::Threads)
 target_include_directories(vb_pipeline INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 set_source_files_properties(pipeline/statistics_curve.cpp PROPERTIES
   COMPILE_DEFINITIONS "VB_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

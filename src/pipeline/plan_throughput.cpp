@@ -24,9 +24,10 @@
 #include "pipeline/plan.hpp"
 #include "pipeline/schedule.hpp"
 #include "render/frame_sink.hpp"
+#include "render/underlay.hpp"
 #include "scene/load.hpp"
+#include "stats/analysis.hpp"
 #include "stats/stats_set.hpp"
-#include "synthetic/synthetic.hpp"
 
 namespace vb::pipeline {
 
@@ -75,11 +76,38 @@ void measure_samples(Throughput& out) {
   }
 }
 
+// The map under the priced frames: the lab-frame n̄ of the frames' own samples (one per phase slice), through
+// the statistics and the analysis every run uses, styled as a movie styles its underlay.
+struct FramesUnderlay {
+  render::FieldSet fields;
+  render::Underlay under;
+};
+FramesUnderlay frames_underlay(const std::vector<dem::Sample>& samples) {
+  const Resolved r = resolve(scene::default_scene({"stats.enabled=true"}));
+  stats::Config c = *r.stats;
+  c.obs = {.lab = true};
+  stats::StatsSet set(c);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    dem::Sample smp = samples[i];
+    smp.slice = static_cast<int>(i % c.slices);
+    set.observe(smp, static_cast<std::int64_t>(i / c.slices));
+  }
+  set.close_block();
+  FramesUnderlay u{render::FieldSet(stats::analyse(set, nullptr).fields, "the calibration's frames"), {}};
+  u.under.field = &u.fields.require("n0", "the frames' underlay");
+  render::style_underlay(u.under, fields::parse_map("n0"));
+  u.under.style.limits =
+      render::underlay_limits(u.fields, "n0", render::MovieStyle{}, u.under.style.colormap, std::nullopt)
+          .value_or(render::Limits{0, 1});
+  u.under.label = u.under.field->label + " [" + u.under.field->units + "]";
+  return u;
+}
+
 // Movie frames of the default scene's bed w at kFramePixels as its movies look (a movie's framing, a map
-// under the disks: the synthetic n̄₀, as statistics are not at hand), one per phase slice as in a slow-motion
-// movie (an encoder makes little of a still picture), rendered on this thread and written by the frame sink's
-// encoders (wall clock, past a first frame that compiles the shaders), then ffmpeg's encode of each set.
-// Without a GL context the frames stay unpriced and frames_note says why.
+// under the disks: the n̄ of the frames themselves, as a run's statistics are not at hand), one per phase
+// slice as in a slow-motion movie (an encoder makes little of a still picture), rendered on this thread and
+// written by the frame sink's encoders (wall clock, past a first frame that compiles the shaders), then
+// ffmpeg's encode of each set. Without a GL context the frames stay unpriced and frames_note says why.
 void measure_frames(Throughput& out, dem::World& w, const scene::SceneDef& sc, const std::string& root) {
   out.ffmpeg = ffmpeg_installed();
   const std::string base = root + "/.cache/frames-calibration-" + std::to_string(getpid());
@@ -92,8 +120,8 @@ void measure_frames(Throughput& out, dem::World& w, const scene::SceneDef& sc, c
       smp = w.sample();
       views.push_back(to_particle_view(smp, sc.frequency));
     }
-    const render::FieldSet fields(synthetic::synthetic_fields(), "synthetic");
-    const render::Underlay under = synthetic::synthetic_underlay(fields);
+    const FramesUnderlay fu = frames_underlay(samples);
+    const render::Underlay& under = fu.under;
     const MovieScene ms = MovieScene::of(sc);
     double render_s = 0, encode_s[2] = {0, 0};
     int timed = 0;
