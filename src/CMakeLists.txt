@@ -1,7 +1,7 @@
 # One library per module; links are PRIVATE except where a module's headers expose another module's types
 # (docs/ARCHITECTURE.md: dem sees only core; scene sees core and dem definitions; only app wires modules together).
 
-add_library(vb_core STATIC core/rng.cpp core/hash.cpp core/files.cpp core/field_names.cpp core/quantities.cpp)
+add_library(vb_core STATIC core/rng.cpp core/hash.cpp core/files.cpp core/field_names.cpp core/quantities.cpp core/occupancy.cpp)
 target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 

@@ -14,7 +14,7 @@ function(vb_test name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-vb_test(test_unit unit unit/test_contact.cpp unit/test_scene.cpp unit/test_checkpoint.cpp unit/test_neighbor.cpp
+vb_test(test_unit unit unit/test_contact.cpp unit/test_occupancy.cpp unit/test_scene.cpp unit/test_checkpoint.cpp unit/test_neighbor.cpp
         unit/test_cells.cpp unit/test_kernels.cpp unit/test_schedule.cpp
         unit/test_block_error.cpp unit/test_npy.cpp unit/test_vti.cpp)
 vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp physics/test_static.cpp

@@ -154,6 +154,7 @@ void MovieSink::fire(const Schedule& s) {
         const int ns = static_cast<int>(map->axes[0].size());
         const int k = smp.slice >= 0 ? smp.slice % ns : static_cast<int>(std::lround(pv.phase * ns)) % ns;
         under_.field = map;
+        under_.mask_from = fs;
         under_.slice = k;
         under_.x_origin = origin;
         under_.label = (map->label.empty() ? map->name : map->label) +

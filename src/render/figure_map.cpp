@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/field_names.hpp"
 #include "core/format.hpp"
+#include "core/occupancy.hpp"
 #include "render/figure.hpp"
 #include "render/map_panel.hpp"
 #include "render/markers.hpp"
@@ -14,10 +15,6 @@ namespace vb::render {
 namespace {
 
 const Rgba kInk = Rgba::hex(0x1a1a1a);
-const Rgba kOccupied = Rgba::hex(0x6e6e6e);  // masked pixels: where the intruder sits
-// A pixel within the intruder's reach counts as occupied when the intruder covers it more than this fraction
-// of the time: twice the depth of the paper's halo (~5 %), so that the halo itself is never masked.
-constexpr double kOccupiedFraction = 0.1;
 
 fields::MapName kind_of(const Field& f) {
   return fields::parse_map(f.name);
@@ -62,85 +59,31 @@ double right_intruder_x(const FieldSet& fs, const Field& map) {
 
 std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
   const fields::MapName kind = fields::parse_map(f.name);
-  const auto& zc = f.axes[1].coords;
-  const auto& xc = f.axes[2].coords;
-  std::vector<char> mask(zc.size() * xc.size(), 0);
-  if (kind.intruders == 0) return mask;
-  const double d_host = fs.attr("host_diameter_m", 2e-3, &f);
-  const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
-  const double sep = right_intruder_x(fs, f);
-  const double px = std::max(xc[1] - xc[0], zc[1] - zc[0]);
-  const double contact = 0.5 * (d_int + d_host);
-  const double lo = fs.attr("bin_lo_m", sep - 0.5 * d_int, &f),
-               hi = fs.attr("bin_hi_m", sep + 0.5 * d_int, &f);
-  // Columns a host centre cannot always reach: the pixel's near edge inside the contact distance of the left
-  // intruder's centre, or of anywhere in the right one's bin.
-  auto reach = [&](double x) {
-    if (std::fabs(x) - 0.5 * px < contact) return true;
-    return kind.intruders == 2 && x + 0.5 * px > lo - contact && x - 0.5 * px < hi + contact;
-  };
-  const Field* n = fs.find(kind.intruders == 2 ? "n2_b" + std::to_string(kind.bin) : "n1");
-  const Field* n0z = fs.find("n0_z");
-  const bool data = n && n0z && n->axes.size() == 3 && n->value.size() == f.value.size() &&
-                    n0z->axes.size() == 2 && n0z->axes[1].size() == zc.size();
-  const Field* iz = intruder_heights(fs, f);
-  const std::vector<double> iz_v = iz ? series(*iz) : std::vector<double>();
-  const Field* iz2 = right_intruder_heights(fs, f);
-  const std::vector<double> iz2_v = iz2 ? series(*iz2) : std::vector<double>();
-  const double z2 = k < static_cast<int>(iz2_v.size()) ? iz2_v[k] : NAN;  // m, the right one's mean height
-  const double excl = contact + px;
-  for (std::size_t r = 0; r < zc.size(); ++r)
-    for (std::size_t a = 0; a < xc.size(); ++a) {
-      if (!reach(xc[a])) continue;
-      bool m;
-      if (data) {
-        // The intruder covers a pixel centre a fraction 1 − n̄/n̄₀ of the time (no host centre fits under it).
-        const double nr = n->value[n->offset({static_cast<std::size_t>(k), r, a})];
-        const double n0 = n0z->value[static_cast<std::size_t>(k) * zc.size() + r];
-        m = n0 > 0 && 1.0 - nr / n0 > kOccupiedFraction;
-      } else {
-        // Without the density fields: the geometric exclusion around the drawn intruder(s) (mean height).
-        if (k >= static_cast<int>(iz_v.size()) || !std::isfinite(iz_v[k])) continue;
-        const double dz = zc[r] - iz_v[k];
-        m = std::hypot(xc[a], dz) < excl ||
-            (kind.intruders == 2 && std::fabs(xc[a] - sep) < excl + 0.5 * d_int &&
-             std::fabs(zc[r] - z2) < excl);
-      }
-      mask[r * xc.size() + a] = m;
-    }
-  if (!data || k >= static_cast<int>(iz_v.size()) || !std::isfinite(iz_v[k])) return mask;
-  // Only what is joined to the intruder(s): the occupied pixels connected (side by side) to the pixels at the
-  // mean height in the intruders' own columns; elsewhere in the columns a 10 % dip is noise, not the
-  // intruder.
-  std::vector<char> joined(mask.size(), 0);
-  std::vector<std::size_t> todo;
-  auto nearest_row = [&](double z) {
-    std::size_t row = 0;
-    for (std::size_t r = 0; r < zc.size(); ++r)
-      if (std::fabs(zc[r] - z) < std::fabs(zc[row] - z)) row = r;
-    return row;
-  };
-  const std::size_t row = nearest_row(iz_v[k]);
-  for (std::size_t a = 0; a < xc.size(); ++a)
-    if (std::fabs(xc[a]) <= 0.5 * px * (1 + 1e-9) && mask[row * xc.size() + a])
-      todo.push_back(row * xc.size() + a);
-  if (kind.intruders == 2 && std::isfinite(z2)) {
-    const std::size_t row2 = nearest_row(z2);
-    for (std::size_t a = 0; a < xc.size(); ++a)
-      if (xc[a] >= lo && xc[a] < hi && mask[row2 * xc.size() + a]) todo.push_back(row2 * xc.size() + a);
+  const std::size_t plane = f.axes[1].size() * f.axes[2].size();
+  if (kind.intruders == 0) return std::vector<char>(plane, 0);
+  // The statistics' own mask of this frame, where the run wrote it.
+  const std::string own = fields::occupancy_name(kind.intruders, kind.bin);
+  if (const Field* m = fs.find(own); m && m->axes.size() == 3 && m->axes[1].size() == f.axes[1].size() &&
+                                     m->axes[2].size() == f.axes[2].size() &&
+                                     k < static_cast<int>(m->axes[0].size())) {
+    std::vector<char> mask(plane);
+    for (std::size_t i = 0; i < plane; ++i) mask[i] = m->value[static_cast<std::size_t>(k) * plane + i] > 0.5;
+    return mask;
   }
-  while (!todo.empty()) {
-    const std::size_t i = todo.back();
-    todo.pop_back();
-    if (joined[i]) continue;
-    joined[i] = 1;
-    const std::size_t r = i / xc.size(), a = i % xc.size();
-    if (r > 0 && mask[i - xc.size()]) todo.push_back(i - xc.size());
-    if (r + 1 < zc.size() && mask[i + xc.size()]) todo.push_back(i + xc.size());
-    if (a > 0 && mask[i - 1]) todo.push_back(i - 1);
-    if (a + 1 < xc.size() && mask[i + 1]) todo.push_back(i + 1);
-  }
-  return joined;
+  fields::OccupancyInput in;
+  in.intruders = kind.intruders;
+  in.z = f.axes[1].coords;
+  in.x = f.axes[2].coords;
+  in.host_diameter = fs.attr("host_diameter_m", 2e-3, &f);
+  in.intruder_diameter = fs.attr("intruder_diameter_m", 6e-3, &f);
+  in.right_x = right_intruder_x(fs, f);
+  in.bin_lo = fs.attr("bin_lo_m", in.right_x - 0.5 * in.intruder_diameter, &f);
+  in.bin_hi = fs.attr("bin_hi_m", in.right_x + 0.5 * in.intruder_diameter, &f);
+  in.n = fs.find(kind.intruders == 2 ? "n2_b" + std::to_string(kind.bin) : "n1");
+  in.n0z = fs.find("n0_z");
+  if (const Field* iz = intruder_heights(fs, f)) in.heights = series(*iz);
+  if (const Field* iz2 = right_intruder_heights(fs, f)) in.right_heights = series(*iz2);
+  return fields::occupied_pixels(in, k);
 }
 
 std::vector<double> shown_values(const FieldSet& fs, const Field& f, const std::vector<int>& slices,
@@ -281,7 +224,7 @@ bool draw_map_panel_at(Canvas& c, const FieldSet& fs, const MapFigureModel& m, c
   ps.field.colormap = m.colormap;
   ps.field.limits = m.limits;
   ps.field.smooth = opt.smooth;
-  ps.field.nan_colour = kOccupied;
+  ps.field.nan_colour = kOccupiedColour;
   ps.mask_occupied = true;
   const bool masked = draw_map_panel(c, v, fs, *m.field, k, ps).masked;
   o.rect(v.px.inset(-1), kInk, 1);  // on the pixels just outside the data

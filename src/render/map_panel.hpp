@@ -2,13 +2,16 @@
 // One panel of a phase-resolved map: the map's slice in a view, and the intruder(s) at their mean heights in
 // that slice (the right one of a separation bin translucent with a dashed outline, its position blurred by
 // the binning). Figures (Figs 1–4) and the viewer draw their maps through it; each adds its own frame, ticks
-// and shock-front arrow. Figures also mask the pixels the intruders occupy (occupied_pixels, drawn in the
-// field style's nan_colour).
+// and shock-front arrow. Both mask the pixels the intruders occupy (occupied_pixels, drawn in the field
+// style's nan_colour, kOccupiedColour), as movie underlays do: one mask everywhere (core/occupancy.hpp).
 #include "core/field.hpp"
 #include "render/canvas.hpp"
 #include "render/field_set.hpp"
 
 namespace vb::render {
+
+// Pixels the intruders occupy, drawn as no data in figures, movie underlays and the viewer.
+inline const Rgba kOccupiedColour = Rgba::hex(0x6e6e6e);
 
 struct PanelStyle {
   FieldStyle field;

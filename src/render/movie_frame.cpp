@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "render/field_set.hpp"
+#include "render/figure.hpp"
 #include "render/markers.hpp"
 
 namespace vb::render {
@@ -89,6 +90,11 @@ void draw_underlay(Canvas& c, const ParticleView& p, const Underlay& u, const Vi
                 : p.slice >= 0 ? p.slice % ns
                                : static_cast<int>(std::lround(p.phase * ns)) % ns;
   Grid g = map_grid(*u.field, k);
+  if (u.mask_from) {
+    const std::vector<char> mask = occupied_pixels(*u.mask_from, *u.field, k);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      if (mask[i]) g.values[i] = NAN;
+  }
   FieldStyle st = u.style;
   if (u.follow_intruder) {
     double origin = u.x_origin;

@@ -9,6 +9,7 @@
 #include "core/field.hpp"
 #include "io/png.hpp"
 #include "render/canvas.hpp"
+#include "render/field_set.hpp"
 #include "render/geometry.hpp"
 #include "render/particle_view.hpp"
 
@@ -47,6 +48,9 @@ struct Underlay {
   std::string label;                                          // colorbar label with units
   double shock_z = std::numeric_limits<double>::quiet_NaN();  // m, the shock front of the slice (NaN: none)
   bool saturated_lo = false, saturated_hi = false;            // shown values beyond the limits
+  // The fields the map comes from: when set, the pixels the intruders occupy (occupied_pixels) are drawn as
+  // no data, as in the figures.
+  const FieldSet* mask_from = nullptr;
   std::string note;  // e.g. the statistics behind the map, shown under the header
 };
 

@@ -5,6 +5,7 @@
 
 #include "render/colormap.hpp"
 #include "render/figure.hpp"
+#include "render/map_panel.hpp"
 
 namespace vb::render {
 
@@ -28,6 +29,7 @@ void style_underlay(Underlay& u, const fields::MapName& m) {
   u.style.colormap = default_colormap(fields::colour(m));
   if (!m.delta) u.style.fade_below = 0.05f;
   u.follow_intruder = m.intruders > 0;
+  u.style.nan_colour = kOccupiedColour;
 }
 
 std::optional<Limits> underlay_limits(const FieldSet& fs, const std::string& name, const MovieStyle& st,
@@ -71,7 +73,10 @@ void mark_saturation(Underlay& u, int slice) {
   u.saturated_lo = u.saturated_hi = false;
   const Field& map = *u.field;
   const std::size_t plane = map.axes[1].size() * map.axes[2].size();
+  const std::vector<char> mask =
+      u.mask_from ? occupied_pixels(*u.mask_from, map, slice) : std::vector<char>(plane, 0);
   for (std::size_t q = 0; q < plane; ++q) {
+    if (mask[q]) continue;
     const double v = map.value[slice * plane + q];
     u.saturated_lo |= v < u.style.limits.lo;
     u.saturated_hi |= v > u.style.limits.hi;

@@ -30,7 +30,8 @@ void style_underlay(Underlay& u, const fields::MapName& m);
 std::optional<Limits> underlay_limits(const FieldSet& fs, const std::string& name, const MovieStyle& st,
                                       ColormapId colormap, std::optional<double> limit);
 
-// Whether slice `slice` of the underlay's map has values below or above its limits (the colour bar's arrows).
+// Whether slice `slice` of the underlay's map has values below or above its limits (the colour bar's arrows),
+// the pixels the intruders occupy left out when the underlay masks them (Underlay::mask_from).
 void mark_saturation(Underlay& u, int slice);
 
 }  // namespace vb::render

@@ -508,6 +508,7 @@ Analysis analyse(const StatsSet& run_in, const StatsSet* reference_in) {
   if (run.pair()) pair_fields(a, c, *run.pair(), have_ref ? &profiles : nullptr);
   if (run.clusters()) cluster_fields(a, c, *run.clusters());
   motion_fields(a, c, run);
+  occupancy_fields(a, c);
   const double host_samples = static_cast<double>(c.hosts) * static_cast<double>(run.samples());
   double over = 0;
   if (run.single()) over = run.single()->overflow();

@@ -58,4 +58,8 @@ void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profile
 // their variants, the gap contrast, the time spent per separation.
 void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profiles* profiles);
 
+// The intruders' occupancy mask of every intruder frame (occupied1, occupied2_b<K>: core/occupancy.hpp), from
+// the frame's n map, the reference's n̄₀(z) and the intruder heights, once the frames' fields exist.
+void occupancy_fields(Analysis& a, const Config& c);
+
 }  // namespace vb::stats::detail

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/field_names.hpp"
+#include "core/occupancy.hpp"
 #include "core/quantities.hpp"
 #include "stats/analysis_fields.hpp"
 #include "stats/eos.hpp"
@@ -160,6 +161,53 @@ void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profile
   for (const Field& f : profiles) a.fields.push_back(f);
   const double hs = static_cast<double>(c.hosts) * lab.map().weight(0) * c.slices;
   if (hs > 0) add_scalar(a, "overflow_fraction_reference", "", lab.overflow() / hs, 0, 0, hs);
+}
+
+void occupancy_fields(Analysis& a, const Config& c) {
+  std::vector<Field> masks;
+  const Field* n0z = a.find("n0_z");
+  for (const Field& n : a.fields) {
+    const fields::MapName kind = fields::parse_map(n.name);
+    if (!kind.known || kind.delta || kind.intruders == 0 || fields::map_quantity(kind) != "n" ||
+        n.axes.size() != 3)
+      continue;
+    const std::string b = kind.intruders == 2 ? "_b" + std::to_string(kind.bin) : "";
+    fields::OccupancyInput in;
+    in.intruders = kind.intruders;
+    in.z = n.axes[1].coords;
+    in.x = n.axes[2].coords;
+    in.host_diameter = c.host_diameter;
+    in.intruder_diameter = c.intruder_diameter;
+    const auto attr = [&](const char* key, double fallback) {
+      const auto it = n.attrs.find(key);
+      return it == n.attrs.end() ? fallback : it->second;
+    };
+    in.bin_lo = attr("bin_lo_m", 0);
+    in.bin_hi = attr("bin_hi_m", 0);
+    in.right_x = 0.5 * (in.bin_lo + in.bin_hi);
+    in.n = &n;
+    in.n0z = n0z;
+    if (const Field* iz = a.find("intruder_z" + b)) in.heights = iz->value;
+    if (const Field* iz2 = a.find("intruder_z2" + b)) in.right_heights = iz2->value;
+    Field m{fields::occupancy_name(kind.intruders, kind.bin),
+            "pixels the intruder" + std::string(kind.intruders == 2 ? "s occupy" : " occupies") +
+                " (1: within reach and more than 10 % below n̄₀)",
+            "",
+            n.axes,
+            {},
+            {},
+            n.samples,
+            0,
+            n.attrs};
+    m.value.assign(m.size(), 0.0);
+    const std::size_t plane = n.axes[1].size() * n.axes[2].size();
+    for (int k = 0; k < static_cast<int>(n.axes[0].size()); ++k) {
+      const std::vector<char> mask = fields::occupied_pixels(in, k);
+      for (std::size_t i = 0; i < plane; ++i) m.value[k * plane + i] = mask[i] ? 1.0 : 0.0;
+    }
+    masks.push_back(std::move(m));
+  }
+  for (Field& m : masks) a.fields.push_back(std::move(m));
 }
 
 }  // namespace vb::stats::detail

@@ -153,6 +153,8 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   // A live bed's particles stand in for the intruders at their mean height.
   ps.draw_intruders = v.show_disks && !live;
   ps.clip_outline = true;
+  ps.mask_occupied = true;
+  ps.field.nan_colour = render::kOccupiedColour;
   draw_map_panel(c, view, fs, *f, v.slice, ps);
   if (v.show_disks && live) {
     render::DiskStyle ds;

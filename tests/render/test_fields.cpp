@@ -205,3 +205,28 @@ TEST(MapFigureModel, WindowPanelsTicksAndColourFromTheOptions) {
   colour_map_figure(m, fs, o);
   EXPECT_DOUBLE_EQ(m.limits.hi, 0.25);
 }
+
+// Figures, movie underlays and the viewer mask what the run's own occupancy field says (occupied1,
+// occupied2_b<K>, written by the analysis); fields from before it get the same rule applied on the spot.
+TEST(Occupancy, TheRunsOwnMaskIsWhatEveryDrawingMasks) {
+  const FieldSet before(synthetic_fields(), "synthetic");
+  const vb::Field& dn1 = before.require("dn1", "the test");
+  const std::vector<char> rule = occupied_pixels(before, dn1, 4);
+  int n_rule = 0;
+  for (char c : rule) n_rule += c;
+  EXPECT_GT(n_rule, 0);  // the synthetic intruder's disk
+
+  std::vector<vb::Field> with = synthetic_fields();
+  vb::Field own = before.require("n1", "the test");
+  own.name = "occupied1";
+  own.error.clear();
+  std::fill(own.value.begin(), own.value.end(), 0.0);
+  const std::size_t plane = own.axes[1].size() * own.axes[2].size();
+  own.value[4 * plane + 7] = 1.0;  // one pixel of slice 4
+  with.push_back(own);
+  const FieldSet after(with, "synthetic with its mask");
+  const std::vector<char> read = occupied_pixels(after, after.require("dn1", "the test"), 4);
+  for (std::size_t i = 0; i < read.size(); ++i) EXPECT_EQ(read[i] != 0, i == 7) << i;
+  // The lab frame has no intruder to mask.
+  for (char c : occupied_pixels(after, after.require("n0", "the test"), 4)) EXPECT_EQ(c, 0);
+}

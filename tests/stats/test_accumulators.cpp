@@ -232,14 +232,18 @@ TEST(StatsMerge, RightHeightAndLayoutTwoStatistics) {
   Rng more(1);
   EXPECT_THROW(loaded.observe(random_bed(more, 2).sample(0), 12), Error);
   // Its analysis: every field of the new one but the right heights (and layout 4's mobility and period
-  // check), the same numbers.
+  // check), the same numbers; the occupancy masks differ where the right intruder's joined pixels follow its
+  // own height, which layout 2 does not have.
   stats::Analysis without = a;
   std::erase_if(without.fields, [](const Field& f) {
-    return f.name.rfind("intruder_z2_b", 0) == 0 || f.name == "intruder_msd_x" ||
-           f.name.rfind("com_z_", 0) == 0 || f.name.rfind("force_md_left", 0) == 0 ||
-           f.name.rfind("force_md_right", 0) == 0 || f.name.rfind("force_md_asymmetry", 0) == 0;
+    return f.name.rfind("intruder_z2_b", 0) == 0 || f.name.rfind("occupied2_b", 0) == 0 ||
+           f.name == "intruder_msd_x" || f.name.rfind("com_z_", 0) == 0 ||
+           f.name.rfind("force_md_left", 0) == 0 || f.name.rfind("force_md_right", 0) == 0 ||
+           f.name.rfind("force_md_asymmetry", 0) == 0;
   });
-  expect_same_analysis(stats::analyse(loaded, nullptr), without);
+  stats::Analysis old_analysis = stats::analyse(loaded, nullptr);
+  std::erase_if(old_analysis.fields, [](const Field& f) { return f.name.rfind("occupied2_b", 0) == 0; });
+  expect_same_analysis(old_analysis, without);
   // Layout 4: the right height and kept blocks, without both intruders' forces (layout 5): it analyses with
   // the mean force it holds, and a note says whose force that is.
   ByteWriter w4;
