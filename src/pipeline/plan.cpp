@@ -200,20 +200,17 @@ ReferencePlan reference_plan(const scene::SceneDef& s, const std::string& root) 
   return rp;
 }
 
-Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o) {
+namespace {
+
+void check_target_error(const PlanOptions& o) {
   if (o.target_error && (!(*o.target_error > 0) || !std::isfinite(*o.target_error)))
     throw Error(
         "--target-error must be a positive standard error, e.g. 0.005 (halo depth) or 0.01 (force, W_I)");
-  Plan p;
-  p.scene = s.name;
-  p.dir = dir;
-  const int k = s.intruder_count();
-  const char* observer = k == 0 ? "lab" : k == 1 ? "single" : k == 2 ? "pair" : "clusters";
-  const dem::WorldParams prm = scene::make_world_params(s);
-  const std::int64_t spc = prm.steps_per_cycle();
-  const std::int64_t ms = s.settle_cycles * spc;
+}
 
-  // What the outputs need.
+// The scene the primary trajectory runs, and p.stats: statistics on exactly when some output needs fields (a
+// scene without output sections runs as written: statistics when [stats] says so).
+scene::SceneDef run_scene(const scene::SceneDef& s, const PlanOptions& o, Plan& p) {
   const auto& out = s.outputs;
   const bool field_export =
       std::any_of(out.exports.begin(), out.exports.end(), [](const auto& e) { return !e.snapshots(); });
@@ -222,74 +219,90 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
       !out.figures.empty() || field_export ||
       (!folder_underlay &&
        std::any_of(out.movies.begin(), out.movies.end(), [](const auto& m) { return !m.underlay.empty(); }));
-  // A scene without output sections runs as written (statistics when [stats] says so).
   p.stats = out.empty() ? s.stats_enabled : need_stats;
   scene::SceneDef run = s;
   run.stats_enabled = p.stats;
   if (!out.empty()) run.stats_reference.clear();  // the plan's reference serves the analysis
-  std::optional<stats::Config> cfg;
-  if (p.stats) cfg = stats_config(run, prm);
-  const stats::Config* c = cfg ? &*cfg : nullptr;
+  return run;
+}
 
-  const OutputContext x{s, dir, o, k, c, prm, spc, ms};
+// Each [[figure]], [[movie]] and [[export]] made into its job, then the refusals that look at all of them.
+OutputNeeds plan_outputs(const OutputContext& x, Plan& p) {
   OutputNeeds needs;
   plan_figures(x, p, needs);
   plan_movies(x, p, needs);
   plan_exports(x, p, needs);
-  bool need_ref = needs.reference;
-  const bool need_impulse = needs.impulse;
   refuse_output_collisions(p);
-  refuse_short_disk(p, dir, s.host_count() + s.intruder_count());
-  if (!out.empty() && !need_stats && s.stats_enabled)
+  refuse_short_disk(p, x.dir, x.scene.host_count() + x.scene.intruder_count());
+  return needs;
+}
+
+// What the statistics observe and switch on, and the settings no output needs (said in p.unused, not
+// refused).
+void plan_measurement(const OutputContext& x, const OutputNeeds& needs, Plan& p) {
+  const scene::SceneDef& s = x.scene;
+  const int k = x.intruders;
+  if (!s.outputs.empty() && !p.stats && s.stats_enabled)
     p.unused.push_back("stats.enabled = true: no output needs statistics (they are not accumulated)");
-  if (!need_ref && !s.stats_reference.empty())
+  if (!needs.reference && !s.stats_reference.empty())
     p.unused.push_back("stats.reference = '" + s.stats_reference + "': no output needs a Δ field");
+  if (!p.stats) return;
+  p.observers.push_back(k == 0 ? "lab" : k == 1 ? "single" : k == 2 ? "pair" : "clusters");
+  p.effects.push_back("ledger");
+  if (k == 2) p.effects.push_back("intruder_impulse");
+  if (k == 2 && !needs.impulse)
+    p.unused.push_back(
+        "intruder_impulse: the pair observer logs it for force_md, but no output draws a force");
+  if (needs.reference) p.observers.push_back("lab (reference run)");
+  p.memory_bytes = x.stats->peak_bytes();
+  p.analysis = !s.outputs.empty();
+}
 
-  if (p.stats) {
-    p.observers.push_back(observer);
-    p.effects.push_back("ledger");
-    if (k == 2) p.effects.push_back("intruder_impulse");
-    if (k == 2 && !need_impulse)
-      p.unused.push_back(
-          "intruder_impulse: the pair observer logs it for force_md, but no output draws a force");
-    if (need_ref) p.observers.push_back("lab (reference run)");
-    p.memory_bytes = c->peak_bytes();
-    p.analysis = !out.empty();
-  }
+// A run folder is only continued with the physics that made its run.
+void refuse_other_physics(const std::string& dir, const FolderState& fs, const Resolved& r) {
+  if (fs.physics_hash.empty() || fs.physics_hash == hex64(r.physics_hash)) return;
+  std::string d;
+  if (io::file_exists(dir + "/scene.toml"))
+    d = scene::physics_difference(scene::physics_toml(scene::load_scene_file(dir + "/scene.toml")),
+                                  r.physics_toml);
+  throw Error(dir + " holds a run of other physics" + (d.empty() ? "" : " (" + d + ")") +
+              ": choose another --out for this scene");
+}
 
-  // The primary trajectory: the statistics' window, run on to the last output riding on it. Without
-  // statistics it measures (ledger, summary.json) exactly the outputs' window.
+// The primary trajectory: the statistics' window, run on to the last output riding on it (a final-statistics
+// movie rides on a pass). Without statistics it measures (ledger, summary.json) exactly the outputs' window:
+// `run` gets those cycles. Skipped when its folder holds it finished, resumed from its checkpoint.
+TrajectoryJob primary_trajectory(const OutputContext& x, const Plan& p, scene::SceneDef& run) {
   std::int64_t rides_to = 0;
   for (const auto& m : p.movies)
     if (m.underlay != UnderlaySource::final_stats) rides_to = std::max(rides_to, m.to);
   for (const auto& e : p.snapshots) rides_to = std::max(rides_to, e.to);
-  if (!p.stats && !out.empty()) {
+  if (!p.stats && !x.scene.outputs.empty()) {
     std::int64_t to = rides_to;
     for (const auto& m : p.movies) to = std::max(to, m.to);
-    run.cycles = std::max<std::int64_t>(0, (to - ms + spc - 1) / spc);
+    const std::int64_t spc = x.steps_per_cycle;
+    run.cycles = std::max<std::int64_t>(0, (to - x.measure_start + spc - 1) / spc);
   }
   TrajectoryJob primary;
   primary.kind = TrajectoryJob::Kind::primary;
-  primary.dir = dir;
+  primary.dir = x.dir;
   primary.scene = resolve(run);
   primary.end = std::max(primary.scene.timeline().measure_end, rides_to);
-  const FolderState fs = folder_state(dir);
-  if (!fs.physics_hash.empty() && fs.physics_hash != hex64(primary.scene.physics_hash)) {
-    std::string d;
-    if (io::file_exists(dir + "/scene.toml"))
-      d = scene::physics_difference(scene::physics_toml(scene::load_scene_file(dir + "/scene.toml")),
-                                    primary.scene.physics_toml);
-    throw Error(dir + " holds a run of other physics" + (d.empty() ? "" : " (" + d + ")") +
-                ": choose another --out for this scene");
-  }
+  const FolderState fs = folder_state(x.dir);
+  refuse_other_physics(x.dir, fs, primary.scene);
   primary.skip = fs.complete && fs.cycles >= run.cycles && (!p.stats || fs.stats);
   primary.resume = !primary.skip && fs.checkpoint;
   if (fs.complete && fs.cycles >= run.cycles && p.stats && !fs.stats)
-    throw Error(dir +
+    throw Error(x.dir +
                 " holds a finished run without statistics, and this scene's outputs need them: choose "
                 "another --out");
-  std::vector<std::string> rider_kinds;
-  TrajectoryJob pass;  // outputs that cannot ride on a trajectory that runs now
+  return primary;
+}
+
+// The movies and snapshot exports still missing ride on the primary trajectory when it runs now, else on a
+// pass, as every final-statistics movie does; returns the pass (its scene made by plan_pass).
+TrajectoryJob assign_riders(const Plan& p, TrajectoryJob& primary, bool need_ref) {
+  TrajectoryJob pass;
   pass.kind = TrajectoryJob::Kind::pass;
   for (std::size_t i = 0; i < p.movies.size(); ++i) {
     const MovieJob& m = p.movies[i];
@@ -309,48 +322,58 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     if (p.snapshots[i].done) continue;
     (primary.skip ? pass.snapshots : primary.snapshots).push_back(static_cast<int>(i));
   }
+  return pass;
+}
+
+// What the primary trajectory is for, as the plan shows it.
+std::string primary_what(const Plan& p, const TrajectoryJob& primary, bool outputs) {
+  std::vector<std::string> rider_kinds;
   if (!primary.movies.empty()) rider_kinds.push_back("movie");
   if (!primary.snapshots.empty()) rider_kinds.push_back("snapshots");
-  primary.what = p.stats ? "statistics" : out.empty() ? "run" : format_list(rider_kinds);
-  if (primary.what == "none") primary.what = "run";
-  p.trajectories.push_back(primary);
+  const std::string what = p.stats ? "statistics" : !outputs ? "run" : format_list(rider_kinds);
+  return what == "none" ? "run" : what;
+}
 
-  if (need_ref) {
-    ReferencePlan rp = reference_plan(run, o.root);
-    TrajectoryJob r;
-    r.kind = TrajectoryJob::Kind::reference;
-    r.what = "reference";
-    r.dir = rp.dir;
-    scene::SceneDef rs = reference_scene(run);
-    rs.cycles = rp.cycles;
-    r.scene = resolve(rs);
-    r.end = r.scene.timeline().measure_end;
-    r.skip = rp.cached();
-    r.resume = !r.skip && io::file_exists(rp.dir + "/checkpoint/state.ckpt");
-    p.reference = rp;
-    p.trajectories.push_back(r);
-  }
-  if (!pass.movies.empty() || !pass.snapshots.empty()) {
-    bool running = false;
-    for (int i : pass.movies) running |= p.movies[i].underlay == UnderlaySource::running_stats;
-    std::int64_t to = 0;
-    for (int i : pass.movies) to = std::max(to, p.movies[i].to);
-    for (int i : pass.snapshots) to = std::max(to, p.snapshots[i].to);
-    scene::SceneDef ps = run;
-    // A running underlay is reproduced only by the same accumulation: the pass then measures as the run did.
-    ps.stats_enabled = running;
-    if (!running) ps.cycles = 0;
-    pass.scene = resolve(ps);
-    pass.end = std::max(to, pass.scene.timeline().measure_end);
-    pass.what = std::string(pass.needs_analysis ? "movie pass (final statistics)" : "re-simulation") + ": " +
-                (pass.movies.empty() ? "" : "movie") +
-                (!pass.movies.empty() && !pass.snapshots.empty() ? ", " : "") +
-                (pass.snapshots.empty() ? "" : "snapshots") +
-                (pass.needs_analysis ? "" : " (the run in " + dir + " is done; what rides on it is missing)");
-    p.trajectories.push_back(pass);
-  }
+// The no-intruder run the Δ outputs are measured against (p.reference: its cache entry).
+TrajectoryJob reference_trajectory(const scene::SceneDef& run, const std::string& root, Plan& p) {
+  ReferencePlan rp = reference_plan(run, root);
+  TrajectoryJob r;
+  r.kind = TrajectoryJob::Kind::reference;
+  r.what = "reference";
+  r.dir = rp.dir;
+  scene::SceneDef rs = reference_scene(run);
+  rs.cycles = rp.cycles;
+  r.scene = resolve(rs);
+  r.end = r.scene.timeline().measure_end;
+  r.skip = rp.cached();
+  r.resume = !r.skip && io::file_exists(rp.dir + "/checkpoint/state.ckpt");
+  p.reference = rp;
+  return r;
+}
 
-  // Cost: steps left of each trajectory, priced at the throughput and the machine's load.
+// The pass's scene and length: the run re-simulated to the last of its outputs, measuring only for a running
+// underlay.
+void plan_pass(const Plan& p, const scene::SceneDef& run, TrajectoryJob& pass) {
+  bool running = false;
+  for (int i : pass.movies) running |= p.movies[i].underlay == UnderlaySource::running_stats;
+  std::int64_t to = 0;
+  for (int i : pass.movies) to = std::max(to, p.movies[i].to);
+  for (int i : pass.snapshots) to = std::max(to, p.snapshots[i].to);
+  scene::SceneDef ps = run;
+  // A running underlay is reproduced only by the same accumulation: the pass then measures as the run did.
+  ps.stats_enabled = running;
+  if (!running) ps.cycles = 0;
+  pass.scene = resolve(ps);
+  pass.end = std::max(to, pass.scene.timeline().measure_end);
+  pass.what = std::string(pass.needs_analysis ? "movie pass (final statistics)" : "re-simulation") + ": " +
+              (pass.movies.empty() ? "" : "movie") +
+              (!pass.movies.empty() && !pass.snapshots.empty() ? ", " : "") +
+              (pass.snapshots.empty() ? "" : "snapshots") +
+              (pass.needs_analysis ? "" : " (the run in " + p.dir + " is done; what rides on it is missing)");
+}
+
+// Cost: steps left of each trajectory, priced at the throughput and the machine's load.
+void price_plan(Plan& p, const PlanOptions& o) {
   p.throughput = o.throughput.value_or(Throughput{});
   p.load = o.load;
   p.cores = o.cores > 0 ? o.cores : machine_cores();
@@ -365,46 +388,83 @@ Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptio
     p.steps += t.steps;
   }
   price_trajectories(p, ref_runs);
+}
 
+// Simulated seconds for a standard error `target` of a quantity whose error is sigma1/√T.
+double seconds_for_target(double sigma1, double target) {
+  const double t = std::pow(sigma1 / target, 2);
+  // In floating point before anything converts it: a target past run.seconds' range is not a run.
+  if (!(t <= scene::kMaxRunSeconds))
+    throw Error(
+        "--target-error " + format_number(target, 4) + " would take " +
+        (std::isfinite(t) ? format_number(t, 3) + " s of simulated time, more" : "more simulated time") +
+        " than run.seconds allows (" + format_number(scene::kMaxRunSeconds, 3) + " s, where the error is " +
+        format_number(sigma1 / std::sqrt(scene::kMaxRunSeconds), 3) + "): ask for a larger error");
+  return t;
+}
+
+// The expected standard errors of what the run measures, where they come from, and the simulated time
+// --target-error asks for.
+void plan_errors(Plan& p, const scene::SceneDef& s, const PlanOptions& o) {
+  const int k = s.intruder_count();
   p.measured_seconds = p.stats ? static_cast<double>(s.cycles) / s.frequency : 0;
   if (o.target_error && !p.stats)
     throw Error(
         "--target-error needs statistics: this scene measures nothing (add a [[figure]] or "
         "[stats] enabled = true)");
-  if (p.stats && (k > 0 || o.target_error)) {
-    const ErrorModel m = error_model(s, o);
-    p.error_source = m.source;
-    p.error_notes = m.notes;
-    // A held pair measures at its separation all the time: the free pair's curve (time shared among the bins)
-    // does not price its force.
-    const bool held = s.held_separation.has_value();
-    if (held)
-      p.error_notes.push_back(
-          "a held pair (intruders.held_separation): the force's error is not priced from the free pair's "
-          "curve (its share of time at a separation does not carry over: the second campaign's held pairs "
-          "at 3.5 D had 2.4 times the error that share predicts; docs/RESULTS.md, the held pairs)");
-    if (k > 0 && p.measured_seconds > 0) {
-      p.halo_depth_error = m.halo_sigma1 / std::sqrt(p.measured_seconds);
-      if (k == 2 && m.force_sigma1 && !held) p.force_error = *m.force_sigma1 / std::sqrt(p.measured_seconds);
-    }
-    // With two intruders the force is what the run is for; without its curve the halo's stands in (the time
-    // then divides by the separation bin's share).
-    const bool force = k == 2 && m.force_sigma1 && !held;
-    p.target_quantity = force ? kForceQuantity : kHaloQuantity;
-    if (o.target_error) {
-      const double sigma1 = force ? *m.force_sigma1 : m.halo_sigma1;
-      const double t = std::pow(sigma1 / *o.target_error, 2);
-      // In floating point before anything converts it: a target past run.seconds' range is not a run.
-      if (!(t <= scene::kMaxRunSeconds))
-        throw Error(
-            "--target-error " + format_number(*o.target_error, 4) + " would take " +
-            (std::isfinite(t) ? format_number(t, 3) + " s of simulated time, more" : "more simulated time") +
-            " than run.seconds allows (" + format_number(scene::kMaxRunSeconds, 3) +
-            " s, where the error is " + format_number(sigma1 / std::sqrt(scene::kMaxRunSeconds), 3) +
-            "): ask for a larger error");
-      p.seconds_for_target = t;
-    }
+  if (!p.stats || !(k > 0 || o.target_error)) return;
+  const ErrorModel m = error_model(s, o);
+  p.error_source = m.source;
+  p.error_notes = m.notes;
+  // A held pair measures at its separation all the time: the free pair's curve (time shared among the bins)
+  // does not price its force.
+  const bool held = s.held_separation.has_value();
+  if (held)
+    p.error_notes.push_back(
+        "a held pair (intruders.held_separation): the force's error is not priced from the free pair's "
+        "curve (its share of time at a separation does not carry over: the second campaign's held pairs "
+        "at 3.5 D had 2.4 times the error that share predicts; docs/RESULTS.md, the held pairs)");
+  if (k > 0 && p.measured_seconds > 0) {
+    p.halo_depth_error = m.halo_sigma1 / std::sqrt(p.measured_seconds);
+    if (k == 2 && m.force_sigma1 && !held) p.force_error = *m.force_sigma1 / std::sqrt(p.measured_seconds);
   }
+  // With two intruders the force is what the run is for; without its curve the halo's stands in (the time
+  // then divides by the separation bin's share).
+  const bool force = k == 2 && m.force_sigma1 && !held;
+  p.target_quantity = force ? kForceQuantity : kHaloQuantity;
+  if (o.target_error)
+    p.seconds_for_target = seconds_for_target(force ? *m.force_sigma1 : m.halo_sigma1, *o.target_error);
+}
+
+}  // namespace
+
+Plan make_plan(const scene::SceneDef& s, const std::string& dir, const PlanOptions& o) {
+  check_target_error(o);
+  Plan p;
+  p.scene = s.name;
+  p.dir = dir;
+  const dem::WorldParams prm = scene::make_world_params(s);
+  const std::int64_t spc = prm.steps_per_cycle();
+  scene::SceneDef run = run_scene(s, o, p);
+  std::optional<stats::Config> cfg;
+  if (p.stats) cfg = stats_config(run, prm);
+  const OutputContext x{
+      s, dir, o, s.intruder_count(), cfg ? &*cfg : nullptr, prm, spc, s.settle_cycles * spc};
+  const OutputNeeds needs = plan_outputs(x, p);
+  plan_measurement(x, needs, p);
+
+  TrajectoryJob primary = primary_trajectory(x, p, run);
+  TrajectoryJob pass = assign_riders(p, primary, needs.reference);
+  primary.what = primary_what(p, primary, !s.outputs.empty());
+  p.trajectories.push_back(primary);
+  if (needs.reference) p.trajectories.push_back(reference_trajectory(run, o.root, p));
+  if (!pass.movies.empty() || !pass.snapshots.empty()) {
+    plan_pass(p, run, pass);
+    p.trajectories.push_back(pass);
+  }
+
+  price_plan(p, o);
+  plan_errors(p, s, o);
   return p;
 }
 
