@@ -104,11 +104,11 @@ std::int64_t contacts(const dem::World& w) {
   return c;
 }
 
-// Steps as `vibrobed run` takes them: batches of at most 256 (World::steps fuses the second half kick of each
-// step but the last into the next sweep).
+// Steps as `vibrobed run` takes them: batches of at most Schedule::kMaxBatch (World::steps fuses the second
+// half kick of each step but the last into the next sweep).
 void run_batches(dem::World& w, std::int64_t steps) {
   for (std::int64_t done = 0; done < steps;) {
-    const std::int64_t k = std::min<std::int64_t>(256, steps - done);
+    const std::int64_t k = std::min<std::int64_t>(pipeline::Schedule::kMaxBatch, steps - done);
     w.steps(k);
     done += k;
   }
@@ -143,8 +143,8 @@ ObserverCost observer_cost(dem::World& w, const scene::SceneDef& s, std::int64_t
   pipeline::RunBook book;
   pipeline::BalanceSink ledger(book);
   pipeline::Schedule observed(w, t);
-  observed.add(pipeline::Trigger::measured_slices(), set);
-  observed.add(pipeline::Trigger::measured_cycles(), ledger);
+  observed.add(set);
+  observed.add(ledger);
   const int rounds = 6;
   const std::int64_t chunk =
       whole_cycles(w, std::max<std::int64_t>(w.params().steps_per_cycle(), steps / rounds));

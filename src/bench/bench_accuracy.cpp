@@ -109,7 +109,7 @@ CollisionStats collisions(const std::string& integrator, double n, int per_case,
         tl.settle_steps = 1000000;
         tl.drive = false;
         pipeline::Schedule sch(w, tl);
-        pipeline::FunctionSink probe([&](const pipeline::Schedule& sc) {
+        pipeline::FunctionSink probe(pipeline::Trigger::always(), [&](const pipeline::Schedule& sc) {
           normal(gap, vn);
           if (gap < 0) {
             ++steps_in;
@@ -118,7 +118,7 @@ CollisionStats collisions(const std::string& integrator, double n, int per_case,
             sc.request_stop();
           }
         });
-        sch.add(pipeline::Trigger::always(), probe);
+        sch.add(probe);
         sch.run();
         const double e_meas = -vn / v_in;
         e_sum += e_meas;
@@ -158,23 +158,23 @@ BedStats bed(const std::string& integrator, double n, double seconds) {
   double last = 0, zc = 0, zi = 0;
   const auto& p = w.particles();
   const Index big = w.neighbors().large().at(0);
-  pipeline::FunctionSink cycle(
-      [&](const pipeline::Schedule& sc) {
-        double m = 0;
-        for (Index i = 0; i < p.size(); ++i) m += p.mass[i] * p.z[i];
-        zc += m / w.total_mass() / 20;
-        zi += p.z[big] / 20;
-        if (sc.clock().slice != 0) return;
-        force.push_back((w.ledger().floor_impulse_z - last) / w.params().period() /
-                        (w.total_mass() * w.params().gravity));
-        last = w.ledger().floor_impulse_z;
-        com.push_back(zc);
-        intr.push_back(zi);
-        zc = zi = 0;
-      },
-      {.ledger = true, .intruder_impulse = false});
+  auto sample = [&](const pipeline::Schedule& sc) {
+    double m = 0;
+    for (Index i = 0; i < p.size(); ++i) m += p.mass[i] * p.z[i];
+    zc += m / w.total_mass() / 20;
+    zi += p.z[big] / 20;
+    if (sc.clock().slice != 0) return;
+    force.push_back((w.ledger().floor_impulse_z - last) / w.params().period() /
+                    (w.total_mass() * w.params().gravity));
+    last = w.ledger().floor_impulse_z;
+    com.push_back(zc);
+    intr.push_back(zi);
+    zc = zi = 0;
+  };
+  pipeline::FunctionSink cycle(pipeline::Trigger::measured_slices(), sample,
+                               {.ledger = true, .intruder_impulse = false});
   pipeline::Schedule sch(w, tl);
-  sch.add(pipeline::Trigger::measured_slices(), cycle);
+  sch.add(cycle);
   sch.run(tl.measure_start);  // the bring-up; measurement has begun (the ledger on and reset)
   const double e0 = w.energy(), t0 = thread_cpu_seconds();
   sch.run();

@@ -52,10 +52,10 @@ class MeasuredBed {
       scene::SceneDef t = s;
       t.stats_block_cycles = s.stats_block_cycles << l;
       sets_.push_back(std::make_unique<pipeline::StatsSink>(pipeline::stats_config(t, r_.params)));
-      schedule_.add(pipeline::Trigger::measured_slices(), *sets_.back());
+      schedule_.add(*sets_.back());
     }
     // The runner's measuring effects: the ledger always, the impulse log for the pair observer.
-    schedule_.add(pipeline::Trigger::measured_cycles(), ledger_);
+    schedule_.add(ledger_);
   }
 
   // To the first measured state.

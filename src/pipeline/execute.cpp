@@ -199,12 +199,12 @@ int execute(const Plan& p, const ExecuteOptions& o) {
       }
       if (m.underlay != UnderlaySource::none) feed = feeds.back().get();
       auto sink = std::make_unique<MovieSink>(gl(), m, ms, feed, o.quiet);
-      t.add(sink->trigger(), *sink);
+      t.add(*sink);
       riders.push_back(std::move(sink));
     }
     for (int i : job.snapshots) {
       auto sink = std::make_unique<SnapshotSink>(p.snapshots[i], t.scene().params.dt, o.quiet);
-      t.add(sink->trigger(), *sink);
+      t.add(*sink);
       riders.push_back(std::move(sink));
     }
   };

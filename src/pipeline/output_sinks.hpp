@@ -80,7 +80,7 @@ class MovieSink : public Sink {
  public:
   MovieSink(render::Canvas& canvas, const MovieJob& job, const MovieScene& scene, UnderlayFeed* feed,
             bool quiet);
-  Trigger trigger() const { return Trigger::drive_steps(job_.from, job_.to, job_.stride); }
+  Trigger trigger() const override { return Trigger::drive_steps(job_.from, job_.to, job_.stride); }
   void fire(const Schedule& s) override;
   void sync() override { sink_.drain(); }
   void finish(const Schedule& s, Outcome o) override;
@@ -108,7 +108,7 @@ class MovieSink : public Sink {
 class SnapshotSink : public Sink {
  public:
   SnapshotSink(const SnapshotJob& job, double dt, bool quiet);
-  Trigger trigger() const { return Trigger::drive_steps(job_.from, job_.to, job_.stride); }
+  Trigger trigger() const override { return Trigger::drive_steps(job_.from, job_.to, job_.stride); }
   void fire(const Schedule& s) override;
   void finish(const Schedule& s, Outcome o) override;
 

@@ -42,6 +42,12 @@ Trigger Trigger::always() {
   return Trigger{};
 }
 
+Trigger Trigger::never() {
+  Trigger t;
+  t.kind_ = Kind::never;
+  return t;
+}
+
 bool Trigger::operator()(const Clock& c) const {
   switch (kind_) {
     case Kind::slices:
@@ -54,6 +60,8 @@ bool Trigger::operator()(const Clock& c) const {
       return (c.step & (stride_ - 1)) == 0;
     case Kind::always:
       return true;
+    case Kind::never:
+      return false;
   }
   return false;
 }
@@ -74,6 +82,8 @@ std::int64_t Trigger::steps_to_next(std::int64_t step, std::int64_t ds, std::int
       return stride_ - (step & (stride_ - 1));
     case Kind::always:
       return 1;
+    case Kind::never:
+      return kNever;
   }
   return 1;
 }
@@ -85,12 +95,8 @@ Schedule::Schedule(dem::World& world, Timeline timeline) : world_(world), timeli
   clock_.steps_per_cycle = world_.params().steps_per_cycle();
 }
 
-void Schedule::add(Trigger t, Sink& s) {
-  entries_.push_back({t, &s, true});
-}
-
 void Schedule::add(Sink& s) {
-  entries_.push_back({Trigger{}, &s, false});
+  entries_.push_back({s.trigger(), &s});
 }
 
 std::int64_t Schedule::measured_cycles() const {
@@ -138,7 +144,7 @@ void Schedule::dispatch(bool after_step) {
   clock_.drive_step = world_.drive_step();
   clock_.slice = world_.slice();
   for (const Entry& x : entries_)
-    if (x.fires && (after_step || x.trigger.last() >= 0) && x.trigger(clock_)) x.sink->fire(*this);
+    if ((after_step || x.trigger.last() >= 0) && x.trigger(clock_)) x.sink->fire(*this);
 }
 
 Outcome Schedule::stop_here() {
@@ -159,8 +165,7 @@ std::int64_t Schedule::batch(std::int64_t target) const {
       if (landmark > ds) k = std::min(k, landmark - ds);
   }
   const std::int64_t spc = clock_.steps_per_cycle, sps = world_.params().steps_per_slice;
-  for (const Entry& x : entries_)
-    if (x.fires) k = std::min(k, x.trigger.steps_to_next(step, ds, sps, spc));
+  for (const Entry& x : entries_) k = std::min(k, x.trigger.steps_to_next(step, ds, sps, spc));
   return std::max<std::int64_t>(k, 1);
 }
 

@@ -61,6 +61,8 @@ class Trigger {
   static Trigger every(std::int64_t n);
   // Every step.
   static Trigger always();
+  // Never: a sink told only of the run's landmarks (measurement begins and ends, the run is over).
+  static Trigger never();
 
   bool operator()(const Clock& c) const;
   // The last drive step it can fire at (−1: no bound); a trajectory must run that far for it.
@@ -73,7 +75,7 @@ class Trigger {
                              std::int64_t steps_per_cycle) const;
 
  private:
-  enum class Kind { slices, cycles, range, every, always } kind_ = Kind::always;
+  enum class Kind { slices, cycles, range, every, always, never } kind_ = Kind::always;
   std::int64_t from_ = 0, to_ = -1, stride_ = 1;
 };
 
@@ -85,6 +87,8 @@ enum class Outcome { complete, interrupted };
 class Sink {
  public:
   virtual ~Sink() = default;
+  // When it fires: its own, read once, when the schedule adds it.
+  virtual Trigger trigger() const = 0;
   // Work the World must do for this sink while measuring (the ledger, the intruder impulse log).
   virtual dem::Effects effects() const { return {}; }
   // Measurement begins (fresh runs; a resumed run began it before its checkpoint).
@@ -102,12 +106,14 @@ class Sink {
 // A sink made of a function run when its trigger fires (probes and benches).
 class FunctionSink : public Sink {
  public:
-  explicit FunctionSink(std::function<void(const Schedule&)> f, dem::Effects e = {})
-      : f_(std::move(f)), e_(e) {}
+  FunctionSink(Trigger t, std::function<void(const Schedule&)> f, dem::Effects e = {})
+      : t_(t), f_(std::move(f)), e_(e) {}
+  Trigger trigger() const override { return t_; }
   dem::Effects effects() const override { return e_; }
   void fire(const Schedule& s) override { f_(s); }
 
  private:
+  Trigger t_;
   std::function<void(const Schedule&)> f_;
   dem::Effects e_;
 };
@@ -116,9 +122,7 @@ class Schedule {
  public:
   Schedule(dem::World& world, Timeline timeline);
 
-  // Sinks run in the order they were added, each when its trigger fires. The schedule does not own them.
-  void add(Trigger t, Sink& s);
-  // A sink that is told of the run's landmarks but never fired.
+  // Sinks run in the order they were added, each when its own trigger fires. The schedule does not own them.
   void add(Sink& s);
 
   // Simulates until drive step `to` (or the end of the timeline, −1), or until stopped. Calling it again goes
@@ -144,9 +148,8 @@ class Schedule {
 
  private:
   struct Entry {
-    Trigger trigger;
+    Trigger trigger;  // the sink's, asked after every step: kept here rather than asked of it each time
     Sink* sink;
-    bool fires;
   };
   void begin_measurement();
   void end_measurement(Outcome o);

@@ -142,6 +142,7 @@ class Trajectory::FolderSink : public Sink {
  public:
   explicit FolderSink(Trajectory& t)
       : t_(t), start_(WallClock::now()), last_ckpt_(start_), last_log_(start_) {}
+  Trigger trigger() const override { return Trigger::every(1024); }
 
   void fire(const Schedule&) override {
     if (done_) return;
@@ -318,6 +319,7 @@ class Trajectory::ProgressSink : public Sink {
         last_(start_),
         steps0_(t.world_.step_count()),
         tty_(::isatty(STDERR_FILENO)) {}
+  Trigger trigger() const override { return Trigger::every(1024); }
 
   void fire(const Schedule& s) override {
     const auto now = WallClock::now();
@@ -380,10 +382,10 @@ Trajectory::Trajectory(const Resolved& r, TrajectoryOptions o)
   schedule_ = std::make_unique<Schedule>(world_, scene_.timeline(opt_.end));
   if (scene_.stats) {
     stats_.emplace(*scene_.stats);
-    schedule_->add(Trigger::measured_slices(), *stats_);
+    schedule_->add(*stats_);
   }
   balanced_ = !opt_.dir.empty() || scene_.stats.has_value();
-  if (balanced_) schedule_->add(Trigger::measured_cycles(), balance_);
+  if (balanced_) schedule_->add(balance_);
   if (opt_.stop) schedule_->stop_on(opt_.stop);
   if (opt_.dir.empty()) {
     if (opt_.resume) throw Error("a trajectory without a run folder cannot resume");
@@ -516,9 +518,9 @@ void Trajectory::resume_from(const std::string& path) {
                 " measured cycles, more than the " + std::to_string(scene_.scene.cycles) + " requested");
 }
 
-void Trajectory::add(Trigger t, Sink& s) {
+void Trajectory::add(Sink& s) {
   if (own_sinks_added_) throw Error("Trajectory::add after run()");
-  schedule_->add(t, s);
+  schedule_->add(s);
   added_.push_back(&s);
 }
 
@@ -539,11 +541,11 @@ Outcome Trajectory::run() {
     own_sinks_added_ = true;
     if (!opt_.dir.empty()) {
       folder_ = std::make_unique<FolderSink>(*this);
-      schedule_->add(Trigger::every(1024), *folder_);
+      schedule_->add(*folder_);
     }
     if (opt_.progress) {
       progress_ = std::make_unique<ProgressSink>(*this);
-      schedule_->add(Trigger::every(1024), *progress_);
+      schedule_->add(*progress_);
     }
     if (resumed_) schedule_->resumed();
   }

@@ -47,6 +47,7 @@ double center_of_mass_height(const dem::World& w);
 class StatsSink : public Sink {
  public:
   explicit StatsSink(const stats::Config& c) : set_(c) {}
+  Trigger trigger() const override { return Trigger::measured_slices(); }
   dem::Effects effects() const override {
     return {.ledger = false, .intruder_impulse = set_.needs_impulse()};
   }
@@ -64,6 +65,7 @@ class StatsSink : public Sink {
 class BalanceSink : public Sink {
  public:
   explicit BalanceSink(RunBook& book) : book_(book) {}
+  Trigger trigger() const override { return Trigger::measured_cycles(); }
   dem::Effects effects() const override { return {.ledger = true, .intruder_impulse = false}; }
   void begin_measurement(const Schedule& s) override;
   void fire(const Schedule& s) override;
@@ -105,8 +107,9 @@ class Trajectory {
   Trajectory(const Trajectory&) = delete;
   Trajectory& operator=(const Trajectory&) = delete;
 
-  // Sinks added here run after the trajectory's own (statistics, balance) and before its checkpoints.
-  void add(Trigger t, Sink& s);
+  // Sinks added here run, on their own triggers, after the trajectory's own (statistics, balance) and before
+  // its checkpoints.
+  void add(Sink& s);
   // Runs to the end of the timeline or until stopped. A guard violation becomes vb::Error naming the last
   // good checkpoint.
   Outcome run();

@@ -35,7 +35,7 @@ LiveSource::LiveSource(scene::SceneDef scene, std::string dir, pipeline::RunOpti
       running_(!paused) {
   run_.attach = [this](pipeline::Trajectory& t) {
     stats_ = t.stats_sink();
-    t.add(pipeline::Trigger::every(1024), *this);
+    t.add(*this);
   };
   run_.quiet = true;
   run_.out_dir = dir_;

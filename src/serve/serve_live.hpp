@@ -40,6 +40,7 @@ class LiveSource : public viewer::Source, public pipeline::Sink {
   void set_running(bool r) override;
 
   // Every 1024 steps on the simulation thread: particles, statistics, pause and stop.
+  pipeline::Trigger trigger() const override { return pipeline::Trigger::every(1024); }
   void fire(const pipeline::Schedule& s) override;
 
  private:

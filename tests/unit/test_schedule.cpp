@@ -62,10 +62,10 @@ TEST(Schedule, BatchesFireEveryTriggerWhereItsPredicateHoldsAndLeaveTheStepBySte
   std::vector<FunctionSink> sinks;
   sinks.reserve(trig.size());
   for (std::size_t i = 0; i < trig.size(); ++i)
-    sinks.emplace_back([&got, i](const Schedule& sc) {
+    sinks.emplace_back(trig[i], [&got, i](const Schedule& sc) {
       got[i].emplace_back(sc.world().step_count(), sc.world().drive_step());
     });
-  for (std::size_t i = 0; i < trig.size(); ++i) s.add(trig[i], sinks[i]);
+  for (FunctionSink& sink : sinks) s.add(sink);
   EXPECT_EQ(s.run(), Outcome::complete);
 
   // One step at a time, each predicate asked after every step (range triggers also at drive step 0).
@@ -107,8 +107,8 @@ TEST(Schedule, AStopRequestedByASinkTakesEffectAtItsStep) {
   vb::dem::World w(r.params, r.initial_particles());
   Schedule s(w, tl);
   const std::int64_t at = tl.measure_start + 23;
-  FunctionSink stopper([&](const Schedule& sc) { sc.request_stop(); });
-  s.add(Trigger::drive_steps(at, at, 1), stopper);
+  FunctionSink stopper(Trigger::drive_steps(at, at, 1), [&](const Schedule& sc) { sc.request_stop(); });
+  s.add(stopper);
   EXPECT_EQ(s.run(), Outcome::interrupted);
   EXPECT_EQ(w.drive_step(), at);
 }
