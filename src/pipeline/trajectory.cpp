@@ -7,12 +7,10 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <limits>
 
 #include "core/block_error.hpp"
 #include "core/bytes.hpp"
 #include "core/error.hpp"
-#include "core/format.hpp"
 #include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -51,93 +49,31 @@ const std::atomic<bool>* interrupt_flag() {
   return &g_interrupted;
 }
 
-void RunBook::save(ByteWriter& w) const {
-  w.put<std::uint32_t>(2);
-  w.put(wall_seconds);
-  w.put(energy_at_measure);
-  w.put_vec(cycle_floor_force);
-  w.put(impulse_at_cycle);
-  w.put_vec(cycle_time);
-  w.put_vec(cycle_energy);
-  w.put_vec(cycle_com_z);
-}
-
-void RunBook::load(ByteReader& r) {
-  const auto version = r.get<std::uint32_t>();
-  if (version != 1 && version != 2) r.fail("unknown run bookkeeping version");
-  wall_seconds = r.get<double>();
-  energy_at_measure = r.get<double>();
-  cycle_floor_force = r.get_vec<double>();
-  impulse_at_cycle = r.get<double>();
-  if (version >= 2) {
-    cycle_time = r.get_vec<double>();
-    cycle_energy = r.get_vec<double>();
-    cycle_com_z = r.get_vec<double>();
+// The analysis at the end of the measured window (on interrupt: of the statistics so far), a step of its own
+// whether or not the trajectory has a run folder. With one it runs after the folder's checkpoint (the state
+// is on disk while it works, e.g. waits for the reference) and before summary.json, which carries its result.
+class Trajectory::AnalysisSink : public Sink {
+ public:
+  explicit AnalysisSink(Trajectory& t) : t_(t) {}
+  Trigger trigger() const override { return Trigger::never(); }
+  void end_measurement(const Schedule&, Outcome o) override {
+    if (const stats::StatsSet* st = t_.stats()) {
+      result_ = t_.opt_.analyse(*st, o);
+      ran_ = true;
+    }
   }
-  // A run checkpointed before version 2 has no rows for its earlier cycles: NaN there, so that rows stay
-  // aligned with the cycles.
-  const std::size_t n = cycle_floor_force.size();
-  for (auto* v : {&cycle_time, &cycle_energy, &cycle_com_z})
-    if (v->size() != n) v->resize(n, std::numeric_limits<double>::quiet_NaN());
-}
+  bool ran() const { return ran_; }
+  const nlohmann::json& result() const { return result_; }
 
-std::string RunBook::log_csv(double weight) const {
-  std::string t = "time_s,cycle,floor_force_over_weight,energy_J,com_height_m\n";
-  t.reserve(t.size() + 96 * cycle_floor_force.size());
-  for (std::size_t c = 0; c < cycle_floor_force.size(); ++c) {
-    t += format_shortest(cycle_time[c]);
-    t += ',' + std::to_string(c + 1) + ',';
-    t += format_shortest(cycle_floor_force[c] / weight);
-    t += ',' + format_shortest(cycle_energy[c]) + ',' + format_shortest(cycle_com_z[c]) + '\n';
-  }
-  return t;
-}
-
-double center_of_mass_height(const dem::World& w) {
-  const auto& p = w.particles();
-  double zc = 0;
-  for (Index i = 0; i < p.size(); ++i) zc += p.z[i] * p.mass[i];
-  return zc / w.total_mass();
-}
-
-void StatsSink::fire(const Schedule& s) {
-  set_.observe(s.world().sample(), s.clock().measured_cycle());
-}
-
-void BalanceSink::begin_measurement(const Schedule& s) {
-  book_.energy_at_measure = s.world().energy();
-  book_.impulse_at_cycle = 0;
-  book_.cycle_floor_force.clear();
-  book_.cycle_time.clear();
-  book_.cycle_energy.clear();
-  book_.cycle_com_z.clear();
-}
-
-void BalanceSink::fire(const Schedule& s) {
-  const dem::World& w = s.world();
-  const double imp = w.ledger().floor_impulse_z;
-  book_.cycle_floor_force.push_back((imp - book_.impulse_at_cycle) / w.params().period());
-  book_.impulse_at_cycle = imp;
-  book_.cycle_time.push_back(static_cast<double>(w.step_count()) * w.params().dt);
-  book_.cycle_energy.push_back(w.energy());
-  book_.cycle_com_z.push_back(center_of_mass_height(w));
-}
-
-void BalanceSink::fill(stats::Balance& b, const Schedule& s) const {
-  const dem::World& w = s.world();
-  b.cycle_floor_force = book_.cycle_floor_force;
-  b.weight = w.total_mass() * w.params().gravity;
-  if (s.measuring_started()) {
-    const auto& l = w.ledger();
-    b.injected = l.floor_work;
-    b.dissipated = l.dissipated;
-    b.energy_change = w.energy() - book_.energy_at_measure;
-    b.seconds = l.time;
-  }
-}
+ private:
+  Trajectory& t_;
+  nlohmann::json result_;
+  bool ran_ = false;
+};
 
 // The run folder: checkpoints every run.checkpoint_minutes and at the end of the measured window (and on
-// interrupt), each with summary.json; the closing report.
+// interrupt), each with summary.json; the closing report. At the end of the window it works in two steps
+// around the analysis: the checkpoint, then (its Closing sink, added after the analysis) summary.json.
 class Trajectory::FolderSink : public Sink {
  public:
   explicit FolderSink(Trajectory& t)
@@ -157,11 +93,26 @@ class Trajectory::FolderSink : public Sink {
     }
   }
 
-  void end_measurement(const Schedule& s, Outcome o) override {
+  void end_measurement(const Schedule&, Outcome) override {
     for (Sink* x : t_.added_) x->sync();
-    const auto now = WallClock::now();
-    write_checkpoint(now);
-    write_summary(o, true, now);
+    window_end_ = WallClock::now();
+    write_checkpoint(window_end_);
+  }
+
+  // The end of the measured window, after the analysis: summary.json with its result, and the report.
+  class Closing : public Sink {
+   public:
+    explicit Closing(FolderSink& f) : f_(f) {}
+    Trigger trigger() const override { return Trigger::never(); }
+    void end_measurement(const Schedule& s, Outcome o) override { f_.close_window(s, o); }
+
+   private:
+    FolderSink& f_;
+  };
+  Closing& closing() { return closing_; }
+
+  void close_window(const Schedule& s, Outcome o) {
+    write_summary(o, true, window_end_);
     done_ = true;
     if (o == Outcome::interrupted)
       std::fprintf(stderr, "\ninterrupted: checkpoint written at step %lld; continue with --resume\n",
@@ -280,12 +231,11 @@ class Trajectory::FolderSink : public Sink {
     return j;
   }
 
-  // analyse: also the analysis (at the end and on interrupt, not at every checkpoint). interrupted: not
-  // complete (a periodic checkpoint, or a stop).
-  void write_summary(Outcome o, bool analyse, WallClock::time_point now) {
+  // analysis: also the analysis's result (at the end and on interrupt, not at every checkpoint). interrupted:
+  // not complete (a periodic checkpoint, or a stop).
+  void write_summary(Outcome o, bool analysis, WallClock::time_point now) {
     nlohmann::json j = summary(o == Outcome::complete, now);
-    if (analyse && t_.opt_.analyse && t_.schedule_->measuring_started())
-      if (const stats::StatsSet* st = t_.stats()) j["stats"] = t_.opt_.analyse(*st, o);
+    if (analysis && t_.analysis_ && t_.analysis_->ran()) j["stats"] = t_.analysis_->result();
     io::write_file_atomic(t_.opt_.dir + "/summary.json", j.dump(2) + "\n");
     t_.summary_ = std::move(j);
   }
@@ -305,6 +255,8 @@ class Trajectory::FolderSink : public Sink {
 
   Trajectory& t_;
   WallClock::time_point start_, last_ckpt_, last_log_;
+  WallClock::time_point window_end_;  // the checkpoint at the end of the measured window
+  Closing closing_{*this};
   std::size_t logged_rows_ = 0;
   std::size_t stats_bytes_ = 0;  // B, the statistics section of the last checkpoint
   bool done_ = false;
@@ -524,6 +476,11 @@ void Trajectory::add(Sink& s) {
   added_.push_back(&s);
 }
 
+const nlohmann::json& Trajectory::analysis() const {
+  static const nlohmann::json none;
+  return analysis_ && analysis_->ran() ? analysis_->result() : none;
+}
+
 const stats::StatsSet* Trajectory::stats() {
   if (!stats_) return nullptr;
   if (balanced_) balance_.fill(stats_->set().balance, *schedule_);
@@ -543,6 +500,11 @@ Outcome Trajectory::run() {
       folder_ = std::make_unique<FolderSink>(*this);
       schedule_->add(*folder_);
     }
+    if (opt_.analyse && stats_) {
+      analysis_ = std::make_unique<AnalysisSink>(*this);
+      schedule_->add(*analysis_);
+    }
+    if (folder_) schedule_->add(folder_->closing());
     if (opt_.progress) {
       progress_ = std::make_unique<ProgressSink>(*this);
       schedule_->add(*progress_);

@@ -82,8 +82,9 @@ struct TrajectoryOptions {
   std::int64_t end = 0;   // drive step to run on to after the measured window (0: the window's end)
   bool progress = false;  // progress lines on stderr
   bool report = false;    // the closing report on stdout
-  // The "stats" object of summary.json, written at the end of the measured window and on interrupt (null: the
-  // summary has none; the caller analyses).
+  // The analysis at the end of the measured window and on interrupt (of the statistics so far), a sink of its
+  // own run with or without a run folder; with one, its result is the "stats" object of summary.json. Empty:
+  // none (the summary has no "stats"; the caller analyses).
   std::function<nlohmann::json(const stats::StatsSet&, Outcome)> analyse;
   const std::atomic<bool>* stop = nullptr;  // e.g. the SIGINT flag
   // A member of a replica set: its tag goes into the checkpoint (section "replica") and the summary, and a
@@ -125,11 +126,14 @@ class Trajectory {
   SavedStats saved();
   // The statistics' sink, for sinks that read the accumulators as they grow (null when none).
   const StatsSink* stats_sink() const { return stats_ ? &*stats_ : nullptr; }
+  // The result of TrajectoryOptions::analyse (null before the measured window ends, or without it).
+  const nlohmann::json& analysis() const;
   // The last summary.json written (null before one).
   const nlohmann::json& summary() const { return summary_; }
   const std::string& dir() const { return opt_.dir; }
 
  private:
+  class AnalysisSink;
   class FolderSink;
   class ProgressSink;
   void resume_from(const std::string& ckpt);
@@ -143,6 +147,7 @@ class Trajectory {
   std::optional<StatsSink> stats_;
   BalanceSink balance_;
   bool balanced_ = false;  // the balance is kept (a run folder, or statistics)
+  std::unique_ptr<AnalysisSink> analysis_;
   std::unique_ptr<FolderSink> folder_;
   std::unique_ptr<ProgressSink> progress_;
   std::vector<Sink*> added_;

@@ -1,6 +1,7 @@
 // Statistics of short real runs of the small bed (tests/data/small.toml: 150 hosts, 30 mm, two 4 mm
 // intruders): fields finite, index.json consistent, momentum balance within its error, resume bit for bit,
-// replicas equal to merging their folders, refusal to merge other physics.
+// replicas equal to merging their folders, refusal to merge other physics, the analysis of a pass without a
+// run folder.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include "io/npy.hpp"
 #include "pipeline/run.hpp"
 #include "pipeline/stats_io.hpp"
+#include "pipeline/trajectory.hpp"
 #include "scene/load.hpp"
 
 using namespace vb;
@@ -298,4 +300,35 @@ TEST(StatsRun, BadStatisticsSettingsAreRefusedBeforeAnyFolderIsMade) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("stats.enabled"), std::string::npos) << e.what();
   }
+}
+
+// The analysis is a sink of its own (issue 26): a trajectory without a run folder (a pass) is analysed at the
+// end of its measured window as a run in its folder is. It was called by the folder's summary writer alone,
+// so a pass skipped it without a word.
+TEST(StatsRun, APassWithoutAFolderIsAnalysedAsARunInItsFolderIs) {
+  const std::string dir = work_dir("analysed"), scratch = work_dir("analysed_pass");
+  pipeline::RunOptions o;
+  o.scene_path = kScene;
+  o.out_dir = dir;
+  o.cycles = "6";
+  o.sets = {"stats.block_cycles=3", "stats.enabled=true"};
+  o.quiet = true;
+  const pipeline::Resolved r = pipeline::resolve(pipeline::run_target(o).scene);
+  ASSERT_EQ(pipeline::run(o), 0);
+  const nlohmann::json folder = read_json(dir + "/summary.json");
+  ASSERT_TRUE(folder.contains("stats"));
+
+  int calls = 0;
+  pipeline::TrajectoryOptions to;  // no run folder
+  to.analyse = [&](const stats::StatsSet& set, pipeline::Outcome out) {
+    ++calls;
+    EXPECT_EQ(out, pipeline::Outcome::complete);
+    return pipeline::write_analysis(scratch, set, nullptr, r.physics_toml).json;
+  };
+  pipeline::Trajectory pass(r, to);
+  ASSERT_EQ(pass.run(), pipeline::Outcome::complete);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(pass.analysis().dump(), folder["stats"].dump());
+  EXPECT_TRUE(fs::exists(scratch + "/fields/index.json"));
+  EXPECT_FALSE(fs::exists(scratch + "/summary.json"));  // the folder's, which a pass has not
 }
