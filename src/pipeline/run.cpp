@@ -1,7 +1,5 @@
 #include "pipeline/run.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,12 +14,12 @@
 #include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_folder.hpp"
 #include "io/run_lock.hpp"
 #include "mpi/comm.hpp"
+#include "pipeline/ensemble_protocol.hpp"
 #include "pipeline/execute.hpp"
 #include "pipeline/trajectory.hpp"
 #include "scene/load.hpp"
@@ -219,29 +217,6 @@ ReplicaResults run_replicas(const ReplicaSet& set, std::span<const int> ids, con
   return r;
 }
 
-namespace {
-
-// Message tags of an ensemble job (MPI): a replica's statistics after one of its checkpoints, a rank's last
-// word (its replicas' final statistics, or that it was interrupted), and rank 0's verdict.
-constexpr int kTagSnapshot = 11, kTagFinal = 12, kTagVerdict = 13;
-
-// One replica's statistics on the wire: u32 replica index, u64 length, the saved StatsSet.
-void pack_stats(ByteWriter& w, int r, const std::vector<unsigned char>& saved) {
-  w.put<std::uint32_t>(static_cast<std::uint32_t>(r));
-  w.put_vec(saved);
-}
-std::vector<unsigned char> saved_bytes(const stats::StatsSet& st) {
-  ByteWriter w;
-  st.save(w);
-  return w.data();
-}
-stats::StatsSet load_saved(const std::vector<unsigned char>& b, const std::string& what) {
-  ByteReader r(b.data(), b.size(), what);
-  return stats::StatsSet::load(r);
-}
-
-}  // namespace
-
 void check_ensemble_scene(const scene::SceneDef& s) {
   if (!s.stats_enabled)
     throw Error(
@@ -285,45 +260,76 @@ EnsembleEstimate ensemble_estimate(const ReplicaSet& set, std::vector<std::uint6
   return e;
 }
 
-int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
-  mpi::Comm& comm = mpi::Comm::world();
-  check_ensemble_scene(s);
-  const int n = opt.replicas;
-  if (comm.size() > n)
-    throw Error("this MPI job has " + std::to_string(comm.size()) + " ranks but --replicas " +
-                std::to_string(n) + ": give at least one replica per rank (--replicas ≥ mpirun -np)");
-  {
-    // Every rank must run the same job: the same physics, length, replica count, folder and resume.
-    Hasher h;
-    h.value(scene::physics_hash(s));
-    h.value(s.cycles);
-    h.value(n);
-    h.text(dir);
-    h.value(opt.resume);
-    const auto all = comm.all_gather(h.digest());
-    for (int k = 1; k < comm.size(); ++k)
-      if (all[k] != all[0])
-        throw Error("rank " + std::to_string(k) +
-                    " of this MPI job was given another scene, length, --replicas, "
-                    "--out or --resume than rank 0: every rank must run the same command");
-  }
+namespace {
+
+// The set's folder (its scene.toml and merged statistics) is rank 0's while the set runs; each replica locks
+// its own. A folder holding a single run is refused.
+std::optional<io::RunLock> claim_set_folder(const mpi::Comm& comm, const std::string& dir, int n) {
   for (int r = 0; r < n; ++r) io::check_out_folder(dir + "/replicas/r" + std::to_string(r), "replica folder");
-  // The set's folder (its scene.toml and merged statistics) is rank 0's while the set runs; each replica
-  // locks its own.
   std::optional<io::RunLock> set_lock;
   if (comm.rank() == 0) set_lock.emplace(dir);
   const std::string own = dir + "/checkpoint/state.ckpt";
   if (io::file_exists(own) && io::read_checkpoint(own).find("world"))
     throw Error(dir + " holds a single run (" + own + "); give --replicas another --out folder");
+  return set_lock;
+}
+
+// Rank 0: the latest statistics of every replica merged in replica order (replica 0 first, then 1, 2, …: the
+// same sums whatever ran where) into the set's folder; complete: the final merge.
+nlohmann::json merge_replicas(const ReplicaSet& set, const scene::SceneDef& s,
+                              const std::map<int, std::vector<unsigned char>>& latest, const SavedStats* ref,
+                              bool complete) {
+  SavedStats merged{set.dir,
+                    set.scene.physics_toml,
+                    set.scene.physics_hash,
+                    load_saved_stats(latest.at(0), "replica 0"),
+                    {},
+                    std::nullopt};
+  std::vector<std::string> all_dirs(set.count);
+  scene::SceneDef sr = s;
+  for (int r = 0; r < set.count; ++r) {
+    all_dirs[r] = set.replica_dir(r);
+    sr.seed = replica_seed(s.seed, r);
+    merged.run_hashes.push_back(scene::physics_hash(sr));
+    if (r > 0) merged.set.merge(load_saved_stats(latest.at(r), "replica " + std::to_string(r)));
+  }
+  return write_merged(set.dir, merged, all_dirs, scene::to_toml(s), ref, complete);
+}
+
+// Rank 0's closing lines: where the set went, how long it took against the estimate (< 0: none), and the
+// merged statistics' report.
+void print_ensemble_report(const ReplicaSet& set, const mpi::Comm& comm, double took_s, double estimate_s,
+                           const nlohmann::json& j) {
+  const std::string& dir = set.dir;
+  const std::string ranks = comm.parallel() ? " on " + std::to_string(comm.size()) + " MPI ranks" : "";
+  std::printf("\nvibrobed: %s, %d replicas%s → %s (replica folders in %s/replicas)\n",
+              set.scene.scene.name.c_str(), set.count, ranks.c_str(), dir.c_str(), dir.c_str());
+  std::printf("  done in %s (estimated %s)\n", human_seconds(took_s).c_str(),
+              estimate_s >= 0 ? human_seconds(estimate_s).c_str() : "—");
+  if (j.contains("floor_force_balance"))
+    std::printf("  floor force / weight = %.4f ± %.4f over %zu cycles\n",
+                j["floor_force_balance"]["ratio"].get<double>(),
+                j["floor_force_balance"]["ratio_error"].get<double>(),
+                j["floor_force_balance"]["cycles"].get<std::size_t>());
+  print_stats_report(j["stats"]);
+}
+
+}  // namespace
+
+int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::string& dir) {
+  mpi::Comm& comm = mpi::Comm::world();
+  EnsembleProtocol messages(comm);
+  check_ensemble_scene(s);
+  const int n = opt.replicas;
+  if (comm.size() > n)
+    throw Error("this MPI job has " + std::to_string(comm.size()) + " ranks but --replicas " +
+                std::to_string(n) + ": give at least one replica per rank (--replicas ≥ mpirun -np)");
+  messages.check_same_job(s, n, dir, opt.resume);
+  const std::optional<io::RunLock> set_lock = claim_set_folder(comm, dir, n);
   std::vector<int> mine;
   for (int r = comm.rank(); r < n; r += comm.size()) mine.push_back(r);
   const ReplicaSet set{resolve(s), dir, n};
-  // Which machine each rank is on, for the estimate (a collective: every rank takes part).
-  char host_name[256] = {0};
-  gethostname(host_name, sizeof host_name - 1);
-  Hasher hh;
-  hh.text(host_name);
-  const std::vector<std::uint64_t> hosts = comm.all_gather(hh.digest());
+  const std::vector<std::uint64_t> hosts = messages.hosts();  // for the estimate (every rank takes part)
   double estimate_s = -1;
   if (!opt.quiet && comm.rank() == 0) {
     const EnsembleEstimate e = ensemble_estimate(set, hosts, opt.resume);
@@ -334,63 +340,10 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
   const auto started_at = std::chrono::steady_clock::now();
   const std::optional<SavedStats> ref = reference_for(set.scene);
 
-  // The latest checkpointed statistics of each replica of this process, for the partial merges.
-  std::mutex snap_mutex;
-  std::map<int, std::vector<unsigned char>> fresh;  // replica → saved StatsSet, not yet forwarded
-  // Rank 0: the latest statistics of every replica, and the partial merges made from them (replica 0 first,
-  // then 1, 2, …: the same sums whatever ran where).
-  std::map<int, std::vector<unsigned char>> latest;
-  std::vector<std::string> all_dirs(n);
-  for (int r = 0; r < n; ++r) all_dirs[r] = set.replica_dir(r);
-  auto merge_latest = [&](bool complete) {
-    SavedStats merged{dir,
-                      set.scene.physics_toml,
-                      set.scene.physics_hash,
-                      load_saved(latest.at(0), "replica 0"),
-                      {},
-                      std::nullopt};
-    scene::SceneDef sr = s;
-    for (int r = 0; r < n; ++r) {
-      sr.seed = replica_seed(s.seed, r);
-      merged.run_hashes.push_back(scene::physics_hash(sr));
-      if (r > 0) merged.set.merge(load_saved(latest.at(r), "replica " + std::to_string(r)));
-    }
-    return write_merged(dir, merged, all_dirs, scene::to_toml(s), ref ? &*ref : nullptr, complete);
-  };
-  auto take_fresh = [&] {
-    std::map<int, std::vector<unsigned char>> f;
-    std::lock_guard<std::mutex> lock(snap_mutex);
-    f.swap(fresh);
-    return f;
-  };
-  // Hands this process's fresh snapshots to rank 0 (rank 0 keeps its own, and receives the others'); true
-  // when rank 0 got something new.
-  auto forward = [&] {
-    bool got = false;
-    for (auto& [r, b] : take_fresh()) {
-      if (comm.rank() == 0) {
-        latest[r] = std::move(b);
-        got = true;
-      } else {
-        ByteWriter w;
-        pack_stats(w, r, b);
-        comm.send(0, kTagSnapshot, w.data());
-      }
-    }
-    if (comm.rank() != 0) return false;
-    while (auto msg = comm.poll(kTagSnapshot)) {
-      ByteReader rd(msg->bytes.data(), msg->bytes.size(),
-                    "a replica's statistics from rank " + std::to_string(msg->source));
-      const int r = static_cast<int>(rd.get<std::uint32_t>());
-      latest[r] = rd.get_vec<unsigned char>();
-      got = true;
-    }
-    return got;
-  };
+  // Partial merges on rank 0, every checkpoint interval once every replica has checkpointed.
   const auto interval = std::chrono::duration<double>(60.0 * s.checkpoint_minutes);
   auto last_merge = std::chrono::steady_clock::now();
   bool news = false;
-
   ReplicaOptions ro;
   ro.resume = opt.resume;
   ro.progress = !opt.quiet && comm.rank() == 0;
@@ -399,16 +352,12 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
     io::make_dirs(dir);
     if (comm.rank() == 0) io::write_file_atomic(dir + "/scene.toml", scene::to_toml(s));
   };
-  ro.on_checkpoint = [&](int r, const stats::StatsSet& st) {
-    std::vector<unsigned char> b = saved_bytes(st);
-    std::lock_guard<std::mutex> lock(snap_mutex);
-    fresh[r] = std::move(b);
-  };
+  ro.on_checkpoint = [&](int r, const stats::StatsSet& st) { messages.keep(r, st); };
   ro.idle = [&] {
-    news = forward() || news;
-    if (comm.rank() == 0 && news && static_cast<int>(latest.size()) == n &&
+    news = messages.forward() || news;
+    if (comm.rank() == 0 && news && static_cast<int>(messages.latest().size()) == n &&
         std::chrono::steady_clock::now() - last_merge > interval) {
-      merge_latest(false);
+      merge_replicas(set, s, messages.latest(), ref ? &*ref : nullptr, false);
       last_merge = std::chrono::steady_clock::now();
       news = false;
     }
@@ -420,59 +369,15 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
     if (comm.parallel()) comm.abort(2, e.what());
     throw;
   }
-  forward();  // the snapshots of the final checkpoints are superseded by the final statistics below
-  // Every rank's last word to rank 0: interrupted or not, and its replicas' final statistics.
-  if (comm.rank() != 0) {
-    ByteWriter w;
-    w.put<std::uint8_t>(res.interrupted);
-    w.put<std::uint32_t>(static_cast<std::uint32_t>(mine.size()));
-    for (std::size_t i = 0; i < mine.size(); ++i) pack_stats(w, mine[i], saved_bytes(res.runs[i].set));
-    comm.send(0, kTagFinal, w.data());
-    const mpi::Message v = comm.receive(0, kTagVerdict);
-    ByteReader rv(v.bytes.data(), v.bytes.size(), "rank 0's verdict");
-    return rv.get<std::int32_t>();
-  }
-  bool any_interrupted = res.interrupted;
-  for (std::size_t i = 0; i < mine.size(); ++i) latest[mine[i]] = saved_bytes(res.runs[i].set);
-  for (int left = comm.size() - 1; left > 0;) {
-    forward();  // late snapshots: drained, and replaced by the finals
-    if (auto msg = comm.poll(kTagFinal)) {
-      ByteReader rd(msg->bytes.data(), msg->bytes.size(),
-                    "final statistics from rank " + std::to_string(msg->source));
-      any_interrupted = any_interrupted || rd.get<std::uint8_t>() != 0;
-      const auto count = rd.get<std::uint32_t>();
-      for (std::uint32_t q = 0; q < count; ++q) {
-        const int r = static_cast<int>(rd.get<std::uint32_t>());
-        latest[r] = rd.get_vec<unsigned char>();
-      }
-      --left;
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  }
+  messages.forward();  // the snapshots of the final checkpoints are superseded by the final statistics below
+  if (comm.rank() != 0) return messages.send_final(res.interrupted, mine, res);
+  const bool any_interrupted = messages.collect_finals(res.interrupted, mine, res);
   const int verdict = any_interrupted ? 130 : 0;
   // Partial fields also when interrupted (every replica has checkpointed): "complete": false.
-  const nlohmann::json j = merge_latest(!any_interrupted);
-  for (int k = 1; k < comm.size(); ++k) {
-    ByteWriter w;
-    w.put<std::int32_t>(verdict);
-    comm.send(k, kTagVerdict, w.data());
-  }
+  const nlohmann::json j = merge_replicas(set, s, messages.latest(), ref ? &*ref : nullptr, !any_interrupted);
+  messages.send_verdict(verdict);
   if (verdict != 0) return verdict;
-  if (!opt.quiet) {
-    const std::string ranks = comm.parallel() ? " on " + std::to_string(comm.size()) + " MPI ranks" : "";
-    std::printf("\nvibrobed: %s, %d replicas%s → %s (replica folders in %s/replicas)\n", s.name.c_str(), n,
-                ranks.c_str(), dir.c_str(), dir.c_str());
-    const double took = wall_seconds_since(started_at);
-    std::printf("  done in %s (estimated %s)\n", human_seconds(took).c_str(),
-                estimate_s >= 0 ? human_seconds(estimate_s).c_str() : "—");
-    if (j.contains("floor_force_balance"))
-      std::printf("  floor force / weight = %.4f ± %.4f over %zu cycles\n",
-                  j["floor_force_balance"]["ratio"].get<double>(),
-                  j["floor_force_balance"]["ratio_error"].get<double>(),
-                  j["floor_force_balance"]["cycles"].get<std::size_t>());
-    print_stats_report(j["stats"]);
-  }
+  if (!opt.quiet) print_ensemble_report(set, comm, wall_seconds_since(started_at), estimate_s, j);
   return 0;
 }
 
