@@ -47,6 +47,7 @@ double center_of_mass_height(const dem::World& w);
 class StatsSink : public Sink {
  public:
   explicit StatsSink(const stats::Config& c) : set_(c) {}
+  Trigger trigger() const override { return Trigger::measured_slices(); }
   dem::Effects effects() const override {
     return {.ledger = false, .intruder_impulse = set_.needs_impulse()};
   }
@@ -64,6 +65,7 @@ class StatsSink : public Sink {
 class BalanceSink : public Sink {
  public:
   explicit BalanceSink(RunBook& book) : book_(book) {}
+  Trigger trigger() const override { return Trigger::measured_cycles(); }
   dem::Effects effects() const override { return {.ledger = true, .intruder_impulse = false}; }
   void begin_measurement(const Schedule& s) override;
   void fire(const Schedule& s) override;
@@ -80,8 +82,9 @@ struct TrajectoryOptions {
   std::int64_t end = 0;   // drive step to run on to after the measured window (0: the window's end)
   bool progress = false;  // progress lines on stderr
   bool report = false;    // the closing report on stdout
-  // The "stats" object of summary.json, written at the end of the measured window and on interrupt (null: the
-  // summary has none; the caller analyses).
+  // The analysis at the end of the measured window and on interrupt (of the statistics so far), a sink of its
+  // own run with or without a run folder; with one, its result is the "stats" object of summary.json. Empty:
+  // none (the summary has no "stats"; the caller analyses).
   std::function<nlohmann::json(const stats::StatsSet&, Outcome)> analyse;
   const std::atomic<bool>* stop = nullptr;  // e.g. the SIGINT flag
   // A member of a replica set: its tag goes into the checkpoint (section "replica") and the summary, and a
@@ -105,8 +108,9 @@ class Trajectory {
   Trajectory(const Trajectory&) = delete;
   Trajectory& operator=(const Trajectory&) = delete;
 
-  // Sinks added here run after the trajectory's own (statistics, balance) and before its checkpoints.
-  void add(Trigger t, Sink& s);
+  // Sinks added here run, on their own triggers, after the trajectory's own (statistics, balance) and before
+  // its checkpoints.
+  void add(Sink& s);
   // Runs to the end of the timeline or until stopped. A guard violation becomes vb::Error naming the last
   // good checkpoint.
   Outcome run();
@@ -122,11 +126,14 @@ class Trajectory {
   SavedStats saved();
   // The statistics' sink, for sinks that read the accumulators as they grow (null when none).
   const StatsSink* stats_sink() const { return stats_ ? &*stats_ : nullptr; }
+  // The result of TrajectoryOptions::analyse (null before the measured window ends, or without it).
+  const nlohmann::json& analysis() const;
   // The last summary.json written (null before one).
   const nlohmann::json& summary() const { return summary_; }
   const std::string& dir() const { return opt_.dir; }
 
  private:
+  class AnalysisSink;
   class FolderSink;
   class ProgressSink;
   void resume_from(const std::string& ckpt);
@@ -140,6 +147,7 @@ class Trajectory {
   std::optional<StatsSink> stats_;
   BalanceSink balance_;
   bool balanced_ = false;  // the balance is kept (a run folder, or statistics)
+  std::unique_ptr<AnalysisSink> analysis_;
   std::unique_ptr<FolderSink> folder_;
   std::unique_ptr<ProgressSink> progress_;
   std::vector<Sink*> added_;
