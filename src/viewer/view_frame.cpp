@@ -113,38 +113,13 @@ Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, doub
   return p;
 }
 
-ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
-                       const render::ParticleView* live, const std::string& status) {
-  using render::Align;
-  using render::VAlign;
-  ViewGeometry geo;
-  const float font = font_px(v.height);
-  const render::Rect mr = map_rect(v.width, v.height);
-  render::Overlay& o = c.overlay();
-  const Field* f = fs.find(v.field_name());
-  if (!f) {
-    o.text(mr.centre(), font, "no field " + v.field_name() + " in " + fs.source(), kInk, Align::centre,
-           VAlign::middle);
-    return geo;
-  }
-  render::require_map(*f);
-  const int slices = static_cast<int>(f->axes[0].size());
-  if (v.slice < 0 || v.slice >= slices)
-    throw Error("slice " + std::to_string(v.slice) + " is outside field '" + f->name + "' (slices 0–" +
-                std::to_string(slices - 1) + ")");
-  const fields::MapName kind = fields::parse_map(f->name);
-  const render::View view = camera_window(*f, v, mr);
-  geo.map = view;
-  geo.field = f->name;
-  geo.slices = slices;
+namespace {
 
-  const render::ColormapId cmap = v.colormap == "auto" ? render::default_colormap(fields::colour(kind))
-                                                       : render::colormap_by_name(v.colormap);
-  const bool diverging = render::colormap(cmap).diverging;
-  const render::Limits lim =
-      v.auto_limits ? automatic_limits(fs, *f, view, diverging) : render::Limits{v.limit_lo, v.limit_hi};
-  geo.limits = lim;
-
+// The map's panel (masked as the figures mask it), a live bed's disks over it and the shock arrow.
+void draw_view_map(render::Canvas& c, const render::FieldSet& fs, const Field& f, const ViewState& v,
+                   const render::ParticleView* live, const render::View& view, render::ColormapId cmap,
+                   render::Limits lim, float font, const render::Rect& mr) {
+  const fields::MapName kind = fields::parse_map(f.name);
   render::PanelStyle ps;
   ps.field.colormap = cmap;
   ps.field.limits = lim;
@@ -155,7 +130,7 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   ps.clip_outline = true;
   ps.mask_occupied = true;
   ps.field.nan_colour = render::kOccupiedColour;
-  draw_map_panel(c, view, fs, *f, v.slice, ps);
+  draw_map_panel(c, view, fs, f, v.slice, ps);
   if (v.show_disks && live) {
     render::DiskStyle ds;
     ds.edge_px = 1;
@@ -165,26 +140,33 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   }
   double shock_z, shock_err;
   if (v.show_arrows && render::shock_shown(fs, v.slice, &shock_z, &shock_err))
-    render::shock_arrow(o, view, shock_z, render::Side::right, std::min(2.0f * font, 0.3f * mr.h), kInk,
-                        shock_err);
+    render::shock_arrow(c.overlay(), view, shock_z, render::Side::right, std::min(2.0f * font, 0.3f * mr.h),
+                        kInk, shock_err);
+}
 
-  // Title line: the field and the phase on the left, samples or the caller's status on the right.
+// Title line: the field and the phase on the left, samples or the caller's status on the right.
+void draw_view_title(render::Overlay& o, const render::FieldSet& fs, const Field& f, const ViewState& v,
+                     const std::string& status, float font, const render::Rect& mr) {
+  using render::Align;
+  using render::VAlign;
+  const fields::MapName kind = fields::parse_map(f.name);
+  const int slices = static_cast<int>(f.axes[0].size());
   const float mid = 0.5f * mr.y;
   char buf[192];
-  std::snprintf(buf, sizeof buf, "%s   k = %d of %d,  %s", (f->label.empty() ? f->name : f->label).c_str(),
+  std::snprintf(buf, sizeof buf, "%s   k = %d of %d,  %s", (f.label.empty() ? f.name : f.label).c_str(),
                 v.slice, slices, render::phase_text(v.slice, slices).c_str());
   std::string title = buf;
   if (kind.intruders == 2) {
-    const double d_int = fs.attr("intruder_diameter_m", 6e-3, f);
+    const double d_int = fs.attr("intruder_diameter_m", 6e-3, &f);
     std::snprintf(buf, sizeof buf, "   separation %.1f–%.1f D",
-                  fs.attr("bin_lo_m", (kind.bin) * d_int, f) / d_int,
-                  fs.attr("bin_hi_m", (kind.bin + 1) * d_int, f) / d_int);
+                  fs.attr("bin_lo_m", (kind.bin) * d_int, &f) / d_int,
+                  fs.attr("bin_hi_m", (kind.bin + 1) * d_int, &f) / d_int);
     title += buf;
   }
   o.text({font, mid}, font, title, kInk, Align::left, VAlign::middle);
   std::string right = status;
-  if (right.empty() && f->samples > 0) {
-    std::snprintf(buf, sizeof buf, "%.3g samples per slice", f->samples);
+  if (right.empty() && f.samples > 0) {
+    std::snprintf(buf, sizeof buf, "%.3g samples per slice", f.samples);
     right = buf;
   }
   if (!right.empty())
@@ -193,54 +175,96 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   o.line({0, mr.y - 0.5f}, {static_cast<float>(v.width), mr.y - 0.5f}, render::Rgba::hex(0xb0b0b0), 1);
   o.line({0, mr.bottom() + 0.5f}, {static_cast<float>(v.width), mr.bottom() + 0.5f},
          render::Rgba::hex(0xb0b0b0), 1);
+}
 
-  // Axes in mm, as the figures: ticks outside the map's bottom (x) and left (z) edges, in the field's own
-  // axes (x from the intruder in an intruder frame, z from the floor's mean position).
-  {
-    const float tick = 0.35f * font, small = 0.8f * font;
-    int xdec = 0, zdec = 0;
-    geo.x_ticks_mm = render::nice_ticks(view.x0 * 1e3, view.x1 * 1e3,
-                                        std::max(3, static_cast<int>(mr.w / (5.0f * font))), &xdec);
-    geo.z_ticks_mm = render::nice_ticks(view.z0 * 1e3, view.z1 * 1e3,
-                                        std::max(2, static_cast<int>(mr.h / (3.5f * font))), &zdec);
-    for (double t : geo.x_ticks_mm) {
-      const float x = std::round(view.to_px_x(t * 1e-3)) + 0.5f;
-      std::snprintf(buf, sizeof buf, "%.*f", xdec, t == 0 ? 0.0 : t);
-      const float half = 0.5f * o.text_size(small, buf).x;
-      o.line({x, mr.bottom()}, {x, mr.bottom() + tick}, kInk, 1);
-      if (x - half >= 0 && x + half <= v.width)
-        o.text({x, mr.bottom() + tick + 0.05f * font}, small, buf, kInk, Align::centre);
-    }
-    for (double t : geo.z_ticks_mm) {
-      const float y = std::round(view.to_px_y(t * 1e-3)) + 0.5f;
-      std::snprintf(buf, sizeof buf, "%.*f", zdec, t == 0 ? 0.0 : t);
-      o.line({mr.x - tick, y}, {mr.x, y}, kInk, 1);
-      if (y - 0.5f * small >= mr.y && y + 0.5f * small <= mr.bottom())
-        o.text({mr.x - tick - 0.2f * font, y}, small, buf, kInk, Align::right, VAlign::middle);
-    }
-    o.line({mr.x - 0.5f, mr.y}, {mr.x - 0.5f, mr.bottom()}, render::Rgba::hex(0xb0b0b0), 1);
-    o.text({0.3f * font, mr.bottom() + tick + 0.05f * font}, small, "mm", render::Rgba::hex(0x444444));
+// Axes in mm, as the figures: ticks outside the map's bottom (x) and left (z) edges, in the field's own axes
+// (x from the intruder in an intruder frame, z from the floor's mean position).
+void draw_view_axes(render::Overlay& o, ViewGeometry& geo, const ViewState& v, const render::View& view,
+                    float font, const render::Rect& mr) {
+  using render::Align;
+  using render::VAlign;
+  const float tick = 0.35f * font, small = 0.8f * font;
+  char buf[64];
+  int xdec = 0, zdec = 0;
+  geo.x_ticks_mm = render::nice_ticks(view.x0 * 1e3, view.x1 * 1e3,
+                                      std::max(3, static_cast<int>(mr.w / (5.0f * font))), &xdec);
+  geo.z_ticks_mm = render::nice_ticks(view.z0 * 1e3, view.z1 * 1e3,
+                                      std::max(2, static_cast<int>(mr.h / (3.5f * font))), &zdec);
+  for (double t : geo.x_ticks_mm) {
+    const float x = std::round(view.to_px_x(t * 1e-3)) + 0.5f;
+    std::snprintf(buf, sizeof buf, "%.*f", xdec, t == 0 ? 0.0 : t);
+    const float half = 0.5f * o.text_size(small, buf).x;
+    o.line({x, mr.bottom()}, {x, mr.bottom() + tick}, kInk, 1);
+    if (x - half >= 0 && x + half <= v.width)
+      o.text({x, mr.bottom() + tick + 0.05f * font}, small, buf, kInk, Align::centre);
   }
+  for (double t : geo.z_ticks_mm) {
+    const float y = std::round(view.to_px_y(t * 1e-3)) + 0.5f;
+    std::snprintf(buf, sizeof buf, "%.*f", zdec, t == 0 ? 0.0 : t);
+    o.line({mr.x - tick, y}, {mr.x, y}, kInk, 1);
+    if (y - 0.5f * small >= mr.y && y + 0.5f * small <= mr.bottom())
+      o.text({mr.x - tick - 0.2f * font, y}, small, buf, kInk, Align::right, VAlign::middle);
+  }
+  o.line({mr.x - 0.5f, mr.y}, {mr.x - 0.5f, mr.bottom()}, render::Rgba::hex(0xb0b0b0), 1);
+  o.text({0.3f * font, mr.bottom() + tick + 0.05f * font}, small, "mm", render::Rgba::hex(0x444444));
+}
 
-  // Scale bar (bottom left) and colorbar (bottom centre).
+// Scale bar (bottom left) and colorbar (bottom centre).
+void draw_view_bars(render::Canvas& c, const Field& f, const ViewState& v, const render::View& view,
+                    render::ColormapId cmap, render::Limits lim, float font, const render::Rect& mr) {
+  render::Overlay& o = c.overlay();
   const double span = view.x1 - view.x0;
   const double bar_m = render::nice_ceil(span / 8);
   const float bar_px = static_cast<float>(bar_m / span) * mr.w;
   const float by = mr.bottom() + 2.6f * font;
+  char buf[64];
   o.line({font, by}, {font + bar_px, by}, kInk, 3);
   std::snprintf(buf, sizeof buf, "%g mm", bar_m * 1e3);
-  o.text({font + 0.5f * bar_px, by + 0.4f * font}, 0.85f * font, buf, kInk, Align::centre);
-  if (v.show_field) {
-    render::ColorbarSpec cb;
-    const float bw = std::round(std::min(0.45f * v.width, 34.0f * font));
-    cb.px = {std::round(0.5f * (v.width - bw)), std::round(mr.bottom() + 1.8f * font), bw,
-             std::round(0.8f * font)};
-    cb.map = cmap;
-    cb.limits = lim;
-    cb.label = (f->label.empty() ? f->name : f->label) + (f->units.empty() ? "" : " [" + f->units + "]");
-    cb.font = 0.8f * font;
-    render::colorbar(c, cb);
+  o.text({font + 0.5f * bar_px, by + 0.4f * font}, 0.85f * font, buf, kInk, render::Align::centre);
+  if (!v.show_field) return;
+  render::ColorbarSpec cb;
+  const float bw = std::round(std::min(0.45f * v.width, 34.0f * font));
+  cb.px = {std::round(0.5f * (v.width - bw)), std::round(mr.bottom() + 1.8f * font), bw,
+           std::round(0.8f * font)};
+  cb.map = cmap;
+  cb.limits = lim;
+  cb.label = (f.label.empty() ? f.name : f.label) + (f.units.empty() ? "" : " [" + f.units + "]");
+  cb.font = 0.8f * font;
+  render::colorbar(c, cb);
+}
+
+}  // namespace
+
+ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
+                       const render::ParticleView* live, const std::string& status) {
+  ViewGeometry geo;
+  const float font = font_px(v.height);
+  const render::Rect mr = map_rect(v.width, v.height);
+  const Field* f = fs.find(v.field_name());
+  if (!f) {
+    c.overlay().text(mr.centre(), font, "no field " + v.field_name() + " in " + fs.source(), kInk,
+                     render::Align::centre, render::VAlign::middle);
+    return geo;
   }
+  render::require_map(*f);
+  const int slices = static_cast<int>(f->axes[0].size());
+  if (v.slice < 0 || v.slice >= slices)
+    throw Error("slice " + std::to_string(v.slice) + " is outside field '" + f->name + "' (slices 0–" +
+                std::to_string(slices - 1) + ")");
+  const render::View view = camera_window(*f, v, mr);
+  geo.map = view;
+  geo.field = f->name;
+  geo.slices = slices;
+  const render::ColormapId cmap = v.colormap == "auto"
+                                      ? render::default_colormap(fields::colour(fields::parse_map(f->name)))
+                                      : render::colormap_by_name(v.colormap);
+  const bool diverging = render::colormap(cmap).diverging;
+  geo.limits =
+      v.auto_limits ? automatic_limits(fs, *f, view, diverging) : render::Limits{v.limit_lo, v.limit_hi};
+  draw_view_map(c, fs, *f, v, live, view, cmap, geo.limits, font, mr);
+  draw_view_title(c.overlay(), fs, *f, v, status, font, mr);
+  draw_view_axes(c.overlay(), geo, v, view, font, mr);
+  draw_view_bars(c, *f, v, view, cmap, geo.limits, font, mr);
   return geo;
 }
 
