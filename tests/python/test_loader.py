@@ -229,6 +229,25 @@ class Loader(unittest.TestCase):
         pixel_area = (ds["x_rel"][1] - ds["x_rel"][0]) * (ds["z"][1] - ds["z"][0])
         np.testing.assert_allclose((ds["n1"] * pixel_area).sum(("z", "x_rel")), 150, rtol=1e-9)
 
+    def test_occupancy_mask_is_the_runs_own_and_marks_only_covered_pixels(self):
+        # occupied1 (issue 28 §1): written by the analysis, the same [slice, z, x] as n1, 0 or 1, and set only
+        # where the run's density is more than 10 % below the reference n̄₀(z) (what figures, movie underlays and
+        # the viewer grey out); the intruder's own pixel at its mean height is among them in some slice.
+        run = vibrobed.load_run(self.dir)
+        m, n, n0 = run["occupied1"], run["n1"], run["n0_z"]
+        self.assertEqual(m.dims, n.dims)
+        self.assertEqual(m.value.shape, n.value.shape)
+        self.assertTrue(set(np.unique(m.value)) <= {0.0, 1.0})
+        self.assertGreater(m.value.sum(), 0)
+        occupied = m.value > 0.5
+        ratio = n.value / n0.value[:, :, None]
+        self.assertTrue(np.all(ratio[occupied] < 0.9), ratio[occupied].max())
+        if HAS_XARRAY:
+            ds = vibrobed.load_dataset(self.dir)
+            self.assertEqual(ds["occupied1"].dims, ds["n1"].dims)
+            masked = ds["dn1"].where(ds["occupied1"] == 0)
+            self.assertTrue(bool(masked.where(ds["occupied1"] == 1).isnull().all()))  # every masked pixel gone
+
     @unittest.skipUnless(HAS_XARRAY, "xarray is not installed (apt-get install python3-xarray)")
     def test_fields_on_one_axis_share_one_dim_and_lab_x_never_aliases_relative_x(self):
         ds = vibrobed.load_dataset(self.dir)
