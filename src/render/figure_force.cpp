@@ -372,6 +372,44 @@ std::pair<double, double> inset_y_range(std::span<const Curve> curves, double pa
   return data ? curves_y_range(rest, pad, true) : curves_y_range(curves, pad, true);
 }
 
+namespace {
+
+// The title: whose force (both intruders' mean from layout 5 on, else the left one's), the separation (a held
+// pair's distance, or the bin's range) and the run's label.
+std::string force_title(const FieldSet& run, const FieldSet* other, const Field* md, const Field& table,
+                        double centre) {
+  const double d_int = run.attr("intruder_diameter_m", 6e-3, &table);
+  char title[256];
+  // Statistics of layout 5 measure both intruders (their mean); earlier ones the left intruder alone.
+  const bool both = md && md->label.find("mean of both") != std::string::npos;
+  const std::string label = run.label().empty() ? run_label(run, other) : run.label();
+  const char* what = both ? "Force towards the other intruder" : "Force on the left intruder";
+  // A held pair sits at one separation (intruders.held_separation), not across a bin.
+  if (run.has_attr("held_separation_m"))
+    std::snprintf(title, sizeof title, "%s (attraction > 0), held %.2g D apart,  %s", what,
+                  run.attr("held_separation_m", NAN, &table) / d_int, label.c_str());
+  else
+    std::snprintf(title, sizeof title, "%s (attraction > 0), separation %.1f–%.1f D,  %s", what,
+                  centre / d_int - 0.5, centre / d_int + 0.5, label.c_str());
+  return title;
+}
+
+// The inset: cycle-averaged MD force against separation, for this run and the other one when given.
+// Styles as the paper's (0.9 solid, 0.7 dashed) whichever run is this one; runs of the same restitutions:
+// this one solid, the other dashed.
+std::vector<Curve> inset_curves_of(const FieldSet& run, const FieldSet* other, double d_int) {
+  std::vector<Curve> inset_curves;
+  const bool run_dashed = other && reduced_restitution(run) && !reduced_restitution(*other);
+  if (const Field* m = run.find("force_md_mean"))
+    inset_curves.push_back(mean_curve(run, *m, d_int, run_dashed, other));
+  if (other)
+    inset_curves.push_back(
+        mean_curve(*other, other->require("force_md_mean", "the inset"), d_int, !run_dashed, &run));
+  return inset_curves;
+}
+
+}  // namespace
+
 io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* other,
                               const ForceFigureOptions& opt, FigureLayout* layout) {
   const Field* md = run.find("force_md");
@@ -402,30 +440,9 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
   ax.font = font;
   ax.xlabel = "phase slice k   (ωt = 2πk/" + std::to_string(slices) + ")";
   ax.ylabel = "force / intruder weight m_I g";
-  char title[256];
-  // Statistics of layout 5 measure both intruders (their mean); earlier ones the left intruder alone.
-  const bool both = md && md->label.find("mean of both") != std::string::npos;
-  const std::string label = run.label().empty() ? run_label(run, other) : run.label();
-  const char* what = both ? "Force towards the other intruder" : "Force on the left intruder";
-  // A held pair sits at one separation (intruders.held_separation), not across a bin.
-  if (run.has_attr("held_separation_m"))
-    std::snprintf(title, sizeof title, "%s (attraction > 0), held %.2g D apart,  %s", what,
-                  run.attr("held_separation_m", NAN, &table) / d_int, label.c_str());
-  else
-    std::snprintf(title, sizeof title, "%s (attraction > 0), separation %.1f–%.1f D,  %s", what,
-                  centre / d_int - 0.5, centre / d_int + 0.5, label.c_str());
-  ax.title = title;
+  ax.title = force_title(run, other, md, table, centre);
 
-  // The inset: cycle-averaged MD force against separation, for this run and the other one when given.
-  // Styles as the paper's (0.9 solid, 0.7 dashed) whichever run is this one; runs of the same restitutions:
-  // this one solid, the other dashed.
-  std::vector<Curve> inset_curves;
-  const bool run_dashed = other && reduced_restitution(run) && !reduced_restitution(*other);
-  if (const Field* m = run.find("force_md_mean"))
-    inset_curves.push_back(mean_curve(run, *m, d_int, run_dashed, other));
-  if (other)
-    inset_curves.push_back(
-        mean_curve(*other, other->require("force_md_mean", "the inset"), d_int, !run_dashed, &run));
+  const std::vector<Curve> inset_curves = inset_curves_of(run, other, d_int);
 
   cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
   Overlay& o = cv.overlay();
