@@ -186,7 +186,8 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
   variants.push_back({k::best_isa(), false, true});
   variants.push_back({k::best_isa(), true, false});
   variants.push_back({k::best_isa(), true, true, false});
-  const double margin = w.near_margin_fraction();
+  const dem::WorldTuning tuned = w.tuning();
+  const double margin = tuned.near_margin;
   for (const double f : {0.5, 2.0}) variants.push_back({k::best_isa(), true, true, true, f * margin});
   for (const Variant& v : variants)
     out.push_back({std::string(k::isa_name(v.isa)) + (v.near ? "" : ", near lists off") +
@@ -207,9 +208,9 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
     for (std::int64_t u = 0; u < nv; ++u) {
       const auto v = static_cast<std::size_t>((u + r) % nv);
       k::use_isa(variants[v].isa);
-      w.set_near_lists(variants[v].near);
-      w.set_tiles(variants[v].tiles);
-      w.set_near_margin(variants[v].margin > 0 ? variants[v].margin : margin);
+      w.set_tuning({.near_lists = variants[v].near,
+                    .tiles = variants[v].tiles,
+                    .near_margin = variants[v].margin > 0 ? variants[v].margin : margin});
       const auto t0 = Clock::now();
       if (variants[v].fused)
         run_batches(w, chunk);
@@ -218,9 +219,7 @@ std::vector<PathCost> path_costs(dem::World& w, std::int64_t steps) {
       out[v].ns += seconds_since(t0) / (static_cast<double>(chunk) * rounds * n) * 1e9;
     }
   k::use_isa(before);
-  w.set_near_lists(true);
-  w.set_tiles(true);
-  w.set_near_margin(margin);
+  w.set_tuning(tuned);
   return out;
 }
 
@@ -314,20 +313,20 @@ int bench_throughput(const ThroughputOptions& o) {
   }
   // The vibrated bed's cost follows the phase: whole cycles are timed.
   steps = whole_cycles(w, steps);
-  const std::int64_t builds0 = w.neighbors().builds(), near0 = w.near_refreshes();
-  const std::int64_t tiled0 = w.tiled_steps(), redone0 = w.tiled_redone();
-  const std::int64_t seg0 = w.near_segment_steps(), segr0 = w.near_segment_refreshes();
+  const std::int64_t builds0 = w.neighbors().builds();
+  const dem::WorldCounters c0 = w.counters();
   const auto t0 = Clock::now();
   run_batches(w, steps);
   const double el = seconds_since(t0);
-  const auto tiled = static_cast<double>(w.tiled_steps() - tiled0);
-  const auto redone = static_cast<double>(w.tiled_redone() - redone0);
+  const dem::WorldCounters c = w.counters();
+  const auto tiled = static_cast<double>(c.tiled_steps - c0.tiled_steps);
+  const auto redone = static_cast<double>(c.tiled_redone - c0.tiled_redone);
   // Tiled, each tile's segment of the near list is remade on its own bound: steps per remake, on average.
   const double segment_every =
-      static_cast<double>(w.near_segment_steps() - seg0) /
-      static_cast<double>(std::max<std::int64_t>(1, w.near_segment_refreshes() - segr0));
+      static_cast<double>(c.segment_steps - c0.segment_steps) /
+      static_cast<double>(std::max<std::int64_t>(1, c.segment_refreshes - c0.segment_refreshes));
   const double near_every =
-      static_cast<double>(steps) / std::max<std::int64_t>(1, w.near_refreshes() - near0);
+      static_cast<double>(steps) / std::max<std::int64_t>(1, c.near_refreshes - c0.near_refreshes);
   const double ns = el / (static_cast<double>(steps) * n) * 1e9;
   const double rebuild_every =
       static_cast<double>(steps) / std::max<std::int64_t>(1, w.neighbors().builds() - builds0);
@@ -335,7 +334,7 @@ int bench_throughput(const ThroughputOptions& o) {
   const double cpp = static_cast<double>(contacts(w)) / n;
   const double pairs =
       static_cast<double>(w.neighbors().small_pairs().size() + w.neighbors().large_pairs().size()) / n;
-  const double near_pairs = static_cast<double>(w.near_pairs()) / n;
+  const double near_pairs = static_cast<double>(w.counters().near_pairs) / n;
   nlohmann::json j = {{"benchmark", o.static_bed ? "throughput_static" : "throughput_vibrated"},
                       {"ns_per_particle_step", ns},
                       {"sim_seconds_per_wall_second", static_cast<double>(steps) * prm.dt / el},

@@ -124,7 +124,7 @@ CollisionStats collisions(const std::string& integrator, double n, int per_case,
         e_sum += e_meas;
         tc_sum += steps_in * w.params().dt;
         out.worst_e_error = std::max(out.worst_e_error, std::fabs(e_meas / e - 1));
-        out.max_overlap = std::max(out.max_overlap, w.worst_overlap().ratio);
+        out.max_overlap = std::max(out.max_overlap, w.counters().worst_overlap.ratio);
         const dem::PairCoeffs& c = floor ? w.params().floor[sa] : w.params().pair_of(sa, sb);
         tc_exact = c.contact_time;
       }

@@ -5,7 +5,7 @@
 // twice as much per particle-step as the paper's 10³. Tiled, the sweep runs a tile ahead and the other stages
 // follow it while the tile is still in cache: after tile c is swept come the floor forces of its particles
 // and segment c of the pair list (the pairs after tile c − 1's prefix, which refer only to tiles ≤ c). A
-// bed this large is kept sorted by cell (World::sort_by_cell), so that prefix trails the sweep by about two
+// bed this large is kept sorted by cell (dem/cell_order.hpp), so that prefix trails the sweep by about two
 // rows of cells.
 // Timed over whole cycles, that reuse gains nothing measurable (within ±3 % at 10⁴ and 10⁵ disks,
 // docs/PERFORMANCE.md): what pays here is the near list per segment below.
@@ -31,188 +31,161 @@
 #include "dem/world.hpp"
 
 namespace vb::dem {
-namespace {
-// 2048 particles: their sweep arrays (64 B each) and the two rows of cells a pair can reach ahead of it in
-// a 20 m bed stay within a 1 MB L2 cache.
-constexpr Index kTile = 2048;
-static_assert(World::kSortedFrom >= 4 * kTile, "tiles pay only in beds of several tiles");
 
-std::size_t tile_count(Index n) {
-  return static_cast<std::size_t>((n + kTile - 1) / kTile);
-}
-
-// Per tile c, how many pairs of the list (a prefix) refer only to particles of tiles ≤ c; and per segment c
-// (the pairs between the prefixes of tiles c − 1 and c) the lowest tile its pairs refer to. The largest index
-// seen so far only grows, so tile c's prefix ends at the first pair that reaches past it, and a pair is in
-// the segment of the tile its prefix's reach has got to.
-void segment_tiles(const Index* i, const Index* j, std::size_t pairs, Index n,
-                   std::vector<std::size_t>& ready, std::vector<std::uint32_t>& low) {
-  const std::size_t tiles = tile_count(n);
-  ready.resize(tiles);
-  low.resize(tiles);
-  for (std::size_t c = 0; c < tiles; ++c) low[c] = static_cast<std::uint32_t>(c);
-  Index reach = 0;
-  std::size_t c = 0;
-  for (std::size_t q = 0; q < pairs; ++q) {
-    const Index a = std::min(i[q], j[q]), b = std::max(i[q], j[q]);
-    reach = std::max(reach, b);
-    const auto t = static_cast<std::size_t>(reach / kTile);
-    while (c < t) ready[c++] = q;
-    low[t] = std::min(low[t], static_cast<std::uint32_t>(a / kTile));
-  }
-  while (c < tiles) ready[c++] = pairs;
-}
-}  // namespace
+// One pass over the tiles as it goes: the floor at the new time, the lists' geometry, what the tiles have
+// done so far and the sums that run on across them.
+struct World::TiledPass {
+  double zb = 0, vb = 0;            // m, m/s: the floor at the new time
+  kernels::PairsIn verlet{}, at{};  // the small–small Verlet pairs; the positions and radii of its near pairs
+  kernels::HostContactsIn contact{};
+  double margin = 0;  // m, the near margin
+  bool check = false, moved = false, fast = false;
+  FloorSums fs;
+  kernels::Worst pw{0.0, -1, -1};  // the pairs' worst, apart from the floor's
+  double diss = 0;
+  // Done so far: floor candidates, Verlet pairs, touching pairs; near pairs held.
+  std::size_t fc = 0, q = 0, t = 0, near_pairs = 0;
+};
 
 bool World::tiled_usable() const {
-  return tiles_on_ && near_on_ && uniform_small_ && !id_.empty() &&
-         list_ready_.size() == tile_count(p_.size());
+  return tuning_.tiles && tuning_.near_lists && uniform_small_ && order_.sorted() &&
+         near_.seg.ready.size() == tile_count(p_.size());
 }
 
 // After a build (or a load): the Verlet list's prefixes per tile, and every segment of the near list to be
 // made afresh.
-void World::index_list_tiles() {
-  list_ready_.clear();
-  const PairList& l = nl_.small_pairs();
-  if (!id_.empty()) segment_tiles(l.i.data(), l.j.data(), l.size(), p_.size(), list_ready_, seg_.low);
-  const std::size_t tiles = list_ready_.size();
-  seg_.count.assign(tiles, 0);
-  seg_.left.assign(tiles, 0);
-  seg_.bound2.assign(tiles, 0.0);
-  tile_speed2_.assign(tiles, 0.0);
+void World::index_tiles() {
+  near_.seg.index(nl_.small_pairs(), p_.size(), order_.sorted());
 }
 
-// One pass over the tiles: [the sweep,] the floor, the small–small pairs of each tile's segment (from its
-// near list, or made afresh from the Verlet list when the segment's bound has run out or a particle of its
-// tiles has outgrown it), and, unless the sweep found a rebuild due (then true: the step must be redone), the
-// rest committed: the large particles' pairs, the guard, the ledger.
+// One pass over the tiles: [the sweep,] the floor, the small–small pairs of each tile's segment, and, unless
+// the sweep found a rebuild due (then true: the step must be redone), the rest committed: the large
+// particles' pairs, the guard, the ledger.
 template <bool kLedger>
 bool World::tiled_pass(const bool* pending_kick) {
-  const Index n = p_.size();
-  double zb, vb;
-  floor_at(step_ + 1, zb, vb);
-  NearList& nr = near_[0];
+  NearList& nr = near_.list[0];
   const PairList& pl = nl_.small_pairs();
   nr.reserve(pl.size());
   if (contact_dv_[0].size() < pl.size())
     for (auto& v : contact_dv_) v.resize(pl.size());
-  if (!seg_.on) {  // the staged step made the near list last: every segment afresh
-    std::fill(seg_.left.begin(), seg_.left.end(), 0);
-    seg_.on = true;
+  if (!near_.seg.on) {  // the staged step made the near list last: every segment afresh
+    std::fill(near_.seg.left.begin(), near_.seg.left.end(), 0);
+    near_.seg.on = true;
   }
-  const kernels::PairsIn verlet = pairs_in(0, pl.i.data(), pl.j.data(), 0);
-  const kernels::PairsIn near = pairs_in(0, nr.i.data(), nr.j.data(), 0);
-  kernels::HostContactsIn contact = host_contacts_in();
-  const double margin = near_margin();
+  TiledPass s{.verlet = pairs_in(0, pl.i.data(), pl.j.data(), 0),
+              .at = pairs_in(0, nullptr, nullptr, 0),
+              .contact = host_contacts_in(),
+              .margin = near_margin(),
+              .check = moved_possible(),
+              .fs = {.worst = step_worst_.ratio, .wi = step_worst_.i, .wj = step_worst_.j}};
+  floor_at(step_ + 1, s.zb, s.vb);
+  for (std::size_t tile = 0; tile < near_.seg.ready.size(); ++tile) {
+    tile_particles<kLedger>(s, tile, pending_kick);
+    tile_pairs<kLedger>(s, tile);
+  }
+  if (pending_kick) s.moved = settle_drift(s.check, {s.moved, s.fast});
+  if (s.moved) return true;  // a rebuild due: this step's forces are not these
+  commit_tiled<kLedger>(s);
+  return false;
+}
+
+// Tile c's particles: [their sweep, or else] their largest half-step speed, then their floor forces.
+template <bool kLedger>
+void World::tile_particles(TiledPass& s, std::size_t tile, const bool* pending_kick) {
+  const Index b = static_cast<Index>(tile) * kTile, e = std::min(p_.size(), b + kTile);
+  if (pending_kick) {
+    kernels::SweepIn in = sweep_in(b, e, *pending_kick, s.check);
+    in.speed = true;
+    const kernels::SweepOut o = kernels::sweep(in);
+    s.moved = s.moved || o.moved;
+    s.fast = s.fast || o.fast;
+    near_.seg.speed2[tile] = o.speed2;
+  } else {
+    near_.seg.speed2[tile] = max_speed2(b, e);
+  }
   const auto& cand = nl_.floor_candidates();
-  FloorSums fs{.worst = step_worst_, .wi = worst_i_, .wj = worst_j_};
-  kernels::Worst pw{0.0, -1, -1};  // the pairs' worst, apart from the floor's
-  double diss = 0;
-  bool moved = false, fast = false;
-  const bool check = moved_possible();
-  // Done so far: floor candidates, Verlet pairs, touching pairs; near pairs held.
-  std::size_t fc = 0, q = 0, t = 0, near_pairs = 0;
-  for (std::size_t tile = 0; tile < list_ready_.size(); ++tile) {
-    const Index b = static_cast<Index>(tile) * kTile, e = std::min(n, b + kTile);
-    if (pending_kick) {
-      kernels::SweepIn in = sweep_in(b, e, *pending_kick, check);
-      in.speed = true;
-      const kernels::SweepOut o = kernels::sweep(in);
-      moved = moved || o.moved;
-      fast = fast || o.fast;
-      tile_speed2_[tile] = o.speed2;
-    } else {
-      tile_speed2_[tile] = max_speed2(b, e);
-    }
-    const std::size_t f0 = fc;
-    fc = static_cast<std::size_t>(std::lower_bound(cand.begin() + f0, cand.end(), e) - cand.begin());
-    floor_range<kLedger>(cand.data() + f0, fc - f0, zb, vb, fs);
-    const std::size_t qe = list_ready_[tile];
-    std::size_t& count = seg_.count[tile];
-    if (qe == q) {
-      count = 0;
-      continue;
-    }
-    // The segment's pairs refer to tiles low … tile, all swept: their fastest particle now. (A speed that is
-    // not finite ends the step in a rebuild, whose guard stops the run: the sweep's checks flag it.)
-    double v2 = 0;
-    for (std::size_t u = seg_.low[tile]; u <= tile; ++u) v2 = std::max(v2, tile_speed2_[u]);
-    std::size_t touching;
-    const bool outgrown = !(v2 <= seg_.bound2[tile]);
-    if (seg_.left[tile] == 0 || outgrown) {
-      if (seg_.left[tile] > 0) ++segment_outgrown_;
-      kernels::PairsIn in = verlet;
-      in.i += q;
-      in.j += q;
-      in.n = qe - q;
-      count = kernels::find_near(in, margin, nr.i.data() + q, nr.j.data() + q, nr.q.data() + q,
-                                 nr.touch.data() + t, &touching);
-      for (std::size_t u = q; u < q + count; ++u) nr.q[u] += static_cast<std::uint32_t>(q);
-      const NearBound nb = near_bound(v2);
-      seg_.bound2[tile] = nb.speed * nb.speed;
-      seg_.left[tile] = nb.steps;
-      ++segment_refreshes_;
-    } else {
-      kernels::PairsIn in = near;
-      in.i += q;
-      in.j += q;
-      in.n = count;
-      touching = kernels::find_touching(in, nr.touch.data() + t);
-      --seg_.left[tile];  // one step of the segment's bound, as find_pairs takes the lists'
-    }
-    ++segment_steps_;
-    for (std::size_t u = t; u < t + touching; ++u) nr.touch[u] += static_cast<std::uint32_t>(q);
-    near_pairs += count;
-    contact.touch = nr.touch.data() + t;
-    contact.n = touching;
-    double* dv[4] = {contact_dv_[0].data() + t, contact_dv_[1].data() + t, contact_dv_[2].data() + t,
-                     kLedger ? contact_dv_[3].data() + t : nullptr};
-    kernels::host_contacts(contact, dv[0], dv[1], dv[2], dv[3]);
-    kernels::add_host_contacts(contact.touch, touching, nr.i.data(), nr.j.data(), dv[0], dv[1], dv[2], dv[3],
-                               p_.ax.data(), p_.az.data(), pw, &diss);
-    t += touching;
-    q = qe;
+  const std::size_t f0 = s.fc;
+  s.fc = static_cast<std::size_t>(std::lower_bound(cand.begin() + f0, cand.end(), e) - cand.begin());
+  floor_range<kLedger>(cand.data() + f0, s.fc - f0, s.zb, s.vb, s.fs);
+}
+
+// Tile c's segment of the small–small pairs: from its near list, or made afresh from the Verlet list when
+// the segment's bound has run out or a particle of its tiles has outgrown it; then the touching pairs'
+// forces.
+template <bool kLedger>
+void World::tile_pairs(TiledPass& s, std::size_t tile) {
+  NearSegments& seg = near_.seg;
+  NearList& nr = near_.list[0];
+  const std::size_t qe = seg.ready[tile];
+  std::size_t& count = seg.count[tile];
+  if (qe == s.q) {
+    count = 0;
+    return;
   }
-  if (pending_kick) moved = settle_drift(check, {moved, fast});
-  if (moved) return true;  // a rebuild due: this step's forces are not these
-  floor_z_ = zb;
-  floor_vz_ = vb;
-  commit_floor<kLedger>(fs);
-  nr.size = near_pairs;
-  nr.touching = t;
+  // The segment's pairs refer to tiles low … tile, all swept: their fastest particle now. (A speed that is
+  // not finite ends the step in a rebuild, whose guard stops the run: the sweep's checks flag it.)
+  double v2 = 0;
+  for (std::size_t u = seg.low[tile]; u <= tile; ++u) v2 = std::max(v2, seg.speed2[u]);
+  std::size_t touching;
+  const bool outgrown = !(v2 <= seg.bound2[tile]);
+  if (seg.left[tile] == 0 || outgrown) {
+    if (seg.left[tile] > 0) ++counters_.segment_outgrown;
+    count = nr.refresh_segment(s.verlet, s.q, qe, s.margin, s.t, &touching);
+    const NearBound nb = near_bound(v2, s.margin, params_.dt);
+    seg.bound2[tile] = nb.speed * nb.speed;
+    seg.left[tile] = nb.steps;
+    ++counters_.segment_refreshes;
+  } else {
+    touching = nr.touch_segment(s.at, s.q, count, s.t);
+    --seg.left[tile];  // one step of the segment's bound, as find_pairs takes the lists'
+  }
+  ++counters_.segment_steps;
+  s.near_pairs += count;
+  s.contact.touch = nr.touch.data() + s.t;
+  s.contact.n = touching;
+  double* dv[4] = {contact_dv_[0].data() + s.t, contact_dv_[1].data() + s.t, contact_dv_[2].data() + s.t,
+                   kLedger ? contact_dv_[3].data() + s.t : nullptr};
+  kernels::host_contacts(s.contact, dv[0], dv[1], dv[2], dv[3]);
+  kernels::add_host_contacts(s.contact.touch, touching, nr.i.data(), nr.j.data(), dv[0], dv[1], dv[2], dv[3],
+                             p_.ax.data(), p_.az.data(), s.pw, &s.diss);
+  s.t += touching;
+  s.q = qe;
+}
+
+// The pass's floor and small–small pairs committed, then the large particles' pairs, the guard, the ledger.
+template <bool kLedger>
+void World::commit_tiled(TiledPass& s) {
+  floor_z_ = s.zb;
+  floor_vz_ = s.vb;
+  commit_floor<kLedger>(s.fs);
+  near_.list[0].size = s.near_pairs;
+  near_.list[0].touching = s.t;
   // The large particles' pairs reach anywhere in the bed: their near list keeps one bound, the fastest
   // particle of all tiles.
-  if (near_left_ == 0 || fast) {
-    ++near_refreshes_;
+  if (near_.left == 0 || s.fast) {
+    ++counters_.near_refreshes;
     refresh_near(1);
     double v2 = 0;
-    for (const double s2 : tile_speed2_) v2 = std::max(v2, s2);
+    for (const double s2 : near_.seg.speed2) v2 = std::max(v2, s2);
     set_near_bound(v2);
   } else {
-    --near_left_;
-    touch_near(1);
+    --near_.left;
+    near_.list[1].find_touching(pairs_in(1, nullptr, nullptr, 0));
   }
-  double worst = step_worst_;
-  Index wi = worst_i_, wj = worst_j_;
-  if (pw.ratio > worst) {
-    worst = pw.ratio;
-    wi = pw.i;
-    wj = pw.j;
-  }
-  large_pair_forces(worst, wi, wj, diss);
+  counters_.near_pairs = near_.pairs();
+  kernels::Worst worst = step_worst_;
+  if (s.pw.ratio > worst.ratio) worst = s.pw;
+  large_pair_forces(worst, s.diss);
   step_worst_ = worst;
-  worst_i_ = wi;
-  worst_j_ = wj;
-  if constexpr (kLedger) ledger_.dissipated += params_.dt * diss;
-  return false;
+  if constexpr (kLedger) ledger_.dissipated += params_.dt * s.diss;
 }
 
 template <bool kLedger>
 void World::tiled_step(bool pending_kick) {
-  ++tiled_steps_;
+  ++counters_.tiled_steps;
   if (!tiled_pass<kLedger>(&pending_kick)) return;
   // The staged step from stage 2 on, from the state the sweep left; its forces tiled again when they can be.
-  ++tiled_redone_;
+  ++counters_.tiled_redone;
   std::fill(p_.ax.begin(), p_.ax.end(), 0.0);
   std::fill(p_.az.begin(), p_.az.end(), -params_.gravity);
   maybe_rebuild(true);

@@ -45,25 +45,21 @@ World::World(const WorldParams& params, const std::vector<ParticleInit>& init) :
   }
   check_finite();
   nl_.configure(params_, p_);
-  if (p_.size() >= kSortedFrom) {
-    id_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<Index>(i);
-  }
+  order_.start(p_.size());
   impulse_x_.assign(nl_.large().size(), 0.0);
   init_hold();
-  // The small–small list needs no per-pair coefficients when every small particle is a host (species 0).
   rad_small_ = params_.species[0].radius;
   uniform_small_ = true;
   for (Index i = 0; i < p_.size(); ++i)
     if (p_.radius[i] <= rad_small_ && p_.species[i] != 0) uniform_small_ = false;
-  near_fraction_ = std::min(kNearFraction, kNearMarginMax * 2.0 * rad_small_ / params_.skin);
+  tuning_.near_margin = default_near_fraction(2.0 * rad_small_, params_.skin);
   prime();
 }
 
 void World::prime() {
-  if (!id_.empty()) sort_by_cell();
+  if (order_.sorted()) sort_by_cell();
   nl_.build(p_);
-  index_list_tiles();
+  index_tiles();
   drift_bound_ = 0;
   // Accelerations at the initial positions: floor and gravity first, then pairs, no motion.
   double zb, vb;
@@ -82,7 +78,7 @@ void World::prime() {
   }
   pair_forces();
   hold_forces();
-  step_worst_ = 0;
+  step_worst_.ratio = 0;
   if (params_.integrator == Integrator::Gear5) gear_start();
 }
 
@@ -104,6 +100,14 @@ void World::start_drive() {
   slice_ = 0;
 }
 
+void World::set_tuning(const WorldTuning& t) {
+  if (!(t.near_margin > 0 && t.near_margin <= 1))
+    throw Error("near margin " + std::to_string(t.near_margin) + " of the skin: use a fraction in (0, 1]");
+  tuning_ = t;
+  near_.left = 0;
+  near_.seg.on = false;  // the tiled pass then makes every segment afresh
+}
+
 void World::step() {
   steps(1);
 }
@@ -122,7 +126,7 @@ void World::steps(std::int64_t n) {
       }
       if (params_.integrator == Integrator::Gear5) {
         maybe_rebuild(gear_predict());
-        near_left_ = 0;  // the predictor has no speed check: the near lists are made afresh every step
+        near_.left = 0;  // the predictor has no speed check: the near lists are made afresh every step
         compute_forces();
         hold_forces();
         gear_correct();
@@ -166,13 +170,13 @@ void World::compute_forces() {
 // rounding). When the speed check fires the bound is lost and the exact check is made after all, so the
 // step's decision is always the exact one.
 bool World::moved_possible() const {
-  return !(drift_bound_ + params_.dt * near_speed_ < 0.999 * 0.5 * params_.skin);
+  return !(drift_bound_ + params_.dt * near_.speed < 0.999 * 0.5 * params_.skin);
 }
 
 bool World::settle_drift(bool checked, const kernels::SweepOut& out) {
   bool moved = out.moved;
   if (!checked && out.fast) moved = moved_past_skin();
-  drift_bound_ = out.fast ? INFINITY : drift_bound_ + params_.dt * near_speed_;
+  drift_bound_ = out.fast ? INFINITY : drift_bound_ + params_.dt * near_.speed;
   return moved;
 }
 
@@ -202,14 +206,14 @@ kernels::SweepIn World::sweep_in(Index b, Index e, bool pending_kick, bool check
           .width = params_.width,
           .gravity = params_.gravity,
           .moved2 = 0.25 * params_.skin * params_.skin,
-          .fast2 = near_speed_ * near_speed_,
+          .fast2 = near_.speed * near_.speed,
           .pending_kick = pending_kick};
 }
 
 bool World::kick_drift(bool pending_kick) {
   const bool check = moved_possible();
   const kernels::SweepOut out = kernels::sweep(sweep_in(0, p_.size(), pending_kick, check));
-  if (out.fast) near_left_ = 0;  // the near lists' bound no longer holds
+  if (out.fast) near_.left = 0;  // the near lists' bound no longer holds
   return settle_drift(check, out);
 }
 
@@ -225,7 +229,7 @@ void World::floor_forces() {
   floor_at(step_ + 1, zb, vb);
   floor_z_ = zb;
   floor_vz_ = vb;
-  FloorSums s{.worst = step_worst_, .wi = worst_i_, .wj = worst_j_};
+  FloorSums s{.worst = step_worst_.ratio, .wi = step_worst_.i, .wj = step_worst_.j};
   const auto& cand = nl_.floor_candidates();
   floor_range<kLedger>(cand.data(), cand.size(), zb, vb, s);
   commit_floor<kLedger>(s);
@@ -265,9 +269,7 @@ void World::floor_range(const Index* cand, std::size_t count, double zb, double 
 
 template <bool kLedger>
 void World::commit_floor(const FloorSums& s) {
-  step_worst_ = s.worst;
-  worst_i_ = s.wi;
-  worst_j_ = s.wj;
+  step_worst_ = {s.worst, s.wi, s.wj};
   if constexpr (kLedger) {
     const double dt = params_.dt;
     ledger_.floor_impulse_z += dt * s.impulse;
@@ -285,42 +287,16 @@ template void World::commit_floor<true>(const FloorSums&);
 void World::maybe_rebuild(bool need) {
   if (!need) return;
   check_finite();
-  // Between rebuilds no particle moves more than skin/2, so the order stays nearly sorted: every fourth
-  // rebuild re-sorts (the count is part of the saved state, so a resumed run re-sorts where this one does).
-  if (!id_.empty() && nl_.builds() % kSortEvery == 0) sort_by_cell();
+  if (order_.due(nl_.builds())) sort_by_cell();
   nl_.build(p_);
-  index_list_tiles();
+  index_tiles();
   drift_bound_ = 0;
-  near_left_ = 0;
+  near_.left = 0;
 }
 
-// The small particles' slots get them in the order of the neighbour list's cells (the order its pairs are
-// listed in), so that the two particles of a pair, and the pairs of a stretch of the list, lie close in
-// memory; the large particles keep their slots. Only an order of storage: the pairs are then listed in a
-// different order, which changes the order forces are summed in, not the physics.
+// The gear arrays, when there are any, follow the particles.
 void World::sort_by_cell() {
-  const std::vector<Index>& small = nl_.small();
-  sort_cells_.bin(p_.x.data(), p_.z.data(), small, params_.width, nl_.cell());
-  const std::vector<Index>& order = sort_cells_.items();
-  const Index n = p_.size();
-  sort_src_.resize(static_cast<std::size_t>(n));
-  for (Index k = 0; k < n; ++k) sort_src_[k] = k;
-  for (std::size_t u = 0; u < small.size(); ++u) sort_src_[small[u]] = order[u];
-  sort_tmp_.resize(static_cast<std::size_t>(n));
-  auto gather = [&](std::vector<double>& v) {
-    if (v.size() != static_cast<std::size_t>(n)) return;
-    for (Index k = 0; k < n; ++k) sort_tmp_[k] = v[sort_src_[k]];
-    v.swap(sort_tmp_);
-  };
-  for (auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az, &p_.radius, &p_.inv_mass, &p_.mass})
-    gather(*v);
-  for (auto& g : gear_) gather(g);
-  std::vector<std::uint8_t> species(p_.species.size());
-  for (Index k = 0; k < n; ++k) species[k] = p_.species[sort_src_[k]];
-  p_.species.swap(species);
-  std::vector<Index> ids(id_.size());
-  for (Index k = 0; k < n; ++k) ids[k] = id_[sort_src_[k]];
-  id_.swap(ids);
+  order_.sort(p_, gear_, nl_.small(), params_.width, nl_.cell());
 }
 
 void World::clock() {
@@ -333,9 +309,11 @@ void World::clock() {
       reset_impulse_ = true;
     }
   }
-  if (step_worst_ > worst_.ratio) worst_ = {step_worst_, id(worst_i_), id(worst_j_), step_};
-  if (step_worst_ > params_.max_overlap_ratio) overlap_guard_failed();
-  step_worst_ = 0;
+  WorstOverlap& worst = counters_.worst_overlap;
+  if (step_worst_.ratio > worst.ratio)
+    worst = {step_worst_.ratio, id(step_worst_.i), id(step_worst_.j), step_};
+  if (step_worst_.ratio > params_.max_overlap_ratio) overlap_guard_failed();
+  step_worst_.ratio = 0;
 }
 
 void World::check_finite() const {
@@ -350,17 +328,17 @@ void World::check_finite() const {
 }
 
 void World::overlap_guard_failed() const {
-  const Index i = worst_i_;
+  const Index i = step_worst_.i, j = step_worst_.j;
+  const double ratio = step_worst_.ratio;
   std::string what;
-  if (worst_j_ < 0 && p_.z[i] < floor_z_)
+  if (j < 0 && p_.z[i] < floor_z_)
     what = "particle " + std::to_string(id(i)) + " is below the floor (z=" + fmt(p_.z[i]) + " m, floor at " +
            fmt(floor_z_) + " m)";
-  else if (worst_j_ < 0)
-    what = "particle " + std::to_string(id(i)) + " overlaps the floor by " + fmt(step_worst_) +
-           " of its diameter";
+  else if (j < 0)
+    what = "particle " + std::to_string(id(i)) + " overlaps the floor by " + fmt(ratio) + " of its diameter";
   else
-    what = "particles " + std::to_string(id(i)) + " and " + std::to_string(id(worst_j_)) + " overlap by " +
-           fmt(step_worst_) + " of the smaller diameter";
+    what = "particles " + std::to_string(id(i)) + " and " + std::to_string(id(j)) + " overlap by " +
+           fmt(ratio) + " of the smaller diameter";
   throw GuardError("guard: at step " + std::to_string(step_) + " " + what +
                    ", above the bound run.max_overlap = " + fmt(params_.max_overlap_ratio) +
                    ". The time step is too coarse or the stiffness too low for these speeds: raise "
@@ -377,41 +355,15 @@ Sample World::sample() const {
   s.floor_z = floor_z_;
   s.floor_vz = floor_vz_;
   s.width = params_.width;
-  if (id_.empty()) {
-    s.x = p_.x;
-    s.z = p_.z;
-    s.vx = p_.vx;
-    s.vz = p_.vz;
-    s.radius = p_.radius;
-    s.mass = p_.mass;
-    s.species = p_.species;
-  } else {
-    // In the given order (gathered once per step however many observers ask).
-    if (export_step_ != step_) {
-      const auto n = static_cast<std::size_t>(p_.size());
-      for (auto* v : {&export_.x, &export_.z, &export_.vx, &export_.vz, &export_.radius, &export_.mass})
-        v->resize(n);
-      export_.species.resize(n);
-      for (std::size_t k = 0; k < n; ++k) {
-        const auto i = static_cast<std::size_t>(id_[k]);
-        export_.x[i] = p_.x[k];
-        export_.z[i] = p_.z[k];
-        export_.vx[i] = p_.vx[k];
-        export_.vz[i] = p_.vz[k];
-        export_.radius[i] = p_.radius[k];
-        export_.mass[i] = p_.mass[k];
-        export_.species[i] = p_.species[k];
-      }
-      export_step_ = step_;
-    }
-    s.x = export_.x;
-    s.z = export_.z;
-    s.vx = export_.vx;
-    s.vz = export_.vz;
-    s.radius = export_.radius;
-    s.mass = export_.mass;
-    s.species = export_.species;
-  }
+  // A sorted bed in the given order.
+  const Particles& p = order_.sorted() ? order_.given(p_, step_) : p_;
+  s.x = p.x;
+  s.z = p.z;
+  s.vx = p.vx;
+  s.vz = p.vz;
+  s.radius = p.radius;
+  s.mass = p.mass;
+  s.species = p.species;
   s.large = nl_.large();  // their slots are their indices: large particles are never moved
   if (effects_.intruder_impulse) s.impulse_x = impulse_x_;
   return s;
@@ -438,19 +390,11 @@ double World::energy() const {
 }
 
 std::size_t World::bytes() const {
-  std::size_t b = nl_.bytes() + p_.species.capacity() + impulse_x_.capacity() * sizeof(double) +
-                  (id_.capacity() + sort_src_.capacity()) * sizeof(Index) +
-                  sort_tmp_.capacity() * sizeof(double) + sort_cells_.bytes() + export_.species.capacity();
-  const std::initializer_list<const std::vector<double>*> arrays = {
-      &p_.x,    &p_.z,      &p_.vx,     &p_.vz,      &p_.ax,      &p_.az,          &p_.radius,   &p_.inv_mass,
-      &p_.mass, &export_.x, &export_.z, &export_.vx, &export_.vz, &export_.radius, &export_.mass};
-  for (const std::vector<double>* v : arrays) b += v->capacity() * sizeof(double);
-  for (const NearList& l : near_)
-    b += (l.i.capacity() + l.j.capacity()) * sizeof(Index) + (l.q.capacity() + l.touch.capacity()) * 4;
+  std::size_t b = nl_.bytes() + order_.bytes() + near_.bytes() + p_.species.capacity() +
+                  impulse_x_.capacity() * sizeof(double);
+  for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az, &p_.radius, &p_.inv_mass, &p_.mass})
+    b += v->capacity() * sizeof(double);
   for (const auto& v : contact_dv_) b += v.capacity() * sizeof(double);
-  b += list_ready_.capacity() * sizeof(std::size_t) + seg_.low.capacity() * 4 +
-       seg_.count.capacity() * sizeof(std::size_t) + seg_.left.capacity() * 8 +
-       (seg_.bound2.capacity() + tile_speed2_.capacity()) * sizeof(double);
   for (const auto& v : gear_) b += v.capacity() * sizeof(double);
   return b;
 }
@@ -473,14 +417,15 @@ std::uint64_t World::state_hash() const {
     h.bytes(v->data(), v->size() * sizeof(double));
   h.value(step_);
   h.value(drive_origin_);
-  if (!id_.empty()) h.bytes(id_.data(), id_.size() * sizeof(Index));  // the storage order steers the sums
+  const std::vector<Index>& ids = order_.ids();
+  if (!ids.empty()) h.bytes(ids.data(), ids.size() * sizeof(Index));  // the storage order steers the sums
   return h.digest();
 }
 
 void World::save_state(ByteWriter& w) const {
   // State layout version: 3 adds the storage order of a sorted bed (particle arrays in storage order).
-  w.put<std::uint32_t>(id_.empty() ? 2 : 3);
-  if (!id_.empty()) w.put_vec(id_);
+  w.put<std::uint32_t>(order_.sorted() ? 3 : 2);
+  if (order_.sorted()) w.put_vec(order_.ids());
   w.put_vec(p_.species);
   for (const auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) w.put_vec(*v);
   w.put(step_);
@@ -491,7 +436,7 @@ void World::save_state(ByteWriter& w) const {
   w.put(ledger_);
   w.put_vec(impulse_x_);
   w.put<std::uint8_t>(reset_impulse_);
-  w.put(worst_);
+  w.put(counters_.worst_overlap);
   nl_.save(w);
   for (const auto& g : gear_) w.put_vec(g);
 }
@@ -499,43 +444,9 @@ void World::save_state(ByteWriter& w) const {
 void World::load_state(ByteReader& r) {
   const auto version = r.get<std::uint32_t>();
   if (version != 2 && version != 3) r.fail("unknown world state version (made by another vibrobed version)");
-  near_left_ = 0;
+  near_.left = 0;
   drift_bound_ = INFINITY;  // not saved: the exact check until the next build
-  export_step_ = -1;
-  const auto n = static_cast<Index>(p_.species.size());
-  // The species in the given order, this World's and the state's: they must match.
-  std::vector<std::uint8_t> given(p_.species.size()), saved_given(p_.species.size());
-  for (Index k = 0; k < n; ++k) given[id(k)] = p_.species[k];
-  std::vector<Index> ids;
-  if (version == 3) {
-    ids = r.get_vec<Index>();
-    if (id_.empty() || ids.size() != id_.size()) r.fail("the particles do not match this scene (count)");
-    // A permutation of the given order that leaves the large particles in their slots.
-    std::vector<std::uint8_t> seen(ids.size(), 0);
-    for (Index k = 0; k < n; ++k) {
-      if (ids[k] < 0 || ids[k] >= n || seen[ids[k]]) r.fail("the storage order is not a permutation");
-      seen[ids[k]] = 1;
-    }
-    for (const Index b : nl_.large())
-      if (ids[b] != b) r.fail("the storage order moves a large particle");
-  } else if (!id_.empty()) {
-    ids.resize(id_.size());
-    for (Index k = 0; k < n; ++k) ids[k] = k;  // an unsorted state: storage in the given order
-  }
-  std::vector<std::uint8_t> species = r.get_vec<std::uint8_t>();
-  if (species.size() != p_.species.size()) r.fail("the particles do not match this scene (count or species)");
-  for (Index k = 0; k < n; ++k) saved_given[ids.empty() ? k : ids[k]] = species[k];
-  if (saved_given != given) r.fail("the particles do not match this scene (count or species)");
-  if (!id_.empty()) {
-    id_ = std::move(ids);
-    p_.species = std::move(species);
-    for (Index k = 0; k < n; ++k) {
-      const Species& sp = params_.species[p_.species[k]];
-      p_.radius[k] = sp.radius;
-      p_.mass[k] = sp.mass;
-      p_.inv_mass[k] = 1.0 / sp.mass;
-    }
-  }
+  load_order(r, version);
   for (auto* v : {&p_.x, &p_.z, &p_.vx, &p_.vz, &p_.ax, &p_.az}) {
     *v = r.get_vec<double>();
     if (v->size() != p_.species.size()) r.fail("particle array of the wrong length");
@@ -549,7 +460,41 @@ void World::load_state(ByteReader& r) {
   impulse_x_ = r.get_vec<double>();
   if (impulse_x_.size() != nl_.large().size()) r.fail("impulse log of the wrong length");
   reset_impulse_ = r.get<std::uint8_t>() != 0;
-  worst_ = r.get<WorstOverlap>();
+  counters_.worst_overlap = r.get<WorstOverlap>();
+  load_lists(r);
+  for (auto& g : gear_) {
+    g = r.get_vec<double>();
+    if (g.size() != (params_.integrator == Integrator::Gear5 ? p_.species.size() : 0u))
+      r.fail("integrator state does not match run.integrator");
+  }
+  check_finite();
+}
+
+// The storage order and the species: the species in the given order, this World's and the state's, must
+// match; a sorted bed then takes the state's order, its species and what follows from them.
+void World::load_order(ByteReader& r, std::uint32_t version) {
+  const auto n = static_cast<Index>(p_.species.size());
+  std::vector<std::uint8_t> given(p_.species.size()), saved_given(p_.species.size());
+  for (Index k = 0; k < n; ++k) given[id(k)] = p_.species[k];
+  std::vector<Index> ids = order_.read(r, version, nl_.large());
+  std::vector<std::uint8_t> species = r.get_vec<std::uint8_t>();
+  if (species.size() != p_.species.size()) r.fail("the particles do not match this scene (count or species)");
+  for (Index k = 0; k < n; ++k) saved_given[ids.empty() ? k : ids[k]] = species[k];
+  if (saved_given != given) r.fail("the particles do not match this scene (count or species)");
+  if (!order_.sorted()) return;
+  order_.adopt(std::move(ids));
+  p_.species = std::move(species);
+  for (Index k = 0; k < n; ++k) {
+    const Species& sp = params_.species[p_.species[k]];
+    p_.radius[k] = sp.radius;
+    p_.mass[k] = sp.mass;
+    p_.inv_mass[k] = 1.0 / sp.mass;
+  }
+}
+
+// The neighbour list, checked against this bed, and what follows from it.
+void World::load_lists(ByteReader& r) {
+  const auto n = static_cast<Index>(p_.species.size());
   nl_.load(r);
   for (const PairList* l : {&nl_.small_pairs(), &nl_.large_pairs()})
     for (std::size_t q = 0; q < l->size(); ++q)
@@ -559,13 +504,7 @@ void World::load_state(ByteReader& r) {
   if (nl_.x0().size() != p_.species.size() || nl_.z0().size() != p_.species.size())
     r.fail("neighbour reference positions of the wrong length");
   nl_.find_floor_candidates(p_);
-  index_list_tiles();
-  for (auto& g : gear_) {
-    g = r.get_vec<double>();
-    if (g.size() != (params_.integrator == Integrator::Gear5 ? p_.species.size() : 0u))
-      r.fail("integrator state does not match run.integrator");
-  }
-  check_finite();
+  index_tiles();
 }
 
 }  // namespace vb::dem

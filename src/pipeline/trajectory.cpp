@@ -248,7 +248,7 @@ class Trajectory::FolderSink : public Sink {
     j["measured_seconds"] = static_cast<double>(cycles) * prm.period();
     j["wall_seconds"] = wall;
     j["ns_per_particle_step"] = wall / (static_cast<double>(w.step_count()) * p.size()) * 1e9;
-    j["max_overlap_over_d"] = w.worst_overlap().ratio;
+    j["max_overlap_over_d"] = w.counters().worst_overlap.ratio;
     j["neighbor_rebuilds"] = w.neighbors().builds();
     const RunBook& book = t_.book_;
     if (sch.measuring_started() && !book.cycle_floor_force.empty() && weight > 0) {

@@ -6,7 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "dem/world.hpp"
+#include "dem/sizes.hpp"
 
 namespace vb::scene {
 namespace {
@@ -161,7 +161,7 @@ std::vector<KeySpec> build_table() {
     KeySpec k = opt_number("run", "skin", &SceneDef::skin, 0, 10, true, "d",
                            "Verlet skin in host diameters (default " + format_shortest(SceneDef::kSkin) +
                                "; " + format_shortest(SceneDef::kWideBedSkin) + " in beds of " +
-                               std::to_string(dem::World::kSortedFrom) + " particles or more)");
+                               std::to_string(dem::kSortedFrom) + " particles or more)");
     k.write = [](const SceneDef& s, toml::table& t) { t.insert("skin", s.skin_value()); };
     t.push_back(k);
   }

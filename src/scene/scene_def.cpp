@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "dem/world.hpp"
+#include "dem/sizes.hpp"
 
 namespace vb::scene {
 
@@ -35,14 +35,14 @@ double SceneDef::amplitude_value() const {
 // The skin only trades rebuilds against the length of the lists (no contact is ever missed), so its default
 // is the cheaper one for the bed's size. A rebuild's cost per particle grows once the bed no longer fits the
 // caches, and the fastest of more disks reaches skin/2 sooner; beds kept sorted by cell (as many particles as
-// dem::World::kSortedFrom or more) therefore get three times the skin. Measured with `bench throughput
+// dem::kSortedFrom or more) therefore get three times the skin. Measured with `bench throughput
 // --against-paper` (docs/PERFORMANCE.md, "Wide beds, now"): at 10⁵ disks 0.3 d costs 1.06–1.14× the paper's
 // bed, 0.2 d 1.16–1.21×, 0.1 d 1.29×; at 10⁴ every skin from 0.1 to 0.4 d costs the same. Beds below the
 // threshold keep 0.1 d and every bit of their trajectories.
 double SceneDef::skin_value() const {
   if (skin) return *skin;
   const std::int64_t n = std::int64_t{host_count()} + intruder_count();
-  return n >= dem::World::kSortedFrom ? kWideBedSkin : kSkin;
+  return n >= dem::kSortedFrom ? kWideBedSkin : kSkin;
 }
 
 double SceneDef::restitution_of(PairType t) const {

@@ -75,7 +75,7 @@ Outcome collide(int pair_type, double e, double v, Rng& rng, double tc_over_dt =
       break;
     }
   }
-  return {-vn / v_in, in_contact * w.params().dt, w.energy() / e_in, w.worst_overlap().ratio};
+  return {-vn / v_in, in_contact * w.params().dt, w.energy() / e_in, w.counters().worst_overlap.ratio};
 }
 
 double closed_form_tc(int pair_type, double e) {

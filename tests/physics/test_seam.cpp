@@ -29,7 +29,7 @@ TEST(Seam, ContactAcrossTheSeamEqualsContactAwayFromIt) {
   }
   const auto& a = across.particles();
   const auto& b = inside.particles();
-  EXPECT_GT(across.worst_overlap().ratio, 1e-3) << "the particles must have collided";
+  EXPECT_GT(across.counters().worst_overlap.ratio, 1e-3) << "the particles must have collided";
   for (int i = 0; i < 2; ++i) {
     EXPECT_NEAR(a.vx[i], b.vx[i], 1e-9);
     EXPECT_NEAR(a.vz[i], b.vz[i], 1e-9);

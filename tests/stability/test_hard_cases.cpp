@@ -65,7 +65,7 @@ Outcome drive(const std::string& scene, int warm, int cycles, double settle_seco
   o.force_ratio_error = f.error / weight;
   const auto& l = w.ledger();
   o.energy_residual = (l.floor_work - l.dissipated - (w.energy() - e0)) / l.floor_work;
-  o.max_overlap = w.worst_overlap().ratio;
+  o.max_overlap = w.counters().worst_overlap.ratio;
   return o;
 }
 
@@ -159,7 +159,7 @@ TEST(HardCases, ElasticGasConservesEnergy) {
   }
   EXPECT_LT(worst, 2e-4);
   EXPECT_LT(std::fabs(w.energy() / e0 - 1), 2e-4);
-  EXPECT_GT(w.worst_overlap().ratio, 1e-3) << "the gas must have collided";
+  EXPECT_GT(w.counters().worst_overlap.ratio, 1e-3) << "the gas must have collided";
 }
 
 TEST(HardCases, OverdampedPairRefused) {
@@ -199,8 +199,8 @@ TEST(HardCases, FastSeamCrossings) {
     if (s % 50 == 0) check_state(w, o);
   }
   EXPECT_NEAR(w.momentum().x(), p0, 1e-12);
-  EXPECT_LT(w.worst_overlap().ratio, 0.05);
-  EXPECT_GT(w.worst_overlap().ratio, 0.005) << "they must have collided";
+  EXPECT_LT(w.counters().worst_overlap.ratio, 0.05);
+  EXPECT_GT(w.counters().worst_overlap.ratio, 0.005) << "they must have collided";
 }
 
 TEST(HardCases, OverlappingInitialParticlesRefused) {
@@ -242,5 +242,5 @@ TEST(HardCases, LongRunMomentumBalanceDoesNotDrift) {
   EXPECT_NEAR(a.mean, 1.0, 4 * a.error + 1e-3);
   EXPECT_NEAR(b.mean, 1.0, 4 * b.error + 1e-3);
   EXPECT_NEAR(a.mean, b.mean, 4 * std::hypot(a.error, b.error) + 1e-3);
-  EXPECT_LT(w.worst_overlap().ratio, 0.05);
+  EXPECT_LT(w.counters().worst_overlap.ratio, 0.05);
 }

@@ -84,7 +84,9 @@ TEST(HeldPair, TheConstraintHoldsTheSeparation) {
     const dem::WorldParams p = scene::make_world_params(s);
     ASSERT_TRUE(p.hold_pair);
     dem::World w(p, scene::initial_particles(s, p));
-    w.set_tiles(tiles);
+    dem::WorldTuning tuning = w.tuning();
+    tuning.tiles = tiles;
+    w.set_tuning(tuning);
     w.set_effects({.ledger = false, .intruder_impulse = true});
     const Index a = w.neighbors().large()[0], b = w.neighbors().large()[1];
     double worst = 0, z_moved = 0;

@@ -39,24 +39,31 @@ struct Trajectory {
   std::int64_t steps = 0, near_refreshes = 0;
 };
 
-// Tiled steps' counters (World::tiled_steps, tiled_redone, near_segment_refreshes, near_segment_outgrown).
+// Tiled steps' counters (WorldCounters::tiled_steps, tiled_redone, segment_refreshes, segment_outgrown).
 struct TileCounts {
   std::int64_t tiled = 0, redone = 0, segment_refreshes = 0, outgrown = 0;
 };
+
+TileCounts tile_counts(const dem::World& w) {
+  const dem::WorldCounters& c = w.counters();
+  return {c.tiled_steps, c.tiled_redone, c.segment_refreshes, c.segment_outgrown};
+}
 
 Trajectory run(bool near_lists, bool tiles = true, int hosts = 300, int steps = 40000,
                TileCounts* counts = nullptr, double near_margin = 0) {
   dem::World w = test::make_world("[bed]\nhosts = " + std::to_string(hosts) +
                                   "\nwidth = " + std::to_string(0.04 * hosts / 300) +
                                   "\n[intruders]\ncount = 2\ndiameter = 0.005\n[drive]\ngamma = 6\n");
-  w.set_near_lists(near_lists);
-  w.set_tiles(tiles);
-  if (near_margin > 0) w.set_near_margin(near_margin);
+  dem::WorldTuning tuning = w.tuning();
+  tuning.near_lists = near_lists;
+  tuning.tiles = tiles;
+  if (near_margin > 0) tuning.near_margin = near_margin;
+  w.set_tuning(tuning);
   w.set_effects({.ledger = true, .intruder_impulse = true});
   Trajectory t;
   w.steps(steps / 2);  // fused: the tiles' sweep also does the pending second half kick
   w.start_drive();
-  const std::int64_t r0 = w.near_refreshes();
+  const std::int64_t r0 = w.counters().near_refreshes;
   for (int s = 0; s < steps; ++s) {
     w.step();
     if (w.on_slice()) {
@@ -67,9 +74,8 @@ Trajectory run(bool near_lists, bool tiles = true, int hosts = 300, int steps = 
   t.hash = w.state_hash();
   t.ledger = w.ledger();
   t.steps = steps;
-  if (counts)
-    *counts = {w.tiled_steps(), w.tiled_redone(), w.near_segment_refreshes(), w.near_segment_outgrown()};
-  t.near_refreshes = w.near_refreshes() - r0;
+  if (counts) *counts = tile_counts(w);
+  t.near_refreshes = w.counters().near_refreshes - r0;
   return t;
 }
 
@@ -109,19 +115,24 @@ TEST(Kernels, NearListsLeaveTheTrajectoryBitIdentical) {
   EXPECT_GT(with.near_refreshes, 100) << "the speed bound must have been exercised";
 }
 
-// The near margin is skin/8, at most d/80 (World::kNearMarginMax): the paper's skin of 0.1 d gets skin/8, a
-// skin of 0.2 d skin/16. It decides only which pairs are tested: a bed stepped with a margin four times
-// narrower or wider, staged and tiled, follows the same trajectory, with the near lists remade more or less
-// often.
+// The near margin is skin/8, at most d/80 (dem::default_near_fraction): the paper's skin of 0.1 d gets
+// skin/8, a skin of 0.2 d skin/16. It decides only which pairs are tested: a bed stepped with a margin four
+// times narrower or wider, staged and tiled, follows the same trajectory, with the near lists remade more or
+// less often.
 TEST(Kernels, NearMarginLeavesTheTrajectoryBitIdentical) {
   const auto fraction = [](const std::string& skin) {
-    return test::make_world("[run]\nskin = " + skin + "\n").near_margin_fraction();
+    return test::make_world("[run]\nskin = " + skin + "\n").tuning().near_margin;
   };
   EXPECT_EQ(fraction("0.1"), 1.0 / 8);
   EXPECT_EQ(fraction("0.05"), 1.0 / 8);
   EXPECT_DOUBLE_EQ(fraction("0.2"), 1.0 / 16);
   EXPECT_DOUBLE_EQ(fraction("0.5"), 1.0 / 40);
-  EXPECT_THROW(test::make_world("").set_near_margin(0), Error);
+  {
+    dem::World w = test::make_world("");
+    dem::WorldTuning none = w.tuning();
+    none.near_margin = 0;
+    EXPECT_THROW(w.set_tuning(none), Error);
+  }
   for (const bool tiles : {false, true}) {
     TileCounts c, c_narrow, c_wide;
     const Trajectory ref = run(true, tiles, 9000, 3000, &c);
@@ -251,7 +262,7 @@ TEST(Kernels, TiledNearSegmentsFollowParticlesThatSpeedUp) {
       init.push_back({.x = (k + 0.5) * 1.5 * d, .z = floor + r + p.skin / 4 + row * (d + 3 * p.skin / 16)});
   auto fall = [&](bool tiles, TileCounts& c) {
     dem::World w(p, init);
-    w.set_tiles(tiles);
+    w.set_tuning({.near_lists = true, .tiles = tiles, .near_margin = w.tuning().near_margin});
     double closest = INFINITY;  // m, of the first two rows' disks one above the other, the least distance
     for (int chunk = 0; chunk < 80; ++chunk) {
       w.steps(50);
@@ -260,7 +271,7 @@ TEST(Kernels, TiledNearSegmentsFollowParticlesThatSpeedUp) {
     }
     EXPECT_LT(closest, d) << "the second row must have come down onto the first";
     EXPECT_GT(closest, 0.9 * d) << "and not through it";
-    c = {w.tiled_steps(), w.tiled_redone(), w.near_segment_refreshes(), w.near_segment_outgrown()};
+    c = tile_counts(w);
     std::printf("closest %.4g d\n", closest / d);
     return w.state_hash();
   };

@@ -42,7 +42,7 @@ TEST(NeighborList, MatchesBruteForce) {
   EXPECT_GT(expected, 100);
 }
 
-// A bed of World::kSortedFrom disks or more is stored sorted by cell: a pair's particles lie close in
+// A bed of dem::kSortedFrom disks or more is stored sorted by cell: a pair's particles lie close in
 // storage, the large particles keep their slots, and sample() still exports the particles in the order they
 // were given, each with its own position and velocity (checked against where each started, a few steps
 // later).
@@ -51,7 +51,7 @@ TEST(NeighborList, SortedBedExportsTheGivenOrder) {
   const scene::SceneDef s = scene::load_scene_text(scene, "<test>");
   const dem::WorldParams p = scene::make_world_params(s);
   const std::vector<dem::ParticleInit> init = scene::initial_particles(s, p);
-  ASSERT_GE(static_cast<Index>(init.size()), dem::World::kSortedFrom);
+  ASSERT_GE(static_cast<Index>(init.size()), dem::kSortedFrom);
   dem::World w(p, init);
   for (int k = 0; k < 50; ++k) w.step();
   const dem::Sample smp = w.sample();

@@ -77,7 +77,7 @@ TEST(Scene, ResolvedTomlRoundTrips) {
             std::string::npos);
 }
 
-// The skin's default follows the bed's size (SceneDef::skin_value): 0.1 d below World::kSortedFrom particles,
+// The skin's default follows the bed's size (SceneDef::skin_value): 0.1 d below dem::kSortedFrom particles,
 // 0.3 d from there. The physics hash sees the skin in effect: an unset skin hashes as its value written out,
 // so the paper's bed keeps the hash (and the trajectory) it had when the default was a plain 0.1.
 TEST(Scene, SkinDefaultFollowsTheBedSize) {
