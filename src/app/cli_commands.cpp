@@ -184,6 +184,9 @@ void add_bench_commands(CLI::App& bench, CommandTable& table) {
   cal->add_option("--reference-seconds", co->reference_seconds, "seconds of the one shared reference");
   cal->add_option("--block-cycles", co->block_cycles, "stats.block_cycles of every run");
   cal->add_option("--markdown", co->markdown, "also write the tables to this file");
+  cal->add_option("--only", co->only, "one bed: one (one intruder) or two (the pair)");
+  cal->add_option("--held", co->held_separation,
+                  "m: the pair held this far apart (intruders.held_separation), e.g. 0.021 for 3.5 D");
   cal->add_option("--set", co->sets, "override a scene key of every run, e.g. bed.hosts=200")->take_all();
   table.add(cal, [co] { return bench::bench_calibration(*co); });
 }

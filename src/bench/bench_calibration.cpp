@@ -292,6 +292,8 @@ void run_once(const std::string& dir, int intruders, double seconds, int replica
   r.sets = {"intruders.count=" + std::to_string(intruders), "stats.enabled=true",
             "stats.block_cycles=" + std::to_string(o.block_cycles)};
   r.sets.insert(r.sets.end(), o.sets.begin(), o.sets.end());
+  if (intruders == 2 && o.held_separation > 0)
+    r.sets.push_back("intruders.held_separation=" + std::to_string(o.held_separation));
   if (const int rc = pipeline::run(r); rc != 0)
     throw Error("bench calibration: the run in " + dir + " stopped (status " + std::to_string(rc) + ")");
 }
@@ -300,21 +302,29 @@ void run_once(const std::string& dir, int intruders, double seconds, int replica
 
 int bench_calibration(const CalibrationOptions& o) {
   if (o.replicas < 3) throw Error("bench calibration: --replicas must be at least 3 (a spread needs them)");
+  if (!o.only.empty() && o.only != "one" && o.only != "two")
+    throw Error("bench calibration: --only " + o.only +
+                " is not a bed: give one (one intruder) or two (the pair)");
+  if (o.held_separation < 0)
+    throw Error("bench calibration: --held must be a separation in m above 0 (e.g. 0.021 for 3.5 D)");
+  const bool one = o.one && o.only != "two", two = o.two && o.only != "one";
   const std::string ref = o.out + "/reference";
   run_once(ref, 0, o.reference_seconds, 1, o);
   std::string text;
   char head[256];
   for (const int intruders : {1, 2}) {
-    if ((intruders == 1 && !o.one) || (intruders == 2 && !o.two)) continue;
-    const std::string dir = o.out + (intruders == 1 ? "/one" : "/two");
+    if ((intruders == 1 && !one) || (intruders == 2 && !two)) continue;
+    // A held pair's replicas are another bed than the free pair's: a folder of their own.
+    const std::string dir = o.out + (intruders == 1 ? "/one" : o.held_separation > 0 ? "/two_held" : "/two");
     run_once(dir, intruders, o.seconds, o.replicas, o);
     const auto runs = analyse_replicas(replica_folders(dir, o.replicas), ref);
     for (const ErrorSource src : {ErrorSource::kQuoted, ErrorSource::kJackknife}) {
       std::vector<CalibrationRow> rows;
       for (const auto& s : calibration_statistics(runs, src)) rows.push_back(calibrate(s));
       std::snprintf(head, sizeof head,
-                    "\n%d intruder(s), %d replicas × %g s in blocks of %lld cycles, errors %s\n\n", intruders,
-                    o.replicas, o.seconds, static_cast<long long>(o.block_cycles),
+                    "\n%d intruder(s)%s, %d replicas × %g s in blocks of %lld cycles, errors %s\n\n",
+                    intruders, intruders == 2 && o.held_separation > 0 ? " held" : "", o.replicas, o.seconds,
+                    static_cast<long long>(o.block_cycles),
                     src == ErrorSource::kQuoted ? "as quoted (less the shared reference's part)"
                                                 : "from the jackknife over each replica's blocks");
       text += head + calibration_table(rows);

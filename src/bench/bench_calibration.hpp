@@ -70,8 +70,12 @@ struct CalibrationOptions {
   double reference_seconds = 300;  // s of the one shared reference
   std::int64_t block_cycles = 90;  // cycles per block (90: 10 blocks in 30 s at 30 Hz)
   bool one = true, two = true;     // the one- and two-intruder beds
-  std::vector<std::string> sets;   // scene overrides of all three (default: the paper's bed)
-  std::string markdown;            // also write the tables to this file
+  std::string only;                // --only: "one" or "two" clears the other; "" keeps both
+  // m: the two-intruder bed as a held pair this far apart (intruders.held_separation), so that its force is
+  // calibrated at a separation the free pair may seldom visit in short replicas; 0: the free pair.
+  double held_separation = 0;
+  std::vector<std::string> sets;  // scene overrides of all three (default: the paper's bed)
+  std::string markdown;           // also write the tables to this file
 };
 int bench_calibration(const CalibrationOptions& o);
 

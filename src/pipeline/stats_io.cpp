@@ -13,6 +13,7 @@
 #include "core/field_names.hpp"
 #include "core/format.hpp"
 #include "core/hash.hpp"
+#include "core/occupancy.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/npy.hpp"
@@ -258,6 +259,7 @@ std::vector<std::string> analysis_field_names(const stats::Config& c, bool refer
       }
       names.push_back("intruder_z_b" + std::to_string(b));
       names.push_back("intruder_z2_b" + std::to_string(b));
+      names.push_back(fields::occupancy_name(2, b));
     }
   return names;
 }

@@ -138,6 +138,12 @@ TEST(StatsRun, TwoIntruderFieldsAreFiniteAndIndexedConsistently) {
       EXPECT_EQ(f.axes[1].name, "z");
       EXPECT_EQ(f.axes[2].name, "x");
       for (double v : f.value) ASSERT_TRUE(std::isfinite(v)) << f.name;
+      // The occupancy masks are 0 or 1 by rule, with no error (core/occupancy.hpp).
+      if (f.name.rfind("occupied", 0) == 0) {
+        for (double v : f.value) ASSERT_TRUE(v == 0.0 || v == 1.0) << f.name;
+        EXPECT_TRUE(f.error.empty()) << f.name;
+        continue;
+      }
       ASSERT_EQ(f.error.size(), f.value.size()) << f.name;
       const bool well_sampled = f.name.find("_b") == std::string::npos || f.name.find(b) != std::string::npos;
       if (well_sampled) {
