@@ -109,6 +109,7 @@ Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, doub
       {static_cast<std::size_t>(p.slice), static_cast<std::size_t>(p.iz), static_cast<std::size_t>(p.ix)});
   p.value = f->value[o];
   p.error = f->error.size() == f->value.size() ? f->error[o] : NAN;
+  p.occupied = render::occupied_pixels(fs, *f, p.slice)[static_cast<std::size_t>(p.iz) * g.nx + p.ix] != 0;
   p.over_map = true;
   return p;
 }

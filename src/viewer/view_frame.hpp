@@ -47,7 +47,7 @@ render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, cons
 // without smoothing) with its value and standard error, and the pointer's x and z in the field's own axes
 // (m, from the axes' origins). over_map is false outside the map's rectangle or the field's grid (field and
 // slice are still set when the field exists); value and error are NaN where the field has no data or no
-// errors.
+// errors; occupied says the pixel is under the intruders' mask (render::occupied_pixels), drawn grey.
 struct Probe {
   bool over_map = false;
   std::string field, label, units;  // the field's name, its label ("" → the name) and units
@@ -56,6 +56,7 @@ struct Probe {
   std::string x_origin, z_origin;  // what x and z are measured from (the axes' origins; "" unknown)
   int ix = -1, iz = -1;            // the field's pixel
   double value = 0, error = 0;
+  bool occupied = false;  // the pixel is one the intruders occupy (drawn grey, left out of the colour scale)
 };
 Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py);
 

@@ -486,6 +486,7 @@ nlohmann::json probe_json(const Probe& p) {
     j["x_origin"] = p.x_origin;
     j["z_origin"] = p.z_origin;
     j["pixel"] = {p.ix, p.iz};
+    j["occupied"] = p.occupied;
   }
   return j;
 }

@@ -3,6 +3,8 @@
 // replaying to identical pixels.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -302,6 +304,21 @@ TEST(ViewerProbe, APixelOfTheMapGivesItsValueErrorAndPosition) {
   EXPECT_NEAR(j["z_mm"].get<double>(), zc[iz] * 1e3, 1e-6);
   EXPECT_EQ(j["value"].get<double>(), f.value[o]);
   EXPECT_EQ(j["error"].get<double>(), f.error[o]);
+  EXPECT_EQ(j["occupied"].get<bool>(), render::occupied_pixels(*fs, f, 5)[iz * xc.size() + ix] != 0);
+  // Over a pixel the intruder occupies (the view's probe, the panel aside): occupied, as the figures mask it.
+  const std::vector<char> mask = render::occupied_pixels(*fs, f, 5);
+  Probe on;
+  for (std::size_t i = 0; i < mask.size() && !on.over_map; ++i) {
+    if (!mask[i]) continue;
+    const double qx = mr.x + (xc[i % xc.size()] - w.x0) / (w.x1 - w.x0) * mr.w;
+    const double qy = mr.y + (w.z1 - zc[i / xc.size()]) / (w.z1 - w.z0) * mr.h;
+    on = probe_view(*fs, v.state(), qx, qy);
+  }
+  ASSERT_TRUE(on.over_map) << "no masked pixel of the synthetic intruder is in view: " << f.name << ", "
+                           << std::count(mask.begin(), mask.end(), 1) << " masked, window x " << w.x0 << " … "
+                           << w.x1 << ", z " << w.z0 << " … " << w.z1;
+  EXPECT_TRUE(on.occupied) << "pixel " << on.ix << ", " << on.iz;
+  EXPECT_TRUE(probe_json(on)["occupied"].get<bool>());
   EXPECT_FALSE(v.probe(px, 2).over_map) << "the title line";
   EXPECT_FALSE(v.probe(pr.x + 4, pr.y + 4).over_map) << "the panel";
 }

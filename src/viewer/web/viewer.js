@@ -73,7 +73,8 @@
     }
     probe.textContent = `${p.label} = ${valueText(p.value, p.error)}${p.units ? ' ' + p.units : ''}\n` +
                         `x = ${p.x_mm.toFixed(2)} mm, z = ${p.z_mm.toFixed(2)} mm\n` +
-                        `slice k = ${p.slice} of ${p.slices}`;
+                        `slice k = ${p.slice} of ${p.slices}` +
+                        (p.occupied ? '\noccupied by an intruder (grey: left out of the colour scale)' : '');
     probe.title = `x: ${p.x_origin || 'origin unknown'}\nz: ${p.z_origin || 'origin unknown'}`;
     probe.hidden = false;
     placeProbe();
