@@ -141,8 +141,12 @@ void pair_statistics(Collector& c, const stats::Analysis& a, std::size_t r, Erro
         std::pair{"gap_contrast_mean", "gap contrast between − outside, bin "}}) {
     const Field* f = a.find(field);
     if (!f) continue;
-    for (std::size_t K = 1; K < f->size(); ++K)
-      c.put(label + std::to_string(K) + " (" + field + ")", r, 0, entry(*f, K, source));
+    // Entry K is the bin its axis names (a held pair has the one bin of its separation).
+    for (std::size_t K = 0; K < f->size(); ++K) {
+      const int bin = f->axes.empty() ? static_cast<int>(K) : static_cast<int>(f->axes[0].coords[K]);
+      if (bin == 0) continue;
+      c.put(label + std::to_string(bin) + " (" + field + ")", r, 0, entry(*f, K, source));
+    }
   }
 }
 
