@@ -54,6 +54,20 @@ std::vector<char> candidates(const OccupancyInput& in, int k, bool data) {
 
 }  // namespace
 
+OccupancyInput occupancy_input(int intruders, int bin, const Field& map,
+                               const std::function<const Field*(const std::string&)>& find) {
+  OccupancyInput in;
+  in.intruders = intruders;
+  in.z = map.axes[1].coords;
+  in.x = map.axes[2].coords;
+  const std::string b = intruders == 2 ? "_b" + std::to_string(bin) : "";
+  in.n = find(intruders == 2 ? "n2" + b : "n1");
+  in.n0z = find("n0_z");
+  if (const Field* iz = find("intruder_z" + b)) in.heights = iz->value;
+  if (const Field* iz2 = intruders == 2 ? find("intruder_z2" + b) : nullptr) in.right_heights = iz2->value;
+  return in;
+}
+
 std::vector<char> occupied_pixels(const OccupancyInput& in, int k) {
   const auto& zc = in.z;
   const auto& xc = in.x;

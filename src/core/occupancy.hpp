@@ -10,6 +10,7 @@
 // twice the depth of the paper's halo, which is therefore never masked. Only what is joined (side by side) to
 // the pixels at an intruder's mean height in its own columns counts: elsewhere a 10 % dip is noise. Without
 // the densities, the pixels within (D + d)/2 + a pixel of the intruders' mean positions.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,13 @@ inline std::string occupancy_name(int intruders, int bin) {
   if (intruders == 2) return "occupied2_b" + std::to_string(bin);
   return "";
 }
+
+// The rule's inputs that come from the frame's own fields, found by name through `find` (null when absent):
+// its density (n1, n2_b<K>), the reference n̄₀ (n0_z) and the intruder heights (intruder_z[_b<K>],
+// intruder_z2_b<K>), on the grid of `map` (any map of that frame). The geometry (diameters, the right
+// intruder's bin) is the caller's, from wherever it keeps the attributes.
+OccupancyInput occupancy_input(int intruders, int bin, const Field& map,
+                               const std::function<const Field*(const std::string&)>& find);
 
 // [z][x] of slice k, 1 where occupied.
 std::vector<char> occupied_pixels(const OccupancyInput& in, int k);

@@ -70,19 +70,13 @@ std::vector<char> occupied_pixels(const FieldSet& fs, const Field& f, int k) {
     for (std::size_t i = 0; i < plane; ++i) mask[i] = m->value[static_cast<std::size_t>(k) * plane + i] > 0.5;
     return mask;
   }
-  fields::OccupancyInput in;
-  in.intruders = kind.intruders;
-  in.z = f.axes[1].coords;
-  in.x = f.axes[2].coords;
+  fields::OccupancyInput in = fields::occupancy_input(kind.intruders, kind.bin, f,
+                                                      [&](const std::string& name) { return fs.find(name); });
   in.host_diameter = fs.attr("host_diameter_m", 2e-3, &f);
   in.intruder_diameter = fs.attr("intruder_diameter_m", 6e-3, &f);
   in.right_x = right_intruder_x(fs, f);
   in.bin_lo = fs.attr("bin_lo_m", in.right_x - 0.5 * in.intruder_diameter, &f);
   in.bin_hi = fs.attr("bin_hi_m", in.right_x + 0.5 * in.intruder_diameter, &f);
-  in.n = fs.find(kind.intruders == 2 ? "n2_b" + std::to_string(kind.bin) : "n1");
-  in.n0z = fs.find("n0_z");
-  if (const Field* iz = intruder_heights(fs, f)) in.heights = series(*iz);
-  if (const Field* iz2 = right_intruder_heights(fs, f)) in.right_heights = series(*iz2);
   return fields::occupied_pixels(in, k);
 }
 

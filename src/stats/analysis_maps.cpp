@@ -165,17 +165,13 @@ void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profile
 
 void occupancy_fields(Analysis& a, const Config& c) {
   std::vector<Field> masks;
-  const Field* n0z = a.find("n0_z");
   for (const Field& n : a.fields) {
     const fields::MapName kind = fields::parse_map(n.name);
     if (!kind.known || kind.delta || kind.intruders == 0 || fields::map_quantity(kind) != "n" ||
         n.axes.size() != 3)
       continue;
-    const std::string b = kind.intruders == 2 ? "_b" + std::to_string(kind.bin) : "";
-    fields::OccupancyInput in;
-    in.intruders = kind.intruders;
-    in.z = n.axes[1].coords;
-    in.x = n.axes[2].coords;
+    fields::OccupancyInput in = fields::occupancy_input(
+        kind.intruders, kind.bin, n, [&](const std::string& name) { return a.find(name); });
     in.host_diameter = c.host_diameter;
     in.intruder_diameter = c.intruder_diameter;
     const auto attr = [&](const char* key, double fallback) {
@@ -185,10 +181,6 @@ void occupancy_fields(Analysis& a, const Config& c) {
     in.bin_lo = attr("bin_lo_m", 0);
     in.bin_hi = attr("bin_hi_m", 0);
     in.right_x = 0.5 * (in.bin_lo + in.bin_hi);
-    in.n = &n;
-    in.n0z = n0z;
-    if (const Field* iz = a.find("intruder_z" + b)) in.heights = iz->value;
-    if (const Field* iz2 = a.find("intruder_z2" + b)) in.right_heights = iz2->value;
     Field m{fields::occupancy_name(kind.intruders, kind.bin),
             "pixels the intruder" + std::string(kind.intruders == 2 ? "s occupy" : " occupies") +
                 " (1: within reach and more than 10 % below n̄₀)",
