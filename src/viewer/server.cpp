@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "viewer/gate.hpp"
 #include "viewer/request_check.hpp"
+#include "viewer/view_url.hpp"
 #include "viewer/viewer.hpp"
 
 namespace vb::viewer {
@@ -171,8 +172,29 @@ void Server::routes() {
       res.set_content(asset(name)->text, type);
     };
   };
-  h.Get("/", page("index.html", "text/html; charset=utf-8"));
-  h.Get("/index.html", page("index.html", "text/html; charset=utf-8"));
+  // The page with the newest frame inlined, after the address's view (if any) is applied: a browser that runs
+  // no script, or has not yet, shows the view.
+  auto first_page = [this](const httplib::Request& req, httplib::Response& res) {
+    if (!req.params.empty()) {
+      const QueryPairs q(req.params.begin(), req.params.end());
+      try {
+        session_.call([q](Viewer& v) {
+          v.apply_query(q);
+          return nlohmann::json{};
+        });
+      } catch (const Error& e) {
+        res.status = 400;
+        return res.set_content(std::string("vibrobed viewer: ") + e.what() + "\n",
+                               "text/plain; charset=utf-8");
+      }
+    }
+    const auto f = session_.frame_after(0, std::chrono::milliseconds(2000));
+    const std::string html = asset("index.html")->text;
+    res.set_content(f ? page_with_frame(html, f->png, f->width, f->height, f->seq) : html,
+                    "text/html; charset=utf-8");
+  };
+  h.Get("/", first_page);
+  h.Get("/index.html", first_page);
   h.Get("/viewer.js", page("viewer.js", "text/javascript; charset=utf-8"));
   h.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
   h.Get("/api/state",
@@ -204,6 +226,7 @@ void Server::routes() {
     }
     res.set_header("X-Frame-Seq", std::to_string(f->seq));
     res.set_header("X-Input-Ticket", std::to_string(f->ticket));
+    res.set_header("X-View-Query", f->query);
     res.set_content(reinterpret_cast<const char*>(f->png.data()), f->png.size(), "image/png");
   });
   h.Get("/api/probe", [this](const httplib::Request& req, httplib::Response& res) {

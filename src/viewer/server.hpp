@@ -1,8 +1,10 @@
 #pragma once
 // The viewer's HTTP backend (cpp-httplib): one page, its script, and a small JSON/PNG API over a Session.
-//   GET  /, /viewer.js               the page and its script
+//   GET  /[?QUERY], /viewer.js       the page (the newest frame inlined, after the address's view QUERY is
+//                                    applied: view_url.hpp; 400 naming a bad key) and its script
 //   GET  /api/state                  the view, the controls' rectangles, the live run's status (JSON)
-//   GET  /api/frame?after=N[&wait=MS] the newest frame (PNG) once its seq > N; 204 after MS (≤ 5000)
+//   GET  /api/frame?after=N[&wait=MS] the newest frame (PNG) once its seq > N; 204 after MS (≤ 5000); its
+//                                    view as an address's query in X-View-Query
 //   GET  /api/probe?x=PX&y=PY        the newest frame's map at frame pixel (PX, PY): value ± error,
 //                                    x and z (mm), slice (JSON: probe_json; 409 before there are fields)
 //   POST /api/input                  {"events": [...]} (viewer/input.hpp) → {"ticket": T}

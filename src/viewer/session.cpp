@@ -203,8 +203,10 @@ void Session::loop() {
         st["ticket"] = f->ticket;
         st["renderer"] = renderer;
         st["live_source"] = source_->live();
-        publish(std::move(f), std::move(st),
-                {viewer->fields(), viewer->state(), panel_ ? viewer->panel_rect() : render::Rect{}});
+        f->query = st.value("query", "");
+        publish(
+            std::move(f), std::move(st),
+            {viewer->fields(), viewer->state(), viewer->panel_on() ? viewer->panel_rect() : render::Rect{}});
         last_frame = now;
         dirty = false;
       }

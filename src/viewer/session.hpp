@@ -29,6 +29,7 @@ struct Frame {
   std::uint64_t ticket = 0;  // the last input ticket whose events this frame shows
   int width = 0, height = 0;
   std::vector<unsigned char> png;
+  std::string query;  // the view it shows as an address's query (view_url.hpp)
 };
 
 class Session {

@@ -50,11 +50,17 @@ std::vector<render::Disk> live_disks(const render::ParticleView& p, int intruder
 
 }  // namespace
 
-render::Rect map_rect(int width, int height) {
+render::Rect map_rect(int width, int height, float inset) {
   const float font = font_px(height);
   // Above: the title line; left: the z ticks' labels; below: the x ticks' labels, the scale bar and colorbar.
   const float top = std::round(2.2f * font), bottom = std::round(5.4f * font), left = std::round(3.4f * font);
-  return {left, top, static_cast<float>(width) - left, static_cast<float>(height) - top - bottom};
+  return {inset + left, top, static_cast<float>(width) - inset - left,
+          static_cast<float>(height) - top - bottom};
+}
+
+float panel_column(int width) {
+  // Wide enough for the panel's rows of radio buttons at its largest font, never more than half the frame.
+  return std::min(std::clamp(std::round(0.3f * width), 260.0f, 400.0f), std::round(0.5f * width));
 }
 
 render::View camera_window(const Field& f, const ViewState& v, const render::Rect& px) {
@@ -82,7 +88,7 @@ render::Limits automatic_limits(const render::FieldSet& fs, const Field& f, cons
   return lim;
 }
 
-Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py) {
+Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py, float inset) {
   Probe p;
   const Field* f = fs.find(v.field_name());
   if (!f) return p;
@@ -94,7 +100,7 @@ Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, doub
   p.slice = std::clamp(v.slice, 0, p.slices - 1);
   p.z_origin = f->axes[1].origin;
   p.x_origin = f->axes[2].origin;
-  const render::Rect mr = map_rect(v.width, v.height);
+  const render::Rect mr = map_rect(v.width, v.height, inset);
   if (!(px >= mr.x && px < mr.right() && py >= mr.y && py < mr.bottom())) return p;
   const render::View w = camera_window(*f, v, mr);
   p.x = w.x0 + (px - mr.x) / mr.w * (w.x1 - w.x0);
@@ -115,6 +121,31 @@ Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, doub
 }
 
 namespace {
+
+// A shock front in the window, moved (if need be) so that its arrow's head stays whole inside the map: a
+// front at the window's top or bottom edge would otherwise draw half its head over the title line or the
+// axis.
+double clamped_arrow_z(const render::View& view, double z, float length_px) {
+  const double lo = std::min(view.z0, view.z1), hi = std::max(view.z0, view.z1);
+  if (!std::isfinite(z) || z < lo || z > hi) return z;
+  const float half = 0.34f * length_px + 2.5f;
+  if (view.px.h <= 2 * half) return z;
+  const float y = std::clamp(view.to_px_y(z), view.px.y + half, view.px.bottom() - half);
+  return view.z1 - (y - view.px.y) / view.px.h * (view.z1 - view.z0);
+}
+
+// The window cut at the field's right edge, when that lies inside it: the shock arrow points at the bed's
+// edge from inside the map, not from the empty margin a fitted or panned camera leaves.
+render::View arrow_view(const render::View& view, const Field& f) {
+  const render::Grid g = render::map_grid(f, 0);
+  render::View a = view;
+  const float right = view.to_px_x(g.x1);
+  if (right > view.px.x + 4 && right < view.px.right()) {
+    a.px.w = right - view.px.x;
+    a.x1 = g.x1;
+  }
+  return a;
+}
 
 // The map's panel (masked as the figures mask it), a live bed's disks over it and the shock arrow.
 void draw_view_map(render::Canvas& c, const render::FieldSet& fs, const Field& f, const ViewState& v,
@@ -140,14 +171,16 @@ void draw_view_map(render::Canvas& c, const render::FieldSet& fs, const Field& f
     c.draw_disks(view, disks, ds);
   }
   double shock_z, shock_err;
-  if (v.show_arrows && render::shock_shown(fs, v.slice, &shock_z, &shock_err))
-    render::shock_arrow(c.overlay(), view, shock_z, render::Side::right, std::min(2.0f * font, 0.3f * mr.h),
-                        kInk, shock_err);
+  if (v.show_arrows && render::shock_shown(fs, v.slice, &shock_z, &shock_err)) {
+    const float length = std::min(2.0f * font, 0.3f * mr.h);
+    render::shock_arrow(c.overlay(), arrow_view(view, f), clamped_arrow_z(view, shock_z, length),
+                        render::Side::right, length, kInk, shock_err);
+  }
 }
 
 // Title line: the field and the phase on the left, samples or the caller's status on the right.
 void draw_view_title(render::Overlay& o, const render::FieldSet& fs, const Field& f, const ViewState& v,
-                     const std::string& status, float font, const render::Rect& mr) {
+                     const std::string& status, float font, const render::Rect& mr, float x0) {
   using render::Align;
   using render::VAlign;
   const fields::MapName kind = fields::parse_map(f.name);
@@ -164,24 +197,26 @@ void draw_view_title(render::Overlay& o, const render::FieldSet& fs, const Field
                   fs.attr("bin_hi_m", (kind.bin + 1) * d_int, &f) / d_int);
     title += buf;
   }
-  o.text({font, mid}, font, title, kInk, Align::left, VAlign::middle);
+  o.text({x0 + font, mid}, font, title, kInk, Align::left, VAlign::middle);
   std::string right = status;
   if (right.empty() && f.samples > 0) {
     std::snprintf(buf, sizeof buf, "%.3g samples per slice", f.samples);
     right = buf;
   }
-  if (!right.empty())
+  // The status goes where it fits beside the title (a narrow view beside the panel has no room for it).
+  const float room = static_cast<float>(v.width) - x0 - 3 * font - o.text_size(font, title).x;
+  if (!right.empty() && o.text_size(0.85f * font, right).x <= room)
     o.text({static_cast<float>(v.width) - font, mid}, 0.85f * font, right, render::Rgba::hex(0x444444),
            Align::right, VAlign::middle);
-  o.line({0, mr.y - 0.5f}, {static_cast<float>(v.width), mr.y - 0.5f}, render::Rgba::hex(0xb0b0b0), 1);
-  o.line({0, mr.bottom() + 0.5f}, {static_cast<float>(v.width), mr.bottom() + 0.5f},
+  o.line({x0, mr.y - 0.5f}, {static_cast<float>(v.width), mr.y - 0.5f}, render::Rgba::hex(0xb0b0b0), 1);
+  o.line({x0, mr.bottom() + 0.5f}, {static_cast<float>(v.width), mr.bottom() + 0.5f},
          render::Rgba::hex(0xb0b0b0), 1);
 }
 
 // Axes in mm, as the figures: ticks outside the map's bottom (x) and left (z) edges, in the field's own axes
 // (x from the intruder in an intruder frame, z from the floor's mean position).
 void draw_view_axes(render::Overlay& o, ViewGeometry& geo, const ViewState& v, const render::View& view,
-                    float font, const render::Rect& mr) {
+                    float font, const render::Rect& mr, float x0) {
   using render::Align;
   using render::VAlign;
   const float tick = 0.35f * font, small = 0.8f * font;
@@ -196,7 +231,7 @@ void draw_view_axes(render::Overlay& o, ViewGeometry& geo, const ViewState& v, c
     std::snprintf(buf, sizeof buf, "%.*f", xdec, t == 0 ? 0.0 : t);
     const float half = 0.5f * o.text_size(small, buf).x;
     o.line({x, mr.bottom()}, {x, mr.bottom() + tick}, kInk, 1);
-    if (x - half >= 0 && x + half <= v.width)
+    if (x - half >= x0 && x + half <= v.width)
       o.text({x, mr.bottom() + tick + 0.05f * font}, small, buf, kInk, Align::centre);
   }
   for (double t : geo.z_ticks_mm) {
@@ -207,26 +242,30 @@ void draw_view_axes(render::Overlay& o, ViewGeometry& geo, const ViewState& v, c
       o.text({mr.x - tick - 0.2f * font, y}, small, buf, kInk, Align::right, VAlign::middle);
   }
   o.line({mr.x - 0.5f, mr.y}, {mr.x - 0.5f, mr.bottom()}, render::Rgba::hex(0xb0b0b0), 1);
-  o.text({0.3f * font, mr.bottom() + tick + 0.05f * font}, small, "mm", render::Rgba::hex(0x444444));
+  o.text({x0 + 0.3f * font, mr.bottom() + tick + 0.05f * font}, small, "mm", render::Rgba::hex(0x444444));
 }
 
 // Scale bar (bottom left) and colorbar (bottom centre).
 void draw_view_bars(render::Canvas& c, const Field& f, const ViewState& v, const render::View& view,
-                    render::ColormapId cmap, render::Limits lim, float font, const render::Rect& mr) {
+                    render::ColormapId cmap, render::Limits lim, float font, const render::Rect& mr,
+                    float x0) {
   render::Overlay& o = c.overlay();
   const double span = view.x1 - view.x0;
   const double bar_m = render::nice_ceil(span / 8);
   const float bar_px = static_cast<float>(bar_m / span) * mr.w;
   const float by = mr.bottom() + 2.6f * font;
   char buf[64];
-  o.line({font, by}, {font + bar_px, by}, kInk, 3);
+  o.line({x0 + font, by}, {x0 + font + bar_px, by}, kInk, 3);
   std::snprintf(buf, sizeof buf, "%g mm", bar_m * 1e3);
-  o.text({font + 0.5f * bar_px, by + 0.4f * font}, 0.85f * font, buf, kInk, render::Align::centre);
+  o.text({x0 + font + 0.5f * bar_px, by + 0.4f * font}, 0.85f * font, buf, kInk, render::Align::centre);
   if (!v.show_field) return;
   render::ColorbarSpec cb;
-  const float bw = std::round(std::min(0.45f * v.width, 34.0f * font));
-  cb.px = {std::round(0.5f * (v.width - bw)), std::round(mr.bottom() + 1.8f * font), bw,
-           std::round(0.8f * font)};
+  const float area = static_cast<float>(v.width) - x0;
+  // Right of the scale bar, centred in what is left when the area is narrow.
+  const float bw = std::round(std::min(0.45f * area, 34.0f * font));
+  const float left = std::max(x0 + 0.5f * (area - bw), x0 + 2.5f * font + bar_px);
+  cb.px = {std::round(std::min(left, static_cast<float>(v.width) - bw - font)),
+           std::round(mr.bottom() + 1.8f * font), bw, std::round(0.8f * font)};
   cb.map = cmap;
   cb.limits = lim;
   cb.label = (f.label.empty() ? f.name : f.label) + (f.units.empty() ? "" : " [" + f.units + "]");
@@ -237,10 +276,10 @@ void draw_view_bars(render::Canvas& c, const Field& f, const ViewState& v, const
 }  // namespace
 
 ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
-                       const render::ParticleView* live, const std::string& status) {
+                       const render::ParticleView* live, const std::string& status, float inset) {
   ViewGeometry geo;
   const float font = font_px(v.height);
-  const render::Rect mr = map_rect(v.width, v.height);
+  const render::Rect mr = map_rect(v.width, v.height, inset);
   const Field* f = fs.find(v.field_name());
   if (!f) {
     c.overlay().text(mr.centre(), font, "no field " + v.field_name() + " in " + fs.source(), kInk,
@@ -263,19 +302,19 @@ ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const View
   geo.limits =
       v.auto_limits ? automatic_limits(fs, *f, view, diverging) : render::Limits{v.limit_lo, v.limit_hi};
   draw_view_map(c, fs, *f, v, live, view, cmap, geo.limits, font, mr);
-  draw_view_title(c.overlay(), fs, *f, v, status, font, mr);
-  draw_view_axes(c.overlay(), geo, v, view, font, mr);
-  draw_view_bars(c, *f, v, view, cmap, geo.limits, font, mr);
+  draw_view_title(c.overlay(), fs, *f, v, status, font, mr, inset);
+  draw_view_axes(c.overlay(), geo, v, view, font, mr, inset);
+  draw_view_bars(c, *f, v, view, cmap, geo.limits, font, mr, inset);
   return geo;
 }
 
 io::Image render_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
-                      const render::ParticleView* live, const std::string& status) {
+                      const render::ParticleView* live, const std::string& status, float inset) {
   if (v.width < 64 || v.height < 64 || v.width > kMaxViewSide || v.height > kMaxViewSide)
     throw Error("view size " + std::to_string(v.width) + "×" + std::to_string(v.height) +
                 " is not allowed (64–" + std::to_string(kMaxViewSide) + " px a side)");
   c.begin(v.width, v.height, kBackground);
-  draw_view(c, fs, v, live, status);
+  draw_view(c, fs, v, live, status, inset);
   return c.finish();
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // One view as pixels: a phase slice of a map under the camera, the intruder(s) (at their mean height, or the
-// live bed's particles), the shock-front arrow, a title line and a colorbar. The interactive viewer draws its
-// ImGui panel over this same frame; `vibrobed render DIR --view` draws it alone, so the two agree pixel for
-// pixel outside the panel.
+// live bed's particles), the shock-front arrow, a title line and a colorbar. The interactive viewer draws it
+// right of its ImGui panel's column (the panel docked beside the map); `vibrobed render DIR --view` draws it
+// alone over the whole image, and with the same inset the two agree pixel for pixel outside the column.
 #include <string>
 #include <vector>
 
@@ -22,15 +22,17 @@ struct ViewGeometry {
   std::vector<double> x_ticks_mm, z_ticks_mm;  // the axes' ticks (mm in the field's axes)
 };
 
-// Draws the view into a frame the caller has begun on `c` (c.begin(v.width, v.height, …)); the caller adds
-// its own overlay and finishes. `live` (may be null): particles in the lab frame, drawn in the field's frame.
-// Throws vb::Error when the field named by `v` is not in `fs`.
+// Draws the view into a frame the caller has begun on `c` (c.begin(v.width, v.height, …)) right of its first
+// `inset` px (the interactive viewer's panel column: panel_column); the caller adds its own overlay and
+// finishes. `live` (may be null): particles in the lab frame, drawn in the field's frame. Throws vb::Error
+// when the field named by `v` is not in `fs`.
 ViewGeometry draw_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
-                       const render::ParticleView* live, const std::string& status);
+                       const render::ParticleView* live, const std::string& status, float inset = 0);
 
-// begin, draw_view, finish: the image `vibrobed render --view` writes.
+// begin, draw_view, finish: the image `vibrobed render --view` writes (inset 0: the view alone).
 io::Image render_view(render::Canvas& c, const render::FieldSet& fs, const ViewState& v,
-                      const render::ParticleView* live = nullptr, const std::string& status = "");
+                      const render::ParticleView* live = nullptr, const std::string& status = "",
+                      float inset = 0);
 
 // The camera window the view shows for `v` over field `f` in a map rectangle of w × h px: the fit when
 // camera_width ≤ 0.
@@ -58,9 +60,14 @@ struct Probe {
   double value = 0, error = 0;
   bool occupied = false;  // the pixel is one the intruders occupy (drawn grey, left out of the colour scale)
 };
-Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py);
+Probe probe_view(const render::FieldSet& fs, const ViewState& v, double px, double py, float inset = 0);
 
-// The pixel rectangle of the map inside a view of width × height px.
-render::Rect map_rect(int width, int height);
+// The pixel rectangle of the map inside a view of width × height px whose first `inset` px (a column at the
+// left) are the panel's.
+render::Rect map_rect(int width, int height, float inset = 0);
+
+// The width of the interactive viewer's panel column in a frame `width` px wide (px): the panel is docked
+// there, beside the map, never over it.
+float panel_column(int width);
 
 }  // namespace vb::viewer

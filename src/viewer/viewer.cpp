@@ -11,6 +11,7 @@
 #include "core/field_names.hpp"
 #include "io/atomic_file.hpp"
 #include "render/figure.hpp"
+#include "viewer/plot_pane.hpp"
 
 namespace vb::viewer {
 namespace {
@@ -66,6 +67,15 @@ Viewer::Viewer(render::Canvas& canvas, ViewState initial, std::string dir, std::
 
 void Viewer::set_fields(std::shared_ptr<const render::FieldSet> fs) {
   fields_ = std::move(fs);
+  if (fields_) settle_on_field(*fields_, view_);
+}
+
+void Viewer::apply_query(const QueryPairs& query) {
+  UrlView u = url_view();
+  apply_view_query(u, query, fields_.get());
+  view_ = u.view;
+  panel_ = u.panel;
+  plot_ = u.plot;
   if (fields_) settle_on_field(*fields_, view_);
 }
 
@@ -176,16 +186,19 @@ void Viewer::note(const char* id) {
 
 void Viewer::panel() {
   ImGuiIO& io = ImGui::GetIO();
-  const render::Rect mr = map_rect(view_.width, view_.height);
   const float font = std::clamp(std::round(view_.height / 50.0f), 11.0f, 15.0f);
+  const float column = panel_column(view_.width);
   // The overlay bakes 11, 13, 15, … px; widgets use the one nearest the frame's scale.
   ImFont* f = io.Fonts->Fonts[std::min(font >= 15 ? 2 : font >= 13 ? 1 : 0, io.Fonts->Fonts.Size - 1)];
   ImGui::PushFont(f);
-  ImGui::SetNextWindowPos(ImVec2(mr.x + 8, mr.y + 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(view_.width * 0.6f, mr.h - 16));
+  // Docked: the column left of the map, its whole height less the plot pane's (plot_rect).
+  ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(column, plot_ ? plot_rect().y : static_cast<float>(view_.height)),
+                           ImGuiCond_Always);
   ImGui::Begin("vibrobed view", nullptr,
-               ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
-  ImGui::PushItemWidth(11 * f->FontSize);
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoSavedSettings);
+  ImGui::PushItemWidth(std::min(11 * f->FontSize, column - 7.5f * f->FontSize));
   ImGui::TextUnformatted(source_.c_str());
   if (!fields_) {
     ImGui::TextUnformatted("waiting for the first statistics…");
@@ -279,6 +292,8 @@ void Viewer::panel() {
     if (ImGui::Button("Fit view")) view_.camera_width = 0;
     note("fit");
     ImGui::SameLine();
+    ImGui::Checkbox("force plot", &plot_);
+    note("plot");
     ImGui::TextDisabled("drag: pan  wheel: zoom  ←/→: slice");
   }
   if (live_on_) {
@@ -305,8 +320,7 @@ void Viewer::panel() {
     ImGui::PopTextWrapPos();
   }
   ImGui::PopItemWidth();
-  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
-  panel_rect_ = {p.x, p.y, s.x, s.y};
+  panel_rect_ = {0, 0, column, static_cast<float>(view_.height)};  // the whole column, the plot pane's too
   ImGui::End();
   ImGui::PopFont();
 }
@@ -316,7 +330,7 @@ void Viewer::pointer_on_map() {
   const Field* f = fields_->find(view_.field_name());
   if (!f) return;
   ImGuiIO& io = ImGui::GetIO();
-  const render::Rect mr = map_rect(view_.width, view_.height);
+  const render::Rect mr = map_rect(view_.width, view_.height, inset());
   const render::View w = camera_window(*f, view_, mr);
   const ImVec2 m = io.MousePos;
   const bool over_map =
@@ -376,9 +390,12 @@ io::Image Viewer::frame() {
   feed_input();
   canvas_.begin(view_.width, view_.height, render::Rgba::hex(0xffffff));
   if (fields_) {
-    geo_ = draw_view(canvas_, *fields_, view_, particles_, status_line());
+    geo_ = draw_view(canvas_, *fields_, view_, particles_, status_line(), inset());
+    plot_pane_ = panel_ && plot_ ? draw_plot_pane(canvas_.overlay(), *fields_, view_, plot_rect(),
+                                                  std::clamp(std::round(view_.height / 45.0f), 12.0f, 20.0f))
+                                 : PlotPane{};
   } else {
-    canvas_.overlay().text(map_rect(view_.width, view_.height).centre(), 16,
+    canvas_.overlay().text(map_rect(view_.width, view_.height, inset()).centre(), 16,
                            "waiting for the first statistics", render::Rgba::hex(0x1a1a1a),
                            render::Align::centre, render::VAlign::middle);
   }
@@ -388,6 +405,12 @@ io::Image Viewer::frame() {
   ++frames_;
   run_pending_action();
   return img;
+}
+
+render::Rect Viewer::plot_rect() const {
+  const float column = panel_column(view_.width);
+  const float h = std::round(std::min(0.42f * view_.height, 0.8f * column));
+  return {0, static_cast<float>(view_.height) - h, column, h};
 }
 
 io::Image Viewer::view_image() {
@@ -467,7 +490,7 @@ std::vector<std::string> Viewer::export_frames() {
 
 Probe probe_frame(const render::FieldSet& fs, const ViewState& v, const render::Rect& panel, double px,
                   double py) {
-  Probe p = probe_view(fs, v, px, py);
+  Probe p = probe_view(fs, v, px, py, panel.w > 0 ? panel.right() : 0);
   if (panel.w > 0 && panel.h > 0 && px >= panel.x && px < panel.right() && py >= panel.y &&
       py < panel.bottom())
     p.over_map = false;
@@ -517,6 +540,14 @@ nlohmann::json Viewer::state_json() const {
                {"camera_width", view_.camera_width},
                {"width", view_.width},
                {"height", view_.height}};
+  j["query"] = view_query(url_view());
+  j["panel_on"] = panel_;
+  j["plot_on"] = plot_;
+  j["plot"] = {{"fields", plot_pane_.fields},
+               {"bin", plot_pane_.bin},
+               {"slice", plot_pane_.slice},
+               {"points", plot_pane_.points},
+               {"note", plot_pane_.note}};
   j["playing"] = playing_;
   j["frames_drawn"] = frames_;
   j["message"] = message_;

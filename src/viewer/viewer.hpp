@@ -15,8 +15,10 @@
 #include "render/field_set.hpp"
 #include "render/particle_view.hpp"
 #include "viewer/input.hpp"
+#include "viewer/plot_pane.hpp"
 #include "viewer/view_frame.hpp"
 #include "viewer/view_state.hpp"
+#include "viewer/view_url.hpp"
 
 namespace vb::viewer {
 
@@ -52,6 +54,15 @@ class Viewer {
     live_on_ = true;
   }
   void set_panel(bool on) { panel_ = on; }
+  bool panel_on() const { return panel_; }
+  // The line-plot pane in the panel's column (drawn only with the panel).
+  void set_plot(bool on) { plot_ = on; }
+  bool plot_on() const { return plot_; }
+
+  // The view as a shared address holds it (view_url.hpp), and an address's query applied; throws vb::Error
+  // (the key, its value, what is allowed) and leaves the view as it was when the query is bad.
+  UrlView url_view() const { return {view_, panel_, plot_}; }
+  void apply_query(const QueryPairs& query);
 
   // Runs the events through the UI. Each button or key transition ends a UI frame.
   void apply(const std::vector<InputEvent>& events);
@@ -74,7 +85,8 @@ class Viewer {
   bool playing() const { return playing_; }
   void set_playing(bool p) { playing_ = p; }
   const std::string& message() const { return message_; }
-  // The panel's rectangle in the last frame (px): outside it the frame equals view_image().
+  // The panel's rectangle in the last frame (px): its column at the left of the frame (and the plot pane's
+  // below it, when on); right of it the frame is the view drawn with that inset (render_view).
   render::Rect panel_rect() const { return panel_rect_; }
   std::uint64_t frames_drawn() const { return frames_; }
   nlohmann::json state_json() const;
@@ -88,6 +100,10 @@ class Viewer {
   void request(int action) { pending_action_ = action; }
   void run_pending_action();
   std::string status_line() const;
+  // The panel's column (px; 0 without the panel): the map is drawn right of it.
+  float inset() const { return panel_ ? panel_column(view_.width) : 0; }
+  // The plot pane: the bottom of the panel's column.
+  render::Rect plot_rect() const;
   // The next free numbered name in `folder`; throws vb::Error once the folder holds kMaxSaved entries or
   // kMaxSavedBytes (views/ and exports/ each).
   std::string next_path(const std::string& folder, const std::string& stem, const std::string& ext) const;
@@ -100,6 +116,8 @@ class Viewer {
   LiveControls live_;
   bool live_on_ = false;
   bool panel_ = true;
+  bool plot_ = false;
+  PlotPane plot_pane_;  // what the last frame's plot pane showed
   bool playing_ = false;
   float play_rate_ = 10;  // slices per wall second
   double play_clock_ = 0;

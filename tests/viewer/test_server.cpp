@@ -99,7 +99,99 @@ std::string raw(const std::string& bytes, bool close_early = false) {
   return got.substr(0, got.find("\r\n"));
 }
 
+// The bytes of base64 text (the alphabet of RFC 4648, '=' padding); throws on any other character.
+std::vector<unsigned char> unbase64(const std::string& t) {
+  static const std::string kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<unsigned char> out;
+  unsigned v = 0;
+  int bits = 0;
+  for (char ch : t) {
+    if (ch == '=') break;
+    const std::size_t d = kAlphabet.find(ch);
+    if (d == std::string::npos) throw std::runtime_error("not base64");
+    v = (v << 6) | static_cast<unsigned>(d);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<unsigned char>((v >> bits) & 0xff));
+    }
+  }
+  return out;
+}
+
+// The frame GET / inlined: its PNG bytes and the seq the page says it is.
+std::pair<std::vector<unsigned char>, std::uint64_t> inlined_frame(const std::string& page) {
+  const std::string head = "src=\"data:image/png;base64,";
+  const std::size_t a = page.find(head);
+  if (a == std::string::npos) return {{}, 0};
+  const std::size_t b = page.find('"', a + head.size());
+  const std::size_t s = page.find("data-seq=\"", b);
+  if (b == std::string::npos || s == std::string::npos) return {{}, 0};
+  return {unbase64(page.substr(a + head.size(), b - a - head.size())), std::stoull(page.substr(s + 10))};
+}
+
 }  // namespace
+
+// The page carries the newest frame in its <img> (a data: URL): a browser that runs no script shows the view
+// (a headless `chromium --screenshot`), not "connecting…".
+TEST(Server, ThePageInlinesTheNewestFrame) {
+  auto c = fx().client();
+  auto page = c.Get("/");
+  ASSERT_TRUE(page);
+  ASSERT_EQ(page->status, 200);
+  const auto [png, seq] = inlined_frame(page->body);
+  ASSERT_FALSE(png.empty()) << "no frame inlined in the page";
+  EXPECT_EQ(page->body.find("connecting…"), std::string::npos);
+  EXPECT_NE(page->body.find("frame " + std::to_string(seq)), std::string::npos);
+  const io::Image img = io::decode_png(png, "the inlined frame");
+  EXPECT_EQ(img.width, 480);
+  EXPECT_EQ(img.height, 360);
+  // The same frame /api/frame gives for that seq (nothing changes the view in between).
+  auto f = c.Get(("/api/frame?after=" + std::to_string(seq - 1) + "&wait=0").c_str());
+  ASSERT_TRUE(f);
+  ASSERT_EQ(f->status, 200);
+  EXPECT_EQ(f->get_header_value("X-Frame-Seq"), std::to_string(seq));
+  EXPECT_EQ(std::vector<unsigned char>(f->body.begin(), f->body.end()), png);
+}
+
+// An address's query sets the view before the page's frame is inlined; the state's query reproduces it, and
+// a bad key is refused with its name and what is allowed.
+TEST(Server, TheAddressQuerySetsTheViewAndBadKeysAreNamed) {
+  auto c = fx().client();
+  auto page = c.Get("/?field=dk1&slice=3&lo=-0.5&hi=0.5&plot=1");
+  ASSERT_TRUE(page);
+  ASSERT_EQ(page->status, 200) << page->body;
+  const auto st = nlohmann::json::parse(c.Get("/api/state")->body);
+  EXPECT_EQ(st["view"]["field"], "dk1");
+  EXPECT_EQ(st["view"]["slice"], 3);
+  EXPECT_EQ(st["view"]["auto_limits"], false);
+  EXPECT_EQ(st["limits"], nlohmann::json::array({-0.5, 0.5}));
+  EXPECT_EQ(st["plot_on"], true);
+  const std::string q = st["query"];
+  EXPECT_EQ(q.rfind("field=dk1&slice=3&", 0), 0u) << q;
+  EXPECT_EQ(inlined_frame(page->body).second, st["frame"].get<std::uint64_t>()) << "the page shows that view";
+  auto f = c.Get(("/api/frame?after=" + std::to_string(st["frame"].get<int>() - 1) + "&wait=0").c_str());
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->get_header_value("X-View-Query"), q);
+  // The query the state gives, opened again, is the same view.
+  ASSERT_EQ(c.Get(("/?" + q).c_str())->status, 200);
+  EXPECT_EQ(nlohmann::json::parse(c.Get("/api/state")->body)["view"], st["view"]);
+  for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
+           {"slice=abc", "slice=abc is not a finite number"},
+           {"colour=1", "colour=1 is not a view key (the address may hold field, slice"},
+           {"field=dn2_b9", "field=dn2_b9 is not in"},
+           {"field=xyz", "is not a map name"},
+           {"lo=1", "give both lo and hi"},
+           {"lo=1&hi=0", "hi=0 must be above lo=1"},
+           {"slice=99", "past the field's last slice 19"}}) {
+    auto r = c.Get(("/?" + bad).c_str());
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 400) << bad;
+    EXPECT_NE(r->body.find(says), std::string::npos) << bad << ": " << r->body;
+  }
+  EXPECT_EQ(nlohmann::json::parse(c.Get("/api/state")->body)["view"], st["view"])
+      << "a bad query changes nothing";
+}
 
 TEST(Server, ServesThePageStateAndFrames) {
   auto c = fx().client();
@@ -181,7 +273,7 @@ TEST(Server, AnswersBadRequestsWithTheRightStatusAndKeepsServing) {
 TEST(Server, ProbeAnswersTheValueUnderAPixel) {
   auto c = fx().client();
   const auto st = nlohmann::json::parse(c.Get("/api/state")->body);
-  const render::Rect mr = map_rect(480, 360);
+  const render::Rect mr = map_rect(480, 360, panel_column(480));
   // Right of the panel, in the middle of the map.
   const auto panel = st["panel"];
   const float x = 0.5f * (panel[0].get<float>() + panel[2].get<float>() + mr.right());

@@ -158,11 +158,12 @@ TEST(ViewerScript, RecordedInputSelectsSliceAndFieldAndMovesTheCamera) {
     add(click(x3, r[1].get<float>() + 0.5f * r[3].get<float>()));
     add({{{"type", "move"}, {"x", 400}, {"y", 200}}});
     add({{{"type", "key_down"}, {"key", "ArrowRight"}}, {{"type", "key_up"}, {"key", "ArrowRight"}}});
+    // The drag and the zoom keep the intruder and its halo (near x = 370, y = 215 px) in view.
     add({{{"type", "down"}, {"x", 400}, {"y", 200}, {"button", 0}},
-         {{"type", "move"}, {"x", 380}, {"y", 210}},
-         {{"type", "move"}, {"x", 360}, {"y", 220}},
-         {{"type", "up"}, {"x", 360}, {"y", 220}, {"button", 0}}});
-    add({{{"type", "wheel"}, {"x", 360}, {"y", 220}, {"dy", 2}}});
+         {{"type", "move"}, {"x", 420}, {"y", 210}},
+         {{"type", "move"}, {"x", 440}, {"y", 220}},
+         {{"type", "up"}, {"x", 440}, {"y", 220}, {"button", 0}}});
+    add({{{"type", "wheel"}, {"x", 400}, {"y", 230}, {"dy", 2}}});
     std::ofstream(script) << ev.dump(1) << "\n";
     std::printf("recorded %s\n", script.c_str());  // and goes on: its golden image is rewritten below
   }
@@ -174,7 +175,7 @@ TEST(ViewerScript, RecordedInputSelectsSliceAndFieldAndMovesTheCamera) {
                                      "VB_REGENERATE=1 records the script anew";
   EXPECT_EQ(after.slice, 4) << "slider to 3, then → to 4";
   ASSERT_GT(after.camera_width, 0) << "the drag resolves the fitted camera";
-  // Dragged 40 px left and 20 px down: the world moved with the pointer, then zoomed 0.85² about it.
+  // Dragged 40 px right and 20 px down: the world moved with the pointer, then zoomed 0.85² about it.
   EXPECT_LT(after.camera_width, 0.8 * 1.04 * 0.2);
   EXPECT_NE(after.camera_x, before.camera_x);
   vb::test::expect_golden("viewer_script", v.frame());
@@ -196,12 +197,14 @@ TEST(ViewerScript, SavedViewReplaysToTheSamePixelsOutsideThePanel) {
   EXPECT_EQ(saved.quantity, "n");
   EXPECT_EQ(saved, v.state());
 
-  // A fresh viewer from the file draws what the first showed outside its panel, pixel for pixel.
+  // The view drawn from the file right of the panel's column is what the viewer showed beside its panel,
+  // pixel for pixel; the panel is docked in that column, never over the map.
   const io::Image shown = v.frame();
   const render::Rect panel = v.panel_rect();
-  Viewer replay(c, saved, dir, "synthetic run");
-  replay.set_fields(synthetic_set());
-  const io::Image batch = replay.view_image();
+  EXPECT_EQ(panel.x, 0);
+  EXPECT_EQ(panel.w, panel_column(shown.width));
+  EXPECT_LE(panel.right(), map_rect(shown.width, shown.height, panel_column(shown.width)).x);
+  const io::Image batch = render_view(c, *synthetic_set(), saved, nullptr, "", panel_column(shown.width));
   ASSERT_EQ(batch.width, shown.width);
   ASSERT_EQ(batch.height, shown.height);
   long differing = 0;
@@ -211,10 +214,12 @@ TEST(ViewerScript, SavedViewReplaysToTheSamePixelsOutsideThePanel) {
       if (!std::equal(shown.at(x, y), shown.at(x, y) + 3, batch.at(x, y))) ++differing;
     }
   EXPECT_EQ(differing, 0);
-  // And the panel's Export figure writes exactly the batch image.
+  // And the panel's Export figure writes the view alone, what `vibrobed render --view` gives for the file.
   const std::string png = v.export_figure();
   const io::Image exported = io::read_png(png);
-  EXPECT_EQ(exported.pixels, io::with_channels(batch, exported.channels).pixels);
+  Viewer replay(c, saved, dir, "synthetic run");
+  replay.set_fields(synthetic_set());
+  EXPECT_EQ(exported.pixels, io::with_channels(replay.view_image(), exported.channels).pixels);
 }
 
 TEST(ViewerScript, ExportFramesWritesEverySlice) {
@@ -240,7 +245,8 @@ TEST(ViewerLimits, AutomaticLimitIsTheFiguresRuleOverEverySlice) {
   v.set_fields(fs);
   const Field& f = *fs->find(v.state().field_name());
   const int slices = static_cast<int>(f.axes[0].size());
-  const render::View w = camera_window(f, v.state(), map_rect(v.state().width, v.state().height));
+  const render::View w =
+      camera_window(f, v.state(), map_rect(v.state().width, v.state().height, panel_column(v.state().width)));
   // Two slices whose own limits differ: the per-slice rule would change the colour bar between them.
   auto own = [&](int k) {
     return render::symmetric_limits(render::shown_values(*fs, f, {k}, w.x0, w.x1, w.z0, w.z1));
@@ -278,7 +284,7 @@ TEST(ViewerProbe, APixelOfTheMapGivesItsValueErrorAndPosition) {
   v.frame();
   const Field& f = *fs->find(v.state().field_name());
   ASSERT_EQ(f.error.size(), f.value.size()) << "the synthetic map has no errors";
-  const render::Rect mr = map_rect(v.state().width, v.state().height);
+  const render::Rect mr = map_rect(v.state().width, v.state().height, panel_column(v.state().width));
   const render::View w = camera_window(f, v.state(), mr);
   const auto& zc = f.axes[1].coords;
   const auto& xc = f.axes[2].coords;
@@ -312,7 +318,7 @@ TEST(ViewerProbe, APixelOfTheMapGivesItsValueErrorAndPosition) {
     if (!mask[i]) continue;
     const double qx = mr.x + (xc[i % xc.size()] - w.x0) / (w.x1 - w.x0) * mr.w;
     const double qy = mr.y + (w.z1 - zc[i / xc.size()]) / (w.z1 - w.z0) * mr.h;
-    on = probe_view(*fs, v.state(), qx, qy);
+    on = probe_view(*fs, v.state(), qx, qy, panel_column(v.state().width));
   }
   ASSERT_TRUE(on.over_map) << "no masked pixel of the synthetic intruder is in view: " << f.name << ", "
                            << std::count(mask.begin(), mask.end(), 1) << " masked, window x " << w.x0 << " … "
@@ -330,7 +336,7 @@ TEST(ViewerAxes, TicksInMillimetresSpanTheCameraWindow) {
   Viewer v(c, small_view(), out_dir("axes"), "synthetic run");
   v.set_fields(fs);
   const Field& f = *fs->find(v.state().field_name());
-  const render::Rect mr = map_rect(v.state().width, v.state().height);
+  const render::Rect mr = map_rect(v.state().width, v.state().height, panel_column(v.state().width));
   auto check = [&](std::size_t nx, std::size_t nz) {
     v.frame();
     const auto t = v.state_json()["ticks_mm"];
@@ -352,4 +358,88 @@ TEST(ViewerAxes, TicksInMillimetresSpanTheCameraWindow) {
   v.state().camera_width = 0.02;
   check(3, 2);
   EXPECT_GE(v.state_json()["ticks_mm"]["x"][0].get<double>(), 0.0) << "zoomed to x = 0–20 mm";
+}
+
+// A view written as an address's query and read back is the same view (camera to 1e-6 of a mm); keys the
+// query does not name keep their value; a new field without a camera refits it.
+TEST(ViewerUrl, QueryRoundTripsTheView) {
+  const auto fs = synthetic_set();
+  UrlView u;
+  u.view.quantity = "dk";
+  u.view.intruders = 2;
+  u.view.bin = 3;
+  u.view.slice = 7;
+  u.view.camera_x = 0.0123456;
+  u.view.camera_z = -0.004;
+  u.view.camera_width = 0.05;
+  u.view.colormap = "viridis";
+  u.view.auto_limits = false;
+  u.view.limit_lo = -0.25;
+  u.view.limit_hi = 0.75;
+  u.view.smooth = true;
+  u.panel = false;
+  u.plot = true;
+  ASSERT_TRUE(fs->find(u.view.field_name())) << u.view.field_name();
+  const std::string q = view_query(u);
+  EXPECT_EQ(q,
+            "field=dk2_b3&slice=7&x=12.3456&z=-4&w=50&cmap=viridis&lo=-0.25&hi=0.75&smooth=1&panel=0&plot=1");
+  QueryPairs pairs;
+  for (std::size_t a = 0; a < q.size();) {
+    const std::size_t amp = std::min(q.find('&', a), q.size()), eq = q.find('=', a);
+    pairs.emplace_back(q.substr(a, eq - a), q.substr(eq + 1, amp - eq - 1));
+    a = amp + 1;
+  }
+  UrlView back;
+  apply_view_query(back, pairs, fs.get());
+  EXPECT_NEAR(back.view.camera_x, u.view.camera_x, 1e-9);
+  EXPECT_NEAR(back.view.camera_z, u.view.camera_z, 1e-9);
+  back.view.camera_x = u.view.camera_x;
+  back.view.camera_z = u.view.camera_z;
+  EXPECT_EQ(back.view, u.view);
+  EXPECT_EQ(back.panel, u.panel);
+  EXPECT_EQ(back.plot, u.plot);
+  apply_view_query(back, {{"field", "n0"}}, fs.get());
+  EXPECT_EQ(back.view.field_name(), "n0");
+  EXPECT_EQ(back.view.camera_width, 0) << "a new field without a camera fits it";
+  EXPECT_EQ(back.view.slice, 7);
+  EXPECT_THROW(apply_view_query(back, {{"field", "n0"}, {"w", "-1"}}, fs.get()), Error);
+  EXPECT_THROW(apply_view_query(back, {{"cmap", "jet"}}, fs.get()), Error);
+  EXPECT_EQ(base64({'M', 'a', 'n'}), "TWFu");
+  EXPECT_EQ(base64({'M', 'a'}), "TWE=");
+  EXPECT_EQ(base64({'M'}), "TQ==");
+}
+
+// The plot pane: F_MD and F_EOS through the cycle at the view's separation bin, every slice a point, the
+// view's slice marked; toggled by the panel's checkbox and drawn only inside the panel's column.
+TEST(ViewerPlot, ThePaneShowsThePairForceThroughTheCycleInThePanelColumn) {
+  render::Canvas& c = vb::test::canvas();
+  const auto fs = synthetic_set();
+  Viewer v(c, small_view(), out_dir("plot"), "synthetic run");
+  v.set_fields(fs);
+  v.frame();
+  EXPECT_EQ(v.state_json()["plot"]["points"], 0);
+  const auto [px, py] = centre_of(v, "plot");
+  v.apply(parse_events(click(px, py), 512, 400));
+  ASSERT_TRUE(v.plot_on()) << "the force plot checkbox did not switch the pane on";
+  v.state().intruders = 2;
+  v.state().bin = 3;
+  v.state().slice = 6;
+  const io::Image with = v.frame();
+  const auto p = v.state_json()["plot"];
+  EXPECT_EQ(p["fields"], "force_md, force_eos");
+  EXPECT_EQ(p["bin"], 3);
+  EXPECT_EQ(p["slice"], 6);
+  EXPECT_EQ(p["points"], 20);
+  // The pane's pixels changed, and only inside the column's lower part: the map right of it is the view's.
+  const float column = panel_column(512);
+  long inside = 0, outside = 0;
+  v.set_plot(false);
+  const io::Image off = v.frame();
+  for (int y = 0; y < with.height; ++y)
+    for (int x = 0; x < with.width; ++x) {
+      if (std::equal(with.at(x, y), with.at(x, y) + 3, off.at(x, y))) continue;
+      (x < column ? inside : outside)++;
+    }
+  EXPECT_GT(inside, 500) << "the pane drew almost nothing";
+  EXPECT_EQ(outside, 0) << "the pane reached past the panel's column";
 }

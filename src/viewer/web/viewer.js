@@ -1,6 +1,9 @@
 // The page is a thin client: it shows the frames the server renders and forwards pointer, wheel and keyboard
 // events, in frame pixels, to ImGui on the server. All controls are ImGui widgets drawn into the frame; the
 // one thing drawn by the page is the value probe next to the cursor (GET /api/probe on the newest frame).
+// The server inlines its newest frame in the page (so that a page whose script has not run shows the view)
+// and applies the view an address's query names (GET /?field=dn1&slice=4…); the page keeps its address
+// equal to the view it shows (each frame's X-View-Query), so that the address can be shared.
 'use strict';
 (() => {
   const img = document.getElementById('view');
@@ -107,6 +110,7 @@
           if (lastUrl) URL.revokeObjectURL(lastUrl);
           lastUrl = url;
           img.dataset.seq = String(seq);
+          showQuery(r.headers.get('X-View-Query'));
           setStatus('frame ' + seq);
           if (hovering) askProbe();  // the slice, the camera or the fields may have changed under the pointer
         } else if (r.status === 503) {
@@ -124,8 +128,16 @@
     }
   }
 
+  // The address follows the view without adding to the history (Back leaves the viewer, as ParaView's Web
+  // Visualizer does).
+  function showQuery(q) {
+    if (q && location.search !== '?' + q) history.replaceState(null, '', '?' + q + location.hash);
+  }
+
   async function start() {
+    seq = Number(img.dataset.seq || 0);  // the frame inlined in the page
     const st = await (await fetch('/api/state', { cache: 'no-store' })).json();
+    showQuery(st.query);
     frameW = st.view.width;
     frameH = st.view.height;
     info.textContent = st.source + ' — ' + st.renderer;
