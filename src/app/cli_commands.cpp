@@ -206,6 +206,8 @@ void add_serve_command(CLI::App& app, CommandTable& table) {
   serve->add_flag("--allow-remote", o->so.allow_remote, "allow a --host other machines can reach");
   serve->add_option("--size", o->so.size, "frame size, e.g. 1280x800");
   serve->add_option("--view", o->so.view, "start from a saved view.toml");
+  serve->add_option("--save-to", o->so.save_to,
+                    "write saved views and exports here, not into the run folder (a read-only campaign)");
   serve->add_option("--set", o->so.sets, "live: override a scene key")->take_all();
   serve->add_option("--out,-o", o->so.out, "live: run folder (default out/<scene name>)");
   serve->add_flag("--resume", o->so.resume, "live: continue the run in --out");

@@ -19,6 +19,7 @@
 #include "serve/serve_live.hpp"
 #include "viewer/server.hpp"
 #include "viewer/session.hpp"
+#include "viewer/viewer.hpp"
 
 namespace vb::serve {
 namespace {
@@ -89,7 +90,13 @@ int serve_command(const ServeOptions& o) {
     source = std::move(l);
   }
 
-  viewer::Session session(std::move(source), initial);
+  // Saved views and exports go into the run folder unless --save-to names another: a folder the viewer cannot
+  // write is refused now, not at the first Save view (a live run writes its own folder anyway).
+  if (!o.save_to.empty())
+    viewer::check_save_folder(o.save_to, "--save-to");
+  else if (is_dir)
+    viewer::check_save_folder(o.target, "");
+  viewer::Session session(std::move(source), initial, true, o.save_to);
   session.start();
   viewer::ServerOptions so;
   so.host = o.host;
@@ -102,10 +109,11 @@ int serve_command(const ServeOptions& o) {
         stderr,
         "vibrobed serve: WARNING: listening on %s, reachable from other machines; anyone who can reach "
         "it can steer the view and write views and exports into %s\n",
-        o.host.c_str(), session.source().dir().c_str());
-  std::printf("vibrobed serve: %s\n  open %s in a browser (Ctrl-C stops%s)\n  renderer: %s\n",
+        o.host.c_str(), o.save_to.empty() ? session.source().dir().c_str() : o.save_to.c_str());
+  std::printf("vibrobed serve: %s\n  open %s in a browser (Ctrl-C stops%s)\n  renderer: %s\n  saves to %s\n",
               session.source().label().c_str(), server.url().c_str(),
-              live ? "; the run writes its checkpoint" : "", session.state().value("renderer", "").c_str());
+              live ? "; the run writes its checkpoint" : "", session.state().value("renderer", "").c_str(),
+              (o.save_to.empty() ? session.source().dir() : o.save_to).c_str());
   std::fflush(stdout);
   // Ctrl-C, kill and a closed terminal (SIGHUP) all stop the server and the run with its checkpoint;
   // installed before the run starts, so that none of them kills it first.

@@ -14,6 +14,7 @@ struct ServeOptions {
   bool allow_remote = false;
   std::string size = "1280x800";
   std::string view;                    // a view.toml to start from
+  std::string save_to;                 // where Save view and Export write ("": the run folder)
   std::vector<std::string> sets;       // live: scene overrides
   std::string out;                     // live: the run folder (default out/<scene name>)
   bool resume = false;                 // live: continue the run in --out

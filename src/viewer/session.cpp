@@ -20,10 +20,11 @@ constexpr auto kWatchedFor = std::chrono::seconds(3);
 
 }  // namespace
 
-Session::Session(std::unique_ptr<Source> source, ViewState initial, bool panel)
+Session::Session(std::unique_ptr<Source> source, ViewState initial, bool panel, std::string save_to)
     : source_(std::move(source)),
       initial_(std::move(initial)),
       panel_(panel),
+      save_to_(std::move(save_to)),
       width_(initial_.width),
       height_(initial_.height) {}
 
@@ -120,7 +121,8 @@ void Session::loop() {
   try {
     canvas = std::make_unique<render::Canvas>();
     renderer = canvas->gl().renderer() + ", OpenGL " + canvas->gl().version();
-    viewer = std::make_unique<Viewer>(*canvas, initial_, source_->dir(), source_->label());
+    viewer = std::make_unique<Viewer>(*canvas, initial_, save_to_.empty() ? source_->dir() : save_to_,
+                                      source_->label());
     viewer->set_panel(panel_);
   } catch (const std::exception& e) {
     std::lock_guard lk(mu_);

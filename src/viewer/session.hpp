@@ -34,7 +34,8 @@ struct Frame {
 
 class Session {
  public:
-  Session(std::unique_ptr<Source> source, ViewState initial, bool panel = true);
+  // `save_to`: where Save view and Export write ("": the source's folder, Source::dir).
+  Session(std::unique_ptr<Source> source, ViewState initial, bool panel = true, std::string save_to = "");
   ~Session();  // stops the render thread
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -72,6 +73,7 @@ class Session {
   std::unique_ptr<Source> source_;
   ViewState initial_;
   bool panel_;
+  std::string save_to_;
   int width_, height_;
 
   std::mutex mu_;

@@ -1,6 +1,7 @@
 #include "viewer/viewer.hpp"
 
 #include <imgui.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -446,6 +447,28 @@ std::string Viewer::next_path(const std::string& folder, const std::string& stem
   }
   throw Error(folder + " has no free name below " + stem + std::to_string(kMaxSaved) + ext +
               ": move some away");
+}
+
+void check_save_folder(const std::string& dir, const std::string& flag) {
+  const std::string fix = flag.empty() ? "give --save-to FOLDER to save views and exports elsewhere"
+                                       : "choose a folder you can write for " + flag;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw Error((flag.empty() ? "" : flag + " ") + dir + " cannot be made (" +
+                (ec ? ec.message() : "not a folder") + "): " + fix);
+  // A file made and removed: what Save view does, whatever the permission bits, ACLs or a read-only mount
+  // say.
+  const std::string probe = dir + "/.vibrobed_write_check_" + std::to_string(::getpid());
+  if (std::FILE* f = std::fopen(probe.c_str(), "wb")) {
+    std::fclose(f);
+    std::filesystem::remove(probe, ec);
+    return;
+  }
+  throw Error((flag.empty() ? "" : flag + " ") + dir +
+              " is not writable (a read-only campaign folder?); the viewer saves its views and exports "
+              "there: " +
+              fix);
 }
 
 std::string Viewer::save_view() {

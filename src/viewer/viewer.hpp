@@ -26,6 +26,11 @@ namespace vb::viewer {
 constexpr std::size_t kMaxSaved = 200;
 constexpr std::uintmax_t kMaxSavedBytes = std::uintmax_t{512} << 20;
 
+// Checks, before a viewer starts, that it can write its saved views and exports into `dir` (made when
+// missing): throws vb::Error naming the folder and the fix (`flag`: how the user chose it, "" for the run
+// folder itself, whose fix is --save-to).
+void check_save_folder(const std::string& dir, const std::string& flag);
+
 // What a live simulation shows in the panel and lets the panel control.
 struct LiveControls {
   bool running = false;
@@ -42,7 +47,8 @@ nlohmann::json probe_json(const Probe& p);
 
 class Viewer {
  public:
-  // `dir`: where Save view and Export write (DIR/view.toml, DIR/views/, DIR/exports/).
+  // `dir`: where Save view and Export write (DIR/view.toml, DIR/views/, DIR/exports/): the run folder, or
+  // the folder `serve --save-to` names.
   Viewer(render::Canvas& canvas, ViewState initial, std::string dir, std::string source_label);
 
   // New fields (a live run's latest analysis); the view moves onto a field that exists.

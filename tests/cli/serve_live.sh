@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # vibrobed serve on a live scene: frames and statistics arrive while the run goes on, the panel's button pauses
-# the simulation, SIGINT stops cleanly with a checkpoint that --resume continues; bad targets are refused.
+# the simulation, SIGINT stops cleanly with a checkpoint that --resume continues; bad targets are refused; a
+# run folder the viewer cannot write is refused unless --save-to sends the saves elsewhere.
 set -uo pipefail
 bin=$1; work=$2
 scene=$(dirname "$0")/../data/small.toml
-rm -rf "$work"; mkdir -p "$work"
+chmod -R u+w "$work" 2>/dev/null; rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; [ -n "${pid:-}" ] && kill -9 "$pid" 2>/dev/null; exit 1; }
 export GALLIUM_DRIVER=llvmpipe
 
@@ -74,4 +75,36 @@ out=$("$bin" serve "$work/live" --host 0.0.0.0 --port 0 2>&1); rc=$?
 done_cycles=$(jq_py "j['measured_cycles']" < "$work/live/summary.json")
 "$bin" run --out "$work/live" --resume --cycles $((done_cycles + 2)) -q || fail "resuming the run the viewer stopped failed"
 [ "$(jq_py "j['measured_cycles']" < "$work/live/summary.json")" -eq $((done_cycles + 2)) ] || fail "the resumed run did not continue"
+# A run folder the viewer cannot write (a read-only campaign; here the run as an unprivileged user sees it) is
+# refused before serving, naming --save-to; with --save-to the saved views and exports go there.
+[ -f "$work/live/fields/index.json" ] || fail "the resumed run wrote no fields"
+as_user=()
+if [ "$(id -u)" -eq 0 ]; then
+  command -v setpriv >/dev/null || { echo "serve_live: ok (read-only part skipped: no setpriv)"; exit 0; }
+  as_user=(setpriv --reuid=65534 --regid=65534 --clear-groups env HOME=/tmp MESA_SHADER_CACHE_DISABLE=true)
+else
+  chmod -R a-w "$work/live"
+fi
+out=$("${as_user[@]}" "$bin" serve "$work/live" --port 0 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "is not writable" && echo "$out" | grep -q -- "--save-to" ||
+  fail "a read-only run folder was not refused with the fix: $rc $out"
+saves="$work/saves"; mkdir -p "$saves"; chmod 777 "$saves"
+"${as_user[@]}" "$bin" serve "$work/live" --port 0 --size 480x360 --save-to "$saves" >"$work/ro.txt" 2>&1 &
+pid=$!
+port=""
+for _ in $(seq 1 100); do
+  port=$(grep -o 'http://127.0.0.1:[0-9]*' "$work/ro.txt" | head -1 | sed 's/.*://')
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || fail "read-only folder with --save-to: no URL printed: $(cat "$work/ro.txt")"
+grep -q "saves to $saves" "$work/ro.txt" || fail "the server does not say where it saves: $(cat "$work/ro.txt")"
+path=$(api "$port" /api/save-view '{}' | jq_py "j['path']") || fail "save-view refused"
+[ "$path" = "$saves/view.toml" ] && [ -f "$saves/view.toml" ] || fail "Save view wrote $path, not into --save-to"
+api "$port" /api/export '{}' >/dev/null || fail "export refused"
+[ -f "$saves/exports/view_001.png" ] || fail "Export wrote nothing into --save-to: $(ls -R "$saves")"
+[ ! -e "$work/live/view.toml" ] && [ ! -e "$work/live/exports" ] || fail "the viewer wrote into the run folder"
+kill -INT "$pid"; wait "$pid"; rc=$?; pid=""
+[ $rc -eq 130 ] || fail "exit status $rc after SIGINT with --save-to"
+[ "$(id -u)" -eq 0 ] || chmod -R u+w "$work/live"
 echo "serve_live: ok"
