@@ -1,7 +1,8 @@
 // End to end in a real browser: vibrobed serve on a run folder, Debian's headless Chromium driven by
 // playwright-core. Clicks ImGui controls in the streamed frame, checks that the next frame shows the change,
 // saves the view and checks that `vibrobed render --view` replays it to the exported image, then stops the
-// server with SIGINT.
+// server with SIGINT. Before that: a plain `chromium --headless --screenshot` and a page without scripts show
+// the view (the server inlines its newest frame), and the address follows the view and sets it when shared.
 //   node viewer.test.mjs VIBROBED VIEWER_FIXTURE WORKDIR
 // Exit 77 (CTest: skipped) with the reason when Chromium or playwright-core is not installed.
 import { spawn, spawnSync } from 'node:child_process';
@@ -65,6 +66,41 @@ const browser = await playwright.chromium.launch({
          '--disable-component-update', '--disable-sync'],
 });
 try {
+  // 0. A page that runs no script shows the view, not "connecting…": the server inlines its newest frame.
+  // Once as the issue has it (a plain `chromium --headless --screenshot`), once in a page with scripts off.
+  const shot = path.join(work, 'headless.png');
+  const hs = spawnSync(chromium, ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
+                                  '--window-size=1200,800', `--screenshot=${shot}`, url],
+                       { encoding: 'utf8', timeout: 60000 });
+  check(hs.status === 0 && existsSync(shot), `chromium --headless --screenshot ran (${hs.status})`);
+  if (existsSync(shot)) {
+    const blank = await browser.newPage();
+    // The frame's white background: the page itself is dark grey (#2b2b2b), so white means the view is there.
+    const white = await blank.evaluate(async (b64) => {
+      const im = new Image();
+      im.src = 'data:image/png;base64,' + b64;
+      await im.decode();
+      const cv = document.createElement('canvas');
+      cv.width = im.width;
+      cv.height = im.height;
+      const cx = cv.getContext('2d');
+      cx.drawImage(im, 0, 0);
+      const d = cx.getImageData(0, 0, im.width, im.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] > 245 && d[i + 1] > 245 && d[i + 2] > 245) n++;
+      return n / (d.length / 4);
+    }, readFileSync(shot).toString('base64'));
+    check(white > 0.2, `the headless screenshot shows the view (${(100 * white).toFixed(0)} % frame white)`);
+    await blank.close();
+  }
+  const bare = await browser.newPage({ viewport: { width: 1200, height: 800 }, javaScriptEnabled: false });
+  await bare.goto(url);
+  const bareImg = await bare.locator('#view').evaluate((e) => ({ w: e.naturalWidth, src: e.src.slice(0, 22) }));
+  const bareStatus = await bare.locator('#status').textContent();
+  check(bareImg.w === 960 && bareImg.src === 'data:image/png;base64,' && /^frame \d+$/.test(bareStatus),
+        `without scripts the page shows a 960 px frame (${JSON.stringify(bareImg)}, "${bareStatus}")`);
+  await bare.close();
+
   const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
   page.on('console', (m) => { if (m.type() === 'error') console.log('page error:', m.text()); });
   await page.goto(url);
@@ -92,6 +128,10 @@ try {
   await page.waitForFunction((n) => Number(document.getElementById('view').dataset.seq) >= n, s1.frame, { timeout: 10000 });
   const after = await img.screenshot();
   check(!before.equals(after) && (await seqNow()) > seq1, 'the next frame shows the change');
+  // The address follows the view (each frame's X-View-Query), so that it can be shared.
+  let search = new URL(page.url()).search;
+  for (let i = 0; i < 100 && !search.startsWith('?field=dk1&'); i++) { await sleep(50); search = new URL(page.url()).search; }
+  check(search === '?' + (await state()).query, `the address holds the view (${search})`);
 
   // 2. The arrow key steps the phase slice (keyboard forwarded to ImGui).
   const mid = { x: box.x + box.width * 0.75, y: box.y + box.height * 0.5 };
@@ -119,9 +159,18 @@ try {
   const pr = await page.locator('#probe').boundingBox();
   check(pr && Math.abs(pr.x - (mid.x + 6)) < 60 && Math.abs(pr.y - (mid.y + 4)) < 60, 'the probe sits next to the cursor');
 
-  // A second tab sees the same view; closing it while its frame request waits leaves the first one working.
+  // A second tab opened from a shared address shows that view (the query applied before the page's frame);
+  // closing it while its frame request waits leaves the first one working.
   const tab2 = await browser.newPage({ viewport: { width: 800, height: 600 } });
-  await tab2.goto(url);
+  const shared = `${url}?field=dk1&slice=${s2.view.slice}&x=10&z=15&w=80&lo=-0.5&hi=0.5&plot=1`;
+  await tab2.goto(shared);
+  const sShared = await state();
+  check(sShared.view.field === 'dk1' && sShared.view.slice === s2.view.slice &&
+        Math.abs(sShared.view.camera_width - 0.08) < 1e-9 && Math.abs(sShared.view.camera_x - 0.01) < 1e-9 &&
+        sShared.view.auto_limits === false && sShared.limits[0] === -0.5 && sShared.plot_on === true,
+        `a shared address sets the view (${sShared.query})`);
+  const tab2Seq = Number(await tab2.locator('#view').getAttribute('data-seq'));
+  check(tab2Seq >= sShared.frame - 1, `its page opens on that view's frame (${tab2Seq}, state ${sShared.frame})`);
   await tab2.waitForFunction(() => Number(document.getElementById('view').dataset.seq || 0) >= 1, null, { timeout: 20000 });
   check(true, 'a second tab shows frames too');
   await tab2.close();
@@ -139,8 +188,10 @@ try {
   check(left && right, 'the first tab still drives the view after the second closed');
 
   // 3. Save view and Export figure through their buttons; the saved view replays in batch to the export.
+  // The buttons' places now (the shared address's fixed limits added the low/high inputs above them).
+  const sNow = await state();
   for (const b of ['save_view', 'export_figure']) {
-    const p = toPage(s2.widgets[b]);
+    const p = toPage(sNow.widgets[b]);
     await page.mouse.click(p.x, p.y);
     await sleep(300);
   }
