@@ -82,7 +82,7 @@ add_custom_command(OUTPUT ${VB_WEB_CPP}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/core/embed_files.cmake
   DEPENDS ${VB_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/core/embed_files.cmake
   COMMENT "Embedding the viewer's page from src/viewer/web" VERBATIM)
-add_library(vb_viewer STATIC viewer/view_state.cpp viewer/view_url.cpp viewer/view_frame.cpp viewer/plot_pane.cpp viewer/input.cpp viewer/viewer.cpp
+add_library(vb_viewer STATIC viewer/view_state.cpp viewer/view_url.cpp viewer/view_frame.cpp viewer/plot_pane.cpp viewer/input.cpp viewer/viewer.cpp viewer/viewer_saves.cpp
             viewer/source.cpp viewer/session.cpp viewer/server.cpp viewer/gate.cpp viewer/request_check.cpp
             ${VB_WEB_CPP})
 target_link_libraries(vb_viewer PUBLIC vb_render vb_core vb_io nlohmann_json::nlohmann_json

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
+#include "core/field_names.hpp"
+#include "render/figure.hpp"
 #include "render/plot.hpp"
 
 namespace vb::viewer {
@@ -57,16 +60,78 @@ int plot_bin(const Field& force, const ViewState& v) {
   return static_cast<int>(std::lround(force.axes[0].coords[row]));
 }
 
-PlotPane draw_plot_pane(render::Overlay& o, const render::FieldSet& fs, const ViewState& v,
-                        const render::Rect& area, float font) {
+namespace {
+
+// The axes inside the pane: room for tick labels on the left and below, the title above.
+render::AxesSpec pane_axes(const render::Rect& area, float font) {
+  render::AxesSpec spec;
+  const float f = 0.8f * font;
+  spec.px = {area.x + 3.6f * f, area.y + 2.0f * f, area.w - 4.6f * f, area.h - 4.6f * f};
+  spec.font = f;
+  spec.legend_corner = render::Corner::top_right;
+  return spec;
+}
+
+// A line at x across the axes: where the view is on the plot's axis.
+void mark(render::Overlay& o, const render::AxesSpec& spec, double x) {
+  if (!(x >= spec.x0 && x <= spec.x1)) return;
+  const float px = spec.px.x + static_cast<float>((x - spec.x0) / (spec.x1 - spec.x0)) * spec.px.w;
+  o.line({px, spec.px.y}, {px, spec.px.bottom()}, kInk, 1);
+}
+
+// The view's map along x through the intruder's mean height at the view's slice (the middle row without
+// intruder heights), ± its error, the pixels the intruders occupy left out (as the map greys them).
+PlotPane draw_profile(render::Overlay& o, const render::FieldSet& fs, const ViewState& v, const Field& f,
+                      const render::Rect& area, float font) {
   PlotPane pane;
-  o.line({area.x, area.y + 0.5f}, {area.right(), area.y + 0.5f}, render::Rgba::hex(0xb0b0b0), 1);
-  const Field* md = fs.find("force_md");
-  if (!is_force(md)) {
-    pane.note = "no pair force in this run (two intruders)";
+  pane.fields = f.name;
+  const int slices = static_cast<int>(f.axes[0].size());
+  pane.slice = std::clamp(v.slice, 0, slices - 1);
+  const auto& zc = f.axes[1].coords;
+  const auto& xc = f.axes[2].coords;
+  std::size_t row = zc.size() / 2;
+  if (const Field* h = render::intruder_heights(fs, f);
+      h && h->value.size() == static_cast<std::size_t>(slices)) {
+    const double z = h->value[pane.slice];
+    for (std::size_t i = 0; i < zc.size(); ++i)
+      if (std::fabs(zc[i] - z) < std::fabs(zc[row] - z)) row = i;
+  }
+  const std::vector<char> occupied = render::occupied_pixels(fs, f, pane.slice);
+  render::Curve c;
+  for (std::size_t i = 0; i < xc.size(); ++i) {
+    const std::size_t at = f.offset({static_cast<std::size_t>(pane.slice), row, i});
+    if (!std::isfinite(f.value[at]) || occupied[row * xc.size() + i]) continue;
+    c.x.push_back(xc[i] * 1e3);
+    c.y.push_back(f.value[at]);
+    c.err.push_back(f.error.size() == f.value.size() && std::isfinite(f.error[at]) ? f.error[at] : 0);
+  }
+  c.colour = render::Rgba::hex(0x1f5fa8);
+  c.width = 1.5f;
+  pane.points = static_cast<int>(c.x.size());
+  if (pane.points < 2) {
+    pane.note = "no values along the intruder's row";
     note_in(o, area, font, pane.note);
     return pane;
   }
+  render::AxesSpec spec = pane_axes(area, font);
+  spec.x0 = xc.front() * 1e3;
+  spec.x1 = xc.back() * 1e3;
+  std::tie(spec.y0, spec.y1) = render::curves_y_range({&c, 1}, 0.08, fields::parse_map(f.name).delta);
+  char title[160];
+  std::snprintf(title, sizeof title, "%s at z = %.1f mm [%s]", (f.label.empty() ? f.name : f.label).c_str(),
+                zc[row] * 1e3, f.units.c_str());
+  spec.title = title;
+  spec.xlabel = "x [mm]";
+  spec.legend = false;
+  render::draw_axes(o, spec, {&c, 1});
+  mark(o, spec, v.camera_width > 0 ? v.camera_x * 1e3 : NAN);
+  return pane;
+}
+
+// The pair force at the view's separation bin through the cycle.
+PlotPane draw_force(render::Overlay& o, const render::FieldSet& fs, const ViewState& v, const Field* md,
+                    const render::Rect& area, float font) {
+  PlotPane pane;
   pane.bin = plot_bin(*md, v);
   const int row = row_of(*md, pane.bin);
   std::vector<render::Curve> curves = {force_curve(*md, row, render::Rgba::hex(0x1f5fa8), false)};
@@ -82,16 +147,13 @@ PlotPane draw_plot_pane(render::Overlay& o, const render::FieldSet& fs, const Vi
     note_in(o, area, font, pane.note);
     return pane;
   }
-  render::AxesSpec spec;
-  const float f = 0.8f * font;
-  spec.px = {area.x + 3.6f * f, area.y + 2.0f * f, area.w - 4.6f * f, area.h - 4.6f * f};
+  render::AxesSpec spec = pane_axes(area, font);
+  const float f = spec.font;
   spec.x0 = 0;
   spec.x1 = 1;
   std::tie(spec.y0, spec.y1) = render::curves_y_range(curves, 0.08, true);
   spec.xlabel = "ωt/2π";
   spec.title = "pair force, separation bin " + std::to_string(pane.bin) + " [" + md->units + "]";
-  spec.font = f;
-  spec.legend_corner = render::Corner::top_right;
   const render::Corner order[] = {render::Corner::top_right, render::Corner::top_left,
                                   render::Corner::bottom_right, render::Corner::bottom_left};
   render::place_legend(o, spec, curves, f, order);
@@ -99,8 +161,22 @@ PlotPane draw_plot_pane(render::Overlay& o, const render::FieldSet& fs, const Vi
   // The view's slice: where the map's phase lies on the cycle.
   const int slices = static_cast<int>(md->axes[1].size());
   pane.slice = std::clamp(v.slice, 0, slices - 1);
-  const float x = spec.px.x + static_cast<float>(pane.slice) / static_cast<float>(slices) * spec.px.w;
-  o.line({x, spec.px.y}, {x, spec.px.bottom()}, kInk, 1);
+  mark(o, spec, static_cast<double>(pane.slice) / slices);
+  return pane;
+}
+
+}  // namespace
+
+PlotPane draw_plot_pane(render::Overlay& o, const render::FieldSet& fs, const ViewState& v,
+                        const render::Rect& area, float font) {
+  o.line({area.x, area.y + 0.5f}, {area.right(), area.y + 0.5f}, render::Rgba::hex(0xb0b0b0), 1);
+  const Field* md = fs.find("force_md");
+  if (v.intruders == 2 && is_force(md)) return draw_force(o, fs, v, md, area, font);
+  const Field* f = fs.find(v.field_name());
+  if (f && f->axes.size() == 3) return draw_profile(o, fs, v, *f, area, font);
+  PlotPane pane;
+  pane.note = "nothing to plot for " + v.field_name();
+  note_in(o, area, font, pane.note);
   return pane;
 }
 

@@ -1,16 +1,13 @@
 #include "viewer/viewer.hpp"
 
 #include <imgui.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/field_names.hpp"
-#include "io/atomic_file.hpp"
 #include "render/figure.hpp"
 #include "viewer/plot_pane.hpp"
 
@@ -204,99 +201,120 @@ void Viewer::panel() {
   if (!fields_) {
     ImGui::TextUnformatted("waiting for the first statistics…");
   } else {
-    const Available a = available(*fields_, view_);
-    // Frame, quantity, bin: each change settles the view on a field that exists.
-    for (int fr : a.frames) {
-      if (fr != a.frames.front()) ImGui::SameLine();
-      if (ImGui::RadioButton(kFrameLabels[fr], view_.intruders == fr)) {
-        view_.intruders = fr;
-        settle_on_field(*fields_, view_);
-      }
-      note(("frame" + std::to_string(fr)).c_str());
-    }
-    bool first = true;
-    for (const std::string& q : fields::quantities()) {
-      if (std::find(a.quantities.begin(), a.quantities.end(), q) == a.quantities.end()) continue;
-      if (!first) ImGui::SameLine();
-      first = false;
-      if (ImGui::RadioButton(fields::quantity_label(q).c_str(), view_.quantity == q)) {
-        view_.quantity = q;
-        settle_on_field(*fields_, view_);
-      }
-      note(("quantity_" + q).c_str());
-    }
-    if (view_.intruders == 2 && !a.bins.empty()) {
-      const double d = fields_->attr("intruder_diameter_m", 6e-3);
-      char cur[48];
-      std::snprintf(cur, sizeof cur, "%d–%d D", view_.bin, view_.bin + 1);
-      if (ImGui::BeginCombo("separation", cur)) {
-        for (int b : a.bins) {
-          char item[48];
-          std::snprintf(item, sizeof item, "%d–%d D (%.0f–%.0f mm)", b, b + 1, b * d * 1e3,
-                        (b + 1) * d * 1e3);
-          if (ImGui::Selectable(item, b == view_.bin)) {
-            view_.bin = b;
-            settle_on_field(*fields_, view_);
-          }
-        }
-        ImGui::EndCombo();
-      }
-      note("bin");
-    }
-    const Available now = available(*fields_, view_);
-    if (now.slices > 0) {
-      const float slider_w = ImGui::CalcItemWidth();
-      ImGui::SliderInt("phase slice", &view_.slice, 0, now.slices - 1);
-      note("slice");
-      const render::Rect& r = widgets_["slice"];
-      widgets_["slice_frame"] = {r.x, r.y, slider_w, r.h};  // the slider itself, without its label
-      view_.slice = std::clamp(view_.slice, 0, now.slices - 1);
-      ImGui::TextUnformatted(render::phase_text(view_.slice, now.slices).c_str());
-      ImGui::SameLine();
-      if (ImGui::Button(playing_ ? "Pause" : "Play")) playing_ = !playing_;
-      note("play");
-      ImGui::SameLine();
-      ImGui::PushItemWidth(5 * f->FontSize);
-      ImGui::SliderFloat("slices/s", &play_rate_, 1, 60, "%.0f");
-      ImGui::PopItemWidth();
-    }
+    panel_field();
+    panel_slice(f->FontSize);
     ImGui::Separator();
-    int cm = 0;
-    for (int i = 0; i < 4; ++i)
-      if (view_.colormap == kColormaps[i]) cm = i;
-    if (ImGui::Combo("colormap", &cm, kColormaps, 4)) view_.colormap = kColormaps[cm];
-    note("colormap");
-    if (ImGui::Checkbox("auto limits", &view_.auto_limits) && !view_.auto_limits) {
-      view_.limit_lo = geo_.limits.lo;
-      view_.limit_hi = geo_.limits.hi;
-    }
-    note("auto_limits");
-    ImGui::SameLine();
-    ImGui::Checkbox("smooth", &view_.smooth);
-    note("smooth");
-    if (!view_.auto_limits) {
-      ImGui::InputDouble("low", &view_.limit_lo, 0, 0, "%.4g");
-      note("limit_lo");
-      ImGui::InputDouble("high", &view_.limit_hi, 0, 0, "%.4g");
-      note("limit_hi");
-      if (!(view_.limit_hi > view_.limit_lo))
-        view_.limit_hi = view_.limit_lo + std::max(1e-9, std::fabs(view_.limit_lo));
-    }
-    ImGui::Checkbox("field", &view_.show_field);
-    note("layer_field");
-    ImGui::SameLine();
-    ImGui::Checkbox(particles_ ? "particles" : "intruders", &view_.show_disks);
-    note("layer_disks");
-    ImGui::SameLine();
-    ImGui::Checkbox("shock arrow", &view_.show_arrows);
-    note("layer_arrows");
-    if (ImGui::Button("Fit view")) view_.camera_width = 0;
-    note("fit");
-    ImGui::SameLine();
-    ImGui::Checkbox("force plot", &plot_);
-    note("plot");
+    panel_colour_and_layers();
     ImGui::TextDisabled("drag: pan  wheel: zoom  ←/→: slice");
   }
+  panel_actions();
+  ImGui::PopItemWidth();
+  panel_rect_ = {0, 0, column, static_cast<float>(view_.height)};  // the whole column, the plot pane's too
+  ImGui::End();
+  ImGui::PopFont();
+}
+
+// Frame, quantity, bin: each change settles the view on a field that exists.
+void Viewer::panel_field() {
+  const Available a = available(*fields_, view_);
+  for (int fr : a.frames) {
+    if (fr != a.frames.front()) ImGui::SameLine();
+    if (ImGui::RadioButton(kFrameLabels[fr], view_.intruders == fr)) {
+      view_.intruders = fr;
+      settle_on_field(*fields_, view_);
+    }
+    note(("frame" + std::to_string(fr)).c_str());
+  }
+  bool first = true;
+  for (const std::string& q : fields::quantities()) {
+    if (std::find(a.quantities.begin(), a.quantities.end(), q) == a.quantities.end()) continue;
+    if (!first) ImGui::SameLine();
+    first = false;
+    if (ImGui::RadioButton(fields::quantity_label(q).c_str(), view_.quantity == q)) {
+      view_.quantity = q;
+      settle_on_field(*fields_, view_);
+    }
+    note(("quantity_" + q).c_str());
+  }
+  if (view_.intruders == 2 && !a.bins.empty()) {
+    const double d = fields_->attr("intruder_diameter_m", 6e-3);
+    char cur[48];
+    std::snprintf(cur, sizeof cur, "%d–%d D", view_.bin, view_.bin + 1);
+    if (ImGui::BeginCombo("separation", cur)) {
+      for (int b : a.bins) {
+        char item[48];
+        std::snprintf(item, sizeof item, "%d–%d D (%.0f–%.0f mm)", b, b + 1, b * d * 1e3, (b + 1) * d * 1e3);
+        if (ImGui::Selectable(item, b == view_.bin)) {
+          view_.bin = b;
+          settle_on_field(*fields_, view_);
+        }
+      }
+      ImGui::EndCombo();
+    }
+    note("bin");
+  }
+}
+
+// The phase slice: slider, play and its rate.
+void Viewer::panel_slice(float font) {
+  const Available now = available(*fields_, view_);
+  if (now.slices > 0) {
+    const float slider_w = ImGui::CalcItemWidth();
+    ImGui::SliderInt("phase slice", &view_.slice, 0, now.slices - 1);
+    note("slice");
+    const render::Rect& r = widgets_["slice"];
+    widgets_["slice_frame"] = {r.x, r.y, slider_w, r.h};  // the slider itself, without its label
+    view_.slice = std::clamp(view_.slice, 0, now.slices - 1);
+    ImGui::TextUnformatted(render::phase_text(view_.slice, now.slices).c_str());
+    ImGui::SameLine();
+    if (ImGui::Button(playing_ ? "Pause" : "Play")) playing_ = !playing_;
+    note("play");
+    ImGui::SameLine();
+    ImGui::PushItemWidth(5 * font);
+    ImGui::SliderFloat("slices/s", &play_rate_, 1, 60, "%.0f");
+    ImGui::PopItemWidth();
+  }
+}
+
+void Viewer::panel_colour_and_layers() {
+  int cm = 0;
+  for (int i = 0; i < 4; ++i)
+    if (view_.colormap == kColormaps[i]) cm = i;
+  if (ImGui::Combo("colormap", &cm, kColormaps, 4)) view_.colormap = kColormaps[cm];
+  note("colormap");
+  if (ImGui::Checkbox("auto limits", &view_.auto_limits) && !view_.auto_limits) {
+    view_.limit_lo = geo_.limits.lo;
+    view_.limit_hi = geo_.limits.hi;
+  }
+  note("auto_limits");
+  ImGui::SameLine();
+  ImGui::Checkbox("smooth", &view_.smooth);
+  note("smooth");
+  if (!view_.auto_limits) {
+    ImGui::InputDouble("low", &view_.limit_lo, 0, 0, "%.4g");
+    note("limit_lo");
+    ImGui::InputDouble("high", &view_.limit_hi, 0, 0, "%.4g");
+    note("limit_hi");
+    if (!(view_.limit_hi > view_.limit_lo))
+      view_.limit_hi = view_.limit_lo + std::max(1e-9, std::fabs(view_.limit_lo));
+  }
+  ImGui::Checkbox("field", &view_.show_field);
+  note("layer_field");
+  ImGui::SameLine();
+  ImGui::Checkbox(particles_ ? "particles" : "intruders", &view_.show_disks);
+  note("layer_disks");
+  ImGui::SameLine();
+  ImGui::Checkbox("shock arrow", &view_.show_arrows);
+  note("layer_arrows");
+  if (ImGui::Button("Fit view")) view_.camera_width = 0;
+  note("fit");
+  ImGui::SameLine();
+  ImGui::Checkbox("line plot", &plot_);
+  note("plot");
+}
+
+// A live run's control and status; Save view and the exports, and what the last of them said.
+void Viewer::panel_actions() {
   if (live_on_) {
     ImGui::Separator();
     if (ImGui::Button(live_.running ? "Pause simulation" : "Run simulation")) {
@@ -316,14 +334,10 @@ void Viewer::panel() {
   if (ImGui::Button("Export frames")) request(kExportFrames);
   note("export_frames");
   if (!message_.empty()) {
-    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 22 * f->FontSize);
+    ImGui::PushTextWrapPos(0);  // at the column's edge
     ImGui::TextUnformatted(message_.c_str());
     ImGui::PopTextWrapPos();
   }
-  ImGui::PopItemWidth();
-  panel_rect_ = {0, 0, column, static_cast<float>(view_.height)};  // the whole column, the plot pane's too
-  ImGui::End();
-  ImGui::PopFont();
 }
 
 void Viewer::pointer_on_map() {
@@ -421,94 +435,6 @@ io::Image Viewer::view_image() {
 
 std::string Viewer::status_line() const {
   return "";
-}
-
-std::string Viewer::next_path(const std::string& folder, const std::string& stem,
-                              const std::string& ext) const {
-  io::make_dirs(folder);
-  // What the viewer may write is capped, so that no client (a script, a stuck button) fills the disk.
-  std::size_t entries = 0;
-  std::uintmax_t bytes = 0;
-  std::error_code ec;
-  for (auto it = std::filesystem::recursive_directory_iterator(folder, ec);
-       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-    if (it.depth() == 0) ++entries;
-    if (it->is_regular_file(ec)) bytes += it->file_size(ec);
-  }
-  if (entries >= kMaxSaved || bytes >= kMaxSavedBytes)
-    throw Error(folder + " holds " + std::to_string(entries) + " entries (" + std::to_string(bytes >> 20) +
-                " MB), the viewer's cap (" + std::to_string(kMaxSaved) + " entries, " +
-                std::to_string(kMaxSavedBytes >> 20) + " MB): move some away to save more");
-  for (std::size_t i = 1; i <= kMaxSaved; ++i) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%03zu", i);
-    const std::string p = folder + "/" + stem + b + ext;
-    if (!std::filesystem::exists(p)) return p;
-  }
-  throw Error(folder + " has no free name below " + stem + std::to_string(kMaxSaved) + ext +
-              ": move some away");
-}
-
-void check_save_folder(const std::string& dir, const std::string& flag) {
-  const std::string fix = flag.empty() ? "give --save-to FOLDER to save views and exports elsewhere"
-                                       : "choose a folder you can write for " + flag;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw Error((flag.empty() ? "" : flag + " ") + dir + " cannot be made (" +
-                (ec ? ec.message() : "not a folder") + "): " + fix);
-  // A file made and removed: what Save view does, whatever the permission bits, ACLs or a read-only mount
-  // say.
-  const std::string probe = dir + "/.vibrobed_write_check_" + std::to_string(::getpid());
-  if (std::FILE* f = std::fopen(probe.c_str(), "wb")) {
-    std::fclose(f);
-    std::filesystem::remove(probe, ec);
-    return;
-  }
-  throw Error((flag.empty() ? "" : flag + " ") + dir +
-              " is not writable (a read-only campaign folder?); the viewer saves its views and exports "
-              "there: " +
-              fix);
-}
-
-std::string Viewer::save_view() {
-  const std::string text = view_to_toml(view_);
-  const std::string numbered = next_path(dir_ + "/views", "view_", ".toml");
-  io::write_file_atomic(numbered, text);
-  const std::string latest = dir_ + "/view.toml";
-  io::write_file_atomic(latest, text);
-  message_ =
-      "saved " + latest + " (and " + numbered + "); replay: vibrobed render " + dir_ + " --view " + latest;
-  return latest;
-}
-
-std::string Viewer::export_figure() {
-  const io::Image img = view_image();
-  const std::string path = next_path(dir_ + "/exports", "view_", ".png");
-  io::write_png(path, img);
-  io::write_file_atomic(path.substr(0, path.size() - 4) + ".toml", view_to_toml(view_));
-  message_ = "exported " + path;
-  return path;
-}
-
-std::vector<std::string> Viewer::export_frames() {
-  if (!fields_) throw Error("no fields to draw yet");
-  const Available a = available(*fields_, view_);
-  if (a.slices <= 0) throw Error("no field to export");
-  const std::string folder = next_path(dir_ + "/exports", "frames_", "");
-  io::make_dirs(folder);
-  std::vector<std::string> out;
-  ViewState v = view_;
-  for (int k = 0; k < a.slices; ++k) {
-    v.slice = k;
-    char b[32];
-    std::snprintf(b, sizeof b, "/slice_%02d.png", k);
-    io::write_png(folder + b, render_view(canvas_, *fields_, v, particles_, status_line()));
-    out.push_back(folder + b);
-  }
-  io::write_file_atomic(folder + "/view.toml", view_to_toml(view_));
-  message_ = "exported " + std::to_string(out.size()) + " frames to " + folder;
-  return out;
 }
 
 Probe probe_frame(const render::FieldSet& fs, const ViewState& v, const render::Rect& panel, double px,

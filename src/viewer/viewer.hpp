@@ -102,6 +102,10 @@ class Viewer {
   void feed_input();
   void note(const char* id);
   void panel();
+  void panel_field();
+  void panel_slice(float font);
+  void panel_colour_and_layers();
+  void panel_actions();
   void pointer_on_map();
   void request(int action) { pending_action_ = action; }
   void run_pending_action();

@@ -409,8 +409,9 @@ TEST(ViewerUrl, QueryRoundTripsTheView) {
   EXPECT_EQ(base64({'M'}), "TQ==");
 }
 
-// The plot pane: F_MD and F_EOS through the cycle at the view's separation bin, every slice a point, the
-// view's slice marked; toggled by the panel's checkbox and drawn only inside the panel's column.
+// The plot pane: in the two-intruder frame F_MD and F_EOS through the cycle at the view's separation bin,
+// every slice a point, the view's slice marked; else the map's profile; toggled by the panel's checkbox and
+// drawn only inside the panel's column.
 TEST(ViewerPlot, ThePaneShowsThePairForceThroughTheCycleInThePanelColumn) {
   render::Canvas& c = vb::test::canvas();
   const auto fs = synthetic_set();
@@ -420,7 +421,7 @@ TEST(ViewerPlot, ThePaneShowsThePairForceThroughTheCycleInThePanelColumn) {
   EXPECT_EQ(v.state_json()["plot"]["points"], 0);
   const auto [px, py] = centre_of(v, "plot");
   v.apply(parse_events(click(px, py), 512, 400));
-  ASSERT_TRUE(v.plot_on()) << "the force plot checkbox did not switch the pane on";
+  ASSERT_TRUE(v.plot_on()) << "the line plot checkbox did not switch the pane on";
   v.state().intruders = 2;
   v.state().bin = 3;
   v.state().slice = 6;
@@ -442,4 +443,17 @@ TEST(ViewerPlot, ThePaneShowsThePairForceThroughTheCycleInThePanelColumn) {
     }
   EXPECT_GT(inside, 500) << "the pane drew almost nothing";
   EXPECT_EQ(outside, 0) << "the pane reached past the panel's column";
+
+  // In the one-intruder frame: the map's profile along x at the intruder's height, one point per pixel of
+  // the row (100) less those the intruder occupies.
+  v.set_plot(true);
+  v.state().intruders = 1;
+  v.state().quantity = "dn";
+  v.frame();
+  const auto q = v.state_json()["plot"];
+  EXPECT_EQ(q["fields"], "dn1");
+  EXPECT_EQ(q["bin"], -1);
+  EXPECT_EQ(q["slice"], 6);
+  EXPECT_GE(q["points"].get<int>(), 90);
+  EXPECT_LT(q["points"].get<int>(), 100) << "the occupied pixels must be left out";
 }
