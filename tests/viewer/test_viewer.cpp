@@ -457,3 +457,39 @@ TEST(ViewerPlot, ThePaneShowsThePairForceThroughTheCycleInThePanelColumn) {
   EXPECT_GE(q["points"].get<int>(), 90);
   EXPECT_LT(q["points"].get<int>(), 100) << "the occupied pixels must be left out";
 }
+
+// The shock arrow points at the field's right edge from inside the map, not from the empty margin of a
+// zoomed-out camera: with the camera showing twice the field's width, its dark pixels lie left of the field's
+// edge (the error bar's cap may reach 3 px past it), none in the margin beyond.
+TEST(ViewerArrow, TheShockArrowPointsAtTheFieldsEdgeFromInsideTheMap) {
+  render::Canvas& c = vb::test::canvas();
+  const auto fs = synthetic_set();
+  Viewer v(c, small_view(), out_dir("arrow"), "synthetic run");
+  v.set_fields(fs);
+  const Field& f = *fs->find(v.state().field_name());
+  double z = NAN, err = 0;
+  int k = 0;
+  while (k < 20 && !render::shock_shown(*fs, k, &z, &err)) ++k;
+  ASSERT_LT(k, 20) << "the synthetic run has no shock front to mark";
+  const render::Grid g = render::map_grid(f, 0);
+  v.state().slice = k;
+  v.state().camera_x = 0.5 * (g.x0 + g.x1);
+  v.state().camera_z = z;
+  v.state().camera_width = 2 * (g.x1 - g.x0);
+  const io::Image img = v.frame();
+  const render::Rect mr = map_rect(img.width, img.height, panel_column(img.width));
+  const render::View w = camera_window(f, v.state(), mr);
+  const float edge = w.to_px_x(g.x1), y = w.to_px_y(z);
+  ASSERT_LT(edge, mr.right() - 40) << "the camera does not leave a margin right of the field";
+  auto dark = [&](float x0, float x1) {
+    long n = 0;
+    for (int py = static_cast<int>(y) - 8; py <= static_cast<int>(y) + 8; ++py)
+      for (int px = static_cast<int>(x0); px < static_cast<int>(x1); ++px) {
+        const unsigned char* p = img.at(px, py);
+        if (p[0] < 80 && p[1] < 80 && p[2] < 80) ++n;
+      }
+    return n;
+  };
+  EXPECT_GT(dark(edge - 30, edge), 20) << "no arrow left of the field's edge";
+  EXPECT_EQ(dark(edge + 4, mr.right()), 0) << "the arrow is drawn in the margin beyond the field";
+}
