@@ -110,8 +110,11 @@ void apply_view_query(UrlView& u, const QueryPairs& query, const render::FieldSe
     v.limit_lo = *lo;
     v.limit_hi = *hi;
   }
-  if (!camera && std::any_of(query.begin(), query.end(), [](const auto& p) { return p.first == "field"; }))
-    v.camera_width = 0;
+  // An address that names the field is a whole view: what it leaves out is the default (fit, automatic).
+  if (std::any_of(query.begin(), query.end(), [](const auto& p) { return p.first == "field"; })) {
+    if (!camera) v.camera_width = 0;
+    if (!lo) v.auto_limits = true;
+  }
   if (fs) {
     const Available a = available(*fs, v);
     if (a.slices > 0 && v.slice >= a.slices)

@@ -37,9 +37,10 @@ using QueryPairs = std::vector<std::pair<std::string, std::string>>;
 // The query (without "?") that reproduces `u`, keys in the order of the list above.
 std::string view_query(const UrlView& u);
 
-// Applies the query's keys to `u`; keys it does not name keep their value. Throws vb::Error naming the key,
-// its value and what is allowed (unknown keys, bad numbers, a field `fs` does not have, lo ≥ hi). Changing
-// the field without naming the camera refits it.
+// Applies the query's keys to `u`; keys it does not name keep their value, except that a query naming the
+// field is a whole view: without x/z/w it fits the camera, without lo/hi the limits are automatic. Throws
+// vb::Error naming the key, its value and what is allowed (unknown keys, bad numbers, a field `fs` does not
+// have, lo ≥ hi).
 void apply_view_query(UrlView& u, const QueryPairs& query, const render::FieldSet* fs);
 
 std::string base64(const std::vector<unsigned char>& bytes);

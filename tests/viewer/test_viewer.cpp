@@ -401,6 +401,7 @@ TEST(ViewerUrl, QueryRoundTripsTheView) {
   apply_view_query(back, {{"field", "n0"}}, fs.get());
   EXPECT_EQ(back.view.field_name(), "n0");
   EXPECT_EQ(back.view.camera_width, 0) << "a new field without a camera fits it";
+  EXPECT_TRUE(back.view.auto_limits) << "a new field without lo and hi has automatic limits";
   EXPECT_EQ(back.view.slice, 7);
   EXPECT_THROW(apply_view_query(back, {{"field", "n0"}, {"w", "-1"}}, fs.get()), Error);
   EXPECT_THROW(apply_view_query(back, {{"cmap", "jet"}}, fs.get()), Error);
