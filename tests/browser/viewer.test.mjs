@@ -208,6 +208,9 @@ try {
   check(cmp.status === 0, `the batch replay equals the exported view (${cmp.stdout.trim()})`);
   check(readFileSync(path.join(run, 'view.toml'), 'utf8').includes('quantity = "dk"'), 'the saved view holds ΔK');
   check(s3.message.startsWith('exported'), `the panel reports the export (${s3.message})`);
+} catch (err) {
+  // A step that throws still ends in the SIGINT below, so that the server never outlives the test.
+  check(false, `the browser steps ran through (${err && err.stack ? err.stack : err})`);
 } finally {
   await browser.close();
 }
