@@ -29,11 +29,13 @@ struct Frame {
   std::uint64_t ticket = 0;  // the last input ticket whose events this frame shows
   int width = 0, height = 0;
   std::vector<unsigned char> png;
+  std::string query;  // the view it shows as an address's query (view_url.hpp)
 };
 
 class Session {
  public:
-  Session(std::unique_ptr<Source> source, ViewState initial, bool panel = true);
+  // `save_to`: where Save view and Export write ("": the source's folder, Source::dir).
+  Session(std::unique_ptr<Source> source, ViewState initial, bool panel = true, std::string save_to = "");
   ~Session();  // stops the render thread
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -71,6 +73,7 @@ class Session {
   std::unique_ptr<Source> source_;
   ViewState initial_;
   bool panel_;
+  std::string save_to_;
   int width_, height_;
 
   std::mutex mu_;

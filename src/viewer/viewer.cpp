@@ -5,12 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/field_names.hpp"
-#include "io/atomic_file.hpp"
 #include "render/figure.hpp"
+#include "viewer/plot_pane.hpp"
 
 namespace vb::viewer {
 namespace {
@@ -66,6 +65,15 @@ Viewer::Viewer(render::Canvas& canvas, ViewState initial, std::string dir, std::
 
 void Viewer::set_fields(std::shared_ptr<const render::FieldSet> fs) {
   fields_ = std::move(fs);
+  if (fields_) settle_on_field(*fields_, view_);
+}
+
+void Viewer::apply_query(const QueryPairs& query) {
+  UrlView u = url_view();
+  apply_view_query(u, query, fields_.get());
+  view_ = u.view;
+  panel_ = u.panel;
+  plot_ = u.plot;
   if (fields_) settle_on_field(*fields_, view_);
 }
 
@@ -176,111 +184,137 @@ void Viewer::note(const char* id) {
 
 void Viewer::panel() {
   ImGuiIO& io = ImGui::GetIO();
-  const render::Rect mr = map_rect(view_.width, view_.height);
   const float font = std::clamp(std::round(view_.height / 50.0f), 11.0f, 15.0f);
+  const float column = panel_column(view_.width);
   // The overlay bakes 11, 13, 15, … px; widgets use the one nearest the frame's scale.
   ImFont* f = io.Fonts->Fonts[std::min(font >= 15 ? 2 : font >= 13 ? 1 : 0, io.Fonts->Fonts.Size - 1)];
   ImGui::PushFont(f);
-  ImGui::SetNextWindowPos(ImVec2(mr.x + 8, mr.y + 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(view_.width * 0.6f, mr.h - 16));
+  // Docked: the column left of the map, its whole height less the plot pane's (plot_rect).
+  ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(column, plot_ ? plot_rect().y : static_cast<float>(view_.height)),
+                           ImGuiCond_Always);
   ImGui::Begin("vibrobed view", nullptr,
-               ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
-  ImGui::PushItemWidth(11 * f->FontSize);
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoSavedSettings);
+  ImGui::PushItemWidth(std::min(11 * f->FontSize, column - 7.5f * f->FontSize));
   ImGui::TextUnformatted(source_.c_str());
   if (!fields_) {
     ImGui::TextUnformatted("waiting for the first statistics…");
   } else {
-    const Available a = available(*fields_, view_);
-    // Frame, quantity, bin: each change settles the view on a field that exists.
-    for (int fr : a.frames) {
-      if (fr != a.frames.front()) ImGui::SameLine();
-      if (ImGui::RadioButton(kFrameLabels[fr], view_.intruders == fr)) {
-        view_.intruders = fr;
-        settle_on_field(*fields_, view_);
-      }
-      note(("frame" + std::to_string(fr)).c_str());
-    }
-    bool first = true;
-    for (const std::string& q : fields::quantities()) {
-      if (std::find(a.quantities.begin(), a.quantities.end(), q) == a.quantities.end()) continue;
-      if (!first) ImGui::SameLine();
-      first = false;
-      if (ImGui::RadioButton(fields::quantity_label(q).c_str(), view_.quantity == q)) {
-        view_.quantity = q;
-        settle_on_field(*fields_, view_);
-      }
-      note(("quantity_" + q).c_str());
-    }
-    if (view_.intruders == 2 && !a.bins.empty()) {
-      const double d = fields_->attr("intruder_diameter_m", 6e-3);
-      char cur[48];
-      std::snprintf(cur, sizeof cur, "%d–%d D", view_.bin, view_.bin + 1);
-      if (ImGui::BeginCombo("separation", cur)) {
-        for (int b : a.bins) {
-          char item[48];
-          std::snprintf(item, sizeof item, "%d–%d D (%.0f–%.0f mm)", b, b + 1, b * d * 1e3,
-                        (b + 1) * d * 1e3);
-          if (ImGui::Selectable(item, b == view_.bin)) {
-            view_.bin = b;
-            settle_on_field(*fields_, view_);
-          }
-        }
-        ImGui::EndCombo();
-      }
-      note("bin");
-    }
-    const Available now = available(*fields_, view_);
-    if (now.slices > 0) {
-      const float slider_w = ImGui::CalcItemWidth();
-      ImGui::SliderInt("phase slice", &view_.slice, 0, now.slices - 1);
-      note("slice");
-      const render::Rect& r = widgets_["slice"];
-      widgets_["slice_frame"] = {r.x, r.y, slider_w, r.h};  // the slider itself, without its label
-      view_.slice = std::clamp(view_.slice, 0, now.slices - 1);
-      ImGui::TextUnformatted(render::phase_text(view_.slice, now.slices).c_str());
-      ImGui::SameLine();
-      if (ImGui::Button(playing_ ? "Pause" : "Play")) playing_ = !playing_;
-      note("play");
-      ImGui::SameLine();
-      ImGui::PushItemWidth(5 * f->FontSize);
-      ImGui::SliderFloat("slices/s", &play_rate_, 1, 60, "%.0f");
-      ImGui::PopItemWidth();
-    }
+    panel_field();
+    panel_slice(f->FontSize);
     ImGui::Separator();
-    int cm = 0;
-    for (int i = 0; i < 4; ++i)
-      if (view_.colormap == kColormaps[i]) cm = i;
-    if (ImGui::Combo("colormap", &cm, kColormaps, 4)) view_.colormap = kColormaps[cm];
-    note("colormap");
-    if (ImGui::Checkbox("auto limits", &view_.auto_limits) && !view_.auto_limits) {
-      view_.limit_lo = geo_.limits.lo;
-      view_.limit_hi = geo_.limits.hi;
-    }
-    note("auto_limits");
-    ImGui::SameLine();
-    ImGui::Checkbox("smooth", &view_.smooth);
-    note("smooth");
-    if (!view_.auto_limits) {
-      ImGui::InputDouble("low", &view_.limit_lo, 0, 0, "%.4g");
-      note("limit_lo");
-      ImGui::InputDouble("high", &view_.limit_hi, 0, 0, "%.4g");
-      note("limit_hi");
-      if (!(view_.limit_hi > view_.limit_lo))
-        view_.limit_hi = view_.limit_lo + std::max(1e-9, std::fabs(view_.limit_lo));
-    }
-    ImGui::Checkbox("field", &view_.show_field);
-    note("layer_field");
-    ImGui::SameLine();
-    ImGui::Checkbox(particles_ ? "particles" : "intruders", &view_.show_disks);
-    note("layer_disks");
-    ImGui::SameLine();
-    ImGui::Checkbox("shock arrow", &view_.show_arrows);
-    note("layer_arrows");
-    if (ImGui::Button("Fit view")) view_.camera_width = 0;
-    note("fit");
-    ImGui::SameLine();
+    panel_colour_and_layers();
     ImGui::TextDisabled("drag: pan  wheel: zoom  ←/→: slice");
   }
+  panel_actions();
+  ImGui::PopItemWidth();
+  panel_rect_ = {0, 0, column, static_cast<float>(view_.height)};  // the whole column, the plot pane's too
+  ImGui::End();
+  ImGui::PopFont();
+}
+
+// Frame, quantity, bin: each change settles the view on a field that exists.
+void Viewer::panel_field() {
+  const Available a = available(*fields_, view_);
+  for (int fr : a.frames) {
+    if (fr != a.frames.front()) ImGui::SameLine();
+    if (ImGui::RadioButton(kFrameLabels[fr], view_.intruders == fr)) {
+      view_.intruders = fr;
+      settle_on_field(*fields_, view_);
+    }
+    note(("frame" + std::to_string(fr)).c_str());
+  }
+  bool first = true;
+  for (const std::string& q : fields::quantities()) {
+    if (std::find(a.quantities.begin(), a.quantities.end(), q) == a.quantities.end()) continue;
+    if (!first) ImGui::SameLine();
+    first = false;
+    if (ImGui::RadioButton(fields::quantity_label(q).c_str(), view_.quantity == q)) {
+      view_.quantity = q;
+      settle_on_field(*fields_, view_);
+    }
+    note(("quantity_" + q).c_str());
+  }
+  if (view_.intruders == 2 && !a.bins.empty()) {
+    const double d = fields_->attr("intruder_diameter_m", 6e-3);
+    char cur[48];
+    std::snprintf(cur, sizeof cur, "%d–%d D", view_.bin, view_.bin + 1);
+    if (ImGui::BeginCombo("separation", cur)) {
+      for (int b : a.bins) {
+        char item[48];
+        std::snprintf(item, sizeof item, "%d–%d D (%.0f–%.0f mm)", b, b + 1, b * d * 1e3, (b + 1) * d * 1e3);
+        if (ImGui::Selectable(item, b == view_.bin)) {
+          view_.bin = b;
+          settle_on_field(*fields_, view_);
+        }
+      }
+      ImGui::EndCombo();
+    }
+    note("bin");
+  }
+}
+
+// The phase slice: slider, play and its rate.
+void Viewer::panel_slice(float font) {
+  const Available now = available(*fields_, view_);
+  if (now.slices > 0) {
+    const float slider_w = ImGui::CalcItemWidth();
+    ImGui::SliderInt("phase slice", &view_.slice, 0, now.slices - 1);
+    note("slice");
+    const render::Rect& r = widgets_["slice"];
+    widgets_["slice_frame"] = {r.x, r.y, slider_w, r.h};  // the slider itself, without its label
+    view_.slice = std::clamp(view_.slice, 0, now.slices - 1);
+    ImGui::TextUnformatted(render::phase_text(view_.slice, now.slices).c_str());
+    ImGui::SameLine();
+    if (ImGui::Button(playing_ ? "Pause" : "Play")) playing_ = !playing_;
+    note("play");
+    ImGui::SameLine();
+    ImGui::PushItemWidth(5 * font);
+    ImGui::SliderFloat("slices/s", &play_rate_, 1, 60, "%.0f");
+    ImGui::PopItemWidth();
+  }
+}
+
+void Viewer::panel_colour_and_layers() {
+  int cm = 0;
+  for (int i = 0; i < 4; ++i)
+    if (view_.colormap == kColormaps[i]) cm = i;
+  if (ImGui::Combo("colormap", &cm, kColormaps, 4)) view_.colormap = kColormaps[cm];
+  note("colormap");
+  if (ImGui::Checkbox("auto limits", &view_.auto_limits) && !view_.auto_limits) {
+    view_.limit_lo = geo_.limits.lo;
+    view_.limit_hi = geo_.limits.hi;
+  }
+  note("auto_limits");
+  ImGui::SameLine();
+  ImGui::Checkbox("smooth", &view_.smooth);
+  note("smooth");
+  if (!view_.auto_limits) {
+    ImGui::InputDouble("low", &view_.limit_lo, 0, 0, "%.4g");
+    note("limit_lo");
+    ImGui::InputDouble("high", &view_.limit_hi, 0, 0, "%.4g");
+    note("limit_hi");
+    if (!(view_.limit_hi > view_.limit_lo))
+      view_.limit_hi = view_.limit_lo + std::max(1e-9, std::fabs(view_.limit_lo));
+  }
+  ImGui::Checkbox("field", &view_.show_field);
+  note("layer_field");
+  ImGui::SameLine();
+  ImGui::Checkbox(particles_ ? "particles" : "intruders", &view_.show_disks);
+  note("layer_disks");
+  ImGui::SameLine();
+  ImGui::Checkbox("shock arrow", &view_.show_arrows);
+  note("layer_arrows");
+  if (ImGui::Button("Fit view")) view_.camera_width = 0;
+  note("fit");
+  ImGui::SameLine();
+  ImGui::Checkbox("line plot", &plot_);
+  note("plot");
+}
+
+// A live run's control and status; Save view and the exports, and what the last of them said.
+void Viewer::panel_actions() {
   if (live_on_) {
     ImGui::Separator();
     if (ImGui::Button(live_.running ? "Pause simulation" : "Run simulation")) {
@@ -300,15 +334,10 @@ void Viewer::panel() {
   if (ImGui::Button("Export frames")) request(kExportFrames);
   note("export_frames");
   if (!message_.empty()) {
-    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 22 * f->FontSize);
+    ImGui::PushTextWrapPos(0);  // at the column's edge
     ImGui::TextUnformatted(message_.c_str());
     ImGui::PopTextWrapPos();
   }
-  ImGui::PopItemWidth();
-  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
-  panel_rect_ = {p.x, p.y, s.x, s.y};
-  ImGui::End();
-  ImGui::PopFont();
 }
 
 void Viewer::pointer_on_map() {
@@ -316,7 +345,7 @@ void Viewer::pointer_on_map() {
   const Field* f = fields_->find(view_.field_name());
   if (!f) return;
   ImGuiIO& io = ImGui::GetIO();
-  const render::Rect mr = map_rect(view_.width, view_.height);
+  const render::Rect mr = map_rect(view_.width, view_.height, inset());
   const render::View w = camera_window(*f, view_, mr);
   const ImVec2 m = io.MousePos;
   const bool over_map =
@@ -376,9 +405,12 @@ io::Image Viewer::frame() {
   feed_input();
   canvas_.begin(view_.width, view_.height, render::Rgba::hex(0xffffff));
   if (fields_) {
-    geo_ = draw_view(canvas_, *fields_, view_, particles_, status_line());
+    geo_ = draw_view(canvas_, *fields_, view_, particles_, status_line(), inset());
+    plot_pane_ = panel_ && plot_ ? draw_plot_pane(canvas_.overlay(), *fields_, view_, plot_rect(),
+                                                  std::clamp(std::round(view_.height / 45.0f), 12.0f, 20.0f))
+                                 : PlotPane{};
   } else {
-    canvas_.overlay().text(map_rect(view_.width, view_.height).centre(), 16,
+    canvas_.overlay().text(map_rect(view_.width, view_.height, inset()).centre(), 16,
                            "waiting for the first statistics", render::Rgba::hex(0x1a1a1a),
                            render::Align::centre, render::VAlign::middle);
   }
@@ -390,6 +422,12 @@ io::Image Viewer::frame() {
   return img;
 }
 
+render::Rect Viewer::plot_rect() const {
+  const float column = panel_column(view_.width);
+  const float h = std::round(std::min(0.42f * view_.height, 0.8f * column));
+  return {0, static_cast<float>(view_.height) - h, column, h};
+}
+
 io::Image Viewer::view_image() {
   if (!fields_) throw Error("no fields to draw yet");
   return render_view(canvas_, *fields_, view_, particles_, status_line());
@@ -399,75 +437,9 @@ std::string Viewer::status_line() const {
   return "";
 }
 
-std::string Viewer::next_path(const std::string& folder, const std::string& stem,
-                              const std::string& ext) const {
-  io::make_dirs(folder);
-  // What the viewer may write is capped, so that no client (a script, a stuck button) fills the disk.
-  std::size_t entries = 0;
-  std::uintmax_t bytes = 0;
-  std::error_code ec;
-  for (auto it = std::filesystem::recursive_directory_iterator(folder, ec);
-       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-    if (it.depth() == 0) ++entries;
-    if (it->is_regular_file(ec)) bytes += it->file_size(ec);
-  }
-  if (entries >= kMaxSaved || bytes >= kMaxSavedBytes)
-    throw Error(folder + " holds " + std::to_string(entries) + " entries (" + std::to_string(bytes >> 20) +
-                " MB), the viewer's cap (" + std::to_string(kMaxSaved) + " entries, " +
-                std::to_string(kMaxSavedBytes >> 20) + " MB): move some away to save more");
-  for (std::size_t i = 1; i <= kMaxSaved; ++i) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%03zu", i);
-    const std::string p = folder + "/" + stem + b + ext;
-    if (!std::filesystem::exists(p)) return p;
-  }
-  throw Error(folder + " has no free name below " + stem + std::to_string(kMaxSaved) + ext +
-              ": move some away");
-}
-
-std::string Viewer::save_view() {
-  const std::string text = view_to_toml(view_);
-  const std::string numbered = next_path(dir_ + "/views", "view_", ".toml");
-  io::write_file_atomic(numbered, text);
-  const std::string latest = dir_ + "/view.toml";
-  io::write_file_atomic(latest, text);
-  message_ =
-      "saved " + latest + " (and " + numbered + "); replay: vibrobed render " + dir_ + " --view " + latest;
-  return latest;
-}
-
-std::string Viewer::export_figure() {
-  const io::Image img = view_image();
-  const std::string path = next_path(dir_ + "/exports", "view_", ".png");
-  io::write_png(path, img);
-  io::write_file_atomic(path.substr(0, path.size() - 4) + ".toml", view_to_toml(view_));
-  message_ = "exported " + path;
-  return path;
-}
-
-std::vector<std::string> Viewer::export_frames() {
-  if (!fields_) throw Error("no fields to draw yet");
-  const Available a = available(*fields_, view_);
-  if (a.slices <= 0) throw Error("no field to export");
-  const std::string folder = next_path(dir_ + "/exports", "frames_", "");
-  io::make_dirs(folder);
-  std::vector<std::string> out;
-  ViewState v = view_;
-  for (int k = 0; k < a.slices; ++k) {
-    v.slice = k;
-    char b[32];
-    std::snprintf(b, sizeof b, "/slice_%02d.png", k);
-    io::write_png(folder + b, render_view(canvas_, *fields_, v, particles_, status_line()));
-    out.push_back(folder + b);
-  }
-  io::write_file_atomic(folder + "/view.toml", view_to_toml(view_));
-  message_ = "exported " + std::to_string(out.size()) + " frames to " + folder;
-  return out;
-}
-
 Probe probe_frame(const render::FieldSet& fs, const ViewState& v, const render::Rect& panel, double px,
                   double py) {
-  Probe p = probe_view(fs, v, px, py);
+  Probe p = probe_view(fs, v, px, py, panel.w > 0 ? panel.right() : 0);
   if (panel.w > 0 && panel.h > 0 && px >= panel.x && px < panel.right() && py >= panel.y &&
       py < panel.bottom())
     p.over_map = false;
@@ -517,6 +489,14 @@ nlohmann::json Viewer::state_json() const {
                {"camera_width", view_.camera_width},
                {"width", view_.width},
                {"height", view_.height}};
+  j["query"] = view_query(url_view());
+  j["panel_on"] = panel_;
+  j["plot_on"] = plot_;
+  j["plot"] = {{"fields", plot_pane_.fields},
+               {"bin", plot_pane_.bin},
+               {"slice", plot_pane_.slice},
+               {"points", plot_pane_.points},
+               {"note", plot_pane_.note}};
   j["playing"] = playing_;
   j["frames_drawn"] = frames_;
   j["message"] = message_;
