@@ -28,7 +28,7 @@ target_link_libraries(test_stats PRIVATE vb_stats)
 vb_test(test_stats_run physics stats/test_stats_run.cpp)
 # Issue 24: held pairs (the constraint, the force at a separation the pair cannot feel) and both forces.
 vb_test(test_held_pair physics stats/test_held_pair.cpp)
-vb_test(test_plan unit plan/test_plan.cpp)
+vb_test(test_plan unit plan/test_plan.cpp plan/test_figure_size.cpp)
 vb_test(test_plan_run regression plan/test_plan_run.cpp)
 vb_test(test_stability stability stability/test_hard_cases.cpp stability/test_fuzz.cpp)
 # bench accuracy's statistics axis: the σ(T) fit and the plan reading the curve (unit), a short real run (physics).
@@ -103,7 +103,7 @@ endfunction()
 vb_render_test(test_render_unit unit render/test_png.cpp render/test_compare.cpp render/test_colormap.cpp
                render/test_fields.cpp
                render/test_underlay.cpp)
-vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_footer.cpp render/test_frames.cpp
+vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_footer.cpp render/test_frames.cpp render/test_print.cpp
                render/test_cli.cpp)
 vb_test(test_render_adapter unit render/test_particle_view.cpp)
 

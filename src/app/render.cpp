@@ -137,6 +137,9 @@ scene::FigureSpec figure_spec(const RenderOptions& o, const std::string& name) {
   f.bin = o.bin;
   f.width = o.width;
   f.height = o.height;
+  f.width_mm = o.width_mm;
+  f.height_mm = o.height_mm;
+  f.dpi = o.dpi;
   f.colormap = o.colormap;
   f.limit = o.limit;
   f.smooth = o.smooth;

@@ -44,8 +44,9 @@ void add_render(CLI::App& app, CommandTable& table) {
       {"bin",
        "separation bin of two-intruder maps and the force figure (default: the one with data nearest "
        "3–4 D)"},
-      {"width", "figure width in px"},
-      {"height", "figure height in px (force figure)"},
+      {"width", "figure width: px (1500), or a print width in inches (7in) or mm (180mm), fonts in points"},
+      {"height", "figure height of the plots: px, in or mm"},
+      {"dpi", "px per inch of a print width or height (default 300)"},
       {"colormap", "viridis, coolwarm or gray (default: coolwarm for Δ maps)"},
       {"limit", "colour limit: ±L for Δ maps, the top for the others"},
       {"arrows", "shock-front arrows: auto, on or off"},
@@ -63,14 +64,25 @@ void add_render(CLI::App& app, CommandTable& table) {
       if (c.option->count() == 0) continue;
       scene::apply_figure_flag(f, c.flag, c.key, o->text[c.key]);
       if (c.key == "bin") ro.bin = f.bin;
-      if (c.key == "width") ro.width = f.width;
-      if (c.key == "height") ro.height = f.height;
+      if (c.key == "width") {
+        ro.width = f.width;
+        ro.width_mm = f.width_mm;
+      }
+      if (c.key == "height") {
+        ro.height = f.height;
+        ro.height_mm = f.height_mm;
+      }
+      if (c.key == "dpi") ro.dpi = f.dpi;
       if (c.key == "colormap") ro.colormap = f.colormap;
       if (c.key == "limit") ro.limit = f.limit;
       if (c.key == "arrows") ro.arrows = f.arrows;
       if (c.key == "layers") ro.layers = f.layers;
       if (c.key == "margin") ro.margin = f.margin;
     }
+    f.width_mm = ro.width_mm;
+    f.height_mm = ro.height_mm;
+    f.dpi = ro.dpi;
+    scene::figure_pixels(f, "--width", "--height");  // a print size too large in px, before any work
     return render_command(ro);
   });
 }

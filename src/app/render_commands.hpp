@@ -15,12 +15,14 @@ struct RenderOptions {
   std::string dir;    // run folder holding fields/
   std::string field;  // empty: every standard figure the folder has
   std::vector<int> slices = {0, 4, 8, 12, 16};
-  int bin = -1;                     // separation bin (two-intruder maps, force figure); −1: 3–4 D
-  std::string out;                  // PNG path (one figure only); default DIR/figures/NAME.png
-  std::string with;                 // a second run for the force inset (e.g. e = 0.7)
-  std::vector<std::string> labels;  // legend names of DIR and --with, e.g. "e = 0.9", "e = 0.7"
-  int width = 0, height = 0;        // px; 0: the figure's default
-  std::string colormap;             // empty: by field kind
+  int bin = -1;                        // separation bin (two-intruder maps, force figure); −1: 3–4 D
+  std::string out;                     // PNG path (one figure only); default DIR/figures/NAME.png
+  std::string with;                    // a second run for the force inset (e.g. e = 0.7)
+  std::vector<std::string> labels;     // legend names of DIR and --with, e.g. "e = 0.9", "e = 0.7"
+  int width = 0, height = 0;           // px; 0: the figure's default
+  double width_mm = 0, height_mm = 0;  // a print size (--width 7in); dpi its px per inch
+  int dpi = 300;
+  std::string colormap;  // empty: by field kind
   std::optional<double> limit;
   bool smooth = false;
   std::string arrows = "auto";  // auto, on, off

@@ -9,7 +9,7 @@ Canvas::Canvas() : gl_(64, 64) {
   gl_.check("creating the layers");
 }
 
-void Canvas::begin(int width, int height, Rgba background) {
+void Canvas::begin(int width, int height, Rgba background, float line_scale) {
   if (in_frame_) throw Error("Canvas::begin called twice without finish");
   gl_.resize(width, height);
   glViewport(0, 0, width, height);
@@ -17,6 +17,7 @@ void Canvas::begin(int width, int height, Rgba background) {
   glClearColor(background.r, background.g, background.b, background.a);
   glClear(GL_COLOR_BUFFER_BIT);
   overlay_.begin(width, height);
+  overlay_.set_line_scale(line_scale);
   in_frame_ = true;
 }
 

@@ -18,8 +18,9 @@ class Canvas {
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
 
-  // Sizes the framebuffer, clears it to `background` and starts the overlay's frame.
-  void begin(int width, int height, Rgba background);
+  // Sizes the framebuffer, clears it to `background` and starts the overlay's frame, its line widths and
+  // dashes multiplied by `line_scale` (a print figure's; Overlay::set_line_scale).
+  void begin(int width, int height, Rgba background, float line_scale = 1);
   // Draws the overlay over the GL layers and returns the frame (3 = RGB or 4 = RGBA channels).
   io::Image finish(int channels = 3);
 

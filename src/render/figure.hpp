@@ -16,6 +16,21 @@ namespace vb::render {
 
 enum class Toggle { automatic, on, off };
 
+// How a figure's sizes follow from its width. dpi 0: a screen figure, its font following its width in px
+// (clamped; every figure's layout before print sizes). dpi > 0: a print figure, its base font `pt` points
+// (pt × dpi/72 px, whatever the width) and its lines dpi/96 px per screen px (a screen px taken as CSS's
+// 1/96 in: a 1 px frame becomes ¾ pt), so that it reads the same printed at any width.
+struct PrintScale {
+  int dpi = 0;
+  float font(float screen_px, float pt) const {
+    return dpi > 0 ? pt * static_cast<float>(dpi) / 72 : screen_px;
+  }
+  float line() const { return dpi > 0 ? static_cast<float>(dpi) / 96 : 1.0f; }
+};
+// The base fonts of print figures (pt): the maps' panel titles and axis labels (ticks 0.85 of it), the plots'
+// tick labels (axis labels 1.1 of it): 7–9 pt text, as journals ask for.
+inline constexpr float kMapFontPt = 8.5f, kPlotFontPt = 7.5f;
+
 struct MapFigureOptions {
   std::string field = "dn1";
   std::vector<int> slices = {0, 4, 8, 12, 16};
@@ -26,6 +41,7 @@ struct MapFigureOptions {
   std::optional<double> limit;         // |limit| of a diverging map or the top of a sequential one
   bool smooth = false;                 // bilinear between pixel centres instead of the paper's pixels
   Toggle arrows = Toggle::automatic;   // shock-front arrows; automatic: on for K fields when shock_z exists
+  PrintScale print;
 };
 
 // Every figure ends in the footer of its run's statistics (footer_lines); `layout`, when given, gets where
@@ -61,6 +77,7 @@ void check_map_figure(const MapFigureOptions& opt);
 struct ForceFigureOptions {
   int bin = -1;  // separation bin; −1: default_bin()
   int width = 900, height = 600;
+  PrintScale print;
 };
 
 // force_md and force_eos [bin, slice] of `run` against phase; the inset shows force_md_mean [bin] of `run`
@@ -93,6 +110,7 @@ io::Image render_sweep_figure(Canvas& c, std::span<const SweepSeries> series, co
 
 struct ClusterFigureOptions {
   int width = 900, height = 600;
+  PrintScale print;
 };
 // cluster_sizes [size] of `run` (and of `other`, the other restitution system, when given) against cluster
 // size.
@@ -104,6 +122,7 @@ void check_cluster_figure(const ClusterFigureOptions& opt);
 struct PanelFigureOptions {
   int width = 900, height = 600;
   double reach_d = 8;  // the halo profile's |x| range, in intruder diameters (at least contact + 1 D)
+  PrintScale print;
 };
 // dband1_rel_mean [x] (Δn₁/n̄₀ in the rows within D/2 of the intruder's height, cycle-averaged) against |x|/D,
 // both sides drawn (right solid, left dashed and mirrored), with its error band, the zero line, the contact

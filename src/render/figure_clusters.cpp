@@ -36,7 +36,7 @@ io::Image render_cluster_figure(Canvas& cv, const FieldSet& run, const FieldSet*
   std::vector<Curve> curves{size_curve(run, run_dashed, other)};
   if (other) curves.push_back(size_curve(*other, !run_dashed, &run));
 
-  const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
+  const float font = opt.print.font(std::clamp(opt.width / 60.0f, 11.0f, 18.0f), kPlotFontPt);
   const PlotFrame frame = plot_frame(cv.overlay(), opt.width, opt.height, font, {}, footer_lines(run, other));
   AxesSpec ax;
   ax.px = frame.axes;
@@ -59,7 +59,7 @@ io::Image render_cluster_figure(Canvas& cv, const FieldSet& run, const FieldSet*
                 run.attr("intruders", NAN, run.find("cluster_sizes")));
   ax.title = title;
 
-  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
+  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff), opt.print.line());
   Overlay& o = cv.overlay();
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
   place_legend(o, ax, curves, font, order);

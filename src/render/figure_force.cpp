@@ -425,7 +425,7 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
   const std::vector<Curve> curves = phase_curves(run, md, eos, bin);
   const std::string note = clip_note(run, bin);
 
-  const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
+  const float font = opt.print.font(std::clamp(opt.width / 60.0f, 11.0f, 18.0f), kPlotFontPt);
   const PlotFrame frame =
       plot_frame(cv.overlay(), opt.width, opt.height, font, {note}, footer_lines(run, other));
   AxesSpec ax;
@@ -444,7 +444,7 @@ io::Image render_force_figure(Canvas& cv, const FieldSet& run, const FieldSet* o
 
   const std::vector<Curve> inset_curves = inset_curves_of(run, other, d_int);
 
-  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
+  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff), opt.print.line());
   Overlay& o = cv.overlay();
   const Vec2f leg = legend_size(o, curves, font);
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};

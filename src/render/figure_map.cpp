@@ -96,14 +96,15 @@ std::vector<double> shown_values(const FieldSet& fs, const Field& f, const std::
 }
 
 namespace {
-// Layout (px): everything scales with the font, which scales with the width.
+// Layout (px): everything scales with the font, which scales with the width (a print figure's: its points at
+// its dpi).
 struct MapLayout {
   float font, left, gap, right, top, pw;
 };
 MapLayout map_layout(const MapFigureOptions& opt) {
   const int n = static_cast<int>(opt.slices.size());
   MapLayout l;
-  l.font = std::clamp(opt.width / 95.0f, 10.0f, 20.0f);
+  l.font = opt.print.font(std::clamp(opt.width / 95.0f, 10.0f, 20.0f), kMapFontPt);
   l.left = 5.6f * l.font;
   l.gap = 0.9f * l.font;
   l.right = 1.0f * l.font;
@@ -221,7 +222,9 @@ bool draw_map_panel_at(Canvas& c, const FieldSet& fs, const MapFigureModel& m, c
   ps.field.nan_colour = kOccupiedColour;
   ps.mask_occupied = true;
   const bool masked = draw_map_panel(c, v, fs, *m.field, k, ps).masked;
-  o.rect(v.px.inset(-1), kInk, 1);  // on the pixels just outside the data
+  // On the pixels just outside the data: the outline's path runs half a px inside the rect, so a line of
+  // width w covers the w px outside the data when the rect lies (1 + w)/2 outside (1 px on screen).
+  o.rect(v.px.inset(-0.5f * (1 + opt.print.line())), kInk, 1);
   double sz, se;
   if (m.arrows && shock_shown(fs, k, &sz, &se))
     shock_arrow(o, v, sz, Side::left, std::min(1.6f * font, 0.3f * m.ph), kInk, se);
@@ -297,7 +300,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
   const Vec2f footer_at{m.left, bar_bottom + 2.8f * font};
   const int height = static_cast<int>(std::ceil(footer_at.y + footer.height() + 0.6f * font));
 
-  c.begin(opt.width, height, Rgba::hex(0xffffff));
+  c.begin(opt.width, height, Rgba::hex(0xffffff), opt.print.line());
   const int n = static_cast<int>(opt.slices.size());
   bool masked = false;
   for (int p = 0; p < n; ++p) masked |= draw_map_panel_at(c, fs, m, opt, p);
@@ -307,6 +310,7 @@ io::Image render_map_figure(Canvas& c, const FieldSet& fs, const MapFigureOption
     *layout = {};
     layout->width = opt.width;
     layout->height = height;
+    layout->font = font;
     layout->body = {0, 0, static_cast<float>(opt.width), footer_at.y};
     layout->footer = foot;
     layout->footer_lines = footer.lines;

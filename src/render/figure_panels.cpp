@@ -116,7 +116,7 @@ io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const Pane
   }
   std::vector<Curve> curves{right, left};
 
-  const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
+  const float font = opt.print.font(std::clamp(opt.width / 60.0f, 11.0f, 18.0f), kPlotFontPt);
   const PlotFrame frame = plot_frame(cv.overlay(), opt.width, opt.height, font, {caption(run, f, f.samples)},
                                      footer_lines(run, nullptr));
   AxesSpec ax;
@@ -131,7 +131,7 @@ io::Image render_halo_profile_figure(Canvas& cv, const FieldSet& run, const Pane
   ax.ylabel = "Δn₁ / n̄₀ in the intruder's rows";
   ax.title = "The halo beside the intruder, cycle-averaged";
 
-  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
+  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff), opt.print.line());
   Overlay& o = cv.overlay();
   const Corner order[] = {Corner::bottom_right, Corner::top_right, Corner::top_left, Corner::bottom_left};
   place_legend(o, ax, curves, font, order);
@@ -233,7 +233,7 @@ io::Image render_separation_figure(Canvas& cv, const FieldSet& run, const PanelF
 
   // separation_time's samples count every sample of every slice: cycles = samples / slices.
   const double slices = run.attr("slices", 20, &f);
-  const float font = std::clamp(opt.width / 60.0f, 11.0f, 18.0f);
+  const float font = opt.print.font(std::clamp(opt.width / 60.0f, 11.0f, 18.0f), kPlotFontPt);
   const PlotFrame frame = plot_frame(cv.overlay(), opt.width, opt.height, font,
                                      {caption(run, f, f.samples / slices)}, footer_lines(run, nullptr));
   AxesSpec ax;
@@ -250,7 +250,7 @@ io::Image render_separation_figure(Canvas& cv, const FieldSet& run, const PanelF
                       " D), against a uniform pair"
                 : "Time the pair spent at each separation (pixel-wide bins), against a uniform pair";
 
-  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff));
+  cv.begin(opt.width, opt.height, Rgba::hex(0xffffff), opt.print.line());
   Overlay& o = cv.overlay();
   const Corner order[] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
   place_legend(o, ax, curves, font, order);

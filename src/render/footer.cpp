@@ -122,6 +122,7 @@ Rect draw_stack(Overlay& o, Vec2f at, const TextStack& s, Rgba colour) {
 PlotFrame plot_frame(const Overlay& o, int width, int height, float font,
                      const std::vector<std::string>& notes, const std::vector<std::string>& footer) {
   PlotFrame f;
+  f.font = font;
   // Margins in fonts: 6 left (tick labels and the rotated y label), 1.2 right, 2.6 above (the title), 3 below
   // the data area for its tick labels and x label, 0.8 under the last line.
   const float left = std::round(6.0f * font), top = std::round(2.6f * font);
@@ -148,6 +149,7 @@ void draw_plot_notes(Overlay& o, const PlotFrame& f, int width, int height, Figu
   if (!layout) return;
   layout->width = width;
   layout->height = height;
+  layout->font = f.font;
   layout->body = {0, 0, static_cast<float>(width), f.notes_at.y + f.notes.height()};
   layout->footer = foot;
   layout->footer_lines = f.footer.lines;

@@ -42,6 +42,7 @@ Rect draw_stack(Overlay& o, Vec2f at, const TextStack& s, Rgba colour);
 // (bin 0, drawn clipped with a break mark).
 struct FigureLayout {
   int width = 0, height = 0;  // px, the image
+  float font = 0;             // px, the figure's base font (PrintScale)
   Rect body, footer;
   std::vector<std::string> footer_lines;  // as drawn, wrapped
   Rect inset;                             // empty: no inset
@@ -53,6 +54,7 @@ struct FigureLayout {
 // the data area, its tick labels and x label below it, then the notes and the footer, each as tall as its
 // lines wrapped to the figure's width. Throws vb::Error when `height` leaves the data area too little.
 struct PlotFrame {
+  float font = 0;  // px, the base font it was laid out with
   Rect axes;
   TextStack notes, footer;
   Vec2f notes_at, footer_at;

@@ -43,7 +43,8 @@ struct Overlay::Impl {
   ImGuiContext* ctx = nullptr;
   std::vector<ImFont*> fonts;  // one per kSizes entry (all the same font when falling back)
   bool in_frame = false;
-  bool ascii = false;  // the built-in font: transliterate what it lacks
+  bool ascii = false;    // the built-in font: transliterate what it lacks
+  float line_scale = 1;  // every line width and dash length is multiplied by it (a print figure's)
 
   // The text as the font can show it; `buf` holds a transliteration when one is needed.
   std::string_view shown(std::string_view s, std::string& buf) const {
@@ -133,6 +134,7 @@ void Overlay::begin(int width, int height) {
   imgui_backend_new_frame();
   ImGui::NewFrame();
   impl_->in_frame = true;
+  impl_->line_scale = 1;
 }
 
 void Overlay::end() {
@@ -140,6 +142,10 @@ void Overlay::end() {
   impl_->in_frame = false;
   ImGui::Render();
   imgui_backend_render(ImGui::GetDrawData());
+}
+
+void Overlay::set_line_scale(float s) {
+  impl_->line_scale = s;
 }
 
 void Overlay::make_current() {
@@ -194,7 +200,7 @@ void Overlay::text_vertical(Vec2f centre, float size, std::string_view text, Rgb
 }
 
 void Overlay::line(Vec2f a, Vec2f b, Rgba c, float width) {
-  impl_->dl()->AddLine(iv(a), iv(b), col(c), width);
+  impl_->dl()->AddLine(iv(a), iv(b), col(c), width * impl_->line_scale);
 }
 
 void Overlay::polyline(std::span<const Vec2f> pts, Rgba c, float width, bool closed) {
@@ -202,11 +208,13 @@ void Overlay::polyline(std::span<const Vec2f> pts, Rgba c, float width, bool clo
   std::vector<ImVec2> p(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) p[i] = iv(pts[i]);
   impl_->dl()->AddPolyline(p.data(), static_cast<int>(p.size()), col(c), closed ? ImDrawFlags_Closed : 0,
-                           width);
+                           width * impl_->line_scale);
 }
 
 void Overlay::dashed_polyline(std::span<const Vec2f> pts, Rgba c, float width, float dash, float gap) {
   if (pts.size() < 2 || dash <= 0) return polyline(pts, c, width);
+  dash *= impl_->line_scale;  // polyline scales the width
+  gap *= impl_->line_scale;
   const float period = dash + gap;
   float phase = 0;  // distance along the current period
   std::vector<Vec2f> piece;
@@ -236,13 +244,14 @@ void Overlay::dashed_polyline(std::span<const Vec2f> pts, Rgba c, float width, f
 }
 
 void Overlay::rect(const Rect& r, Rgba c, float width) {
-  impl_->dl()->AddRect(ImVec2(r.x, r.y), ImVec2(r.right(), r.bottom()), col(c), 0, 0, width);
+  impl_->dl()->AddRect(ImVec2(r.x, r.y), ImVec2(r.right(), r.bottom()), col(c), 0, 0,
+                       width * impl_->line_scale);
 }
 void Overlay::rect_filled(const Rect& r, Rgba c) {
   impl_->dl()->AddRectFilled(ImVec2(r.x, r.y), ImVec2(r.right(), r.bottom()), col(c));
 }
 void Overlay::circle(Vec2f c, float r, Rgba k, float width) {
-  impl_->dl()->AddCircle(iv(c), r, col(k), 0, width);
+  impl_->dl()->AddCircle(iv(c), r, col(k), 0, width * impl_->line_scale);
 }
 void Overlay::circle_filled(Vec2f c, float r, Rgba k) {
   impl_->dl()->AddCircleFilled(iv(c), r, col(k), 0);

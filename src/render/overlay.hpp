@@ -28,6 +28,9 @@ class Overlay {
 
   void begin(int width, int height);  // starts an ImGui frame covering width × height px
   void end();                         // renders it into the current framebuffer
+  // Multiplies every line width and dash length drawn until the next begin() (which resets it to 1): a print
+  // figure's lines, whose widths are given in screen px.
+  void set_line_scale(float s);
   // Makes this overlay's ImGui context the current one (before feeding its input).
   void make_current();
   // Ends the frame without drawing it: a frame that only runs widget logic (input, one event at a time).

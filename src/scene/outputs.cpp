@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/field_names.hpp"
+#include "core/format.hpp"
 #include "core/frame_size.hpp"
 #include "keys/keys.hpp"
 #include "scene/outputs_read.hpp"
@@ -47,12 +48,22 @@ keys::Key<Spec> positive(std::string sec, std::string k, double Spec::*m, double
                             false);
 }
 
-// A figure side in px: 0 (the default) or what the renderer draws (render/figure.hpp: 200 … 8000).
-int figure_side(const toml::node& n, const std::string& where) {
+// A figure side in px: 0 (the default) or what the renderer draws (render/figure.hpp: 200 … 8000); or a
+// print size in inches or millimetres, as a string ("7in", "180mm").
+void figure_side(const toml::node& n, const std::string& where, int* px, double* mm) {
+  if (n.is_string()) return read_figure_side(read_text(n, where), where, px, mm);
   const int v = static_cast<int>(read_integer(n, where, 0, 8000));
   if (v != 0 && v < 200)
     bad(where, "= " + std::to_string(v) + " is out of range: allowed 0 (default) or 200 … 8000");
-  return v;
+  *px = v;
+  *mm = 0;
+}
+
+void write_figure_side(toml::table& t, const char* key, int px, double mm) {
+  if (mm > 0)
+    t.insert(key, format_number(mm, 10) + "mm");
+  else
+    t.insert(key, px);
 }
 
 // A list of names (strings).
@@ -133,14 +144,18 @@ const std::vector<keys::Key<FigureSpec>>& figure_keys() {
       keys::number<F>("figure", "margin", &F::margin, 0, 1000, false, "D",
                       "width shown beyond the intruders, in intruder diameters", false),
       key<F>(
-          "figure", "width", "px", "0, or 200 … 8000", "figure width (0: the figure's default)",
-          [](F& f, const toml::node& n, const std::string& w) { f.width = figure_side(n, w); },
-          [](const F& f, toml::table& t) { t.insert("width", f.width); }),
+          "figure", "width", "px, in or mm", "0, 200 … 8000 px, or \"7in\", \"180mm\"",
+          "figure width (0: the figure's default); in inches or mm a print figure: fonts in points at `dpi`",
+          [](F& f, const toml::node& n, const std::string& w) { figure_side(n, w, &f.width, &f.width_mm); },
+          [](const F& f, toml::table& t) { write_figure_side(t, "width", f.width, f.width_mm); }),
       key<F>(
-          "figure", "height", "px", "0, or 200 … 8000",
-          "figure height of the plots: force, halo_profile, separation (0: its default)",
-          [](F& f, const toml::node& n, const std::string& w) { f.height = figure_side(n, w); },
-          [](const F& f, toml::table& t) { t.insert("height", f.height); }),
+          "figure", "height", "px, in or mm", "0, 200 … 8000 px, or \"4.5in\", \"120mm\"",
+          "figure height of the plots: force, halo_profile, separation (0: its default; with a print width, "
+          "2/3 of it)",
+          [](F& f, const toml::node& n, const std::string& w) { figure_side(n, w, &f.height, &f.height_mm); },
+          [](const F& f, toml::table& t) { write_figure_side(t, "height", f.height, f.height_mm); }),
+      keys::integer<F>("figure", "dpi", &F::dpi, 72, 1200, "1/in",
+                       "px per inch of a print width or height (in, mm); px sizes ignore it", false),
       keys::text<F>(
           "figure", "with", &F::with, {}, "folder",
           "second run folder for the force inset, e.g. the e = 0.7 run (relative to the working directory)",
@@ -294,10 +309,58 @@ const std::vector<std::string>& output_sections() {
   return s;
 }
 
+void read_figure_side(const std::string& text, const std::string& where, int* px, double* mm) {
+  const auto fail = [&] {
+    bad(where, "= '" + text +
+                   "' is not a figure size: give px (1500 or \"1500px\", 200 … 8000), inches (\"7in\") or "
+                   "millimetres (\"180mm\")");
+  };
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    fail();
+  }
+  const std::string unit = text.substr(used);
+  if (!(v > 0) || !std::isfinite(v)) fail();
+  *px = 0;
+  *mm = 0;
+  if (unit == "in") {
+    *mm = 25.4 * v;
+  } else if (unit == "mm") {
+    *mm = v;
+  } else if (unit == "px" && std::floor(v) == v && v >= 200 && v <= 8000) {
+    *px = static_cast<int>(v);
+  } else {
+    fail();
+  }
+}
+
+FigurePixels figure_pixels(const FigureSpec& f, const std::string& width_name,
+                           const std::string& height_name) {
+  FigurePixels p{f.width, f.height, 0};
+  if (!(f.width_mm > 0) && !(f.height_mm > 0)) return p;
+  p.dpi = f.dpi;
+  const auto side = [&](double mm, const std::string& name) {
+    const double px = std::round(mm / 25.4 * f.dpi);
+    if (px < 200 || px > 8000)
+      throw Error(name + " = " + format_number(mm, 4) + " mm at " + std::to_string(f.dpi) + " dpi is " +
+                  format_number(px, 6) + " px, outside 200 … 8000 px: change the size or the dpi");
+    return static_cast<int>(px);
+  };
+  if (f.width_mm > 0) p.width = side(f.width_mm, width_name);
+  if (f.height_mm > 0) p.height = side(f.height_mm, height_name);
+  return p;
+}
+
 void read_output_section(Outputs& o, const std::string& section, const toml::node& n,
                          const std::string& source) {
   if (section == "figure") {
     o.figures = read_list(section, figure_keys(), n, source);
+    for (std::size_t i = 0; i < o.figures.size(); ++i)
+      figure_pixels(o.figures[i], source + ": figure[" + std::to_string(i) + "].width",
+                    source + ": figure[" + std::to_string(i) + "].height");
   } else if (section == "movie") {
     o.movies = read_list(section, movie_keys(), n, source);
     for (std::size_t i = 0; i < o.movies.size(); ++i)

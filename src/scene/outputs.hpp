@@ -17,13 +17,30 @@ struct FigureSpec {
   std::string colormap;         // "": by field kind
   std::optional<double> limit;  // colour limit
   bool smooth = false;
-  std::string arrows = "auto";      // shock-front arrows: auto, on, off
-  int layers = 15;                  // height shown, host diameters
-  double margin = 3.5;              // width shown beyond the intruders, intruder diameters
-  int width = 0, height = 0;        // px; 0: the figure's default
-  std::string with;                 // a second run folder for the force inset (e.g. e = 0.7)
-  std::vector<std::string> labels;  // legend names of this run and `with`
+  std::string arrows = "auto";         // shock-front arrows: auto, on, off
+  int layers = 15;                     // height shown, host diameters
+  double margin = 3.5;                 // width shown beyond the intruders, intruder diameters
+  int width = 0, height = 0;           // px; 0: the figure's default
+  double width_mm = 0, height_mm = 0;  // a print size ("7in", "180mm"); 0: none (the side in px above)
+  int dpi = 300;                       // px per inch of a print size
+  std::string with;                    // a second run folder for the force inset (e.g. e = 0.7)
+  std::vector<std::string> labels;     // legend names of this run and `with`
 };
+
+// A figure's size in px and how it is laid out: dpi 0 is a screen figure (its font follows the width in px);
+// dpi > 0 a print figure (fonts in points, lines in a fraction of a point at that dpi). width, height 0: the
+// figure's default (a print figure's height then follows from its width).
+struct FigurePixels {
+  int width = 0, height = 0;
+  int dpi = 0;
+};
+// Throws vb::Error naming the side (`width_name`, `height_name`: "figure[0].width", "--width") when a print
+// size comes to fewer than 200 or more than 8000 px at its dpi.
+FigurePixels figure_pixels(const FigureSpec& f, const std::string& width_name = "figure.width",
+                           const std::string& height_name = "figure.height");
+// A figure side as written: px (an integer, or "1500px"), inches ("7in") or millimetres ("180mm"); sets
+// *px or *mm (the other 0). Throws vb::Error naming `where`, the value and the accepted forms.
+void read_figure_side(const std::string& text, const std::string& where, int* px, double* mm);
 
 // A slow-motion movie of the scene (frames/ and movie.mp4): it rides on the run's own trajectory when its
 // window lies inside it; an underlay of the finished statistics takes a second pass after the analysis.
