@@ -119,7 +119,7 @@ target_link_libraries(vb_synthetic PUBLIC vb_render vb_core)
 # VB_SOURCE_DIR: where a binary finds assets/accuracy/statistics.json when it is not inside the source tree.
 add_library(vb_pipeline STATIC pipeline/schedule.cpp pipeline/resolved.cpp pipeline/trajectory.cpp pipeline/trajectory_sinks.cpp pipeline/run.cpp pipeline/ensemble_protocol.cpp
             pipeline/stats_io.cpp pipeline/plan.cpp pipeline/plan_outputs.cpp pipeline/plan_report.cpp pipeline/plan_throughput.cpp pipeline/execute.cpp pipeline/output_sinks.cpp
-            pipeline/figures.cpp pipeline/particle_view.cpp pipeline/statistics_curve.cpp pipeline/provenance.cpp)
+            pipeline/figures.cpp pipeline/export_run.cpp pipeline/particle_view.cpp pipeline/statistics_curve.cpp pipeline/provenance.cpp)
 target_link_libraries(vb_pipeline PUBLIC vb_core vb_dem vb_scene vb_stats vb_render vb_mpi
                       nlohmann_json::nlohmann_json PRIVATE vb_io Threads::Threads)
 target_include_directories(vb_pipeline INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -138,7 +138,7 @@ target_link_libraries(vb_serve PUBLIC vb_pipeline vb_viewer PRIVATE vb_io Thread
 
 # The command line: registration and the commands' entry points.
 add_executable(vibrobed app/main.cpp app/cli_commands.cpp app/render_cli.cpp app/plan_commands.cpp app/stats_commands.cpp app/claims_cli.cpp
-               app/render.cpp app/render_movie.cpp app/render_sweep.cpp app/compare.cpp)
+               app/render.cpp app/render_movie.cpp app/render_sweep.cpp app/compare.cpp app/export_cli.cpp)
 target_link_libraries(vibrobed PRIVATE vb_pipeline vb_bench vb_serve vb_viewer vb_render vb_io vb_scene vb_mpi
                       vb_core CLI11::CLI11)
 

@@ -81,6 +81,10 @@ set_tests_properties(cli.probe_fields PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cli.conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_conventions.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_conventions)
 set_tests_properties(cli.conventions PROPERTIES LABELS cli TIMEOUT 300)
+# Issue 28 §5: `vibrobed export` of a finished run (particles at its checkpoint, fields), its refusals.
+add_test(NAME cli.export_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_run.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_run)
+set_tests_properties(cli.export_run PROPERTIES LABELS cli TIMEOUT 120)
 # The published campaign results (docs/results) redraw their figures pixel for pixel (issue 15).
 add_test(NAME results.regenerate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/results_regenerate.sh
          $<TARGET_FILE:vibrobed> ${PROJECT_SOURCE_DIR}/docs/results ${CMAKE_CURRENT_BINARY_DIR}/results_regenerate

@@ -13,7 +13,9 @@ import numpy as np
 class Snapshot:
     """One instant: arrays of length n (particles). x, z: positions (m); vx, vz: velocities (m/s); radius (m);
     species: 0 host, 1 intruder; id: 1-based particle ids where the file has them; time (s) and step where known;
-    box: ((x_lo, x_hi), (z_lo, z_hi)) where the file gives it (LAMMPS)."""
+    box: ((x_lo, x_hi), (z_lo, z_hi)) where the file gives it (LAMMPS); floor_z (m), the floor's height, and
+    floor_vz (m/s), its velocity, at that instant where the file gives them (VTK: both, field data; LAMMPS:
+    floor_z, the box's y lower bound), else None."""
 
     def __init__(self, x, z, vx, vz, radius, species, ids=None, time=None, step=None, box=None):
         self.x, self.z, self.vx, self.vz = x, z, vx, vz
@@ -23,6 +25,7 @@ class Snapshot:
         self.time = time
         self.step = step
         self.box = box
+        self.floor_z = self.floor_vz = None
 
     def __len__(self):
         return len(self.x)
@@ -52,8 +55,8 @@ def _array(node, components, blob=b"", header="UInt32"):
 
 
 def read_vtp(path, time=None):
-    """One .vtp file: points, velocity, radius, species and ids; its step and floor height (field data) where it
-    has them."""
+    """One .vtp file: points, velocity, radius, species and ids; its step, the floor's height and velocity (field
+    data) where it has them."""
     with open(path, "rb") as f:
         raw = f.read()
     blob = b""
@@ -82,6 +85,7 @@ def read_vtp(path, time=None):
     step = int(field["step"]) if "step" in field else None
     snap = Snapshot(points[:, 0], points[:, 1], velocity[:, 0], velocity[:, 1], radius, species, ids, time, step)
     snap.floor_z = field.get("floor_z")
+    snap.floor_vz = field.get("floor_vz")
     return snap
 
 

@@ -37,5 +37,6 @@ void add_check_commands(CLI::App& app, CommandTable& table);    // check, keys
 void add_bench_commands(CLI::App& bench, CommandTable& table);  // bench throughput, accuracy, calibration
 void add_render_commands(CLI::App& app, CLI::App& bench, CommandTable& table);  // render, …, bench render
 void add_serve_command(CLI::App& app, CommandTable& table);                     // serve
+void add_export_command(CLI::App& app, CommandTable& table);                    // export
 
 }  // namespace vb::app

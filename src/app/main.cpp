@@ -146,6 +146,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   vb::app::add_bench_commands(*bench, table);
   vb::app::add_render_commands(app, *bench, table);
+  vb::app::add_export_command(app, table);
   vb::app::add_serve_command(app, table);
 
   const CommandPath cmd = command_path(app, argc, argv);

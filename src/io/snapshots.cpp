@@ -72,7 +72,10 @@ void write_vtp(std::ostream& out, const ParticleSnapshot& s, bool binary) {
   body << "<FieldData>\n<DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">"
        << num(s.time) << "</DataArray>\n<DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" "
        << "format=\"ascii\">" << s.step << "</DataArray>\n<DataArray type=\"Float64\" Name=\"floor_z\" "
-       << "NumberOfTuples=\"1\" format=\"ascii\">" << num(s.floor_z) << "</DataArray>\n</FieldData>\n";
+       << "NumberOfTuples=\"1\" format=\"ascii\">" << num(s.floor_z)
+       << "</DataArray>\n<DataArray type=\"Float64\" "
+       << "Name=\"floor_vz\" NumberOfTuples=\"1\" format=\"ascii\">" << num(s.floor_vz)
+       << "</DataArray>\n</FieldData>\n";
   body << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
        << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
        << "<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";

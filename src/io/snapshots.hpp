@@ -16,6 +16,7 @@ struct ParticleSnapshot {
   double time = 0;        // s since the drive started
   double width = 0;       // m, periodic box
   double floor_z = 0;     // m, the floor's height now
+  double floor_vz = 0;    // m/s, the floor's velocity now
   std::span<const double> x, z, vx, vz, radius;
   std::span<const std::uint8_t> species;
   // N, the force each particle felt at this step (mass × acceleration: contacts, floor and gravity); empty:
@@ -24,8 +25,8 @@ struct ParticleSnapshot {
 };
 
 // PolyData with point arrays id (1-based, as in the dump), radius, velocity, species and field data TIME,
-// step and floor_z. binary: the arrays as raw appended little-endian data (exact, compact); else ascii with
-// 17 significant digits.
+// step, floor_z and floor_vz. binary: the arrays as raw appended little-endian data (exact, compact); else
+// ascii with 17 significant digits.
 void write_vtp(std::ostream& out, const ParticleSnapshot& s, bool binary);
 // One dump frame as LAMMPS writes it with dump_modify units yes time yes: ITEM: UNITS (si), ITEM: TIME (the
 // drive's time), ITEM: TIMESTEP (the drive step), the box (x periodic from 0 to W; y, the height, from the

@@ -204,8 +204,19 @@ void SnapshotSink::fire(const Schedule& s) {
   const std::string path = part(i);
   if (io::file_exists(path)) return;
   const dem::Sample smp = s.world().sample();
-  io::ParticleSnapshot snap{smp.drive_step, smp.time, smp.width,  smp.floor_z, smp.x, smp.z,
-                            smp.vx,         smp.vz,   smp.radius, smp.species, {},    {}};
+  io::ParticleSnapshot snap{.step = smp.drive_step,
+                            .time = smp.time,
+                            .width = smp.width,
+                            .floor_z = smp.floor_z,
+                            .floor_vz = smp.floor_vz,
+                            .x = smp.x,
+                            .z = smp.z,
+                            .vx = smp.vx,
+                            .vz = smp.vz,
+                            .radius = smp.radius,
+                            .species = smp.species,
+                            .fx = {},
+                            .fz = {}};
   std::vector<double> fx, fz;
   if (job_.spec.format == "lammps") {
     // The force of this step, m·a, from the World's arrays in storage order, put in the order sample()

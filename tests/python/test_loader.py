@@ -437,6 +437,13 @@ class Loader(unittest.TestCase):
             np.testing.assert_array_equal(a.ids, b.ids)
             self.assertAlmostEqual(a.floor_z, b.box[1][0], places=15)
             self.assertEqual(a.floor_z, b.floor_z)
+            # The floor at that time, z = −A cos ωt and v = A ω sin ωt (A = Γ g/ω², Γ = 3.6, f = 30 Hz; the
+            # phase is the step's within its cycle, so ωt to rounding: 1e-9 m, 1e-7 m/s).
+            w = 2 * np.pi * 30.0
+            amp = 3.6 * 9.81 / w**2
+            self.assertAlmostEqual(a.floor_z, -amp * np.cos(w * a.time), delta=1e-9)
+            self.assertAlmostEqual(a.floor_vz, amp * w * np.sin(w * a.time), delta=1e-7)
+            self.assertIsNone(b.floor_vz)  # the dump has no place for it
             self.assertEqual(b.units, "si")
             # The force of that step, m·a: every particle feels something (at least its weight), finite.
             self.assertEqual(len(b.fx), len(b))
