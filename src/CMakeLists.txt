@@ -119,7 +119,7 @@ target_link_libraries(vb_synthetic PUBLIC vb_render vb_core)
 # VB_SOURCE_DIR: where a binary finds assets/accuracy/statistics.json when it is not inside the source tree.
 add_library(vb_pipeline STATIC pipeline/schedule.cpp pipeline/resolved.cpp pipeline/trajectory.cpp pipeline/trajectory_sinks.cpp pipeline/run.cpp pipeline/ensemble_protocol.cpp
             pipeline/stats_io.cpp pipeline/plan.cpp pipeline/plan_outputs.cpp pipeline/plan_report.cpp pipeline/plan_throughput.cpp pipeline/execute.cpp pipeline/output_sinks.cpp
-            pipeline/figures.cpp pipeline/export_run.cpp pipeline/particle_view.cpp pipeline/statistics_curve.cpp pipeline/provenance.cpp)
+            pipeline/figures.cpp pipeline/export_run.cpp pipeline/snapshot_phases.cpp pipeline/particle_view.cpp pipeline/statistics_curve.cpp pipeline/provenance.cpp)
 target_link_libraries(vb_pipeline PUBLIC vb_core vb_dem vb_scene vb_stats vb_render vb_mpi
                       nlohmann_json::nlohmann_json PRIVATE vb_io Threads::Threads)
 target_include_directories(vb_pipeline INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -85,6 +85,10 @@ set_tests_properties(cli.conventions PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cli.export_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_run.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_run)
 set_tests_properties(cli.export_run PROPERTIES LABELS cli TIMEOUT 120)
+# Issue 28 §5: particle snapshots at chosen drive phases (export.phases).
+add_test(NAME cli.export_phases COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_phases.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_phases)
+set_tests_properties(cli.export_phases PROPERTIES LABELS cli TIMEOUT 180)
 # The published campaign results (docs/results) redraw their figures pixel for pixel (issue 15).
 add_test(NAME results.regenerate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/results_regenerate.sh
          $<TARGET_FILE:vibrobed> ${PROJECT_SOURCE_DIR}/docs/results ${CMAKE_CURRENT_BINARY_DIR}/results_regenerate

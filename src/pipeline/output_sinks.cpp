@@ -12,6 +12,7 @@
 #include "io/atomic_file.hpp"
 #include "io/snapshots.hpp"
 #include "pipeline/particle_view.hpp"
+#include "pipeline/snapshot_phases.hpp"
 #include "pipeline/trajectory.hpp"
 #include "render/figure.hpp"
 #include "render/underlay.hpp"
@@ -200,7 +201,8 @@ std::string SnapshotSink::part(std::int64_t i) const {
 }
 
 void SnapshotSink::fire(const Schedule& s) {
-  const std::int64_t i = (s.clock().drive_step - job_.from) / job_.stride;
+  const std::int64_t i = snapshot_index(job_, s.clock().steps_per_cycle, s.clock().drive_step);
+  if (i < 0) return;  // a step of the trigger between two of the phases
   const std::string path = part(i);
   if (io::file_exists(path)) return;
   const dem::Sample smp = s.world().sample();
@@ -241,12 +243,12 @@ void SnapshotSink::fire(const Schedule& s) {
   io::write_file_atomic(path, text.str());
 }
 
-void SnapshotSink::finish(const Schedule&, Outcome o) {
+void SnapshotSink::finish(const Schedule& s, Outcome o) {
   if (o == Outcome::interrupted) return;
   if (job_.spec.format == "vtk") {
     std::vector<std::pair<double, std::string>> entries;
     for (std::int64_t i = 0; i < job_.count; ++i)
-      entries.emplace_back(static_cast<double>(job_.from + i * job_.stride) * dt_,
+      entries.emplace_back(static_cast<double>(snapshot_step(job_, s.clock().steps_per_cycle, i)) * dt_,
                            std::filesystem::path(part(i)).filename().string());
     io::write_file_atomic(job_.dir + "/particles.pvd", io::pvd_text(entries));
   } else {

@@ -15,6 +15,7 @@
 #include "core/format.hpp"
 #include "core/frame_size.hpp"
 #include "io/atomic_file.hpp"
+#include "pipeline/snapshot_phases.hpp"
 #include "pipeline/stats_io.hpp"
 #include "render/figure.hpp"
 #include "render/movie_frame.hpp"
@@ -318,10 +319,11 @@ void plan_exports(const OutputContext& x, Plan& p, OutputNeeds& needs) {
     SnapshotJob j;
     j.index = static_cast<int>(i);
     j.spec = e;
-    j.stride = sample_stride(e.rate, s.frequency, spc, at + ".rate");
+    j.stride = e.phases.empty() ? sample_stride(e.rate, s.frequency, spc, at + ".rate") : spc;
     j.from = ms + std::llround(e.start * s.frequency) * spc;
     j.to = j.from + std::llround(e.seconds * s.frequency) * spc;
     j.count = (j.to - j.from) / j.stride + 1;
+    if (!e.phases.empty()) plan_phase_snapshots(j, spc, at);
     j.dir = dir + "/export/" + e.format;
     j.done = io::file_exists(j.dir + (e.format == "vtk" ? "/particles.pvd" : "/dump.lammpstrj"));
     p.renders.push_back(j.dir + "/" +

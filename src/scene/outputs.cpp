@@ -243,7 +243,8 @@ const std::vector<keys::Key<ExportSpec>>& export_keys() {
           "npy: the fields as NumPy arrays with index.json; vti: each map as VTK image data for ParaView "
           "(<map>_NNN.vti per phase slice, spacing the pixel size in m, origin the first pixel centre, "
           "arrays <map> and <map>_error; <map>.pvd with the phase ωt/2π as time); vtk: particle snapshots "
-          "(.vtp each, particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z) "
+          "(.vtp each, particles.pvd; arrays id, radius, velocity, species; field data TIME, step, floor_z, "
+          "floor_vz) "
           "for ParaView; lammps: dump text for OVITO and LAMMPS (units si; columns id type x y z vx vy vz fx "
           "fy fz radius: height is y, f the force of that step, m·a; the box's y lower bound is the "
           "floor's height); in DIR/export/<format>/",
@@ -259,6 +260,28 @@ const std::vector<keys::Key<ExportSpec>>& export_keys() {
           "export", "rate", &E::rate, 1e6, "1/s",
           "vtk, lammps: snapshots per simulated second (a whole number per cycle dividing the steps per "
           "cycle)"),
+      key<E>(
+          "export", "phases", "ωt/2π", "[0, 1) each, distinct",
+          "vtk, lammps: snapshots at these drive phases of every cycle of the window, e.g. [0, 0.25, 0.5] "
+          "(each rounded to the nearest step; instead of one every 1/rate s; [] : by rate)",
+          [](E& e, const toml::node& n, const std::string& w) {
+            const auto* a = n.as_array();
+            if (!a || a->empty()) bad(w, "must be a list of phases ωt/2π in [0, 1), e.g. [0, 0.25, 0.5]");
+            e.phases.clear();
+            for (const auto& x : *a) {
+              const double p = keys::read_number(x, w);
+              if (!(p >= 0 && p < 1))
+                bad(w, "holds " + format_number(p, 6) + ": a phase ωt/2π is in [0, 1), e.g. [0, 0.25, 0.5]");
+              if (std::find(e.phases.begin(), e.phases.end(), p) != e.phases.end())
+                bad(w, "holds " + format_number(p, 6) + " twice: give each phase once");
+              e.phases.push_back(p);
+            }
+          },
+          [](const E& e, toml::table& t) {
+            toml::array a;
+            for (double p : e.phases) a.push_back(p);
+            t.insert("phases", a);
+          }),
       key<E>(
           "export", "fields", "", "field names",
           "npy, vti: fields to export (empty: every field the run wrote; vti: every map)",
@@ -368,6 +391,12 @@ void read_output_section(Outputs& o, const std::string& section, const toml::nod
         throw Error(source + ": " + why);
   } else if (section == "export") {
     o.exports = read_list(section, export_keys(), n, source);
+    for (std::size_t i = 0; i < o.exports.size(); ++i)
+      if (!o.exports[i].phases.empty() && !o.exports[i].snapshots())
+        throw Error(source + ": export[" + std::to_string(i) +
+                    "].phases chooses when particle snapshots are taken; " + "format = \"" +
+                    o.exports[i].format +
+                    "\" writes the fields: use format = \"vtk\" or \"lammps\", or leave phases out");
   } else {
     throw Error(source + ": [[" + section + "]] is not an output section");
   }

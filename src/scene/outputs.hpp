@@ -71,6 +71,7 @@ struct ExportSpec {
   double seconds = 1;               // vtk, lammps: s simulated after settling
   double rate = 30;                 // vtk, lammps: snapshots per simulated second
   double start = 0;                 // vtk, lammps: s after measurement begins (whole cycles)
+  std::vector<double> phases;  // vtk, lammps: drive phases ωt/2π in [0, 1) of every cycle (replaces rate)
   std::string encoding = "binary";  // vtk: binary (appended raw data) or ascii
   bool snapshots() const { return format == "vtk" || format == "lammps"; }
 };
