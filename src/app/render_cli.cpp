@@ -7,6 +7,7 @@
 
 #include "app/command_table.hpp"
 #include "app/render_commands.hpp"
+#include "core/error.hpp"
 #include "scene/outputs.hpp"
 
 namespace vb::app {
@@ -83,6 +84,8 @@ void add_render(CLI::App& app, CommandTable& table) {
     f.height_mm = ro.height_mm;
     f.dpi = ro.dpi;
     scene::figure_pixels(f, "--width", "--height");  // a print size too large in px, before any work
+    if (!ro.view.empty() && (ro.width_mm > 0 || ro.height_mm > 0))
+      throw Error("--view replays the viewer's own layout: give --width in px (e.g. 1500), not in or mm");
     return render_command(ro);
   });
 }

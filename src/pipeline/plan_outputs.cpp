@@ -89,10 +89,12 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
     if (s < 0 || s >= p.slices_per_cycle)
       throw Error(at + ".slices: slice " + std::to_string(s) + " is outside 0 … " +
                   std::to_string(p.slices_per_cycle - 1) + " (the phase slices of a cycle)");
+  const scene::FigurePixels px = scene::figure_pixels(f, at + ".width", at + ".height");
   if (n.map) {
     render::MapFigureOptions mo;
     mo.slices = f.slices;
-    if (f.width) mo.width = f.width;
+    if (px.width) mo.width = px.width;
+    mo.print.dpi = px.dpi;  // a print figure's panels: its font in points
     try {
       render::check_map_figure(mo);
     } catch (const Error& e) {
@@ -101,8 +103,8 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
   }
   if (f.field == "halo_profile" || f.field == "separation") {
     render::PanelFigureOptions po;
-    if (f.width) po.width = f.width;
-    if (f.height) po.height = f.height;
+    if (px.width) po.width = px.width;
+    if (px.height) po.height = px.height;
     try {
       render::check_panel_figure(po);
     } catch (const Error& e) {

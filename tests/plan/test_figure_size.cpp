@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "pipeline/plan.hpp"
 #include "scene/load.hpp"
 
 using namespace vb;
@@ -58,4 +59,23 @@ TEST(FigureSize, BadSizesGetOneErrorNamingTheKeyAndTheForms) {
             std::string::npos)
       << big;
   EXPECT_NE(error_of("width = \"7in\"\ndpi = 10\n").find("figure[0].dpi"), std::string::npos);
+}
+
+// The plan checks a print figure's panels at its print layout before the run: 30 mm at 300 dpi is 354 px,
+// too narrow for five panels under an 8.5 pt font (35 px), though a 354 px screen figure (10 px font) fits.
+TEST(FigureSize, ThePlanRefusesAPrintFigureTooNarrowForItsPanels) {
+  const std::string bed = "[bed]\nhosts = 60\nwidth = 0.04\n[[figure]]\nfield = \"n0\"\nwidth = ";
+  pipeline::PlanOptions o;
+  o.root = testing::TempDir() + "/plan_root";
+  const auto plan = [&](const std::string& width) {
+    return pipeline::make_plan(scene::load_scene_text(bed + width + "\n", "s.toml"), o.root + "/run", o);
+  };
+  EXPECT_NO_THROW(plan("354"));
+  try {
+    plan("\"30mm\"");
+    ADD_FAILURE() << "a 30 mm figure of five panels was planned";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("figure[0]: figure too narrow for 5 panels"), std::string::npos)
+        << e.what();
+  }
 }

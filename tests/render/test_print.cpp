@@ -178,4 +178,8 @@ TEST(PrintFigure, TheCommandTakesInchesMillimetresAndPx) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--width = 1016 mm at 300 dpi is 12000 px"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(d + "/bad.png"));
+  // A saved view replays the viewer's layout in px.
+  r = run("render " + d + "/a --view " + d + "/view.toml --width 7in --out " + d + "/bad.png");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--view replays the viewer's own layout"), std::string::npos) << r.output;
 }
