@@ -28,7 +28,7 @@ target_link_libraries(test_stats PRIVATE vb_stats)
 vb_test(test_stats_run physics stats/test_stats_run.cpp)
 # Issue 24: held pairs (the constraint, the force at a separation the pair cannot feel) and both forces.
 vb_test(test_held_pair physics stats/test_held_pair.cpp)
-vb_test(test_plan unit plan/test_plan.cpp)
+vb_test(test_plan unit plan/test_plan.cpp plan/test_figure_size.cpp)
 vb_test(test_plan_run regression plan/test_plan_run.cpp)
 vb_test(test_stability stability stability/test_hard_cases.cpp stability/test_fuzz.cpp)
 # bench accuracy's statistics axis: the σ(T) fit and the plan reading the curve (unit), a short real run (physics).
@@ -81,6 +81,14 @@ set_tests_properties(cli.probe_fields PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cli.conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_conventions.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_conventions)
 set_tests_properties(cli.conventions PROPERTIES LABELS cli TIMEOUT 300)
+# Issue 28 §5: `vibrobed export` of a finished run (particles at its checkpoint, fields), its refusals.
+add_test(NAME cli.export_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_run.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_run)
+set_tests_properties(cli.export_run PROPERTIES LABELS cli TIMEOUT 120)
+# Issue 28 §5: particle snapshots at chosen drive phases (export.phases).
+add_test(NAME cli.export_phases COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_phases.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_phases)
+set_tests_properties(cli.export_phases PROPERTIES LABELS cli TIMEOUT 180)
 # The published campaign results (docs/results) redraw their figures pixel for pixel (issue 15).
 add_test(NAME results.regenerate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/results_regenerate.sh
          $<TARGET_FILE:vibrobed> ${PROJECT_SOURCE_DIR}/docs/results ${CMAKE_CURRENT_BINARY_DIR}/results_regenerate
@@ -103,7 +111,7 @@ endfunction()
 vb_render_test(test_render_unit unit render/test_png.cpp render/test_compare.cpp render/test_colormap.cpp
                render/test_fields.cpp
                render/test_underlay.cpp)
-vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_footer.cpp render/test_frames.cpp
+vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_footer.cpp render/test_frames.cpp render/test_print.cpp
                render/test_cli.cpp)
 vb_test(test_render_adapter unit render/test_particle_view.cpp)
 

@@ -15,6 +15,7 @@
 #include "core/format.hpp"
 #include "core/frame_size.hpp"
 #include "io/atomic_file.hpp"
+#include "pipeline/snapshot_phases.hpp"
 #include "pipeline/stats_io.hpp"
 #include "render/figure.hpp"
 #include "render/movie_frame.hpp"
@@ -88,10 +89,12 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
     if (s < 0 || s >= p.slices_per_cycle)
       throw Error(at + ".slices: slice " + std::to_string(s) + " is outside 0 … " +
                   std::to_string(p.slices_per_cycle - 1) + " (the phase slices of a cycle)");
+  const scene::FigurePixels px = scene::figure_pixels(f, at + ".width", at + ".height");
   if (n.map) {
     render::MapFigureOptions mo;
     mo.slices = f.slices;
-    if (f.width) mo.width = f.width;
+    if (px.width) mo.width = px.width;
+    mo.print.dpi = px.dpi;  // a print figure's panels: its font in points
     try {
       render::check_map_figure(mo);
     } catch (const Error& e) {
@@ -100,8 +103,8 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
   }
   if (f.field == "halo_profile" || f.field == "separation") {
     render::PanelFigureOptions po;
-    if (f.width) po.width = f.width;
-    if (f.height) po.height = f.height;
+    if (px.width) po.width = px.width;
+    if (px.height) po.height = px.height;
     try {
       render::check_panel_figure(po);
     } catch (const Error& e) {
@@ -318,10 +321,11 @@ void plan_exports(const OutputContext& x, Plan& p, OutputNeeds& needs) {
     SnapshotJob j;
     j.index = static_cast<int>(i);
     j.spec = e;
-    j.stride = sample_stride(e.rate, s.frequency, spc, at + ".rate");
+    j.stride = e.phases.empty() ? sample_stride(e.rate, s.frequency, spc, at + ".rate") : spc;
     j.from = ms + std::llround(e.start * s.frequency) * spc;
     j.to = j.from + std::llround(e.seconds * s.frequency) * spc;
     j.count = (j.to - j.from) / j.stride + 1;
+    if (!e.phases.empty()) plan_phase_snapshots(j, spc, at);
     j.dir = dir + "/export/" + e.format;
     j.done = io::file_exists(j.dir + (e.format == "vtk" ? "/particles.pvd" : "/dump.lammpstrj"));
     p.renders.push_back(j.dir + "/" +
