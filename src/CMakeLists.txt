@@ -6,7 +6,8 @@ target_include_directories(vb_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_
 target_link_libraries(vb_core PUBLIC Eigen3::Eigen)
 
 add_library(vb_dem STATIC dem/params.cpp dem/cells.cpp dem/neighbor.cpp dem/world.cpp dem/pairs.cpp dem/kernels.cpp
-            dem/bed.cpp dem/gear.cpp dem/tiles.cpp dem/hold.cpp dem/near_list.cpp dem/cell_order.cpp)
+            dem/bed.cpp dem/gear.cpp dem/tiles.cpp dem/hold.cpp dem/near_list.cpp dem/cell_order.cpp
+            dem/contact_history.cpp dem/friction.cpp)
 target_link_libraries(vb_dem PUBLIC vb_core)
 # sqrt without the errno branch (changes no value): lets the contact pass vectorise.
 target_compile_options(vb_dem PRIVATE -fno-math-errno)

@@ -18,7 +18,7 @@ vb_test(test_unit unit unit/test_contact.cpp unit/test_occupancy.cpp unit/test_s
         unit/test_cells.cpp unit/test_kernels.cpp unit/test_schedule.cpp
         unit/test_block_error.cpp unit/test_npy.cpp unit/test_vti.cpp)
 vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp physics/test_static.cpp
-        physics/test_balance.cpp)
+        physics/test_balance.cpp physics/test_friction.cpp)
 vb_test(test_regression regression regression/test_reference_cases.cpp)
 vb_test(test_determinism determinism regression/test_determinism.cpp)
 vb_test(test_stats unit stats/test_binning.cpp stats/test_accumulators.cpp stats/test_claims.cpp

@@ -151,6 +151,9 @@ void add_bench_commands(CLI::App& bench, CommandTable& table) {
   tp->add_option("--isa", bo->isa, "kernel path: baseline, avx2 or avx512 (default: the best this CPU runs)");
   tp->add_flag("--paths", bo->paths,
                "also time every kernel path, the near lists off and the tiles off, alternating");
+  tp->add_option("--friction", bo->friction,
+                 "also time the bed with contact.friction = MU, alternating, and the cost ratio")
+      ->check(CLI::Range(0.0, 10.0));
   tp->add_flag("--against-paper", bo->against_paper,
                "also time the paper's bed (the default scene, same settling and warm-up) in alternating "
                "stretches, and print the cost per particle-step relative to it");

@@ -31,6 +31,23 @@ int keys_command(bool markdown) {
   return 0;
 }
 
+namespace {
+// What friction adds to check: per pair type μ, the tangential spring and dashpot, and the tangential
+// contact time π/ω_t (effective mass m_eff/3, dem/contact.hpp) against dt, which resolves it as it does t_c.
+void print_tangential(const scene::SceneDef& s, const scene::CheckReport& r) {
+  std::printf("friction: k_t = %.4g k, γ_t = %.4g γ; the disks rotate (I = ½ m r²)\n",
+              s.tangential_stiffness_ratio, s.tangential_damping_ratio);
+  std::printf("%-18s %8s %10s %10s %10s %8s\n", "pair", "mu", "k_t N/m", "g_t kg/s", "t_t/us", "t_t/dt");
+  for (std::size_t t = 0; t < r.pairs.size(); ++t) {
+    const auto& p = r.pairs[t];
+    if (!p.present) continue;
+    std::printf("%-18s %8.3g %10.4g %10.4g %10.4g %8.2f\n", p.name.c_str(), p.friction,
+                s.tangential_stiffness_ratio * s.stiffness, s.tangential_damping_ratio * p.damping,
+                p.tangential_time * 1e6, p.tangential_over_dt);
+  }
+}
+}  // namespace
+
 int check_command(const scene::SceneDef& s, bool strict) {
   scene::CheckReport r = scene::check_scene(s);
   // The initial bed too: the generator's placement and explicit particles are refused by the run before
@@ -53,6 +70,7 @@ int check_command(const scene::SceneDef& s, bool strict) {
     std::printf("%-18s %8.4g %10.4g %10.4g %8.4f %10.4g %8.2f %12.3g\n", p.name.c_str(), p.m_eff * 1e3,
                 p.damping, p.critical, p.restitution, p.contact_time * 1e6, p.tc_over_dt, p.impact_overlap);
   }
+  if (s.has_friction()) print_tangential(s, r);
   std::printf("dt = %.6g s = T/%lld (20 slices × %lld steps); impact overlaps at %.3g m/s relative speed\n",
               r.dt, static_cast<long long>(20 * r.steps_per_slice), static_cast<long long>(r.steps_per_slice),
               r.impact_speed);

@@ -283,6 +283,41 @@ AgainstPaper against_paper(dem::World& w, const ThroughputOptions& o, std::int64
   return a;
 }
 
+// This bed against itself with friction (contact.friction = o.friction: the disks rotate, contacts keep
+// springs), in alternating rounds of whole cycles as against_paper: what friction costs per particle-step.
+struct FrictionCost {
+  double ns = 0, friction_ns = 0;
+  double best_ns = INFINITY, best_friction_ns = INFINITY;
+};
+
+FrictionCost friction_cost(dem::World& w, const ThroughputOptions& o, std::int64_t steps) {
+  std::vector<std::string> sets = o.sets;
+  sets.push_back("contact.friction=" + format_shortest(o.friction));
+  const pipeline::Resolved r = pipeline::resolve(scene::default_scene(sets));
+  dem::World f = prepared_world(r, o);
+  if (f.params().dt != w.params().dt || f.particles().size() != w.particles().size())
+    throw Error(
+        "bench throughput --friction: the frictional bed's dt or size differs from this one (a "
+        "contact.tangential_* ratio changed the step?): the costs per particle-step would not compare");
+  const int rounds = 8;
+  const std::int64_t chunk = whole_cycles(w, std::max<std::int64_t>(500, steps / rounds));
+  const double ps = static_cast<double>(chunk) * static_cast<double>(w.particles().size());
+  FrictionCost c;
+  for (int k = 0; k < rounds; ++k) {
+    auto t0 = Clock::now();
+    run_batches(w, chunk);
+    const double ns = seconds_since(t0) / ps * 1e9;
+    t0 = Clock::now();
+    run_batches(f, chunk);
+    const double fns = seconds_since(t0) / ps * 1e9;
+    c.ns += ns / rounds;
+    c.friction_ns += fns / rounds;
+    c.best_ns = std::min(c.best_ns, ns);
+    c.best_friction_ns = std::min(c.best_friction_ns, fns);
+  }
+  return c;
+}
+
 }  // namespace
 
 int bench_throughput(const ThroughputOptions& o) {
@@ -380,6 +415,15 @@ int bench_throughput(const ThroughputOptions& o) {
                           {"round_ratio_min", ap.ratio_lo},
                           {"round_ratio_max", ap.ratio_hi}};
   }
+  FrictionCost fc;
+  if (o.friction > 0) {
+    fc = friction_cost(w, o, steps);
+    j["friction"] = {{"friction", o.friction},
+                     {"frictionless_ns_per_particle_step", fc.ns},
+                     {"frictional_ns_per_particle_step", fc.friction_ns},
+                     {"ratio", fc.friction_ns / fc.ns},
+                     {"ratio_of_best_rounds", fc.best_friction_ns / fc.best_ns}};
+  }
   std::vector<PathCost> pc;
   if (o.paths) {
     pc = path_costs(w, steps);
@@ -421,6 +465,13 @@ int bench_throughput(const ThroughputOptions& o) {
           "%.2f vs %.2f ns → %.2f×; single rounds %.2f–%.2f×\n",
           static_cast<int>(ap.paper_particles), ap.ns, ap.paper_ns, ap.ns / ap.paper_ns, ap.best_ns,
           ap.best_paper_ns, ap.best_ns / ap.best_paper_ns, ap.ratio_lo, ap.ratio_hi);
+    if (o.friction > 0)
+      std::printf(
+          "  with friction μ = %g (rotation, tangential springs), alternating: %.2f ns vs %.2f ns "
+          "frictionless → "
+          "%.2f×; fastest rounds %.2f vs %.2f ns → %.2f×\n",
+          o.friction, fc.friction_ns, fc.ns, fc.friction_ns / fc.ns, fc.best_friction_ns, fc.best_ns,
+          fc.best_friction_ns / fc.best_ns);
     if (o.paths) {
       std::printf("  paths, alternating on the same bed:");
       for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);

@@ -20,6 +20,7 @@ struct ThroughputOptions {
   std::string isa;                  // kernel path: baseline, avx2, avx512 ("": the best this CPU runs)
   bool paths = false;               // also time every kernel path and the near lists off, alternating
   bool against_paper = false;       // also time the default scene's bed, alternating, for the cost ratio
+  double friction = 0;              // > 0: also time the bed with contact.friction = this, alternating
 };
 int bench_throughput(const ThroughputOptions& o);
 

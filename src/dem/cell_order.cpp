@@ -27,7 +27,9 @@ void CellOrder::sort(Particles& p, std::span<std::vector<double>> extra, const s
     for (Index k = 0; k < n; ++k) tmp_[k] = v[src_[k]];
     v.swap(tmp_);
   };
-  for (auto* v : {&p.x, &p.z, &p.vx, &p.vz, &p.ax, &p.az, &p.radius, &p.inv_mass, &p.mass}) gather(*v);
+  for (auto* v : {&p.x, &p.z, &p.vx, &p.vz, &p.ax, &p.az, &p.radius, &p.inv_mass, &p.mass, &p.omega, &p.alpha,
+                  &p.theta, &p.inv_inertia, &p.xi_floor})
+    gather(*v);
   for (auto& v : extra) gather(v);
   std::vector<std::uint8_t> species(p.species.size());
   for (Index k = 0; k < n; ++k) species[k] = p.species[src_[k]];
@@ -43,6 +45,7 @@ const Particles& CellOrder::given(const Particles& p, std::int64_t step) const {
   for (auto* v : {&export_.x, &export_.z, &export_.vx, &export_.vz, &export_.radius, &export_.mass})
     v->resize(n);
   export_.species.resize(n);
+  for (auto* v : {&export_.omega, &export_.theta}) v->resize(p.rotates() ? n : 0);
   for (std::size_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(id_[k]);
     export_.x[i] = p.x[k];
@@ -52,6 +55,10 @@ const Particles& CellOrder::given(const Particles& p, std::int64_t step) const {
     export_.radius[i] = p.radius[k];
     export_.mass[i] = p.mass[k];
     export_.species[i] = p.species[k];
+    if (p.rotates()) {
+      export_.omega[i] = p.omega[k];
+      export_.theta[i] = p.theta[k];
+    }
   }
   export_step_ = step;
   return export_;

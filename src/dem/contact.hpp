@@ -18,6 +18,10 @@ struct PairCoeffs {
   double restitution = 0;   // e implied by (k, γ, m_eff); 0 if overdamped
   double contact_time = 0;  // s, t_c; infinite if overdamped
   double inv_dmin = 0;      // 1/m, 1 / (smaller diameter of the pair), for overlap ratios
+  // Tangential law (tangential_force below); friction = 0: frictionless, the tangential path is not run.
+  double friction = 0;              // μ, Coulomb limit |F_t| ≤ μ |F_n|
+  double tangential_stiffness = 0;  // N/m, k_t
+  double tangential_damping = 0;    // kg/s, γ_t
 };
 
 // γ giving restitution e for a pair of effective mass m_eff (kg) and stiffness k (N/m).
@@ -102,6 +106,42 @@ inline ContactGeometry contact_geometry(double dx, double dz, double rs) {
 inline double normal_force(double overlap, double vn, double k, double gamma, bool clip_tensile) {
   const double f = k * overlap - gamma * vn;
   return (clip_tensile && f < 0.0) ? 0.0 : f;
+}
+
+// Tangential law of the Cundall–Strack kind (PHYSICS.md §2b), for disks that rotate (I = ½ m r²).
+//
+// A contact keeps ξ, the tangential displacement accumulated over its life (m), along the contact's tangent
+// t = (−n_z, n_x). Each step ξ ← ξ + v_t dt, with v_t the tangential velocity of i's contact point relative
+// to j's; the trial force on i along t is F_t = −k_t ξ − γ_t v_t. Past the Coulomb limit, |F_t| > μ |F_n|,
+// the contact slides: F_t = ±μ |F_n| and the spring is truncated to the length that gives it, ξ = −(F_t + γ_t
+// v_t)/k_t (LAMMPS gran/hooke/history's rule). Being a scalar in the tangent frame, ξ turns with the contact.
+//
+// Why the defaults k_t = k/3, γ_t = γ/3: the tangential motion of a contact point has the effective mass m_t
+// with 1/m_t = 1/m_i + 1/m_j + l_i²/I_i + l_j²/I_j = 3/m_eff for disks (l = r, I = ½ m r²), and m/3 on the
+// floor. With k_t/m_t = k/m_eff and γ_t/m_t = γ/m_eff the tangential oscillator has the normal one's
+// frequency and damping: the step that resolves t_c resolves it, and while a contact sticks ξ = (v_t0/v_n0) δ
+// exactly, so F_t/F_n = −(v_t0/v_n0)/3 is constant: an impact sticks throughout when |v_t0/v_n0| ≤ 3μ and
+// leaves with v_t = −e v_t0 (tangential restitution e), and slides throughout when it is larger. (LAMMPS's
+// 2/7 and 1/2 are the sphere's version of the same argument for k_t, with I = 2/5 m r².)
+struct TangentialForce {
+  double f;      // N, along t on i (−f on j)
+  double xi;     // m, the spring's length after this step
+  bool sliding;  // the Coulomb limit was reached
+};
+inline TangentialForce tangential_force(double xi, double vt, double fn, double kt, double gt, double mu,
+                                        double dt) {
+  xi += vt * dt;
+  const double f = -kt * xi - gt * vt;
+  const double limit = mu * std::fabs(fn);
+  const double fs = std::copysign(limit, f);
+  // Selects, not branches: the host kernel (dem/kernels.cpp) runs this element-wise over many contacts.
+  const bool sliding = std::fabs(f) > limit;
+  return {sliding ? fs : f, sliding ? -(fs + gt * vt) / kt : xi, sliding};
+}
+
+// The effective mass of a contact point's tangential motion: m_eff/3 for two disks, m/3 against the floor.
+inline double tangential_mass(double m_eff) {
+  return m_eff / 3.0;
 }
 
 }  // namespace vb::dem

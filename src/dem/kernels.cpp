@@ -140,15 +140,46 @@ VB_INLINE void host_contacts_impl(const std::uint32_t* __restrict touch, const s
   }
 }
 
+template <bool kDiss>
+VB_INLINE void host_friction_impl(const HostFrictionIn& in, double* __restrict dvx, double* __restrict dvz,
+                                  double* __restrict dw, double* __restrict ratio, double* __restrict diss,
+                                  double* __restrict xs) {
+  const HostContactsIn& c = in.c;
+  const std::uint32_t* __restrict touch = c.touch;
+  const Index* __restrict ni = c.ni, * __restrict nj = c.nj;
+  const double* __restrict x = c.x, * __restrict z = c.z, * __restrict vx = c.vx, * __restrict vz = c.vz;
+  const double* __restrict om = in.omega, * __restrict xi_in = in.xi0;
+  const double k = c.stiffness, gamma = c.damping, im = c.inv_mass, kt = in.kt, gt = in.gt, dt = in.dt;
+  for (std::size_t t = 0; t < c.n; ++t) {
+    const std::uint32_t p = touch[t];
+    const Index i = ni[p], j = nj[p];
+    const ContactGeometry g = contact_geometry(min_image(x[i] - x[j], c.width), z[i] - z[j], c.rs);
+    const double ddx = vx[i] - vx[j], ddz = vz[i] - vz[j];
+    const double vn = ddx * g.nx + ddz * g.nz;
+    const double f = normal_force(g.overlap, vn, k, gamma, c.clip);
+    const double l = in.radius - 0.5 * g.overlap;
+    const double vt = -ddx * g.nz + ddz * g.nx - (om[i] * l + om[j] * l);
+    const double xi0 = xi_in[t];
+    const TangentialForce tf = tangential_force(xi0, vt, f, kt, gt, in.mu, dt);
+    xs[t] = tf.xi;
+    dvx[t] = (f * g.nx - tf.f * g.nz) * im;
+    dvz[t] = (f * g.nz + tf.f * g.nx) * im;
+    dw[t] = -(l * tf.f) * in.inv_inertia;
+    ratio[t] = g.overlap * c.inv_dmin;
+    if constexpr (kDiss) diss[t] = (k * g.overlap - f) * vn - tf.f * vt - kt * tf.xi * (tf.xi - xi0) / dt;
+  }
+}
+
 }  // namespace
 
 namespace {
-template <bool kDiss>
+template <bool kDiss, bool kSpin = false>
 VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t n,
                         const Index* __restrict ni, const Index* __restrict nj, const double* __restrict dvx,
                         const double* __restrict dvz, const double* __restrict ratio,
                         const double* __restrict diss, double* __restrict ax, double* __restrict az,
-                        Worst& worst, double* diss_sum) {
+                        Worst& worst, double* diss_sum, const double* __restrict dw = nullptr,
+                        double* __restrict alpha = nullptr) {
   Worst w = worst;
   // The terms continue the caller's running sum, so that a list added in pieces sums in the same order.
   double d = kDiss ? *diss_sum : 0.0;
@@ -159,6 +190,10 @@ VB_INLINE void add_impl(const std::uint32_t* __restrict touch, const std::size_t
     az[i] += dvz[t];
     ax[j] -= dvx[t];
     az[j] -= dvz[t];
+    if constexpr (kSpin) {
+      alpha[i] += dw[t];
+      alpha[j] += dw[t];
+    }
     if (ratio[t] > w.ratio) w = {ratio[t], i, j};
     if constexpr (kDiss) d += diss[t];
   }
@@ -174,6 +209,16 @@ void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* n
     add_impl<true>(touch, n, ni, nj, dvx, dvz, ratio, diss, ax, az, worst, diss_sum);
   else
     add_impl<false>(touch, n, ni, nj, dvx, dvz, ratio, diss, ax, az, worst, diss_sum);
+}
+
+void add_host_friction(const std::uint32_t* touch, std::size_t n, const Index* ni, const Index* nj,
+                       const double* dvx, const double* dvz, const double* dw, const double* ratio,
+                       const double* diss, double* ax, double* az, double* alpha, Worst& worst,
+                       double* diss_sum) {
+  if (diss)
+    add_impl<true, true>(touch, n, ni, nj, dvx, dvz, ratio, diss, ax, az, worst, diss_sum, dw, alpha);
+  else
+    add_impl<false, true>(touch, n, ni, nj, dvx, dvz, ratio, diss, ax, az, worst, diss_sum, dw, alpha);
 }
 
 namespace {
@@ -224,25 +269,37 @@ VB_INLINE void contacts_entry(const HostContactsIn& in, double* dvx, double* dvz
                               diss);
 }
 
+VB_INLINE void friction_entry(const HostFrictionIn& in, double* dvx, double* dvz, double* dw, double* ratio,
+                              double* diss, double* xi) {
+  if (diss)
+    host_friction_impl<true>(in, dvx, dvz, dw, ratio, diss, xi);
+  else
+    host_friction_impl<false>(in, dvx, dvz, dw, ratio, diss, xi);
+}
+
 // One set of entry points per instruction set: the same inline bodies, compiled for each target.
-#define VB_KERNEL_SET(NS, TARGET)                                                                   \
-  namespace NS {                                                                                    \
-  TARGET SweepOut sweep(const SweepIn& in) {                                                        \
-    return sweep_entry(in);                                                                         \
-  }                                                                                                 \
-  TARGET void kick(double* vx, double* vz, const double* ax, const double* az, Index n, double h) { \
-    kick_entry(vx, vz, ax, az, n, h);                                                               \
-  }                                                                                                 \
-  TARGET std::size_t touching(const PairsIn& in, std::uint32_t* t) {                                \
-    return touching_entry(in, t);                                                                   \
-  }                                                                                                 \
-  TARGET std::size_t near(const PairsIn& in, double m, Index* ni, Index* nj, std::uint32_t* nq,     \
-                          std::uint32_t* t, std::size_t* nt) {                                      \
-    return near_entry(in, m, ni, nj, nq, t, nt);                                                    \
-  }                                                                                                 \
-  TARGET void contacts(const HostContactsIn& in, double* a, double* b, double* c, double* d) {      \
-    contacts_entry(in, a, b, c, d);                                                                 \
-  }                                                                                                 \
+#define VB_KERNEL_SET(NS, TARGET)                                                                       \
+  namespace NS {                                                                                        \
+  TARGET SweepOut sweep(const SweepIn& in) {                                                            \
+    return sweep_entry(in);                                                                             \
+  }                                                                                                     \
+  TARGET void kick(double* vx, double* vz, const double* ax, const double* az, Index n, double h) {     \
+    kick_entry(vx, vz, ax, az, n, h);                                                                   \
+  }                                                                                                     \
+  TARGET std::size_t touching(const PairsIn& in, std::uint32_t* t) {                                    \
+    return touching_entry(in, t);                                                                       \
+  }                                                                                                     \
+  TARGET std::size_t near(const PairsIn& in, double m, Index* ni, Index* nj, std::uint32_t* nq,         \
+                          std::uint32_t* t, std::size_t* nt) {                                          \
+    return near_entry(in, m, ni, nj, nq, t, nt);                                                        \
+  }                                                                                                     \
+  TARGET void contacts(const HostContactsIn& in, double* a, double* b, double* c, double* d) {          \
+    contacts_entry(in, a, b, c, d);                                                                     \
+  }                                                                                                     \
+  TARGET void friction(const HostFrictionIn& in, double* a, double* b, double* c, double* d, double* e, \
+                       double* f) {                                                                     \
+    friction_entry(in, a, b, c, d, e, f);                                                               \
+  }                                                                                                     \
   }
 
 VB_KERNEL_SET(base, )
@@ -258,15 +315,17 @@ struct Table {
   decltype(&base::touching) touching;
   decltype(&base::near) near;
   decltype(&base::contacts) contacts;
+  decltype(&base::friction) friction;
 };
 
 Table table_for(Isa isa) {
 #if VB_X86_DISPATCH
   if (isa == Isa::Avx512)
-    return {avx512::sweep, avx512::kick, avx512::touching, avx512::near, avx512::contacts};
-  if (isa == Isa::Avx2) return {avx2::sweep, avx2::kick, avx2::touching, avx2::near, avx2::contacts};
+    return {avx512::sweep, avx512::kick, avx512::touching, avx512::near, avx512::contacts, avx512::friction};
+  if (isa == Isa::Avx2)
+    return {avx2::sweep, avx2::kick, avx2::touching, avx2::near, avx2::contacts, avx2::friction};
 #endif
-  return {base::sweep, base::kick, base::touching, base::near, base::contacts};
+  return {base::sweep, base::kick, base::touching, base::near, base::contacts, base::friction};
 }
 
 struct Dispatch {
@@ -333,6 +392,11 @@ std::size_t find_near(const PairsIn& in, double margin, Index* near_i, Index* ne
 
 void host_contacts(const HostContactsIn& in, double* dvx, double* dvz, double* ratio, double* diss) {
   dispatch().table.contacts(in, dvx, dvz, ratio, diss);
+}
+
+void host_friction_contacts(const HostFrictionIn& in, double* dvx, double* dvz, double* dw, double* ratio,
+                            double* diss, double* xi) {
+  dispatch().table.friction(in, dvx, dvz, dw, ratio, diss, xi);
 }
 
 }  // namespace vb::dem::kernels

@@ -101,4 +101,23 @@ void add_host_contacts(const std::uint32_t* touch, std::size_t n, const Index* n
                        const double* dvx, const double* dvz, const double* ratio, const double* diss,
                        double* ax, double* az, Worst& worst, double* diss_sum);
 
+// The same with friction (World::friction_pairs' law for hosts of one species, dem/friction.cpp), pass one:
+// dv now includes the tangential force, dw = −l F_t / I is the angular velocity change of each of the two
+// disks (the same for both: equal radii), diss adds the tangential dissipation; each contact's spring comes
+// in as xi0[t] and goes out as xi[t] (the caller gathers and scatters them, which keeps this loop
+// vectorisable).
+struct HostFrictionIn {
+  HostContactsIn c;
+  const double* omega;
+  const double* xi0;
+  double radius, kt, gt, mu, inv_inertia, dt;
+};
+void host_friction_contacts(const HostFrictionIn& in, double* dvx, double* dvz, double* dw, double* ratio,
+                            double* diss, double* xi);
+// Pass two: add_host_contacts and alpha[i] += dw, alpha[j] += dw, in list order.
+void add_host_friction(const std::uint32_t* touch, std::size_t n, const Index* ni, const Index* nj,
+                       const double* dvx, const double* dvz, const double* dw, const double* ratio,
+                       const double* diss, double* ax, double* az, double* alpha, Worst& worst,
+                       double* diss_sum);
+
 }  // namespace vb::dem::kernels

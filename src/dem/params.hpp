@@ -1,6 +1,7 @@
 #pragma once
 // Everything the World needs to step, in SI units, already validated and derived (γ per pair type, dt).
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,13 @@ struct WorldParams {
   bool hold_pair = false;
 
   int species_count() const { return static_cast<int>(species.size()); }
+  // Some pair type or the floor has friction: the disks rotate and contacts keep tangential springs.
+  bool friction() const {
+    for (const auto* l : {&pair, &floor})
+      for (const PairCoeffs& c : *l)
+        if (c.friction > 0) return true;
+    return false;
+  }
   const PairCoeffs& pair_of(int a, int b) const { return pair[a * species_count() + b]; }
   std::int64_t steps_per_cycle() const { return steps_per_slice * slices_per_cycle; }
   double period() const { return dt * static_cast<double>(steps_per_cycle()); }
@@ -50,6 +58,7 @@ struct ParticleInit {
   double x = 0, z = 0;    // m
   double vx = 0, vz = 0;  // m/s
   int species = 0;
+  double omega = 0;  // rad/s, counter-clockwise in the (x, z) plane; only with friction
 };
 
 // The time step: dt = T / (slices · m) for the smallest integer m with dt ≤ dt_max, so that every

@@ -19,6 +19,8 @@ struct Sample {
   double width = 0;             // m
   std::span<const double> x, z, vx, vz, radius, mass;
   std::span<const std::uint8_t> species;
+  // rad/s and rad: each disk's angular velocity and the angle it turned (empty without friction).
+  std::span<const double> omega, theta;
   std::span<const Index> large;  // indices of the large particles (intruders), in slot order
   // Horizontal impulse (N·s) on each large particle from its contacts with hosts, summed over the steps since
   // the previous slice sample (one slice window, T/slices, ending at this sample). Empty unless the

@@ -48,7 +48,7 @@ struct World::TiledPass {
 };
 
 bool World::tiled_usable() const {
-  return tuning_.tiles && tuning_.near_lists && uniform_small_ && order_.sorted() &&
+  return tuning_.tiles && tuning_.near_lists && uniform_small_ && order_.sorted() && !p_.rotates() &&
          near_.seg.ready.size() == tile_count(p_.size());
 }
 

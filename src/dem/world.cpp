@@ -44,6 +44,7 @@ World::World(const WorldParams& params, const std::vector<ParticleInit>& init) :
     p_.species[i] = static_cast<std::uint8_t>(q.species);
   }
   check_finite();
+  init_rotation(init);
   nl_.configure(params_, p_);
   order_.start(p_.size());
   impulse_x_.assign(nl_.large().size(), 0.0);
@@ -61,6 +62,10 @@ void World::prime() {
   nl_.build(p_);
   index_tiles();
   drift_bound_ = 0;
+  if (p_.rotates()) {
+    prime_friction();
+    return;
+  }
   // Accelerations at the initial positions: floor and gravity first, then pairs, no motion.
   double zb, vb;
   floor_at(step_, zb, vb);
@@ -80,6 +85,19 @@ void World::prime() {
   hold_forces();
   step_worst_.ratio = 0;
   if (params_.integrator == Integrator::Gear5) gear_start();
+}
+
+// prime() with friction: no spring yet, the floor and pair laws at the initial positions and velocities.
+void World::prime_friction() {
+  history_.restore(nl_, order_);
+  for (Index i = 0; i < p_.size(); ++i) {
+    p_.ax[i] = 0;
+    p_.az[i] = -params_.gravity;
+    p_.alpha[i] = 0;
+  }
+  friction_forces(step_);
+  hold_forces();
+  step_worst_.ratio = 0;
 }
 
 void World::floor_at(std::int64_t step, double& z, double& vz) const {
@@ -157,6 +175,10 @@ void World::steps(std::int64_t n) {
 }
 
 void World::compute_forces() {
+  if (p_.rotates()) {
+    friction_forces(step_ + 1);
+    return;
+  }
   if (effects_.ledger)
     floor_forces<true>();
   else
@@ -213,12 +235,14 @@ kernels::SweepIn World::sweep_in(Index b, Index e, bool pending_kick, bool check
 bool World::kick_drift(bool pending_kick) {
   const bool check = moved_possible();
   const kernels::SweepOut out = kernels::sweep(sweep_in(0, p_.size(), pending_kick, check));
+  if (p_.rotates()) rotation_drift(pending_kick);
   if (out.fast) near_.left = 0;  // the near lists' bound no longer holds
   return settle_drift(check, out);
 }
 
 void World::kick() {
   kernels::kick(p_.vx.data(), p_.vz.data(), p_.ax.data(), p_.az.data(), p_.size(), half_dt_);
+  if (p_.rotates()) rotation_kick();
 }
 
 // The floor at the new time, only for the particles that can reach it before the next rebuild (listed at the
@@ -287,8 +311,10 @@ template void World::commit_floor<true>(const FloorSums&);
 void World::maybe_rebuild(bool need) {
   if (!need) return;
   check_finite();
+  if (p_.rotates()) history_.stash(nl_, order_);  // by the given indices, before a re-sort moves the slots
   if (order_.due(nl_.builds())) sort_by_cell();
   nl_.build(p_);
+  if (p_.rotates()) history_.restore(nl_, order_);
   index_tiles();
   drift_bound_ = 0;
   near_.left = 0;
@@ -364,6 +390,8 @@ Sample World::sample() const {
   s.radius = p.radius;
   s.mass = p.mass;
   s.species = p.species;
+  s.omega = p.omega;
+  s.theta = p.theta;
   s.large = nl_.large();  // their slots are their indices: large particles are never moved
   if (effects_.intruder_impulse) s.impulse_x = impulse_x_;
   return s;
@@ -386,7 +414,7 @@ double World::energy() const {
       if (ov > 0) e += 0.5 * params_.pair[l->type[q]].stiffness * ov * ov;
     }
   }
-  return e;
+  return e + rotation_energy();
 }
 
 std::size_t World::bytes() const {
@@ -396,7 +424,9 @@ std::size_t World::bytes() const {
     b += v->capacity() * sizeof(double);
   for (const auto& v : contact_dv_) b += v.capacity() * sizeof(double);
   for (const auto& v : gear_) b += v.capacity() * sizeof(double);
-  return b;
+  for (const auto* v : {&p_.omega, &p_.alpha, &p_.theta, &p_.inv_inertia, &p_.xi_floor})
+    b += v->capacity() * sizeof(double);
+  return b + history_.bytes();
 }
 
 Vec2 World::momentum() const {
@@ -419,6 +449,11 @@ std::uint64_t World::state_hash() const {
   h.value(drive_origin_);
   const std::vector<Index>& ids = order_.ids();
   if (!ids.empty()) h.bytes(ids.data(), ids.size() * sizeof(Index));  // the storage order steers the sums
+  if (p_.rotates()) {
+    ByteWriter w;
+    save_rotation(w);
+    h.bytes(w.data().data(), w.data().size());
+  }
   return h.digest();
 }
 
@@ -439,6 +474,7 @@ void World::save_state(ByteWriter& w) const {
   w.put(counters_.worst_overlap);
   nl_.save(w);
   for (const auto& g : gear_) w.put_vec(g);
+  if (p_.rotates()) save_rotation(w);  // the scene has friction, so its resume expects it
 }
 
 void World::load_state(ByteReader& r) {
@@ -467,6 +503,7 @@ void World::load_state(ByteReader& r) {
     if (g.size() != (params_.integrator == Integrator::Gear5 ? p_.species.size() : 0u))
       r.fail("integrator state does not match run.integrator");
   }
+  if (p_.rotates()) load_rotation(r);
   check_finite();
 }
 

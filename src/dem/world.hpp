@@ -16,11 +16,16 @@
 // the other over the whole bed (dem/tiles.cpp): the same operations in the same order, so the same bits.
 // The damping force uses the half-step velocity, as is usual for velocity Verlet in DEM codes. With
 // run.integrator = gear5, stages 1 and 5 are Gear's predictor and corrector instead (dem/gear.cpp).
+// With friction (some μ > 0, dem/friction.cpp) the disks also rotate: stages 1 and 5 kick and turn the
+// angular velocities too, and stages 3 and 4 are the frictional floor and pair loops, which add the
+// tangential law of dem/contact.hpp with each contact's spring (dem/contact_history.hpp); the tiled step is
+// not used. Without friction none of that is stored or run.
 #include <cstdint>
 #include <vector>
 
 #include "core/bytes.hpp"
 #include "dem/cell_order.hpp"
+#include "dem/contact_history.hpp"
 #include "dem/kernels.hpp"
 #include "dem/near_list.hpp"
 #include "dem/neighbor.hpp"
@@ -72,8 +77,12 @@ class World {
   const Ledger& ledger() const { return ledger_; }
   void reset_ledger() { ledger_ = {}; }
 
-  // Mechanical energy (J): kinetic + gravitational + elastic (pairs and floor).
+  // Mechanical energy (J): kinetic (with rotation) + gravitational + elastic (pairs and floor, normal and
+  // tangential springs).
   double energy() const;
+  // Angular momentum about the origin (kg m²/s, counter-clockwise in (x, z)): Σ m (x v_z − z v_x) + I ω, the
+  // positions as stored in [0, W) (meaningful for contacts away from the seam).
+  double angular_momentum() const;
   // Total momentum (kg m/s) and mass (kg).
   Vec2 momentum() const;
   double total_mass() const;
@@ -126,6 +135,24 @@ class World {
   void host_pair_loop(kernels::Worst& worst, double& diss);
   kernels::HostContactsIn host_contacts_in() const;
   void large_pair_forces(kernels::Worst& worst, double& diss);
+  // Friction (dem/friction.cpp): the rotation's part of stages 1 and 5, and stages 3 and 4 with the
+  // tangential law.
+  void init_rotation(const std::vector<ParticleInit>& init);
+  void rotation_drift(bool pending_kick);
+  void rotation_kick();
+  void prime_friction();
+  void friction_forces(std::int64_t at_step);
+  template <bool kLedger>
+  void friction_floor(const Index* cand, std::size_t count, FloorSums& s);
+  template <bool kLedger, bool kImpulse>
+  void friction_pairs(int l, kernels::Worst& worst, double& diss);
+  template <bool kLedger>
+  void friction_pair_lists(kernels::Worst& worst, double& diss);
+  template <bool kLedger>
+  void friction_host_pairs(kernels::Worst& worst, double& diss);
+  double rotation_energy() const;
+  void save_rotation(ByteWriter& w) const;
+  void load_rotation(ByteReader& r);
   // Stages 1, 3 and 4 a tile at a time (dem/tiles.cpp); false when this step cannot be tiled.
   bool tiled_usable() const;
   struct TiledPass;
@@ -167,6 +194,7 @@ class World {
   Particles p_;
   CellOrder order_;
   NeighborList nl_;
+  ContactHistory history_;  // friction only
   NearLists near_;
   std::int64_t step_ = 0;
   std::int64_t drive_origin_ = -1;
@@ -179,6 +207,8 @@ class World {
   // Gear5 only: scaled derivatives r_k = dt^k/k! d^k x/dt^k for k = 2..5, x then z (8 arrays).
   std::vector<double> gear_[8];
   std::vector<double> contact_dv_[4];  // host contacts of this step: Δv x, Δv z, overlap ratio, dissipation
+  std::vector<double> contact_dw_;     // with friction: their Δω,
+  std::vector<double> contact_xi_[2];  // and their springs before and after this step
   double drift_bound_ = INFINITY;      // m, bound on any particle's displacement since the last build
   // The small–small list needs no per-pair coefficients when every small particle is a host (species 0).
   bool uniform_small_ = false;

@@ -33,6 +33,62 @@ KeySpec boolean(std::string sec, std::string key, bool SceneDef::*m, std::string
   return keys::boolean(sec, key, m, doc, physics);
 }
 
+// contact.friction and what goes with it. Written only when some pair type has friction, so a frictionless
+// scene's resolved file and physics hash are what they were before friction existed.
+void add_friction_keys(std::vector<KeySpec>& t) {
+  KeySpec mu{"contact",
+             "friction",
+             "",
+             "0 … 10",
+             "Coulomb friction μ of every pair type and the floor (0: frictionless, the disks do not rotate; "
+             "docs/PHYSICS.md §2b)",
+             {},
+             {},
+             true};
+  mu.read = [](SceneDef& s, const toml::node& n, const std::string& w) {
+    s.friction = keys::read_ranged(n, w, 0, 10, false);
+  };
+  mu.write = [](const SceneDef& s, toml::table& tb) {
+    if (s.has_friction()) tb.insert("friction", s.friction);
+  };
+  t.push_back(mu);
+  for (int p = 0; p < 5; ++p) {
+    const std::string name = kPairNames[p];
+    KeySpec f{"contact",
+              "friction_" + name,
+              "",
+              "0 … 10",
+              "μ of " + name + " contacts (overrides contact.friction)",
+              {},
+              {},
+              true};
+    f.read = [p](SceneDef& s, const toml::node& n, const std::string& w) {
+      s.pair_friction[p] = keys::read_ranged(n, w, 0, 10, false);
+    };
+    f.write = [p, name](const SceneDef& s, toml::table& tb) {
+      if (s.has_friction()) tb.insert("friction_" + name, s.friction_of(static_cast<PairType>(p)));
+    };
+    t.push_back(f);
+  }
+  auto ratio = [&](const std::string& key, double SceneDef::*m, double lo, bool lo_open,
+                   const std::string& doc) {
+    KeySpec k{"contact", key, "", keys::range_text(lo, 10, lo_open), doc, {}, {}, true};
+    k.read = [=](SceneDef& s, const toml::node& n, const std::string& w) {
+      s.*m = keys::read_ranged(n, w, lo, 10, lo_open);
+    };
+    k.write = [=](const SceneDef& s, toml::table& tb) {
+      if (s.has_friction()) tb.insert(key, s.*m);
+    };
+    t.push_back(k);
+  };
+  ratio("tangential_stiffness_ratio", &SceneDef::tangential_stiffness_ratio, 0, true,
+        "k_t / k of the tangential spring (1/3: the tangential oscillation of disks has the normal one's "
+        "period)");
+  ratio("tangential_damping_ratio", &SceneDef::tangential_damping_ratio, 0, false,
+        "γ_t / γ of each pair type (1/3: the normal damping ratio, so a sticking impact's tangential "
+        "restitution is e)");
+}
+
 std::vector<KeySpec> build_table() {
   std::vector<KeySpec> t;
   t.push_back(
@@ -114,6 +170,7 @@ std::vector<KeySpec> build_table() {
   }
   t.push_back(boolean("contact", "clip_tensile", &SceneDef::clip_tensile,
                       "clip the normal force at zero (changes e: the closed form assumes unclipped)"));
+  add_friction_keys(t);
 
   t.push_back(boolean("drive", "enabled", &SceneDef::drive, "vibrate the floor"));
   t.push_back(number("drive", "frequency", &SceneDef::frequency, 0, 1e5, true, "Hz",

@@ -26,7 +26,7 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
   const toml::array* a = n.as_array();
   if (!a || !a->is_array_of_tables())
     throw Error(source + ": particle must be written as [[particle]] tables");
-  static const std::vector<std::string> particle_keys = {"species", "x", "z", "vx", "vz"};
+  static const std::vector<std::string> particle_keys = {"species", "x", "z", "vx", "vz", "omega"};
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table& t = *(*a)[i].as_table();
     const std::string where = source + ": particle[" + std::to_string(i) + "]" + line_of((*a)[i]);
@@ -37,12 +37,13 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
       // bindings).
       const std::string key(entry.first.str());
       const toml::node& v = entry.second;
-      auto num = [&](double& out) {
+      // m and m/s within ±1000; ω (rad/s) within ±10⁶, a rim speed of 1000 m/s on the paper's host.
+      auto num = [&](double& out, double bound = 1e3) {
         auto d = v.value<double>();
         if (!d || !v.is_number()) throw Error(where + "." + key + " must be a number");
-        if (!std::isfinite(*d) || std::fabs(*d) > 1e3)
-          throw Error(where + "." + key + " = " + format_shortest(*d) +
-                      " is out of range: allowed −1000 … 1000");
+        if (!std::isfinite(*d) || std::fabs(*d) > bound)
+          throw Error(where + "." + key + " = " + format_shortest(*d) + " is out of range: allowed −" +
+                      format_shortest(bound) + " … " + format_shortest(bound));
         out = *d;
       };
       if (key == "species") {
@@ -58,11 +59,13 @@ void read_particles(SceneDef& s, const toml::node& n, const std::string& source)
         num(p.vx);
       } else if (key == "vz") {
         num(p.vz);
+      } else if (key == "omega") {
+        num(p.omega, 1e6);
       } else {
         const std::string near = keys::nearest(key, particle_keys);
         throw Error(where + ": unknown key '" + key + "'" +
                     (near.empty() ? "" : "; did you mean '" + near + "'?") +
-                    " Allowed: species, x, z, vx, vz");
+                    " Allowed: species, x, z, vx, vz, omega");
       }
     }
     if (!has_x || !has_z) throw Error(where + " needs both x and z (m)");
@@ -379,8 +382,11 @@ toml::table build_toml(const SceneDef& s, bool physics_only) {
     root["bed"].as_table()->erase("hosts");
     root["intruders"].as_table()->erase("count");
     toml::array list;
-    for (const auto& p : s.particles)
-      list.push_back(toml::table{{"species", p.species}, {"x", p.x}, {"z", p.z}, {"vx", p.vx}, {"vz", p.vz}});
+    for (const auto& p : s.particles) {
+      toml::table t{{"species", p.species}, {"x", p.x}, {"z", p.z}, {"vx", p.vx}, {"vz", p.vz}};
+      if (p.omega != 0) t.insert("omega", p.omega);  // frictionless scenes keep their physics hash
+      list.push_back(t);
+    }
     root.insert("particle", list);
   }
   return root;

@@ -23,7 +23,14 @@ dem::WorldParams base_params(const SceneDef& s) {
     const int i = static_cast<int>(t);
     const double gamma =
         s.pair_damping[i] ? *s.pair_damping[i] : dem::damping_for_restitution(s.restitution_of(t), m_eff, k);
-    return dem::make_pair(k, gamma, m_eff, dmin);
+    dem::PairCoeffs c = dem::make_pair(k, gamma, m_eff, dmin);
+    // Without friction nothing tangential is set, so the World stores and runs none of it.
+    if (s.has_friction()) {
+      c.friction = s.friction_of(t);
+      c.tangential_stiffness = s.tangential_stiffness_ratio * k;
+      c.tangential_damping = s.tangential_damping_ratio * gamma;
+    }
+    return c;
   };
   const double mh = p.species[0].mass, mi = p.species[1].mass;
   const double dh = s.host_diameter, di = s.intruder_diameter;
@@ -68,6 +75,23 @@ bool check_step_counts(const SceneDef& s, double steps_per_slice, CheckReport& r
   return true;
 }
 
+// A frictional pair type: the tangential contact time (the tangential oscillator of effective mass m_eff/3,
+// dem/contact.hpp), which the step must resolve as it does t_c; refused when overdamped.
+void check_tangential(const dem::PairCoeffs& c, PairReport& pr, double& tc_min, CheckReport& r) {
+  pr.friction = c.friction;
+  const double mt = dem::tangential_mass(c.m_eff), kt = c.tangential_stiffness, gt = c.tangential_damping;
+  if (dem::overdamped(gt, mt, kt)) {
+    r.errors.push_back(pr.name +
+                       " contacts' tangential dashpot is overdamped: γ_t = " + format_number(gt, 4) +
+                       " kg/s ≥ 2√(k_t m_eff/3) = " + format_number(dem::critical_damping(mt, kt), 4) +
+                       " kg/s; lower contact.tangential_damping_ratio (1/3 gives the normal damping ratio)");
+    pr.tangential_time = INFINITY;
+    return;
+  }
+  pr.tangential_time = dem::contact_time(gt, mt, kt);
+  tc_min = std::min(tc_min, dem::step_time_scale(gt, mt, kt));
+}
+
 }  // namespace
 
 CheckReport check_scene(const SceneDef& s) {
@@ -108,9 +132,14 @@ CheckReport check_scene(const SceneDef& s) {
                            " or set contact.restitution_" + pr.name + " instead");
       else
         tc_min = std::min(tc_min, dem::step_time_scale(pr.damping, pr.m_eff, c[t]->stiffness));
+      if (s.has_friction()) check_tangential(*c[t], pr, tc_min, r);
     }
     r.pairs.push_back(pr);
   }
+  if (s.has_friction() && s.integrator == "gear5")
+    r.errors.push_back(
+        "contact.friction with run.integrator = \"gear5\": Gear's predictor–corrector here has "
+        "no rotation; use run.integrator = \"velocity_verlet\" or contact.friction = 0");
   const double period = 1.0 / s.frequency;
   const double dt_max = s.dt ? *s.dt : tc_min / s.tc_over_dt;
   if (std::isfinite(dt_max) && !check_step_counts(s, period / 20 / dt_max, r)) return r;
@@ -124,6 +153,7 @@ CheckReport check_scene(const SceneDef& s) {
     auto& pr = r.pairs[t];
     if (!pr.present || !std::isfinite(pr.contact_time)) continue;
     pr.tc_over_dt = pr.contact_time / r.dt;
+    pr.tangential_over_dt = pr.tangential_time / r.dt;
     pr.impact_overlap =
         dem::impact_max_overlap(r.impact_speed, pr.damping, pr.m_eff, c[t]->stiffness) * c[t]->inv_dmin;
   }
@@ -183,7 +213,8 @@ dem::WorldParams make_world_params(const SceneDef& s) {
 std::vector<dem::ParticleInit> initial_particles(const SceneDef& s, const dem::WorldParams& p) {
   std::vector<dem::ParticleInit> ps;
   if (s.explicit_particles()) {
-    for (const auto& q : s.particles) ps.push_back({q.x, q.z, q.vx, q.vz, q.species == "host" ? 0 : 1});
+    for (const auto& q : s.particles)
+      ps.push_back({q.x, q.z, q.vx, q.vz, q.species == "host" ? 0 : 1, q.omega});
   } else {
     Rng rng(s.seed);
     dem::BedSpec spec;

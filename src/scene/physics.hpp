@@ -19,6 +19,10 @@ struct PairReport {
   double contact_time = 0;  // s
   double tc_over_dt = 0;
   double impact_overlap = 0;  // overlap / smaller diameter at the reference impact speed
+  // With friction: μ and the tangential spring's half period π/ω_t,d (s), which dt must also resolve.
+  double friction = 0;
+  double tangential_time = 0;
+  double tangential_over_dt = 0;
 };
 
 struct CheckReport {

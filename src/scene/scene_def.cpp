@@ -45,6 +45,17 @@ double SceneDef::skin_value() const {
   return n >= dem::kSortedFrom ? kWideBedSkin : kSkin;
 }
 
+double SceneDef::friction_of(PairType t) const {
+  const auto& o = pair_friction[static_cast<int>(t)];
+  return o ? *o : friction;
+}
+
+bool SceneDef::has_friction() const {
+  for (int t = 0; t < 5; ++t)
+    if (friction_of(static_cast<PairType>(t)) > 0) return true;
+  return false;
+}
+
 double SceneDef::restitution_of(PairType t) const {
   const auto& o = pair_restitution[static_cast<int>(t)];
   return o ? *o : restitution;

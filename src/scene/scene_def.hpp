@@ -15,6 +15,7 @@ struct ParticleSpec {
   std::string species = "host";  // "host" or "intruder"
   double x = 0, z = 0;           // m
   double vx = 0, vz = 0;         // m/s
+  double omega = 0;              // rad/s, counter-clockwise in (x, z); needs friction to matter
 };
 
 // Pair types in the order used everywhere (check output, keys, hashes).
@@ -45,6 +46,11 @@ struct SceneDef {
   std::optional<double> pair_restitution[5];  // per pair type, overrides `restitution`
   std::optional<double> pair_damping[5];      // kg/s per pair type, overrides the e-derived γ
   bool clip_tensile = false;
+  double friction = 0;                     // μ of every pair type and the floor (0: frictionless)
+  std::optional<double> pair_friction[5];  // per pair type, overrides `friction`
+  double tangential_stiffness_ratio =
+      1.0 / 3;                                // k_t / k (dem/contact.hpp: the disks' equal-frequency choice)
+  double tangential_damping_ratio = 1.0 / 3;  // γ_t / γ per pair type
 
   // [drive]
   bool drive = true;
@@ -94,6 +100,9 @@ struct SceneDef {
   double amplitude_value() const;
   double skin_value() const;
   double restitution_of(PairType t) const;
+  double friction_of(PairType t) const;
+  // Some pair type has μ > 0: the disks rotate (dem/friction.cpp).
+  bool has_friction() const;
 };
 
 }  // namespace vb::scene

@@ -244,3 +244,58 @@ TEST(HardCases, LongRunMomentumBalanceDoesNotDrift) {
   EXPECT_NEAR(a.mean, b.mean, 4 * std::hypot(a.error, b.error) + 1e-3);
   EXPECT_LT(w.counters().worst_overlap.ratio, 0.05);
 }
+
+// Friction (issue 25): the paper's bed at Γ = 6 with μ = 0.5 everywhere, the disks spinning: balanced as the
+// frictionless bed, the ledger now including the tangential dissipation and rotation.
+TEST(HardCases, FrictionalPaperBedGamma6) {
+  expect_balanced(drive("[contact]\nfriction = 0.5\n[drive]\ngamma = 6\n[intruders]\ncount = 2\n", 5, 10),
+                  {});
+}
+
+// A dense frictional pile (10 layers, μ = 0.5) comes to rest under gravity: the springs hold it still (no
+// creep, no jitter), every disk within a µm/s of rest and the bottom contacts at their static overlap.
+TEST(HardCases, FrictionalPileComesToRest) {
+  dem::World w = test::make_world(
+      "[bed]\nhosts = 300\nwidth = 0.03\n[intruders]\ncount = 0\n[contact]\nfriction = 0.5\n[drive]\n"
+      "enabled = false\n[run]\nseed = 3\n");
+  for (std::int64_t s = 0; s < static_cast<std::int64_t>(1.5 / w.params().dt); ++s) w.step();
+  Outcome o;
+  check_state(w, o);
+  double vmax = 0, wmax = 0;
+  const auto& p = w.particles();
+  for (int i = 0; i < p.size(); ++i) {
+    vmax = std::max(vmax, std::hypot(p.vx[i], p.vz[i]));
+    wmax = std::max(wmax, std::fabs(p.omega[i] * p.radius[i]));
+  }
+  EXPECT_LT(vmax, 1e-3) << "m/s";
+  EXPECT_LT(wmax, 1e-3) << "m/s at the rim";
+  EXPECT_GT(o.lowest_gap, -2e-6);  // m: the bottom layer's overlap with the floor stays static-sized
+  EXPECT_LT(w.counters().worst_overlap.ratio, 0.02);
+}
+
+// Extremes of the Coulomb limit against the floor: a disk spinning at 10 m/s rim speed, with μ = 10 (it
+// sticks at once) and μ = 0.01 (it slides for 34 s): finite throughout, and it ends rolling at a third of the
+// rim speed either way.
+TEST(HardCases, FastSpinAgainstTheFloorAtTheCoulombExtremes) {
+  for (double mu : {10.0, 0.01}) {
+    std::ostringstream t;
+    t.precision(17);
+    t << "[drive]\nenabled = false\n[contact]\nfriction = " << mu
+      << "\n[[particle]]\nx = 0.1\nz = 0.00099997\nomega = 10000\n";
+    dem::World w = test::make_world(t.str());
+    const double seconds = mu > 1 ? 0.05 : 0.1;
+    for (std::int64_t s = 0; s < static_cast<std::int64_t>(seconds / w.params().dt); ++s) w.step();
+    Outcome o;
+    check_state(w, o);
+    const auto& p = w.particles();
+    if (mu > 1) {
+      EXPECT_NEAR(p.vx[0], -10.0 / 3, 0.01) << "μ = " << mu;
+      EXPECT_NEAR(p.vx[0] + p.omega[0] * p.radius[0], 0.0, 1e-4) << "μ = " << mu;
+    } else {
+      // Still sliding: v = −μ g t, ω r = 10 − 2 μ g t.
+      EXPECT_NEAR(p.vx[0], -mu * 9.81 * 0.1, 1e-4) << "μ = " << mu;
+      EXPECT_NEAR(p.omega[0] * p.radius[0], 10.0 - 2 * mu * 9.81 * 0.1, 1e-4) << "μ = " << mu;
+    }
+    EXPECT_GT(o.lowest_gap, -1e-6);
+  }
+}
