@@ -122,6 +122,11 @@ struct Throughput {
   bool ffmpeg = false;
   std::string frames_note;
   static constexpr double kFramePixels = 960.0 * 540.0;
+  // A frictional scene's steps (contact.friction > 0) at this times the frictionless rate: what `bench
+  // throughput --friction 0.3` measured on the paper's bed (docs/PERFORMANCE.md, friction; 1.52× for the code
+  // path alone on the same bed, the rest the denser bed friction makes). A ratio of two rates on one machine,
+  // so it carries over better than either; not calibrated per machine.
+  static constexpr double kFrictionFactor = 1.95;
 };
 
 // The cost (ns per particle) of the steps [done, done + count) of a trajectory whose undriven settling is

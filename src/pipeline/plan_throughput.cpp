@@ -310,6 +310,7 @@ double trajectory_cost_ns(const Throughput& t, const Resolved& r, std::int64_t e
   const Timeline tl = r.timeline(end);
   const std::int64_t settle = tl.settle_steps;
   double cost = steps_cost_ns(t, settle, r.params.dt, r.params.steps_per_cycle(), done, count);
+  if (r.params.friction()) cost *= Throughput::kFrictionFactor;
   std::vector<std::string> observers;
   if (r.stats) {
     const stats::Observers& ob = r.stats->obs;

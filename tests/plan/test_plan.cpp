@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "pipeline/output_sinks.hpp"
 #include "pipeline/plan.hpp"
+#include "pipeline/resolved.hpp"
 #include "render/frame_sink.hpp"
 #include "scene/load.hpp"
 
@@ -265,6 +266,25 @@ TEST(Plan, StepsArePricedRegimeByRegime) {
   pipeline::Throughput flat;
   flat.ns_per_particle_step = 7;
   EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(flat, 5, 0.05, 4, 0, 20), 20 * 7);
+}
+
+// A frictional scene's steps at Throughput::kFrictionFactor × the frictionless rate (the bench's ratio), the
+// observers' samples as they were; the plan says so.
+TEST(Plan, AFrictionalBedIsPricedAtTheMeasuredFrictionRatio) {
+  pipeline::Throughput t;
+  t.ns_per_particle_step = 2;
+  auto r = [](const std::string& mu) {
+    return pipeline::resolve(scene::load_scene_text(
+        "[bed]\nhosts = 100\nwidth = 0.02\n[contact]\nfriction = " + mu + "\n[run]\ncycles = 5\n", "<test>",
+        {}));
+  };
+  const pipeline::Resolved off = r("0"), on = r("0.3");
+  ASSERT_EQ(off.params.dt, on.params.dt);
+  const std::int64_t end = 5 * off.params.steps_per_cycle();
+  const double a = pipeline::trajectory_cost_ns(t, off, end, 0, 1000, false);
+  EXPECT_DOUBLE_EQ(pipeline::trajectory_cost_ns(t, on, end, 0, 1000, false),
+                   pipeline::Throughput::kFrictionFactor * a);
+  EXPECT_DOUBLE_EQ(a, 2.0 * 1000);
 }
 
 // A throughput cached by an older vibrobed (one rate, no regimes, or nothing of what rides on a run) is
