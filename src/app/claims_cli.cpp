@@ -416,8 +416,9 @@ void print_runs(const std::vector<stats::ClaimRun>& runs) {
   for (const auto& r : runs) {
     const stats::RunPhysics p = stats::run_physics(r);
     if (p.known) {
-      std::printf("  %s: %.0f s, %d intruder(s), e_HH %.2g e_HI %.2g e_II %.2g, Γ %g, %.3g layers\n",
-                  r.dir.c_str(), r.seconds(), p.intruders, p.e_hh, p.e_hi, p.e_ii, p.gamma, p.layers);
+      std::printf("  %s: %.0f s, %d intruder(s), e_HH %.2g e_HI %.2g e_II %.2g, Γ %g, %.3g layers%s\n",
+                  r.dir.c_str(), r.seconds(), p.intruders, p.e_hh, p.e_hi, p.e_ii, p.gamma, p.layers,
+                  p.friction > 0 ? (", μ " + format_number(p.friction, 3)).c_str() : "");
       if (const std::string d = p.intruders > 0 ? outside_every_system(p) : ""; !d.empty())
         std::printf("    in none of the paper's systems: %s\n", d.c_str());
     } else

@@ -181,6 +181,12 @@ std::map<std::string, double> physics_attributes(const scene::SceneDef& s) {
   m["width_m"] = s.width;
   m["layers"] = s.host_count() * s.host_diameter / s.width;
   m["intruders"] = s.intruder_count();
+  // The largest μ of the pair types, only when there is friction: frictionless runs' fields are as before.
+  if (s.has_friction()) {
+    double mu = 0;
+    for (int p = 0; p < 5; ++p) mu = std::max(mu, s.friction_of(static_cast<scene::PairType>(p)));
+    m["friction"] = mu;
+  }
   return m;
 }
 

@@ -61,7 +61,7 @@ WrittenAnalysis write_analysis(const std::string& dir, const stats::StatsSet& se
 // (restitution_host_host, …_host_intruder, …_intruder_intruder, …_host_floor, …_intruder_floor), drive (1 or
 // 0), amplitude_m, gamma (the effective Γ = A ω²/g: 0 without drive, absent without gravity), gravity_m_s2,
 // stiffness_n_m, host_mass_kg, intruder_mass_kg (with intruders), frequency_hz, hosts, width_m, layers
-// (hosts · d / W), intruders.
+// (hosts · d / W), intruders, and friction (the largest μ of the pair types) when some μ > 0.
 std::map<std::string, double> physics_attributes(const scene::SceneDef& s);
 // The scene a run's physics text (scene::physics_toml, summary.json's physics) describes, the drive by the
 // amplitude that ran.

@@ -161,6 +161,8 @@ RunPhysics run_physics(const ClaimRun& r) {
   p.intruder_mass = r.attr("intruder_mass_kg");
   const double held = r.attr("held_separation_m");
   p.held = std::isfinite(held) ? held : 0;
+  const double mu = r.attr("friction");  // absent: a frictionless run (or one from before friction existed)
+  p.friction = std::isfinite(mu) ? mu : 0;
   if (!p.known) p.intruders = -1;
   return p;
 }
@@ -229,6 +231,10 @@ std::vector<std::string> system_differences(const RunPhysics& p, const System& s
   else if (std::isnan(p.gamma) || !near(p.gamma, s.gamma))
     d.push_back("Γ = " + num(p.gamma) + " (the system's " + num(s.gamma) + ")");
   differs("gravity", p.gravity, 9.81, " m/s²");
+  // Every system of the paper is frictionless: a run with friction answers other questions (issue 25).
+  if (p.friction > 0)
+    d.push_back("friction μ = " + num(p.friction) +
+                " (the paper's disks are frictionless: contact.friction = 0)");
   differs("contact.stiffness", p.stiffness, 1e6, " N/m");
   differs("host mass", p.host_mass, 0.003, " kg");
   if (s.deep ? !(p.layers >= 20) : !(std::fabs(p.layers - 10) <= 0.5))

@@ -73,7 +73,8 @@ struct RunPhysics {
   // NaN where older fields do not record them (then not compared).
   double drive = kUnrecorded, gravity = kUnrecorded, stiffness = kUnrecorded;  // 1/0, m/s², N/m
   double host_mass = kUnrecorded, intruder_mass = kUnrecorded;                 // kg
-  double held = 0;  // m, a held pair's separation (intruders.held_separation); 0: free
+  double held = 0;      // m, a held pair's separation (intruders.held_separation); 0: free
+  double friction = 0;  // the largest μ of the pair types (contact.friction); 0: frictionless, the paper's
   static constexpr double kUnrecorded = std::numeric_limits<double>::quiet_NaN();
 };
 RunPhysics run_physics(const ClaimRun& r);

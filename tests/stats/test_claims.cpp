@@ -101,6 +101,14 @@ TEST(Claims, RunsAreClassifiedByTheirPhysics) {
   stats::System bed;
   bed.bed_only = true;
   EXPECT_TRUE(stats::in_system(stats::run_physics(Synth("r", 0, 0.7).run), bed));
+  // Friction (issue 25): every system of the paper is frictionless, the bed alone too.
+  Synth rough("f", 2, 0.9);
+  rough.run.physics["friction"] = 0.3;
+  EXPECT_FALSE(stats::in_system(stats::run_physics(rough.run), base, &why));
+  EXPECT_NE(why.find("friction μ = 0.3"), std::string::npos) << why;
+  Synth rough_bed("fr", 0, 0.9);
+  rough_bed.run.physics["friction"] = 0.3;
+  EXPECT_FALSE(stats::in_system(stats::run_physics(rough_bed.run), bed));
   // Without attributes: not classified, and says why.
   stats::ClaimRun bare;
   EXPECT_FALSE(stats::in_system(stats::run_physics(bare), bed, &why));
