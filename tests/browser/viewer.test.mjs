@@ -128,6 +128,7 @@ try {
   await page.waitForFunction((n) => Number(document.getElementById('view').dataset.seq) >= n, s1.frame, { timeout: 10000 });
   const after = await img.screenshot();
   check(!before.equals(after) && (await seqNow()) > seq1, 'the next frame shows the change');
+  const dkLimits = (await state()).limits;  // those of a frame that shows ΔK at the first slice
   // The address follows the view (each frame's X-View-Query), so that it can be shared.
   let search = new URL(page.url()).search;
   for (let i = 0; i < 100 && !search.startsWith('?field=dk1&'); i++) { await sleep(50); search = new URL(page.url()).search; }
@@ -156,6 +157,12 @@ try {
   }
   check(probed !== null && /x = -?[\d.]+ mm, z = -?[\d.]+ mm/.test(probed) && probed.includes(`k = ${s2.view.slice} of`),
         `hovering the map shows the probe (${JSON.stringify(probed)})`);
+  // Issue 28 §4: the automatic colour limits are the figures' rule over every slice, so they stay put while the
+  // slice changes (they once went ±5, ±10, ±15 µJ from slice to slice). The probe has just named the new
+  // slice, so the newest frame is that slice's.
+  const nextLimits = (await state()).limits;
+  check(s2.view.auto_limits !== false && JSON.stringify(nextLimits) === JSON.stringify(dkLimits) && dkLimits[1] > dkLimits[0],
+        `automatic colour limits stay fixed across slices (${JSON.stringify(dkLimits)} → ${JSON.stringify(nextLimits)})`);
   const pr = await page.locator('#probe').boundingBox();
   check(pr && Math.abs(pr.x - (mid.x + 6)) < 60 && Math.abs(pr.y - (mid.y + 4)) < 60, 'the probe sits next to the cursor');
 

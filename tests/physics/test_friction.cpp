@@ -10,6 +10,7 @@
 #include "core/bytes.hpp"
 #include "core/rng.hpp"
 #include "dem/contact.hpp"
+#include "dem/sizes.hpp"
 #include "helpers.hpp"
 #include "scene/load.hpp"
 
@@ -246,6 +247,29 @@ TEST(Friction, AResumedFrictionalBedIsTheUninterruptedOne) {
   double spin = 0;
   for (double om : a.particles().omega) spin = std::max(spin, std::fabs(om));
   EXPECT_GT(spin, 1.0);  // rad/s: the disks turn
+}
+
+// A bed wide enough to be kept sorted by cell (dem::kSortedFrom): the springs follow the particles through
+// the re-sorts (keyed by their given indices) and a resumed run is still the uninterrupted one.
+TEST(Friction, AResumedWideFrictionalBedIsTheUninterruptedOne) {
+  const char* scene = "[bed]\nhosts = 9000\nwidth = 1.8\n[intruders]\ncount = 2\n[contact]\nfriction = 0.3\n";
+  dem::World a = test::make_world(scene);
+  for (int s = 0; s < 4000; ++s) a.step();
+  ByteWriter wr;
+  a.save_state(wr);
+  const std::int64_t builds = a.neighbors().builds();
+  for (int s = 0; s < 8000; ++s) a.step();
+  dem::World b = test::make_world(scene);
+  ByteReader rd(wr.data().data(), wr.data().size(), "state");
+  b.load_state(rd);
+  for (int s = 0; s < 8000; ++s) b.step();
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  // A re-sort at every dem::kSortEvery-th build: the second stretch passes at least one.
+  EXPECT_GT(a.neighbors().builds() / dem::kSortEvery, builds / dem::kSortEvery)
+      << "builds " << builds << " → " << a.neighbors().builds();
+  int moved = 0;
+  for (Index k = 0; k < a.particles().size(); ++k) moved += a.id(k) != k;
+  EXPECT_GT(moved, 1000) << "the bed is stored sorted";
 }
 
 // μ = 0 is the frictionless model: nothing of it stored, the resolved scene and the physics hash as before.
