@@ -243,15 +243,41 @@ dem::World prepared_world(const pipeline::Resolved& r, const ThroughputOptions& 
   return w;
 }
 
-// This bed against the paper's (the default scene), in alternating stretches of about equal CPU time so that
-// the machine's drifts hit both alike: ns per particle-step of each over all rounds, of each one's fastest
-// round (the estimate least touched by other work on a shared machine), and the spread of the rounds' ratios.
-// A vibrated bed's cost follows the phase (contacts come with the impact), so each round of the wide bed is
-// whole cycles, and the paper's bed, stepped as many particle-steps, covers a hundred times as many.
-struct AgainstPaper {
-  double ns = 0, paper_ns = 0;
-  double best_ns = INFINITY, best_paper_ns = INFINITY;
+// Two beds stepped in alternating rounds (chunk_a, chunk_b steps) so that the machine's drifts hit both
+// alike: ns per particle-step of each over all rounds and of each one's fastest round (the estimate least
+// touched by other work on a shared machine), and the spread of the rounds' ratios a/b.
+struct Alternating {
+  double a_ns = 0, b_ns = 0;
+  double best_a_ns = INFINITY, best_b_ns = INFINITY;
   double ratio_lo = INFINITY, ratio_hi = 0;  // of single rounds
+};
+
+Alternating alternate(dem::World& a, std::int64_t chunk_a, dem::World& b, std::int64_t chunk_b, int rounds) {
+  const double ps_a = static_cast<double>(chunk_a) * static_cast<double>(a.particles().size());
+  const double ps_b = static_cast<double>(chunk_b) * static_cast<double>(b.particles().size());
+  Alternating r;
+  for (int k = 0; k < rounds; ++k) {
+    auto t0 = Clock::now();
+    run_batches(a, chunk_a);
+    const double ns_a = seconds_since(t0) / ps_a * 1e9;
+    t0 = Clock::now();
+    run_batches(b, chunk_b);
+    const double ns_b = seconds_since(t0) / ps_b * 1e9;
+    r.a_ns += ns_a / rounds;
+    r.b_ns += ns_b / rounds;
+    r.best_a_ns = std::min(r.best_a_ns, ns_a);
+    r.best_b_ns = std::min(r.best_b_ns, ns_b);
+    r.ratio_lo = std::min(r.ratio_lo, ns_a / ns_b);
+    r.ratio_hi = std::max(r.ratio_hi, ns_a / ns_b);
+  }
+  return r;
+}
+
+// This bed against the paper's (the default scene), alternating. A vibrated bed's cost follows the phase
+// (contacts come with the impact), so each round of the wide bed is whole cycles, and the paper's bed,
+// stepped as many particle-steps, covers a hundred times as many.
+struct AgainstPaper {
+  Alternating t;
   Index paper_particles = 0;
 };
 
@@ -263,34 +289,12 @@ AgainstPaper against_paper(dem::World& w, const ThroughputOptions& o, std::int64
   const int rounds = 8;
   const std::int64_t chunk = whole_cycles(w, std::max<std::int64_t>(500, steps / rounds));
   const auto paper_chunk = static_cast<std::int64_t>(static_cast<double>(chunk) * n / np);
-  const double ps = static_cast<double>(chunk) * n, paper_ps = static_cast<double>(paper_chunk) * np;
-  AgainstPaper a;
-  a.paper_particles = paper.particles().size();
-  for (int k = 0; k < rounds; ++k) {
-    auto t0 = Clock::now();
-    run_batches(w, chunk);
-    const double ns = seconds_since(t0) / ps * 1e9;
-    t0 = Clock::now();
-    run_batches(paper, paper_chunk);
-    const double paper_ns = seconds_since(t0) / paper_ps * 1e9;
-    a.ns += ns / rounds;
-    a.paper_ns += paper_ns / rounds;
-    a.best_ns = std::min(a.best_ns, ns);
-    a.best_paper_ns = std::min(a.best_paper_ns, paper_ns);
-    a.ratio_lo = std::min(a.ratio_lo, ns / paper_ns);
-    a.ratio_hi = std::max(a.ratio_hi, ns / paper_ns);
-  }
-  return a;
+  return {alternate(w, chunk, paper, paper_chunk, rounds), paper.particles().size()};
 }
 
 // This bed against itself with friction (contact.friction = o.friction: the disks rotate, contacts keep
-// springs), in alternating rounds of whole cycles as against_paper: what friction costs per particle-step.
-struct FrictionCost {
-  double ns = 0, friction_ns = 0;
-  double best_ns = INFINITY, best_friction_ns = INFINITY;
-};
-
-FrictionCost friction_cost(dem::World& w, const ThroughputOptions& o, std::int64_t steps) {
+// springs), alternating rounds of whole cycles: what friction costs per particle-step (a: frictionless).
+Alternating friction_cost(dem::World& w, const ThroughputOptions& o, std::int64_t steps) {
   std::vector<std::string> sets = o.sets;
   sets.push_back("contact.friction=" + format_shortest(o.friction));
   const pipeline::Resolved r = pipeline::resolve(scene::default_scene(sets));
@@ -301,21 +305,7 @@ FrictionCost friction_cost(dem::World& w, const ThroughputOptions& o, std::int64
         "contact.tangential_* ratio changed the step?): the costs per particle-step would not compare");
   const int rounds = 8;
   const std::int64_t chunk = whole_cycles(w, std::max<std::int64_t>(500, steps / rounds));
-  const double ps = static_cast<double>(chunk) * static_cast<double>(w.particles().size());
-  FrictionCost c;
-  for (int k = 0; k < rounds; ++k) {
-    auto t0 = Clock::now();
-    run_batches(w, chunk);
-    const double ns = seconds_since(t0) / ps * 1e9;
-    t0 = Clock::now();
-    run_batches(f, chunk);
-    const double fns = seconds_since(t0) / ps * 1e9;
-    c.ns += ns / rounds;
-    c.friction_ns += fns / rounds;
-    c.best_ns = std::min(c.best_ns, ns);
-    c.best_friction_ns = std::min(c.best_friction_ns, fns);
-  }
-  return c;
+  return alternate(w, chunk, f, chunk, rounds);
 }
 
 }  // namespace
@@ -405,24 +395,25 @@ int bench_throughput(const ThroughputOptions& o) {
   AgainstPaper ap;
   if (o.against_paper) {
     ap = against_paper(w, o, steps);
-    j["against_paper"] = {{"ns_per_particle_step", ap.ns},
-                          {"paper_ns_per_particle_step", ap.paper_ns},
+    const Alternating& t = ap.t;
+    j["against_paper"] = {{"ns_per_particle_step", t.a_ns},
+                          {"paper_ns_per_particle_step", t.b_ns},
                           {"paper_particles", ap.paper_particles},
-                          {"ratio", ap.ns / ap.paper_ns},
-                          {"best_round_ns_per_particle_step", ap.best_ns},
-                          {"best_round_paper_ns_per_particle_step", ap.best_paper_ns},
-                          {"ratio_of_best_rounds", ap.best_ns / ap.best_paper_ns},
-                          {"round_ratio_min", ap.ratio_lo},
-                          {"round_ratio_max", ap.ratio_hi}};
+                          {"ratio", t.a_ns / t.b_ns},
+                          {"best_round_ns_per_particle_step", t.best_a_ns},
+                          {"best_round_paper_ns_per_particle_step", t.best_b_ns},
+                          {"ratio_of_best_rounds", t.best_a_ns / t.best_b_ns},
+                          {"round_ratio_min", t.ratio_lo},
+                          {"round_ratio_max", t.ratio_hi}};
   }
-  FrictionCost fc;
+  Alternating fc;
   if (o.friction > 0) {
     fc = friction_cost(w, o, steps);
     j["friction"] = {{"friction", o.friction},
-                     {"frictionless_ns_per_particle_step", fc.ns},
-                     {"frictional_ns_per_particle_step", fc.friction_ns},
-                     {"ratio", fc.friction_ns / fc.ns},
-                     {"ratio_of_best_rounds", fc.best_friction_ns / fc.best_ns}};
+                     {"frictionless_ns_per_particle_step", fc.a_ns},
+                     {"frictional_ns_per_particle_step", fc.b_ns},
+                     {"ratio", fc.b_ns / fc.a_ns},
+                     {"ratio_of_best_rounds", fc.best_b_ns / fc.best_a_ns}};
   }
   std::vector<PathCost> pc;
   if (o.paths) {
@@ -463,15 +454,15 @@ int bench_throughput(const ThroughputOptions& o) {
       std::printf(
           "  against the paper's bed (%d particles), alternating: %.2f ns vs %.2f ns → %.2f×; fastest rounds "
           "%.2f vs %.2f ns → %.2f×; single rounds %.2f–%.2f×\n",
-          static_cast<int>(ap.paper_particles), ap.ns, ap.paper_ns, ap.ns / ap.paper_ns, ap.best_ns,
-          ap.best_paper_ns, ap.best_ns / ap.best_paper_ns, ap.ratio_lo, ap.ratio_hi);
+          static_cast<int>(ap.paper_particles), ap.t.a_ns, ap.t.b_ns, ap.t.a_ns / ap.t.b_ns, ap.t.best_a_ns,
+          ap.t.best_b_ns, ap.t.best_a_ns / ap.t.best_b_ns, ap.t.ratio_lo, ap.t.ratio_hi);
     if (o.friction > 0)
       std::printf(
           "  with friction μ = %g (rotation, tangential springs), alternating: %.2f ns vs %.2f ns "
           "frictionless → "
           "%.2f×; fastest rounds %.2f vs %.2f ns → %.2f×\n",
-          o.friction, fc.friction_ns, fc.ns, fc.friction_ns / fc.ns, fc.best_friction_ns, fc.best_ns,
-          fc.best_friction_ns / fc.best_ns);
+          o.friction, fc.b_ns, fc.a_ns, fc.b_ns / fc.a_ns, fc.best_b_ns, fc.best_a_ns,
+          fc.best_b_ns / fc.best_a_ns);
     if (o.paths) {
       std::printf("  paths, alternating on the same bed:");
       for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);

@@ -129,12 +129,7 @@ void World::friction_floor(const Index* cand, std::size_t count, FloorSums& s) {
     ax[i] -= tf.f * im[i];
     az[i] += f * im[i];
     al[i] -= l * tf.f * ii[i];
-    const double ratio = ov * c.inv_dmin;
-    if (ratio > s.worst) {
-      s.worst = ratio;
-      s.wi = i;
-      s.wj = -1;
-    }
+    s.note(ov * c.inv_dmin, i);
     if constexpr (kLedger) {
       s.impulse += f;
       s.work += f * vb;

@@ -277,12 +277,7 @@ void World::floor_range(const Index* cand, std::size_t count, double zb, double 
     const double vrel = vz[i] - vb;
     const double f = normal_force(ov, vrel, c.stiffness, c.damping, clip);
     az[i] += f * im[i];
-    const double ratio = ov * c.inv_dmin;
-    if (ratio > s.worst) {
-      s.worst = ratio;
-      s.wi = i;
-      s.wj = -1;
-    }
+    s.note(ov * c.inv_dmin, i);
     if constexpr (kLedger) {
       s.impulse += f;
       s.work += f * vb;

@@ -110,6 +110,14 @@ class World {
     double impulse = 0, work = 0, diss = 0;
     double worst = 0;
     Index wi = -1, wj = -1;
+    // Particle i overlaps the floor by `ratio` of its diameter: the step's worst so far?
+    void note(double ratio, Index i) {
+      if (ratio > worst) {
+        worst = ratio;
+        wi = i;
+        wj = -1;
+      }
+    }
   };
   template <bool kLedger>
   void floor_forces();
