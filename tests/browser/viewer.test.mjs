@@ -166,6 +166,15 @@ try {
   const pr = await page.locator('#probe').boundingBox();
   check(pr && Math.abs(pr.x - (mid.x + 6)) < 60 && Math.abs(pr.y - (mid.y + 4)) < 60, 'the probe sits next to the cursor');
 
+  // And far from the first slice: the fixture's ΔK at k = 6 peaks at 0.4 of its k = 0 peak, yet the automatic
+  // limits are the same.
+  const tab6 = await browser.newPage({ viewport: { width: 800, height: 600 } });
+  await tab6.goto(`${url}?field=dk1&slice=6`);
+  const s6 = await state();
+  check(s6.view.slice === 6 && JSON.stringify(s6.limits) === JSON.stringify(dkLimits),
+        `the automatic limits at slice 6 are those of slice 0 (${JSON.stringify(s6.limits)})`);
+  await tab6.close();
+
   // A second tab opened from a shared address shows that view (the query applied before the page's frame);
   // closing it while its frame request waits leaves the first one working.
   const tab2 = await browser.newPage({ viewport: { width: 800, height: 600 } });
