@@ -85,6 +85,10 @@ set_tests_properties(cli.conventions PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cli.export_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_run.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_run)
 set_tests_properties(cli.export_run PROPERTIES LABELS cli TIMEOUT 120)
+# Issue 25 §3: the particle exports of a frictional run carry ω and θ; a frictionless run's do not.
+add_test(NAME cli.export_rotation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_rotation.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_rotation)
+set_tests_properties(cli.export_rotation PROPERTIES LABELS cli TIMEOUT 180)
 # Issue 28 §5: particle snapshots at chosen drive phases (export.phases).
 add_test(NAME cli.export_phases COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_phases.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_phases)
@@ -159,6 +163,9 @@ endforeach()
 # optional: its test is skipped without it). Skipped (77) when numpy is missing.
 add_test(NAME python.loader COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\" \"$2\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_loader.py $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/python_loader)
 set_tests_properties(python.loader PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
+# Issue 25 §3: the snapshot readers' omega and theta on hand-written dumps and .vtp files (no simulation).
+add_test(NAME python.snapshots_rotation COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_snapshots_rotation.py ${CMAKE_CURRENT_BINARY_DIR}/python_snapshots_rotation)
+set_tests_properties(python.snapshots_rotation PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 60)
 # The loader's jackknife replicas and vibrobed.jackknife on a synthetic run folder the test writes (closed-form
 # errors; no simulation). Skipped (77) when numpy is missing.
 add_test(NAME python.jackknife COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_jackknife.py ${CMAKE_CURRENT_BINARY_DIR}/python_jackknife)

@@ -15,7 +15,9 @@ class Snapshot:
     species: 0 host, 1 intruder; id: 1-based particle ids where the file has them; time (s) and step where known;
     box: ((x_lo, x_hi), (z_lo, z_hi)) where the file gives it (LAMMPS); floor_z (m), the floor's height, and
     floor_vz (m/s), its velocity, at that instant where the file gives them (VTK: both, field data; LAMMPS:
-    floor_z, the box's y lower bound), else None."""
+    floor_z, the box's y lower bound), else None. omega (rad/s, counter-clockwise in the bed's x–z plane: LAMMPS's
+    omegaz) and theta (rad, the angle each disk turned since the start) where the disks rotate (contact.friction
+    > 0), else None."""
 
     def __init__(self, x, z, vx, vz, radius, species, ids=None, time=None, step=None, box=None):
         self.x, self.z, self.vx, self.vz = x, z, vx, vz
@@ -26,6 +28,7 @@ class Snapshot:
         self.step = step
         self.box = box
         self.floor_z = self.floor_vz = None
+        self.omega = self.theta = None
 
     def __len__(self):
         return len(self.x)
@@ -55,8 +58,8 @@ def _array(node, components, blob=b"", header="UInt32"):
 
 
 def read_vtp(path, time=None):
-    """One .vtp file: points, velocity, radius, species and ids; its step, the floor's height and velocity (field
-    data) where it has them."""
+    """One .vtp file: points, velocity, radius, species and ids; omega and theta where the disks rotate; its step,
+    the floor's height and velocity (field data) where it has them."""
     with open(path, "rb") as f:
         raw = f.read()
     blob = b""
@@ -86,6 +89,9 @@ def read_vtp(path, time=None):
     snap = Snapshot(points[:, 0], points[:, 1], velocity[:, 0], velocity[:, 1], radius, species, ids, time, step)
     snap.floor_z = field.get("floor_z")
     snap.floor_vz = field.get("floor_vz")
+    if "omega" in data:
+        snap.omega = _array(data["omega"], 1, blob, header)
+        snap.theta = _array(data["theta"], 1, blob, header) if "theta" in data else None
     return snap
 
 
@@ -103,7 +109,8 @@ def read_lammps_dump(path):
     """Every frame of a LAMMPS text dump ("ITEM: ATOMS id type x y z vx vy vz fx fy fz radius"): type 1 is a host,
     2 an intruder (species = type − 1); y is the height. fx, fz: the force each particle felt at that step (N;
     the dump's fx and fy, None in older dumps); floor_z: the floor's height, the box's y lower bound (m); units:
-    the ITEM: UNITS value ("si"), None without it."""
+    the ITEM: UNITS value ("si"), None without it; omega, theta: the columns omegaz and theta of a dump of
+    rotating disks, None without them."""
     frames = []
     with open(path, encoding="ascii") as f:
         lines = iter(f.read().splitlines())
@@ -122,6 +129,7 @@ def read_lammps_dump(path):
                                        c["type"].astype(int) - 1, c["id"].astype(int) if "id" in c else None,
                                        time, step, (box[0], box[1]) if len(box) >= 2 else None))
                 frames[-1].fx, frames[-1].fz = c.get("fx"), c.get("fy")
+                frames[-1].omega, frames[-1].theta = c.get("omegaz"), c.get("theta")
                 frames[-1].floor_z = box[1][0] if len(box) >= 2 else None
                 frames[-1].units = units
                 step = time = units = None

@@ -83,6 +83,11 @@ void write_vtp(std::ostream& out, const ParticleSnapshot& s, bool binary) {
   array("Float64", "radius", 1, radius);
   array("Float64", "velocity", 3, vel);
   array("UInt8", "species", 1, species);
+  if (!s.omega.empty()) {
+    std::vector<double> omega(s.omega.begin(), s.omega.end()), theta(s.theta.begin(), s.theta.end());
+    array("Float64", "omega", 1, omega);
+    array("Float64", "theta", 1, theta);
+  }
   body << "</PointData>\n<Points>\n";
   array("Float64", "", 3, pts);
   body << "</Points>\n<Verts>\n";
@@ -104,6 +109,7 @@ void write_lammps_frame(std::ostream& out, const ParticleSnapshot& s) {
     r_min = i == 0 ? s.radius[i] : std::min(r_min, s.radius[i]);
   }
   const double slab = r_min > 0 ? r_min : 0.5e-3;
+  const bool rotates = !s.omega.empty();
   // x periodic; the bed's height is y (fixed boundaries from the floor up to the highest particle's top); z
   // is a thin slab around the disks' plane.
   out << "ITEM: UNITS\nsi\nITEM: TIME\n"
@@ -111,12 +117,16 @@ void write_lammps_frame(std::ostream& out, const ParticleSnapshot& s) {
       << s.step << "\nITEM: NUMBER OF ATOMS\n"
       << n << "\nITEM: BOX BOUNDS pp ff pp\n0 " << num(s.width) << '\n'
       << num(s.floor_z) << ' ' << num(top_m) << '\n'
-      << num(-slab) << ' ' << num(slab) << "\nITEM: ATOMS id type x y z vx vy vz fx fy fz radius\n";
-  for (std::size_t i = 0; i < n; ++i)
+      << num(-slab) << ' ' << num(slab) << "\nITEM: ATOMS id type x y z vx vy vz fx fy fz radius"
+      << (rotates ? " omegaz theta\n" : "\n");
+  for (std::size_t i = 0; i < n; ++i) {
     out << i + 1 << ' ' << (s.species.empty() ? 1 : static_cast<int>(s.species[i]) + 1) << ' ' << num(s.x[i])
         << ' ' << num(s.z[i]) << " 0 " << num(s.vx[i]) << ' ' << num(s.vz[i]) << " 0 "
         << (s.fx.empty() ? "0" : num(s.fx[i])) << ' ' << (s.fz.empty() ? "0" : num(s.fz[i])) << " 0 "
-        << num(s.radius[i]) << '\n';
+        << num(s.radius[i]);
+    if (rotates) out << ' ' << num(s.omega[i]) << ' ' << num(s.theta[i]);
+    out << '\n';
+  }
 }
 
 std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries) {

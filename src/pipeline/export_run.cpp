@@ -97,7 +97,9 @@ std::vector<std::string> export_particles(const ExportRunOptions& o, const std::
                                   .radius = s.radius,
                                   .species = s.species,
                                   .fx = fx,
-                                  .fz = fz};
+                                  .fz = fz,
+                                  .omega = s.omega,
+                                  .theta = s.theta};
   std::ostringstream text;
   if (o.format == "lammps") {
     io::write_lammps_frame(text, snap);

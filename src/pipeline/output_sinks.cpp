@@ -218,7 +218,9 @@ void SnapshotSink::fire(const Schedule& s) {
                             .radius = smp.radius,
                             .species = smp.species,
                             .fx = {},
-                            .fz = {}};
+                            .fz = {},
+                            .omega = smp.omega,
+                            .theta = smp.theta};
   std::vector<double> fx, fz;
   if (job_.spec.format == "lammps") {
     // The force of this step, m·a, from the World's arrays in storage order, put in the order sample()
