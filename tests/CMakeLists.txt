@@ -116,12 +116,13 @@ vb_render_test(test_render_unit unit render/test_png.cpp render/test_compare.cpp
                render/test_fields.cpp
                render/test_underlay.cpp)
 vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_footer.cpp render/test_frames.cpp render/test_print.cpp
+               render/test_rotation_mark.cpp
                render/test_cli.cpp)
 vb_test(test_render_adapter unit render/test_particle_view.cpp)
 
 # The interactive viewer: view.toml, input, scripted ImGui input against a golden image, replay (label image);
 # the HTTP server's robustness (label unit; loopback only).
-vb_render_test(test_viewer image viewer/test_viewer.cpp)
+vb_render_test(test_viewer image viewer/test_viewer.cpp viewer/test_viewer_marks.cpp)
 target_link_libraries(test_viewer PRIVATE vb_viewer)
 target_compile_definitions(test_viewer PRIVATE VB_TEST_DATA="${VB_TEST_DATA}")
 vb_render_test(test_viewer_server unit viewer/test_server.cpp)

@@ -10,6 +10,7 @@ render::ParticleView to_particle_view(const dem::Sample& s, double frequency, st
   v.z = s.z;
   v.radius = s.radius;
   v.species = s.species;
+  v.theta = s.theta;  // empty without friction: a frictionless bed's frames are drawn as before
   v.width = s.width;
   v.floor_z = s.floor_z;
   v.time = s.time;

@@ -13,8 +13,11 @@ namespace {
 struct Instance {
   float x, z, r;
   unsigned char rgba[4];
+  // The mark's direction (cos θ, sin θ), (0, 0) for none. Taken here in double: θ grows without bound as a
+  // disk turns, and a float sine of hundreds of radians is off by more than the line's width.
+  float mark_x, mark_z;
 };
-static_assert(sizeof(Instance) == 16);
+static_assert(sizeof(Instance) == 24);
 
 unsigned char to_byte(float c) {
   return static_cast<unsigned char>(std::lround(std::fmin(1.f, std::fmax(0.f, c)) * 255));
@@ -34,6 +37,10 @@ DiskLayer::DiskLayer() : program_(std::make_unique<Program>("disk.vert", "disk.f
   glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Instance),
                         reinterpret_cast<const void*>(offsetof(Instance, rgba)));
   glVertexAttribDivisor(1, 1);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Instance),
+                        reinterpret_cast<const void*>(offsetof(Instance, mark_x)));
+  glVertexAttribDivisor(2, 1);
   glBindVertexArray(0);
 }
 
@@ -49,7 +56,10 @@ void DiskLayer::draw(const View& view, std::span<const Disk> disks, const DiskSt
   auto* inst = reinterpret_cast<Instance*>(staging_.data());
   for (std::size_t i = 0; i < disks.size(); ++i) {
     const Disk& d = disks[i];
-    inst[i] = {d.x, d.z, d.r, {to_byte(d.fill.r), to_byte(d.fill.g), to_byte(d.fill.b), to_byte(d.fill.a)}};
+    const float mx = d.mark ? static_cast<float>(std::cos(d.theta)) : 0.f;
+    const float mz = d.mark ? static_cast<float>(std::sin(d.theta)) : 0.f;
+    inst[i] = {d.x, d.z, d.r, {to_byte(d.fill.r), to_byte(d.fill.g), to_byte(d.fill.b), to_byte(d.fill.a)},
+               mx,  mz};
   }
   glBindVertexArray(vao_);
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);

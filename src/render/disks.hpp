@@ -1,6 +1,7 @@
 #pragma once
 // The disk layer: every disk one instanced quad, its edge found by a signed-distance fragment shader
-// (shaders/disk.*), so edges are anti-aliased at any size and 10³–10⁵ disks cost one draw call.
+// (shaders/disk.*), so edges are anti-aliased at any size and 10³–10⁵ disks cost one draw call. A disk may
+// carry a mark (a radial line at its angle θ, in a colour contrasting with its fill) that shows it turning.
 #include <memory>
 #include <span>
 #include <vector>
@@ -14,6 +15,10 @@ class Program;
 struct Disk {
   float x = 0, z = 0, r = 0;  // m
   Rgba fill;
+  // A radial line from the centre to the rim at angle theta (rad, counter-clockwise from +x) shows the disk's
+  // rotation; without it (mark = false) the disk is drawn exactly as before rotation existed.
+  bool mark = false;
+  double theta = 0;  // rad
 };
 
 struct DiskStyle {

@@ -111,7 +111,7 @@ void draw_underlay(Canvas& c, const ParticleView& p, const Underlay& u, const Vi
 }
 
 // Disks, with copies across the periodic seam for those that straddle it (framed: each disk's image nearest
-// the view, and its neighbours where they reach into it).
+// the view, and its neighbours where they reach into it); each with its rotation mark when the bed rotates.
 void draw_bed_disks(Canvas& c, const ParticleView& p, const MovieStyle& s, const MovieFrameLayout& l) {
   std::vector<Disk> disks;
   disks.reserve(p.x.size() + 64);
@@ -119,24 +119,27 @@ void draw_bed_disks(Canvas& c, const ParticleView& p, const MovieStyle& s, const
   const bool by_scalar = s.colour_by_scalar && p.scalar.size() == p.x.size();
   const double span = s.scalar_limits.hi - s.scalar_limits.lo;
   const bool see_through = s.host_alpha < 1;
+  const bool marked = p.theta.size() == p.x.size() && !p.x.empty();  // rotating disks carry their angle
   const View& v = l.bed;
   for (std::size_t i = 0; i < p.x.size(); ++i) {
     const std::uint8_t sp = p.species.empty() ? 0 : p.species[i];
     Rgba col = by_scalar && sp == 0 ? cm.at((p.scalar[i] - s.scalar_limits.lo) / span) : species_colour(sp);
     if (see_through && sp == 0) col = col.with_alpha(s.host_alpha);
     const auto z = static_cast<float>(p.z[i]), r = static_cast<float>(p.radius[i]);
+    const double theta = marked ? p.theta[i] : 0.0;
     if (l.framed) {
       const double x0 = v.x0;
       const double xr = x0 + (p.x[i] - x0) - p.width * std::floor((p.x[i] - x0) / p.width);
       for (double xi : {xr - p.width, xr, xr + p.width})
         if (xi + p.radius[i] >= v.x0 && xi - p.radius[i] <= v.x1)
-          disks.push_back({static_cast<float>(xi), z, r, col});
+          disks.push_back({static_cast<float>(xi), z, r, col, marked, theta});
       continue;
     }
     const auto x = static_cast<float>(p.x[i]);
-    disks.push_back({x, z, r, col});
-    if (p.x[i] < p.radius[i]) disks.push_back({x + static_cast<float>(p.width), z, r, col});
-    if (p.x[i] > p.width - p.radius[i]) disks.push_back({x - static_cast<float>(p.width), z, r, col});
+    disks.push_back({x, z, r, col, marked, theta});
+    if (p.x[i] < p.radius[i]) disks.push_back({x + static_cast<float>(p.width), z, r, col, marked, theta});
+    if (p.x[i] > p.width - p.radius[i])
+      disks.push_back({x - static_cast<float>(p.width), z, r, col, marked, theta});
   }
   DiskStyle ds;
   ds.edge_px = l.ppm * 2e-3f > 8 ? 1.0f : 0.0f;  // outlines only where disks are big enough to show them

@@ -10,6 +10,7 @@ struct ParticleView {
   std::span<const double> x, z, radius;   // m; x in [0, width)
   std::span<const std::uint8_t> species;  // colour key: 0 hosts, 1 intruders, … (empty: all hosts)
   std::span<const double> scalar;  // per-particle quantity for colouring, e.g. speed (empty: by species)
+  std::span<const double> theta;   // rad, the angle each disk turned: drawn as a mark (empty: no rotation)
   double width = 0;                // m, periodic box
   double floor_z = 0;              // m, the floor's height now
   double time = 0;                 // s since the drive started

@@ -147,6 +147,7 @@ void LiveSource::fire(const pipeline::Schedule& sched) {
     s->z.assign(pv.z.begin(), pv.z.end());
     s->radius.assign(pv.radius.begin(), pv.radius.end());
     s->species.assign(pv.species.begin(), pv.species.end());
+    s->theta.assign(pv.theta.begin(), pv.theta.end());
     s->width = pv.width;
     s->floor_z = pv.floor_z;
     s->time = pv.time;

@@ -12,6 +12,7 @@ render::ParticleView Snapshot::view() const {
   p.z = z;
   p.radius = radius;
   p.species = species;
+  p.theta = theta;
   p.width = width;
   p.floor_z = floor_z;
   p.time = time;

@@ -17,6 +17,7 @@ namespace vb::viewer {
 struct Snapshot {
   std::vector<double> x, z, radius;  // m
   std::vector<std::uint8_t> species;
+  std::vector<double> theta;  // rad, each disk's angle (empty: the bed does not rotate)
   double width = 0, floor_z = 0, time = 0, phase = 0;
   std::int64_t cycle = -1;
   render::ParticleView view() const;

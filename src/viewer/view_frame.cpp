@@ -43,7 +43,9 @@ std::vector<render::Disk> live_disks(const render::ParticleView& p, int intruder
     const bool intruder = !p.species.empty() && p.species[i] == 1;
     const double x = intruders > 0 ? std::remainder(p.x[i] - x0, p.width) : p.x[i];
     const render::Rgba fill = intruder ? kIntruder : render::Rgba::hex(0xffffff, 0.18f);
-    out.push_back({static_cast<float>(x), static_cast<float>(p.z[i]), static_cast<float>(p.radius[i]), fill});
+    const bool marked = p.theta.size() == p.x.size();  // rotating disks show their angle
+    out.push_back({static_cast<float>(x), static_cast<float>(p.z[i]), static_cast<float>(p.radius[i]), fill,
+                   marked, marked ? p.theta[i] : 0.0});
   }
   return out;
 }

@@ -28,3 +28,16 @@ TEST(ParticleView, AdaptsASampleOfADrivenBed) {
   EXPECT_DOUBLE_EQ(v.scalar[3], std::hypot(s.vx[3], s.vz[3]));
   EXPECT_TRUE(vb::pipeline::to_particle_view(s, 30).scalar.empty());
 }
+
+// Issue 25 §3: a rotating bed's angles reach the renderer (the marks), a frictionless bed's do not.
+TEST(ParticleView, CarriesTheAnglesOfARotatingBedOnly) {
+  const char* toml = "[bed]\nhosts = 40\nwidth = 0.02\n";
+  vb::dem::World plain = vb::test::make_world(toml);
+  vb::dem::World rotating = vb::test::make_world(std::string(toml) + "[contact]\nfriction = 0.3\n");
+  for (int i = 0; i < 2000; ++i) rotating.step();
+  EXPECT_TRUE(vb::pipeline::to_particle_view(plain.sample(), 30).theta.empty());
+  const vb::dem::Sample s = rotating.sample();
+  const vb::render::ParticleView v = vb::pipeline::to_particle_view(s, 30);
+  ASSERT_EQ(v.theta.size(), s.x.size());      // 40 hosts and the default intruders
+  EXPECT_EQ(v.theta.data(), s.theta.data());  // a view, not a copy
+}
