@@ -20,6 +20,10 @@ constexpr Quantity kTable[] = {
      "vertical kinetic energy ½ m v_z² of the hosts in the pixel (lab frame: the drive's motion included), "
      "summed per sample and averaged",
      Colour::sequential, false},
+    {"kr", "K̄r", "", "ΔKr", "µJ per pixel", 1e6, 3,
+     "rotational kinetic energy ½ I ω² = ¼ m r² ω² of the hosts in the pixel (I = ½ m r²), summed per sample "
+     "and averaged; only when the disks rotate (contact.friction > 0)",
+     Colour::sequential, false, true},
 };
 
 }  // namespace
@@ -34,9 +38,10 @@ const Quantity* find(std::string_view stem) {
   return nullptr;
 }
 
-int accumulated_components() {
+int accumulated_components(bool rotates) {
   int n = 0;
-  for (const Quantity& q : kTable) n = std::max(n, q.component + 1);
+  for (const Quantity& q : kTable)
+    if (accumulated(q, rotates)) n = std::max(n, q.component + 1);
   return n;
 }
 

@@ -31,14 +31,22 @@ struct Quantity {
   std::string_view meaning;      // one line: what is averaged, per what
   Colour colour = Colour::sequential;
   bool shock_arrows = false;  // a movie over this map marks the shock front by default
+  // Accumulated only when the disks rotate (contact.friction > 0): a frictionless run's statistics have no
+  // such component, no such maps and no note about them, byte for byte as before the row existed.
+  bool rotation = false;
 };
 
 // Every map quantity, in the order menus and docs list them.
 std::span<const Quantity> all();
 // The row of `stem` ("kz"), or nullptr.
 const Quantity* find(std::string_view stem);
-// Components the pixel grids accumulate: one past the highest `component` in the table.
-int accumulated_components();
+// Components the pixel grids accumulate: one past the highest `component` in the table among the rows a
+// bed accumulates (rotation rows only when `rotates`).
+int accumulated_components(bool rotates);
+// Whether a bed that rotates or not (`rotates`) has maps of row q.
+inline bool accumulated(const Quantity& q, bool rotates) {
+  return !q.rotation || rotates;
+}
 // The stems a map name can carry, menus' order: every stem, then "d" + stem for those with a Δ map.
 const std::vector<std::string>& map_quantities();
 // The frame subscript a label takes: "₀", "₁", "₂".

@@ -40,6 +40,7 @@ stats::Config stats_config(const scene::SceneDef& s, const dem::WorldParams& p) 
   c.z_lo = -p.amplitude;  // the floor's lowest position
   c.block_cycles = s.stats_block_cycles;
   c.eos_clip = s.stats_eos_clip;
+  c.rotates = p.friction();
   c.obs.lab = c.intruders == 0;
   c.obs.single = c.intruders == 1;
   c.obs.pair = c.intruders == 2;

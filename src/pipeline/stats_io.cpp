@@ -259,6 +259,7 @@ std::vector<std::string> analysis_field_names(const stats::Config& c, bool refer
   if (c.obs.pair)
     for (int b = 0; b < c.bins; ++b) {
       for (const quantities::Quantity& q : quantities::all()) {
+        if (!quantities::accumulated(q, c.rotates)) continue;
         names.push_back(fields::map_name(std::string(q.stem), 2, b));
         if (reference && !q.delta_label.empty())
           names.push_back(fields::map_name(std::string("d").append(q.stem), 2, b));

@@ -122,6 +122,10 @@ std::vector<Field> frame_maps(Analysis& a, const Config& c, const MapSource& src
   };
   std::vector<Field> maps, deltas;
   for (const quantities::Quantity& q : quantities::all()) {
+    // A frictionless bed's maps have no rotation rows, and never had: no field and no note.
+    if (!quantities::accumulated(
+            q, static_cast<int>(src.b->components()) == quantities::accumulated_components(true)))
+      continue;
     const std::string name = fields::map_name(std::string(q.stem), frame) + suffix;
     if (q.component < 0) {
       maps.push_back(pressure_field(name, label(q.label, q.label_note), c, relative, src));

@@ -26,8 +26,8 @@ std::string gigabytes(double b) {
 }  // namespace
 
 double Config::accumulator_bytes() const {
-  // Components per pixel: the quantity table's accumulated rows (n, K_x, K_z).
-  const double mc = quantities::accumulated_components();
+  // Components per pixel: the quantity table's accumulated rows (n, K_x, K_z; K_r when the disks rotate).
+  const double mc = quantities::accumulated_components(rotates);
   const double px = static_cast<double>(nx) * nz, sl = slices, scratch = 8.0 * mc * px;
   double b = 0;
   if (obs.lab) b += sums_bytes(sl, px, mc) + sums_bytes(sl, nz, mc) + scratch;
@@ -56,7 +56,8 @@ double Config::peak_bytes() const {
   const double groups = obs.pair ? static_cast<double>(slices) * bins : (obs.lab || obs.single ? slices : 0);
   // The analysis writes every quantity's map per group and the Δ maps against the reference, value and error.
   double maps = 0;
-  for (const quantities::Quantity& q : quantities::all()) maps += q.delta_label.empty() ? 1 : 2;
+  for (const quantities::Quantity& q : quantities::all())
+    if (quantities::accumulated(q, rotates)) maps += q.delta_label.empty() ? 1 : 2;
   const double fields = groups * nx * nz * maps * 2 * 8.0;
   return 2 * accumulator_bytes() + fields;  // the accumulators, their copy in a checkpoint being written
 }

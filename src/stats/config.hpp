@@ -57,6 +57,10 @@ struct Config {
   int fine_bins = 0;               // pixel-wide separation bins 0 … W/2
   std::int64_t block_cycles = 50;  // cycles per block of the standard errors
   double eos_clip = 0.95;          // EOS: n clipped at eos_clip · n_c
+  // The disks rotate (contact.friction > 0): the maps add the rotational energy. Not saved with the
+  // configuration (a frictionless run's files keep every byte): loaded observers take it from their maps'
+  // component count.
+  bool rotates = false;
   Observers obs;
 
   double window() const { return period / slices; }                   // s, one slice window

@@ -13,27 +13,28 @@
 
 namespace vb::stats {
 
-void check_map_components(const BlockSums& map, const char* who) {
-  if (map.components() != map_components())
+void check_map_components(const BlockSums& map, const char* who, const Config& c) {
+  if (map.components() != map_components(c))
     throw Error(std::string("the ") + who + " maps hold " + std::to_string(map.components()) +
-                " quantities per pixel, this vibrobed accumulates " + std::to_string(map_components()) +
+                " quantities per pixel, this vibrobed accumulates " + std::to_string(map_components(c)) +
                 ": statistics of an earlier vibrobed cannot take more samples");
 }
 
 // ---------------------------------------------------------------------------------------------------------------
 LabFrame::LabFrame(const Config& c)
     : c_(c),
-      map_(c.slices, detail::plane(c), map_components()),
-      profile_(c.slices, c.nz, map_components()),
-      row_(map_components() * static_cast<std::size_t>(c.nz)) {}
+      map_(c.slices, detail::plane(c), map_components(c)),
+      profile_(c.slices, c.nz, map_components(c)),
+      row_(map_components(c) * static_cast<std::size_t>(c.nz)) {}
 
 void LabFrame::observe(const dem::Sample& s) {
-  check_map_components(map_, "lab-frame");
+  check_map_components(map_, "lab-frame", c_);
+  row_.resize(map_.components() * static_cast<std::size_t>(c_.nz));  // loaded maps may rotate
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return lab_column(x, c_); });
   map_.add(s.slice, grid_.data());
   const std::size_t p = detail::plane(c_);
   const double inv_nx = 1.0 / c_.nx;
-  for (std::size_t q = 0; q < map_components(); ++q)
+  for (std::size_t q = 0; q < map_.components(); ++q)
     for (int r = 0; r < c_.nz; ++r) {
       double v = 0;
       for (int a = 0; a < c_.nx; ++a) v += grid_[q * p + static_cast<std::size_t>(r) * c_.nx + a];
@@ -68,6 +69,7 @@ void LabFrame::load(ByteReader& r, std::uint32_t layout) {
   map_.load(r, layout);
   profile_.load(r, layout);
   overflow_ = r.get<double>();
+  follow_loaded_components(map_, c_);
   if (map_.entries() != detail::plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
       profile_.entries() != static_cast<std::size_t>(c_.nz) || !readable_map_components(map_) ||
       profile_.components() != map_.components())
@@ -77,7 +79,7 @@ void LabFrame::load(ByteReader& r, std::uint32_t layout) {
 // ---------------------------------------------------------------------------------------------------------------
 SingleFrame::SingleFrame(const Config& c)
     : c_(c),
-      map_(c.slices, detail::plane(c), map_components()),
+      map_(c.slices, detail::plane(c), map_components(c)),
       height_(c.slices, 1),
       ring_(c.slices + 1, 1),
       band_(c.slices + 1, static_cast<std::size_t>(c.nx)),
@@ -89,7 +91,7 @@ void SingleFrame::observe(const dem::Sample& s) {
   detail::need_intruders(s, 1, "single-intruder");
   const Index ii = s.large[0];
   const double x0 = s.x[ii], z0 = s.z[ii];
-  check_map_components(map_, "single-intruder");
+  check_map_components(map_, "single-intruder", c_);
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return relative_column(x, x0, c_); });
   map_.add(s.slice, grid_.data());
   height_.add(s.slice, z0);
@@ -178,6 +180,7 @@ void SingleFrame::load(ByteReader& r, std::uint32_t layout) {
   overflow_ = r.get<double>();
   band_.load(r, layout);
   band_rows_.load(r, rows, layout, "band rows");
+  follow_loaded_components(map_, c_);
   if (map_.entries() != detail::plane(c_) || map_.groups() != static_cast<std::size_t>(c_.slices) ||
       !readable_map_components(map_) || ring_.groups() != static_cast<std::size_t>(c_.slices + 1) ||
       band_.groups() != static_cast<std::size_t>(c_.slices + 1) ||

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/bytes.hpp"
+#include "core/error.hpp"
 #include "core/quantities.hpp"
 #include "dem/sample.hpp"
 #include "stats/block_sums.hpp"
@@ -17,14 +18,16 @@
 
 namespace vb::stats {
 
-// Components per pixel of the maps: one per accumulated row of the quantity table (core/quantities.hpp).
-inline std::size_t map_components() {
-  return static_cast<std::size_t>(quantities::accumulated_components());
+// Components per pixel of the maps: one per row of the quantity table (core/quantities.hpp) this bed
+// accumulates (the rotation rows only when it rotates).
+inline std::size_t map_components(const Config& c) {
+  return static_cast<std::size_t>(quantities::accumulated_components(c.rotates));
 }
 
-// A host's contribution to component c of its pixel, in the quantity table's order: its count, ½ m v_x² and
-// ½ m v_z² (J). A new accumulated quantity adds its row to the table and its value here.
-inline double pixel_value(std::size_t c, double mass, double vx, double vz) {
+// A host's contribution to component c of its pixel, in the quantity table's order: its count, ½ m v_x²,
+// ½ m v_z² and its rotational energy `spin` = ½ I ω² (J). A new accumulated quantity adds its row to the
+// table and its value here.
+inline double pixel_value(std::size_t c, double mass, double vx, double vz, double spin) {
   switch (c) {
     case 0:
       return 1.0;
@@ -32,16 +35,21 @@ inline double pixel_value(std::size_t c, double mass, double vx, double vz) {
       return 0.5 * mass * vx * vx;
     case 2:
       return 0.5 * mass * vz * vz;
+    case 3:
+      return spin;
     default:
       return 0.0;
   }
 }
 
-// Fills `grid` (components × nz × nx, map_components()) with the sample's hosts, columns from `column(x)`;
+// Fills `grid` (components × nz × nx, map_components(c)) with the sample's hosts, columns from `column(x)`;
 // returns the number of hosts above the grid.
 template <class Column>
 double fill_grid(const dem::Sample& s, const Config& c, std::vector<double>& grid, Column column) {
-  const std::size_t plane = static_cast<std::size_t>(c.nz) * c.nx, comps = map_components();
+  const std::size_t plane = static_cast<std::size_t>(c.nz) * c.nx, comps = map_components(c);
+  const bool spins = comps > 3;
+  if (spins && s.omega.size() != s.x.size())
+    throw InternalError("statistics of a rotating bed fed a sample without angular velocities");
   grid.assign(comps * plane, 0.0);
   double over = 0;
   const std::size_t n = s.x.size();
@@ -54,19 +62,28 @@ double fill_grid(const dem::Sample& s, const Config& c, std::vector<double>& gri
     }
     if (r < 0) r = 0;  // below the floor's lowest position only through an overlap the guards bound
     const std::size_t p = static_cast<std::size_t>(r) * c.nx + column(s.x[i]);
+    // ½ I ω² with I = ½ m r² (a uniform disk).
+    const double spin = spins ? 0.25 * s.mass[i] * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i] : 0.0;
     for (std::size_t k = 0; k < comps; ++k)
-      grid[k * plane + p] += pixel_value(k, s.mass[i], s.vx[i], s.vz[i]);
+      grid[k * plane + p] += pixel_value(k, s.mass[i], s.vx[i], s.vz[i], spin);
   }
   return over;
 }
 
 // Refuses more samples into maps written with another set of components (StatsSet::cannot_continue says why
 // before a resume starts; this guards every other path).
-void check_map_components(const BlockSums& map, const char* who);
-// Whether loaded maps have a set of components this vibrobed reads: its own, or the two (n, K_x) of
-// statistics layout 5 and before.
+void check_map_components(const BlockSums& map, const char* who, const Config& c);
+// Whether loaded maps have a set of components this vibrobed reads: its own (with or without rotation), or
+// the two (n, K_x) of statistics layout 5 and before.
 inline bool readable_map_components(const BlockSums& map) {
-  return map.components() == map_components() || map.components() == 2;
+  const auto n = static_cast<int>(map.components());
+  return n == quantities::accumulated_components(false) || n == quantities::accumulated_components(true) ||
+         n == 2;
+}
+// Loaded maps of a rotating bed carry the rotation rows: the observer's configuration follows them (the
+// saved configuration does not say).
+inline void follow_loaded_components(const BlockSums& map, Config& c) {
+  c.rotates = static_cast<int>(map.components()) == quantities::accumulated_components(true);
 }
 
 // Lab frame: the no-intruder reference. map: groups = slices, entries = nz × nx (row-major), components n,

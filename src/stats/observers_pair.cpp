@@ -13,7 +13,7 @@ namespace vb::stats {
 // ---------------------------------------------------------------------------------------------------------------
 PairFrame::PairFrame(const Config& c)
     : c_(c),
-      maps_(static_cast<std::size_t>(c.slices) * c.bins, detail::plane(c), map_components()),
+      maps_(static_cast<std::size_t>(c.slices) * c.bins, detail::plane(c), map_components(c)),
       height_(static_cast<std::size_t>(c.slices) * c.bins, 1),
       force_(static_cast<std::size_t>(c.slices + 1) * c.bins, 1),
       occupancy_(1, c.total_bins),
@@ -71,7 +71,7 @@ void PairFrame::observe(const dem::Sample& s) {
   const int bin = c_.bin_of(g.separation);
   if (bin < 0) return;  // beyond the mapped bins (stats.max_separation)
   const double x0 = s.x[left];
-  check_map_components(maps_, "two-intruder");
+  check_map_components(maps_, "two-intruder", c_);
   overflow_ += fill_grid(s, c_, grid_, [&](double x) { return relative_column(x, x0, c_); });
   const std::size_t gr = group(s.slice, bin);
   maps_.add(gr, grid_.data());
@@ -179,6 +179,7 @@ void PairFrame::load(ByteReader& r, std::uint32_t layout) {
   } else {
     drop_sides();
   }
+  follow_loaded_components(maps_, c_);
   if (maps_.groups() != sb || maps_.entries() != detail::plane(c_) || !readable_map_components(maps_) ||
       force_.groups() != sb + c_.bins || occupancy_.entries() != static_cast<std::size_t>(c_.total_bins) ||
       fine_.entries() != static_cast<std::size_t>(c_.fine_bins) || gap_.groups() != sb + c_.bins ||

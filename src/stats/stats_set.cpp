@@ -169,6 +169,10 @@ StatsSet StatsSet::load(ByteReader& r) {
   if (s.single_) s.single_->load(r, layout);
   if (s.pair_) s.pair_->load(r, layout);
   if (s.clusters_) s.clusters_->load(r, layout);
+  // The configuration's rotation is not saved: the maps say (observers.hpp, follow_loaded_components).
+  for (const BlockSums* m : {s.lab_ ? &s.lab_->map() : nullptr, s.single_ ? &s.single_->map() : nullptr,
+                             s.pair_ ? &s.pair_->maps() : nullptr})
+    if (m) follow_loaded_components(*m, s.c_);
   s.balance.load(r);
   // Layouts before 4, and layout-4 statistics written before the mobility and the period check (this
   // version's development), end at the ledger: they load without them.
@@ -190,7 +194,7 @@ StatsSet StatsSet::load(ByteReader& r) {
 }
 
 std::string StatsSet::cannot_continue() const {
-  const std::size_t want = map_components();
+  const std::size_t want = map_components(c_);
   for (const BlockSums* m :
        {lab_ ? &lab_->map() : nullptr, single_ ? &single_->map() : nullptr, pair_ ? &pair_->maps() : nullptr})
     if (m && m->components() != want)

@@ -40,4 +40,21 @@ assert np.all(np.abs(d.omega) * d.radius <= 10), np.max(np.abs(d.omega) * d.radi
 for s in (read_lammps_dump("plain-lammps/dump.lammpstrj")[0], read_pvd("plain-vtk/particles.pvd")[0]):
     assert s.omega is None and s.theta is None, "a frictionless snapshot has rotation"
 PY
+
+# The rotational energy per pixel: a frictional one-intruder run against a frictional reference has kr0, kr0_z,
+# kr1 and dkr1 (positive energies: every host turns), a frictionless pair of runs none of them.
+scene='[bed]\nhosts = 150\nwidth = 0.03\n[intruders]\ncount = %d\ndiameter = 0.004\n[run]\nsettle_seconds = 0.05\nsettle_cycles = 2\ncycles = 4\nseed = 3\n[stats]\nenabled = true\nblock_cycles = 2\n'
+printf "$scene" 0 > ref.toml
+{ printf "$scene" 1; printf 'reference = "%s"\n' REF; } > one.toml
+for f in 0 0.3; do
+  "$bin" run ref.toml --set contact.friction=$f --out ref$f -q > ref$f.log 2>&1 || fail "reference at μ = $f: $(tail -2 ref$f.log)"
+  sed "s#REF#ref$f#" one.toml > one$f.toml
+  "$bin" run one$f.toml --set contact.friction=$f --out one$f -q > one$f.log 2>&1 || fail "run at μ = $f: $(tail -2 one$f.log)"
+done
+for n in kr0 kr0_z kr1 dkr1; do
+  [ -f one0.3/fields/$n.npy ] || fail "the frictional run has no $n"
+  [ ! -e one0/fields/$n.npy ] || fail "the frictionless run has $n"
+done
+/usr/bin/python3 -c 'import numpy as np, sys; k = np.load(sys.argv[1]); assert np.nanmax(k) > 0 and np.nanmin(k) >= 0, (np.nanmin(k), np.nanmax(k))' \
+  one0.3/fields/kr1.npy || fail "kr1 is not a positive energy"
 probes_done

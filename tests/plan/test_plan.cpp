@@ -164,7 +164,7 @@ TEST(Plan, ClustersAndKzFiguresFollowTheQuantityTable) {
     plan_of("[[figure]]\nfield = \"kx2\"\n");
     FAIL() << "kx2 planned";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("n, k, p, kz in the frame of 0, 1 or 2"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("n, k, p, kz, kr in the frame of 0, 1 or 2"), std::string::npos)
         << e.what();
   }
 }

@@ -70,12 +70,16 @@ TEST(FieldNames, StemsFromTheQuantityTable) {
   EXPECT_EQ(quantity(parse_map("kz1")).units, "µJ per pixel");
   EXPECT_EQ(quantity_label("dkz"), "ΔKz");
   EXPECT_EQ(quantity_label("p"), "P");
-  EXPECT_EQ(quantity_list(), "n, k, p, kz, dn, dk, dkz");
+  EXPECT_EQ(quantity_list(), "n, k, p, kz, kr, dn, dk, dkz, dkr");
   EXPECT_TRUE(colour(parse_map("dn1")) == vb::quantities::Colour::diverging);
   EXPECT_TRUE(colour(parse_map("kz1")) == vb::quantities::Colour::sequential);
   EXPECT_TRUE(quantity(parse_map("k0")).shock_arrows && !quantity(parse_map("kz0")).shock_arrows);
-  // Every accumulated row has its own component, 0 … accumulated_components() − 1.
-  std::vector<int> seen(vb::quantities::accumulated_components(), 0);
+  // Every accumulated row has its own component, 0 … accumulated_components(true) − 1; a bed that does not
+  // rotate accumulates n, K_x, K_z only (issue 25: its statistics unchanged).
+  EXPECT_EQ(vb::quantities::accumulated_components(false), 3);
+  EXPECT_EQ(vb::quantities::accumulated_components(true), 4);
+  EXPECT_TRUE(vb::quantities::find("kr")->rotation && !vb::quantities::find("kz")->rotation);
+  std::vector<int> seen(vb::quantities::accumulated_components(true), 0);
   for (const auto& q : vb::quantities::all()) {
     EXPECT_NE(q.stem.front(), 'd') << q.stem << ": 'd' is the Δ prefix";
     if (q.component >= 0) ++seen[q.component];
