@@ -21,7 +21,7 @@ vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp p
         physics/test_balance.cpp physics/test_friction.cpp)
 vb_test(test_regression regression regression/test_reference_cases.cpp)
 vb_test(test_determinism determinism regression/test_determinism.cpp)
-vb_test(test_stats unit stats/test_binning.cpp stats/test_accumulators.cpp stats/test_claims.cpp
+vb_test(test_stats unit stats/test_binning.cpp stats/test_rotation_stats.cpp stats/test_accumulators.cpp stats/test_claims.cpp
         stats/test_claims_rules.cpp stats/test_replicas.cpp stats/test_claims_errors.cpp
         stats/test_motion.cpp stats/test_measures.cpp stats/test_band_errors.cpp)
 target_link_libraries(test_stats PRIVATE vb_stats)
@@ -85,6 +85,10 @@ set_tests_properties(cli.conventions PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cli.export_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_run.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_run)
 set_tests_properties(cli.export_run PROPERTIES LABELS cli TIMEOUT 120)
+# Issue 25 §3: the particle exports of a frictional run carry ω and θ; a frictionless run's do not.
+add_test(NAME cli.export_rotation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_rotation.sh
+         $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_rotation)
+set_tests_properties(cli.export_rotation PROPERTIES LABELS cli TIMEOUT 180)
 # Issue 28 §5: particle snapshots at chosen drive phases (export.phases).
 add_test(NAME cli.export_phases COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_phases.sh
          $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/cli_export_phases)
@@ -112,12 +116,13 @@ vb_render_test(test_render_unit unit render/test_png.cpp render/test_compare.cpp
                render/test_fields.cpp
                render/test_underlay.cpp)
 vb_render_test(test_render_image image render/test_gl.cpp render/test_golden.cpp render/test_footer.cpp render/test_frames.cpp render/test_print.cpp
+               render/test_rotation_mark.cpp
                render/test_cli.cpp)
 vb_test(test_render_adapter unit render/test_particle_view.cpp)
 
 # The interactive viewer: view.toml, input, scripted ImGui input against a golden image, replay (label image);
 # the HTTP server's robustness (label unit; loopback only).
-vb_render_test(test_viewer image viewer/test_viewer.cpp)
+vb_render_test(test_viewer image viewer/test_viewer.cpp viewer/test_viewer_marks.cpp)
 target_link_libraries(test_viewer PRIVATE vb_viewer)
 target_compile_definitions(test_viewer PRIVATE VB_TEST_DATA="${VB_TEST_DATA}")
 vb_render_test(test_viewer_server unit viewer/test_server.cpp)
@@ -159,6 +164,9 @@ endforeach()
 # optional: its test is skipped without it). Skipped (77) when numpy is missing.
 add_test(NAME python.loader COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\" \"$2\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_loader.py $<TARGET_FILE:vibrobed> ${CMAKE_CURRENT_BINARY_DIR}/python_loader)
 set_tests_properties(python.loader PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
+# Issue 25 §3: the snapshot readers' omega and theta on hand-written dumps and .vtp files (no simulation).
+add_test(NAME python.snapshots_rotation COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_snapshots_rotation.py ${CMAKE_CURRENT_BINARY_DIR}/python_snapshots_rotation)
+set_tests_properties(python.snapshots_rotation PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 60)
 # The loader's jackknife replicas and vibrobed.jackknife on a synthetic run folder the test writes (closed-form
 # errors; no simulation). Skipped (77) when numpy is missing.
 add_test(NAME python.jackknife COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_jackknife.py ${CMAKE_CURRENT_BINARY_DIR}/python_jackknife)
