@@ -299,8 +299,11 @@ class Loader(unittest.TestCase):
     def test_units_are_cf_spellings_and_errors_are_linked(self):
         cf = re.compile(r"^(1|[A-Za-z]+(-?[0-9]+)?( [A-Za-z]+(-?[0-9]+)?)*)$")
         spellings = {u for u, _ in vibrobed.UNITS.values()}
+        # Every committed run folder, the frictional first look's (docs/results/friction/NAME) too.
+        committed = [os.path.join(COMMITTED, r) for r in os.listdir(COMMITTED)]
+        committed += [os.path.join(COMMITTED, "friction", r) for r in os.listdir(os.path.join(COMMITTED, "friction"))]
         folders = [self.dir, os.path.join(WORK, "ref")] + sorted(
-            os.path.join(COMMITTED, r) for r in os.listdir(COMMITTED) if os.path.isdir(os.path.join(COMMITTED, r)))
+            d for d in committed if os.path.isfile(os.path.join(d, "fields", "index.json")))
         for folder in folders:
             # Every unit the program writes is in the table (a new one must be added there).
             for f in vibrobed.load_run(folder):
