@@ -308,6 +308,35 @@ Alternating friction_cost(dem::World& w, const ThroughputOptions& o, std::int64_
   return alternate(w, chunk, f, chunk, rounds);
 }
 
+// The optional comparisons' lines of the text report, each beside the bed's own figures.
+void print_comparisons(const ThroughputOptions& o, const ObserverCost& oc, const AgainstPaper& ap,
+                       const Alternating& fc, const std::vector<PathCost>& pc) {
+  if (o.observers)
+    std::printf(
+        "  with every Fig 1–5 observer (%lld samples): %.2f ns vs %.2f ns bare, alternating → overhead "
+        "%+.1f %%\n",
+        static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
+        100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
+  if (o.against_paper)
+    std::printf(
+        "  against the paper's bed (%d particles), alternating: %.2f ns vs %.2f ns → %.2f×; fastest rounds "
+        "%.2f vs %.2f ns → %.2f×; single rounds %.2f–%.2f×\n",
+        static_cast<int>(ap.paper_particles), ap.t.a_ns, ap.t.b_ns, ap.t.a_ns / ap.t.b_ns, ap.t.best_a_ns,
+        ap.t.best_b_ns, ap.t.best_a_ns / ap.t.best_b_ns, ap.t.ratio_lo, ap.t.ratio_hi);
+  if (o.friction > 0)
+    std::printf(
+        "  with friction μ = %g (rotation, tangential springs), alternating: %.2f ns vs %.2f ns "
+        "frictionless → "
+        "%.2f×; fastest rounds %.2f vs %.2f ns → %.2f×\n",
+        o.friction, fc.b_ns, fc.a_ns, fc.b_ns / fc.a_ns, fc.best_b_ns, fc.best_a_ns,
+        fc.best_b_ns / fc.best_a_ns);
+  if (o.paths) {
+    std::printf("  paths, alternating on the same bed:");
+    for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int bench_throughput(const ThroughputOptions& o) {
@@ -444,30 +473,7 @@ int bench_throughput(const ThroughputOptions& o) {
         k::isa_name(k::current_isa()), static_cast<double>(w.bytes()) / n, peak_rss_bytes() / n);
     std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base,
                 ns / base);
-    if (o.observers)
-      std::printf(
-          "  with every Fig 1–5 observer (%lld samples): %.2f ns vs %.2f ns bare, alternating → overhead "
-          "%+.1f %%\n",
-          static_cast<long long>(oc.samples), oc.observed_ns, oc.bare_ns,
-          100.0 * (oc.observed_ns / oc.bare_ns - 1.0));
-    if (o.against_paper)
-      std::printf(
-          "  against the paper's bed (%d particles), alternating: %.2f ns vs %.2f ns → %.2f×; fastest rounds "
-          "%.2f vs %.2f ns → %.2f×; single rounds %.2f–%.2f×\n",
-          static_cast<int>(ap.paper_particles), ap.t.a_ns, ap.t.b_ns, ap.t.a_ns / ap.t.b_ns, ap.t.best_a_ns,
-          ap.t.best_b_ns, ap.t.best_a_ns / ap.t.best_b_ns, ap.t.ratio_lo, ap.t.ratio_hi);
-    if (o.friction > 0)
-      std::printf(
-          "  with friction μ = %g (rotation, tangential springs), alternating: %.2f ns vs %.2f ns "
-          "frictionless → "
-          "%.2f×; fastest rounds %.2f vs %.2f ns → %.2f×\n",
-          o.friction, fc.b_ns, fc.a_ns, fc.b_ns / fc.a_ns, fc.best_b_ns, fc.best_a_ns,
-          fc.best_b_ns / fc.best_a_ns);
-    if (o.paths) {
-      std::printf("  paths, alternating on the same bed:");
-      for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);
-      std::printf("\n");
-    }
+    print_comparisons(o, oc, ap, fc, pc);
   }
   return 0;
 }
