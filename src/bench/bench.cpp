@@ -292,9 +292,27 @@ AgainstPaper against_paper(dem::World& w, const ThroughputOptions& o, std::int64
   return {alternate(w, chunk, paper, paper_chunk, rounds), paper.particles().size()};
 }
 
-// This bed against itself with friction (contact.friction = o.friction: the disks rotate, contacts keep
-// springs), alternating rounds of whole cycles: what friction costs per particle-step (a: frictionless).
-Alternating friction_cost(dem::World& w, const ThroughputOptions& o, std::int64_t steps) {
+// What friction costs per particle-step, two ways. `own`: this frictionless bed against the frictional one
+// (contact.friction = o.friction: the disks rotate, contacts keep springs), each in its own steady state,
+// alternating rounds of whole cycles (a: frictionless) — the frictional bed is denser, with more contacts.
+// `same_state`: each round a frictionless copy of the frictional bed's state (at a cycle's start: the floor
+// at −A and at rest in both) steps one cycle beside the frictional bed's next cycle, so the two paths meet
+// the same bed and the ratio is the code's alone.
+struct FrictionCost {
+  Alternating own, same_state;
+  double near_a = 0, near_b = 0;  // near pairs per particle at the end (the beds' density): this, frictional
+};
+
+dem::World frictionless_copy(const dem::World& f, const dem::WorldParams& frictionless) {
+  const dem::Particles& p = f.particles();
+  std::vector<dem::ParticleInit> init(static_cast<std::size_t>(p.size()));
+  for (Index i = 0; i < p.size(); ++i) init[i] = {p.x[i], p.z[i], p.vx[i], p.vz[i], p.species[i]};
+  dem::World g(frictionless, init);
+  g.start_drive();
+  return g;
+}
+
+FrictionCost friction_cost(dem::World& w, const ThroughputOptions& o, std::int64_t steps) {
   std::vector<std::string> sets = o.sets;
   sets.push_back("contact.friction=" + format_shortest(o.friction));
   const pipeline::Resolved r = pipeline::resolve(scene::default_scene(sets));
@@ -305,12 +323,42 @@ Alternating friction_cost(dem::World& w, const ThroughputOptions& o, std::int64_
         "contact.tangential_* ratio changed the step?): the costs per particle-step would not compare");
   const int rounds = 8;
   const std::int64_t chunk = whole_cycles(w, std::max<std::int64_t>(500, steps / rounds));
-  return alternate(w, chunk, f, chunk, rounds);
+  FrictionCost fc;
+  fc.own = alternate(w, chunk, f, chunk, rounds);
+  const std::int64_t spc = whole_cycles(f, 1);
+  for (int k = 0; k < rounds; ++k) {
+    dem::World g = frictionless_copy(f, w.params());
+    const Alternating one = alternate(g, spc, f, spc, 1);
+    Alternating& s = fc.same_state;
+    s.a_ns += one.a_ns / rounds;
+    s.b_ns += one.b_ns / rounds;
+    s.best_a_ns = std::min(s.best_a_ns, one.best_a_ns);
+    s.best_b_ns = std::min(s.best_b_ns, one.best_b_ns);
+    s.ratio_lo = std::min(s.ratio_lo, one.ratio_lo);
+    s.ratio_hi = std::max(s.ratio_hi, one.ratio_hi);
+  }
+  fc.near_a = static_cast<double>(w.counters().near_pairs) / static_cast<double>(w.particles().size());
+  fc.near_b = static_cast<double>(f.counters().near_pairs) / static_cast<double>(f.particles().size());
+  return fc;
+}
+
+nlohmann::json friction_json(const ThroughputOptions& o, const FrictionCost& fc) {
+  return {{"friction", o.friction},
+          {"frictionless_ns_per_particle_step", fc.own.a_ns},
+          {"frictional_ns_per_particle_step", fc.own.b_ns},
+          {"ratio", fc.own.b_ns / fc.own.a_ns},
+          {"ratio_of_best_rounds", fc.own.best_b_ns / fc.own.best_a_ns},
+          {"near_pairs_per_particle_frictionless", fc.near_a},
+          {"near_pairs_per_particle_frictional", fc.near_b},
+          {"same_state_frictionless_ns_per_particle_step", fc.same_state.a_ns},
+          {"same_state_frictional_ns_per_particle_step", fc.same_state.b_ns},
+          {"same_state_ratio", fc.same_state.b_ns / fc.same_state.a_ns},
+          {"same_state_ratio_of_best_rounds", fc.same_state.best_b_ns / fc.same_state.best_a_ns}};
 }
 
 // The optional comparisons' lines of the text report, each beside the bed's own figures.
 void print_comparisons(const ThroughputOptions& o, const ObserverCost& oc, const AgainstPaper& ap,
-                       const Alternating& fc, const std::vector<PathCost>& pc) {
+                       const FrictionCost& fc, const std::vector<PathCost>& pc) {
   if (o.observers)
     std::printf(
         "  with every Fig 1–5 observer (%lld samples): %.2f ns vs %.2f ns bare, alternating → overhead "
@@ -323,13 +371,20 @@ void print_comparisons(const ThroughputOptions& o, const ObserverCost& oc, const
         "%.2f vs %.2f ns → %.2f×; single rounds %.2f–%.2f×\n",
         static_cast<int>(ap.paper_particles), ap.t.a_ns, ap.t.b_ns, ap.t.a_ns / ap.t.b_ns, ap.t.best_a_ns,
         ap.t.best_b_ns, ap.t.best_a_ns / ap.t.best_b_ns, ap.t.ratio_lo, ap.t.ratio_hi);
-  if (o.friction > 0)
+  if (o.friction > 0) {
+    const Alternating& b = fc.own;
+    const Alternating& s = fc.same_state;
     std::printf(
         "  with friction μ = %g (rotation, tangential springs), alternating: %.2f ns vs %.2f ns "
-        "frictionless → "
+        "frictionless → %.2f×; fastest rounds %.2f vs %.2f ns → %.2f× (%.2f vs %.2f near pairs per "
+        "particle)\n",
+        o.friction, b.b_ns, b.a_ns, b.b_ns / b.a_ns, b.best_b_ns, b.best_a_ns, b.best_b_ns / b.best_a_ns,
+        fc.near_b, fc.near_a);
+    std::printf(
+        "    on the frictional bed's own state (a frictionless copy each cycle): %.2f ns vs %.2f ns → "
         "%.2f×; fastest rounds %.2f vs %.2f ns → %.2f×\n",
-        o.friction, fc.b_ns, fc.a_ns, fc.b_ns / fc.a_ns, fc.best_b_ns, fc.best_a_ns,
-        fc.best_b_ns / fc.best_a_ns);
+        s.b_ns, s.a_ns, s.b_ns / s.a_ns, s.best_b_ns, s.best_a_ns, s.best_b_ns / s.best_a_ns);
+  }
   if (o.paths) {
     std::printf("  paths, alternating on the same bed:");
     for (const auto& c : pc) std::printf("  %s %.2f ns", c.name.c_str(), c.ns);
@@ -435,14 +490,10 @@ int bench_throughput(const ThroughputOptions& o) {
                           {"round_ratio_min", t.ratio_lo},
                           {"round_ratio_max", t.ratio_hi}};
   }
-  Alternating fc;
+  FrictionCost fc;
   if (o.friction > 0) {
     fc = friction_cost(w, o, steps);
-    j["friction"] = {{"friction", o.friction},
-                     {"frictionless_ns_per_particle_step", fc.a_ns},
-                     {"frictional_ns_per_particle_step", fc.b_ns},
-                     {"ratio", fc.b_ns / fc.a_ns},
-                     {"ratio_of_best_rounds", fc.best_b_ns / fc.best_a_ns}};
+    j["friction"] = friction_json(o, fc);
   }
   std::vector<PathCost> pc;
   if (o.paths) {

@@ -363,8 +363,10 @@ PlanOptions plan_options_for(const std::string& dir) {
 
 Plan plan_for(const scene::SceneDef& s, const std::string& dir, PlanOptions po) {
   Plan p = make_plan(s, dir, po);
-  if (po.throughput) return p;
-  po.throughput = calibrate_throughput(po.root);
+  const bool friction = s.has_friction();
+  if (po.throughput && (!friction || po.throughput->friction_measured)) return p;
+  if (!po.throughput) po.throughput = calibrate_throughput(po.root);
+  if (friction && !po.throughput->friction_measured) calibrate_friction(*po.throughput, po.root);
   return make_plan(s, dir, po);
 }
 

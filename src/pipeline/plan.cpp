@@ -416,12 +416,15 @@ void plan_errors(Plan& p, const scene::SceneDef& s, const PlanOptions& o) {
   const ErrorModel m = error_model(s, o);
   p.error_source = m.source;
   p.error_notes = m.notes;
-  if (s.has_friction())
+  if (s.has_friction()) {
+    const Throughput t = o.throughput.value_or(Throughput{});
     p.error_notes.push_back("friction (contact.friction): the steps are priced at " +
-                            format_number(Throughput::kFrictionFactor, 3) +
-                            "× the frictionless rate (bench throughput --friction 0.3, docs/PERFORMANCE.md), "
-                            "and the errors from the "
-                            "frictionless bed's curves: a first guess until a frictional curve is measured");
+                            format_number(t.friction_factor, 3) +
+                            "× the frictionless rate (μ = " + format_number(Throughput::kFrictionMu, 2) +
+                            " on the default bed, " + t.friction_source +
+                            "), and the errors from the frictionless bed's curves: a first guess until a "
+                            "frictional curve is measured");
+  }
   // A held pair measures at its separation all the time: the free pair's curve (time shared among the bins)
   // does not price its force.
   const bool held = s.held_separation.has_value();

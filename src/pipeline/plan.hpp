@@ -122,11 +122,17 @@ struct Throughput {
   bool ffmpeg = false;
   std::string frames_note;
   static constexpr double kFramePixels = 960.0 * 540.0;
-  // A frictional scene's steps (contact.friction > 0) at this times the frictionless rate: what `bench
-  // throughput --friction 0.3` measured on the paper's bed (docs/PERFORMANCE.md, friction; 1.52× for the code
-  // path alone on the same bed, the rest the denser bed friction makes). A ratio of two rates on one machine,
-  // so it carries over better than either; not calibrated per machine.
+  // A frictional scene's steps (contact.friction > 0) at this times the frictionless rate: the default bed at
+  // contact.friction = kFrictionMu against itself without, each fluidised, measured on this machine the first
+  // time a frictional scene is planned (calibrate_friction). A ratio of two rates on one machine, so it
+  // carries over better than either; until measured, kFrictionFactor, what `bench throughput --friction 0.3`
+  // measured on the paper's bed (docs/PERFORMANCE.md, friction: 1.5× for the code path on the same state, the
+  // rest the denser bed friction makes).
+  double friction_factor = kFrictionFactor;
+  std::string friction_source = "bench throughput --friction 0.3 on one machine (docs/PERFORMANCE.md)";
+  bool friction_measured = false;
   static constexpr double kFrictionFactor = 1.95;
+  static constexpr double kFrictionMu = 0.3;
 };
 
 // The cost (ns per particle) of the steps [done, done + count) of a trajectory whose undriven settling is
@@ -244,6 +250,9 @@ std::optional<Throughput> read_throughput(const std::string& root);
 // driven cycles, each regime timed, then 1.5 s of the fluidised bed and 0.5 s of it with the measurement's
 // effects; each observer's samples; movie frames and ffmpeg on the wall clock) and caches it.
 Throughput calibrate_throughput(const std::string& root);
+// Measures t.friction_factor on this machine (≈ 4 s of CPU, the first time a frictional scene is planned)
+// and adds it to ROOT/.cache/throughput.json.
+void calibrate_friction(Throughput& t, const std::string& root);
 // The cores other processes keep busy now and the cores of this machine: /proc/stat's busy time (user, nice,
 // system, irq, softirq, and steal, the time other guests of a virtual machine take) over a quarter of a
 // second. Not the 1-minute load average, which lingers for a minute after a run ends: a run planned just

@@ -58,6 +58,16 @@ std::string with_prerequisite(const std::string& with, std::size_t i, const std:
          " --field force --with " + with + " redraws it";
 }
 
+// A map of the rotation rows (K̄r, ΔKr) asked of a bed whose disks do not rotate: it would never be written,
+// so the run is refused before it starts rather than failing at its figures.
+void refuse_unrotated(const std::string& where, const std::string& name, bool rotates) {
+  const fields::MapName m = fields::parse_map(name);
+  if (!m.known || rotates || !fields::quantity(m).rotation) return;
+  throw Error(where + " is a map of rotation (" + std::string(fields::quantity(m).label) +
+              "), and the disks rotate only with friction: set contact.friction > 0 (e.g. 0.3) or choose "
+              "another map");
+}
+
 // The checks of one [[figure]] against what the run will produce. Returns what it needs.
 fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, const stats::Config* c,
                           const dem::WorldParams& p) {
@@ -65,6 +75,7 @@ fields::Need check_figure(const scene::FigureSpec& f, std::size_t i, int k, cons
   const fields::Need n = fields::need(f.field);
   const std::string where = at + ".field = '" + f.field + "'";
   if (n.intruders < 0) throw Error(where + " is not a field: choose " + fields::figure_fields_text());
+  refuse_unrotated(where, f.field, p.friction());
   if (n.at_least && k < n.intruders)
     throw Error(where + " is drawn for " + std::to_string(n.intruders) +
                 " intruders or more, but the scene has " + std::to_string(k) + ": set intruders.count ≥ " +
@@ -184,6 +195,7 @@ void plan_underlay(const OutputContext& x, std::size_t i, MovieJob& j, OutputNee
   const fields::Need n = fields::need(m.underlay);
   if (!n.map)
     throw Error(at + ".underlay = '" + m.underlay + "' is not a map: choose one of " + fields::maps_text(k));
+  refuse_unrotated(at + ".underlay = '" + m.underlay + "'", m.underlay, x.params.friction());
   if (n.intruders != 0 && n.intruders != k)
     throw Error(at + ".underlay = '" + m.underlay + "' is measured around " + std::to_string(n.intruders) +
                 " intruder(s), but the scene has " + std::to_string(k) + ": choose a map of " +

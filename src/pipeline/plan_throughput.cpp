@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "core/clock.hpp"
+#include "core/format.hpp"
 #include "dem/world.hpp"
 #include "io/atomic_file.hpp"
 #include "pipeline/output_sinks.hpp"
@@ -158,6 +159,54 @@ void measure_frames(Throughput& out, dem::World& w, const scene::SceneDef& sc, c
   std::error_code ec;
   std::filesystem::remove_all(base, ec);
 }
+// Now, as the cache's dates are written: "2026-12-25 10:40 UTC".
+std::string utc_now() {
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  return date;
+}
+
+// The bed fluidised as `bench throughput` has it: its undriven settling, then kWarmCycles driven.
+constexpr std::int64_t kWarmCycles = 30;
+dem::World fluidised(const Resolved& r) {
+  dem::World w(r.params, r.initial_particles());
+  Timeline t;
+  t.settle_steps = std::max<std::int64_t>(1, r.timeline().settle_steps);
+  t.measure_start = t.measure_end = t.end = kWarmCycles * r.params.steps_per_cycle();
+  Schedule(w, t).run();
+  return w;
+}
+
+// CPU seconds of this thread for `steps` more steps of w, in batches as a run takes them.
+double timed_steps(dem::World& w, std::int64_t steps) {
+  const double c = thread_cpu_seconds();
+  for (std::int64_t done = 0; done < steps;) {
+    const std::int64_t k = std::min<std::int64_t>(Schedule::kMaxBatch, steps - done);
+    w.steps(k);
+    done += k;
+  }
+  return thread_cpu_seconds() - c;
+}
+
+// The default bed at contact.friction = kFrictionMu against itself frictionless, each fluidised, in
+// alternating rounds of two whole cycles (a vibrated bed's cost follows the phase) so that the machine's
+// drifts hit both alike: the ratio of their costs per particle-step (≈ 4 s of CPU).
+double measure_friction_factor() {
+  const Resolved a = resolve(scene::default_scene());
+  const Resolved b =
+      resolve(scene::default_scene({"contact.friction=" + format_shortest(Throughput::kFrictionMu)}));
+  dem::World wa = fluidised(a), wb = fluidised(b);
+  const std::int64_t round = 2 * a.params.steps_per_cycle();
+  double ca = 0, cb = 0;
+  for (int k = 0; k < 6; ++k) {
+    ca += timed_steps(wa, round);
+    cb += timed_steps(wb, round);
+  }
+  return (cb / static_cast<double>(wb.particles().size())) /
+         (ca / static_cast<double>(wa.particles().size()));
+}
+
 }  // namespace
 
 std::optional<Throughput> read_throughput(const std::string& root) {
@@ -193,6 +242,11 @@ std::optional<Throughput> read_throughput(const std::string& root) {
   t.ffmpeg = j["ffmpeg"].get<bool>();
   t.frames_note = j.value("frames_note", std::string());
   t.source = "measured " + j.value("date", std::string("earlier"));
+  if (number("friction_factor") && j.value("friction_mu", 0.0) == Throughput::kFrictionMu) {
+    t.friction_factor = j["friction_factor"].get<double>();
+    t.friction_measured = true;
+    t.friction_source = "measured " + j.value("friction_date", std::string("earlier"));
+  }
   return t;
 }
 
@@ -241,10 +295,9 @@ Throughput calibrate_throughput(const std::string& root) {
   measure_samples(out);
   io::make_dirs(root + "/.cache");
   measure_frames(out, w, r.scene, root);
-  char host[256] = {0}, date[32];
+  char host[256] = {0};
   gethostname(host, sizeof host - 1);
-  const std::time_t now = std::time(nullptr);
-  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  const std::string date = utc_now();
   const nlohmann::json j{{"host", host},
                          {"ns_per_particle_step", out.ns_per_particle_step},
                          {"settle_ns", out.settle_ns},
@@ -263,8 +316,22 @@ Throughput calibrate_throughput(const std::string& root) {
                          {"clock", "thread CPU time"},
                          {"bed", "default scene"}};
   io::write_file_atomic(root + "/.cache/throughput.json", j.dump(2) + "\n");
-  out.source = std::string("measured now (") + date + ")";
+  out.source = "measured now (" + date + ")";
   return out;
+}
+
+void calibrate_friction(Throughput& t, const std::string& root) {
+  t.friction_factor = measure_friction_factor();
+  t.friction_measured = true;
+  const std::string date = utc_now();
+  t.friction_source = "measured now (" + date + ")";
+  // Added to this host's cache, if there is one (a plan without one calibrates the rest first).
+  nlohmann::json j = read_json(root + "/.cache/throughput.json");
+  if (!j.is_object()) return;
+  j["friction_factor"] = t.friction_factor;
+  j["friction_mu"] = Throughput::kFrictionMu;
+  j["friction_date"] = date;
+  io::write_file_atomic(root + "/.cache/throughput.json", j.dump(2) + "\n");
 }
 
 double steps_cost_ns(const Throughput& t, std::int64_t settle_steps, double dt, std::int64_t spc,
@@ -310,7 +377,7 @@ double trajectory_cost_ns(const Throughput& t, const Resolved& r, std::int64_t e
   const Timeline tl = r.timeline(end);
   const std::int64_t settle = tl.settle_steps;
   double cost = steps_cost_ns(t, settle, r.params.dt, r.params.steps_per_cycle(), done, count);
-  if (r.params.friction()) cost *= Throughput::kFrictionFactor;
+  if (r.params.friction()) cost *= t.friction_factor;
   std::vector<std::string> observers;
   if (r.stats) {
     const stats::Observers& ob = r.stats->obs;

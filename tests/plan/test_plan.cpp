@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -140,6 +141,23 @@ TEST(Plan, FieldOfTheWrongIntruderCountIsRefused) {
   }
 }
 
+// A map of rotation (K̄r, ΔKr) from a bed whose disks do not rotate would never be written: the figure or
+// movie underlay asking for it is refused before the run, naming the fix; with friction both plan.
+TEST(Plan, RotationMapsOfAFrictionlessBedAreRefused) {
+  const std::string one = "[intruders]\ncount = 1\n";
+  for (const std::string& out : {std::string("[[figure]]\nfield = \"dkr1\"\n"),
+                                 std::string("[[movie]]\nseconds = 0.1\nunderlay = \"kr1\"\n")}) {
+    try {
+      plan_of(one + out);
+      ADD_FAILURE() << "no error for " << out;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("set contact.friction > 0"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("K̄r"), std::string::npos) << e.what();
+    }
+    EXPECT_NO_THROW(plan_of(one + "[contact]\nfriction = 0.3\n" + out)) << out;
+  }
+}
+
 // The clustering figure, which `vibrobed render` draws for 3 or more intruders, is one the plan accepts for
 // them too; fewer are refused naming the count. Maps of the quantity table's K̄z are figures like any other,
 // and an unknown field's error lists them.
@@ -268,8 +286,8 @@ TEST(Plan, StepsArePricedRegimeByRegime) {
   EXPECT_DOUBLE_EQ(pipeline::steps_cost_ns(flat, 5, 0.05, 4, 0, 20), 20 * 7);
 }
 
-// A frictional scene's steps at Throughput::kFrictionFactor × the frictionless rate (the bench's ratio), the
-// observers' samples as they were; the plan says so.
+// A frictional scene's steps at the throughput's friction factor × the frictionless rate (kFrictionFactor
+// until this machine measured its own), the observers' samples as they were.
 TEST(Plan, AFrictionalBedIsPricedAtTheMeasuredFrictionRatio) {
   pipeline::Throughput t;
   t.ns_per_particle_step = 2;
@@ -282,9 +300,54 @@ TEST(Plan, AFrictionalBedIsPricedAtTheMeasuredFrictionRatio) {
   ASSERT_EQ(off.params.dt, on.params.dt);
   const std::int64_t end = 5 * off.params.steps_per_cycle();
   const double a = pipeline::trajectory_cost_ns(t, off, end, 0, 1000, false);
+  EXPECT_DOUBLE_EQ(t.friction_factor, pipeline::Throughput::kFrictionFactor);
   EXPECT_DOUBLE_EQ(pipeline::trajectory_cost_ns(t, on, end, 0, 1000, false),
                    pipeline::Throughput::kFrictionFactor * a);
+  t.friction_factor = 1.7;
+  EXPECT_DOUBLE_EQ(pipeline::trajectory_cost_ns(t, on, end, 0, 1000, false), 1.7 * a);
+  EXPECT_DOUBLE_EQ(pipeline::trajectory_cost_ns(t, off, end, 0, 1000, false), a);
   EXPECT_DOUBLE_EQ(a, 2.0 * 1000);
+}
+
+// This machine's friction factor, measured once and added to its cache, is read back with the rest; a cache
+// without it, or measured at another μ, gives the stored one-machine factor until a frictional scene
+// measures it.
+TEST(Plan, TheFrictionFactorIsMeasuredOnceAndCached) {
+  const std::string root = testing::TempDir() + "/friction_cache";
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root + "/.cache");
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const std::string cache = root + "/.cache/throughput.json";
+  nlohmann::json j = {{"host", host},
+                      {"ns_per_particle_step", 2.5},
+                      {"settle_ns", {4.0}},
+                      {"settle_piece_s", 0.1},
+                      {"start_ns", {7.0}},
+                      {"effects_ns", 2.75},
+                      {"sample_ns", nlohmann::json::object()},
+                      {"frame_ms", 11},
+                      {"frame_pixels", 518400},
+                      {"movie_start_ms", 230},
+                      {"movie_frame_ms", 18},
+                      {"ffmpeg", !render::find_on_path("ffmpeg").empty()},
+                      {"date", "test"}};
+  std::ofstream(cache) << j.dump();
+  pipeline::Throughput t = pipeline::read_throughput(root).value();
+  EXPECT_FALSE(t.friction_measured);
+  EXPECT_EQ(t.friction_factor, pipeline::Throughput::kFrictionFactor);
+  j["friction_factor"] = 1.6;
+  j["friction_mu"] = 0.5;
+  std::ofstream(cache) << j.dump();
+  EXPECT_FALSE(pipeline::read_throughput(root).value().friction_measured);
+  pipeline::calibrate_friction(t, root);
+  // The two beds' costs per particle-step: friction adds work to every contact, never removes it.
+  EXPECT_GT(t.friction_factor, 1.0);
+  EXPECT_LT(t.friction_factor, 6.0);
+  const pipeline::Throughput back = pipeline::read_throughput(root).value();
+  EXPECT_TRUE(back.friction_measured);
+  EXPECT_EQ(back.friction_factor, t.friction_factor);
+  EXPECT_EQ(back.ns_per_particle_step, 2.5);
 }
 
 // A throughput cached by an older vibrobed (one rate, no regimes, or nothing of what rides on a run) is
