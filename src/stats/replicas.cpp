@@ -46,6 +46,46 @@ bool formed(const Field& f) {
   return true;
 }
 
+// The jackknife error of entry i of values with `stride` entries per replica: σ² = Σ_g (B_g − 1)/B_g Σ_{j∈g}
+// (q_j − q̄_g)² over the groups g (the run's blocks, then its reference's); NaN where a replica is.
+double jackknife_error(const std::vector<double>& jack, const std::vector<int>& groups, std::size_t stride,
+                       std::size_t i) {
+  double var = 0;
+  std::size_t j0 = 0;
+  for (int g : groups) {
+    const auto b = static_cast<std::size_t>(g);
+    double mean = 0;
+    for (std::size_t j = j0; j < j0 + b; ++j) mean += jack[j * stride + i];
+    mean /= static_cast<double>(b);
+    double ss = 0;
+    for (std::size_t j = j0; j < j0 + b; ++j)
+      ss += (jack[j * stride + i] - mean) * (jack[j * stride + i] - mean);
+    var += (static_cast<double>(b) - 1) / static_cast<double>(b) * ss;
+    j0 += b;
+  }
+  return std::sqrt(var);
+}
+
+// Issue 23: every derived number's error is its own spread over blocks. The analysis propagates errors
+// through sums of entries (a band's columns, a cycle's slices, a window's two slices) as if they were
+// independent; the intruder's slow wandering moves them together (a frictional one-intruder run: the band's
+// quadrature 0.0018 against its replicas' 0.0032). So each field's and scalar's error becomes its replicas'
+// where every replica of the entry is formed; a mean over blocks has the same error either way.
+void adopt_replica_errors(Field& f) {
+  if (f.jack.empty()) return;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (!std::isfinite(f.value[i])) continue;
+    const double e = jackknife_error(f.jack, f.jack_groups, f.size(), i);
+    if (std::isfinite(e)) f.error[i] = e;
+  }
+}
+
+void adopt_replica_errors(Scalar& s) {
+  if (s.jack.empty() || !std::isfinite(s.value)) return;
+  const double e = jackknife_error(s.jack, s.jack_groups, 1, 0);
+  if (std::isfinite(e)) s.error = e;
+}
+
 }  // namespace
 
 void add_replicas(Analysis& a, const StatsSet& run_in, const StatsSet* reference) {
@@ -99,6 +139,8 @@ void add_replicas(Analysis& a, const StatsSet& run_in, const StatsSet* reference
       f->jack.clear();
       f->jack_groups.clear();
     }
+  for (Field* f : t.fields) adopt_replica_errors(*f);
+  for (Scalar* s : t.scalars) adopt_replica_errors(*s);
 }
 
 }  // namespace vb::stats
