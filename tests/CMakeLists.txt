@@ -19,6 +19,8 @@ vb_test(test_unit unit unit/test_contact.cpp unit/test_occupancy.cpp unit/test_s
         unit/test_block_error.cpp unit/test_npy.cpp unit/test_vti.cpp)
 vb_test(test_physics physics physics/test_collisions.cpp physics/test_seam.cpp physics/test_static.cpp
         physics/test_balance.cpp physics/test_friction.cpp)
+# Issue 25 §2: a heap's frictional repose per μ against stored regression values (tests/data/repose.txt).
+vb_test(test_repose physics physics/test_repose.cpp)
 vb_test(test_regression regression regression/test_reference_cases.cpp)
 vb_test(test_determinism determinism regression/test_determinism.cpp)
 vb_test(test_stats unit stats/test_binning.cpp stats/test_rotation_stats.cpp stats/test_accumulators.cpp stats/test_claims.cpp
