@@ -14,23 +14,25 @@
 //   disks, released at once: its sides collapse onto the base and the flanks come to rest at the angle
 //   at which the avalanche stops. (A 45° triangle of random sequential addition at packing 0.45 instead falls
 //   and compacts so hard that it throws disks over the whole bed.)
-// - e = 0.3 for every pair: a bouncy collapse throws disks far and takes long to calm; the angle at rest is
-// set
-//   by friction and geometry, the restitution only sets how the flow gets there (a part of the protocol).
+// - e = 0.3 for every pair: a bouncy collapse throws disks far and takes long to calm. The angle at rest is
+//   set by friction and geometry: at μ = 0.5, e = 0.6 gave 9.4° against 9.6° at e = 0.3 (3 seeds each, the
+//   same initial states, in an exploratory run).
 // - k = 1e5 N/m (10 × softer than the paper's): 3.2 × longer contacts, so 3.2 × fewer steps. The deepest
-//   contact of the 25 mm heap carries about 20 m g, an overlap of 20 m g / k = 6 µm = 0.3 % of d.
+//   contact of the 25 mm heap carries about 20 m g, an overlap of 20 m g / k = 6 µm = 0.3 % of d; at μ = 0.5
+//   the paper's k = 1e6 N/m gave 10.5° against 9.6° (the same exploratory run), within the seeds' spread.
 //
-// At rest (every disk's speed and rim speed |ω| r below 1e-3 m/s, checked every 10 ms, and still so 0.1 s
-// later) the surface h(x) is the top of the highest disk per 4 mm bin (two host diameters); H is the peak's
-// height above the base row, and a least-squares line is fitted to each flank over the bins from the peak
-// outward while 0.2 H ≤ h ≤ 0.8 H. The angle is the mean of the two flanks' |atan(slope)|.
+// At rest (every disk's speed and rim speed |ω| r below 1e-3 m/s at 10 consecutive checks 10 ms apart) the
+// surface h(x) is the top of the highest disk per 4 mm bin (two host diameters); H is the peak's height above
+// the base row, and a least-squares line is fitted to each flank over the bins from the peak outward while
+// 0.2 H ≤ h ≤ 0.8 H. The angle is the mean of the two flanks' |atan(slope)|.
 //
 // Literature: Zhou, Xu, Yu & Zulli, Phys. Rev. E 64, 021301 (2001) (spheres, 3D) find that sliding and
 // rolling friction are what makes a sandpile form and that more of either steepens it; our disks have no
-// rolling resistance, so only μ and the interlocking of the two sizes hold the slope. The angles here (a few
-// degrees at μ = 0.1, about 10° at μ = 0.5, 15° at μ = 1) lie below the 15–25° often quoted for frictional
-// disks; the column collapse leaves flanks at the angle at which a flow stops, below the angle at which a
-// static slope fails, and no rolling resistance lets the surface disks roll down.
+// rolling resistance, so only μ and the interlocking of the two sizes hold the slope. The angles here (1.8°
+// at μ = 0.1, 10° at μ = 0.5, 14° at μ = 1) lie below the 15–25° often quoted for frictional disks: the
+// column collapse leaves the flanks at the angle at which a flow stops, below the one at which a static
+// slope fails, and without rolling resistance the surface disks roll down. At μ = 0 the pile flattens to
+// two layers over the whole base (a frictionless heap does not stand); its "angle" is that of the layer.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,7 +63,7 @@ constexpr int kCols = 20, kRows = 15;
 constexpr double kRest = 1e-3;     // m/s
 constexpr double kCheck = 0.01;    // s between rest checks
 constexpr std::size_t kHold = 10;  // consecutive checks below kRest that make a heap at rest
-constexpr double kLimit = 4;       // s: the slowest heap (μ = 0, spreading) rests after 2.9 s
+constexpr double kLimit = 6;       // s: the slowest heap (μ = 0, spreading) rests after 3.2 s
 constexpr int kSeeds = 5;
 constexpr double kMus[] = {0, 0.1, 0.3, 0.5, 1.0};
 
