@@ -1,25 +1,26 @@
 // Issue 25 §2: a static heap's frictional repose, a number per μ recorded as a regression value
 // (tests/data/repose.txt; VB_REGENERATE=1 rewrites its stored part). docs/PHYSICS.md §2b, "Repose".
 //
-// The protocol, and why:
+// The protocol, and why (the exploratory numbers below are at μ = 0.5, 3 seeds each):
 // - Bidisperse disks (hosts of 2 mm, "intruders" of 1.4 × 2 mm at equal areal density, about 50/50 at
-// random):
-//   a monodisperse heap crystallises and spreads over the whole bed without ever standing at a slope.
+//   random): a monodisperse heap crystallises and spreads over the whole bed without standing at a slope.
 // - A rough base: one row of the same mix on the floor filling the periodic width. It cannot spread (it is
 //   closed on itself), so it is a bumpy ground. On the flat floor a disk without rolling resistance that
 //   leaves the heap rolls on for ever: a third of the disks did, the toe kept eroding and no heap came to
-//   rest within 3 s (measured). Earlier heap simulations of round grains used rough grounds too (Gallas &
-//   Sokolowski 1993, Pöschel & Buchholtz 1993, as the chapter doi:10.1201/NOE0415383486-288 summarises them).
-// - A low, wide column (20 × 15 lattice sites of 1.05 intruder diameters, aspect 0.75) of jittered loose
-//   disks, released at once: its sides collapse onto the base and the flanks come to rest at the angle
-//   at which the avalanche stops. (A 45° triangle of random sequential addition at packing 0.45 instead falls
-//   and compacts so hard that it throws disks over the whole bed.)
+//   rest within 3 s. Earlier heap simulations of round grains used rough grounds too (Gallas & Sokolowski
+//   1993, Pöschel & Buchholtz 1993, as the chapter doi:10.1201/NOE0415383486-288 summarises them).
+// - A low, wide column (30 × 10 lattice sites of 1.05 intruder diameters, aspect 1/3) of jittered loose
+//   disks, released at once: its sides fail and flow onto the base, its middle stays a plateau, and the
+//   flanks come to rest where the flow stops. The angle falls as the column's aspect ratio grows (more of its
+//   height turns into the flow's kinetic energy): 6.0° at aspect 2.5, 9.6° at 0.75, 14.0° at 1/3. Lower
+//   than 1/3 the plateau reaches down to 0.2 H and one flank fit of a pair gave 3° against 17–23° for the
+//   other. (A 45° triangle of random sequential addition at packing 0.45 falls and compacts so hard that it
+//   throws disks over the whole bed.)
 // - e = 0.3 for every pair: a bouncy collapse throws disks far and takes long to calm. The angle at rest is
-//   set by friction and geometry: at μ = 0.5, e = 0.6 gave 9.4° against 9.6° at e = 0.3 (3 seeds each, the
-//   same initial states, in an exploratory run).
+//   set by friction and geometry: e = 0.6 gave 9.4° against 9.6° at e = 0.3 (aspect 0.75, the same seeds).
 // - k = 1e5 N/m (10 × softer than the paper's): 3.2 × longer contacts, so 3.2 × fewer steps. The deepest
-//   contact of the 25 mm heap carries about 20 m g, an overlap of 20 m g / k = 6 µm = 0.3 % of d; at μ = 0.5
-//   the paper's k = 1e6 N/m gave 10.5° against 9.6° (the same exploratory run), within the seeds' spread.
+//   contact of the 20 mm heap carries about 15 m g, an overlap of 15 m g / k = 4.4 µm = 0.2 % of d; the
+//   paper's k = 1e6 N/m gave 10.5° against 9.6° (aspect 0.75, the same seeds), within the seeds' spread.
 //
 // At rest (every disk's speed and rim speed |ω| r below 1e-3 m/s at 10 consecutive checks 10 ms apart) the
 // surface h(x) is the top of the highest disk per 4 mm bin (two host diameters); H is the peak's height above
@@ -28,11 +29,11 @@
 //
 // Literature: Zhou, Xu, Yu & Zulli, Phys. Rev. E 64, 021301 (2001) (spheres, 3D) find that sliding and
 // rolling friction are what makes a sandpile form and that more of either steepens it; our disks have no
-// rolling resistance, so only μ and the interlocking of the two sizes hold the slope. The angles here (1.8°
-// at μ = 0.1, 10° at μ = 0.5, 14° at μ = 1) lie below the 15–25° often quoted for frictional disks: the
-// column collapse leaves the flanks at the angle at which a flow stops, below the one at which a static
-// slope fails, and without rolling resistance the surface disks roll down. At μ = 0 the pile flattens to
-// two layers over the whole base (a frictionless heap does not stand); its "angle" is that of the layer.
+// rolling resistance, so only μ and the interlocking of the two sizes hold the slope. The angles here
+// (3.3° at μ = 0.1, 10–13° at μ = 0.3–0.5, 17° at μ = 1) lie at or below the 15–25° often quoted for
+// frictional disks: a collapse leaves its flanks where a flow stops, below the angle at which a static
+// slope fails, and the aspect ratio moves them (above). At μ = 0 the pile flattens to two layers over the
+// base (a frictionless heap does not stand); its "angle", 0.7°, is the roughness of that layer.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -56,14 +57,14 @@ namespace {
 
 constexpr double kHost = 0.002;            // m: bed.host_diameter's default
 constexpr double kIntruder = 1.4 * kHost;  // m
-constexpr double kWidth = 0.5;             // m: the deposit at μ ≥ 0.1 spans at most 0.3 m (measured)
+constexpr double kWidth = 0.5;             // m: the deposit at μ ≥ 0.1 spans at most 0.23 m (measured)
 constexpr double kBin = 2 * kHost;         // m
 constexpr int kBins = static_cast<int>(kWidth / kBin + 0.5);
-constexpr int kCols = 20, kRows = 15;
+constexpr int kCols = 30, kRows = 10;
 constexpr double kRest = 1e-3;     // m/s
 constexpr double kCheck = 0.01;    // s between rest checks
 constexpr std::size_t kHold = 10;  // consecutive checks below kRest that make a heap at rest
-constexpr double kLimit = 6;       // s: the slowest heap (μ = 0, spreading) rests after 3.2 s
+constexpr double kLimit = 6;       // s: the slowest heap (μ = 0, spreading) rests after 3.7 s
 constexpr int kSeeds = 5;
 constexpr double kMus[] = {0, 0.1, 0.3, 0.5, 1.0};
 
