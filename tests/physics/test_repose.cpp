@@ -240,7 +240,10 @@ void write_stored(const std::vector<Row>& rows) {
 
 // A heap of bidisperse frictional disks collapsed onto a rough base comes to rest with flanks that steepen
 // with μ; each μ's mean angle over kSeeds seeds is stored, and compared within 3 combined standard errors (a
-// change of the float order makes a new, independent sample of the same seeds' ensemble).
+// change of the float order makes a new, independent sample of the same seeds' ensemble). With 5 seeds the
+// errors are themselves uncertain (Student's t with about 8 degrees of freedom): such a change fails a μ
+// with a chance near 2 %, and is then regenerated as CONVENTIONS.md asks; a shift of the angle well beyond
+// 3 combined errors (2.5° at μ = 0.5, 0.4° at μ = 0.1) fails.
 TEST(Repose, AHeapStandsSteeperWithMoreFriction) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Row> rows;
