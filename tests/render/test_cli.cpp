@@ -141,6 +141,21 @@ TEST(Cli, BenchRenderReportsFramesPerSecond) {
     EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
 }
 
+// The friction comparison reports both ways of pricing friction (each bed in its own state, and a
+// frictionless copy of the frictional bed's state) and the beds' near pairs; timings are printed, never
+// asserted.
+TEST(Cli, BenchThroughputReportsFrictionOnTheSameState) {
+  const CommandResult r =
+      run("bench throughput --friction 0.3 --steps 2000 --settle-seconds 0.05 --warmup-cycles 1 --set "
+          "bed.hosts=200 "
+          "bed.width=0.04 --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* key :
+       {"\"frictional_ns_per_particle_step\"", "\"same_state_frictionless_ns_per_particle_step\"",
+        "\"same_state_ratio\"", "\"near_pairs_per_particle_frictional\"", "\"friction\": 0.3"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+}
+
 TEST(Cli, MovieOfASmallBedResumesBySkippingFrames) {
   const std::string d = work("movie");
   const std::string scene = std::string(VB_SOURCE_DIR) + "/tests/data/small.toml";
