@@ -394,101 +394,151 @@ void print_comparisons(const ThroughputOptions& o, const ObserverCost& oc, const
 
 }  // namespace
 
-int bench_throughput(const ThroughputOptions& o) {
+namespace {
+
+void use_isa_named(const std::string& isa) {
   namespace k = dem::kernels;
-  if (!o.isa.empty()) {
-    const k::Isa isas[] = {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512};
-    const auto it =
-        std::find_if(std::begin(isas), std::end(isas), [&](k::Isa i) { return o.isa == k::isa_name(i); });
-    if (it == std::end(isas))
-      throw Error("--isa " + o.isa + " is not a kernel path: use baseline, avx2 or avx512");
-    if (!k::isa_supported(*it))
-      throw Error("--isa " + o.isa + ": this CPU cannot run it (it runs up to " + k::isa_name(k::best_isa()) +
-                  ")");
-    k::use_isa(*it);
-  }
-  scene::SceneDef s = scene::default_scene(o.sets);
-  const pipeline::Resolved r = pipeline::resolve(s);
-  const dem::WorldParams& prm = r.params;
-  dem::World w = prepared_world(r, o);
-  const auto n = static_cast<double>(w.particles().size());
+  const k::Isa isas[] = {k::Isa::Baseline, k::Isa::Avx2, k::Isa::Avx512};
+  const auto it =
+      std::find_if(std::begin(isas), std::end(isas), [&](k::Isa i) { return isa == k::isa_name(i); });
+  if (it == std::end(isas))
+    throw Error("--isa " + isa + " is not a kernel path: use baseline, avx2 or avx512");
+  if (!k::isa_supported(*it))
+    throw Error("--isa " + isa + ": this CPU cannot run it (it runs up to " + k::isa_name(k::best_isa()) +
+                ")");
+  k::use_isa(*it);
+}
+
+// The steps to time: o.steps, or about o.seconds of wall time from a short stretch; whole cycles, since the
+// vibrated bed's cost follows the phase (w is left at a cycle's start).
+std::int64_t measured_steps(dem::World& w, const ThroughputOptions& o) {
   std::int64_t steps = o.steps;
   if (steps <= 0) {
-    // Calibrate: time a short stretch, then size the measurement to the budget.
     const auto t0 = Clock::now();
     run_batches(w, 2000);
     steps = std::max<std::int64_t>(2000, static_cast<std::int64_t>(o.seconds / (seconds_since(t0) / 2000)));
     run_batches(w, whole_cycles(w, 2000) - 2000);  // back at a cycle's start
   }
-  // The vibrated bed's cost follows the phase: whole cycles are timed.
-  steps = whole_cycles(w, steps);
+  return whole_cycles(w, steps);
+}
+
+// The bed's own figures over `steps` of bare stepping: its cost, its pairs and lists, tiling, memory, and the
+// minimal kernel's baseline.
+nlohmann::json bed_figures(dem::World& w, const scene::SceneDef& s, const ThroughputOptions& o,
+                           std::int64_t steps) {
+  namespace k = dem::kernels;
+  const dem::WorldParams& prm = w.params();
+  const auto n = static_cast<double>(w.particles().size());
   const std::int64_t builds0 = w.neighbors().builds();
   const dem::WorldCounters c0 = w.counters();
   const auto t0 = Clock::now();
   run_batches(w, steps);
   const double el = seconds_since(t0);
   const dem::WorldCounters c = w.counters();
-  const auto tiled = static_cast<double>(c.tiled_steps - c0.tiled_steps);
-  const auto redone = static_cast<double>(c.tiled_redone - c0.tiled_redone);
+  const auto st = static_cast<double>(steps);
   // Tiled, each tile's segment of the near list is remade on its own bound: steps per remake, on average.
   const double segment_every =
       static_cast<double>(c.segment_steps - c0.segment_steps) /
       static_cast<double>(std::max<std::int64_t>(1, c.segment_refreshes - c0.segment_refreshes));
-  const double near_every =
-      static_cast<double>(steps) / std::max<std::int64_t>(1, c.near_refreshes - c0.near_refreshes);
-  const double ns = el / (static_cast<double>(steps) * n) * 1e9;
-  const double rebuild_every =
-      static_cast<double>(steps) / std::max<std::int64_t>(1, w.neighbors().builds() - builds0);
+  const double ns = el / (st * n) * 1e9;
   const double base = baseline_ns(w, std::min<std::int64_t>(steps, 20000));
-  const double cpp = static_cast<double>(contacts(w)) / n;
   const double pairs =
       static_cast<double>(w.neighbors().small_pairs().size() + w.neighbors().large_pairs().size()) / n;
-  const double near_pairs = static_cast<double>(w.counters().near_pairs) / n;
-  nlohmann::json j = {{"benchmark", o.static_bed ? "throughput_static" : "throughput_vibrated"},
-                      {"ns_per_particle_step", ns},
-                      {"sim_seconds_per_wall_second", static_cast<double>(steps) * prm.dt / el},
-                      {"particles", w.particles().size()},
-                      {"steps", steps},
-                      {"dt", prm.dt},
-                      {"tc_over_dt", prm.pair[0].contact_time / prm.dt},
-                      {"contacts_per_particle", cpp},
-                      {"list_pairs_per_particle", pairs},
-                      {"steps_per_rebuild", rebuild_every},
-                      {"skin_host_diameters", s.skin_value()},
-                      {"near_pairs_per_particle", near_pairs},
-                      {"tiled_step_fraction", tiled / static_cast<double>(steps)},
-                      {"tiled_redone_fraction", redone / static_cast<double>(steps)},
-                      {"steps_per_near_segment_refresh", segment_every},
-                      {"steps_per_near_refresh", near_every},
-                      {"kernel_path", k::isa_name(k::current_isa())},
-                      {"world_bytes_per_particle", static_cast<double>(w.bytes()) / n},
-                      {"peak_rss_bytes_per_particle", peak_rss_bytes() / n},
-                      {"baseline_ns_per_particle_step", base},
-                      {"ratio_to_baseline", ns / base}};
+  return {{"benchmark", o.static_bed ? "throughput_static" : "throughput_vibrated"},
+          {"ns_per_particle_step", ns},
+          {"sim_seconds_per_wall_second", st * prm.dt / el},
+          {"particles", w.particles().size()},
+          {"steps", steps},
+          {"dt", prm.dt},
+          {"tc_over_dt", prm.pair[0].contact_time / prm.dt},
+          {"contacts_per_particle", static_cast<double>(contacts(w)) / n},
+          {"list_pairs_per_particle", pairs},
+          {"steps_per_rebuild",
+           st / static_cast<double>(std::max<std::int64_t>(1, w.neighbors().builds() - builds0))},
+          {"skin_host_diameters", s.skin_value()},
+          {"near_pairs_per_particle", static_cast<double>(w.counters().near_pairs) / n},
+          {"tiled_step_fraction", static_cast<double>(c.tiled_steps - c0.tiled_steps) / st},
+          {"tiled_redone_fraction", static_cast<double>(c.tiled_redone - c0.tiled_redone) / st},
+          {"steps_per_near_segment_refresh", segment_every},
+          {"steps_per_near_refresh",
+           st / static_cast<double>(std::max<std::int64_t>(1, c.near_refreshes - c0.near_refreshes))},
+          {"kernel_path", k::isa_name(k::current_isa())},
+          {"world_bytes_per_particle", static_cast<double>(w.bytes()) / n},
+          {"peak_rss_bytes_per_particle", peak_rss_bytes() / n},
+          {"baseline_ns_per_particle_step", base},
+          {"ratio_to_baseline", ns / base}};
+}
+
+// The text report of bed_figures.
+void print_bed(const nlohmann::json& j, const ThroughputOptions& o) {
+  auto d = [&](const char* key) { return j[key].get<double>(); };
+  std::printf("bench throughput (%s bed, %g particles, dt = %.4g s = t_c/%.1f, one thread, CPU time)\n",
+              o.static_bed ? "static" : "vibrated", d("particles"), d("dt"), d("tc_over_dt"));
+  std::printf("  %.2f ns per particle-step, %.3f simulated s per wall s (%lld steps)\n",
+              d("ns_per_particle_step"), d("sim_seconds_per_wall_second"),
+              static_cast<long long>(j["steps"].get<std::int64_t>()));
+  std::printf(
+      "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; skin %g d, "
+      "one rebuild every %.0f steps, one near refresh every %.1f\n",
+      d("contacts_per_particle"), d("list_pairs_per_particle"), d("near_pairs_per_particle"),
+      d("skin_host_diameters"), d("steps_per_rebuild"), d("steps_per_near_refresh"));
+  if (d("tiled_step_fraction") > 0)
+    std::printf(
+        "  %.1f %% of steps tiled, %.2f %% redone staged (a rebuild found by the sweep); each tile's "
+        "segment "
+        "of the near list remade every %.1f steps\n",
+        100.0 * d("tiled_step_fraction"), 100.0 * d("tiled_redone_fraction"),
+        d("steps_per_near_segment_refresh"));
+  std::printf(
+      "  kernel path %s; memory %.0f bytes per particle in the World, process peak RSS / particles %.0f "
+      "bytes\n",
+      j["kernel_path"].get<std::string>().c_str(), d("world_bytes_per_particle"),
+      d("peak_rss_bytes_per_particle"));
+  std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n",
+              d("baseline_ns_per_particle_step"), d("ratio_to_baseline"));
+}
+
+nlohmann::json observers_json(const ObserverCost& oc) {
+  return {{"bare_ns_per_particle_step", oc.bare_ns},
+          {"observed_ns_per_particle_step", oc.observed_ns},
+          {"overhead", oc.observed_ns / oc.bare_ns - 1.0},
+          {"samples", oc.samples},
+          {"observers",
+           "lab, single-intruder, two-intruder maps + MD force, tracks; ledger and "
+           "intruder impulse on"}};
+}
+
+nlohmann::json against_paper_json(const AgainstPaper& ap) {
+  const Alternating& t = ap.t;
+  return {{"ns_per_particle_step", t.a_ns},
+          {"paper_ns_per_particle_step", t.b_ns},
+          {"paper_particles", ap.paper_particles},
+          {"ratio", t.a_ns / t.b_ns},
+          {"best_round_ns_per_particle_step", t.best_a_ns},
+          {"best_round_paper_ns_per_particle_step", t.best_b_ns},
+          {"ratio_of_best_rounds", t.best_a_ns / t.best_b_ns},
+          {"round_ratio_min", t.ratio_lo},
+          {"round_ratio_max", t.ratio_hi}};
+}
+
+}  // namespace
+
+int bench_throughput(const ThroughputOptions& o) {
+  if (!o.isa.empty()) use_isa_named(o.isa);
+  scene::SceneDef s = scene::default_scene(o.sets);
+  const pipeline::Resolved r = pipeline::resolve(s);
+  dem::World w = prepared_world(r, o);
+  const std::int64_t steps = measured_steps(w, o);
+  nlohmann::json j = bed_figures(w, s, o, steps);
   ObserverCost oc;
   if (o.observers) {
     oc = observer_cost(w, s, steps);
-    j["observers"] = {{"bare_ns_per_particle_step", oc.bare_ns},
-                      {"observed_ns_per_particle_step", oc.observed_ns},
-                      {"overhead", oc.observed_ns / oc.bare_ns - 1.0},
-                      {"samples", oc.samples},
-                      {"observers",
-                       "lab, single-intruder, two-intruder maps + MD force, tracks; ledger and "
-                       "intruder impulse on"}};
+    j["observers"] = observers_json(oc);
   }
   AgainstPaper ap;
   if (o.against_paper) {
     ap = against_paper(w, o, steps);
-    const Alternating& t = ap.t;
-    j["against_paper"] = {{"ns_per_particle_step", t.a_ns},
-                          {"paper_ns_per_particle_step", t.b_ns},
-                          {"paper_particles", ap.paper_particles},
-                          {"ratio", t.a_ns / t.b_ns},
-                          {"best_round_ns_per_particle_step", t.best_a_ns},
-                          {"best_round_paper_ns_per_particle_step", t.best_b_ns},
-                          {"ratio_of_best_rounds", t.best_a_ns / t.best_b_ns},
-                          {"round_ratio_min", t.ratio_lo},
-                          {"round_ratio_max", t.ratio_hi}};
+    j["against_paper"] = against_paper_json(ap);
   }
   FrictionCost fc;
   if (o.friction > 0) {
@@ -503,27 +553,7 @@ int bench_throughput(const ThroughputOptions& o) {
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("bench throughput (%s bed, %g particles, dt = %.4g s = t_c/%.1f, one thread, CPU time)\n",
-                o.static_bed ? "static" : "vibrated", n, prm.dt, prm.pair[0].contact_time / prm.dt);
-    std::printf("  %.2f ns per particle-step, %.3f simulated s per wall s (%lld steps)\n", ns,
-                j["sim_seconds_per_wall_second"].get<double>(), static_cast<long long>(steps));
-    std::printf(
-        "  %.3f contacts, %.2f list pairs and %.2f near pairs per particle; skin %g d, "
-        "one rebuild every %.0f steps, one near refresh every %.1f\n",
-        cpp, pairs, near_pairs, s.skin_value(), rebuild_every, near_every);
-    if (tiled > 0)
-      std::printf(
-          "  %.1f %% of steps tiled, %.2f %% redone staged (a rebuild found by the sweep); each tile's "
-          "segment "
-          "of the near list remade every %.1f steps\n",
-          100.0 * tiled / static_cast<double>(steps), 100.0 * redone / static_cast<double>(steps),
-          segment_every);
-    std::printf(
-        "  kernel path %s; memory %.0f bytes per particle in the World, process peak RSS / particles %.0f "
-        "bytes\n",
-        k::isa_name(k::current_isa()), static_cast<double>(w.bytes()) / n, peak_rss_bytes() / n);
-    std::printf("  baseline (minimal fused kernel, fixed pair list): %.2f ns → ratio %.2f\n", base,
-                ns / base);
+    print_bed(j, o);
     print_comparisons(o, oc, ap, fc, pc);
   }
   return 0;
