@@ -103,20 +103,36 @@ nlohmann::json plan_json(const Plan& p) {
   return j;
 }
 
-std::string plan_text(const Plan& p) {
-  std::ostringstream o;
-  auto list = [](const std::vector<std::string>& v) { return format_list(v, 100); };
-  o << "plan for " << p.scene << " → " << p.dir << "\n";
-  o << "  statistics: " << (p.stats ? "yes" : "no") << "; observers: " << list(p.observers)
-    << "; effects: " << list(p.effects) << "\n";
-  if (p.reference)
-    o << "  reference: " << p.reference->dir << " (" << p.reference->cycles << " cycles; "
-      << (p.reference->cached()        ? "cached"
-          : p.reference->cached_cycles ? "partly cached, extended"
-                                       : "to run")
-      << ")\n";
-  else
-    o << "  reference: none\n";
+namespace {
+
+// One movie riding on a trajectory: its frames, layout and underlay, then what ffmpeg makes of them.
+void movie_lines(std::ostringstream& o, const MovieJob& m) {
+  o << "               + movie " << m.index << ": " << m.frames - m.frames_on_disk << " frames to render"
+    << (m.frames_on_disk ? " (" + std::to_string(m.frames_on_disk) + " already there)" : "")
+    << (m.frames_wall_s > 0 ? " (~" + human_seconds(m.frames_wall_s) + ")" : "")
+    << (m.spec.layout == "map"            ? ", the map alone"
+        : m.spec.layout == "side_by_side" ? ", map | particles side by side"
+                                          : "")
+    << (m.spec.underlay.empty() ? ""
+        : m.underlay == UnderlaySource::running_stats
+            ? ", " + m.spec.underlay + " underlay as the statistics accumulate"
+        : m.underlay == UnderlaySource::folder
+            ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
+            : ", " + m.spec.underlay + " underlay of the finished statistics")
+    << "\n";
+  // The estimate is 0 with nothing left to render too (frames all on disk): ask for ffmpeg itself then.
+  const bool ffmpeg = m.encode_wall_s > 0 || !render::find_on_path("ffmpeg").empty();
+  if (m.spec.mp4 && ffmpeg)
+    o << "               then ffmpeg makes movie.mp4 (crf " << m.spec.crf
+      << (m.encode_wall_s > 0 ? ", ~" + human_seconds(m.encode_wall_s) : std::string()) << ")"
+      << (m.spec.keep_frames ? "" : " and the frames are deleted (keep_frames = false)") << "\n";
+  else if (m.spec.mp4 && !m.spec.keep_frames)
+    o << "               ffmpeg is not installed: no movie.mp4, so the frames are kept (keep_frames = "
+         "false)\n";
+}
+
+// The trajectories to simulate, each with the movies and snapshots riding on it.
+void trajectory_lines(std::ostringstream& o, const Plan& p) {
   int running = 0;
   for (const auto& t : p.trajectories) running += !t.skip;
   o << "  trajectories: " << running << " to simulate, " << human_steps(static_cast<double>(p.steps))
@@ -131,37 +147,15 @@ std::string plan_text(const Plan& p) {
                              : "");
     o << line;
     if (t.kind == TrajectoryJob::Kind::pass) o << "               " << t.what << "\n";
-    for (int i : t.movies) {
-      const MovieJob& m = p.movies[i];
-      o << "               + movie " << m.index << ": " << m.frames - m.frames_on_disk << " frames to render"
-        << (m.frames_on_disk ? " (" + std::to_string(m.frames_on_disk) + " already there)" : "")
-        << (m.frames_wall_s > 0 ? " (~" + human_seconds(m.frames_wall_s) + ")" : "")
-        << (m.spec.layout == "map"            ? ", the map alone"
-            : m.spec.layout == "side_by_side" ? ", map | particles side by side"
-                                              : "")
-        << (m.spec.underlay.empty() ? ""
-            : m.underlay == UnderlaySource::running_stats
-                ? ", " + m.spec.underlay + " underlay as the statistics accumulate"
-            : m.underlay == UnderlaySource::folder
-                ? ", " + m.spec.underlay + " underlay from " + m.fields_dir
-                : ", " + m.spec.underlay + " underlay of the finished statistics")
-        << "\n";
-      // The estimate is 0 with nothing left to render too (frames all on disk): ask for ffmpeg itself then.
-      const bool ffmpeg = m.encode_wall_s > 0 || !render::find_on_path("ffmpeg").empty();
-      if (m.spec.mp4 && ffmpeg)
-        o << "               then ffmpeg makes movie.mp4 (crf " << m.spec.crf
-          << (m.encode_wall_s > 0 ? ", ~" + human_seconds(m.encode_wall_s) : std::string()) << ")"
-          << (m.spec.keep_frames ? "" : " and the frames are deleted (keep_frames = false)") << "\n";
-      else if (m.spec.mp4 && !m.spec.keep_frames)
-        o << "               ffmpeg is not installed: no movie.mp4, so the frames are kept (keep_frames = "
-             "false)\n";
-    }
+    for (int i : t.movies) movie_lines(o, p.movies[i]);
     for (int i : t.snapshots)
       o << "               + export " << p.snapshots[i].index << ": " << p.snapshots[i].count << " "
         << p.snapshots[i].spec.format << " snapshots\n";
   }
-  if (p.analysis)
-    o << "  then: one analysis" << (p.reference ? " against the reference" : "") << ", in memory\n";
+}
+
+// The rates the wall time is priced at, where they come from, and the machine's load.
+std::string speed_text(const Plan& p) {
   std::ostringstream speed;
   speed << p.throughput.ns_per_particle_step << " ns per particle-step driven";
   auto range = [](const std::vector<double>& v) {
@@ -182,19 +176,11 @@ std::string plan_text(const Plan& p) {
     std::snprintf(b, sizeof b, "; other work busy on %.1f of %d cores: ×%.1f", p.load, p.cores, p.slowdown);
     speed << b;
   }
-  o << "  wall time ~" << human_seconds(p.wall_s)
-    << (p.parallel ? " (reference and statistics in parallel, two threads)" : "") << " at " << speed.str()
-    << "\n";
-  int largest = 0;
-  for (const TrajectoryJob& t : p.trajectories)
-    if (!t.skip) largest = std::max(largest, t.particles);
-  if (largest > kCacheBedParticles)
-    o << "  note: a bed of " << largest << " particles outgrows the CPU's cache: it costs more per "
-      << "particle-step than the paper's bed these rates were measured on (docs/PERFORMANCE.md, wide beds), "
-      << "so this estimate is low\n";
-  if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
-  if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
-  if (p.frames && !p.throughput.frames_note.empty()) o << "  note: " << p.throughput.frames_note << "\n";
+  return speed.str();
+}
+
+// The expected errors, where they come from, and the time a target error takes.
+void error_lines(std::ostringstream& o, const Plan& p) {
   char line[320];
   if (p.force_error) {
     std::snprintf(line, sizeof line, "  force at 3–4 D standard error ~%.4f W_I for %.0f s\n", *p.force_error,
@@ -214,6 +200,41 @@ std::string plan_text(const Plan& p) {
     o << "  for the target error ("
       << (p.target_quantity == kForceQuantity ? "force at 3–4 D, W_I" : "halo depth") << "): ~"
       << format_number(*p.seconds_for_target, 4) << " simulated s\n";
+}
+
+}  // namespace
+
+std::string plan_text(const Plan& p) {
+  std::ostringstream o;
+  auto list = [](const std::vector<std::string>& v) { return format_list(v, 100); };
+  o << "plan for " << p.scene << " → " << p.dir << "\n";
+  o << "  statistics: " << (p.stats ? "yes" : "no") << "; observers: " << list(p.observers)
+    << "; effects: " << list(p.effects) << "\n";
+  if (p.reference)
+    o << "  reference: " << p.reference->dir << " (" << p.reference->cycles << " cycles; "
+      << (p.reference->cached()        ? "cached"
+          : p.reference->cached_cycles ? "partly cached, extended"
+                                       : "to run")
+      << ")\n";
+  else
+    o << "  reference: none\n";
+  trajectory_lines(o, p);
+  if (p.analysis)
+    o << "  then: one analysis" << (p.reference ? " against the reference" : "") << ", in memory\n";
+  o << "  wall time ~" << human_seconds(p.wall_s)
+    << (p.parallel ? " (reference and statistics in parallel, two threads)" : "") << " at " << speed_text(p)
+    << "\n";
+  int largest = 0;
+  for (const TrajectoryJob& t : p.trajectories)
+    if (!t.skip) largest = std::max(largest, t.particles);
+  if (largest > kCacheBedParticles)
+    o << "  note: a bed of " << largest << " particles outgrows the CPU's cache: it costs more per "
+      << "particle-step than the paper's bed these rates were measured on (docs/PERFORMANCE.md, wide beds), "
+      << "so this estimate is low\n";
+  if (p.stats) o << "  statistics memory ~" << human_bytes(p.memory_bytes) << " at most\n";
+  if (p.frames) o << "  frames: " << p.frames << ", ~" << human_bytes(p.frame_disk_bytes) << " on disk\n";
+  if (p.frames && !p.throughput.frames_note.empty()) o << "  note: " << p.throughput.frames_note << "\n";
+  error_lines(o, p);
   for (const auto& r : p.renders) o << "  writes " << r << "\n";
   for (const auto& u : p.unused) o << "  unused: " << u << "\n";
   for (const auto& u : p.prerequisites) o << "  needs first: " << u << "\n";
