@@ -165,7 +165,21 @@ Server::~Server() {
   stop();
 }
 
+namespace {
+void refuse_other_methods(httplib::Server& h);
+void reply_to_errors(httplib::Server& h);
+}  // namespace
+
 void Server::routes() {
+  page_routes();
+  frame_route();
+  api_routes();
+  refuse_other_methods(*http_);
+  reply_to_errors(*http_);
+}
+
+// The page, its script and the state.
+void Server::page_routes() {
   auto& h = *http_;
   auto page = [](const char* name, const char* type) {
     return [name, type](const httplib::Request&, httplib::Response& res) {
@@ -199,7 +213,11 @@ void Server::routes() {
   h.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
   h.Get("/api/state",
         [this](const httplib::Request&, httplib::Response& res) { json_reply(res, 200, session_.state()); });
-  h.Get("/api/frame", [this](const httplib::Request& req, httplib::Response& res) {
+}
+
+// The newest frame after a sequence number: a long poll, capped in how many wait at once.
+void Server::frame_route() {
+  http_->Get("/api/frame", [this](const httplib::Request& req, httplib::Response& res) {
     const auto after = uint_param(req, "after", 0);
     const auto wait = uint_param(req, "wait", 2000);
     if (!after || !wait) return error_reply(res, 400, "after and wait must be non-negative integers");
@@ -229,6 +247,11 @@ void Server::routes() {
     res.set_header("X-View-Query", f->query);
     res.set_content(reinterpret_cast<const char*>(f->png.data()), f->png.size(), "image/png");
   });
+}
+
+// Probing a pixel, input events and the viewer's actions.
+void Server::api_routes() {
+  auto& h = *http_;
   h.Get("/api/probe", [this](const httplib::Request& req, httplib::Response& res) {
     const auto x = number_param(req, "x"), y = number_param(req, "y");
     if (!x || !y) return error_reply(res, 400, "probe needs x and y, frame pixels as numbers");
@@ -262,8 +285,12 @@ void Server::routes() {
   h.Post("/api/export-frames", action([](Viewer& v) {
            return nlohmann::json{{"paths", v.export_frames()}};
          }));
+}
 
-  // The other methods on known paths: 405 with what is allowed.
+namespace {
+
+// The other methods on known paths: 405 with what is allowed.
+void refuse_other_methods(httplib::Server& h) {
   static const std::pair<const char*, const char*> kAllowed[] = {{"/", "GET"},
                                                                  {"/index.html", "GET"},
                                                                  {"/viewer.js", "GET"},
@@ -285,6 +312,10 @@ void Server::routes() {
     h.Delete(path, refuse);
     h.Patch(path, refuse);
   }
+}
+
+// Every error as one JSON reply: unknown paths, oversized requests, exceptions.
+void reply_to_errors(httplib::Server& h) {
   h.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (res.status == 404) return error_reply(res, 404, "no such path: " + req.path);
     if (res.status == 413) return error_reply(res, 413, "request too large");
@@ -301,6 +332,8 @@ void Server::routes() {
     error_reply(res, 500, msg);
   });
 }
+
+}  // namespace
 
 int Server::bind() {
   if (opt_.port == 0) {

@@ -71,6 +71,9 @@ class Server {
 
  private:
   void routes();
+  void page_routes();
+  void frame_route();
+  void api_routes();
   Session& session_;
   ServerOptions opt_;
   std::unique_ptr<httplib::Server> http_;
