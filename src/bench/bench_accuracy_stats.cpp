@@ -195,17 +195,11 @@ PlanSigma plan_sigma1(const StatsCurve& c, const char* q, const ErrorFit& f) {
 
 }  // namespace
 
-StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
-  if (!(o.seconds > 0) || !std::isfinite(o.seconds))
-    throw Error("--stats-seconds must be a positive number of simulated seconds, e.g. 200");
-  if (!o.halo && !o.force) throw Error("bench accuracy: no statistics quantity selected");
-  if (o.levels < 1 || o.levels > 8) throw Error("bench accuracy: block levels must be 1 … 8");
-  std::vector<std::string> first = {"stats.enabled=true"};
-  if (o.block_cycles > 0) first.push_back("stats.block_cycles=" + std::to_string(o.block_cycles));
-  const scene::SceneDef probe = bed_scene(first, o.sets, 1);
-  const dem::WorldParams pp = scene::make_world_params(probe);
-  StatsCurve c;
-  for (int l = 0; l < o.levels; ++l) c.block_cycles.push_back(probe.stats_block_cycles << l);
+namespace {
+
+// Doubling T down from the longest while the shortest still holds min_blocks blocks (at most 10 points).
+std::vector<std::int64_t> curve_cycles(const StatsCurveOptions& o, const dem::WorldParams& pp,
+                                       const StatsCurve& c) {
   const std::int64_t max_cycles = std::llround(o.seconds / pp.period());
   const std::int64_t min_cycles = o.min_blocks * c.block_cycles[0];
   if (max_cycles < min_cycles)
@@ -213,111 +207,123 @@ StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
                 " cycles, fewer than " + std::to_string(o.min_blocks) +
                 " blocks of stats.block_cycles = " + std::to_string(c.block_cycles[0]) +
                 ": raise --stats-seconds or lower stats.block_cycles (--set)");
-  // Doubling T down from the longest while the shortest still holds min_blocks blocks (at most 10 points).
   std::vector<std::int64_t> cycles;
   for (int k = 0; k < 10; ++k) {
     const std::int64_t n = std::llround(static_cast<double>(max_cycles) / std::ldexp(1.0, k));
     if (n < min_cycles) break;
     cycles.insert(cycles.begin(), n);
   }
-  const double D = probe.intruder_diameter, W = probe.width;
-  c.bed = {{"hosts", probe.host_count()},
-           {"width_m", W},
-           {"intruder_diameter_m", D},
-           {"gamma", probe.gamma},
-           {"frequency_hz", probe.frequency},
-           {"restitution", probe.restitution_of(scene::PairType::HostHost)},
-           {"restitution_host_intruder", probe.restitution_of(scene::PairType::HostIntruder)},
-           {"integrator", probe.integrator},
-           {"tc_over_dt", probe.tc_over_dt},
-           {"dt_s", pp.dt},
-           {"seed", probe.seed},
-           {"settle_seconds", probe.settle_seconds},
-           {"settle_cycles", probe.settle_cycles},
-           {"overrides", o.sets}};
+  return cycles;
+}
 
-  auto progress = [&](const StatsCurveRow& r) {
-    if (!o.progress) return;
-    std::fprintf(stderr,
-                 "  %s T = %.1f s: %.4f ± %.4f (%s blocks of %lld cycles; by level:", r.quantity.c_str(),
-                 r.sim_seconds, r.value, r.standard_error, r.plateau ? "plateau at" : "no plateau,",
-                 static_cast<long long>(r.block_cycles));
-    for (double e : r.errors) std::fprintf(stderr, " %.4f", e);
-    std::fprintf(stderr, ")\n");
-  };
-  if (o.halo) {
-    MeasuredBed ref(bed_scene(first, o.sets, 0), o.levels), one(bed_scene(first, o.sets, 1), o.levels);
-    ref.settle();
-    one.settle();
-    for (std::int64_t n : cycles) {
-      ref.advance_to(n);
-      one.advance_to(n);
-      std::vector<double> errors, run_part;
-      double value = kNaN, samples = 0, neff = 0;
-      for (int l = 0; l < o.levels; ++l) {
-        const stats::Analysis a = stats::analyse(one.set(l), &ref.set(l));
-        const stats::Scalar* h = a.scalar("halo_depth");
-        const stats::Scalar* ring = a.scalar("halo_ring_hosts");
-        if (!h || !ring)
-          throw Error("bench accuracy: the analysis gave no halo depth (" + std::to_string(n) + " cycles)");
-        errors.push_back(h->error);
-        // σ_N / E of the halo's error (stats/analysis.cpp), E = N̄ / (1 + h).
-        run_part.push_back(ring->error / ring->value * (1 + h->value));
-        if (l == 0) value = h->value, samples = h->samples, neff = h->n_effective;
-      }
-      StatsCurveRow r = make_row(kHaloQuantity, n, one.period(), value, errors, c.block_cycles, o.min_blocks);
-      if (r.level >= 0) r.error_from_run = run_part[r.level];
-      r.samples = samples;
-      r.n_effective = neff;
-      r.bin_share = kNaN;
-      progress(r);
-      c.rows.push_back(r);
+nlohmann::json bed_json(const scene::SceneDef& probe, const dem::WorldParams& pp,
+                        const StatsCurveOptions& o) {
+  return {{"hosts", probe.host_count()},
+          {"width_m", probe.width},
+          {"intruder_diameter_m", probe.intruder_diameter},
+          {"gamma", probe.gamma},
+          {"frequency_hz", probe.frequency},
+          {"restitution", probe.restitution_of(scene::PairType::HostHost)},
+          {"restitution_host_intruder", probe.restitution_of(scene::PairType::HostIntruder)},
+          {"integrator", probe.integrator},
+          {"tc_over_dt", probe.tc_over_dt},
+          {"dt_s", pp.dt},
+          {"seed", probe.seed},
+          {"settle_seconds", probe.settle_seconds},
+          {"settle_cycles", probe.settle_cycles},
+          {"overrides", o.sets}};
+}
+
+void progress(const StatsCurveOptions& o, const StatsCurveRow& r) {
+  if (!o.progress) return;
+  std::fprintf(stderr,
+               "  %s T = %.1f s: %.4f ± %.4f (%s blocks of %lld cycles; by level:", r.quantity.c_str(),
+               r.sim_seconds, r.value, r.standard_error, r.plateau ? "plateau at" : "no plateau,",
+               static_cast<long long>(r.block_cycles));
+  for (double e : r.errors) std::fprintf(stderr, " %.4f", e);
+  std::fprintf(stderr, ")\n");
+}
+
+// The halo depth of one intruder against the no-intruder reference at each T, every block level.
+void halo_rows(const StatsCurveOptions& o, const std::vector<std::string>& first,
+               const std::vector<std::int64_t>& cycles, StatsCurve& c) {
+  MeasuredBed ref(bed_scene(first, o.sets, 0), o.levels), one(bed_scene(first, o.sets, 1), o.levels);
+  ref.settle();
+  one.settle();
+  for (std::int64_t n : cycles) {
+    ref.advance_to(n);
+    one.advance_to(n);
+    std::vector<double> errors, run_part;
+    double value = kNaN, samples = 0, neff = 0;
+    for (int l = 0; l < o.levels; ++l) {
+      const stats::Analysis a = stats::analyse(one.set(l), &ref.set(l));
+      const stats::Scalar* h = a.scalar("halo_depth");
+      const stats::Scalar* ring = a.scalar("halo_ring_hosts");
+      if (!h || !ring)
+        throw Error("bench accuracy: the analysis gave no halo depth (" + std::to_string(n) + " cycles)");
+      errors.push_back(h->error);
+      // σ_N / E of the halo's error (stats/analysis.cpp), E = N̄ / (1 + h).
+      run_part.push_back(ring->error / ring->value * (1 + h->value));
+      if (l == 0) value = h->value, samples = h->samples, neff = h->n_effective;
     }
-    c.halo_cost = {cycles.back() * one.period(), ref.cpu() + one.cpu(),
-                   1e9 * (ref.cpu() + one.cpu()) / (ref.particle_steps() + one.particle_steps())};
+    StatsCurveRow r = make_row(kHaloQuantity, n, one.period(), value, errors, c.block_cycles, o.min_blocks);
+    if (r.level >= 0) r.error_from_run = run_part[r.level];
+    r.samples = samples;
+    r.n_effective = neff;
+    r.bin_share = kNaN;
+    progress(o, r);
+    c.rows.push_back(r);
   }
-  if (o.force) {
-    // Two intruders 3.5 D apart at mid-width (the fig5 preset's start), maps only for the bins up to 4 D (the
-    // force needs none of them, the memory stays small).
-    std::ostringstream pos;
-    pos.precision(10);
-    pos << "intruders.positions=[[" << 0.5 * W - 1.75 * D << "," << 2 * D << "],[" << 0.5 * W + 1.75 * D
-        << "," << 2 * D << "]]";
-    std::vector<std::string> two = first;
-    two.push_back(pos.str());
-    two.push_back("stats.max_separation=" + format("%.10g", (kForceBin + 1) * D));
-    MeasuredBed bed(bed_scene(two, o.sets, 2), o.levels);
-    const stats::Config& cf = bed.set(0).config();
-    if (cf.bins <= kForceBin)
-      throw Error("the force at 3–4 D needs separations up to 4 intruder diameters: bed.width = " +
-                  format("%g", W) + " m is narrower than 8 D = " + format("%g", 8 * D) + " m");
-    bed.settle();
-    const std::size_t g = static_cast<std::size_t>(cf.slices) * cf.bins + kForceBin;
-    for (std::int64_t n : cycles) {
-      bed.advance_to(n);
-      std::vector<double> errors;
-      double value = kNaN, share = kNaN;
-      for (int l = 0; l < o.levels; ++l) {
-        const stats::Analysis a = stats::analyse(bed.set(l), nullptr);
-        const Field* f = a.find("force_md_mean");
-        const Field* occ = a.find("separation_time");
-        if (!f || !occ) throw Error("bench accuracy: the analysis gave no force_md_mean");
-        errors.push_back(f->error[kForceBin]);
-        if (l == 0) value = f->value[kForceBin], share = occ->value[kForceBin];
-      }
-      StatsCurveRow r =
-          make_row(kForceQuantity, n, bed.period(), value, errors, c.block_cycles, o.min_blocks);
-      const stats::Estimate e = bed.set(0).pair()->force().estimate(g, 0);
-      r.samples = e.samples;
-      r.n_effective = e.n_effective;
-      r.bin_share = share;
-      progress(r);
-      c.rows.push_back(r);
-      c.force_bin_share = share;
+  c.halo_cost = {cycles.back() * one.period(), ref.cpu() + one.cpu(),
+                 1e9 * (ref.cpu() + one.cpu()) / (ref.particle_steps() + one.particle_steps())};
+}
+
+// The cycle-averaged MD force at 3–4 D of two free intruders at each T, every block level.
+void force_rows(const StatsCurveOptions& o, const std::vector<std::string>& first,
+                const scene::SceneDef& probe, const std::vector<std::int64_t>& cycles, StatsCurve& c) {
+  const double D = probe.intruder_diameter, W = probe.width;
+  // Two intruders 3.5 D apart at mid-width (the fig5 preset's start), maps only for the bins up to 4 D (the
+  // force needs none of them, the memory stays small).
+  std::ostringstream pos;
+  pos.precision(10);
+  pos << "intruders.positions=[[" << 0.5 * W - 1.75 * D << "," << 2 * D << "],[" << 0.5 * W + 1.75 * D << ","
+      << 2 * D << "]]";
+  std::vector<std::string> two = first;
+  two.push_back(pos.str());
+  two.push_back("stats.max_separation=" + format("%.10g", (kForceBin + 1) * D));
+  MeasuredBed bed(bed_scene(two, o.sets, 2), o.levels);
+  const stats::Config& cf = bed.set(0).config();
+  if (cf.bins <= kForceBin)
+    throw Error("the force at 3–4 D needs separations up to 4 intruder diameters: bed.width = " +
+                format("%g", W) + " m is narrower than 8 D = " + format("%g", 8 * D) + " m");
+  bed.settle();
+  const std::size_t g = static_cast<std::size_t>(cf.slices) * cf.bins + kForceBin;
+  for (std::int64_t n : cycles) {
+    bed.advance_to(n);
+    std::vector<double> errors;
+    double value = kNaN, share = kNaN;
+    for (int l = 0; l < o.levels; ++l) {
+      const stats::Analysis a = stats::analyse(bed.set(l), nullptr);
+      const Field* f = a.find("force_md_mean");
+      const Field* occ = a.find("separation_time");
+      if (!f || !occ) throw Error("bench accuracy: the analysis gave no force_md_mean");
+      errors.push_back(f->error[kForceBin]);
+      if (l == 0) value = f->value[kForceBin], share = occ->value[kForceBin];
     }
-    c.force_cost = {cycles.back() * bed.period(), bed.cpu(), 1e9 * bed.cpu() / bed.particle_steps()};
+    StatsCurveRow r = make_row(kForceQuantity, n, bed.period(), value, errors, c.block_cycles, o.min_blocks);
+    const stats::Estimate e = bed.set(0).pair()->force().estimate(g, 0);
+    r.samples = e.samples;
+    r.n_effective = e.n_effective;
+    r.bin_share = share;
+    progress(o, r);
+    c.rows.push_back(r);
+    c.force_bin_share = share;
   }
-  c.max_seconds = static_cast<double>(cycles.back()) * pp.period();
+  c.force_cost = {cycles.back() * bed.period(), bed.cpu(), 1e9 * bed.cpu() / bed.particle_steps()};
+}
+
+// Each quantity's 1/√T fit, on the points whose blocks reached a plateau (else on all: a lower bound).
+void fit_curves(StatsCurve& c) {
   for (const char* q : {kHaloQuantity, kForceQuantity}) {
     std::vector<ErrorPoint> all, confirmed;
     for (const auto& r : c.rows) {
@@ -332,6 +338,27 @@ StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
     else
       c.force = f, c.force_lower_bound = lower && !all.empty();
   }
+}
+
+}  // namespace
+
+StatsCurve measure_statistics_curve(const StatsCurveOptions& o) {
+  if (!(o.seconds > 0) || !std::isfinite(o.seconds))
+    throw Error("--stats-seconds must be a positive number of simulated seconds, e.g. 200");
+  if (!o.halo && !o.force) throw Error("bench accuracy: no statistics quantity selected");
+  if (o.levels < 1 || o.levels > 8) throw Error("bench accuracy: block levels must be 1 … 8");
+  std::vector<std::string> first = {"stats.enabled=true"};
+  if (o.block_cycles > 0) first.push_back("stats.block_cycles=" + std::to_string(o.block_cycles));
+  const scene::SceneDef probe = bed_scene(first, o.sets, 1);
+  const dem::WorldParams pp = scene::make_world_params(probe);
+  StatsCurve c;
+  for (int l = 0; l < o.levels; ++l) c.block_cycles.push_back(probe.stats_block_cycles << l);
+  const std::vector<std::int64_t> cycles = curve_cycles(o, pp, c);
+  c.bed = bed_json(probe, pp, o);
+  if (o.halo) halo_rows(o, first, cycles, c);
+  if (o.force) force_rows(o, first, probe, cycles, c);
+  c.max_seconds = static_cast<double>(cycles.back()) * pp.period();
+  fit_curves(c);
   return c;
 }
 
