@@ -250,7 +250,7 @@ std::optional<Throughput> read_throughput(const std::string& root);
 // driven cycles, each regime timed, then 1.5 s of the fluidised bed and 0.5 s of it with the measurement's
 // effects; each observer's samples; movie frames and ffmpeg on the wall clock) and caches it.
 Throughput calibrate_throughput(const std::string& root);
-// Measures t.friction_factor on this machine (≈ 4 s of CPU, the first time a frictional scene is planned)
+// Measures t.friction_factor on this machine (≈ 9 s of CPU, the first time a frictional scene is planned)
 // and adds it to ROOT/.cache/throughput.json.
 void calibrate_friction(Throughput& t, const std::string& root);
 // The cores other processes keep busy now and the cores of this machine: /proc/stat's busy time (user, nice,

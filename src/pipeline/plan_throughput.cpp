@@ -159,6 +159,7 @@ void measure_frames(Throughput& out, dem::World& w, const scene::SceneDef& sc, c
   std::error_code ec;
   std::filesystem::remove_all(base, ec);
 }
+
 // Now, as the cache's dates are written: "2026-12-25 10:40 UTC".
 std::string utc_now() {
   char date[32];
@@ -191,7 +192,7 @@ double timed_steps(dem::World& w, std::int64_t steps) {
 
 // The default bed at contact.friction = kFrictionMu against itself frictionless, each fluidised, in
 // alternating rounds of two whole cycles (a vibrated bed's cost follows the phase) so that the machine's
-// drifts hit both alike: the ratio of their costs per particle-step (≈ 4 s of CPU).
+// drifts hit both alike: the ratio of their costs per particle-step (≈ 9 s of CPU).
 double measure_friction_factor() {
   const Resolved a = resolve(scene::default_scene());
   const Resolved b =
