@@ -25,7 +25,7 @@ vb_test(test_regression regression regression/test_reference_cases.cpp)
 vb_test(test_determinism determinism regression/test_determinism.cpp)
 vb_test(test_stats unit stats/test_binning.cpp stats/test_rotation_stats.cpp stats/test_accumulators.cpp stats/test_claims.cpp
         stats/test_claims_rules.cpp stats/test_replicas.cpp stats/test_claims_errors.cpp
-        stats/test_motion.cpp stats/test_measures.cpp stats/test_band_errors.cpp)
+        stats/test_motion.cpp stats/test_measures.cpp stats/test_band_errors.cpp stats/test_gap_k.cpp)
 target_link_libraries(test_stats PRIVATE vb_stats)
 vb_test(test_stats_run physics stats/test_stats_run.cpp)
 # Issue 24: held pairs (the constraint, the force at a separation the pair cannot feel) and both forces.

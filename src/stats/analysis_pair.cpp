@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/quantities.hpp"
 #include "stats/analysis_fields.hpp"
 #include "stats/eos.hpp"
 #include "stats/measures.hpp"
@@ -201,32 +202,29 @@ void add_force_fields(Analysis& a, ForceFields& f, const Config& c, double total
   for (Field* g : {&f.md, &f.eos, &f.md_mean, &f.eos_mean}) a.fields.push_back(std::move(*g));
 }
 
-// The gap between the intruders and equal regions outside them (PairFrame::gap), per bin and slice.
-void gap_fields(Analysis& a, const Config& c, const PairFrame& pf, double total) {
+// The three entries of a gap accumulator (between, outside, between − outside) as [bin, slice] fields and
+// cycle-averaged [bin] series, each value × `scale` in `units`, every error the block error of that entry
+// itself (between and outside come from the same samples, so the contrast's error carries their covariance).
+void gap_entry_fields(Analysis& a, const Config& c, const BlockSums& gap, const char* const names[3][2],
+                      const std::string& units, double scale, double total) {
   const int bins = c.bins;
-  static constexpr const char* kGap[3][2] = {
-      {"gap_between", "n̄ between the intruders (band of their mean height)"},
-      {"gap_outside", "n̄ just outside the intruders, same widths and band"},
-      {"gap_contrast", "n̄ between − n̄ outside the intruders"}};
   for (int q = 0; q < 3; ++q) {
-    Field f{
-        kGap[q][0], kGap[q][1], "hosts per pixel", {bin_axis(bins, c.first_bin), slice_axis(c)}, {}, {}, 0,
-        0,          {}};
+    Field f{names[q][0], names[q][1], units, {bin_axis(bins, c.first_bin), slice_axis(c)}, {}, {}, 0, 0, {}};
     f.value.assign(f.size(), kNaN);
     f.error.assign(f.size(), kNaN);
-    Field fm = series_field(std::string(kGap[q][0]) + "_mean", std::string(kGap[q][1]) + ", cycle-averaged",
-                            "hosts per pixel", bin_axis(bins, c.first_bin));
+    Field fm = series_field(std::string(names[q][0]) + "_mean", std::string(names[q][1]) + ", cycle-averaged",
+                            units, bin_axis(bins, c.first_bin));
     for (int K = 0; K < bins; ++K) {
       for (int k = 0; k < c.slices; ++k) {
-        const Estimate m = pf.gap().estimate(pf.group(k, K), q);
+        const Estimate m = gap.estimate(static_cast<std::size_t>(k) * bins + K, q);
         if (m.samples == 0) continue;
-        f.value[f.offset({std::size_t(K), std::size_t(k)})] = m.mean;
-        f.error[f.offset({std::size_t(K), std::size_t(k)})] = m.error;
+        f.value[f.offset({std::size_t(K), std::size_t(k)})] = m.mean * scale;
+        f.error[f.offset({std::size_t(K), std::size_t(k)})] = m.error * scale;
       }
-      const Estimate mm = pf.gap().estimate(static_cast<std::size_t>(c.slices) * bins + K, q);
+      const Estimate mm = gap.estimate(static_cast<std::size_t>(c.slices) * bins + K, q);
       if (mm.samples == 0) continue;
-      fm.value[K] = mm.mean;
-      fm.error[K] = mm.error;
+      fm.value[K] = mm.mean * scale;
+      fm.error[K] = mm.error * scale;
     }
     for (Field* g : {&f, &fm}) {
       common_attrs(*g, c);
@@ -235,6 +233,30 @@ void gap_fields(Analysis& a, const Config& c, const PairFrame& pf, double total)
       a.fields.push_back(std::move(*g));
     }
   }
+}
+
+// The gap between the intruders and equal regions outside them (PairFrame::gap), per bin and slice: the
+// hosts' density and, where the statistics have it (layout 7), their ½ m v_x² (Fig 4's ΔK₂ between and
+// outside, the quantity table's K in its units).
+void gap_fields(Analysis& a, const Config& c, const PairFrame& pf, double total) {
+  static constexpr const char* kGap[3][2] = {
+      {"gap_between", "n̄ between the intruders (band of their mean height)"},
+      {"gap_outside", "n̄ just outside the intruders, same widths and band"},
+      {"gap_contrast", "n̄ between − n̄ outside the intruders"}};
+  gap_entry_fields(a, c, pf.gap(), kGap, "hosts per pixel", 1.0, total);
+  if (!pf.has_gap_k()) {
+    a.notes.push_back(
+        "no K gap (gap_k_*): these statistics were written before layout 7, resumed from such, or "
+        "merged with such; Fig 4's ΔK₂ contrast then comes from the maps' pixels (dk2_contrast, "
+        "propagated errors)");
+    return;
+  }
+  static constexpr const char* kGapK[3][2] = {
+      {"gap_k_between", "K̄ (½ m v_x²) between the intruders (band of their mean height)"},
+      {"gap_k_outside", "K̄ (½ m v_x²) just outside the intruders, same widths and band"},
+      {"gap_k_contrast", "K̄ between − K̄ outside the intruders"}};
+  const quantities::Quantity& k = *quantities::find("k");
+  gap_entry_fields(a, c, pf.gap_k(), kGapK, std::string(k.units), k.scale, total);
 }
 
 // The fraction of time in each separation bin and the pixel-wide separation histogram.

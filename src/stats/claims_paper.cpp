@@ -189,10 +189,13 @@ std::vector<Claim> pair_map_claims() {
        "In Fig. 4(b) the negative part of ΔK₂ travels upward and has just passed the intruders … The value "
        "of "
        "ΔK₂ is more negative between the intruders than outside.",
-       "at 3–4 D, in the rows of the left intruder's mean height ± D/2, at Fig 4(b)'s k = 4: ΔK₂ between the "
-       "intruders minus outside them (dk2_contrast, equal widths) negative; ΔK₂ between (dk2_between) "
-       "reported "
-       "beside",
+       "at 3–4 D, at Fig 4(b)'s k = 4: ΔK₂ between the intruders minus just outside them (gap_k_contrast: "
+       "per sample the hosts' ½ m v_x² per pixel area between x_L + D/2 and x_R − D/2 minus in "
+       "regions of the same width outside, in the band of the pair's instantaneous mean height ± "
+       "D/2; its error from its own blocks) negative; the maps' contrast in the rows of the left intruder's "
+       "mean height ± D/2 "
+       "(dk2_contrast, errors propagated) and ΔK₂ between (dk2_between) reported beside; statistics without "
+       "the K gap (before layout 7) are judged on dk2_contrast",
        {sys(2, 0.9)},
        {"paper-two"},
        {{"dk2_contrast", "dk2_between"}},
@@ -209,8 +212,10 @@ std::vector<Claim> pair_map_claims() {
       {"fig4c_more_positive",
        "Fig 4",
        "and more positive than it is outside.",
-       "at 3–4 D, same rows, at k = 8: ΔK₂ between minus outside (dk2_contrast, equal widths) positive; ΔK₂ "
-       "outside (dk2_outside) reported beside",
+       "at 3–4 D, at k = 8: ΔK₂ between minus just outside the intruders (gap_k_contrast, the same band and "
+       "regions as fig4b_more_negative, its error from its own blocks) positive; the maps' dk2_contrast "
+       "(errors propagated) and ΔK₂ outside (dk2_outside) reported beside; statistics without the K gap "
+       "(before layout 7) are judged on dk2_contrast",
        {sys(2, 0.9)},
        {"paper-two"},
        {{"dk2_contrast", "dk2_outside"}},

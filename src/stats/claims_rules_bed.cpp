@@ -187,14 +187,36 @@ void fig3_merge(const ClaimInput& in, ClaimResult& r) {
 }
 
 // Fig 4 at 3–4 D, in the rows of the left intruder's mean height ± D/2: ΔK₂ between the intruders and
-// between − outside (equal widths) at panel (b) k = 4 and (c) k = 8.
+// between − outside (equal widths) at panel (b) k = 4 and (c) k = 8, from the maps' pixels (their errors
+// propagated in quadrature: the two-intruder maps keep no blocks).
 Number dk2(const ClaimInput& in, const char* field, int k, const char* what) {
   return table(*in.runs[0], field, kBin, k, std::string("ΔK₂ ") + what + " at k = " + std::to_string(k));
 }
 
+// The K contrast between − outside at slice k. Where the run has the gap accumulator's K (statistics layout
+// 7) it is gap_k_contrast: per sample the hosts' ½ m v_x² per pixel area between the intruders minus just
+// outside them (same widths), in the band of the pair's instantaneous mean height ± D/2, so its error is
+// its own spread over blocks and the reference cancels (same rows both sides); the maps' dk2_contrast is
+// reported beside. Without it, dk2_contrast, with a note. Pushes the numbers; returns the one judged.
+Number k_contrast(const ClaimInput& in, int k, ClaimResult& r) {
+  const ClaimRun& run = *in.runs[0];
+  const std::string at = " at k = " + std::to_string(k);
+  if (!run.find("gap_k_contrast")) {
+    r.note += std::string(r.note.empty() ? "" : "; ") +
+              "no K gap in these statistics (written before layout 7, or resumed or merged from such): the "
+              "contrast from the maps' pixels (dk2_contrast), errors propagated in quadrature";
+    r.numbers.push_back(dk2(in, "dk2_contrast", k, "between − outside (maps' pixels, propagated)"));
+    return r.numbers.back();
+  }
+  const Number gap = table(run, "gap_k_contrast", kBin, k,
+                           "ΔK₂ between − outside" + at + " (gap accumulator, the pair's band, per sample)");
+  r.numbers.push_back(gap);
+  r.numbers.push_back(dk2(in, "dk2_contrast", k, "between − outside (maps' pixels, propagated)"));
+  return gap;
+}
+
 void fig4b_more_negative(const ClaimInput& in, ClaimResult& r) {
-  const Number c4 = dk2(in, "dk2_contrast", 4, "between − outside");
-  r.numbers.push_back(c4);
+  const Number c4 = k_contrast(in, 4, r);
   r.numbers.push_back(dk2(in, "dk2_between", 4, "between"));
   r.conditions.push_back(
       cond_less("more negative between than outside at k = 4", c4.value, c4.error, 0, opts(in)));
@@ -207,8 +229,7 @@ void fig4c_positive(const ClaimInput& in, ClaimResult& r) {
 }
 
 void fig4c_more_positive(const ClaimInput& in, ClaimResult& r) {
-  const Number c8 = dk2(in, "dk2_contrast", 8, "between − outside");
-  r.numbers.push_back(c8);
+  const Number c8 = k_contrast(in, 8, r);
   r.numbers.push_back(dk2(in, "dk2_outside", 8, "outside"));
   r.conditions.push_back(
       cond_greater("more positive between than outside at k = 8", c8.value, c8.error, 0, opts(in)));

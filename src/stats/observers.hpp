@@ -161,7 +161,9 @@ class SingleFrame {
 // block error tests that symmetry. The gap (Fig 3: "the low density regions around each intruder merge"): per
 // sample, hosts per pixel area in the region between the intruders, x_L + D/2 … x_R − D/2, and in regions of
 // the same width just outside each of them, all in the band |z − (z_L + z_R)/2| < D/2, and between − outside;
-// the contrast needs no reference run and carries its own error (both from the same samples). Both heights
+// the contrast needs no reference run and carries its own error (both from the same samples); the K gap
+// (Fig 4's ΔK₂ between and outside, statistics layout 7) does the same for the hosts' horizontal kinetic
+// energy ½ m v_x² per pixel area, in the same regions and samples. Both heights
 // are kept per group: the left one's (the frame's centre; the other lies within W/2 to its right,
 // pair_geometry) and the right's.
 class PairFrame {
@@ -172,7 +174,8 @@ class PairFrame {
   void merge_closed(const PairFrame& o);
   void drop_block(std::int64_t b);
   void save(ByteWriter& w, std::uint32_t layout) const;
-  // `layout`: the statistics layout the bytes were written in (StatsSet); before 3 there is no right height.
+  // `layout`: the statistics layout the bytes were written in (StatsSet); before 3 there is no right height,
+  // before 5 no sides, before 7 no K gap.
   void load(ByteReader& r, std::uint32_t layout);
 
   std::size_t group(int slice, int bin) const { return static_cast<std::size_t>(slice) * c_.bins + bin; }
@@ -202,15 +205,21 @@ class PairFrame {
   // groups as force(); entries: between, outside, between − outside (hosts per pixel area). Samples whose
   // regions would not fit (intruders overlapping in x, or wider than the bed) are left out.
   const BlockSums& gap() const { return gap_; }
+  // groups and entries as gap(), from the same samples: the hosts' ½ m v_x² per pixel area (J). Absent
+  // (false) in statistics written before layout 7, merged with such, or resumed from such: a K gap of the
+  // resumed part alone would not cover the density gap's samples, so such a run goes on without it.
+  bool has_gap_k() const { return has_gap_k_; }
+  const BlockSums& gap_k() const { return gap_k_; }
   double overflow() const { return overflow_; }
 
  private:
   Config c_;
   void drop_right_height();
   void drop_sides();
+  void drop_gap_k();
 
-  BlockSums maps_, height_, force_, occupancy_, fine_, gap_, right_height_, sides_;
-  bool has_right_height_ = true, has_sides_ = true;
+  BlockSums maps_, height_, force_, occupancy_, fine_, gap_, right_height_, sides_, gap_k_;
+  bool has_right_height_ = true, has_sides_ = true, has_gap_k_ = true;
   double overflow_ = 0;
   std::vector<double> grid_, occ_, fine_row_;
 };

@@ -21,35 +21,44 @@ PairFrame::PairFrame(const Config& c)
       gap_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
       right_height_(static_cast<std::size_t>(c.slices) * c.bins, 1),
       sides_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
+      gap_k_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
       occ_(c.total_bins),
       fine_row_(c.fine_bins) {}
 
 namespace {
-// Hosts per pixel area between two intruders and just outside them (PairFrame's gap). With u the position
-// measured rightwards from the left edge of the left outer region, wrapped to [0, W): outer left [0, g),
-// between [g + D, 2g + D), outer right [2g + 2D, 3g + 2D), g = separation − D the gap width.
-// false when the regions do not fit (g ≤ 0, or wider than the bed).
-bool gap_densities(const dem::Sample& s, const Config& c, Index left, Index right, double sep,
-                   double out[3]) {
+// Hosts per pixel area between two intruders and just outside them (PairFrame's gap), and their horizontal
+// kinetic energy ½ m v_x² per pixel area (J) in the same regions. With u the position measured rightwards
+// from the left edge of the left outer region, wrapped to [0, W): outer left [0, g), between [g + D, 2g + D),
+// outer right [2g + 2D, 3g + 2D), g = separation − D the gap width. Entries of `n` and `k`: between, outside,
+// between − outside. false when the regions do not fit (g ≤ 0, or wider than the bed).
+bool gap_densities(const dem::Sample& s, const Config& c, Index left, Index right, double sep, double n[3],
+                   double k[3]) {
   const double dd = c.intruder_diameter, g = sep - dd, w = c.width;
   if (!(g > 0) || 3 * g + 2 * dd > w) return false;
   const double zc = 0.5 * (s.z[left] + s.z[right]), half_d = 0.5 * dd;
   const double u0 = s.x[left] - half_d - g;
-  double between = 0, outside = 0;
-  const std::size_t n = s.x.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  double between = 0, outside = 0, k_between = 0, k_outside = 0;
+  const std::size_t hosts = s.x.size();
+  for (std::size_t i = 0; i < hosts; ++i) {
     if (s.species[i] != 0 || !(std::fabs(s.z[i] - zc) < half_d)) continue;
     double u = s.x[i] - u0;
     u -= w * std::floor(u / w);
-    if (u < g || (u >= 2 * g + 2 * dd && u < 3 * g + 2 * dd))
+    const double kx = pixel_value(1, s.mass[i], s.vx[i], s.vz[i], 0);  // ½ m v_x², the table's K (J)
+    if (u < g || (u >= 2 * g + 2 * dd && u < 3 * g + 2 * dd)) {
       outside += 1;
-    else if (u >= g + dd && u < 2 * g + dd)
+      k_outside += kx;
+    } else if (u >= g + dd && u < 2 * g + dd) {
       between += 1;
+      k_between += kx;
+    }
   }
   const double pixels = g * dd / (c.pixel * c.pixel);  // pixel areas in one region
-  out[0] = between / pixels;
-  out[1] = outside / (2 * pixels);
-  out[2] = out[0] - out[1];
+  n[0] = between / pixels;
+  n[1] = outside / (2 * pixels);
+  n[2] = n[0] - n[1];
+  k[0] = k_between / pixels;
+  k[1] = k_outside / (2 * pixels);
+  k[2] = k[0] - k[1];
   return true;
 }
 }  // namespace
@@ -89,10 +98,16 @@ void PairFrame::observe(const dem::Sample& s) {
     sides_.add(gr, sides);
     sides_.add(gm, sides);
   }
-  double gap[3];
-  if (gap_densities(s, c_, left, s.large[g.right], g.separation, gap)) {
+  double gap[3], gap_k[3];
+  if (gap_densities(s, c_, left, s.large[g.right], g.separation, gap, gap_k)) {
     gap_.add(gr, gap);
-    gap_.add(static_cast<std::size_t>(c_.slices) * c_.bins + bin, gap);
+    gap_.add(gm, gap);
+    // Without the K gap (statistics of layout 6 or before, resumed): it stays absent rather than start now,
+    // since a K gap from the resumed samples alone would not match the density gap's samples.
+    if (has_gap_k_) {
+      gap_k_.add(gr, gap_k);
+      gap_k_.add(gm, gap_k);
+    }
   }
 }
 
@@ -100,6 +115,7 @@ void PairFrame::close_block(bool count) {
   for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) b->close_block(count);
   if (has_right_height_) right_height_.close_block(count);
   if (has_sides_) sides_.close_block(count);
+  if (has_gap_k_) gap_k_.close_block(count);
 }
 
 void PairFrame::merge_closed(const PairFrame& o) {
@@ -121,6 +137,11 @@ void PairFrame::merge_closed(const PairFrame& o) {
     sides_.merge_closed(o.sides_);
   else
     drop_sides();
+  // The K gap of the union only where both sides have it: it must cover the density gap's samples.
+  if (has_gap_k_ && o.has_gap_k_)
+    gap_k_.merge_closed(o.gap_k_);
+  else
+    drop_gap_k();
   overflow_ += o.overflow_;
 }
 
@@ -128,6 +149,7 @@ void PairFrame::drop_block(std::int64_t b) {
   for (BlockSums* s : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) s->drop_block(b);
   if (has_right_height_) right_height_.drop_block(b);
   if (has_sides_) sides_.drop_block(b);
+  if (has_gap_k_) gap_k_.drop_block(b);
 }
 
 void PairFrame::drop_right_height() {
@@ -138,6 +160,11 @@ void PairFrame::drop_right_height() {
 void PairFrame::drop_sides() {
   has_sides_ = false;
   sides_ = BlockSums(static_cast<std::size_t>(c_.slices + 1) * c_.bins, 3);
+}
+
+void PairFrame::drop_gap_k() {
+  has_gap_k_ = false;
+  gap_k_ = BlockSums(static_cast<std::size_t>(c_.slices + 1) * c_.bins, 3);
 }
 
 void PairFrame::save(ByteWriter& w, std::uint32_t layout) const {
@@ -152,6 +179,10 @@ void PairFrame::save(ByteWriter& w, std::uint32_t layout) const {
   // Layout 5: whether both intruders' forces are there, then their sums.
   w.put<std::uint8_t>(has_sides_ ? 1 : 0);
   if (has_sides_) sides_.save(w, layout);
+  if (layout < 7) return;
+  // Layout 7: whether the K gap is there, then its sums.
+  w.put<std::uint8_t>(has_gap_k_ ? 1 : 0);
+  if (has_gap_k_) gap_k_.save(w, layout);
 }
 
 void PairFrame::load(ByteReader& r, std::uint32_t layout) {
@@ -178,6 +209,16 @@ void PairFrame::load(ByteReader& r, std::uint32_t layout) {
       r.fail("two-intruder both-forces accumulator does not match the bins");
   } else {
     drop_sides();
+  }
+  const std::uint8_t gap_k = layout >= 7 ? r.get<std::uint8_t>() : 0;
+  if (gap_k > 1) r.fail("two-intruder statistics: a bad K-gap flag");
+  if (gap_k == 1) {
+    has_gap_k_ = true;
+    gap_k_.load(r, layout);
+    if (gap_k_.groups() != sb + c_.bins || gap_k_.entries() != 3)
+      r.fail("two-intruder K-gap accumulator does not match the bins");
+  } else {
+    drop_gap_k();
   }
   follow_loaded_components(maps_, c_);
   if (maps_.groups() != sb || maps_.entries() != detail::plane(c_) || !readable_map_components(maps_) ||

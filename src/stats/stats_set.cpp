@@ -6,7 +6,7 @@
 
 namespace vb::stats {
 namespace {
-constexpr std::uint32_t kLayout = 6;  // statistics layout version in checkpoints
+constexpr std::uint32_t kLayout = 7;  // statistics layout version in checkpoints
 }  // namespace
 
 void Balance::merge(const Balance& o) {
@@ -153,7 +153,11 @@ StatsSet StatsSet::load(ByteReader& r) {
   // Layout 5 added both intruders' forces: earlier pair statistics load with the left one's force alone, and
   // a resume goes on without the sides (the mean force measures the same quantity). Layout 6 added the
   // vertical kinetic energy K_z to the maps (a third component): earlier maps load with n and K_x, analyse
-  // and merge among themselves, and cannot take more samples (cannot_continue()).
+  // and merge among themselves, and cannot take more samples (cannot_continue()). Layout 7 added the pair's
+  // K gap (½ m v_x² between and outside the intruders, PairFrame::gap_k): earlier pair statistics load
+  // without it, analyse without the gap_k fields (a note says so), merge with new ones by dropping it, and a
+  // resume goes on without it (a K gap from the resumed part alone would not match the density gap's
+  // samples); the density gap and everything else continue.
   if (layout == 1 && (s.single_ || s.pair_ || s.clusters_))
     r.fail(
         "intruder statistics written by an earlier vibrobed (layout 1, before the band, gap and null "

@@ -239,7 +239,7 @@ TEST(StatsMerge, RightHeightAndLayoutTwoStatistics) {
     return f.name.rfind("intruder_z2_b", 0) == 0 || f.name.rfind("occupied2_b", 0) == 0 ||
            f.name == "intruder_msd_x" || f.name.rfind("com_z_", 0) == 0 ||
            f.name.rfind("force_md_left", 0) == 0 || f.name.rfind("force_md_right", 0) == 0 ||
-           f.name.rfind("force_md_asymmetry", 0) == 0;
+           f.name.rfind("force_md_asymmetry", 0) == 0 || f.name.rfind("gap_k_", 0) == 0;
   });
   stats::Analysis old_analysis = stats::analyse(loaded, nullptr);
   std::erase_if(old_analysis.fields, [](const Field& f) { return f.name.rfind("occupied2_b", 0) == 0; });
