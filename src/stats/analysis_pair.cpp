@@ -235,10 +235,111 @@ void gap_entry_fields(Analysis& a, const Config& c, const BlockSums& gap, const 
   }
 }
 
+// ΔK₂ between and outside the pair against the reference (Fig 4(c)'s "positive between"): the K gap less
+// the reference's K̄₀ over the rows each sample's band covered, E = Σ_r w_r K̄₀(k, r) / W (PairFrame::
+// gap_rows; the cycle average sums the slices' rows). Both regions share the band, so both take the same E.
+// The run's part of the error is the block spread of V_b − E_b − Δ W_b, V_b the K gap's block sum: a block
+// where the pair sat higher has another E_b, as for the single intruder's band (RowBlocks, analysis.cpp).
+// The reference's rows add in quadrature (an independent run; rows taken as independent, the replicas then
+// carry their covariance). Without closed kept blocks the run's part is the K gap's own error.
+class GapReference {
+ public:
+  GapReference(const Config& c, const PairFrame& pf, const Field& k0z, double scale)
+      : c_(c), pf_(pf), k0z_(k0z), scale_(scale) {
+    const BlockSums& g = pf.gap_k();
+    blocks_ = g.keeps_blocks() && !g.open() && g.blocks() >= 2 &&
+                      pf.gap_rows().kept_blocks() == static_cast<std::size_t>(g.blocks())
+                  ? g.blocks()
+                  : 0;
+  }
+  // Entry q (0 between, 1 outside) of mapped bin K at slice k (k = slices: the cycle average), µJ per pixel.
+  Estimate delta(int K, int k, int q) const {
+    const std::size_t g = static_cast<std::size_t>(k) * c_.bins + K;
+    const BlockSums& s = pf_.gap_k();
+    Estimate r{kNaN, kNaN, 0, s.weight(g)};
+    const double W = r.samples;
+    if (!(W > 0)) return r;
+    double var_ref = 0;
+    const double E = expectation(K, k, -1, &var_ref);
+    r.mean = s.sum(g, q) * scale_ / W - E / W;
+    double run = s.estimate(g, q).error * scale_;
+    if (blocks_ >= 2) {
+      double ss = 0;
+      for (std::int64_t b = 0; b < blocks_; ++b) {
+        const double d = s.block_sum(b, g, q) * scale_ - expectation(K, k, b) - r.mean * s.block_weight(b, g);
+        ss += d * d;
+      }
+      run = std::sqrt(static_cast<double>(blocks_) / (blocks_ - 1) * ss) / W;
+    }
+    r.error = std::hypot(run, std::sqrt(var_ref) / W);
+    return r;
+  }
+
+ private:
+  // Σ_r w_r K̄₀(k, r) over the samples of (bin K, slice k), or of every slice when k = slices: block b's
+  // rows (b ≥ 0) or all of them (b < 0, adding the reference's variance Σ (w_r σ₀)² to *var).
+  double expectation(int K, int k, std::int64_t b, double* var = nullptr) const {
+    const int k0 = k == c_.slices ? 0 : k, k1 = k == c_.slices ? c_.slices : k + 1;
+    double e = 0;
+    for (int kk = k0; kk < k1; ++kk) {
+      const std::size_t base = (static_cast<std::size_t>(kk) * c_.bins + K) * c_.nz;
+      for (int rr = 0; rr < c_.nz; ++rr) {
+        const double w = b < 0 ? pf_.gap_rows().total()[base + rr]
+                               : pf_.gap_rows().block(static_cast<std::size_t>(b), base + rr);
+        if (w == 0) continue;  // a row the band never covered (where K̄₀ may be NaN)
+        const std::size_t i = static_cast<std::size_t>(kk) * c_.nz + rr;
+        e += w * k0z_.value[i];
+        if (var) *var += std::pow(w * k0z_.error[i], 2);
+      }
+    }
+    return e;
+  }
+
+  const Config& c_;
+  const PairFrame& pf_;
+  const Field& k0z_;
+  double scale_;
+  std::int64_t blocks_ = 0;
+};
+
+void gap_reference_fields(Analysis& a, const Config& c, const PairFrame& pf, const Field& k0z, double scale,
+                          const std::string& units, double total) {
+  static constexpr const char* kDelta[2][2] = {
+      {"gap_dk_between", "ΔK₂ between the intruders against the reference (band of their mean height)"},
+      {"gap_dk_outside", "ΔK₂ just outside the intruders against the reference, same widths and band"}};
+  const GapReference ref(c, pf, k0z, scale);
+  const int bins = c.bins;
+  for (int q = 0; q < 2; ++q) {
+    Field f{
+        kDelta[q][0], kDelta[q][1], units, {bin_axis(bins, c.first_bin), slice_axis(c)}, {}, {}, 0, 0, {}};
+    f.value.assign(f.size(), kNaN);
+    f.error.assign(f.size(), kNaN);
+    Field fm =
+        series_field(std::string(kDelta[q][0]) + "_mean", std::string(kDelta[q][1]) + ", cycle-averaged",
+                     units, bin_axis(bins, c.first_bin));
+    for (int K = 0; K < bins; ++K) {
+      for (int k = 0; k < c.slices; ++k) {
+        const Estimate m = ref.delta(K, k, q);
+        f.value[f.offset({std::size_t(K), std::size_t(k)})] = m.mean;
+        f.error[f.offset({std::size_t(K), std::size_t(k)})] = m.error;
+      }
+      const Estimate mm = ref.delta(K, c.slices, q);
+      fm.value[K] = mm.mean;
+      fm.error[K] = mm.error;
+    }
+    for (Field* g : {&f, &fm}) {
+      common_attrs(*g, c);
+      g->attrs["bin_width_m"] = c.intruder_diameter;
+      g->samples = total / c.slices;
+      a.fields.push_back(std::move(*g));
+    }
+  }
+}
+
 // The gap between the intruders and equal regions outside them (PairFrame::gap), per bin and slice: the
 // hosts' density and, where the statistics have it (layout 7), their ½ m v_x² (Fig 4's ΔK₂ between and
 // outside, the quantity table's K in its units).
-void gap_fields(Analysis& a, const Config& c, const PairFrame& pf, double total) {
+void gap_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profiles* profiles, double total) {
   static constexpr const char* kGap[3][2] = {
       {"gap_between", "n̄ between the intruders (band of their mean height)"},
       {"gap_outside", "n̄ just outside the intruders, same widths and band"},
@@ -257,6 +358,9 @@ void gap_fields(Analysis& a, const Config& c, const PairFrame& pf, double total)
       {"gap_k_contrast", "K̄ between − K̄ outside the intruders"}};
   const quantities::Quantity& k = *quantities::find("k");
   gap_entry_fields(a, c, pf.gap_k(), kGapK, std::string(k.units), k.scale, total);
+  const std::size_t kc = static_cast<std::size_t>(k.component);
+  if (profiles && profiles->size() > kc && !(*profiles)[kc].value.empty())
+    gap_reference_fields(a, c, pf, (*profiles)[kc], k.scale, std::string(k.units), total);
 }
 
 // The fraction of time in each separation bin and the pixel-wide separation histogram.
@@ -300,7 +404,7 @@ void pair_fields(Analysis& a, const Config& c, const PairFrame& pf, const Profil
   const double total = pf.occupancy().total_weight();
   add_force_fields(a, force, c, total);
   force_sides(a, c, pf);
-  gap_fields(a, c, pf, total);
+  gap_fields(a, c, pf, profiles, total);
   separation_fields(a, c, pf, total);
 }
 

@@ -194,7 +194,8 @@ std::vector<Claim> pair_map_claims() {
        "regions of the same width outside, in the band of the pair's instantaneous mean height ± "
        "D/2; its error from its own blocks) negative; the maps' contrast in the rows of the left intruder's "
        "mean height ± D/2 "
-       "(dk2_contrast, errors propagated) and ΔK₂ between (dk2_between) reported beside; statistics without "
+       "(dk2_contrast, errors propagated) and ΔK₂ between (gap_dk_between where the run has it, and "
+       "dk2_between) reported beside; statistics without "
        "the K gap (before layout 7) are judged on dk2_contrast",
        {sys(2, 0.9)},
        {"paper-two"},
@@ -203,8 +204,12 @@ std::vector<Claim> pair_map_claims() {
       {"fig4c_positive",
        "Fig 4",
        "In Fig. 4(c) the value of ΔK₂ is positive between the intruders",
-       "at 3–4 D, in the rows of the left intruder's mean height ± D/2, at Fig 4(c)'s k = 8: ΔK₂ between the "
-       "intruders (dk2_between) positive",
+       "at 3–4 D, at Fig 4(c)'s k = 8: ΔK₂ between the intruders positive (gap_dk_between: per sample the "
+       "hosts' ½ m v_x² per pixel area between them, in the band of the pair's instantaneous mean height ± "
+       "D/2, less the reference's K̄₀ over the rows that band covered; its error from its own blocks and "
+       "the reference's); the maps' dk2_between (rows of the left intruder's mean height ± D/2, errors "
+       "propagated) reported beside; statistics without the K gap (before layout 7) are judged on "
+       "dk2_between",
        {sys(2, 0.9)},
        {"paper-two"},
        {{"dk2_between"}},
@@ -214,7 +219,8 @@ std::vector<Claim> pair_map_claims() {
        "and more positive than it is outside.",
        "at 3–4 D, at k = 8: ΔK₂ between minus just outside the intruders (gap_k_contrast, the same band and "
        "regions as fig4b_more_negative, its error from its own blocks) positive; the maps' dk2_contrast "
-       "(errors propagated) and ΔK₂ outside (dk2_outside) reported beside; statistics without the K gap "
+       "(errors propagated) and ΔK₂ outside (gap_dk_outside where the run has it, and dk2_outside) "
+       "reported beside; statistics without the K gap "
        "(before layout 7) are judged on dk2_contrast",
        {sys(2, 0.9)},
        {"paper-two"},

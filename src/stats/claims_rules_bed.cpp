@@ -215,22 +215,40 @@ Number k_contrast(const ClaimInput& in, int k, ClaimResult& r) {
   return gap;
 }
 
+// ΔK₂ between (q = "between") or outside the pair at slice k against the reference, reported beside a
+// contrast: from the gap accumulator (gap_dk_*, block errors) where the run has it, then the maps'.
+void k_region(const ClaimInput& in, int k, const char* q, ClaimResult& r) {
+  const std::string gap = std::string("gap_dk_") + q, what = q;
+  if (in.runs[0]->find(gap))
+    r.numbers.push_back(table(*in.runs[0], gap, kBin, k,
+                              "ΔK₂ " + what + " at k = " + std::to_string(k) + " (gap accumulator)"));
+  r.numbers.push_back(dk2(in, ("dk2_" + what).c_str(), k, (what + " (maps' pixels, propagated)").c_str()));
+}
+
 void fig4b_more_negative(const ClaimInput& in, ClaimResult& r) {
   const Number c4 = k_contrast(in, 4, r);
-  r.numbers.push_back(dk2(in, "dk2_between", 4, "between"));
+  k_region(in, 4, "between", r);
   r.conditions.push_back(
       cond_less("more negative between than outside at k = 4", c4.value, c4.error, 0, opts(in)));
 }
 
+// ΔK₂ between at k = 8 against the reference: gap_dk_between (the K gap less the reference's K̄₀ over the
+// rows each sample's band covered, block errors) where the run has it, the maps' dk2_between beside; else
+// dk2_between with a note.
 void fig4c_positive(const ClaimInput& in, ClaimResult& r) {
-  const Number b8 = dk2(in, "dk2_between", 8, "between");
-  r.numbers.push_back(b8);
+  const bool gap = in.runs[0]->find("gap_dk_between") != nullptr;
+  if (!gap)
+    r.note =
+        "no K gap against the reference in these statistics (before layout 7, or no reference): ΔK₂ "
+        "between from the maps' pixels (dk2_between), errors propagated in quadrature";
+  k_region(in, 8, "between", r);
+  const Number b8 = r.numbers.front();
   r.conditions.push_back(cond_greater("positive between at k = 8", b8.value, b8.error, 0, opts(in)));
 }
 
 void fig4c_more_positive(const ClaimInput& in, ClaimResult& r) {
   const Number c8 = k_contrast(in, 8, r);
-  r.numbers.push_back(dk2(in, "dk2_outside", 8, "outside"));
+  k_region(in, 8, "outside", r);
   r.conditions.push_back(
       cond_greater("more positive between than outside at k = 8", c8.value, c8.error, 0, opts(in)));
 }

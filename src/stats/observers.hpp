@@ -210,6 +210,10 @@ class PairFrame {
   // resumed part alone would not cover the density gap's samples, so such a run goes on without it.
   bool has_gap_k() const { return has_gap_k_; }
   const BlockSums& gap_k() const { return gap_k_; }
+  // With gap_k: per group (slice, bin) and row r, [group · nz + r], Σ over its samples of row r's share of
+  // the band (overlap / D), and the same per block: the reference's K̄₀ over these rows is the K gap's
+  // expectation in a bed without intruders (both regions share the band).
+  const BlockTotals& gap_rows() const { return gap_rows_; }
   double overflow() const { return overflow_; }
 
  private:
@@ -217,8 +221,10 @@ class PairFrame {
   void drop_right_height();
   void drop_sides();
   void drop_gap_k();
+  void add_gap_rows(std::size_t group, double zc);
 
   BlockSums maps_, height_, force_, occupancy_, fine_, gap_, right_height_, sides_, gap_k_;
+  BlockTotals gap_rows_;
   bool has_right_height_ = true, has_sides_ = true, has_gap_k_ = true;
   double overflow_ = 0;
   std::vector<double> grid_, occ_, fine_row_;

@@ -22,6 +22,7 @@ PairFrame::PairFrame(const Config& c)
       right_height_(static_cast<std::size_t>(c.slices) * c.bins, 1),
       sides_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
       gap_k_(static_cast<std::size_t>(c.slices + 1) * c.bins, 3),
+      gap_rows_(static_cast<std::size_t>(c.slices) * c.bins * c.nz),
       occ_(c.total_bins),
       fine_row_(c.fine_bins) {}
 
@@ -107,7 +108,21 @@ void PairFrame::observe(const dem::Sample& s) {
     if (has_gap_k_) {
       gap_k_.add(gr, gap_k);
       gap_k_.add(gm, gap_k);
+      add_gap_rows(gr, 0.5 * (s.z[left] + s.z[s.large[g.right]]));
     }
+  }
+}
+
+// Row r's share of the band zc ± D/2 (its overlap over D): the weight the reference's K̄₀ at row r has in
+// the K gap's expectation. Rows off the grid get none (the band lies within it but where the intruders
+// touch its top or floor).
+void PairFrame::add_gap_rows(std::size_t group, double zc) {
+  const double half_d = 0.5 * c_.intruder_diameter, lo = zc - half_d, hi = zc + half_d;
+  const int r0 = std::max(0, grid_row(lo, c_)), r1 = std::min(c_.nz - 1, grid_row(hi, c_));
+  for (int r = r0; r <= r1; ++r) {
+    const double bottom = c_.z_lo + r * c_.pixel;
+    const double overlap = std::min(hi, bottom + c_.pixel) - std::max(lo, bottom);
+    if (overlap > 0) gap_rows_[group * c_.nz + r] += overlap / c_.intruder_diameter;
   }
 }
 
@@ -115,7 +130,10 @@ void PairFrame::close_block(bool count) {
   for (BlockSums* b : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) b->close_block(count);
   if (has_right_height_) right_height_.close_block(count);
   if (has_sides_) sides_.close_block(count);
-  if (has_gap_k_) gap_k_.close_block(count);
+  if (has_gap_k_) {
+    gap_k_.close_block(count);
+    gap_rows_.close_block(count);
+  }
 }
 
 void PairFrame::merge_closed(const PairFrame& o) {
@@ -138,9 +156,10 @@ void PairFrame::merge_closed(const PairFrame& o) {
   else
     drop_sides();
   // The K gap of the union only where both sides have it: it must cover the density gap's samples.
-  if (has_gap_k_ && o.has_gap_k_)
+  if (has_gap_k_ && o.has_gap_k_) {
     gap_k_.merge_closed(o.gap_k_);
-  else
+    gap_rows_.merge_closed(o.gap_rows_);
+  } else
     drop_gap_k();
   overflow_ += o.overflow_;
 }
@@ -149,7 +168,10 @@ void PairFrame::drop_block(std::int64_t b) {
   for (BlockSums* s : {&maps_, &height_, &force_, &occupancy_, &fine_, &gap_}) s->drop_block(b);
   if (has_right_height_) right_height_.drop_block(b);
   if (has_sides_) sides_.drop_block(b);
-  if (has_gap_k_) gap_k_.drop_block(b);
+  if (has_gap_k_) {
+    gap_k_.drop_block(b);
+    gap_rows_.drop_block(b);
+  }
 }
 
 void PairFrame::drop_right_height() {
@@ -165,6 +187,7 @@ void PairFrame::drop_sides() {
 void PairFrame::drop_gap_k() {
   has_gap_k_ = false;
   gap_k_ = BlockSums(static_cast<std::size_t>(c_.slices + 1) * c_.bins, 3);
+  gap_rows_ = BlockTotals(static_cast<std::size_t>(c_.slices) * c_.bins * c_.nz);
 }
 
 void PairFrame::save(ByteWriter& w, std::uint32_t layout) const {
@@ -180,9 +203,11 @@ void PairFrame::save(ByteWriter& w, std::uint32_t layout) const {
   w.put<std::uint8_t>(has_sides_ ? 1 : 0);
   if (has_sides_) sides_.save(w, layout);
   if (layout < 7) return;
-  // Layout 7: whether the K gap is there, then its sums.
+  // Layout 7: whether the K gap is there, then its sums and its band's row weights.
   w.put<std::uint8_t>(has_gap_k_ ? 1 : 0);
-  if (has_gap_k_) gap_k_.save(w, layout);
+  if (!has_gap_k_) return;
+  gap_k_.save(w, layout);
+  gap_rows_.save(w, layout);
 }
 
 void PairFrame::load(ByteReader& r, std::uint32_t layout) {
@@ -217,6 +242,7 @@ void PairFrame::load(ByteReader& r, std::uint32_t layout) {
     gap_k_.load(r, layout);
     if (gap_k_.groups() != sb + c_.bins || gap_k_.entries() != 3)
       r.fail("two-intruder K-gap accumulator does not match the bins");
+    gap_rows_.load(r, sb * c_.nz, layout, "two-intruder K-gap rows");
   } else {
     drop_gap_k();
   }

@@ -192,29 +192,92 @@ TEST(StatsGapK, LayoutSixStatisticsHaveNoKGapAndGoOnWithout) {
             s.pair()->gap_k().estimate(s.pair()->group(4, 3), 2).mean);
 }
 
+// ΔK₂ between and outside against the reference (gap_dk_*): a run that holds exactly the reference's hosts
+// (one in every pixel of rows 0–4, row r at v_x = 0.2 (r + 1) m/s), plus one host between the intruders at
+// 1 m/s in a row every band covers, with the pair at 5 mm in even blocks (band rows 1–3) and 7 mm in odd ones
+// (rows 2–4). The regions are 7 columns wide (separation 20 mm, gap 14 mm) and the band 3 rows high, so each
+// block's K gap less the reference over the same rows is exactly that host's ½ m v² / 21 pixel areas between
+// and 0 outside: zero block errors, while gap_k_between itself moves with the rows.
+TEST(StatsGapK, AgainstTheReferenceTheBandsRowsCancelBlockByBlock) {
+  stats::Config cr = test::small_config({.lab = true}, 0);
+  cr.width = 0.06;
+  cr.derive(0.02, 0);
+  const stats::Config cs = wide_config();
+  stats::StatsSet ref(cr), run(cs);
+  auto layered = [&](test::SyntheticBed& b) {
+    b.width = 0.06;
+    for (int r = 0; r <= 4; ++r)
+      for (int a = 0; a < cr.nx; ++a) b.host((a + 0.5) * 0.002, (r + 0.5) * 0.002, 0.2 * (r + 1));
+  };
+  for (int cyc = 0; cyc < kBlocks; ++cyc)
+    for (int k = 0; k < 20; ++k) {
+      test::SyntheticBed full, two;
+      layered(full);
+      layered(two);
+      const double z = cyc % 2 ? 0.007 : 0.005;
+      two.intruder(0.015, z);
+      two.intruder(0.035, z);
+      two.host(0.025, 0.0055, 1.0);
+      ref.observe(full.sample(k), cyc);
+      run.observe(two.sample(k), cyc);
+    }
+  ref.close_block();
+  run.close_block();
+  const stats::Analysis a = stats::analyse(run, &ref);
+  const Field* between = a.find("gap_dk_between");
+  const Field* outside = a.find("gap_dk_outside");
+  const Field* bm = a.find("gap_dk_between_mean");
+  const Field* om = a.find("gap_dk_outside_mean");
+  const Field* raw = a.find("gap_k_between_mean");
+  ASSERT_TRUE(between && outside && bm && om && raw);
+  const double extra = 0.5 * kHostMass * 1.0 * 1e6 / 21;  // 71.4 µJ per pixel area
+  const int bin = 3;
+  for (int k : {0, 4, 8}) {
+    const std::size_t i = between->offset({std::size_t(bin), std::size_t(k)});
+    EXPECT_NEAR(between->value[i], extra, 1e-9 * extra) << k;
+    EXPECT_NEAR(between->error[i], 0, 1e-9 * extra) << k;
+    EXPECT_NEAR(outside->value[i], 0, 1e-9 * extra) << k;
+    EXPECT_NEAR(outside->error[i], 0, 1e-9 * extra) << k;
+  }
+  EXPECT_NEAR(bm->value[bin], extra, 1e-9 * extra);
+  EXPECT_NEAR(bm->error[bin], 0, 1e-9 * extra);
+  EXPECT_NEAR(om->value[bin], 0, 1e-9 * extra);
+  EXPECT_NEAR(om->error[bin], 0, 1e-9 * extra);
+  // The K gap itself: rows 1–3 (½ m (0.4² + 0.6² + 0.8²) / 3 = 580 µJ) and rows 2–4 (½ m (0.6² + 0.8² + 1²)
+  // / 3 = 1000 µJ) in turn, its batch-means error half their difference over √(B − 1).
+  const double k13 = 0.5 * kHostMass * 1e6 * (0.16 + 0.36 + 0.64) / 3 + extra;
+  const double k24 = 0.5 * kHostMass * 1e6 * (0.36 + 0.64 + 1.0) / 3 + extra;
+  EXPECT_NEAR(raw->value[bin], 0.5 * (k13 + k24), 1e-9 * k24);
+  EXPECT_NEAR(raw->error[bin], 0.5 * (k24 - k13) / std::sqrt(kBlocks - 1.0), 1e-9 * k24);
+  // Without a reference there is nothing to take the expectation from.
+  EXPECT_EQ(stats::analyse(run, nullptr).find("gap_dk_between"), nullptr);
+}
+
 namespace {
 
 // The two-intruder run of the Fig 4 claims: the maps' ΔK₂ tables with propagated errors (no replicas) at
 // `map_sign` × (−2 at k = 4, +2 at k = 8) ± 0.5, and, unless `with_gap` is false, gap_k_contrast at
-// `gap_sign` × (−1 at k = 4, +1 at k = 8) with 12 block replicas of spread ± 0.1.
+// `gap_sign` × (−1 at k = 4, +1 at k = 8) with 12 block replicas of spread ± 0.1, and gap_dk_between and
+// gap_dk_outside the same.
 test::Synth fig4_run(double map_sign, double gap_sign, bool with_gap) {
   test::Synth r("two", 2, 0.9);
   auto f = [=](int, int k) { return test::Entry{map_sign * (k == 4 ? -2.0 : (k == 8 ? 2.0 : 0.0)), 0.5}; };
   r.table("dk2_between", f).table("dk2_contrast", f).table("dk2_outside", f);
   r.scalar("blocks", 12, 0);
   if (!with_gap) return r;
-  r.table("gap_k_contrast", [=](int, int k) {
-    return test::Entry{gap_sign * (k == 4 ? -1.0 : (k == 8 ? 1.0 : 0.0)), 0.1};
-  });
-  // Replicas j = 0 … 11 of a mean over 12 blocks whose block values are v + d_j, Σ d_j = 0: each replica
-  // v − d_j / 11, so the jackknife error is √(Σ d_j² / (12 · 11)).
-  Field& g = r.run.fields.back();
-  const int B = 12;
-  for (int j = 0; j < B; ++j) {
-    const double d = (j % 2 ? 1 : -1) * 0.1 * std::sqrt(B * (B - 1.0) / B);
-    for (double v : g.value) g.jack.push_back(v - d / (B - 1));
+  auto g = [=](int, int k) { return test::Entry{gap_sign * (k == 4 ? -1.0 : (k == 8 ? 1.0 : 0.0)), 0.1}; };
+  for (const char* name : {"gap_k_contrast", "gap_dk_between", "gap_dk_outside"}) {
+    r.table(name, g);
+    // Replicas j = 0 … 11 of a mean over 12 blocks whose block values are v + d_j, Σ d_j = 0: each replica
+    // v − d_j / 11, so the jackknife error is √(Σ d_j² / (12 · 11)) = 0.1.
+    Field& t = r.run.fields.back();
+    const int B = 12;
+    for (int j = 0; j < B; ++j) {
+      const double d = (j % 2 ? 1 : -1) * 0.1 * std::sqrt(B * (B - 1.0) / B);
+      for (double v : t.value) t.jack.push_back(v - d / (B - 1));
+    }
+    t.jack_groups = {B};
   }
-  g.jack_groups = {B};
   return r;
 }
 
@@ -228,7 +291,7 @@ const stats::Claim& claim(const std::string& id) {
 
 TEST(ClaimsGapK, TheFig4ContrastsComeFromTheKGapWhereTheRunHasIt) {
   using stats::Verdict;
-  for (const char* id : {"fig4b_more_negative", "fig4c_more_positive"}) {
+  for (const char* id : {"fig4b_more_negative", "fig4c_positive", "fig4c_more_positive"}) {
     // The maps say the opposite of the gap: the verdict follows the gap.
     const test::Synth gap_holds = fig4_run(-1, 1, true), gap_fails = fig4_run(1, -1, true);
     const auto ra = stats::evaluate_claim(claim(id), {&gap_holds.run});
@@ -237,7 +300,7 @@ TEST(ClaimsGapK, TheFig4ContrastsComeFromTheKGapWhereTheRunHasIt) {
     EXPECT_EQ(rr.verdict, Verdict::contradicted) << id << ": " << rr.note;
     // The headline is the gap's ±1 with its replicas' error (0.1, ν = 11); the maps' contrast (±2 ± 0.5,
     // propagated) beside it.
-    ASSERT_GE(ra.numbers.size(), 3u) << id;
+    ASSERT_GE(ra.numbers.size(), 2u) << id;
     EXPECT_NE(ra.numbers[0].name.find("gap accumulator"), std::string::npos) << ra.numbers[0].name;
     EXPECT_NEAR(std::fabs(ra.numbers[0].value), 1.0, 1e-12) << id;
     EXPECT_NEAR(ra.numbers[0].error, 0.1, 1e-9) << id;
