@@ -16,11 +16,13 @@
 #include "core/format.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/npy.hpp"
 #include "io/run_folder.hpp"
 #include "io/run_lock.hpp"
 #include "mpi/comm.hpp"
 #include "pipeline/ensemble_protocol.hpp"
 #include "pipeline/execute.hpp"
+#include "pipeline/plan.hpp"
 #include "pipeline/trajectory.hpp"
 #include "scene/load.hpp"
 
@@ -33,6 +35,20 @@ std::optional<SavedStats> reference_for(const Resolved& r) {
   const scene::SceneDef& s = r.scene;
   if (!r.stats || s.stats_reference.empty() || s.intruder_count() == 0) return std::nullopt;
   return load_reference(s.stats_reference, r.physics_toml, *r.stats);
+}
+
+// A resumed run's reference when its scene names none: the one its analysis used (summary.json records it; a
+// plan's cached reference is named nowhere else), so that the longer run's Δ fields are analysed again
+// rather than dropped. Checked before any simulation: one recorded but gone is refused.
+std::optional<SavedStats> resumed_reference(const RunOptions& opt, const Resolved& r,
+                                            const std::string& dir) {
+  if (!opt.resume || !r.stats || r.scene.intruder_count() == 0) return std::nullopt;
+  const std::optional<std::string> recorded =
+      recorded_reference(dir, read_json(dir + "/summary.json"),
+                         ": give one with --set stats.reference=REFDIR (a run of the same bed and grid with "
+                         "intruders.count = 0)");
+  if (!recorded) return std::nullopt;
+  return load_reference(*recorded, r.physics_toml, *r.stats);
 }
 
 // The set's run.seed of member k of `of`. A member resumed from its own folder's scene.toml reads the seed it
@@ -122,13 +138,20 @@ int run(const RunOptions& opt) {
 }
 
 int run_single(const RunOptions& opt, const Resolved& r, const std::string& dir) {
-  const std::optional<SavedStats> ref = reference_for(r);
+  std::optional<SavedStats> ref = reference_for(r);
+  if (!ref) ref = resumed_reference(opt, r, dir);
+  // A resumed run never writes fewer fields than it had (a field it cannot form now is refused, not dropped).
+  const std::vector<std::string> keep =
+      opt.resume ? io::indexed_field_names(dir) : std::vector<std::string>{};
   TrajectoryOptions to;
   to.dir = dir;
   to.resume = opt.resume;
   to.progress = to.report = !opt.quiet;
   to.analyse = [&](const stats::StatsSet& set, Outcome) {
-    return write_analysis(dir, set, ref ? &*ref : nullptr, r.physics_toml).json;
+    return write_analysis(dir, set, ref ? &*ref : nullptr, r.physics_toml, keep,
+                          "; the statistics and checkpoint are saved: vibrobed analyze " + dir +
+                              " --reference REFDIR writes them")
+        .json;
   };
   // A monitored run (the viewer) leaves Ctrl-C to its monitor, which stops the run through the schedule.
   to.stop = opt.attach ? nullptr : interrupt_flag();

@@ -443,6 +443,27 @@ nlohmann::json merge_runs(const std::string& out, const std::vector<std::string>
   return write_merged(out, merged, inputs, scene_toml, ref ? &*ref : nullptr, true, incomplete);
 }
 
+std::optional<std::string> recorded_reference(const std::string& dir, const nlohmann::json& summary,
+                                              const std::string& hint) {
+  // As summary.json records it (relative to the run folder; a plan's cached reference,
+  // ROOT/.cache/reference/<hash>, is named nowhere else).
+  const nlohmann::json recorded =
+      summary.is_object() && summary.contains("stats") && summary["stats"].is_object()
+          ? summary["stats"].value("reference", nlohmann::json())
+          : nlohmann::json();
+  if (!recorded.is_string() || recorded.get<std::string>().empty()) return std::nullopt;
+  const std::string rel = recorded.get<std::string>();
+  const std::filesystem::path p = std::filesystem::path(rel).is_absolute() ? std::filesystem::path(rel)
+                                                                           : std::filesystem::path(dir) / rel;
+  const std::string path = p.lexically_normal().string();
+  if (!io::file_exists(path + "/checkpoint/state.ckpt"))
+    throw Error(dir + " was analysed against the reference " + path + " (summary.json: \"reference\": \"" +
+                rel + "\"), which is gone (no " + path + "/checkpoint/state.ckpt); analysed without it, " +
+                dir + " would lose the fields that need it" + hint + ", or remake it by running " + dir +
+                "'s scene again");
+  return path;
+}
+
 nlohmann::json analyze_run(const std::string& dir, const std::optional<std::string>& reference,
                            std::string* used_reference) {
   SavedStats run = load_stats(dir);
@@ -457,28 +478,10 @@ nlohmann::json analyze_run(const std::string& dir, const std::optional<std::stri
     }
   }
   std::optional<std::string> ref_dir = reference;
-  // The reference the run was analysed against, as summary.json records it (relative to the run folder; a
-  // plan's cached reference, ROOT/.cache/reference/<hash>, is named nowhere else).
-  const nlohmann::json recorded =
-      summary.is_object() && summary.contains("stats") && summary["stats"].is_object()
-          ? summary["stats"].value("reference", nlohmann::json())
-          : nlohmann::json();
   const std::string hint =
       ": pass the reference with --reference REFDIR (a run of the same bed and grid with intruders.count = "
       "0)";
-  if (!ref_dir && recorded.is_string() && !recorded.get<std::string>().empty()) {
-    const std::string rel = recorded.get<std::string>();
-    const std::filesystem::path p = std::filesystem::path(rel).is_absolute()
-                                        ? std::filesystem::path(rel)
-                                        : std::filesystem::path(dir) / rel;
-    const std::string path = p.lexically_normal().string();
-    if (!io::file_exists(path + "/checkpoint/state.ckpt"))
-      throw Error(dir + " was analysed against the reference " + path + " (summary.json: \"reference\": \"" +
-                  rel + "\"), which is gone (no " + path + "/checkpoint/state.ckpt); analysed without it, " +
-                  dir + " would lose the fields that need it" + hint + ", or remake it by running " + dir +
-                  "'s scene again");
-    ref_dir = path;
-  }
+  if (!ref_dir) ref_dir = recorded_reference(dir, summary, hint);
   if (!ref_dir && io::file_exists(dir + "/scene.toml")) {
     const scene::SceneDef s = scene::load_scene_file(dir + "/scene.toml");
     if (!s.stats_reference.empty()) ref_dir = s.stats_reference;

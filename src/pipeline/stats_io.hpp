@@ -100,6 +100,11 @@ nlohmann::json write_merged(const std::string& out, const SavedStats& merged,
 // "complete": false with "incomplete_members" (and a note on stderr). Returns OUT's summary.
 nlohmann::json merge_runs(const std::string& out, const std::vector<std::string>& dirs,
                           const std::optional<std::string>& reference);
+// The reference DIR was analysed against, as DIR/summary.json (`summary`, parsed) records it; nullopt when
+// none is. A recorded one that is gone is refused: analysed without it, DIR would lose its Δ fields (`hint`
+// says how to give one).
+std::optional<std::string> recorded_reference(const std::string& dir, const nlohmann::json& summary,
+                                              const std::string& hint);
 // `vibrobed analyze DIR`: DIR/fields and the "stats" part of DIR/summary.json again from the saved
 // accumulators, against `reference` (default: the reference summary.json records, relative to DIR, else the
 // scene's stats.reference; a recorded one that is gone is refused, naming --reference). Refuses an analysis

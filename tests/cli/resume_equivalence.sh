@@ -44,3 +44,26 @@ for f in "$work"/wide_whole/fields/*.npy; do
   cmp -s "$f" "$work/wide_split/fields/$(basename "$f")" || { echo "FAIL: wide field $(basename "$f") differs"; exit 1; }
 done
 echo "ok (wide)"
+# A one-intruder run whose Δ figure made it a reference (a plan's cached one, named only in its summary.json),
+# extended from its own folder: the longer run is analysed against that reference again and keeps its Δ
+# fields (it used to drop them: no scene named a reference). One whose recorded reference is gone is refused
+# before it simulates, and its fields stay.
+{ cat "$scene"; printf '[[figure]]\nfield = "dn1"\n'; } > "$work/one.toml"
+"$bin" run "$work/one.toml" --set intruders.count=1 --out "$work/one" --cycles 3 -q
+n1=$(ls "$work/one/fields" | grep -c '^dband1' || true)
+[ "$n1" -gt 0 ] || { echo "FAIL: the one-intruder run wrote no Δ band fields"; exit 1; }
+"$bin" run --out "$work/one" --resume --cycles 6 -q
+n2=$(ls "$work/one/fields" | grep -c '^dband1' || true)
+[ "$n2" = "$n1" ] || { echo "FAIL: extended from its folder, the run has $n2 Δ band files, not $n1"; exit 1; }
+grep -q '"reference": "\.\./\.cache/reference/' "$work/one/summary.json" ||
+  { echo "FAIL: the extended run was not analysed against its reference"; exit 1; }
+mv "$work/.cache/reference" "$work/.cache/gone"
+before=$(ls "$work/one/fields" | wc -l)
+set +e
+out=$("$bin" run --out "$work/one" --resume --cycles 9 -q 2>&1); rc=$?
+set -e
+mv "$work/.cache/gone" "$work/.cache/reference"
+[ $rc -eq 2 ] && echo "$out" | grep -q "which is gone" ||
+  { echo "FAIL: a gone reference was not refused (exit $rc): $out"; exit 1; }
+[ "$(ls "$work/one/fields" | wc -l)" = "$before" ] || { echo "FAIL: the refused run changed its fields"; exit 1; }
+echo "ok (a resumed run keeps its reference)"
