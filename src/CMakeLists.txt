@@ -128,7 +128,7 @@ set_source_files_properties(pipeline/statistics_curve.cpp PROPERTIES
   COMPILE_DEFINITIONS "VB_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 # The benches (`vibrobed bench`): linked by the program, not by the tests.
-add_library(vb_bench STATIC bench/bench.cpp bench/bench_accuracy.cpp bench/bench_accuracy_stats.cpp
+add_library(vb_bench STATIC bench/bench.cpp bench/bench_accuracy.cpp bench/bench_accuracy_stats.cpp bench/bench_accuracy_stats_report.cpp
             bench/bench_render.cpp bench/bench_calibration.cpp)
 target_link_libraries(vb_bench PUBLIC vb_pipeline PRIVATE vb_synthetic vb_viewer vb_io PkgConfig::HTTPLIB
                       Threads::Threads)

@@ -84,5 +84,7 @@ StatsCurve statistics_from_json(const nlohmann::json& j);
 std::string statistics_markdown(const StatsCurve& c);
 // Error against simulated time, log–log: the measured points and the 1/√T fits.
 void plot_statistics_curve(const std::string& path, const StatsCurve& c);
+// v through printf's `fmt` ("%.4g"), as the reports and messages above write numbers.
+std::string printf_number(const char* fmt, double v);
 
 }  // namespace vb::bench
