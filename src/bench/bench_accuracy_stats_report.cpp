@@ -34,11 +34,13 @@ nlohmann::json num(double v) {
 // σ₁ with its error, and the free exponent when there are points enough.
 std::string fit_line(const char* name, const char* unit, const ErrorFit& f) {
   std::ostringstream o;
-  o << name << ": σ₁ = " << printf_number("%.4g", f.sigma1) << " ± " << printf_number("%.2g", f.sigma1 * f.sigma1_rel_error)
-    << " " << unit << (*unit ? " " : "") << "√s (σ(T) = σ₁/√T, " << f.points << " points)";
+  o << name << ": σ₁ = " << printf_number("%.4g", f.sigma1) << " ± "
+    << printf_number("%.2g", f.sigma1 * f.sigma1_rel_error) << " " << unit << (*unit ? " " : "")
+    << "√s (σ(T) = σ₁/√T, " << f.points << " points)";
   if (std::isfinite(f.exponent))
-    o << "; free fit σ ∝ T^p: p = " << printf_number("%.3f", f.exponent) << " ± " << printf_number("%.3f", f.exponent_error)
-      << "; χ²/dof of the 1/√T law " << printf_number("%.2f", f.chi2_per_dof);
+    o << "; free fit σ ∝ T^p: p = " << printf_number("%.3f", f.exponent) << " ± "
+      << printf_number("%.3f", f.exponent_error) << "; χ²/dof of the 1/√T law "
+      << printf_number("%.2f", f.chi2_per_dof);
   else
     o << "; too few points for the exponent";
   return o.str();
@@ -241,9 +243,11 @@ std::string statistics_markdown(const StatsCurve& c) {
        << printf_number("%.4g", c.force.sigma1 * std::sqrt(c.force_bin_share)) << " W_I √s\n";
   const PlanSigma ph = plan_sigma1(c, kHaloQuantity, c.halo), pf = plan_sigma1(c, kForceQuantity, c.force);
   md << "\nThe plan uses σ₁ = ";
-  if (c.halo.points > 0) md << printf_number("%.4g", ph.sigma1) << " √s for the halo depth (" << ph.rule << ")";
+  if (c.halo.points > 0)
+    md << printf_number("%.4g", ph.sigma1) << " √s for the halo depth (" << ph.rule << ")";
   if (c.halo.points > 0 && c.force.points > 0) md << " and ";
-  if (c.force.points > 0) md << printf_number("%.4g", pf.sigma1) << " W_I √s for the force (" << pf.rule << ")";
+  if (c.force.points > 0)
+    md << printf_number("%.4g", pf.sigma1) << " W_I √s for the force (" << pf.rule << ")";
   md << ".\n\nWhat a target error costs with those (CPU time of one core, measured in these runs):\n";
   if (c.halo.points > 0) {
     const double t = std::pow(ph.sigma1 / kHaloTarget, 2);
