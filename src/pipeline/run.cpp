@@ -51,6 +51,22 @@ std::optional<SavedStats> resumed_reference(const RunOptions& opt, const Resolve
   return load_reference(*recorded, r.physics_toml, *r.stats);
 }
 
+// A resumed replica set's reference when its scene names none: the one the set's merged analysis used, else
+// replica 0's (summary.json records it), as resumed_reference does for one run. Checked before any
+// simulation.
+std::optional<SavedStats> set_reference(const ReplicaSet& set, bool resume) {
+  if (std::optional<SavedStats> named = reference_for(set.scene)) return named;
+  if (!resume || !set.scene.stats || set.scene.scene.intruder_count() == 0) return std::nullopt;
+  for (const std::string& dir : {set.dir, set.replica_dir(0)}) {
+    const std::optional<std::string> recorded = recorded_reference(
+        dir, read_json(dir + "/summary.json"),
+        ": give one with --set stats.reference=REFDIR (a run of the same bed and grid with "
+        "intruders.count = 0)");
+    if (recorded) return load_reference(*recorded, set.scene.physics_toml, *set.scene.stats);
+  }
+  return std::nullopt;
+}
+
 // The set's run.seed of member k of `of`. A member resumed from its own folder's scene.toml reads the seed it
 // ran with, already replica_seed(base, k): seeding it again would make other physics than the checkpoint's.
 // The checkpoint's replica tag names the base; a tag of another member is refused later, by the Trajectory.
@@ -175,7 +191,7 @@ ReplicaResults run_replicas(const ReplicaSet& set, std::span<const int> ids, con
     scenes.push_back(set.replica(k));
     Trajectory::check_folder(scenes.back(), set.replica_dir(k), o.resume);
   }
-  const std::optional<SavedStats> ref = reference_for(set.scene);
+  const std::optional<SavedStats> ref = set_reference(set, o.resume);
   std::vector<std::unique_ptr<Trajectory>> runs;
   for (std::size_t i = 0; i < ids.size(); ++i) {
     const int k = ids[i];
@@ -185,8 +201,14 @@ ReplicaResults run_replicas(const ReplicaSet& set, std::span<const int> ids, con
     to.progress = i == 0 && o.progress;
     to.stop = o.stop;
     to.replica = ReplicaTag{k, set.count, set.scene.scene.seed};
-    to.analyse = [dir = to.dir, &ref, physics = scenes[i].physics_toml](const stats::StatsSet& st, Outcome) {
-      return write_analysis(dir, st, ref ? &*ref : nullptr, physics).json;
+    // A resumed replica never writes fewer fields than it had (one it cannot form now is refused).
+    to.analyse = [dir = to.dir, &ref, physics = scenes[i].physics_toml,
+                  keep = o.resume ? io::indexed_field_names(to.dir) : std::vector<std::string>{}](
+                     const stats::StatsSet& st, Outcome) {
+      return write_analysis(dir, st, ref ? &*ref : nullptr, physics, keep,
+                            "; its statistics and checkpoint are saved: vibrobed analyze " + dir +
+                                " --reference REFDIR writes them")
+          .json;
     };
     if (o.on_checkpoint) to.on_checkpoint = [&o, k](const stats::StatsSet& st) { o.on_checkpoint(k, st); };
     runs.push_back(std::make_unique<Trajectory>(scenes[i], to));
@@ -361,7 +383,7 @@ int run_ensemble(const RunOptions& opt, const scene::SceneDef& s, const std::str
     estimate_s = e.wall_s;
   }
   const auto started_at = std::chrono::steady_clock::now();
-  const std::optional<SavedStats> ref = reference_for(set.scene);
+  const std::optional<SavedStats> ref = set_reference(set, opt.resume);
 
   // Partial merges on rank 0, every checkpoint interval once every replica has checkpointed.
   const auto interval = std::chrono::duration<double>(60.0 * s.checkpoint_minutes);

@@ -67,3 +67,25 @@ mv "$work/.cache/gone" "$work/.cache/reference"
   { echo "FAIL: a gone reference was not refused (exit $rc): $out"; exit 1; }
 [ "$(ls "$work/one/fields" | wc -l)" = "$before" ] || { echo "FAIL: the refused run changed its fields"; exit 1; }
 echo "ok (a resumed run keeps its reference)"
+# A replica set analysed against a reference (stats.reference on the command line), resumed with its scene but
+# without that key: each replica and the merged set are analysed against the recorded reference again and keep
+# their Δ fields (they used to be dropped, 193 → 150 fields on this bed); one recorded but gone is refused.
+set=(--set stats.enabled=true --replicas 2 -q)
+"$bin" run "$scene" --out "$work/set_ref" --cycles 6 --set intruders.count=0 stats.enabled=true -q
+"$bin" run "$scene" "${set[@]}" --out "$work/set" --cycles 6 --set stats.reference="$work/set_ref"
+dirs=("$work/set" "$work/set/replicas/r0" "$work/set/replicas/r1")
+declare -A before
+for d in "${dirs[@]}"; do before[$d]=$(ls "$d/fields" | grep -c '^dn' || true); done
+"$bin" run "$scene" "${set[@]}" --out "$work/set" --resume --cycles 9
+for d in "${dirs[@]}"; do
+  after=$(ls "$d/fields" | grep -c '^dn' || true)
+  [ "$after" -ge "${before[$d]}" ] && [ "${before[$d]}" -gt 0 ] ||
+    { echo "FAIL: $d has $after Δn fields after the resume, ${before[$d]} before"; exit 1; }
+done
+mv "$work/set_ref" "$work/set_gone"
+set +e
+out=$("$bin" run "$scene" "${set[@]}" --out "$work/set" --resume --cycles 12 2>&1); rc=$?
+set -e
+[ "$rc" -ne 0 ] && grep -q "which is gone" <<< "$out" ||
+  { echo "FAIL: a replica set whose reference is gone was not refused (exit $rc): $out"; exit 1; }
+echo "ok (a resumed replica set keeps its reference)"
