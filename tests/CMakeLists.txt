@@ -173,3 +173,6 @@ set_tests_properties(python.snapshots_rotation PROPERTIES LABELS unit SKIP_RETUR
 # errors; no simulation). Skipped (77) when numpy is missing.
 add_test(NAME python.jackknife COMMAND sh -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || { echo 'SKIPPED: /usr/bin/python3 has no numpy (apt-get install python3-numpy)'; exit 77; }; exec /usr/bin/python3 \"$0\" \"$1\"" ${CMAKE_CURRENT_SOURCE_DIR}/python/test_jackknife.py ${CMAKE_CURRENT_BINARY_DIR}/python_jackknife)
 set_tests_properties(python.jackknife PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 120)
+# scripts/publish-results keeps what it does not publish (docs/results/friction, discussion.md).
+add_test(NAME python.publish_keeps COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_publish_keeps.py)
+set_tests_properties(python.publish_keeps PROPERTIES LABELS unit TIMEOUT 60)
