@@ -138,7 +138,8 @@ void single_statistics(Collector& c, const stats::Analysis& a, std::size_t r, Er
 void pair_statistics(Collector& c, const stats::Analysis& a, std::size_t r, ErrorSource source) {
   for (const auto& [field, label] :
        {std::pair{"force_md_mean", "cycle-averaged MD force, bin "},
-        std::pair{"gap_contrast_mean", "gap contrast between − outside, bin "}}) {
+        std::pair{"gap_contrast_mean", "gap contrast between − outside, bin "},
+        std::pair{"gap_k_contrast_mean", "gap ΔK₂ contrast between − outside, bin "}}) {
     const Field* f = a.find(field);
     if (!f) continue;
     // Entry K is the bin its axis names (a held pair has the one bin of its separation).
