@@ -92,11 +92,8 @@ void check_tangential(const dem::PairCoeffs& c, PairReport& pr, double& tc_min, 
   tc_min = std::min(tc_min, dem::step_time_scale(gt, mt, kt));
 }
 
-}  // namespace
-
-CheckReport check_scene(const SceneDef& s) {
-  CheckReport r;
-  dem::WorldParams p = base_params(s);
+// The five pair types' reports into r.pairs, their errors into r; returns the shortest step time scale.
+double pair_reports(const SceneDef& s, const dem::WorldParams& p, CheckReport& r) {
   const int nh = s.host_count(), ni = s.intruder_count();
   const bool present[5] = {nh >= 2, nh >= 1 && ni >= 1, ni >= 2, nh >= 1, ni >= 1};
   const dem::PairCoeffs* c[5] = {&p.pair_of(0, 0), &p.pair_of(0, 1), &p.pair_of(1, 1), &p.floor[0],
@@ -136,19 +133,13 @@ CheckReport check_scene(const SceneDef& s) {
     }
     r.pairs.push_back(pr);
   }
-  if (s.has_friction() && s.integrator == "gear5")
-    r.errors.push_back(
-        "contact.friction with run.integrator = \"gear5\": Gear's predictor–corrector here has "
-        "no rotation; use run.integrator = \"velocity_verlet\" or contact.friction = 0");
-  const double period = 1.0 / s.frequency;
-  const double dt_max = s.dt ? *s.dt : tc_min / s.tc_over_dt;
-  if (std::isfinite(dt_max) && !check_step_counts(s, period / 20 / dt_max, r)) return r;
-  if (std::isfinite(dt_max)) {
-    r.steps_per_slice = dem::steps_per_slice_for(period, 20, dt_max);
-    r.dt = period / (20.0 * static_cast<double>(r.steps_per_slice));
-  }
-  const double aw = p.amplitude * p.omega;
-  r.impact_speed = std::max(2.0 * aw, 0.1);
+  return tc_min;
+}
+
+// Each present pair's steps per contact and largest impact overlap at the step r.dt.
+void per_pair_steps(const dem::WorldParams& p, CheckReport& r) {
+  const dem::PairCoeffs* c[5] = {&p.pair_of(0, 0), &p.pair_of(0, 1), &p.pair_of(1, 1), &p.floor[0],
+                                 &p.floor[1]};
   for (int t = 0; t < 5; ++t) {
     auto& pr = r.pairs[t];
     if (!pr.present || !std::isfinite(pr.contact_time)) continue;
@@ -157,23 +148,31 @@ CheckReport check_scene(const SceneDef& s) {
     pr.impact_overlap =
         dem::impact_max_overlap(r.impact_speed, pr.damping, pr.m_eff, c[t]->stiffness) * c[t]->inv_dmin;
   }
-  if (std::isfinite(tc_min) && r.dt > 0) {
-    // tc_min is the shortest step time scale: t_c, or 1.2 π/ω0 for a nearly critically damped pair.
-    const double n = tc_min / r.dt;
-    const std::string key = s.dt ? "run.dt" : "run.tc_over_dt";
-    if (n < 3)
-      r.errors.push_back(
-          "dt = " + format_number(r.dt, 4) + " s is only t_c/" + format_number(n, 4) +
-          " of the shortest contact: velocity Verlet is not stable there (it needs t_c/dt ≥ 3); " +
-          (s.dt ? "lower run.dt" : "raise run.tc_over_dt") + " (50 is the default)");
-    else if (n < 20)
-      r.warnings.push_back("dt = t_c/" + format_number(n, 4) +
-                           " of the shortest contact: restitution errors of several percent; " + key +
-                           " giving t_c/dt ≥ 20 is advised (50 is the default)");
-  }
+}
+
+// The step against the shortest contact: refused below t_c/3, warned below t_c/20.
+void step_against_contact(const SceneDef& s, double tc_min, CheckReport& r) {
+  if (!std::isfinite(tc_min) || !(r.dt > 0)) return;
+  // tc_min is the shortest step time scale: t_c, or 1.2 π/ω0 for a nearly critically damped pair.
+  const double n = tc_min / r.dt;
+  const std::string key = s.dt ? "run.dt" : "run.tc_over_dt";
+  if (n < 3)
+    r.errors.push_back(
+        "dt = " + format_number(r.dt, 4) + " s is only t_c/" + format_number(n, 4) +
+        " of the shortest contact: velocity Verlet is not stable there (it needs t_c/dt ≥ 3); " +
+        (s.dt ? "lower run.dt" : "raise run.tc_over_dt") + " (50 is the default)");
+  else if (n < 20)
+    r.warnings.push_back("dt = t_c/" + format_number(n, 4) +
+                         " of the shortest contact: restitution errors of several percent; " + key +
+                         " giving t_c/dt ≥ 20 is advised (50 is the default)");
+}
+
+// Overlaps past the guard stop the run at its first impact or under the bed's own weight: the static one is
+// refused; an impact's past the whole diameter is refused, past (or near) the guard warned.
+void overlap_checks(const SceneDef& s, const dem::WorldParams& p, CheckReport& r) {
+  const int nh = s.host_count();
   const double layers = nh > 0 ? dem::rest_height(p, nh) / s.host_diameter : 0;
   r.static_overlap = s.host_mass * s.gravity * layers / s.stiffness / s.host_diameter;
-  // Overlaps past the guard stop the run at its first impact or under the bed's own weight: refused here.
   if (nh > 0 && r.static_overlap > s.max_overlap)
     r.errors.push_back("the weight of bed.hosts = " + std::to_string(nh) + " (" + format_number(layers, 4) +
                        " layers) compresses the bottom contacts by " + format_number(r.static_overlap, 4) +
@@ -193,6 +192,29 @@ CheckReport check_scene(const SceneDef& s) {
                            " the guard run.max_overlap = " + format_number(s.max_overlap, 4) +
                            ": raise contact.stiffness");
   }
+}
+
+}  // namespace
+
+CheckReport check_scene(const SceneDef& s) {
+  CheckReport r;
+  dem::WorldParams p = base_params(s);
+  const double tc_min = pair_reports(s, p, r);
+  if (s.has_friction() && s.integrator == "gear5")
+    r.errors.push_back(
+        "contact.friction with run.integrator = \"gear5\": Gear's predictor–corrector here has "
+        "no rotation; use run.integrator = \"velocity_verlet\" or contact.friction = 0");
+  const double period = 1.0 / s.frequency;
+  const double dt_max = s.dt ? *s.dt : tc_min / s.tc_over_dt;
+  if (std::isfinite(dt_max) && !check_step_counts(s, period / 20 / dt_max, r)) return r;
+  if (std::isfinite(dt_max)) {
+    r.steps_per_slice = dem::steps_per_slice_for(period, 20, dt_max);
+    r.dt = period / (20.0 * static_cast<double>(r.steps_per_slice));
+  }
+  r.impact_speed = std::max(2.0 * (p.amplitude * p.omega), 0.1);
+  per_pair_steps(p, r);
+  step_against_contact(s, tc_min, r);
+  overlap_checks(s, p, r);
   return r;
 }
 
