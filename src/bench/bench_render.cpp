@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -125,6 +126,62 @@ ViewerTimes bench_viewer(render::Canvas& canvas, const render::FieldSet& fields,
   return t;
 }
 
+struct PngTimes {
+  int frames = 0;
+  double fps = 0;
+  std::uintmax_t bytes = 0;
+};
+
+// Frames written as PNG through the movie's frame sink (into o.dir/frames, or a temporary folder removed
+// after), for the budget of frames or seconds.
+PngTimes png_throughput(render::Canvas& canvas, const synthetic::SyntheticBed& bed,
+                        const render::MovieStyle& style, const render::Underlay& under,
+                        const RenderOptions& o, const std::function<bool(int, double)>& budget) {
+  const bool temp = o.dir.empty();
+  const std::string dir =
+      temp
+          ? (std::filesystem::temp_directory_path() / ("vibrobed-bench-render-" + std::to_string(::getpid())))
+                .string()
+          : o.dir;
+  std::filesystem::remove_all(dir + "/frames");
+  PngTimes t;
+  {
+    render::FrameSinkOptions so;
+    so.dir = dir;
+    so.style = style;
+    so.make_movie = false;
+    so.encoders = o.encoders;
+    render::FrameSink sink(canvas, so);
+    const auto t0 = Clock::now();
+    while (budget(t.frames, wall_seconds_since(t0))) sink.push(frame_view(bed, t.frames++), &under);
+    sink.finish();
+    t.fps = t.frames / wall_seconds_since(t0);
+    for (const auto& e : std::filesystem::directory_iterator(dir + "/frames")) t.bytes += e.file_size();
+  }
+  if (temp) std::filesystem::remove_all(dir);
+  return t;
+}
+
+struct FigureTimes {
+  io::Image figure;
+  double ms = 0, png_ms = 0;  // to render the five-panel dk1 figure; to encode it as PNG
+};
+
+FigureTimes figure_times(render::Canvas& canvas, const render::FieldSet& fields) {
+  render::MapFigureOptions mo;
+  mo.field = "dk1";
+  render::render_map_figure(canvas, fields, mo);
+  const int reps = 3;
+  FigureTimes t;
+  auto t0 = Clock::now();
+  for (int i = 0; i < reps; ++i) t.figure = render::render_map_figure(canvas, fields, mo);
+  t.ms = wall_seconds_since(t0) / reps * 1e3;
+  t0 = Clock::now();
+  for (int i = 0; i < reps; ++i) io::encode_png(t.figure);
+  t.png_ms = wall_seconds_since(t0) / reps * 1e3;
+  return t;
+}
+
 }  // namespace
 
 int bench_render(const RenderOptions& o) {
@@ -141,56 +198,20 @@ int bench_render(const RenderOptions& o) {
   auto budget = [&](int done, double el) { return o.frames > 0 ? done < o.frames : el < o.seconds; };
 
   int n_render = 0;
-  auto t0 = Clock::now();
+  const auto t0 = Clock::now();
   while (budget(n_render, wall_seconds_since(t0)))
     render::render_movie_frame(canvas, frame_view(bed, n_render++), style, &under);
   const double render_fps = n_render / wall_seconds_since(t0);
-
-  const bool temp = o.dir.empty();
-  const std::string dir =
-      temp
-          ? (std::filesystem::temp_directory_path() / ("vibrobed-bench-render-" + std::to_string(::getpid())))
-                .string()
-          : o.dir;
-  std::filesystem::remove_all(dir + "/frames");
-  int n_png = 0;
-  std::uintmax_t bytes = 0;
-  double png_fps = 0;
-  {
-    render::FrameSinkOptions so;
-    so.dir = dir;
-    so.style = style;
-    so.make_movie = false;
-    so.encoders = o.encoders;
-    render::FrameSink sink(canvas, so);
-    t0 = Clock::now();
-    while (budget(n_png, wall_seconds_since(t0))) sink.push(frame_view(bed, n_png++), &under);
-    sink.finish();
-    png_fps = n_png / wall_seconds_since(t0);
-    for (const auto& e : std::filesystem::directory_iterator(dir + "/frames")) bytes += e.file_size();
-  }
-  if (temp) std::filesystem::remove_all(dir);
-
-  render::MapFigureOptions mo;
-  mo.field = "dk1";
-  render::render_map_figure(canvas, fields, mo);
-  const int reps = 3;
-  io::Image figure;
-  t0 = Clock::now();
-  for (int i = 0; i < reps; ++i) figure = render::render_map_figure(canvas, fields, mo);
-  const double figure_ms = wall_seconds_since(t0) / reps * 1e3;
-  t0 = Clock::now();
-  for (int i = 0; i < reps; ++i) io::encode_png(figure);
-  const double figure_png_ms = wall_seconds_since(t0) / reps * 1e3;
-
+  const PngTimes png = png_throughput(canvas, bed, style, under, o, budget);
+  const FigureTimes fig = figure_times(canvas, fields);
   const ViewerTimes vt = bench_viewer(canvas, fields, bed, o);
 
   const char* lp = std::getenv("LP_NUM_THREADS");
   nlohmann::json j = {{"benchmark", "render"},
                       {"render_fps", render_fps},
-                      {"png_fps", png_fps},
-                      {"figure_ms", figure_ms},
-                      {"figure_png_ms", figure_png_ms},
+                      {"png_fps", png.fps},
+                      {"figure_ms", fig.ms},
+                      {"figure_png_ms", fig.png_ms},
                       {"viewer_fps", vt.fps},
                       {"viewer_live_fps", vt.live_fps},
                       {"viewer_png_kib", vt.png_kib},
@@ -198,8 +219,8 @@ int bench_render(const RenderOptions& o) {
                       {"target_render_fps", 60},
                       {"target_png_fps", 30},
                       {"frames_render", n_render},
-                      {"frames_png", n_png},
-                      {"png_kib_per_frame", n_png ? bytes / 1024.0 / n_png : 0.0},
+                      {"frames_png", png.frames},
+                      {"png_kib_per_frame", png.frames ? png.bytes / 1024.0 / png.frames : 0.0},
                       {"settings",
                        {{"width", style.width},
                         {"height", style.height},
@@ -226,9 +247,9 @@ int bench_render(const RenderOptions& o) {
   std::printf("  render only:     %6.1f frames/s (%d frames; target ≥ 60)\n", render_fps, n_render);
   std::printf(
       "  written as PNG:  %6.1f frames/s (%d frames, %.0f KiB each, %d encoder threads; target ≥ 30)\n",
-      png_fps, n_png, j["png_kib_per_frame"].get<double>(), o.encoders);
-  std::printf("  five-panel figure: %.1f ms to render (%d×%d), %.1f ms more to encode as PNG\n", figure_ms,
-              figure.width, figure.height, figure_png_ms);
+      png.fps, png.frames, j["png_kib_per_frame"].get<double>(), o.encoders);
+  std::printf("  five-panel figure: %.1f ms to render (%d×%d), %.1f ms more to encode as PNG\n", fig.ms,
+              fig.figure.width, fig.figure.height, fig.png_ms);
   std::printf(
       "  viewer (1280×800 + panel, PNG): %.1f frames/s, %.1f with a live bed; %.0f KiB a frame; input → "
       "frame over HTTP %.1f ms (median)\n",
