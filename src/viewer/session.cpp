@@ -114,115 +114,138 @@ void Session::publish(std::shared_ptr<Frame> f, nlohmann::json state, Shown show
   frames_.notify_all();
 }
 
-void Session::loop() {
+struct Session::RenderThread {
   std::unique_ptr<render::Canvas> canvas;
   std::unique_ptr<Viewer> viewer;
   std::string renderer;
+  std::uint64_t fields_version = 0, snapshot_version = 0, seq = 0, ticket = 0;
+  std::shared_ptr<const Snapshot> snapshot;
+  render::ParticleView particles;
+  Clock::time_point last_frame{}, last_tick = Clock::now();
+  bool dirty = true;
+};
+
+// The canvas and the viewer; false (with start_error_ set for start()) when there is no GL.
+bool Session::start_renderer(RenderThread& rt) {
   try {
-    canvas = std::make_unique<render::Canvas>();
-    renderer = canvas->gl().renderer() + ", OpenGL " + canvas->gl().version();
-    viewer = std::make_unique<Viewer>(*canvas, initial_, save_to_.empty() ? source_->dir() : save_to_,
-                                      source_->label());
-    viewer->set_panel(panel_);
+    rt.canvas = std::make_unique<render::Canvas>();
+    rt.renderer = rt.canvas->gl().renderer() + ", OpenGL " + rt.canvas->gl().version();
+    rt.viewer = std::make_unique<Viewer>(*rt.canvas, initial_, save_to_.empty() ? source_->dir() : save_to_,
+                                         source_->label());
+    rt.viewer->set_panel(panel_);
   } catch (const std::exception& e) {
     std::lock_guard lk(mu_);
     start_error_ = std::string("the viewer could not start its renderer: ") + e.what();
     frames_.notify_all();
-    return;
+    return false;
   }
-  std::uint64_t fields_version = 0, snapshot_version = 0, seq = 0, ticket = 0;
-  std::shared_ptr<const Snapshot> snapshot;
-  render::ParticleView particles;
-  auto last_frame = Clock::time_point{};
-  auto last_tick = Clock::now();
-  bool dirty = true;
+  return true;
+}
+
+// Waits for input, calls or the next playback step and takes them; false when the session stops.
+bool Session::next_work(RenderThread& rt, std::vector<InputEvent>& events, std::deque<Call*>& calls) {
+  std::unique_lock lk(mu_);
+  const bool playing = rt.viewer->playing();
+  wake_.wait_for(lk, playing ? std::chrono::milliseconds(15) : kIdlePoll,
+                 [&] { return stopping_ || !queued_.empty() || !calls_.empty(); });
+  if (stopping_) return false;
+  events.swap(queued_);
+  calls.swap(calls_);
+  if (!events.empty()) rt.ticket = queued_ticket_;
+  return true;
+}
+
+// New fields, and a live run's new particles and status, into the viewer.
+void Session::sync_source(RenderThread& rt) {
+  std::uint64_t v = 0;
+  auto fs = source_->fields(&v);
+  if (v != rt.fields_version && fs) {
+    rt.viewer->set_fields(fs);
+    rt.fields_version = v;
+    rt.dirty = true;
+  }
+  if (!source_->live()) return;
+  std::uint64_t sv = 0;
+  auto s = source_->snapshot(&sv);
+  // New particles are drawn only while someone is watching: an unwatched live run costs no rendering.
+  bool watched;
+  {
+    std::lock_guard lk(mu_);
+    watched = Clock::now() - last_poll_ < kWatchedFor;
+  }
+  if (watched && sv != rt.snapshot_version && s && Clock::now() - rt.last_frame >= kLiveFrameInterval) {
+    rt.snapshot = s;
+    rt.particles = rt.snapshot->view();
+    rt.viewer->set_particles(&rt.particles);
+    rt.snapshot_version = sv;
+    rt.dirty = true;
+  }
+  const LiveStatus st = source_->status();
+  rt.viewer->set_live({st.running, st.lines, [this](bool r) { source_->set_running(r); }});
+}
+
+// The viewer's frame as PNG with its state, published to the waiters.
+void Session::render_frame(RenderThread& rt, Clock::time_point now) {
+  Viewer& viewer = *rt.viewer;
+  auto f = std::make_shared<Frame>();
+  const io::Image img = viewer.frame();
+  f->seq = ++rt.seq;
+  f->ticket = rt.ticket;
+  f->width = img.width;
+  f->height = img.height;
+  f->png = io::encode_png(img, io::PngOptions::movie());
+  nlohmann::json st = viewer.state_json();
+  st["frame"] = f->seq;
+  st["ticket"] = f->ticket;
+  st["renderer"] = rt.renderer;
+  st["live_source"] = source_->live();
+  f->query = st.value("query", "");
+  publish(std::move(f), std::move(st),
+          {viewer.fields(), viewer.state(), viewer.panel_on() ? viewer.panel_rect() : render::Rect{}});
+  rt.last_frame = now;
+  rt.dirty = false;
+}
+
+void Session::finish_calls(const std::deque<Call*>& calls) {
+  if (calls.empty()) return;
+  {
+    std::lock_guard lk(mu_);
+    for (Call* c : calls) c->done = true;
+  }
+  calls_done_.notify_all();
+}
+
+void Session::loop() {
+  RenderThread rt;
+  if (!start_renderer(rt)) return;
   while (true) {
     std::vector<InputEvent> events;
     std::deque<Call*> calls;
-    {
-      std::unique_lock lk(mu_);
-      const bool playing = viewer->playing();
-      wake_.wait_for(lk, playing ? std::chrono::milliseconds(15) : kIdlePoll,
-                     [&] { return stopping_ || !queued_.empty() || !calls_.empty(); });
-      if (stopping_) break;
-      events.swap(queued_);
-      calls.swap(calls_);
-      if (!events.empty()) ticket = queued_ticket_;
-    }
+    if (!next_work(rt, events, calls)) break;
     std::string error;
     try {
-      std::uint64_t v = 0;
-      auto fs = source_->fields(&v);
-      if (v != fields_version && fs) {
-        viewer->set_fields(fs);
-        fields_version = v;
-        dirty = true;
-      }
-      if (source_->live()) {
-        std::uint64_t sv = 0;
-        auto s = source_->snapshot(&sv);
-        // New particles are drawn only while someone is watching: an unwatched live run costs no rendering.
-        bool watched;
-        {
-          std::lock_guard lk(mu_);
-          watched = Clock::now() - last_poll_ < kWatchedFor;
-        }
-        if (watched && sv != snapshot_version && s && Clock::now() - last_frame >= kLiveFrameInterval) {
-          snapshot = s;
-          particles = snapshot->view();
-          viewer->set_particles(&particles);
-          snapshot_version = sv;
-          dirty = true;
-        }
-        const LiveStatus st = source_->status();
-        viewer->set_live({st.running, st.lines, [this](bool r) { source_->set_running(r); }});
-      }
+      sync_source(rt);
       if (!events.empty()) {
-        viewer->apply(events);
-        dirty = true;
+        rt.viewer->apply(events);
+        rt.dirty = true;
       }
       for (Call* c : calls) {
         try {
-          c->result = c->fn(*viewer);
+          c->result = c->fn(*rt.viewer);
         } catch (const std::exception& e) {
           c->error = e.what();
         }
-        dirty = true;
+        rt.dirty = true;
       }
       const auto now = Clock::now();
-      if (viewer->tick(std::chrono::duration<double>(now - last_tick).count())) dirty = true;
-      last_tick = now;
-      if (dirty) {
-        auto f = std::make_shared<Frame>();
-        const io::Image img = viewer->frame();
-        f->seq = ++seq;
-        f->ticket = ticket;
-        f->width = img.width;
-        f->height = img.height;
-        f->png = io::encode_png(img, io::PngOptions::movie());
-        nlohmann::json st = viewer->state_json();
-        st["frame"] = f->seq;
-        st["ticket"] = f->ticket;
-        st["renderer"] = renderer;
-        st["live_source"] = source_->live();
-        f->query = st.value("query", "");
-        publish(
-            std::move(f), std::move(st),
-            {viewer->fields(), viewer->state(), viewer->panel_on() ? viewer->panel_rect() : render::Rect{}});
-        last_frame = now;
-        dirty = false;
-      }
+      if (rt.viewer->tick(std::chrono::duration<double>(now - rt.last_tick).count())) rt.dirty = true;
+      rt.last_tick = now;
+      if (rt.dirty) render_frame(rt, now);
     } catch (const std::exception& e) {
       error = e.what();
       std::fprintf(stderr, "vibrobed serve: %s\n", e.what());
     }
-    if (!calls.empty()) {
-      {
-        std::lock_guard lk(mu_);
-        for (Call* c : calls) c->done = true;
-      }
-      calls_done_.notify_all();
-    }
+    finish_calls(calls);
     if (!error.empty()) {
       std::lock_guard lk(mu_);
       if (!started_) {

@@ -33,6 +33,9 @@ struct Frame {
 };
 
 class Session {
+  using Clock = std::chrono::steady_clock;
+  struct Call;
+
  public:
   // `save_to`: where Save view and Export write ("": the source's folder, Source::dir).
   Session(std::unique_ptr<Source> source, ViewState initial, bool panel = true, std::string save_to = "");
@@ -62,6 +65,13 @@ class Session {
 
  private:
   void loop();
+  // The render thread's own state and its steps (session.cpp): what the source gave last, what was drawn.
+  struct RenderThread;
+  bool start_renderer(RenderThread& rt);
+  bool next_work(RenderThread& rt, std::vector<InputEvent>& events, std::deque<Call*>& calls);
+  void sync_source(RenderThread& rt);
+  void render_frame(RenderThread& rt, Clock::time_point now);
+  void finish_calls(const std::deque<Call*>& calls);
   // The newest frame and what it showed (for probe).
   struct Shown {
     std::shared_ptr<const render::FieldSet> fields;
