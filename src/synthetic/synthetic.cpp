@@ -151,7 +151,10 @@ SyntheticBed synthetic_bed(int hosts, int intruders, std::uint64_t seed) {
   return b;
 }
 
-std::vector<Field> synthetic_fields(double restitution) {
+namespace {
+
+// The one- and two-intruder maps of Figs 1–4 (n̄₀, K̄₀, n̄₁, Δn₁, ΔK₁, P₀, and Δn₂, ΔK₂ of bin kBin).
+void add_maps(std::vector<Field>& out) {
   const double nc = 2 / std::sqrt(3.0);  // hexagonal close packing, hosts per pixel
   const double sep = (kBin + 0.5) * kD;
   // Inside the intruder hardly any host centre lands: the map is near zero there, as in real runs.
@@ -171,7 +174,6 @@ std::vector<Field> synthetic_fields(double restitution) {
            std::cos(phase(k) - 0.6);
   };
   auto pressure = [nc](double n, double kk) { return n < 0.99 * nc ? 2 * kk * (nc + n) / (nc - n) : NAN; };
-  std::vector<Field> out;
   out.push_back(map(
       "n0", "n̄₀", "hosts per pixel", [](double, double z, int k) { return bed_n0(z, k); }, 0.004));
   out.push_back(map(
@@ -190,6 +192,11 @@ std::vector<Field> synthetic_fields(double restitution) {
     f.attrs["bin_hi_m"] = (kBin + 1) * kD;
     out.push_back(std::move(f));
   }
+}
+
+// The slice series (shock front and its significance, intruder heights) and the reference's n̄₀(z).
+void add_series(std::vector<Field>& out) {
+  const std::string b = "_b" + std::to_string(kBin);
   out.push_back(slice_series("shock_z", "shock front", shock_height));
   // Significant where the front exists (the statistics' rule needs a peak inside the bed; here: k ≤ 10).
   Field sig = slice_series("shock_significance", "shock significance",
@@ -210,6 +217,12 @@ std::vector<Field> synthetic_fields(double restitution) {
     for (int iz = 0; iz < kNz; ++iz) n0z.value.push_back(bed_n0(n0z.axes[1].coords[iz], k));
   n0z.error.assign(n0z.value.size(), 0.004);
   out.push_back(n0z);
+}
+
+// The two-intruder density n̄₂ of bin kBin.
+void add_pair_density(std::vector<Field>& out) {
+  const double sep = (kBin + 0.5) * kD;
+  const std::string b = "_b" + std::to_string(kBin);
   auto n2 = [&](double x, double z, int k) {
     const double zi = intruder_height(k);
     // The right intruder is blurred over its bin: covered a third of the time across it.
@@ -218,7 +231,9 @@ std::vector<Field> synthetic_fields(double restitution) {
     return bed_n0(z, k) * (left ? 0.15 : (right ? 0.65 : 1 + (halo(x, z, zi) + halo(x - sep, z, zi)) / 0.92));
   };
   out.push_back(map("n2" + b, "n̄₂", "hosts per pixel", n2, 0.005));
+}
 
+void add_forces(std::vector<Field>& out, double restitution) {
   // Forces in intruder weights: attraction early in the cycle, repulsion later, weaker with separation;
   // the host–intruder restitution shifts the balance (net repulsion at 0.7).
   const double shift = restitution < 0.8 ? -0.012 : 0.0;
@@ -278,6 +293,16 @@ std::vector<Field> synthetic_fields(double restitution) {
     m.attrs = f.attrs;
     out.push_back(m);
   }
+}
+
+}  // namespace
+
+std::vector<Field> synthetic_fields(double restitution) {
+  std::vector<Field> out;
+  add_maps(out);
+  add_series(out);
+  add_pair_density(out);
+  add_forces(out, restitution);
   // The run's physics on every field, as the statistics write it (pipeline/stats_io.hpp, physics_attributes).
   const std::map<std::string, double> physics = paper_physics(restitution);
   for (Field& f : out) f.attrs.insert(physics.begin(), physics.end());
