@@ -186,12 +186,13 @@ void halo_rows(const StatsCurveOptions& o, const std::vector<std::string>& first
     for (int l = 0; l < o.levels; ++l) {
       const stats::Analysis a = stats::analyse(one.set(l), &ref.set(l));
       const stats::Scalar* h = a.scalar("halo_depth");
-      const stats::Scalar* ring = a.scalar("halo_ring_hosts");
-      if (!h || !ring)
+      const Field* series = a.find("halo_depth");
+      if (!h || !series || !series->attrs.count("mean_error_run"))
         throw Error("bench accuracy: the analysis gave no halo depth (" + std::to_string(n) + " cycles)");
       errors.push_back(h->error);
-      // σ_N / E of the halo's error (stats/analysis.cpp), E = N̄ / (1 + h).
-      run_part.push_back(ring->error / ring->value * (1 + h->value));
+      // The ring's own part of the halo's error: its blocks' counts against their own rows' reference
+      // (stats/analysis.cpp, RowBlocks); the rest is the reference's.
+      run_part.push_back(series->attrs.at("mean_error_run"));
       if (l == 0) value = h->value, samples = h->samples, neff = h->n_effective;
     }
     StatsCurveRow r = make_row(kHaloQuantity, n, one.period(), value, errors, c.block_cycles, o.min_blocks);

@@ -206,6 +206,7 @@ void halo(Analysis& a, const Config& c, const SingleFrame& s, const Field& n0z) 
   f.attrs["ring_outer_m"] = s.ring_outer();
   f.attrs["mean"] = h;
   f.attrs["mean_error"] = he;
+  f.attrs["mean_error_run"] = re_all;  // the ring's own part of mean_error (the rest is the reference's)
   a.fields.push_back(std::move(f));
   add_scalar(a, "halo_depth", "", h, he, all.n_effective, all.samples);
   add_scalar(a, "halo_ring_hosts", "hosts per sample", all.mean, all.error, all.n_effective, all.samples);
