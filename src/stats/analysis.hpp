@@ -55,6 +55,12 @@ Analysis analyse(const StatsSet& run, const StatsSet* reference);
 // fewer than two, get none either, and a note says why.
 constexpr std::size_t kReplicaMaxEntries = 10000;
 void add_replicas(Analysis& a, const StatsSet& run, const StatsSet* reference);
+// The error add_replicas gives entry i (stride entries per replica) of a value with error `propagated`: its
+// jackknife over the replicas' groups, except where no replica moves it (a pinned value, such as the shock
+// front at the lowest row it resolves: the replicas say nothing of its error) or a replica cannot form it,
+// where the propagated error stays.
+double adopted_error(const std::vector<double>& jack, const std::vector<int>& groups, std::size_t stride,
+                     std::size_t i, double value, double propagated);
 
 // Whether the blocks are long enough (block_correlation.cpp): a block error holds only when consecutive
 // blocks are independent. For the quantities with slow dynamics — the intruder's height, the pair's height

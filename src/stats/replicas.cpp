@@ -71,19 +71,34 @@ double jackknife_error(const std::vector<double>& jack, const std::vector<int>& 
 // independent; the intruder's slow wandering moves them together (a frictional one-intruder run: the band's
 // quadrature 0.0018 against its replicas' 0.0032). So each field's and scalar's error becomes its replicas'
 // where every replica of the entry is formed; a mean over blocks has the same error either way.
+//
+// A value that no replica moves (every one equal to it) while its propagated error is positive is pinned: the
+// shock front at the lowest row it can resolve, whose error is the grid's (pixel/√12). Its replicas say
+// nothing about its error, so the propagated one stays. (A value that depends on the blocks moves in some
+// replica: a bin visited in only a few of them moves in those, and takes their spread.)
+}  // namespace
+
+double adopted_error(const std::vector<double>& jack, const std::vector<int>& groups, std::size_t stride,
+                     std::size_t i, double value, double propagated) {
+  const double e = jackknife_error(jack, groups, stride, i);
+  if (!std::isfinite(e)) return propagated;
+  bool moves = false;
+  for (std::size_t j = i; j < jack.size() && !moves; j += stride) moves = jack[j] != value;
+  return moves || !(propagated > 0) ? e : propagated;
+}
+
+namespace {
+
 void adopt_replica_errors(Field& f) {
   if (f.jack.empty()) return;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    if (!std::isfinite(f.value[i])) continue;
-    const double e = jackknife_error(f.jack, f.jack_groups, f.size(), i);
-    if (std::isfinite(e)) f.error[i] = e;
-  }
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (std::isfinite(f.value[i]))
+      f.error[i] = adopted_error(f.jack, f.jack_groups, f.size(), i, f.value[i], f.error[i]);
 }
 
 void adopt_replica_errors(Scalar& s) {
   if (s.jack.empty() || !std::isfinite(s.value)) return;
-  const double e = jackknife_error(s.jack, s.jack_groups, 1, 0);
-  if (std::isfinite(e)) s.error = e;
+  s.error = adopted_error(s.jack, s.jack_groups, 1, 0, s.value, s.error);
 }
 
 }  // namespace

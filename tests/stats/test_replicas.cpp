@@ -190,3 +190,21 @@ TEST(StatsReplicas, BlocksShorterThanTheHeightsCorrelationTimeAreNamed) {
     }
   }
 }
+
+// The error a field's entry takes from its replicas (issue 23): their jackknife where they move it; where no
+// replica moves it (the shock front pinned at the lowest row it resolves: the published two07's k = 0 and 1,
+// whose 108 replicas all equal the value) the propagated error, pixel/√12, stays; so it does where a replica
+// cannot form it (NaN).
+TEST(StatsReplicas, APinnedValueKeepsItsPropagatedError) {
+  const std::vector<int> groups{4};
+  // Two entries per replica: entry 0 moves (±1 about 10), entry 1 is pinned at 2.
+  const std::vector<double> jack{11, 2, 9, 2, 11, 2, 9, 2};
+  const double jk = std::sqrt(3.0 / 4.0 * 4.0);  // (B − 1)/B Σ (q − q̄)², q̄ = 10
+  EXPECT_NEAR(stats::adopted_error(jack, groups, 2, 0, 10, 0.5), jk, 1e-12);
+  EXPECT_EQ(stats::adopted_error(jack, groups, 2, 1, 2, 5.77e-4), 5.77e-4);
+  // A pinned value with no propagated error has none: 0 either way.
+  EXPECT_EQ(stats::adopted_error(jack, groups, 2, 1, 2, 0), 0);
+  std::vector<double> gap = jack;
+  gap[2] = NAN;
+  EXPECT_EQ(stats::adopted_error(gap, groups, 2, 0, 10, 0.5), 0.5);
+}
