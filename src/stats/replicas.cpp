@@ -66,6 +66,8 @@ double jackknife_error(const std::vector<double>& jack, const std::vector<int>& 
   return std::sqrt(var);
 }
 
+}  // namespace
+
 // Issue 23: every derived number's error is its own spread over blocks. The analysis propagates errors
 // through sums of entries (a band's columns, a cycle's slices, a window's two slices) as if they were
 // independent; the intruder's slow wandering moves them together (a frictional one-intruder run: the band's
@@ -76,8 +78,6 @@ double jackknife_error(const std::vector<double>& jack, const std::vector<int>& 
 // shock front at the lowest row it can resolve, whose error is the grid's (pixel/√12). Its replicas say
 // nothing about its error, so the propagated one stays. (A value that depends on the blocks moves in some
 // replica: a bin visited in only a few of them moves in those, and takes their spread.)
-}  // namespace
-
 double adopted_error(const std::vector<double>& jack, const std::vector<int>& groups, std::size_t stride,
                      std::size_t i, double value, double propagated) {
   const double e = jackknife_error(jack, groups, stride, i);
