@@ -499,7 +499,7 @@ Analysis analyse(const StatsSet& run_in, const StatsSet* reference_in) {
   Profiles profiles;
   bool have_ref = false;
   if (ref) {
-    reference_fields(a, c, *ref->lab(), profiles);
+    reference_fields(a, c, *ref->lab(), profiles, true);
     have_ref = true;
   } else if (run.lab()) {
     reference_fields(a, c, *run.lab(), profiles);

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "stats/analysis.hpp"
@@ -47,12 +48,15 @@ using Profiles = std::vector<Field>;
 // The maps of one frame (0, 1 or 2 intruders; `suffix` "_b3" or "") from the quantity table
 // (core/quantities.hpp): with the reference's profiles, the Δ map of every quantity that has one, then every
 // quantity's map (P from n̄ and K̄). A quantity the statistics did not accumulate (written before it was
-// added) is left out, with a note in `a`.
+// added) is left out, with a note in `a` that names `whose` statistics they are.
 std::vector<Field> frame_maps(Analysis& a, const Config& c, const MapSource& src, int frame,
-                              const std::string& suffix, const Profiles* profiles);
+                              const std::string& suffix, const Profiles* profiles,
+                              std::string_view whose = "these statistics");
 
-// Reference fields (n0, k0, p0, …, and the profiles the Δ maps are taken against) from a lab-frame observer.
-void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profiles& profiles);
+// Reference fields (n0, k0, p0, …, and the profiles the Δ maps are taken against) from a lab-frame observer:
+// the run's own, or (`of_reference`) its reference's, which the notes then name.
+void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profiles& profiles,
+                      bool of_reference = false);
 
 // The two-intruder fields (analysis_pair.cpp): Δn₂, ΔK₂ and P₂ per separation bin, the MD and EOS forces and
 // their variants, the gap contrast, the time spent per separation.

@@ -113,7 +113,7 @@ Field delta_field(const std::string& name, const std::string& label, const Field
 }
 
 std::vector<Field> frame_maps(Analysis& a, const Config& c, const MapSource& src, int frame,
-                              const std::string& suffix, const Profiles* profiles) {
+                              const std::string& suffix, const Profiles* profiles, std::string_view whose) {
   const bool relative = frame > 0;
   const std::string sub(quantities::frame_subscript(frame));
   // "P" → "P₁ (EOS)": the frame's subscript after the symbol, then the row's note.
@@ -133,9 +133,8 @@ std::vector<Field> frame_maps(Analysis& a, const Config& c, const MapSource& src
     }
     if (static_cast<std::size_t>(q.component) >= src.b->components()) {
       const std::string note =
-          std::string(q.label) +
-          " maps are absent: these statistics were written by an earlier vibrobed, before "
-          "it accumulated them (statistics layout 6)";
+          std::string(q.label) + " maps are absent: " + std::string(whose) +
+          " were written by an earlier vibrobed, before it accumulated them (statistics layout 6)";
       if (std::find(a.notes.begin(), a.notes.end(), note) == a.notes.end()) a.notes.push_back(note);
       continue;
     }
@@ -151,9 +150,12 @@ std::vector<Field> frame_maps(Analysis& a, const Config& c, const MapSource& src
 }
 
 // Reference fields (n0, k0, p0, …, profiles) from a lab-frame observer.
-void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profiles& profiles) {
+void reference_fields(Analysis& a, const Config& c, const LabFrame& lab, Profiles& profiles,
+                      bool of_reference) {
   const MapSource src{&lab.map(), 0, 1};
-  for (Field& f : frame_maps(a, c, src, 0, "", nullptr)) a.fields.push_back(std::move(f));
+  for (Field& f : frame_maps(a, c, src, 0, "", nullptr,
+                             of_reference ? "the reference's statistics" : "these statistics"))
+    a.fields.push_back(std::move(f));
   profiles.clear();
   for (const quantities::Quantity& q : quantities::all()) {
     if (q.component < 0 || static_cast<std::size_t>(q.component) >= lab.profile().components()) continue;
