@@ -249,20 +249,22 @@ std::string statistics_markdown(const StatsCurve& c) {
   if (c.force.points > 0)
     md << printf_number("%.4g", pf.sigma1) << " W_I √s for the force (" << pf.rule << ")";
   md << ".\n\nWhat a target error costs with those (CPU time of one core, measured in these runs):\n";
-  if (c.halo.points > 0) {
-    const double t = std::pow(ph.sigma1 / kHaloTarget, 2);
-    md << "- halo depth ±" << kHaloTarget << ": " << printf_number("%.0f", t) << " simulated s, "
-       << printf_number("%.2f", t * c.halo_cost.cpu_per_sim_second() / 3600) << " h (with its reference run; "
-       << printf_number("%.1f", c.halo_cost.cpu_per_sim_second()) << " s per simulated s for both, "
-       << printf_number("%.1f", c.halo_cost.ns_per_particle_step) << " ns per particle-step)\n";
-  }
-  if (c.force.points > 0) {
-    const double t = std::pow(pf.sigma1 / kForceTarget, 2);
-    md << "- MD force at 3–4 D ±" << kForceTarget << " W_I: " << printf_number("%.0f", t) << " simulated s, "
-       << printf_number("%.2f", t * c.force_cost.cpu_per_sim_second() / 3600) << " h ("
-       << printf_number("%.1f", c.force_cost.cpu_per_sim_second()) << " s per simulated s, "
-       << printf_number("%.1f", c.force_cost.ns_per_particle_step) << " ns per particle-step)\n";
-  }
+  // One target's line: the simulated time σ₁ asks for, its CPU hours, and what it was priced at.
+  auto cost_line = [&](const std::string& what, double sigma1, double target, const StatsCurveCost& cost,
+                       const std::string& also) {
+    const double t = std::pow(sigma1 / target, 2);
+    md << "- " << what << ": " << printf_number("%.0f", t) << " simulated s, "
+       << printf_number("%.2f", t * cost.cpu_per_sim_second() / 3600) << " h (" << also
+       << printf_number("%.1f", cost.cpu_per_sim_second()) << " s per simulated s"
+       << (also.empty() ? "" : " for both") << ", " << printf_number("%.1f", cost.ns_per_particle_step)
+       << " ns per particle-step)\n";
+  };
+  if (c.halo.points > 0)
+    cost_line("halo depth ±" + printf_number("%g", kHaloTarget), ph.sigma1, kHaloTarget, c.halo_cost,
+              "with its reference run; ");
+  if (c.force.points > 0)
+    cost_line("MD force at 3–4 D ±" + printf_number("%g", kForceTarget) + " W_I", pf.sigma1, kForceTarget,
+              c.force_cost, "");
   md << "\nBed: " << c.bed.value("hosts", 0) << " hosts, " << c.bed.value("width_m", 0.0)
      << " m, Γ = " << c.bed.value("gamma", 0.0) << ", e = " << c.bed.value("restitution", 0.0) << ", "
      << c.bed.value("integrator", std::string()) << " at t_c/dt = " << c.bed.value("tc_over_dt", 0.0)
